@@ -1,0 +1,68 @@
+# hlad: the face of the build. `make run` and `make test` set up everything they need.
+# Build trees: build/ (host, Release), build/asan/ (host, ASan+UBSan), build/arm/ (Cortex-M4F).
+JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
+BUILD   := build
+ASAN    := build/asan
+ARM     := build/arm
+CMAKE_Q := cmake -S . -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: all deps build asan arm run test test-host test-asan image bench format lint clean help
+
+all: build
+
+help:
+	@echo "make run    the paper's scenarios in closed loop (embedded default): tables, plots"
+	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
+	@echo "make deps | build | image | bench | lint | format | clean"
+
+deps:
+	@tools/deps.sh
+
+$(BUILD)/Makefile:
+	$(CMAKE_Q) -B $(BUILD)
+
+build: deps $(BUILD)/Makefile
+	cmake --build $(BUILD) -j $(JOBS)
+
+$(ASAN)/Makefile:
+	$(CMAKE_Q) -B $(ASAN) -DHLAD_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+
+asan: deps $(ASAN)/Makefile
+	cmake --build $(ASAN) -j $(JOBS)
+
+$(ARM)/Makefile: | build
+	$(CMAKE_Q) -B $(ARM) -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake \
+	  -DHLAD_HOST_BIN=$(abspath $(BUILD))/bin
+
+# The cross build: firmware and HAL for the ECU with arm-none-eabi-g++.
+arm image: build $(ARM)/Makefile
+	cmake --build $(ARM) -j $(JOBS)
+
+run: build
+	@if $(BUILD)/bin/hlad-sim tables --help >/dev/null 2>&1; then \
+	  $(BUILD)/bin/hlad-sim tables --out $(BUILD)/results; \
+	else echo "make run: no scenarios yet (the simulator lands with issue 'simulator')"; \
+	  $(BUILD)/bin/hlad-sim version; fi
+
+test-host: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-asan: asan
+	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
+test: test-host test-asan image
+	@echo "make test: all suites passed"
+
+bench: build
+	$(BUILD)/bin/hlad-bench
+
+format:
+	find firmware hal can_dbc host_sim tests tools -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \
+	  | xargs clang-format -i
+
+lint: build
+	tools/lint.sh $(BUILD)
+
+clean:
+	rm -rf build

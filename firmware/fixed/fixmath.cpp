@@ -1,0 +1,173 @@
+#include "firmware/fixed/fixmath.hpp"
+
+#include <cstddef>
+
+namespace hlad::fx {
+namespace {
+
+using fixed_detail::divide_round;
+using fixed_detail::magnitude;
+using fixed_detail::shift_right_round;
+using fixed_detail::shift_round;
+
+// Compile-time Q30 constant (constexpr: no floating point at run time).
+constexpr int64_t q30(double c) {
+  return static_cast<int64_t>(c * 1073741824.0 + (c >= 0.0 ? 0.5 : -0.5));
+}
+
+constexpr int64_t kOneQ30 = int64_t{1} << 30;
+constexpr int64_t kHalfPiQ30 = q30(1.57079632679489661923);
+constexpr int64_t kPiQ30 = q30(3.14159265358979323846);
+// ln 2 and pi/2 with more fraction bits for argument reduction (exact products of a power of 2).
+constexpr int64_t kLn2Q40 = static_cast<int64_t>(0.69314718055994530942 * 1099511627776.0 + 0.5);
+constexpr int64_t kHalfPiQ52 = static_cast<int64_t>(1.57079632679489661923 * 4503599627370496.0);
+constexpr int64_t kTwoPiQ52 = 4 * kHalfPiQ52;
+
+// Q30 product of two Q30 values.
+constexpr int64_t mul_q30(int64_t a, int64_t b) { return shift_right_round(a * b, 30); }
+
+// A&S 4.2.45: e^-x = 1 + a1 x + ... + a7 x^7 on [0, ln 2], |error| <= 2e-10.
+constexpr int64_t kExpNeg[] = {q30(1.0),           q30(-0.9999999995), q30(0.4999999206),
+                               q30(-0.1666653019), q30(0.0416573475),  q30(-0.0083013598),
+                               q30(0.0013298820),  q30(-0.0001413161)};
+// A&S 4.4.49: atan(x)/x = 1 + a2 x^2 + ... + a16 x^16 on [0, 1], |error| <= 2e-8.
+constexpr int64_t kAtan[] = {q30(1.0),           q30(-0.3333314528), q30(0.1999355085),
+                             q30(-0.1420889944), q30(0.1065626393),  q30(-0.0752896400),
+                             q30(0.0429096138),  q30(-0.0161657367), q30(0.0028662257)};
+// A&S 4.3.97: sin(x)/x = 1 + a2 x^2 + ... + a10 x^10 on [0, pi/2], |error| <= 2e-9.
+constexpr int64_t kSin[] = {q30(1.0),          q30(-0.1666666664), q30(0.0083333315),
+                            q30(-0.0001984090), q30(0.0000027526), q30(-0.0000000239)};
+// A&S 4.3.99: cos(x) = 1 + a2 x^2 + ... + a10 x^10 on [0, pi/2], |error| <= 2e-9.
+constexpr int64_t kCos[] = {q30(1.0),          q30(-0.4999999963), q30(0.0416666418),
+                            q30(-0.0013888397), q30(0.0000247609), q30(-0.0000002605)};
+
+template <size_t N>
+constexpr int64_t horner_q30(const int64_t (&c)[N], int64_t x) {
+  int64_t acc = c[N - 1];
+  for (size_t i = N - 1; i > 0; --i) {  // bounded: N - 1 steps
+    acc = c[i - 1] + mul_q30(acc, x);
+  }
+  return acc;
+}
+
+}  // namespace
+
+namespace kernel {
+
+int64_t exp_neg_q30(int64_t r_q30) { return horner_q30(kExpNeg, r_q30); }
+
+int64_t atan_unit_q30(int64_t t_q30) { return mul_q30(t_q30, horner_q30(kAtan, mul_q30(t_q30, t_q30))); }
+
+int64_t sin_small_q30(int64_t r_q30) { return mul_q30(r_q30, horner_q30(kSin, mul_q30(r_q30, r_q30))); }
+
+int64_t cos_small_q30(int64_t r_q30) { return horner_q30(kCos, mul_q30(r_q30, r_q30)); }
+
+uint32_t isqrt64(uint64_t v) {
+  uint64_t remainder = v;
+  uint64_t root = 0;
+  uint64_t bit = uint64_t{1} << 62;
+  for (int i = 0; i < 32; ++i) {  // one result bit per step, always 32 steps
+    if (remainder >= root + bit) {
+      remainder -= root + bit;
+      root = (root >> 1) + bit;
+    } else {
+      root >>= 1;
+    }
+    bit >>= 2;
+  }
+  // Round to nearest: v >= (root + 1/2)^2 exactly when the remainder exceeds root.
+  if (remainder > root && root < 0xFFFFFFFFULL) {
+    ++root;
+  }
+  return static_cast<uint32_t>(root);
+}
+
+int32_t exp_q30_to(int64_t x_q30, int out_frac_bits) {
+  // e^x = 2^k * e^-r with k = ceil(x / ln 2), r = k ln 2 - x in [0, ln 2).
+  // Beyond these bounds the result saturates to int32 or rounds to zero anyway.
+  const int64_t k_max = 33 - out_frac_bits;
+  const int64_t k_min = -(out_frac_bits + 2);
+  const int64_t ln2_q30 = shift_right_round(kLn2Q40, 10);
+  if (x_q30 > k_max * ln2_q30) {
+    return INT32_MAX;
+  }
+  if (x_q30 < k_min * ln2_q30) {
+    return 0;
+  }
+  const int64_t x_q40 = x_q30 * 1024;  // |x| < 45 here, so this fits easily
+  int64_t k = x_q40 / kLn2Q40;         // truncation: ceil for x < 0, floor for x > 0
+  if (k * kLn2Q40 < x_q40) {
+    ++k;
+  }
+  const int64_t r_q30 = shift_right_round(k * kLn2Q40 - x_q40, 10);
+  const int64_t p_q30 = exp_neg_q30(r_q30);
+  const int64_t scaled = shift_round(p_q30, out_frac_bits + static_cast<int>(k) - 30);
+  return static_cast<int32_t>(scaled > INT32_MAX ? INT32_MAX : scaled);
+}
+
+int32_t atan2_raw_q24(int64_t y, int64_t x) {
+  if (x == 0 && y == 0) {
+    return 0;
+  }
+  uint64_t ax = magnitude(x);
+  uint64_t ay = magnitude(y);
+  const bool steep = ay > ax;  // reduce to the first octant: t = min/max in [0, 1]
+  uint64_t num = steep ? ax : ay;
+  uint64_t den = steep ? ay : ax;
+  for (int i = 0; i < 32 && den >= (uint64_t{1} << 32); ++i) {  // keep num << 30 inside 63 bits
+    num >>= 1;
+    den >>= 1;
+  }
+  const int64_t t_q30 = divide_round(static_cast<int64_t>(num << 30), static_cast<int64_t>(den));
+  int64_t angle = atan_unit_q30(t_q30);
+  if (steep) {
+    angle = kHalfPiQ30 - angle;
+  }
+  if (x < 0) {
+    angle = kPiQ30 - angle;
+  }
+  if (y < 0) {
+    angle = -angle;
+  }
+  return static_cast<int32_t>(shift_right_round(angle, 6));
+}
+
+void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
+  // a = n * pi/2 + r with |r| <= pi/4, in Q52 (|a| < 128 rad, so a * 2^52 < 2^59).
+  const int64_t a_q52 = static_cast<int64_t>(angle_q24) * (int64_t{1} << 28);
+  const int64_t n = divide_round(a_q52, kHalfPiQ52);
+  const int64_t r_q30 = shift_right_round(a_q52 - n * kHalfPiQ52, 22);
+  const int64_t s = sin_small_q30(r_q30);
+  const int64_t c = cos_small_q30(r_q30);
+  const int64_t quadrant = ((n % 4) + 4) % 4;
+  int64_t sin_v = s;
+  int64_t cos_v = c;
+  if (quadrant == 1) {
+    sin_v = c;
+    cos_v = -s;
+  } else if (quadrant == 2) {
+    sin_v = -s;
+    cos_v = -c;
+  } else if (quadrant == 3) {
+    sin_v = -c;
+    cos_v = s;
+  }
+  // |value| <= 1 + 2e-9, inside Q1.30's range.
+  *sin_q30 = static_cast<int32_t>(sin_v > kOneQ30 ? kOneQ30 : (sin_v < -kOneQ30 ? -kOneQ30 : sin_v));
+  *cos_q30 = static_cast<int32_t>(cos_v > kOneQ30 ? kOneQ30 : (cos_v < -kOneQ30 ? -kOneQ30 : cos_v));
+}
+
+}  // namespace kernel
+
+Radians wrap_pi(Radians a) {
+  const int64_t a_q52 = static_cast<int64_t>(a.raw()) * (int64_t{1} << 28);
+  const int64_t n = divide_round(a_q52, kTwoPiQ52);
+  int64_t r_q24 = shift_right_round(a_q52 - n * kTwoPiQ52, 28);
+  const int64_t pi_q24 = kPi.raw();
+  if (r_q24 >= pi_q24) {  // the half-open end: +pi maps to -pi
+    r_q24 -= 2 * pi_q24;
+  }
+  return Radians::from_raw(static_cast<int32_t>(r_q24));
+}
+
+}  // namespace hlad::fx

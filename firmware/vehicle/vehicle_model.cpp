@@ -1,0 +1,65 @@
+#include "firmware/vehicle/vehicle_model.hpp"
+
+#include "firmware/fixed/fixmath.hpp"
+
+namespace hlad::vehicle {
+namespace {
+
+struct Derivative {
+  MetersPerSecond2 dv;
+  RadiansPerSecond dyaw;
+  MetersPerSecond dx;
+  MetersPerSecond dy;
+};
+
+// tan(beta) = b_r / (b_f + b_r) * tan(delta_f)  (Eq. 3); beta itself is never needed because
+// cos(phi + beta) / cos(beta) = cos(phi) - sin(phi) tan(beta) and
+// sin(phi + beta) / cos(beta) = sin(phi) + cos(phi) tan(beta)  (Eq. 2 and 4, rewritten).
+Q24 tan_beta(const Params& p, Radians delta_f) {
+  const Q24 rear_share = div<Q24>(p.b_r, p.b_f + p.b_r);
+  return mul<Q24>(rear_share, fx::tan(delta_f));
+}
+
+Derivative derivative(const Params& p, const State& s, MetersPerSecond2 a_x, Q24 tb) {
+  const fx::SinCos sc = fx::sincos(s.yaw);
+  const Q24 along_x = fixed_cast<Q24>(sc.cos) - mul<Q24>(sc.sin, tb);
+  const Q24 along_y = fixed_cast<Q24>(sc.sin) + mul<Q24>(sc.cos, tb);
+  return Derivative{a_x, div<RadiansPerSecond>(mul<Q24>(s.v_x, tb), p.b_r),  // Eq. 2, row 2
+                    mul<MetersPerSecond>(s.v_x, along_x),                      // Eq. 2, row 3
+                    mul<MetersPerSecond>(s.v_x, along_y)};                     // Eq. 2, row 4
+}
+
+MetersPerSecond clamp_speed(const Params& p, MetersPerSecond v) {
+  return clamp(v, MetersPerSecond::zero(), p.v_x_max);
+}
+
+}  // namespace
+
+RadiansPerSecond Model::yaw_rate(const State& s, const Control& u) const {
+  return div<RadiansPerSecond>(mul<Q24>(s.v_x, tan_beta(params_, u.delta_f)), params_.b_r);
+}
+
+State Model::step(const State& s, const Control& u, Period dt) const {
+  const Q24 tb = tan_beta(params_, u.delta_f);
+  const Derivative k1 = derivative(params_, s, u.a_x, tb);
+  State predicted{clamp_speed(params_, s.v_x + mul<MetersPerSecond>(k1.dv, dt)),
+                  s.yaw + mul<Radians>(k1.dyaw, dt), s.x + mul<Meters>(k1.dx, dt),
+                  s.y + mul<Meters>(k1.dy, dt)};
+  const Derivative k2 = derivative(params_, predicted, u.a_x, tb);
+  const Period half_dt = dt.div_int(2);
+  // The speed is integrated with the clamp, so the trapezoid of positions uses the clamped speeds.
+  return State{predicted.v_x, s.yaw + mul<Radians>(k1.dyaw + k2.dyaw, half_dt),
+               s.x + mul<Meters>(k1.dx + k2.dx, half_dt), s.y + mul<Meters>(k1.dy + k2.dy, half_dt)};
+}
+
+int Model::predict(const State& s, const Control& u, Period dt, int steps, State* out) const {
+  const int n = steps < 0 ? 0 : (steps > kMaxPredictionSteps ? kMaxPredictionSteps : steps);
+  State current = s;
+  for (int i = 0; i < n; ++i) {  // bounded by kMaxPredictionSteps
+    current = step(current, u, dt);
+    out[i] = current;
+  }
+  return n;
+}
+
+}  // namespace hlad::vehicle

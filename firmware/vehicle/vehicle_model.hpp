@@ -1,0 +1,60 @@
+// Single-track kinematic vehicle model (paper Eq. 1-4, SPEC section 1) in fixed point.
+// State x = [v_x, phi, X, Y], control u = [a_x, delta_f]; one Heun (trapezoidal RK2) step with the
+// control held over the step, and a multi-step prediction for the decision's game.
+#pragma once
+
+#include "firmware/fixed/units.hpp"
+#include "hlad/params.hpp"
+
+namespace hlad::vehicle {
+
+struct Params {
+  Meters b_f;                 // CG to front axle
+  Meters b_r;                 // CG to rear axle
+  MetersPerSecond v_x_max;    // clamp of the speed state, SPEC 1
+};
+
+// Compile-time conversion of the parameter file's values (no floating point at run time).
+constexpr Params make_params(const params::Vehicle& v) {
+  return Params{Meters::from_double(v.b_f), Meters::from_double(v.b_r),
+                MetersPerSecond::from_double(v.v_phys_max)};
+}
+inline constexpr Params kDefaultParams = make_params(params::kVehicle);
+
+struct State {
+  MetersPerSecond v_x;  // longitudinal speed, [0, v_x_max]
+  Radians yaw;          // phi, counter-clockwise from X
+  Meters x;             // CG position, ISO 8855 ground frame
+  Meters y;
+};
+
+struct Control {
+  MetersPerSecond2 a_x;  // longitudinal acceleration
+  Radians delta_f;       // front wheel angle, |delta_f| < pi/2 (the supervisor limits it to 0.5)
+};
+
+// Upper bound of predict()'s horizon, in steps: storage is the caller's, sized by this.
+inline constexpr int kMaxPredictionSteps = 64;
+
+class Model {
+ public:
+  constexpr Model() = default;
+  explicit constexpr Model(const Params& p) : params_(p) {}
+  void configure(const Params& p) { params_ = p; }
+  const Params& params() const { return params_; }
+
+  // One step of length dt with u held (Heun). The speed stays in [0, v_x_max].
+  State step(const State& s, const Control& u, Period dt) const;
+
+  // Yaw rate r = v_x tan(beta) / b_r (Eq. 2) at state s under control u.
+  RadiansPerSecond yaw_rate(const State& s, const Control& u) const;
+
+  // steps (clamped to [0, kMaxPredictionSteps]) steps of dt from s with u held; writes the state
+  // after each step into out[0..n-1] and returns n.
+  int predict(const State& s, const Control& u, Period dt, int steps, State* out) const;
+
+ private:
+  Params params_ = kDefaultParams;
+};
+
+}  // namespace hlad::vehicle

@@ -1,0 +1,44 @@
+// hlad-sim: the host simulator's command line.
+#include <cstdio>
+#include <cstring>
+
+#include "host_sim/commands.hpp"
+
+namespace hlad::sim {
+int cmd_version(int argc, char** argv);
+}  // namespace hlad::sim
+
+namespace {
+
+using hlad::sim::Command;
+
+// One row per subcommand (host_sim/cmd_*.cpp).
+const Command kCommands[] = {
+    {"version", "print the version and the model parameter sets", hlad::sim::cmd_version},
+};
+
+void usage(FILE* out) {
+  std::fprintf(out, "usage: hlad-sim COMMAND [ARGS...]\n\ncommands:\n");
+  for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  std::fprintf(out, "\n`hlad-sim COMMAND --help` describes one command.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
+      std::strcmp(argv[1], "help") == 0) {
+    usage(stdout);
+    return 0;
+  }
+  for (const auto& c : kCommands) {
+    if (std::strcmp(argv[1], c.name) == 0) return c.run(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "hlad-sim: unknown command '%s'\n", argv[1]);
+  usage(stderr);
+  return 2;
+}

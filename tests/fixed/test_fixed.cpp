@@ -1,0 +1,103 @@
+// The Q-format type: construction, rounding, saturation, defined division by zero, conversions.
+// Expected values are worked out by hand from the raw representation.
+#include "firmware/fixed/fixed.hpp"
+#include "firmware/fixed/units.hpp"
+#include "tests/cmocka_cxx.hpp"
+
+using hlad::Fixed;
+using hlad::Q16;
+using hlad::Q24;
+using hlad::Q30;
+using Q8s = Fixed<int16_t, 8>;
+
+static_assert(Q16::from_double(1.5).raw() == 98304, "constexpr construction");
+static_assert(Q16::one().raw() == 65536, "one");
+
+static void test_from_double_rounds_to_nearest_ties_away(void** /*state*/) {
+  // 2^-16 = 1.52587890625e-5; half a step rounds away from zero.
+  assert_int_equal(Q16::from_double(0.5 / 65536.0).raw(), 1);
+  assert_int_equal(Q16::from_double(-0.5 / 65536.0).raw(), -1);
+  assert_int_equal(Q16::from_double(0.49 / 65536.0).raw(), 0);
+  assert_int_equal(Q16::from_double(-2.25).raw(), -147456);
+}
+
+static void test_from_double_saturates_and_maps_nan_to_zero(void** /*state*/) {
+  assert_int_equal(Q16::from_double(1e9).raw(), INT32_MAX);
+  assert_int_equal(Q16::from_double(-1e9).raw(), INT32_MIN);
+  assert_int_equal(Q16::from_double(std::nan("")).raw(), 0);
+  assert_int_equal(Q8s::from_double(200.0).raw(), INT16_MAX);
+}
+
+static void test_add_subtract_saturate(void** /*state*/) {
+  const Q16 big = Q16::from_double(30000.0);
+  assert_true(big + big == Q16::max());
+  assert_true(-big - big == Q16::min());
+  assert_true(-Q16::min() == Q16::max());  // negating the most negative value saturates
+  assert_int_equal((Q16::from_double(1.25) - Q16::from_double(2.5)).raw(), -81920);
+}
+
+static void test_multiply_rounds_and_saturates(void** /*state*/) {
+  // 3 * 2^-16 times 0.5 = 1.5 steps: rounds away from zero to 2 steps.
+  assert_int_equal((Q16::from_raw(3) * Q16::from_double(0.5)).raw(), 2);
+  assert_int_equal((Q16::from_raw(-3) * Q16::from_double(0.5)).raw(), -2);
+  assert_int_equal((Q16::from_double(1.5) * Q16::from_double(-2.0)).raw(), -196608);
+  assert_true(Q16::from_double(300.0) * Q16::from_double(300.0) == Q16::max());
+  assert_true(Q16::from_double(-300.0) * Q16::from_double(300.0) == Q16::min());
+}
+
+static void test_divide_rounds_and_defines_division_by_zero(void** /*state*/) {
+  assert_int_equal((Q16::one() / Q16::from_int(3)).raw(), 21845);  // 65536/3 = 21845.33
+  assert_int_equal((Q16::from_int(2) / Q16::from_int(3)).raw(), 43691);  // 43690.67
+  assert_int_equal((-Q16::from_int(2) / Q16::from_int(3)).raw(), -43691);
+  assert_true(Q16::one() / Q16::zero() == Q16::max());
+  assert_true(-Q16::one() / Q16::zero() == Q16::min());
+  assert_true(Q16::zero() / Q16::zero() == Q16::zero());
+  assert_true(Q16::from_int(30000) / Q16::from_double(0.001) == Q16::max());
+  assert_true(Q16::one().div_int(0) == Q16::max());
+}
+
+static void test_format_conversion_rounds_and_saturates(void** /*state*/) {
+  // Q24 -> Q16 drops 8 bits: raw 384 = 1.5 Q16 steps rounds to 2.
+  assert_int_equal(hlad::fixed_cast<Q16>(Q24::from_raw(384)).raw(), 2);
+  assert_int_equal(hlad::fixed_cast<Q16>(Q24::from_raw(-384)).raw(), -2);
+  assert_int_equal(hlad::fixed_cast<Q24>(Q16::from_raw(3)).raw(), 768);
+  assert_true(hlad::fixed_cast<Q30>(Q16::from_int(5)) == Q30::max());  // Q30 holds +-2 only
+  assert_true(hlad::fixed_cast<Q8s>(Q16::from_double(-1000.0)) == Q8s::min());
+}
+
+static void test_mixed_format_multiply_and_divide(void** /*state*/) {
+  const Q16 speed = Q16::from_double(12.0);
+  const Q24 dt = Q24::from_double(0.01);
+  // 12 * 0.01 = 0.12 m: one rounding from the exact product.
+  HLAD_ASSERT_NEAR(hlad::mul<Q16>(speed, dt).to_double(), 0.12, 1.0 / 65536.0);
+  const Q16 b_r = Q16::from_double(1.6);
+  const Q16 wheelbase = Q16::from_double(2.8);
+  HLAD_ASSERT_NEAR(hlad::div<Q24>(b_r, wheelbase).to_double(), b_r.to_double() / wheelbase.to_double(),
+                   0.5 / 16777216.0);
+  assert_true(hlad::div<Q30>(Q16::one(), Q16::zero()) == Q30::max());
+  assert_true(hlad::div<Q16>(Q24::from_double(-1.0), Q24::zero()) == Q16::min());
+}
+
+static void test_comparisons_and_helpers(void** /*state*/) {
+  const Q16 a = Q16::from_double(-1.5);
+  const Q16 b = Q16::from_double(2.0);
+  assert_true(a < b && b > a && a <= a && a >= a && a != b);
+  assert_true(hlad::abs(a) == Q16::from_double(1.5));
+  assert_true(hlad::min(a, b) == a && hlad::max(a, b) == b);
+  assert_true(hlad::clamp(Q16::from_int(5), a, b) == b);
+  assert_int_equal(Q16::from_double(-1.5).floor_int(), -2);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_from_double_rounds_to_nearest_ties_away),
+      cmocka_unit_test(test_from_double_saturates_and_maps_nan_to_zero),
+      cmocka_unit_test(test_add_subtract_saturate),
+      cmocka_unit_test(test_multiply_rounds_and_saturates),
+      cmocka_unit_test(test_divide_rounds_and_defines_division_by_zero),
+      cmocka_unit_test(test_format_conversion_rounds_and_saturates),
+      cmocka_unit_test(test_mixed_format_multiply_and_divide),
+      cmocka_unit_test(test_comparisons_and_helpers),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
