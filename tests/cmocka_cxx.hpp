@@ -1,5 +1,9 @@
-// CMocka from C++: its header needs these C headers first.
+// CMocka from C++: its header needs these C headers first, and its macros (fail(), ...) clash with
+// the iostreams, so the stream headers are included before it (later includes are then no-ops).
 #pragma once
+#include <fstream>
+#include <iostream>
+#include <sstream>
 // clang-format off
 #include <cstdarg>
 #include <cstddef>

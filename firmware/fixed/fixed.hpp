@@ -80,8 +80,11 @@ constexpr int64_t shift_round(int64_t v, int s) {
   return s >= 0 ? shift_left_saturate(v, s) : shift_right_round(v, -s);
 }
 
-// n / d rounded to nearest, ties away from zero; d != 0.
+// n / d rounded to nearest, ties away from zero; d = 0 saturates by the sign of n (0/0 = 0).
 constexpr int64_t divide_round(int64_t n, int64_t d) {
+  if (d == 0) {
+    return n > 0 ? std::numeric_limits<int64_t>::max() : (n < 0 ? std::numeric_limits<int64_t>::min() : 0);
+  }
   const uint64_t mn = magnitude(n);
   const uint64_t md = magnitude(d);
   const uint64_t q = mn / md;

@@ -19,8 +19,8 @@ constexpr int64_t kOneQ30 = int64_t{1} << 30;
 constexpr int64_t kHalfPiQ30 = q30(1.57079632679489661923);
 constexpr int64_t kPiQ30 = q30(3.14159265358979323846);
 // ln 2 and pi/2 with more fraction bits for argument reduction (exact products of a power of 2).
-constexpr int64_t kLn2Q40 = static_cast<int64_t>(0.69314718055994530942 * 1099511627776.0 + 0.5);
-constexpr int64_t kHalfPiQ52 = static_cast<int64_t>(1.57079632679489661923 * 4503599627370496.0);
+constexpr int64_t kLn2Q40 = 762123384786;          // round(ln 2 * 2^40)
+constexpr int64_t kHalfPiQ52 = 7074237752028440;   // round(pi/2 * 2^52)
 constexpr int64_t kTwoPiQ52 = 4 * kHalfPiQ52;
 
 // Q30 product of two Q30 values.

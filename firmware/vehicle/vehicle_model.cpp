@@ -15,9 +15,11 @@ struct Derivative {
 // tan(beta) = b_r / (b_f + b_r) * tan(delta_f)  (Eq. 3); beta itself is never needed because
 // cos(phi + beta) / cos(beta) = cos(phi) - sin(phi) tan(beta) and
 // sin(phi + beta) / cos(beta) = sin(phi) + cos(phi) tan(beta)  (Eq. 2 and 4, rewritten).
+// Computed as share * sin / cos in Q30/Q24: fx::tan's Q16 result would cost 1e-4 relative.
 Q24 tan_beta(const Params& p, Radians delta_f) {
-  const Q24 rear_share = div<Q24>(p.b_r, p.b_f + p.b_r);
-  return mul<Q24>(rear_share, fx::tan(delta_f));
+  const Q30 rear_share = div<Q30>(p.b_r, p.b_f + p.b_r);
+  const fx::SinCos sc = fx::sincos(delta_f);
+  return div<Q24>(mul<Q30>(rear_share, sc.sin), sc.cos);
 }
 
 Derivative derivative(const Params& p, const State& s, MetersPerSecond2 a_x, Q24 tb) {

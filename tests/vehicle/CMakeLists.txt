@@ -1,0 +1,1 @@
+hlad_add_test(test_vehicle_model SOURCES test_vehicle_model.cpp LIBS hlad_firmware)
