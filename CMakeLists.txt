@@ -24,8 +24,10 @@ file(MAKE_DIRECTORY ${HLAD_GENERATED_DIR}/hlad)
 if(NOT CMAKE_CROSSCOMPILING)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   if(HLAD_SANITIZE)
-    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-    add_link_options(-fsanitize=address,undefined)
+    # vptr checks need RTTI, which the core is built without.
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
   endif()
   add_subdirectory(tools/gen)      # build-time generators (host only)
 endif()
