@@ -1,0 +1,223 @@
+// hlad-kappagen: builds the firmware's aggressiveness table (SPEC 2) from the exact Mamdani
+// inference (tools/gen/fuzzy_mamdani.hpp) and checks it before writing it.
+//   hlad-kappagen OUT.hpp --nv NV --nr NR [--tol 0.005]
+//       kappa on a uniform (NV+1) x (NR+1) node grid over [0, 20] m/s x [0, 0.24] rad/s, as Q14
+//       int16 (const data, flash). Fails (exit 1, nothing written) if the worst bilinear error
+//       against the exact inference on the dense 400 x 240 grid exceeds --tol.
+//   hlad-kappagen --search [--tol 0.005]
+//       the measurement that chose NV and NR: for node counts that are multiples of 4 (so nodes
+//       fall on the membership functions' breakpoints 5 m/s and 0.06 rad/s), the worst error, and
+//       the smallest table that meets --tol.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tools/gen/fuzzy_mamdani.hpp"
+
+namespace {
+
+using hlad::fuzzy::kRMax;
+using hlad::fuzzy::kVMax;
+
+constexpr int kFracBits = 14;             // Q14s storage (firmware/fixed/units.hpp)
+constexpr int kDenseV = 400;              // the dense check grid
+constexpr int kDenseR = 240;
+constexpr double kDefaultTol = 0.005;     // SPEC 2 table accuracy target
+
+struct Table {
+  int nv = 0, nr = 0;
+  std::vector<int> q;  // (nv+1)*(nr+1) Q14 raws, row-major by v
+  int at(int i, int j) const { return q[static_cast<size_t>(i * (nr + 1) + j)]; }
+};
+
+Table build(int nv, int nr) {
+  Table t;
+  t.nv = nv;
+  t.nr = nr;
+  t.q.resize(static_cast<size_t>((nv + 1) * (nr + 1)));
+  for (int i = 0; i <= nv; ++i) {
+    for (int j = 0; j <= nr; ++j) {
+      const double k = hlad::fuzzy::kappa_inference(kVMax * i / nv, kRMax * j / nr);
+      t.q[static_cast<size_t>(i * (nr + 1) + j)] = static_cast<int>(std::lround(k * (1 << kFracBits)));
+    }
+  }
+  return t;
+}
+
+// The firmware's lookup in double (the stored Q14 values, the same override).
+double lookup(const Table& t, double v, double r) {
+  r = std::fabs(r);
+  if (v >= kVMax || r >= kRMax) return 1.0;
+  v = std::max(v, 0.0);
+  const double pv = v / kVMax * t.nv, pr = r / kRMax * t.nr;
+  const int i = std::min(static_cast<int>(pv), t.nv - 1), j = std::min(static_cast<int>(pr), t.nr - 1);
+  const double fv = pv - i, fr = pr - j;
+  const double s = 1.0 / (1 << kFracBits);
+  const double a0 = t.at(i, j) + (t.at(i + 1, j) - t.at(i, j)) * fv;
+  const double a1 = t.at(i, j + 1) + (t.at(i + 1, j + 1) - t.at(i, j + 1)) * fv;
+  return (a0 + (a1 - a0) * fr) * s;
+}
+
+struct Dense {
+  std::vector<double> v, r, k;  // k[iv*kDenseR + ir]
+};
+
+// The dense grid includes both ends of each axis, so the override at the maxima is checked too.
+Dense dense_exact() {
+  Dense d;
+  for (int i = 0; i < kDenseV; ++i) d.v.push_back(kVMax * i / (kDenseV - 1));
+  for (int j = 0; j < kDenseR; ++j) d.r.push_back(kRMax * j / (kDenseR - 1));
+  d.k.resize(static_cast<size_t>(kDenseV * kDenseR));
+  for (int i = 0; i < kDenseV; ++i) {
+    for (int j = 0; j < kDenseR; ++j) {
+      d.k[static_cast<size_t>(i * kDenseR + j)] = hlad::fuzzy::kappa_exact(d.v[static_cast<size_t>(i)],
+                                                                          d.r[static_cast<size_t>(j)]);
+    }
+  }
+  return d;
+}
+
+double worst_error(const Table& t, const Dense& d, double* at_v = nullptr, double* at_r = nullptr) {
+  double worst = 0.0;
+  for (int i = 0; i < kDenseV; ++i) {
+    for (int j = 0; j < kDenseR; ++j) {
+      const double v = d.v[static_cast<size_t>(i)], r = d.r[static_cast<size_t>(j)];
+      const double e = std::fabs(lookup(t, v, r) - d.k[static_cast<size_t>(i * kDenseR + j)]);
+      if (e > worst) {
+        worst = e;
+        if (at_v) *at_v = v;
+        if (at_r) *at_r = r;
+      }
+    }
+  }
+  return worst;
+}
+
+int search(double tol) {
+  const Dense d = dense_exact();
+  // How far the 4000-point centroid is from a 100000-point one (the "exact" value's own error).
+  double res_err = 0.0;
+  for (int i = 0; i <= 40; ++i) {
+    for (int j = 0; j <= 24; ++j) {
+      const double v = kVMax * i / 40.0, r = kRMax * j / 24.0;
+      res_err = std::max(res_err, std::fabs(hlad::fuzzy::kappa_inference(v, r, hlad::fuzzy::kMinResolution) -
+                                            hlad::fuzzy::kappa_inference(v, r, 100000)));
+    }
+  }
+  std::printf("centroid on %d vs 100000 points: max difference %.3g (41 x 25 nodes)\n",
+              hlad::fuzzy::kMinResolution, res_err);
+  int best_nodes = 0, best_nv = 0, best_nr = 0;
+  double best_err = 0.0;
+  std::printf("  nv   nr  nodes  worst_error\n");
+  for (int nv = 4; nv <= 128; nv += 4) {
+    for (int nr = 4; nr <= 128; nr += 4) {
+      const int nodes = (nv + 1) * (nr + 1);
+      if (best_nodes != 0 && nodes >= best_nodes) break;  // cannot beat the best any more
+      const double e = worst_error(build(nv, nr), d);
+      if (e <= tol) {
+        std::printf("%4d %4d %6d  %.5f\n", nv, nr, nodes, e);
+        best_nodes = nodes;
+        best_nv = nv;
+        best_nr = nr;
+        best_err = e;
+        break;  // the smallest nr for this nv
+      }
+    }
+  }
+  if (best_nodes == 0) {
+    std::printf("no table up to 129 x 129 meets %.4g\n", tol);
+    return 1;
+  }
+  std::printf("smallest: nv=%d nr=%d (%d x %d nodes, %d bytes as int16), worst error %.5f\n", best_nv, best_nr,
+              best_nv + 1, best_nr + 1, best_nodes * 2, best_err);
+  return 0;
+}
+
+int write(const char* path, int nv, int nr, double tol) {
+  const Table t = build(nv, nr);
+  const Dense d = dense_exact();
+  double wv = 0.0, wr = 0.0;
+  const double err = worst_error(t, d, &wv, &wr);
+  if (err > tol) {
+    std::fprintf(stderr, "hlad-kappagen: %d x %d table has worst error %.5f at v=%.4f r=%.5f > %.4g\n", nv + 1,
+                 nr + 1, err, wv, wr, tol);
+    return 1;
+  }
+  std::ofstream out(path);
+  if (!out) {
+    std::fprintf(stderr, "%s: cannot write\n", path);
+    return 1;
+  }
+  char line[256];
+  out << "// Generated by hlad-kappagen from tools/gen/fuzzy_mamdani.hpp (SPEC 2). Do not edit.\n"
+         "// kappa(v, |r|) of the exact Mamdani inference (no override) on a uniform node grid;\n"
+         "// node (i, j) is v = i * kVStep, |r| = j * kRStep, value kKappaQ14[i][j] / 2^14.\n"
+         "#pragma once\n\n#include <cstdint>\n\nnamespace hlad::aggressiveness::table {\n\n";
+  std::snprintf(line, sizeof line, "inline constexpr int kVIntervals = %d;\ninline constexpr int kRIntervals = %d;\n", nv,
+                nr);
+  out << line;
+  out << "inline constexpr double kVMax = 20.0;  // m/s, universe maximum (SPEC 2)\n"
+         "inline constexpr double kRMax = 0.24;  // rad/s, universe maximum (SPEC 2)\n"
+         "inline constexpr double kVStep = kVMax / kVIntervals;  // m/s\n"
+         "inline constexpr double kRStep = kRMax / kRIntervals;  // rad/s\n"
+         "inline constexpr int kFracBits = 14;  // Q14s\n";
+  std::snprintf(line, sizeof line,
+                "// Worst |bilinear - exact| on the dense %d x %d grid, measured by the generator.\n"
+                "inline constexpr double kMeasuredWorstError = %.6f;\n"
+                "inline constexpr unsigned kFlashBytes = %d;\n\n",
+                kDenseV, kDenseR, err, (nv + 1) * (nr + 1) * 2);
+  out << line;
+  out << "inline constexpr int16_t kKappaQ14[kVIntervals + 1][kRIntervals + 1] = {\n";
+  for (int i = 0; i <= nv; ++i) {
+    out << "    {";
+    for (int j = 0; j <= nr; ++j) {
+      std::snprintf(line, sizeof line, "%s%d", j ? ", " : "", t.at(i, j));
+      out << line;
+    }
+    std::snprintf(line, sizeof line, "},  // v = %.4f\n", kVMax * i / nv);
+    out << line;
+  }
+  out << "};\n\n}  // namespace hlad::aggressiveness::table\n";
+  std::printf("hlad-kappagen: %d x %d nodes, %d bytes, worst error %.5f (tol %.4g)\n", nv + 1, nr + 1,
+              (nv + 1) * (nr + 1) * 2, err, tol);
+  return out ? 0 : 1;
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: hlad-kappagen OUT.hpp --nv NV --nr NR [--tol T]\n"
+               "       hlad-kappagen --search [--tol T]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* out = nullptr;
+  bool do_search = false;
+  int nv = 0, nr = 0;
+  double tol = kDefaultTol;
+  for (int a = 1; a < argc; ++a) {
+    const bool has_value = a + 1 < argc;
+    if (std::strcmp(argv[a], "--search") == 0) {
+      do_search = true;
+    } else if (std::strcmp(argv[a], "--nv") == 0 && has_value) {
+      nv = std::atoi(argv[++a]);
+    } else if (std::strcmp(argv[a], "--nr") == 0 && has_value) {
+      nr = std::atoi(argv[++a]);
+    } else if (std::strcmp(argv[a], "--tol") == 0 && has_value) {
+      tol = std::atof(argv[++a]);
+    } else if (argv[a][0] != '-' && !out) {
+      out = argv[a];
+    } else {
+      return usage();
+    }
+  }
+  if (do_search) return search(tol);
+  if (!out || nv < 1 || nr < 1 || nv > 1024 || nr > 1024) return usage();
+  return write(out, nv, nr, tol);
+}
