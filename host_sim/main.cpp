@@ -6,6 +6,7 @@
 
 namespace hlad::sim {
 int cmd_version(int argc, char** argv);
+int cmd_watch(int argc, char** argv);
 }  // namespace hlad::sim
 
 namespace {
@@ -15,6 +16,7 @@ using hlad::sim::Command;
 // One row per subcommand (host_sim/cmd_*.cpp).
 const Command kCommands[] = {
     {"version", "print the version and the model parameter sets", hlad::sim::cmd_version},
+    {"watch", "replay a recorded run in the top-down view", hlad::sim::cmd_watch},
 };
 
 void usage(FILE* out) {
