@@ -1,0 +1,1 @@
+target_sources(hlad_firmware PRIVATE ${CMAKE_CURRENT_LIST_DIR}/supervisor.cpp)
