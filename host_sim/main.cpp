@@ -6,6 +6,7 @@
 
 namespace hlad::sim {
 int cmd_version(int argc, char** argv);
+int cmd_kappa(int argc, char** argv);
 int cmd_watch(int argc, char** argv);
 }  // namespace hlad::sim
 
@@ -16,6 +17,7 @@ using hlad::sim::Command;
 // One row per subcommand (host_sim/cmd_*.cpp).
 const Command kCommands[] = {
     {"version", "print the version and the model parameter sets", hlad::sim::cmd_version},
+    {"kappa", "the aggressiveness kappa(v, r) of the firmware table; --map plots it", hlad::sim::cmd_kappa},
     {"watch", "replay a recorded run in the top-down view", hlad::sim::cmd_watch},
 };
 
