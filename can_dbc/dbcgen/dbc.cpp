@@ -53,7 +53,10 @@ bool tokenize(const std::string& s, const std::string& file, std::vector<Token>*
         if (s[i] == '\n') ++line;
         v += s[i++];
       }
-      if (i >= s.size()) return fail("unterminated string");
+      if (i >= s.size()) {
+        *err = Error{file, t.line, "unterminated string"};
+        return false;
+      }
       ++i;
       t.kind = Tok::kString;
       t.text = v;
@@ -286,8 +289,8 @@ class Parser {
       next();
       return true;
     }
-    return fail(peek().kind == Tok::kEnd ? start : peek(),
-                "missing ';' after " + start.text + " (found " + show(peek()) + ")");
+    // Reported on the line of the statement's last token, where the ';' belongs.
+    return fail(pos_ > 0 ? t_[pos_ - 1] : start, "missing ';' after " + start.text + " (found " + show(peek()) + ")");
   }
 
   Message* find_message(int64_t id) {
