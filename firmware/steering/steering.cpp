@@ -1,0 +1,178 @@
+#include "firmware/steering/steering.hpp"
+
+#include "firmware/fixed/fixmath.hpp"
+
+namespace hlad::steering {
+namespace detail {
+
+int64_t mul_shift(int64_t a, int32_t b, int s) {
+  if (a == 0 || b == 0) {
+    return 0;
+  }
+  const bool negative = (a < 0) != (b < 0);
+  const uint64_t ma = fixed_detail::magnitude(a);  // <= 2^63
+  const uint64_t mb = fixed_detail::magnitude(b);  // <= 2^31
+  // ma * mb = hi * 2^32 + lo with hi, lo the partial products of ma's halves (each < 2^63).
+  const uint64_t lo = (ma & 0xFFFFFFFFU) * mb;
+  const uint64_t hi = (ma >> 32) * mb;
+  // 96-bit product as upper (bits 32..95, < 2^63 + 2^33) and low32 (bits 0..31).
+  const uint64_t upper = hi + (lo >> 32);
+  const uint64_t low32 = lo & 0xFFFFFFFFU;
+  uint64_t mag = 0;
+  if (s >= 96) {
+    return 0;
+  }
+  if (s >= 32) {
+    const int t = s - 32;
+    const uint64_t round_bit = t == 0 ? (low32 >> 31) & 1U : (upper >> (t - 1)) & 1U;
+    mag = (t >= 64 ? 0U : (upper >> t)) + round_bit;
+  } else {
+    const int up = 32 - s;  // upper must be shifted left by up bits
+    if ((upper >> (63 - up)) != 0U) {
+      mag = ~uint64_t{0};  // beyond int64: saturate
+    } else {
+      const uint64_t round_bit = s == 0 ? 0U : (low32 >> (s - 1)) & 1U;
+      mag = (upper << up) + (low32 >> s) + round_bit;
+    }
+  }
+  return fixed_detail::with_sign(mag, negative);
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::mul_shift;
+
+// x * mantissa / 2^shift for a 32-bit raw x, into W48 (product < 2^60, see params_in_range).
+int64_t scale32(int32_t x, const Scaled& c, int shift) {
+  return fixed_detail::shift_right_round(static_cast<int64_t>(x) * c.mantissa, shift);
+}
+
+int64_t clamp64(int64_t v, int64_t lo, int64_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+int64_t add_sat(int64_t a, int64_t b) {
+  if (b > 0 && a > INT64_MAX - b) return INT64_MAX;
+  if (b < 0 && a < INT64_MIN - b) return INT64_MIN;
+  return a + b;
+}
+
+// W48 -> Q16 / Q24 / Q28, rounded and saturated.
+Q16 w48_to_q16(int64_t v) { return Q16::from_wide_raw(fixed_detail::shift_right_round(v, kW48Frac - 16)); }
+Q24 w48_to_q24(int64_t v) { return Q24::from_wide_raw(fixed_detail::shift_right_round(v, kW48Frac - 24)); }
+int32_t w48_to_q28(int64_t v) {
+  return fixed_detail::saturate<int32_t>(fixed_detail::shift_right_round(v, kW48Frac - 28));
+}
+
+}  // namespace
+
+Status LateralController::configure(const Params& p) {
+  if (!params_in_range(p)) {
+    return Status::kInvalidParams;
+  }
+  p_ = p;
+  reset();
+  return Status::kOk;
+}
+
+void LateralController::reset() {
+  for (int i = 0; i < kChannels; ++i) {
+    w_.g_A[i] = p_.g_A0[i];
+    w_.g_P[i] = p_.g_P0[i];
+  }
+  w_.w_th = p_.w_th0;
+  lag_ = 0;
+  dtheta_ = 0;
+  out_ = Radians::zero();
+  have_prev_ = false;
+  y_prev_ = Meters::zero();
+  phi_prev_ = Radians::zero();
+  far_len_prev_ = Meters::zero();
+}
+
+Outputs LateralController::step(const Inputs& in) {
+  Outputs o{};
+  const Radians phi = fx::wrap_pi(in.yaw);
+  const MetersPerSecond v = max(in.v_x, p_.v_min);
+  const Meters dy = in.y_target - in.y;
+  const Meters near_len = mul<Meters>(p_.tau_N, v);  // tau_N v_x
+  const Meters far_len = mul<Meters>(p_.tau_F, v);   // tau_F v_x
+  o.e_n = clamp(dy - mul<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
+  o.theta_n = fx::atan2(dy, near_len) - phi;                                 // Eq. 14
+  const Radians far_now = fx::atan2(dy, far_len);
+  o.theta_f = far_now - phi;  // SPEC 3 far point on the centre line
+  if (have_prev_) {
+    // On measurement: the previous far angle with today's Y_N (no kick at a Y_N switch).
+    const Radians far_prev = fx::atan2(in.y_target - y_prev_, far_len_prev_);
+    const Radians change = (far_now - far_prev) - fx::wrap_pi(phi - phi_prev_);
+    const RadiansPerSecond raw =
+        clamp(mul<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
+    const int64_t raw48 = static_cast<int64_t>(raw.raw()) << (kW48Frac - 24);
+    dtheta_ += mul_shift(raw48 - dtheta_, p_.filter_gain.raw(), 30);  // ZOH low-pass
+  }
+  have_prev_ = true;
+  y_prev_ = in.y;
+  phi_prev_ = phi;
+  far_len_prev_ = far_len;
+  o.dtheta_f = w48_to_q24(dtheta_);
+
+  // Stimuli s (raw, with their fraction bits) and SI = eta s in W48 (Eq. 16).
+  const int32_t s[kChannels] = {o.e_n.raw(), o.theta_n.raw(), o.dtheta_f.raw()};
+  const int frac[kChannels] = {Meters::kFracBits, Radians::kFracBits, RadiansPerSecond::kFracBits};
+  int64_t si[kChannels];
+  for (int i = 0; i < kChannels; ++i) {
+    si[i] = scale32(s[i], p_.eta[i], p_.eta_shift[i]);
+  }
+  const int64_t a_th = si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
+  const int32_t a_th28 = w48_to_q28(a_th);
+
+  // Amygdala and prefrontal outputs of the old weights (Eq. 7-8, 10-11).
+  int64_t a_sum = 0;
+  int64_t pfc = 0;
+  for (int i = 0; i < kChannels; ++i) {
+    a_sum += mul_shift(w_.g_A[i], s[i], frac[i]);
+    pfc += mul_shift(w_.g_P[i], s[i], frac[i]);
+  }
+  const int64_t amyg = a_sum + mul_shift(w_.w_th, a_th28, 28);  // A with W_Ath (SPEC 3)
+
+  // ES (Eq. 17) with the previous, unlimited lag output.
+  o.es = mul<Q16>(p_.varpi_1, o.e_n) + mul<Q16>(p_.varpi_2, o.theta_n) +
+         mul<Q16>(p_.varpi_3, o.dtheta_f) + mul<Q16>(p_.varpi_4, w48_to_q24(lag_));
+
+  // Learning (Eq. 9 and 12) in gain form, then the bounds.
+  const Q16 reward = max(o.es - w48_to_q16(amyg), Q16::zero());
+  const Q16 correction = w48_to_q16(a_sum - pfc) - o.es;
+  for (int i = 0; i < kChannels; ++i) {
+    const int64_t sr = static_cast<int64_t>(s[i]) * reward.raw();      // < 2^58, exact
+    const int64_t sc = static_cast<int64_t>(s[i]) * correction.raw();
+    w_.g_A[i] = clamp64(add_sat(w_.g_A[i], mul_shift(sr, p_.rate_A[i].mantissa, p_.rate_shift_A[i])),
+                        p_.g_A_min[i], p_.g_A_max[i]);
+    w_.g_P[i] = clamp64(add_sat(w_.g_P[i], mul_shift(sc, p_.rate_P[i].mantissa, p_.rate_shift_P[i])),
+                        p_.g_P_min[i], p_.g_P_max[i]);
+  }
+  const int64_t thr = static_cast<int64_t>(a_th28) * reward.raw();
+  w_.w_th = clamp64(add_sat(w_.w_th, mul_shift(thr, p_.alpha_A.mantissa, p_.alpha_shift)),
+                    p_.w_th_min, p_.w_th_max);
+
+  // delta_f* = A - P with the new weights (Eq. 18), range-guarded.
+  int64_t star = mul_shift(w_.w_th, a_th28, 28);
+  for (int i = 0; i < kChannels; ++i) {
+    star += mul_shift(w_.g_A[i] - w_.g_P[i], s[i], frac[i]);
+  }
+  o.delta_f_star = clamp(w48_to_q24(star), -p_.delta_star_max, p_.delta_star_max);
+
+  // Neuromuscular lag (Eq. 21), exact for the held input.
+  const int64_t star48 = static_cast<int64_t>(o.delta_f_star.raw()) << (kW48Frac - 24);
+  lag_ += mul_shift(star48 - lag_, p_.lag_gain.raw(), 30);
+  o.delta_lag = w48_to_q24(lag_);
+
+  // Output limits: magnitude, then rate; the lag state is not touched (no wind-up).
+  const Radians magnitude_limited = clamp(o.delta_lag, -p_.delta_f_max, p_.delta_f_max);
+  const Radians out = clamp(magnitude_limited, out_ - p_.delta_step_max, out_ + p_.delta_step_max);
+  o.limited = out != o.delta_lag;
+  out_ = out;
+  o.delta_f = out;
+  return o;
+}
+
+}  // namespace hlad::steering

@@ -1,0 +1,210 @@
+// Independent double-precision reference of the human-like lateral controller (SPEC 3, paper
+// Eq. 5-21, Algorithm 1): two-point preview on a straight road, the BELCM learner, the
+// neuromuscular lag and the output limits. Written from SPEC.md and the paper, not from the
+// fixed-point code: it keeps the paper's weights W (not the firmware's eta-scaled gains), uses
+// Eigen vectors for the three stimulus channels and std:: maths in double.
+// It reproduces the firmware's documented [choices] (firmware/steering/steering.hpp):
+//   - derivative of theta_F "on measurement": the previous far-point angle is re-evaluated with the
+//     current Y_N, so a switch of Y_N gives no derivative kick; yaw differences are wrapped;
+//   - the raw finite difference is clamped to +-dtheta_f_max, then low-pass filtered (ZOH, tau);
+//   - range guards: e_N clamped to +-e_n_max, preview speed at least v_x_min_preview,
+//     delta_f* clamped to +-delta_star_max before the lag;
+//   - Algorithm 1 order: SI and ES (ES with the previous lag output), the learning rules with the
+//     outputs A, P of the old weights, clamp the weights, then delta_f* from the new weights;
+//   - the lag 1/(1 + tau_d s) as y_k = a y_{k-1} + (1 - a) u_k, a = exp(-dt/tau_d);
+//   - the limits (|delta_f| <= delta_f_max, then the rate limit) act on the output only: the lag
+//     state and ES use the unlimited lag output.
+#pragma once
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "hlad/params.hpp"
+
+namespace hlad::reference {
+
+struct BelcmRefParams {
+  Eigen::Vector3d eta;    // Eq. 16 channel weights [1/m, 1/rad, s/rad]
+  Eigen::Vector4d varpi;  // Eq. 17 ES weights
+  double alpha_A = 0.0;
+  double alpha_P = 0.0;
+  double tau_N = 0.6;
+  double tau_F = 2.0;
+  double tau_d = 0.2;
+  double tau_dtheta = 0.1;
+  double dt = 0.01;
+  Eigen::Vector3d W_A0, W_P0;
+  double W_Ath0 = 0.0;
+  Eigen::Vector3d W_A_min, W_A_max, W_P_min, W_P_max;
+  double W_Ath_min = 0.0;
+  double W_Ath_max = 0.0;
+  double delta_max = 0.5;
+  double rate_max = 0.4;
+  double e_n_max = 20.0;
+  double dtheta_max = 10.0;
+  double delta_star_max = 1.5;
+  double v_min = 1.0;
+};
+
+inline BelcmRefParams belcm_ref_params(const params::Model& m) {
+  const params::Steering& s = params::kSteering;
+  BelcmRefParams p;
+  p.eta << m.eta_1, m.eta_2, m.eta_3;
+  p.varpi << m.varpi_1, m.varpi_2, m.varpi_3, m.varpi_4;
+  p.alpha_A = m.alpha_A;
+  p.alpha_P = m.alpha_P;
+  p.tau_N = m.tau_N;
+  p.tau_F = m.tau_F;
+  p.tau_d = m.tau_d;
+  p.tau_dtheta = s.tau_dtheta_f;
+  p.dt = params::kControl.cycle_time;
+  p.W_A0 << m.W_A1_0, m.W_A2_0, m.W_A3_0;
+  p.W_P0 << m.W_P1_0, m.W_P2_0, m.W_P3_0;
+  p.W_Ath0 = m.W_Ath_0;
+  p.W_A_min << m.W_A1_min, m.W_A2_min, m.W_A3_min;
+  p.W_A_max << m.W_A1_max, m.W_A2_max, m.W_A3_max;
+  p.W_P_min << m.W_P1_min, m.W_P2_min, m.W_P3_min;
+  p.W_P_max << m.W_P1_max, m.W_P2_max, m.W_P3_max;
+  p.W_Ath_min = m.W_Ath_min;
+  p.W_Ath_max = m.W_Ath_max;
+  p.delta_max = s.delta_f_max;
+  p.rate_max = s.delta_f_rate_max;
+  p.e_n_max = s.e_n_max;
+  p.dtheta_max = s.dtheta_f_max;
+  p.delta_star_max = s.delta_star_max;
+  p.v_min = s.v_x_min_preview;
+  return p;
+}
+
+struct BelcmRefOutputs {
+  double delta_f = 0.0;       // limited output to the vehicle
+  double delta_lag = 0.0;     // unlimited lag output (Eq. 21)
+  double delta_f_star = 0.0;  // Eq. 18
+  double e_n = 0.0;
+  double theta_n = 0.0;
+  double theta_f = 0.0;
+  double dtheta_f = 0.0;
+  double es = 0.0;
+};
+
+class BelcmReference {
+ public:
+  explicit BelcmReference(const BelcmRefParams& p) : p_(p) { reset(); }
+
+  void reset() {
+    W_A_ = p_.W_A0;
+    W_P_ = p_.W_P0;
+    W_Ath_ = p_.W_Ath0;
+    lag_ = 0.0;
+    out_ = 0.0;
+    dtheta_ = 0.0;
+    have_prev_ = false;
+  }
+
+  static double wrap(double a) {
+    const double two_pi = 2.0 * M_PI;
+    a = std::fmod(a + M_PI, two_pi);
+    if (a < 0.0) a += two_pi;
+    return a - M_PI;
+  }
+
+  BelcmRefOutputs step(double y, double yaw, double v_x, double y_target) {
+    BelcmRefOutputs o;
+    const double phi = wrap(yaw);
+    const double v = std::max(v_x, p_.v_min);
+    const double dy = y_target - y;
+    o.e_n = std::clamp(dy - p_.tau_N * v * phi, -p_.e_n_max, p_.e_n_max);  // Eq. 13
+    o.theta_n = std::atan(dy / (p_.tau_N * v)) - phi;                      // Eq. 14
+    const double far_now = std::atan(dy / (p_.tau_F * v));
+    o.theta_f = far_now - phi;                                              // SPEC 3 far point
+    if (have_prev_) {
+      const double far_prev = std::atan((y_target - y_prev_) / (p_.tau_F * v_prev_));
+      const double raw = ((far_now - far_prev) - wrap(phi - phi_prev_)) / p_.dt;
+      const double b = std::exp(-p_.dt / p_.tau_dtheta);
+      dtheta_ = b * dtheta_ + (1.0 - b) * std::clamp(raw, -p_.dtheta_max, p_.dtheta_max);
+    }
+    have_prev_ = true;
+    y_prev_ = y;
+    phi_prev_ = phi;
+    v_prev_ = v;
+    o.dtheta_f = dtheta_;
+
+    const Eigen::Vector3d s(o.e_n, o.theta_n, o.dtheta_f);
+    const Eigen::Vector3d si = p_.eta.cwiseProduct(s);  // Eq. 16
+    const double a_th = si.maxCoeff();                  // Eq. 5
+    const double a_sum = W_A_.dot(si);                  // sum A_i, Eq. 7-8
+    const double a = W_Ath_ * a_th + a_sum;             // A with W_Ath (SPEC 3 choice)
+    const double pfc = W_P_.dot(si);                    // P, Eq. 10-11
+    o.es = p_.varpi.dot(Eigen::Vector4d(o.e_n, o.theta_n, o.dtheta_f, lag_));  // Eq. 17
+
+    const double reward = std::max(0.0, o.es - a);                  // Eq. 9
+    W_A_ += p_.alpha_A * reward * si;
+    W_Ath_ += p_.alpha_A * reward * a_th;
+    W_P_ += p_.alpha_P * (a_sum - pfc - o.es) * si;                 // Eq. 12
+    W_A_ = W_A_.cwiseMax(p_.W_A_min).cwiseMin(p_.W_A_max);
+    W_P_ = W_P_.cwiseMax(p_.W_P_min).cwiseMin(p_.W_P_max);
+    W_Ath_ = std::clamp(W_Ath_, p_.W_Ath_min, p_.W_Ath_max);
+
+    const double star = W_Ath_ * si.maxCoeff() + W_A_.dot(si) - W_P_.dot(si);  // Eq. 18
+    o.delta_f_star = std::clamp(star, -p_.delta_star_max, p_.delta_star_max);
+    const double lag_a = std::exp(-p_.dt / p_.tau_d);  // Eq. 21, exact for a held input
+    lag_ = lag_a * lag_ + (1.0 - lag_a) * o.delta_f_star;
+    o.delta_lag = lag_;
+    const double limited = std::clamp(lag_, -p_.delta_max, p_.delta_max);
+    const double step_max = p_.rate_max * p_.dt;
+    out_ = std::clamp(limited, out_ - step_max, out_ + step_max);
+    o.delta_f = out_;
+    return o;
+  }
+
+  const Eigen::Vector3d& W_A() const { return W_A_; }
+  const Eigen::Vector3d& W_P() const { return W_P_; }
+  double W_Ath() const { return W_Ath_; }
+  const BelcmRefParams& params() const { return p_; }
+
+ private:
+  BelcmRefParams p_;
+  Eigen::Vector3d W_A_, W_P_;
+  double W_Ath_ = 0.0;
+  double lag_ = 0.0;
+  double out_ = 0.0;
+  double dtheta_ = 0.0;
+  bool have_prev_ = false;
+  double y_prev_ = 0.0;
+  double phi_prev_ = 0.0;
+  double v_prev_ = 1.0;
+};
+
+// Double kinematic single-track plant (SPEC 1, Eq. 1-4), RK4; for closed-loop reference runs.
+struct KinematicPlantRef {
+  double b_f = params::kVehicle.b_f;
+  double b_r = params::kVehicle.b_r;
+  double v = 0.0, yaw = 0.0, x = 0.0, y = 0.0;
+  void deriv(const double s[4], double delta, double d[4]) const {
+    const double tb = b_r / (b_f + b_r) * std::tan(delta);
+    const double beta = std::atan(tb);
+    d[0] = 0.0;
+    d[1] = s[0] * tb / b_r;
+    d[2] = s[0] * std::cos(s[1] + beta) / std::cos(beta);
+    d[3] = s[0] * std::sin(s[1] + beta) / std::cos(beta);
+  }
+  double yaw_rate(double delta) const { return v * (b_r / (b_f + b_r) * std::tan(delta)) / b_r; }
+  void step(double delta, double h) {
+    double s[4] = {v, yaw, x, y}, k1[4], k2[4], k3[4], k4[4], t[4];
+    deriv(s, delta, k1);
+    for (int i = 0; i < 4; ++i) t[i] = s[i] + 0.5 * h * k1[i];
+    deriv(t, delta, k2);
+    for (int i = 0; i < 4; ++i) t[i] = s[i] + 0.5 * h * k2[i];
+    deriv(t, delta, k3);
+    for (int i = 0; i < 4; ++i) t[i] = s[i] + h * k3[i];
+    deriv(t, delta, k4);
+    for (int i = 0; i < 4; ++i) s[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    v = s[0];
+    yaw = s[1];
+    x = s[2];
+    y = s[3];
+  }
+};
+
+}  // namespace hlad::reference
