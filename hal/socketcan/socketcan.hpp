@@ -1,7 +1,9 @@
 // Linux SocketCAN backend (host only): one CAN_RAW socket, non-blocking, kernel acceptance
 // filters (CAN_RAW_FILTER), error frames (CAN_RAW_ERR_FILTER) folded into bus_state() and the
 // counters, kernel receive time stamps (SO_TIMESTAMP, CLOCK_REALTIME microseconds) and the
-// kernel's drop count (SO_RXQ_OVFL) as rx_overflows. No heap; the socket is the only resource.
+// kernel's drop count (SO_RXQ_OVFL) as rx_overflows (the kernel reports it with the next frame
+// queued after the drops). rx_filtered counts only what slips past the kernel filter (none).
+// No heap; the socket is the only resource.
 #pragma once
 
 #include <cstddef>

@@ -304,6 +304,10 @@ void test_socketcan_kernel_drops_are_counted_as_overflows(void**) {
     if (b.receive(&rx) != CanStatus::kOk) break;
     ++got;
   }
+  // The kernel reports its drop count with the next frame queued after the drops (SO_RXQ_OVFL).
+  ASSERT_STATUS(a.send(frame(0x301, 1, 0)), kOk);
+  ASSERT_STATUS(receive_wait(b, &rx, 1000), kOk);
+  assert_int_equal(rx.id, 0x301);
   const uint32_t lost = b.counters().rx_overflows;
   printf("socketcan: %d sent (%u kFull retries), %d received, %u dropped by the kernel (SO_RXQ_OVFL)\n",
          sent, static_cast<unsigned>(a.counters().tx_dropped), got, static_cast<unsigned>(lost));
