@@ -51,8 +51,15 @@ test-asan: asan
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)
 
-test: test-host test-asan image
+test: test-host test-asan image vcan-test
 	@echo "make test: all suites passed"
+
+# SocketCAN on real vcan: directly where the host kernel has vcan, else inside Debian's kernel
+# under QEMU (tools/vcan/run-in-vcan.sh; kernel and initramfs cached in build/vcan/).
+.PHONY: vcan-test
+vcan-test: build
+	tools/vcan/run-in-vcan.sh --timeout 300 -- $(abspath $(BUILD))/bin/test_socketcan
+	@echo "vcan-test: harness measured: $$(cat build/vcan/last-run.txt)"
 
 bench: build
 	$(BUILD)/bin/hlad-bench
