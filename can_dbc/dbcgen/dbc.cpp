@@ -264,6 +264,10 @@ class Parser {
     std::string s;
     if (!number_text(&s, what)) return false;
     if (!parse_rational(s, r)) return fail(t, std::string("bad number '") + s + "' for " + what);
+    // Bounds that keep the exact range arithmetic of check_dbc() inside __int128.
+    if (r->num >= (int64_t{1} << 53) || r->num <= -(int64_t{1} << 53) || r->den > 1000000000) {
+      return fail(t, std::string("number '") + s + "' for " + what + " is too large or too precise");
+    }
     if (text) *text = s;
     return true;
   }
@@ -692,7 +696,7 @@ bool check_dbc(Database* db, Error* err) {
         s.raw_min = bit_lo;  // [0|0]: no range given, the bit width is the range
         s.raw_max = bit_hi;
       } else {
-        if (s.minimum.num * s.maximum.den > s.maximum.num * s.minimum.den) {
+        if (static_cast<__int128>(s.minimum.num) * s.maximum.den > static_cast<__int128>(s.maximum.num) * s.minimum.den) {
           return fail_at(db, err, s.line, "minimum " + s.minimum_text + " above maximum " + s.maximum_text + " for " + where);
         }
         __int128 n = 0, d = 0;
