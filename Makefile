@@ -6,14 +6,14 @@ ASAN    := build/asan
 ARM     := build/arm
 CMAKE_Q := cmake -S . -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps build asan arm run test test-host test-asan image bench format lint clean help
+.PHONY: all deps build asan arm run test test-host test-asan image image-test size bench-arm bench format lint clean help
 
 all: build
 
 help:
 	@echo "make run    the paper's scenarios in closed loop (embedded default): tables, plots"
 	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
-	@echo "make deps | build | image | bench | lint | format | clean"
+	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | clean"
 
 deps:
 	@tools/deps.sh
@@ -34,9 +34,34 @@ $(ARM)/Makefile: | build
 	$(CMAKE_Q) -B $(ARM) -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake \
 	  -DHLAD_HOST_BIN=$(abspath $(BUILD))/bin
 
-# The cross build: firmware and HAL for the ECU with arm-none-eabi-g++.
-arm image: build $(ARM)/Makefile
+# The cross build: firmware and HAL for the ECU with arm-none-eabi-g++; `image` also proves on
+# the linked images that there is no heap, no exception machinery and no soft double.
+IMAGES  := $(ARM)/hlad-ecu.elf $(ARM)/hlad-ecu-qemu.elf
+arm: build $(ARM)/Makefile
 	cmake --build $(ARM) -j $(JOBS)
+
+image: arm
+	tools/image_symbols.sh $(IMAGES)
+
+# The QEMU instruction-count plugin (host gcc; Debian's QEMU ships no plugin header).
+INSNCOUNT := $(BUILD)/insncount/libinsncount.so
+$(INSNCOUNT): tools/insncount/insncount.c tools/insncount/qemu_plugin_min.h
+	@mkdir -p $(dir $@)
+	gcc -shared -fPIC -O2 -Wall -Wextra -Werror -o $@ tools/insncount/insncount.c
+
+# The qemu image closed over its plant, bounded; exit status, cycle budget, solve and bench counts.
+image-test: size $(INSNCOUNT)
+	tools/image_test.py --elf $(ARM)/hlad-ecu-qemu.elf --plugin $(INSNCOUNT) --budget 100000 \
+	  --timeout 300
+
+# Flash and RAM by section and the worst-case stack of each image, against the limits.
+size: image
+	tools/image_size.py --objdir $(ARM) --indirect firmware/target/stack_indirect.txt $(IMAGES)
+
+# Fixed point vs single-precision float on the M4F: the kernels' instruction counts (printed).
+bench-arm: image $(INSNCOUNT)
+	tools/image_test.py --elf $(ARM)/hlad-ecu-qemu.elf --plugin $(INSNCOUNT) --budget 100000 \
+	  --timeout 300 --bench-only
 
 run: build
 	@if $(BUILD)/bin/hlad-sim tables --help >/dev/null 2>&1; then \
@@ -51,7 +76,7 @@ test-asan: asan
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)
 
-test: test-host test-asan image vcan-test
+test: test-host test-asan image image-test vcan-test
 	@echo "make test: all suites passed"
 
 # SocketCAN on real vcan: directly where the host kernel has vcan, else inside Debian's kernel

@@ -1,0 +1,56 @@
+# The ECU images (cross build only), written into the build root:
+#   hlad-ecu.elf       STM32F407 (168 MHz, bxCAN CAN1, IWDG), linker script stm32f4/stm32f407.ld
+#   hlad-ecu-qemu.elf  QEMU mps2-an386 (Cortex-M4F): the same cycle over the loopback HAL, fed by
+#                      a plant compiled into the image, with the instruction-count markers and
+#                      the fixed-vs-float kernel bench; semihosting output and exit status.
+# Every compiled object also gets .su (-fstack-usage) and .ci (-fcallgraph-info) files for the
+# worst-case stack analysis of `make size` (tools/stack_usage.py).
+set(HLAD_TARGET_DIR ${CMAKE_CURRENT_LIST_DIR})
+set(HLAD_STACK_FLAGS -fstack-usage -fcallgraph-info=su)
+
+# The firmware and HAL libraries are defined in other directories: add the stack-analysis flags
+# to each of their compiled targets (no edit of their CMake files needed).
+foreach(dir ${PROJECT_SOURCE_DIR}/firmware ${PROJECT_SOURCE_DIR}/hal ${PROJECT_SOURCE_DIR}/can_dbc)
+  get_property(dir_targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t ${dir_targets})
+    get_target_property(t_type ${t} TYPE)
+    if(t_type STREQUAL "STATIC_LIBRARY" OR t_type STREQUAL "OBJECT_LIBRARY")
+      target_compile_options(${t} PRIVATE ${HLAD_STACK_FLAGS})
+    endif()
+  endforeach()
+endforeach()
+
+# hlad_image(<name> LDSCRIPT <file> SOURCES <...> LIBS <...>)
+function(hlad_image name)
+  cmake_parse_arguments(I "" "LDSCRIPT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${I_SOURCES}
+                 ${HLAD_TARGET_DIR}/common/startup.cpp
+                 ${HLAD_TARGET_DIR}/common/markers.cpp
+                 ${HLAD_TARGET_DIR}/common/cycle.cpp)
+  hlad_core_target(${name})
+  target_compile_options(${name} PRIVATE ${HLAD_STACK_FLAGS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${HLAD_GENERATED_DIR})
+  target_link_libraries(${name} PRIVATE ${I_LIBS})
+  # -nostartfiles (toolchain) and no syscall stubs: any heap or stdio use fails the link on
+  # _sbrk / _write, which is the point. --no-warn-rwx-segments: the RAM segment is rwx by design.
+  target_link_options(${name} PRIVATE
+    -T${I_LDSCRIPT} -L${HLAD_TARGET_DIR}/common
+    -Wl,-Map=${CMAKE_BINARY_DIR}/${name}.map -Wl,--cref -Wl,--print-memory-usage
+    -Wl,--no-warn-rwx-segments)
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf"
+                        RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                        LINK_DEPENDS "${I_LDSCRIPT};${HLAD_TARGET_DIR}/common/sections.ld")
+endfunction()
+
+file(GLOB HLAD_STM32F4_SOURCES CONFIGURE_DEPENDS ${HLAD_TARGET_DIR}/stm32f4/*.cpp)
+hlad_image(hlad-ecu
+  LDSCRIPT ${HLAD_TARGET_DIR}/stm32f4/stm32f407.ld
+  SOURCES ${HLAD_STM32F4_SOURCES}
+  LIBS hlad_firmware hlad_hal_bxcan)
+
+file(GLOB HLAD_QEMU_SOURCES CONFIGURE_DEPENDS ${HLAD_TARGET_DIR}/qemu/*.cpp ${HLAD_TARGET_DIR}/bench/*.cpp)
+hlad_image(hlad-ecu-qemu
+  LDSCRIPT ${HLAD_TARGET_DIR}/qemu/mps2_an386.ld
+  SOURCES ${HLAD_QEMU_SOURCES}
+  LIBS hlad_firmware hlad_hal_loopback)
+# The plant and the float bench are not firmware core: single-precision float is allowed there.

@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""Runs the qemu ECU image under the instruction-count plugin and checks the cycle budget.
+
+    tools/image_test.py --elf build/arm/hlad-ecu-qemu.elf --plugin build/insncount/libinsncount.so
+
+Passes when the image exits with status 0 (its own sanity verdict: lane change done, no
+collision), every one of the expected cycles was counted, and the worst cycle stays within the
+budget (100,000 instructions per 10 ms cycle, about 6 % of a 168 MHz core). Prints worst,
+median and the worst cycle's index, the full game solve (region `solve`), and the bench kernels
+(region `bench`, named by the image's `bench_kernel[i] NAME` lines). Python 3 standard library.
+"""
+import argparse
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import os
+
+MARKERS = ("cycle", "solve", "bench")
+
+
+def marker_addresses(nm, elf):
+    out = subprocess.run([nm, elf], check=True, capture_output=True, text=True).stdout
+    syms = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 3:
+            syms[parts[2]] = int(parts[0], 16)
+    regions = {}
+    for m in MARKERS:
+        b, e = syms.get(f"hlad_{m}_begin"), syms.get(f"hlad_{m}_end")
+        if b is not None and e is not None:
+            regions[m] = (b, e)
+    return regions
+
+
+def print_bench(passes, log):
+    names = re.findall(r"^bench_kernel\[(\d+)\] (.+)$", log, re.M)
+    bench = passes.get("bench", [])
+    if bench:
+        print("bench-arm: instructions per call (fixed point vs single-precision float):")
+        for i, n in enumerate(bench):
+            label = names[i][1] if i < len(names) else f"kernel {i}"
+            print(f"  {label:<48} {n:>9}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--elf", required=True)
+    ap.add_argument("--plugin", required=True)
+    ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--nm", default="arm-none-eabi-nm")
+    ap.add_argument("--budget", type=int, default=100000, help="instructions per cycle")
+    ap.add_argument("--cycles", type=int, default=1500, help="cycles the run must count")
+    ap.add_argument("--timeout", type=int, default=300, help="seconds of wall time")
+    ap.add_argument("--counts", help="keep the per-pass counts in this file")
+    ap.add_argument("--bench-only", action="store_true",
+                    help="print the bench kernels only, no pass/fail (make bench-arm)")
+    args = ap.parse_args()
+
+    regions = marker_addresses(args.nm, args.elf)
+    if "cycle" not in regions:
+        print("image-test: FAIL no hlad_cycle_begin/hlad_cycle_end in", args.elf)
+        return 1
+    if args.counts:
+        counts_path = args.counts
+    else:
+        fd, counts_path = tempfile.mkstemp(prefix="hlad-insncount-", suffix=".txt")
+        os.close(fd)
+    plugin = ",".join([os.path.abspath(args.plugin)] +
+                      [f"region={n}:{b:#x}:{e:#x}" for n, (b, e) in regions.items()] +
+                      [f"out={counts_path}"])
+    # -icount shift=0: one instruction per virtual ns, so SysTick and the counts are
+    # deterministic; sleep=off: WFI jumps to the next tick instead of waiting in real time.
+    cmd = [args.qemu, "-M", "mps2-an386", "-nographic", "-monitor", "none",
+           "-semihosting-config", "enable=on,target=native", "-icount", "shift=0,sleep=off",
+           "-kernel", args.elf, "-plugin", plugin]
+    try:
+        run = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout)
+    except subprocess.TimeoutExpired:
+        print(f"image-test: FAIL the image did not exit within {args.timeout} s")
+        return 1
+    if not args.bench_only:
+        sys.stdout.write(run.stderr)  # semihosting output goes to qemu's stderr
+        sys.stdout.write(run.stdout)
+
+    passes = {n: [] for n in MARKERS}
+    total = None
+    with open(counts_path) as f:
+        for line in f:
+            m = re.match(r"(\w+)\[(\d+)\]=(\d+)$", line.strip())
+            if m:
+                passes.setdefault(m.group(1), []).append(int(m.group(3)))
+            elif line.startswith("total_insns="):
+                total = int(line.split("=")[1])
+    if not args.counts:
+        os.unlink(counts_path)
+
+    ok = True
+    if args.bench_only:
+        print_bench(passes, run.stderr)
+        return 0
+    if run.returncode != 0:
+        print(f"image-test: FAIL the image exited with status {run.returncode} (0 = sane run)")
+        ok = False
+    cyc = passes["cycle"]
+    if len(cyc) != args.cycles:
+        print(f"image-test: FAIL counted {len(cyc)} cycles, expected {args.cycles}")
+        ok = False
+    if cyc:
+        worst = max(cyc)
+        idx = cyc.index(worst)
+        print(f"image-test: cycles {len(cyc)}, instructions per cycle: worst {worst} "
+              f"(cycle {idx}, t = {idx / 100:.2f} s), median {int(statistics.median(cyc))}, "
+              f"mean {sum(cyc) / len(cyc):.0f}, min {min(cyc)}; budget {args.budget} "
+              f"({100.0 * worst / args.budget:.1f} % used; {worst / 1680000 * 100:.2f} % of a "
+              f"168 MHz core at 1 instruction per clock)")
+        if worst > args.budget:
+            print(f"image-test: FAIL worst cycle {worst} > budget {args.budget}")
+            ok = False
+    sol = passes["solve"]
+    if sol:
+        print(f"image-test: full game solve: {sol[0]} instructions"
+              + (f" (of {len(sol)} solves: worst {max(sol)})" if len(sol) > 1 else ""))
+    print_bench(passes, run.stderr)
+    if total is not None:
+        print(f"image-test: whole run {total} instructions")
+    print("image-test: PASS" if ok else "image-test: FAIL")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
