@@ -1,0 +1,114 @@
+// The discrete dynamic game of SPEC 5 (Eq. 37-39), resumable in slices so that one solve spreads
+// over kCyclesPerSolve 10 ms cycles. Included by decision.hpp (needs its types).
+#pragma once
+
+#include <cstdint>
+
+namespace hlad::decision {
+
+// Rows: r < kRowsPerAlpha is alpha = 0 with a_x = ax_of(r); r >= kRowsPerAlpha is alpha_side with
+// a_x = ax_of(r - kRowsPerAlpha). Columns: the NV's a_x = ax_of(c) (one column when no NV).
+class GameSolver {
+ public:
+  // Work items of one solve, in order: one NV trajectory (+ its own-leader cost) per column, one
+  // host trajectory per row, one bimatrix row per row, the equilibrium search.
+  static constexpr int kJobsNv = kMaxCols;
+  static constexpr int kJobsHost = kMaxRows;
+  static constexpr int kJobsRows = kMaxRows;
+  static constexpr int kJobCount = kJobsNv + kJobsHost + kJobsRows + 1;
+  // Worst-case weight of each job in "units" of about one Heun model step (the dominant kernel:
+  // two sincos, a tan and three divisions). A bimatrix row of alpha != 0 evaluates 13 columns x 6
+  // samples of the pair terms and the trigger (exp + a division in the worst case).
+  static constexpr int kWeightNv = kHorizonSamples + 2;
+  static constexpr int kWeightHost = kHorizonSamples * kHostSubsteps * 3 / 2;
+  static constexpr int kWeightRowKeep = 6;
+  static constexpr int kWeightRowChange = kMaxCols * kHorizonSamples * 3 / 4;
+  static constexpr int kWeightSearch = 12;
+  static constexpr int kSliceBudget = 180;
+  static constexpr int job_weight(int j) {
+    return j < kJobsNv ? kWeightNv
+           : j < kJobsNv + kJobsHost ? kWeightHost
+           : j < kJobsNv + kJobsHost + kRowsPerAlpha ? kWeightRowKeep
+           : j < kJobCount - 1 ? kWeightRowChange
+                               : kWeightSearch;
+  }
+  // Slices the greedy schedule of run_slice needs (a slice runs jobs while their weights fit
+  // kSliceBudget, at least one).
+  static constexpr int slices_needed() {
+    int slices = 0;
+    int j = 0;
+    while (j < kJobCount && slices < 1000) {  // bounded
+      int used = 0;
+      ++slices;
+      do {
+        used += job_weight(j);
+        ++j;
+      } while (j < kJobCount && used + job_weight(j) <= kSliceBudget);
+    }
+    return slices;
+  }
+  static constexpr int kMaxJobsPerSlice = 16;
+
+  void configure(const Params& p);
+  // Captures the situation; no heavy work.
+  void start(const Situation& s);
+  // Runs the next bounded chunk; true when the solve is complete (then result() is valid).
+  bool run_slice();
+  bool done() const { return next_job_ == kJobCount; }
+  bool started() const { return started_; }
+  const GameResult& result() const { return result_; }
+  // Whole solve at once (host tools, tests): start + run_slice until done (bounded).
+  const GameResult& solve(const Situation& s);
+  int slices_used() const { return slices_; }
+
+  // Inspection (tests, hlad-sim).
+  bool row_in_set(int r) const { return row_ok_[r]; }
+  bool cell_feasible(int r, int c) const { return feasible_[r][c]; }
+  Cost host_cost(int r, int c) const { return hcost_[r][c]; }
+  Cost nv_cost(int r, int c) const { return ncost_[r][c]; }
+  int cols() const { return cols_; }
+  int8_t row_alpha(int r) const { return r < kRowsPerAlpha ? int8_t{0} : sit_.alpha_side; }
+
+ private:
+  struct Track {
+    Meters x[kHorizonSamples];
+    Meters y[kHorizonSamples];
+    MetersPerSecond v[kHorizonSamples];
+  };
+  struct Weights {   // per player, per solve (kappa known): Q16
+    Q16 vlog, slog, vlat, slat, e;
+  };
+  void job_nv(int c);
+  void job_host(int r);
+  void job_row(int r);
+  void job_search();
+  bool better(int8_t a1, int ax1, Cost c1, int8_t a2, int ax2, Cost c2) const;
+
+  Params p_{};
+  vehicle::Model model_{};
+  Situation sit_{};
+  Weights wh_{}, wn_{};
+  ApfShape shape_{};
+  bool nv_present_ = false;
+  bool nv_follows_host_ = false;   // the NV's leader is the HV in lane-change rows
+  int cols_ = 1;
+  Track leader_{}, nv_leader_{};
+  Track host_[kMaxRows]{};
+  Track nv_[kMaxCols]{};
+  int64_t nv_base_cost_[kMaxCols]{};  // Q10, NV efficiency + comfort (column only)
+  int64_t nv_lead_cost_[kMaxCols]{};  // Q10, NV Gamma_slog terms with its own leader
+  int64_t host_row_cost_[kMaxRows]{}; // Q10, host terms that depend on the row only
+  bool row_ok_[kMaxRows]{};
+  bool feasible_[kMaxRows][kMaxCols]{};
+  Cost hcost_[kMaxRows][kMaxCols]{};
+  Cost ncost_[kMaxRows][kMaxCols]{};
+  GameResult result_{};
+  int next_job_ = kJobCount;
+  int slices_ = 0;
+  bool started_ = false;
+};
+
+static_assert(GameSolver::slices_needed() <= kCyclesPerSolve,
+              "one solve must fit kCyclesPerSolve slices");
+
+}  // namespace hlad::decision

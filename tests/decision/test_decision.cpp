@@ -1,0 +1,374 @@
+// Lane-change decision (firmware/decision): APF anchors, the cost against hand-computed values,
+// the fixed-point game against the double reference (tests/reference/decision_reference.hpp) over
+// random states, the qualitative cases of issue 5, and the state machine.
+#include "tests/cmocka_cxx.hpp"
+
+#include <cstdlib>
+#include <random>
+
+#include "firmware/decision/decision.hpp"
+#include "tests/reference/decision_reference.hpp"
+
+namespace d = hlad::decision;
+namespace rd = hlad::ref::decision;
+using hlad::Meters;
+using hlad::MetersPerSecond;
+using hlad::Q16;
+using hlad::Radians;
+
+namespace {
+
+const d::Params kA = d::make_params(hlad::params::kHlmA);
+const d::Params kB = d::make_params(hlad::params::kHlmB);
+
+d::VehicleObs car(double x, double y, double v, double kappa = 0.5, bool valid = true) {
+  return d::VehicleObs{valid, Meters::from_double(x), Meters::from_double(y), MetersPerSecond::from_double(v),
+                       Radians::zero(), Q16::from_double(kappa), Meters::from_double(4.5),
+                       Meters::from_double(1.8), 1};
+}
+d::VehicleObs none() { return car(0, 0, 0, 0, false); }
+
+// Host in the right lane (alpha_side = -1: left), free choice of alpha.
+d::Situation situation(d::VehicleObs host, d::VehicleObs leader, d::VehicleObs nv, d::VehicleObs nvl) {
+  d::Situation s{};
+  s.host = host;
+  s.leader = leader;
+  s.neighbour = nv;
+  s.nv_leader = nvl;
+  s.y_lane = Meters::from_double(-3.0);
+  s.alpha_side = -1;
+  s.alpha_fixed = false;
+  s.fixed_alpha = 0;
+  return s;
+}
+
+rd::Car rcar(const d::VehicleObs& o) {
+  rd::Car c;
+  c.valid = o.valid;
+  c.x = o.x.to_double();
+  c.y = o.y.to_double();
+  c.v = o.v_x.to_double();
+  c.yaw = o.yaw.to_double();
+  c.kappa = o.kappa.to_double();
+  c.length = o.length.to_double();
+  c.width = o.width.to_double();
+  return c;
+}
+rd::Situation rsit(const d::Situation& s) {
+  rd::Situation r;
+  r.host = rcar(s.host);
+  r.leader = rcar(s.leader);
+  r.nv = rcar(s.neighbour);
+  r.nv_leader = rcar(s.nv_leader);
+  r.y_lane = s.y_lane.to_double();
+  r.alpha_side = s.alpha_side;
+  r.alpha_fixed = s.alpha_fixed;
+  r.fixed_alpha = s.fixed_alpha;
+  return r;
+}
+
+d::GameSolver g_solver;  // static storage (the solver is large)
+
+bool fires_at(const d::Params& p, double dx, double kappa, double dv = 0.0) {
+  // NV at (dx, +1), host at (0, -3), host 12 m/s, NV 12 + dv.
+  const d::VehicleObs host = car(0, -3, 12);
+  const d::VehicleObs nv = car(dx, 1, 12 + dv, kappa);
+  return d::apf_risk(p, host, nv) > p.apf_y_sf;
+}
+
+}  // namespace
+
+// SPEC 4 anchors: fires alongside (|dx| <= one car length, equal speed), not 20 m behind.
+static void test_apf_trigger_meets_spec4_anchors(void**) {
+  for (double k = 0.2; k <= 1.0001; k += 0.1) {
+    for (double dx = -4.5; dx <= 4.5001; dx += 1.5) {
+      assert_true(fires_at(kA, dx, k));
+      assert_true(fires_at(kB, dx, k));
+    }
+  }
+  for (double k = 0.0; k <= 1.0001; k += 0.1) {
+    assert_false(fires_at(kA, -20, k));
+    assert_false(fires_at(kB, -20, k));
+    assert_true(fires_at(kA, 0, k));
+    assert_true(fires_at(kB, 0, k));
+  }
+  // Case 3 geometry (NV 10 m behind, equal speed): HLM-A yields to assertive NVs only, HLM-B never
+  // up to kappa 0.7.
+  assert_true(fires_at(kA, -10, 0.6));
+  assert_true(fires_at(kA, -10, 0.8));
+  assert_false(fires_at(kA, -10, 0.4));
+  assert_false(fires_at(kB, -10, 0.7));
+  // Closing speed raises lambda (Eq. 23): 2 m/s closing at 10 m makes HLM-A fire for kappa 0.4.
+  assert_true(fires_at(kA, -10, 0.4, 2.0));
+  std::printf("APF HLM-A 10 m behind: kappa 0.4 -> %.3f, 0.6 -> %.3f; HLM-B kappa 0.7 -> %.3f (Y_sf 1)\n",
+              d::apf_risk(kA, car(0, -3, 12), car(-10, 1, 12, 0.4)).to_double(),
+              d::apf_risk(kA, car(0, -3, 12), car(-10, 1, 12, 0.6)).to_double(),
+              d::apf_risk(kB, car(0, -3, 12), car(-10, 1, 12, 0.7)).to_double());
+}
+
+// The fixed APF against the double formula over a grid.
+static void test_apf_field_matches_double(void**) {
+  rd::P pa{hlad::params::kHlmA};
+  double worst = 0;
+  for (double dx = -30; dx <= 30; dx += 2.5) {
+    for (double dv = -3; dv <= 3; dv += 1.5) {
+      for (double k = 0; k <= 1.0; k += 0.25) {
+        const d::VehicleObs h = car(0, -3, 12), n = car(dx, 1, 12 + dv, k);
+        const double f = d::apf_risk(kA, h, n).to_double();
+        const rd::Car rn = rcar(n);
+        const double r = rd::field(pa, rn, -dx, -4.0, rd::ttc(pa, 0, 12, dx, 12 + dv));
+        worst = std::max(worst, std::fabs(f - r) / std::max(1.0, r));
+      }
+    }
+  }
+  std::printf("APF fixed vs double: worst error %.2e (relative above 1)\n", worst);
+  assert_true(worst < 1e-3);
+}
+
+// Cost against hand-computed values (HLM-A: k_slog 10, k_slat 80, k_e 8, omega_v 3, omega_s 8,
+// vartheta 0.1, eps_gap 1, v_max 16.67; kappa 0.5 for both, so W_vlog = 0.5*10*3 = 15,
+// W_slog = 0.5*10*8 = 40, W_vlat = 0.5*80*3 = 120, W_slat = 0.5*80*8 = 320, W_e = 0.5*0.1*8 = 0.4).
+static void test_cost_matches_hand_computed_values(void**) {
+  // 1) Lane keeping behind a slower leader: host (0,-3) 10 m/s, a_x = 0, straight (at the lane
+  // centre, yaw 0: the predictor steers 0); leader (30,-3) 5 m/s. At t = 0.5..3 s the gap is
+  // s = 30 - 5t = 27.5, 25, 22.5, 20, 17.5, 15; dv = -5 -> zeta = 1.
+  //   speed term 6 * 15 * 25 = 2250
+  //   gap term 40 * (1/757.25 + 1/626 + 1/507.25 + 1/401 + 1/307.25 + 1/226) = 0.602507
+  //   efficiency 6 * 0.4 * (10 - 16.67)^2 = 6 * 17.79556 = 106.77336
+  //   total 2357.3759
+  {
+    const d::Situation s = situation(car(0, -3, 10), car(30, -3, 5), none(), none());
+    g_solver.configure(kA);
+    g_solver.solve(s);
+    HLAD_ASSERT_NEAR(g_solver.host_cost(8, 0).to_double(), 2357.3759, 0.01);
+  }
+  // 2) Lane change already at the target centre (host (0,+1) 10 m/s, y_lane -3, alpha -1 fixed),
+  // NV (-20,+1) 12 m/s, both a_x = 0: dx = -20 + 2t = -19..-14, dv_lat = 10 - 12 = -2 -> zeta = 1.
+  //   host: speed 6 * 120 * 4 = 2880; gap 320 * (1/362 + 1/325 + 1/290 + 1/257 + 1/226 + 1/197)
+  //         = 7.257471; efficiency 106.77336; total 2994.0308
+  //   NV (its leader is the HV, ahead): speed 6 * 15 * 4 = 360; gap 40 * (same sum) = 0.907184;
+  //         efficiency 6 * 0.4 * (12 - 16.67)^2 = 52.34136; total 413.24854
+  {
+    d::Situation s = situation(car(0, 1, 10), none(), car(-20, 1, 12, 0.5), none());
+    s.alpha_fixed = true;
+    s.fixed_alpha = -1;
+    g_solver.configure(kA);
+    g_solver.solve(s);
+    assert_true(g_solver.cell_feasible(21, 8));
+    HLAD_ASSERT_NEAR(g_solver.host_cost(21, 8).to_double(), 2994.0308, 0.01);
+    HLAD_ASSERT_NEAR(g_solver.nv_cost(21, 8).to_double(), 413.24854, 0.01);
+    assert_false(g_solver.row_in_set(8));  // alpha fixed: lane keeping rows out of the set
+  }
+}
+
+// Fixed game vs double game over random states.
+static void test_fixed_game_agrees_with_double_game(void**) {
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int agree = 0, total = 0, explained = 0;
+  const int kStates = 2000;
+  for (int n = 0; n < kStates; ++n) {
+    const bool model_a = (n % 2) == 0;
+    const d::Params& p = model_a ? kA : kB;
+    rd::P rp{model_a ? hlad::params::kHlmA : hlad::params::kHlmB};
+    const double vh = 4 + 12.67 * U(rng);
+    const d::VehicleObs host = car(0, -3 + 0.4 * (U(rng) - 0.5), vh, 0.1 + 0.8 * U(rng));
+    const d::VehicleObs leader = U(rng) < 0.85 ? car(8 + 52 * U(rng), -3, 16 * U(rng)) : none();
+    const d::VehicleObs nv = U(rng) < 0.9 ? car(-45 + 75 * U(rng), 1, 3 + 13.67 * U(rng), 0.1 + 0.8 * U(rng)) : none();
+    const d::VehicleObs nvl = (nv.valid && U(rng) < 0.5) ? car(nv.x.to_double() + 10 + 40 * U(rng), 1, 16 * U(rng)) : none();
+    const d::Situation s = situation(host, leader, nv, nvl);
+    g_solver.configure(p);
+    const d::GameResult fr = g_solver.solve(s);
+    const rd::Game rg = rd::solve(rp, rsit(s));
+    ++total;
+    const bool same = fr.alpha == rg.res.alpha && fr.hv_ax.to_double() == rg.res.hv_ax &&
+                      fr.nv_ax.to_double() == rg.res.nv_ax && static_cast<int>(fr.kind) == rg.res.kind;
+    if (same) {
+      ++agree;
+      continue;
+    }
+    // Explain by a near-tie in double: the fixed choice's double host cost within 2 tolerances of
+    // the double choice's, or the fixed choice an equilibrium of the double game within tolerance.
+    const int fr_row = (fr.alpha == 0 ? 0 : 13) + static_cast<int>((fr.hv_ax.to_double() + 4.0) * 2 + 0.5);
+    const int fr_col = rg.cols == 1 ? 0 : static_cast<int>((fr.nv_ax.to_double() + 4.0) * 2 + 0.5);
+    const double tol = hlad::params::kDecision.tie_tolerance;
+    bool near = false;
+    if (rg.res.row >= 0 && rg.feas[fr_row][fr_col]) {
+      const double dh = std::fabs(rg.H[fr_row][fr_col] - rg.H[rg.res.row][rg.res.col]);
+      double col_min = 1e300, row_min = 1e300;
+      for (int r = 0; r < 26; ++r) if (rg.feas[r][fr_col]) col_min = std::min(col_min, rg.H[r][fr_col]);
+      for (int c = 0; c < rg.cols; ++c) if (rg.feas[fr_row][c]) row_min = std::min(row_min, rg.N[fr_row][c]);
+      const bool eps_nash = rg.H[fr_row][fr_col] <= col_min + tol && rg.N[fr_row][fr_col] <= row_min + tol;
+      near = dh <= 2 * tol || eps_nash;
+    }
+    // A trigger/overlap exclusion exactly at its boundary also counts as a near-tie.
+    if (!near && rg.res.row >= 0 && g_solver.cell_feasible(rg.res.row, rg.res.col) != rg.feas[rg.res.row][rg.res.col]) {
+      near = true;
+    }
+    if (!near && rg.feas[fr_row][fr_col] != g_solver.cell_feasible(fr_row, fr_col)) near = true;
+    explained += near ? 1 : 0;
+    if (std::getenv("HLAD_DEC_DEBUG") && rg.res.row >= 0) {
+      std::printf("   fixed H[fr]=%.4f H[dr]=%.4f N[fr]=%.4f N[dr]=%.4f | double H[fr]=%.4f H[dr]=%.4f N[fr]=%.4f N[dr]=%.4f\n",
+                  g_solver.host_cost(fr_row, fr_col).to_double(), g_solver.host_cost(rg.res.row, rg.res.col).to_double(),
+                  g_solver.nv_cost(fr_row, fr_col).to_double(), g_solver.nv_cost(rg.res.row, rg.res.col).to_double(),
+                  rg.H[fr_row][fr_col], rg.H[rg.res.row][rg.res.col], rg.N[fr_row][fr_col], rg.N[rg.res.row][rg.res.col]);
+    }
+    std::printf("  disagreement %d: fixed a=%d ax=%.1f nv=%.1f k=%d | double a=%d ax=%.1f nv=%.1f k=%d | near-tie %s\n",
+                n, fr.alpha, fr.hv_ax.to_double(), fr.nv_ax.to_double(), static_cast<int>(fr.kind), rg.res.alpha,
+                rg.res.hv_ax, rg.res.nv_ax, rg.res.kind, near ? "yes" : "NO");
+  }
+  const double rate = 100.0 * agree / total;
+  std::printf("fixed vs double game: %d/%d agree (%.2f %%), %d of %d disagreements explained by near-ties\n",
+              agree, total, rate, explained, total - agree);
+  assert_true(total >= 1000);
+  assert_true(rate >= 99.0);
+  assert_int_equal(explained, total - agree);
+}
+
+// Slow leader close ahead, neighbour far behind -> change lane (both models).
+static void test_game_changes_lane_behind_slow_leader_with_free_target_lane(void**) {
+  for (const d::Params* p : {&kA, &kB}) {
+    const d::Situation s = situation(car(-100, -3, 12), car(-75, -3, 5), car(-150, 1, 10, 0.5), none());
+    g_solver.configure(*p);
+    const d::GameResult r = g_solver.solve(s);
+    assert_int_equal(r.alpha, -1);
+    assert_int_equal(static_cast<int>(r.kind), static_cast<int>(d::SolutionKind::kNash));
+  }
+}
+
+// Neighbour alongside at the same speed: the trigger fires, keep lane, slow down behind the leader.
+static void test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader(void**) {
+  for (const d::Params* p : {&kA, &kB}) {
+    const d::VehicleObs host = car(-100, -3, 12);
+    const d::VehicleObs nv = car(-101, 1, 12, 0.5);
+    assert_true(d::apf_risk(*p, host, nv) > p->apf_y_sf);
+    const d::Situation s = situation(host, car(-80, -3, 5), nv, none());
+    g_solver.configure(*p);
+    const d::GameResult r = g_solver.solve(s);
+    assert_int_equal(r.alpha, 0);
+    assert_true(r.hv_ax.to_double() < 0.0);
+    std::printf("alongside: alpha %d, a_x %.1f\n", r.alpha, r.hv_ax.to_double());
+  }
+}
+
+// Free road: keep lane, accelerate towards v_max; at v_max: hold (tie -> smaller |a_x|).
+static void test_free_road_keeps_lane_and_accelerates(void**) {
+  for (const d::Params* p : {&kA, &kB}) {
+    g_solver.configure(*p);
+    d::GameResult r = g_solver.solve(situation(car(0, -3, 10), none(), none(), none()));
+    assert_int_equal(r.alpha, 0);
+    HLAD_ASSERT_NEAR(r.hv_ax.to_double(), 2.0, 1e-9);
+    r = g_solver.solve(situation(car(0, -3, 16.67), none(), none(), none()));
+    assert_int_equal(r.alpha, 0);
+    HLAD_ASSERT_NEAR(r.hv_ax.to_double(), 0.0, 1e-9);
+  }
+}
+
+// An aggressive neighbour (high kappa) makes the host yield where a conservative one does not
+// (SPEC 6 case 3 geometry: NV 10 m behind at equal speed). HLM-B does not yield up to kappa 0.7.
+static void test_aggressive_neighbour_makes_host_yield(void**) {
+  const auto run = [](const d::Params& p, double k_nv) {
+    g_solver.configure(p);
+    return g_solver.solve(situation(car(-100, -3, 12), car(-65, -3, 5), car(-110, 1, 12, k_nv), none()));
+  };
+  assert_int_equal(run(kA, 0.8).alpha, 0);
+  assert_int_equal(run(kA, 0.3).alpha, -1);
+  assert_int_equal(run(kB, 0.7).alpha, -1);
+  assert_int_equal(run(kB, 0.3).alpha, -1);
+  std::printf("case 3: HLM-A kappa_nv 0.8 -> a=%d ax=%.1f; 0.3 -> a=%d; HLM-B 0.7 -> a=%d\n", run(kA, 0.8).alpha,
+              run(kA, 0.8).hv_ax.to_double(), run(kA, 0.3).alpha, run(kB, 0.7).alpha);
+}
+
+// The solve runs in slices and finishes within kCyclesPerSolve.
+static void test_solver_finishes_within_ten_slices(void**) {
+  g_solver.configure(kA);
+  g_solver.start(situation(car(-100, -3, 12), car(-65, -3, 5), car(-110, 1, 12, 0.5), none()));
+  int n = 0;
+  while (!g_solver.run_slice() && n < 100) ++n;
+  std::printf("slices used: %d (static bound %d); model steps/solve %d, pair samples %d, APF tests %d\n",
+              g_solver.slices_used(), d::GameSolver::slices_needed(), d::kModelStepsPerSolve,
+              d::kPairSamplesPerSolve, d::kApfEvalsPerSolve);
+  assert_true(g_solver.slices_used() <= d::kCyclesPerSolve);
+}
+
+namespace {
+d::Inputs g_in;
+d::Decider g_dec;
+void set_inputs(double x, double y, double v, double yaw = 0) {
+  g_in.ego = hlad::vehicle::State{MetersPerSecond::from_double(v), Radians::from_double(yaw),
+                                  Meters::from_double(x), Meters::from_double(y)};
+}
+d::Outputs run_cycles(int n) {
+  d::Outputs o{};
+  for (int i = 0; i < n; ++i) o = g_dec.step(g_in);
+  return o;
+}
+}  // namespace
+
+// State machine: start, keep, abort before the line, complete after the line.
+static void test_state_machine_start_keep_abort_complete(void**) {
+  g_dec.configure(kA);
+  g_in = d::Inputs{};
+  g_in.ego_kappa = Q16::from_double(0.5);
+  for (auto& o : g_in.objects) o = none();
+  g_in.objects[0] = car(-75, -3, 5);          // slow leader
+  g_in.objects[1] = car(-150, 1, 10, 0.5);    // NV far behind
+  set_inputs(-100, -3, 12);
+  d::Outputs o = run_cycles(9);
+  assert_int_equal(o.lc_state, 0);             // no decision before the first solve completes
+  o = run_cycles(1);
+  assert_int_equal(o.lc_state, 1);             // started
+  assert_int_equal(o.alpha, -1);
+  HLAD_ASSERT_NEAR(o.y_target.to_double(), 1.0, 1e-9);
+  // kept while the host moves (no trigger)
+  set_inputs(-95, -2.0, 12, 0.05);
+  o = run_cycles(20);
+  assert_int_equal(o.lc_state, 1);
+  // a neighbour appears alongside before the line: abort back to the origin lane
+  g_in.objects[1] = car(-95, 1, 12, 0.5);
+  o = run_cycles(1);
+  assert_true(o.trigger);
+  assert_int_equal(o.lc_state, 2);
+  HLAD_ASSERT_NEAR(o.y_target.to_double(), -3.0, 1e-9);
+  // back at the origin centre: lane keeping; the trigger keeps a new change from starting
+  set_inputs(-90, -3.0, 12);
+  o = run_cycles(30);
+  assert_int_equal(o.lc_state, 0);
+  assert_int_equal(o.alpha, 0);
+  // new start with the neighbour gone, then the trigger after the line: the change completes
+  g_in.objects[1] = car(-200, 1, 10, 0.5);
+  o = run_cycles(20);  // the solve in flight was started with the neighbour alongside
+  assert_int_equal(o.lc_state, 1);
+  set_inputs(-85, -0.5, 12, 0.05);             // across the lane line Y = -1
+  g_in.objects[1] = car(-85, 1, 12, 0.5);      // now alongside: fires, but too late to abort
+  o = run_cycles(1);
+  assert_true(o.trigger);
+  assert_int_equal(o.lc_state, 1);
+  set_inputs(-80, 0.9, 12, 0.0);               // within lc_done_tol of the target centre
+  o = run_cycles(1);
+  assert_int_equal(o.lc_state, 0);
+  HLAD_ASSERT_NEAR(o.y_target.to_double(), 1.0, 1e-9);
+  // inhibited: no new change starts
+  g_dec.reset();
+  g_in.lane_change_inhibited = true;
+  g_in.objects[1] = car(-150, 1, 10, 0.5);
+  set_inputs(-100, -3, 12);
+  o = run_cycles(30);
+  assert_int_equal(o.lc_state, 0);
+}
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_apf_trigger_meets_spec4_anchors),
+      cmocka_unit_test(test_apf_field_matches_double),
+      cmocka_unit_test(test_cost_matches_hand_computed_values),
+      cmocka_unit_test(test_fixed_game_agrees_with_double_game),
+      cmocka_unit_test(test_game_changes_lane_behind_slow_leader_with_free_target_lane),
+      cmocka_unit_test(test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader),
+      cmocka_unit_test(test_free_road_keeps_lane_and_accelerates),
+      cmocka_unit_test(test_aggressive_neighbour_makes_host_yield),
+      cmocka_unit_test(test_solver_finishes_within_ten_slices),
+      cmocka_unit_test(test_state_machine_start_keep_abort_complete),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}

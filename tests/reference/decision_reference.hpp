@@ -1,0 +1,255 @@
+// Independent double-precision reference of the lane-change decision (SPEC 4-5, Eq. 22-39): APF,
+// TTC, trigger, cost, host/NV prediction and the bimatrix game. Written from SPEC and the paper in
+// plain double arithmetic (std::exp, std::atan, full cost re-evaluation per cell), sharing no code
+// with firmware/decision. The host predictor law is the one documented in firmware/decision/game.cpp
+// (it is a modelling choice, so both must implement it; here it is re-derived in double).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "hlad/params.hpp"
+
+namespace hlad::ref::decision {
+
+struct Car {
+  bool valid = false;
+  double x = 0, y = 0, v = 0, yaw = 0, kappa = 0, length = 4.5, width = 1.8;
+};
+
+struct Situation {
+  Car host, leader, nv, nv_leader;
+  double y_lane = -3.0;
+  int alpha_side = 0;
+  bool alpha_fixed = false;
+  int fixed_alpha = 0;
+};
+
+struct P {
+  params::Model m;
+  params::Road r = params::kRoad;
+  params::Vehicle veh = params::kVehicle;
+  params::Decision d = params::kDecision;
+};
+
+inline double ax_of(int k) { return -4.0 + 0.5 * k; }
+constexpr int kAx = 13, kN = 6;
+
+// ---- APF (Eq. 22-24), TTC (SPEC 4) ----
+inline double ttc(const P& p, double xh, double vh, double xn, double vn) {
+  const double closing = xn <= xh ? vn - vh : vh - vn;
+  if (closing <= 0) return p.d.ttc_max;
+  return std::min(std::fabs(xn - xh) / closing, p.d.ttc_max);
+}
+inline double field(const P& p, const Car& nv, double dx, double dy, double t) {
+  const double k = std::clamp(nv.kappa, 0.0, 1.0);
+  const double sx = p.m.apf_b_x * std::exp(k) * nv.length;
+  const double sy = p.m.apf_b_y * nv.width;
+  const double q = dx * dx / (2 * sx * sx) + dy * dy / (2 * sy * sy);
+  const double lambda = p.m.apf_lambda0 * std::exp(k) / ((t + p.m.apf_eps) * (t + p.m.apf_eps));
+  return lambda * std::exp(-std::pow(q, p.m.apf_a));
+}
+inline bool fires(const P& p, const Car& nv, double dx, double dy, double t) {
+  return field(p, nv, dx, dy, t) > p.m.apf_y_sf;
+}
+
+// ---- vehicle model (SPEC 1), Heun with the speed clamped to [0, v_max] ----
+struct St {
+  double v, yaw, x, y;
+};
+inline St deriv(const P& p, const St& s, double a, double delta, double* dv) {
+  const double beta = std::atan(p.veh.b_r / (p.veh.b_f + p.veh.b_r) * std::tan(delta));
+  *dv = a;
+  return St{0.0, s.v * std::tan(beta) / p.veh.b_r, s.v * std::cos(s.yaw + beta) / std::cos(beta),
+            s.v * std::sin(s.yaw + beta) / std::cos(beta)};
+}
+inline St heun(const P& p, const St& s, double a, double delta, double dt) {
+  double dv = 0;
+  const St k1 = deriv(p, s, a, delta, &dv);
+  St pr{std::clamp(s.v + dv * dt, 0.0, p.r.v_max), s.yaw + k1.yaw * dt, s.x + k1.x * dt, s.y + k1.y * dt};
+  const St k2 = deriv(p, pr, a, delta, &dv);
+  return St{pr.v, s.yaw + 0.5 * dt * (k1.yaw + k2.yaw), s.x + 0.5 * dt * (k1.x + k2.x),
+            s.y + 0.5 * dt * (k1.y + k2.y)};
+}
+
+struct Traj {
+  double x[kN], y[kN], v[kN];
+};
+// Host: 2 steps of 0.25 s per sample, steered to y_target by the documented cascade.
+inline Traj predict_host(const P& p, const Car& h, double a, double y_target) {
+  Traj t{};
+  St s{std::clamp(h.v, 0.0, p.r.v_max), h.yaw, h.x, h.y};
+  const double L = p.veh.b_f + p.veh.b_r;
+  for (int i = 0; i < kN; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      const double ve = std::max(s.v, p.d.pred_v_min);
+      const double yd = std::clamp((y_target - s.y) / (ve * p.d.pred_t_lat), -p.d.pred_yaw_max, p.d.pred_yaw_max);
+      const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw), -0.5, 0.5);
+      s = heun(p, s, a, delta, 0.25);
+    }
+    t.x[i] = s.x; t.y[i] = s.y; t.v[i] = s.v;
+  }
+  return t;
+}
+inline Traj predict_straight(const P& p, const Car& c, double a) {
+  Traj t{};
+  St s{std::clamp(c.v, 0.0, p.r.v_max), c.yaw, c.x, c.y};
+  for (int i = 0; i < kN; ++i) {
+    s = heun(p, s, a, 0.0, 0.5);
+    t.x[i] = s.x; t.y[i] = s.y; t.v[i] = s.v;
+  }
+  return t;
+}
+inline Traj constant_speed(const Car& c) {
+  Traj t{};
+  for (int i = 0; i < kN; ++i) {
+    t.x[i] = c.x + c.v * 0.5 * (i + 1); t.y[i] = c.y; t.v[i] = c.v;
+  }
+  return t;
+}
+
+// ---- cost of one player over the horizon (Eq. 26-36 + the optional comfort term) ----
+// alpha: the player's lane-change decision; lv: its leader's trajectory (nullptr: none);
+// nv: the merging conflict's trajectory (Gamma_slat, nullptr: none).
+inline double cost(const P& p, double kappa, int alpha, double a, const Traj& self, const Traj* lv,
+                   const Traj* nv) {
+  const double k = std::clamp(kappa, 0.0, 1.0);
+  double sum = 0;
+  for (int i = 0; i < kN; ++i) {
+    double g_slog = 0, g_slat = 0;
+    if (lv) {
+      const double dv = lv->v[i] - self.v[i];                                  // Eq. 29
+      const double ds = std::hypot(lv->x[i] - self.x[i], lv->y[i] - self.y[i]);  // Eq. 30
+      g_slog = p.m.omega_vlog * (dv < 0 ? 1.0 : 0.0) * dv * dv + p.m.omega_slog / (ds * ds + p.d.eps_gap);
+    }
+    if (nv) {
+      const double dv = self.v[i] - nv->v[i];                                  // Eq. 32
+      const double ds = std::hypot(nv->x[i] - self.x[i], nv->y[i] - self.y[i]);  // Eq. 33
+      g_slat = p.m.omega_vlat * (dv < 0 ? 1.0 : 0.0) * dv * dv + p.m.omega_slat / (ds * ds + p.d.eps_gap);
+    }
+    const double a2 = alpha * alpha;
+    const double gs = p.m.k_slog * (1 - a2) * g_slog + p.m.k_slat * a2 * g_slat;  // Eq. 27
+    const double ge = p.m.k_e * (self.v[i] - p.r.v_max) * (self.v[i] - p.r.v_max);  // Eq. 36
+    sum += (1 - k) * gs + k * p.d.vartheta * ge + p.d.k_c * a * a;                  // Eq. 26
+  }
+  return sum;
+}
+
+struct Result {
+  int alpha = 0;
+  double hv_ax = 0, nv_ax = 0;
+  int kind = 0;  // 1 nash, 2 security, 0 none
+  double hv_cost = 0, nv_cost = 0;
+  int row = -1, col = -1;
+};
+
+struct Game {
+  int rows_alpha[2] = {0, 0};
+  int cols = 1;
+  bool row_ok[2 * kAx] = {};
+  bool feas[2 * kAx][kAx] = {};
+  double H[2 * kAx][kAx] = {}, N[2 * kAx][kAx] = {};
+  Result res;
+};
+
+// Within a tie: alpha = 0, then smaller |a_x| (host), then lower cost.
+inline bool better(int a1, double ax1, double c1, int a2, double ax2, double c2) {
+  if ((a1 == 0) != (a2 == 0)) return a1 == 0;
+  if (std::fabs(ax1) != std::fabs(ax2)) return std::fabs(ax1) < std::fabs(ax2);
+  return c1 < c2;
+}
+
+inline Game solve(const P& p, const Situation& s) {
+  Game g{};
+  const bool nvp = s.nv.valid && s.alpha_side != 0;
+  g.cols = nvp ? kAx : 1;
+  const double hw = s.host.width / 2;
+  Traj lead = constant_speed(s.leader), nlead = constant_speed(s.nv_leader);
+  Traj nvt[kAx];
+  for (int c = 0; c < g.cols && nvp; ++c) nvt[c] = predict_straight(p, s.nv, ax_of(c));
+  for (int r = 0; r < 2 * kAx; ++r) {
+    const int alpha = r < kAx ? 0 : s.alpha_side;
+    const double a = ax_of(r % kAx);
+    bool ok = (r < kAx || s.alpha_side != 0) && (!s.alpha_fixed || s.fixed_alpha == alpha);
+    Traj ht{};
+    if (ok) {
+      ht = predict_host(p, s.host, a, s.y_lane - 4.0 * alpha);
+      for (int i = 0; i < kN; ++i)
+        if (ht.y[i] - hw < p.r.right_road_edge || ht.y[i] + hw > p.r.left_road_edge) ok = false;
+    }
+    g.row_ok[r] = ok;
+    for (int c = 0; c < g.cols; ++c) {
+      bool f = ok;
+      if (ok && nvp) {
+        for (int i = 0; i < kN; ++i) {
+          const double dx = nvt[c].x[i] - ht.x[i], dy = nvt[c].y[i] - ht.y[i];
+          if (std::fabs(dx) < (s.host.length + s.nv.length) / 2 && std::fabs(dy) < (s.host.width + s.nv.width) / 2)
+            f = false;
+          if (alpha != 0 && fires(p, s.nv, -dx, -dy, ttc(p, ht.x[i], ht.v[i], nvt[c].x[i], nvt[c].v[i])))
+            f = false;
+        }
+      }
+      g.feas[r][c] = f;
+      if (!ok) continue;
+      P ph = p;
+      g.H[r][c] = cost(ph, s.host.kappa, alpha, a, ht, s.leader.valid ? &lead : nullptr,
+                       (nvp && alpha != 0) ? &nvt[c] : nullptr);
+      if (nvp) {
+        const bool follows = alpha != 0 && s.host.x >= s.nv.x;
+        const Traj* lv = follows ? &ht : (s.nv_leader.valid ? &nlead : nullptr);
+        g.N[r][c] = cost(p, s.nv.kappa, 0, ax_of(c), nvt[c], lv, nullptr);
+      }
+    }
+  }
+  // Nash search
+  double colmin[kAx], rowmin[2 * kAx];
+  for (int c = 0; c < g.cols; ++c) colmin[c] = 1e300;
+  for (int r = 0; r < 2 * kAx; ++r) {
+    rowmin[r] = 1e300;
+    for (int c = 0; c < g.cols; ++c)
+      if (g.feas[r][c]) { colmin[c] = std::min(colmin[c], g.H[r][c]); rowmin[r] = std::min(rowmin[r], g.N[r][c]); }
+  }
+  auto alpha_of = [&](int r) { return r < kAx ? 0 : s.alpha_side; };
+  const double tol = p.d.tie_tolerance;
+  auto nash = [&](int r, int c) { return g.feas[r][c] && g.H[r][c] <= colmin[c] + tol && g.N[r][c] <= rowmin[r] + tol; };
+  double lowest = 1e300;
+  for (int r = 0; r < 2 * kAx; ++r)
+    for (int c = 0; c < g.cols; ++c)
+      if (nash(r, c)) lowest = std::min(lowest, g.H[r][c]);
+  int br = -1, bc = -1;
+  for (int r = 0; r < 2 * kAx; ++r)
+    for (int c = 0; c < g.cols; ++c) {
+      if (!nash(r, c) || g.H[r][c] > lowest + tol) continue;
+      if (br < 0 || better(alpha_of(r), ax_of(r % kAx), g.H[r][c], alpha_of(br), ax_of(br % kAx), g.H[br][bc]) ||
+          (r == br && std::fabs(ax_of(c)) < std::fabs(ax_of(bc)))) { br = r; bc = c; }
+    }
+  int kind = 1;
+  if (br < 0) {
+    kind = 2;
+    double worst[2 * kAx];
+    bool usable[2 * kAx];
+    double lw = 1e300;
+    for (int pass = 0; pass < 2 && lw == 1e300; ++pass)
+      for (int r = 0; r < 2 * kAx; ++r) {
+        double w = -1e300; bool any = false, all = true;
+        for (int c = 0; c < g.cols; ++c) { if (g.feas[r][c]) { w = std::max(w, g.H[r][c]); any = true; } else all = false; }
+        usable[r] = g.row_ok[r] && any && (pass == 1 || all);
+        worst[r] = w;
+        if (usable[r]) lw = std::min(lw, w);
+      }
+    for (int r = 0; r < 2 * kAx; ++r)
+      if (usable[r] && worst[r] <= lw + tol &&
+          (br < 0 || better(alpha_of(r), ax_of(r % kAx), worst[r], alpha_of(br), ax_of(br % kAx), worst[br])))
+        br = r;
+    if (br >= 0)
+      for (int c = 0; c < g.cols; ++c)
+        if (g.feas[br][c] && (bc < 0 || g.N[br][c] < g.N[br][bc] ||
+                              (g.N[br][c] == g.N[br][bc] && std::fabs(ax_of(c)) < std::fabs(ax_of(bc)))))
+          bc = c;
+  }
+  if (br < 0 || bc < 0) { g.res = Result{0, -4.0, 0.0, 0, 0, 0, -1, -1}; return g; }
+  g.res = Result{alpha_of(br), ax_of(br % kAx), nvp ? ax_of(bc) : 0.0, kind, g.H[br][bc], g.N[br][bc], br, bc};
+  return g;
+}
+
+}  // namespace hlad::ref::decision
