@@ -18,6 +18,7 @@ void RxMonitor::reject(MessageState& s) {
   if (s.valid && s.rejects_in_row >= params_.max_rejections) {
     s.valid = false;  // 5 rejections in a row withdraw the data (opendbc: 5 wrong counters)
     s.lost_once = true;
+    s.has_counter = false;  // frames lost meanwhile: the next sound frame re-seeds the counter
     ++s.stats.rejection_runs;
   }
 }

@@ -1,0 +1,479 @@
+#include "firmware/cycle/ecu.hpp"
+
+#include "hlad/can_codec.hpp"
+
+namespace hlad::ecu {
+
+namespace sv = hlad::supervisor;
+
+namespace {
+
+// The check table and the DBC must agree (the table is written by hand, the codec generated).
+template <typename M>
+constexpr bool row_matches(sv::Msg m) {
+  return sv::kChecks[m].id == M::kId && sv::kChecks[m].length == M::kLength &&
+         sv::kChecks[m].period_ms == M::kPeriodMs && sv::kChecks[m].timeout_ms == M::kTimeoutMs &&
+         sv::kChecks[m].e2e == M::kHasE2E;
+}
+static_assert(row_matches<can::VehEgoMotion>(sv::kEgoMotion), "check row vs DBC: VEH_EgoMotion");
+static_assert(row_matches<can::VehEgoPose>(sv::kEgoPose), "check row vs DBC: VEH_EgoPose");
+static_assert(row_matches<can::VehLaneInfo>(sv::kLaneInfo), "check row vs DBC: VEH_LaneInfo");
+static_assert(row_matches<can::VehSteerStatus>(sv::kSteerStatus), "check row vs DBC: VEH_SteerStatus");
+static_assert(row_matches<can::VehPowertrainStatus>(sv::kPowertrainStatus),
+              "check row vs DBC: VEH_PowertrainStatus");
+static_assert(row_matches<can::VehObjMotion0>(sv::kObjMotion0) &&
+                  row_matches<can::VehObjMotion1>(sv::kObjMotion1) &&
+                  row_matches<can::VehObjMotion2>(sv::kObjMotion2) &&
+                  row_matches<can::VehObjMotion3>(sv::kObjMotion3),
+              "check rows vs DBC: VEH_ObjMotion_k");
+static_assert(row_matches<can::VehObjInfo0>(sv::kObjInfo0) &&
+                  row_matches<can::VehObjInfo1>(sv::kObjInfo1) &&
+                  row_matches<can::VehObjInfo2>(sv::kObjInfo2) &&
+                  row_matches<can::VehObjInfo3>(sv::kObjInfo3),
+              "check rows vs DBC: VEH_ObjInfo_k");
+static_assert(can::EcuSteeringCmd::kHasE2E && can::EcuAccelCmd::kHasE2E && can::EcuStatus::kHasE2E,
+              "the ECU's frames carry COUNTER/CHECKSUM");
+static_assert(kMaxRxPerCycle >= 4 * (6 + 8 + 1 + 1), "RX bound: 4x the worst cycle's frames");
+
+// Length, E2E and counter facts of one frame (the message's signals are added by the caller).
+template <typename M>
+bool decode(const hal::CanFrame& f, M* out, sv::FrameFacts* facts) {
+  facts->dlc = f.dlc;
+  if (f.dlc != M::kLength) {
+    return false;
+  }
+  const can::DecodeStatus st = can::unpack(f.data, f.dlc, out);
+  facts->checksum_ok = can::e2e_checksum_ok(M::kId, f.data, f.dlc);
+  facts->codec_in_range = st == can::DecodeStatus::kOk;
+  facts->counter = out->counter;
+  return st != can::DecodeStatus::kBadLength;
+}
+
+template <typename M>
+void decode_obj_motion(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFacts* facts,
+                       bool* use) {
+  M m{};
+  *use = decode(f, &m, facts);
+  facts->occupied = m.valid;
+  facts->signal[0] = m.dx;
+  facts->signal[1] = m.dy;
+  facts->signal[2] = m.vx;
+  slot->dx = m.dx;  // staged: the caller keeps it only when the frame is accepted
+  slot->dy = m.dy;
+  slot->v_x = m.vx;
+  slot->motion_track = m.track_id;
+  slot->valid = m.valid;
+}
+
+template <typename M>
+void decode_obj_info(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFacts* facts,
+                     bool* use) {
+  M m{};
+  *use = decode(f, &m, facts);
+  facts->occupied = m.track_id != 0U;
+  facts->signal[0] = m.yaw_rate;
+  facts->signal[1] = m.length;
+  facts->signal[2] = m.width;
+  slot->yaw_rate = fixed_cast<RadiansPerSecond>(m.yaw_rate);
+  slot->length = m.length;
+  slot->width = m.width;
+  slot->info_track = m.track_id;
+}
+
+constexpr uint8_t mode_code(sv::Mode m) { return static_cast<uint8_t>(m); }
+
+}  // namespace
+
+hal::CanStatus Ecu::install_filters(hal::CanPort& port) {
+  // SIM_Sync; ego motion + pose (0x110-0x111); lane info; actuator status (0x130-0x131); objects
+  // (0x200-0x207).
+  static const hal::CanFilter kFilters[] = {
+      {can::SimSync::kId, hal::kCanStdIdMask},
+      {can::VehEgoMotion::kId, 0x7FEU},
+      {can::VehLaneInfo::kId, hal::kCanStdIdMask},
+      {can::VehSteerStatus::kId, 0x7FEU},
+      {can::VehObjMotion0::kId, 0x7F8U},
+  };
+  static_assert(can::VehEgoPose::kId == (can::VehEgoMotion::kId | 1U), "0x110/0x111 share a filter");
+  static_assert(can::VehPowertrainStatus::kId == (can::VehSteerStatus::kId | 1U),
+                "0x130/0x131 share a filter");
+  static_assert(can::VehObjInfo3::kId == can::VehObjMotion0::kId + 7U, "objects share a filter");
+  return port.set_filters(kFilters, static_cast<int>(sizeof(kFilters) / sizeof(kFilters[0])));
+}
+
+void Ecu::configure(const Config& c) {
+  config_ = c;
+  monitor_.configure(c.supervisor);
+  modes_.configure(c.supervisor);
+  limiter_.configure(c.supervisor);
+  ego_kappa_.configure(c.aggressiveness);
+  tracks_.configure(c.aggressiveness);
+#if HLAD_HAVE_DECISION
+  decider_.configure(c.decision);
+#endif
+#if HLAD_HAVE_STEERING
+  steering_.configure(c.steering);
+#endif
+  reset();
+}
+
+void Ecu::reset() {
+  monitor_.reset();
+  modes_.reset();
+  limiter_.reset();
+  ego_kappa_.reset();
+  tracks_.reset();
+#if HLAD_HAVE_DECISION
+  decider_.reset();
+#endif
+#if HLAD_HAVE_STEERING
+  steering_.reset();
+#endif
+  in_ = Latest{};
+  status_ = Status{};
+  // The TX alive counters run on through a reset: the frame streams did not restart, and a
+  // receiver checking +1 mod 16 must not see a jump when the simulator restarts a scenario.
+  backlog_ = false;
+  tx_failed_last_ = false;
+}
+
+Meters Ecu::nearest_lane_centre(Meters y) const {
+  const Road& r = config_.road;
+  Meters best = r.right_lane_centre;
+  Meters best_d = abs(y - best);
+  for (int k = 1; k < 8; ++k) {  // bounded: at most 8 lanes
+    if (k < r.lane_count) {
+      const Meters c = r.right_lane_centre + r.lane_width.mul_int(k);
+      const Meters d = abs(y - c);
+      if (d < best_d) {
+        best = c;
+        best_d = d;
+      }
+    }
+  }
+  return best;
+}
+
+void Ecu::on_frame(const hal::CanFrame& f, uint64_t now_us) {
+  sv::FrameFacts facts;
+  bool use = false;
+  sv::Msg m = sv::kMsgCount;
+  Latest staged = in_;  // decoded into a copy; kept only when the supervisor accepts the frame
+  switch (f.id) {
+    case can::SimSync::kId: {
+      can::SimSync s{};
+      if (can::unpack(f.data, f.dlc, &s) == can::DecodeStatus::kOk &&
+          s.mode_req == can::SimSync::kModeReqReset) {
+        const uint32_t rejected = status_.rx_rejected;
+        reset();  // the simulator restarts the scenario: start again from init
+        status_.rx_rejected = rejected;
+        status_.reset_requested = true;
+      }
+      return;
+    }
+    case can::VehEgoMotion::kId: {
+      can::VehEgoMotion d{};
+      use = decode(f, &d, &facts);
+      facts.signal[0] = d.vx;
+      facts.signal[1] = d.yaw_rate;
+      facts.signal[2] = d.yaw;
+      staged.v_x = d.vx;
+      staged.yaw_rate = fixed_cast<RadiansPerSecond>(d.yaw_rate);
+      staged.yaw = fixed_cast<Radians>(d.yaw);
+      m = sv::kEgoMotion;
+      break;
+    }
+    case can::VehEgoPose::kId: {
+      can::VehEgoPose d{};
+      use = decode(f, &d, &facts);
+      facts.signal[0] = d.pos_x;
+      facts.signal[1] = d.pos_y;
+      staged.x = d.pos_x;
+      staged.y = d.pos_y;
+      m = sv::kEgoPose;
+      break;
+    }
+    case can::VehLaneInfo::kId: {
+      can::VehLaneInfo d{};
+      use = decode(f, &d, &facts);
+      facts.signal[0] = d.lane_centre_y;
+      facts.signal[1] = d.lane_width;
+      facts.signal[2] = Q16::from_int(d.lane_index);
+      facts.signal[3] = Q16::from_int(d.lane_count);
+      staged.lane_centre_y = d.lane_centre_y;
+      staged.lane_seen = true;
+      m = sv::kLaneInfo;
+      break;
+    }
+    case can::VehSteerStatus::kId: {
+      can::VehSteerStatus d{};
+      use = decode(f, &d, &facts);
+      facts.signal[0] = d.steer_angle;
+      staged.steer_angle = fixed_cast<Radians>(d.steer_angle);
+      staged.steer_available = d.steer_available;
+      staged.steer_fault = d.steer_fault;
+      m = sv::kSteerStatus;
+      break;
+    }
+    case can::VehPowertrainStatus::kId: {
+      can::VehPowertrainStatus d{};
+      use = decode(f, &d, &facts);
+      facts.signal[0] = d.ax_meas;
+      staged.a_meas = d.ax_meas;
+      staged.pt_available = d.pt_available;
+      staged.pt_fault = d.pt_fault;
+      m = sv::kPowertrainStatus;
+      break;
+    }
+    case can::VehObjMotion0::kId:
+      decode_obj_motion<can::VehObjMotion0>(f, &staged.obj[0], &facts, &use);
+      m = sv::kObjMotion0;
+      break;
+    case can::VehObjMotion1::kId:
+      decode_obj_motion<can::VehObjMotion1>(f, &staged.obj[1], &facts, &use);
+      m = sv::kObjMotion1;
+      break;
+    case can::VehObjMotion2::kId:
+      decode_obj_motion<can::VehObjMotion2>(f, &staged.obj[2], &facts, &use);
+      m = sv::kObjMotion2;
+      break;
+    case can::VehObjMotion3::kId:
+      decode_obj_motion<can::VehObjMotion3>(f, &staged.obj[3], &facts, &use);
+      m = sv::kObjMotion3;
+      break;
+    case can::VehObjInfo0::kId:
+      decode_obj_info<can::VehObjInfo0>(f, &staged.obj[0], &facts, &use);
+      m = sv::kObjInfo0;
+      break;
+    case can::VehObjInfo1::kId:
+      decode_obj_info<can::VehObjInfo1>(f, &staged.obj[1], &facts, &use);
+      m = sv::kObjInfo1;
+      break;
+    case can::VehObjInfo2::kId:
+      decode_obj_info<can::VehObjInfo2>(f, &staged.obj[2], &facts, &use);
+      m = sv::kObjInfo2;
+      break;
+    case can::VehObjInfo3::kId:
+      decode_obj_info<can::VehObjInfo3>(f, &staged.obj[3], &facts, &use);
+      m = sv::kObjInfo3;
+      break;
+    default:
+      ++status_.rx_unknown;  // not ours (the filters normally keep these out)
+      return;
+  }
+  const sv::Verdict v = monitor_.on_frame(m, facts, now_us);
+  if (v == sv::Verdict::kAccepted && use) {
+    in_ = staged;
+  } else if (v != sv::Verdict::kAccepted) {
+    ++status_.rx_rejected;
+  }
+}
+
+void Ecu::receive_all(hal::CanPort& port, uint64_t now_us) {
+  status_.rx_frames = 0;
+  backlog_ = false;
+  for (int i = 0; i < kMaxRxPerCycle; ++i) {  // bounded: the rest waits for the next cycle
+    hal::CanFrame f;
+    if (port.receive(&f) != hal::CanStatus::kOk) {
+      return;
+    }
+    ++status_.rx_frames;
+    on_frame(f, now_us);
+  }
+  backlog_ = true;  // the bound was reached: frames may still be pending (counted as a condition)
+}
+
+void Ecu::on_mode_change(sv::Mode from, sv::Mode to) {
+  (void)from;
+  if (to == sv::Mode::kFault || to == sv::Mode::kInit) {
+#if HLAD_HAVE_DECISION
+    decider_.reset();
+#endif
+#if HLAD_HAVE_STEERING
+    steering_.reset();
+#endif
+  }
+}
+
+void Ecu::step(hal::CanPort& port, uint64_t now_us) {
+  status_.reset_requested = false;
+  receive_all(port, now_us);
+  monitor_.update(now_us);
+
+  // ---- modes ----
+  const bool actuators_ok = in_.steer_available && !in_.steer_fault && in_.pt_available &&
+                            !in_.pt_fault;
+  const bool ego_ok = monitor_.valid(sv::kEgoMotion) && monitor_.valid(sv::kEgoPose);
+  sv::ModeInputs mi{};
+  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault);
+  mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok;
+  const sv::Mode before = modes_.mode();
+  const sv::Mode mode = modes_.step(mi);
+  if (modes_.changed()) {
+    on_mode_change(before, mode);
+  }
+
+  // ---- aggressiveness: the ego and every occupied, consistent object slot ----
+  if (monitor_.valid(sv::kEgoMotion)) {
+    status_.kappa_ego = ego_kappa_.step(in_.v_x, in_.yaw_rate);
+  }
+  tracks_.begin_cycle();
+  for (int k = 0; k < sv::kObjectSlots; ++k) {
+    const ObjectSlot& o = in_.obj[k];
+    const bool usable = monitor_.valid(static_cast<sv::Msg>(sv::kObjMotion0 + k)) &&
+                        monitor_.valid(static_cast<sv::Msg>(sv::kObjInfo0 + k)) && o.valid &&
+                        o.motion_track != 0U && o.motion_track == o.info_track;
+    status_.track_id[k] = usable ? o.motion_track : 0U;
+    status_.kappa_track[k] = usable ? tracks_.update(o.motion_track, o.v_x, o.yaw_rate) : Q16::zero();
+  }
+  tracks_.end_cycle();
+
+  // ---- decision and lateral control (active and degraded) ----
+  sv::Requests nominal{Radians::zero(), MetersPerSecond2::zero(), true, false};
+  Meters y_target = status_.y_target;
+  const bool driving = mode == sv::Mode::kActive || mode == sv::Mode::kDegraded;
+  if (mode != sv::Mode::kActive && mode != sv::Mode::kDegraded) {
+    y_target = nearest_lane_centre(in_.y);
+  }
+#if HLAD_HAVE_DECISION
+  if (driving) {
+    decision::Inputs& di = decision_in_;
+    di.ego = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
+    di.ego_kappa = status_.kappa_ego;
+    for (int i = 0; i < decision::kMaxObjects; ++i) {  // bounded by the list's capacity
+      di.objects[i] = decision::VehicleObs{};
+      di.objects[i].valid = false;
+      if (i < sv::kObjectSlots) {
+        const ObjectSlot& o = in_.obj[i];
+        if (status_.track_id[i] != 0U) {
+          di.objects[i].valid = true;
+          di.objects[i].x = in_.x + o.dx;  // relative ground-frame offsets (CAN contract)
+          di.objects[i].y = in_.y + o.dy;
+          di.objects[i].v_x = o.v_x;
+          di.objects[i].yaw = Radians::zero();  // the object list carries no heading: along the road
+          di.objects[i].kappa = status_.kappa_track[i];
+          di.objects[i].length = o.length;
+          di.objects[i].width = o.width;
+          di.objects[i].track_id = o.motion_track;
+        }
+      }
+    }
+    di.lane_change_inhibited = mode != sv::Mode::kActive;
+    const decision::Outputs dout = decider_.step(di);
+    y_target = dout.y_target;
+    nominal.a_x = dout.a_x;
+    status_.decision = dout.alpha;
+    status_.lc_state = dout.lc_state;
+    status_.apf_risk = dout.apf_risk;
+    status_.trigger = dout.trigger;
+  } else {
+    status_.decision = 0;
+    status_.lc_state = 0;
+    status_.apf_risk = Q16::zero();
+    status_.trigger = false;
+  }
+#else
+  if (driving && modes_.changed()) {
+    y_target = nearest_lane_centre(in_.y);  // no decision module in this build: keep the lane
+  }
+#endif
+#if HLAD_HAVE_STEERING
+  if (driving && ego_ok) {
+    steering::Inputs si{};
+    si.y = in_.y;
+    si.yaw = in_.yaw;
+    si.v_x = in_.v_x;
+    si.y_target = y_target;
+    nominal.delta_f = steering_.step(si).delta_f;
+  }
+#else
+  (void)ego_ok;
+#endif
+  status_.y_target = y_target;
+  status_.delta_req = nominal.delta_f;
+  status_.a_req = nominal.a_x;
+
+  // ---- arbitration, then the output limits (last) ----
+  const sv::Requests req = sv::arbitrate(config_.supervisor, mode, nominal);
+  if (!req.active) {
+    limiter_.track(in_.steer_angle, in_.a_meas);  // init: bumpless engagement
+  }
+  sv::LimiterInputs li{};
+  li.req = req;
+  li.v_x = in_.v_x;  // last valid speed (fault: the speed at the loss)
+  const sv::LimiterOutputs lo = limiter_.step(li);
+  status_.delta_cmd = req.active ? lo.delta_f : Radians::zero();
+  status_.a_cmd = req.active ? lo.a_x : MetersPerSecond2::zero();
+  status_.cmd_active = req.active;
+  status_.delta_bound = lo.delta_bound;
+
+  // ---- status ----
+  uint16_t bits = monitor_.invalid_bits();
+  if (!actuators_ok) {
+    bits = static_cast<uint16_t>(bits | sv::kFaultActuator);
+  }
+  if (tx_failed_last_ || port.bus_state() == hal::BusState::kBusOff) {
+    bits = static_cast<uint16_t>(bits | sv::kFaultCanBus);
+  }
+  if (backlog_) {
+    bits = static_cast<uint16_t>(bits | sv::kFaultRxBacklog);
+  }
+  status_.fault_bits = bits;
+  status_.mode = mode;
+  status_.previous_mode = modes_.previous();
+  status_.mode_transitions = modes_.transitions();
+  status_.mode_changed = modes_.changed();
+  status_.cycle_load = cycle_load_;
+  status_.now_us = now_us;
+  ++status_.cycle;
+
+  send_all(port);
+}
+
+void Ecu::send_all(hal::CanPort& port) {
+  bool failed = false;
+  hal::CanFrame f;
+  f.dlc = 8;
+
+  can::EcuSteeringCmd sc{};
+  sc.steer_angle_req = fixed_cast<Q16>(status_.delta_cmd);
+  sc.steer_req_active = status_.cmd_active;
+  sc.counter = tx_counter_steer_;
+  f.id = can::EcuSteeringCmd::kId;
+  can::pack(sc, f.data);
+  can::e2e_seal(f.id, f.data, f.dlc);
+  failed = port.send(f) != hal::CanStatus::kOk || failed;
+  tx_counter_steer_ = static_cast<uint8_t>((tx_counter_steer_ + 1U) & 0x0FU);
+
+  can::EcuAccelCmd ac{};
+  ac.accel_req = status_.a_cmd;
+  ac.accel_req_active = status_.cmd_active;
+  ac.counter = tx_counter_accel_;
+  f.id = can::EcuAccelCmd::kId;
+  can::pack(ac, f.data);
+  can::e2e_seal(f.id, f.data, f.dlc);
+  failed = port.send(f) != hal::CanStatus::kOk || failed;
+  tx_counter_accel_ = static_cast<uint8_t>((tx_counter_accel_ + 1U) & 0x0FU);
+
+  can::EcuStatus st{};
+  st.mode = mode_code(status_.mode);
+  st.decision = status_.decision;
+  st.lc_state = status_.lc_state;
+  st.kappa_ego = status_.kappa_ego;
+  st.fault_bits = status_.fault_bits;
+  st.cycle_load = status_.cycle_load;
+  st.target_y = status_.y_target;  // ground-frame Y of the target lane centre
+  st.counter = tx_counter_status_;
+  f.id = can::EcuStatus::kId;
+  can::pack(st, f.data);
+  can::e2e_seal(f.id, f.data, f.dlc);
+  failed = port.send(f) != hal::CanStatus::kOk || failed;
+  tx_counter_status_ = static_cast<uint8_t>((tx_counter_status_ + 1U) & 0x0FU);
+
+  if (failed) {
+    ++status_.tx_failed;
+  }
+  tx_failed_last_ = failed;
+}
+
+}  // namespace hlad::ecu

@@ -1,0 +1,195 @@
+// The ECU's 10 ms cycle: the only place where the modules meet the CAN bus.
+//
+//   receive (bounded) -> decode + E2E -> supervisor checks -> kappa (ego + every track)
+//   -> decision (one slice per cycle) -> lateral control -> mode arbitration -> output limits
+//   -> encode + E2E -> send ECU_SteeringCmd, ECU_AccelCmd, ECU_Status
+//
+// It knows the modules' public faces and the HAL interface (hal/can.hpp) only: no clock (now_us is
+// given), no heap, every loop bounded, deterministic. One Ecu object is the whole ECU state.
+//
+// Mode behaviour (rules of the mode machine: firmware/supervisor/supervisor.hpp):
+//  init      no request active (STEER/ACCEL_REQ_ACTIVE = 0); the limiter tracks the measured wheel
+//            angle and a_x so that the engagement is bumpless; kappa is estimated already.
+//  active    decision -> steering -> limits.
+//  degraded  the decision runs with new lane changes inhibited (a change in progress finishes or
+//            aborts by its own rule, SPEC 4), objects of invalid messages withheld; the steering
+//            keeps the lane it gives; a_x = a_degraded (-2 m/s^2) under the jerk bound.
+//  fault     steering to straight (0 rad, rate-limited), a_x = a_fault (-3 m/s^2) under the fault
+//            jerk bound; decision and steering reset (they restart clean when ego data returns).
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/aggressiveness/aggressiveness.hpp"
+#include "firmware/fixed/units.hpp"
+#include "firmware/supervisor/supervisor.hpp"
+#include "firmware/vehicle/vehicle_model.hpp"
+#include "hal/can.hpp"
+#include "hlad/params.hpp"
+
+#if HLAD_HAVE_DECISION
+#include "firmware/decision/decision.hpp"
+#endif
+#if HLAD_HAVE_STEERING
+#include "firmware/steering/steering.hpp"
+#endif
+
+namespace hlad::ecu {
+
+// Frames read per cycle at most: the DBC sends 14 frames to the ECU per 10 ms in the worst cycle
+// (6 at 10 ms + 8 object frames at 20 ms, lane info at 100 ms) plus SIM_Sync; 4x margin.
+inline constexpr int kMaxRxPerCycle = 64;
+inline constexpr uint64_t kCycleUs = 10000;  // SPEC 6: control at 100 Hz
+
+struct Road {
+  Meters right_lane_centre;  // lane 0
+  Meters lane_width;
+  int lane_count;            // lanes between the road edges
+};
+
+// Every module's fixed-point parameter set.
+struct Config {
+  supervisor::Params supervisor;
+  aggressiveness::Params aggressiveness;
+#if HLAD_HAVE_DECISION
+  decision::Params decision;
+#endif
+#if HLAD_HAVE_STEERING
+  steering::Params steering;
+#endif
+  Road road;
+  const char* model_name;
+};
+
+// Constexpr: folded at compile time for the shipped models (kConfigs), and callable at run time on
+// the host (the simulator's calibration builds a Config from a modified params::Model).
+constexpr Config make_config(const params::Model& m) {
+  Config c{};
+  c.supervisor = supervisor::make_params(params::kSupervisor, params::kVehicle, params::kControl);
+  c.aggressiveness = aggressiveness::make_params(params::kAggressiveness, params::kControl);
+#if HLAD_HAVE_DECISION
+  c.decision = decision::make_params(m);
+#endif
+#if HLAD_HAVE_STEERING
+  c.steering = steering::make_params(m);
+#endif
+  c.road.right_lane_centre = Meters::from_double(params::kRoad.right_lane_centre);
+  c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
+  c.road.lane_count = static_cast<int>(
+      (params::kRoad.left_road_edge - params::kRoad.right_road_edge) / params::kRoad.lane_width + 0.5);
+  c.model_name = m.name;
+  return c;
+}
+
+// The shipped models, folded at compile time: kConfigs[i] belongs to params::kModels[i].
+inline constexpr Config kConfigHlmA = make_config(params::kHlmA);
+inline constexpr Config kConfigHlmB = make_config(params::kHlmB);
+inline constexpr const Config* kConfigs[] = {&kConfigHlmA, &kConfigHlmB};
+static_assert(sizeof(kConfigs) / sizeof(kConfigs[0]) == params::kModelCount,
+              "one Config per [model] section");
+
+// What one cycle did, for the status frame and the simulator's logs.
+struct Status {
+  uint32_t cycle = 0;              // cycles run since reset()
+  uint64_t now_us = 0;             // the time of the last step
+  supervisor::Mode mode = supervisor::Mode::kInit;
+  supervisor::Mode previous_mode = supervisor::Mode::kInit;
+  uint32_t mode_transitions = 0;
+  bool mode_changed = false;       // this cycle made a transition
+  int8_t decision = 0;             // alpha of the lane change in progress: -1 left, 0 keep, +1 right
+  uint8_t lc_state = 0;            // 0 keep, 1 changing, 2 aborting
+  uint16_t fault_bits = 0;         // as sent in ECU_Status
+  Q16 kappa_ego = Q16::zero();
+  uint8_t track_id[supervisor::kObjectSlots] = {};  // per object slot, 0 = none
+  Q16 kappa_track[supervisor::kObjectSlots] = {};
+  Q16 apf_risk = Q16::zero();
+  bool trigger = false;            // APF event trigger (Eq. 25) fires
+  Meters y_target = Meters::zero();
+  Radians delta_req = Radians::zero();          // before arbitration and limits
+  MetersPerSecond2 a_req = MetersPerSecond2::zero();
+  Radians delta_cmd = Radians::zero();          // as sent
+  MetersPerSecond2 a_cmd = MetersPerSecond2::zero();
+  bool cmd_active = false;
+  Radians delta_bound = Radians::zero();        // this cycle's speed-dependent angle bound
+  uint16_t rx_frames = 0;          // frames read this cycle
+  uint32_t rx_rejected = 0;        // supervised frames rejected since reset
+  uint32_t rx_unknown = 0;         // frames with an id the ECU does not consume, since reset
+  uint32_t tx_failed = 0;          // command/status frames the port refused, since reset
+  uint8_t cycle_load = 0;          // as sent (set by the host loop, set_cycle_load)
+  bool reset_requested = false;    // a SIM_Sync with MODE_REQ = 1 reset the ECU this cycle
+};
+
+class Ecu {
+ public:
+  void configure(const Config& c);
+  void reset();
+  // One 10 ms cycle at time now_us (monotonic microseconds: the frame timeouts are measured on it).
+  void step(hal::CanPort& port, uint64_t now_us);
+  const Status& status() const { return status_; }
+  const supervisor::RxMonitor& monitor() const { return monitor_; }
+  // The acceptance filters for the frames the ECU consumes (call once after opening the port).
+  static hal::CanStatus install_filters(hal::CanPort& port);
+  // Cycle load (% of the 10 ms budget) measured by the host loop, reported in the next ECU_Status.
+  void set_cycle_load(uint8_t percent) { cycle_load_ = percent; }
+
+  // Latest accepted data of each supervised message (physical units, held when invalid).
+  struct ObjectSlot {
+    Meters dx = Meters::zero();
+    Meters dy = Meters::zero();
+    MetersPerSecond v_x = MetersPerSecond::zero();
+    uint8_t motion_track = 0;
+    bool valid = false;            // the motion frame's VALID bit
+    RadiansPerSecond yaw_rate = RadiansPerSecond::zero();
+    Meters length = Meters::zero();
+    Meters width = Meters::zero();
+    uint8_t info_track = 0;
+  };
+  struct Latest {
+    MetersPerSecond v_x = MetersPerSecond::zero();
+    RadiansPerSecond yaw_rate = RadiansPerSecond::zero();
+    Radians yaw = Radians::zero();
+    Meters x = Meters::zero();
+    Meters y = Meters::zero();
+    Meters lane_centre_y = Meters::zero();
+    bool lane_seen = false;
+    Radians steer_angle = Radians::zero();
+    bool steer_available = false;
+    bool steer_fault = false;
+    MetersPerSecond2 a_meas = MetersPerSecond2::zero();
+    bool pt_available = false;
+    bool pt_fault = false;
+    ObjectSlot obj[supervisor::kObjectSlots];
+  };
+  const Latest& latest() const { return in_; }
+
+ private:
+  void receive_all(hal::CanPort& port, uint64_t now_us);
+  void on_frame(const hal::CanFrame& f, uint64_t now_us);
+  void on_mode_change(supervisor::Mode from, supervisor::Mode to);
+  Meters nearest_lane_centre(Meters y) const;
+  void send_all(hal::CanPort& port);
+
+  Config config_ = kConfigHlmA;
+  supervisor::RxMonitor monitor_;
+  supervisor::ModeManager modes_;
+  supervisor::OutputLimiter limiter_;
+  aggressiveness::Estimator ego_kappa_;
+  aggressiveness::TrackBank tracks_;
+#if HLAD_HAVE_DECISION
+  decision::Decider decider_;
+  decision::Inputs decision_in_{};
+#endif
+#if HLAD_HAVE_STEERING
+  steering::LateralController steering_;
+#endif
+  Latest in_;
+  Status status_;
+  uint8_t tx_counter_steer_ = 0;
+  uint8_t tx_counter_accel_ = 0;
+  uint8_t tx_counter_status_ = 0;
+  uint8_t cycle_load_ = 0;
+  bool backlog_ = false;
+  bool tx_failed_last_ = false;
+};
+
+}  // namespace hlad::ecu

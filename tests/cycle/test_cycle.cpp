@@ -1,0 +1,472 @@
+// The ECU cycle on the loopback bus: a scripted vehicle (frames packed with the codec, sealed with
+// the E2E helpers, at the DBC's periods) and a small double kinematic plant closing the loop; the
+// test reads the ECU's frames off the bus like the vehicle would (ids, counters, checksums) and
+// checks what they command in each mode.
+#include "tests/cmocka_cxx.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <new>
+
+#include "firmware/cycle/ecu.hpp"
+#include "hal/loopback/loopback.hpp"
+#include "hlad/can_codec.hpp"
+
+using namespace hlad;
+namespace sv = hlad::supervisor;
+
+namespace {
+
+struct Car {
+  double x, y, v, yaw;
+  double length = 4.5, width = 1.8;
+};
+
+// What the scripted vehicle sends; switches to drop or corrupt messages.
+struct Script {
+  bool send_ego_motion = true;
+  bool send_ego_pose = true;
+  bool send_objects = true;
+  bool send_lane = true;
+  bool corrupt_ego_checksum = false;
+  bool freeze_ego_counter = false;
+  bool steer_available = true;
+};
+
+// The test's vehicle: the ego (kinematic single-track in double, SPEC 1 written again here) and
+// up to two neighbours at constant speed.
+class Rig {
+ public:
+  Rig() {
+    ecu_port_ = bus_.open();
+    veh_port_ = bus_.open();
+    ecu_.configure(ecu::kConfigHlmA);
+  }
+
+  void send(uint32_t id, uint8_t (&data)[8], bool e2e, bool corrupt = false) {
+    hal::CanFrame f;
+    f.id = id;
+    f.dlc = 8;
+    std::memcpy(f.data, data, 8);
+    if (e2e) {
+      can::e2e_seal(id, f.data, 8);
+      if (corrupt) f.data[7] = static_cast<uint8_t>(f.data[7] ^ 0x5A);
+    }
+    assert_true(veh_port_->send(f) == hal::CanStatus::kOk);
+  }
+  uint8_t next(int slot) {
+    const uint8_t c = counters_[slot];
+    counters_[slot] = static_cast<uint8_t>((c + 1) & 0x0F);
+    return c;
+  }
+
+  void publish(uint32_t k) {
+    uint8_t d[8];
+    const double L = 2.8, br = 1.6;
+    const double r = ego.v * std::tan(delta_) / L;  // yaw rate of the kinematic model
+    (void)br;
+    if (script.send_ego_motion) {
+      can::VehEgoMotion m{};
+      m.vx = Q16::from_double(ego.v);
+      m.yaw_rate = Q16::from_double(r);
+      m.yaw = Q16::from_double(ego.yaw);
+      m.counter = script.freeze_ego_counter ? counters_[0] : next(0);
+      can::pack(m, d);
+      send(m.kId, d, true, script.corrupt_ego_checksum);
+    }
+    if (script.send_ego_pose) {
+      can::VehEgoPose m{};
+      m.pos_x = Q16::from_double(ego.x);
+      m.pos_y = Q16::from_double(ego.y);
+      m.counter = next(1);
+      can::pack(m, d);
+      send(m.kId, d, true);
+    }
+    {
+      can::VehSteerStatus m{};
+      m.steer_angle = Q16::from_double(delta_);
+      m.steer_available = script.steer_available;
+      m.counter = next(2);
+      can::pack(m, d);
+      send(m.kId, d, true);
+      can::VehPowertrainStatus p{};
+      p.ax_meas = Q16::from_double(accel_);
+      p.pt_available = true;
+      p.counter = next(3);
+      can::pack(p, d);
+      send(p.kId, d, true);
+    }
+    if (script.send_lane && k % 10 == 0) {
+      can::VehLaneInfo m{};
+      m.lane_centre_y = Q16::from_double(ego.y > -1.0 ? 1.0 : -3.0);
+      m.lane_width = Q16::from_double(4.0);
+      m.lane_index = ego.y > -1.0 ? 1 : 0;
+      m.lane_count = 2;
+      m.counter = next(4);
+      can::pack(m, d);
+      send(m.kId, d, true);
+    }
+    if (script.send_objects && k % 2 == 0) {
+      publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, 2, v2_valid ? &v2 : nullptr);
+      publish_slot<can::VehObjMotion1, can::VehObjInfo1>(1, 3, v3_valid ? &v3 : nullptr);
+      publish_slot<can::VehObjMotion2, can::VehObjInfo2>(2, 0, nullptr);
+      publish_slot<can::VehObjMotion3, can::VehObjInfo3>(3, 0, nullptr);
+    }
+  }
+
+  template <typename Mo, typename In>
+  void publish_slot(int slot, uint8_t track, const Car* c) {
+    uint8_t d[8];
+    Mo m{};
+    In i{};
+    if (c != nullptr) {
+      m.dx = Q16::from_double(c->x - ego.x);
+      m.dy = Q16::from_double(c->y - ego.y);
+      m.vx = Q16::from_double(c->v);
+      m.track_id = track;
+      m.valid = true;
+      i.length = Q16::from_double(c->length);
+      i.width = Q16::from_double(c->width);
+      i.track_id = track;
+    }
+    m.counter = next(5 + 2 * slot);
+    i.counter = next(6 + 2 * slot);
+    can::pack(m, d);
+    send(m.kId, d, true);
+    can::pack(i, d);
+    send(i.kId, d, true);
+  }
+
+  void sync(uint32_t k, uint8_t mode_req) {
+    uint8_t d[8];
+    can::SimSync s{};
+    s.cycle = k;
+    s.mode_req = mode_req;
+    can::pack(s, d);
+    send(s.kId, d, false);
+  }
+
+  // Reads the ECU's frames of this cycle; checks ids, counters and checksums.
+  void collect() {
+    int seen = 0;
+    hal::CanFrame f;
+    while (veh_port_->receive(&f) == hal::CanStatus::kOk) {
+      assert_int_equal(f.dlc, 8);
+      assert_true(can::e2e_checksum_ok(f.id, f.data, f.dlc));
+      int slot = -1;
+      if (f.id == can::EcuSteeringCmd::kId) {
+        slot = 0;
+        can::EcuSteeringCmd m{};
+        assert_true(can::unpack(f.data, f.dlc, &m) == can::DecodeStatus::kOk);
+        steer = m;
+      } else if (f.id == can::EcuAccelCmd::kId) {
+        slot = 1;
+        can::EcuAccelCmd m{};
+        assert_true(can::unpack(f.data, f.dlc, &m) == can::DecodeStatus::kOk);
+        accel = m;
+      } else if (f.id == can::EcuStatus::kId) {
+        slot = 2;
+        can::EcuStatus m{};
+        assert_true(can::unpack(f.data, f.dlc, &m) == can::DecodeStatus::kOk);
+        status = m;
+      }
+      assert_true(slot >= 0);
+      const uint8_t c = static_cast<uint8_t>(f.data[6] >> 4);  // COUNTER at bit 52
+      if (rx_seen_[slot]) {
+        assert_int_equal(c, (rx_counter_[slot] + 1) & 0x0F);  // +1 mod 16 per frame
+      }
+      rx_seen_[slot] = true;
+      rx_counter_[slot] = c;
+      ++seen;
+    }
+    assert_int_equal(seen, 3);  // exactly one of each per cycle
+    ++frames_cycles_;
+  }
+
+  // Closed loop: the commands drive the plant (first-order actuators, kinematic model, 10 ms).
+  void plant() {
+    const double dt = 0.01;
+    const double d_req = steer.steer_req_active ? steer.steer_angle_req.to_double() : 0.0;
+    const double a_req = accel.accel_req_active ? accel.accel_req.to_double() : 0.0;
+    delta_ += (d_req - delta_) * (dt / 0.05);
+    accel_ += (a_req - accel_) * (dt / 0.1);
+    const double L = 2.8, br = 1.6;
+    const double beta = std::atan(br / L * std::tan(delta_));
+    ego.x += dt * ego.v * std::cos(ego.yaw + beta) / std::cos(beta);
+    ego.y += dt * ego.v * std::sin(ego.yaw + beta) / std::cos(beta);
+    ego.yaw += dt * ego.v * std::tan(beta) / br;
+    ego.v = std::max(0.0, ego.v + dt * accel_);
+    v2.x += dt * v2.v;
+    v3.x += dt * v3.v;
+  }
+
+  void cycle(bool closed_loop = true) {
+    const uint64_t t = static_cast<uint64_t>(k_) * 10000U;
+    bus_.set_time_us(t);
+    publish(k_);
+    sync(k_, 0);
+    ecu_.step(*ecu_port_, t);
+    collect();
+    if (closed_loop) plant();
+    ++k_;
+  }
+  void run(int n) {
+    for (int i = 0; i < n; ++i) cycle();
+  }
+
+  hal::LoopbackBus bus_;
+  hal::LoopbackBus::Endpoint* ecu_port_ = nullptr;
+  hal::LoopbackBus::Endpoint* veh_port_ = nullptr;
+  ecu::Ecu ecu_;
+  Script script;
+  Car ego{-100.0, -3.0, 12.0, 0.0};
+  Car v2{-130.0, 1.0, 8.0, 0.0};   // left lane, behind
+  Car v3{-65.0, -3.0, 5.0, 0.0};   // slow leader
+  bool v2_valid = true;
+  bool v3_valid = true;
+  can::EcuSteeringCmd steer{};
+  can::EcuAccelCmd accel{};
+  can::EcuStatus status{};
+  uint32_t k_ = 0;
+  int frames_cycles_ = 0;
+
+ private:
+  double delta_ = 0.0;
+  double accel_ = 0.0;
+  uint8_t counters_[16] = {};
+  bool rx_seen_[3] = {};
+  uint8_t rx_counter_[3] = {};
+};
+
+Rig* g_rig = nullptr;  // large: static storage, not the stack
+int setup(void**) {
+  static Rig* storage = nullptr;
+  if (storage != nullptr) storage->~Rig();
+  alignas(Rig) static unsigned char mem[sizeof(Rig)];
+  storage = new (mem) Rig();
+  g_rig = storage;
+  return 0;
+}
+
+void test_cycle_sends_sealed_frames_with_incrementing_counters(void**) {
+  Rig& r = *g_rig;
+  r.run(40);  // 40 cycles: the counters wrap twice, collect() checks every frame
+  assert_int_equal(r.frames_cycles_, 40);
+  assert_int_equal(r.ecu_.status().cycle, 40);
+  printf("40 cycles: 120 ECU frames, every CHECKSUM valid, every COUNTER +1 mod 16\n");
+}
+
+void test_cycle_goes_active_when_every_input_is_valid(void**) {
+  Rig& r = *g_rig;
+  r.cycle();
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  assert_int_equal(r.status.fault_bits, 0);
+  assert_true(r.steer.steer_req_active);
+  assert_true(r.accel.accel_req_active);
+}
+
+void test_cycle_stays_init_without_inputs(void**) {
+  Rig& r = *g_rig;
+  r.script.send_ego_motion = false;
+  r.script.send_objects = false;
+  r.run(5);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeInit);
+  assert_false(r.steer.steer_req_active);
+  assert_false(r.accel.accel_req_active);
+  assert_true((r.status.fault_bits & (1U << sv::kEgoMotion)) != 0U);
+  assert_true((r.status.fault_bits & (1U << sv::kObjMotion0)) != 0U);
+  assert_true((r.status.fault_bits & (1U << sv::kEgoPose)) == 0U);
+}
+
+void test_cycle_steers_towards_target_lane_when_lane_change_decided(void**) {
+#if HLAD_HAVE_DECISION && HLAD_HAVE_STEERING
+  Rig& r = *g_rig;
+  double max_delta = 0.0;
+  int first_left = -1;
+  for (int i = 0; i < 600 && r.ego.y < 0.0; ++i) {  // up to 6 s
+    r.cycle();
+    if (first_left < 0 && r.status.decision == can::EcuStatus::kDecisionLeft) first_left = i;
+    max_delta = std::max(max_delta, r.steer.steer_angle_req.to_double());
+  }
+  printf("lane change left decided at cycle %d; target Y %.2f m; max delta_f %.4f rad; ego Y %.2f m"
+         " after %u cycles\n",
+         first_left, r.status.target_y.to_double(), max_delta, r.ego.y, r.k_);
+  assert_true(first_left >= 0);
+  HLAD_ASSERT_NEAR(r.status.target_y.to_double(), 1.0, 0.01);  // the left lane's centre
+  assert_true(max_delta > 0.0);                                // steering to the left (+Y)
+  assert_true(r.ego.y > -1.0);                                 // and it crossed the lane line
+#else
+  skip();  // needs the decision and steering modules in this build
+#endif
+}
+
+void test_cycle_brakes_and_centres_steering_in_fault(void**) {
+  Rig& r = *g_rig;
+  r.run(50);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  r.script.send_ego_motion = false;  // ego motion lost
+  int fault_at = -1;
+  for (int i = 0; i < 100; ++i) {
+    r.cycle();
+    if (fault_at < 0 && r.status.mode == can::EcuStatus::kModeFault) fault_at = i;
+  }
+  printf("ego motion lost: fault after %d cycles; ACCEL_REQ %.3f m/s^2, STEER %.4f rad\n",
+         fault_at + 1, r.accel.accel_req.to_double(), r.steer.steer_angle_req.to_double());
+  assert_true(fault_at >= 4 && fault_at <= 6);  // the 50 ms timeout, then the next cycle
+  assert_true((r.status.fault_bits & (1U << sv::kEgoMotion)) != 0U);
+  HLAD_ASSERT_NEAR(r.accel.accel_req.to_double(), params::kSupervisor.a_fault, 1e-3);
+  HLAD_ASSERT_NEAR(r.steer.steer_angle_req.to_double(), 0.0, 1e-4);
+  assert_true(r.accel.accel_req_active && r.steer.steer_req_active);
+}
+
+void test_cycle_fault_braking_ramps_with_the_fault_jerk(void**) {
+  Rig& r = *g_rig;
+  r.v3_valid = false;  // empty road ahead: the decision accelerates, so the ramp is visible
+  r.run(50);
+  const double a0 = r.accel.accel_req.to_double();
+  r.script.send_ego_motion = false;
+  double prev = a0;
+  double worst_step = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    r.cycle();
+    const double a = r.accel.accel_req.to_double();
+    worst_step = std::max(worst_step, std::fabs(a - prev));
+    prev = a;
+  }
+  printf("fault ramp from %.3f: largest a_x step %.4f m/s^2 per cycle (bound %.3f)\n", a0,
+         worst_step, params::kSupervisor.jerk_fault * 0.01);
+  assert_true(worst_step <= params::kSupervisor.jerk_fault * 0.01 + 2e-3);  // + CAN resolution
+}
+
+void test_cycle_degrades_when_objects_are_lost(void**) {
+  Rig& r = *g_rig;
+  r.run(50);
+  r.script.send_objects = false;
+  int degraded_at = -1;
+  double worst_step = 0.0;
+  double prev = r.accel.accel_req.to_double();
+  for (int i = 0; i < 150; ++i) {
+    r.cycle();
+    if (degraded_at < 0 && r.status.mode == can::EcuStatus::kModeDegraded) degraded_at = i;
+    worst_step = std::max(worst_step, std::fabs(r.accel.accel_req.to_double() - prev));
+    prev = r.accel.accel_req.to_double();
+  }
+  printf("objects lost: degraded after %d cycles, ACCEL_REQ %.3f m/s^2, largest step %.4f\n",
+         degraded_at + 1, r.accel.accel_req.to_double(), worst_step);
+  assert_true(degraded_at >= 9 && degraded_at <= 12);  // 100 ms timeout after the last frame
+  assert_true((r.status.fault_bits & (1U << sv::kObjMotion0)) != 0U);
+  HLAD_ASSERT_NEAR(r.accel.accel_req.to_double(), params::kSupervisor.a_degraded, 1e-3);
+  assert_true(worst_step <= params::kSupervisor.jerk_max * 0.01 + 2e-3);
+  assert_true(r.steer.steer_req_active);
+}
+
+void test_cycle_degraded_starts_no_new_lane_change(void**) {
+  Rig& r = *g_rig;
+  r.v2_valid = false;  // an empty road: no reason to change lanes
+  r.v3_valid = false;
+  r.run(20);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  assert_int_equal(r.status.lc_state, 0);
+  r.script.send_lane = false;  // lane info lost: degraded after its 500 ms timeout
+  r.run(60);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
+  r.v3_valid = true;  // now a slow leader appears (the active ECU changes lanes at once)
+  r.v3.x = r.ego.x + 35.0;
+  r.v3.v = 5.0;
+  int changes = 0;
+  double y_min = r.ego.y, y_max = r.ego.y;
+  for (int i = 0; i < 300; ++i) {
+    r.cycle();
+    changes += r.status.lc_state != 0 ? 1 : 0;
+    y_min = std::min(y_min, r.ego.y);
+    y_max = std::max(y_max, r.ego.y);
+  }
+  printf("degraded with a slow leader 35 m ahead: %d cycles in a lane change, Y in [%.3f, %.3f]\n",
+         changes, y_min, y_max);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
+  assert_int_equal(changes, 0);
+  HLAD_ASSERT_NEAR(r.status.target_y.to_double(), -3.0, 0.01);  // keeps its lane
+  assert_true(y_max - y_min < 0.2);
+}
+
+void test_cycle_bad_checksums_and_frozen_counters_lead_to_fault(void**) {
+  Rig& r = *g_rig;
+  r.run(10);
+  r.script.corrupt_ego_checksum = true;
+  r.run(4);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);  // 4 rejections: still valid
+  r.cycle();
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);   // the 5th in a row
+  assert_int_equal(r.ecu_.monitor().state(sv::kEgoMotion).stats.bad_checksum, 5);
+  // recovery: valid frames return -> after recovery_frames the ego is valid, fault -> degraded
+  r.script.corrupt_ego_checksum = false;
+  r.run(params::kSupervisor.recovery_frames - 1);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);
+  r.cycle();
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
+  // degraded -> active after the hold
+  const int hold = static_cast<int>(params::kSupervisor.recover_hold / 0.01 + 0.5);
+  r.run(hold - 1);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
+  r.cycle();
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  // frozen counter
+  r.script.freeze_ego_counter = true;  // the first frozen frame still carries the next value
+  r.run(6);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);
+  assert_true(r.ecu_.monitor().state(sv::kEgoMotion).stats.frozen_counter >= 5);
+}
+
+void test_cycle_actuator_unavailable_degrades(void**) {
+  Rig& r = *g_rig;
+  r.run(5);
+  r.script.steer_available = false;
+  r.cycle();
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
+  assert_true((r.status.fault_bits & sv::kFaultActuator) != 0U);
+}
+
+void test_cycle_sync_reset_returns_to_init(void**) {
+  Rig& r = *g_rig;
+  r.run(20);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  r.sync(r.k_, can::SimSync::kModeReqReset);  // the reset request arrives before the cycle's data
+  r.cycle();
+  assert_true(r.ecu_.status().reset_requested);
+  assert_int_equal(r.ecu_.status().cycle, 1);  // the ECU counts cycles from zero again
+  assert_int_equal(r.ecu_.status().mode_transitions, 1);  // init -> active on the same cycle's data
+}
+
+void test_make_config_at_run_time_equals_compile_time(void**) {
+#if !HLAD_DECISION_PARAMS_LINK_AT_RUN_TIME
+  // decision::make_params calls a deliberately undefined function on bad parameters, so a run-time
+  // make_config does not link until firmware/decision defines it (see tests/cycle/CMakeLists.txt).
+  skip();
+#else
+  volatile int index = 1;  // defeats constant folding: a real run-time call
+  const ecu::Config c = ecu::make_config(*params::kModels[index]);
+  assert_true(c.supervisor.delta_max == ecu::kConfigHlmB.supervisor.delta_max);
+  assert_true(c.aggressiveness.gain == ecu::kConfigHlmB.aggressiveness.gain);
+  assert_string_equal(c.model_name, "HLM-B");
+#endif
+}
+
+}  // namespace
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test_setup(test_cycle_sends_sealed_frames_with_incrementing_counters, setup),
+      cmocka_unit_test_setup(test_cycle_goes_active_when_every_input_is_valid, setup),
+      cmocka_unit_test_setup(test_cycle_stays_init_without_inputs, setup),
+      cmocka_unit_test_setup(test_cycle_steers_towards_target_lane_when_lane_change_decided, setup),
+      cmocka_unit_test_setup(test_cycle_brakes_and_centres_steering_in_fault, setup),
+      cmocka_unit_test_setup(test_cycle_fault_braking_ramps_with_the_fault_jerk, setup),
+      cmocka_unit_test_setup(test_cycle_degrades_when_objects_are_lost, setup),
+      cmocka_unit_test_setup(test_cycle_degraded_starts_no_new_lane_change, setup),
+      cmocka_unit_test_setup(test_cycle_bad_checksums_and_frozen_counters_lead_to_fault, setup),
+      cmocka_unit_test_setup(test_cycle_actuator_unavailable_degrades, setup),
+      cmocka_unit_test_setup(test_cycle_sync_reset_returns_to_init, setup),
+      cmocka_unit_test_setup(test_make_config_at_run_time_equals_compile_time, setup),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
