@@ -10,6 +10,7 @@ int cmd_kappa(int argc, char** argv);
 int cmd_watch(int argc, char** argv);
 int cmd_plot(int argc, char** argv);
 int cmd_ts(int argc, char** argv);
+int cmd_decide(int argc, char** argv);
 }  // namespace hlad::sim
 
 namespace {
@@ -23,6 +24,7 @@ const Command kCommands[] = {
     {"watch", "replay a recorded run in the top-down view", hlad::sim::cmd_watch},
     {"plot", "figures like the paper's Figs. 11-18 from `tables` runs (gnuplot PNG)", hlad::sim::cmd_plot},
     {"ts", "trajectory similarity TS (LCSS, Eq. 39-40) of two trajectory.csv files", hlad::sim::cmd_ts},
+    {"decide", "one lane-change game of the firmware (fixed point) for a given situation", hlad::sim::cmd_decide},
 };
 
 void usage(FILE* out) {
