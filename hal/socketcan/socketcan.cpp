@@ -28,7 +28,7 @@ constexpr canid_t kStdDataOnly = CAN_EFF_FLAG | CAN_RTR_FLAG;
 
 CanStatus fail(char* err, size_t n, CanStatus status, const char* fmt, const char* a,
                const char* b) {
-  if (err != nullptr && n > 0) std::snprintf(err, n, fmt, a, b);
+  if (err != nullptr && n > 0) (void)std::snprintf(err, n, fmt, a, b);
   return status;
 }
 

@@ -105,7 +105,13 @@ exec 9> "$CACHE/.lock"
 flock 9  # one builder of the cache at a time; the runs themselves are independent
 
 # Kernel: the package linux-image-amd64 depends on; fall back to the newest cached one.
-KPKG=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}')
+kernel_pkg() { apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}'; }
+KPKG=$(kernel_pkg)
+if [ -z "$KPKG" ] && [ -z "$(ls -A "$CACHE/kernel" 2>/dev/null)" ] && [ "$(id -u)" -eq 0 ]; then
+  log "apt-cache knows no linux-image-amd64 yet: apt-get update"
+  apt-get update -qq >/dev/null 2>&1 || true
+  KPKG=$(kernel_pkg)
+fi
 KVER=${KPKG#linux-image-}
 if [ -z "$KPKG" ]; then
   KVER=$(ls -1 "$CACHE/kernel" 2>/dev/null | sort -V | tail -n 1 || true)
