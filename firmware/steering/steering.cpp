@@ -44,6 +44,8 @@ namespace {
 
 using detail::mul_shift;
 
+constexpr int64_t kQ24ToW48 = int64_t{1} << (kW48Frac - 24);  // exact widening (multiply: no shift of negatives)
+
 // x * mantissa / 2^shift for a 32-bit raw x, into W48 (product < 2^60, see params_in_range).
 int64_t scale32(int32_t x, const Scaled& c, int shift) {
   return fixed_detail::shift_right_round(static_cast<int64_t>(x) * c.mantissa, shift);
@@ -107,7 +109,7 @@ Outputs LateralController::step(const Inputs& in) {
     const Radians change = (far_now - far_prev) - fx::wrap_pi(phi - phi_prev_);
     const RadiansPerSecond raw =
         clamp(mul<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
-    const int64_t raw48 = static_cast<int64_t>(raw.raw()) << (kW48Frac - 24);
+    const int64_t raw48 = static_cast<int64_t>(raw.raw()) * kQ24ToW48;
     dtheta_ += mul_shift(raw48 - dtheta_, p_.filter_gain.raw(), 30);  // ZOH low-pass
   }
   have_prev_ = true;
@@ -162,7 +164,7 @@ Outputs LateralController::step(const Inputs& in) {
   o.delta_f_star = clamp(w48_to_q24(star), -p_.delta_star_max, p_.delta_star_max);
 
   // Neuromuscular lag (Eq. 21), exact for the held input.
-  const int64_t star48 = static_cast<int64_t>(o.delta_f_star.raw()) << (kW48Frac - 24);
+  const int64_t star48 = static_cast<int64_t>(o.delta_f_star.raw()) * kQ24ToW48;
   lag_ += mul_shift(star48 - lag_, p_.lag_gain.raw(), 30);
   o.delta_lag = w48_to_q24(lag_);
 

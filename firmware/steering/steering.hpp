@@ -87,7 +87,10 @@ constexpr Scaled make_scaled(double c) {
     m *= 0.5;
     --k;
   }
-  int64_t r = static_cast<int64_t>(m + 0.5);
+  int64_t r = static_cast<int64_t>(m);  // truncation of a positive value, then round half up
+  if (m - static_cast<double>(r) >= 0.5) {
+    ++r;
+  }
   if (r >= 2147483648LL) {
     r >>= 1;
     --k;
@@ -115,9 +118,15 @@ constexpr double cexp(double x) {
   return sum;
 }
 
+// Nearest W48 value (ties away from zero) of a compile-time constant.
 constexpr int64_t to_w48(double v) {
   const double s = v * pow2(kW48Frac);
-  return static_cast<int64_t>(s >= 0.0 ? s + 0.5 : s - 0.5);
+  const double mag = s < 0.0 ? -s : s;
+  int64_t r = static_cast<int64_t>(mag);
+  if (mag - static_cast<double>(r) >= 0.5) {
+    ++r;
+  }
+  return s < 0.0 ? -r : r;
 }
 
 // round(a * b / 2^s), ties away from zero, saturated to int64; s in [0, 95]. The 96-bit product is
