@@ -176,7 +176,12 @@ t_ready=$(now)
 # The run: a control folder with the command script; stdout/stderr/rc/timing come back there.
 mkdir -p "$CACHE/runs"
 CTL=$(mktemp -d "$CACHE/runs/run.XXXXXX")
-trap 'rm -rf "$CTL"' EXIT
+qpid=
+stop_qemu() {  # our own qemu only: /usr/bin/time's child is timeout, which passes TERM to qemu
+  [ -n "$qpid" ] && kill $(pgrep -P "$qpid" 2>/dev/null) "$qpid" 2>/dev/null || true
+}
+trap 'stop_qemu; rm -rf "$CTL"' EXIT
+trap 'exit 130' INT TERM
 {
   echo "cd $(printf %q "$PWD") 2>/dev/null || cd /"
   for e in "${envs[@]}"; do echo "export $(printf %q "$e")"; done
@@ -196,19 +201,32 @@ case "$CTL" in *[[:space:]]*) die "cache path with blanks: $CTL" ;; esac
 
 SERIAL=$CTL/serial.log
 log "booting $KVER under qemu-system-x86_64 ($ACCEL, ${MEM} MiB, ${SMP} cpu), timeout ${timeout_s} s"
-# Stream the command's output while it runs.
-tail -n +1 -F "$CTL/stdout" 2>/dev/null & tail_out=$!
-tail -n +1 -F "$CTL/stderr" >&2 2>/dev/null & tail_err=$!
-qrc=0
+# Stream the command's output while it runs: copy what the guest appended since the last look
+# (byte offsets, so nothing is lost or doubled), and once more after qemu has exited.
+out_off=0 err_off=0
+pump() {  # pump FILE OFFSET-VARIABLE FD
+  local size off=${!2}
+  size=$(stat -c %s "$1" 2>/dev/null || echo 0)
+  if [ "$size" -gt "$off" ]; then
+    tail -c +$((off + 1)) "$1" | head -c $((size - off)) >&"$3"
+    printf -v "$2" %s "$size"
+  fi
+}
 /usr/bin/time -f '%e %M' -o "$CTL/qemu-time" \
   timeout --kill-after=5 "$timeout_s" qemu-system-x86_64 -accel "$ACCEL" -smp "$SMP" -m "$MEM" \
     -nographic -no-reboot -nodefaults -serial stdio -display none \
     -kernel "$VMLINUZ" -initrd "$INITRD" \
     -append "console=ttyS0 quiet panic=-1 HLAD_CTL=$CTL HLAD_RW=$rw_joined HLAD_IFACES=$ifaces" \
-    "${VIRTFS[@]}" < /dev/null > "$SERIAL" 2>&1 || qrc=$?
-sleep 0.3  # let tail -F print the last lines
-kill "$tail_out" "$tail_err" 2>/dev/null || true
-wait "$tail_out" "$tail_err" 2>/dev/null || true
+    "${VIRTFS[@]}" < /dev/null > "$SERIAL" 2>&1 &
+qpid=$!
+while kill -0 "$qpid" 2>/dev/null; do
+  pump "$CTL/stdout" out_off 1; pump "$CTL/stderr" err_off 2
+  sleep 0.2
+done
+qrc=0
+wait "$qpid" || qrc=$?
+qpid=
+pump "$CTL/stdout" out_off 1; pump "$CTL/stderr" err_off 2
 t_end=$(now)
 
 [ "${HLAD_VCAN_VERBOSE:-0}" = 1 ] && { log "serial console:"; tr -d '\r' < "$SERIAL" >&2; }
