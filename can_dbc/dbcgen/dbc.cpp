@@ -619,6 +619,48 @@ bool fail_at(Database* db, Error* err, int line, const std::string& what) {
 
 }  // namespace
 
+// Names in the generated code (see dbc.hpp).
+namespace {
+std::string camel_part(const std::string& p) {
+  bool all_upper = true;
+  for (char c : p) {
+    if (std::islower(static_cast<unsigned char>(c))) all_upper = false;
+  }
+  std::string out;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const auto c = static_cast<unsigned char>(p[i]);
+    if (i == 0) {
+      out += static_cast<char>(std::toupper(c));
+    } else {
+      out += all_upper ? static_cast<char>(std::tolower(c)) : static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// ECU_SteeringCmd -> EcuSteeringCmd, VEH_ObjMotion_0 -> VehObjMotion0, LEFT -> Left.
+std::string camel(const std::string& s) {
+  std::string out, part;
+  for (char c : s) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      part += c;
+    } else {
+      out += camel_part(part);
+      part.clear();
+    }
+  }
+  return out + camel_part(part);
+}
+
+std::string snake(const std::string& s) {
+  std::string out;
+  for (char c : s) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+
 FieldKind field_kind(const Signal& s) {
   if (s.factor.is_one() && s.offset.is_zero()) {
     return (s.length == 1 && !s.is_signed) ? FieldKind::kBool : FieldKind::kInt;
@@ -634,8 +676,66 @@ bool parse_dbc(const std::string& text, const std::string& file, Database* db, E
   return p.run();
 }
 
+namespace {
+
+bool is_cpp_keyword(const std::string& s) {
+  static const char* const kWords[] = {
+      "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case",
+      "catch", "char", "char16_t", "char32_t", "class", "compl", "const", "constexpr", "const_cast",
+      "continue", "decltype", "default", "delete", "do", "double", "dynamic_cast", "else", "enum",
+      "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int",
+      "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or",
+      "or_eq", "private", "protected", "public", "register", "reinterpret_cast", "return", "short",
+      "signed", "sizeof", "static", "static_assert", "static_cast", "struct", "switch", "template",
+      "this", "thread_local", "throw", "true", "try", "typedef", "typeid", "typename", "union",
+      "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq"};
+  for (const char* w : kWords) {
+    if (s == w) return true;
+  }
+  return false;
+}
+
+// The C++ names the generator will emit must be valid and distinct.
+bool check_names(Database* db, Error* err) {
+  std::set<std::string> structs = {"MessageInfo", "SignalInfo", "DecodeStatus", "FieldKind", "MessageOps"};
+  for (const auto& m : db->messages) {
+    const std::string sn = camel(m.name);
+    if (sn.empty() || std::isdigit(static_cast<unsigned char>(sn[0]))) {
+      return fail_at(db, err, m.line, "message name " + m.name + " gives no valid C++ struct name");
+    }
+    if (!structs.insert(sn).second) {
+      return fail_at(db, err, m.line, "message " + m.name + " maps to C++ struct " + sn +
+                     ", which another message or the codec already uses");
+    }
+    std::set<std::string> fields;
+    std::set<std::string> constants = {"kId", "kLength", "kPeriodMs", "kTimeoutMs", "kHasE2E", "kName"};
+    for (const auto& s : m.signals) {
+      const std::string f = snake(s.name);
+      if (f[0] == '_' || is_cpp_keyword(f)) {
+        return fail_at(db, err, s.line, "signal " + s.name + " of " + m.name + " gives the C++ field name '" + f +
+                       "', which is reserved");
+      }
+      if (!fields.insert(f).second) {
+        return fail_at(db, err, s.line, "signal " + s.name + " of " + m.name + " maps to field '" + f +
+                       "', which another signal already uses");
+      }
+      for (const auto& v : s.values) {
+        const std::string k = "k" + camel(s.name) + camel(v.name);
+        if (!constants.insert(k).second) {
+          return fail_at(db, err, s.line, "VAL_ " + std::to_string(v.value) + " \"" + v.name + "\" of " + s.name +
+                         " maps to constant " + k + ", which is already used in " + sn);
+        }
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 bool check_dbc(Database* db, Error* err) {
   if (db->messages.empty()) return fail_at(db, err, 1, "no messages (BO_) in the file");
+  if (!check_names(db, err)) return false;
   std::set<std::string> nodes(db->nodes.begin(), db->nodes.end());
   for (auto& m : db->messages) {
     if (m.sender != "Vector__XXX" && !nodes.count(m.sender)) {

@@ -109,4 +109,9 @@ bool load_dbc(const std::string& path, Database* db, Error* error);
 enum class FieldKind { kBool, kInt, kQ16 };
 FieldKind field_kind(const Signal& s);
 
+// Names in the generated code: ECU_SteeringCmd -> EcuSteeringCmd (struct), STEER_ANGLE_REQ ->
+// steer_angle_req (field), MODE + "DEGRADED" -> kModeDegraded (value constant).
+std::string camel(const std::string& s);
+std::string snake(const std::string& s);
+
 }  // namespace hlad::dbc

@@ -23,43 +23,8 @@ using hlad::dbc::Database;
 using hlad::dbc::FieldKind;
 using hlad::dbc::Message;
 using hlad::dbc::Signal;
-
-std::string camel_part(const std::string& p) {
-  bool all_upper = true;
-  for (char c : p) {
-    if (std::islower(static_cast<unsigned char>(c))) all_upper = false;
-  }
-  std::string out;
-  for (size_t i = 0; i < p.size(); ++i) {
-    const auto c = static_cast<unsigned char>(p[i]);
-    if (i == 0) {
-      out += static_cast<char>(std::toupper(c));
-    } else {
-      out += all_upper ? static_cast<char>(std::tolower(c)) : static_cast<char>(c);
-    }
-  }
-  return out;
-}
-
-// ECU_SteeringCmd -> EcuSteeringCmd, VEH_ObjMotion_0 -> VehObjMotion0, LEFT -> Left.
-std::string camel(const std::string& s) {
-  std::string out, part;
-  for (char c : s) {
-    if (std::isalnum(static_cast<unsigned char>(c))) {
-      part += c;
-    } else {
-      out += camel_part(part);
-      part.clear();
-    }
-  }
-  return out + camel_part(part);
-}
-
-std::string snake(const std::string& s) {
-  std::string out;
-  for (char c : s) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
+using hlad::dbc::camel;
+using hlad::dbc::snake;
 
 std::string base_name(const std::string& path) {
   const size_t slash = path.find_last_of('/');
