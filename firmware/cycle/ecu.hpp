@@ -75,8 +75,8 @@ constexpr Config make_config(const params::Model& m) {
 #endif
   c.road.right_lane_centre = Meters::from_double(params::kRoad.right_lane_centre);
   c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
-  c.road.lane_count = static_cast<int>(
-      (params::kRoad.left_road_edge - params::kRoad.right_road_edge) / params::kRoad.lane_width + 0.5);
+  c.road.lane_count = supervisor::round_nonneg(
+      (params::kRoad.left_road_edge - params::kRoad.right_road_edge) / params::kRoad.lane_width);
   c.model_name = m.name;
   return c;
 }

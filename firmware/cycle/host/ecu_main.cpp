@@ -27,7 +27,7 @@ volatile sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
 void usage(FILE* to) {
-  std::fprintf(to,
+  (void)std::fprintf(to,
                "usage: hlad-ecu --can IFACE [--sync] [--model HLM-A|HLM-B]\n"
                "  --can IFACE   SocketCAN interface (e.g. vcan0)\n"
                "  --sync        one cycle per SIM_Sync frame (lock-step with hlad-sim)\n"
@@ -114,13 +114,13 @@ int main(int argc, char** argv) {
       usage(stdout);
       return 0;
     } else {
-      std::fprintf(stderr, "hlad-ecu: unknown or incomplete option '%s'\n", argv[i]);
+      (void)std::fprintf(stderr, "hlad-ecu: unknown or incomplete option '%s'\n", argv[i]);
       usage(stderr);
       return 2;
     }
   }
   if (iface == nullptr) {
-    std::fprintf(stderr, "hlad-ecu: --can IFACE is required\n");
+    (void)std::fprintf(stderr, "hlad-ecu: --can IFACE is required\n");
     usage(stderr);
     return 2;
   }
@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(model, hlad::params::kModels[i]->name) == 0) config = hlad::ecu::kConfigs[i];
   }
   if (config == nullptr) {
-    std::fprintf(stderr, "hlad-ecu: unknown model '%s'\n", model);
+    (void)std::fprintf(stderr, "hlad-ecu: unknown model '%s'\n", model);
     usage(stderr);
     return 2;
   }
@@ -137,11 +137,11 @@ int main(int argc, char** argv) {
   static hlad::hal::SocketCanPort port;
   char err[256] = {};
   if (port.open(iface, err, sizeof err) != hlad::hal::CanStatus::kOk) {
-    std::fprintf(stderr, "hlad-ecu: cannot open %s: %s\n", iface, err[0] != 0 ? err : "unknown error");
+    (void)std::fprintf(stderr, "hlad-ecu: cannot open %s: %s\n", iface, err[0] != 0 ? err : "unknown error");
     return 1;
   }
   if (hlad::ecu::Ecu::install_filters(port) != hlad::hal::CanStatus::kOk) {
-    std::fprintf(stderr, "hlad-ecu: %s: cannot set the acceptance filters\n", iface);
+    (void)std::fprintf(stderr, "hlad-ecu: %s: cannot set the acceptance filters\n", iface);
     return 1;
   }
 
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   g_ecu.configure(*config);
-  std::fprintf(stderr, "hlad-ecu: %s, model %s, %s\n", iface, config->model_name,
+  (void)std::fprintf(stderr, "hlad-ecu: %s, model %s, %s\n", iface, config->model_name,
                sync ? "lock-step on SIM_Sync" : "real time 10 ms");
 
   uint64_t cycles = 0;
@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
       const int r = poll(&pfd, 1, 100);  // wake up regularly to see SIGINT/SIGTERM
       if (r < 0) {
         if (errno == EINTR) continue;
-        std::fprintf(stderr, "hlad-ecu: poll: %s\n", std::strerror(errno));
+        (void)std::fprintf(stderr, "hlad-ecu: poll: %s\n", std::strerror(errno));
         return 1;
       }
       for (int i = 0; i < 512 && g_stop == 0; ++i) {  // bounded drain of the socket
@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
         if (st == hlad::hal::CanStatus::kEmpty) break;
         if (st != hlad::hal::CanStatus::kOk) {
           if (st == hlad::hal::CanStatus::kIoError) {
-            std::fprintf(stderr, "hlad-ecu: %s: receive failed (interface down?)\n", iface);
+            (void)std::fprintf(stderr, "hlad-ecu: %s: receive failed (interface down?)\n", iface);
             return 1;
           }
           break;
@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
     }
   }
   const hlad::hal::CanCounters c = port.counters();
-  std::fprintf(stderr,
+  (void)std::fprintf(stderr,
                "hlad-ecu: stopped after %llu cycles, %llu overruns, worst cycle %llu us; "
                "rx %u tx %u tx_dropped %u rx_overflows %u; mode %u, fault bits 0x%04x\n",
                static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(overruns),
