@@ -8,6 +8,8 @@ namespace hlad::sim {
 int cmd_version(int argc, char** argv);
 int cmd_kappa(int argc, char** argv);
 int cmd_watch(int argc, char** argv);
+int cmd_run(int argc, char** argv);
+int cmd_tables(int argc, char** argv);
 int cmd_plot(int argc, char** argv);
 int cmd_ts(int argc, char** argv);
 int cmd_decide(int argc, char** argv);
@@ -22,6 +24,8 @@ const Command kCommands[] = {
     {"version", "print the version and the model parameter sets", hlad::sim::cmd_version},
     {"kappa", "the aggressiveness kappa(v, r) of the firmware table; --map plots it", hlad::sim::cmd_kappa},
     {"watch", "replay a recorded run in the top-down view", hlad::sim::cmd_watch},
+    {"run", "one closed-loop scenario run (embedded default or HIL --can IFACE)", hlad::sim::cmd_run},
+    {"tables", "every case of both sets, both models: Tables III and V, metrics.csv, plots", hlad::sim::cmd_tables},
     {"plot", "figures like the paper's Figs. 11-18 from `tables` runs (gnuplot PNG)", hlad::sim::cmd_plot},
     {"ts", "trajectory similarity TS (LCSS, Eq. 39-40) of two trajectory.csv files", hlad::sim::cmd_ts},
     {"decide", "one lane-change game of the firmware (fixed point) for a given situation", hlad::sim::cmd_decide},

@@ -69,6 +69,10 @@ std::string page(const std::string& png, const std::string& title, const Quantit
     if (q.v2_using != nullptr && !p.runs.empty()) {
       g << ", '" << p.runs.front().first << "' skip 1 every 5 using " << q.v2_using
         << " with lines dt 2 lc rgb 'gray40' title 'V2'";
+      if (q.tag == std::string("xy")) {  // V3, the slow leader in the host's lane
+        g << ", '" << p.runs.front().first
+          << "' skip 1 every 5 using 15:16 with lines dt 3 lc rgb 'gray60' title 'V3'";
+      }
     }
     if (p.runs.empty()) g << "NaN notitle";
     g << "\n";
@@ -104,10 +108,12 @@ int write_plots(const std::string& dir, std::string* err) {
   };
   // Constant-speed set: one panel per case, both models in each.
   const Quantity cs_q[3] = {kXY, kVx, kKappa};
+  const char* cs_titles[3] = {"X-Y trajectories (host V1: HLM-A, HLM-B)",
+                              "host velocity v_x over time", "host aggressiveness kappa over time"};
   const char* cs_names[3] = {"fig11_constant_speed_xy", "fig12_constant_speed_vx",
                              "fig12k_constant_speed_kappa"};
   for (int qi = 0; qi < 3; ++qi) {
-    Page pg{cs_names[qi], std::string("Constant-speed set: host ") + cs_q[qi].ylabel, cs_q[qi], {}, 3, 3};
+    Page pg{cs_names[qi], std::string("Constant-speed set: ") + cs_titles[qi], cs_q[qi], {}, 3, 3};
     for (int c = 1; c <= 9; ++c) {
       Panel p;
       p.title = "(" + std::string(1, static_cast<char>('a' + c - 1)) + ") Case " + std::to_string(c);
@@ -128,7 +134,7 @@ int write_plots(const std::string& dir, std::string* err) {
     for (int qi = 0; qi < 3; ++qi) {
       Page pg{"fig" + std::to_string(fig_base[mi % 2] + qi) + "_interaction_" + m->name + "_" +
                   iq[qi].tag,
-              std::string("Interaction set, ") + m->name + ": host " + iq[qi].ylabel, iq[qi], {}, 3, 3};
+              std::string("Interaction set, ") + m->name + ": " + cs_titles[qi], iq[qi], {}, 3, 3};
       int letter = 0;
       for (int comp = 1; comp <= 3; ++comp) {
         for (int c = 1; c <= 3; ++c) {

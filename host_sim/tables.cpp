@@ -7,6 +7,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "host_sim/plot.hpp"
 
 namespace hlad::sim {
@@ -33,6 +35,7 @@ std::vector<CaseResult> run_cases(const std::vector<ScenarioId>& ids, int jobs,
   std::atomic<size_t> next{0};
   std::atomic<size_t> done{0};
   std::mutex print_mutex;
+  const bool tty = ::isatty(2) != 0;
   auto worker = [&]() {
     for (;;) {
       const size_t i = next.fetch_add(1);
@@ -53,9 +56,14 @@ std::vector<CaseResult> run_cases(const std::vector<ScenarioId>& ids, int jobs,
       const size_t d = done.fetch_add(1) + 1;
       if (progress) {
         std::lock_guard<std::mutex> lock(print_mutex);
-        std::fprintf(stderr, "\rtables: %zu/%zu runs done (%s)            ", d, ids.size(),
-                     run_name(ids[i]).c_str());
-        if (d == ids.size()) std::fprintf(stderr, "\n");
+        // One line rewritten in place on a terminal; a line per 6 runs into a log.
+        if (tty) {
+          std::fprintf(stderr, "\rtables: %zu/%zu runs done (%s)            ", d, ids.size(),
+                       run_name(ids[i]).c_str());
+          if (d == ids.size()) std::fprintf(stderr, "\n");
+        } else if (d % 6 == 0 || d == ids.size()) {
+          std::fprintf(stderr, "tables: %zu/%zu runs done\n", d, ids.size());
+        }
       }
     }
   };

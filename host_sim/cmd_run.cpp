@@ -1,0 +1,145 @@
+// hlad-sim run --scenario constant-speed|interaction --case N --model HLM-A|HLM-B
+//              [--competitor 1|2|3] [--can IFACE [--realtime] [--ecu PATH]] [--duration S] --out DIR
+#include <unistd.h>
+
+#include <chrono>
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "host_sim/cli.hpp"
+#include "host_sim/simulation.hpp"
+
+namespace hlad::sim {
+namespace {
+
+void usage(FILE* f) {
+  std::fprintf(f,
+               "usage: hlad-sim run --scenario constant-speed|interaction --case N\n"
+               "                    --model HLM-A|HLM-B [--competitor 1|2|3] --out DIR\n"
+               "                    [--can IFACE [--realtime] [--ecu PATH]] [--duration S]\n"
+               "  one closed-loop run; writes DIR/trajectory.csv (100 Hz), DIR/metrics.json,\n"
+               "  DIR/can.log (candump -l) and prints the metrics.\n"
+               "  default: the ECU cycle in this process on the loopback bus (lock-step).\n"
+               "  --can IFACE: HIL, build/bin/hlad-ecu --can IFACE --sync as a separate process over\n"
+               "  SocketCAN, lock-stepped by SIM_Sync; --realtime: both sides on the 10 ms clock.\n");
+}
+
+// hlad-ecu next to this executable (build/bin).
+std::string default_ecu_path() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "hlad-ecu";
+  buf[n] = '\0';
+  std::string p(buf);
+  const size_t slash = p.rfind('/');
+  return (slash == std::string::npos ? std::string(".") : p.substr(0, slash)) + "/hlad-ecu";
+}
+
+}  // namespace
+
+int cmd_run(int argc, char** argv) {
+  RunOptions opt;
+  std::string scenario, can_iface, ecu_path;
+  bool have_case = false, have_model = false, realtime = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string v;
+    const char* a = argv[i];
+    if (cli::is_help(a)) {
+      usage(stdout);
+      return 0;
+    }
+    if (std::strcmp(a, "--realtime") == 0) {
+      realtime = true;
+      continue;
+    }
+    const bool known = std::strcmp(a, "--scenario") == 0 || std::strcmp(a, "--case") == 0 ||
+                       std::strcmp(a, "--model") == 0 || std::strcmp(a, "--competitor") == 0 ||
+                       std::strcmp(a, "--can") == 0 || std::strcmp(a, "--out") == 0 ||
+                       std::strcmp(a, "--ecu") == 0 || std::strcmp(a, "--duration") == 0;
+    if (!known) {
+      std::fprintf(stderr, "hlad-sim run: unknown argument '%s'\n", a);
+      usage(stderr);
+      return cli::kUsage;
+    }
+    if (!cli::take_value(argc, argv, &i, &v)) return cli::kUsage;
+    if (std::strcmp(a, "--scenario") == 0) {
+      scenario = v;
+      if (!parse_set(v, &opt.id.set)) {
+        std::fprintf(stderr, "hlad-sim run: --scenario must be constant-speed or interaction "
+                             "(got '%s')\n", v.c_str());
+        return cli::kUsage;
+      }
+    } else if (std::strcmp(a, "--case") == 0) {
+      if (!cli::parse_int(v, &opt.id.case_no)) {
+        std::fprintf(stderr, "hlad-sim run: --case needs a number (got '%s')\n", v.c_str());
+        return cli::kUsage;
+      }
+      have_case = true;
+    } else if (std::strcmp(a, "--model") == 0) {
+      opt.id.model = v;
+      have_model = true;
+    } else if (std::strcmp(a, "--competitor") == 0) {
+      if (!cli::parse_int(v, &opt.id.competitor) || opt.id.competitor < 1 || opt.id.competitor > 3) {
+        std::fprintf(stderr, "hlad-sim run: --competitor must be 1, 2 or 3 (got '%s')\n", v.c_str());
+        return cli::kUsage;
+      }
+    } else if (std::strcmp(a, "--can") == 0) {
+      can_iface = v;
+    } else if (std::strcmp(a, "--out") == 0) {
+      opt.out_dir = v;
+    } else if (std::strcmp(a, "--ecu") == 0) {
+      ecu_path = v;
+    } else if (std::strcmp(a, "--duration") == 0) {
+      char* end = nullptr;
+      opt.duration_s = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(opt.duration_s > 0.0) || opt.duration_s > 3600.0) {
+        std::fprintf(stderr, "hlad-sim run: --duration must be in (0, 3600] s (got '%s')\n", v.c_str());
+        return cli::kUsage;
+      }
+    }
+  }
+  if (scenario.empty() || !have_case || !have_model || opt.out_dir.empty()) {
+    std::fprintf(stderr, "hlad-sim run: %s is required\n",
+                 scenario.empty() ? "--scenario" : !have_case ? "--case" : !have_model ? "--model" : "--out");
+    usage(stderr);
+    return cli::kUsage;
+  }
+  const std::string bad = validate(opt.id);
+  if (!bad.empty()) {
+    std::fprintf(stderr, "hlad-sim run: %s\n", bad.c_str());
+    return cli::kUsage;
+  }
+  if (realtime && can_iface.empty()) {
+    std::fprintf(stderr, "hlad-sim run: --realtime applies to HIL runs (--can IFACE) only\n");
+    return cli::kUsage;
+  }
+  if (!make_dirs(opt.out_dir)) {
+    std::fprintf(stderr, "hlad-sim run: --out %s: cannot create the directory\n", opt.out_dir.c_str());
+    return 1;
+  }
+  std::unique_ptr<EcuLink> link =
+      can_iface.empty() ? make_embedded_link()
+                        : make_hil_link(can_iface, ecu_path.empty() ? default_ecu_path() : ecu_path,
+                                        realtime);
+  opt.progress = ::isatty(2) != 0 || !can_iface.empty();
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunResult r = run_scenario(opt, *link);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "hlad-sim run: %s\n", r.error.c_str());
+    return 1;
+  }
+  std::string err;
+  if (!write_run_files(opt, r, &err)) {
+    std::fprintf(stderr, "hlad-sim run: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("%s", metrics_text(opt.id, r.metrics, r.facts).c_str());
+  std::fprintf(stderr, "run: %.2f simulated s in %.3f s wall (%.4f s per simulated s); files in %s\n",
+               opt.duration_s, wall, wall / opt.duration_s, opt.out_dir.c_str());
+  return r.facts.missed_cycles == 0 ? 0 : 1;
+}
+
+}  // namespace hlad::sim

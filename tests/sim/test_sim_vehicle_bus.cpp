@@ -1,0 +1,184 @@
+// The plant's CAN side: sensor schedule, E2E sealing and content of the vehicle frames (decoded
+// with the generated codec), and the actuator side's E2E check of the ECU's commands: checksum,
+// counter sequence (a second sender with a valid checksum but its own counter is detected), timeout.
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "hlad/can_codec.hpp"
+#include "host_sim/vehicle_bus.hpp"
+#include "tests/cmocka_cxx.hpp"
+
+using namespace hlad;
+using namespace hlad::sim;
+
+namespace {
+
+struct World {
+  Vehicle host, v2, v3;
+  World() {
+    host.state = {12.0, 0.01, -100.0, -3.0};
+    v2.state = {10.0, 0.0, -120.0, 1.0};
+    v3.state = {5.0, 0.0, -65.0, -3.0};
+  }
+  WorldView view() const { return WorldView{&host, &v2, &v3}; }
+};
+
+void test_sensors_publish_each_frame_at_its_dbc_period(void** /*state*/) {
+  World w;
+  SensorPublisher p;
+  std::map<uint32_t, int> count;
+  std::map<uint32_t, int> last_counter;
+  for (uint32_t k = 0; k < 100; ++k) {  // 1 s
+    std::vector<hal::CanFrame> out;
+    p.publish(k, w.view(), &out);
+    for (const auto& f : out) {
+      ++count[f.id];
+      assert_int_equal(f.dlc, 8);
+      assert_true(can::e2e_checksum_ok(f.id, f.data, f.dlc));
+      const int c = (f.data[6] >> 4) & 0x0F;
+      if (last_counter.count(f.id)) assert_int_equal(c, (last_counter[f.id] + 1) & 0x0F);
+      last_counter[f.id] = c;
+    }
+  }
+  // 10 ms frames: 100 per second; object slots (20 ms): 50; lane info (100 ms): 10.
+  assert_int_equal(count[can::VehEgoMotion::kId], 100);
+  assert_int_equal(count[can::VehEgoPose::kId], 100);
+  assert_int_equal(count[can::VehSteerStatus::kId], 100);
+  assert_int_equal(count[can::VehPowertrainStatus::kId], 100);
+  assert_int_equal(count[can::VehLaneInfo::kId], 10);
+  for (uint32_t id = 0x200; id <= 0x207; ++id) assert_int_equal(count[id], 50);
+}
+
+void test_sensor_frames_carry_the_plant_state_and_relative_object_offsets(void** /*state*/) {
+  World w;
+  SensorPublisher p;
+  std::vector<hal::CanFrame> out;
+  p.publish(0, w.view(), &out);
+  bool saw_motion = false, saw_pose = false, saw_v2 = false, saw_v3 = false, saw_empty = false;
+  for (const auto& f : out) {
+    if (f.id == can::VehEgoMotion::kId) {
+      can::VehEgoMotion m{};
+      assert_int_equal(can::unpack(f.data, f.dlc, &m), can::DecodeStatus::kOk);
+      HLAD_ASSERT_NEAR(m.vx.to_double(), 12.0, 0.005);
+      HLAD_ASSERT_NEAR(m.yaw.to_double(), 0.01, 1e-4);
+      saw_motion = true;
+    } else if (f.id == can::VehEgoPose::kId) {
+      can::VehEgoPose m{};
+      assert_int_equal(can::unpack(f.data, f.dlc, &m), can::DecodeStatus::kOk);
+      HLAD_ASSERT_NEAR(m.pos_x.to_double(), -100.0, 1e-3);
+      HLAD_ASSERT_NEAR(m.pos_y.to_double(), -3.0, 1e-3);
+      saw_pose = true;
+    } else if (f.id == can::VehObjMotion0::kId) {  // slot 0 = V2: 20 m behind, 4 m left
+      can::VehObjMotion0 m{};
+      assert_int_equal(can::unpack(f.data, f.dlc, &m), can::DecodeStatus::kOk);
+      HLAD_ASSERT_NEAR(m.dx.to_double(), -20.0, 0.005);
+      HLAD_ASSERT_NEAR(m.dy.to_double(), 4.0, 0.005);
+      HLAD_ASSERT_NEAR(m.vx.to_double(), 10.0, 0.005);
+      assert_int_equal(m.track_id, kTrackIdV2);
+      assert_true(m.valid);
+      saw_v2 = true;
+    } else if (f.id == can::VehObjMotion1::kId) {  // slot 1 = V3: 35 m ahead, same lane
+      can::VehObjMotion1 m{};
+      assert_int_equal(can::unpack(f.data, f.dlc, &m), can::DecodeStatus::kOk);
+      HLAD_ASSERT_NEAR(m.dx.to_double(), 35.0, 0.005);
+      HLAD_ASSERT_NEAR(m.dy.to_double(), 0.0, 0.005);
+      assert_int_equal(m.track_id, kTrackIdV3);
+      saw_v3 = true;
+    } else if (f.id == can::VehObjMotion2::kId) {
+      can::VehObjMotion2 m{};
+      can::unpack(f.data, f.dlc, &m);
+      assert_false(m.valid);
+      saw_empty = true;
+    } else if (f.id == can::VehLaneInfo::kId) {
+      can::VehLaneInfo m{};
+      assert_int_equal(can::unpack(f.data, f.dlc, &m), can::DecodeStatus::kOk);
+      HLAD_ASSERT_NEAR(m.lane_centre_y.to_double(), -3.0, 1e-3);
+      assert_int_equal(m.lane_index, 0);
+      assert_int_equal(m.lane_count, 2);
+    }
+  }
+  assert_true(saw_motion && saw_pose && saw_v2 && saw_v3 && saw_empty);
+}
+
+hal::CanFrame steer_frame(double angle, uint8_t counter, bool active = true) {
+  can::EcuSteeringCmd m{};
+  m.steer_angle_req = Q16::from_double(angle);
+  m.steer_req_active = active;
+  m.counter = counter;
+  hal::CanFrame f;
+  f.id = m.kId;
+  f.dlc = 8;
+  can::pack(m, f.data);
+  can::e2e_seal(f.id, f.data, f.dlc);
+  return f;
+}
+
+void test_actuators_accept_a_valid_command_sequence(void** /*state*/) {
+  ActuatorGateway g;
+  for (uint8_t k = 0; k < 40; ++k) {
+    g.on_frame(steer_frame(0.01 * (k % 5), static_cast<uint8_t>(k & 15)), k * 10000u);
+    g.supervise(k * 10000u);
+  }
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.04, 1e-4);
+  assert_int_equal(g.e2e().accepted, 40);
+  assert_int_equal(g.e2e().checksum_errors + g.e2e().counter_errors + g.e2e().timeouts, 0);
+}
+
+void test_actuators_reject_a_bad_checksum_and_keep_the_last_command(void** /*state*/) {
+  ActuatorGateway g;
+  g.on_frame(steer_frame(0.05, 0), 0);
+  hal::CanFrame bad = steer_frame(0.3, 1);
+  bad.data[7] ^= 0x01;
+  g.on_frame(bad, 10000);
+  assert_int_equal(g.e2e().checksum_errors, 1);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.05, 1e-4);
+}
+
+void test_actuators_detect_a_spoofing_second_sender(void** /*state*/) {
+  // The ECU counts 0,1,2,...; a second sender injects frames with a valid checksum and its own
+  // counter (here 8, 9, ...): every injected frame breaks the sequence and is rejected; the
+  // resynchronisation then costs the ECU's next frame too.
+  ActuatorGateway g;
+  uint8_t ecu = 0, spoof = 8;
+  int injected = 0;
+  for (int k = 0; k < 20; ++k) {
+    g.on_frame(steer_frame(0.0, ecu), k * 10000u);
+    ecu = static_cast<uint8_t>((ecu + 1) & 15);
+    if (k % 5 == 4) {
+      g.on_frame(steer_frame(0.4, spoof), k * 10000u + 5000u);
+      spoof = static_cast<uint8_t>((spoof + 1) & 15);
+      ++injected;
+    }
+  }
+  assert_true(g.e2e().counter_errors >= static_cast<uint32_t>(injected));
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 1e-9);  // the spoofed 0.4 rad never reached the wheels
+  std::printf("spoofing: %d frames injected, %u counter violations, %u accepted\n", injected,
+              g.e2e().counter_errors, g.e2e().accepted);
+}
+
+void test_actuators_withdraw_a_command_after_its_timeout(void** /*state*/) {
+  ActuatorGateway g;
+  g.on_frame(steer_frame(0.1, 0), 0);
+  g.supervise(50000);  // exactly the 50 ms timeout: still valid
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
+  g.supervise(60000);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 0.0);
+  assert_int_equal(g.e2e().timeouts, 1);
+  g.on_frame(steer_frame(0.1, 1), 70000);  // fresh frames restore it
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
+}
+
+}  // namespace
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_sensors_publish_each_frame_at_its_dbc_period),
+      cmocka_unit_test(test_sensor_frames_carry_the_plant_state_and_relative_object_offsets),
+      cmocka_unit_test(test_actuators_accept_a_valid_command_sequence),
+      cmocka_unit_test(test_actuators_reject_a_bad_checksum_and_keep_the_last_command),
+      cmocka_unit_test(test_actuators_detect_a_spoofing_second_sender),
+      cmocka_unit_test(test_actuators_withdraw_a_command_after_its_timeout),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
