@@ -14,17 +14,18 @@ constexpr int kNr = tbl::kRIntervals;
 static_assert(tbl::kFracBits == 14, "the table stores Q14 kappa");
 static_assert(tbl::kVMax == 20.0 && tbl::kRMax == 0.24, "table universe = SPEC 2 universe");
 static_assert(kVMax.raw() == 20 * 65536, "20 m/s is exact in Q16");
-static_assert(kNv >= 1 && kNv <= 1024 && kNr >= 1 && kNr <= 1024, "table size");
+static_assert(kNv >= 1 && kNv <= 256 && kNr >= 1 && kNr <= 256, "table size (the scale formats below)");
 
-// Node position = input / step, as Q16 node units: pos = (raw * scale) >> shift, scale rounded.
-// v: Q16 input, scale = kNv / 20 in Q24.  |r|: Q24 input, scale = kNr / 0.24 in Q24.
-constexpr int kScaleBits = 24;
-constexpr int64_t kVScale =
-    static_cast<int64_t>(static_cast<double>(kNv) / tbl::kVMax * static_cast<double>(1 << kScaleBits) + 0.5);
-constexpr int64_t kRScale =
-    static_cast<int64_t>(static_cast<double>(kNr) / tbl::kRMax * static_cast<double>(1 << kScaleBits) + 0.5);
-constexpr int kVShift = kScaleBits;                        // Q16 * Q24 >> 24 -> Q16
-constexpr int kRShift = RadiansPerSecond::kFracBits + kScaleBits - 16;  // Q24 * Q24 >> 32 -> Q16
+// Node position = input / step, as Q16 node units: pos = (raw * scale) >> shift, the scale a
+// compile-time constant (relative error < 2e-8: under 2e-6 of a node, below a Q16 weight step).
+// v: Q16 input, scale = kNv / 20 in Q24 (<= 12.8).  |r|: Q24 input, scale = kNr / 0.24 in Q20 (<= 1067).
+using VScale = Fixed<int32_t, 24>;
+using RScale = Fixed<int32_t, 20>;
+constexpr int64_t kVScale = VScale::from_double(static_cast<double>(kNv) / tbl::kVMax).raw();
+constexpr int64_t kRScale = RScale::from_double(static_cast<double>(kNr) / tbl::kRMax).raw();
+static_assert(kVScale < INT32_MAX && kRScale < INT32_MAX, "scales inside their formats");
+constexpr int kVShift = MetersPerSecond::kFracBits + VScale::kFracBits - 16;   // -> Q16
+constexpr int kRShift = RadiansPerSecond::kFracBits + RScale::kFracBits - 16;  // -> Q16
 constexpr int64_t kOneQ16 = int64_t{1} << 16;
 // Largest products stay far inside int64 (inputs below the maxima).
 static_assert(int64_t{20 * 65536} * kVScale < (int64_t{1} << 62), "v product range");
@@ -36,6 +37,7 @@ struct Cell {
   int64_t weight;
 };
 constexpr Cell cell(int64_t pos, int intervals) {
+  if (pos < 0) return Cell{0, 0};  // not reached (inputs are >= 0 here); keeps the index in range
   const int64_t i = pos >> 16;
   if (i >= intervals) return Cell{intervals - 1, kOneQ16};  // scale rounding at the very top
   return Cell{static_cast<int>(i), pos & (kOneQ16 - 1)};

@@ -218,6 +218,6 @@ int main(int argc, char** argv) {
     }
   }
   if (do_search) return search(tol);
-  if (!out || nv < 1 || nr < 1 || nv > 1024 || nr > 1024) return usage();
+  if (!out || nv < 1 || nr < 1 || nv > 256 || nr > 256) return usage();
   return write(out, nv, nr, tol);
 }
