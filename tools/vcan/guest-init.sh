@@ -49,6 +49,7 @@ done
 ip link set up lo
 
 t_cmd=$(cut -d' ' -f1 /proc/uptime)
+: > /ctl/started  # the host notes when this appears: its view of the boot time
 chroot /hostroot /usr/bin/env -i PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
   HOME=/tmp TMPDIR=/tmp LANG=C.UTF-8 TERM=dumb HLAD_IN_VCAN_GUEST=1 \
   /bin/bash "$HLAD_CTL/cmd.sh" > /ctl/stdout 2> /ctl/stderr < /dev/null

@@ -219,9 +219,12 @@ pump() {  # pump FILE OFFSET-VARIABLE FD
     -append "console=ttyS0 quiet panic=-1 HLAD_CTL=$CTL HLAD_RW=$rw_joined HLAD_IFACES=$ifaces" \
     "${VIRTFS[@]}" < /dev/null > "$SERIAL" 2>&1 &
 qpid=$!
+t_qemu=$(now) t_started= t_rc=
 while kill -0 "$qpid" 2>/dev/null; do
   pump "$CTL/stdout" out_off 1; pump "$CTL/stderr" err_off 2
-  sleep 0.2
+  [ -n "$t_started" ] || [ ! -e "$CTL/started" ] || t_started=$(now)
+  [ -n "$t_rc" ] || [ ! -e "$CTL/rc" ] || t_rc=$(now)
+  sleep 0.1
 done
 qrc=0
 wait "$qpid" || qrc=$?
@@ -235,7 +238,9 @@ timing() { sed -n "s/^$1=//p" "$CTL/timing" 2>/dev/null; }
 if [ -f "$CTL/rc" ]; then
   rc=$(cat "$CTL/rc")
   boot=$(timing cmd_start_uptime_s); cmd=$(secs "$boot" "$(timing cmd_end_uptime_s)")
-  msg="qemu/$ACCEL, kernel $(timing kernel): cache check $(secs "$t_start" "$t_ready") s, guest boot to command ${boot} s (kernel to /init $(timing init_uptime_s) s), command ${cmd} s, qemu wall ${qwall} s, qemu peak RSS $((qrss / 1024)) MiB, guest memory used $(timing guest_mem_used_mib) MiB, exit ${rc}"
+  host_boot=$([ -n "$t_started" ] && secs "$t_qemu" "$t_started" || echo "?")
+  host_down=$([ -n "$t_rc" ] && secs "$t_rc" "$t_end" || echo "<0.1")  # missed between polls
+  msg="qemu/$ACCEL, kernel $(timing kernel): cache check $(secs "$t_start" "$t_ready") s, boot ${host_boot} s (qemu start to command; guest uptime ${boot} s, kernel to /init $(timing init_uptime_s) s), command ${cmd} s, power-off ${host_down} s, qemu wall ${qwall} s, qemu peak RSS $((qrss / 1024)) MiB, guest memory used $(timing guest_mem_used_mib) MiB, exit ${rc}"
 else
   if [ "$qrc" -eq 124 ] || [ "$qrc" -eq 137 ]; then rc=124; else rc=125; fi
   msg="qemu/$ACCEL: no result from the guest (qemu exit $qrc$([ $rc -eq 124 ] && echo ", timed out after ${timeout_s} s")), wall $(secs "$t_start" "$t_end") s"
