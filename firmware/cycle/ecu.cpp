@@ -108,12 +108,9 @@ void Ecu::configure(const Config& c) {
   limiter_.configure(c.supervisor);
   ego_kappa_.configure(c.aggressiveness);
   tracks_.configure(c.aggressiveness);
-#if HLAD_HAVE_DECISION
   decider_.configure(c.decision);
-#endif
-#if HLAD_HAVE_STEERING
-  steering_.configure(c.steering);
-#endif
+  // A parameter set the steering refuses keeps the ECU in init (no request ever active).
+  config_valid_ = steering_.configure(c.steering) == steering::Status::kOk;
   reset();
 }
 
@@ -123,12 +120,8 @@ void Ecu::reset() {
   limiter_.reset();
   ego_kappa_.reset();
   tracks_.reset();
-#if HLAD_HAVE_DECISION
   decider_.reset();
-#endif
-#if HLAD_HAVE_STEERING
   steering_.reset();
-#endif
   in_ = Latest{};
   status_ = Status{};
   // The TX alive counters run on through a reset: the frame streams did not restart, and a
@@ -286,12 +279,8 @@ void Ecu::receive_all(hal::CanPort& port, uint64_t now_us) {
 void Ecu::on_mode_change(sv::Mode from, sv::Mode to) {
   (void)from;
   if (to == sv::Mode::kFault || to == sv::Mode::kInit) {
-#if HLAD_HAVE_DECISION
     decider_.reset();
-#endif
-#if HLAD_HAVE_STEERING
     steering_.reset();
-#endif
   }
 }
 
@@ -305,8 +294,8 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
                             !in_.pt_fault;
   const bool ego_ok = monitor_.valid(sv::kEgoMotion) && monitor_.valid(sv::kEgoPose);
   sv::ModeInputs mi{};
-  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault);
-  mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok;
+  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && config_valid_;
+  mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok && config_valid_;
   const sv::Mode before = modes_.mode();
   const sv::Mode mode = modes_.step(mi);
   if (modes_.changed()) {
@@ -335,7 +324,6 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   if (mode != sv::Mode::kActive && mode != sv::Mode::kDegraded) {
     y_target = nearest_lane_centre(in_.y);
   }
-#if HLAD_HAVE_DECISION
   if (driving) {
     decision::Inputs& di = decision_in_;
     di.ego = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
@@ -372,12 +360,6 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
     status_.apf_risk = Q16::zero();
     status_.trigger = false;
   }
-#else
-  if (driving && modes_.changed()) {
-    y_target = nearest_lane_centre(in_.y);  // no decision module in this build: keep the lane
-  }
-#endif
-#if HLAD_HAVE_STEERING
   if (driving && ego_ok) {
     steering::Inputs si{};
     si.y = in_.y;
@@ -386,9 +368,6 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
     si.y_target = y_target;
     nominal.delta_f = steering_.step(si).delta_f;
   }
-#else
-  (void)ego_ok;
-#endif
   status_.y_target = y_target;
   status_.delta_req = nominal.delta_f;
   status_.a_req = nominal.a_x;
@@ -424,6 +403,7 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   status_.mode_transitions = modes_.transitions();
   status_.mode_changed = modes_.changed();
   status_.cycle_load = cycle_load_;
+  status_.config_valid = config_valid_;
   status_.now_us = now_us;
   ++status_.cycle;
 

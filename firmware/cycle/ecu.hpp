@@ -27,12 +27,8 @@
 #include "hal/can.hpp"
 #include "hlad/params.hpp"
 
-#if HLAD_HAVE_DECISION
 #include "firmware/decision/decision.hpp"
-#endif
-#if HLAD_HAVE_STEERING
 #include "firmware/steering/steering.hpp"
-#endif
 
 namespace hlad::ecu {
 
@@ -51,12 +47,8 @@ struct Road {
 struct Config {
   supervisor::Params supervisor;
   aggressiveness::Params aggressiveness;
-#if HLAD_HAVE_DECISION
   decision::Params decision;
-#endif
-#if HLAD_HAVE_STEERING
   steering::Params steering;
-#endif
   Road road;
   const char* model_name;
 };
@@ -67,12 +59,8 @@ constexpr Config make_config(const params::Model& m) {
   Config c{};
   c.supervisor = supervisor::make_params(params::kSupervisor, params::kVehicle, params::kControl);
   c.aggressiveness = aggressiveness::make_params(params::kAggressiveness, params::kControl);
-#if HLAD_HAVE_DECISION
   c.decision = decision::make_params(m);
-#endif
-#if HLAD_HAVE_STEERING
   c.steering = steering::make_params(m);
-#endif
   c.road.right_lane_centre = Meters::from_double(params::kRoad.right_lane_centre);
   c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
   c.road.lane_count = supervisor::round_nonneg(
@@ -117,6 +105,7 @@ struct Status {
   uint32_t tx_failed = 0;          // command/status frames the port refused, since reset
   uint8_t cycle_load = 0;          // as sent (set by the host loop, set_cycle_load)
   bool reset_requested = false;    // a SIM_Sync with MODE_REQ = 1 reset the ECU this cycle
+  bool config_valid = true;        // false: a module refused its parameters, the ECU stays in init
 };
 
 class Ecu {
@@ -175,13 +164,9 @@ class Ecu {
   supervisor::OutputLimiter limiter_;
   aggressiveness::Estimator ego_kappa_;
   aggressiveness::TrackBank tracks_;
-#if HLAD_HAVE_DECISION
   decision::Decider decider_;
   decision::Inputs decision_in_{};
-#endif
-#if HLAD_HAVE_STEERING
   steering::LateralController steering_;
-#endif
   Latest in_;
   Status status_;
   uint8_t tx_counter_steer_ = 0;
@@ -190,6 +175,7 @@ class Ecu {
   uint8_t cycle_load_ = 0;
   bool backlog_ = false;
   bool tx_failed_last_ = false;
+  bool config_valid_ = true;
 };
 
 }  // namespace hlad::ecu

@@ -279,7 +279,6 @@ void test_cycle_stays_init_without_inputs(void**) {
 }
 
 void test_cycle_steers_towards_target_lane_when_lane_change_decided(void**) {
-#if HLAD_HAVE_DECISION && HLAD_HAVE_STEERING
   Rig& r = *g_rig;
   double max_delta = 0.0;
   int first_left = -1;
@@ -295,9 +294,6 @@ void test_cycle_steers_towards_target_lane_when_lane_change_decided(void**) {
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), 1.0, 0.01);  // the left lane's centre
   assert_true(max_delta > 0.0);                                // steering to the left (+Y)
   assert_true(r.ego.y > -1.0);                                 // and it crossed the lane line
-#else
-  skip();  // needs the decision and steering modules in this build
-#endif
 }
 
 void test_cycle_brakes_and_centres_steering_in_fault(void**) {

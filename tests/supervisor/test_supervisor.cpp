@@ -238,6 +238,40 @@ void test_supervisor_recovery_needs_consecutive_good_frames(void**) {
          static_cast<int>(params::kSupervisor.recovery_frames));
 }
 
+void test_supervisor_recovery_after_a_rejection_run_reseeds_the_counter(void**) {
+  RxMonitor mon;
+  mon.reset();
+  uint8_t c = 0;
+  uint64_t t = feed_good(mon, 3, &c, 0);
+  for (int i = 0; i < 5; ++i) {  // 5 corrupt frames; the sender's counter runs on meanwhile
+    c = static_cast<uint8_t>((c + 1) & 0x0F);
+    FrameFacts f = good_ego(c);
+    f.checksum_ok = false;
+    mon.on_frame(kEgoMotion, f, t);
+    t += kCycleUs;
+  }
+  assert_false(mon.valid(kEgoMotion));
+  // the first sound frame (counter +6 since the last good one) re-seeds instead of being a jump
+  t = feed_good(mon, params::kSupervisor.recovery_frames - 1, &c, t);
+  assert_false(mon.valid(kEgoMotion));
+  t = feed_good(mon, 1, &c, t);
+  assert_true(mon.valid(kEgoMotion));
+  assert_int_equal(mon.state(kEgoMotion).stats.counter_jump, 0);
+}
+
+void test_supervisor_frozen_counter_stays_invalid(void**) {
+  RxMonitor mon;
+  mon.reset();
+  uint8_t c = 0;
+  uint64_t t = feed_good(mon, 2, &c, 0);
+  for (int i = 0; i < 50; ++i) {  // a sender stuck on one counter value never recovers
+    mon.on_frame(kEgoMotion, good_ego(c), t);
+    mon.update(t);
+    t += kCycleUs;
+  }
+  assert_false(mon.valid(kEgoMotion));
+}
+
 void test_supervisor_class_ok_follows_loss_class(void**) {
   RxMonitor mon;
   mon.reset();
@@ -471,6 +505,8 @@ int main() {
       cmocka_unit_test(test_supervisor_five_rejections_in_a_row_invalidate),
       cmocka_unit_test(test_supervisor_interleaved_good_frames_reset_the_rejection_run),
       cmocka_unit_test(test_supervisor_recovery_needs_consecutive_good_frames),
+      cmocka_unit_test(test_supervisor_recovery_after_a_rejection_run_reseeds_the_counter),
+      cmocka_unit_test(test_supervisor_frozen_counter_stays_invalid),
       cmocka_unit_test(test_supervisor_class_ok_follows_loss_class),
       cmocka_unit_test(test_mode_init_waits_for_all_inputs),
       cmocka_unit_test(test_mode_active_to_degraded_and_fault),
