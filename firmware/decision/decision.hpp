@@ -27,14 +27,18 @@ using Cost = Fixed<int32_t, 10>;
 // ---- the strategy sets and the horizon (SPEC 5 [choice]) ----
 inline constexpr int kAxCount = 13;                        // a_x = -4 .. +2 in 0.5 steps
 inline constexpr int kHorizonSamples = 6;                  // 3 s evaluated every 0.5 s
-inline constexpr int kHostSubsteps = 2;                    // host model steps per sample (0.25 s)
+// Host model steps per sample. One 0.5 s Heun step: with pred_t_yaw = 0.5 s the yaw loop is
+// dead-beat and the lateral loop (dt / pred_t_lat = 0.42) well damped. Measured on the same law:
+// Y within 0.4 m of a 1/16 s integration (two 0.25 s steps: 0.16 m, for 156 more model steps per
+// solve, which the cycle budget does not afford).
+inline constexpr int kHostSubsteps = 1;
 inline constexpr int kRowsPerAlpha = kAxCount;
 inline constexpr int kMaxRows = 2 * kRowsPerAlpha;         // alpha in {0, alpha_side}, see Situation
 inline constexpr int kMaxCols = kAxCount;                  // the NV chooses a_x only
 inline constexpr int kMaxObjects = 16;                     // fixed-size object list of the inputs
 inline constexpr int kCyclesPerSolve = 10;                 // 10 ms cycles per solve: 10 Hz
 inline constexpr Period kSampleDt = Period::from_double(0.5);
-inline constexpr Period kHostSubDt = Period::from_double(0.25);
+inline constexpr Period kHostSubDt = Period::from_double(0.5 / kHostSubsteps);
 inline constexpr MetersPerSecond2 kAxMin = MetersPerSecond2::from_double(-4.0);
 inline constexpr MetersPerSecond2 kAxStep = MetersPerSecond2::from_double(0.5);
 static_assert(kHorizonSamples * kHostSubsteps <= vehicle::kMaxPredictionSteps, "prediction storage");
@@ -42,7 +46,7 @@ static_assert(kHorizonSamples * kHostSubsteps <= vehicle::kMaxPredictionSteps, "
 // Compile-time work of one full solve (worst case: every row in the set, every trigger test in the
 // band where it needs exp). The lead's cycle budget is checked against these in tests/bench.
 inline constexpr int kModelStepsPerSolve =
-    kMaxCols * kHorizonSamples + kMaxRows * kHorizonSamples * kHostSubsteps;   // 78 + 312 = 390
+    kMaxCols * kHorizonSamples + kMaxRows * kHorizonSamples * kHostSubsteps;   // 78 + 156 = 234
 inline constexpr int kPairSamplesPerSolve = kMaxRows * kMaxCols * kHorizonSamples;  // 2028
 inline constexpr int kApfEvalsPerSolve = kRowsPerAlpha * kMaxCols * kHorizonSamples; // 1014
 inline constexpr int kCostSamplesPerSolve =

@@ -1,7 +1,7 @@
 // APF risk (Eq. 22-25), cost (Eq. 26-36) and the sliced bimatrix game (Eq. 37-39, SPEC 5).
 //
 // Host prediction under alpha (our choice, mirrored by tests/reference/decision_reference.hpp):
-// the fixed-point vehicle model (Heun), two 0.25 s steps per 0.5 s sample, a_x held, steered
+// the fixed-point vehicle model (Heun), one 0.5 s step per sample (kHostSubsteps), a_x held, steered
 // towards the lane centre of its alpha (alpha = 0: the reference lane's centre) by a cascade:
 //   yaw demand  psi_d = clamp(e_y / (v' * pred_t_lat), +-pred_yaw_max),  e_y = Y_target - Y
 //   steer       delta = clamp(L * (psi_d - psi) / (v' * pred_t_yaw), +-kDeltaMax)
@@ -22,10 +22,10 @@ constexpr Radians kDeltaMax = Radians::from_double(0.5);  // model validity, as 
 constexpr Q16 kQMax = Q16::from_double(16.0);              // q beyond: exp(-q^a) is 0 in Q30
 constexpr Q16 kLogMargin = Q16::from_raw(256);             // 0.004: fast trigger paths stay exact
 
-// a^2 in Q16 on 64 bits (no overflow for any Q16 a).
+// a^2 in Q16 on 64 bits (no overflow for any Q16 a); the square is >= 0, so round half up.
 int64_t sq_q16(Q16 a) {
   const int64_t r = a.raw();
-  return shift_right_round(r * r, 16);
+  return (r * r + (int64_t{1} << 15)) >> 16;
 }
 
 // 1 / (dx^2 + dy^2 + eps) in Q30; eps >= 1 m^2 keeps it <= 1 (Eq. 28/31 with Eq. 30/33).
@@ -34,9 +34,9 @@ int64_t inv_gap_q30(Meters dx, Meters dy, Q16 eps) {
   return ((int64_t{1} << 46) + s2 / 2) / s2;
 }
 
-// w * x: Q16 * Q16 -> Q10 and Q16 * Q30 -> Q10.
-int64_t w_q16(Q16 w, int64_t x_q16) { return shift_right_round(w.raw() * x_q16, 22); }
-int64_t w_q30(Q16 w, int64_t x_q30) { return shift_right_round(w.raw() * x_q30, 36); }
+// w * x for w, x >= 0 (weights and squares): Q16 * Q16 -> Q10 and Q16 * Q30 -> Q10, half up.
+int64_t w_q16(Q16 w, int64_t x_q16) { return (w.raw() * x_q16 + (int64_t{1} << 21)) >> 22; }
+int64_t w_q30(Q16 w, int64_t x_q30) { return (w.raw() * x_q30 + (int64_t{1} << 35)) >> 36; }
 
 Q16 clamp01(Q16 k) { return clamp(k, Q16::zero(), Q16::one()); }
 
@@ -300,7 +300,7 @@ void GameSolver::job_host(int r) {
       const Radians delta = clamp(div<Radians>(mul<Radians>(wheelbase, yaw_d - st.yaw),
                                                v_eff * p_.pred_t_yaw),
                                   -kDeltaMax, kDeltaMax);
-      st = model_.step(st, vehicle::Control{ax, delta}, kHostSubDt);
+      st = model_.step(st, vehicle::Control{ax, delta}, kHostSubDt);  // steer held over the step
     }
     host_[r].x[i] = st.x;
     host_[r].y[i] = st.y;

@@ -16,15 +16,18 @@ class GameSolver {
   static constexpr int kJobsHost = kMaxRows;
   static constexpr int kJobsRows = kMaxRows;
   static constexpr int kJobCount = kJobsNv + kJobsHost + kJobsRows + 1;
-  // Worst-case weight of each job in "units" of about one Heun model step (the dominant kernel:
-  // two sincos, a tan and three divisions). A bimatrix row of alpha != 0 evaluates 13 columns x 6
-  // samples of the pair terms and the trigger (exp + a division in the worst case).
-  static constexpr int kWeightNv = kHorizonSamples + 2;
-  static constexpr int kWeightHost = kHorizonSamples * kHostSubsteps * 3 / 2;
-  static constexpr int kWeightRowKeep = 6;
-  static constexpr int kWeightRowChange = kMaxCols * kHorizonSamples * 3 / 4;
-  static constexpr int kWeightSearch = 12;
-  static constexpr int kSliceBudget = 180;
+  // Worst-case weight of each job in units of about 1000 host (x86-64) instructions, measured with
+  // tools/decision_callgrind.sh (callgrind, -O2): an NV trajectory (6 model steps + its costs) 6.1k,
+  // a host trajectory (6 model steps + the steering law) 7.3k, a lane-keeping bimatrix row (13 x 6
+  // overlap tests + cost assembly) ~4k, a lane-change row (13 x 6 pair terms + trigger tests, exp in the band)
+  // <= 23k, the equilibrium search <= 20k; rounded up.
+  static constexpr int kWeightNv = 7;
+  static constexpr int kWeightHost = 8;
+  static constexpr int kWeightRowKeep = 4;
+  static constexpr int kWeightRowChange = 24;
+  static constexpr int kWeightSearch = 20;
+  static constexpr int kSliceBudget = 72;
+  static constexpr int kMaxJobsPerSlice = 40;
   static constexpr int job_weight(int j) {
     return j < kJobsNv ? kWeightNv
            : j < kJobsNv + kJobsHost ? kWeightHost
@@ -40,14 +43,15 @@ class GameSolver {
     while (j < kJobCount && slices < 1000) {  // bounded
       int used = 0;
       ++slices;
+      int n = 0;
       do {
         used += job_weight(j);
         ++j;
-      } while (j < kJobCount && used + job_weight(j) <= kSliceBudget);
+        ++n;
+      } while (j < kJobCount && n < kMaxJobsPerSlice && used + job_weight(j) <= kSliceBudget);
     }
     return slices;
   }
-  static constexpr int kMaxJobsPerSlice = 16;
 
   void configure(const Params& p);
   // Captures the situation; no heavy work.

@@ -33,3 +33,8 @@ hlad_decide_cli_test(test_decide_cli_rejects_bad_kappa 2
 hlad_decide_cli_test(test_decide_cli_rejects_text_speed 2
   ARGS --model HLM-A --host 0,-3,fast ERR "--host")
 hlad_decide_cli_test(test_decide_cli_rejects_missing_value 2 ARGS --model HLM-A --host 0,-3,10 --leader ERR "--leader")
+
+# Not a test: the per-slice instruction probe for tools/decision_callgrind.sh.
+add_executable(decision_slice_probe decision_slice_probe.cpp)
+target_link_libraries(decision_slice_probe PRIVATE hlad_firmware)
+hlad_host_target(decision_slice_probe)

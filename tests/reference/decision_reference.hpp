@@ -75,17 +75,17 @@ inline St heun(const P& p, const St& s, double a, double delta, double dt) {
 struct Traj {
   double x[kN], y[kN], v[kN];
 };
-// Host: 2 steps of 0.25 s per sample, steered to y_target by the documented cascade.
+// Host: one 0.5 s step per sample, steered to y_target by the documented cascade (steer held).
 inline Traj predict_host(const P& p, const Car& h, double a, double y_target) {
   Traj t{};
   St s{std::clamp(h.v, 0.0, p.r.v_max), h.yaw, h.x, h.y};
   const double L = p.veh.b_f + p.veh.b_r;
   for (int i = 0; i < kN; ++i) {
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < 1; ++k) {
       const double ve = std::max(s.v, p.d.pred_v_min);
       const double yd = std::clamp((y_target - s.y) / (ve * p.d.pred_t_lat), -p.d.pred_yaw_max, p.d.pred_yaw_max);
       const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw), -0.5, 0.5);
-      s = heun(p, s, a, delta, 0.25);
+      s = heun(p, s, a, delta, 0.5);
     }
     t.x[i] = s.x; t.y[i] = s.y; t.v[i] = s.v;
   }
