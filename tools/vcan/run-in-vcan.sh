@@ -24,7 +24,7 @@
 #
 # Cache (kernel, modules, initramfs): build/vcan/ (HLAD_VCAN_CACHE). Knobs: HLAD_VCAN_ACCEL
 # (tcg; kvm where /dev/kvm works), HLAD_VCAN_MEM (MiB, 512), HLAD_VCAN_SMP (1),
-# HLAD_VCAN_VERBOSE=1 (show the serial console).
+# HLAD_VCAN_VERBOSE=1 (show the serial console), HLAD_VCAN_BZIMAGE=1 (boot the compressed image).
 # Measurements go to stderr and to build/vcan/last-run.txt: boot time, command time, qemu wall
 # time and peak RSS. Exit status: CMD's; 124 timeout; 125 harness failure.
 set -euo pipefail
@@ -120,6 +120,7 @@ if [ -z "$KPKG" ]; then
 fi
 KROOT=$CACHE/kernel/$KVER
 VMLINUZ=$KROOT/boot/vmlinuz-$KVER
+VMLINUX=$KROOT/vmlinux  # uncompressed, booted through its PVH entry when it has one
 if [ ! -f "$KROOT/.complete" ]; then
   log "fetching $KPKG (apt-get download; only vmlinuz and the CAN/9p modules are kept)"
   rm -rf "$KROOT"; mkdir -p "$KROOT"
@@ -137,6 +138,21 @@ if [ ! -f "$KROOT/.complete" ]; then
   depmod -b "$KROOT" "$KVER" || die "depmod failed"
   touch "$KROOT/.complete"
 fi
+if [ ! -f "$VMLINUX" ] && [ ! -f "$KROOT/.no-pvh" ]; then
+  # Decompressing the bzImage under TCG costs 3..12 s per boot: keep the uncompressed ELF (the xz
+  # payload inside the bzImage) when it carries the PVH entry note (XEN_ELFNOTE_PHYS32_ENTRY =
+  # 0x12), which qemu's -kernel boots directly. Otherwise the bzImage is booted.
+  off=$(LC_ALL=C grep -abo -m 1 $'\xfd7zXZ' "$VMLINUZ" 2>/dev/null | head -n 1 | cut -d: -f1 || true)
+  # (xz stops after the first stream, tail then dies of SIGPIPE: keep it out of pipefail)
+  if [ -n "$off" ] && xz -dc --single-stream < <(tail -c +$((off + 1)) "$VMLINUZ") > "$VMLINUX.tmp" 2>/dev/null &&
+     readelf -n "$VMLINUX.tmp" 2>/dev/null | grep -q 'Xen.*0x00000012'; then
+    mv "$VMLINUX.tmp" "$VMLINUX"
+  else
+    rm -f "$VMLINUX.tmp"; touch "$KROOT/.no-pvh"
+  fi
+fi
+KERNEL_IMAGE=$VMLINUZ
+[ -f "$VMLINUX" ] && [ "${HLAD_VCAN_BZIMAGE:-0}" != 1 ] && KERNEL_IMAGE=$VMLINUX
 
 # Initramfs: busybox, the modules in dependency order, /init. Rebuilt when any input changes.
 key=$( { echo "$KVER"; cat "$HERE/guest-init.sh"; sha256sum "$BUSYBOX"; echo v1; } | sha256sum | cut -c1-16)
@@ -200,7 +216,7 @@ done
 case "$CTL" in *[[:space:]]*) die "cache path with blanks: $CTL" ;; esac
 
 SERIAL=$CTL/serial.log
-log "booting $KVER under qemu-system-x86_64 ($ACCEL, ${MEM} MiB, ${SMP} cpu), timeout ${timeout_s} s"
+log "booting $KVER ($(basename "$KERNEL_IMAGE")) under qemu-system-x86_64 ($ACCEL, ${MEM} MiB, ${SMP} cpu), timeout ${timeout_s} s"
 # Stream the command's output while it runs: copy what the guest appended since the last look
 # (byte offsets, so nothing is lost or doubled), and once more after qemu has exited.
 out_off=0 err_off=0
@@ -215,7 +231,7 @@ pump() {  # pump FILE OFFSET-VARIABLE FD
 /usr/bin/time -f '%e %M' -o "$CTL/qemu-time" \
   timeout --kill-after=5 "$timeout_s" qemu-system-x86_64 -accel "$ACCEL" -smp "$SMP" -m "$MEM" \
     -nographic -no-reboot -nodefaults -serial stdio -display none \
-    -kernel "$VMLINUZ" -initrd "$INITRD" \
+    -kernel "$KERNEL_IMAGE" -initrd "$INITRD" \
     -append "console=ttyS0 quiet panic=-1 HLAD_CTL=$CTL HLAD_RW=$rw_joined HLAD_IFACES=$ifaces" \
     "${VIRTFS[@]}" < /dev/null > "$SERIAL" 2>&1 &
 qpid=$!
