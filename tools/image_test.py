@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """Runs the qemu ECU image under the instruction-count plugin and checks the cycle budget.
 
-    tools/image_test.py --elf build/arm/hlad-ecu-qemu.elf --plugin build/insncount/libinsncount.so
+    tools/image_test.py --elf build/arm/hlad-ecu-qemu.elf --bench-elf build/arm/hlad-bench-qemu.elf \
+        --plugin build/insncount/libinsncount.so
 
 Passes when the image exits with status 0 (its own sanity verdict: lane change done, no
 collision), every one of the expected cycles was counted, and the worst cycle stays within the
 budget (100,000 instructions per 10 ms cycle, about 6 % of a 168 MHz core). Prints worst,
-median and the worst cycle's index, the full game solve (region `solve`), and the bench kernels
-(region `bench`, named by the image's `bench_kernel[i] NAME` lines). Python 3 standard library.
+median and the worst cycle's index; from the bench image, the full game solve (region `solve`)
+and the kernels (region `bench`, named by the image's `bench_kernel[i] NAME` lines), printed
+without pass/fail. Python 3 standard library.
 """
 import argparse
 import re
@@ -39,35 +41,24 @@ def print_bench(passes, log):
     names = re.findall(r"^bench_kernel\[(\d+)\] (.+)$", log, re.M)
     bench = passes.get("bench", [])
     if bench:
-        print("bench-arm: instructions per call (fixed point vs single-precision float):")
+        print("bench-arm: instructions per call (fixed point vs single-precision float, M4F):")
+        slices = 0
         for i, n in enumerate(bench):
             label = names[i][1] if i < len(names) else f"kernel {i}"
             print(f"  {label:<48} {n:>9}")
+            if label.startswith("game slice"):
+                slices += n
+        if slices:
+            print(f"  {'sum of the slices':<48} {slices:>9}")
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--elf", required=True)
-    ap.add_argument("--plugin", required=True)
-    ap.add_argument("--qemu", default="qemu-system-arm")
-    ap.add_argument("--nm", default="arm-none-eabi-nm")
-    ap.add_argument("--budget", type=int, default=100000, help="instructions per cycle")
-    ap.add_argument("--cycles", type=int, default=1500, help="cycles the run must count")
-    ap.add_argument("--timeout", type=int, default=300, help="seconds of wall time")
-    ap.add_argument("--counts", help="keep the per-pass counts in this file")
-    ap.add_argument("--bench-only", action="store_true",
-                    help="print the bench kernels only, no pass/fail (make bench-arm)")
-    args = ap.parse_args()
-
-    regions = marker_addresses(args.nm, args.elf)
-    if "cycle" not in regions:
-        print("image-test: FAIL no hlad_cycle_begin/hlad_cycle_end in", args.elf)
-        return 1
-    if args.counts:
-        counts_path = args.counts
-    else:
-        fd, counts_path = tempfile.mkstemp(prefix="hlad-insncount-", suffix=".txt")
-        os.close(fd)
+def run_image(args, elf):
+    """Runs one image under the plugin: (exit status, semihosting log, passes by region, total)."""
+    regions = marker_addresses(args.nm, elf)
+    if not regions:
+        return None, f"no marker functions in {elf}\n", {}, None
+    fd, counts_path = tempfile.mkstemp(prefix="hlad-insncount-", suffix=".txt")
+    os.close(fd)
     plugin = ",".join([os.path.abspath(args.plugin)] +
                       [f"region={n}:{b:#x}:{e:#x}" for n, (b, e) in regions.items()] +
                       [f"out={counts_path}"])
@@ -75,18 +66,13 @@ def main():
     # deterministic; sleep=off: WFI jumps to the next tick instead of waiting in real time.
     cmd = [args.qemu, "-M", "mps2-an386", "-nographic", "-monitor", "none",
            "-semihosting-config", "enable=on,target=native", "-icount", "shift=0,sleep=off",
-           "-kernel", args.elf, "-plugin", plugin]
+           "-kernel", elf, "-plugin", plugin]
     try:
         run = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout)
     except subprocess.TimeoutExpired:
-        print(f"image-test: FAIL the image did not exit within {args.timeout} s")
-        return 1
-    if not args.bench_only:
-        sys.stdout.write(run.stderr)  # semihosting output goes to qemu's stderr
-        sys.stdout.write(run.stdout)
-
-    passes = {n: [] for n in MARKERS}
-    total = None
+        os.unlink(counts_path)
+        return None, f"{elf} did not exit within {args.timeout} s\n", {}, None
+    passes, total = {}, None
     with open(counts_path) as f:
         for line in f:
             m = re.match(r"(\w+)\[(\d+)\]=(\d+)$", line.strip())
@@ -94,38 +80,73 @@ def main():
                 passes.setdefault(m.group(1), []).append(int(m.group(3)))
             elif line.startswith("total_insns="):
                 total = int(line.split("=")[1])
-    if not args.counts:
+    if args.counts:
+        os.replace(counts_path, f"{args.counts}.{os.path.basename(elf)}.txt")
+    else:
         os.unlink(counts_path)
+    # Semihosting output goes to qemu's stderr.
+    return run.returncode, run.stderr + run.stdout, passes, total
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--elf", required=True, help="the qemu ECU image")
+    ap.add_argument("--bench-elf", help="the qemu bench image (solve and kernel counts)")
+    ap.add_argument("--plugin", required=True)
+    ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--nm", default="arm-none-eabi-nm")
+    ap.add_argument("--budget", type=int, default=100000, help="instructions per cycle")
+    ap.add_argument("--cycles", type=int, default=1500, help="cycles the run must count")
+    ap.add_argument("--timeout", type=int, default=300, help="seconds of wall time per image")
+    ap.add_argument("--counts", help="keep the per-pass counts in COUNTS.<image>.txt")
+    ap.add_argument("--bench-only", action="store_true",
+                    help="run the bench image only and print its counts, no pass/fail")
+    args = ap.parse_args()
 
     ok = True
-    if args.bench_only:
-        print_bench(passes, run.stderr)
-        return 0
-    if run.returncode != 0:
-        print(f"image-test: FAIL the image exited with status {run.returncode} (0 = sane run)")
-        ok = False
-    cyc = passes["cycle"]
-    if len(cyc) != args.cycles:
-        print(f"image-test: FAIL counted {len(cyc)} cycles, expected {args.cycles}")
-        ok = False
-    if cyc:
-        worst = max(cyc)
-        idx = cyc.index(worst)
-        print(f"image-test: cycles {len(cyc)}, instructions per cycle: worst {worst} "
-              f"(cycle {idx}, t = {idx / 100:.2f} s), median {int(statistics.median(cyc))}, "
-              f"mean {sum(cyc) / len(cyc):.0f}, min {min(cyc)}; budget {args.budget} "
-              f"({100.0 * worst / args.budget:.1f} % used; {worst / 1680000 * 100:.2f} % of a "
-              f"168 MHz core at 1 instruction per clock)")
-        if worst > args.budget:
-            print(f"image-test: FAIL worst cycle {worst} > budget {args.budget}")
+    if not args.bench_only:
+        rc, log, passes, total = run_image(args, args.elf)
+        sys.stdout.write(log)
+        if rc is None:
+            print("image-test: FAIL " + log.strip())
+            return 1
+        if rc != 0:
+            print(f"image-test: FAIL the image exited with status {rc} (0 = sane run)")
             ok = False
-    sol = passes["solve"]
-    if sol:
-        print(f"image-test: full game solve: {sol[0]} instructions"
-              + (f" (of {len(sol)} solves: worst {max(sol)})" if len(sol) > 1 else ""))
-    print_bench(passes, run.stderr)
-    if total is not None:
-        print(f"image-test: whole run {total} instructions")
+        cyc = passes.get("cycle", [])
+        if len(cyc) != args.cycles:
+            print(f"image-test: FAIL counted {len(cyc)} cycles, expected {args.cycles}")
+            ok = False
+        if cyc:
+            worst = max(cyc)
+            idx = cyc.index(worst)
+            over = sum(1 for c in cyc if c > args.budget)
+            print(f"image-test: cycles {len(cyc)}, instructions per cycle: worst {worst} "
+                  f"(cycle {idx}, t = {idx / 100:.2f} s), median {int(statistics.median(cyc))}, "
+                  f"mean {sum(cyc) / len(cyc):.0f}, min {min(cyc)}; budget {args.budget}: "
+                  f"worst uses {100.0 * worst / args.budget:.1f} %, {over} cycles over; "
+                  f"{worst / 1680000 * 100:.2f} % of a 168 MHz core at 1 instruction per clock")
+            if worst > args.budget:
+                print(f"image-test: FAIL worst cycle {worst} > budget {args.budget}")
+                ok = False
+        if total is not None:
+            print(f"image-test: whole run {total} instructions (plant included)")
+    if args.bench_elf:
+        rc, log, passes, _ = run_image(args, args.bench_elf)
+        if rc != 0:
+            sys.stdout.write(log)
+            print(f"image-test: FAIL the bench image exited with status {rc}")
+            ok = False
+        else:
+            for line in log.splitlines():
+                if not line.startswith("bench_kernel["):
+                    print(line)
+        sol = passes.get("solve", [])
+        if sol:
+            print(f"image-test: one full game solve (fixed point, all slices): {sol[0]} instructions")
+        print_bench(passes, log)
+    if args.bench_only:
+        return 0
     print("image-test: PASS" if ok else "image-test: FAIL")
     return 0 if ok else 1
 

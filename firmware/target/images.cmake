@@ -1,8 +1,9 @@
 # The ECU images (cross build only), written into the build root:
 #   hlad-ecu.elf       STM32F407 (168 MHz, bxCAN CAN1, IWDG), linker script stm32f4/stm32f407.ld
 #   hlad-ecu-qemu.elf  QEMU mps2-an386 (Cortex-M4F): the same cycle over the loopback HAL, fed by
-#                      a plant compiled into the image, with the instruction-count markers and
-#                      the fixed-vs-float kernel bench; semihosting output and exit status.
+#                      a plant compiled into the image, with the instruction-count markers;
+#                      semihosting output and exit status.
+#   hlad-bench-qemu.elf  QEMU mps2-an386: the hot kernels in fixed point and in float (bench).
 # Every compiled object also gets .su (-fstack-usage) and .ci (-fcallgraph-info) files for the
 # worst-case stack analysis of `make size` (tools/stack_usage.py).
 set(HLAD_TARGET_DIR ${CMAKE_CURRENT_LIST_DIR})
@@ -25,8 +26,7 @@ function(hlad_image name)
   cmake_parse_arguments(I "" "LDSCRIPT" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${I_SOURCES}
                  ${HLAD_TARGET_DIR}/common/startup.cpp
-                 ${HLAD_TARGET_DIR}/common/markers.cpp
-                 ${HLAD_TARGET_DIR}/common/cycle.cpp)
+                 ${HLAD_TARGET_DIR}/common/markers.cpp)
   hlad_core_target(${name})
   target_compile_options(${name} PRIVATE ${HLAD_STACK_FLAGS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${HLAD_GENERATED_DIR})
@@ -45,12 +45,20 @@ endfunction()
 file(GLOB HLAD_STM32F4_SOURCES CONFIGURE_DEPENDS ${HLAD_TARGET_DIR}/stm32f4/*.cpp)
 hlad_image(hlad-ecu
   LDSCRIPT ${HLAD_TARGET_DIR}/stm32f4/stm32f407.ld
-  SOURCES ${HLAD_STM32F4_SOURCES}
+  SOURCES ${HLAD_STM32F4_SOURCES} ${HLAD_TARGET_DIR}/common/cycle.cpp
   LIBS hlad_firmware hlad_hal_bxcan)
 
-file(GLOB HLAD_QEMU_SOURCES CONFIGURE_DEPENDS ${HLAD_TARGET_DIR}/qemu/*.cpp ${HLAD_TARGET_DIR}/bench/*.cpp)
+file(GLOB HLAD_QEMU_SOURCES CONFIGURE_DEPENDS ${HLAD_TARGET_DIR}/qemu/*.cpp)
 hlad_image(hlad-ecu-qemu
   LDSCRIPT ${HLAD_TARGET_DIR}/qemu/mps2_an386.ld
-  SOURCES ${HLAD_QEMU_SOURCES}
+  SOURCES ${HLAD_QEMU_SOURCES} ${HLAD_TARGET_DIR}/common/cycle.cpp
   LIBS hlad_firmware hlad_hal_loopback)
-# The plant and the float bench are not firmware core: single-precision float is allowed there.
+# The plant (qemu/plant.cpp, vehicle_bus.cpp) and the float bench are not firmware core:
+# single-precision float is allowed there (the image check still forbids double).
+
+# Kernel bench (fixed point vs float), same board: bench/*.cpp with the qemu vectors/semihosting.
+file(GLOB HLAD_BENCH_SOURCES CONFIGURE_DEPENDS ${HLAD_TARGET_DIR}/bench/*.cpp)
+hlad_image(hlad-bench-qemu
+  LDSCRIPT ${HLAD_TARGET_DIR}/qemu/mps2_an386.ld
+  SOURCES ${HLAD_BENCH_SOURCES} ${HLAD_TARGET_DIR}/qemu/vectors.cpp ${HLAD_TARGET_DIR}/qemu/semihost.cpp
+  LIBS hlad_firmware)

@@ -7,7 +7,11 @@
  * BEGIN snapshots it for that region, executing the one at END records counter - snapshot.
  * Regions are independent, so they may nest (a solve inside a cycle). One vCPU (Cortex-M).
  * Output (FILE, else qemu_plugin_outs, which needs -d plugin): one line NAME[i]=N per pass of
- * each region in order, then total_insns=N. Under -icount shift=0 the counts repeat exactly. */
+ * each region in order, then total_insns=N. Under -icount shift=0 the counts repeat exactly.
+ *
+ * profile=FILE: also records, for the instructions executed inside the first region, the
+ * translation blocks they belong to: lines "tb PC INSNS EXECS" (tools/insn_profile.py maps them
+ * to functions). Costs one callback per executed block, so use it for diagnosis only. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +35,17 @@ struct region {
 };
 
 static uint64_t total; /* bumped inline for every executed instruction */
+
+/* Profile of the first region: one record per translated block (a re-translated block gets a
+ * second record; the tool sums them by PC). */
+struct tb_rec {
+  uint64_t pc;
+  uint64_t n_insns;
+  uint64_t execs;
+  struct tb_rec *next;
+};
+static const char *profile_path;
+static struct tb_rec *tb_list;
 static struct region regions[MAX_REGIONS];
 static size_t n_regions;
 static const char *out_path;
@@ -51,9 +66,25 @@ static void on_end(unsigned int vcpu, void *u) {
   r->inside = 0;
 }
 
+static void on_tb_exec(unsigned int vcpu, void *u) {
+  struct tb_rec *r = u;
+  (void)vcpu;
+  if (regions[0].inside) r->execs++;
+}
+
 static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
   (void)id;
   size_t n = qemu_plugin_tb_n_insns(tb);
+  if (profile_path && n > 0) {
+    struct tb_rec *r = calloc(1, sizeof *r);
+    if (r) {
+      r->pc = qemu_plugin_insn_vaddr(qemu_plugin_tb_get_insn(tb, 0));
+      r->n_insns = n;
+      r->next = tb_list;
+      tb_list = r;
+      qemu_plugin_register_vcpu_tb_exec_cb(tb, on_tb_exec, QEMU_PLUGIN_CB_NO_REGS, r);
+    }
+  }
   for (size_t i = 0; i < n; i++) {
     struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
     uint64_t pc = qemu_plugin_insn_vaddr(insn);
@@ -93,6 +124,13 @@ static void at_exit(qemu_plugin_id_t id, void *u) {
   snprintf(buf, sizeof buf, "total_insns=%" PRIu64 "\n", total);
   emit(f, buf);
   if (f) fclose(f);
+  if (profile_path) {
+    FILE *p = fopen(profile_path, "w");
+    for (const struct tb_rec *r = tb_list; p && r; r = r->next) {
+      if (r->execs) fprintf(p, "tb 0x%" PRIx64 " %" PRIu64 " %" PRIu64 "\n", r->pc, r->n_insns, r->execs);
+    }
+    if (p) fclose(p);
+  }
 }
 
 static int parse_region(const char *spec) {
@@ -123,6 +161,8 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
         fprintf(stderr, "insncount: bad region '%s' (want region=NAME:BEGIN:END)\n", argv[i] + 7);
         return -1;
       }
+    } else if (strncmp(argv[i], "profile=", 8) == 0) {
+      profile_path = argv[i] + 8;
     } else if (strncmp(argv[i], "out=", 4) == 0) {
       out_path = argv[i] + 4;
     } else {

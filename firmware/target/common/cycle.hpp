@@ -1,16 +1,20 @@
-// The ECU cycle as both images run it: one static instance, configured once, stepped once per
-// 10 ms tick with the CAN port of the board (bxCAN on the STM32, the loopback bus on QEMU).
+// The ECU cycle as both images run it: one static hlad::ecu::Ecu, configured once for HLM-A,
+// stepped once per 10 ms tick with the board's CAN port (bxCAN on the STM32, the loopback bus
+// on QEMU). Marker placement and timing are the caller's.
 #pragma once
 
 #include <cstdint>
 
+#include "firmware/cycle/ecu.hpp"
 #include "hal/can.hpp"
 
 namespace hlad::target {
 
-// Configures the cycle for the image's parameter set; false when the configuration is refused.
-bool cycle_init();
-// One cycle at time now_us (microseconds since start). Bracketed by the markers by the caller.
+// Configures the ECU (compile-time Config of HLM-A) and installs the acceptance filters on
+// port; false when the port refuses the filters.
+bool cycle_init(hal::CanPort& port);
+// One cycle at time now_us (microseconds since start).
 void cycle_step(hal::CanPort& port, uint64_t now_us);
+const ecu::Status& cycle_status();
 
 }  // namespace hlad::target

@@ -1,21 +1,23 @@
 // hlad-ecu-qemu: the ECU cycle on QEMU's mps2-an386, closed over an in-image plant.
-// SysTick at 100 Hz sets a tick; the main loop runs plant and cycle once per tick and counts
-// overruns; the cycle is bracketed by hlad_cycle_begin/end for tools/insncount.
-// (Bring-up stage: until the ECU cycle lands, common/cycle.cpp runs the fixed-point vehicle
-// model, the plant gets no commands, and the run only has to complete without a fault.)
+// SysTick at 100 Hz counts ticks; the main loop runs, per tick: the plant's sensors publish the
+// vehicle frames, the ECU cycle runs (bracketed by hlad_cycle_begin/end for tools/insncount),
+// the plant takes the command frames and advances 10 ms. One SPEC 6 scenario, 15 s; then the
+// verdict as the exit status (semihosting SYS_EXIT_EXTENDED).
 #include <math.h>
 
 #include <cstdint>
 
+#include "firmware/fixed/units.hpp"
 #include "firmware/target/common/cortex_m.hpp"
+#include "firmware/target/common/cycle.hpp"
 #include "firmware/target/common/markers.hpp"
 #include "firmware/target/common/startup.hpp"
 #include "firmware/target/qemu/board.hpp"
 #include "firmware/target/qemu/plant.hpp"
 #include "firmware/target/qemu/semihost.hpp"
-#include "firmware/fixed/units.hpp"
-#include "firmware/target/common/cycle.hpp"
+#include "firmware/target/qemu/vehicle_bus.hpp"
 #include "hal/loopback/loopback.hpp"
+#include "hlad/params.hpp"
 
 namespace {
 using namespace hlad;
@@ -24,13 +26,17 @@ using hlad::target::semihost::Line;
 
 constexpr int kScenarioCase = 5;      // SPEC 6 constant-speed case 5: X_V2 = -120, v_V2 = 10
 constexpr uint32_t kCycles = 1500U;   // 15 s at 100 Hz (SPEC 6)
+constexpr uint64_t kCycleUs = 10000U;
+// Sanity verdict: the host ends in the left lane, its centre within this of the lane centre.
+constexpr float kSettledTolerance = 0.5f;  // m
+constexpr float kLeftLane = static_cast<float>(params::kRoad.left_lane_centre);
 
 volatile uint32_t g_ticks = 0U;
 
 qemu::Plant g_plant;
 hal::LoopbackBus g_bus;
 
-Meters to_q16(float v) { return Meters::from_raw(static_cast<int32_t>(lrintf(v * 65536.0f))); }
+int64_t q16(float v) { return static_cast<int64_t>(lrintf(v * 65536.0f)); }
 }  // namespace
 
 extern "C" void SysTick_Handler(void) { g_ticks = g_ticks + 1U; }
@@ -39,14 +45,18 @@ int main() {
   g_plant.reset(qemu::constant_speed_case(kScenarioCase));
   hal::CanPort* ecu_port = g_bus.open();
   hal::CanPort* plant_port = g_bus.open();
-  if (ecu_port == nullptr || plant_port == nullptr || !cycle_init() ||
+  if (ecu_port == nullptr || plant_port == nullptr || !cycle_init(*ecu_port) ||
       !cm4::systick_start(qemu::kCpuHz, qemu::kCycleHz)) {
+    semihost::write0("hlad-ecu-qemu: setup failed\n");
     semihost::exit(qemu::kExitConfig);
   }
+  static qemu::VehicleBus vehicle(plant_port);
   cm4::enable_irq();
 
   uint32_t done = 0U;
   uint32_t overruns = 0U;
+  uint32_t active_cycles = 0U;
+  float ttl_decision = -1.0f;  // first cycle the status reports a lane change
   for (uint32_t cycle = 0U; cycle < kCycles; ++cycle) {
     while (g_ticks == done) {
       cm4::wait_for_interrupt();
@@ -54,20 +64,61 @@ int main() {
     const uint32_t now = g_ticks;
     overruns += now - done - 1U;  // ticks that passed while the previous cycle still ran
     done = now;
-    const uint64_t now_us = static_cast<uint64_t>(cycle) * 10000U;
+    const uint64_t now_us = static_cast<uint64_t>(cycle) * kCycleUs;
     g_bus.set_time_us(now_us);
-    g_plant.step(0.0f, 0.0f);
+    vehicle.publish(cycle, g_plant);
     hlad_cycle_begin();
     cycle_step(*ecu_port, now_us);
     hlad_cycle_end();
+    vehicle.receive(now_us);
+    const qemu::Commands& c = vehicle.commands();
+    g_plant.step(c.accel_active ? c.accel : 0.0f, c.steer_active ? c.steer : 0.0f);
+    active_cycles += (c.steer_active && c.accel_active) ? 1U : 0U;
+    if (ttl_decision < 0.0f && cycle_status().decision != 0) {
+      ttl_decision = g_plant.time_s();
+    }
   }
 
+  const qemu::Car& h = g_plant.host();
+  const ecu::Status& st = cycle_status();
+  const qemu::Commands& c = vehicle.commands();
+  const bool crossed = g_plant.ttl_s() >= 0.0f;
+  const bool settled = fabsf(h.y - kLeftLane) <= kSettledTolerance;
   Line line;
-  line.str("hlad-ecu-qemu: bring-up run, case ").i32(kScenarioCase).str(", ").u32(kCycles)
-      .str(" cycles, overruns ").u32(overruns).flush();
-  line.str("host x ").fixed(to_q16(g_plant.host().x).raw(), 16, 2).str(" m, y ")
-      .fixed(to_q16(g_plant.host().y).raw(), 16, 3).str(" m; frames on bus ")
-      .u32(g_bus.frames_on_bus()).flush();
-  line.str("stack high water ").u32(stack_high_water_bytes()).str(" bytes").flush();
-  semihost::exit(overruns == 0U ? qemu::kExitOk : qemu::kExitOverrun);
+  line.str("hlad-ecu-qemu: SPEC 6 constant-speed case ").i32(kScenarioCase)
+      .str(" (X_V2 -120 m, v_V2 10 m/s), HLM-A, ").u32(kCycles).str(" cycles of 10 ms")
+      .flush();
+  line.str("  lane change: decided at t = ").fixed(q16(ttl_decision), 16, 2)
+      .str(" s, TTL (centre across Y = -1) = ").fixed(q16(g_plant.ttl_s()), 16, 2)
+      .str(" s, final Y = ").fixed(q16(h.y), 16, 3).str(" m, yaw ").fixed(q16(h.yaw), 16, 4)
+      .str(" rad").flush();
+  line.str("  final X = ").fixed(q16(h.x), 16, 2).str(" m, v_x = ").fixed(q16(h.v), 16, 2)
+      .str(" m/s; min centre distance ").fixed(q16(g_plant.min_gap_m()), 16, 2)
+      .str(" m; max |delta_f| ").fixed(q16(g_plant.max_abs_delta_f()), 16, 4).str(" rad")
+      .flush();
+  line.str("  collision ").str(g_plant.collided() ? "YES" : "no").str(", off road ")
+      .str(g_plant.off_road() ? "YES" : "no").str("; ECU mode ").u32(static_cast<uint32_t>(st.mode))
+      .str(", mode transitions ").u32(st.mode_transitions).str(", fault bits 0x")
+      .u32(st.fault_bits).str(", cycles with both commands active ").u32(active_cycles)
+      .flush();
+  line.str("  commands accepted ").u32(c.accepted).str(", rejected ").u32(c.rejected)
+      .str(", timeouts ").u32(c.timeouts).str("; ECU rx rejected ").u32(st.rx_rejected)
+      .str(", tx failed ").u32(st.tx_failed).str("; frames on bus ").u32(g_bus.frames_on_bus())
+      .flush();
+  line.str("  overruns ").u32(overruns).str("; stack high water ").u32(stack_high_water_bytes())
+      .str(" B").flush();
+
+  uint32_t status = qemu::kExitOk;
+  if (g_plant.collided()) {
+    status = qemu::kExitCollision;
+  } else if (g_plant.off_road()) {
+    status = qemu::kExitOffRoad;
+  } else if (!crossed || !settled) {
+    status = qemu::kExitNoLaneChange;
+  } else if (overruns != 0U) {
+    status = qemu::kExitOverrun;
+  }
+  line.str("hlad-ecu-qemu: ").str(status == qemu::kExitOk ? "sane run" : "NOT sane").str(", exit ")
+      .u32(status).flush();
+  semihost::exit(status);
 }

@@ -40,16 +40,20 @@ int main() {
   const bool watchdog_reset = stm32f4::reset_was_watchdog();
   const stm32f4::ClockStatus clock = stm32f4::clock_init();
   hlad_boot_flags = (watchdog_reset ? 1U : 0U) | (static_cast<uint32_t>(clock) << 8);
-  if (clock != stm32f4::ClockStatus::kHsePll || !cycle_init()) {
-    // No accurate clock (CAN timing out of tolerance) or no valid configuration: stay off the
-    // bus; the vehicle's command timeouts take the actuators to their safe state.
+  if (clock != stm32f4::ClockStatus::kHsePll) {
+    // No accurate clock (CAN timing out of tolerance): stay off the bus; the vehicle's command
+    // timeouts take the actuators to their safe state.
     for (;;) {
       cm4::wait_for_interrupt();
     }
   }
   stm32f4::can1_pins_and_clock();
-  if (g_can.init() != hlad::hal::CanStatus::kOk) {
-    hlad_boot_flags = hlad_boot_flags | (1U << 16);  // the cycle runs; the supervisor sees no frames
+  const bool can_ok = g_can.init() == hlad::hal::CanStatus::kOk;
+  const bool filters_ok = cycle_init(g_can);  // configures the ECU whatever the bus does
+  if (!can_ok || !filters_ok) {
+    // bit 16: CAN did not start (the cycle still runs: its supervisor sees the inputs time out
+    // and takes the fault mode, which is what the status reports).
+    hlad_boot_flags = hlad_boot_flags | (1U << 16);
   }
   cm4::nvic_set_priority(stm32f4::kIrqCan1Rx0, kIrqPriority);
   cm4::nvic_enable(stm32f4::kIrqCan1Rx0);

@@ -1,0 +1,134 @@
+// Fixed point (the product modules) against the single-precision float build of the same
+// equations (bench/float_kernels), on one situation of SPEC 6 case 5 (t = 0): host at (-100, -3)
+// 12 m/s behind V3 (-65, -3, 5 m/s), V2 in the left lane at (-120, 1) 10 m/s.
+#include "firmware/target/bench/bench.hpp"
+
+#include "firmware/aggressiveness/aggressiveness.hpp"
+#include "firmware/decision/decision.hpp"
+#include "firmware/steering/steering.hpp"
+#include "firmware/target/bench/float_kernels.hpp"
+#include "firmware/target/common/markers.hpp"
+#include "firmware/target/qemu/semihost.hpp"
+
+namespace hlad::target::bench {
+namespace {
+using semihost::Line;
+
+// Inputs through volatiles so nothing is folded at compile time.
+volatile float g_vf = 11.3f, g_rf = 0.071f;
+volatile int32_t g_v_raw = 740557, g_r_raw = 1191182;  // 11.3 m/s (Q16), 0.071 rad/s (Q24)
+volatile int32_t g_sink = 0;
+volatile float g_sinkf = 0.0f;
+
+int g_index = 0;
+void name(const char* n) {
+  Line line;
+  line.str("bench_kernel[").i32(g_index++).str("] ").str(n).flush();
+}
+
+constexpr decision::VehicleObs obs(double x, double y, double v, double kappa) {
+  return decision::VehicleObs{true, Meters::from_double(x), Meters::from_double(y),
+                              MetersPerSecond::from_double(v), Radians::zero(),
+                              Q16::from_double(kappa), Meters::from_double(4.5),
+                              Meters::from_double(1.8), 0};
+}
+constexpr decision::Situation make_situation() {
+  decision::Situation sit{};
+  sit.host = obs(-100.0, -3.0, 12.0, 0.3);
+  sit.leader = obs(-65.0, -3.0, 5.0, 0.2);
+  sit.neighbour = obs(-120.0, 1.0, 10.0, 0.25);
+  sit.nv_leader.valid = false;
+  sit.y_lane = Meters::from_double(-3.0);
+  sit.alpha_side = -1;
+  sit.alpha_fixed = false;
+  return sit;
+}
+constexpr decision::Situation kSituation = make_situation();
+constexpr decision::Params kDecisionA = decision::make_params(params::kHlmA);
+constexpr bench_float::BelcmParams kBelcmA = bench_float::make_belcm_params(params::kHlmA);
+constexpr steering::Inputs kSteerIn{Meters::from_double(-2.9), Radians::from_double(0.02),
+                                    MetersPerSecond::from_double(12.0), Meters::from_double(1.0)};
+
+steering::LateralController g_steer;
+bench_float::Belcm g_steer_f;
+decision::GameSolver g_game;
+bench_float::Game g_game_f;
+}  // namespace
+
+void run() {
+  // kappa lookup
+  name("kappa lookup, fixed (Q16 bilinear)");
+  hlad_bench_begin();
+  const Q16 k = aggressiveness::kappa_lookup(MetersPerSecond::from_raw(g_v_raw),
+                                             RadiansPerSecond::from_raw(g_r_raw));
+  hlad_bench_end();
+  g_sink = k.raw();
+  name("kappa lookup, float");
+  hlad_bench_begin();
+  const float kf = bench_float::kappa_lookup(g_vf, g_rf);
+  hlad_bench_end();
+  g_sinkf = kf;
+
+  // BELCM step, after 5 warm-up steps (the far-point derivative has its previous sample).
+  g_steer.configure(steering::kHlmA);
+  g_steer_f.configure(kBelcmA);
+  const steering::Inputs in = kSteerIn;
+  for (int i = 0; i < 5; ++i) {
+    g_sink = g_steer.step(in).delta_f.raw();
+    g_sinkf = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
+  }
+  name("BELCM step, fixed (W48 gains)");
+  hlad_bench_begin();
+  const steering::Outputs so = g_steer.step(in);
+  hlad_bench_end();
+  g_sink = so.delta_f.raw();
+  name("BELCM step, float");
+  hlad_bench_begin();
+  const float sf = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
+  hlad_bench_end();
+  g_sinkf = sf;
+
+  // One full game solve (13 NV columns x 26 host rows).
+  const decision::Situation& sit = kSituation;
+  g_game.configure(kDecisionA);
+  name("game solve, fixed (full, all slices)");
+  hlad_solve_begin();
+  hlad_bench_begin();
+  const decision::GameResult& gr = g_game.solve(sit);
+  hlad_bench_end();
+  hlad_solve_end();
+  g_sink = gr.hv_ax.raw() + gr.alpha;
+  // The same solve slice by slice, as the cycle runs it.
+  g_game.start(sit);
+  for (int s = 0; s < decision::kCyclesPerSolve; ++s) {
+    Line line;
+    line.str("bench_kernel[").i32(g_index++).str("] game slice ").i32(s + 1).str(" of ")
+        .i32(decision::GameSolver::slices_needed()).str(", fixed").flush();
+    hlad_bench_begin();
+    const bool done = g_game.run_slice();
+    hlad_bench_end();
+    if (done) {
+      break;
+    }
+  }
+  bench_float::Situation sf_sit{};
+  sf_sit.host = bench_float::Car{true, -100.0f, -3.0f, 12.0f, 0.0f, 0.3f, 4.5f, 1.8f};
+  sf_sit.leader = bench_float::Car{true, -65.0f, -3.0f, 5.0f, 0.0f, 0.2f, 4.5f, 1.8f};
+  sf_sit.neighbour = bench_float::Car{true, -120.0f, 1.0f, 10.0f, 0.0f, 0.25f, 4.5f, 1.8f};
+  sf_sit.nv_leader.valid = false;
+  sf_sit.y_lane = -3.0f;
+  sf_sit.alpha_side = -1;
+  name("game solve, float (full)");
+  hlad_bench_begin();
+  const bench_float::Result fr = g_game_f.solve(sf_sit);
+  hlad_bench_end();
+  g_sinkf = fr.hv_ax;
+
+  Line line;
+  line.str("bench: game fixed alpha ").i32(gr.alpha).str(" a_x ").fixed(gr.hv_ax.raw(), 16, 2)
+      .str(" nash ").i32(gr.nash_count).str("; float alpha ").i32(fr.alpha).str(" a_x ")
+      .fixed(static_cast<int32_t>(fr.hv_ax * 65536.0f), 16, 2).str(" nash ").i32(fr.nash_count)
+      .flush();
+}
+
+}  // namespace hlad::target::bench

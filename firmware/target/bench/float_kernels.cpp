@@ -1,0 +1,296 @@
+#include "firmware/target/bench/float_kernels.hpp"
+
+#include <math.h>
+
+#include "hlad/kappa_table.hpp"
+
+namespace hlad::bench_float {
+namespace {
+namespace tbl = aggressiveness::table;
+constexpr float F(double v) { return static_cast<float>(v); }
+float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+float maxf(float a, float b) { return a > b ? a : b; }
+constexpr float kPi = 3.14159265f;
+float wrap_pi(float a) { return a - 2.0f * kPi * floorf((a + kPi) / (2.0f * kPi)); }
+}  // namespace
+
+// ---- kappa: the same table, bilinear in float.
+float kappa_lookup(float v, float r) {
+  const float ra = fabsf(r);
+  constexpr float kVMaxT = F(tbl::kVMax), kRMaxT = F(tbl::kRMax);
+  constexpr float kVScale = F(tbl::kVIntervals / tbl::kVMax), kRScale = F(tbl::kRIntervals / tbl::kRMax);
+  if (v >= kVMaxT || ra >= kRMaxT) return 1.0f;
+  const float pv = maxf(v, 0.0f) * kVScale;
+  const float pr = ra * kRScale;
+  int iv = static_cast<int>(pv);
+  int ir = static_cast<int>(pr);
+  float wv = pv - static_cast<float>(iv);
+  float wr = pr - static_cast<float>(ir);
+  if (iv >= tbl::kVIntervals) { iv = tbl::kVIntervals - 1; wv = 1.0f; }
+  if (ir >= tbl::kRIntervals) { ir = tbl::kRIntervals - 1; wr = 1.0f; }
+  const auto node = [](int i, int j) {
+    return static_cast<float>(tbl::kKappaQ14[static_cast<unsigned>(i)][static_cast<unsigned>(j)]);
+  };
+  const float a0 = node(iv, ir) + (node(iv + 1, ir) - node(iv, ir)) * wv;
+  const float a1 = node(iv, ir + 1) + (node(iv + 1, ir + 1) - node(iv, ir + 1)) * wv;
+  return clampf((a0 + (a1 - a0) * wr) * (1.0f / 16384.0f), 0.0f, 1.0f);
+}
+
+// ---- BELCM (SPEC 3), gain form g = eta W as in the fixed-point module.
+void Belcm::reset() {
+  for (int i = 0; i < 3; ++i) {
+    ga_[i] = p_.ga0[i];
+    gp_[i] = p_.gp0[i];
+  }
+  wth_ = p_.wth0;
+  lag_ = dtheta_ = out_ = 0.0f;
+  have_prev_ = false;
+}
+
+namespace {
+constexpr params::Steering sp = params::kSteering;
+constexpr float kVMinPreview = F(sp.v_x_min_preview), kENMax = F(sp.e_n_max);
+constexpr float kDthetaMax = F(sp.dtheta_f_max), kInvDt = F(1.0 / params::kControl.cycle_time);
+constexpr float kStarMax = F(sp.delta_star_max), kDeltaFMax = F(sp.delta_f_max);
+constexpr float kStepMax = F(sp.delta_f_rate_max * params::kControl.cycle_time);
+}  // namespace
+
+float Belcm::step(float y, float yaw, float v_x, float y_target) {
+  const float phi = wrap_pi(yaw);
+  const float v = maxf(v_x, kVMinPreview);
+  const float dy = y_target - y;
+  const float near_len = p_.tau_n * v, far_len = p_.tau_f * v;
+  const float e_n = clampf(dy - near_len * phi, -kENMax, kENMax);  // Eq. 13
+  const float theta_n = atan2f(dy, near_len) - phi;                             // Eq. 14
+  const float far_now = atan2f(dy, far_len);
+  if (have_prev_) {
+    const float far_prev = atan2f(y_target - y_prev_, far_len_prev_);
+    const float change = (far_now - far_prev) - wrap_pi(phi - phi_prev_);
+    const float raw = clampf(change * kInvDt, -kDthetaMax, kDthetaMax);
+    dtheta_ += p_.filter_gain * (raw - dtheta_);
+  }
+  have_prev_ = true;
+  y_prev_ = y; phi_prev_ = phi; far_len_prev_ = far_len;
+  const float s[3] = {e_n, theta_n, dtheta_};
+  float si[3];
+  for (int i = 0; i < 3; ++i) si[i] = p_.eta[i] * s[i];                 // Eq. 16
+  const float a_th = maxf(si[0], maxf(si[1], si[2]));                  // Eq. 5
+  float a_sum = 0.0f, pfc = 0.0f;
+  for (int i = 0; i < 3; ++i) { a_sum += ga_[i] * s[i]; pfc += gp_[i] * s[i]; }
+  const float amyg = a_sum + wth_ * a_th;
+  const float es = p_.varpi[0] * e_n + p_.varpi[1] * theta_n + p_.varpi[2] * dtheta_ + p_.varpi[3] * lag_;  // Eq. 17
+  const float reward = maxf(es - amyg, 0.0f);                          // Eq. 9
+  const float correction = (a_sum - pfc) - es;                         // Eq. 12
+  for (int i = 0; i < 3; ++i) {
+    ga_[i] = clampf(ga_[i] + p_.rate_a[i] * s[i] * reward, p_.ga_lo[i], p_.ga_hi[i]);
+    gp_[i] = clampf(gp_[i] + p_.rate_p[i] * s[i] * correction, p_.gp_lo[i], p_.gp_hi[i]);
+  }
+  wth_ = clampf(wth_ + p_.alpha_a * a_th * reward, p_.wth_lo, p_.wth_hi);
+  float star = wth_ * a_th;
+  for (int i = 0; i < 3; ++i) star += (ga_[i] - gp_[i]) * s[i];      // Eq. 18
+  star = clampf(star, -kStarMax, kStarMax);
+  lag_ += p_.lag_gain * (star - lag_);                                   // Eq. 21
+  out_ = clampf(clampf(lag_, -kDeltaFMax, kDeltaFMax), out_ - kStepMax, out_ + kStepMax);
+  return out_;
+}
+
+// ---- the game (SPEC 5), structure of decision/game.cpp in float.
+namespace {
+constexpr params::Model kM = params::kHlmA;
+constexpr params::Decision kD = params::kDecision;
+constexpr float kEpsGap = F(kD.eps_gap), kTtcMax = F(kD.ttc_max), kKc = F(kD.k_c);
+constexpr float kWvlog = F(kM.k_slog * kM.omega_vlog), kWslog = F(kM.k_slog * kM.omega_slog);
+constexpr float kWvlat = F(kM.k_slat * kM.omega_vlat), kWslat = F(kM.k_slat * kM.omega_slat);
+constexpr float kWe = F(kD.vartheta * kM.k_e);
+constexpr float kBx = F(kM.apf_b_x), kBy = F(kM.apf_b_y), kLambda0 = F(kM.apf_lambda0);
+constexpr float kApfEps = F(kM.apf_eps), kYsf = F(kM.apf_y_sf);
+constexpr int kApfA = static_cast<int>(kM.apf_a);
+constexpr float kVMinP = F(kD.pred_v_min), kTLat = F(kD.pred_t_lat), kTYaw = F(kD.pred_t_yaw);
+constexpr float kYawMax = F(kD.pred_yaw_max), kTol = F(kD.tie_tolerance);
+constexpr float kLength = F(params::kVehicle.length), kWidth = F(params::kVehicle.width);
+constexpr float kLaneWidth = F(params::kRoad.lane_width);
+constexpr float kRightEdge = F(params::kRoad.right_road_edge), kLeftEdge = F(params::kRoad.left_road_edge);
+constexpr float kBf = F(params::kVehicle.b_f), kBr = F(params::kVehicle.b_r);
+constexpr float kVMax = F(params::kRoad.v_max);
+constexpr float kSampleDt = 0.5f, kSubDt = 0.25f;
+constexpr float kDeltaMax = 0.5f;
+float ax_of(int k) { return -4.0f + 0.5f * static_cast<float>(k); }
+
+struct St { float v, yaw, x, y; };
+// Heun step of the kinematic model with the speed clamp, as vehicle::Model::step.
+St heun(const St& s, float ax, float delta, float dt) {
+  const float tb = kBr / (kBf + kBr) * tanf(delta);
+  const auto d = [&](const St& q, float* dyaw, float* dx, float* dy) {
+    const float c = cosf(q.yaw), sn = sinf(q.yaw);
+    *dyaw = q.v * tb / kBr;
+    *dx = q.v * (c - sn * tb);
+    *dy = q.v * (sn + c * tb);
+  };
+  float y1, x1, yy1, y2, x2, yy2;
+  d(s, &y1, &x1, &yy1);
+  const St p{clampf(s.v + ax * dt, 0.0f, kVMax), s.yaw + y1 * dt, s.x + x1 * dt, s.y + yy1 * dt};
+  d(p, &y2, &x2, &yy2);
+  return St{p.v, s.yaw + 0.5f * dt * (y1 + y2), s.x + 0.5f * dt * (x1 + x2), s.y + 0.5f * dt * (yy1 + yy2)};
+}
+float inv_gap(float dx, float dy) { return 1.0f / (dx * dx + dy * dy + kEpsGap); }
+struct W { float vlog, slog, vlat, slat, e; };
+W weights(float k) {
+  const float ks = 1.0f - k;
+  return W{ks * kWvlog, ks * kWslog,
+           ks * kWvlat, ks * kWslat,
+           k * kWe};
+}
+float ttc(float xh, float vh, float xn, float vn) {
+  const float closing = xn <= xh ? vn - vh : vh - vn;
+  if (closing <= 0.0f) return kTtcMax;
+  const float t = fabsf(xn - xh) / closing;
+  return t < kTtcMax ? t : kTtcMax;
+}
+}  // namespace
+
+Result Game::solve(const Situation& s) {
+  const Car& h = s.host;
+  const Car& n = s.neighbour;
+  const bool nv = n.valid && s.alpha_side != 0;
+  const int cols = nv ? kAx : 1;
+  const bool nv_follows = nv && h.x >= n.x;
+  const W wh = weights(clampf(h.kappa, 0.0f, 1.0f)), wn = weights(clampf(n.kappa, 0.0f, 1.0f));
+  // APF shape (Eq. 22-23).
+  const float ek = expf(clampf(n.kappa, 0.0f, 1.0f));
+  const float sx = kBx * ek * (n.length > 0.0f ? n.length : kLength);
+  const float sy = kBy * (n.width > 0.0f ? n.width : kWidth);
+  const float i2sx2 = 1.0f / (2.0f * sx * sx), i2sy2 = 1.0f / (2.0f * sy * sy);
+  const float lam_num = kLambda0 * ek;
+  const int apf_a = kApfA;
+  for (int i = 0; i < kSamples; ++i) {
+    const float t = kSampleDt * static_cast<float>(i + 1);
+    leader_.x[i] = s.leader.x + s.leader.v * t; leader_.y[i] = s.leader.y; leader_.v[i] = s.leader.v;
+    nv_leader_.x[i] = s.nv_leader.x + s.nv_leader.v * t; nv_leader_.y[i] = s.nv_leader.y;
+    nv_leader_.v[i] = s.nv_leader.v;
+  }
+  for (int c = 0; c < cols && nv; ++c) {  // NV trajectories and column costs
+    St st{clampf(n.v, 0.0f, kVMax), n.yaw, n.x, n.y};
+    float base = 0.0f, lead = 0.0f;
+    for (int i = 0; i < kSamples; ++i) {
+      st = heun(st, ax_of(c), 0.0f, kSampleDt);
+      nv_[c].x[i] = st.x; nv_[c].y[i] = st.y; nv_[c].v[i] = st.v;
+      base += wn.e * (st.v - kVMax) * (st.v - kVMax) + kKc * ax_of(c) * ax_of(c);
+      if (s.nv_leader.valid) {
+        const float dv = nv_leader_.v[i] - st.v;
+        if (dv < 0.0f) lead += wn.vlog * dv * dv;
+        lead += wn.slog * inv_gap(nv_leader_.x[i] - st.x, nv_leader_.y[i] - st.y);
+      }
+    }
+    nv_base_[c] = base;
+    nv_lead_[c] = lead;
+  }
+  const float wheelbase = kBf + kBr;
+  const float half_w = 0.5f * (h.width > 0.0f ? h.width : kWidth);
+  for (int r = 0; r < kRows; ++r) {  // host trajectories and row costs
+    const int8_t alpha = r < kAx ? int8_t{0} : s.alpha_side;
+    row_ok_[r] = r < kAx || s.alpha_side != 0;
+    if (!row_ok_[r]) continue;
+    const float ax = ax_of(r % kAx);
+    const float y_target = s.y_lane - kLaneWidth * static_cast<float>(alpha);
+    St st{h.v, h.yaw, h.x, h.y};
+    float cost = 0.0f;
+    bool on_road = true;
+    for (int i = 0; i < kSamples; ++i) {
+      for (int k = 0; k < 2; ++k) {
+        const float v_eff = maxf(st.v, kVMinP);
+        const float yaw_d = clampf((y_target - st.y) / (v_eff * kTLat), -kYawMax,
+                                   kYawMax);
+        const float delta = clampf(wheelbase * (yaw_d - st.yaw) / (v_eff * kTYaw),
+                                   -kDeltaMax, kDeltaMax);
+        st = heun(st, ax, delta, kSubDt);
+      }
+      host_[r].x[i] = st.x; host_[r].y[i] = st.y; host_[r].v[i] = st.v;
+      on_road = on_road && st.y - half_w >= kRightEdge &&
+                st.y + half_w <= kLeftEdge;
+      cost += wh.e * (st.v - kVMax) * (st.v - kVMax) + kKc * ax * ax;
+      if (alpha == 0 && s.leader.valid) {
+        const float dv = leader_.v[i] - st.v;
+        if (dv < 0.0f) cost += wh.vlog * dv * dv;
+        cost += wh.slog * inv_gap(leader_.x[i] - st.x, leader_.y[i] - st.y);
+      }
+    }
+    row_ok_[r] = on_road;
+    host_row_[r] = cost;
+  }
+  const float half_l2 = 0.5f * (kLength * 2.0f), half_w2 = kWidth;
+  for (int r = 0; r < kRows; ++r) {  // bimatrix rows: pair terms, trigger, overlap
+    const int8_t alpha = r < kAx ? int8_t{0} : s.alpha_side;
+    for (int c = 0; c < cols; ++c) {
+      bool ok = row_ok_[r];
+      float hc = host_row_[r], nc = 0.0f;
+      if (ok && nv) {
+        const bool follows = alpha != 0 && nv_follows;
+        nc = nv_base_[c] + (follows ? 0.0f : nv_lead_[c]);
+        for (int i = 0; i < kSamples; ++i) {
+          const float dx = nv_[c].x[i] - host_[r].x[i], dy = nv_[c].y[i] - host_[r].y[i];
+          if (fabsf(dx) < half_l2 && fabsf(dy) < half_w2) ok = false;
+          if (alpha == 0) continue;
+          const float dv = host_[r].v[i] - nv_[c].v[i];
+          const float dv2 = dv < 0.0f ? dv * dv : 0.0f;
+          const float inv = inv_gap(dx, dy);
+          hc += wh.vlat * dv2 + wh.slat * inv;
+          if (follows) nc += wn.vlog * dv2 + wn.slog * inv;
+          if (ok) {  // Eq. 22-25 along the prediction
+            const float q = dx * dx * i2sx2 + dy * dy * i2sy2;
+            float qa = q;
+            for (int k = 1; k < apf_a && k < 4; ++k) qa *= q;
+            const float t = ttc(host_[r].x[i], host_[r].v[i], nv_[c].x[i], nv_[c].v[i]) + kApfEps;
+            if (lam_num / (t * t) * expf(-qa) > kYsf) ok = false;
+          }
+        }
+      }
+      feasible_[r][c] = ok;
+      hcost_[r][c] = hc;
+      ncost_[r][c] = nc;
+    }
+  }
+  // Pure Nash equilibria (Eq. 37) with the tolerance, lowest host cost, ties to alpha = 0, |a_x|.
+  const float tol = kTol;
+  float col_min[kAx], row_min[kRows];
+  for (int c = 0; c < cols; ++c) col_min[c] = 3e38f;
+  for (int r = 0; r < kRows; ++r) {
+    row_min[r] = 3e38f;
+    for (int c = 0; c < cols; ++c) {
+      if (feasible_[r][c]) {
+        col_min[c] = hcost_[r][c] < col_min[c] ? hcost_[r][c] : col_min[c];
+        row_min[r] = ncost_[r][c] < row_min[r] ? ncost_[r][c] : row_min[r];
+      }
+    }
+  }
+  Result res{0, -4.0f, 0.0f, 0};
+  float lowest = 3e38f;
+  for (int r = 0; r < kRows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      if (feasible_[r][c] && hcost_[r][c] <= col_min[c] + tol && ncost_[r][c] <= row_min[r] + tol) {
+        ++res.nash_count;
+        lowest = hcost_[r][c] < lowest ? hcost_[r][c] : lowest;
+      }
+    }
+  }
+  int br = -1, bc = -1;
+  for (int r = 0; r < kRows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const bool nash = feasible_[r][c] && hcost_[r][c] <= col_min[c] + tol && ncost_[r][c] <= row_min[r] + tol;
+      if (!nash || hcost_[r][c] > lowest + tol) continue;
+      const bool a0 = r < kAx, b0 = br >= 0 && br < kAx;
+      if (br < 0 || (a0 && !b0) ||
+          (a0 == b0 && fabsf(ax_of(r % kAx)) < fabsf(ax_of(br % kAx)))) {
+        br = r;
+        bc = c;
+      }
+    }
+  }
+  if (br >= 0) {
+    res.alpha = br < kAx ? int8_t{0} : s.alpha_side;
+    res.hv_ax = ax_of(br % kAx);
+    res.nv_ax = nv ? ax_of(bc) : 0.0f;
+  }
+  return res;
+}
+
+}  // namespace hlad::bench_float

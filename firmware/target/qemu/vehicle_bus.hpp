@@ -1,0 +1,54 @@
+// The plant's CAN side in the qemu image: publishes the DBC's vehicle frames at their cycle times
+// (COUNTER + CHECKSUM) from the plant's state, and takes the ECU's commands after their E2E check
+// (checksum, counter +1 mod 16, 50 ms timeout), like the vehicle's actuator gateways would.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/target/qemu/plant.hpp"
+#include "hal/can.hpp"
+
+namespace hlad::target::qemu {
+
+inline constexpr uint8_t kTrackIdV2 = 2;  // the paper's vehicle numbers, as host_sim uses them
+inline constexpr uint8_t kTrackIdV3 = 3;
+
+struct Commands {
+  float steer = 0.0f;   // rad, applied when active and fresh
+  float accel = 0.0f;   // m/s^2
+  bool steer_active = false;
+  bool accel_active = false;
+  uint8_t mode = 0;     // ECU_Status
+  int8_t decision = 0;
+  uint8_t lc_state = 0;
+  uint16_t fault_bits = 0;
+  uint32_t kappa_raw = 0;  // ECU_Status kappa_ego, Q16 raw
+  uint32_t accepted = 0;
+  uint32_t rejected = 0;   // checksum, counter or length errors
+  uint32_t timeouts = 0;
+};
+
+class VehicleBus {
+ public:
+  explicit VehicleBus(hal::CanPort* port) : port_(port) {}
+  // The frames due in 10 ms cycle k (period P ms: due when 10 k % P == 0).
+  void publish(uint32_t cycle, const Plant& plant);
+  // Reads every pending ECU frame (bounded) and supervises the command timeouts at now_us.
+  void receive(uint64_t now_us);
+  const Commands& commands() const { return cmd_; }
+  uint32_t tx_refused() const { return tx_refused_; }
+
+ private:
+  template <typename Msg>
+  void send(Msg& m, int slot);
+  bool check(int slot, const hal::CanFrame& f, uint64_t now_us);
+
+  hal::CanPort* port_;
+  uint8_t tx_counter_[16] = {};
+  uint32_t tx_refused_ = 0;
+  Commands cmd_;
+  int last_counter_[3] = {-1, -1, -1};
+  uint64_t last_ok_us_[3] = {};
+};
+
+}  // namespace hlad::target::qemu
