@@ -88,6 +88,7 @@ test: test-host test-asan image size vcan-test
 .PHONY: vcan-test
 vcan-test: build
 	tools/vcan/run-in-vcan.sh --timeout 300 -- $(abspath $(BUILD))/bin/test_socketcan
+	tools/vcan/run-in-vcan.sh --timeout 300 -- $(abspath $(BUILD))/bin/test_ecu_vcan
 	@echo "vcan-test: harness measured: $$(cat build/vcan/last-run.txt)"
 
 bench: build
