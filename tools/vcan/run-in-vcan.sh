@@ -105,7 +105,16 @@ exec 9> "$CACHE/.lock"
 flock 9  # one builder of the cache at a time; the runs themselves are independent
 
 # Kernel: the package linux-image-amd64 depends on; fall back to the newest cached one.
-kernel_pkg() { apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}'; }
+# apt-cache costs 1..3 s: its answer is kept until the package lists change.
+kernel_pkg() {
+  local key line
+  key=$(stat -c %Y /var/lib/apt/lists /var/cache/apt/pkgcache.bin 2>/dev/null | tr '\n' .)
+  line=$(cat "$CACHE/kernel-pkg" 2>/dev/null || true)
+  if [ -n "$line" ] && [ "${line% *}" = "$key" ]; then echo "${line##* }"; return; fi
+  line=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}')
+  [ -z "$line" ] || echo "$key $line" > "$CACHE/kernel-pkg"
+  echo "$line"
+}
 KPKG=$(kernel_pkg)
 if [ -z "$KPKG" ] && [ -z "$(ls -A "$CACHE/kernel" 2>/dev/null)" ] && [ "$(id -u)" -eq 0 ]; then
   log "apt-cache knows no linux-image-amd64 yet: apt-get update"
