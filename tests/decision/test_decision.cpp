@@ -4,6 +4,7 @@
 #include "tests/cmocka_cxx.hpp"
 
 #include <cstdlib>
+#include <algorithm>
 #include <random>
 
 #include "firmware/decision/decision.hpp"
@@ -166,6 +167,7 @@ static void test_fixed_game_agrees_with_double_game(void**) {
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   int agree = 0, total = 0, explained = 0;
+  double max_cost = 0;  // the largest feasible cost seen: the Q21.10 format's headroom
   const int kStates = 2000;
   for (int n = 0; n < kStates; ++n) {
     const bool model_a = (n % 2) == 0;
@@ -181,6 +183,10 @@ static void test_fixed_game_agrees_with_double_game(void**) {
     const d::GameResult fr = g_solver.solve(s);
     const rd::Game rg = rd::solve(rp, rsit(s));
     ++total;
+    for (int r = 0; r < 26; ++r)
+      for (int c = 0; c < g_solver.cols(); ++c)
+        if (g_solver.cell_feasible(r, c))
+          max_cost = std::max({max_cost, g_solver.host_cost(r, c).to_double(), g_solver.nv_cost(r, c).to_double()});
     const bool same = fr.alpha == rg.res.alpha && fr.hv_ax.to_double() == rg.res.hv_ax &&
                       fr.nv_ax.to_double() == rg.res.nv_ax && static_cast<int>(fr.kind) == rg.res.kind;
     if (same) {
@@ -218,6 +224,8 @@ static void test_fixed_game_agrees_with_double_game(void**) {
                 rg.res.hv_ax, rg.res.nv_ax, rg.res.kind, near ? "yes" : "NO");
   }
   const double rate = 100.0 * agree / total;
+  std::printf("largest feasible cost in the sweep: %.1f (Cost range %.0f)\n", max_cost, d::Cost::max().to_double());
+  assert_true(max_cost < 0.5 * d::Cost::max().to_double());
   std::printf("fixed vs double game: %d/%d agree (%.2f %%), %d of %d disagreements explained by near-ties\n",
               agree, total, rate, explained, total - agree);
   assert_true(total >= 1000);
