@@ -42,6 +42,7 @@ arm: build $(ARM)/Makefile
 	cmake --build $(ARM) -j $(JOBS)
 
 image: arm
+	tools/image_symbols_selftest.sh
 	tools/image_symbols.sh $(IMAGES) $(BENCH_IMAGE)
 
 # The QEMU instruction-count plugin (host gcc; Debian's QEMU ships no plugin header).
@@ -64,11 +65,12 @@ bench-arm: image $(INSNCOUNT)
 	tools/image_test.py --elf $(ARM)/hlad-ecu-qemu.elf --bench-elf $(BENCH_IMAGE) \
 	  --plugin $(INSNCOUNT) --timeout 300 --bench-only
 
+# The paper's experiments in the embedded default: Tables III and V printed, build/results/
+# metrics.csv, every run's trajectory.csv/metrics.json in build/results/runs/, the figures
+# (gnuplot PNG, like the paper's Figs. 11-18) in build/results/plots/.
 run: build
-	@if $(BUILD)/bin/hlad-sim tables --help >/dev/null 2>&1; then \
-	  $(BUILD)/bin/hlad-sim tables --out $(BUILD)/results; \
-	else echo "make run: no scenarios yet (the simulator lands with issue 'simulator')"; \
-	  $(BUILD)/bin/hlad-sim version; fi
+	$(BUILD)/bin/hlad-sim tables --out $(BUILD)/results
+	$(BUILD)/bin/hlad-sim plot --out $(BUILD)/results
 
 test-host: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -80,7 +82,7 @@ test-asan: asan
 # image-test (the qemu run and the 100,000-instruction cycle budget) joins this list as soon as
 # the budget holds: today the decision's game slices exceed it (`make image-test` prints the
 # worst and median cycle; tools/insn_profile.py shows where the instructions go).
-test: test-host test-asan image size vcan-test
+test: test-host test-asan image size vcan-test hil
 	@echo "make test: all suites passed"
 
 # SocketCAN on real vcan: directly where the host kernel has vcan, else inside Debian's kernel
@@ -90,6 +92,12 @@ vcan-test: build
 	tools/vcan/run-in-vcan.sh --timeout 300 -- $(abspath $(BUILD))/bin/test_socketcan
 	tools/vcan/run-in-vcan.sh --timeout 300 -- $(abspath $(BUILD))/bin/test_ecu_vcan
 	@echo "vcan-test: harness measured: $$(cat build/vcan/last-run.txt)"
+
+# HIL: hlad-sim drives hlad-ecu --sync as a separate process over vcan (in the QEMU-booted
+# kernel where this one has no CAN), compared with the embedded default (tools/hil.sh).
+.PHONY: hil
+hil: build
+	tools/hil.sh $(BUILD)
 
 bench: build
 	$(BUILD)/bin/hlad-bench

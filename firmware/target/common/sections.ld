@@ -7,6 +7,7 @@ SECTIONS
 {
   .isr_vector ORIGIN(FLASH) :
   {
+    __isr_vector_start__ = .;
     KEEP(*(.isr_vector))
   } > FLASH
 

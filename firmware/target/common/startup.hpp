@@ -17,6 +17,7 @@ void Default_Handler(void);
 extern uint32_t __data_load__[], __data_start__[], __data_end__[];
 extern uint32_t __bss_start__[], __bss_end__[];
 extern uint32_t __stack_start__[], __stack_end__[];
+extern const uint32_t __isr_vector_start__[];
 }
 
 namespace hlad::target {

@@ -144,6 +144,12 @@ void watchdog_start() {
 
 void watchdog_refresh() { reg(kIwdgKr) = kIwdgKeyRefresh; }
 
+void watchdog_freeze_in_debug() {
+  constexpr uint32_t kDbgmcuApb1Fz = 0xE0042008U;  // RM0090 38.16.4
+  constexpr uint32_t kDbgIwdgStop = 1U << 12;
+  reg(kDbgmcuApb1Fz) |= kDbgIwdgStop;
+}
+
 bool reset_was_watchdog() {
   constexpr uint32_t kCsrIwdgRstf = 1U << 29;
   constexpr uint32_t kCsrRmvf = 1U << 24;

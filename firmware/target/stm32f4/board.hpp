@@ -32,6 +32,9 @@ void can1_pins_and_clock();
 // IWDG: ~50 ms timeout from the LSI (started once, cannot be stopped); refresh() per cycle.
 void watchdog_start();
 void watchdog_refresh();
+// Debug support: the IWDG stops while the core is halted by a debugger (DBGMCU_APB1_FZ), so a
+// breakpoint does not reset the ECU. No effect without a debugger.
+void watchdog_freeze_in_debug();
 // True when the last reset came from the IWDG (RCC_CSR.IWDGRSTF); clears the reset flags.
 bool reset_was_watchdog();
 

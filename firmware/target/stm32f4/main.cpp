@@ -37,6 +37,9 @@ extern "C" void SysTick_Handler(void) { g_ticks = g_ticks + 1U; }
 extern "C" void CAN1_RX0_IRQHandler(void) { g_can.on_rx_fifo0_irq(); }
 
 int main() {
+  // The table is at 0x08000000 (aliased at 0 when booting from flash); VTOR says so explicitly,
+  // so the image also runs when started by a boot loader at another alias.
+  cm4::reg(cm4::kScbVtor) = reinterpret_cast<uint32_t>(__isr_vector_start__);
   const bool watchdog_reset = stm32f4::reset_was_watchdog();
   const stm32f4::ClockStatus clock = stm32f4::clock_init();
   hlad_boot_flags = (watchdog_reset ? 1U : 0U) | (static_cast<uint32_t>(clock) << 8);
@@ -59,6 +62,7 @@ int main() {
   cm4::nvic_enable(stm32f4::kIrqCan1Rx0);
   cm4::reg(cm4::kScbShpr3) = (cm4::reg(cm4::kScbShpr3) & 0x00FFFFFFU) | ((kIrqPriority << 4) << 24);
   (void)cm4::systick_start(stm32f4::kSysclkHz, stm32f4::kCycleHz);
+  stm32f4::watchdog_freeze_in_debug();
   stm32f4::watchdog_start();
   cm4::enable_irq();
 
