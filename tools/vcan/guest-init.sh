@@ -3,7 +3,8 @@
 # Loads the CAN and 9p modules, creates the vcan interfaces, mounts the host's / read-only at
 # /hostroot (plus the writable shares and the run's control folder at their host paths) and runs
 # the command script in a chroot there. Results go to the control folder (9p), never to the
-# serial console: stdout, stderr, rc, timing. Then it powers off.
+# serial console: stdout, stderr, rc, timing. Then it powers off. The host's /tmp is shared
+# writable too (a command run directly could write there as well).
 # Kernel command-line variables (they reach /init as environment variables):
 #   HLAD_CTL=<host path of the control folder>  HLAD_RW=<host paths, ':'-separated>
 #   HLAD_IFACES=<interfaces, ','-separated>
@@ -29,7 +30,8 @@ mount -t proc proc /hostroot/proc || die "proc in /hostroot"
 mount -t sysfs sysfs /hostroot/sys || die "sysfs in /hostroot"
 mount -o bind /dev /hostroot/dev || die "dev in /hostroot"
 mount -t tmpfs tmpfs /hostroot/dev/shm 2>/dev/null
-mount -t tmpfs tmpfs /hostroot/tmp || die "tmpfs on /hostroot/tmp"
+# The host's /tmp, writable (as for a command run directly; it may hold the repo or the build).
+mount -t 9p -o "$P9" hosttmp /hostroot/tmp || die "9p mount of the host's /tmp failed"
 mount -t tmpfs tmpfs /hostroot/run 2>/dev/null
 
 # Writable shares (tags rw0, rw1, ...) at their host paths inside the chroot.

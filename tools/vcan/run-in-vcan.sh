@@ -18,7 +18,7 @@
 #   never installed) boots under qemu-system-x86_64 with a busybox initramfs that loads
 #   vcan/can-raw and the 9p modules. The host's / is shared read-only (9p, multidevs=remap) and
 #   CMD runs in a chroot of it, so host-built dynamic binaries run unchanged; CMD must name host
-#   absolute paths. The --rw folders are shared writable at the same paths. CMD's stdout and
+#   absolute paths. The --rw folders and /tmp are shared writable at the same paths. CMD's stdout and
 #   stderr stream back through a 9p control folder; its exit status is ours.
 # auto:   direct when the interfaces exist or can be created, qemu otherwise.
 #
@@ -215,7 +215,8 @@ trap 'exit 130' INT TERM
 : > "$CTL/stdout"; : > "$CTL/stderr"
 [ ${#rw[@]} -gt 0 ] || { mkdir -p "$ROOT/build"; rw=("$ROOT/build"); }
 VIRTFS=(-virtfs "local,path=$CTL,mount_tag=ctl,security_model=none,id=ctl"
-        -virtfs "local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap,id=hostroot")
+        -virtfs "local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap,id=hostroot"
+        -virtfs "local,path=/tmp,mount_tag=hosttmp,security_model=none,multidevs=remap,id=hosttmp")
 rw_joined=
 for k in "${!rw[@]}"; do
   case "${rw[$k]}" in *[[:space:]:,]*) die "--rw path with blanks, ':' or ',': ${rw[$k]}" ;; esac
