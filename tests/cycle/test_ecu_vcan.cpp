@@ -24,6 +24,10 @@ using namespace hlad;
 namespace {
 
 std::string g_ecu_path;
+// Per-run file for hlad-ecu's stderr (/tmp may be the host's, shared by parallel runs).
+std::string err_file(const char* what) {
+  return "/tmp/hlad_ecu_vcan_" + std::to_string(getpid()) + "_" + what + ".err";
+}
 const char* kIface = "vcan0";
 
 uint64_t mono_us() {
@@ -67,6 +71,7 @@ std::string slurp(const std::string& path) {
   size_t n = 0;
   while ((n = fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
   fclose(f);
+  unlink(path.c_str());  // read once
   return s;
 }
 
@@ -204,7 +209,7 @@ bool open_port(hal::SocketCanPort* p) {
 void test_ecu_vcan_lock_step_on_sim_sync(void**) {
   hal::SocketCanPort port;
   assert_true(open_port(&port));
-  const pid_t pid = spawn({"--can", kIface, "--sync"}, "/tmp/hlad_ecu_vcan_sync.err");
+  const pid_t pid = spawn({"--can", kIface, "--sync"}, err_file("sync"));
   usleep(300000);  // the ECU opens its socket
   Vehicle veh(port);
   EcuFrames ecu;
@@ -235,7 +240,7 @@ void test_ecu_vcan_lock_step_on_sim_sync(void**) {
          kCycles, ecu.count[0], ecu.count[1], ecu.count[2], ecu.counter_errors,
          ecu.checksum_errors, ecu.status.mode, latency_us[latency_us.size() / 2],
          latency_us.back(), rc);
-  printf("hlad-ecu stderr: %s", slurp("/tmp/hlad_ecu_vcan_sync.err").c_str());
+  printf("hlad-ecu stderr: %s", slurp(err_file("sync")).c_str());
   assert_int_equal(ecu.counter_errors, 0);
   assert_int_equal(ecu.checksum_errors, 0);
   assert_int_equal(ecu.status.mode, can::EcuStatus::kModeActive);
@@ -245,7 +250,7 @@ void test_ecu_vcan_lock_step_on_sim_sync(void**) {
 void test_ecu_vcan_real_time_10ms(void**) {
   hal::SocketCanPort port;
   assert_true(open_port(&port));
-  const pid_t pid = spawn({"--can", kIface}, "/tmp/hlad_ecu_vcan_rt.err");
+  const pid_t pid = spawn({"--can", kIface}, err_file("rt"));
   usleep(200000);
   while (true) {  // drop what the ECU sent before the vehicle talks
     hal::CanFrame f;
@@ -278,7 +283,7 @@ void test_ecu_vcan_real_time_10ms(void**) {
          "checksum errors %d, mode %d; exit %d\n",
          secs, ecu.count[0], ecu.count[1], ecu.count[2], rate, ecu.counter_errors,
          ecu.checksum_errors, ecu.status.mode, rc);
-  printf("hlad-ecu stderr: %s", slurp("/tmp/hlad_ecu_vcan_rt.err").c_str());
+  printf("hlad-ecu stderr: %s", slurp(err_file("rt")).c_str());
   // 100 Hz nominal; never faster (absolute deadlines, no catch-up burst). Under qemu/tcg one vCPU
   // runs the vehicle and the ECU, so overruns (counted by hlad-ecu, printed above) lower the rate.
   assert_true(rate > 50.0 && rate < 102.0);
@@ -289,9 +294,9 @@ void test_ecu_vcan_real_time_10ms(void**) {
 }
 
 void test_ecu_vcan_missing_interface_exits_1_with_its_name(void**) {
-  const pid_t pid = spawn({"--can", "vcan7"}, "/tmp/hlad_ecu_vcan_missing.err");
+  const pid_t pid = spawn({"--can", "vcan7"}, err_file("missing"));
   const int rc = wait_exit(pid, 3000);
-  const std::string err = slurp("/tmp/hlad_ecu_vcan_missing.err");
+  const std::string err = slurp(err_file("missing"));
   printf("missing interface: exit %d: %s", rc, err.c_str());
   assert_int_equal(rc, 1);
   assert_true(err.find("vcan7") != std::string::npos);
