@@ -385,6 +385,10 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   status_.a_cmd = req.active ? lo.a_x : MetersPerSecond2::zero();
   status_.cmd_active = req.active;
   status_.delta_bound = lo.delta_bound;
+  status_.delta_limited = req.active && lo.delta_limited;
+  status_.a_limited = req.active && lo.a_limited;
+  status_.delta_limited_cycles += status_.delta_limited ? 1U : 0U;
+  status_.a_limited_cycles += status_.a_limited ? 1U : 0U;
 
   // ---- status ----
   uint16_t bits = monitor_.invalid_bits();

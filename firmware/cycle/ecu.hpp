@@ -99,6 +99,10 @@ struct Status {
   MetersPerSecond2 a_cmd = MetersPerSecond2::zero();
   bool cmd_active = false;
   Radians delta_bound = Radians::zero();        // this cycle's speed-dependent angle bound
+  bool delta_limited = false;      // the angle bound or the rate limit cut the request this cycle
+  bool a_limited = false;          // the a_x range or the jerk bound cut the request this cycle
+  uint32_t delta_limited_cycles = 0;  // active cycles with delta_limited, since reset
+  uint32_t a_limited_cycles = 0;      // active cycles with a_limited, since reset
   uint16_t rx_frames = 0;          // frames read this cycle
   uint32_t rx_rejected = 0;        // supervised frames rejected since reset
   uint32_t rx_unknown = 0;         // frames with an id the ECU does not consume, since reset

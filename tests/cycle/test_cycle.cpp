@@ -288,8 +288,9 @@ void test_cycle_steers_towards_target_lane_when_lane_change_decided(void**) {
     max_delta = std::max(max_delta, r.steer.steer_angle_req.to_double());
   }
   printf("lane change left decided at cycle %d; target Y %.2f m; max delta_f %.4f rad; ego Y %.2f m"
-         " after %u cycles\n",
-         first_left, r.status.target_y.to_double(), max_delta, r.ego.y, r.k_);
+         " after %u cycles; limits acted on delta in %u, on a_x in %u cycles\n",
+         first_left, r.status.target_y.to_double(), max_delta, r.ego.y, r.k_,
+         r.ecu_.status().delta_limited_cycles, r.ecu_.status().a_limited_cycles);
   assert_true(first_left >= 0);
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), 1.0, 0.01);  // the left lane's centre
   assert_true(max_delta > 0.0);                                // steering to the left (+Y)
