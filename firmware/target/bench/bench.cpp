@@ -125,6 +125,10 @@ void run() {
   g_sinkf = fr.hv_ax;
 
   Line line;
+  line.str("bench: kappa fixed ").fixed(k.raw(), 16, 5).str(" float ")
+      .fixed(static_cast<int32_t>(kf * 65536.0f), 16, 5).str("; BELCM delta_f fixed ")
+      .fixed(so.delta_f.raw(), 24, 6).str(" float ").fixed(static_cast<int32_t>(sf * 16777216.0f), 24, 6)
+      .str(" rad").flush();
   line.str("bench: game fixed alpha ").i32(gr.alpha).str(" a_x ").fixed(gr.hv_ax.raw(), 16, 2)
       .str(" nash ").i32(gr.nash_count).str("; float alpha ").i32(fr.alpha).str(" a_x ")
       .fixed(static_cast<int32_t>(fr.hv_ax * 65536.0f), 16, 2).str(" nash ").i32(fr.nash_count)
