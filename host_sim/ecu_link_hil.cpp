@@ -23,7 +23,6 @@ namespace {
 
 constexpr int kAnswerTimeoutMs = 1000;   // lock-step: an ECU cycle that takes longer is missed
 constexpr int kStartupTimeoutMs = 10000; // hlad-ecu start-up (process, socket) before the run
-constexpr int kStartupProbeMs = 20;      // period of the start-up probes
 
 uint64_t mono_us() {
   timespec ts;
@@ -44,7 +43,9 @@ class HilLink final : public EcuLink {
   bool start(const std::string& model, std::string* err) override {
     char msg[160] = {};
     if (port_.open(iface_.c_str(), msg, sizeof msg) != hal::CanStatus::kOk) {
-      *err = std::string("--can ") + msg;
+      // Name the interface once: the HAL's message may start with it already.
+      const std::string m(msg), lead = iface_ + ": ";
+      *err = "--can " + (m.compare(0, lead.size(), lead) == 0 ? m : lead + m);
       return false;
     }
     const hal::CanFilter filters[3] = {{can::EcuSteeringCmd::kId, hal::kCanStdIdMask},
@@ -55,12 +56,20 @@ class HilLink final : public EcuLink {
       *err = "--ecu " + ecu_ + ": not an executable (" + std::strerror(errno) + ")";
       return false;
     }
+    int pipefd[2];
+    if (::pipe(pipefd) != 0) {
+      *err = std::string("pipe: ") + std::strerror(errno);
+      return false;
+    }
     pid_ = ::fork();
     if (pid_ < 0) {
       *err = std::string("fork: ") + std::strerror(errno);
       return false;
     }
     if (pid_ == 0) {
+      ::dup2(pipefd[1], 2);  // the ECU's stderr: its ready line, then its summary at the end
+      ::close(pipefd[0]);
+      ::close(pipefd[1]);
       std::vector<std::string> args = {ecu_, "--can", iface_, "--model", model};
       if (!realtime_) args.push_back("--sync");
       std::vector<char*> av;
@@ -70,42 +79,43 @@ class HilLink final : public EcuLink {
       std::fprintf(stderr, "hlad-sim: exec %s: %s\n", ecu_.c_str(), std::strerror(errno));
       ::_exit(127);
     }
-    // Wait until the ECU answers: in lock-step it runs a cycle on each SYNC, so probe with
-    // reset requests (MODE_REQ = 1) until frames come back; then drain them.
+    ::close(pipefd[1]);
+    ecu_err_ = pipefd[0];
+    // hlad-ecu prints "hlad-ecu: IFACE, model M, ..." once its socket is bound and filtered and
+    // the model configured: from then on no frame is lost, and the first SYNC is its first cycle
+    // (a fresh ECU, exactly like the embedded default's).
     const uint64_t deadline = mono_us() + kStartupTimeoutMs * 1000u;
-    bool alive = false;
-    while (mono_us() < deadline && !alive) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        *err = ecu_ + " exited at start-up (status " + std::to_string(WEXITSTATUS(status)) + ")";
+    std::string text;
+    while (text.find(", model ") == std::string::npos) {
+      const uint64_t now = mono_us();
+      if (now >= deadline) {
+        *err = ecu_ + ": not ready on " + iface_ + " within " + std::to_string(kStartupTimeoutMs) +
+               " ms";
         return false;
       }
-      if (!realtime_) port_.send(SensorPublisher::sync_frame(0, can::SimSync::kModeReqReset));
-      alive = wait_frames(kStartupProbeMs, nullptr, false);
+      pollfd p{ecu_err_, POLLIN, 0};
+      ::poll(&p, 1, static_cast<int>((deadline - now + 999) / 1000));
+      char buf[256];
+      const ssize_t n = ::read(ecu_err_, buf, sizeof buf);
+      if (n <= 0) {
+        int status = 0;
+        ::waitpid(pid_, &status, 0);
+        pid_ = -1;
+        *err = ecu_ + " exited at start-up (status " + std::to_string(WEXITSTATUS(status)) + ")" +
+               (text.empty() ? "" : ": " + text);
+        return false;
+      }
+      text.append(buf, static_cast<size_t>(n));
     }
-    if (!alive) {
-      *err = ecu_ + ": no answer on " + iface_ + " within " + std::to_string(kStartupTimeoutMs) + " ms";
-      return false;
-    }
-    drain(50);
+    std::fprintf(stderr, "%s", text.c_str());
+    drain(5);
     t0_us_ = mono_us();
-    first_ = true;
     return true;
   }
 
   bool send(const hal::CanFrame& f) override {
-    hal::CanFrame g = f;
-    // The first SYNC of the run resets the ECU so the run starts from its power-on state.
-    if (first_ && f.id == can::SimSync::kId) {
-      can::SimSync s{};
-      can::unpack(f.data, f.dlc, &s);
-      s.mode_req = can::SimSync::kModeReqReset;
-      can::pack(s, g.data);
-      first_ = false;
-    }
     for (int attempt = 0; attempt < 100; ++attempt) {
-      const hal::CanStatus st = port_.send(g);
+      const hal::CanStatus st = port_.send(f);
       if (st == hal::CanStatus::kOk) return true;
       if (st != hal::CanStatus::kFull) return false;
       ::usleep(100);  // TX queue full: let the kernel drain it
@@ -142,6 +152,15 @@ class HilLink final : public EcuLink {
         ::waitpid(pid_, nullptr, 0);
         pid_ = -1;
       }
+    }
+    if (ecu_err_ >= 0) {  // forward the ECU's summary line
+      char buf[512];
+      ssize_t n;
+      while ((n = ::read(ecu_err_, buf, sizeof buf)) > 0) {
+        std::fwrite(buf, 1, static_cast<size_t>(n), stderr);
+      }
+      ::close(ecu_err_);
+      ecu_err_ = -1;
     }
     port_.close();
   }
@@ -188,7 +207,7 @@ class HilLink final : public EcuLink {
   hal::SocketCanPort port_;
   pid_t pid_ = -1;
   uint64_t t0_us_ = 0;
-  bool first_ = true;
+  int ecu_err_ = -1;
 };
 
 }  // namespace

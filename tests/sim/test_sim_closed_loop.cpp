@@ -54,6 +54,16 @@ std::string slurp(const std::string& p) {
     std::string err;
     assert_true(write_run_files(opt, r, &err));
   }
+  // The same case run on the table's 2 threads gives the same metrics as the sequential runs.
+  {
+    RunOptions opt;
+    opt.id = id;
+    auto link = make_embedded_link();
+    const RunResult r = run_scenario(opt, *link);
+    const CaseResult& t = find(id.set, id.case_no, id.competitor, id.model.c_str());
+    assert_string_equal(metrics_json(id, r.metrics, r.facts).c_str(),
+                        metrics_json(id, t.metrics, t.facts).c_str());
+  }
   for (const char* f : {"trajectory.csv", "metrics.json", "can.log"}) {
     const std::string a = slurp(base + "/run0/" + f), b = slurp(base + "/run1/" + f);
     assert_true(a.size() > 100);
