@@ -45,9 +45,11 @@ constexpr decision::Situation make_situation() {
 }
 constexpr decision::Situation kSituation = make_situation();
 constexpr decision::Params kDecisionA = decision::make_params(params::kHlmA);
-constexpr bench_float::BelcmParams kBelcmA = bench_float::make_belcm_params(params::kHlmA);
+constexpr bench_float::BelcmParams kBelcmA = bench_float::make_belcm_params(steering::kHlmA);
 constexpr steering::Inputs kSteerIn{Meters::from_double(-2.9), Radians::from_double(0.02),
                                     MetersPerSecond::from_double(12.0), Meters::from_double(1.0)};
+
+volatile uint64_t g_div_n = 0, g_div_d = 1;
 
 steering::LateralController g_steer;
 bench_float::Belcm g_steer_f;
@@ -55,7 +57,18 @@ decision::GameSolver g_game;
 bench_float::Game g_game_f;
 }  // namespace
 
-void run() {
+bool run() {
+  // libgcc's 64-bit division (__aeabi_uldivmod -> __udivmoddi4): 11 % of a cycle by count of
+  // calls (fixed-point div<>, the game's 1/(d^2 + eps)); its cost per call, for the note.
+  name("64-bit division, libgcc (2^46 + 12345) / 6553600");
+  g_div_n = (uint64_t{1} << 46) + 12345U;
+  g_div_d = 6553600U;
+  const uint64_t dn = g_div_n, dd = g_div_d;
+  hlad_bench_begin();
+  const uint64_t dq = dn / dd;
+  hlad_bench_end();
+  g_div_n = dq;
+
   // kappa lookup
   name("kappa lookup, fixed (Q16 bilinear)");
   hlad_bench_begin();
@@ -133,6 +146,7 @@ void run() {
       .str(" nash ").i32(gr.nash_count).str("; float alpha ").i32(fr.alpha).str(" a_x ")
       .fixed(static_cast<int32_t>(fr.hv_ax * 65536.0f), 16, 2).str(" nash ").i32(fr.nash_count)
       .flush();
+  return true;
 }
 
 }  // namespace hlad::target::bench

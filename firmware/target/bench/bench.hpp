@@ -4,5 +4,6 @@
 #pragma once
 
 namespace hlad::target::bench {
-void run();
+// Runs the bench; false when a self-check failed (none at present: the results are printed).
+bool run();
 }

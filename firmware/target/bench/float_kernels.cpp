@@ -2,6 +2,7 @@
 
 #include <math.h>
 
+#include "firmware/decision/decision.hpp"
 #include "hlad/kappa_table.hpp"
 
 namespace hlad::bench_float {
@@ -47,26 +48,19 @@ void Belcm::reset() {
   have_prev_ = false;
 }
 
-namespace {
-constexpr params::Steering sp = params::kSteering;
-constexpr float kVMinPreview = F(sp.v_x_min_preview), kENMax = F(sp.e_n_max);
-constexpr float kDthetaMax = F(sp.dtheta_f_max), kInvDt = F(1.0 / params::kControl.cycle_time);
-constexpr float kStarMax = F(sp.delta_star_max), kDeltaFMax = F(sp.delta_f_max);
-constexpr float kStepMax = F(sp.delta_f_rate_max * params::kControl.cycle_time);
-}  // namespace
 
 float Belcm::step(float y, float yaw, float v_x, float y_target) {
   const float phi = wrap_pi(yaw);
-  const float v = maxf(v_x, kVMinPreview);
+  const float v = maxf(v_x, p_.v_min);
   const float dy = y_target - y;
   const float near_len = p_.tau_n * v, far_len = p_.tau_f * v;
-  const float e_n = clampf(dy - near_len * phi, -kENMax, kENMax);  // Eq. 13
+  const float e_n = clampf(dy - near_len * phi, -p_.e_n_max, p_.e_n_max);  // Eq. 13
   const float theta_n = atan2f(dy, near_len) - phi;                             // Eq. 14
   const float far_now = atan2f(dy, far_len);
   if (have_prev_) {
     const float far_prev = atan2f(y_target - y_prev_, far_len_prev_);
     const float change = (far_now - far_prev) - wrap_pi(phi - phi_prev_);
-    const float raw = clampf(change * kInvDt, -kDthetaMax, kDthetaMax);
+    const float raw = clampf(change * p_.inv_dt, -p_.dtheta_f_max, p_.dtheta_f_max);
     dtheta_ += p_.filter_gain * (raw - dtheta_);
   }
   have_prev_ = true;
@@ -88,30 +82,32 @@ float Belcm::step(float y, float yaw, float v_x, float y_target) {
   wth_ = clampf(wth_ + p_.alpha_a * a_th * reward, p_.wth_lo, p_.wth_hi);
   float star = wth_ * a_th;
   for (int i = 0; i < 3; ++i) star += (ga_[i] - gp_[i]) * s[i];      // Eq. 18
-  star = clampf(star, -kStarMax, kStarMax);
+  star = clampf(star, -p_.delta_star_max, p_.delta_star_max);
   lag_ += p_.lag_gain * (star - lag_);                                   // Eq. 21
-  out_ = clampf(clampf(lag_, -kDeltaFMax, kDeltaFMax), out_ - kStepMax, out_ + kStepMax);
+  out_ = clampf(clampf(lag_, -p_.delta_f_max, p_.delta_f_max), out_ - p_.delta_step_max, out_ + p_.delta_step_max);
   return out_;
 }
 
 // ---- the game (SPEC 5), structure of decision/game.cpp in float.
 namespace {
-constexpr params::Model kM = params::kHlmA;
-constexpr params::Decision kD = params::kDecision;
-constexpr float kEpsGap = F(kD.eps_gap), kTtcMax = F(kD.ttc_max), kKc = F(kD.k_c);
-constexpr float kWvlog = F(kM.k_slog * kM.omega_vlog), kWslog = F(kM.k_slog * kM.omega_slog);
-constexpr float kWvlat = F(kM.k_slat * kM.omega_vlat), kWslat = F(kM.k_slat * kM.omega_slat);
-constexpr float kWe = F(kD.vartheta * kM.k_e);
-constexpr float kBx = F(kM.apf_b_x), kBy = F(kM.apf_b_y), kLambda0 = F(kM.apf_lambda0);
-constexpr float kApfEps = F(kM.apf_eps), kYsf = F(kM.apf_y_sf);
-constexpr int kApfA = static_cast<int>(kM.apf_a);
-constexpr float kVMinP = F(kD.pred_v_min), kTLat = F(kD.pred_t_lat), kTYaw = F(kD.pred_t_yaw);
-constexpr float kYawMax = F(kD.pred_yaw_max), kTol = F(kD.tie_tolerance);
-constexpr float kLength = F(params::kVehicle.length), kWidth = F(params::kVehicle.width);
-constexpr float kLaneWidth = F(params::kRoad.lane_width);
-constexpr float kRightEdge = F(params::kRoad.right_road_edge), kLeftEdge = F(params::kRoad.left_road_edge);
-constexpr float kBf = F(params::kVehicle.b_f), kBr = F(params::kVehicle.b_r);
-constexpr float kVMax = F(params::kRoad.v_max);
+// The constants of the fixed-point decision (decision::make_params of HLM-A), in float.
+constexpr decision::Params kP = decision::make_params(params::kHlmA);
+template <typename T>
+constexpr float Fx(T v) { return static_cast<float>(v.to_double()); }
+constexpr float kEpsGap = Fx(kP.eps_gap), kTtcMax = Fx(kP.ttc_max), kKc = Fx(kP.k_c);
+constexpr float kWvlog = Fx(kP.k_slog) * Fx(kP.omega_vlog), kWslog = Fx(kP.k_slog) * Fx(kP.omega_slog);
+constexpr float kWvlat = Fx(kP.k_slat) * Fx(kP.omega_vlat), kWslat = Fx(kP.k_slat) * Fx(kP.omega_slat);
+constexpr float kWe = Fx(kP.vartheta) * Fx(kP.k_e);
+constexpr float kBx = Fx(kP.apf_b_x), kBy = Fx(kP.apf_b_y), kLambda0 = Fx(kP.apf_lambda0);
+constexpr float kApfEps = Fx(kP.apf_eps), kYsf = Fx(kP.apf_y_sf);
+constexpr int kApfA = kP.apf_a;
+constexpr float kVMinP = Fx(kP.pred_v_min), kTLat = Fx(kP.pred_t_lat), kTYaw = Fx(kP.pred_t_yaw);
+constexpr float kYawMax = Fx(kP.pred_yaw_max), kTol = Fx(kP.tie_tolerance);
+constexpr float kLength = Fx(kP.default_length), kWidth = Fx(kP.default_width);
+constexpr float kLaneWidth = Fx(kP.lane_width);
+constexpr float kRightEdge = Fx(kP.right_road_edge), kLeftEdge = Fx(kP.left_road_edge);
+constexpr float kBf = Fx(kP.vehicle.b_f), kBr = Fx(kP.vehicle.b_r);
+constexpr float kVMax = Fx(kP.v_max);
 constexpr float kSampleDt = 0.5f, kSubDt = 0.25f;
 constexpr float kDeltaMax = 0.5f;
 float ax_of(int k) { return -4.0f + 0.5f * static_cast<float>(k); }

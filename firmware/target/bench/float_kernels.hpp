@@ -11,6 +11,7 @@
 
 #include <cstdint>
 
+#include "firmware/steering/steering.hpp"
 #include "hlad/params.hpp"
 
 namespace hlad::bench_float {
@@ -23,44 +24,56 @@ struct BelcmParams {
   float ga0[3], ga_lo[3], ga_hi[3], gp0[3], gp_lo[3], gp_hi[3];
   float wth0, wth_lo, wth_hi;
   float varpi[4], tau_n, tau_f, lag_gain, filter_gain;
+  float e_n_max, dtheta_f_max, delta_star_max, delta_f_max, delta_step_max, v_min, inv_dt;
 };
 
-constexpr BelcmParams make_belcm_params(const params::Model& m) {
-  const double eta[3] = {m.eta_1, m.eta_2, m.eta_3};
-  const double wa0[3] = {m.W_A1_0, m.W_A2_0, m.W_A3_0};
-  const double wa_lo[3] = {m.W_A1_min, m.W_A2_min, m.W_A3_min};
-  const double wa_hi[3] = {m.W_A1_max, m.W_A2_max, m.W_A3_max};
-  const double wp0[3] = {m.W_P1_0, m.W_P2_0, m.W_P3_0};
-  const double wp_lo[3] = {m.W_P1_min, m.W_P2_min, m.W_P3_min};
-  const double wp_hi[3] = {m.W_P1_max, m.W_P2_max, m.W_P3_max};
+namespace detail {
+constexpr float pow2f(int e) {
+  float r = 1.0f;
+  for (int i = 0; i < (e < 0 ? -e : e) && i < 200; ++i) {  // bounded
+    r = e < 0 ? r * 0.5f : r * 2.0f;
+  }
+  return r;
+}
+constexpr float scaled(const steering::Scaled& c) {
+  return static_cast<float>(c.mantissa) * pow2f(-c.shift);
+}
+constexpr float w48(int64_t v) { return static_cast<float>(v) * pow2f(-steering::kW48Frac); }
+}  // namespace detail
+
+// From the fixed-point module's own parameters, so both builds run the same calibration.
+constexpr BelcmParams make_belcm_params(const steering::Params& q) {
   BelcmParams p{};
   for (int i = 0; i < 3; ++i) {
-    p.eta[i] = static_cast<float>(eta[i]);
-    p.rate_a[i] = static_cast<float>(m.alpha_A * eta[i] * eta[i]);
-    p.rate_p[i] = static_cast<float>(m.alpha_P * eta[i] * eta[i]);
-    p.ga0[i] = static_cast<float>(eta[i] * wa0[i]);
-    p.ga_lo[i] = static_cast<float>(eta[i] * wa_lo[i]);
-    p.ga_hi[i] = static_cast<float>(eta[i] * wa_hi[i]);
-    p.gp0[i] = static_cast<float>(eta[i] * wp0[i]);
-    p.gp_lo[i] = static_cast<float>(eta[i] * wp_lo[i]);
-    p.gp_hi[i] = static_cast<float>(eta[i] * wp_hi[i]);
+    p.eta[i] = detail::scaled(q.eta[i]);
+    p.rate_a[i] = detail::scaled(q.rate_A[i]);
+    p.rate_p[i] = detail::scaled(q.rate_P[i]);
+    p.ga0[i] = detail::w48(q.g_A0[i]);
+    p.ga_lo[i] = detail::w48(q.g_A_min[i]);
+    p.ga_hi[i] = detail::w48(q.g_A_max[i]);
+    p.gp0[i] = detail::w48(q.g_P0[i]);
+    p.gp_lo[i] = detail::w48(q.g_P_min[i]);
+    p.gp_hi[i] = detail::w48(q.g_P_max[i]);
   }
-  p.alpha_a = static_cast<float>(m.alpha_A);
-  p.wth0 = static_cast<float>(m.W_Ath_0);
-  p.wth_lo = static_cast<float>(m.W_Ath_min);
-  p.wth_hi = static_cast<float>(m.W_Ath_max);
-  p.varpi[0] = static_cast<float>(m.varpi_1);
-  p.varpi[1] = static_cast<float>(m.varpi_2);
-  p.varpi[2] = static_cast<float>(m.varpi_3);
-  p.varpi[3] = static_cast<float>(m.varpi_4);
-  p.tau_n = static_cast<float>(m.tau_N);
-  p.tau_f = static_cast<float>(m.tau_F);
-  // 1 - exp(-x), x = dt/tau small: the series to x^4 (relative error < 1e-7 for x <= 0.05).
-  const double xl = params::kControl.cycle_time / m.tau_d;
-  const double xf = params::kControl.cycle_time / params::kSteering.tau_dtheta_f;
-  p.lag_gain = static_cast<float>(xl - xl * xl / 2.0 + xl * xl * xl / 6.0 - xl * xl * xl * xl / 24.0);
-  p.filter_gain =
-      static_cast<float>(xf - xf * xf / 2.0 + xf * xf * xf / 6.0 - xf * xf * xf * xf / 24.0);
+  p.alpha_a = detail::scaled(q.alpha_A);
+  p.wth0 = detail::w48(q.w_th0);
+  p.wth_lo = detail::w48(q.w_th_min);
+  p.wth_hi = detail::w48(q.w_th_max);
+  p.varpi[0] = static_cast<float>(q.varpi_1.to_double());
+  p.varpi[1] = static_cast<float>(q.varpi_2.to_double());
+  p.varpi[2] = static_cast<float>(q.varpi_3.to_double());
+  p.varpi[3] = static_cast<float>(q.varpi_4.to_double());
+  p.tau_n = static_cast<float>(q.tau_N.to_double());
+  p.tau_f = static_cast<float>(q.tau_F.to_double());
+  p.lag_gain = static_cast<float>(q.lag_gain.to_double());
+  p.filter_gain = static_cast<float>(q.filter_gain.to_double());
+  p.e_n_max = static_cast<float>(q.e_n_max.to_double());
+  p.dtheta_f_max = static_cast<float>(q.dtheta_f_max.to_double());
+  p.delta_star_max = static_cast<float>(q.delta_star_max.to_double());
+  p.delta_f_max = static_cast<float>(q.delta_f_max.to_double());
+  p.delta_step_max = static_cast<float>(q.delta_step_max.to_double());
+  p.v_min = static_cast<float>(q.v_min.to_double());
+  p.inv_dt = static_cast<float>(q.inv_dt.to_double());
   return p;
 }
 
