@@ -58,6 +58,7 @@ image-test: size $(INSNCOUNT)
 
 # Flash and RAM by section and the worst-case stack of each image, against the limits.
 size: image
+	tools/stack_usage_selftest.sh
 	tools/image_size.py --objdir $(ARM) --indirect firmware/target/stack_indirect.txt $(IMAGES)
 
 # Fixed point vs single-precision float on the M4F: the kernels' instruction counts (printed).
