@@ -83,7 +83,7 @@ test-asan: asan
 # image-test (the qemu run and the 100,000-instruction cycle budget) joins this list as soon as
 # the budget holds: today the decision's game slices exceed it (`make image-test` prints the
 # worst and median cycle; tools/insn_profile.py shows where the instructions go).
-test: test-host test-asan image size vcan-test hil
+test: test-host test-asan image size vcan-test hil fuzz-short
 	@echo "make test: all suites passed"
 
 # SocketCAN on real vcan: directly where the host kernel has vcan, else inside Debian's kernel
@@ -109,6 +109,24 @@ format:
 
 lint: build
 	tools/lint.sh $(BUILD)
+
+# libFuzzer (clang 14 + ASan + UBSan): the ECU cycle on a loopback bus with its command-limit
+# invariants, the codec, hlad-sim run's argument and --fault parsers, the DBC parser. Seeds in
+# tests/fuzz/corpus/<target>/; tools/fuzz.sh prints executions, cov/ft and time per target.
+FUZZ    := build/fuzz
+FUZZ_TARGETS := hlad-fuzz-ecu hlad-fuzz-codec hlad-fuzz-cli hlad-fuzz-dbc
+.PHONY: fuzz fuzz-short fuzz-build
+$(FUZZ)/Makefile:
+	$(CMAKE_Q) -B $(FUZZ) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DHLAD_FUZZ=ON
+
+fuzz-build: deps $(FUZZ)/Makefile
+	cmake --build $(FUZZ) -j $(JOBS) --target $(FUZZ_TARGETS)
+
+fuzz: fuzz-build
+	tools/fuzz.sh $(FUZZ) 120
+
+fuzz-short: fuzz-build
+	tools/fuzz.sh $(FUZZ) 30
 
 clean:
 	rm -rf build

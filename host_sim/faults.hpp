@@ -1,0 +1,117 @@
+// Fault injection on the simulator's CAN bus path (hlad-sim run --fault SPEC, repeatable).
+//
+// SPEC syntax:   KIND[:MSG]@START[+DURATION][,key=value]...
+//   START, DURATION in seconds of simulated time (the fault is active in [START, START+DURATION));
+//   MSG a DBC message name (VEH_EgoMotion) or its id (0x110).
+//
+//   drop:MSG@T+D              MSG is not sent.
+//   corrupt:MSG@T+D[,share=S] the CHECKSUM of a share S (0..1, default 1) of MSG's frames is wrong.
+//   freeze:MSG@T+D            MSG's COUNTER stays at its last value (sealed: valid CHECKSUM).
+//   range:MSG@T+D[,signal=NAME][,value=V]
+//                             a signal (default MSG's first physical signal) is sent at V
+//                             (default: the DBC's raw maximum, outside every plausibility range),
+//                             sealed with a valid CHECKSUM and COUNTER.
+//   delay:MSG@T+D[,by=S]      MSG's frames arrive S seconds late (default 0.1 s, in order).
+//   flood@T+D[,id=ID][,rate=R]
+//                             a bus hog: R frames/s (default 4000, the 500 kbit/s bus's full rate)
+//                             of identifier ID (default 0x000, the highest priority). Arbitration
+//                             model: each 10 ms cycle carries 40 frames; the hog's frames win, the
+//                             others go in identifier order in what is left, the rest are lost.
+//   spoof:MSG@T+D[,value=V]   a second sender of ECU command MSG (ECU_SteeringCmd or ECU_AccelCmd)
+//                             every cycle: valid CHECKSUM, its own COUNTER, request V (default
+//                             0.3 rad / +2 m/s^2), REQ_ACTIVE = 1.
+//   reset@T                   the simulator asks the ECU to reset (SIM_Sync MODE_REQ = 1).
+//   actuator@T+D              the actuator status is lost: VEH_SteerStatus and
+//                             VEH_PowertrainStatus are not sent.
+//
+// Expected reactions (firmware/supervisor/supervisor.hpp): see expected_mode().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hal/can.hpp"
+
+namespace hlad::sim {
+
+enum class FaultKind : uint8_t {
+  kDrop,
+  kCorrupt,
+  kFreeze,
+  kRange,
+  kDelay,
+  kFlood,
+  kSpoof,
+  kReset,
+  kActuator,
+};
+inline constexpr int kFaultKindCount = 9;
+const char* fault_kind_name(FaultKind k);
+
+struct FaultSpec {
+  FaultKind kind = FaultKind::kDrop;
+  uint32_t msg_id = 0;       // the message (kinds with MSG)
+  double start_s = 0.0;
+  double duration_s = 0.0;   // reset: 0
+  double share = 1.0;        // corrupt
+  double delay_s = 0.1;      // delay
+  double rate = 4000.0;      // flood, frames/s
+  uint32_t flood_id = 0x000; // flood
+  bool has_value = false;    // range, spoof
+  double value = 0.0;
+  int signal = -1;           // range: index into can::kSignals, -1 = the message's first physical one
+  std::string text;          // the SPEC as given
+  bool active(double t) const { return t >= start_s - 1e-9 && t < start_s + duration_s - 1e-9; }
+};
+
+// Parses one SPEC; false with a message naming what is wrong.
+bool parse_fault_spec(const std::string& text, FaultSpec* out, std::string* err);
+
+// The supervisor's mode the fault leads to (2 degraded, 3 fault, 0 init for a reset), from the
+// check table's loss classes; -1 when no mode change is expected (a delay shorter than the
+// message's timeout, a corrupt share too small for max_rejections in a row, spoofing, which the
+// actuator side detects).
+int expected_mode(const FaultSpec& f);
+// The message's timeout in seconds (the longest of the affected messages), 0 when none applies.
+double fault_timeout_s(const FaultSpec& f);
+
+// Applies the faults to the simulator's bus path, frame by frame, cycle by cycle.
+class FaultInjector {
+ public:
+  explicit FaultInjector(std::vector<FaultSpec> faults) : faults_(std::move(faults)) {}
+  bool empty() const { return faults_.empty(); }
+  const std::vector<FaultSpec>& faults() const { return faults_; }
+  // The vehicle's frames of cycle k at time t (the SIM_Sync last): dropped, corrupted, frozen, set
+  // out of range, delayed (released in a later cycle), a reset request on the sync frame; then the
+  // bus-hog arbitration of this cycle.
+  void to_ecu(double t, std::vector<hal::CanFrame>* frames);
+  // The ECU's frames of the cycle: lost to a bus hog; a spoofer's frames added.
+  void from_ecu(double t, std::vector<hal::CanFrame>* frames);
+  // Hog frames put on the bus this cycle (they reach the ECU's acceptance filters).
+  int hog_frames_this_cycle() const { return hog_this_cycle_; }
+  uint32_t frames_lost_to_hog() const { return lost_to_hog_; }
+  uint32_t spoofed_frames() const { return spoofed_; }
+
+ private:
+  struct Delayed {
+    double release_s;
+    hal::CanFrame f;
+  };
+  std::vector<FaultSpec> faults_;
+  std::vector<Delayed> delayed_;
+  // Per message (index into can::kMessages).
+  uint8_t freeze_value_[32] = {};
+  bool freeze_have_[32] = {};
+  double corrupt_acc_[32] = {};
+  uint8_t spoof_counter_[2] = {0, 0};
+  double hog_acc_ = 0.0;
+  int hog_this_cycle_ = 0;
+  int ecu_high_slots_ = 0;  // capacity for 0x100/0x101 this cycle (they outrank the vehicle's)
+  int ecu_low_slots_ = 0;   // capacity left for ECU_Status (0x300, below every vehicle frame)
+  bool hog_on_ = false;
+  uint32_t lost_to_hog_ = 0;
+  uint32_t spoofed_ = 0;
+};
+
+}  // namespace hlad::sim
