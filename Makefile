@@ -54,7 +54,7 @@ $(INSNCOUNT): tools/insncount/insncount.c tools/insncount/qemu_plugin_min.h
 # The qemu image closed over its plant, bounded; exit status, cycle budget, solve and bench counts.
 image-test: size $(INSNCOUNT)
 	tools/image_test.py --elf $(ARM)/hlad-ecu-qemu.elf --bench-elf $(BENCH_IMAGE) \
-	  --plugin $(INSNCOUNT) --budget 100000 --timeout 300
+	  --stm32-elf $(ARM)/hlad-ecu.elf --plugin $(INSNCOUNT) --budget 100000 --timeout 300
 
 # Flash and RAM by section and the worst-case stack of each image, against the limits.
 size: image

@@ -88,10 +88,50 @@ def run_image(args, elf):
     return run.returncode, run.stderr + run.stdout, passes, total
 
 
+def stm32_boot_smoke(args, elf):
+    """The production image on QEMU's netduinoplus2 (STM32F405: same core, flash and SRAM map;
+    no RCC, no bxCAN model). RCC reads as 0, so the HSE and the PLL never report ready: the check
+    is that the vector table and the reset path reach main, and that clock_init's bounded waits
+    end, after which the image waits off the bus (the CPU idles: QEMU has no timer to run)."""
+    syms = {}
+    for line in subprocess.run([args.nm, elf], check=True, capture_output=True,
+                               text=True).stdout.splitlines():
+        p = line.split()
+        if len(p) == 3:
+            syms[p[2]] = int(p[0], 16)
+    fd, counts = tempfile.mkstemp(prefix="hlad-stm32-", suffix=".txt")
+    os.close(fd)
+    plugin = (f"{os.path.abspath(args.plugin)},region=boot:{syms['Reset_Handler']:#x}:"
+              f"{syms['main']:#x},out={counts}")
+    proc = subprocess.Popen([args.qemu, "-M", "netduinoplus2", "-nographic", "-monitor", "none",
+                             "-icount", "shift=0,sleep=off", "-kernel", elf, "-plugin", plugin],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        proc.wait(timeout=4)
+    except subprocess.TimeoutExpired:
+        proc.terminate()  # the plugin writes its counts at exit
+        proc.wait(timeout=10)
+    text = open(counts).read()
+    os.unlink(counts)
+    boot = re.search(r"^boot\[0\]=(\d+)$", text, re.M)
+    total = re.search(r"^total_insns=(\d+)$", text, re.M)
+    if not boot or not total:
+        print(f"image-test: FAIL {os.path.basename(elf)} on netduinoplus2 did not reach main")
+        return False
+    # Unbounded polling would run for the whole 4 s (billions of instructions under icount).
+    idle = int(total.group(1)) < 50_000_000
+    print(f"image-test: {'' if idle else 'FAIL '}{os.path.basename(elf)} on QEMU netduinoplus2 "
+          f"(STM32F405, no RCC model): reset to main in {boot.group(1)} instructions, then the "
+          f"CPU {'idles' if idle else 'never idles'} after {int(total.group(1))} in all (HSE and "
+          f"PLL never ready there: the bounded clock waits run out and main stays off the bus)")
+    return idle
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--elf", required=True, help="the qemu ECU image")
     ap.add_argument("--bench-elf", help="the qemu bench image (solve and kernel counts)")
+    ap.add_argument("--stm32-elf", help="the production image: boot smoke test on netduinoplus2")
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--nm", default="arm-none-eabi-nm")
@@ -131,6 +171,8 @@ def main():
                 ok = False
         if total is not None:
             print(f"image-test: whole run {total} instructions (plant included)")
+    if args.stm32_elf and not args.bench_only:
+        ok = stm32_boot_smoke(args, args.stm32_elf) and ok
     if args.bench_elf:
         rc, log, passes, _ = run_image(args, args.bench_elf)
         if rc != 0:
