@@ -107,6 +107,7 @@ struct Params {
   Seconds ttc_max;
   Q16 apf_log_cut;    // ln(lambda0 / (eps^2 * Y_sf)): above q^a >= this + kappa nothing can fire
   Q16 apf_log_sure;   // ln(lambda0 / ((ttc_max+eps)^2 * Y_sf)): below this - kappa it always fires
+  Q16 apf_cap_rhs;    // Y_sf * (ttc_max + eps)^2, s^2: the trigger's bound at the TTC cap
   // the host predictor's lane-change law (documented in game.cpp)
   Seconds pred_t_lat, pred_t_yaw;
   Radians pred_yaw_max;
@@ -128,7 +129,7 @@ constexpr Params make_params(const params::Model& m) {
   // Cost format bound (see Cost): the worst horizon sum must stay below half the range.
   const double w_lat = m.k_slat * (m.omega_vlat * r.v_max * r.v_max + m.omega_slat / d.eps_gap);
   const double w_log = m.k_slog * (m.omega_vlog * r.v_max * r.v_max + m.omega_slog / d.eps_gap);
-  const double w_e = d.vartheta * m.k_e * r.v_max * r.v_max + d.k_c * 16.0;
+  const double w_e = m.vartheta * m.k_e * r.v_max * r.v_max + m.k_c * 16.0;
   const double worst = kHorizonSamples * ((w_lat > w_log ? w_lat : w_log) + w_e);
   if (worst > 0.5 * (2147483647.0 / 1024.0)) {
     decision_params_out_of_range();
@@ -149,8 +150,8 @@ constexpr Params make_params(const params::Model& m) {
   p.omega_slog = Q16::from_double(m.omega_slog);
   p.omega_vlat = Q16::from_double(m.omega_vlat);
   p.omega_slat = Q16::from_double(m.omega_slat);
-  p.vartheta = Q16::from_double(d.vartheta);
-  p.k_c = Q16::from_double(d.k_c);
+  p.vartheta = Q16::from_double(m.vartheta);
+  p.k_c = Q16::from_double(m.k_c);
   p.eps_gap = Q16::from_double(d.eps_gap);
   p.tie_tolerance = Cost::from_double(d.tie_tolerance);
   p.apf_a = static_cast<int>(m.apf_a);
@@ -162,6 +163,7 @@ constexpr Params make_params(const params::Model& m) {
   p.ttc_max = Seconds::from_double(d.ttc_max);
   p.apf_log_cut = Q16::from_double(log_l - 2.0 * detail::cln(m.apf_eps));
   p.apf_log_sure = Q16::from_double(log_l - 2.0 * detail::cln(d.ttc_max + m.apf_eps));
+  p.apf_cap_rhs = Q16::from_double(m.apf_y_sf * (d.ttc_max + m.apf_eps) * (d.ttc_max + m.apf_eps));
   p.pred_t_lat = Seconds::from_double(d.pred_t_lat);
   p.pred_t_yaw = Seconds::from_double(d.pred_t_yaw);
   p.pred_yaw_max = Radians::from_double(d.pred_yaw_max);
@@ -216,8 +218,8 @@ struct GameResult {
 // ---- APF (Eq. 22-24) ----
 // The field's shape for one neighbour (per solve: depends on the NV's kappa and size).
 struct ApfShape {
-  int64_t inv_2sx2_q30;   // 1/(2 sigma_x^2), 1/m^2
-  int64_t inv_2sy2_q30;   // 1/(2 sigma_y^2), 1/m^2
+  uint32_t inv_2sx2_q30;  // 1/(2 sigma_x^2), 1/m^2 (sigma >= 0.5 m)
+  uint32_t inv_2sy2_q30;  // 1/(2 sigma_y^2), 1/m^2
   Q16 lam_num;            // lambda0 * e^kappa, s^2
   Q16 kappa;
 };
@@ -227,8 +229,10 @@ Seconds apf_ttc(const Params& p, Meters x_host, MetersPerSecond v_host, Meters x
                 MetersPerSecond v_nv);
 // The field of the NV at the host's position (Eq. 22), Q16.
 Q16 apf_field(const Params& p, const ApfShape& s, Meters dx, Meters dy, Seconds ttc);
-// Eq. 25: field > Y_sf. Same arithmetic as apf_field where the result is not certain.
-bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Seconds ttc);
+// Eq. 25: field > Y_sf, with the TTC from the longitudinal gap and the closing speed computed
+// only where the answer depends on it. Same arithmetic as apf_field where it is not certain.
+bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Meters gap,
+               MetersPerSecond closing);
 // Convenience: field of nv at the host (both states).
 Q16 apf_risk(const Params& p, const VehicleObs& host, const VehicleObs& nv);
 

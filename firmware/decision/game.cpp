@@ -16,51 +16,89 @@
 namespace hlad::decision {
 namespace {
 
-using fixed_detail::shift_right_round;
 
 constexpr Radians kDeltaMax = Radians::from_double(0.5);  // model validity, as the supervisor's bound
 constexpr Q16 kQMax = Q16::from_double(16.0);              // q beyond: exp(-q^a) is 0 in Q30
 constexpr Q16 kLogMargin = Q16::from_raw(256);             // 0.004: fast trigger paths stay exact
+constexpr Meters kRelXMax = Meters::from_double(8192.0);   // host-relative X range of the game
 
-// a^2 in Q16 on 64 bits (no overflow for any Q16 a); the square is >= 0, so round half up.
-int64_t sq_q16(Q16 a) {
+// The pair kernels are sized for the Cortex-M4: 32x32->64 multiplies (SMULL/UMULL) and one 32-bit
+// UDIV, no 64-bit division (a __udivmoddi4 call costs ~100 instructions there).
+
+// a^2 in Q16 for |a| <= 181 m/s (speed differences of clamped speeds, accelerations).
+int32_t sq_q16(Q16 a) {
   const int64_t r = a.raw();
-  return (r * r + (int64_t{1} << 15)) >> 16;
+  return static_cast<int32_t>((r * r + (int64_t{1} << 15)) >> 16);
 }
 
-// 1 / (dx^2 + dy^2 + eps) in Q30; eps >= 1 m^2 keeps it <= 1 (Eq. 28/31 with Eq. 30/33).
-int64_t inv_gap_q30(Meters dx, Meters dy, Q16 eps) {
-  const int64_t s2 = sq_q16(dx) + sq_q16(dy) + eps.raw();
-  return ((int64_t{1} << 46) + s2 / 2) / s2;
+// |a| in Q8, clamped to 255 m: beyond it the gap term is < 1.6e-5 * omega_s and the APF exponent
+// is far past its cut, so the clamp changes no decision; Q8 squares then fit 32 bits.
+constexpr uint32_t kDistClampQ8 = 255U << 8;
+uint32_t q8_of(uint32_t magnitude_q16) {
+  const uint32_t m = (magnitude_q16 >> 8) + ((magnitude_q16 >> 7) & 1U);  // rounded, no overflow
+  return m > kDistClampQ8 ? kDistClampQ8 : m;
+}
+uint32_t abs_q8(Meters a) { return q8_of(static_cast<uint32_t>(fixed_detail::magnitude(a.raw()))); }
+uint32_t sq_q8(uint32_t m_q8) { return (m_q8 * m_q8 + 128U) >> 8; }  // <= 2^32 - 2^25
+
+// 1 / (dx^2 + dy^2 + eps) in Q24 (Eq. 28/31 with Eq. 30/33); eps >= 1 m^2 keeps it <= 2^24.
+uint32_t inv_gap_q24(Meters dx, Meters dy, uint32_t eps_q8) {
+  const uint32_t s2 = sq_q8(abs_q8(dx)) + sq_q8(abs_q8(dy)) + eps_q8;  // Q8, <= 3.4e7
+  return 0xFFFFFFFFU / s2;
 }
 
-// w * x for w, x >= 0 (weights and squares): Q16 * Q16 -> Q10 and Q16 * Q30 -> Q10, half up.
-int64_t w_q16(Q16 w, int64_t x_q16) { return (w.raw() * x_q16 + (int64_t{1} << 21)) >> 22; }
-int64_t w_q30(Q16 w, int64_t x_q30) { return (w.raw() * x_q30 + (int64_t{1} << 35)) >> 36; }
+// w * x for w, x >= 0 (weights and squares): Q16 * Q16 -> Q10 and Q16 * Q24 -> Q10, half up.
+int64_t w_q16(Q16 w, int32_t x_q16) {
+  return (static_cast<int64_t>(w.raw()) * x_q16 + (int64_t{1} << 21)) >> 22;
+}
+int64_t w_q24(Q16 w, uint32_t x_q24) {
+  return (static_cast<int64_t>(w.raw()) * static_cast<int64_t>(x_q24) + (int64_t{1} << 29)) >> 30;
+}
 
 Q16 clamp01(Q16 k) { return clamp(k, Q16::zero(), Q16::one()); }
 
+// q^a for 0 <= q <= kQMax (Q16) and a in 1..4: 32x32->64 products, half-up rounding.
 Q16 power(Q16 q, int a) {
-  Q16 r = q;
+  int64_t r = q.raw();
   for (int i = 1; i < a && i < 4; ++i) {  // bounded: a <= 4
-    r = r * q;
+    r = (r * q.raw() + (int64_t{1} << 15)) >> 16;
+    if (r > 0x7FFFFFFF) {
+      r = 0x7FFFFFFF;
+    }
   }
-  return r;
+  return Q16::from_raw(static_cast<int32_t>(r));
 }
 
+// q of Eq. 22 from the Q8 squares of the offsets.
+Q16 shape_q_sq(const ApfShape& s, uint32_t dx2_q8, uint32_t dy2_q8) {
+  const uint64_t q = static_cast<uint64_t>(dx2_q8) * s.inv_2sx2_q30 +
+                     static_cast<uint64_t>(dy2_q8) * s.inv_2sy2_q30;  // Q38
+  const uint64_t q16 = (q + (uint64_t{1} << 21)) >> 22;
+  return q16 >= static_cast<uint64_t>(kQMax.raw()) ? kQMax : Q16::from_raw(static_cast<int32_t>(q16));
+}
 Q16 shape_q(const ApfShape& s, Meters dx, Meters dy) {
-  const int64_t q = shift_right_round(sq_q16(dx) * s.inv_2sx2_q30 + sq_q16(dy) * s.inv_2sy2_q30, 30);
-  return min(Q16::from_wide_raw(q), kQMax);
+  return shape_q_sq(s, sq_q8(abs_q8(dx)), sq_q8(abs_q8(dy)));
 }
 
 Meters sx_of(const Params& p, Q16 e_kappa, Meters length) {
   return p.apf_b_x * e_kappa * length;  // sigma_x = b_x e^kappa L (Eq. 22)
 }
 
-int64_t inv_2s2_q30(Meters s) {
-  const int64_t s2 = sq_q16(s);  // Q16
+// 1 / (2 s^2) in Q30, clamped below 2^31 (s >= 0.5 m gives <= 2^31).
+uint32_t inv_2s2_q30(Meters s) {
+  const int64_t r = s.raw();
+  const int64_t s2 = (r * r + (int64_t{1} << 15)) >> 16;  // Q16
   const int64_t den = 2 * (s2 > 0 ? s2 : 1);
-  return ((int64_t{1} << 46) + den / 2) / den;
+  const int64_t v = ((int64_t{1} << 46) + den / 2) / den;  // once per solve
+  return static_cast<uint32_t>(v > 0x7FFFFFFF ? 0x7FFFFFFF : v);
+}
+
+// TTC (SPEC 4) from the longitudinal gap and the closing speed, without a division when capped.
+Seconds ttc_of(const Params& p, Meters gap, MetersPerSecond closing) {
+  if (closing <= MetersPerSecond::zero() || gap >= p.ttc_max * closing) {
+    return p.ttc_max;
+  }
+  return gap / closing;
 }
 
 }  // namespace
@@ -84,10 +122,7 @@ Seconds apf_ttc(const Params& p, Meters x_host, MetersPerSecond v_host, Meters x
                 MetersPerSecond v_nv) {
   const bool nv_behind = x_nv <= x_host;
   const MetersPerSecond closing = nv_behind ? v_nv - v_host : v_host - v_nv;
-  if (closing <= MetersPerSecond::zero()) {
-    return p.ttc_max;  // not closing: capped (SPEC 4)
-  }
-  return min(abs(x_nv - x_host) / closing, p.ttc_max);
+  return ttc_of(p, abs(x_nv - x_host), closing);
 }
 
 Q16 apf_field(const Params& p, const ApfShape& s, Meters dx, Meters dy, Seconds ttc) {
@@ -98,8 +133,26 @@ Q16 apf_field(const Params& p, const ApfShape& s, Meters dx, Meters dy, Seconds 
   return mul<Q16>(lambda, e);              // Eq. 22
 }
 
-bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Seconds ttc) {
-  const Q16 qa = power(shape_q(s, dx, dy), p.apf_a);
+namespace {
+// Eq. 25 for a given q^a without a division (the M4 has no 64-bit divide): with TTC = gap/closing,
+// lambda0 e^kappa e^-q^a / (TTC + eps)^2 > Y_sf  <=>  L c^2 > Y_sf (gap + eps c)^2, L = lambda0 e^kappa e^-q^a.
+bool fires_band(const Params& p, const ApfShape& s, Q16 qa, Meters gap, MetersPerSecond closing) {
+  const UnitInterval e = fx::exp<UnitInterval>(-qa);
+  const int64_t le = (static_cast<int64_t>(s.lam_num.raw()) * e.raw() + (int64_t{1} << 29)) >> 30;  // Q16
+  if (closing <= MetersPerSecond::zero() || gap >= p.ttc_max * closing) {
+    return le > p.apf_cap_rhs.raw();  // TTC = TTC_max: Y_sf (TTC_max + eps)^2 precomputed
+  }
+  const int64_t c = closing.raw();
+  const int64_t c2 = (c * c + (int64_t{1} << 15)) >> 16;                                    // Q16
+  const int64_t g = gap.raw() + ((static_cast<int64_t>(p.apf_eps.raw()) * c + (int64_t{1} << 15)) >> 16);
+  const int64_t g2 = (g * g + (int64_t{1} << 15)) >> 16;                                    // Q16
+  return ((le * c2 + (int64_t{1} << 15)) >> 16) > ((g2 * p.apf_y_sf.raw() + (int64_t{1} << 15)) >> 16);
+}
+
+// Eq. 25 with q^a from the Q8 squares; the field (and the TTC) only in the uncertain band.
+bool fires_sq(const Params& p, const ApfShape& s, uint32_t dx2_q8, uint32_t dy2_q8, Meters gap,
+              MetersPerSecond closing) {
+  const Q16 qa = power(shape_q_sq(s, dx2_q8, dy2_q8), p.apf_a);
   // ln(field / Y_sf) = ln(lambda0/Y_sf) + kappa - 2 ln(TTC + eps) - q^a: certain outside the band.
   if (qa >= p.apf_log_cut + s.kappa + kLogMargin) {
     return false;
@@ -107,7 +160,13 @@ bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Seconds
   if (qa + kLogMargin < p.apf_log_sure + s.kappa) {
     return true;
   }
-  return apf_field(p, s, dx, dy, ttc) > p.apf_y_sf;  // Eq. 25
+  return fires_band(p, s, qa, gap, closing);  // Eq. 25
+}
+}  // namespace
+
+bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Meters gap,
+               MetersPerSecond closing) {
+  return fires_sq(p, s, sq_q8(abs_q8(dx)), sq_q8(abs_q8(dy)), gap, closing);
 }
 
 Q16 apf_risk(const Params& p, const VehicleObs& host, const VehicleObs& nv) {
@@ -172,6 +231,7 @@ Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
 
 void GameSolver::configure(const Params& p) {
   p_ = p;
+  eps_q8_ = static_cast<uint32_t>(p.eps_gap.raw()) >> 8;
   model_.configure(p.vehicle);
   next_job_ = kJobCount;
   started_ = false;
@@ -181,9 +241,16 @@ void GameSolver::start(const Situation& s) {
   sit_ = s;
   const VehicleObs& h = sit_.host;
   sit_.host.v_x = clamp(h.v_x, MetersPerSecond::zero(), p_.v_max);
+  // The game is invariant to a shift along X: positions relative to the host, clamped to +-8192 m,
+  // so every difference of two predicted X fits int32 raw (the pair loop runs on raw values).
+  const auto rel = [&s](Meters x) { return clamp(x - s.host.x, -kRelXMax, kRelXMax); };
+  sit_.leader.x = rel(s.leader.x);
+  sit_.neighbour.x = rel(s.neighbour.x);
+  sit_.nv_leader.x = rel(s.nv_leader.x);
+  sit_.host.x = Meters::zero();
   nv_present_ = s.neighbour.valid && s.alpha_side != 0;
   cols_ = nv_present_ ? kMaxCols : 1;
-  nv_follows_host_ = nv_present_ && h.x >= s.neighbour.x;  // the NV's leader is the HV if ahead
+  nv_follows_host_ = nv_present_ && s.host.x >= s.neighbour.x;  // the NV's leader is the HV if ahead
   const Q16 kh = clamp01(h.kappa);
   const Q16 kn = clamp01(s.neighbour.kappa);
   const auto weights = [this](Q16 k) {  // Eq. 26-27, 36 distributed: (1-kappa) k_s omega, kappa theta k_e
@@ -196,14 +263,16 @@ void GameSolver::start(const Situation& s) {
   wn_ = weights(kn);  // SPEC 5: the NV's cost uses the host's parameter set with its own kappa
   if (nv_present_) {
     shape_ = apf_shape(p_, s.neighbour);
+    cut_hi_ = (p_.apf_log_cut + shape_.kappa + kLogMargin).raw();
+    cut_lo_ = (p_.apf_log_sure + shape_.kappa - kLogMargin).raw();
   }
   // Leader and the NV's leader: constant speed along X.
   for (int i = 0; i < kHorizonSamples; ++i) {
     const Seconds t = fixed_cast<Seconds>(kSampleDt.mul_int(i + 1));
-    leader_.x[i] = s.leader.x + s.leader.v_x * t;
+    leader_.x[i] = sit_.leader.x + s.leader.v_x * t;
     leader_.y[i] = s.leader.y;
     leader_.v[i] = s.leader.v_x;
-    nv_leader_.x[i] = s.nv_leader.x + s.nv_leader.v_x * t;
+    nv_leader_.x[i] = sit_.nv_leader.x + s.nv_leader.v_x * t;
     nv_leader_.y[i] = s.nv_leader.y;
     nv_leader_.v[i] = s.nv_leader.v_x;
   }
@@ -268,7 +337,7 @@ void GameSolver::job_nv(int c) {
       if (dv < MetersPerSecond::zero()) {
         lead += w_q16(wn_.vlog, sq_q16(dv));
       }
-      lead += w_q30(wn_.slog, inv_gap_q30(nv_leader_.x[i] - st.x, nv_leader_.y[i] - st.y, p_.eps_gap));
+      lead += w_q24(wn_.slog, inv_gap_q24(nv_leader_.x[i] - st.x, nv_leader_.y[i] - st.y, eps_q8_));
     }
   }
   nv_base_cost_[c] = base;
@@ -312,7 +381,7 @@ void GameSolver::job_host(int r) {
       if (dv < MetersPerSecond::zero()) {                // zeta_vlog, Eq. 31
         cost += w_q16(wh_.vlog, sq_q16(dv));
       }
-      cost += w_q30(wh_.slog, inv_gap_q30(leader_.x[i] - st.x, leader_.y[i] - st.y, p_.eps_gap));
+      cost += w_q24(wh_.slog, inv_gap_q24(leader_.x[i] - st.x, leader_.y[i] - st.y, eps_q8_));
     }
   }
   row_ok_[r] = on_road;  // strategies that leave the road are excluded
@@ -324,10 +393,12 @@ void GameSolver::job_row(int r) {
   const int8_t alpha = row_alpha(r);
   const VehicleObs& h = sit_.host;
   const VehicleObs& n = sit_.neighbour;
-  const Meters half_l = ((h.length > Meters::zero() ? h.length : p_.default_length) +
-                         (n.length > Meters::zero() ? n.length : p_.default_length)).div_int(2);
-  const Meters half_w = ((h.width > Meters::zero() ? h.width : p_.default_width) +
-                         (n.width > Meters::zero() ? n.width : p_.default_width)).div_int(2);
+  const uint32_t half_l = static_cast<uint32_t>(
+      ((h.length > Meters::zero() ? h.length : p_.default_length) +
+       (n.length > Meters::zero() ? n.length : p_.default_length)).div_int(2).raw());
+  const uint32_t half_w = static_cast<uint32_t>(
+      ((h.width > Meters::zero() ? h.width : p_.default_width) +
+       (n.width > Meters::zero() ? n.width : p_.default_width)).div_int(2).raw());
   for (int c = 0; c < cols_; ++c) {
     bool ok = row_ok_[r];
     int64_t hc = host_row_cost_[r];
@@ -336,24 +407,39 @@ void GameSolver::job_row(int r) {
       const bool follows = alpha != 0 && nv_follows_host_;
       nc = nv_base_cost_[c] + (follows ? 0 : nv_lead_cost_[c]);
       for (int i = 0; i < kHorizonSamples; ++i) {
-        const Meters dx = nv_[c].x[i] - host_[r].x[i];
-        const Meters dy = nv_[c].y[i] - host_[r].y[i];
-        if (abs(dx) < half_l && abs(dy) < half_w) {
+        // Raw Q16 arithmetic: host-relative X within +-8192 m + 3 s * 40 m/s, so no overflow.
+        const int32_t dx = nv_[c].x[i].raw() - host_[r].x[i].raw();
+        const int32_t dy = nv_[c].y[i].raw() - host_[r].y[i].raw();
+        const uint32_t adx = dx < 0 ? static_cast<uint32_t>(-dx) : static_cast<uint32_t>(dx);
+        const uint32_t ady = dy < 0 ? static_cast<uint32_t>(-dy) : static_cast<uint32_t>(dy);
+        if (adx < half_l && ady < half_w) {
           ok = false;  // predicted overlap of the two rectangles (yaw neglected: <= 0.12 rad)
         }
         if (alpha == 0) {
           continue;
         }
-        const MetersPerSecond dv = host_[r].v[i] - nv_[c].v[i];  // Eq. 32 (and Eq. 29 for the NV)
-        const int64_t dv2 = dv < MetersPerSecond::zero() ? sq_q16(dv) : 0;  // zeta, Eq. 34 / 31
-        const int64_t inv = inv_gap_q30(dx, dy, p_.eps_gap);                // Eq. 33 in Eq. 31
-        hc += w_q16(wh_.vlat, dv2) + w_q30(wh_.slat, inv);                  // alpha^2 k_slat Gamma_slat
+        const int32_t dv = host_[r].v[i].raw() - nv_[c].v[i].raw();  // Eq. 32 (and Eq. 29 for the NV)
+        const int32_t dv2 = dv < 0 ? sq_q16(Q16::from_raw(dv)) : 0;   // zeta, Eq. 34 / 31
+        const uint32_t dx2 = sq_q8(q8_of(adx));
+        const uint32_t dy2 = sq_q8(q8_of(ady));
+        const uint32_t inv = 0xFFFFFFFFU / (dx2 + dy2 + eps_q8_);    // Eq. 33 in Eq. 31, Q24
+        hc += w_q16(wh_.vlat, dv2) + w_q24(wh_.slat, inv);           // alpha^2 k_slat Gamma_slat
         if (follows) {  // the NV's leader is the HV: Gamma_slog of the NV on the same pair
-          nc += w_q16(wn_.vlog, dv2) + w_q30(wn_.slog, inv);
+          nc += w_q16(wn_.vlog, dv2) + w_q24(wn_.slog, inv);
         }
-        if (ok && apf_fires(p_, shape_, host_[r].x[i] - nv_[c].x[i], host_[r].y[i] - nv_[c].y[i],
-                            apf_ttc(p_, host_[r].x[i], host_[r].v[i], nv_[c].x[i], nv_[c].v[i]))) {
-          ok = false;  // Eq. 25 along the prediction
+        if (!ok) {
+          continue;
+        }
+        // Eq. 25 along the prediction: certain outside the band [cut_lo, cut_hi) of q^a.
+        const int32_t qa = power(shape_q_sq(shape_, dx2, dy2), p_.apf_a).raw();
+        bool fires = qa < cut_lo_;
+        if (!fires && qa < cut_hi_) {
+          const int32_t closing = dx <= 0 ? -dv : dv;  // the NV behind closes when it is faster
+          fires = fires_band(p_, shape_, Q16::from_raw(qa), Meters::from_raw(static_cast<int32_t>(adx)),
+                             MetersPerSecond::from_raw(closing));
+        }
+        if (fires) {
+          ok = false;
         }
       }
     }

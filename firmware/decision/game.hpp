@@ -16,17 +16,18 @@ class GameSolver {
   static constexpr int kJobsHost = kMaxRows;
   static constexpr int kJobsRows = kMaxRows;
   static constexpr int kJobCount = kJobsNv + kJobsHost + kJobsRows + 1;
-  // Worst-case weight of each job in units of about 1000 host (x86-64) instructions, measured with
-  // tools/decision_callgrind.sh (callgrind, -O2): an NV trajectory (6 model steps + its costs) 6.1k,
-  // a host trajectory (6 model steps + the steering law) 7.3k, a lane-keeping bimatrix row (13 x 6
-  // overlap tests + cost assembly) ~4k, a lane-change row (13 x 6 pair terms + trigger tests, exp in the band)
-  // <= 23k, the equilibrium search <= 20k; rounded up.
-  static constexpr int kWeightNv = 7;
-  static constexpr int kWeightHost = 8;
-  static constexpr int kWeightRowKeep = 4;
-  static constexpr int kWeightRowChange = 24;
-  static constexpr int kWeightSearch = 20;
-  static constexpr int kSliceBudget = 72;
+  // Worst-case weight of each job in units of 1000 Cortex-M4 instructions, measured under QEMU with
+  // tools/insncount (`make bench-arm`, per slice) and tools/insn_profile.py: an NV trajectory (6
+  // model steps + its costs) 9.2k, a host trajectory (6 model steps + the steering law) 11.5-13k,
+  // a lane-keeping bimatrix row (13 x 6 overlap tests + cost assembly) ~3k, a lane-change row
+  // (13 x 6 pair terms + trigger tests, the bench's case has the trigger's exp band) ~13k, the
+  // search ~24k; rounded up. Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
+  static constexpr int kWeightNv = 9;
+  static constexpr int kWeightHost = 13;
+  static constexpr int kWeightRowKeep = 3;
+  static constexpr int kWeightRowChange = 15;
+  static constexpr int kWeightSearch = 25;
+  static constexpr int kSliceBudget = 78;
   static constexpr int kMaxJobsPerSlice = 40;
   static constexpr int job_weight(int j) {
     return j < kJobsNv ? kWeightNv
@@ -89,6 +90,9 @@ class GameSolver {
   bool better(int8_t a1, int ax1, Cost c1, int8_t a2, int ax2, Cost c2) const;
 
   Params p_{};
+  uint32_t eps_q8_ = 256;          // eps_gap in Q8
+  int32_t cut_hi_ = 0;             // q^a (raw Q16) at and above which the trigger cannot fire
+  int32_t cut_lo_ = 0;             // q^a below which it fires whatever the TTC
   vehicle::Model model_{};
   Situation sit_{};
   Weights wh_{}, wn_{};
