@@ -110,6 +110,8 @@ struct Params {
   Q16 apf_cap_rhs;    // Y_sf * (ttc_max + eps)^2, s^2: the trigger's bound at the TTC cap
   // the host predictor's lane-change law (documented in game.cpp)
   Seconds pred_t_lat, pred_t_yaw;
+  Q16 pred_inv_t_lat;       // 1 / pred_t_lat, 1/s
+  Q16 pred_l_over_t_yaw;    // (b_f + b_r) / pred_t_yaw, m/s
   Radians pred_yaw_max;
   MetersPerSecond pred_v_min;
   Meters lc_done_tol;
@@ -123,7 +125,7 @@ constexpr Params make_params(const params::Model& m) {
   const params::Vehicle& v = params::kVehicle;
   const params::Decision& d = params::kDecision;
   if (m.apf_a < 1.0 || m.apf_a > 4.0 || static_cast<double>(static_cast<int>(m.apf_a)) != m.apf_a ||
-      d.eps_gap < 1.0 || m.apf_eps < 0.1 || m.apf_y_sf <= 0.0 || m.apf_lambda0 <= 0.0) {
+      d.eps_gap < 1.0 || d.pred_v_min < 1.0 || m.apf_eps < 0.1 || m.apf_y_sf <= 0.0 || m.apf_lambda0 <= 0.0) {
     decision_params_out_of_range();
   }
   // Cost format bound (see Cost): the worst horizon sum must stay below half the range.
@@ -166,6 +168,8 @@ constexpr Params make_params(const params::Model& m) {
   p.apf_cap_rhs = Q16::from_double(m.apf_y_sf * (d.ttc_max + m.apf_eps) * (d.ttc_max + m.apf_eps));
   p.pred_t_lat = Seconds::from_double(d.pred_t_lat);
   p.pred_t_yaw = Seconds::from_double(d.pred_t_yaw);
+  p.pred_inv_t_lat = Q16::from_double(1.0 / d.pred_t_lat);
+  p.pred_l_over_t_yaw = Q16::from_double((v.b_f + v.b_r) / d.pred_t_yaw);
   p.pred_yaw_max = Radians::from_double(d.pred_yaw_max);
   p.pred_v_min = MetersPerSecond::from_double(d.pred_v_min);
   p.lc_done_tol = Meters::from_double(d.lc_done_tol);

@@ -356,19 +356,22 @@ void GameSolver::job_host(int r) {
   const VehicleObs& h = sit_.host;
   const MetersPerSecond2 ax = ax_of(r % kRowsPerAlpha);
   const Meters y_target = sit_.y_lane - p_.lane_width.mul_int(alpha);  // alpha = -1: left, +Y
-  const Meters wheelbase = p_.vehicle.b_f + p_.vehicle.b_r;
   const Meters half_w = (h.width > Meters::zero() ? h.width : p_.default_width).div_int(2);
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
   int64_t cost = 0;
   bool on_road = true;
   for (int i = 0; i < kHorizonSamples; ++i) {
     for (int k = 0; k < kHostSubsteps; ++k) {
+      // The law's two quotients by v' through one 32-bit UDIV (v' >= pred_v_min >= 1 m/s keeps
+      // 1/v' <= 1 in Q16) and products (SMULL): no 64-bit division on the M4.
       const MetersPerSecond v_eff = max(st.v_x, p_.pred_v_min);
-      const Radians yaw_d = clamp(div<Radians>(y_target - st.y, v_eff * p_.pred_t_lat),
-                                  -p_.pred_yaw_max, p_.pred_yaw_max);
-      const Radians delta = clamp(div<Radians>(mul<Radians>(wheelbase, yaw_d - st.yaw),
-                                               v_eff * p_.pred_t_yaw),
-                                  -kDeltaMax, kDeltaMax);
+      const int64_t inv_v = 0xFFFFFFFFU / static_cast<uint32_t>(v_eff.raw());             // Q16
+      const int64_t g_lat = (inv_v * p_.pred_inv_t_lat.raw() + (int64_t{1} << 15)) >> 16;  // Q16
+      const int64_t g_yaw = (inv_v * p_.pred_l_over_t_yaw.raw() + (int64_t{1} << 15)) >> 16;
+      const int64_t yd = ((y_target - st.y).raw() * g_lat + (int64_t{1} << 7)) >> 8;     // Q24
+      const Radians yaw_d = clamp(Radians::from_wide_raw(yd), -p_.pred_yaw_max, p_.pred_yaw_max);
+      const int64_t dl = (static_cast<int64_t>((yaw_d - st.yaw).raw()) * g_yaw + (int64_t{1} << 15)) >> 16;
+      const Radians delta = clamp(Radians::from_wide_raw(dl), -kDeltaMax, kDeltaMax);
       st = model_.step(st, vehicle::Control{ax, delta}, kHostSubDt);  // steer held over the step
     }
     host_[r].x[i] = st.x;

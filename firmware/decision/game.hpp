@@ -18,16 +18,16 @@ class GameSolver {
   static constexpr int kJobCount = kJobsNv + kJobsHost + kJobsRows + 1;
   // Worst-case weight of each job in units of 1000 Cortex-M4 instructions, measured under QEMU with
   // tools/insncount (`make bench-arm`, per slice) and tools/insn_profile.py: an NV trajectory (6
-  // model steps + its costs) 9.2k, a host trajectory (6 model steps + the steering law) 11.5-13k,
+  // model steps + its costs) 9.2k, a host trajectory (6 model steps + the steering law) 10.5-11.5k,
   // a lane-keeping bimatrix row (13 x 6 overlap tests + cost assembly) ~3k, a lane-change row
   // (13 x 6 pair terms + trigger tests, the bench's case has the trigger's exp band) ~13k, the
   // search ~24k; rounded up. Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
   static constexpr int kWeightNv = 9;
-  static constexpr int kWeightHost = 13;
+  static constexpr int kWeightHost = 12;
   static constexpr int kWeightRowKeep = 3;
   static constexpr int kWeightRowChange = 15;
   static constexpr int kWeightSearch = 25;
-  static constexpr int kSliceBudget = 78;
+  static constexpr int kSliceBudget = 72;
   static constexpr int kMaxJobsPerSlice = 40;
   static constexpr int job_weight(int j) {
     return j < kJobsNv ? kWeightNv
