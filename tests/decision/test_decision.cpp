@@ -287,6 +287,24 @@ static void test_aggressive_neighbour_makes_host_yield(void**) {
               run(kA, 0.8).hv_ax.to_double(), run(kA, 0.3).alpha, run(kB, 0.7).alpha);
 }
 
+// The game works on host-relative X: shifting the whole scene along X changes nothing.
+static void test_game_is_invariant_to_a_shift_along_x(void**) {
+  const auto scene = [](double x0) {
+    return situation(car(x0, -3, 12), car(x0 + 30, -3, 5), car(x0 - 12, 1, 13, 0.6), car(x0 + 25, 1, 9));
+  };
+  g_solver.configure(kA);
+  const d::GameResult a = g_solver.solve(scene(-100));
+  d::Cost ha[26][13];
+  for (int r = 0; r < 26; ++r)
+    for (int c = 0; c < 13; ++c) ha[r][c] = g_solver.host_cost(r, c);
+  const d::GameResult b = g_solver.solve(scene(5000));
+  assert_int_equal(a.alpha, b.alpha);
+  assert_int_equal(a.hv_ax.raw(), b.hv_ax.raw());
+  assert_int_equal(a.nv_ax.raw(), b.nv_ax.raw());
+  for (int r = 0; r < 26; ++r)
+    for (int c = 0; c < 13; ++c) assert_int_equal(ha[r][c].raw(), g_solver.host_cost(r, c).raw());
+}
+
 // The solve runs in slices and finishes within kCyclesPerSolve.
 static void test_solver_finishes_within_ten_slices(void**) {
   g_solver.configure(kA);
@@ -375,6 +393,7 @@ int main() {
       cmocka_unit_test(test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader),
       cmocka_unit_test(test_free_road_keeps_lane_and_accelerates),
       cmocka_unit_test(test_aggressive_neighbour_makes_host_yield),
+      cmocka_unit_test(test_game_is_invariant_to_a_shift_along_x),
       cmocka_unit_test(test_solver_finishes_within_ten_slices),
       cmocka_unit_test(test_state_machine_start_keep_abort_complete),
   };
