@@ -13,6 +13,8 @@ int cmd_tables(int argc, char** argv);
 int cmd_plot(int argc, char** argv);
 int cmd_ts(int argc, char** argv);
 int cmd_decide(int argc, char** argv);
+int cmd_drive(int argc, char** argv);
+int cmd_replay(int argc, char** argv);
 }  // namespace hlad::sim
 
 namespace {
@@ -29,6 +31,8 @@ const Command kCommands[] = {
     {"plot", "figures like the paper's Figs. 11-18 from `tables` runs (gnuplot PNG)", hlad::sim::cmd_plot},
     {"ts", "trajectory similarity TS (LCSS, Eq. 39-40) of two trajectory.csv files", hlad::sim::cmd_ts},
     {"decide", "one lane-change game of the firmware (fixed point) for a given situation", hlad::sim::cmd_decide},
+    {"drive", "drive V2 (or V1) yourself against the controller: keyboard, gamepad, wheel", hlad::sim::cmd_drive},
+    {"replay", "re-run a recorded drive from its inputs.csv exactly and print its metrics", hlad::sim::cmd_replay},
 };
 
 void usage(FILE* out) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "host_sim/drive.hpp"
 #include "host_sim/vehicle_bus.hpp"
 
 namespace hlad::sim {
@@ -90,18 +91,27 @@ RunResult run_scenario(const RunOptions& opt, EcuLink& link) {
     r.facts.mode_max = std::max(r.facts.mode_max, c.mode);
     r.samples.push_back(s);
     if (k == cycles) break;
+    DriverCommand drv;
+    if (opt.driver != nullptr) {
+      drv = opt.driver->command(s);
+      if (drv.stop) break;
+    }
+    const bool human_host = opt.driver != nullptr && opt.driven == 1;
+    const bool human_v2 = opt.driver != nullptr && opt.driven == 2;
 
     // 4. The plant over the next 10 ms at 1 ms: host actuators + body, the competitor's IDM.
     for (int i = 0; i < substeps; ++i) {
       const double t = s.t + i * kPlant.dt;
       double a2 = 0.0;
-      if (interaction) {
+      if (interaction && !human_v2) {
         competitor.set_time(t);
         a2 = competitor.update(host.state, host.lateral_speed(), host.geom.length, v2.state,
                                v2.geom.length);
       }
-      host.step_with_actuators(actuators.steer_target(), actuators.accel_target(), kPlant.dt);
-      v2.step_direct(a2, 0.0, kPlant.dt);
+      if (human_host) host.step_with_actuators(drv.delta_cmd, drv.ax_cmd, kPlant.dt);
+      else host.step_with_actuators(actuators.steer_target(), actuators.accel_target(), kPlant.dt);
+      if (human_v2) v2.step_with_actuators(drv.delta_cmd, drv.ax_cmd, kPlant.dt);
+      else v2.step_direct(a2, 0.0, kPlant.dt);
       v3.step_direct(0.0, 0.0, kPlant.dt);
     }
     if (opt.progress) {

@@ -37,12 +37,18 @@ std::unique_ptr<EcuLink> make_embedded_link();
 std::unique_ptr<EcuLink> make_hil_link(const std::string& iface, const std::string& ecu_path,
                                        bool realtime);
 
+class Driver;  // host_sim/drive.hpp: a person (or a script) driving V1 or V2
+
 struct RunOptions {
   ScenarioId id;
   double duration_s = kRunDuration;
   std::string out_dir;        // empty: write nothing
   bool write_can_log = true;  // DIR/can.log
   bool progress = false;      // a progress line on stderr
+  // hlad-sim drive: a driver steering V1 (driven = 1: its commands replace the ECU's at the host's
+  // actuators; the ECU keeps running) or V2 (driven = 2: replaces the competitor's IDM).
+  Driver* driver = nullptr;
+  int driven = 2;
 };
 
 struct RunResult {

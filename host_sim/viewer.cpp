@@ -66,8 +66,8 @@ void Viewer::to_screen(double x, double y, int* px, int* py) const {
   *py = static_cast<int>(std::lround(kRoadCentrePx - (y - params::kRoad.lane_line) * kPixelsPerMetre));
 }
 
-void Viewer::text(int x, int y, const std::string& s) {
-  SDL_Surface* surface = TTF_RenderUTF8_Blended(font_, s.c_str(), SDL_Color{240, 240, 240, 255});
+void Viewer::text(int x, int y, const std::string& s, Rgb colour) {
+  SDL_Surface* surface = TTF_RenderUTF8_Blended(font_, s.c_str(), SDL_Color{colour.r, colour.g, colour.b, 255});
   if (!surface) return;
   SDL_Texture* texture = SDL_CreateTextureFromSurface(renderer_, surface);
   const SDL_Rect dst{x, y, surface->w, surface->h};
@@ -140,7 +140,8 @@ void Viewer::draw(const ViewFrame& f, int follow) {
   if (f.apf_risk >= 0.0) std::snprintf(risk, sizeof risk, "%.3g", f.apf_risk);
   std::snprintf(line, sizeof line, "kappa host %.2f   kappa neighbour %s   APF risk %s", f.kappa_host, kn, risk);
   text(16, kDashboardTopPx + 68, line);
-  if (!f.status.empty()) text(16, kDashboardTopPx + 104, f.status);
+  if (!f.status.empty()) text(16, kDashboardTopPx + 98, f.status);
+  if (!f.notice.empty()) text(16, kDashboardTopPx + 122, f.notice, Rgb{255, 190, 60});
 }
 
 void Viewer::present() { SDL_RenderPresent(renderer_); }

@@ -28,6 +28,7 @@ struct ViewFrame {
   double kappa_neighbour = -1.0;  // < 0: not recorded
   double apf_risk = -1.0;         // < 0: not recorded
   std::string status;             // a free line (e.g. "paused x1.0", "keyboard")
+  std::string notice;             // a highlighted line (e.g. "controller unplugged: keyboard drives")
 };
 
 // Colours of the vehicles and the road, public so tests can look for them in a screenshot.
@@ -61,7 +62,7 @@ class Viewer {
   void to_screen(double x, double y, int* px, int* py) const;
 
  private:
-  void text(int x, int y, const std::string& s);
+  void text(int x, int y, const std::string& s, Rgb colour = Rgb{240, 240, 240});
   SDL_Window* window_ = nullptr;
   SDL_Renderer* renderer_ = nullptr;
   TTF_Font* font_ = nullptr;
