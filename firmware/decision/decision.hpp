@@ -137,7 +137,12 @@ constexpr Params make_params(const params::Model& m) {
     decision_params_out_of_range();
   }
   const double log_l = detail::cln(m.apf_lambda0 / m.apf_y_sf);
-  const int lanes = static_cast<int>((r.left_road_edge - r.right_road_edge) / r.lane_width + 0.5);
+  int lanes = 0;  // lanes that fit between the road edges (2 on the SPEC road)
+  for (int k = 1; k <= 8; ++k) {  // bounded
+    if (r.right_road_edge + k * r.lane_width <= r.left_road_edge + 1e-6) {
+      lanes = k;
+    }
+  }
   Params p{};
   p.lane_width = Meters::from_double(r.lane_width);
   p.right_lane_centre = Meters::from_double(r.right_lane_centre);
