@@ -68,10 +68,12 @@ bench-arm: image $(INSNCOUNT)
 
 # The paper's experiments in the embedded default: Tables III and V printed, build/results/
 # metrics.csv, every run's trajectory.csv/metrics.json in build/results/runs/, the figures
-# (gnuplot PNG, like the paper's Figs. 11-18) in build/results/plots/.
+# (gnuplot PNG, like the paper's Figs. 11-18) in build/results/plots/; the human-likeness report
+# (simulated Table V beside the paper's, errors, TS, findings) in build/results/report.md.
 run: build
 	$(BUILD)/bin/hlad-sim tables --out $(BUILD)/results
 	$(BUILD)/bin/hlad-sim plot --out $(BUILD)/results
+	$(BUILD)/bin/hlad-sim report --out $(BUILD)/results
 
 test-host: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -15,6 +15,8 @@ int cmd_ts(int argc, char** argv);
 int cmd_decide(int argc, char** argv);
 int cmd_drive(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
+int cmd_calibrate(int argc, char** argv);
+int cmd_report(int argc, char** argv);
 }  // namespace hlad::sim
 
 namespace {
@@ -33,6 +35,8 @@ const Command kCommands[] = {
     {"decide", "one lane-change game of the firmware (fixed point) for a given situation", hlad::sim::cmd_decide},
     {"drive", "drive V2 (or V1) yourself against the controller: keyboard, gamepad, wheel", hlad::sim::cmd_drive},
     {"replay", "re-run a recorded drive from its inputs.csv exactly and print its metrics", hlad::sim::cmd_replay},
+    {"calibrate", "fit the parameters the paper does not give to its Table V (NLopt); --write", hlad::sim::cmd_calibrate},
+    {"report", "Markdown report: simulated Table V beside the paper's, errors, TS, findings", hlad::sim::cmd_report},
 };
 
 void usage(FILE* out) {

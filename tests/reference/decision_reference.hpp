@@ -130,7 +130,7 @@ inline double cost(const P& p, double kappa, int alpha, double a, const Traj& se
     const double a2 = alpha * alpha;
     const double gs = p.m.k_slog * (1 - a2) * g_slog + p.m.k_slat * a2 * g_slat;  // Eq. 27
     const double ge = p.m.k_e * (self.v[i] - p.r.v_max) * (self.v[i] - p.r.v_max);  // Eq. 36
-    sum += (1 - k) * gs + k * p.d.vartheta * ge + p.d.k_c * a * a;                  // Eq. 26
+    sum += (1 - k) * gs + k * p.m.vartheta * ge + p.m.k_c * a * a;                  // Eq. 26
   }
   return sum;
 }

@@ -145,8 +145,38 @@ bool parse(const std::string& path, const std::string& text, File* out, std::str
       return false;
     }
     if (!parse_number(e.value_text, &e.value)) {
-      *error = where(path, line_no) + "value '" + e.value_text + "' of " + e.name + " is not a number";
-      return false;
+      // A reference "section.name" to an entry defined earlier: the value lives in one place.
+      const size_t dot = e.value_text.find('.');
+      const std::string ref_sec = dot == std::string::npos ? "" : e.value_text.substr(0, dot);
+      const std::string ref_name = dot == std::string::npos ? "" : e.value_text.substr(dot + 1);
+      if (!is_identifier(ref_sec) || !is_identifier(ref_name)) {
+        *error = where(path, line_no) + "value '" + e.value_text + "' of " + e.name +
+                 " is not a number (nor a reference section.name)";
+        return false;
+      }
+      const Section* target = file.section(ref_sec);
+      const Entry* found = nullptr;
+      if (target && !target->is_model) {
+        for (const auto& t : target->entries) {
+          if (t.name == ref_name) found = &t;
+        }
+      }
+      if (!found) {
+        *error = where(path, line_no) + e.name + " refers to " + e.value_text +
+                 ", which is not defined earlier in a non-model section";
+        return false;
+      }
+      if (!found->ref.empty()) {
+        *error = where(path, line_no) + e.name + " refers to " + e.value_text + ", itself a reference";
+        return false;
+      }
+      if (found->unit != e.unit) {
+        *error = where(path, line_no) + e.name + " [" + e.unit + "] refers to " + e.value_text + " [" +
+                 found->unit + "]: the units differ";
+        return false;
+      }
+      e.value = found->value;
+      e.ref = e.value_text;
     }
     if (e.unit.empty() || e.source.empty()) {
       *error = where(path, line_no) + e.name + " needs both a unit ('-' if none) and a source";
@@ -218,6 +248,10 @@ bool set_value(File* file, const std::string& section, const std::string& name, 
   }
   for (auto& e : s->entries) {
     if (e.name != name) continue;
+    if (!e.ref.empty()) {
+      *error = file->path + ": " + name + " in [" + section + "] refers to " + e.ref + "; set that";
+      return false;
+    }
     e.value = value;
     e.value_text = format_value(value);
     if (!source.empty()) e.source = source;

@@ -6,6 +6,7 @@
 //   [section]                      a struct of its own: [road] -> params::Road kRoad
 //   [model NAME]                   every model section shares struct params::Model
 //   name = value  # unit | source  value is a decimal number; unit and source are required
+//   name = section.name  # ...     the value of an entry defined earlier in [section] (no value lives twice)
 #pragma once
 
 #include <map>
@@ -19,6 +20,7 @@ struct Entry {
   std::string name;
   double value = 0.0;
   std::string value_text;  // as written in the file (written back unchanged unless updated)
+  std::string ref;         // "section.name" when the value refers to an earlier entry (one value, one place)
   std::string unit;
   std::string source;
   int line = 0;

@@ -1,0 +1,120 @@
+// hlad-sim calibrate --model HLM-A|HLM-B [--write] [--seed N] [--max-evals N] [--bobyqa]
+//   [--jobs N] [--params FILE]: fits the parameters the paper does not give to its Table V
+//   (host_sim/calibrate.hpp), prints the fitted values and the error before and after; --write
+//   puts them into the parameter file (then rebuild: the firmware's sets are folded from it).
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <string>
+
+#include "host_sim/calibrate.hpp"
+#include "host_sim/cli.hpp"
+
+namespace hlad::sim {
+
+namespace {
+
+void print_error(const char* label, const calib::ErrorSummary& e) {
+  std::printf("%-7s J %.4f | mean rel. error vs HLM column: TTL %.1f%%  LCT %.1f%%  vx avg %.2f%%  "
+              "kappa avg %.1f%% | max |SY err| %.3f m | yield mismatches %d | collisions %d\n",
+              label, e.objective, 100 * e.mean_ttl, 100 * e.mean_lct, 100 * e.mean_vx_avg,
+              100 * e.mean_kappa, e.max_sy_abs, e.yield_mismatches, e.collisions);
+}
+
+std::string utc_date() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%d", &tm);
+  return b;
+}
+
+}  // namespace
+
+int cmd_calibrate(int argc, char** argv) {
+  calib::Options o;
+  bool write = false;
+  std::string path = calib::params_file_path();
+  for (int i = 1; i < argc; ++i) {
+    std::string v;
+    if (cli::is_help(argv[i])) {
+      std::printf(
+          "usage: hlad-sim calibrate --model HLM-A|HLM-B [--write] [--seed N] [--max-evals N]\n"
+          "                          [--bobyqa] [--jobs N] [--params FILE]\n"
+          "  fits tau_N, tau_F, tau_d, the initial BELCM gains, vartheta, k_c and the APF constants\n"
+          "  (b_x, b_y, Y_sf; SPEC 4's anchors enforced per candidate) to the paper's Table V\n"
+          "  (the model's HLM column, the HD column at a quarter weight; 9 runs per evaluation)\n"
+          "  with NLopt (Nelder-Mead, or BOBYQA) inside documented bounds, from --seed (default 1).\n"
+          "  --write: the fitted values go into FILE (default: the source tree's hlad.params).\n");
+      return 0;
+    }
+    if (std::strcmp(argv[i], "--model") == 0) {
+      if (!cli::take_value(argc, argv, &i, &o.model)) return cli::kUsage;
+    } else if (std::strcmp(argv[i], "--seed") == 0) {
+      int s = 0;
+      if (!cli::take_value(argc, argv, &i, &v)) return cli::kUsage;
+      if (!cli::parse_int(v, &s) || s < 0) {
+        std::fprintf(stderr, "hlad-sim calibrate: --seed must be a non-negative integer (got '%s')\n", v.c_str());
+        return cli::kUsage;
+      }
+      o.seed = static_cast<uint32_t>(s);
+    } else if (std::strcmp(argv[i], "--max-evals") == 0) {
+      if (!cli::take_value(argc, argv, &i, &v)) return cli::kUsage;
+      if (!cli::parse_int(v, &o.max_evals) || o.max_evals < 1) {
+        std::fprintf(stderr, "hlad-sim calibrate: --max-evals must be >= 1 (got '%s')\n", v.c_str());
+        return cli::kUsage;
+      }
+    } else if (std::strcmp(argv[i], "--jobs") == 0) {
+      if (!cli::take_value(argc, argv, &i, &v)) return cli::kUsage;
+      if (!cli::parse_int(v, &o.jobs) || o.jobs < 1 || o.jobs > 64) {
+        std::fprintf(stderr, "hlad-sim calibrate: --jobs must be 1..64 (got '%s')\n", v.c_str());
+        return cli::kUsage;
+      }
+    } else if (std::strcmp(argv[i], "--params") == 0) {
+      if (!cli::take_value(argc, argv, &i, &path)) return cli::kUsage;
+    } else if (std::strcmp(argv[i], "--write") == 0) {
+      write = true;
+    } else if (std::strcmp(argv[i], "--bobyqa") == 0) {
+      o.bobyqa = true;
+    } else if (std::strcmp(argv[i], "--quiet") == 0) {
+      o.progress = false;
+    } else {
+      std::fprintf(stderr, "hlad-sim calibrate: unknown argument '%s'\n", argv[i]);
+      return cli::kUsage;
+    }
+  }
+  calib::ModelSet probe;
+  if (!calib::shipped_model(o.model, &probe)) {
+    std::fprintf(stderr, "hlad-sim calibrate: --model %s: no such parameter set (HLM-A, HLM-B)\n",
+                 o.model.c_str());
+    return cli::kUsage;
+  }
+  const calib::Result r = calib::calibrate(o);
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "hlad-sim calibrate: %s\n", r.error.c_str());
+    return 1;
+  }
+  std::printf("calibrate %s: %s (%s), seed %u, %d evaluations of 9 runs in %.1f s; %s\n", o.model.c_str(),
+              o.bobyqa ? "BOBYQA" : "Nelder-Mead", r.nlopt_status.c_str(), o.seed, r.evals, r.wall_s,
+              calib::kTableVCitation);
+  std::printf("%-10s %12s %12s   %-s\n", "parameter", "before", "after", "bounds");
+  for (const auto& k : calib::knobs()) {
+    std::printf("%-10s %12.6g %12.6g   [%g, %g] %s\n", k.name, calib::get_knob(r.before.m, k.name),
+                calib::get_knob(r.after.m, k.name), k.lo, k.hi, k.why);
+  }
+  print_error("before", r.error_before);
+  print_error("after", r.error_after);
+  if (write) {
+    std::string err;
+    if (!calib::write_fitted(path, r, o.seed, utc_date(), &err)) {
+      std::fprintf(stderr, "hlad-sim calibrate: %s\n", err.c_str());
+      return 1;
+    }
+    std::printf("written to %s (rebuild to fold them into the firmware's parameter sets)\n", path.c_str());
+  }
+  return 0;
+}
+
+}  // namespace hlad::sim

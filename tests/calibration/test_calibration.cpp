@@ -1,0 +1,125 @@
+// Calibration (host_sim/calibrate): the same seed and budget give the same fit; SPEC 4's anchors
+// hold for the shipped sets and reject a candidate that breaks them; the writer changes only the
+// fitted entries; the paper's Table V is in the code as the paper prints it (spot checks).
+#include <cmath>
+#include <string>
+
+#include <sys/stat.h>
+
+#include "host_sim/calibrate.hpp"
+#include "tools/gen/params_file.hpp"
+#include "tests/cmocka_cxx.hpp"
+
+namespace calib = hlad::sim::calib;
+
+static void test_table_v_is_the_papers(void**) {
+  assert_int_equal(sizeof(calib::kTableV) / sizeof(calib::kTableV[0]), 36);
+  const calib::PaperCell* a = calib::paper_cell(1, 3, "HLM-A");
+  assert_non_null(a);
+  HLAD_ASSERT_NEAR(a->ttl_s, 7.48, 1e-12);
+  assert_true(std::isnan(a->lct_s) && std::isnan(a->sy_m));  // the paper's "--"
+  HLAD_ASSERT_NEAR(calib::paper_cell(2, 1, "HD-A")->sy_m, 1.39, 1e-12);
+  HLAD_ASSERT_NEAR(calib::paper_cell(3, 3, "HLM-B")->vx_avg_mps, 16.15, 1e-12);
+  HLAD_ASSERT_NEAR(calib::paper_cell(2, 3, "HD-B")->kappa_avg, 0.61, 1e-12);
+  assert_true(calib::paper_yields("HLM-A", 2, 3));
+  assert_false(calib::paper_yields("HLM-A", 3, 3));
+  assert_false(calib::paper_yields("HLM-B", 1, 3));
+}
+
+static void test_shipped_sets_meet_spec4_anchors_and_a_short_field_does_not(void**) {
+  for (const char* m : {"HLM-A", "HLM-B"}) {
+    calib::ModelSet s;
+    assert_true(calib::shipped_model(m, &s));
+    hlad::ecu::Config c{};
+    assert_string_equal(calib::config_of(s, &c).c_str(), "");
+    assert_int_equal(calib::anchor_violations(c), 0);
+    // sigma_x far too short: alongside at one car length no longer fires.
+    s.m.apf_b_x = 0.05;
+    assert_string_equal(calib::config_of(s, &c).c_str(), "");
+    const int bad = calib::anchor_violations(c);
+    std::printf("%s with b_x = 0.05: %d anchor violations\n", m, bad);
+    assert_true(bad > 0);
+  }
+}
+
+static void test_gain_knob_moves_the_weight_and_its_box_together(void**) {
+  calib::ModelSet s;
+  assert_true(calib::shipped_model("HLM-A", &s));
+  const double ratio_lo = s.m.W_A1_min / s.m.W_A1_0, ratio_p = s.m.W_P1_max / s.m.W_A1_0;
+  calib::set_knob(&s.m, "g_1", 0.006);
+  HLAD_ASSERT_NEAR(s.m.eta_1 * s.m.W_A1_0, 0.006, 1e-15);
+  HLAD_ASSERT_NEAR(s.m.W_A1_min / s.m.W_A1_0, ratio_lo, 1e-12);
+  HLAD_ASSERT_NEAR(s.m.W_P1_max / s.m.W_A1_0, ratio_p, 1e-12);
+  HLAD_ASSERT_NEAR(s.m.eta_1, hlad::params::kHlmA.eta_1, 0.0);  // Table IV stays
+}
+
+static calib::Result short_fit() {
+  calib::Options o;
+  o.model = "HLM-B";
+  o.seed = 7;
+  o.max_evals = 4;
+  o.jobs = 2;
+  o.progress = false;
+  return calib::calibrate(o);
+}
+
+static void test_calibration_is_deterministic_for_a_seed(void**) {
+  const calib::Result a = short_fit();
+  const calib::Result b = short_fit();
+  assert_string_equal(a.error.c_str(), "");
+  assert_int_equal(a.evals, 4);
+  assert_int_equal(b.evals, 4);
+  for (const auto& k : calib::knobs()) {
+    const double va = calib::get_knob(a.after.m, k.name), vb = calib::get_knob(b.after.m, k.name);
+    std::printf("  %-9s %.6g %.6g\n", k.name, va, vb);
+    assert_true(va == vb);
+    assert_true(va >= k.lo - 1e-12 && va <= k.hi + 1e-12);
+  }
+  assert_true(a.error_after.objective == b.error_after.objective);
+  assert_true(a.error_before.objective == b.error_before.objective);
+  assert_true(a.error_after.objective <= a.error_before.objective);
+  std::printf("seed 7, 4 evaluations: J %.4f -> %.4f (twice)\n", a.error_before.objective,
+              a.error_after.objective);
+}
+
+static void test_write_changes_only_the_fitted_entries(void**) {
+  mkdir(HLAD_TEST_TMP, 0755);
+  hlad::paramfile::File orig;
+  std::string err;
+  assert_true(hlad::paramfile::load(HLAD_PARAMS_FILE, &orig, &err));
+  const std::string path = std::string(HLAD_TEST_TMP) + "/hlad.params";
+  orig.path = path;
+  assert_true(hlad::paramfile::save(orig, &err));
+  calib::Result r;
+  assert_true(calib::shipped_model("HLM-B", &r.before));
+  r.after = r.before;
+  calib::set_knob(&r.after.m, "tau_d", 0.25);
+  calib::set_knob(&r.after.m, "g_3", 0.3);  // W_A3_0 and its box, W_P3, W_Ath bounds
+  assert_true(calib::write_fitted(path, r, 42, "2026-01-01", &err));
+  hlad::paramfile::File now;
+  assert_true(hlad::paramfile::load(path, &now, &err));
+  assert_int_equal(now.lines.size(), orig.lines.size());
+  int changed = 0;
+  for (size_t i = 0; i < now.lines.size(); ++i) {
+    if (now.lines[i] != orig.lines[i]) {
+      ++changed;
+      assert_true(now.lines[i].find("calibrated: hlad-sim calibrate seed 42, 2026-01-01") != std::string::npos);
+    }
+  }
+  std::printf("write: %d lines changed\n", changed);
+  assert_int_equal(changed, 1 + 1 + 4 + 1);  // tau_d, W_A3_0, W_A3/W_P3 min max, W_Ath_max (min is 0)
+  HLAD_ASSERT_NEAR(now.value("HLM-B", "tau_d").value(), 0.25, 0.0);
+  HLAD_ASSERT_NEAR(now.value("HLM-B", "W_A3_0").value() * hlad::params::kHlmB.eta_3, 0.3, 1e-12);
+  HLAD_ASSERT_NEAR(now.value("HLM-A", "tau_d").value(), hlad::params::kHlmA.tau_d, 0.0);
+}
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_table_v_is_the_papers),
+      cmocka_unit_test(test_shipped_sets_meet_spec4_anchors_and_a_short_field_does_not),
+      cmocka_unit_test(test_gain_knob_moves_the_weight_and_its_box_together),
+      cmocka_unit_test(test_calibration_is_deterministic_for_a_seed),
+      cmocka_unit_test(test_write_changes_only_the_fitted_entries),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
