@@ -34,6 +34,7 @@ static_assert(row_matches<can::VehObjInfo0>(sv::kObjInfo0) &&
 static_assert(can::EcuSteeringCmd::kHasE2E && can::EcuAccelCmd::kHasE2E && can::EcuStatus::kHasE2E,
               "the ECU's frames carry COUNTER/CHECKSUM");
 static_assert(kMaxRxPerCycle >= 4 * (6 + 8 + 1 + 1), "RX bound: 4x the worst cycle's frames");
+static_assert(sv::kObjectSlots <= decision::kMaxObjects, "every object slot fits the decision's list");
 
 // Length, E2E and counter facts of one frame (the message's signals are added by the caller).
 template <typename M>
@@ -124,6 +125,7 @@ void Ecu::reset() {
   steering_.reset();
   in_ = Latest{};
   status_ = Status{};
+  decision_in_ = decision::Inputs{};  // every object entry invalid
   // The TX alive counters run on through a reset: the frame streams did not restart, and a
   // receiver checking +1 mod 16 must not see a jump when the simulator restarts a scenario.
   backlog_ = false;
@@ -147,11 +149,17 @@ Meters Ecu::nearest_lane_centre(Meters y) const {
   return best;
 }
 
+bool Ecu::accept(sv::Msg m, const sv::FrameFacts& facts, bool decoded, uint64_t now_us) {
+  if (monitor_.on_frame(m, facts, now_us) != sv::Verdict::kAccepted) {
+    ++status_.rx_rejected;
+    return false;
+  }
+  return decoded;
+}
+
+// Decodes into locals; the held data (in_) changes only when the supervisor accepts the frame.
 void Ecu::on_frame(const hal::CanFrame& f, uint64_t now_us) {
   sv::FrameFacts facts;
-  bool use = false;
-  sv::Msg m = sv::kMsgCount;
-  Latest staged = in_;  // decoded into a copy; kept only when the supervisor accepts the frame
   switch (f.id) {
     case can::SimSync::kId: {
       can::SimSync s{};
@@ -166,99 +174,123 @@ void Ecu::on_frame(const hal::CanFrame& f, uint64_t now_us) {
     }
     case can::VehEgoMotion::kId: {
       can::VehEgoMotion d{};
-      use = decode(f, &d, &facts);
+      const bool ok = decode(f, &d, &facts);
       facts.signal[0] = d.vx;
       facts.signal[1] = d.yaw_rate;
       facts.signal[2] = d.yaw;
-      staged.v_x = d.vx;
-      staged.yaw_rate = fixed_cast<RadiansPerSecond>(d.yaw_rate);
-      staged.yaw = fixed_cast<Radians>(d.yaw);
-      m = sv::kEgoMotion;
-      break;
+      if (accept(sv::kEgoMotion, facts, ok, now_us)) {
+        in_.v_x = d.vx;
+        in_.yaw_rate = fixed_cast<RadiansPerSecond>(d.yaw_rate);
+        in_.yaw = fixed_cast<Radians>(d.yaw);
+      }
+      return;
     }
     case can::VehEgoPose::kId: {
       can::VehEgoPose d{};
-      use = decode(f, &d, &facts);
+      const bool ok = decode(f, &d, &facts);
       facts.signal[0] = d.pos_x;
       facts.signal[1] = d.pos_y;
-      staged.x = d.pos_x;
-      staged.y = d.pos_y;
-      m = sv::kEgoPose;
-      break;
+      if (accept(sv::kEgoPose, facts, ok, now_us)) {
+        in_.x = d.pos_x;
+        in_.y = d.pos_y;
+      }
+      return;
     }
     case can::VehLaneInfo::kId: {
       can::VehLaneInfo d{};
-      use = decode(f, &d, &facts);
+      const bool ok = decode(f, &d, &facts);
       facts.signal[0] = d.lane_centre_y;
       facts.signal[1] = d.lane_width;
       facts.signal[2] = Q16::from_int(d.lane_index);
       facts.signal[3] = Q16::from_int(d.lane_count);
-      staged.lane_centre_y = d.lane_centre_y;
-      staged.lane_seen = true;
-      m = sv::kLaneInfo;
-      break;
+      if (accept(sv::kLaneInfo, facts, ok, now_us)) {
+        in_.lane_centre_y = d.lane_centre_y;
+        in_.lane_seen = true;
+      }
+      return;
     }
     case can::VehSteerStatus::kId: {
       can::VehSteerStatus d{};
-      use = decode(f, &d, &facts);
+      const bool ok = decode(f, &d, &facts);
       facts.signal[0] = d.steer_angle;
-      staged.steer_angle = fixed_cast<Radians>(d.steer_angle);
-      staged.steer_available = d.steer_available;
-      staged.steer_fault = d.steer_fault;
-      m = sv::kSteerStatus;
-      break;
+      if (accept(sv::kSteerStatus, facts, ok, now_us)) {
+        in_.steer_angle = fixed_cast<Radians>(d.steer_angle);
+        in_.steer_available = d.steer_available;
+        in_.steer_fault = d.steer_fault;
+      }
+      return;
     }
     case can::VehPowertrainStatus::kId: {
       can::VehPowertrainStatus d{};
-      use = decode(f, &d, &facts);
+      const bool ok = decode(f, &d, &facts);
       facts.signal[0] = d.ax_meas;
-      staged.a_meas = d.ax_meas;
-      staged.pt_available = d.pt_available;
-      staged.pt_fault = d.pt_fault;
-      m = sv::kPowertrainStatus;
-      break;
+      if (accept(sv::kPowertrainStatus, facts, ok, now_us)) {
+        in_.a_meas = d.ax_meas;
+        in_.pt_available = d.pt_available;
+        in_.pt_fault = d.pt_fault;
+      }
+      return;
     }
+    default:
+      break;
+  }
+  // Object slots: motion k at 0x200 + 2k, info k at 0x201 + 2k.
+  ObjectSlot slot;
+  bool ok = false;
+  int k = -1;
+  bool motion = true;
+  switch (f.id) {
     case can::VehObjMotion0::kId:
-      decode_obj_motion<can::VehObjMotion0>(f, &staged.obj[0], &facts, &use);
-      m = sv::kObjMotion0;
+      k = 0;
+      slot = in_.obj[0];
+      decode_obj_motion<can::VehObjMotion0>(f, &slot, &facts, &ok);
       break;
     case can::VehObjMotion1::kId:
-      decode_obj_motion<can::VehObjMotion1>(f, &staged.obj[1], &facts, &use);
-      m = sv::kObjMotion1;
+      k = 1;
+      slot = in_.obj[1];
+      decode_obj_motion<can::VehObjMotion1>(f, &slot, &facts, &ok);
       break;
     case can::VehObjMotion2::kId:
-      decode_obj_motion<can::VehObjMotion2>(f, &staged.obj[2], &facts, &use);
-      m = sv::kObjMotion2;
+      k = 2;
+      slot = in_.obj[2];
+      decode_obj_motion<can::VehObjMotion2>(f, &slot, &facts, &ok);
       break;
     case can::VehObjMotion3::kId:
-      decode_obj_motion<can::VehObjMotion3>(f, &staged.obj[3], &facts, &use);
-      m = sv::kObjMotion3;
+      k = 3;
+      slot = in_.obj[3];
+      decode_obj_motion<can::VehObjMotion3>(f, &slot, &facts, &ok);
       break;
     case can::VehObjInfo0::kId:
-      decode_obj_info<can::VehObjInfo0>(f, &staged.obj[0], &facts, &use);
-      m = sv::kObjInfo0;
+      k = 0;
+      motion = false;
+      slot = in_.obj[0];
+      decode_obj_info<can::VehObjInfo0>(f, &slot, &facts, &ok);
       break;
     case can::VehObjInfo1::kId:
-      decode_obj_info<can::VehObjInfo1>(f, &staged.obj[1], &facts, &use);
-      m = sv::kObjInfo1;
+      k = 1;
+      motion = false;
+      slot = in_.obj[1];
+      decode_obj_info<can::VehObjInfo1>(f, &slot, &facts, &ok);
       break;
     case can::VehObjInfo2::kId:
-      decode_obj_info<can::VehObjInfo2>(f, &staged.obj[2], &facts, &use);
-      m = sv::kObjInfo2;
+      k = 2;
+      motion = false;
+      slot = in_.obj[2];
+      decode_obj_info<can::VehObjInfo2>(f, &slot, &facts, &ok);
       break;
     case can::VehObjInfo3::kId:
-      decode_obj_info<can::VehObjInfo3>(f, &staged.obj[3], &facts, &use);
-      m = sv::kObjInfo3;
+      k = 3;
+      motion = false;
+      slot = in_.obj[3];
+      decode_obj_info<can::VehObjInfo3>(f, &slot, &facts, &ok);
       break;
     default:
       ++status_.rx_unknown;  // not ours (the filters normally keep these out)
       return;
   }
-  const sv::Verdict v = monitor_.on_frame(m, facts, now_us);
-  if (v == sv::Verdict::kAccepted && use) {
-    in_ = staged;
-  } else if (v != sv::Verdict::kAccepted) {
-    ++status_.rx_rejected;
+  const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + k);
+  if (accept(m, facts, ok, now_us)) {
+    in_.obj[k] = slot;
   }
 }
 
@@ -328,22 +360,20 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
     decision::Inputs& di = decision_in_;
     di.ego = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
     di.ego_kappa = status_.kappa_ego;
-    for (int i = 0; i < decision::kMaxObjects; ++i) {  // bounded by the list's capacity
-      di.objects[i] = decision::VehicleObs{};
-      di.objects[i].valid = false;
-      if (i < sv::kObjectSlots) {
-        const ObjectSlot& o = in_.obj[i];
-        if (status_.track_id[i] != 0U) {
-          di.objects[i].valid = true;
-          di.objects[i].x = in_.x + o.dx;  // relative ground-frame offsets (CAN contract)
-          di.objects[i].y = in_.y + o.dy;
-          di.objects[i].v_x = o.v_x;
-          di.objects[i].yaw = Radians::zero();  // the object list carries no heading: along the road
-          di.objects[i].kappa = status_.kappa_track[i];
-          di.objects[i].length = o.length;
-          di.objects[i].width = o.width;
-          di.objects[i].track_id = o.motion_track;
-        }
+    for (int i = 0; i < sv::kObjectSlots; ++i) {  // entries beyond the slots stay invalid (reset)
+      const ObjectSlot& o = in_.obj[i];
+      decision::VehicleObs& ob = di.objects[i];
+      ob = decision::VehicleObs{};
+      ob.valid = status_.track_id[i] != 0U;
+      if (ob.valid) {
+        ob.x = in_.x + o.dx;  // relative ground-frame offsets (CAN contract)
+        ob.y = in_.y + o.dy;
+        ob.v_x = o.v_x;
+        ob.yaw = Radians::zero();  // the object list carries no heading: along the road
+        ob.kappa = status_.kappa_track[i];
+        ob.length = o.length;
+        ob.width = o.width;
+        ob.track_id = o.motion_track;
       }
     }
     di.lane_change_inhibited = mode != sv::Mode::kActive;

@@ -158,6 +158,8 @@ class Ecu {
  private:
   void receive_all(hal::CanPort& port, uint64_t now_us);
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
+  // The supervisor's verdict on one frame; true when it was accepted and decoded.
+  bool accept(supervisor::Msg m, const supervisor::FrameFacts& facts, bool decoded, uint64_t now_us);
   void on_mode_change(supervisor::Mode from, supervisor::Mode to);
   Meters nearest_lane_centre(Meters y) const;
   void send_all(hal::CanPort& port);
