@@ -169,6 +169,8 @@ class Rig {
         can::EcuStatus m{};
         assert_true(can::unpack(f.data, f.dlc, &m) == can::DecodeStatus::kOk);
         status = m;
+        assert_int_equal(m.mode, static_cast<int>(ecu_.status().mode));  // the frame is the status
+        assert_int_equal(m.fault_bits, ecu_.status().fault_bits);
       }
       assert_true(slot >= 0);
       const uint8_t c = static_cast<uint8_t>(f.data[6] >> 4);  // COUNTER at bit 52
