@@ -68,7 +68,7 @@ bool resolve_axis(bool joystick_api, AxisMap* a, std::string* why) {
   }
   const SDL_GameControllerAxis ax = SDL_GameControllerGetAxisFromString(a->axis.c_str());
   if (ax == SDL_CONTROLLER_AXIS_INVALID) {
-    *why = "'" + a->axis + "' is no game-controller axis (leftx lefty rightx righty triggerleft triggerright)";
+    *why = "'" + a->axis + "' is no game-controller axis (leftx lefty rightx righty lefttrigger righttrigger)";
     return false;
   }
   a->index = static_cast<int>(ax);
@@ -146,9 +146,12 @@ bool parse_mapping(const std::string& text, const std::string& origin, Mapping* 
         }
         continue;
       }
+      const bool is_steer = part == "steer";
+      const bool known = field == "deadzone" || (is_steer ? (field == "left" || field == "right")
+                                                          : (field == "released" || field == "pressed"));
+      if (!known) return fail("unknown key '" + key + "'");
       double v = 0.0;
       if (!to_double(value, &v)) return fail("'" + key + "' needs a number (got '" + value + "')");
-      const bool is_steer = part == "steer";
       if ((is_steer && field == "left") || (!is_steer && field == "released")) {
         a->from = v;
       } else if ((is_steer && field == "right") || (!is_steer && field == "pressed")) {
@@ -212,11 +215,11 @@ Mapping default_gamepad_mapping() {
       "steer.right = 32767\n"
       "steer.deadzone = 0.08\n"
       "steer.max_rad = 0.1\n"
-      "throttle.axis = triggerright\n"
+      "throttle.axis = righttrigger\n"
       "throttle.released = 0\n"
       "throttle.pressed = 32767\n"
       "throttle.deadzone = 0.03\n"
-      "brake.axis = triggerleft\n"
+      "brake.axis = lefttrigger\n"
       "brake.released = 0\n"
       "brake.pressed = 32767\n"
       "brake.deadzone = 0.03\n"

@@ -7,7 +7,7 @@
 // line, `#` starts a comment, unknown keys are errors (with the line number).
 //   name = TEXT                 shown on screen
 //   api = controller|joystick   controller: SDL game-controller axes by name (leftx, lefty, rightx,
-//                               righty, triggerleft, triggerright; SDL's own device database gives
+//                               righty, lefttrigger, righttrigger; SDL's own device database gives
 //                               the layout); joystick: raw joystick axes by index (wheels)
 //   device = TEXT               optional: open only a device whose name contains TEXT
 //   steer.axis = NAME|INDEX     the axis of the steering wheel / stick
