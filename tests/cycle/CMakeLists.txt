@@ -1,15 +1,4 @@
 hlad_add_test(test_cycle SOURCES test_cycle.cpp LIBS hlad_firmware hlad_hal_loopback)
-# ecu::make_config at run time links only once firmware/decision defines the function its
-# make_params calls on out-of-range parameters (a compile error in constant evaluation).
-set(hlad_decision_rt 0)
-file(GLOB hlad_decision_sources ${PROJECT_SOURCE_DIR}/firmware/decision/*.cpp)
-foreach(src ${hlad_decision_sources})
-  file(STRINGS ${src} hlad_hit REGEX "void[ \t]+decision_params_out_of_range[ \t]*\\([ \t]*\\)[ \t]*{")
-  if(hlad_hit)
-    set(hlad_decision_rt 1)
-  endif()
-endforeach()
-target_compile_definitions(test_cycle PRIVATE HLAD_DECISION_PARAMS_LINK_AT_RUN_TIME=${hlad_decision_rt})
 # hlad-ecu's command-line error paths: usage + exit 2 for wrong flags, exit 1 + the HAL's message
 # for an interface that cannot be opened (no such interface, or a kernel without CAN).
 add_test(NAME hlad_ecu_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ecu_cli_test.sh $<TARGET_FILE:hlad-ecu>)

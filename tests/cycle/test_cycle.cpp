@@ -15,6 +15,15 @@
 using namespace hlad;
 namespace sv = hlad::supervisor;
 
+// decision::make_params calls this (undefined in the firmware: a compile error in constant
+// evaluation) for an out-of-range parameter set; a host that folds a Config at run time supplies
+// it, as hlad-sim calibrate does.
+namespace hlad::decision {
+void decision_params_out_of_range() {
+  fail_msg("decision parameters out of range");
+}
+}  // namespace hlad::decision
+
 namespace {
 
 struct Car {
@@ -437,17 +446,13 @@ void test_cycle_sync_reset_returns_to_init(void**) {
 }
 
 void test_make_config_at_run_time_equals_compile_time(void**) {
-#if !HLAD_DECISION_PARAMS_LINK_AT_RUN_TIME
-  // decision::make_params calls a deliberately undefined function on bad parameters, so a run-time
-  // make_config does not link until firmware/decision defines it (see tests/cycle/CMakeLists.txt).
-  skip();
-#else
   volatile int index = 1;  // defeats constant folding: a real run-time call
   const ecu::Config c = ecu::make_config(*params::kModels[index]);
   assert_true(c.supervisor.delta_max == ecu::kConfigHlmB.supervisor.delta_max);
   assert_true(c.aggressiveness.gain == ecu::kConfigHlmB.aggressiveness.gain);
+  assert_true(c.decision.k_slat == ecu::kConfigHlmB.decision.k_slat);
+  assert_true(c.steering.delta_f_max == ecu::kConfigHlmB.steering.delta_f_max);
   assert_string_equal(c.model_name, "HLM-B");
-#endif
 }
 
 }  // namespace
