@@ -82,10 +82,7 @@ test-asan: asan
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)
 
-# image-test (the qemu run and the 100,000-instruction cycle budget) joins this list as soon as
-# the budget holds: today the decision's game slices exceed it (`make image-test` prints the
-# worst and median cycle; tools/insn_profile.py shows where the instructions go).
-test: test-host test-asan image size vcan-test hil fuzz-short
+test: test-host test-asan image image-test vcan-test hil fuzz-short
 	@echo "make test: all suites passed"
 
 # SocketCAN on real vcan: directly where the host kernel has vcan, else inside Debian's kernel
