@@ -39,3 +39,4 @@ endfunction()
 
 hlad_add_hmi_test(test_hmi_inputs test_hmi_inputs.cpp)
 hlad_add_hmi_test(test_hmi_drive test_hmi_drive.cpp)
+hlad_add_hmi_test(test_hmi_window test_hmi_window.cpp DISPLAY)
