@@ -108,7 +108,8 @@ constexpr float kLaneWidth = Fx(kP.lane_width);
 constexpr float kRightEdge = Fx(kP.right_road_edge), kLeftEdge = Fx(kP.left_road_edge);
 constexpr float kBf = Fx(kP.vehicle.b_f), kBr = Fx(kP.vehicle.b_r);
 constexpr float kVMax = Fx(kP.v_max);
-constexpr float kSampleDt = 0.5f, kSubDt = 0.25f;
+// The fixed game's horizon: samples of 0.5 s, kHostSubsteps host model steps per sample.
+constexpr float kSampleDt = Fx(decision::kSampleDt), kSubDt = Fx(decision::kHostSubDt);
 constexpr float kDeltaMax = 0.5f;
 float ax_of(int k) { return -4.0f + 0.5f * static_cast<float>(k); }
 
@@ -192,7 +193,7 @@ Result Game::solve(const Situation& s) {
     float cost = 0.0f;
     bool on_road = true;
     for (int i = 0; i < kSamples; ++i) {
-      for (int k = 0; k < 2; ++k) {
+      for (int k = 0; k < decision::kHostSubsteps; ++k) {
         const float v_eff = maxf(st.v, kVMinP);
         const float yaw_d = clampf((y_target - st.y) / (v_eff * kTLat), -kYawMax,
                                    kYawMax);

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 
+#include "firmware/decision/decision.hpp"
 #include "firmware/steering/steering.hpp"
 #include "hlad/params.hpp"
 
@@ -111,9 +112,9 @@ struct Result {
 
 class Game {
  public:
-  static constexpr int kAx = 13;
+  static constexpr int kAx = decision::kAxCount;
   static constexpr int kRows = 2 * kAx;
-  static constexpr int kSamples = 6;
+  static constexpr int kSamples = decision::kHorizonSamples;
   Result solve(const Situation& s);
 
  private:
