@@ -91,6 +91,7 @@ test: test-host test-asan image image-test vcan-test hil fuzz-short
 vcan-test: build
 	tools/vcan/run-in-vcan.sh --timeout 300 -- $(abspath $(BUILD))/bin/test_socketcan
 	tools/vcan/run-in-vcan.sh --timeout 300 -- $(abspath $(BUILD))/bin/test_ecu_vcan
+	tools/vcan/run-in-vcan.sh --timeout 300 -- $(abspath $(BUILD))/bin/test_busload_vcan
 	@echo "vcan-test: harness measured: $$(cat build/vcan/last-run.txt)"
 
 # HIL: hlad-sim drives hlad-ecu --sync as a separate process over vcan (in the QEMU-booted
