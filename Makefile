@@ -82,7 +82,7 @@ test-asan: asan
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)
 
-test: test-host test-asan image image-test vcan-test hil fuzz-short
+test: test-host test-asan image image-test vcan-test hil fuzz-short lint
 	@echo "make test: all suites passed"
 
 # SocketCAN on real vcan: directly where the host kernel has vcan, else inside Debian's kernel
