@@ -379,7 +379,8 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
     di.lane_change_inhibited = mode != sv::Mode::kActive;
     const decision::Outputs dout = decider_.step(di);
     y_target = dout.y_target;
-    nominal.a_x = dout.a_x;
+    // Longitudinal control: the game's a_x, capped by the speed governor so v_x settles at v_max.
+    nominal.a_x = min(dout.a_x, (config_.road.v_max - in_.v_x) * config_.road.governor_gain);
     status_.decision = dout.alpha;
     status_.lc_state = dout.lc_state;
     status_.apf_risk = dout.apf_risk;

@@ -41,6 +41,8 @@ struct Road {
   Meters right_lane_centre;  // lane 0
   Meters lane_width;
   int lane_count;            // lanes between the road edges
+  MetersPerSecond v_max;     // speed limit (SPEC 0)
+  Q16 governor_gain;         // 1 / speed_governor_tau: a_x <= (v_max - v_x) * gain
 };
 
 // Every module's fixed-point parameter set.
@@ -65,6 +67,8 @@ constexpr Config make_config(const params::Model& m) {
   c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
   c.road.lane_count = supervisor::round_nonneg(
       (params::kRoad.left_road_edge - params::kRoad.right_road_edge) / params::kRoad.lane_width);
+  c.road.v_max = MetersPerSecond::from_double(params::kRoad.v_max);
+  c.road.governor_gain = Q16::from_double(1.0 / params::kControl.speed_governor_tau);
   c.model_name = m.name;
   return c;
 }
