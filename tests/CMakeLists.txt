@@ -15,6 +15,7 @@ function(hlad_add_test name)
   target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   target_link_libraries(${name} PRIVATE ${CMOCKA_LIBRARY} hlad_reference ${T_LIBS})
   hlad_host_target(${name})
+  add_dependencies(${name} hlad_params_header)  # every test may include hlad/params.hpp
   add_test(NAME ${name} COMMAND ${name})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
