@@ -419,6 +419,7 @@ bool LiveInput::try_open(int device_index) {
     joystick_ = SDL_GameControllerGetJoystick(controller_);
   }
   instance_ = SDL_JoystickInstanceID(joystick_);
+  throttle_armed_ = brake_armed_ = false;
   device_name_ = n;
   message_ = "controller '" + n + "' (" + mapping_.name + ") drives";
   return true;
@@ -490,6 +491,17 @@ InputRow LiveInput::sample(double t, double dt) {
     r.raw_throttle = raw(mapping_.throttle);
     r.raw_brake = raw(mapping_.brake);
     r.mapped = map_axes(mapping_, r.raw_steer, r.raw_throttle, r.raw_brake);
+    const bool was_armed = throttle_armed_ && brake_armed_;
+    throttle_armed_ = throttle_armed_ || r.mapped.throttle == 0.0;
+    brake_armed_ = brake_armed_ || r.mapped.brake == 0.0;
+    if (!throttle_armed_) r.mapped.throttle = 0.0;
+    if (!brake_armed_) r.mapped.brake = 0.0;
+    if (!(throttle_armed_ && brake_armed_)) {
+      message_ = "controller '" + device_name_ + "': press and release " +
+                 (throttle_armed_ ? "the brake" : brake_armed_ ? "the throttle" : "both pedals") + " once";
+    } else if (!was_armed) {
+      message_ = "controller '" + device_name_ + "' (" + mapping_.name + ") drives";
+    }
     apply_gains(gains_of(mapping_), &r);
   } else {
     r.source = InputSource::kKeyboard;

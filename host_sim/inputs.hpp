@@ -132,7 +132,8 @@ class LiveInput {
   void open_first();
   // Keys, device added/removed. Returns true when the event was an input event.
   bool handle_event(const SDL_Event& e);
-  // The inputs over the next dt seconds at time t.
+  // The inputs over the next dt seconds at time t. A controller's pedal reads 0 until it has been
+  // seen released once (the message asks for it).
   InputRow sample(double t, double dt);
   bool controller_connected() const { return joystick_ != nullptr || controller_ != nullptr; }
   const std::string& device_name() const { return device_name_; }
@@ -152,6 +153,9 @@ class LiveInput {
   std::string message_;
   unsigned keys_ = 0;
   int removals_ = 0;
+  // A pedal counts only after it has been seen released once since the device was opened: some
+  // wheels (and Linux drivers) report a pedal half pressed until it first moves.
+  bool throttle_armed_ = false, brake_armed_ = false;
   KeyboardInput keyboard_;
 };
 

@@ -207,7 +207,12 @@ void test_virtual_gamepad_drives_then_unplugged_keyboard_takes_over(void** /*sta
   pump(&li);  // SDL_CONTROLLERDEVICEADDED opens it
   assert_true(li.controller_connected());
   assert_non_null(std::strstr(li.message().c_str(), "hlad virtual pad"));
-  // Stick full left, right trigger fully pressed, left trigger released (raw -32768 reads 0).
+  // Both triggers released first (raw -32768 reads 0): the pedals count once seen released.
+  SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, -32768);
+  SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERLEFT, -32768);
+  pump(&li);
+  li.sample(0.0, 0.01);
+  // Stick full left, right trigger fully pressed, left trigger released.
   SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_LEFTX, -32768);
   SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, 32767);
   SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERLEFT, -32768);
@@ -247,14 +252,26 @@ void test_virtual_g29_through_the_joystick_api_and_a_synthetic_removal(void** /*
   SDL_Joystick* j = SDL_JoystickOpen(dev);
   assert_non_null(j);
   SDL_JoystickSetVirtualAxis(j, 0, 16384);   // a quarter turn of the range to the right
-  SDL_JoystickSetVirtualAxis(j, 2, 0);       // throttle half down
+  SDL_JoystickSetVirtualAxis(j, 2, 0);       // throttle reads half down before it ever moved
   SDL_JoystickSetVirtualAxis(j, 3, 32767);   // brake up
   LiveInput li(&g);
   li.open_first();
   pump(&li);
   assert_true(li.controller_connected());
   assert_non_null(std::strstr(li.device_name().c_str(), "G29"));
+  // Not yet seen released: the throttle counts as 0 and the notice asks for a press and release.
   InputRow r = li.sample(0.0, 0.01);
+  HLAD_ASSERT_NEAR(r.raw_throttle, 0.0, 0.0);
+  HLAD_ASSERT_NEAR(r.mapped.throttle, 0.0, 0.0);
+  std::printf("notice before the throttle moved: %s\n", li.message().c_str());
+  assert_non_null(std::strstr(li.message().c_str(), "press and release the throttle once"));
+  SDL_JoystickSetVirtualAxis(j, 2, 32767);  // released once
+  pump(&li);
+  r = li.sample(0.0, 0.01);
+  assert_non_null(std::strstr(li.message().c_str(), "drives"));
+  SDL_JoystickSetVirtualAxis(j, 2, 0);  // now half down counts
+  pump(&li);
+  r = li.sample(0.0, 0.01);
   assert_int_equal(static_cast<int>(r.source), static_cast<int>(InputSource::kController));
   HLAD_ASSERT_NEAR(r.mapped.steer, -0.500023, 1e-6);
   HLAD_ASSERT_NEAR(r.mapped.throttle, 0.4897882, 1e-6);
