@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hlad/params.hpp"
+#include "host_sim/drive.hpp"
 #include "host_sim/viewer.hpp"
 
 namespace hlad::sim {
@@ -103,6 +104,25 @@ bool load_frames(const std::string& path, std::vector<ViewFrame>* frames, std::s
   return true;
 }
 
+// A recorded drive (hlad-sim drive: DIR/drive.json and DIR/inputs.csv): the person's inputs of
+// each frame as its notice line.
+void attach_drive_inputs(const std::string& dir, std::vector<ViewFrame>* frames) {
+  DriveOptions d;
+  std::string err;
+  std::vector<InputRow> rows;
+  if (!read_drive_json(dir + "/drive.json", &d, &err) || !read_inputs_csv(dir + "/inputs.csv", kKeyboardGains, &rows, &err)) {
+    return;
+  }
+  for (size_t k = 0; k < frames->size(); ++k) {
+    const InputRow& r = rows[k < rows.size() ? k : rows.size() - 1];
+    char line[160];
+    std::snprintf(line, sizeof line, "a person drove %s | %s | steer %+.2f  throttle %.2f  brake %.2f",
+                  d.driven == kDrivenHost ? "V1 (host)" : "V2", input_source_name(r.source), r.mapped.steer,
+                  r.mapped.throttle, r.mapped.brake);
+    (*frames)[k].notice = line;
+  }
+}
+
 }  // namespace
 
 int cmd_watch(int argc, char** argv) {
@@ -155,6 +175,7 @@ int cmd_watch(int argc, char** argv) {
     std::fprintf(stderr, "hlad-sim watch: %s\n", error.c_str());
     return 1;
   }
+  attach_drive_inputs(dir, &frames);
   Viewer viewer;
   if (!viewer.open("hlad-sim watch " + dir, &error)) {
     std::fprintf(stderr, "hlad-sim watch: %s\n", error.c_str());
