@@ -437,6 +437,15 @@ Result calibrate(const Options& o) {
     r.error = "--model " + o.model + ": no such parameter set";
     return r;
   }
+  for (const auto& kv : o.start) {
+    params::Model probe = r.before.m;
+    set_knob(&probe, kv.first, kv.second);
+    if (std::isnan(get_knob(r.before.m, kv.first))) {
+      r.error = "--set " + kv.first + ": no such knob or parameter";
+      return r;
+    }
+    r.before.m = probe;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   r.error_before = evaluate(r.before, o.jobs);
   const auto& ks = knobs();
@@ -450,20 +459,32 @@ Result calibrate(const Options& o) {
     u[i] = std::clamp(to_unit(ks[i], get_knob(r.before.m, ks[i].name)) + jitter(rng), 0.0, 1.0);
   }
   nlopt_srand(o.seed);
-  nlopt_opt opt = nlopt_create(o.bobyqa ? NLOPT_LN_BOBYQA : NLOPT_LN_NELDERMEAD, n);
   Context c;
   c.opt = &o;
   c.base = r.before;
   c.t0 = t0;
-  nlopt_set_lower_bounds(opt, lo.data());
-  nlopt_set_upper_bounds(opt, hi.data());
-  nlopt_set_initial_step(opt, step.data());
-  nlopt_set_min_objective(opt, objective, &c);
-  nlopt_set_maxeval(opt, std::max(1, o.max_evals));
-  nlopt_set_xtol_abs1(opt, 1e-4);
-  double fmin = 0.0;
-  const nlopt_result res = nlopt_optimize(opt, u.data(), &fmin);
-  nlopt_destroy(opt);
+  // Nelder-Mead restarted from the best point with a shrinking simplex (a collapsed simplex is
+  // the method's usual failure in 11 dimensions): the budget is split over kRestarts rounds.
+  constexpr int kRestarts = 3;
+  const double kStep[kRestarts] = {0.15, 0.08, 0.04};
+  nlopt_result res = NLOPT_SUCCESS;
+  const int total = std::max(0, o.max_evals);
+  for (int round = 0; round < kRestarts && c.evals < total && o.max_evals > 0; ++round) {
+    const int left = total - c.evals;
+    const int budget = round + 1 == kRestarts ? left : std::max(1, std::min(left, total / kRestarts));
+    if (round > 0 && !c.best_u.empty()) u = c.best_u;
+    std::fill(step.begin(), step.end(), kStep[round]);
+    nlopt_opt opt = nlopt_create(o.bobyqa ? NLOPT_LN_BOBYQA : NLOPT_LN_NELDERMEAD, n);
+    nlopt_set_lower_bounds(opt, lo.data());
+    nlopt_set_upper_bounds(opt, hi.data());
+    nlopt_set_initial_step(opt, step.data());
+    nlopt_set_min_objective(opt, objective, &c);
+    nlopt_set_maxeval(opt, budget);
+    nlopt_set_xtol_abs1(opt, 1e-4);
+    double fmin = 0.0;
+    res = nlopt_optimize(opt, u.data(), &fmin);
+    nlopt_destroy(opt);
+  }
   switch (res) {
     case NLOPT_MAXEVAL_REACHED: r.nlopt_status = "evaluation budget reached"; break;
     case NLOPT_XTOL_REACHED: r.nlopt_status = "converged (x tolerance)"; break;

@@ -149,6 +149,8 @@ struct Options {
   int jobs = 2;
   bool bobyqa = false;  // default Nelder-Mead (the objective is piecewise constant in places)
   bool progress = true;
+  // Start values instead of the file's (knob names or [model] fields), e.g. {"k_c", 1.0}.
+  std::vector<std::pair<std::string, double>> start;
 };
 struct Result {
   ModelSet before, after;

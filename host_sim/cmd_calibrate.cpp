@@ -4,6 +4,7 @@
 //   puts them into the parameter file (then rebuild: the firmware's sets are folded from it).
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <string>
@@ -42,12 +43,14 @@ int cmd_calibrate(int argc, char** argv) {
     if (cli::is_help(argv[i])) {
       std::printf(
           "usage: hlad-sim calibrate --model HLM-A|HLM-B [--write] [--seed N] [--max-evals N]\n"
-          "                          [--bobyqa] [--jobs N] [--params FILE]\n"
+          "                          [--bobyqa] [--jobs N] [--params FILE] [--set NAME=VALUE]...\n"
           "  fits tau_N, tau_F, tau_d, the initial BELCM gains, vartheta, k_c and the APF constants\n"
           "  (b_x, b_y, Y_sf; SPEC 4's anchors enforced per candidate) to the paper's Table V\n"
           "  (the model's HLM column, the HD column at a quarter weight; 9 runs per evaluation)\n"
           "  with NLopt (Nelder-Mead, or BOBYQA) inside documented bounds, from --seed (default 1).\n"
-          "  --write: the fitted values go into FILE (default: the source tree's hlad.params).\n");
+          "  --write: the fitted values go into FILE (default: the source tree's hlad.params).\n"
+          "  --set NAME=VALUE: start from VALUE (a knob, e.g. k_c or g_1, or a [model] field);\n"
+          "  --max-evals 0 only evaluates the start and prints its error cell by cell.\n");
       return 0;
     }
     if (std::strcmp(argv[i], "--model") == 0) {
@@ -62,8 +65,8 @@ int cmd_calibrate(int argc, char** argv) {
       o.seed = static_cast<uint32_t>(s);
     } else if (std::strcmp(argv[i], "--max-evals") == 0) {
       if (!cli::take_value(argc, argv, &i, &v)) return cli::kUsage;
-      if (!cli::parse_int(v, &o.max_evals) || o.max_evals < 1) {
-        std::fprintf(stderr, "hlad-sim calibrate: --max-evals must be >= 1 (got '%s')\n", v.c_str());
+      if (!cli::parse_int(v, &o.max_evals) || o.max_evals < 0) {
+        std::fprintf(stderr, "hlad-sim calibrate: --max-evals must be >= 0 (0: evaluate only) (got '%s')\n", v.c_str());
         return cli::kUsage;
       }
     } else if (std::strcmp(argv[i], "--jobs") == 0) {
@@ -74,6 +77,16 @@ int cmd_calibrate(int argc, char** argv) {
       }
     } else if (std::strcmp(argv[i], "--params") == 0) {
       if (!cli::take_value(argc, argv, &i, &path)) return cli::kUsage;
+    } else if (std::strcmp(argv[i], "--set") == 0) {
+      if (!cli::take_value(argc, argv, &i, &v)) return cli::kUsage;
+      const size_t eq = v.find('=');
+      char* end = nullptr;
+      const double x = eq == std::string::npos ? 0.0 : std::strtod(v.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || !end || *end != '\0' || eq + 1 == v.size()) {
+        std::fprintf(stderr, "hlad-sim calibrate: --set needs NAME=VALUE (got '%s')\n", v.c_str());
+        return cli::kUsage;
+      }
+      o.start.emplace_back(v.substr(0, eq), x);
     } else if (std::strcmp(argv[i], "--write") == 0) {
       write = true;
     } else if (std::strcmp(argv[i], "--bobyqa") == 0) {
@@ -103,6 +116,18 @@ int cmd_calibrate(int argc, char** argv) {
   for (const auto& k : calib::knobs()) {
     std::printf("%-10s %12.6g %12.6g   [%g, %g] %s\n", k.name, calib::get_knob(r.before.m, k.name),
                 calib::get_knob(r.after.m, k.name), k.lo, k.hi, k.why);
+  }
+  if (o.max_evals == 0) {
+    // Evaluate only: the 9 cells, simulated against the paper's HLM column.
+    std::printf("comp case   TTL sim/paper    LCT sim/paper   vx avg sim/paper  kappa sim/paper  yielded  min gap\n");
+    for (const auto& x : calib::run_interaction_set(r.before, o.jobs)) {
+      const calib::PaperCell* p = calib::paper_cell(x.id.competitor, x.id.case_no, o.model);
+      const Metrics& m = x.metrics;
+      std::printf("%4d %4d  %5.2f / %5.2f  %5.2f / %5.2f  %6.2f / %6.2f  %5.2f / %5.2f  %-7s  %.2f\n",
+                  x.id.competitor, x.id.case_no, m.ttl_s.value_or(NAN), p->ttl_s, m.lct_s.value_or(NAN),
+                  p->lct_s, m.vx_avg_mps, p->vx_avg_mps, m.kappa_avg, p->kappa_avg, m.yielded ? "yes" : "no",
+                  m.min_gap_m);
+    }
   }
   print_error("before", r.error_before);
   print_error("after", r.error_after);

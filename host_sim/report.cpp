@@ -431,6 +431,42 @@ std::string build(const std::string& dir, const std::string& params_path, Report
     md << "| " << i + 1 << " | " << fs[i].text << " | " << fs[i].seen << " | " << (fs[i].pass ? "PASS" : "FAIL")
        << " |\n";
   }
+  // ---- where the targets fall short, and why (what the runs show; see README, issue 9) ----
+  md << "\n## Where the targets fall short\n\n";
+  bool short_any = false;
+  for (const auto& s : out->models) {
+    struct T {
+      const char* name;
+      double v;
+    };
+    const T ts[4] = {{"TTL", s.mean_ttl}, {"LCT", s.mean_lct}, {"v_x avg", s.mean_vx_avg}, {"kappa avg", s.mean_kappa}};
+    for (const auto& t : ts) {
+      if (!(t.v <= kTargetMeanRel)) {
+        md << "- " << s.model << ": mean " << t.name << " error " << pct(t.v) << " > 10 %.\n";
+        short_any = true;
+      }
+    }
+    if (!(s.max_sy_abs <= kTargetSy)) {
+      md << "- " << s.model << ": SY off by more than 0.1 m in at least one cell.\n";
+      short_any = true;
+    }
+    if (s.yield_ok != s.yield_cells) {
+      md << "- " << s.model << ": the yielding pattern differs from the paper's in " << s.yield_cells - s.yield_ok
+         << " of " << s.yield_cells << " cells.\n";
+      short_any = true;
+    }
+  }
+  if (!short_any) md << "None: every target is met.\n";
+  md << "\nWhy TTL is the hard one: the paper's cost picks the lane change at once in every case (SPEC 5's "
+        "note; the runs decide at t = 0.09 s), and the two-point preview law answers the step of the "
+        "near point's lane at once with an exponential-like approach, so the lane line is crossed early and the "
+        "last 0.1 m takes long. The paper's TTL/LCT pairs (e.g. HLM-A 4.20/6.60 s) describe an S-shaped "
+        "manoeuvre that starts about 1 s later and lasts 5-6 s; no parameter the calibration may move "
+        "(Table IV stays, SPEC fixes the structure) delays the start, so the fit trades TTL against LCT. "
+        "v_x max is above the paper's 16.66 m/s by the plant's powertrain lag overshoot (not fitted). "
+        "The kappa filter (tau_kappa, shared by both models) is not fitted: kappa avg is within the "
+        "target at SPEC 2's 0.5 s.\n";
+
   md << "\n## Figures\n\n";
   const auto figs = pngs(dir);
   if (figs.empty()) md << "(no figures in " << dir << "/plots: run `hlad-sim plot --out " << dir << "`)\n";
