@@ -243,9 +243,9 @@ DriveResult run_drive(const DriveOptions& opt) {
   }
   Viewer viewer;
   std::unique_ptr<LiveInput> live;
-  // A wheel keeps driving when the focus is on another screen (the paper used three).
-  SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
   if (opt.window) {
+    // A wheel keeps driving when the focus is on another screen (the paper used three).
+    SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
     const std::string title = std::string("hlad-sim drive: ") + set_name(opt.id.set) + " case " +
                               std::to_string(opt.id.case_no) + " vs " + opt.id.model;
     if (!viewer.open(title, &r.error)) return r;
