@@ -73,7 +73,7 @@ MappedInput map_axes(const Mapping& m, double raw_steer, double raw_throttle, do
 // The car the person drives: how the normalised inputs become commands. The keyboard has no
 // travel, so it gets a smaller lock and ramps (below).
 struct DriveGains {
-  double steer_max_rad = 0.08;  // rad | choice: keyboard full lock, ~1.5 m/s^2 lateral at 12 m/s
+  double steer_max_rad = 0.04;  // rad | choice: keyboard full lock, a_y = v^2 tan(beta)/b_r ~ 2 m/s^2 at 12 m/s
   double accel_max = 2.5;       // m/s^2 | choice: brisk but ordinary acceleration
   double brake_max = 8.0;       // m/s^2 | choice: full braking, under the plant's 9 m/s^2 limit
 };

@@ -341,7 +341,7 @@ void test_inputs_csv_round_trips_exactly(void** /*state*/) {
     f << "t,steer,throttle,brake\n0,0.5,0.2,0\n";
   }
   assert_true(read_inputs_csv(path, kKeyboardGains, &back, &err));
-  HLAD_ASSERT_NEAR(back[0].delta_cmd, 0.5 * 0.08, 1e-15);
+  HLAD_ASSERT_NEAR(back[0].delta_cmd, 0.5 * 0.04, 1e-15);
   HLAD_ASSERT_NEAR(back[0].ax_cmd, 0.2 * 2.5, 1e-15);
 }
 
