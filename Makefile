@@ -128,5 +128,19 @@ fuzz: fuzz-build
 fuzz-short: fuzz-build
 	tools/fuzz.sh $(FUZZ) 30
 
+# Fault injection in the simulator (hlad-sim run --fault SPEC; host_sim/faults.hpp): the matrix of
+# every fault kind x a lane change in progress / lane keeping x HLM-A/HLM-B in the embedded default,
+# printed as a table (fault, when, mode reached, time to reach it, min_gap_m, outcome); runs in
+# $(BUILD)/faults/. Asserted in make test by the ctest test_faults.
+.PHONY: faults mutation
+faults: build
+	$(BUILD)/bin/hlad-sim faults --out $(BUILD)/faults
+
+# Mutation check of the safety tests: tools/mutation.py mutates the supervisor/limit code one
+# mutant at a time in a copy of the tree (build/mutation/), rebuilds, runs the safety tests;
+# prints mutant -> killed by; fails on a surviving mutant.
+mutation:
+	tools/mutation.py --jobs $(JOBS)
+
 clean:
 	rm -rf build

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "host_sim/cli.hpp"
+#include "host_sim/faults.hpp"
 #include "host_sim/simulation.hpp"
 
 namespace hlad::sim {
@@ -23,7 +24,12 @@ void usage(FILE* f) {
                "  DIR/can.log (candump -l) and prints the metrics.\n"
                "  default: the ECU cycle in this process on the loopback bus (lock-step).\n"
                "  --can IFACE: HIL, build/bin/hlad-ecu --can IFACE --sync as a separate process over\n"
-               "  SocketCAN, lock-stepped by SIM_Sync; --realtime: both sides on the 10 ms clock.\n");
+               "  SocketCAN, lock-stepped by SIM_Sync; --realtime: both sides on the 10 ms clock.\n"
+               "  --fault SPEC (repeatable): KIND[:MSG]@START[+DURATION][,key=value]..., e.g.\n"
+               "    drop:VEH_EgoMotion@5.0+1.0  corrupt:VEH_EgoPose@4+2,share=0.5  freeze:MSG@T+D\n"
+               "    range:MSG@T+D[,signal=NAME][,value=V]  delay:MSG@T+D[,by=S]\n"
+               "    flood@T+D[,id=ID][,rate=R]  spoof:ECU_SteeringCmd@T+D[,value=V]  reset@T\n"
+               "    actuator@T+D   (host_sim/faults.hpp; hlad-sim faults runs the matrix)\n");
 }
 
 // hlad-ecu next to this executable (build/bin).
@@ -42,6 +48,7 @@ std::string default_ecu_path() {
 int cmd_run(int argc, char** argv) {
   RunOptions opt;
   std::string scenario, can_iface, ecu_path;
+  std::vector<FaultSpec> faults;  // --fault SPEC (host_sim/faults.hpp)
   bool have_case = false, have_model = false, realtime = false;
   for (int i = 1; i < argc; ++i) {
     std::string v;
@@ -57,7 +64,8 @@ int cmd_run(int argc, char** argv) {
     const bool known = std::strcmp(a, "--scenario") == 0 || std::strcmp(a, "--case") == 0 ||
                        std::strcmp(a, "--model") == 0 || std::strcmp(a, "--competitor") == 0 ||
                        std::strcmp(a, "--can") == 0 || std::strcmp(a, "--out") == 0 ||
-                       std::strcmp(a, "--ecu") == 0 || std::strcmp(a, "--duration") == 0;
+                       std::strcmp(a, "--ecu") == 0 || std::strcmp(a, "--duration") == 0 ||
+                       std::strcmp(a, "--fault") == 0;
     if (!known) {
       std::fprintf(stderr, "hlad-sim run: unknown argument '%s'\n", a);
       usage(stderr);
@@ -91,6 +99,14 @@ int cmd_run(int argc, char** argv) {
       opt.out_dir = v;
     } else if (std::strcmp(a, "--ecu") == 0) {
       ecu_path = v;
+    } else if (std::strcmp(a, "--fault") == 0) {
+      FaultSpec spec;
+      std::string why;
+      if (!parse_fault_spec(v, &spec, &why)) {
+        std::fprintf(stderr, "hlad-sim run: %s\n", why.c_str());
+        return cli::kUsage;
+      }
+      faults.push_back(spec);
     } else if (std::strcmp(a, "--duration") == 0) {
       char* end = nullptr;
       opt.duration_s = std::strtod(v.c_str(), &end);
@@ -124,6 +140,8 @@ int cmd_run(int argc, char** argv) {
                         : make_hil_link(can_iface, ecu_path.empty() ? default_ecu_path() : ecu_path,
                                         realtime);
   opt.progress = ::isatty(2) != 0 || !can_iface.empty();
+  FaultInjector injector(faults);
+  if (!faults.empty()) opt.faults = &injector;
   const auto t0 = std::chrono::steady_clock::now();
   const RunResult r = run_scenario(opt, *link);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

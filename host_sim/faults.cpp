@@ -10,6 +10,7 @@
 #include "firmware/supervisor/supervisor.hpp"
 #include "hlad/can_codec.hpp"
 #include "hlad/can_codec_ops.hpp"
+#include "host_sim/vehicle_bus.hpp"
 
 namespace hlad::sim {
 namespace {
@@ -266,24 +267,26 @@ void set_counter(hal::CanFrame* f, uint8_t c) {
   f->data[6] = static_cast<uint8_t>((f->data[6] & 0x0FU) | ((c & 0x0FU) << 4));
 }
 
+// Writes the signal's raw bits directly (Intel layout, as every vehicle message of the DBC): the
+// default is one step beyond the DBC's maximum when the field can hold it (the codec reports
+// kOutOfRange), else the DBC's maximum (outside every plausibility range of the check table).
 void set_signal(hal::CanFrame* f, const FaultSpec& spec) {
-  const can::MessageOps* o = ops_of(f->id);
-  if (o == nullptr || spec.signal < o->first_signal || spec.signal >= o->first_signal + o->signal_count) {
-    return;
-  }
-  int64_t v[16] = {};
-  (void)o->unpack(f->data, f->dlc, v);
+  if (spec.signal < 0 || spec.signal >= static_cast<int>(sizeof(can::kSignals) / sizeof(can::kSignals[0]))) return;
   const can::SignalInfo& s = can::kSignals[spec.signal];
-  int64_t raw = s.raw_max;
+  if (s.message_id != f->id || s.motorola || s.length == 0 || s.length > 32) return;
+  const int64_t field_max = s.is_signed ? (INT64_C(1) << (s.length - 1)) - 1 : (INT64_C(1) << s.length) - 1;
+  const int64_t field_min = s.is_signed ? -(INT64_C(1) << (s.length - 1)) : 0;
+  int64_t raw = s.raw_max < field_max ? s.raw_max + 1 : s.raw_max;
   if (spec.has_value) {
     const double off = static_cast<double>(s.offset_num) / static_cast<double>(s.offset_den);
     const double x = (spec.value - off) * static_cast<double>(s.factor_den) / static_cast<double>(s.factor_num);
-    raw = static_cast<int64_t>(std::llround(std::clamp(x, -9e15, 9e15)));
+    raw = std::clamp(static_cast<int64_t>(std::llround(std::clamp(x, -9e15, 9e15))), field_min, field_max);
   }
-  v[spec.signal - o->first_signal] = raw;
-  uint8_t d[8] = {};
-  o->pack(v, d);
-  std::memcpy(f->data, d, 8);
+  uint64_t le = 0;
+  for (int i = 0; i < 8; ++i) le |= static_cast<uint64_t>(f->data[i]) << (8 * i);
+  const uint64_t mask = (UINT64_C(1) << s.length) - 1U;
+  le = (le & ~(mask << s.start_bit)) | ((static_cast<uint64_t>(raw) & mask) << s.start_bit);
+  for (int i = 0; i < 8; ++i) f->data[i] = static_cast<uint8_t>(le >> (8 * i));
   reseal(f);
 }
 
@@ -438,6 +441,12 @@ void FaultInjector::from_ecu(double t, std::vector<hal::CanFrame>* frames) {
     f.id = spec.msg_id;
     f.dlc = 8;
     const int k = spec.msg_id == can::EcuSteeringCmd::kId ? 0 : 1;
+    if (!spoof_seeded_[k]) {  // an own sequence, 5 ahead of the ECU's (not a replay of it)
+      for (const hal::CanFrame& e : *frames) {
+        if (e.id == spec.msg_id) spoof_counter_[k] = static_cast<uint8_t>((counter_of(e) + 5U) & 0x0FU);
+      }
+      spoof_seeded_[k] = true;
+    }
     if (k == 0) {
       can::EcuSteeringCmd m{};
       m.steer_angle_req = Q16::from_double(std::clamp(spec.has_value ? spec.value : 0.3, -3.0e4, 3.0e4));
@@ -456,6 +465,22 @@ void FaultInjector::from_ecu(double t, std::vector<hal::CanFrame>* frames) {
     frames->push_back(f);
     ++spoofed_;
   }
+}
+
+void FaultInjector::observe(double t, const ActuatorGateway& a) {
+  const CommandState& c = a.commands();
+  ActuatorSample s;
+  s.t = t;
+  s.steer_active = c.steer_active;
+  s.accel_active = c.accel_active;
+  s.steer_target = a.steer_target();
+  s.accel_target = a.accel_target();
+  s.counter_errors = a.e2e().counter_errors;
+  s.checksum_errors = a.e2e().checksum_errors;
+  s.timeouts = a.e2e().timeouts;
+  s.mode = c.mode;
+  s.fault_bits = c.fault_bits;
+  trace_.push_back(s);
 }
 
 }  // namespace hlad::sim

@@ -18,8 +18,9 @@
 //                             model: each 10 ms cycle carries 40 frames; the hog's frames win, the
 //                             others go in identifier order in what is left, the rest are lost.
 //   spoof:MSG@T+D[,value=V]   a second sender of ECU command MSG (ECU_SteeringCmd or ECU_AccelCmd)
-//                             every cycle: valid CHECKSUM, its own COUNTER, request V (default
-//                             0.3 rad / +2 m/s^2), REQ_ACTIVE = 1.
+//                             every cycle: valid CHECKSUM, its own COUNTER (+1 per frame, started
+//                             5 ahead of the ECU's), request V (default 0.3 rad / +2 m/s^2),
+//                             REQ_ACTIVE = 1.
 //   reset@T                   the simulator asks the ECU to reset (SIM_Sync MODE_REQ = 1).
 //   actuator@T+D              the actuator status is lost: VEH_SteerStatus and
 //                             VEH_PowertrainStatus are not sent.
@@ -34,6 +35,18 @@
 #include "hal/can.hpp"
 
 namespace hlad::sim {
+
+class ActuatorGateway;  // host_sim/vehicle_bus.hpp
+
+// What the actuator side held after each cycle (FaultInjector::observe).
+struct ActuatorSample {
+  double t = 0.0;
+  bool steer_active = false, accel_active = false;  // a fresh, E2E-checked request is applied
+  double steer_target = 0.0, accel_target = 0.0;    // what the actuators apply (rad, m/s^2)
+  uint32_t counter_errors = 0, checksum_errors = 0, timeouts = 0;  // running E2E counts
+  int mode = 0;                                     // ECU_Status MODE as last received
+  uint16_t fault_bits = 0;                          // ECU_Status FAULT_BITS as last received
+};
 
 enum class FaultKind : uint8_t {
   kDrop,
@@ -88,6 +101,9 @@ class FaultInjector {
   void to_ecu(double t, std::vector<hal::CanFrame>* frames);
   // The ECU's frames of the cycle: lost to a bus hog; a spoofer's frames added.
   void from_ecu(double t, std::vector<hal::CanFrame>* frames);
+  // The actuator side after the cycle (its E2E verdicts, what it applies, the status it holds).
+  void observe(double t, const ActuatorGateway& a);
+  const std::vector<ActuatorSample>& trace() const { return trace_; }
   // Hog frames put on the bus this cycle (they reach the ECU's acceptance filters).
   int hog_frames_this_cycle() const { return hog_this_cycle_; }
   uint32_t frames_lost_to_hog() const { return lost_to_hog_; }
@@ -105,6 +121,8 @@ class FaultInjector {
   bool freeze_have_[32] = {};
   double corrupt_acc_[32] = {};
   uint8_t spoof_counter_[2] = {0, 0};
+  bool spoof_seeded_[2] = {false, false};
+  std::vector<ActuatorSample> trace_;
   double hog_acc_ = 0.0;
   int hog_this_cycle_ = 0;
   int ecu_high_slots_ = 0;  // capacity for 0x100/0x101 this cycle (they outrank the vehicle's)

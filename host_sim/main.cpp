@@ -17,6 +17,7 @@ int cmd_drive(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
 int cmd_calibrate(int argc, char** argv);
 int cmd_report(int argc, char** argv);
+int cmd_faults(int argc, char** argv);
 }  // namespace hlad::sim
 
 namespace {
@@ -37,6 +38,7 @@ const Command kCommands[] = {
     {"replay", "re-run a recorded drive from its inputs.csv exactly and print its metrics", hlad::sim::cmd_replay},
     {"calibrate", "fit the parameters the paper does not give to its Table V (NLopt); --write", hlad::sim::cmd_calibrate},
     {"report", "Markdown report: simulated Table V beside the paper's, errors, TS, findings", hlad::sim::cmd_report},
+    {"faults", "the fault-injection matrix (every --fault kind x phase x model): modes, timing, gaps", hlad::sim::cmd_faults},
 };
 
 void usage(FILE* out) {

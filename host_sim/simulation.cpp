@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "host_sim/drive.hpp"
+#include "host_sim/faults.hpp"
 #include "host_sim/vehicle_bus.hpp"
 
 namespace hlad::sim {
@@ -54,6 +55,7 @@ RunResult run_scenario(const RunOptions& opt, EcuLink& link) {
       tx.clear();
       sensors.publish(static_cast<uint32_t>(k), WorldView{&host, &v2, &v3}, &tx);
       tx.push_back(SensorPublisher::sync_frame(static_cast<uint32_t>(k), 0));
+      if (opt.faults != nullptr) opt.faults->to_ecu(static_cast<double>(now_us) * 1e-6, &tx);
       for (const auto& f : tx) {
         if (link.send(f)) ++r.facts.frames_sent;
         log.log(now_us, f);
@@ -61,12 +63,14 @@ RunResult run_scenario(const RunOptions& opt, EcuLink& link) {
       // 2. One ECU cycle; its frames go through the actuator side's E2E check.
       rx.clear();
       if (!link.cycle(static_cast<uint32_t>(k), now_us, &rx)) ++r.facts.missed_cycles;
+      if (opt.faults != nullptr) opt.faults->from_ecu(static_cast<double>(now_us) * 1e-6, &rx);
       for (const auto& f : rx) {
         ++r.facts.frames_received;
         log.log(now_us, f);
         actuators.on_frame(f, now_us);
       }
       actuators.supervise(now_us);
+      if (opt.faults != nullptr) opt.faults->observe(static_cast<double>(now_us) * 1e-6, actuators);
     }
     // 3. The sample at t_k: plant state at t_k with the ECU's answer to it.
     const CommandState& c = actuators.commands();

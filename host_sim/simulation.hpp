@@ -16,6 +16,8 @@
 
 namespace hlad::sim {
 
+class FaultInjector;  // host_sim/faults.hpp
+
 class EcuLink {
  public:
   virtual ~EcuLink() = default;
@@ -49,6 +51,8 @@ struct RunOptions {
   // actuators; the ECU keeps running) or V2 (driven = 2: replaces the competitor's IDM).
   Driver* driver = nullptr;
   int driven = 2;
+  // hlad-sim run --fault / make faults: faults on the bus path (host_sim/faults.hpp), or none.
+  FaultInjector* faults = nullptr;
 };
 
 struct RunResult {

@@ -1,0 +1,219 @@
+// Fault injection: SPEC parser (accepted forms, refused forms with their message), the injector's
+// effect on a cycle's frames (checked against the codec), and the fault matrix's assertions.
+#include "tests/cmocka_cxx.hpp"
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "hlad/can_codec.hpp"
+#include "host_sim/fault_matrix.hpp"
+#include "host_sim/faults.hpp"
+#include "host_sim/vehicle_bus.hpp"
+
+using namespace hlad;
+using namespace hlad::sim;
+
+namespace {
+
+FaultSpec parse_ok(const std::string& s) {
+  FaultSpec f;
+  std::string err;
+  const bool ok = parse_fault_spec(s, &f, &err);
+  if (!ok) print_error("'%s': %s\n", s.c_str(), err.c_str());
+  assert_true(ok);
+  return f;
+}
+
+void refused(const std::string& s, const char* needle) {
+  FaultSpec f;
+  std::string err;
+  assert_false(parse_fault_spec(s, &f, &err));
+  if (err.find(needle) == std::string::npos) print_error("'%s': %s\n", s.c_str(), err.c_str());
+  assert_true(err.find(needle) != std::string::npos);
+}
+
+void test_fault_spec_parses_every_documented_form(void**) {
+  FaultSpec f = parse_ok("drop:VEH_EgoMotion@5.0+1.0");
+  assert_true(f.kind == FaultKind::kDrop);
+  assert_int_equal(f.msg_id, 0x110);
+  HLAD_ASSERT_NEAR(f.start_s, 5.0, 0.0);
+  HLAD_ASSERT_NEAR(f.duration_s, 1.0, 0.0);
+  f = parse_ok("corrupt:0x111@4+2,share=0.5");
+  assert_true(f.kind == FaultKind::kCorrupt);
+  assert_int_equal(f.msg_id, 0x111);
+  HLAD_ASSERT_NEAR(f.share, 0.5, 0.0);
+  f = parse_ok("range:VEH_ObjMotion_0@2+1,signal=DY,value=-30");
+  assert_true(f.has_value);
+  assert_string_equal(can::kSignals[f.signal].name, "DY");
+  f = parse_ok("delay:VEH_LaneInfo@1+3,by=0.6");
+  HLAD_ASSERT_NEAR(f.delay_s, 0.6, 0.0);
+  f = parse_ok("flood@5+1,rate=2000,id=0x001");
+  assert_int_equal(f.flood_id, 1);
+  HLAD_ASSERT_NEAR(f.rate, 2000.0, 0.0);
+  f = parse_ok("spoof:ECU_AccelCmd@6+1,value=2");
+  assert_int_equal(f.msg_id, 0x101);
+  f = parse_ok("reset@7");
+  assert_true(f.kind == FaultKind::kReset);
+  f = parse_ok("actuator@4+1");
+  assert_true(f.kind == FaultKind::kActuator);
+  f = parse_ok("freeze:VEH_SteerStatus@3+1");
+  assert_true(f.kind == FaultKind::kFreeze);
+}
+
+void test_fault_spec_refuses_malformed_forms_naming_the_problem(void**) {
+  refused("drop:VEH_EgoMotion", "@START");
+  refused("melt:VEH_EgoMotion@1+1", "unknown kind");
+  refused("drop@1+1", "needs :MSG");
+  refused("drop:VEH_Nothing@1+1", "unknown message");
+  refused("drop:ECU_SteeringCmd@1+1", "vehicle's messages");
+  refused("spoof:VEH_EgoMotion@1+1", "ECU_SteeringCmd or ECU_AccelCmd");
+  refused("drop:VEH_EgoMotion@1", "+DURATION");
+  refused("drop:VEH_EgoMotion@-1+1", "START");
+  refused("drop:VEH_EgoMotion@1+0", "DURATION");
+  refused("drop:VEH_EgoMotion@nan+1", "START");
+  refused("reset@1+1", "no +DURATION");
+  refused("flood:VEH_EgoMotion@1+1", "no :MSG");
+  refused("corrupt:VEH_EgoPose@1+1,share=0", "share");
+  refused("corrupt:VEH_EgoPose@1+1,share=1.5", "share");
+  refused("flood@1+1,rate=5000", "rate");
+  refused("flood@1+1,id=0x800", "id");
+  refused("drop:VEH_EgoMotion@1+1,share=0.5", "does not apply");
+  refused("range:VEH_EgoMotion@1+1,signal=COUNTER", "no signal");
+  refused("delay:VEH_LaneInfo@1+1,by=0", "by");
+}
+
+std::vector<hal::CanFrame> cycle_frames(SensorPublisher* p, uint32_t k, const Vehicle& h) {
+  std::vector<hal::CanFrame> v;
+  p->publish(k, WorldView{&h, &h, &h}, &v);
+  v.push_back(SensorPublisher::sync_frame(k, 0));
+  return v;
+}
+
+int count_id(const std::vector<hal::CanFrame>& v, uint32_t id) {
+  int n = 0;
+  for (const auto& f : v) n += f.id == id ? 1 : 0;
+  return n;
+}
+
+void test_injector_drops_corrupts_freezes_and_resets_inside_the_window_only(void**) {
+  Vehicle h;
+  h.state.vx = 12.0;
+  SensorPublisher pub;
+  FaultInjector inj({parse_ok("drop:VEH_EgoMotion@0.10+0.05"), parse_ok("corrupt:VEH_EgoPose@0+1,share=0.5"),
+                     parse_ok("freeze:VEH_SteerStatus@0+1"), parse_ok("reset@0.20")});
+  int pose_bad = 0, pose_total = 0, steer_counter = -1, resets = 0;
+  for (uint32_t k = 0; k < 30; ++k) {
+    std::vector<hal::CanFrame> v = cycle_frames(&pub, k, h);
+    const double t = k * 0.01;
+    inj.to_ecu(t, &v);
+    const bool dropped = t >= 0.10 - 1e-9 && t < 0.15 - 1e-9;
+    assert_int_equal(count_id(v, can::VehEgoMotion::kId), dropped ? 0 : 1);
+    for (const auto& f : v) {
+      if (f.id == can::VehEgoPose::kId) {
+        ++pose_total;
+        pose_bad += can::e2e_checksum_ok(f.id, f.data, f.dlc) ? 0 : 1;
+      }
+      if (f.id == can::VehSteerStatus::kId) {
+        assert_true(can::e2e_checksum_ok(f.id, f.data, f.dlc));  // frozen, but sealed
+        const int c = f.data[6] >> 4;
+        if (steer_counter >= 0) assert_int_equal(c, steer_counter);
+        steer_counter = c;
+      }
+      if (f.id == can::SimSync::kId) {
+        can::SimSync s{};
+        assert_true(can::unpack(f.data, f.dlc, &s) == can::DecodeStatus::kOk);
+        resets += s.mode_req == can::SimSync::kModeReqReset ? 1 : 0;
+        if (s.mode_req == can::SimSync::kModeReqReset) assert_int_equal(k, 20);
+      }
+    }
+    assert_true(v.back().id == can::SimSync::kId);  // the lock-step SYNC stays last
+  }
+  assert_int_equal(pose_total, 30);
+  assert_int_equal(pose_bad, 15);  // exactly the share
+  assert_int_equal(resets, 1);
+}
+
+void test_injector_range_is_out_of_the_checked_range_but_sealed(void**) {
+  Vehicle h;
+  SensorPublisher pub;
+  FaultInjector inj({parse_ok("range:VEH_EgoMotion@0+1"), parse_ok("range:VEH_EgoPose@0+1,signal=POS_Y,value=-30")});
+  std::vector<hal::CanFrame> v = cycle_frames(&pub, 0, h);
+  inj.to_ecu(0.0, &v);
+  for (const auto& f : v) {
+    if (f.id == can::VehEgoMotion::kId) {
+      assert_true(can::e2e_checksum_ok(f.id, f.data, f.dlc));
+      can::VehEgoMotion m{};
+      const can::DecodeStatus st = can::unpack(f.data, f.dlc, &m);
+      printf("range: VX decodes %.2f m/s (status %d)\n", m.vx.to_double(), static_cast<int>(st));
+      assert_true(st == can::DecodeStatus::kOutOfRange || m.vx.to_double() > 40.0);
+    }
+    if (f.id == can::VehEgoPose::kId) {
+      assert_true(can::e2e_checksum_ok(f.id, f.data, f.dlc));
+      can::VehEgoPose m{};
+      (void)can::unpack(f.data, f.dlc, &m);
+      HLAD_ASSERT_NEAR(m.pos_y.to_double(), -30.0, 1e-3);
+    }
+  }
+}
+
+void test_injector_bus_hog_leaves_the_rest_of_the_cycle_by_priority(void**) {
+  Vehicle h;
+  SensorPublisher pub;
+  FaultInjector full({parse_ok("flood@0+1")});
+  std::vector<hal::CanFrame> v = cycle_frames(&pub, 0, h);
+  const size_t vehicle_n = v.size() - 1;
+  full.to_ecu(0.0, &v);
+  // 40 hog frames of id 0x000 and the SYNC (simulation machinery); every vehicle frame lost.
+  assert_int_equal(count_id(v, 0x000), 40);
+  assert_int_equal(v.size(), 41);
+  assert_int_equal(full.frames_lost_to_hog(), vehicle_n);
+  std::vector<hal::CanFrame> ecu = {hal::CanFrame{}, hal::CanFrame{}, hal::CanFrame{}};
+  ecu[0].id = can::EcuSteeringCmd::kId;
+  ecu[1].id = can::EcuAccelCmd::kId;
+  ecu[2].id = can::EcuStatus::kId;
+  full.from_ecu(0.0, &ecu);
+  assert_int_equal(ecu.size(), 0);
+  // Half the bus: 20 hog frames, the ECU's two commands, then the vehicle's 18 lowest ids.
+  FaultInjector half({parse_ok("flood@0+1,rate=2000")});
+  SensorPublisher pub2;
+  std::vector<hal::CanFrame> w = cycle_frames(&pub2, 0, h);
+  half.to_ecu(0.0, &w);
+  assert_int_equal(count_id(w, 0x000), 20);
+  assert_int_equal(w.size() - 20 - 1, std::min<size_t>(18, vehicle_n));
+}
+
+void test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes(void**) {
+  const std::vector<FaultRow> rows = run_fault_matrix(2, "");
+  printf("%s", fault_table(rows).c_str());
+  assert_int_equal(rows.size(), 2 * 2 * kFaultKindCount);
+  for (const FaultRow& r : rows) {
+    if (!r.pass) print_error("FAIL: %s %s %s: %s\n", r.spec.c_str(), r.model.c_str(), r.phase.c_str(), r.outcome.c_str());
+    assert_true(r.min_gap_m > 0.0);  // no collision anywhere
+    assert_true(r.resumed);          // normal operation once the fault is over
+    if (r.spec.rfind("spoof", 0) == 0) {
+      assert_true(r.e2e_counter_errors > 0);  // detected by the actuator side's E2E check
+      assert_false(r.spoof_applied);
+    } else {
+      assert_true(r.t_reach_s >= 0.0 && r.t_reach_s <= r.limit_s);  // timeout + one cycle
+      if (r.expected_mode >= 0) assert_int_equal(r.mode_reached, r.expected_mode);
+    }
+    // The phases are what they claim: a lane change in progress, then lane keeping.
+    assert_int_equal(r.lc_state_at_start, r.phase == "changing" ? 1 : 0);
+    assert_true(r.pass);
+  }
+}
+
+}  // namespace
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_fault_spec_parses_every_documented_form),
+      cmocka_unit_test(test_fault_spec_refuses_malformed_forms_naming_the_problem),
+      cmocka_unit_test(test_injector_drops_corrupts_freezes_and_resets_inside_the_window_only),
+      cmocka_unit_test(test_injector_range_is_out_of_the_checked_range_but_sealed),
+      cmocka_unit_test(test_injector_bus_hog_leaves_the_rest_of_the_cycle_by_priority),
+      cmocka_unit_test(test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
