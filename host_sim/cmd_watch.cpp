@@ -57,6 +57,7 @@ bool load_frames(const std::string& path, std::vector<ViewFrame>* frames, std::s
   const auto optional = [&](const char* name) { return col.count(name) ? col[name] : -1; };
   const int c_kn = optional("v2_kappa");
   const int c_risk = optional("apf_risk");
+  const int c_lc = optional("host_lc_state");
   std::string line;
   int line_no = 1;
   std::vector<double> v;
@@ -95,6 +96,7 @@ bool load_frames(const std::string& path, std::vector<ViewFrame>* frames, std::s
     f.decision = static_cast<int>(v[col["host_decision"]]);
     if (c_kn >= 0) f.kappa_neighbour = v[static_cast<size_t>(c_kn)];
     if (c_risk >= 0) f.apf_risk = v[static_cast<size_t>(c_risk)];
+    if (c_lc >= 0) f.lc_state = static_cast<int>(v[static_cast<size_t>(c_lc)]);
     frames->push_back(f);
   }
   if (frames->empty()) {

@@ -92,6 +92,7 @@ ViewFrame frame_of(const Sample& s, const EcuDiag& d) {
   f.v2_vx = s.v2.vx;
   f.mode = s.host_mode;
   f.decision = s.host_decision;
+  f.lc_state = s.host_lc_state;
   f.kappa_host = s.host_kappa;
   f.kappa_neighbour = d.v2_kappa;
   f.apf_risk = d.apf_risk;

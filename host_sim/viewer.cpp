@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "hlad/params.hpp"
 
@@ -132,7 +133,9 @@ void Viewer::draw(const ViewFrame& f, int follow) {
   std::snprintf(line, sizeof line, "t %6.2f s   host %5.2f m/s (%5.1f km/h)   V2 %5.2f m/s", f.t, f.host_vx,
                 f.host_vx * 3.6, f.v2_vx);
   text(16, kDashboardTopPx + 12, line);
-  std::snprintf(line, sizeof line, "decision: %-12s  mode: %-8s", decision_name(f.decision), mode_name(f.mode));
+  const char* lc = f.lc_state == 1 ? " (changing)" : (f.lc_state == 2 ? " (aborting)" : "");
+  std::snprintf(line, sizeof line, "decision: %s%-*s  mode: %-8s", decision_name(f.decision),
+                static_cast<int>(24 - std::strlen(decision_name(f.decision))), lc, mode_name(f.mode));
   text(16, kDashboardTopPx + 40, line);
   char kn[32] = "--";
   char risk[32] = "--";
