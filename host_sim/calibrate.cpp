@@ -158,6 +158,19 @@ int anchor_violations(const ecu::Config& c) {
     return decision::apf_risk(p, car(0.0, yh, 12.0, 0.5), car(dx, yn, 12.0, k)) > p.apf_y_sf;
   };
   int bad = 0;
+  // The decision's own design anchors in case 3's geometry (10 m behind, equal speed; the
+  // parameter file's APF comments, tests/decision): HLM-A fires for an assertive neighbour
+  // (kappa 0.6 and up) and not for kappa 0.4, HLM-B not up to kappa 0.7.
+  const std::string model = c.model_name ? c.model_name : "";
+  if (model == "HLM-A") {
+    if (!fires(-10.0, 0.6)) ++bad;
+    if (!fires(-10.0, 0.8)) ++bad;
+    if (fires(-10.0, 0.4)) ++bad;
+    const bool closing = decision::apf_risk(p, car(0.0, yh, 12.0, 0.5), car(-10.0, yn, 14.0, 0.4)) > p.apf_y_sf;
+    if (!closing) ++bad;  // 2 m/s closing at 10 m: fires for kappa 0.4 (Eq. 23)
+  } else if (model == "HLM-B") {
+    if (fires(-10.0, 0.7)) ++bad;
+  }
   for (int ki = 0; ki <= 10; ++ki) {
     const double k = 0.1 * ki;
     if (fires(-20.0, k)) ++bad;             // 20 m behind: never
@@ -304,9 +317,9 @@ const std::vector<Knob>& knobs() {
   static const std::vector<Knob> k = {
       {"tau_N", 0.6, 2.0, false, "s; SPEC 3's 0.6 s up to a 2 s near point (issue 4: 1.2 s stable)"},
       {"tau_F", 0.6, 3.0, false, "s; far point 0.6-3 s ahead (Salvucci & Gray: 1-3 s)"},
-      {"tau_d", 0.1, 0.5, false, "s; neuromuscular lag 0.1-0.4 s in driver-model literature, to 0.5 s lumping the steering onset delay"},
-      {"g_1", 0.001, 0.008, true, "rad/m; eta_1*W_A1_0, 0.25x-2x issue 4's stable 0.004"},
-      {"g_2", 0.05, 0.4, true, "rad/rad; eta_2*W_A2_0, 0.25x-2x issue 4's stable 0.2"},
+      {"tau_d", 0.1, 0.4, false, "s; neuromuscular lag, 0.1-0.4 s in driver-model literature"},
+      {"g_1", 0.002, 0.008, true, "rad/m; eta_1*W_A1_0, 0.5x-2x issue 4's stable 0.004"},
+      {"g_2", 0.1, 0.4, true, "rad/rad; eta_2*W_A2_0, 0.5x-2x issue 4's stable 0.2"},
       {"g_3", 0.1, 0.6, true, "s; eta_3*W_A3_0, 0.5x-2x issue 4's 0.2-0.3 s far-point damping"},
       {"vartheta", 0.02, 0.5, true, "-; SPEC 5 normalisation of Gamma_e, 0.2x-5x the 0.1 default"},
       {"k_c", 0.0, 4.0, false, "s^4/m^2; SPEC 5 comfort weight, 0 (paper) .. 4 (1 m/s^2 costs as 2 m/s below v_max at k_e 8)"},
@@ -523,7 +536,14 @@ bool write_fitted(const std::string& path, const Result& r, uint32_t seed, const
     const double before = r.before.m.*(fd.member);
     const double after = r.after.m.*(fd.member);
     if (before == after) continue;
-    if (!paramfile::set_value(&f, r.after.name, fd.name, after, source, err)) return false;
+    const std::string name = fd.name;
+    std::string why = " (fit to Table V; bounds and objective in host_sim/calibrate.cpp)";
+    if (name.rfind("W_A", 0) == 0 && name.size() == 6 && name.compare(4, 2, "_0") == 0) {
+      why = " (initial gain eta_" + name.substr(3, 1) + "*W fit to Table V; Table IV's eta kept)";
+    } else if (name.rfind("W_", 0) == 0) {
+      why = " (issue 4's weight box, scaled with the fitted initial weight)";
+    }
+    if (!paramfile::set_value(&f, r.after.name, fd.name, after, source + why, err)) return false;
   }
   return paramfile::save(f, err);
 }

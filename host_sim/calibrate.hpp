@@ -109,7 +109,8 @@ std::vector<CaseResult> run_interaction_set(const ModelSet& s, int jobs);
 
 // SPEC 4's anchors on the fixed-point trigger of a parameter set: fires for a same-size neighbour
 // alongside (|dx| <= one car length, equal speed, kappa 0.2..1, and kappa 0..1 at dx = 0), never
-// 20 m behind at equal speed (kappa 0..1). Returns the number of violated grid points.
+// 20 m behind at equal speed (kappa 0..1); and the decision's design anchors 10 m behind (HLM-A
+// fires for kappa >= 0.6, HLM-B not up to 0.7). Returns the number of violated points.
 int anchor_violations(const ecu::Config& c);
 
 // ---- the error against Table V ----

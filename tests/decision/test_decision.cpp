@@ -129,6 +129,16 @@ static void test_apf_field_matches_double(void**) {
 // Cost against hand-computed values (HLM-A: k_slog 10, k_slat 80, k_e 8, omega_v 3, omega_s 8,
 // vartheta 0.1, eps_gap 1, v_max 16.67; kappa 0.5 for both, so W_vlog = 0.5*10*3 = 15,
 // W_slog = 0.5*10*8 = 40, W_vlat = 0.5*80*3 = 120, W_slat = 0.5*80*8 = 320, W_e = 0.5*0.1*8 = 0.4).
+// The hand values assume SPEC 5's defaults vartheta = 0.1 and k_c = 0 (the paper's cost); the file's
+// HLM-A may carry calibrated ones (issue 9), so the set is pinned here.
+constexpr hlad::params::Model hand_model() {
+  hlad::params::Model m = hlad::params::kHlmA;
+  m.vartheta = 0.1;
+  m.k_c = 0.0;
+  return m;
+}
+constexpr d::Params kHand = d::make_params(hand_model());
+
 static void test_cost_matches_hand_computed_values(void**) {
   // 1) Lane keeping behind a slower leader: host (0,-3) 10 m/s, a_x = 0, straight (at the lane
   // centre, yaw 0: the predictor steers 0); leader (30,-3) 5 m/s. At t = 0.5..3 s the gap is
@@ -139,7 +149,7 @@ static void test_cost_matches_hand_computed_values(void**) {
   //   total 2357.3759
   {
     const d::Situation s = situation(car(0, -3, 10), car(30, -3, 5), none(), none());
-    g_solver.configure(kA);
+    g_solver.configure(kHand);
     g_solver.solve(s);
     HLAD_ASSERT_NEAR(g_solver.host_cost(8, 0).to_double(), 2357.3759, 0.01);
   }
@@ -153,7 +163,7 @@ static void test_cost_matches_hand_computed_values(void**) {
     d::Situation s = situation(car(0, 1, 10), none(), car(-20, 1, 12, 0.5), none());
     s.alpha_fixed = true;
     s.fixed_alpha = -1;
-    g_solver.configure(kA);
+    g_solver.configure(kHand);
     g_solver.solve(s);
     assert_true(g_solver.cell_feasible(21, 8));
     HLAD_ASSERT_NEAR(g_solver.host_cost(21, 8).to_double(), 2994.0308, 0.01);
