@@ -240,6 +240,23 @@ void test_virtual_gamepad_drives_then_unplugged_keyboard_takes_over(void** /*sta
   HLAD_ASSERT_NEAR(r.mapped.steer, -0.02, 1e-12);  // the held right arrow, ramping from 0
   push_key(SDLK_RIGHT, false);
   pump(&li);
+  // Plugged in again: it takes over again (pedals re-armed: released first).
+  const int again = attach_virtual(true, "hlad virtual pad", SDL_CONTROLLER_AXIS_MAX);
+  assert_true(again >= 0);
+  SDL_Joystick* j2 = SDL_JoystickOpen(again);
+  assert_non_null(j2);
+  SDL_JoystickSetVirtualAxis(j2, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, -32768);
+  SDL_JoystickSetVirtualAxis(j2, SDL_CONTROLLER_AXIS_TRIGGERLEFT, -32768);
+  SDL_JoystickSetVirtualAxis(j2, SDL_CONTROLLER_AXIS_LEFTX, 32767);
+  pump(&li);
+  assert_true(li.controller_connected());
+  r = li.sample(0.02, 0.01);
+  assert_int_equal(static_cast<int>(r.source), static_cast<int>(InputSource::kController));
+  HLAD_ASSERT_NEAR(r.mapped.steer, -1.0, 0.0);
+  SDL_JoystickClose(j2);
+  SDL_JoystickDetachVirtual(again);
+  pump(&li);
+  assert_int_equal(li.removals(), 2);
 }
 
 void test_virtual_g29_through_the_joystick_api_and_a_synthetic_removal(void** /*state*/) {
