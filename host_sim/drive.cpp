@@ -152,6 +152,12 @@ class Session final : public Driver {
         if (e.type == SDL_KEYDOWN && (e.key.keysym.sym == SDLK_q || e.key.keysym.sym == SDLK_ESCAPE)) return true;
         if (e.type == SDL_KEYDOWN && e.key.keysym.sym == SDLK_SPACE && script_ == nullptr) {
           paused_ = !paused_;
+          if (paused_ && have_frame_) {  // show it: the last frame with a notice
+            ViewFrame f = last_frame_;
+            f.notice = "paused: space resumes, q quits";
+            viewer_->draw(f, opt_.driven == kDrivenHost ? 0 : 1);
+            viewer_->present();
+          }
           continue;
         }
         if (live_ != nullptr) live_->handle_event(e);
@@ -170,6 +176,8 @@ class Session final : public Driver {
                   row.mapped.throttle, row.mapped.brake);
     f.status = line;
     if (live_ != nullptr) f.notice = live_->message();
+    last_frame_ = f;
+    have_frame_ = true;
     // The simulation runs at 100 Hz; the window shows every kFrameEvery-th step (50 Hz), fewer when
     // the wall clock is behind (a slow X server must not slow the drive down), and the screenshot's.
     const size_t k = out_->inputs.size() - 1;
@@ -201,6 +209,8 @@ class Session final : public Driver {
   size_t next_ = 0;
   bool paused_ = false;
   bool shot_taken_ = false;
+  ViewFrame last_frame_;
+  bool have_frame_ = false;
   std::chrono::steady_clock::time_point t0_;
 };
 

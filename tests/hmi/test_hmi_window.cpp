@@ -214,7 +214,11 @@ void test_live_keyboard_drive_in_the_window_is_recorded_and_replays(void** /*sta
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     key(SDLK_LEFT, true);
     key(SDLK_UP, true);
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    key(SDLK_SPACE, true);  // pause, then resume: wall time that the drive does not see
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    key(SDLK_SPACE, true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
     key(SDLK_LEFT, false);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     key(SDLK_q, true);  // the person ends the drive
