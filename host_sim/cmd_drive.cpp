@@ -54,8 +54,8 @@ int cmd_drive(int argc, char** argv) {
       opt.window = false;
       continue;
     }
-    const char* valued[] = {"--scenario", "--case", "--model", "--as", "--competitor", "--out",
-                            "--inputs", "--mapping", "--duration", "--screenshot", "--at"};
+    const char* valued[] = {"--scenario", "--case",    "--model",    "--as",         "--competitor", "--out",
+                            "--inputs",   "--mapping", "--duration", "--screenshot", "--at"};
     bool known = false;
     for (const char* v : valued) known = known || std::strcmp(a, v) == 0;
     if (!known) {
@@ -116,7 +116,9 @@ int cmd_drive(int argc, char** argv) {
   }
   if (scenario.empty() || !have_case || !have_model) {
     std::fprintf(stderr, "hlad-sim drive: %s is required\n",
-                 scenario.empty() ? "--scenario" : !have_case ? "--case" : "--model");
+                 scenario.empty() ? "--scenario"
+                 : !have_case     ? "--case"
+                                  : "--model");
     usage(stderr);
     return cli::kUsage;
   }
@@ -134,7 +136,8 @@ int cmd_drive(int argc, char** argv) {
     return cli::kUsage;
   }
   if (opt.inputs_path.empty() && !opt.window) {
-    std::fprintf(stderr, "hlad-sim drive: --no-window needs --inputs FILE.csv (live input needs the window)\n");
+    std::fprintf(stderr,
+                 "hlad-sim drive: --no-window needs --inputs FILE.csv (live input needs the window)\n");
     return cli::kUsage;
   }
   if (opt.inputs_path.empty() && !opt.realtime) {
@@ -153,8 +156,9 @@ int cmd_drive(int argc, char** argv) {
     char stamp[32];
     const std::time_t now = std::time(nullptr);
     std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::gmtime(&now));
-    opt.out_dir = std::string("drives/") + (interaction ? "ia" : "cs") + "_case" + std::to_string(opt.id.case_no) +
-                  (opt.driven == kDrivenHost ? "_V1_" : "_V2_") + opt.id.model + "_" + stamp;
+    opt.out_dir = std::string("drives/") + (interaction ? "ia" : "cs") + "_case" +
+                  std::to_string(opt.id.case_no) + (opt.driven == kDrivenHost ? "_V1_" : "_V2_") +
+                  opt.id.model + "_" + stamp;
   }
   if (!make_dirs(opt.out_dir)) {
     std::fprintf(stderr, "hlad-sim drive: --out %s: cannot create the directory\n", opt.out_dir.c_str());
@@ -174,8 +178,10 @@ int cmd_drive(int argc, char** argv) {
   if (opt.driven == kDrivenNeighbour) shown.competitor = 0;
   std::printf("%s", metrics_text(shown, r.run.metrics, r.run.facts).c_str());
   std::printf("drive: you drove %s for %.2f s%s%s; %zu input steps; files in %s\n",
-              opt.driven == kDrivenHost ? "V1" : "V2", r.run.samples.back().t, r.stopped_early ? " (ended early)" : "",
-              r.controller_removals > 0 ? ", the controller was unplugged" : "", r.inputs.size(), opt.out_dir.c_str());
+              opt.driven == kDrivenHost ? "V1" : "V2", r.run.samples.back().t,
+              r.stopped_early ? " (ended early)" : "",
+              r.controller_removals > 0 ? ", the controller was unplugged" : "", r.inputs.size(),
+              opt.out_dir.c_str());
   if (!opt.screenshot.empty()) std::printf("screenshot written to %s\n", opt.screenshot.c_str());
   return 0;
 }

@@ -15,10 +15,11 @@ int cmd_replay(int argc, char** argv) {
   std::string dir, out;
   for (int i = 1; i < argc; ++i) {
     if (cli::is_help(argv[i])) {
-      std::printf("usage: hlad-sim replay DIR [--out DIR2]\n"
-                  "  re-runs the drive recorded in DIR (drive.json, inputs.csv) exactly, writes DIR2\n"
-                  "  (default DIR/replay), prints the metrics and compares the files with DIR's\n"
-                  "  (exit 0: trajectory.csv, can.log, metrics.json, inputs.csv identical)\n");
+      std::printf(
+          "usage: hlad-sim replay DIR [--out DIR2]\n"
+          "  re-runs the drive recorded in DIR (drive.json, inputs.csv) exactly, writes DIR2\n"
+          "  (default DIR/replay), prints the metrics and compares the files with DIR's\n"
+          "  (exit 0: trajectory.csv, can.log, metrics.json, inputs.csv identical)\n");
       return 0;
     }
     if (std::strcmp(argv[i], "--out") == 0) {

@@ -149,7 +149,8 @@ class Session final : public Driver {
       SDL_Event e;
       while (SDL_PollEvent(&e)) {
         if (e.type == SDL_QUIT) return true;
-        if (e.type == SDL_KEYDOWN && (e.key.keysym.sym == SDLK_q || e.key.keysym.sym == SDLK_ESCAPE)) return true;
+        if (e.type == SDL_KEYDOWN && (e.key.keysym.sym == SDLK_q || e.key.keysym.sym == SDLK_ESCAPE))
+          return true;
         if (e.type == SDL_KEYDOWN && e.key.keysym.sym == SDLK_SPACE && script_ == nullptr) {
           paused_ = !paused_;
           if (paused_ && have_frame_) {  // show it: the last frame with a notice
@@ -171,9 +172,10 @@ class Session final : public Driver {
   void show(const Sample& s, const InputRow& row) {
     ViewFrame f = frame_of(s, out_->diag.back());
     char line[200];
-    std::snprintf(line, sizeof line, "you drive %s | %s | steer %+.2f  throttle %.2f  brake %.2f | q quit, space pause",
-                  opt_.driven == kDrivenHost ? "V1 (host)" : "V2", input_source_name(row.source), row.mapped.steer,
-                  row.mapped.throttle, row.mapped.brake);
+    std::snprintf(line, sizeof line,
+                  "you drive %s | %s | steer %+.2f  throttle %.2f  brake %.2f | q quit, space pause",
+                  opt_.driven == kDrivenHost ? "V1 (host)" : "V2", input_source_name(row.source),
+                  row.mapped.steer, row.mapped.throttle, row.mapped.brake);
     f.status = line;
     if (live_ != nullptr) f.notice = live_->message();
     last_frame_ = f;
@@ -266,10 +268,12 @@ DriveResult run_drive(const DriveOptions& opt) {
     }
   }
   DriveEcuLink link;
-  Session session(opt, &link, opt.window ? &viewer : nullptr, live.get(), script.empty() ? nullptr : &script, &r);
+  Session session(opt, &link, opt.window ? &viewer : nullptr, live.get(), script.empty() ? nullptr : &script,
+                  &r);
   RunOptions ro;
   ro.id = opt.id;
-  if (opt.driven == kDrivenNeighbour && ro.id.set == ScenarioSet::kInteraction) ro.id.competitor = 2;  // unused
+  if (opt.driven == kDrivenNeighbour && ro.id.set == ScenarioSet::kInteraction)
+    ro.id.competitor = 2;  // unused
   ro.duration_s = opt.duration_s;
   ro.out_dir = opt.out_dir;
   ro.driver = &session;
@@ -346,10 +350,11 @@ bool write_drive_files(const DriveOptions& opt, const DriveResult& r, std::strin
   if (!write_inputs_csv(opt.out_dir + "/inputs.csv", r.inputs, err)) return false;
   std::ostringstream dj;
   dj << "{\n  \"set\": \"" << set_name(opt.id.set) << "\",\n  \"case\": " << opt.id.case_no
-     << ",\n  \"model\": \"" << opt.id.model << "\",\n  \"as\": \"" << (opt.driven == kDrivenHost ? "V1" : "V2")
-     << "\",\n  \"competitor\": "
-     << (opt.driven == kDrivenHost && opt.id.set == ScenarioSet::kInteraction ? std::to_string(opt.id.competitor)
-                                                                               : std::string("null"))
+     << ",\n  \"model\": \"" << opt.id.model << "\",\n  \"as\": \""
+     << (opt.driven == kDrivenHost ? "V1" : "V2") << "\",\n  \"competitor\": "
+     << (opt.driven == kDrivenHost && opt.id.set == ScenarioSet::kInteraction
+             ? std::to_string(opt.id.competitor)
+             : std::string("null"))
      << ",\n  \"duration_s\": " << opt.duration_s << ",\n  \"steps\": " << r.inputs.size()
      << ",\n  \"stopped_early\": " << (r.stopped_early ? "true" : "false") << "\n}\n";
   const std::string dpath = opt.out_dir + "/drive.json";
@@ -406,8 +411,8 @@ std::string compare_files(const std::string& a, const std::string& b) {
   while (i < ta.size() && i < tb.size() && ta[i] == tb[i]) ++i;
   int line = 1;
   for (size_t k = 0; k < i; ++k) line += ta[k] == '\n' ? 1 : 0;
-  return a + " and " + b + " differ from line " + std::to_string(line) + " (" + std::to_string(ta.size()) + " vs " +
-         std::to_string(tb.size()) + " bytes)";
+  return a + " and " + b + " differ from line " + std::to_string(line) + " (" + std::to_string(ta.size()) +
+         " vs " + std::to_string(tb.size()) + " bytes)";
 }
 
 }  // namespace hlad::sim

@@ -31,16 +31,16 @@ inline constexpr int kDrivenHost = 1;       // V1
 inline constexpr int kDrivenNeighbour = 2;  // V2
 
 struct DriveOptions {
-  ScenarioId id;                 // id.competitor: V2's IDM when V1 is driven (ignored for V2)
+  ScenarioId id;  // id.competitor: V2's IDM when V1 is driven (ignored for V2)
   int driven = kDrivenNeighbour;
   double duration_s = kRunDuration;
-  std::string out_dir;           // empty: write nothing
-  std::string inputs_path;       // scripted inputs instead of live ones
-  bool exact_inputs = false;     // replay: row k is step k, the run ends after the last row
-  std::string mapping_path;      // empty: the built-in gamepad mapping
-  bool window = true;            // the SDL view (needs a display)
-  bool realtime = true;          // pace at 100 Hz wall time (live input always is)
-  std::string screenshot;        // BMP of the window at screenshot_at (s)
+  std::string out_dir;        // empty: write nothing
+  std::string inputs_path;    // scripted inputs instead of live ones
+  bool exact_inputs = false;  // replay: row k is step k, the run ends after the last row
+  std::string mapping_path;   // empty: the built-in gamepad mapping
+  bool window = true;         // the SDL view (needs a display)
+  bool realtime = true;       // pace at 100 Hz wall time (live input always is)
+  std::string screenshot;     // BMP of the window at screenshot_at (s)
   double screenshot_at = 0.0;
 };
 
@@ -56,7 +56,7 @@ struct DriveResult {
   std::vector<EcuDiag> diag;   // one per sample
   bool stopped_early = false;  // the person quit (q, Esc, window closed)
   int controller_removals = 0;
-  std::string message;         // the last input notice
+  std::string message;  // the last input notice
   std::string error;
 };
 

@@ -68,7 +68,8 @@ bool resolve_axis(bool joystick_api, AxisMap* a, std::string* why) {
   }
   const SDL_GameControllerAxis ax = SDL_GameControllerGetAxisFromString(a->axis.c_str());
   if (ax == SDL_CONTROLLER_AXIS_INVALID) {
-    *why = "'" + a->axis + "' is no game-controller axis (leftx lefty rightx righty lefttrigger righttrigger)";
+    *why =
+        "'" + a->axis + "' is no game-controller axis (leftx lefty rightx righty lefttrigger righttrigger)";
     return false;
   }
   a->index = static_cast<int>(ax);
@@ -79,9 +80,12 @@ bool resolve_axis(bool joystick_api, AxisMap* a, std::string* why) {
 
 const char* input_source_name(InputSource s) {
   switch (s) {
-    case InputSource::kKeyboard: return "keyboard";
-    case InputSource::kController: return "controller";
-    case InputSource::kScript: return "script";
+    case InputSource::kKeyboard:
+      return "keyboard";
+    case InputSource::kController:
+      return "controller";
+    case InputSource::kScript:
+      return "script";
   }
   return "?";
 }
@@ -134,7 +138,10 @@ bool parse_mapping(const std::string& text, const std::string& origin, Mapping* 
     const size_t dot = key.find('.');
     if (dot != std::string::npos) {
       const std::string part = key.substr(0, dot), field = key.substr(dot + 1);
-      AxisMap* a = part == "steer" ? &m.steer : part == "throttle" ? &m.throttle : part == "brake" ? &m.brake : nullptr;
+      AxisMap* a = part == "steer"      ? &m.steer
+                   : part == "throttle" ? &m.throttle
+                   : part == "brake"    ? &m.brake
+                                        : nullptr;
       if (a == nullptr) return fail("unknown key '" + key + "'");
       if (field == "axis") {
         a->axis = value;
@@ -166,7 +173,8 @@ bool parse_mapping(const std::string& text, const std::string& origin, Mapping* 
     }
     double v = 0.0;
     if (key == "accel_max" || key == "brake_max") {
-      if (!to_double(value, &v) || !(v > 0.0) || v > 12.0) return fail("'" + key + "' must be in (0, 12] m/s^2");
+      if (!to_double(value, &v) || !(v > 0.0) || v > 12.0)
+        return fail("'" + key + "' must be in (0, 12] m/s^2");
       (key == "accel_max" ? m.accel_max : m.brake_max) = v;
       continue;
     }
@@ -319,7 +327,8 @@ bool read_inputs_csv(const std::string& path, const DriveGains& g, std::vector<I
   }
   for (const char* r : {"t", "steer", "throttle", "brake"}) {
     if (!col.count(r)) {
-      *err = path + ":" + std::to_string(header_line) + ": missing column '" + r + "' (need t,steer,throttle,brake)";
+      *err = path + ":" + std::to_string(header_line) + ": missing column '" + r +
+             "' (need t,steer,throttle,brake)";
       return false;
     }
   }
@@ -336,8 +345,8 @@ bool read_inputs_csv(const std::string& path, const DriveGains& g, std::vector<I
     std::string cell;
     while (std::getline(ss, cell, ',')) cells.push_back(trim(cell));
     if (cells.size() < col.size()) {
-      *err = path + ":" + std::to_string(line_no) + ": " + std::to_string(cells.size()) + " fields, expected " +
-             std::to_string(col.size());
+      *err = path + ":" + std::to_string(line_no) + ": " + std::to_string(cells.size()) +
+             " fields, expected " + std::to_string(col.size());
       return false;
     }
     const auto num = [&](const char* name, double* out) {
@@ -363,7 +372,8 @@ bool read_inputs_csv(const std::string& path, const DriveGains& g, std::vector<I
     last_t = r.t;
     if (r.mapped.steer < -1.0 || r.mapped.steer > 1.0 || r.mapped.throttle < 0.0 || r.mapped.throttle > 1.0 ||
         r.mapped.brake < 0.0 || r.mapped.brake > 1.0) {
-      *err = path + ":" + std::to_string(line_no) + ": steer must be in [-1, 1], throttle and brake in [0, 1]";
+      *err =
+          path + ":" + std::to_string(line_no) + ": steer must be in [-1, 1], throttle and brake in [0, 1]";
       return false;
     }
     r.keys = static_cast<unsigned>(keys);
@@ -389,11 +399,15 @@ bool read_inputs_csv(const std::string& path, const DriveGains& g, std::vector<I
 
 LiveInput::LiveInput(const Mapping* mapping) : mapping_(mapping ? *mapping : default_gamepad_mapping()) {}
 
-LiveInput::~LiveInput() { close(); }
+LiveInput::~LiveInput() {
+  close();
+}
 
 void LiveInput::close() {
-  if (controller_ != nullptr) SDL_GameControllerClose(controller_);
-  else if (joystick_ != nullptr) SDL_JoystickClose(joystick_);
+  if (controller_ != nullptr)
+    SDL_GameControllerClose(controller_);
+  else if (joystick_ != nullptr)
+    SDL_JoystickClose(joystick_);
   controller_ = nullptr;
   joystick_ = nullptr;
   instance_ = -1;
@@ -437,14 +451,25 @@ bool LiveInput::handle_event(const SDL_Event& e) {
     case SDL_KEYUP: {
       unsigned bit = 0;
       switch (e.key.keysym.sym) {
-        case SDLK_LEFT: bit = kKeyLeft; break;
-        case SDLK_RIGHT: bit = kKeyRight; break;
-        case SDLK_UP: bit = kKeyUp; break;
-        case SDLK_DOWN: bit = kKeyDown; break;
-        default: return false;
+        case SDLK_LEFT:
+          bit = kKeyLeft;
+          break;
+        case SDLK_RIGHT:
+          bit = kKeyRight;
+          break;
+        case SDLK_UP:
+          bit = kKeyUp;
+          break;
+        case SDLK_DOWN:
+          bit = kKeyDown;
+          break;
+        default:
+          return false;
       }
-      if (e.type == SDL_KEYDOWN) keys_ |= bit;
-      else keys_ &= ~bit;
+      if (e.type == SDL_KEYDOWN)
+        keys_ |= bit;
+      else
+        keys_ &= ~bit;
       return true;
     }
     case SDL_JOYDEVICEADDED:
@@ -464,7 +489,8 @@ bool LiveInput::handle_event(const SDL_Event& e) {
       }
       return true;
     }
-    default: return false;
+    default:
+      return false;
   }
 }
 
@@ -498,7 +524,10 @@ InputRow LiveInput::sample(double t, double dt) {
     if (!brake_armed_) r.mapped.brake = 0.0;
     if (!(throttle_armed_ && brake_armed_)) {
       message_ = "controller '" + device_name_ + "': press and release " +
-                 (throttle_armed_ ? "the brake" : brake_armed_ ? "the throttle" : "both pedals") + " once";
+                 (throttle_armed_ ? "the brake"
+                  : brake_armed_  ? "the throttle"
+                                  : "both pedals") +
+                 " once";
     } else if (!was_armed) {
       message_ = "controller '" + device_name_ + "' (" + mapping_.name + ") drives";
     }

@@ -39,11 +39,11 @@ const char* input_source_name(InputSource s);  // "keyboard" | "controller" | "s
 bool parse_input_source(const std::string& text, InputSource* out);
 
 struct AxisMap {
-  std::string axis;         // controller axis name or joystick index (as text)
-  int index = -1;           // resolved: SDL_GameControllerAxis or joystick axis index
-  double from = 0.0;        // raw value at the "zero" end (pedal released; steering: full left)
-  double to = 0.0;          // raw value at the "full" end (pedal pressed; steering: full right)
-  double deadzone = 0.0;    // fraction
+  std::string axis;       // controller axis name or joystick index (as text)
+  int index = -1;         // resolved: SDL_GameControllerAxis or joystick axis index
+  double from = 0.0;      // raw value at the "zero" end (pedal released; steering: full left)
+  double to = 0.0;        // raw value at the "full" end (pedal pressed; steering: full right)
+  double deadzone = 0.0;  // fraction
 };
 
 struct Mapping {
@@ -73,9 +73,10 @@ MappedInput map_axes(const Mapping& m, double raw_steer, double raw_throttle, do
 // The car the person drives: how the normalised inputs become commands. The keyboard has no
 // travel, so it gets a smaller lock and ramps (below).
 struct DriveGains {
-  double steer_max_rad = 0.04;  // rad | choice: keyboard full lock, a_y = v^2 tan(beta)/b_r ~ 2 m/s^2 at 12 m/s
-  double accel_max = 2.5;       // m/s^2 | choice: brisk but ordinary acceleration
-  double brake_max = 8.0;       // m/s^2 | choice: full braking, under the plant's 9 m/s^2 limit
+  double steer_max_rad =
+      0.04;                // rad | choice: keyboard full lock, a_y = v^2 tan(beta)/b_r ~ 2 m/s^2 at 12 m/s
+  double accel_max = 2.5;  // m/s^2 | choice: brisk but ordinary acceleration
+  double brake_max = 8.0;  // m/s^2 | choice: full braking, under the plant's 9 m/s^2 limit
 };
 inline constexpr DriveGains kKeyboardGains{};
 DriveGains gains_of(const Mapping& m);
@@ -101,7 +102,7 @@ struct InputRow {
   double t = 0.0;
   InputSource source = InputSource::kKeyboard;
   double raw_steer = 0.0, raw_throttle = 0.0, raw_brake = 0.0;  // controller axes (raw) or script
-  unsigned keys = 0;   // keyboard arrows held (kKey* bits)
+  unsigned keys = 0;                                            // keyboard arrows held (kKey* bits)
   MappedInput mapped;
   double delta_cmd = 0.0;  // rad, the steering command given to the car
   double ax_cmd = 0.0;     // m/s^2, the a_x command given to the car

@@ -159,9 +159,11 @@ void test_a_drive_ended_early_replays_to_the_same_end(void** /*state*/) {
 
 void test_command_line_drive_replay_and_ts(void** /*state*/) {
   const std::string bin = HLAD_SIM_BIN;
-  const std::string script = write_script("cli_v1.csv", "t,steer,throttle,brake\n0,0,0.2,0\n2,0.3,0,0\n2.6,-0.3,0,0\n3.2,0,0,0\n");
+  const std::string script =
+      write_script("cli_v1.csv", "t,steer,throttle,brake\n0,0,0.2,0\n2,0.3,0,0\n2.6,-0.3,0,0\n3.2,0,0,0\n");
   const std::string d = kTmp + "/cli_drive";
-  std::string cmd = bin + " drive --scenario interaction --case 1 --model HLM-A --as V1 --competitor 3 --inputs " +
+  std::string cmd = bin +
+                    " drive --scenario interaction --case 1 --model HLM-A --as V1 --competitor 3 --inputs " +
                     script + " --no-window --out " + d + " > " + kTmp + "/cli_drive.txt";
   assert_int_equal(std::system(cmd.c_str()), 0);
   assert_int_equal(std::system((bin + " replay " + d + " > " + kTmp + "/cli_replay.txt").c_str()), 0);
@@ -170,21 +172,26 @@ void test_command_line_drive_replay_and_ts(void** /*state*/) {
   assert_non_null(std::strstr(text.c_str(), "replay: trajectory.csv  identical"));
   // Table VI: TS of the human drive against the model in the same case (issue 11, README).
   const std::string run = kTmp + "/cli_run";
-  assert_int_equal(std::system((bin + " run --scenario interaction --case 1 --competitor 3 --model HLM-A --out " + run +
-                                " > /dev/null")
-                                   .c_str()),
-                   0);
+  assert_int_equal(
+      std::system((bin + " run --scenario interaction --case 1 --competitor 3 --model HLM-A --out " + run +
+                   " > /dev/null")
+                      .c_str()),
+      0);
   assert_int_equal(std::system((bin + " ts " + d + "/trajectory.csv " + run + "/trajectory.csv").c_str()), 0);
   // Usage errors name the flag.
-  assert_int_equal(WEXITSTATUS(std::system((bin + " drive --scenario interaction --case 1 --model HLM-A --as V3 2> " +
-                                            kTmp + "/cli_err.txt")
-                                               .c_str())),
-                   2);
-  assert_int_equal(WEXITSTATUS(std::system((bin + " drive --scenario interaction --case 1 --model HLM-A --no-window 2>> " +
-                                            kTmp + "/cli_err.txt")
-                                               .c_str())),
-                   2);
-  assert_int_equal(WEXITSTATUS(std::system((bin + " replay " + kTmp + "/no_such_dir 2>> " + kTmp + "/cli_err.txt").c_str())), 1);
+  assert_int_equal(
+      WEXITSTATUS(std::system(
+          (bin + " drive --scenario interaction --case 1 --model HLM-A --as V3 2> " + kTmp + "/cli_err.txt")
+              .c_str())),
+      2);
+  assert_int_equal(
+      WEXITSTATUS(std::system((bin + " drive --scenario interaction --case 1 --model HLM-A --no-window 2>> " +
+                               kTmp + "/cli_err.txt")
+                                  .c_str())),
+      2);
+  assert_int_equal(WEXITSTATUS(std::system(
+                       (bin + " replay " + kTmp + "/no_such_dir 2>> " + kTmp + "/cli_err.txt").c_str())),
+                   1);
   std::ifstream ein(kTmp + "/cli_err.txt");
   std::string errs((std::istreambuf_iterator<char>(ein)), std::istreambuf_iterator<char>());
   std::printf("%s", errs.c_str());

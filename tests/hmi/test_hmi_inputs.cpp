@@ -70,7 +70,8 @@ void test_shipped_mappings_parse_and_gamepad_map_is_the_builtin_default(void** /
     assert_int_equal(a[i]->index, b[i]->index);
     assert_true(a[i]->from == b[i]->from && a[i]->to == b[i]->to && a[i]->deadzone == b[i]->deadzone);
   }
-  assert_true(pad.steer_max_rad == d.steer_max_rad && pad.accel_max == d.accel_max && pad.brake_max == d.brake_max);
+  assert_true(pad.steer_max_rad == d.steer_max_rad && pad.accel_max == d.accel_max &&
+              pad.brake_max == d.brake_max);
   assert_int_equal(pad.steer.index, SDL_CONTROLLER_AXIS_LEFTX);
   assert_int_equal(pad.throttle.index, SDL_CONTROLLER_AXIS_TRIGGERRIGHT);
   assert_int_equal(pad.brake.index, SDL_CONTROLLER_AXIS_TRIGGERLEFT);
@@ -151,7 +152,7 @@ void test_keyboard_ramps_hand_worked(void** /*state*/) {
   for (int i = 0; i < 5; ++i) m = k.update(0, 0.01);
   HLAD_ASSERT_NEAR(m.steer, 0.0, 0.0);
   for (int i = 0; i < 100; ++i) m = k.update(kKeyRight, 0.01);
-  HLAD_ASSERT_NEAR(m.steer, -1.0, 0.0);  // saturates at full lock
+  HLAD_ASSERT_NEAR(m.steer, -1.0, 0.0);                                   // saturates at full lock
   for (int i = 0; i < 10; ++i) m = k.update(kKeyLeft | kKeyRight, 0.01);  // both: centre
   HLAD_ASSERT_NEAR(m.steer, -0.6, 1e-12);
   for (int i = 0; i < 10; ++i) m = k.update(kKeyUp, 0.01);
@@ -268,9 +269,9 @@ void test_virtual_g29_through_the_joystick_api_and_a_synthetic_removal(void** /*
   assert_true(other >= 0 && dev >= 0);
   SDL_Joystick* j = SDL_JoystickOpen(dev);
   assert_non_null(j);
-  SDL_JoystickSetVirtualAxis(j, 0, 16384);   // a quarter turn of the range to the right
-  SDL_JoystickSetVirtualAxis(j, 2, 0);       // throttle reads half down before it ever moved
-  SDL_JoystickSetVirtualAxis(j, 3, 32767);   // brake up
+  SDL_JoystickSetVirtualAxis(j, 0, 16384);  // a quarter turn of the range to the right
+  SDL_JoystickSetVirtualAxis(j, 2, 0);      // throttle reads half down before it ever moved
+  SDL_JoystickSetVirtualAxis(j, 3, 32767);  // brake up
   LiveInput li(&g);
   li.open_first();
   pump(&li);
@@ -346,13 +347,15 @@ void test_inputs_csv_round_trips_exactly(void** /*state*/) {
     f << "# comment\nt,steer,throttle,brake\n0,0.5,0.2,0\n1,0,0,2\n";
   }
   assert_false(read_inputs_csv(path, kKeyboardGains, &back, &err));
-  assert_string_equal(err.c_str(), (path + ":4: steer must be in [-1, 1], throttle and brake in [0, 1]").c_str());
+  assert_string_equal(err.c_str(),
+                      (path + ":4: steer must be in [-1, 1], throttle and brake in [0, 1]").c_str());
   {
     std::ofstream f(path);
     f << "t,steer,throttle\n0,0.5,0.2\n";
   }
   assert_false(read_inputs_csv(path, kKeyboardGains, &back, &err));
-  assert_string_equal(err.c_str(), (path + ":1: missing column 'brake' (need t,steer,throttle,brake)").c_str());
+  assert_string_equal(err.c_str(),
+                      (path + ":1: missing column 'brake' (need t,steer,throttle,brake)").c_str());
   {
     std::ofstream f(path);
     f << "t,steer,throttle,brake\n0,0.5,0.2,0\n";

@@ -87,10 +87,12 @@ void check_screenshot(const std::string& bmp, const Sample& s, int follow, bool 
     std::printf("centre (%d, %d, %d)", c.r, c.g, c.b);
     assert_true(near(c, kColourVehicle[i]));
     // Its footprint (yaw is small here): count its colour in the axis-aligned box of the car.
-    const int hl = static_cast<int>(2.25 * Viewer::kPixelsPerMetre), hw = static_cast<int>(0.9 * Viewer::kPixelsPerMetre);
+    const int hl = static_cast<int>(2.25 * Viewer::kPixelsPerMetre),
+              hw = static_cast<int>(0.9 * Viewer::kPixelsPerMetre);
     int n = 0, total = 0;
     for (int y = py - hw + 2; y <= py + hw - 2; ++y) {
-      for (int x = px - hl + 2; x <= px + hl - 2; ++x, ++total) n += near(img.at(x, y), kColourVehicle[i]) ? 1 : 0;
+      for (int x = px - hl + 2; x <= px + hl - 2; ++x, ++total)
+        n += near(img.at(x, y), kColourVehicle[i]) ? 1 : 0;
     }
     std::printf(", %d of %d footprint pixels in its colour\n", n, total);
     assert_true(n * 10 >= total * 8);
@@ -111,12 +113,13 @@ void check_screenshot(const std::string& bmp, const Sample& s, int follow, bool 
     edge += near(img.at(x, y_left + 1), kColourLine) + near(img.at(x, y_right - 2), kColourLine);
     line += near(img.at(x, y_line), kColourLine);
   }
-  std::printf("road rows: grass %d/2560, surface %d/2560, edges %d/2560, lane line %d/1280 (3 m dash per 9 m)\n",
-              grass, road, edge, line);
+  std::printf(
+      "road rows: grass %d/2560, surface %d/2560, edges %d/2560, lane line %d/1280 (3 m dash per 9 m)\n",
+      grass, road, edge, line);
   assert_int_equal(grass, 2 * Viewer::kWidth);
   assert_true(road >= 2 * Viewer::kWidth - 200);  // a car's edge may cross a row
   assert_int_equal(edge, 2 * Viewer::kWidth);
-  assert_true(line >= 300 && line <= 560);         // 1/3 of the width, give or take a dash
+  assert_true(line >= 300 && line <= 560);  // 1/3 of the width, give or take a dash
   // The dashboard: dark background with text.
   int dark = 0, text = 0;
   for (int y = 255; y < 340; ++y) {
@@ -179,10 +182,12 @@ void test_watch_plays_a_recorded_drive(void** /*state*/) {
   std::string err;
   assert_true(write_drive_files(h, r, &err));
   const std::string bmp = kTmp + "/win_watch/watch.bmp";
-  const std::string cmd = std::string(HLAD_SIM_BIN) + " watch " + h.out_dir + " --follow V2 --screenshot " + bmp + " --at 3";
+  const std::string cmd =
+      std::string(HLAD_SIM_BIN) + " watch " + h.out_dir + " --follow V2 --screenshot " + bmp + " --at 3";
   assert_int_equal(std::system(cmd.c_str()), 0);
   check_screenshot(bmp, r.run.samples[300], 1);
-  const std::string cmd1 = std::string(HLAD_SIM_BIN) + " watch " + h.out_dir + " --screenshot " + bmp + " --at 3";
+  const std::string cmd1 =
+      std::string(HLAD_SIM_BIN) + " watch " + h.out_dir + " --screenshot " + bmp + " --at 3";
   assert_int_equal(std::system(cmd1.c_str()), 0);
   check_screenshot(bmp, r.run.samples[300], 0, false);  // following the host: V2 is behind
 }
@@ -191,10 +196,11 @@ void test_live_keyboard_drive_in_the_window_is_recorded_and_replays(void** /*sta
   const std::string out = kTmp + "/win_live";
   const std::string map = kTmp + "/no_device.map";
   // A mapping no device matches, so the keyboard drives even on a machine with a gamepad.
-  std::ofstream(map) << "api = controller\ndevice = no-such-device-hlad-test\nsteer.axis = leftx\nsteer.left = -32768\n"
-                        "steer.right = 32767\nsteer.max_rad = 0.1\nthrottle.axis = righttrigger\nthrottle.released = 0\n"
-                        "throttle.pressed = 32767\nbrake.axis = lefttrigger\nbrake.released = 0\nbrake.pressed = 32767\n"
-                        "accel_max = 2.5\nbrake_max = 8\n";
+  std::ofstream(map)
+      << "api = controller\ndevice = no-such-device-hlad-test\nsteer.axis = leftx\nsteer.left = -32768\n"
+         "steer.right = 32767\nsteer.max_rad = 0.1\nthrottle.axis = righttrigger\nthrottle.released = 0\n"
+         "throttle.pressed = 32767\nbrake.axis = lefttrigger\nbrake.released = 0\nbrake.pressed = 32767\n"
+         "accel_max = 2.5\nbrake_max = 8\n";
   DriveOptions o;
   o.id.set = ScenarioSet::kInteraction;
   o.id.case_no = 3;
@@ -228,8 +234,8 @@ void test_live_keyboard_drive_in_the_window_is_recorded_and_replays(void** /*sta
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   person.join();
   if (!r.error.empty()) fail_msg("%s", r.error.c_str());
-  std::printf("live drive: %zu steps (%.2f s simulated) in %.2f s wall\n", r.inputs.size(), r.run.samples.back().t,
-              wall);
+  std::printf("live drive: %zu steps (%.2f s simulated) in %.2f s wall\n", r.inputs.size(),
+              r.run.samples.back().t, wall);
   assert_true(r.stopped_early);
   int left_held = 0, steered = 0;
   for (const InputRow& row : r.inputs) {
