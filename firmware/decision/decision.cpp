@@ -1,12 +1,44 @@
 // The decision state machine and its 10 Hz sliced game (SPEC 4-5).
 //   lane keeping --(equilibrium alpha != 0, trigger quiet, not inhibited)--> lane change
-//   lane change  --(trigger fires, host centre not across the lane line)--> abort (SPEC 4 [choice])
+//   lane change  --(trigger fires, host centre not across the lane line, and the host can still
+//                   stop behind the origin-lane leader)--> abort (SPEC 4 [choice], refined)
 //   lane change  --(|Y - Y_target| < lc_done_tol)--> lane keeping in the target lane
 //   abort        --(|Y - Y_origin| < lc_done_tol)--> lane keeping in the origin lane
-// A started change is kept otherwise; the game keeps running for its a_x (alpha fixed).
+// A started change is kept otherwise; the game keeps running for its a_x (alpha fixed, the trigger
+// exclusion off for it, the overlap exclusion on).
+// The refinement [choice]: an abort brings the host back behind the origin-lane leader, so it is
+// taken only while the host can still stop there (can_stop_behind: bumper gap > v_c t_react +
+// v_c^2 / (2 b) + margin, v_c the closing speed, b = abort_decel, t_react = abort_t_react, the
+// decision period plus the jerk-limited brake ramp). Otherwise the change completes and the
+// longitudinal game resolves the conflict with the neighbour (the NV takes the host as its leader).
 #include "firmware/decision/decision.hpp"
 
 namespace hlad::decision {
+
+bool stop_check(const Params& p, Meters gap, MetersPerSecond closing) {
+  if (closing <= MetersPerSecond::zero()) {
+    return gap > Meters::zero();
+  }
+  // v_c <= v_phys_max = 40 m/s; 2 b (gap - v_c t - m) > v_c^2 in int64 raw Q16 (no division).
+  const MetersPerSecond vc = min(closing, MetersPerSecond::from_int(40));
+  const int64_t rest = static_cast<int64_t>(gap.raw()) - (vc * p.abort_t_react).raw() - p.abort_margin.raw();
+  if (rest <= 0) {
+    return false;
+  }
+  const int64_t lhs = (2 * static_cast<int64_t>(p.abort_decel.raw()) * rest) >> 16;
+  const int64_t rhs = (static_cast<int64_t>(vc.raw()) * vc.raw()) >> 16;
+  return lhs > rhs;
+}
+
+bool can_stop_behind(const Params& p, const VehicleObs& host, const VehicleObs& leader) {
+  if (!leader.valid) {
+    return true;
+  }
+  const Meters half_l = ((host.length > Meters::zero() ? host.length : p.default_length) +
+                         (leader.length > Meters::zero() ? leader.length : p.default_length)).div_int(2);
+  return stop_check(p, leader.x - host.x - half_l, host.v_x - leader.v_x);  // bumper gap
+}
+
 namespace {
 
 VehicleObs to_obs(const Params& p, const vehicle::State& s, Q16 kappa) {
@@ -89,7 +121,7 @@ Outputs Decider::step(const Inputs& in) {
     const Meters target_y = lane_centre(params_, target_lane_);
     const Meters line = (lane_centre(params_, origin_lane_) + target_y).div_int(2);
     const bool crossed = lc_alpha_ < 0 ? ego.y > line : ego.y < line;
-    if (trigger && !crossed) {
+    if (trigger && !crossed && can_stop_behind(params_, host, pick(in.objects, sc.leader_index))) {
       state_ = LcState::kAbort;
     } else if (abs(ego.y - target_y) < params_.lc_done_tol) {
       state_ = LcState::kLaneKeeping;

@@ -115,6 +115,12 @@ struct Params {
   Radians pred_yaw_max;
   MetersPerSecond pred_v_min;
   Meters lc_done_tol;
+  // Safety rules beyond the paper's cost (documented in game.cpp and decision.cpp):
+  // the overlap exclusion's margins (every vehicle of the scene) and the abort rule's stop check.
+  Meters overlap_margin_x, overlap_margin_y;
+  MetersPerSecond2 abort_decel;   // > 0, braking assumed for an abort
+  Seconds abort_t_react;          // dead time before that braking acts
+  Meters abort_margin;            // bumper gap left after the stop
   // vehicle: the prediction model clamps speed to [0, v_max] (SPEC 5 [choice])
   vehicle::Params vehicle;
   Meters default_length, default_width;
@@ -125,7 +131,9 @@ constexpr Params make_params(const params::Model& m) {
   const params::Vehicle& v = params::kVehicle;
   const params::Decision& d = params::kDecision;
   if (m.apf_a < 1.0 || m.apf_a > 4.0 || static_cast<double>(static_cast<int>(m.apf_a)) != m.apf_a ||
-      d.eps_gap < 1.0 || d.pred_v_min < 1.0 || m.apf_eps < 0.1 || m.apf_y_sf <= 0.0 || m.apf_lambda0 <= 0.0) {
+      d.eps_gap < 1.0 || d.pred_v_min < 1.0 || d.overlap_margin_x < 0.0 || d.overlap_margin_y < 0.0 ||
+      d.abort_decel < 0.5 || d.abort_decel > 10.0 || d.abort_t_react < 0.0 || d.abort_t_react > 5.0 ||
+      d.abort_margin < 0.0 || m.apf_eps < 0.1 || m.apf_y_sf <= 0.0 || m.apf_lambda0 <= 0.0) {
     decision_params_out_of_range();
   }
   // Cost format bound (see Cost): the worst horizon sum must stay below half the range.
@@ -178,6 +186,11 @@ constexpr Params make_params(const params::Model& m) {
   p.pred_yaw_max = Radians::from_double(d.pred_yaw_max);
   p.pred_v_min = MetersPerSecond::from_double(d.pred_v_min);
   p.lc_done_tol = Meters::from_double(d.lc_done_tol);
+  p.overlap_margin_x = Meters::from_double(d.overlap_margin_x);
+  p.overlap_margin_y = Meters::from_double(d.overlap_margin_y);
+  p.abort_decel = MetersPerSecond2::from_double(d.abort_decel);
+  p.abort_t_react = Seconds::from_double(d.abort_t_react);
+  p.abort_margin = Meters::from_double(d.abort_margin);
   p.vehicle = vehicle::Params{Meters::from_double(v.b_f), Meters::from_double(v.b_r),
                               MetersPerSecond::from_double(r.v_max)};
   p.default_length = Meters::from_double(v.length);
@@ -244,6 +257,14 @@ bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Meters 
                MetersPerSecond closing);
 // Convenience: field of nv at the host (both states).
 Q16 apf_risk(const Params& p, const VehicleObs& host, const VehicleObs& nv);
+
+// ---- the abort rule's kinematic check (SPEC 4 refined [choice], see decision.cpp) ----
+// true when the host can still stop behind the origin-lane leader: no leader, not closing, or the
+// bumper gap exceeds v_c * abort_t_react + v_c^2 / (2 abort_decel) + abort_margin, v_c the closing
+// speed (leader at constant speed).
+bool can_stop_behind(const Params& p, const VehicleObs& host, const VehicleObs& leader);
+// Its kernel on a bumper gap and a closing speed (no division; also used along the game's rows).
+bool stop_check(const Params& p, Meters gap, MetersPerSecond closing);
 
 // ---- scene interpretation ----
 struct SideScene {

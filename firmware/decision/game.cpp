@@ -9,6 +9,21 @@
 // dY/dt ~ e_y / pred_t_lat: a 4 m change in about 4 s. The NV, the leader and the NV's leader keep
 // their lanes: the NV through the model with delta = 0 and its a_x, the other two at constant
 // speed along X (they are not players).
+//
+// Exclusions (SPEC 5, extended [choice]): a strategy is out of the set if its prediction leaves the
+// road, fires the trigger (free-choice change rows only, see job_row), or puts the host's rectangle
+// over another vehicle's: the NV's (per cell), the origin-lane leader's (every row) and, for
+// alpha != 0, the target-lane leader's (the NV's leader; the NV itself when it is ahead), each
+// enlarged by overlap_margin_x/_y (yaw neglected; the margin covers it). The leaders are predicted
+// at constant speed, as in the cost. The 0.5 s samples cannot step over a leader: the overlap
+// window along X is L_h/2 + L_l/2 + 2 m_x = 13 m wide, a v_max closing covers 8.3 m per sample.
+// The braking option [choice]: a lane-change row is also excluded if, at a sample where its
+// predicted centre has not yet crossed the lane line, the host could no longer stop behind the
+// origin-lane leader (stop_check on the predicted states, as the abort rule of decision.cpp), so
+// that an abort stays possible until the line. Applied only when the host can stop now (else the
+// change is committed, or a start is an evasive one, and the rule would exclude every row). If
+// every cell is excluded, the result is the strongest braking in the current lane (alpha 0,
+// a_x = -4, SolutionKind::kNone).
 #include "firmware/decision/decision.hpp"
 
 #include "firmware/fixed/fixmath.hpp"
@@ -249,6 +264,7 @@ void GameSolver::start(const Situation& s) {
   sit_.nv_leader.x = rel(s.nv_leader.x);
   sit_.host.x = Meters::zero();
   nv_present_ = s.neighbour.valid && s.alpha_side != 0;
+  brake_option_ = s.leader.valid && s.alpha_side != 0 && can_stop_behind(p_, sit_.host, sit_.leader);
   cols_ = nv_present_ ? kMaxCols : 1;
   nv_follows_host_ = nv_present_ && s.host.x >= s.neighbour.x;  // the NV's leader is the HV if ahead
   const Q16 kh = clamp01(h.kappa);
@@ -356,7 +372,27 @@ void GameSolver::job_host(int r) {
   const VehicleObs& h = sit_.host;
   const MetersPerSecond2 ax = ax_of(r % kRowsPerAlpha);
   const Meters y_target = sit_.y_lane - p_.lane_width.mul_int(alpha);  // alpha = -1: left, +Y
-  const Meters half_w = (h.width > Meters::zero() ? h.width : p_.default_width).div_int(2);
+  const Meters h_len = h.length > Meters::zero() ? h.length : p_.default_length;
+  const Meters h_wid = h.width > Meters::zero() ? h.width : p_.default_width;
+  const Meters half_w = h_wid.div_int(2);
+  // Overlap windows (half sums + margins) of the two leaders; the NV's leader counts only in the
+  // lane-change rows (it is ahead of the host in the target lane, or ahead of the NV).
+  const auto window_x = [&](const VehicleObs& o) {
+    return (h_len + (o.length > Meters::zero() ? o.length : p_.default_length)).div_int(2) + p_.overlap_margin_x;
+  };
+  const auto window_y = [&](const VehicleObs& o) {
+    return (h_wid + (o.width > Meters::zero() ? o.width : p_.default_width)).div_int(2) + p_.overlap_margin_y;
+  };
+  const bool check_lead = sit_.leader.valid;
+  const bool check_nv_lead = alpha != 0 && sit_.nv_leader.valid && sit_.alpha_side != 0;
+  const Meters lx = window_x(sit_.leader), ly = window_y(sit_.leader);
+  const Meters nx = window_x(sit_.nv_leader), ny = window_y(sit_.nv_leader);
+  // The braking option before the line (lane-change rows, when the host can stop now).
+  const bool keep_brake = alpha != 0 && brake_option_;
+  const Meters line = sit_.y_lane - p_.lane_width.div_int(2).mul_int(alpha);
+  const Meters lead_half_l = lx - p_.overlap_margin_x;
+  bool before_line = true;
+  bool clear = true;
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
   int64_t cost = 0;
   bool on_road = true;
@@ -378,6 +414,17 @@ void GameSolver::job_host(int r) {
     host_[r].y[i] = st.y;
     host_[r].v[i] = st.v_x;
     on_road = on_road && st.y - half_w >= p_.right_road_edge && st.y + half_w <= p_.left_road_edge;
+    // The leaders' rectangles (host-relative X, constant speed): an overlap excludes the row.
+    if (check_lead && abs(leader_.x[i] - st.x) < lx && abs(leader_.y[i] - st.y) < ly) {
+      clear = false;
+    }
+    if (check_nv_lead && abs(nv_leader_.x[i] - st.x) < nx && abs(nv_leader_.y[i] - st.y) < ny) {
+      clear = false;
+    }
+    before_line = before_line && (alpha < 0 ? st.y <= line : st.y >= line);
+    if (keep_brake && before_line && !stop_check(p_, leader_.x[i] - st.x - lead_half_l, st.v_x - leader_.v[i])) {
+      clear = false;
+    }
     cost += w_q16(wh_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
     if (alpha == 0 && sit_.leader.valid) {  // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
       const MetersPerSecond dv = leader_.v[i] - st.v_x;  // Eq. 29
@@ -387,7 +434,7 @@ void GameSolver::job_host(int r) {
       cost += w_q24(wh_.slog, inv_gap_q24(leader_.x[i] - st.x, leader_.y[i] - st.y, eps_q8_));
     }
   }
-  row_ok_[r] = on_road;  // strategies that leave the road are excluded
+  row_ok_[r] = on_road && clear;  // strategies that leave the road or hit a leader are excluded
   host_row_cost_[r] = cost;
 }
 
@@ -397,11 +444,14 @@ void GameSolver::job_row(int r) {
   const VehicleObs& h = sit_.host;
   const VehicleObs& n = sit_.neighbour;
   const uint32_t half_l = static_cast<uint32_t>(
-      ((h.length > Meters::zero() ? h.length : p_.default_length) +
-       (n.length > Meters::zero() ? n.length : p_.default_length)).div_int(2).raw());
+      (((h.length > Meters::zero() ? h.length : p_.default_length) +
+        (n.length > Meters::zero() ? n.length : p_.default_length)).div_int(2) + p_.overlap_margin_x).raw());
   const uint32_t half_w = static_cast<uint32_t>(
-      ((h.width > Meters::zero() ? h.width : p_.default_width) +
-       (n.width > Meters::zero() ? n.width : p_.default_width)).div_int(2).raw());
+      (((h.width > Meters::zero() ? h.width : p_.default_width) +
+        (n.width > Meters::zero() ? n.width : p_.default_width)).div_int(2) + p_.overlap_margin_y).raw());
+  // A started change (alpha fixed != 0) is not re-decided by the trigger here: the state machine
+  // alone aborts it (SPEC 4, refined in decision.cpp); its rows choose a_x under the overlap rule.
+  const bool trigger_rule = !(sit_.alpha_fixed && sit_.fixed_alpha != 0);
   for (int c = 0; c < cols_; ++c) {
     bool ok = row_ok_[r];
     int64_t hc = host_row_cost_[r];
@@ -416,7 +466,7 @@ void GameSolver::job_row(int r) {
         const uint32_t adx = dx < 0 ? static_cast<uint32_t>(-dx) : static_cast<uint32_t>(dx);
         const uint32_t ady = dy < 0 ? static_cast<uint32_t>(-dy) : static_cast<uint32_t>(dy);
         if (adx < half_l && ady < half_w) {
-          ok = false;  // predicted overlap of the two rectangles (yaw neglected: <= 0.12 rad)
+          ok = false;  // predicted overlap of the two rectangles (+ margins; yaw neglected: <= 0.12 rad)
         }
         if (alpha == 0) {
           continue;
@@ -430,7 +480,7 @@ void GameSolver::job_row(int r) {
         if (follows) {  // the NV's leader is the HV: Gamma_slog of the NV on the same pair
           nc += w_q16(wn_.vlog, dv2) + w_q24(wn_.slog, inv);
         }
-        if (!ok) {
+        if (!ok || !trigger_rule) {
           continue;
         }
         // Eq. 25 along the prediction: certain outside the band [cut_lo, cut_hi) of q^a.

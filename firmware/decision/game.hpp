@@ -21,7 +21,9 @@ class GameSolver {
   // model steps + its costs) 9.2k, a host trajectory (6 model steps + the steering law) 10.5-11.5k,
   // a lane-keeping bimatrix row (13 x 6 overlap tests + cost assembly) ~3k, a lane-change row
   // (13 x 6 pair terms + trigger tests, the bench's case has the trigger's exp band) ~13k, the
-  // search ~24k; rounded up. Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
+  // search ~24k; rounded up. The leaders' overlap and braking-option tests (game.cpp) add ~0.55k
+  // per host trajectory (solve 646k -> 660k, worst slice 73k -> 77k, image-test worst cycle 92k).
+  // Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
   static constexpr int kWeightNv = 9;
   static constexpr int kWeightHost = 12;
   static constexpr int kWeightRowKeep = 3;
@@ -99,6 +101,7 @@ class GameSolver {
   ApfShape shape_{};
   bool nv_present_ = false;
   bool nv_follows_host_ = false;   // the NV's leader is the HV in lane-change rows
+  bool brake_option_ = false;      // lane-change rows must keep the stop behind the leader (game.cpp)
   int cols_ = 1;
   Track leader_{}, nv_leader_{};
   Track host_[kMaxRows]{};

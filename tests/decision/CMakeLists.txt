@@ -17,7 +17,7 @@ endfunction()
 set(HLAD_DECIDE_LINE "^hv_alpha=(-1|0|1) hv_ax=-?[0-9]+\\.[0-9] nv_ax=-?[0-9]+\\.[0-9] solution=(nash|security) hv_cost=[0-9.]+ nv_cost=[0-9.]+\n$")
 hlad_decide_cli_test(test_decide_cli_slow_leader_changes_lane 0
   ARGS --model HLM-A --host -100,-3,12 --leader -75,-3,5 --neighbour -150,1,10
-  OUT "^hv_alpha=-1 hv_ax=[0-9.]+ nv_ax=-?[0-9.]+ solution=nash hv_cost=[0-9.]+ nv_cost=[0-9.]+\n$")
+  OUT "^hv_alpha=-1 hv_ax=-?[0-9.]+ nv_ax=-?[0-9.]+ solution=nash hv_cost=[0-9.]+ nv_cost=[0-9.]+\n$")
 hlad_decide_cli_test(test_decide_cli_free_road_accelerates 0
   ARGS --model HLM-B --host 0,-3,10 OUT "^hv_alpha=0 hv_ax=2\\.0 nv_ax=0\\.0 solution=nash hv_cost=[0-9.]+ nv_cost=0\\.000\n$")
 hlad_decide_cli_test(test_decide_cli_aggressive_neighbour_yields 0

@@ -173,12 +173,13 @@ static void test_cost_matches_hand_computed_values(void**) {
 }
 
 // Fixed game vs double game over random states.
-static void test_fixed_game_agrees_with_double_game(void**) {
-  std::mt19937 rng(20261214);
+// started: every state is a lane change in progress (alpha fixed to -1, host anywhere between the
+// lane centres), where the trigger does not exclude cells and the leaders' overlap rule does.
+static void game_sweep(uint32_t seed, int kStates, bool started) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   int agree = 0, total = 0, explained = 0;
   double max_cost = 0;  // the largest feasible cost seen: the Q21.10 format's headroom
-  const int kStates = 2000;
   for (int n = 0; n < kStates; ++n) {
     const bool model_a = (n % 2) == 0;
     const d::Params& p = model_a ? kA : kB;
@@ -188,7 +189,13 @@ static void test_fixed_game_agrees_with_double_game(void**) {
     const d::VehicleObs leader = U(rng) < 0.85 ? car(8 + 52 * U(rng), -3, 16 * U(rng)) : none();
     const d::VehicleObs nv = U(rng) < 0.9 ? car(-45 + 75 * U(rng), 1, 3 + 13.67 * U(rng), 0.1 + 0.8 * U(rng)) : none();
     const d::VehicleObs nvl = (nv.valid && U(rng) < 0.5) ? car(nv.x.to_double() + 10 + 40 * U(rng), 1, 16 * U(rng)) : none();
-    const d::Situation s = situation(host, leader, nv, nvl);
+    d::Situation s = situation(host, leader, nv, nvl);
+    if (started) {
+      s.host.y = Meters::from_double(-3 + 4 * U(rng));
+      s.host.yaw = Radians::from_double(0.1 * U(rng));
+      s.alpha_fixed = true;
+      s.fixed_alpha = -1;
+    }
     g_solver.configure(p);
     const d::GameResult fr = g_solver.solve(s);
     const rd::Game rg = rd::solve(rp, rsit(s));
@@ -236,11 +243,16 @@ static void test_fixed_game_agrees_with_double_game(void**) {
   const double rate = 100.0 * agree / total;
   std::printf("largest feasible cost in the sweep: %.1f (Cost range %.0f)\n", max_cost, d::Cost::max().to_double());
   assert_true(max_cost < 0.5 * d::Cost::max().to_double());
-  std::printf("fixed vs double game: %d/%d agree (%.2f %%), %d of %d disagreements explained by near-ties\n",
-              agree, total, rate, explained, total - agree);
-  assert_true(total >= 1000);
+  std::printf("fixed vs double game%s: %d/%d agree (%.2f %%), %d of %d disagreements explained by near-ties\n",
+              started ? " (lane change in progress)" : "", agree, total, rate, explained, total - agree);
+  assert_true(total >= 500);
   assert_true(rate >= 99.0);
   assert_int_equal(explained, total - agree);
+}
+
+static void test_fixed_game_agrees_with_double_game(void**) { game_sweep(20261214, 2000, false); }
+static void test_fixed_game_agrees_with_double_game_in_a_started_change(void**) {
+  game_sweep(20261215, 500, true);
 }
 
 // Slow leader close ahead, neighbour far behind -> change lane (both models).
@@ -393,12 +405,125 @@ static void test_state_machine_start_keep_abort_complete(void**) {
   assert_int_equal(o.lc_state, 0);
 }
 
+// Overlap exclusion extended to the leaders (SPEC 5 [choice]): a lane-keeping strategy predicted
+// to run into the origin-lane leader is out of the set. Hand-derived: host (0,-3) 12 m/s, leader
+// (20,-3) 5 m/s; window |dx| < 4.5 + 2 = 6.5 m. a_x = +2: at t = 2 s host 28 m, leader 30 m ->
+// overlap; a_x = -4: the host stops at t = 3 s at 18 m, leader 35 m -> clear.
+static void test_strategy_predicted_to_hit_the_leader_is_excluded(void**) {
+  d::Situation s = situation(car(0, -3, 12), car(20, -3, 5), none(), none());
+  s.alpha_side = 0;
+  g_solver.configure(kA);
+  const d::GameResult r = g_solver.solve(s);
+  const rd::Game rg = rd::solve(rd::P{hlad::params::kHlmA}, rsit(s));
+  assert_false(g_solver.row_in_set(12));  // a_x = +2
+  assert_true(g_solver.row_in_set(0));    // a_x = -4
+  int excluded = 0;
+  for (int k = 0; k < 13; ++k) {
+    assert_int_equal(g_solver.row_in_set(k), rg.row_ok[k]);
+    excluded += g_solver.row_in_set(k) ? 0 : 1;
+  }
+  assert_true(r.hv_ax.to_double() <= 0.0);
+  // The target-lane leader in a lane-change row: host (0,-3) 12 m/s changing left, the NV far
+  // behind, the NV's leader (25,+1) at 6 m/s: alpha = -1 with a_x = +2 reaches it (X_h - X_l =
+  // t^2 + 6t - 25 = -3.75 m at 2.5 s, the host by then in the target lane), -4 does not (18 m vs 43 m).
+  d::Situation t = situation(car(0, -3, 12), none(), car(-60, 1, 10), car(25, 1, 6));
+  t.alpha_fixed = true;
+  t.fixed_alpha = -1;
+  g_solver.solve(t);
+  const rd::Game rt = rd::solve(rd::P{hlad::params::kHlmA}, rsit(t));
+  assert_false(g_solver.row_in_set(13 + 12));
+  assert_true(g_solver.row_in_set(13 + 0));
+  for (int k = 0; k < 26; ++k) assert_int_equal(g_solver.row_in_set(k), rt.row_ok[k]);
+  std::printf("leader 20 m ahead at 5 m/s: %d of 13 lane-keeping a_x excluded, chosen a_x %.1f\n", excluded,
+              r.hv_ax.to_double());
+}
+
+// Every strategy excluded: the strongest braking in the current lane (alpha 0, a_x = -4, kind kNone).
+// Host 12 m/s 8 m behind a stopped leader (braking at -4 still overlaps at t = 0.5 s: 5.5 m < 6.5 m),
+// and the lane change blocked by a neighbour alongside (trigger, overlap).
+static void test_all_strategies_excluded_falls_back_to_strongest_braking(void**) {
+  for (const d::Params* p : {&kA, &kB}) {
+    const d::Situation s = situation(car(0, -3, 12), car(8, -3, 0), car(0, 1, 12, 0.5), none());
+    g_solver.configure(*p);
+    const d::GameResult r = g_solver.solve(s);
+    const rd::Game rg = rd::solve(rd::P{p == &kA ? hlad::params::kHlmA : hlad::params::kHlmB}, rsit(s));
+    for (int rr = 0; rr < 26; ++rr)
+      for (int c = 0; c < 13; ++c) assert_false(g_solver.cell_feasible(rr, c));
+    assert_int_equal(r.alpha, 0);
+    HLAD_ASSERT_NEAR(r.hv_ax.to_double(), -4.0, 1e-9);
+    assert_int_equal(static_cast<int>(r.kind), static_cast<int>(d::SolutionKind::kNone));
+    assert_int_equal(rg.res.kind, 0);
+    HLAD_ASSERT_NEAR(rg.res.hv_ax, -4.0, 1e-12);
+  }
+}
+
+// The abort's stop check against hand numbers and the double reference: host 12 m/s, leader 5 m/s
+// (closing 7): needed bumper gap 7*1.0 + 49/8 + 2 = 15.125 m, i.e. a centre gap of 19.625 m.
+static void test_abort_stop_check_matches_hand_numbers(void**) {
+  const rd::P rp{hlad::params::kHlmA};
+  assert_true(d::can_stop_behind(kA, car(0, -3, 12), car(19.8, -3, 5)));
+  assert_false(d::can_stop_behind(kA, car(0, -3, 12), car(19.4, -3, 5)));
+  assert_true(d::can_stop_behind(kA, car(0, -3, 12), none()));
+  assert_true(d::can_stop_behind(kA, car(0, -3, 5), car(5, -3, 8)));  // not closing
+  int agree = 0, n = 0;
+  for (double gap = 5; gap <= 60; gap += 0.37) {
+    for (double vh = 0; vh <= 16.7; vh += 1.3) {
+      const d::VehicleObs h = car(0, -3, vh), l = car(gap, -3, 5);
+      agree += d::can_stop_behind(kA, h, l) == rd::can_stop_behind(rp, rcar(h), rcar(l)) ? 1 : 0;
+      ++n;
+    }
+  }
+  std::printf("stop check fixed vs double: %d/%d agree\n", agree, n);
+  assert_int_equal(agree, n);
+}
+
+// SPEC 4 refined: the trigger before the line aborts only while the host can still stop behind the
+// origin-lane leader; otherwise the change completes (and the game keeps a feasible a_x for it).
+static void test_abort_taken_when_it_can_stop_else_change_completes(void**) {
+  const auto start_change = [] {
+    g_dec.configure(kA);
+    g_in = d::Inputs{};
+    g_in.ego_kappa = Q16::from_double(0.5);
+    for (auto& o : g_in.objects) o = none();
+    g_in.objects[0] = car(-75, -3, 5);
+    g_in.objects[1] = car(-150, 1, 10, 0.5);
+    set_inputs(-100, -3, 12);
+    const d::Outputs o = run_cycles(10);
+    assert_int_equal(o.lc_state, 1);
+  };
+  // Leader 22 m ahead (centre), closing 7 m/s: needs 19.6 m -> can stop: abort.
+  start_change();
+  set_inputs(-97, -2.0, 12, 0.05);
+  g_in.objects[0] = car(-75, -3, 5);
+  g_in.objects[1] = car(-97, 1, 12, 0.5);  // alongside: fires
+  d::Outputs o = run_cycles(1);
+  assert_true(o.trigger);
+  assert_int_equal(o.lc_state, 2);
+  // Leader 25 m ahead, closing 11 m/s: needs 11*1.0 + 121/8 + 2 + 4.5 = 32.6 m -> cannot: completes.
+  // The NV (kappa 0.8) 4 m behind at 12 m/s fires; the host, faster, can pull ahead of it.
+  start_change();
+  set_inputs(-89, -1.6, 16, 0.05);
+  g_in.objects[0] = car(-64, -3, 5);
+  g_in.objects[1] = car(-93, 1, 12, 0.8);
+  o = run_cycles(1);
+  assert_true(o.trigger);
+  assert_int_equal(o.lc_state, 1);
+  HLAD_ASSERT_NEAR(o.y_target.to_double(), 1.0, 1e-9);
+  o = run_cycles(10);  // still firing a full solve later: kept, and a_x from a feasible cell (the
+  assert_true(o.trigger);  // trigger does not exclude the cells of a started change)
+  assert_int_equal(o.lc_state, 1);
+  assert_int_not_equal(static_cast<int>(o.solution), static_cast<int>(d::SolutionKind::kNone));
+  std::printf("abort refused (cannot stop): change kept, a_x %.1f, solution %d\n", o.a_x.to_double(),
+              static_cast<int>(o.solution));
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_apf_trigger_meets_spec4_anchors),
       cmocka_unit_test(test_apf_field_matches_double),
       cmocka_unit_test(test_cost_matches_hand_computed_values),
       cmocka_unit_test(test_fixed_game_agrees_with_double_game),
+      cmocka_unit_test(test_fixed_game_agrees_with_double_game_in_a_started_change),
       cmocka_unit_test(test_game_changes_lane_behind_slow_leader_with_free_target_lane),
       cmocka_unit_test(test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader),
       cmocka_unit_test(test_free_road_keeps_lane_and_accelerates),
@@ -406,6 +531,10 @@ int main() {
       cmocka_unit_test(test_game_is_invariant_to_a_shift_along_x),
       cmocka_unit_test(test_solver_finishes_within_ten_slices),
       cmocka_unit_test(test_state_machine_start_keep_abort_complete),
+      cmocka_unit_test(test_strategy_predicted_to_hit_the_leader_is_excluded),
+      cmocka_unit_test(test_all_strategies_excluded_falls_back_to_strongest_braking),
+      cmocka_unit_test(test_abort_stop_check_matches_hand_numbers),
+      cmocka_unit_test(test_abort_taken_when_it_can_stop_else_change_completes),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -135,6 +135,16 @@ inline double cost(const P& p, double kappa, int alpha, double a, const Traj& se
   return sum;
 }
 
+// The abort rule's stop check (SPEC 4 refined): the bumper gap to the origin-lane leader exceeds
+// v_c * t_react + v_c^2 / (2 b) + margin (v_c the closing speed; not closing: any positive gap).
+inline bool can_stop_behind(const P& p, const Car& host, const Car& leader) {
+  if (!leader.valid) return true;
+  const double vc = host.v - leader.v;
+  const double gap = leader.x - host.x - (host.length + leader.length) / 2;
+  if (vc <= 0) return gap > 0;
+  return gap > vc * p.d.abort_t_react + vc * vc / (2 * p.d.abort_decel) + p.d.abort_margin;
+}
+
 struct Result {
   int alpha = 0;
   double hv_ax = 0, nv_ax = 0;
@@ -166,6 +176,9 @@ inline Game solve(const P& p, const Situation& s) {
   const double hw = s.host.width / 2;
   Traj lead = constant_speed(s.leader), nlead = constant_speed(s.nv_leader);
   Traj nvt[kAx];
+  Car hnow = s.host;
+  hnow.v = std::clamp(hnow.v, 0.0, p.r.v_max);
+  const bool brake_option = s.leader.valid && s.alpha_side != 0 && can_stop_behind(p, hnow, s.leader);
   for (int c = 0; c < g.cols && nvp; ++c) nvt[c] = predict_straight(p, s.nv, ax_of(c));
   for (int r = 0; r < 2 * kAx; ++r) {
     const int alpha = r < kAx ? 0 : s.alpha_side;
@@ -177,15 +190,39 @@ inline Game solve(const P& p, const Situation& s) {
       for (int i = 0; i < kN; ++i)
         if (ht.y[i] - hw < p.r.right_road_edge || ht.y[i] + hw > p.r.left_road_edge) ok = false;
     }
+    // Overlap of the host's rectangle with another's, each enlarged by the documented margins
+    // (SPEC 5's exclusion extended to the leaders: origin-lane leader always, the target-lane
+    // leader = the NV's leader in lane-change rows).
+    auto overlap = [&](const Car& o, double ox, double oy, double hx, double hy) {
+      return std::fabs(ox - hx) < (s.host.length + o.length) / 2 + p.d.overlap_margin_x &&
+             std::fabs(oy - hy) < (s.host.width + o.width) / 2 + p.d.overlap_margin_y;
+    };
+    // The braking option: lane-change rows keep the stop behind the origin-lane leader at every
+    // sample before the predicted centre crosses the line (only when the host can stop now).
+    const bool keep_brake = alpha != 0 && brake_option;
+    const double line = s.y_lane - 2.0 * alpha;
+    bool before = true;
+    if (ok)
+      for (int i = 0; i < kN; ++i) {
+        if (s.leader.valid && overlap(s.leader, lead.x[i], lead.y[i], ht.x[i], ht.y[i])) ok = false;
+        if (alpha != 0 && s.nv_leader.valid && overlap(s.nv_leader, nlead.x[i], nlead.y[i], ht.x[i], ht.y[i]))
+          ok = false;
+        before = before && (alpha < 0 ? ht.y[i] <= line : ht.y[i] >= line);
+        Car hp = s.host, lp = s.leader;
+        hp.x = ht.x[i]; hp.v = ht.v[i]; lp.x = lead.x[i]; lp.v = lead.v[i];
+        if (keep_brake && before && !can_stop_behind(p, hp, lp)) ok = false;
+      }
     g.row_ok[r] = ok;
+    // A started change (alpha fixed != 0) is not re-decided by the trigger (the state machine aborts).
+    const bool trigger_rule = !(s.alpha_fixed && s.fixed_alpha != 0);
     for (int c = 0; c < g.cols; ++c) {
       bool f = ok;
       if (ok && nvp) {
         for (int i = 0; i < kN; ++i) {
           const double dx = nvt[c].x[i] - ht.x[i], dy = nvt[c].y[i] - ht.y[i];
-          if (std::fabs(dx) < (s.host.length + s.nv.length) / 2 && std::fabs(dy) < (s.host.width + s.nv.width) / 2)
-            f = false;
-          if (alpha != 0 && fires(p, s.nv, -dx, -dy, ttc(p, ht.x[i], ht.v[i], nvt[c].x[i], nvt[c].v[i])))
+          if (overlap(s.nv, nvt[c].x[i], nvt[c].y[i], ht.x[i], ht.y[i])) f = false;
+          if (alpha != 0 && trigger_rule &&
+              fires(p, s.nv, -dx, -dy, ttc(p, ht.x[i], ht.v[i], nvt[c].x[i], nvt[c].v[i])))
             f = false;
         }
       }
