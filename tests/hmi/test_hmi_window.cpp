@@ -263,6 +263,98 @@ void test_live_keyboard_drive_in_the_window_is_recorded_and_replays(void** /*sta
   }
 }
 
+// A gamepad plugged in during a live drive drives; unplugged mid-drive, the keyboard takes over
+// with the notice; the recording replays exactly.
+void test_gamepad_unplugged_mid_drive_hands_over_to_the_keyboard(void** /*state*/) {
+  const std::string out = kTmp + "/win_unplug";
+  const std::string map = kTmp + "/virtual_pad.map";
+  std::ofstream(map) << "api = controller\ndevice = hlad virtual pad\nsteer.axis = leftx\nsteer.left = -32768\n"
+                        "steer.right = 32767\nsteer.max_rad = 0.1\nthrottle.axis = righttrigger\n"
+                        "throttle.released = 0\nthrottle.pressed = 32767\nbrake.axis = lefttrigger\n"
+                        "brake.released = 0\nbrake.pressed = 32767\naccel_max = 2.5\nbrake_max = 8\n";
+  DriveOptions o;
+  o.id.set = ScenarioSet::kInteraction;
+  o.id.case_no = 2;
+  o.id.model = "HLM-A";
+  o.driven = kDrivenNeighbour;
+  o.out_dir = out;
+  o.mapping_path = map;
+  make_dirs(out);
+  std::atomic<bool> attached{false};
+  std::thread person([&attached] {
+    while (!SDL_WasInit(SDL_INIT_GAMECONTROLLER)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    SDL_VirtualJoystickDesc d{};
+    d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+    d.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+    d.naxes = SDL_CONTROLLER_AXIS_MAX;
+    d.nbuttons = SDL_CONTROLLER_BUTTON_MAX;
+    d.name = "hlad virtual pad";
+    const int dev = SDL_JoystickAttachVirtualEx(&d);
+    if (dev < 0) return;
+    SDL_Joystick* j = SDL_JoystickOpen(dev);
+    if (j == nullptr) return;
+    attached = true;
+    SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, -32768);  // pedals released
+    SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERLEFT, -32768);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, 32767);  // full throttle
+    SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_LEFTX, -16384);        // half left
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    SDL_JoystickClose(j);
+    SDL_JoystickDetachVirtual(dev);  // unplugged mid-drive
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    SDL_Event e{};
+    e.type = SDL_KEYDOWN;
+    e.key.keysym.sym = SDLK_DOWN;
+    SDL_PushEvent(&e);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    e.key.keysym.sym = SDLK_q;
+    SDL_PushEvent(&e);
+  });
+  const DriveResult r = run_drive(o);
+  person.join();
+  if (!r.error.empty()) fail_msg("%s", r.error.c_str());
+  assert_true(attached);
+  int ctrl = 0, kb_after = 0, braking = 0, full = 0;
+  size_t last_ctrl = 0;
+  for (size_t k = 0; k < r.inputs.size(); ++k) {
+    const InputRow& row = r.inputs[k];
+    if (row.source == InputSource::kController) {
+      ++ctrl;
+      last_ctrl = k;
+      full += row.mapped.throttle == 1.0 && row.mapped.steer > 0.4;
+    }
+  }
+  for (size_t k = last_ctrl + 1; k < r.inputs.size(); ++k) {
+    kb_after += r.inputs[k].source == InputSource::kKeyboard;
+    braking += (r.inputs[k].keys & kKeyDown) != 0U && r.inputs[k].mapped.brake > 0.0;
+  }
+  std::printf("unplug drive: %zu steps, %d by the controller (%d at full throttle, half left), then %d by the keyboard "
+              "(%d braking); notice: %s\n",
+              r.inputs.size(), ctrl, full, kb_after, braking, r.message.c_str());
+  assert_true(ctrl > 0 && full > 0);
+  assert_int_equal(kb_after, static_cast<int>(r.inputs.size() - last_ctrl - 1));
+  assert_true(kb_after > 0 && braking > 0);
+  assert_int_equal(r.controller_removals, 1);
+  assert_non_null(std::strstr(r.message.c_str(), "unplugged: keyboard (arrows) drives"));
+  std::string err;
+  assert_true(write_drive_files(o, r, &err));
+  DriveOptions p;
+  assert_true(read_drive_json(out + "/drive.json", &p, &err));
+  p.inputs_path = out + "/inputs.csv";
+  p.exact_inputs = true;
+  p.window = false;
+  p.realtime = false;
+  p.out_dir = out + "/replay";
+  const DriveResult rr = run_drive(p);
+  assert_true(write_drive_files(p, rr, &err));
+  for (const char* f : {"trajectory.csv", "can.log", "metrics.json", "inputs.csv"}) {
+    const std::string d = compare_files(out + "/" + f, p.out_dir + "/" + f);
+    if (!d.empty()) fail_msg("%s", d.c_str());
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -270,6 +362,7 @@ int main() {
       cmocka_unit_test(test_drive_screenshot_shows_road_and_three_vehicles),
       cmocka_unit_test(test_watch_plays_a_recorded_drive),
       cmocka_unit_test(test_live_keyboard_drive_in_the_window_is_recorded_and_replays),
+      cmocka_unit_test(test_gamepad_unplugged_mid_drive_hands_over_to_the_keyboard),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
