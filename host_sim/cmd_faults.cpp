@@ -18,11 +18,11 @@ int cmd_faults(int argc, char** argv) {
     std::string v;
     if (cli::is_help(argv[i])) {
       std::printf("usage: hlad-sim faults [--out DIR] [--threads N]\n"
-                  "  every fault kind x a lane change in progress (t = %.1f s) and lane keeping\n"
-                  "  (t = %.1f s) x HLM-A/HLM-B, constant-speed case 5, faults lasting %.1f s;\n"
+                  "  every fault kind x a lane change in progress (at the lane line) and lane keeping\n"
+                  "  (2 s after it) x HLM-A/HLM-B, constant-speed case 5, faults lasting %.1f s;\n"
                   "  --out DIR: each run's trajectory.csv (mode column), metrics.json, can.log.\n"
                   "  Fault SPECs: hlad-sim run --help, host_sim/faults.hpp.\n",
-                  kFaultChangingAt, kFaultKeepingAt, kFaultDuration);
+                  kFaultDuration);
       return 0;
     }
     if (std::strcmp(argv[i], "--out") == 0) {

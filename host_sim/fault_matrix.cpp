@@ -144,14 +144,44 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
   return row;
 }
 
+FaultTimes fault_times(const std::string& model) {
+  FaultTimes ft;
+  RunOptions opt;
+  opt.id.set = ScenarioSet::kConstantSpeed;
+  opt.id.case_no = 5;
+  opt.id.model = model;
+  std::unique_ptr<EcuLink> link = make_embedded_link();
+  const RunResult r = run_scenario(opt, *link);
+  const std::vector<Sample>& s = r.samples;
+  size_t a = 0;
+  while (a < s.size() && s[a].host_lc_state != 1) ++a;
+  if (a == s.size()) return ft;  // no lane change: the defaults (the table shows LC_STATE)
+  size_t b = a;
+  while (b < s.size() && s[b].host_lc_state == 1) ++b;
+  ft.lane_change_seen = true;
+  const double t_a = s[a].t, t_b = b < s.size() ? s[b].t : s.back().t;
+  // The host crossing the lane line (TTL) is the lane change's most exposed moment.
+  double t_c = 0.5 * (t_a + t_b);
+  if (r.metrics.ttl_s && *r.metrics.ttl_s > t_a && *r.metrics.ttl_s < t_b) t_c = *r.metrics.ttl_s;
+  ft.changing = std::round(t_c * 100.0) / 100.0;
+  for (size_t i = b; i < s.size(); ++i) {
+    if (s[i].t >= t_b + 2.0 && s[i].host_lc_state == 0 && s[i].t <= s.back().t - 4.0) {
+      ft.keeping = std::round(s[i].t * 100.0) / 100.0;
+      break;
+    }
+  }
+  return ft;
+}
+
 std::vector<FaultRow> run_fault_matrix(int threads, const std::string& out_dir) {
   struct Job {
     std::string spec, model, phase;
   };
   std::vector<Job> jobs;
   for (const char* model : {"HLM-A", "HLM-B"}) {
+    const FaultTimes ft = fault_times(model);
     for (int p = 0; p < 2; ++p) {
-      const double t = p == 0 ? kFaultChangingAt : kFaultKeepingAt;
+      const double t = p == 0 ? ft.changing : ft.keeping;
       for (const std::string& s : matrix_specs(t, kFaultDuration)) {
         jobs.push_back({s, model, p == 0 ? "changing" : "keeping"});
       }

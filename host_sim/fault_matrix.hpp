@@ -38,8 +38,18 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
 std::vector<FaultRow> run_fault_matrix(int threads, const std::string& out_dir);
 std::string fault_table(const std::vector<FaultRow>& rows);
 
-inline constexpr double kFaultChangingAt = 2.0;   // s: the lane change of case 5 is in progress
-inline constexpr double kFaultKeepingAt = 10.0;   // s: the lane change is over, lane keeping
 inline constexpr double kFaultDuration = 1.0;     // s
+
+// When the faults start, per model, from a fault-free run of the same case (so a recalibration
+// that moves the lane change keeps the phases true): `changing` is when the host crosses the lane
+// line during the first lane change (LC_STATE = 1; its middle if it does not cross), `keeping` the
+// first time at least 2 s after it with LC_STATE = 0 and at least 4 s of run left (the recovery
+// must fit), else 10 s.
+struct FaultTimes {
+  double changing = 2.0;
+  double keeping = 10.0;
+  bool lane_change_seen = false;
+};
+FaultTimes fault_times(const std::string& model);
 
 }  // namespace hlad::sim
