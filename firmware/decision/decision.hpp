@@ -213,8 +213,10 @@ struct VehicleObs {
 struct Situation {
   VehicleObs host;           // host kappa in host.kappa
   VehicleObs leader;         // host's leader in the reference lane (valid = false: none)
-  VehicleObs neighbour;      // NV: the closest vehicle in the target lane (the game's 2nd player)
-  VehicleObs nv_leader;      // the NV's own leader
+  // NV: the closest target-lane vehicle not entirely ahead of the host (behind or alongside; the
+  // game's 2nd player, interpret_scene). A vehicle entirely ahead is the target-lane leader (LV).
+  VehicleObs neighbour;
+  VehicleObs nv_leader;      // the NV's own leader; without an NV, the target-lane leader
   Meters y_lane;             // centre of the reference lane (alpha is relative to it)
   // The lane-change direction the game considers: -1 (left) or +1 (right); 0 = none (only lane
   // keeping). On the SPEC road (two lanes) at most one direction stays on the road.
@@ -268,8 +270,12 @@ bool stop_check(const Params& p, Meters gap, MetersPerSecond closing);
 
 // ---- scene interpretation ----
 struct SideScene {
-  int8_t nv_index;          // index into the object list, -1: none
-  int8_t nv_leader_index;   // -1: none
+  // NV: nearest (|dx|) target-lane vehicle whose rear bumper is behind the host's front bumper
+  // (behind or alongside); index into the object list, -1: none.
+  int8_t nv_index;
+  // The NV's leader (nearest ahead of the NV); with no NV, the target-lane leader (the nearest
+  // vehicle entirely ahead of the host). -1: none.
+  int8_t nv_leader_index;
 };
 struct Scene {
   int8_t lane;              // reference lane index (0 = rightmost), -1 if off the lanes

@@ -13,7 +13,8 @@
 // Exclusions (SPEC 5, extended [choice]): a strategy is out of the set if its prediction leaves the
 // road, fires the trigger (free-choice change rows only, see job_row), or puts the host's rectangle
 // over another vehicle's: the NV's (per cell), the origin-lane leader's (every row) and, for
-// alpha != 0, the target-lane leader's (the NV's leader; the NV itself when it is ahead), each
+// alpha != 0, the target-lane leader's (the NV's leader; with no NV, the nearest target-lane
+// vehicle entirely ahead of the host, which interpret_scene puts in the same slot), each
 // enlarged by overlap_margin_x/_y (yaw neglected; the margin covers it). The leaders are predicted
 // at constant speed, as in the cost. The 0.5 s samples cannot step over a leader: the overlap
 // window along X is L_h/2 + L_l/2 + 2 m_x = 13 m wide, a v_max closing covers 8.3 m per sample.
@@ -222,17 +223,36 @@ Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
     if (ref_lane < 0 || lane < 0 || lane >= p.lane_count) {
       continue;
     }
-    for (int i = 0; i < kMaxObjects; ++i) {  // NV: closest longitudinally, ahead or behind
-      if (lanes[i] == lane &&
-          (ss.nv_index < 0 || abs(objects[i].x - ego.x) < abs(objects[ss.nv_index].x - ego.x))) {
-        ss.nv_index = static_cast<int8_t>(i);
+    // Roles (paper Sec. II: "after finishing the lane-change, the black bus is the LV"; SPEC 5
+    // [choice]): a target-lane vehicle entirely ahead of the host (its rear bumper at or ahead of
+    // the host's front bumper) is the host's leader after the change (LV), not the conflict
+    // vehicle; the NV of Eq. 31-34 and the game is the nearest target-lane vehicle that is not
+    // entirely ahead (behind or alongside). Otherwise a faster vehicle that passed the host keeps
+    // Eq. 32's zeta term (v_host - v_nv < 0) on every lane-change row and the host never changes
+    // into the free gap behind it (interaction case 3 after yielding).
+    const Meters host_front = ego.x + p.default_length.div_int(2);
+    int8_t lv_index = -1;  // the target-lane leader: the nearest vehicle entirely ahead
+    for (int i = 0; i < kMaxObjects; ++i) {  // bounded
+      if (lanes[i] != lane) {
+        continue;
+      }
+      const Meters len = objects[i].length > Meters::zero() ? objects[i].length : p.default_length;
+      if (objects[i].x - len.div_int(2) >= host_front) {
+        if (lv_index < 0 || objects[i].x < objects[lv_index].x) {
+          lv_index = static_cast<int8_t>(i);
+        }
+      } else if (ss.nv_index < 0 || abs(objects[i].x - ego.x) < abs(objects[ss.nv_index].x - ego.x)) {
+        ss.nv_index = static_cast<int8_t>(i);  // NV: closest longitudinally, behind or alongside
       }
     }
     if (ss.nv_index < 0) {
+      // No NV: the game has one column and no Gamma_slat vehicle term; the target-lane leader
+      // still enters the lane-change rows' overlap exclusion through the nv_leader slot.
+      ss.nv_leader_index = lv_index;
       continue;
     }
     const Meters x_nv = objects[ss.nv_index].x;
-    for (int i = 0; i < kMaxObjects; ++i) {  // the NV's leader
+    for (int i = 0; i < kMaxObjects; ++i) {  // the NV's leader (the target-lane leader or nearer)
       if (lanes[i] == lane && i != ss.nv_index && objects[i].x > x_nv &&
           (ss.nv_leader_index < 0 || objects[i].x < objects[ss.nv_leader_index].x)) {
         ss.nv_leader_index = static_cast<int8_t>(i);

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <algorithm>
+#include <initializer_list>
 #include <random>
 
 #include "firmware/decision/decision.hpp"
@@ -405,6 +406,118 @@ static void test_state_machine_start_keep_abort_complete(void**) {
   assert_int_equal(o.lc_state, 0);
 }
 
+// Roles in the target lane (paper Sec. II: after the lane change the vehicle ahead is the LV;
+// SPEC 5 [choice]). Hand-derived: host (0, -3), L = 4.5 m, front bumper at X = 2.25 m; a target-lane
+// car (Y = 1) whose rear bumper X - 2.25 is at or ahead of 2.25 (X >= 4.5) is entirely ahead: the
+// target-lane leader, not the NV; behind or alongside (X < 4.5): an NV candidate (nearest |dx|).
+namespace {
+d::VehicleObs g_objs[d::kMaxObjects];
+d::Scene scene_of(std::initializer_list<d::VehicleObs> cars) {
+  for (auto& o : g_objs) o = none();
+  int i = 0;
+  for (const auto& c : cars) g_objs[i++] = c;
+  const hlad::vehicle::State ego{MetersPerSecond::from_double(10), Radians::zero(), Meters::zero(),
+                                 Meters::from_double(-3)};
+  return d::interpret_scene(kA, ego, 0, g_objs);
+}
+}  // namespace
+
+static void test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead(void**) {
+  d::Scene sc = scene_of({car(5, 1, 14)});           // rear bumper 2.75 > 2.25: entirely ahead
+  assert_int_equal(sc.left.nv_index, -1);
+  assert_int_equal(sc.left.nv_leader_index, 0);      // the target-lane leader (LV)
+  sc = scene_of({car(4.5, 1, 14)});                  // rear bumper 2.25 = front bumper: ahead
+  assert_int_equal(sc.left.nv_index, -1);
+  assert_int_equal(sc.left.nv_leader_index, 0);
+  sc = scene_of({car(4.0, 1, 14)});                  // rear bumper 1.75 < 2.25: alongside, NV
+  assert_int_equal(sc.left.nv_index, 0);
+  assert_int_equal(sc.left.nv_leader_index, -1);
+  sc = scene_of({car(-10, 1, 10)});                  // behind: NV
+  assert_int_equal(sc.left.nv_index, 0);
+  // Case 3 after the host yielded: V2 passed (8 m ahead, faster), V3 20 m behind. Before, V2
+  // (|dx| 8 < 20) was the NV; now V3 is, and V2 is its leader (the target-lane leader).
+  sc = scene_of({car(8, 1, 15), car(-20, 1, 11), car(25, -3, 8)});
+  assert_int_equal(sc.left.nv_index, 1);
+  assert_int_equal(sc.left.nv_leader_index, 0);
+  assert_int_equal(sc.leader_index, 2);              // origin-lane leader unchanged
+  assert_int_equal(sc.right.nv_index, -1);           // no lane on the right
+  // Alongside and nearer than one behind: alongside wins; its leader the car 30 m ahead.
+  sc = scene_of({car(-30, 1, 10), car(3, 1, 10), car(30, 1, 10)});
+  assert_int_equal(sc.left.nv_index, 1);
+  assert_int_equal(sc.left.nv_leader_index, 2);
+  // A long vehicle (bus, L = 12 m) 7 m ahead: rear bumper 1 m < 2.25: alongside, NV.
+  d::VehicleObs bus = car(7, 1, 12);
+  bus.length = Meters::from_double(12.0);
+  sc = scene_of({bus});
+  assert_int_equal(sc.left.nv_index, 0);
+  // Two cars entirely ahead, none behind: the nearer one is the target-lane leader.
+  sc = scene_of({car(40, 1, 10), car(12, 1, 10)});
+  assert_int_equal(sc.left.nv_index, -1);
+  assert_int_equal(sc.left.nv_leader_index, 1);
+}
+
+// The same rule in the double reference (rd::target_lane_roles) over random scenes.
+static void test_scene_roles_agree_with_double_reference(void**) {
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> ux(-60, 60), ul(3.5, 13.0), uoff(-1.2, 1.2);
+  std::uniform_int_distribution<int> un(0, 6), ulane(0, 1);
+  int agree = 0, with_lv_only = 0;
+  const int kScenes = 2000;
+  for (int k = 0; k < kScenes; ++k) {
+    for (auto& o : g_objs) o = none();
+    rd::Car rc[d::kMaxObjects];
+    const int n = un(rng);
+    for (int i = 0; i < n; ++i) {
+      d::VehicleObs o = car(ux(rng), (ulane(rng) ? 1.0 : -3.0) + uoff(rng), 10);
+      o.length = Meters::from_double(ul(rng));
+      g_objs[i] = o;
+      rc[i] = rcar(o);
+    }
+    const hlad::vehicle::State ego{MetersPerSecond::from_double(10), Radians::zero(), Meters::zero(),
+                                   Meters::from_double(-3)};
+    const d::Scene sc = d::interpret_scene(kA, ego, 0, g_objs);
+    rd::Car host;
+    host.valid = true;
+    host.y = -3;
+    host.length = hlad::params::kVehicle.length;
+    rd::P p{hlad::params::kHlmA};
+    const rd::Roles r = rd::target_lane_roles(p, host, rc, n, 1.0);
+    if (r.nv == sc.left.nv_index && r.nv_leader == sc.left.nv_leader_index) ++agree;
+    if (r.nv < 0 && r.nv_leader >= 0) ++with_lv_only;
+  }
+  print_message("scene roles: %d of %d random scenes agree with the reference (%d with only a "
+                "target-lane leader)\n", agree, kScenes, with_lv_only);
+  assert_int_equal(agree, kScenes);
+  assert_true(with_lv_only > 100);
+}
+
+// Closed-loop symptom (interaction case 3 after yielding): the host behind a slow leader, V2 has
+// passed and is entirely ahead in the target lane and faster, the gap behind it free. V2 is the
+// target-lane leader, so the game has no NV and the host starts the change at the first solve.
+// With V2 taken as the NV (the former rule), Eq. 32's zeta term penalises every lane-change row.
+static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
+  g_dec.configure(kA);
+  g_in = d::Inputs{};
+  g_in.ego_kappa = Q16::from_double(0.5);
+  for (auto& o : g_in.objects) o = none();
+  g_in.objects[0] = car(25, -3, 8);    // slow origin-lane leader
+  g_in.objects[1] = car(12, 1, 16);    // V2: passed, 12 m ahead, 6 m/s faster
+  set_inputs(0, -3, 10);
+  const d::Scene sc = d::interpret_scene(kA, g_in.ego, 0, g_in.objects);
+  assert_int_equal(sc.left.nv_index, -1);
+  assert_int_equal(sc.left.nv_leader_index, 1);
+  const d::Outputs o = run_cycles(10);
+  print_message("V2 ahead as target-lane leader: lc_state %d alpha %d a_x %.1f\n", o.lc_state, o.alpha,
+                o.a_x.to_double());
+  assert_int_equal(o.lc_state, 1);
+  assert_int_equal(o.alpha, -1);
+  // The former role (V2 as the NV) for comparison: the game's choice with V2 in the NV slot.
+  d::Situation old = situation(car(0, -3, 10), car(25, -3, 8), car(12, 1, 16), none());
+  const d::GameResult& r = g_solver.solve(old);
+  print_message("V2 as the NV (former rule): alpha %d a_x %.1f\n", r.alpha, r.hv_ax.to_double());
+  assert_int_equal(r.alpha, 0);  // the former role keeps the lane: the role is what changes it
+}
+
 // Overlap exclusion extended to the leaders (SPEC 5 [choice]): a lane-keeping strategy predicted
 // to run into the origin-lane leader is out of the set. Hand-derived: host (0,-3) 12 m/s, leader
 // (20,-3) 5 m/s; window |dx| < 4.5 + 2 = 6.5 m. a_x = +2: at t = 2 s host 28 m, leader 30 m ->
@@ -531,6 +644,9 @@ int main() {
       cmocka_unit_test(test_game_is_invariant_to_a_shift_along_x),
       cmocka_unit_test(test_solver_finishes_within_ten_slices),
       cmocka_unit_test(test_state_machine_start_keep_abort_complete),
+      cmocka_unit_test(test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead),
+      cmocka_unit_test(test_scene_roles_agree_with_double_reference),
+      cmocka_unit_test(test_host_changes_lane_behind_a_faster_vehicle_that_passed),
       cmocka_unit_test(test_strategy_predicted_to_hit_the_leader_is_excluded),
       cmocka_unit_test(test_all_strategies_excluded_falls_back_to_strongest_braking),
       cmocka_unit_test(test_abort_stop_check_matches_hand_numbers),

@@ -145,6 +145,39 @@ inline bool can_stop_behind(const P& p, const Car& host, const Car& leader) {
   return gap > vc * p.d.abort_t_react + vc * vc / (2 * p.d.abort_decel) + p.d.abort_margin;
 }
 
+// ---- roles in the target lane (paper Sec. II, SPEC 5 [choice]) ----
+// Of the cars in the target lane (centre lane_y, |y - lane_y| < lane_width / 2): a car whose rear
+// bumper (x - L/2) is at or ahead of the host's front bumper (x_h + L_h/2) is entirely ahead: it is
+// the host's leader after the change (LV), not the conflict vehicle. The NV is the car nearest to
+// the host along X (|x - x_h|) among the others (behind or alongside). nv_leader: the NV's own
+// leader (the nearest car of the lane ahead of the NV), or the LV (the nearest car entirely ahead)
+// when there is no NV. Indices into cars, -1: none.
+struct Roles {
+  int nv = -1, nv_leader = -1;
+};
+inline Roles target_lane_roles(const P& p, const Car& host, const Car* cars, int n, double lane_y) {
+  Roles r;
+  const double front = host.x + host.length / 2;
+  int lv = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!cars[i].valid || std::fabs(cars[i].y - lane_y) >= p.r.lane_width / 2) continue;
+    if (cars[i].x - cars[i].length / 2 >= front) {
+      if (lv < 0 || cars[i].x < cars[lv].x) lv = i;
+    } else if (r.nv < 0 || std::fabs(cars[i].x - host.x) < std::fabs(cars[r.nv].x - host.x)) {
+      r.nv = i;
+    }
+  }
+  if (r.nv < 0) {
+    r.nv_leader = lv;
+    return r;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!cars[i].valid || i == r.nv || std::fabs(cars[i].y - lane_y) >= p.r.lane_width / 2) continue;
+    if (cars[i].x > cars[r.nv].x && (r.nv_leader < 0 || cars[i].x < cars[r.nv_leader].x)) r.nv_leader = i;
+  }
+  return r;
+}
+
 struct Result {
   int alpha = 0;
   double hv_ax = 0, nv_ax = 0;
