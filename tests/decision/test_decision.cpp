@@ -547,6 +547,18 @@ static void test_strategy_predicted_to_hit_the_leader_is_excluded(void**) {
   assert_false(g_solver.row_in_set(13 + 12));
   assert_true(g_solver.row_in_set(13 + 0));
   for (int k = 0; k < 26; ++k) assert_int_equal(g_solver.row_in_set(k), rt.row_ok[k]);
+  // The same target-lane leader with no NV (interpret_scene puts it in the nv_leader slot): one
+  // column, no NV strategy, the same rows excluded by the same hand numbers.
+  t.neighbour = none();
+  const d::GameResult& rn = g_solver.solve(t);
+  const rd::Game rtn = rd::solve(rd::P{hlad::params::kHlmA}, rsit(t));
+  assert_int_equal(g_solver.cols(), 1);
+  assert_int_equal(rtn.cols, 1);
+  HLAD_ASSERT_NEAR(rn.nv_ax.to_double(), 0.0, 0.0);
+  assert_false(g_solver.row_in_set(13 + 12));
+  assert_true(g_solver.row_in_set(13 + 0));
+  for (int k = 0; k < 26; ++k) assert_int_equal(g_solver.row_in_set(k), rtn.row_ok[k]);
+  HLAD_ASSERT_NEAR(rn.hv_ax.to_double(), rtn.res.hv_ax, 0.0);
   std::printf("leader 20 m ahead at 5 m/s: %d of 13 lane-keeping a_x excluded, chosen a_x %.1f\n", excluded,
               r.hv_ax.to_double());
 }
