@@ -10,6 +10,7 @@
 
 #include "host_sim/cli.hpp"
 #include "host_sim/faults.hpp"
+#include "host_sim/run_args.hpp"
 #include "host_sim/simulation.hpp"
 
 namespace hlad::sim {
@@ -46,91 +47,26 @@ std::string default_ecu_path() {
 }  // namespace
 
 int cmd_run(int argc, char** argv) {
-  RunOptions opt;
-  std::string scenario, can_iface, ecu_path;
-  std::vector<FaultSpec> faults;  // --fault SPEC (host_sim/faults.hpp)
-  bool have_case = false, have_model = false, realtime = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string v;
-    const char* a = argv[i];
-    if (cli::is_help(a)) {
-      usage(stdout);
-      return 0;
-    }
-    if (std::strcmp(a, "--realtime") == 0) {
-      realtime = true;
-      continue;
-    }
-    const bool known = std::strcmp(a, "--scenario") == 0 || std::strcmp(a, "--case") == 0 ||
-                       std::strcmp(a, "--model") == 0 || std::strcmp(a, "--competitor") == 0 ||
-                       std::strcmp(a, "--can") == 0 || std::strcmp(a, "--out") == 0 ||
-                       std::strcmp(a, "--ecu") == 0 || std::strcmp(a, "--duration") == 0 ||
-                       std::strcmp(a, "--fault") == 0;
-    if (!known) {
-      std::fprintf(stderr, "hlad-sim run: unknown argument '%s'\n", a);
-      usage(stderr);
-      return cli::kUsage;
-    }
-    if (!cli::take_value(argc, argv, &i, &v)) return cli::kUsage;
-    if (std::strcmp(a, "--scenario") == 0) {
-      scenario = v;
-      if (!parse_set(v, &opt.id.set)) {
-        std::fprintf(stderr, "hlad-sim run: --scenario must be constant-speed or interaction "
-                             "(got '%s')\n", v.c_str());
-        return cli::kUsage;
-      }
-    } else if (std::strcmp(a, "--case") == 0) {
-      if (!cli::parse_int(v, &opt.id.case_no)) {
-        std::fprintf(stderr, "hlad-sim run: --case needs a number (got '%s')\n", v.c_str());
-        return cli::kUsage;
-      }
-      have_case = true;
-    } else if (std::strcmp(a, "--model") == 0) {
-      opt.id.model = v;
-      have_model = true;
-    } else if (std::strcmp(a, "--competitor") == 0) {
-      if (!cli::parse_int(v, &opt.id.competitor) || opt.id.competitor < 1 || opt.id.competitor > 3) {
-        std::fprintf(stderr, "hlad-sim run: --competitor must be 1, 2 or 3 (got '%s')\n", v.c_str());
-        return cli::kUsage;
-      }
-    } else if (std::strcmp(a, "--can") == 0) {
-      can_iface = v;
-    } else if (std::strcmp(a, "--out") == 0) {
-      opt.out_dir = v;
-    } else if (std::strcmp(a, "--ecu") == 0) {
-      ecu_path = v;
-    } else if (std::strcmp(a, "--fault") == 0) {
-      FaultSpec spec;
-      std::string why;
-      if (!parse_fault_spec(v, &spec, &why)) {
-        std::fprintf(stderr, "hlad-sim run: %s\n", why.c_str());
-        return cli::kUsage;
-      }
-      faults.push_back(spec);
-    } else if (std::strcmp(a, "--duration") == 0) {
-      char* end = nullptr;
-      opt.duration_s = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(opt.duration_s > 0.0) || opt.duration_s > 3600.0) {
-        std::fprintf(stderr, "hlad-sim run: --duration must be in (0, 3600] s (got '%s')\n", v.c_str());
-        return cli::kUsage;
-      }
-    }
-  }
-  if (scenario.empty() || !have_case || !have_model || opt.out_dir.empty()) {
-    std::fprintf(stderr, "hlad-sim run: %s is required\n",
-                 scenario.empty() ? "--scenario" : !have_case ? "--case" : !have_model ? "--model" : "--out");
+  // One parser for the command line, the one the fuzzer exercises (host_sim/run_args.hpp).
+  RunArgs args;
+  std::string why;
+  if (parse_run_args(argc, argv, &args, &why) != 0) {
+    std::fprintf(stderr, "hlad-sim run: %s\n", why.c_str());
     usage(stderr);
     return cli::kUsage;
   }
-  const std::string bad = validate(opt.id);
-  if (!bad.empty()) {
-    std::fprintf(stderr, "hlad-sim run: %s\n", bad.c_str());
-    return cli::kUsage;
+  if (args.help) {
+    usage(stdout);
+    return 0;
   }
-  if (realtime && can_iface.empty()) {
-    std::fprintf(stderr, "hlad-sim run: --realtime applies to HIL runs (--can IFACE) only\n");
-    return cli::kUsage;
-  }
+  RunOptions opt;
+  opt.id = args.id;
+  opt.duration_s = args.duration_s;
+  opt.out_dir = args.out_dir;
+  const std::string& can_iface = args.can_iface;
+  const std::string& ecu_path = args.ecu_path;
+  const bool realtime = args.realtime;
+  const std::vector<FaultSpec>& faults = args.faults;
   if (!make_dirs(opt.out_dir)) {
     std::fprintf(stderr, "hlad-sim run: --out %s: cannot create the directory\n", opt.out_dir.c_str());
     return 1;
