@@ -137,18 +137,27 @@ int cmd_decide(int argc, char** argv) {
   static constexpr dec::Params kB = dec::make_params(params::kHlmB);
   const dec::Params& p = (m == &params::kHlmA) ? kA : kB;
 
+  // The vehicles' roles come from the firmware's own scene interpretation (interpret_scene), as
+  // in the ECU cycle: a target-lane vehicle entirely ahead is the target-lane leader, not the NV.
   dec::Situation s{};
   s.host = obs(host, k_host);
-  s.leader = has_leader ? obs(leader, 0.5) : dec::VehicleObs{};
-  s.neighbour = has_nv ? obs(nv, k_nv) : dec::VehicleObs{};
-  s.nv_leader = dec::VehicleObs{};
   int lane = dec::lane_of(p, s.host.y);
   if (lane < 0) {
     std::fprintf(stderr, "hlad-sim decide: the host's Y %.2f is not on the road\n", host[1]);
     return 2;
   }
+  dec::VehicleObs objects[dec::kMaxObjects] = {};
+  if (has_leader) objects[0] = obs(leader, 0.5);
+  if (has_nv) objects[1] = obs(nv, k_nv);
+  const vehicle::State ego{s.host.v_x, s.host.yaw, s.host.x, s.host.y};
+  const dec::Scene scene = dec::interpret_scene(p, ego, lane, objects);
   s.y_lane = dec::lane_centre(p, lane);
   s.alpha_side = lane + 1 < p.lane_count ? int8_t{-1} : (lane > 0 ? int8_t{1} : int8_t{0});
+  const dec::SideScene& side = s.alpha_side < 0 ? scene.left : scene.right;
+  const auto pick = [&](int index) { return index >= 0 ? objects[index] : dec::VehicleObs{}; };
+  s.leader = pick(scene.leader_index);
+  s.neighbour = s.alpha_side != 0 ? pick(side.nv_index) : dec::VehicleObs{};
+  s.nv_leader = s.alpha_side != 0 ? pick(side.nv_leader_index) : dec::VehicleObs{};
   s.alpha_fixed = false;
   s.fixed_alpha = 0;
   g_solver.configure(p);
