@@ -375,6 +375,7 @@ double to_unit(const Knob& k, double v) {
 }
 
 struct Context {
+  std::vector<Knob> active;  // the knobs being fitted
   const Options* opt;
   ModelSet base;
   int evals = 0;
@@ -392,12 +393,20 @@ double round_sig(double v) {
   return std::strtod(buf, nullptr);
 }
 
-ModelSet apply(const ModelSet& base, const double* u) {
+ModelSet apply(const ModelSet& base, const double* u, const std::vector<Knob>& ks) {
   ModelSet s = base;
-  const auto& ks = knobs();
-  for (size_t i = 0; i < ks.size(); ++i) set_knob(&s.m, ks[i].name, round_sig(to_value(ks[i], u[i])));
-  for (const auto& f : kFields) {
-    if (s.m.*(f.member) != base.m.*(f.member)) s.m.*(f.member) = round_sig(s.m.*(f.member));
+  for (size_t i = 0; i < ks.size(); ++i) {
+    double v = round_sig(to_value(ks[i], u[i]));
+    // The decision's knobs are Q16 in the firmware: a multiple of 2^-12 is exact there, so the
+    // fixed-point game and its double reference (tests/reference) see the same number.
+    const std::string n = ks[i].name;
+    if (n == "vartheta" || n == "k_c" || n.rfind("apf_", 0) == 0) v = std::round(v * 4096.0) / 4096.0;
+    set_knob(&s.m, ks[i].name, v);
+  }
+  for (const auto& f : kFields) {  // the weights and boxes the gains moved
+    if (std::string(f.name).rfind("W_", 0) == 0 && s.m.*(f.member) != base.m.*(f.member)) {
+      s.m.*(f.member) = round_sig(s.m.*(f.member));
+    }
   }
   return s;
 }
@@ -421,7 +430,7 @@ ErrorSummary evaluate(const ModelSet& s, int jobs) {
 double objective(unsigned n, const double* u, double* grad, void* data) {
   (void)grad;  // derivative-free
   auto* c = static_cast<Context*>(data);
-  const ModelSet s = apply(c->base, u);
+  const ModelSet s = apply(c->base, u, c->active);
   const ErrorSummary e = evaluate(s, c->opt->jobs);
   ++c->evals;
   if (e.objective < c->best) {
@@ -461,7 +470,18 @@ Result calibrate(const Options& o) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   r.error_before = evaluate(r.before, o.jobs);
-  const auto& ks = knobs();
+  std::vector<Knob> ks;
+  for (const auto& k : knobs()) {
+    if (o.only.empty() || std::find(o.only.begin(), o.only.end(), k.name) != o.only.end()) ks.push_back(k);
+  }
+  for (const auto& name : o.only) {
+    bool known = false;
+    for (const auto& k : knobs()) known = known || name == k.name;
+    if (!known) {
+      r.error = "--only " + name + ": no such knob";
+      return r;
+    }
+  }
   const unsigned n = static_cast<unsigned>(ks.size());
   std::vector<double> u(n), lo(n, 0.0), hi(n, 1.0), step(n, 0.15);
   // Start at the file's values, moved by a seeded jitter (+-0.05 of each range): the seed fixes
@@ -473,6 +493,7 @@ Result calibrate(const Options& o) {
   }
   nlopt_srand(o.seed);
   Context c;
+  c.active = ks;
   c.opt = &o;
   c.base = r.before;
   c.t0 = t0;
@@ -508,7 +529,7 @@ Result calibrate(const Options& o) {
   r.evals = c.evals;
   // The best point seen (Nelder-Mead returns it too; keep ours in case of a failure status).
   if (!c.best_u.empty() && c.best <= r.error_before.objective) {
-    r.after = apply(r.before, c.best_u.data());
+    r.after = apply(r.before, c.best_u.data(), c.active);
     r.error_after = c.best_summary;
   } else {
     r.after = r.before;

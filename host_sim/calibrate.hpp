@@ -152,6 +152,8 @@ struct Options {
   bool progress = true;
   // Start values instead of the file's (knob names or [model] fields), e.g. {"k_c", 1.0}.
   std::vector<std::pair<std::string, double>> start;
+  // Fit only these knobs (empty: all of knobs()); the others stay at their start values.
+  std::vector<std::string> only;
 };
 struct Result {
   ModelSet before, after;

@@ -2,6 +2,7 @@
 //   [--jobs N] [--params FILE]: fits the parameters the paper does not give to its Table V
 //   (host_sim/calibrate.hpp), prints the fitted values and the error before and after; --write
 //   puts them into the parameter file (then rebuild: the firmware's sets are folded from it).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -43,14 +44,15 @@ int cmd_calibrate(int argc, char** argv) {
     if (cli::is_help(argv[i])) {
       std::printf(
           "usage: hlad-sim calibrate --model HLM-A|HLM-B [--write] [--seed N] [--max-evals N]\n"
-          "                          [--bobyqa] [--jobs N] [--params FILE] [--set NAME=VALUE]...\n"
+          "                          [--bobyqa] [--jobs N] [--params FILE] [--set NAME=VALUE]... [--only K,...]\n"
           "  fits tau_N, tau_F, tau_d, the initial BELCM gains, vartheta, k_c and the APF constants\n"
           "  (b_x, b_y, Y_sf; SPEC 4's anchors enforced per candidate) to the paper's Table V\n"
           "  (the model's HLM column, the HD column at a quarter weight; 9 runs per evaluation)\n"
           "  with NLopt (Nelder-Mead, or BOBYQA) inside documented bounds, from --seed (default 1).\n"
           "  --write: the fitted values go into FILE (default: the source tree's hlad.params).\n"
           "  --set NAME=VALUE: start from VALUE (a knob, e.g. k_c or g_1, or a [model] field);\n"
-          "  --max-evals 0 only evaluates the start and prints its error cell by cell.\n");
+          "  --max-evals 0 only evaluates the start and prints its error cell by cell;\n"
+          "  --only K1,K2,...: fit these knobs only (the others keep their start values).\n");
       return 0;
     }
     if (std::strcmp(argv[i], "--model") == 0) {
@@ -87,6 +89,14 @@ int cmd_calibrate(int argc, char** argv) {
         return cli::kUsage;
       }
       o.start.emplace_back(v.substr(0, eq), x);
+    } else if (std::strcmp(argv[i], "--only") == 0) {
+      if (!cli::take_value(argc, argv, &i, &v)) return cli::kUsage;
+      size_t b = 0;
+      while (b <= v.size()) {
+        const size_t e = std::min(v.find(',', b), v.size());
+        if (e > b) o.only.push_back(v.substr(b, e - b));
+        b = e + 1;
+      }
     } else if (std::strcmp(argv[i], "--write") == 0) {
       write = true;
     } else if (std::strcmp(argv[i], "--bobyqa") == 0) {

@@ -464,8 +464,9 @@ std::string build(const std::string& dir, const std::string& params_path, Report
         "manoeuvre that starts about 1 s later and lasts 5-6 s; no parameter the calibration may move "
         "(Table IV stays, SPEC fixes the structure) delays the start, so the fit trades TTL against LCT. "
         "v_x max is above the paper's 16.66 m/s by the plant's powertrain lag overshoot (not fitted). "
-        "The kappa filter (tau_kappa, shared by both models) is not fitted: kappa avg is within the "
-        "target at SPEC 2's 0.5 s.\n";
+        "The kappa filter (tau_kappa, shared by both models, SPEC 2's 0.5 s) is not fitted: it smooths "
+        "the estimate but hardly moves its mean; kappa avg follows the speed, so a comfort term that "
+        "lowers v_x avg lowers it too. docs/calibration.md has the full fit and its blockers.\n";
 
   md << "\n## Figures\n\n";
   const auto figs = pngs(dir);
