@@ -1,6 +1,8 @@
 // Calibration against the paper's Table V (issue 9): run-time parameter sets, the error, NLopt.
 #include "host_sim/calibrate.hpp"
 
+#include "host_sim/ecu_link_embedded.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -75,48 +77,7 @@ std::string config_of(const ModelSet& s, ecu::Config* out) {
   return "";
 }
 
-namespace {
-
-// The embedded default with a given Config (the name passed to start() is not looked up).
-class ConfigLink final : public EcuLink {
- public:
-  explicit ConfigLink(const ecu::Config& c)
-      : config_(c), bus_(std::make_unique<hal::LoopbackBus>()), ecu_(std::make_unique<ecu::Ecu>()) {
-    sim_ = bus_->open();
-    ecu_port_ = bus_->open();
-  }
-  bool start(const std::string& /*model*/, std::string* err) override {
-    ecu_->configure(config_);
-    ecu_->reset();
-    if (ecu::Ecu::install_filters(*ecu_port_) != hal::CanStatus::kOk) {
-      *err = "loopback: the ECU's acceptance filters were refused";
-      return false;
-    }
-    return true;
-  }
-  bool send(const hal::CanFrame& f) override { return sim_->send(f) == hal::CanStatus::kOk; }
-  bool cycle(uint32_t /*k*/, uint64_t now_us, std::vector<hal::CanFrame>* out) override {
-    bus_->set_time_us(now_us);
-    ecu_->step(*ecu_port_, now_us);
-    hal::CanFrame f;
-    while (sim_->receive(&f) == hal::CanStatus::kOk) out->push_back(f);
-    return true;
-  }
-  void stop() override {}
-  std::string iface() const override { return "sim0"; }
-  std::string transport() const override { return "loopback (run-time parameter set)"; }
-
- private:
-  ecu::Config config_;
-  std::unique_ptr<hal::LoopbackBus> bus_;
-  std::unique_ptr<ecu::Ecu> ecu_;
-  hal::LoopbackBus::Endpoint* sim_ = nullptr;
-  hal::LoopbackBus::Endpoint* ecu_port_ = nullptr;
-};
-
-}  // namespace
-
-std::unique_ptr<EcuLink> make_config_link(const ecu::Config& c) { return std::make_unique<ConfigLink>(c); }
+std::unique_ptr<EcuLink> make_config_link(const ecu::Config& c) { return std::make_unique<EmbeddedLink>(c); }
 
 std::vector<CaseResult> run_interaction_set(const ModelSet& s, int jobs) {
   std::vector<ScenarioId> ids;

@@ -15,64 +15,24 @@
 
 #include "firmware/cycle/ecu.hpp"
 #include "hal/loopback/loopback.hpp"
+#include "host_sim/ecu_link_embedded.hpp"
 #include "host_sim/vehicle_bus.hpp"
 #include "host_sim/viewer.hpp"
 
 namespace hlad::sim {
 namespace {
 
-// The embedded default (as make_embedded_link: hlad::ecu::Ecu on the in-process loopback bus,
-// lock-stepped, deterministic) with the ECU's status visible after each cycle, for the dashboard
-// (the neighbour's kappa and the APF risk are not on the CAN bus).
-class DriveEcuLink final : public EcuLink {
- public:
-  DriveEcuLink() : bus_(std::make_unique<hal::LoopbackBus>()), ecu_(std::make_unique<ecu::Ecu>()) {
-    sim_ = bus_->open();
-    ecu_port_ = bus_->open();
+// The dashboard's neighbour kappa and APF risk are not on the CAN bus: read them from the
+// embedded ECU's status after each cycle.
+EcuDiag diag_of(const EmbeddedLink& link) {
+  const ecu::Status& st = link.ecu_status();
+  EcuDiag d;
+  for (int i = 0; i < supervisor::kObjectSlots; ++i) {
+    if (st.track_id[i] == kTrackIdV2) d.v2_kappa = st.kappa_track[i].to_double();
   }
-  bool start(const std::string& model, std::string* err) override {
-    for (int i = 0; i < params::kModelCount; ++i) {
-      if (model == params::kModels[i]->name) {
-        ecu_->configure(*ecu::kConfigs[i]);
-        ecu_->reset();
-        if (ecu::Ecu::install_filters(*ecu_port_) != hal::CanStatus::kOk) {
-          *err = "loopback: the ECU's acceptance filters were refused";
-          return false;
-        }
-        return true;
-      }
-    }
-    *err = "--model " + model + ": no such parameter set";
-    return false;
-  }
-  bool send(const hal::CanFrame& f) override { return sim_->send(f) == hal::CanStatus::kOk; }
-  bool cycle(uint32_t /*k*/, uint64_t now_us, std::vector<hal::CanFrame>* out) override {
-    bus_->set_time_us(now_us);
-    ecu_->step(*ecu_port_, now_us);
-    hal::CanFrame f;
-    while (sim_->receive(&f) == hal::CanStatus::kOk) out->push_back(f);
-    return true;
-  }
-  void stop() override {}
-  std::string iface() const override { return "sim0"; }
-  std::string transport() const override { return "loopback"; }
-
-  EcuDiag diag() const {
-    const ecu::Status& st = ecu_->status();
-    EcuDiag d;
-    for (int i = 0; i < supervisor::kObjectSlots; ++i) {
-      if (st.track_id[i] == kTrackIdV2) d.v2_kappa = st.kappa_track[i].to_double();
-    }
-    d.apf_risk = st.apf_risk.to_double();
-    return d;
-  }
-
- private:
-  std::unique_ptr<hal::LoopbackBus> bus_;
-  std::unique_ptr<ecu::Ecu> ecu_;
-  hal::LoopbackBus::Endpoint* sim_ = nullptr;
-  hal::LoopbackBus::Endpoint* ecu_port_ = nullptr;
-};
+  d.apf_risk = st.apf_risk.to_double();
+  return d;
+}
 
 constexpr double kStep = kCycleUs * 1e-6;  // s, one control cycle
 
@@ -102,7 +62,7 @@ ViewFrame frame_of(const Sample& s, const EcuDiag& d) {
 // The driver of a drive: live SDL inputs or a script, the window, the real-time pacing.
 class Session final : public Driver {
  public:
-  Session(const DriveOptions& opt, DriveEcuLink* link, Viewer* viewer, LiveInput* live,
+  Session(const DriveOptions& opt, EmbeddedLink* link, Viewer* viewer, LiveInput* live,
           const std::vector<InputRow>* script, DriveResult* out)
       : opt_(opt), link_(link), viewer_(viewer), live_(live), script_(script), out_(out) {
     t0_ = std::chrono::steady_clock::now();
@@ -111,7 +71,7 @@ class Session final : public Driver {
   DriverCommand command(const Sample& s) override {
     DriverCommand cmd;
     const size_t k = out_->inputs.size();
-    out_->diag.push_back(link_->diag());
+    out_->diag.push_back(diag_of(*link_));
     if (viewer_ != nullptr && poll_quit()) {
       cmd.stop = true;
       return cmd;
@@ -203,7 +163,7 @@ class Session final : public Driver {
   static constexpr size_t kFrameEveryFast = 10;  // steps per frame with --fast
 
   const DriveOptions& opt_;
-  DriveEcuLink* link_;
+  EmbeddedLink* link_;
   Viewer* viewer_;
   LiveInput* live_;
   const std::vector<InputRow>* script_;
@@ -267,7 +227,7 @@ DriveResult run_drive(const DriveOptions& opt) {
       live->open_first();
     }
   }
-  DriveEcuLink link;
+  EmbeddedLink link;
   Session session(opt, &link, opt.window ? &viewer : nullptr, live.get(), script.empty() ? nullptr : &script,
                   &r);
   RunOptions ro;
@@ -283,7 +243,7 @@ DriveResult run_drive(const DriveOptions& opt) {
     r.error = r.run.error;
     return r;
   }
-  while (!r.diag.empty() && r.diag.size() < r.run.samples.size()) r.diag.push_back(link.diag());
+  while (!r.diag.empty() && r.diag.size() < r.run.samples.size()) r.diag.push_back(diag_of(link));
   const size_t full = static_cast<size_t>(std::lround(opt.duration_s / kStep)) + 1;
   r.stopped_early = r.run.samples.size() < full;
   if (live) {
