@@ -33,7 +33,7 @@ namespace hlad::decision {
 namespace {
 
 
-constexpr Radians kDeltaMax = Radians::from_double(0.5);  // model validity, as the supervisor's bound
+constexpr Radians kDeltaMax = Radians::from_double(params::kSupervisor.delta_max);  // the ECU's absolute bound
 constexpr Q16 kQMax = Q16::from_double(16.0);              // q beyond: exp(-q^a) is 0 in Q30
 constexpr Q16 kLogMargin = Q16::from_raw(256);             // 0.004: fast trigger paths stay exact
 constexpr Meters kRelXMax = Meters::from_double(8192.0);   // host-relative X range of the game

@@ -84,7 +84,8 @@ inline Traj predict_host(const P& p, const Car& h, double a, double y_target) {
     for (int k = 0; k < 1; ++k) {
       const double ve = std::max(s.v, p.d.pred_v_min);
       const double yd = std::clamp((y_target - s.y) / (ve * p.d.pred_t_lat), -p.d.pred_yaw_max, p.d.pred_yaw_max);
-      const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw), -0.5, 0.5);
+      const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw), -params::kSupervisor.delta_max,
+                                     params::kSupervisor.delta_max);
       s = heun(p, s, a, delta, 0.5);
     }
     t.x[i] = s.x; t.y[i] = s.y; t.v[i] = s.v;
