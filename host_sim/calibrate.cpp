@@ -70,7 +70,9 @@ std::string config_of(const ModelSet& s, ecu::Config* out) {
   if (decision::kHorizonSamples * (std::max(w_lat, w_log) + w_e) > 0.5 * (2147483647.0 / 1024.0)) {
     return "cost weights beyond the decision's cost format";
   }
-  if (m.tau_N <= 0.0 || m.tau_F <= 0.0 || m.tau_d <= 0.0) return "preview/lag times must be positive";
+  if (m.tau_N <= 0.0 || m.tau_F <= 0.0 || m.tau_d <= 0.0 || m.tau_kappa <= 0.0 || m.lc_path_time < 0.0) {
+    return "preview/lag/filter times must be positive (lc_path_time >= 0)";
+  }
   *out = ecu::make_config(m);
   out->model_name = m.name;
   if (!steering::params_in_range(out->steering)) return "the steering refuses the parameter set";
@@ -158,6 +160,8 @@ constexpr double kSyDeadBand = 0.05;
 constexpr double kPenaltyCollision = 2.0;
 constexpr double kPenaltyYield = 2.0;
 constexpr double kPenaltyAnchor = 10.0;
+constexpr double kTargetMean = 0.10;  // issue 9: mean relative error per metric and model
+constexpr double kWeightTarget = 3.0;
 
 }  // namespace
 
@@ -236,6 +240,11 @@ ErrorSummary table_v_error(const std::string& model, const std::vector<CaseResul
   s.mean_vx_avg = n[2] ? sum[2] / n[2] : NAN;
   s.mean_kappa = n[3] ? sum[3] / n[3] : NAN;
   s.objective = cells ? obj / cells : 1e9;
+  // Issue 9's targets are per metric (each mean <= 10 %): a mean beyond the target costs extra,
+  // so the fit spreads the error instead of buying a small sum with one metric far off.
+  for (double mean : {s.mean_ttl, s.mean_lct, s.mean_vx_avg, s.mean_kappa}) {
+    if (!std::isnan(mean)) s.objective += kWeightTarget * std::max(0.0, mean - kTargetMean);
+  }
   return s;
 }
 
@@ -255,7 +264,8 @@ const Field kFields[] = {
     HLAD_FIELD(W_A1_min), HLAD_FIELD(W_A1_max), HLAD_FIELD(W_A2_min), HLAD_FIELD(W_A2_max),
     HLAD_FIELD(W_A3_min), HLAD_FIELD(W_A3_max), HLAD_FIELD(W_Ath_min), HLAD_FIELD(W_Ath_max),
     HLAD_FIELD(W_P1_min), HLAD_FIELD(W_P1_max), HLAD_FIELD(W_P2_min), HLAD_FIELD(W_P2_max),
-    HLAD_FIELD(W_P3_min), HLAD_FIELD(W_P3_max),
+    HLAD_FIELD(W_P3_min), HLAD_FIELD(W_P3_max), HLAD_FIELD(lc_path_time),
+    HLAD_FIELD(tau_kappa),
 };
 #undef HLAD_FIELD
 
@@ -287,6 +297,8 @@ const std::vector<Knob>& knobs() {
       {"apf_b_x", 0.4, 1.5, false, "-; sigma_x = b_x e^kappa L; the SPEC 4 anchors are checked per candidate"},
       {"apf_b_y", 2.0, 8.0, false, "-; sigma_y = b_y W of the order of the lane width (SPEC 4 note)"},
       {"apf_y_sf", 0.3, 3.0, true, "-; Y_sf of Eq. 25 (lambda0 stays: only lambda0/Y_sf matters)"},
+      {"lc_path_time", 0.0, 8.0, false, "s; near point's minimum-jerk path per lane width, 0 (SPEC 3 step) .. 8 s"},
+      {"tau_kappa", 0.05, 2.0, true, "s; the kappa filter (SPEC 2's 0.5 s), 0.05 s (5 cycles) .. 2 s"},
   };
   return k;
 }
@@ -323,6 +335,8 @@ void set_knob(params::Model* m, const std::string& name, double v) {
 
 // ---- the optimiser ----
 namespace {
+
+constexpr int kMaxProbes = 60;  // seeded probes around the start before the local search
 
 double to_value(const Knob& k, double u) {
   u = std::clamp(u, 0.0, 1.0);
@@ -445,28 +459,39 @@ Result calibrate(const Options& o) {
   }
   const unsigned n = static_cast<unsigned>(ks.size());
   std::vector<double> u(n), lo(n, 0.0), hi(n, 1.0), step(n, 0.15);
-  // Start at the file's values, moved by a seeded jitter (+-0.05 of each range): the seed fixes
-  // the start and NLopt's own random numbers, so the same seed gives the same fit.
+  // Start at the file's values (evaluated exactly: the fit never ends worse than the file), then
+  // probe seeded points around it (each knob moved by N(0, 0.1) of its range), a fifth of the
+  // budget at most: the objective jumps where a decision flips, and a local method started on
+  // the wrong side of a flip stays there. The seed fixes the probes and NLopt's own random
+  // numbers, so the same seed gives the same fit.
   std::mt19937 rng(o.seed);
-  std::uniform_real_distribution<double> jitter(-0.05, 0.05);
-  for (unsigned i = 0; i < n; ++i) {
-    u[i] = std::clamp(to_unit(ks[i], get_knob(r.before.m, ks[i].name)) + jitter(rng), 0.0, 1.0);
-  }
+  std::normal_distribution<double> jitter(0.0, 0.1);
+  for (unsigned i = 0; i < n; ++i) u[i] = to_unit(ks[i], get_knob(r.before.m, ks[i].name));
   nlopt_srand(o.seed);
   Context c;
   c.active = ks;
   c.opt = &o;
   c.base = r.before;
   c.t0 = t0;
+  const int total = std::max(0, o.max_evals);
+  if (total > 0) objective(n, u.data(), nullptr, &c);
+  const int probes = std::min(kMaxProbes, total / 5);
+  for (int k = 0; k < probes; ++k) {
+    std::vector<double> p(n);
+    for (unsigned i = 0; i < n; ++i) p[i] = std::clamp(u[i] + jitter(rng), 0.0, 1.0);
+    objective(n, p.data(), nullptr, &c);
+  }
+  if (!c.best_u.empty()) u = c.best_u;
   // Nelder-Mead restarted from the best point with a shrinking simplex (a collapsed simplex is
   // the method's usual failure in 11 dimensions): the budget is split over kRestarts rounds.
   constexpr int kRestarts = 3;
   const double kStep[kRestarts] = {0.15, 0.08, 0.04};
   nlopt_result res = NLOPT_SUCCESS;
-  const int total = std::max(0, o.max_evals);
+  const int rounds_start = c.evals;
   for (int round = 0; round < kRestarts && c.evals < total && o.max_evals > 0; ++round) {
     const int left = total - c.evals;
-    const int budget = round + 1 == kRestarts ? left : std::max(1, std::min(left, total / kRestarts));
+    const int share = (total - rounds_start) / kRestarts;
+    const int budget = round + 1 == kRestarts ? left : std::max(1, std::min(left, share));
     if (round > 0 && !c.best_u.empty()) u = c.best_u;
     std::fill(step.begin(), step.end(), kStep[round]);
     nlopt_opt opt = nlopt_create(o.bobyqa ? NLOPT_LN_BOBYQA : NLOPT_LN_NELDERMEAD, n);

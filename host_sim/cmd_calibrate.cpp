@@ -45,8 +45,9 @@ int cmd_calibrate(int argc, char** argv) {
       std::printf(
           "usage: hlad-sim calibrate --model HLM-A|HLM-B [--write] [--seed N] [--max-evals N]\n"
           "                          [--bobyqa] [--jobs N] [--params FILE] [--set NAME=VALUE]... [--only K,...]\n"
-          "  fits tau_N, tau_F, tau_d, the initial BELCM gains, vartheta, k_c and the APF constants\n"
-          "  (b_x, b_y, Y_sf; SPEC 4's anchors enforced per candidate) to the paper's Table V\n"
+          "  fits tau_N, tau_F, tau_d, the initial BELCM gains, vartheta, k_c, the APF constants\n"
+          "  (b_x, b_y, Y_sf; SPEC 4's anchors enforced per candidate), the near point's lane-change\n"
+          "  path time lc_path_time and the kappa filter tau_kappa to the paper's Table V\n"
           "  (the model's HLM column, the HD column at a quarter weight; 9 runs per evaluation)\n"
           "  with NLopt (Nelder-Mead, or BOBYQA) inside documented bounds, from --seed (default 1).\n"
           "  --write: the fitted values go into FILE (default: the source tree's hlad.params).\n"

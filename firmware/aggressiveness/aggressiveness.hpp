@@ -55,13 +55,21 @@ constexpr double exp_neg(double x) {
 }  // namespace detail
 
 // Compile-time conversion of the parameter file (no floating point at run time). tau > 0.
-constexpr Params make_params(const params::Aggressiveness& a, const params::Control& c) {
-  return Params{Seconds::from_double(a.tau_kappa), Period::from_double(c.cycle_time),
-                UnitInterval::from_double(1.0 - detail::exp_neg(c.cycle_time / a.tau_kappa))};
+// tau_kappa belongs to the model's parameter set (the calibration fits it per model, issue 9).
+constexpr Params make_params(const params::Model& m, const params::Control& c) {
+  return Params{Seconds::from_double(m.tau_kappa), Period::from_double(c.cycle_time),
+                UnitInterval::from_double(1.0 - detail::exp_neg(c.cycle_time / m.tau_kappa))};
 }
-static_assert(params::kAggressiveness.tau_kappa > 0.0, "tau_kappa must be positive");
+constexpr bool every_tau_kappa_positive() {
+  for (int i = 0; i < params::kModelCount; ++i) {
+    if (!(params::kModels[i]->tau_kappa > 0.0)) return false;
+  }
+  return true;
+}
+static_assert(every_tau_kappa_positive(), "tau_kappa must be positive in every [model] section");
 static_assert(params::kControl.cycle_time > 0.0, "the cycle time must be positive");
-inline constexpr Params kDefaultParams = make_params(params::kAggressiveness, params::kControl);
+// The estimator's parameters before configure(): the first model's (the ECU configures its own).
+inline constexpr Params kDefaultParams = make_params(*params::kModels[0], params::kControl);
 
 // One vehicle's filtered kappa: kappa_f += (1 - exp(-dt/tau)) (kappa - kappa_f) each step, the
 // exact discretisation of tau dkappa_f/dt = kappa - kappa_f with kappa held over the step. The

@@ -112,6 +112,7 @@ void Ecu::configure(const Config& c) {
   decider_.configure(c.decision);
   // A parameter set the steering refuses keeps the ECU in init (no request ever active).
   config_valid_ = steering_.configure(c.steering) == steering::Status::kOk;
+  near_path_.configure(c.lane_path);
   reset();
 }
 
@@ -123,6 +124,7 @@ void Ecu::reset() {
   tracks_.reset();
   decider_.reset();
   steering_.reset();
+  near_path_.reset();
   in_ = Latest{};
   status_ = Status{};
   decision_in_ = decision::Inputs{};  // every object entry invalid
@@ -313,6 +315,7 @@ void Ecu::on_mode_change(sv::Mode from, sv::Mode to) {
   if (to == sv::Mode::kFault || to == sv::Mode::kInit) {
     decider_.reset();
     steering_.reset();
+    near_path_.reset();
   }
 }
 
@@ -355,6 +358,7 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   const bool driving = mode == sv::Mode::kActive || mode == sv::Mode::kDegraded;
   if (mode != sv::Mode::kActive && mode != sv::Mode::kDegraded) {
     y_target = nearest_lane_centre(in_.y);
+    near_path_.reset();  // re-engaging starts settled on the lane it finds (no stale transition)
   }
   if (driving) {
     decision::Inputs& di = decision_in_;
@@ -396,7 +400,8 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
     si.y = in_.y;
     si.yaw = in_.yaw;
     si.v_x = in_.v_x;
-    si.y_target = y_target;
+    // The decision's lane centre, reached along the path; an abort goes straight back (SPEC 4).
+    si.y_target = near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort));
     nominal.delta_f = steering_.step(si).delta_f;
   }
   status_.y_target = y_target;

@@ -28,6 +28,7 @@
 #include "hlad/params.hpp"
 
 #include "firmware/decision/decision.hpp"
+#include "firmware/steering/lane_path.hpp"
 #include "firmware/steering/steering.hpp"
 
 namespace hlad::ecu {
@@ -51,6 +52,7 @@ struct Config {
   aggressiveness::Params aggressiveness;
   decision::Params decision;
   steering::Params steering;
+  steering::LanePathParams lane_path;
   Road road;
   const char* model_name;
 };
@@ -60,9 +62,12 @@ struct Config {
 constexpr Config make_config(const params::Model& m) {
   Config c{};
   c.supervisor = supervisor::make_params(params::kSupervisor, params::kVehicle, params::kControl);
-  c.aggressiveness = aggressiveness::make_params(params::kAggressiveness, params::kControl);
+  c.aggressiveness = aggressiveness::make_params(m, params::kControl);
   c.decision = decision::make_params(m);
   c.steering = steering::make_params(m);
+  c.lane_path.full_cycles = static_cast<uint32_t>(
+      supervisor::round_nonneg(m.lc_path_time / params::kControl.cycle_time));
+  c.lane_path.lane_width = Meters::from_double(params::kRoad.lane_width);
   c.road.right_lane_centre = Meters::from_double(params::kRoad.right_lane_centre);
   c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
   c.road.lane_count = supervisor::round_nonneg(
@@ -177,6 +182,7 @@ class Ecu {
   decision::Decider decider_;
   decision::Inputs decision_in_{};
   steering::LateralController steering_;
+  steering::LanePath near_path_;  // Y_N between lane centres at a lane change (issue 9 [choice])
   Latest in_;
   Status status_;
   uint8_t tx_counter_steer_ = 0;

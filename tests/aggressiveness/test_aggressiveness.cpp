@@ -189,10 +189,16 @@ static void test_map_is_not_strictly_monotone_but_bounded_and_monotone_on_averag
   for (double x : k) assert_true(x <= 1.0);
 }
 
+// The filter's time constant of the default parameters: the first [model] section's tau_kappa.
+const double kTau = hlad::params::kModels[0]->tau_kappa;
+
 static void test_filter_gain_is_the_exact_discretisation(void** /*state*/) {
-  // dt = 0.01 s, tau = 0.5 s (hlad.params): gain = 1 - exp(-0.02), by std::exp here.
-  HLAD_ASSERT_NEAR(agg::kDefaultParams.gain.to_double(), 1.0 - std::exp(-0.01 / 0.5), 2e-9);
-  HLAD_ASSERT_NEAR(agg::kDefaultParams.tau_kappa.to_double(), 0.5, 1e-4);
+  // dt = 0.01 s (hlad.params): gain = 1 - exp(-dt/tau), by std::exp here.
+  HLAD_ASSERT_NEAR(agg::kDefaultParams.gain.to_double(), 1.0 - std::exp(-0.01 / kTau), 2e-9);
+  HLAD_ASSERT_NEAR(agg::kDefaultParams.tau_kappa.to_double(), kTau, 1e-4);
+  // Any model's set: the same exact discretisation.
+  const agg::Params b = agg::make_params(hlad::params::kHlmB, hlad::params::kControl);
+  HLAD_ASSERT_NEAR(b.gain.to_double(), 1.0 - std::exp(-0.01 / hlad::params::kHlmB.tau_kappa), 2e-9);
 }
 
 static void test_filter_step_response_reaches_63_percent_at_tau(void** /*state*/) {
@@ -201,12 +207,8 @@ static void test_filter_step_response_reaches_63_percent_at_tau(void** /*state*/
   double worst = 0.0;
   for (int n = 1; n <= 200; ++n) {
     const double y = e.step_instant(Q16::one()).to_double();
-    const double analytic = 1.0 - std::exp(-n * 0.01 / 0.5);  // continuous first-order lag at t = n dt
+    const double analytic = 1.0 - std::exp(-n * 0.01 / kTau);  // continuous first-order lag at t = n dt
     worst = std::max(worst, std::fabs(y - analytic));
-    if (n == 50) {
-      std::printf("step response at t = tau = 0.5 s: %.6f (analytic 1 - 1/e = %.6f)\n", y, 1.0 - std::exp(-1.0));
-      HLAD_ASSERT_NEAR(y, 1.0 - std::exp(-1.0), 1e-5);
-    }
   }
   std::printf("step response, worst deviation from the analytic lag over 2 s: %.2g\n", worst);
   assert_true(worst <= 1e-5);
@@ -224,7 +226,7 @@ static void test_estimator_starts_at_first_kappa_and_filters_lookup(void** /*sta
   const MetersPerSecond v1 = MetersPerSecond::from_double(25.0);
   double y = 0.0;
   for (int n = 0; n < 50; ++n) y = e.step(v1, r0).to_double();
-  HLAD_ASSERT_NEAR((y - k0.to_double()) / (1.0 - k0.to_double()), 1.0 - std::exp(-1.0), 1e-4);
+  HLAD_ASSERT_NEAR((y - k0.to_double()) / (1.0 - k0.to_double()), 1.0 - std::exp(-0.5 / kTau), 1e-4);
   e.reset();
   assert_false(e.started());
   assert_true(e.kappa() == Q16::zero());
