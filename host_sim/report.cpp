@@ -457,16 +457,16 @@ std::string build(const std::string& dir, const std::string& params_path, Report
     }
   }
   if (!short_any) md << "None: every target is met.\n";
-  md << "\nWhy TTL is the hard one: the paper's cost picks the lane change at once in every case (SPEC 5's "
-        "note; the runs decide at t = 0.09 s), and the two-point preview law answers the step of the "
-        "near point's lane at once with an exponential-like approach, so the lane line is crossed early and the "
-        "last 0.1 m takes long. The paper's TTL/LCT pairs (e.g. HLM-A 4.20/6.60 s) describe an S-shaped "
-        "manoeuvre that starts about 1 s later and lasts 5-6 s; no parameter the calibration may move "
-        "(Table IV stays, SPEC fixes the structure) delays the start, so the fit trades TTL against LCT. "
-        "v_x max is above the paper's 16.66 m/s by the plant's powertrain lag overshoot (not fitted). "
-        "The kappa filter (tau_kappa, shared by both models, SPEC 2's 0.5 s) is not fitted: it smooths "
-        "the estimate but hardly moves its mean; kappa avg follows the speed, so a comfort term that "
-        "lowers v_x avg lowers it too. docs/calibration.md has the full fit and its blockers.\n";
+  md << "\nWhy the targets pull against each other: the paper's cost picks the lane change at once in "
+        "every case (SPEC 5's note; the runs decide at t = 0.09 s). With SPEC 3's jump of the near point "
+        "the preview law steers hardest at once and crosses the line early (TTL 1.9-2.1 s against the "
+        "paper's 3-4.3 s); hlad moves the near point along a minimum-jerk path instead (lc_path_time, "
+        "fitted per model), which gives the paper's S-shaped TTL/LCT pairs. But a slower start keeps the "
+        "host in its lane while it closes on the slow V3: with SPEC's 1.8 m car width the paper's figures "
+        "(the line crossed at 3.2-4.2 s at nearly full speed) mean passing V3 about 0.2 m apart, which the "
+        "decision's overlap margins (0.3 m sideways, 2 m along) do not allow, so the host brakes. TTL is "
+        "bought with v_x avg, and kappa avg follows the speed. The kappa filter (tau_kappa, per model, "
+        "fitted) moves kappa avg by about a point. docs/calibration.md has the measurements.\n";
 
   md << "\n## Figures\n\n";
   const auto figs = pngs(dir);

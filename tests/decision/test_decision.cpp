@@ -256,10 +256,12 @@ static void test_fixed_game_agrees_with_double_game_in_a_started_change(void**) 
   game_sweep(20261215, 500, true);
 }
 
-// Slow leader close ahead, neighbour far behind -> change lane (both models).
+// Slow leader close ahead, neighbour far behind -> change lane (both models). 30 m ahead closing at
+// 7 m/s: with the calibrated HLM-B (vartheta 0.28, comfort weight k_c 0.09) a leader 25 m ahead is
+// answered by braking at -2 m/s^2 in the lane instead (it stops 8 m behind it: also safe).
 static void test_game_changes_lane_behind_slow_leader_with_free_target_lane(void**) {
   for (const d::Params* p : {&kA, &kB}) {
-    const d::Situation s = situation(car(-100, -3, 12), car(-75, -3, 5), car(-150, 1, 10, 0.5), none());
+    const d::Situation s = situation(car(-100, -3, 12), car(-70, -3, 5), car(-150, 1, 10, 0.5), none());
     g_solver.configure(*p);
     const d::GameResult r = g_solver.solve(s);
     assert_int_equal(r.alpha, -1);

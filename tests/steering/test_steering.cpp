@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "firmware/steering/lane_path.hpp"
 #include "firmware/steering/steering.hpp"
 #include "firmware/vehicle/vehicle_model.hpp"
 #include "tests/cmocka_cxx.hpp"
@@ -355,9 +356,13 @@ struct LaneChange {
   double a_lat;    // peak |v * yaw rate|
 };
 
-// Host at Y = y0 on the fixed-point vehicle model, Y_N switched to y1 after 2 s, 15 s after it.
-LaneChange lane_change(const Params& p, double v, double y0, double y1) {
+// Host at Y = y0 on the fixed-point vehicle model, the lane centre switched to y1 after 2 s, 15 s
+// after it; Y_N follows the model's lane-change path (lane_path.hpp, as in the ECU; none: a step).
+LaneChange lane_change(const Params& p, double v, double y0, double y1,
+                       steering::LanePathParams path = {0U, Meters::from_int(4)}) {
   LateralController c(p);
+  steering::LanePath near;
+  near.configure(path);
   const vehicle::Model car;
   vehicle::State s{MetersPerSecond::from_double(v), Radians::zero(), Meters::zero(), Meters::from_double(y0)};
   const Period dt = Period::from_double(kDt);
@@ -367,7 +372,7 @@ LaneChange lane_change(const Params& p, double v, double y0, double y1) {
   for (int k = 0; k < 1700; ++k) {
     const double t = k * kDt;
     const bool after = t >= 2.0;
-    const steering::Inputs in{s.y, s.yaw, s.v_x, Meters::from_double(after ? y1 : y0)};
+    const steering::Inputs in{s.y, s.yaw, s.v_x, near.step(Meters::from_double(after ? y1 : y0))};
     const steering::Outputs o = c.step(in);
     const vehicle::Control u{MetersPerSecond2::zero(), o.delta_f};
     const double y = s.y.to_double();
@@ -392,7 +397,9 @@ static void test_lane_change_settles_within_iso_11270_for_both_models(void** /*s
     for (int m = 0; m < 2; ++m) {
       for (int dir = 0; dir < 2; ++dir) {
         const Params& p = m == 0 ? steering::kHlmA : steering::kHlmB;
-        r[m][dir] = dir == 0 ? lane_change(p, v, -3.0, 1.0) : lane_change(p, v, 1.0, -3.0);
+        const steering::LanePathParams path{
+            static_cast<uint32_t>(std::lround(model_of(m).lc_path_time / kDt)), Meters::from_double(4.0)};
+        r[m][dir] = dir == 0 ? lane_change(p, v, -3.0, 1.0, path) : lane_change(p, v, 1.0, -3.0, path);
         const LaneChange& x = r[m][dir];
         std::printf("closed loop %s v=%4.1f m/s %s: TTL-like (to 2 m) %.2f s, settling (0.1 m) %.2f s, "
                     "overshoot %.3f m, peak lateral acceleration %.2f m/s^2\n",
