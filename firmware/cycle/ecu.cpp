@@ -315,7 +315,6 @@ void Ecu::on_mode_change(sv::Mode from, sv::Mode to) {
   if (to == sv::Mode::kFault || to == sv::Mode::kInit) {
     decider_.reset();
     steering_.reset();
-    near_path_.reset();
   }
 }
 

@@ -65,9 +65,7 @@ constexpr Config make_config(const params::Model& m) {
   c.aggressiveness = aggressiveness::make_params(m, params::kControl);
   c.decision = decision::make_params(m);
   c.steering = steering::make_params(m);
-  c.lane_path.full_cycles = static_cast<uint32_t>(
-      supervisor::round_nonneg(m.lc_path_time / params::kControl.cycle_time));
-  c.lane_path.lane_width = Meters::from_double(params::kRoad.lane_width);
+  c.lane_path = steering::make_lane_path_params(m);
   c.road.right_lane_centre = Meters::from_double(params::kRoad.right_lane_centre);
   c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
   c.road.lane_count = supervisor::round_nonneg(

@@ -4,9 +4,8 @@
 namespace hlad::steering {
 
 Q30 min_jerk(Q30 u) {
-  const Q30 one = Q30::from_raw(int32_t{1} << 30);
   if (u <= Q30::zero()) return Q30::zero();
-  if (u >= one) return one;
+  if (u >= Q30::one()) return Q30::one();
   // Horner, u^3 (10 + u (-15 + 6u)): the bracket is within [-15, 10] (Q30 in int64); each product
   // with u uses u in Q28 so that it stays below 2^63.
   const int64_t ur = u.raw();
@@ -33,12 +32,11 @@ Meters LanePath::step(Meters goal, bool immediate) {
     goal_ = goal;
     k_ = 0;
     // n = full_cycles * |goal - from| / lane_width, at most 2 lane widths' worth (an abort from
-    // beyond the target never needs more).
-    const int64_t dist = (goal_ - from_).raw() < 0 ? -static_cast<int64_t>((goal_ - from_).raw())
-                                                    : static_cast<int64_t>((goal_ - from_).raw());
+    // beyond the target never needs more); a non-positive width counts as one raw step.
     const int64_t width = params_.lane_width.raw() > 0 ? params_.lane_width.raw() : 1;
-    const int64_t capped = dist > 2 * width ? 2 * width : dist;
-    n_ = static_cast<uint32_t>((static_cast<int64_t>(params_.full_cycles) * capped + width / 2) / width);
+    const int64_t gap = abs(goal_ - from_).raw();
+    const int64_t dist = gap < 2 * width ? gap : 2 * width;
+    n_ = static_cast<uint32_t>((static_cast<int64_t>(params_.full_cycles) * dist + width / 2) / width);
   }
   if (k_ >= n_) {
     y_ = goal_;

@@ -13,6 +13,8 @@
 #include <cstdint>
 
 #include "firmware/fixed/units.hpp"
+#include "firmware/supervisor/supervisor.hpp"
+#include "hlad/params.hpp"
 
 namespace hlad::steering {
 
@@ -20,6 +22,12 @@ struct LanePathParams {
   uint32_t full_cycles;   // lc_path_time / cycle_time: one lane width's transition, 0 = step
   Meters lane_width;      // the distance full_cycles belongs to
 };
+
+// Compile-time conversion of the model's lc_path_time (>= 0; nearest whole cycle).
+constexpr LanePathParams make_lane_path_params(const params::Model& m) {
+  return LanePathParams{static_cast<uint32_t>(supervisor::round_nonneg(m.lc_path_time / params::kControl.cycle_time)),
+                        Meters::from_double(params::kRoad.lane_width)};
+}
 
 class LanePath {
  public:

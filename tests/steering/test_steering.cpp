@@ -397,8 +397,7 @@ static void test_lane_change_settles_within_iso_11270_for_both_models(void** /*s
     for (int m = 0; m < 2; ++m) {
       for (int dir = 0; dir < 2; ++dir) {
         const Params& p = m == 0 ? steering::kHlmA : steering::kHlmB;
-        const steering::LanePathParams path{
-            static_cast<uint32_t>(std::lround(model_of(m).lc_path_time / kDt)), Meters::from_double(4.0)};
+        const steering::LanePathParams path = steering::make_lane_path_params(model_of(m));
         r[m][dir] = dir == 0 ? lane_change(p, v, -3.0, 1.0, path) : lane_change(p, v, 1.0, -3.0, path);
         const LaneChange& x = r[m][dir];
         std::printf("closed loop %s v=%4.1f m/s %s: TTL-like (to 2 m) %.2f s, settling (0.1 m) %.2f s, "
