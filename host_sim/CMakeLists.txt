@@ -1,18 +1,10 @@
-# hlad-sim: the host simulator and command line. Sources: host_sim/*.cpp; each cmd_*.cpp is a
-# subcommand registered in main.cpp. Extra per-area settings may live in host_sim/*.cmake.
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-file(GLOB HLAD_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM HLAD_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-add_library(hlad_sim_lib STATIC ${HLAD_SIM_SOURCES})
-target_include_directories(hlad_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(hlad_sim_lib PUBLIC hlad_firmware hlad_hal Eigen3::Eigen)
-hlad_host_target(hlad_sim_lib)
-
-add_executable(hlad-sim ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-target_link_libraries(hlad-sim PRIVATE hlad_sim_lib)
-hlad_host_target(hlad-sim)
-
-file(GLOB HLAD_SIM_MODULES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-foreach(module ${HLAD_SIM_MODULES})
-  include(${module})
-endforeach()
+# hlad-sim, the host simulator, in four layers, each its own target; a layer includes and links
+# only the layers below it (host_sim/README.md):
+#   loop/         hlad_sim_loop         plant, worlds, vehicle bus, ECU links, faults, metrics, files
+#   experiments/  hlad_sim_experiments  tables, plots, report, calibration (NLopt), fault matrix
+#   hmi/          hlad_sim_hmi          viewer, drive, inputs, mappings (SDL2)
+#   cli/          hlad_sim_args         argument parsing;  hlad-sim  the command line
+add_subdirectory(loop)
+add_subdirectory(experiments)
+add_subdirectory(hmi)
+add_subdirectory(cli)

@@ -5,8 +5,8 @@
 
 #include <chrono>
 
-#include "host_sim/simulation.hpp"
-#include "host_sim/tables.hpp"
+#include "host_sim/loop/simulation.hpp"
+#include "host_sim/experiments/tables.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include <sys/stat.h>
 
-#include "host_sim/calibrate.hpp"
+#include "host_sim/experiments/calibrate.hpp"
 #include "tools/gen/params_file.hpp"
 #include "tests/cmocka_cxx.hpp"
 

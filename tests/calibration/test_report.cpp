@@ -8,10 +8,10 @@
 
 #include <sys/stat.h>
 
-#include "host_sim/plot.hpp"
-#include "host_sim/report.hpp"
-#include "host_sim/report_io.hpp"
-#include "host_sim/tables.hpp"
+#include "host_sim/experiments/plot.hpp"
+#include "host_sim/experiments/report.hpp"
+#include "host_sim/loop/run_files.hpp"
+#include "host_sim/experiments/tables.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad::sim;

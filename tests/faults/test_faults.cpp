@@ -7,9 +7,10 @@
 #include <vector>
 
 #include "hlad/can_codec.hpp"
-#include "host_sim/fault_matrix.hpp"
-#include "host_sim/faults.hpp"
-#include "host_sim/vehicle_bus.hpp"
+#include "host_sim/experiments/fault_matrix.hpp"
+#include "host_sim/loop/faults.hpp"
+#include "host_sim/loop/scripted_world.hpp"
+#include "host_sim/loop/vehicle_bus.hpp"
 
 using namespace hlad;
 using namespace hlad::sim;
@@ -85,7 +86,12 @@ void test_fault_spec_refuses_malformed_forms_naming_the_problem(void**) {
 
 std::vector<hal::CanFrame> cycle_frames(SensorPublisher* p, uint32_t k, const Vehicle& h) {
   std::vector<hal::CanFrame> v;
-  p->publish(k, WorldView{&h, &h, &h}, &v);
+  std::vector<WorldObject> others(2);
+  others[0].track_id = kTrackIdV2;
+  others[0].state = h.state;
+  others[1].track_id = kTrackIdV3;
+  others[1].state = h.state;
+  p->publish(k, h, others, &v);
   v.push_back(SensorPublisher::sync_frame(k, 0));
   return v;
 }

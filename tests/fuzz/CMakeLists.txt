@@ -8,7 +8,7 @@
 set(hlad_fuzz_targets ecu codec cli)
 set(hlad_fuzz_libs_ecu hlad_firmware hlad_hal_loopback)
 set(hlad_fuzz_libs_codec hlad_can_codec)
-set(hlad_fuzz_libs_cli hlad_sim_lib)
+set(hlad_fuzz_libs_cli hlad_sim_args)
 
 foreach(t ${hlad_fuzz_targets})
   add_executable(hlad-fuzz-${t}-replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.cpp
@@ -27,7 +27,7 @@ if(HLAD_FUZZ)
   endif()
   set(hlad_fuzz_cov -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
                     -fno-sanitize-recover=all)
-  foreach(lib hlad_firmware hlad_can_codec hlad_hal_loopback hlad_sim_lib)
+  foreach(lib hlad_firmware hlad_can_codec hlad_hal_loopback hlad_sim_loop hlad_sim_args)
     target_compile_options(${lib} PRIVATE ${hlad_fuzz_cov})
     target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
   endforeach()

@@ -9,7 +9,7 @@ function(hlad_add_hmi_test name source)
   cmake_parse_arguments(T "DISPLAY" "" "" ${ARGN})
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
-  target_link_libraries(${name} PRIVATE ${CMOCKA_LIBRARY} hlad_reference hlad_sim_lib)
+  target_link_libraries(${name} PRIVATE ${CMOCKA_LIBRARY} hlad_reference hlad_sim_hmi)
   target_compile_definitions(${name} PRIVATE HLAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              HLAD_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
                              HLAD_SIM_BIN="$<TARGET_FILE:hlad-sim>")

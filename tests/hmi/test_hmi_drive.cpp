@@ -12,7 +12,7 @@
 #include <iterator>
 #include <string>
 
-#include "host_sim/drive.hpp"
+#include "host_sim/hmi/drive.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad::sim;

@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "host_sim/inputs.hpp"
+#include "host_sim/hmi/inputs.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad::sim;
 
 namespace {
 
-const std::string kMappings = std::string(HLAD_SOURCE_DIR) + "/host_sim/mappings/";
+const std::string kMappings = std::string(HLAD_SOURCE_DIR) + "/host_sim/hmi/mappings/";
 
 void pump(LiveInput* li) {
   SDL_Event e;

@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
-#include "host_sim/drive.hpp"
-#include "host_sim/viewer.hpp"
+#include "host_sim/hmi/drive.hpp"
+#include "host_sim/hmi/viewer.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad::sim;

@@ -1,13 +1,13 @@
 # The simulator: metrics, plant, scenarios and the CAN side (fast, no ECU); closed-loop runs with
 # the firmware ECU cycle (every case of both sets for both models, on 2 threads, ~3 s).
-hlad_add_test(test_sim_metrics SOURCES test_sim_metrics.cpp LIBS hlad_sim_lib LABELS sim)
-hlad_add_test(test_sim_vehicle_bus SOURCES test_sim_vehicle_bus.cpp LIBS hlad_sim_lib LABELS sim)
-hlad_add_test(test_sim_closed_loop SOURCES test_sim_closed_loop.cpp LIBS hlad_sim_lib LABELS sim
+hlad_add_test(test_sim_metrics SOURCES test_sim_metrics.cpp LIBS hlad_sim_loop LABELS sim)
+hlad_add_test(test_sim_vehicle_bus SOURCES test_sim_vehicle_bus.cpp LIBS hlad_sim_loop LABELS sim)
+hlad_add_test(test_sim_closed_loop SOURCES test_sim_closed_loop.cpp LIBS hlad_sim_experiments LABELS sim
               TIMEOUT 240)
 target_compile_definitions(test_sim_closed_loop PRIVATE
                            HLAD_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 # No collision anywhere, and the paper's qualitative findings (Sec. V) as asserted facts.
-hlad_add_test(test_sim_findings SOURCES test_sim_closed_loop.cpp LIBS hlad_sim_lib LABELS sim
+hlad_add_test(test_sim_findings SOURCES test_sim_closed_loop.cpp LIBS hlad_sim_experiments LABELS sim
               TIMEOUT 240)
 target_compile_definitions(test_sim_findings PRIVATE HLAD_SIM_FINDINGS=1
                            HLAD_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")

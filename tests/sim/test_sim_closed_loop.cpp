@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "host_sim/simulation.hpp"
-#include "host_sim/tables.hpp"
+#include "host_sim/loop/simulation.hpp"
+#include "host_sim/experiments/tables.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad::sim;

@@ -2,9 +2,9 @@
 #include <cmath>
 #include <vector>
 
-#include "host_sim/metrics.hpp"
-#include "host_sim/plant.hpp"
-#include "host_sim/scenario.hpp"
+#include "host_sim/loop/metrics.hpp"
+#include "host_sim/loop/plant.hpp"
+#include "host_sim/loop/scenario.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad::sim;

@@ -6,7 +6,8 @@
 #include <vector>
 
 #include "hlad/can_codec.hpp"
-#include "host_sim/vehicle_bus.hpp"
+#include "host_sim/loop/scripted_world.hpp"
+#include "host_sim/loop/vehicle_bus.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad;
@@ -14,24 +15,32 @@ using namespace hlad::sim;
 
 namespace {
 
-struct World {
+struct Scene {
   Vehicle host, v2, v3;
-  World() {
+  Scene() {
     host.state = {12.0, 0.01, -100.0, -3.0};
     v2.state = {10.0, 0.0, -120.0, 1.0};
     v3.state = {5.0, 0.0, -65.0, -3.0};
   }
-  WorldView view() const { return WorldView{&host, &v2, &v3}; }
+  // V2 and V3 as the scripted world reports them.
+  std::vector<WorldObject> objects() const {
+    std::vector<WorldObject> o(2);
+    o[0].track_id = kTrackIdV2;
+    o[0].state = v2.state;
+    o[1].track_id = kTrackIdV3;
+    o[1].state = v3.state;
+    return o;
+  }
 };
 
 void test_sensors_publish_each_frame_at_its_dbc_period(void** /*state*/) {
-  World w;
+  Scene w;
   SensorPublisher p;
   std::map<uint32_t, int> count;
   std::map<uint32_t, int> last_counter;
   for (uint32_t k = 0; k < 100; ++k) {  // 1 s
     std::vector<hal::CanFrame> out;
-    p.publish(k, w.view(), &out);
+    p.publish(k, w.host, w.objects(), &out);
     for (const auto& f : out) {
       ++count[f.id];
       assert_int_equal(f.dlc, 8);
@@ -51,10 +60,10 @@ void test_sensors_publish_each_frame_at_its_dbc_period(void** /*state*/) {
 }
 
 void test_sensor_frames_carry_the_plant_state_and_relative_object_offsets(void** /*state*/) {
-  World w;
+  Scene w;
   SensorPublisher p;
   std::vector<hal::CanFrame> out;
-  p.publish(0, w.view(), &out);
+  p.publish(0, w.host, w.objects(), &out);
   bool saw_motion = false, saw_pose = false, saw_v2 = false, saw_v3 = false, saw_empty = false;
   for (const auto& f : out) {
     if (f.id == can::VehEgoMotion::kId) {

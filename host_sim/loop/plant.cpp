@@ -1,0 +1,86 @@
+// Single-track plant in double precision (SPEC 1), RK4, actuators.
+#include "host_sim/loop/plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hlad::sim {
+namespace {
+
+double slip_angle(double delta_f, const VehicleGeometry& g) {
+  return std::atan(g.b_r / (g.b_f + g.b_r) * std::tan(delta_f));  // Eq. 1's beta
+}
+
+VehicleState axpy(const VehicleState& s, const VehicleState& d, double h) {
+  return VehicleState{s.vx + h * d.vx, s.yaw + h * d.yaw, s.x + h * d.x, s.y + h * d.y};
+}
+
+}  // namespace
+
+VehicleState single_track_derivative(const VehicleState& s, double a_x, double delta_f,
+                                     const VehicleGeometry& g) {
+  const double beta = slip_angle(delta_f, g);
+  const double v = std::max(0.0, s.vx);
+  VehicleState d;
+  d.vx = (v <= 0.0 && a_x < 0.0) ? 0.0 : a_x;  // a car does not reverse on braking
+  d.yaw = v * std::tan(beta) / g.b_r;           // Eq. 2
+  d.x = v * std::cos(s.yaw + beta) / std::cos(beta);  // Eq. 3
+  d.y = v * std::sin(s.yaw + beta) / std::cos(beta);  // Eq. 4
+  return d;
+}
+
+double single_track_yaw_rate(const VehicleState& s, double delta_f, const VehicleGeometry& g) {
+  return single_track_derivative(s, 0.0, delta_f, g).yaw;
+}
+
+double single_track_lateral_speed(const VehicleState& s, double delta_f,
+                                  const VehicleGeometry& g) {
+  return single_track_derivative(s, 0.0, delta_f, g).y;
+}
+
+VehicleState rk4_step(const VehicleState& s, double a_x, double delta_f, double dt,
+                      const VehicleGeometry& g) {
+  const VehicleState k1 = single_track_derivative(s, a_x, delta_f, g);
+  const VehicleState k2 = single_track_derivative(axpy(s, k1, dt / 2), a_x, delta_f, g);
+  const VehicleState k3 = single_track_derivative(axpy(s, k2, dt / 2), a_x, delta_f, g);
+  const VehicleState k4 = single_track_derivative(axpy(s, k3, dt), a_x, delta_f, g);
+  VehicleState n;
+  n.vx = s.vx + dt / 6 * (k1.vx + 2 * k2.vx + 2 * k3.vx + k4.vx);
+  n.yaw = s.yaw + dt / 6 * (k1.yaw + 2 * k2.yaw + 2 * k3.yaw + k4.yaw);
+  n.x = s.x + dt / 6 * (k1.x + 2 * k2.x + 2 * k3.x + k4.x);
+  n.y = s.y + dt / 6 * (k1.y + 2 * k2.y + 2 * k3.y + k4.y);
+  n.vx = std::clamp(n.vx, 0.0, params::kVehicle.v_phys_max);  // SPEC 1 clamp
+  return n;
+}
+
+void SteeringActuator::step(double delta_cmd, double dt, const PlantConstants& c) {
+  const double target = std::clamp(delta_cmd, -c.steer_max, c.steer_max);
+  const double rate = std::clamp((target - delta_) / c.steer_tau, -c.steer_rate_max,
+                                 c.steer_rate_max);
+  double next = delta_ + rate * dt;
+  // Never step past the target (the lag's exact solution does not overshoot).
+  if ((target - delta_) * (target - next) < 0.0) next = target;
+  delta_ = std::clamp(next, -c.steer_max, c.steer_max);
+}
+
+void Powertrain::step(double ax_cmd, double dt, const PlantConstants& c) {
+  const double target = std::clamp(ax_cmd, c.ax_min, c.ax_max);
+  ax_ = target + (ax_ - target) * std::exp(-dt / c.ax_tau);  // exact first-order lag
+}
+
+void Vehicle::step_with_actuators(double delta_cmd, double ax_cmd, double dt) {
+  steer.step(delta_cmd, dt);
+  powertrain.step(ax_cmd, dt);
+  delta_applied = steer.angle();
+  ax_applied = powertrain.accel();
+  if (state.vx <= 0.0 && ax_applied < 0.0) ax_applied = 0.0;  // standing car: brakes hold it
+  state = rk4_step(state, ax_applied, delta_applied, dt, geom);
+}
+
+void Vehicle::step_direct(double ax, double delta, double dt) {
+  ax_applied = (state.vx <= 0.0 && ax < 0.0) ? 0.0 : ax;
+  delta_applied = delta;
+  state = rk4_step(state, ax_applied, delta_applied, dt, geom);
+}
+
+}  // namespace hlad::sim

@@ -1,0 +1,125 @@
+// Scenario tables (SPEC 6) and the competitors' IDM drivers.
+#include "host_sim/loop/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hlad::sim {
+namespace {
+
+// SPEC 6 common initial conditions.
+constexpr double kHostX = -100.0, kHostV = 12.0;   // V1 at (-100, -3), 12 m/s
+constexpr double kV3X = -65.0, kV3V = 5.0;         // V3 at (-65, -3), 5 m/s
+// Table II: X_V2 in {-130,-120,-110} (outer) x v_V2 in {8,10,12} (inner).
+constexpr double kCsV2X[3] = {-130.0, -120.0, -110.0};
+constexpr double kCsV2V[3] = {8.0, 10.0, 12.0};
+// Table V's cases: (X_V2, v_V2).
+constexpr double kIaV2X[3] = {-125.0, -118.0, -110.0};
+constexpr double kIaV2V[3] = {9.0, 10.5, 12.0};
+
+}  // namespace
+
+const char* set_name(ScenarioSet s) {
+  return s == ScenarioSet::kConstantSpeed ? "constant-speed" : "interaction";
+}
+
+bool parse_set(const std::string& text, ScenarioSet* out) {
+  if (text == "constant-speed") {
+    *out = ScenarioSet::kConstantSpeed;
+    return true;
+  }
+  if (text == "interaction") {
+    *out = ScenarioSet::kInteraction;
+    return true;
+  }
+  return false;
+}
+
+int case_count(ScenarioSet s) { return s == ScenarioSet::kConstantSpeed ? 9 : 3; }
+
+std::string validate(const ScenarioId& id) {
+  if (id.case_no < 1 || id.case_no > case_count(id.set)) {
+    return "--case must be 1.." + std::to_string(case_count(id.set)) + " for " + set_name(id.set);
+  }
+  if (id.set == ScenarioSet::kInteraction && (id.competitor < 1 || id.competitor > 3)) {
+    return "--competitor 1|2|3 is required for the interaction set";
+  }
+  if (id.set == ScenarioSet::kConstantSpeed && id.competitor != 0) {
+    return "--competitor applies to the interaction set only";
+  }
+  bool known = false;
+  for (const auto* m : params::kModels) known = known || id.model == m->name;
+  if (!known) return "--model must be HLM-A or HLM-B (got '" + id.model + "')";
+  return "";
+}
+
+std::string run_name(const ScenarioId& id) {
+  std::string n = id.set == ScenarioSet::kConstantSpeed ? "cs" : "ia";
+  n += "_case" + std::to_string(id.case_no);
+  if (id.set == ScenarioSet::kInteraction) n += "_c" + std::to_string(id.competitor);
+  return n + "_" + id.model;
+}
+
+InitialConditions initial_conditions(const ScenarioId& id) {
+  InitialConditions ic;
+  const double right = params::kRoad.right_lane_centre, left = params::kRoad.left_lane_centre;
+  ic.host = VehicleState{kHostV, 0.0, kHostX, right};
+  ic.v3 = VehicleState{kV3V, 0.0, kV3X, right};
+  const int i = id.case_no - 1;
+  if (id.set == ScenarioSet::kConstantSpeed) {
+    ic.v2 = VehicleState{kCsV2V[i % 3], 0.0, kCsV2X[i / 3], left};
+  } else {
+    ic.v2 = VehicleState{kIaV2V[i], 0.0, kIaV2X[i], left};
+  }
+  return ic;
+}
+
+IdmParams competitor_params(int competitor) {
+  IdmParams p;
+  switch (competitor) {
+    case 1:  // assertive
+      p.T = 0.8, p.a = 2.5, p.b = 2.0, p.s0 = 2.0, p.trigger = TriggerKind::kAcrossLaneLine;
+      break;
+    case 2:
+      p.T = 1.2, p.a = 1.8, p.b = 2.0, p.s0 = 2.0, p.trigger = TriggerKind::kIntoLaneChange;
+      break;
+    default:  // 3, cautious
+      p.T = 1.8, p.a = 1.2, p.b = 1.5, p.s0 = 2.5, p.trigger = TriggerKind::kLateralSpeed;
+      break;
+  }
+  return p;
+}
+
+double idm_accel(const IdmParams& p, double v, bool has_leader, double gap, double v_leader) {
+  double acc = p.a * (1.0 - std::pow(std::max(v, 0.0) / p.v0, p.delta));
+  if (has_leader) {
+    const double s_star =
+        p.s0 + std::max(0.0, v * p.T + v * (v - v_leader) / (2.0 * std::sqrt(p.a * p.b)));
+    const double s = std::max(gap, kIdmMinGap);
+    acc -= p.a * (s_star / s) * (s_star / s);
+  }
+  return std::clamp(acc, -kIdmMaxDecel, p.a);
+}
+
+double Competitor::update(const VehicleState& host, double host_lat_speed, double host_length,
+                          const VehicleState& self, double self_length) {
+  if (!triggered_) {
+    const double line = params::kRoad.lane_line;
+    const double start = params::kRoad.right_lane_centre;
+    bool fire = false;
+    switch (p_.trigger) {
+      case TriggerKind::kAcrossLaneLine: fire = host.y > line; break;
+      case TriggerKind::kIntoLaneChange: fire = host.y > start + kTriggerIntoLane; break;
+      case TriggerKind::kLateralSpeed: fire = host_lat_speed > kTriggerLatSpeed; break;
+    }
+    if (fire) {
+      triggered_ = true;
+      trigger_time_ = t_;
+    }
+  }
+  const double gap = (host.x - self.x) - 0.5 * (host_length + self_length);
+  const bool host_ahead = triggered_ && host.x > self.x;
+  return idm_accel(p_, self.vx, host_ahead, gap, host.vx);
+}
+
+}  // namespace hlad::sim

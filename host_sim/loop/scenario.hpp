@@ -1,0 +1,84 @@
+// The paper's experiments (SPEC 6, Sec. V): initial conditions of the constant-speed set (Table II,
+// 9 cases) and the interaction set (Table V, 3 cases x Competitor-1/2/3), and the competitors'
+// IDM drivers with their triggers.
+#pragma once
+
+#include <string>
+
+#include "host_sim/loop/plant.hpp"
+
+namespace hlad::sim {
+
+enum class ScenarioSet { kConstantSpeed, kInteraction };
+
+struct ScenarioId {
+  ScenarioSet set = ScenarioSet::kConstantSpeed;
+  int case_no = 1;     // 1..9 (constant-speed) or 1..3 (interaction)
+  int competitor = 0;  // 1..3 in the interaction set, 0 in the constant-speed set
+  std::string model = "HLM-A";
+};
+
+const char* set_name(ScenarioSet s);  // "constant-speed" | "interaction"
+bool parse_set(const std::string& text, ScenarioSet* out);
+int case_count(ScenarioSet s);         // 9 | 3
+// "" when valid, else what is wrong (names the field).
+std::string validate(const ScenarioId& id);
+// A short file-system-safe name: cs_case5_HLM-B, ia_case3_c1_HLM-A.
+std::string run_name(const ScenarioId& id);
+
+struct InitialConditions {
+  VehicleState host;  // V1
+  VehicleState v2;    // neighbour in the left lane
+  VehicleState v3;    // slow leader in the right lane
+};
+InitialConditions initial_conditions(const ScenarioId& id);
+
+inline constexpr double kRunDuration = 15.0;  // s | SPEC 6 [choice]
+
+// IDM driver (Treiber) of a competitor, SPEC 6 [choice].
+enum class TriggerKind {
+  kAcrossLaneLine,  // host centre across the lane line (Competitor-1, assertive)
+  kIntoLaneChange,  // host 0.5 m into its lane change (Competitor-2)
+  kLateralSpeed,    // host lateral speed above 0.2 m/s towards the competitor's lane (C-3, cautious)
+};
+
+struct IdmParams {
+  double v0 = params::kRoad.v_max;  // m/s | SPEC 6: desired speed = the speed limit
+  double T = 1.2;                   // s, time headway
+  double a = 1.8;                   // m/s^2, maximum acceleration
+  double b = 2.0;                   // m/s^2, comfortable deceleration
+  double s0 = 2.0;                  // m, standstill gap
+  double delta = 4.0;               // -, acceleration exponent (Treiber's standard value)
+  TriggerKind trigger = TriggerKind::kIntoLaneChange;
+};
+IdmParams competitor_params(int competitor);  // 1..3
+
+inline constexpr double kIdmMaxDecel = 9.0;       // m/s^2 | choice: the plant's tyre limit
+inline constexpr double kIdmMinGap = 0.1;         // m | choice: keeps s*/s finite at contact
+inline constexpr double kTriggerIntoLane = 0.5;   // m | SPEC 6 (Competitor-2)
+inline constexpr double kTriggerLatSpeed = 0.2;   // m/s | SPEC 6 (Competitor-3)
+
+// IDM acceleration; gap <= 0 or no leader: pass has_leader = false for the free-road term only.
+double idm_accel(const IdmParams& p, double v, bool has_leader, double gap, double v_leader);
+
+// A competitor: IDM on the free road until its trigger fires (latched), then it takes the host as
+// its leader whenever the host is ahead of it (SPEC 6). The lane line and the host's start lane are
+// the road's (SPEC 0); the competitor is in the left lane.
+class Competitor {
+ public:
+  explicit Competitor(const IdmParams& p) : p_(p) {}
+  // Host state, its lateral speed (m/s) and geometry; own state. Returns a_x for this step.
+  double update(const VehicleState& host, double host_lat_speed, double host_length,
+                const VehicleState& self, double self_length);
+  bool triggered() const { return triggered_; }
+  double trigger_time() const { return trigger_time_; }
+  void set_time(double t) { t_ = t; }
+
+ private:
+  IdmParams p_;
+  bool triggered_ = false;
+  double trigger_time_ = -1.0;
+  double t_ = 0.0;
+};
+
+}  // namespace hlad::sim

@@ -1,0 +1,91 @@
+// Sensors (through the shared frame builder) and the actuator side's E2E check.
+#include "host_sim/loop/vehicle_bus.hpp"
+
+#include "hlad/can_codec.hpp"
+
+namespace hlad::sim {
+
+void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::vector<WorldObject>& objects,
+                              std::vector<hal::CanFrame>* out) {
+  const EgoSignals<double> ego{host.state.x,       host.state.y,   host.state.yaw,         host.state.vx,
+                               host.yaw_rate(), host.steer.angle(), host.powertrain.accel()};
+  ObjectSignals<double> slots[kObjectSlots] = {};
+  for (size_t i = 0; i < objects.size() && i < static_cast<size_t>(kObjectSlots); ++i) {
+    const WorldObject& o = objects[i];
+    slots[i] = ObjectSignals<double>{true,       o.track_id,     o.state.x,     o.state.y,
+                                     o.state.vx, o.yaw_rate, o.geom.length, o.geom.width};
+  }
+  hal::CanFrame frames[kMaxVehicleFrames];
+  const int n = frames_.build(cycle, ego, slots, frames);
+  out->insert(out->end(), frames, frames + n);
+}
+
+void ActuatorGateway::reset() { *this = ActuatorGateway{}; }
+
+bool ActuatorGateway::check(int slot, const hal::CanFrame& f, uint64_t now_us) {
+  if (f.dlc != 8) {
+    ++e2e_.length_errors;
+    return false;
+  }
+  if (!can::e2e_checksum_ok(f.id, f.data, f.dlc)) {
+    ++e2e_.checksum_errors;
+    return false;
+  }
+  const int counter = (f.data[6] >> 4) & 0x0F;  // COUNTER @52, 4 bit
+  if (seen_[slot] && counter != ((last_counter_[slot] + 1) & 0x0F)) {
+    ++e2e_.counter_errors;
+    // Resynchronise on the new sequence (a lost frame must not lock the actuator out for good);
+    // the frame itself is rejected.
+    last_counter_[slot] = counter;
+    return false;
+  }
+  seen_[slot] = true;
+  last_counter_[slot] = counter;
+  last_ok_us_[slot] = now_us;
+  timed_out_[slot] = false;
+  ++e2e_.accepted;
+  return true;
+}
+
+void ActuatorGateway::on_frame(const hal::CanFrame& f, uint64_t now_us) {
+  if (f.id == can::EcuSteeringCmd::kId) {
+    if (!check(0, f, now_us)) return;
+    can::EcuSteeringCmd m{};
+    if (can::unpack(f.data, f.dlc, &m) != can::DecodeStatus::kOk) return;
+    cmd_.steer_req = m.steer_angle_req.to_double();
+    cmd_.steer_active = m.steer_req_active;
+  } else if (f.id == can::EcuAccelCmd::kId) {
+    if (!check(1, f, now_us)) return;
+    can::EcuAccelCmd m{};
+    if (can::unpack(f.data, f.dlc, &m) != can::DecodeStatus::kOk) return;
+    cmd_.accel_req = m.accel_req.to_double();
+    cmd_.accel_active = m.accel_req_active;
+  } else if (f.id == can::EcuStatus::kId) {
+    if (!check(2, f, now_us)) return;
+    can::EcuStatus m{};
+    if (can::unpack(f.data, f.dlc, &m) != can::DecodeStatus::kOk) return;
+    cmd_.status_valid = true;
+    cmd_.mode = m.mode;
+    cmd_.decision = m.decision;
+    cmd_.lc_state = m.lc_state;
+    cmd_.kappa = m.kappa_ego.to_double();
+    cmd_.target_y = m.target_y.to_double();
+    cmd_.fault_bits = m.fault_bits;
+  }
+}
+
+void ActuatorGateway::supervise(uint64_t now_us) {
+  const uint64_t timeout_us[2] = {uint64_t{can::EcuSteeringCmd::kTimeoutMs} * 1000,
+                                  uint64_t{can::EcuAccelCmd::kTimeoutMs} * 1000};
+  for (int s = 0; s < 2; ++s) {
+    if (!seen_[s] || timed_out_[s]) continue;
+    if (now_us - last_ok_us_[s] > timeout_us[s]) {
+      timed_out_[s] = true;
+      ++e2e_.timeouts;
+      if (s == 0) cmd_.steer_active = false;
+      if (s == 1) cmd_.accel_active = false;
+    }
+  }
+}
+
+}  // namespace hlad::sim

@@ -1,0 +1,80 @@
+// The plant's CAN side: the sensors that publish the DBC's vehicle frames at their cycle times
+// (with COUNTER and CHECKSUM, host_sim/loop/vehicle_frames.hpp), and the actuator side that takes
+// the ECU's commands only after their E2E check (checksum, counter +1 mod 16, timeout) and counts
+// every violation.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hal/can.hpp"
+#include "host_sim/loop/plant.hpp"
+#include "host_sim/loop/vehicle_frames.hpp"
+#include "host_sim/loop/world.hpp"
+
+namespace hlad::sim {
+
+inline constexpr uint32_t kCycleUs = kVehicleCycleMs * 1000U;  // us, the 10 ms control cycle
+
+// Publishes the vehicle frames due in 10 ms cycle k from the host and the world's objects (the
+// first kObjectSlots of them; the slots left over are sent empty).
+class SensorPublisher {
+ public:
+  void reset() { frames_.reset(); }
+  void publish(uint32_t cycle, const Vehicle& host, const std::vector<WorldObject>& objects,
+               std::vector<hal::CanFrame>* out);
+  static hal::CanFrame sync_frame(uint32_t cycle, uint8_t mode_req) {
+    return VehicleFrameBuilder::sync_frame(cycle, mode_req);
+  }
+
+ private:
+  VehicleFrameBuilder frames_;
+};
+
+// Actuator-side reception of ECU_SteeringCmd, ECU_AccelCmd and ECU_Status.
+struct CommandState {
+  double steer_req = 0.0;   // rad, last accepted request
+  bool steer_active = false;
+  double accel_req = 0.0;   // m/s^2
+  bool accel_active = false;
+  // ECU_Status as last received (checked like the commands).
+  bool status_valid = false;
+  int mode = 0, decision = 0, lc_state = 0;
+  double kappa = 0.0, target_y = 0.0;
+  uint16_t fault_bits = 0;
+};
+
+struct E2ECounters {
+  uint32_t checksum_errors = 0;  // CHECKSUM mismatch: frame rejected
+  uint32_t counter_errors = 0;   // COUNTER not last+1 mod 16 (repeat, skip, second sender): rejected
+  uint32_t length_errors = 0;    // DLC != 8: rejected
+  uint32_t timeouts = 0;         // a command not received within its timeout: request withdrawn
+  uint32_t accepted = 0;
+};
+
+class ActuatorGateway {
+ public:
+  void reset();
+  // One frame from the bus at time now_us; frames of other ids are ignored.
+  void on_frame(const hal::CanFrame& f, uint64_t now_us);
+  // Timeout supervision at now_us (call once per cycle after the frames).
+  void supervise(uint64_t now_us);
+  // What the actuators apply: the request when active and fresh, else the safe value (wheel
+  // straight, no acceleration: the actuator hands control back).
+  double steer_target() const { return cmd_.steer_active ? cmd_.steer_req : 0.0; }
+  double accel_target() const { return cmd_.accel_active ? cmd_.accel_req : 0.0; }
+  const CommandState& commands() const { return cmd_; }
+  const E2ECounters& e2e() const { return e2e_; }
+
+ private:
+  // Index 0 steering, 1 accel, 2 status.
+  bool check(int slot, const hal::CanFrame& f, uint64_t now_us);
+  CommandState cmd_;
+  E2ECounters e2e_;
+  int last_counter_[3] = {-1, -1, -1};
+  uint64_t last_ok_us_[3] = {0, 0, 0};
+  bool seen_[3] = {false, false, false};
+  bool timed_out_[3] = {false, false, false};
+};
+
+}  // namespace hlad::sim

@@ -1,0 +1,186 @@
+// The vehicle side's CAN frames from vehicle states: ego motion, pose, steering and powertrain
+// status, lane information and the four object slots, each sealed with its own COUNTER and the
+// CHECKSUM, at the DBC's cycle times. One builder for every publisher: host_sim's vehicle bus
+// (double), the QEMU image's plant (float, tests/image) and the bus-load tests. Header only, no
+// heap, no double arithmetic unless instantiated with double: it compiles for the Cortex-M4F.
+#pragma once
+
+#include <math.h>
+
+#include <cstdint>
+
+#include "hal/can.hpp"
+#include "hlad/can_codec.hpp"
+#include "hlad/params.hpp"
+
+namespace hlad::sim {
+
+inline constexpr uint32_t kVehicleCycleMs = 10U;  // the 10 ms control cycle the frames are due in
+inline constexpr int kObjectSlots = 4;            // VEH_ObjMotion_0..3 / VEH_ObjInfo_0..3
+inline constexpr int kMaxVehicleFrames = 16;      // 5 ego frames + 2 per object slot, with room
+
+// The host as its own sensors measure it (SI units, ISO 8855 ground frame).
+template <typename Real>
+struct EgoSignals {
+  Real x, y;         // m, CG position
+  Real yaw;          // rad, any range (the frame carries it wrapped to (-pi, pi])
+  Real vx;           // m/s
+  Real yaw_rate;     // rad/s
+  Real steer_angle;  // rad, road-wheel angle acting on the car
+  Real ax;           // m/s^2, powertrain output
+};
+
+// Another vehicle in an object slot; valid = false leaves the slot empty (all signals 0).
+template <typename Real>
+struct ObjectSignals {
+  bool valid;
+  uint8_t track_id;
+  Real x, y;  // m, ground frame (the frame carries the offsets from the host)
+  Real vx;    // m/s
+  Real yaw_rate;
+  Real length, width;  // m
+};
+
+namespace frames_detail {
+
+// Round to nearest Q16 the way each publisher's own arithmetic does: double through the fixed
+// point type's constructor, float on the FPU (no double at run time on the M4F).
+inline Q16 to_q16(double v) { return Q16::from_double(v); }
+inline Q16 to_q16(float v) { return Q16::from_raw(static_cast<int32_t>(lrintf(v * 65536.0f))); }
+
+inline double wrap_pi(double a) { return remainder(a, 2.0 * 3.14159265358979323846); }
+inline float wrap_pi(float a) {
+  constexpr float kPi = 3.14159265f;
+  return a - 2.0f * kPi * floorf((a + kPi) / (2.0f * kPi));
+}
+
+inline bool due(uint32_t cycle, uint32_t period_ms) {
+  return (static_cast<uint64_t>(cycle) * kVehicleCycleMs) % period_ms == 0U;
+}
+
+}  // namespace frames_detail
+
+class VehicleFrameBuilder {
+ public:
+  void reset() {
+    for (uint8_t& c : counters_) c = 0U;
+  }
+
+  // The frames due in 10 ms cycle k (a frame of period P ms when k * 10 % P == 0) into out, which
+  // holds kMaxVehicleFrames; returns how many were written.
+  template <typename Real>
+  int build(uint32_t cycle, const EgoSignals<Real>& ego, const ObjectSignals<Real> (&objects)[kObjectSlots],
+            hal::CanFrame* out) {
+    using frames_detail::due;
+    int n = 0;
+    if (due(cycle, can::VehEgoMotion::kPeriodMs)) out[n++] = seal(ego_motion(ego), 0);
+    if (due(cycle, can::VehEgoPose::kPeriodMs)) out[n++] = seal(ego_pose(ego), 1);
+    if (due(cycle, can::VehSteerStatus::kPeriodMs)) out[n++] = seal(steer_status(ego), 2);
+    if (due(cycle, can::VehPowertrainStatus::kPeriodMs)) out[n++] = seal(powertrain_status(ego), 3);
+    if (due(cycle, can::VehLaneInfo::kPeriodMs)) out[n++] = seal(lane_info(ego), 4);
+    if (due(cycle, can::VehObjMotion0::kPeriodMs)) {
+      n = object_slot<can::VehObjMotion0, can::VehObjInfo0>(objects[0], ego, 5, out, n);
+      n = object_slot<can::VehObjMotion1, can::VehObjInfo1>(objects[1], ego, 7, out, n);
+      n = object_slot<can::VehObjMotion2, can::VehObjInfo2>(objects[2], ego, 9, out, n);
+      n = object_slot<can::VehObjMotion3, can::VehObjInfo3>(objects[3], ego, 11, out, n);
+    }
+    return n;
+  }
+
+  // SIM_Sync for cycle k (simulation machinery, no E2E); mode_req 1 asks the ECU to reset.
+  static hal::CanFrame sync_frame(uint32_t cycle, uint8_t mode_req) {
+    can::SimSync s{};
+    s.cycle = cycle;
+    s.mode_req = mode_req;
+    hal::CanFrame f;
+    f.id = can::SimSync::kId;
+    f.dlc = can::SimSync::kLength;
+    can::pack(s, f.data);
+    return f;
+  }
+
+ private:
+  template <typename Real>
+  static can::VehEgoMotion ego_motion(const EgoSignals<Real>& e) {
+    can::VehEgoMotion m{};
+    m.vx = frames_detail::to_q16(e.vx);
+    m.yaw_rate = frames_detail::to_q16(e.yaw_rate);
+    m.yaw = frames_detail::to_q16(frames_detail::wrap_pi(e.yaw));
+    return m;
+  }
+  template <typename Real>
+  static can::VehEgoPose ego_pose(const EgoSignals<Real>& e) {
+    can::VehEgoPose m{};
+    m.pos_x = frames_detail::to_q16(e.x);
+    m.pos_y = frames_detail::to_q16(e.y);
+    return m;
+  }
+  template <typename Real>
+  static can::VehSteerStatus steer_status(const EgoSignals<Real>& e) {
+    can::VehSteerStatus m{};
+    m.steer_angle = frames_detail::to_q16(e.steer_angle);
+    m.steer_available = true;
+    return m;
+  }
+  template <typename Real>
+  static can::VehPowertrainStatus powertrain_status(const EgoSignals<Real>& e) {
+    can::VehPowertrainStatus m{};
+    m.ax_meas = frames_detail::to_q16(e.ax);
+    m.pt_available = true;
+    return m;
+  }
+  // The lane the host's CG is in.
+  template <typename Real>
+  static can::VehLaneInfo lane_info(const EgoSignals<Real>& e) {
+    // Folded at compile time: no double at run time in a float build.
+    constexpr Real kLine = static_cast<Real>(params::kRoad.lane_line);
+    constexpr Real kLeft = static_cast<Real>(params::kRoad.left_lane_centre);
+    constexpr Real kRight = static_cast<Real>(params::kRoad.right_lane_centre);
+    constexpr Real kWidth = static_cast<Real>(params::kRoad.lane_width);
+    const bool left = e.y > kLine;
+    can::VehLaneInfo m{};
+    m.lane_centre_y = frames_detail::to_q16(left ? kLeft : kRight);
+    m.lane_width = frames_detail::to_q16(kWidth);
+    m.lane_index = left ? can::VehLaneInfo::kLaneIndexLeft : can::VehLaneInfo::kLaneIndexRight;
+    m.lane_count = 2U;
+    return m;
+  }
+  // Offsets object minus host in the ground frame (the CAN contract); an empty slot stays zero.
+  template <typename Motion, typename Info, typename Real>
+  int object_slot(const ObjectSignals<Real>& o, const EgoSignals<Real>& e, int counter, hal::CanFrame* out,
+                  int n) {
+    Motion m{};
+    Info i{};
+    if (o.valid) {
+      m.dx = frames_detail::to_q16(o.x - e.x);
+      m.dy = frames_detail::to_q16(o.y - e.y);
+      m.vx = frames_detail::to_q16(o.vx);
+      m.track_id = o.track_id;
+      m.valid = true;
+      i.yaw_rate = frames_detail::to_q16(o.yaw_rate);
+      i.length = frames_detail::to_q16(o.length);
+      i.width = frames_detail::to_q16(o.width);
+      i.track_id = o.track_id;
+    }
+    out[n] = seal(m, counter);
+    out[n + 1] = seal(i, counter + 1);
+    return n + 2;
+  }
+
+  template <typename Msg>
+  hal::CanFrame seal(Msg m, int counter) {
+    uint8_t& c = counters_[counter];
+    m.counter = static_cast<uint8_t>(c & 0x0FU);
+    c = static_cast<uint8_t>((c + 1U) & 0x0FU);
+    hal::CanFrame f;
+    f.id = Msg::kId;
+    f.dlc = Msg::kLength;
+    can::pack(m, f.data);
+    if (Msg::kHasE2E) can::e2e_seal(Msg::kId, f.data, f.dlc);
+    return f;
+  }
+
+  uint8_t counters_[13] = {};  // one COUNTER per message, in the order above
+};
+
+}  // namespace hlad::sim
