@@ -6,13 +6,14 @@ ASAN    := build/asan
 ARM     := build/arm
 CMAKE_Q := cmake -S . -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps build asan arm run test test-host test-asan image image-test size bench-arm bench format lint clean help
+.PHONY: all deps build asan arm run results test test-host test-asan image image-test size bench-arm bench format lint clean help
 
 all: build
 
 help:
 	@echo "make run    the paper's scenarios in closed loop (embedded default): tables, plots"
 	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
+	@echo "make results  make run, then docs/results.md refreshed from build/results/results.md"
 	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | clean"
 
 deps:
@@ -69,11 +70,16 @@ bench-arm: image $(INSNCOUNT)
 # The paper's experiments in the embedded default: Tables III and V printed, build/results/
 # metrics.csv, every run's trajectory.csv/metrics.json in build/results/runs/, the figures
 # (gnuplot PNG, like the paper's Figs. 11-18) in build/results/plots/; the human-likeness report
-# (simulated Table V beside the paper's, errors, TS, findings) in build/results/report.md.
+# (simulated Table V beside the paper's, errors, TS, findings) in build/results/report.md and
+# results.md, which is what docs/results.md holds (the ctest test_report compares the two).
 run: build
 	$(BUILD)/bin/hlad-sim tables --out $(BUILD)/results
 	$(BUILD)/bin/hlad-sim plot --out $(BUILD)/results
 	$(BUILD)/bin/hlad-sim report --out $(BUILD)/results
+
+# After a deliberate change of the parameters or the models: the checked-in results document.
+results: run
+	cp $(BUILD)/results/results.md docs/results.md
 
 test-host: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -48,17 +48,19 @@ hlad_image(hlad-ecu
   SOURCES ${HLAD_STM32F4_SOURCES} ${HLAD_TARGET_DIR}/common/cycle.cpp
   LIBS hlad_firmware hlad_hal_bxcan)
 
+# The plant and its CAN side (tests/image/) and the float bench (tests/bench/arm/) are test
+# harness, not firmware: single-precision float is allowed there (the image check forbids double).
 file(GLOB HLAD_QEMU_SOURCES CONFIGURE_DEPENDS ${HLAD_TARGET_DIR}/qemu/*.cpp)
 hlad_image(hlad-ecu-qemu
   LDSCRIPT ${HLAD_TARGET_DIR}/qemu/mps2_an386.ld
   SOURCES ${HLAD_QEMU_SOURCES} ${HLAD_TARGET_DIR}/common/cycle.cpp
+          ${PROJECT_SOURCE_DIR}/tests/image/plant.cpp ${PROJECT_SOURCE_DIR}/tests/image/vehicle_bus.cpp
   LIBS hlad_firmware hlad_hal_loopback)
-# The plant (qemu/plant.cpp, vehicle_bus.cpp) and the float bench are not firmware core:
-# single-precision float is allowed there (the image check still forbids double).
 
 # Kernel bench (fixed point vs float), same board: bench/*.cpp with the qemu vectors/semihosting.
 file(GLOB HLAD_BENCH_SOURCES CONFIGURE_DEPENDS ${HLAD_TARGET_DIR}/bench/*.cpp)
 hlad_image(hlad-bench-qemu
   LDSCRIPT ${HLAD_TARGET_DIR}/qemu/mps2_an386.ld
-  SOURCES ${HLAD_BENCH_SOURCES} ${HLAD_TARGET_DIR}/qemu/vectors.cpp ${HLAD_TARGET_DIR}/qemu/semihost.cpp
+  SOURCES ${HLAD_BENCH_SOURCES} ${PROJECT_SOURCE_DIR}/tests/bench/arm/float_kernels.cpp
+          ${HLAD_TARGET_DIR}/qemu/vectors.cpp ${HLAD_TARGET_DIR}/qemu/semihost.cpp
   LIBS hlad_firmware)

@@ -1,5 +1,6 @@
 // hlad-sim report --out DIR [--run] [--jobs N] [--no-plots] [--params FILE]: the human-likeness
-// report DIR/report.md (and its summary DIR/summary.md) from DIR/metrics.csv and DIR/runs/ as
+// report DIR/report.md, its summary DIR/summary.md and DIR/results.md (what docs/results.md
+// holds) from DIR/metrics.csv and DIR/runs/ as
 // `hlad-sim tables` writes them; with --run, or when DIR/metrics.csv is missing, it runs every
 // case first (embedded default) and draws the figures (DIR/plots/*.png).
 #include <cstdio>
@@ -30,7 +31,9 @@ int cmd_report(int argc, char** argv) {
           "  writes DIR/report.md: the simulated interaction set beside the paper's Table V cell by\n"
           "  cell with relative errors, the means per metric and model, TS(HLM-A, HLM-B) of each\n"
           "  lane change, the paper's findings checked one by one, the figures; DIR/summary.md is\n"
-          "  its summary table. Reads DIR/metrics.csv and DIR/runs/ (hlad-sim tables); --run (or\n"
+          "  its summary table; DIR/results.md the table of the 36 runs and the comparison (what\n"
+          "  docs/results.md holds: make results). Reads DIR/metrics.csv and DIR/runs/ (hlad-sim\n"
+          "  tables); --run (or\n"
           "  no DIR/metrics.csv) runs every case first and draws the figures.\n");
       return 0;
     }
@@ -82,8 +85,9 @@ int cmd_report(int argc, char** argv) {
     std::fprintf(stderr, "hlad-sim report: %s\n", err.c_str());
     return 1;
   }
-  if (!write_text(out + "/report.md", rep.markdown) || !write_text(out + "/summary.md", rep.summary)) {
-    std::fprintf(stderr, "hlad-sim report: %s: cannot write report.md/summary.md\n", out.c_str());
+  if (!write_text(out + "/report.md", rep.markdown) || !write_text(out + "/summary.md", rep.summary) ||
+      !write_text(out + "/results.md", rep.results)) {
+    std::fprintf(stderr, "hlad-sim report: %s: cannot write report.md/summary.md/results.md\n", out.c_str());
     return 1;
   }
   std::printf("%s", rep.summary.c_str());

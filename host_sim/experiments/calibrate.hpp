@@ -170,6 +170,9 @@ Result calibrate(const Options& o);
 bool write_fitted(const std::string& path, const Result& r, uint32_t seed, const std::string& date,
                   std::string* err);
 
+// The source of every entry the calibration writes (its section's note says how it was fitted).
+inline constexpr const char* kCalibratedSource = "calibrated";
+
 // The parameter file in the source tree (HLAD_PARAMS_FILE, set by the build).
 std::string params_file_path();
 

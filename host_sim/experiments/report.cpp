@@ -1,4 +1,4 @@
-// The human-likeness report (issue 9), see report.hpp.
+// The human-likeness report and the results document (host_sim/experiments/report.hpp).
 #include "host_sim/experiments/report.hpp"
 
 #include <algorithm>
@@ -22,8 +22,8 @@
 namespace hlad::sim::report {
 namespace {
 
-inline constexpr double kTargetMeanRel = 0.10;  // issue 9: mean relative error <= 10 %
-inline constexpr double kTargetSy = 0.1;        // issue 9: SY within 0.1 m
+inline constexpr double kTargetMeanRel = 0.10;  // docs/model.md, "Calibration": mean relative error
+inline constexpr double kTargetSy = 0.1;        // m, docs/model.md, "Calibration": SY error
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -70,7 +70,7 @@ std::optional<bool> yielded(const std::string& dir, const ScenarioId& id) {
   return s.find("true", p) == s.find_first_not_of(" ", p + 10);
 }
 
-// TS of two runs' host trajectories (Eq. 39-40, SPEC 7: eps 0.5 m, 10 Hz); NaN if unreadable.
+// TS of two runs' host trajectories (Eq. 39-40: eps 0.5 m, 10 Hz); NaN if unreadable.
 double ts_of(const std::string& dir, const ScenarioId& a, const ScenarioId& b) {
   std::vector<Point> pts[2];
   const ScenarioId ids[2] = {a, b};
@@ -153,252 +153,258 @@ std::string read_metrics_csv(const std::string& path, std::vector<CsvRow>* out) 
   return "";
 }
 
-std::string build(const std::string& dir, const std::string& params_path, Report* out) {
-  std::vector<CsvRow> rows;
-  std::string err = read_metrics_csv(dir + "/metrics.csv", &rows);
-  if (!err.empty()) return err;
-  const char* models[2] = {"HLM-A", "HLM-B"};
-  for (const char* m : models) {
+namespace {
+
+struct Finding {
+  std::string text, seen;
+  bool pass;
+};
+
+// What every section reads: the runs' directory and its metrics.csv rows.
+struct Runs {
+  const std::string& dir;
+  const std::vector<CsvRow>& rows;
+};
+
+constexpr const char* kModels[2] = {"HLM-A", "HLM-B"};
+
+std::string check_rows(const Runs& runs) {
+  for (const char* m : kModels) {
     for (int comp = 1; comp <= 3; ++comp) {
       for (int c = 1; c <= 3; ++c) {
-        if (!find(rows, comp, c, m)) {
-          return dir + "/metrics.csv: no interaction row for " + std::string(m) + " case " +
-                 std::to_string(c) + " competitor " + std::to_string(comp);
+        if (find(runs.rows, comp, c, m) == nullptr) {
+          return runs.dir + "/metrics.csv: no interaction row for " + std::string(m) + " case " + std::to_string(c) +
+                 " competitor " + std::to_string(comp);
         }
       }
     }
   }
-  paramfile::File pf;
-  std::string perr;
-  const bool have_file = paramfile::load(params_path, &pf, &perr);
+  return "";
+}
 
-  std::ostringstream md, sum;
-  // ---- the cost form and the parameter file ----
-  std::ostringstream cost;
+// The cost form every figure was computed with.
+std::string cost_form() {
   bool comfort = false;
   for (const auto* m : params::kModels) comfort = comfort || m->k_c != 0.0;
-  if (comfort) {
-    cost << "**with the comfort term** k_c*a_x^2 (SPEC 5 [choice]): k_c = ";
-    for (size_t i = 0; i < params::kModelCount; ++i) {
-      cost << (i ? ", " : "") << paramfile::format_value(params::kModels[i]->k_c) << " ("
-           << params::kModels[i]->name << ")";
-    }
-    cost << " s^4/m^2";
-  } else {
-    cost << "**the paper's cost** (Eq. 26-36, k_c = 0 for both models: no comfort term)";
+  if (!comfort) return "**the paper's cost** (Eq. 26-36, k_c = 0 for both models: no comfort term)";
+  std::ostringstream cost;
+  cost << "**with the comfort term** k_c*a_x^2 (docs/model.md, \"Cost\"): k_c = ";
+  for (size_t i = 0; i < params::kModelCount; ++i) {
+    cost << (i ? ", " : "") << paramfile::format_value(params::kModels[i]->k_c) << " (" << params::kModels[i]->name
+         << ")";
   }
-  // ---- per model: cells and means ----
-  for (const char* model : models) {
-    ModelSummary s;
-    s.model = model;
-    const std::string hd = calib::human_of(model);
-    Mean m_hlm[4], m_hd[4];
-    for (int comp = 1; comp <= 3; ++comp) {
-      for (int c = 1; c <= 3; ++c) {
-        const CsvRow* r = find(rows, comp, c, model);
-        const calib::PaperCell* p = calib::paper_cell(comp, c, model);
-        const calib::PaperCell* h = calib::paper_cell(comp, c, hd);
-        bool k = false;
-        double e = rel(r->ttl_s, p->ttl_s, &k);
-        m_hlm[0].add(e, k);
-        e = rel(r->lct_s, p->lct_s, &k);
-        m_hlm[1].add(e, k);
-        e = rel(r->vx_avg_mps, p->vx_avg_mps, &k);
-        m_hlm[2].add(e, k);
-        e = rel(r->kappa_avg, p->kappa_avg, &k);
-        m_hlm[3].add(e, k);
-        e = rel(r->ttl_s, h->ttl_s, &k);
-        m_hd[0].add(e, k);
-        e = rel(r->lct_s, h->lct_s, &k);
-        m_hd[1].add(e, k);
-        e = rel(r->vx_avg_mps, h->vx_avg_mps, &k);
-        m_hd[2].add(e, k);
-        e = rel(r->kappa_avg, h->kappa_avg, &k);
-        m_hd[3].add(e, k);
-        if (r->sy_m && !std::isnan(p->sy_m)) s.max_sy_abs = std::max(s.max_sy_abs, std::fabs(*r->sy_m - p->sy_m));
-        if (!std::isnan(p->sy_m) && !r->sy_m) s.max_sy_abs = std::max(s.max_sy_abs, 99.0);
-        const ScenarioId id{ScenarioSet::kInteraction, c, comp, model};
-        const std::optional<bool> y = yielded(dir, id);
-        ++s.yield_cells;
-        if (y && *y == calib::paper_yields(model, comp, c)) ++s.yield_ok;
-      }
-    }
-    s.mean_ttl = m_hlm[0].get();
-    s.mean_lct = m_hlm[1].get();
-    s.mean_vx_avg = m_hlm[2].get();
-    s.mean_kappa = m_hlm[3].get();
-    s.mean_ttl_hd = m_hd[0].get();
-    s.mean_lct_hd = m_hd[1].get();
-    s.mean_vx_avg_hd = m_hd[2].get();
-    s.mean_kappa_hd = m_hd[3].get();
-    s.target_met = s.mean_ttl <= kTargetMeanRel && s.mean_lct <= kTargetMeanRel &&
-                   s.mean_vx_avg <= kTargetMeanRel && s.mean_kappa <= kTargetMeanRel &&
-                   s.max_sy_abs <= kTargetSy && s.yield_ok == s.yield_cells;
-    out->models.push_back(s);
-  }
+  cost << " s^4/m^2";
+  return cost.str();
+}
 
-  // ---- the summary (checked in as tests/calibration/expected_summary.md) ----
+// The four means against the paper's HLM and HD columns, the SY error and the yielding pattern.
+ModelSummary summarise(const Runs& runs, const char* model) {
+  ModelSummary s;
+  s.model = model;
+  const std::string hd = calib::human_of(model);
+  Mean m_hlm[4], m_hd[4];
+  for (int comp = 1; comp <= 3; ++comp) {
+    for (int c = 1; c <= 3; ++c) {
+      const CsvRow* r = find(runs.rows, comp, c, model);
+      const calib::PaperCell* cols[2] = {calib::paper_cell(comp, c, model), calib::paper_cell(comp, c, hd)};
+      Mean* means[2] = {m_hlm, m_hd};
+      for (int k = 0; k < 2; ++k) {
+        bool counted = false;
+        double e = rel(r->ttl_s, cols[k]->ttl_s, &counted);
+        means[k][0].add(e, counted);
+        e = rel(r->lct_s, cols[k]->lct_s, &counted);
+        means[k][1].add(e, counted);
+        e = rel(r->vx_avg_mps, cols[k]->vx_avg_mps, &counted);
+        means[k][2].add(e, counted);
+        e = rel(r->kappa_avg, cols[k]->kappa_avg, &counted);
+        means[k][3].add(e, counted);
+      }
+      const calib::PaperCell* p = cols[0];
+      if (r->sy_m && !std::isnan(p->sy_m)) s.max_sy_abs = std::max(s.max_sy_abs, std::fabs(*r->sy_m - p->sy_m));
+      if (!std::isnan(p->sy_m) && !r->sy_m) s.max_sy_abs = std::max(s.max_sy_abs, 99.0);
+      const std::optional<bool> y = yielded(runs.dir, {ScenarioSet::kInteraction, c, comp, model});
+      ++s.yield_cells;
+      if (y && *y == calib::paper_yields(model, comp, c)) ++s.yield_ok;
+    }
+  }
+  s.mean_ttl = m_hlm[0].get();
+  s.mean_lct = m_hlm[1].get();
+  s.mean_vx_avg = m_hlm[2].get();
+  s.mean_kappa = m_hlm[3].get();
+  s.mean_ttl_hd = m_hd[0].get();
+  s.mean_lct_hd = m_hd[1].get();
+  s.mean_vx_avg_hd = m_hd[2].get();
+  s.mean_kappa_hd = m_hd[3].get();
+  s.target_met = s.mean_ttl <= kTargetMeanRel && s.mean_lct <= kTargetMeanRel && s.mean_vx_avg <= kTargetMeanRel &&
+                 s.mean_kappa <= kTargetMeanRel && s.max_sy_abs <= kTargetSy && s.yield_ok == s.yield_cells;
+  return s;
+}
+
+std::string summary_table(const std::vector<ModelSummary>& models, const std::string& cost) {
+  std::ostringstream sum;
   sum << "Mean relative error of the simulated interaction set against the paper's Table V (9 cells per "
          "model: 3 cases x 3 competitors; a cell where the paper has a value and the run none counts "
-         "100 %, the paper's \"--\" cells are left out). Targets (issue 9): each mean <= 10 % against the "
-         "HLM column, SY within 0.1 m, the yielding pattern as in the paper.\n\n";
+         "100 %, the paper's \"--\" cells are left out). Targets (docs/model.md, \"Calibration\"): each mean "
+         "<= 10 % against the HLM column, SY within 0.1 m, the yielding pattern as in the paper.\n\n";
   sum << "| model | vs | TTL | LCT | v_x avg | kappa avg | max abs SY error | yielding as the paper | targets |\n";
   sum << "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& s : out->models) {
+  for (const auto& s : models) {
     sum << "| " << s.model << " | " << s.model << " (paper) | " << pct(s.mean_ttl) << " | " << pct(s.mean_lct)
         << " | " << pct(s.mean_vx_avg) << " | " << pct(s.mean_kappa) << " | "
         << (s.max_sy_abs >= 99.0 ? std::string("no SY") : fmt("%.3f m", s.max_sy_abs)) << " | " << s.yield_ok
         << "/" << s.yield_cells << " | " << (s.target_met ? "PASS" : "FAIL") << " |\n";
     sum << "| " << s.model << " | " << calib::human_of(s.model) << " (paper) | " << pct(s.mean_ttl_hd) << " | "
-        << pct(s.mean_lct_hd) << " | " << pct(s.mean_vx_avg_hd) << " | " << pct(s.mean_kappa_hd)
-        << " | | | |\n";
+        << pct(s.mean_lct_hd) << " | " << pct(s.mean_vx_avg_hd) << " | " << pct(s.mean_kappa_hd) << " | | | |\n";
   }
-  sum << "\nCost form: " << cost.str() << ".\n";
+  sum << "\nCost form: " << cost << ".\n";
+  return sum.str();
+}
 
-  // ---- findings (Sec. V), one by one ----
-  struct Finding {
-    std::string text, seen;
-    bool pass;
-  };
+// Case 3: whom the model yields to; cases 1 and 2: it changes lanes ahead of every competitor.
+void yielding_findings(const Runs& runs, const char* model, std::vector<Finding>* fs) {
+  for (int comp = 1; comp <= 3; ++comp) {
+    const bool want = calib::paper_yields(model, comp, 3);
+    const std::optional<bool> y = yielded(runs.dir, {ScenarioSet::kInteraction, 3, comp, model});
+    const CsvRow* r = find(runs.rows, comp, 3, model);
+    fs->push_back({std::string(model) + (want ? " yields to" : " does not yield to") + " Competitor-" +
+                       std::to_string(comp) + " in case 3",
+                   (y ? (*y ? "yielded" : "changed ahead") : std::string("no metrics.json")) + ", TTL " +
+                       opt2(r->ttl_s) + " s",
+                   y && *y == want});
+  }
+  int yields_12 = 0;
+  for (int comp = 1; comp <= 3; ++comp) {
+    for (int c = 1; c <= 2; ++c) {
+      const std::optional<bool> y = yielded(runs.dir, {ScenarioSet::kInteraction, c, comp, model});
+      if (!y || *y) ++yields_12;
+    }
+  }
+  fs->push_back({std::string(model) + " changes lanes ahead of every competitor in cases 1 and 2",
+                 std::to_string(yields_12) + " of 6 yielded", yields_12 == 0});
+}
+
+Finding no_collision(const Runs& runs) {
+  int coll = 0;
+  double worst = 1e9;
+  for (const auto& r : runs.rows) {
+    if (r.min_gap_m <= 0.0) ++coll;
+    worst = std::min(worst, r.min_gap_m);
+  }
+  return {"no collision in any run (both sets, both models)",
+          std::to_string(coll) + " collisions, smallest gap " + fmt("%.2f m", worst), coll == 0};
+}
+
+// HLM-B is the more aggressive driver (Sec. V, Fig. 18): a higher kappa avg than HLM-A where HLM-A
+// yields.
+Finding more_aggressive(const Runs& runs) {
+  bool ok = true;
+  std::string seen;
+  for (int comp = 1; comp <= 2; ++comp) {
+    const CsvRow* a = find(runs.rows, comp, 3, "HLM-A");
+    const CsvRow* b = find(runs.rows, comp, 3, "HLM-B");
+    ok = ok && b->kappa_avg > a->kappa_avg;
+    seen += (comp > 1 ? "; " : "") + std::string("C") + std::to_string(comp) + ": " + fmt("%.2f", b->kappa_avg) +
+            " vs " + fmt("%.2f", a->kappa_avg);
+  }
+  return {"HLM-B is more aggressive than HLM-A (kappa avg) in case 3 against Competitors 1 and 2", seen, ok};
+}
+
+// The constant-speed set (Sec. V on Table III, qualitative only; its figures are withheld): HLM-B
+// changes lanes earlier than HLM-A in every case.
+Finding earlier_in_constant_speed(const Runs& runs) {
+  int earlier = 0, n = 0;
+  for (int c = 1; c <= 9; ++c) {
+    const CsvRow *a = nullptr, *b = nullptr;
+    for (const auto& r : runs.rows) {
+      if (r.set != "constant-speed" || r.case_no != c) continue;
+      if (r.model == "HLM-A") a = &r;
+      if (r.model == "HLM-B") b = &r;
+    }
+    if (!a || !b) continue;
+    ++n;
+    if (a->ttl_s && b->ttl_s && *b->ttl_s < *a->ttl_s) ++earlier;
+  }
+  return {"constant-speed set: HLM-B reaches the lane line earlier (smaller TTL) than HLM-A",
+          std::to_string(earlier) + " of " + std::to_string(n) + " cases", n > 0 && earlier == n};
+}
+
+// The paper's qualitative findings (Sec. V), one by one.
+std::vector<Finding> findings(const Runs& runs) {
   std::vector<Finding> fs;
-  for (const char* model : models) {
-    for (int comp = 1; comp <= 3; ++comp) {
-      const bool want = calib::paper_yields(model, comp, 3);
-      const std::optional<bool> y = yielded(dir, {ScenarioSet::kInteraction, 3, comp, model});
-      const CsvRow* r = find(rows, comp, 3, model);
-      fs.push_back({std::string(model) + (want ? " yields to" : " does not yield to") + " Competitor-" +
-                        std::to_string(comp) + " in case 3",
-                    (y ? (*y ? "yielded" : "changed ahead") : std::string("no metrics.json")) +
-                        ", TTL " + opt2(r->ttl_s) + " s",
-                    y && *y == want});
-    }
-    int yields_12 = 0;
-    for (int comp = 1; comp <= 3; ++comp) {
-      for (int c = 1; c <= 2; ++c) {
-        const std::optional<bool> y = yielded(dir, {ScenarioSet::kInteraction, c, comp, model});
-        if (!y || *y) ++yields_12;
-      }
-    }
-    fs.push_back({std::string(model) + " changes lanes ahead of every competitor in cases 1 and 2",
-                  std::to_string(yields_12) + " of 6 yielded", yields_12 == 0});
-  }
-  {
-    int coll = 0;
-    double worst = 1e9;
-    for (const auto& r : rows) {
-      if (r.min_gap_m <= 0.0) ++coll;
-      worst = std::min(worst, r.min_gap_m);
-    }
-    fs.push_back({"no collision in any run (both sets, both models)",
-                  std::to_string(coll) + " collisions, smallest gap " + fmt("%.2f m", worst), coll == 0});
-  }
-  {
-    // HLM-B is the more aggressive driver (Sec. V, Fig. 18): a higher kappa avg than HLM-A where
-    // HLM-A yields, and an earlier lane change there.
-    bool ok = true;
-    std::string seen;
-    for (int comp = 1; comp <= 2; ++comp) {
-      const CsvRow* a = find(rows, comp, 3, "HLM-A");
-      const CsvRow* b = find(rows, comp, 3, "HLM-B");
-      ok = ok && b->kappa_avg > a->kappa_avg;
-      seen += (comp > 1 ? "; " : "") + std::string("C") + std::to_string(comp) + ": " +
-              fmt("%.2f", b->kappa_avg) + " vs " + fmt("%.2f", a->kappa_avg);
-    }
-    fs.push_back({"HLM-B is more aggressive than HLM-A (kappa avg) in case 3 against Competitors 1 and 2", seen, ok});
-  }
-  {
-    // Constant-speed set (Sec. V on Table III, qualitative only; its figures are withheld): HLM-B
-    // changes lanes earlier than HLM-A in every case.
-    int earlier = 0, n = 0;
-    for (int c = 1; c <= 9; ++c) {
-      const CsvRow *a = nullptr, *b = nullptr;
-      for (const auto& r : rows) {
-        if (r.set != "constant-speed" || r.case_no != c) continue;
-        if (r.model == "HLM-A") a = &r;
-        if (r.model == "HLM-B") b = &r;
-      }
-      if (!a || !b) continue;
-      ++n;
-      if (a->ttl_s && b->ttl_s && *b->ttl_s < *a->ttl_s) ++earlier;
-    }
-    fs.push_back({"constant-speed set: HLM-B reaches the lane line earlier (smaller TTL) than HLM-A",
-                  std::to_string(earlier) + " of " + std::to_string(n) + " cases", n > 0 && earlier == n});
-  }
-  for (const auto& f : fs) out->findings_passed += f.pass ? 1 : 0;
-  out->findings_total = static_cast<int>(fs.size());
-  sum << "Qualitative findings of the paper (Sec. V): " << out->findings_passed << " of " << out->findings_total
-      << " PASS.\n";
+  for (const char* model : kModels) yielding_findings(runs, model, &fs);
+  fs.push_back(no_collision(runs));
+  fs.push_back(more_aggressive(runs));
+  fs.push_back(earlier_in_constant_speed(runs));
+  return fs;
+}
 
-  // ---- the document ----
-  md << "# hlad: human-likeness report\n\n";
-  md << "Generated by `hlad-sim report` from `" << dir << "/metrics.csv` and the runs in `" << dir
-     << "/runs/` (embedded default: the firmware ECU cycle on the in-process loopback bus, SPEC 6 "
-        "scenarios, SPEC 7 metrics). The paper's figures: " << calib::kTableVCitation << ".\n\n";
+// The parameter file and the entries the calibration fitted.
+std::string parameter_section(const std::string& params_path, const std::string& cost) {
+  std::ostringstream md;
   md << "Parameter sets: `firmware/params/hlad.params` (the one source of truth; the build folds it "
-        "into the firmware). Cost form of every figure below: " << cost.str() << ".\n\n";
-  if (have_file) {
-    md << "Entries of the parameter file fitted by `hlad-sim calibrate`:\n\n";
-    bool any = false;
-    for (const auto* sec : pf.models()) {
-      for (const auto& e : sec->entries) {
-        if (e.source.rfind("calibrated: hlad-sim", 0) != 0) continue;
-        md << "- [model " << sec->name << "] `" << e.name << " = " << e.value_text << "` (" << e.unit << "; "
-           << e.source << ")\n";
-        any = true;
-      }
-    }
-    if (!any) md << "- none (no entry carries a \"calibrated: hlad-sim calibrate\" source)\n";
-    md << "\n";
-  } else {
+        "into the firmware). Cost form of every figure below: "
+     << cost << ".\n\n";
+  paramfile::File pf;
+  std::string perr;
+  if (!paramfile::load(params_path, &pf, &perr)) {
     md << "(The parameter file could not be read: " << perr << ".)\n\n";
+    return md.str();
   }
-  md << "## Summary\n\n" << sum.str() << "\n";
-
-  for (const char* model : models) {
-    const std::string hd = calib::human_of(model);
-    md << "## Table V, cell by cell: " << model << "\n\n";
-    md << "Each cell: the paper's " << hd << " / the paper's " << model << " / simulated " << model
-       << " (relative error of the simulation against the paper's " << model << ").\n\n";
-    md << "| competitor | metric | Case 1 | Case 2 | Case 3 |\n|---|---|---|---|---|\n";
-    for (int comp = 1; comp <= 3; ++comp) {
-      struct M {
-        const char* name;
-        int prec;
-      };
-      const M ms[6] = {{"TTL / s", 2}, {"LCT / s", 2}, {"SY / m", 2}, {"v_x max / (m/s)", 2},
-                       {"v_x avg / (m/s)", 2}, {"kappa avg", 2}};
-      for (int mi = 0; mi < 6; ++mi) {
-        md << "| " << (mi == 0 ? "Competitor-" + std::to_string(comp) : std::string()) << " | " << ms[mi].name;
-        for (int c = 1; c <= 3; ++c) {
-          const CsvRow* r = find(rows, comp, c, model);
-          const calib::PaperCell* p = calib::paper_cell(comp, c, model);
-          const calib::PaperCell* h = calib::paper_cell(comp, c, hd);
-          std::optional<double> sim;
-          double pv = 0, hv = 0;
-          switch (mi) {
-            case 0: sim = r->ttl_s; pv = p->ttl_s; hv = h->ttl_s; break;
-            case 1: sim = r->lct_s; pv = p->lct_s; hv = h->lct_s; break;
-            case 2: sim = r->sy_m; pv = p->sy_m; hv = h->sy_m; break;
-            case 3: sim = r->vx_max_mps; pv = p->vx_max_mps; hv = h->vx_max_mps; break;
-            case 4: sim = r->vx_avg_mps; pv = p->vx_avg_mps; hv = h->vx_avg_mps; break;
-            default: sim = r->kappa_avg; pv = p->kappa_avg; hv = h->kappa_avg; break;
-          }
-          bool k = false;
-          const double e = rel(sim, pv, &k);
-          std::string es;
-          if (mi == 2) {
-            es = (sim && !std::isnan(pv)) ? fmt("%+.2f m", *sim - pv) : "n/a";
-          } else {
-            es = k ? pct(e) : "n/a";
-          }
-          md << " | " << paper2(hv) << " / " << paper2(pv) << " / **" << opt2(sim) << "** (" << es << ")";
-        }
-        md << " |\n";
-      }
+  md << "Entries of the parameter file fitted by `hlad-sim calibrate`:\n\n";
+  bool any = false;
+  for (const auto* sec : pf.models()) {
+    for (const auto& e : sec->entries) {
+      if (e.source.rfind(calib::kCalibratedSource, 0) != 0) continue;
+      md << "- [model " << sec->name << "] `" << e.name << " = " << e.value_text << "` (" << e.unit << "; "
+         << e.source << ")\n";
+      any = true;
     }
-    md << "\n";
   }
+  if (!any) md << "- none (no entry carries the source \"" << calib::kCalibratedSource << "\")\n";
+  md << "\n";
+  return md.str();
+}
 
+std::string cell_table(const Runs& runs, const char* model) {
+  std::ostringstream md;
+  const std::string hd = calib::human_of(model);
+  md << "## Table V, cell by cell: " << model << "\n\n";
+  md << "Each cell: the paper's " << hd << " / the paper's " << model << " / simulated " << model
+     << " (relative error of the simulation against the paper's " << model << ").\n\n";
+  md << "| competitor | metric | Case 1 | Case 2 | Case 3 |\n|---|---|---|---|---|\n";
+  const char* const names[6] = {"TTL / s", "LCT / s", "SY / m", "v_x max / (m/s)", "v_x avg / (m/s)", "kappa avg"};
+  for (int comp = 1; comp <= 3; ++comp) {
+    for (int mi = 0; mi < 6; ++mi) {
+      md << "| " << (mi == 0 ? "Competitor-" + std::to_string(comp) : std::string()) << " | " << names[mi];
+      for (int c = 1; c <= 3; ++c) {
+        const CsvRow* r = find(runs.rows, comp, c, model);
+        const calib::PaperCell* p = calib::paper_cell(comp, c, model);
+        const calib::PaperCell* h = calib::paper_cell(comp, c, hd);
+        std::optional<double> sim;
+        double pv = 0, hv = 0;
+        switch (mi) {
+          case 0: sim = r->ttl_s; pv = p->ttl_s; hv = h->ttl_s; break;
+          case 1: sim = r->lct_s; pv = p->lct_s; hv = h->lct_s; break;
+          case 2: sim = r->sy_m; pv = p->sy_m; hv = h->sy_m; break;
+          case 3: sim = r->vx_max_mps; pv = p->vx_max_mps; hv = h->vx_max_mps; break;
+          case 4: sim = r->vx_avg_mps; pv = p->vx_avg_mps; hv = h->vx_avg_mps; break;
+          default: sim = r->kappa_avg; pv = p->kappa_avg; hv = h->kappa_avg; break;
+        }
+        bool k = false;
+        const double e = rel(sim, pv, &k);
+        const std::string es =
+            mi == 2 ? ((sim && !std::isnan(pv)) ? fmt("%+.2f m", *sim - pv) : "n/a") : (k ? pct(e) : "n/a");
+        md << " | " << paper2(hv) << " / " << paper2(pv) << " / **" << opt2(sim) << "** (" << es << ")";
+      }
+      md << " |\n";
+    }
+  }
+  md << "\n";
+  return md.str();
+}
+
+std::string ts_section(const Runs& runs) {
+  std::ostringstream md;
   md << "## Trajectory similarity between the models\n\n";
   md << "TS (Eq. 39-40; LCSS on (X, Y) at 10 Hz, eps 0.5 m) of each simulated HLM-A lane change "
         "against HLM-B's in the same case and against the same competitor. The paper's Table VI "
@@ -410,7 +416,7 @@ std::string build(const std::string& dir, const std::string& params_path, Report
   for (int comp = 1; comp <= 3; ++comp) {
     md << "| Competitor-" << comp;
     for (int c = 1; c <= 3; ++c) {
-      const double ts = ts_of(dir, {ScenarioSet::kInteraction, c, comp, "HLM-A"},
+      const double ts = ts_of(runs.dir, {ScenarioSet::kInteraction, c, comp, "HLM-A"},
                               {ScenarioSet::kInteraction, c, comp, "HLM-B"});
       md << " | " << (std::isnan(ts) ? std::string("n/a") : fmt("%.2f", ts));
       if (!std::isnan(ts)) {
@@ -421,24 +427,30 @@ std::string build(const std::string& dir, const std::string& params_path, Report
     md << " |\n";
   }
   md << "\nMean TS(HLM-A, HLM-B): " << (ts_n ? fmt("%.2f", ts_sum / ts_n) : std::string("n/a")) << ".\n\n";
+  return md.str();
+}
 
+std::string findings_table(const std::vector<Finding>& fs) {
+  std::ostringstream md;
   md << "## The paper's qualitative findings, one by one\n\n| # | finding | simulated | result |\n|---|---|---|---|\n";
   for (size_t i = 0; i < fs.size(); ++i) {
     md << "| " << i + 1 << " | " << fs[i].text << " | " << fs[i].seen << " | " << (fs[i].pass ? "PASS" : "FAIL")
        << " |\n";
   }
-  // ---- where the targets fall short, and why (what the runs show; see README, issue 9) ----
+  return md.str();
+}
+
+// Where the targets fall short, and why (what the runs show).
+std::string shortfalls(const std::vector<ModelSummary>& models) {
+  std::ostringstream md;
   md << "\n## Where the targets fall short\n\n";
   bool short_any = false;
-  for (const auto& s : out->models) {
-    struct T {
-      const char* name;
-      double v;
-    };
-    const T ts[4] = {{"TTL", s.mean_ttl}, {"LCT", s.mean_lct}, {"v_x avg", s.mean_vx_avg}, {"kappa avg", s.mean_kappa}};
-    for (const auto& t : ts) {
-      if (!(t.v <= kTargetMeanRel)) {
-        md << "- " << s.model << ": mean " << t.name << " error " << pct(t.v) << " > 10 %.\n";
+  for (const auto& s : models) {
+    const std::pair<const char*, double> means[4] = {
+        {"TTL", s.mean_ttl}, {"LCT", s.mean_lct}, {"v_x avg", s.mean_vx_avg}, {"kappa avg", s.mean_kappa}};
+    for (const auto& t : means) {
+      if (!(t.second <= kTargetMeanRel)) {
+        md << "- " << s.model << ": mean " << t.first << " error " << pct(t.second) << " > 10 %.\n";
         short_any = true;
       }
     }
@@ -454,22 +466,94 @@ std::string build(const std::string& dir, const std::string& params_path, Report
   }
   if (!short_any) md << "None: every target is met.\n";
   md << "\nWhy the targets pull against each other: the paper's cost picks the lane change at once in "
-        "every case (SPEC 5's note; the runs decide at t = 0.09 s). With SPEC 3's jump of the near point "
-        "the preview law steers hardest at once and crosses the line early (TTL 1.9-2.1 s against the "
-        "paper's 3-4.3 s); hlad moves the near point along a minimum-jerk path instead (lc_path_time, "
-        "fitted per model), which gives the paper's S-shaped TTL/LCT pairs. But a slower start keeps the "
-        "host in its lane while it closes on the slow V3: with SPEC's 1.8 m car width the paper's figures "
-        "(the line crossed at 3.2-4.2 s at nearly full speed) mean passing V3 about 0.2 m apart, which the "
-        "decision's overlap margins (0.3 m sideways, 2 m along) do not allow, so the host brakes. TTL is "
-        "bought with v_x avg, and kappa avg follows the speed. The kappa filter (tau_kappa, per model, "
-        "fitted) moves kappa avg by about a point. docs/calibration.md has the measurements.\n";
+        "every case (docs/model.md, \"Cost\"; the runs decide at t = 0.09 s). With the paper's jump of the "
+        "near point the preview law steers hardest at once and crosses the line early (TTL 1.9-2.1 s against "
+        "the paper's 3-4.3 s); hlad moves the near point along a minimum-jerk path instead (lc_path_time, "
+        "fitted per model; docs/model.md, \"Lane-change path\"), which gives the paper's S-shaped TTL/LCT "
+        "pairs. But a slower start keeps the host in its lane while it closes on the slow V3: with the 1.8 m "
+        "car width the paper's figures (the line crossed at 3.2-4.2 s at nearly full speed) mean passing V3 "
+        "about 0.2 m apart, which the decision's overlap margins (0.3 m sideways, 2 m along) do not allow, "
+        "so the host brakes. TTL is bought with v_x avg, and kappa avg follows the speed. The kappa filter "
+        "(tau_kappa, per model, fitted) moves kappa avg by about a point. docs/model.md, \"Calibration\", "
+        "has the measurements.\n";
+  return md.str();
+}
 
+std::string figures(const std::string& dir) {
+  std::ostringstream md;
   md << "\n## Figures\n\n";
   const auto figs = pngs(dir);
   if (figs.empty()) md << "(no figures in " << dir << "/plots: run `hlad-sim plot --out " << dir << "`)\n";
   for (const auto& f : figs) md << "### " << f << "\n\n![" << f << "](plots/" << f << ")\n\n";
+  return md.str();
+}
+
+std::string cell(const std::optional<double>& v) { return v ? fmt("%.2f", *v) : "--"; }
+
+// Every run of both sets, as metrics.csv has it, with the yielding flag of its metrics.json.
+std::string runs_table(const Runs& runs) {
+  std::ostringstream md;
+  md << "## The 36 runs\n\n";
+  md << "Both sets for both models (docs/model.md, \"Scenarios\"; metrics as in \"Metrics\"); \"--\" where "
+        "the host never crossed the lane line.\n\n";
+  md << "| set | case | competitor | model | TTL / s | LCT / s | SY / m | v_x max / (m/s) | v_x avg / (m/s) | "
+        "kappa avg | min gap / m | yielded |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs.rows) {
+    ScenarioSet set = ScenarioSet::kConstantSpeed;
+    const bool known_set = parse_set(r.set, &set);
+    const std::optional<bool> y =
+        known_set ? yielded(runs.dir, {set, r.case_no, r.competitor, r.model}) : std::nullopt;
+    md << "| " << r.set << " | " << r.case_no << " | " << (r.competitor > 0 ? std::to_string(r.competitor) : "")
+       << " | " << r.model << " | " << cell(r.ttl_s) << " | " << cell(r.lct_s) << " | " << cell(r.sy_m) << " | "
+       << fmt("%.2f", r.vx_max_mps) << " | " << fmt("%.2f", r.vx_avg_mps) << " | " << fmt("%.2f", r.kappa_avg)
+       << " | " << fmt("%.2f", r.min_gap_m) << " | " << (y ? (*y ? "yes" : "no") : "n/a") << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
+}  // namespace
+
+std::string build(const std::string& dir, const std::string& params_path, Report* out) {
+  std::vector<CsvRow> rows;
+  std::string err = read_metrics_csv(dir + "/metrics.csv", &rows);
+  if (!err.empty()) return err;
+  const Runs runs{dir, rows};
+  err = check_rows(runs);
+  if (!err.empty()) return err;
+  const std::string cost = cost_form();
+  for (const char* model : kModels) out->models.push_back(summarise(runs, model));
+  const std::vector<Finding> fs = findings(runs);
+  for (const auto& f : fs) out->findings_passed += f.pass ? 1 : 0;
+  out->findings_total = static_cast<int>(fs.size());
+  std::ostringstream sum;
+  sum << summary_table(out->models, cost) << "Qualitative findings of the paper (Sec. V): " << out->findings_passed
+      << " of " << out->findings_total << " PASS.\n";
   out->summary = sum.str();
+  // The comparison with the paper, shared by report.md and results.md.
+  std::ostringstream body;
+  body << parameter_section(params_path, cost) << "## Summary\n\n" << out->summary << "\n";
+  for (const char* model : kModels) body << cell_table(runs, model);
+  body << ts_section(runs) << findings_table(fs) << shortfalls(out->models);
+
+  std::ostringstream md;
+  md << "# hlad: human-likeness report\n\n";
+  md << "Generated by `hlad-sim report` from `" << dir << "/metrics.csv` and the runs in `" << dir
+     << "/runs/` (embedded default: the firmware ECU cycle on the in-process loopback bus, the scenarios of "
+        "docs/model.md, \"Scenarios\", the metrics of \"Metrics\"). The paper's figures: "
+     << calib::kTableVCitation << ".\n\n";
+  md << body.str() << figures(dir);
   out->markdown = md.str();
+
+  std::ostringstream res;
+  res << "# hlad: results\n\n";
+  res << "Generated by `hlad-sim report` from the 36 runs of `hlad-sim tables` with the shipped parameters: "
+         "`make run` writes it to `build/results/results.md`, `make results` refreshes this file, and the "
+         "ctest `test_report` fails when the two differ. The runs: the embedded default (the firmware ECU "
+         "cycle on the in-process loopback bus). The paper's figures: "
+      << calib::kTableVCitation << ". The figures of the runs: `make run`, `build/results/plots/`.\n\n";
+  res << runs_table(runs) << body.str();
+  out->results = res.str();
   return "";
 }
 

@@ -1,6 +1,8 @@
-// The human-likeness report (issue 9): the simulated interaction set beside the paper's Table V,
-// cell by cell with relative errors, the means per metric and model, the TS of each lane change
-// against the other model's, and the paper's qualitative findings checked one by one.
+// The human-likeness report: the simulated interaction set beside the paper's Table V, cell by
+// cell with relative errors, the means per metric and model, the TS of each lane change against
+// the other model's, and the paper's qualitative findings checked one by one; and docs/results.md,
+// the same comparison after the table of all 36 runs, free of anything that depends on where the
+// runs were written (a test compares it with the checked-in file).
 //
 // Its numbers come from DIR/metrics.csv (as `hlad-sim tables` writes it), the yielding flags from
 // DIR/runs/<run>/metrics.json, the trajectories for TS from DIR/runs/<run>/trajectory.csv.
@@ -22,7 +24,7 @@ struct CsvRow {
 // "" on success, else the error (file:line).
 std::string read_metrics_csv(const std::string& path, std::vector<CsvRow>* out);
 
-// The summary per model (the checked-in table, tests/calibration/expected_summary.md).
+// The summary per model.
 struct ModelSummary {
   std::string model;
   double mean_ttl = 0, mean_lct = 0, mean_vx_avg = 0, mean_kappa = 0;  // vs the HLM column
@@ -33,8 +35,9 @@ struct ModelSummary {
 };
 
 struct Report {
-  std::string markdown;  // report.md
+  std::string markdown;  // report.md (with the figures of DIR/plots)
   std::string summary;   // the summary section alone (summary.md)
+  std::string results;   // results.md (docs/results.md)
   std::vector<ModelSummary> models;
   int findings_passed = 0, findings_total = 0;
 };

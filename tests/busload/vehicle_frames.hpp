@@ -1,17 +1,18 @@
 // The bus-load tests' vehicle: the DBC's frames for 10 ms cycle k of a car driving straight at
-// 12 m/s in the right lane with one neighbour (slot 0), sealed with per-message counters; and the
-// unrelated traffic of a flood (identifiers the ECU does not consume, 0x000 the highest priority).
+// 12 m/s in the right lane with one neighbour (slot 0) 30 m behind in the left lane, from the
+// simulator's frame builder (host_sim/loop/vehicle_frames.hpp); and the unrelated traffic of a
+// flood (identifiers the ECU does not consume, 0x000 the highest priority).
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 
 #include "hal/can.hpp"
 #include "hlad/can_codec.hpp"
+#include "host_sim/loop/vehicle_frames.hpp"
 
 namespace hlad::test {
 
-inline constexpr int kMaxVehicleFrames = 16;
+inline constexpr int kMaxVehicleFrames = sim::kMaxVehicleFrames;
 // 500 kbit/s, 8-byte standard frames (~125 bits with stuffing): ~4000 frames/s, 40 per 10 ms.
 inline constexpr int kBusFramesPerCycle = 40;
 
@@ -41,80 +42,16 @@ class VehicleFrames {
  public:
   // Frames of cycle k into out (at most kMaxVehicleFrames); returns how many.
   int make(uint32_t k, hal::CanFrame* out) {
-    n_ = 0;
-    out_ = out;
-    can::VehEgoMotion em{};
-    em.vx = Q16::from_double(12.0);
-    add(em, 0);
-    can::VehEgoPose ep{};
-    ep.pos_x = Q16::from_double(-100.0 + 0.12 * k);
-    ep.pos_y = Q16::from_double(-3.0);
-    add(ep, 1);
-    can::VehSteerStatus ss{};
-    ss.steer_available = true;
-    add(ss, 2);
-    can::VehPowertrainStatus ps{};
-    ps.pt_available = true;
-    add(ps, 3);
-    if (k % 10 == 0) {
-      can::VehLaneInfo li{};
-      li.lane_centre_y = Q16::from_double(-3.0);
-      li.lane_width = Q16::from_double(4.0);
-      li.lane_count = 2;
-      add(li, 4);
-    }
-    if (k % 2 == 0) {
-      can::VehObjMotion0 m0{};
-      m0.dx = Q16::from_double(-30.0);
-      m0.dy = Q16::from_double(4.0);
-      m0.vx = Q16::from_double(8.0);
-      m0.track_id = 2;
-      m0.valid = true;
-      add(m0, 5);
-      can::VehObjInfo0 i0{};
-      i0.length = Q16::from_double(4.5);
-      i0.width = Q16::from_double(1.8);
-      i0.track_id = 2;
-      add(i0, 6);
-      can::VehObjMotion1 m1{};
-      add(m1, 7);
-      can::VehObjInfo1 i1{};
-      add(i1, 8);
-      can::VehObjMotion2 m2{};
-      add(m2, 9);
-      can::VehObjInfo2 i2{};
-      add(i2, 10);
-      can::VehObjMotion3 m3{};
-      add(m3, 11);
-      can::VehObjInfo3 i3{};
-      add(i3, 12);
-    }
-    return n_;
+    const double x = -100.0 + 0.12 * k;
+    const sim::EgoSignals<double> ego{x, -3.0, 0.0, 12.0, 0.0, 0.0, 0.0};
+    const sim::ObjectSignals<double> neighbour{true, 2, x - 30.0, 1.0, 8.0, 0.0, 4.5, 1.8};
+    const sim::ObjectSignals<double> slots[sim::kObjectSlots] = {neighbour, {}, {}, {}};
+    return frames_.build(k, ego, slots, out);
   }
-  static hal::CanFrame sync(uint32_t k) {
-    can::SimSync s{};
-    s.cycle = k;
-    hal::CanFrame f;
-    f.id = can::SimSync::kId;
-    f.dlc = can::SimSync::kLength;
-    can::pack(s, f.data);
-    return f;
-  }
+  static hal::CanFrame sync(uint32_t k) { return sim::VehicleFrameBuilder::sync_frame(k, 0); }
 
  private:
-  template <typename M>
-  void add(M& m, int slot) {
-    m.counter = c_[slot];
-    c_[slot] = static_cast<uint8_t>((c_[slot] + 1U) & 0x0FU);
-    hal::CanFrame& f = out_[n_++];
-    f.id = M::kId;
-    f.dlc = M::kLength;
-    can::pack(m, f.data);
-    can::e2e_seal(f.id, f.data, f.dlc);
-  }
-  uint8_t c_[16] = {};
-  hal::CanFrame* out_ = nullptr;
-  int n_ = 0;
+  sim::VehicleFrameBuilder frames_;
 };
 
 }  // namespace hlad::test

@@ -1,5 +1,5 @@
-// The report (host_sim/report): its numbers are those of metrics.csv, and the checked-in parameter
-// file reproduces the checked-in summary (tests/calibration/expected_summary.md).
+// The report (host_sim/experiments/report): its numbers are those of metrics.csv, and the shipped
+// parameters reproduce the checked-in results document, docs/results.md, byte for byte.
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -8,7 +8,6 @@
 
 #include <sys/stat.h>
 
-#include "host_sim/experiments/plot.hpp"
 #include "host_sim/experiments/report.hpp"
 #include "host_sim/loop/run_files.hpp"
 #include "host_sim/experiments/tables.hpp"
@@ -45,7 +44,7 @@ int setup(void**) {
   if (!report::build(kDir, HLAD_PARAMS_FILE, &g_rep).empty()) return -1;
   if (!report::read_metrics_csv(kDir + "/metrics.csv", &g_rows).empty()) return -1;
   write_text(kDir + "/report.md", g_rep.markdown);
-  write_text(kDir + "/summary.md", g_rep.summary);
+  write_text(kDir + "/results.md", g_rep.results);
   return 0;
 }
 
@@ -99,22 +98,40 @@ static void test_report_cells_are_the_numbers_of_metrics_csv(void**) {
   assert_int_equal(checked, 2 * 3 * 6 * 3);
 }
 
-// The checked-in parameter file reproduces the checked-in summary table.
-static void test_checked_in_parameters_reproduce_the_checked_in_summary(void**) {
-  const std::string expected = slurp(HLAD_EXPECTED_SUMMARY);
+// The shipped parameters reproduce docs/results.md.
+static void test_shipped_parameters_reproduce_docs_results_md(void**) {
+  const std::string expected = slurp(HLAD_RESULTS_MD);
   std::printf("%s", g_rep.summary.c_str());
-  if (g_rep.summary != expected) {
-    print_error("summary differs from %s (regenerated: %s/summary.md); after a deliberate change of\n"
-                "the parameters or the models, copy the regenerated file there\n",
-                HLAD_EXPECTED_SUMMARY, kDir.c_str());
+  if (g_rep.results != expected) {
+    print_error("%s differs from what the shipped parameters produce (%s/results.md); after a\n"
+                "deliberate change of the parameters or the models run `make results`\n",
+                HLAD_RESULTS_MD, kDir.c_str());
     fail();
   }
+}
+
+// The results document reads the same wherever the runs were written, and holds every run.
+static void test_results_md_names_no_output_directory_and_lists_every_run(void**) {
+  assert_true(g_rep.results.find(kDir) == std::string::npos);
+  assert_true(g_rep.results.find(HLAD_TEST_TMP) == std::string::npos);
+  size_t rows = 0;
+  for (size_t p = g_rep.results.find("\n| constant-speed |"); p != std::string::npos;
+       p = g_rep.results.find("\n| constant-speed |", p + 1)) {
+    ++rows;
+  }
+  for (size_t p = g_rep.results.find("\n| interaction |"); p != std::string::npos;
+       p = g_rep.results.find("\n| interaction |", p + 1)) {
+    ++rows;
+  }
+  assert_int_equal(rows, 36);
+  assert_true(g_rep.markdown.find(kDir) != std::string::npos);  // report.md says where its runs are
 }
 
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_report_cells_are_the_numbers_of_metrics_csv),
-      cmocka_unit_test(test_checked_in_parameters_reproduce_the_checked_in_summary),
+      cmocka_unit_test(test_shipped_parameters_reproduce_docs_results_md),
+      cmocka_unit_test(test_results_md_names_no_output_directory_and_lists_every_run),
   };
   return cmocka_run_group_tests(tests, setup, nullptr);
 }

@@ -6,7 +6,7 @@
 #include "firmware/aggressiveness/aggressiveness.hpp"
 #include "firmware/decision/decision.hpp"
 #include "firmware/steering/steering.hpp"
-#include "firmware/target/bench/float_kernels.hpp"
+#include "tests/bench/arm/float_kernels.hpp"
 #include "firmware/target/common/markers.hpp"
 #include "firmware/target/qemu/semihost.hpp"
 

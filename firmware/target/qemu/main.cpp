@@ -13,9 +13,9 @@
 #include "firmware/target/common/markers.hpp"
 #include "firmware/target/common/startup.hpp"
 #include "firmware/target/qemu/board.hpp"
-#include "firmware/target/qemu/plant.hpp"
+#include "tests/image/plant.hpp"
 #include "firmware/target/qemu/semihost.hpp"
-#include "firmware/target/qemu/vehicle_bus.hpp"
+#include "tests/image/vehicle_bus.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/params.hpp"
 

@@ -1,4 +1,4 @@
-#include "firmware/target/qemu/plant.hpp"
+#include "tests/image/plant.hpp"
 
 #include <math.h>
 

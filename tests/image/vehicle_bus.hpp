@@ -1,12 +1,14 @@
 // The plant's CAN side in the qemu image: publishes the DBC's vehicle frames at their cycle times
-// (COUNTER + CHECKSUM) from the plant's state, and takes the ECU's commands after their E2E check
+// (COUNTER + CHECKSUM) from the plant's state through the simulator's frame builder
+// (host_sim/loop/vehicle_frames.hpp, float), and takes the ECU's commands after their E2E check
 // (checksum, counter +1 mod 16, 50 ms timeout), like the vehicle's actuator gateways would.
 #pragma once
 
 #include <cstdint>
 
-#include "firmware/target/qemu/plant.hpp"
+#include "tests/image/plant.hpp"
 #include "hal/can.hpp"
+#include "host_sim/loop/vehicle_frames.hpp"
 
 namespace hlad::target::qemu {
 
@@ -39,12 +41,10 @@ class VehicleBus {
   uint32_t tx_refused() const { return tx_refused_; }
 
  private:
-  template <typename Msg>
-  void send(Msg& m, int slot);
   bool check(int slot, const hal::CanFrame& f, uint64_t now_us);
 
   hal::CanPort* port_;
-  uint8_t tx_counter_[16] = {};
+  sim::VehicleFrameBuilder frames_;
   uint32_t tx_refused_ = 0;
   Commands cmd_;
   int last_counter_[3] = {-1, -1, -1};

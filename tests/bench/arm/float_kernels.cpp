@@ -1,4 +1,4 @@
-#include "firmware/target/bench/float_kernels.hpp"
+#include "tests/bench/arm/float_kernels.hpp"
 
 #include <math.h>
 
