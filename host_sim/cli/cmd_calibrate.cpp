@@ -156,7 +156,7 @@ int cmd_calibrate(int argc, char** argv) {
   print_error("before", r.error_before);
   print_error("after", r.error_after);
   if (!c.write) return 0;
-  if (!calib::write_fitted(c.path, r, c.o.seed, utc_date(), &err)) {
+  if (!calib::write_fitted(c.path, r, c.o, utc_date(), &err)) {
     std::fprintf(stderr, "hlad-sim calibrate: %s\n", err.c_str());
     return 1;
   }

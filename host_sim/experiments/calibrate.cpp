@@ -533,26 +533,35 @@ std::string params_file_path() {
 #endif
 }
 
-bool write_fitted(const std::string& path, const Result& r, uint32_t seed, const std::string& date,
+std::vector<std::string> calibration_note(const Options& o, const std::string& date) {
+  std::string command = "hlad-sim calibrate --model " + o.model + " --seed " + std::to_string(o.seed) +
+                        " --max-evals " + std::to_string(o.max_evals);
+  if (o.bobyqa) command += " --bobyqa";
+  for (const auto& kv : o.start) command += " --set " + kv.first + "=" + paramfile::format_value(kv.second);
+  for (size_t i = 0; i < o.only.size(); ++i) command += (i == 0 ? " --only " : ",") + o.only[i];
+  return {
+      "# Calibration: the entries with the source \"calibrated\" were fitted to the paper's Table V by",
+      "#   " + command + " --write  (on " + date + ");",
+      "#   objective, knobs and bounds: docs/model.md, \"Calibration\". W_A1_0..W_A3_0 follow the fitted",
+      "#   initial gains eta_i * W_Ai_0 (Table IV's eta kept); the weight box W_*_min/max scales with them.",
+  };
+}
+
+bool write_fitted(const std::string& path, const Result& r, const Options& o, const std::string& date,
                   std::string* err) {
   paramfile::File f;
   if (!paramfile::load(path, &f, err)) return false;
-  const std::string source = "calibrated: hlad-sim calibrate seed " + std::to_string(seed) + ", " + date;
+  bool changed = false;
   // Every field the knobs touch (the gains move W_A*_0 and the weight bounds).
   for (const auto& fd : kFields) {
-    const double before = r.before.m.*(fd.member);
     const double after = r.after.m.*(fd.member);
-    if (before == after) continue;
-    const std::string name = fd.name;
-    std::string why = " (fit to Table V; bounds and objective in host_sim/calibrate.cpp)";
-    if (name.rfind("W_A", 0) == 0 && name.size() == 6 && name.compare(4, 2, "_0") == 0) {
-      why = " (initial gain eta_" + name.substr(3, 1) + "*W fit to Table V; Table IV's eta kept)";
-    } else if (name.rfind("W_", 0) == 0) {
-      why = " (issue 4's weight box, scaled with the fitted initial weight)";
-    }
-    if (!paramfile::set_value(&f, r.after.name, fd.name, after, source + why, err)) return false;
+    if (r.before.m.*(fd.member) == after) continue;
+    if (!paramfile::set_value(&f, r.after.name, fd.name, after, kCalibratedSource, err)) return false;
+    changed = true;
   }
-  return paramfile::save(f, err);
+  if (!changed) return true;
+  return paramfile::set_note(&f, r.after.name, "Calibration:", calibration_note(o, date), err) &&
+         paramfile::save(f, err);
 }
 
 }  // namespace hlad::sim::calib

@@ -165,9 +165,14 @@ struct Result {
 };
 Result calibrate(const Options& o);
 
-// Writes the fitted knobs (and the W bounds they scale) into the parameter file at `path`,
-// keeping its layout; source "calibrated: hlad-sim calibrate seed N, DATE".
-bool write_fitted(const std::string& path, const Result& r, uint32_t seed, const std::string& date,
+// The [model] section's calibration note: how its "calibrated" entries were fitted (the command
+// with o's model, seed, budget and options, and the date).
+std::vector<std::string> calibration_note(const Options& o, const std::string& date);
+
+// Writes the fitted knobs (and the W bounds they scale) into the parameter file at `path`, keeping
+// its layout: each changed entry gets the source "calibrated" and its section the calibration
+// note. Nothing is written when no value changed.
+bool write_fitted(const std::string& path, const Result& r, const Options& o, const std::string& date,
                   std::string* err);
 
 // The source of every entry the calibration writes (its section's note says how it was fitted).

@@ -350,7 +350,8 @@ std::string parameter_section(const std::string& params_path, const std::string&
     md << "(The parameter file could not be read: " << perr << ".)\n\n";
     return md.str();
   }
-  md << "Entries of the parameter file fitted by `hlad-sim calibrate`:\n\n";
+  md << "Entries of the parameter file fitted by `hlad-sim calibrate` (the calibration note of their [model] "
+        "section gives the command and the date):\n\n";
   bool any = false;
   for (const auto* sec : pf.models()) {
     for (const auto& e : sec->entries) {

@@ -1,7 +1,10 @@
-// Calibration (host_sim/calibrate): the same seed and budget give the same fit; SPEC 4's anchors
-// hold for the shipped sets and reject a candidate that breaks them; the writer changes only the
-// fitted entries; the paper's Table V is in the code as the paper prints it (spot checks).
+// Calibration (host_sim/experiments/calibrate): the same seed and budget give the same fit; the
+// trigger's anchors (docs/model.md, "Collision risk and trigger") hold for the shipped sets and
+// reject a candidate that breaks them; the writer changes only the fitted entries and their note,
+// in the shipped file's format; the paper's Table V is in the code as the paper prints it.
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <sys/stat.h>
@@ -82,35 +85,96 @@ static void test_calibration_is_deterministic_for_a_seed(void**) {
               a.error_after.objective);
 }
 
-static void test_write_changes_only_the_fitted_entries(void**) {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A copy of the shipped parameter file to write into.
+std::string copy_of_shipped(const std::string& name) {
   mkdir(HLAD_TEST_TMP, 0755);
-  hlad::paramfile::File orig;
+  const std::string path = std::string(HLAD_TEST_TMP) + "/" + name;
+  std::ofstream(path, std::ios::binary) << slurp(HLAD_PARAMS_FILE);
+  return path;
+}
+
+}  // namespace
+
+static void test_write_changes_only_the_fitted_entries_and_the_note(void**) {
   std::string err;
+  hlad::paramfile::File orig;
   assert_true(hlad::paramfile::load(HLAD_PARAMS_FILE, &orig, &err));
-  const std::string path = std::string(HLAD_TEST_TMP) + "/hlad.params";
-  orig.path = path;
-  assert_true(hlad::paramfile::save(orig, &err));
+  const std::string path = copy_of_shipped("hlad.params");
   calib::Result r;
   assert_true(calib::shipped_model("HLM-B", &r.before));
   r.after = r.before;
   calib::set_knob(&r.after.m, "tau_d", 0.25);
   calib::set_knob(&r.after.m, "g_3", 0.3);  // W_A3_0 and its box, W_P3, W_Ath bounds
-  assert_true(calib::write_fitted(path, r, 42, "2026-01-01", &err));
+  calib::Options o;
+  o.model = "HLM-B";
+  o.seed = 42;
+  o.max_evals = 20;
+  assert_true(calib::write_fitted(path, r, o, "2026-01-01", &err));
   hlad::paramfile::File now;
   assert_true(hlad::paramfile::load(path, &now, &err));
   assert_int_equal(now.lines.size(), orig.lines.size());
-  int changed = 0;
+  int entries = 0, notes = 0;
   for (size_t i = 0; i < now.lines.size(); ++i) {
-    if (now.lines[i] != orig.lines[i]) {
-      ++changed;
-      assert_true(now.lines[i].find("calibrated: hlad-sim calibrate seed 42, 2026-01-01") != std::string::npos);
-    }
+    if (now.lines[i] == orig.lines[i]) continue;
+    const std::string& l = now.lines[i];
+    if (l.size() > 12 && l.compare(l.size() - 12, 12, "| calibrated") == 0) ++entries;
+    if (l.find("--model HLM-B --seed 42 --max-evals 20 --write  (on 2026-01-01)") != std::string::npos) ++notes;
   }
-  std::printf("write: %d lines changed\n", changed);
-  assert_int_equal(changed, 1 + 1 + 4 + 1);  // tau_d, W_A3_0, W_A3/W_P3 min max, W_Ath_max (min is 0)
+  std::printf("write: %d entries and %d note line changed\n", entries, notes);
+  assert_int_equal(entries, 1 + 1 + 4 + 1);  // tau_d, W_A3_0, W_A3/W_P3 min max, W_Ath_max (min is 0)
+  assert_int_equal(notes, 1);
   HLAD_ASSERT_NEAR(now.value("HLM-B", "tau_d").value(), 0.25, 0.0);
   HLAD_ASSERT_NEAR(now.value("HLM-B", "W_A3_0").value() * hlad::params::kHlmB.eta_3, 0.3, 1e-12);
   HLAD_ASSERT_NEAR(now.value("HLM-A", "tau_d").value(), hlad::params::kHlmA.tau_d, 0.0);
+}
+
+// The writer writes the shipped format: fitting every calibrated entry of both models to the
+// shipped values with the shipped command gives the shipped file byte for byte.
+static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
+  std::string err;
+  hlad::paramfile::File shipped;
+  assert_true(hlad::paramfile::load(HLAD_PARAMS_FILE, &shipped, &err));
+  const std::string path = copy_of_shipped("hlad.params.same");
+  int written = 0;
+  for (const auto* sec : shipped.models()) {
+    calib::Result r;
+    assert_true(calib::shipped_model(sec->name, &r.after));
+    r.before = r.after;
+    for (const auto& e : sec->entries) {
+      if (e.source != calib::kCalibratedSource) continue;
+      calib::set_knob(&r.before.m, e.name, e.value + 1.0);  // every calibrated entry "moves"
+      ++written;
+    }
+    calib::Options o;
+    o.model = sec->name;
+    o.seed = 1;
+    o.max_evals = 700;
+    assert_true(calib::write_fitted(path, r, o, "2026-12-17", &err));
+  }
+  std::printf("%d calibrated entries written back\n", written);
+  assert_int_equal(written, 2 * 26);
+  if (slurp(path) != slurp(HLAD_PARAMS_FILE)) {
+    print_error("%s differs from %s: the writer's format is not the shipped file's\n", path.c_str(),
+                HLAD_PARAMS_FILE);
+    fail();
+  }
+  // No value changed: nothing is written.
+  calib::Result same;
+  assert_true(calib::shipped_model("HLM-A", &same.before));
+  same.after = same.before;
+  calib::Options o;
+  o.seed = 99;
+  assert_true(calib::write_fitted(path, same, o, "2030-01-01", &err));
+  assert_true(slurp(path) == slurp(HLAD_PARAMS_FILE));
 }
 
 int main() {
@@ -119,7 +183,8 @@ int main() {
       cmocka_unit_test(test_shipped_sets_meet_spec4_anchors_and_a_short_field_does_not),
       cmocka_unit_test(test_gain_knob_moves_the_weight_and_its_box_together),
       cmocka_unit_test(test_calibration_is_deterministic_for_a_seed),
-      cmocka_unit_test(test_write_changes_only_the_fitted_entries),
+      cmocka_unit_test(test_write_changes_only_the_fitted_entries_and_the_note),
+      cmocka_unit_test(test_writing_the_shipped_values_gives_the_shipped_file),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -279,4 +279,40 @@ bool save(const File& file, std::string* error) {
   return static_cast<bool>(out);
 }
 
+bool set_note(File* file, const std::string& section, const std::string& tag, const std::vector<std::string>& note,
+              std::string* error) {
+  Section* s = file->section(section);
+  if (!s) {
+    *error = file->path + ": no section [" + section + "]";
+    return false;
+  }
+  // The section's lines: from its header to the next header (or the end).
+  const size_t header = static_cast<size_t>(s->line - 1);
+  size_t end = file->lines.size();
+  for (const auto& other : file->sections) {
+    const size_t l = static_cast<size_t>(other.line - 1);
+    if (l > header && l < end) end = l;
+  }
+  size_t first = header + 1, count = 0;
+  for (size_t i = header + 1; i < end; ++i) {
+    if (trim(file->lines[i]).rfind("# " + tag, 0) != 0) continue;
+    first = i;
+    count = 1;
+    while (first + count < end && file->lines[first + count].rfind("#   ", 0) == 0) ++count;
+    break;
+  }
+  const auto at = file->lines.begin() + static_cast<std::ptrdiff_t>(first);
+  file->lines.erase(at, at + static_cast<std::ptrdiff_t>(count));
+  file->lines.insert(file->lines.begin() + static_cast<std::ptrdiff_t>(first), note.begin(), note.end());
+  const int shift = static_cast<int>(note.size()) - static_cast<int>(count);
+  const int after = static_cast<int>(first + count);  // 1-based line numbers beyond the old block
+  for (auto& sec : file->sections) {
+    if (sec.line > after) sec.line += shift;
+    for (auto& e : sec.entries) {
+      if (e.line > after) e.line += shift;
+    }
+  }
+  return true;
+}
+
 }  // namespace hlad::paramfile

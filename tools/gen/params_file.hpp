@@ -53,6 +53,12 @@ bool set_value(File* file, const std::string& section, const std::string& name, 
                const std::string& source, std::string* error);
 bool save(const File& file, std::string* error);
 
+// Replaces the comment block of [section] that starts with "# TAG" (with its continuation lines,
+// "#   ...") by `note` (whole comment lines), or inserts `note` after the section's header; the
+// entries' line numbers follow the lines that moved.
+bool set_note(File* file, const std::string& section, const std::string& tag, const std::vector<std::string>& note,
+              std::string* error);
+
 // Shortest decimal text that reads back as exactly `value`.
 std::string format_value(double value);
 
