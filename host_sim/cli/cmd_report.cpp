@@ -17,6 +17,31 @@
 
 namespace hlad::sim {
 
+namespace {
+
+// Every case of both sets (embedded default) into DIR, metrics.csv, and the figures.
+bool run_all(const std::string& out, int jobs, bool plots) {
+  const std::vector<CaseResult> r = run_cases(all_cases(), jobs, make_embedded_link, out, true);
+  for (const auto& x : r) {
+    if (!x.error.empty()) {
+      std::fprintf(stderr, "hlad-sim report: %s: %s\n", run_name(x.id).c_str(), x.error.c_str());
+      return false;
+    }
+  }
+  if (!write_text(out + "/metrics.csv", metrics_csv(r))) {
+    std::fprintf(stderr, "hlad-sim report: %s/metrics.csv: cannot write\n", out.c_str());
+    return false;
+  }
+  std::string err;
+  if (plots && write_plots(out, &err) < 0) {
+    std::fprintf(stderr, "hlad-sim report: plots: %s\n", err.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 int cmd_report(int argc, char** argv) {
   std::string out;
   std::string params_path = calib::params_file_path();
@@ -59,26 +84,7 @@ int cmd_report(int argc, char** argv) {
     return 1;
   }
   struct stat st{};
-  if (run || ::stat((out + "/metrics.csv").c_str(), &st) != 0) {
-    const std::vector<CaseResult> r = run_cases(all_cases(), jobs, make_embedded_link, out, true);
-    for (const auto& x : r) {
-      if (!x.error.empty()) {
-        std::fprintf(stderr, "hlad-sim report: %s: %s\n", run_name(x.id).c_str(), x.error.c_str());
-        return 1;
-      }
-    }
-    if (!write_text(out + "/metrics.csv", metrics_csv(r))) {
-      std::fprintf(stderr, "hlad-sim report: %s/metrics.csv: cannot write\n", out.c_str());
-      return 1;
-    }
-    if (plots) {
-      std::string err;
-      if (write_plots(out, &err) < 0) {
-        std::fprintf(stderr, "hlad-sim report: plots: %s\n", err.c_str());
-        return 1;
-      }
-    }
-  }
+  if ((run || ::stat((out + "/metrics.csv").c_str(), &st) != 0) && !run_all(out, jobs, plots)) return 1;
   report::Report rep;
   const std::string err = report::build(out, params_path, &rep);
   if (!err.empty()) {

@@ -165,6 +165,43 @@ constexpr double kWeightTarget = 3.0;
 
 }  // namespace
 
+namespace {
+
+// A cell's errors against the paper's HLM column. TTL, LCT: a value where the paper has one (100 %
+// if the sim has none); skipped where the paper writes "--" (the crossing itself is judged by the
+// yielding pattern).
+CellError cell_error(const Metrics& m, const PaperCell& p) {
+  CellError e;
+  auto opt_err = [&](const std::optional<double>& sim, double paper, double* out) {
+    if (std::isnan(paper)) {
+      *out = NAN;
+      return;
+    }
+    if (!sim) {
+      e.crossed_mismatch = true;
+      *out = 1.0;
+      return;
+    }
+    *out = rel(*sim, paper);
+  };
+  opt_err(m.ttl_s, p.ttl_s, &e.ttl);
+  opt_err(m.lct_s, p.lct_s, &e.lct);
+  e.vx_avg = rel(m.vx_avg_mps, p.vx_avg_mps);
+  e.kappa = rel(m.kappa_avg, p.kappa_avg);
+  e.sy_abs = (m.sy_m && !std::isnan(p.sy_m)) ? std::fabs(*m.sy_m - p.sy_m) : NAN;
+  e.collision = m.min_gap_m <= 0.0;
+  return e;
+}
+
+// The HD column's terms, at a quarter weight.
+void add_hd_terms(const Metrics& m, const PaperCell& h, double* obj) {
+  if (m.ttl_s && !std::isnan(h.ttl_s)) *obj += kWeightHd * rel(*m.ttl_s, h.ttl_s);
+  if (m.lct_s && !std::isnan(h.lct_s)) *obj += kWeightHd * rel(*m.lct_s, h.lct_s);
+  *obj += kWeightHd * (rel(m.vx_avg_mps, h.vx_avg_mps) + rel(m.kappa_avg, h.kappa_avg));
+}
+
+}  // namespace
+
 ErrorSummary table_v_error(const std::string& model, const std::vector<CaseResult>& runs) {
   ErrorSummary s;
   const std::string hd = human_of(model);
@@ -178,36 +215,18 @@ ErrorSummary table_v_error(const std::string& model, const std::vector<CaseResul
     const PaperCell* h = paper_cell(r.id.competitor, r.id.case_no, hd);
     if (!p) continue;
     ++cells;
-    CellError e;
-    e.competitor = r.id.competitor;
-    e.case_no = r.id.case_no;
     if (!r.error.empty()) {
-      s.cells.push_back(e);
+      CellError failed;
+      failed.competitor = r.id.competitor;
+      failed.case_no = r.id.case_no;
+      s.cells.push_back(failed);
       obj += 10.0;
       continue;
     }
     const Metrics& m = r.metrics;
-    // TTL, LCT: a value where the paper has one (100 % if the sim has none); skipped where the
-    // paper writes "--" (the crossing itself is judged by the yielding pattern).
-    auto opt_err = [&](const std::optional<double>& sim, double paper, double* out) {
-      if (std::isnan(paper)) {
-        *out = NAN;
-        if (sim && !std::isnan(paper)) e.crossed_mismatch = true;
-        return;
-      }
-      if (!sim) {
-        e.crossed_mismatch = true;
-        *out = 1.0;
-        return;
-      }
-      *out = rel(*sim, paper);
-    };
-    opt_err(m.ttl_s, p->ttl_s, &e.ttl);
-    opt_err(m.lct_s, p->lct_s, &e.lct);
-    e.vx_avg = rel(m.vx_avg_mps, p->vx_avg_mps);
-    e.kappa = rel(m.kappa_avg, p->kappa_avg);
-    e.sy_abs = (m.sy_m && !std::isnan(p->sy_m)) ? std::fabs(*m.sy_m - p->sy_m) : NAN;
-    e.collision = m.min_gap_m <= 0.0;
+    CellError e = cell_error(m, *p);
+    e.competitor = r.id.competitor;
+    e.case_no = r.id.case_no;
     const double es[4] = {e.ttl, e.lct, e.vx_avg, e.kappa};
     for (int i = 0; i < 4; ++i) {
       if (!std::isnan(es[i])) {
@@ -220,11 +239,7 @@ ErrorSummary table_v_error(const std::string& model, const std::vector<CaseResul
       s.max_sy_abs = std::max(s.max_sy_abs, e.sy_abs);
       obj += std::max(0.0, e.sy_abs - kSyDeadBand) / 0.1;
     }
-    if (h) {
-      if (m.ttl_s && !std::isnan(h->ttl_s)) obj += kWeightHd * rel(*m.ttl_s, h->ttl_s);
-      if (m.lct_s && !std::isnan(h->lct_s)) obj += kWeightHd * rel(*m.lct_s, h->lct_s);
-      obj += kWeightHd * (rel(m.vx_avg_mps, h->vx_avg_mps) + rel(m.kappa_avg, h->kappa_avg));
-    }
+    if (h) add_hd_terms(m, *h, &obj);
     if (e.collision) {
       ++s.collisions;
       obj += kPenaltyCollision;
@@ -240,8 +255,9 @@ ErrorSummary table_v_error(const std::string& model, const std::vector<CaseResul
   s.mean_vx_avg = n[2] ? sum[2] / n[2] : NAN;
   s.mean_kappa = n[3] ? sum[3] / n[3] : NAN;
   s.objective = cells ? obj / cells : 1e9;
-  // Issue 9's targets are per metric (each mean <= 10 %): a mean beyond the target costs extra,
-  // so the fit spreads the error instead of buying a small sum with one metric far off.
+  // The targets are per metric (each mean <= 10 %, docs/model.md, "Calibration"): a mean beyond
+  // the target costs extra, so the fit spreads the error instead of buying a small sum with one
+  // metric far off.
   for (double mean : {s.mean_ttl, s.mean_lct, s.mean_vx_avg, s.mean_kappa}) {
     if (!std::isnan(mean)) s.objective += kWeightTarget * std::max(0.0, mean - kTargetMean);
   }
@@ -428,90 +444,104 @@ double objective(unsigned n, const double* u, double* grad, void* data) {
 
 }  // namespace
 
-Result calibrate(const Options& o) {
-  Result r;
-  if (!shipped_model(o.model, &r.before)) {
-    r.error = "--model " + o.model + ": no such parameter set";
-    return r;
-  }
+namespace {
+
+// The start set (the file's, with o.start applied) and the knobs to fit; "" or what is wrong.
+std::string prepare(const Options& o, ModelSet* start, std::vector<Knob>* ks) {
+  if (!shipped_model(o.model, start)) return "--model " + o.model + ": no such parameter set";
   for (const auto& kv : o.start) {
-    params::Model probe = r.before.m;
-    set_knob(&probe, kv.first, kv.second);
-    if (std::isnan(get_knob(r.before.m, kv.first))) {
-      r.error = "--set " + kv.first + ": no such knob or parameter";
-      return r;
-    }
-    r.before.m = probe;
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  r.error_before = evaluate(r.before, o.jobs);
-  std::vector<Knob> ks;
-  for (const auto& k : knobs()) {
-    if (o.only.empty() || std::find(o.only.begin(), o.only.end(), k.name) != o.only.end()) ks.push_back(k);
+    if (std::isnan(get_knob(start->m, kv.first))) return "--set " + kv.first + ": no such knob or parameter";
+    set_knob(&start->m, kv.first, kv.second);
   }
   for (const auto& name : o.only) {
     bool known = false;
     for (const auto& k : knobs()) known = known || name == k.name;
-    if (!known) {
-      r.error = "--only " + name + ": no such knob";
-      return r;
-    }
+    if (!known) return "--only " + name + ": no such knob";
   }
-  const unsigned n = static_cast<unsigned>(ks.size());
-  std::vector<double> u(n), lo(n, 0.0), hi(n, 1.0), step(n, 0.15);
-  // Start at the file's values (evaluated exactly: the fit never ends worse than the file), then
-  // probe seeded points around it (each knob moved by N(0, 0.1) of its range), a fifth of the
-  // budget at most: the objective jumps where a decision flips, and a local method started on
-  // the wrong side of a flip stays there. The seed fixes the probes and NLopt's own random
-  // numbers, so the same seed gives the same fit.
+  for (const auto& k : knobs()) {
+    if (o.only.empty() || std::find(o.only.begin(), o.only.end(), k.name) != o.only.end()) ks->push_back(k);
+  }
+  return "";
+}
+
+// The file's values first (evaluated exactly: the fit never ends worse than the file), then seeded
+// probes around them (each knob moved by N(0, 0.1) of its range), a fifth of the budget at most:
+// the objective jumps where a decision flips, and a local method started on the wrong side of a
+// flip stays there. The seed fixes the probes and NLopt's own random numbers.
+void probe(const Options& o, std::vector<double>* u, Context* c) {
+  const unsigned n = static_cast<unsigned>(u->size());
   std::mt19937 rng(o.seed);
   std::normal_distribution<double> jitter(0.0, 0.1);
-  for (unsigned i = 0; i < n; ++i) u[i] = to_unit(ks[i], get_knob(r.before.m, ks[i].name));
+  const int total = std::max(0, o.max_evals);
+  if (total > 0) objective(n, u->data(), nullptr, c);
+  const int probes = std::min(kMaxProbes, total / 5);
+  for (int k = 0; k < probes; ++k) {
+    std::vector<double> p(n);
+    for (unsigned i = 0; i < n; ++i) p[i] = std::clamp((*u)[i] + jitter(rng), 0.0, 1.0);
+    objective(n, p.data(), nullptr, c);
+  }
+  if (!c->best_u.empty()) *u = c->best_u;
+}
+
+// Nelder-Mead (or BOBYQA) restarted from the best point with a shrinking simplex (a collapsed
+// simplex is the method's usual failure in 11 dimensions): the budget is split over the rounds.
+nlopt_result local_search(const Options& o, std::vector<double>* u, Context* c) {
+  constexpr int kRestarts = 3;
+  const double kStep[kRestarts] = {0.15, 0.08, 0.04};
+  const unsigned n = static_cast<unsigned>(u->size());
+  std::vector<double> lo(n, 0.0), hi(n, 1.0), step(n, 0.15);
+  const int total = std::max(0, o.max_evals);
+  nlopt_result res = NLOPT_SUCCESS;
+  const int rounds_start = c->evals;
+  for (int round = 0; round < kRestarts && c->evals < total && o.max_evals > 0; ++round) {
+    const int left = total - c->evals;
+    const int share = (total - rounds_start) / kRestarts;
+    const int budget = round + 1 == kRestarts ? left : std::max(1, std::min(left, share));
+    if (round > 0 && !c->best_u.empty()) *u = c->best_u;
+    std::fill(step.begin(), step.end(), kStep[round]);
+    nlopt_opt opt = nlopt_create(o.bobyqa ? NLOPT_LN_BOBYQA : NLOPT_LN_NELDERMEAD, n);
+    nlopt_set_lower_bounds(opt, lo.data());
+    nlopt_set_upper_bounds(opt, hi.data());
+    nlopt_set_initial_step(opt, step.data());
+    nlopt_set_min_objective(opt, objective, c);
+    nlopt_set_maxeval(opt, budget);
+    nlopt_set_xtol_abs1(opt, 1e-4);
+    double fmin = 0.0;
+    res = nlopt_optimize(opt, u->data(), &fmin);
+    nlopt_destroy(opt);
+  }
+  return res;
+}
+
+std::string status_text(nlopt_result res) {
+  switch (res) {
+    case NLOPT_MAXEVAL_REACHED: return "evaluation budget reached";
+    case NLOPT_XTOL_REACHED: return "converged (x tolerance)";
+    case NLOPT_FTOL_REACHED: return "converged (f tolerance)";
+    case NLOPT_SUCCESS: return "success";
+    default: return "nlopt status " + std::to_string(static_cast<int>(res));
+  }
+}
+
+}  // namespace
+
+Result calibrate(const Options& o) {
+  Result r;
+  std::vector<Knob> ks;
+  r.error = prepare(o, &r.before, &ks);
+  if (!r.error.empty()) return r;
+  const auto t0 = std::chrono::steady_clock::now();
+  r.error_before = evaluate(r.before, o.jobs);
+  std::vector<double> u(ks.size());
+  for (size_t i = 0; i < ks.size(); ++i) u[i] = to_unit(ks[i], get_knob(r.before.m, ks[i].name));
   nlopt_srand(o.seed);
   Context c;
   c.active = ks;
   c.opt = &o;
   c.base = r.before;
   c.t0 = t0;
-  const int total = std::max(0, o.max_evals);
-  if (total > 0) objective(n, u.data(), nullptr, &c);
-  const int probes = std::min(kMaxProbes, total / 5);
-  for (int k = 0; k < probes; ++k) {
-    std::vector<double> p(n);
-    for (unsigned i = 0; i < n; ++i) p[i] = std::clamp(u[i] + jitter(rng), 0.0, 1.0);
-    objective(n, p.data(), nullptr, &c);
-  }
-  if (!c.best_u.empty()) u = c.best_u;
-  // Nelder-Mead restarted from the best point with a shrinking simplex (a collapsed simplex is
-  // the method's usual failure in 11 dimensions): the budget is split over kRestarts rounds.
-  constexpr int kRestarts = 3;
-  const double kStep[kRestarts] = {0.15, 0.08, 0.04};
-  nlopt_result res = NLOPT_SUCCESS;
-  const int rounds_start = c.evals;
-  for (int round = 0; round < kRestarts && c.evals < total && o.max_evals > 0; ++round) {
-    const int left = total - c.evals;
-    const int share = (total - rounds_start) / kRestarts;
-    const int budget = round + 1 == kRestarts ? left : std::max(1, std::min(left, share));
-    if (round > 0 && !c.best_u.empty()) u = c.best_u;
-    std::fill(step.begin(), step.end(), kStep[round]);
-    nlopt_opt opt = nlopt_create(o.bobyqa ? NLOPT_LN_BOBYQA : NLOPT_LN_NELDERMEAD, n);
-    nlopt_set_lower_bounds(opt, lo.data());
-    nlopt_set_upper_bounds(opt, hi.data());
-    nlopt_set_initial_step(opt, step.data());
-    nlopt_set_min_objective(opt, objective, &c);
-    nlopt_set_maxeval(opt, budget);
-    nlopt_set_xtol_abs1(opt, 1e-4);
-    double fmin = 0.0;
-    res = nlopt_optimize(opt, u.data(), &fmin);
-    nlopt_destroy(opt);
-  }
-  switch (res) {
-    case NLOPT_MAXEVAL_REACHED: r.nlopt_status = "evaluation budget reached"; break;
-    case NLOPT_XTOL_REACHED: r.nlopt_status = "converged (x tolerance)"; break;
-    case NLOPT_FTOL_REACHED: r.nlopt_status = "converged (f tolerance)"; break;
-    case NLOPT_SUCCESS: r.nlopt_status = "success"; break;
-    default: r.nlopt_status = "nlopt status " + std::to_string(static_cast<int>(res)); break;
-  }
+  probe(o, &u, &c);
+  r.nlopt_status = status_text(local_search(o, &u, &c));
   r.evals = c.evals;
   // The best point seen (Nelder-Mead returns it too; keep ours in case of a failure status).
   if (!c.best_u.empty() && c.best <= r.error_before.objective) {

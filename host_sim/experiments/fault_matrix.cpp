@@ -31,6 +31,89 @@ std::vector<std::string> matrix_specs(double t, double d) {
   };
 }
 
+namespace {
+
+constexpr double kCycle = 0.01;  // s, one control cycle
+
+// The ECU's side, from the mode column: the mode reached during the fault (and until the reaction
+// had time to show after its end), how soon the expected one, the lane-change state before it.
+void read_modes(const FaultSpec& f, const RunResult& r, double timeout, FaultRow* row) {
+  const double end = f.start_s + row->duration_s;
+  for (const Sample& s : r.samples) {
+    if (s.t < f.start_s - 1e-9) row->lc_state_at_start = s.host_lc_state;  // the last answer before
+  }
+  const auto severity = [](int m) { return m == 3 ? 3 : m == 2 ? 2 : m == 0 ? 1 : 0; };
+  int worst = 1;
+  for (const Sample& s : r.samples) {
+    if (s.t + 1e-9 < f.start_s || s.t > end + timeout + 0.5) continue;
+    if (severity(s.host_mode) > severity(worst)) worst = s.host_mode;
+    const bool hit = row->expected_mode == 0   ? s.host_mode == 0
+                     : row->expected_mode == 3 ? s.host_mode == 3
+                     : row->expected_mode == 2 ? s.host_mode >= 2
+                                               : false;
+    if (hit && row->t_reach_s < 0.0 && f.kind != FaultKind::kFlood) row->t_reach_s = s.t - f.start_s;
+  }
+  row->mode_reached = worst;
+}
+
+// The actuator side, where spoofing and the bus hog are seen: E2E counter errors during the run, a
+// spoofed request applied, when the requests were withdrawn (-1 never).
+double read_actuators(const FaultSpec& f, const std::vector<ActuatorSample>& tr, double timeout, FaultRow* row) {
+  const double end = f.start_s + row->duration_s;
+  uint32_t ce0 = 0;
+  double fallback = -1.0;
+  for (const ActuatorSample& a : tr) {
+    if (a.t + 1e-9 < f.start_s) ce0 = a.counter_errors;
+    // The bus hog silences both commands; a spoofed command loses (only) its own request.
+    const bool spoofed_steer = f.kind == FaultKind::kSpoof && f.msg_id == can::EcuSteeringCmd::kId;
+    const bool spoofed_accel = f.kind == FaultKind::kSpoof && f.msg_id == can::EcuAccelCmd::kId;
+    const bool withdrawn = spoofed_steer   ? !a.steer_active
+                           : spoofed_accel ? !a.accel_active
+                                           : !a.steer_active && !a.accel_active;
+    if (a.t + 1e-9 >= f.start_s && a.t <= end + timeout && fallback < 0.0 && withdrawn) {
+      fallback = a.t - f.start_s;
+    }
+    if (f.kind == FaultKind::kSpoof && a.t + 1e-9 >= f.start_s && a.t <= end + kCycle && a.steer_active &&
+        std::fabs(a.steer_target - (f.has_value ? f.value : 0.3)) < 1e-3) {
+      row->spoof_applied = true;
+    }
+  }
+  row->e2e_counter_errors = tr.empty() ? 0 : tr.back().counter_errors - ce0;
+  return fallback;
+}
+
+// Pass or fail, and the outcome column.
+void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* row) {
+  bool ok = row->min_gap_m > 0.0 && row->resumed;
+  std::string why;
+  if (row->min_gap_m <= 0.0) why += "COLLISION; ";
+  if (!row->resumed) why += "not active again at the end; ";
+  char b[200];
+  if (f.kind == FaultKind::kSpoof) {
+    ok = ok && row->e2e_counter_errors > 0 && !row->spoof_applied;  // detected, never applied
+    std::snprintf(b, sizeof b, "E2E: %u counter errors, spoof %s; the actuator %s", row->e2e_counter_errors,
+                  row->spoof_applied ? "APPLIED" : "never applied",
+                  fallback >= 0.0 ? "withdrew the request (command timeout)" : "kept the ECU's commands");
+  } else {
+    const bool in_time = row->t_reach_s >= 0.0 && row->t_reach_s <= row->limit_s;
+    ok = ok && in_time;
+    if (f.kind == FaultKind::kFlood) {
+      std::snprintf(b, sizeof b,
+                    "actuators fell back in %.2f s (limit %.2f); ECU seen in mode %d after the hog; %u frames lost",
+                    row->t_reach_s, row->limit_s, row->mode_reached, lost_to_hog);
+    } else {
+      std::snprintf(b, sizeof b, "%s in %.2f s (limit %.2f)", in_time ? "reacted" : "LATE or NO REACTION",
+                    row->t_reach_s, row->limit_s);
+    }
+  }
+  why += b;
+  if (ok) why += "; resumed";
+  row->pass = ok;
+  row->outcome = why;
+}
+
+}  // namespace
+
 FaultRow run_fault_case(const std::string& spec, const std::string& model, const std::string& phase,
                         const std::string& out_dir) {
   FaultRow row;
@@ -61,86 +144,19 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
     return row;
   }
   if (!out_dir.empty()) (void)write_run_files(opt, r, &err);
-  const std::vector<ActuatorSample>& tr = inj.trace();
-  const double end = f.start_s + row.duration_s;
-  const double cycle = 0.01;
   const double timeout = fault_timeout_s(f);
-  row.limit_s = timeout + cycle + 1e-6;
+  row.limit_s = timeout + kCycle + 1e-6;
   row.min_gap_m = r.metrics.min_gap_m;
-  int lc = 0;
-  for (const Sample& s : r.samples) {
-    if (s.t < f.start_s - 1e-9) lc = s.host_lc_state;  // the last answer before the fault
-  }
-  row.lc_state_at_start = lc;
-  // The mode column during the fault and until the reaction had time to show after its end.
-  const auto severity = [](int m) { return m == 3 ? 3 : m == 2 ? 2 : m == 0 ? 1 : 0; };
-  int worst = 1;
-  for (const Sample& s : r.samples) {
-    if (s.t + 1e-9 < f.start_s || s.t > end + timeout + 0.5) continue;
-    if (severity(s.host_mode) > severity(worst)) worst = s.host_mode;
-    const bool hit = row.expected_mode == 0   ? s.host_mode == 0
-                     : row.expected_mode == 3 ? s.host_mode == 3
-                     : row.expected_mode == 2 ? s.host_mode >= 2
-                                              : false;
-    if (hit && row.t_reach_s < 0.0 && f.kind != FaultKind::kFlood) row.t_reach_s = s.t - f.start_s;
-  }
-  row.mode_reached = worst;
-  // Actuator side: spoofing and the bus hog are seen there.
-  uint32_t ce0 = 0;
-  double fallback = -1.0;
-  for (const ActuatorSample& a : tr) {
-    if (a.t + 1e-9 < f.start_s) ce0 = a.counter_errors;
-    // The bus hog silences both commands; a spoofed command loses (only) its own request.
-    const bool spoofed_steer = f.kind == FaultKind::kSpoof && f.msg_id == can::EcuSteeringCmd::kId;
-    const bool spoofed_accel = f.kind == FaultKind::kSpoof && f.msg_id == can::EcuAccelCmd::kId;
-    const bool withdrawn = spoofed_steer ? !a.steer_active
-                           : spoofed_accel ? !a.accel_active
-                                           : !a.steer_active && !a.accel_active;
-    if (a.t + 1e-9 >= f.start_s && a.t <= end + timeout && fallback < 0.0 && withdrawn) {
-      fallback = a.t - f.start_s;
-    }
-    if (f.kind == FaultKind::kSpoof && a.t + 1e-9 >= f.start_s && a.t <= end + cycle &&
-        a.steer_active && std::fabs(a.steer_target - (f.has_value ? f.value : 0.3)) < 1e-3) {
-      row.spoof_applied = true;
-    }
-  }
-  row.e2e_counter_errors = tr.empty() ? 0 : tr.back().counter_errors - ce0;
-  if (f.kind == FaultKind::kFlood) {
+  read_modes(f, r, timeout, &row);
+  const std::vector<ActuatorSample>& tr = inj.trace();
+  const double fallback = read_actuators(f, tr, timeout, &row);
+  if (f.kind == FaultKind::kFlood) {  // the hog also silences ECU_Status: judged at the actuators
     row.t_reach_s = fallback;
-    row.limit_s = can::EcuSteeringCmd::kTimeoutMs * 1e-3 + cycle + 1e-6;
+    row.limit_s = can::EcuSteeringCmd::kTimeoutMs * 1e-3 + kCycle + 1e-6;
   }
   const ActuatorSample last = tr.empty() ? ActuatorSample{} : tr.back();
-  row.resumed = !r.samples.empty() && r.samples.back().host_mode == 1 && last.steer_active &&
-                last.accel_active;
-  // Verdict.
-  bool ok = row.min_gap_m > 0.0 && row.resumed;
-  std::string why;
-  if (row.min_gap_m <= 0.0) why += "COLLISION; ";
-  if (!row.resumed) why += "not active again at the end; ";
-  if (f.kind == FaultKind::kSpoof) {
-    const bool detected = row.e2e_counter_errors > 0 && !row.spoof_applied;
-    ok = ok && detected;
-    char b[160];
-    std::snprintf(b, sizeof b, "E2E: %u counter errors, spoof %s; the actuator %s", row.e2e_counter_errors,
-                  row.spoof_applied ? "APPLIED" : "never applied",
-                  fallback >= 0.0 ? "withdrew the request (command timeout)" : "kept the ECU's commands");
-    why += b;
-  } else {
-    const bool in_time = row.t_reach_s >= 0.0 && row.t_reach_s <= row.limit_s;
-    ok = ok && in_time;
-    char b[200];
-    if (f.kind == FaultKind::kFlood) {
-      std::snprintf(b, sizeof b, "actuators fell back in %.2f s (limit %.2f); ECU seen in mode %d after the hog; %u frames lost",
-                    row.t_reach_s, row.limit_s, row.mode_reached, inj.frames_lost_to_hog());
-    } else {
-      std::snprintf(b, sizeof b, "%s in %.2f s (limit %.2f)", in_time ? "reacted" : "LATE or NO REACTION",
-                    row.t_reach_s, row.limit_s);
-    }
-    why += b;
-  }
-  if (ok) why += "; resumed";
-  row.pass = ok;
-  row.outcome = why;
+  row.resumed = !r.samples.empty() && r.samples.back().host_mode == 1 && last.steer_active && last.accel_active;
+  judge(f, fallback, inj.frames_lost_to_hog(), &row);
   return row;
 }
 

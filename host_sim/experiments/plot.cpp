@@ -84,70 +84,82 @@ std::string page(const std::string& png, const std::string& title, const Quantit
 
 }  // namespace
 
+namespace {
+
+struct Page {
+  std::string name, title;
+  Quantity q;
+  std::vector<Panel> panels;
+  int rows, cols;
+};
+
+const char* const kTitles[3] = {"X-Y trajectories (host V1: HLM-A, HLM-B)", "host velocity v_x over time",
+                                "host aggressiveness kappa over time"};
+
+// The run's trajectory.csv, counted in *found when it is there.
+std::string trajectory(const std::string& dir, const ScenarioId& id, int* found) {
+  const std::string f = run_dir(dir, run_name(id)) + "/trajectory.csv";
+  if (exists(f)) ++*found;
+  return f;
+}
+
+// Constant-speed set: one panel per case, both models in each (Figs. 11, 12).
+void constant_speed_pages(const std::string& dir, std::vector<Page>* pages, int* found) {
+  const Quantity cs_q[3] = {kXY, kVx, kKappa};
+  const char* cs_names[3] = {"fig11_constant_speed_xy", "fig12_constant_speed_vx", "fig12k_constant_speed_kappa"};
+  for (int qi = 0; qi < 3; ++qi) {
+    Page pg{cs_names[qi], std::string("Constant-speed set: ") + kTitles[qi], cs_q[qi], {}, 3, 3};
+    for (int c = 1; c <= 9; ++c) {
+      Panel p;
+      p.title = "(" + std::string(1, static_cast<char>('a' + c - 1)) + ") Case " + std::to_string(c);
+      for (const auto* m : params::kModels) {
+        const std::string f = trajectory(dir, {ScenarioSet::kConstantSpeed, c, 0, m->name}, found);
+        if (exists(f)) p.runs.emplace_back(f, m->name);
+      }
+      pg.panels.push_back(p);
+    }
+    pages->push_back(pg);
+  }
+}
+
+// Interaction set: per model a page per quantity, rows = competitors, columns = cases (Figs. 13-18).
+void interaction_pages(const std::string& dir, std::vector<Page>* pages, int* found) {
+  const int fig_base[2] = {13, 16};
+  int mi = 0;
+  for (const auto* m : params::kModels) {
+    const Quantity iq[3] = {kXY, kVx, kKappa};
+    for (int qi = 0; qi < 3; ++qi) {
+      Page pg{"fig" + std::to_string(fig_base[mi % 2] + qi) + "_interaction_" + m->name + "_" + iq[qi].tag,
+              std::string("Interaction set, ") + m->name + ": " + kTitles[qi], iq[qi], {}, 3, 3};
+      int letter = 0;
+      for (int comp = 1; comp <= 3; ++comp) {
+        for (int c = 1; c <= 3; ++c) {
+          Panel p;
+          p.title = "(" + std::string(1, static_cast<char>('a' + letter++)) + ") Competitor-" + std::to_string(comp) +
+                    " vs " + m->name + ", Case " + std::to_string(c);
+          const std::string f = trajectory(dir, {ScenarioSet::kInteraction, c, comp, m->name}, found);
+          if (exists(f)) p.runs.emplace_back(f, m->name);
+          pg.panels.push_back(p);
+        }
+      }
+      pages->push_back(pg);
+    }
+    ++mi;
+  }
+}
+
+}  // namespace
+
 int write_plots(const std::string& dir, std::string* err) {
   const std::string out = dir + "/plots";
   if (!make_dirs(out)) {
     *err = out + ": cannot create";
     return -1;
   }
-  struct Page {
-    std::string name, title;
-    Quantity q;
-    std::vector<Panel> panels;
-    int rows, cols;
-  };
   std::vector<Page> pages;
   int found = 0;
-  auto traj = [&](const ScenarioId& id) {
-    const std::string f = run_dir(dir, run_name(id)) + "/trajectory.csv";
-    if (exists(f)) ++found;
-    return f;
-  };
-  // Constant-speed set: one panel per case, both models in each.
-  const Quantity cs_q[3] = {kXY, kVx, kKappa};
-  const char* cs_titles[3] = {"X-Y trajectories (host V1: HLM-A, HLM-B)",
-                              "host velocity v_x over time", "host aggressiveness kappa over time"};
-  const char* cs_names[3] = {"fig11_constant_speed_xy", "fig12_constant_speed_vx",
-                             "fig12k_constant_speed_kappa"};
-  for (int qi = 0; qi < 3; ++qi) {
-    Page pg{cs_names[qi], std::string("Constant-speed set: ") + cs_titles[qi], cs_q[qi], {}, 3, 3};
-    for (int c = 1; c <= 9; ++c) {
-      Panel p;
-      p.title = "(" + std::string(1, static_cast<char>('a' + c - 1)) + ") Case " + std::to_string(c);
-      for (const auto* m : params::kModels) {
-        ScenarioId id{ScenarioSet::kConstantSpeed, c, 0, m->name};
-        const std::string f = traj(id);
-        if (exists(f)) p.runs.emplace_back(f, m->name);
-      }
-      pg.panels.push_back(p);
-    }
-    pages.push_back(pg);
-  }
-  // Interaction set: per model a page per quantity, rows = competitors, columns = cases.
-  const int fig_base[2] = {13, 16};
-  int mi = 0;
-  for (const auto* m : params::kModels) {
-    const Quantity iq[3] = {kXY, kVx, kKappa};
-    for (int qi = 0; qi < 3; ++qi) {
-      Page pg{"fig" + std::to_string(fig_base[mi % 2] + qi) + "_interaction_" + m->name + "_" +
-                  iq[qi].tag,
-              std::string("Interaction set, ") + m->name + ": " + cs_titles[qi], iq[qi], {}, 3, 3};
-      int letter = 0;
-      for (int comp = 1; comp <= 3; ++comp) {
-        for (int c = 1; c <= 3; ++c) {
-          Panel p;
-          p.title = "(" + std::string(1, static_cast<char>('a' + letter++)) + ") Competitor-" +
-                    std::to_string(comp) + " vs " + m->name + ", Case " + std::to_string(c);
-          ScenarioId id{ScenarioSet::kInteraction, c, comp, m->name};
-          const std::string f = traj(id);
-          if (exists(f)) p.runs.emplace_back(f, m->name);
-          pg.panels.push_back(p);
-        }
-      }
-      pages.push_back(pg);
-    }
-    ++mi;
-  }
+  constant_speed_pages(dir, &pages, &found);
+  interaction_pages(dir, &pages, &found);
   if (found == 0) {
     *err = dir + "/runs: no trajectories (run `hlad-sim tables --out " + dir + "` first)";
     return -1;

@@ -93,6 +93,86 @@ bool parse_input_source(const std::string& text, InputSource* out) {
   return false;
 }
 
+namespace {
+
+// steer.* / throttle.* / brake.*: "" when taken, else what is wrong.
+std::string set_axis_key(const std::string& key, const std::string& value, Mapping* m) {
+  const size_t dot = key.find('.');
+  const std::string part = key.substr(0, dot), field = key.substr(dot + 1);
+  AxisMap* a = part == "steer" ? &m->steer : part == "throttle" ? &m->throttle : part == "brake" ? &m->brake : nullptr;
+  if (a == nullptr) return "unknown key '" + key + "'";
+  if (field == "axis") {
+    a->axis = value;
+    return "";
+  }
+  const bool is_steer = part == "steer";
+  if (is_steer && field == "max_rad") {
+    if (!parse_double(value, &m->steer_max_rad) || !(m->steer_max_rad > 0.0) || m->steer_max_rad > 0.6) {
+      return "steer.max_rad must be in (0, 0.6] rad (the plant's end stop)";
+    }
+    return "";
+  }
+  const bool is_from = is_steer ? field == "left" : field == "released";
+  const bool is_to = is_steer ? field == "right" : field == "pressed";
+  if (!is_from && !is_to && field != "deadzone") return "unknown key '" + key + "'";
+  double v = 0.0;
+  if (!parse_double(value, &v)) return "'" + key + "' needs a number (got '" + value + "')";
+  if (is_from) {
+    a->from = v;
+  } else if (is_to) {
+    a->to = v;
+  } else {
+    if (!(v >= 0.0 && v < 0.5)) return "'" + key + "' must be in [0, 0.5)";
+    a->deadzone = v;
+  }
+  return "";
+}
+
+// One `key = value`: "" when taken, else what is wrong.
+std::string set_key(const std::string& key, const std::string& value, Mapping* m, bool* have_api) {
+  if (key == "name") {
+    m->name = value;
+  } else if (key == "api") {
+    if (value != "controller" && value != "joystick") return "api must be controller or joystick";
+    m->joystick_api = value == "joystick";
+    *have_api = true;
+  } else if (key == "device") {
+    m->device = value;
+  } else if (key.find('.') != std::string::npos) {
+    return set_axis_key(key, value, m);
+  } else if (key == "accel_max" || key == "brake_max") {
+    double v = 0.0;
+    if (!parse_double(value, &v) || !(v > 0.0) || v > 12.0) return "'" + key + "' must be in (0, 12] m/s^2";
+    (key == "accel_max" ? m->accel_max : m->brake_max) = v;
+  } else {
+    return "unknown key '" + key + "'";
+  }
+  return "";
+}
+
+// What a complete mapping needs: "" when it has it, else what is missing.
+std::string check_complete(Mapping* m, bool have_api) {
+  if (!have_api) return "'api = controller|joystick' is missing";
+  struct Need {
+    AxisMap* a;
+    const char* name;
+  } needs[] = {{&m->steer, "steer"}, {&m->throttle, "throttle"}, {&m->brake, "brake"}};
+  for (const Need& n : needs) {
+    std::string why;
+    if (n.a->axis.empty()) return std::string(n.name) + ".axis is missing";
+    if (!resolve_axis(m->joystick_api, n.a, &why)) return std::string(n.name) + ".axis: " + why;
+    if (n.a->from == n.a->to) {
+      return std::string(n.name) + (n.a == &m->steer ? ".left and .right" : ".released and .pressed") + " must differ";
+    }
+  }
+  if (m->steer_max_rad <= 0.0) return "steer.max_rad is missing";
+  if (m->accel_max <= 0.0) return "accel_max is missing";
+  if (m->brake_max <= 0.0) return "brake_max is missing";
+  return "";
+}
+
+}  // namespace
+
 bool parse_mapping(const std::string& text, const std::string& origin, Mapping* out, std::string* err) {
   Mapping m;
   std::istringstream in(text);
@@ -114,83 +194,12 @@ bool parse_mapping(const std::string& text, const std::string& origin, Mapping* 
     const std::string key = trim(line.substr(0, eq));
     const std::string value = trim(line.substr(eq + 1));
     if (value.empty()) return fail("'" + key + "' has no value");
-    if (key == "name") {
-      m.name = value;
-      continue;
-    }
-    if (key == "api") {
-      if (value != "controller" && value != "joystick") return fail("api must be controller or joystick");
-      m.joystick_api = value == "joystick";
-      have_api = true;
-      continue;
-    }
-    if (key == "device") {
-      m.device = value;
-      continue;
-    }
-    const size_t dot = key.find('.');
-    if (dot != std::string::npos) {
-      const std::string part = key.substr(0, dot), field = key.substr(dot + 1);
-      AxisMap* a = part == "steer"      ? &m.steer
-                   : part == "throttle" ? &m.throttle
-                   : part == "brake"    ? &m.brake
-                                        : nullptr;
-      if (a == nullptr) return fail("unknown key '" + key + "'");
-      if (field == "axis") {
-        a->axis = value;
-        continue;
-      }
-      if (part == "steer" && field == "max_rad") {
-        if (!parse_double(value, &m.steer_max_rad) || !(m.steer_max_rad > 0.0) || m.steer_max_rad > 0.6) {
-          return fail("steer.max_rad must be in (0, 0.6] rad (the plant's end stop)");
-        }
-        continue;
-      }
-      const bool is_steer = part == "steer";
-      const bool known = field == "deadzone" || (is_steer ? (field == "left" || field == "right")
-                                                          : (field == "released" || field == "pressed"));
-      if (!known) return fail("unknown key '" + key + "'");
-      double v = 0.0;
-      if (!parse_double(value, &v)) return fail("'" + key + "' needs a number (got '" + value + "')");
-      if ((is_steer && field == "left") || (!is_steer && field == "released")) {
-        a->from = v;
-      } else if ((is_steer && field == "right") || (!is_steer && field == "pressed")) {
-        a->to = v;
-      } else if (field == "deadzone") {
-        if (!(v >= 0.0 && v < 0.5)) return fail("'" + key + "' must be in [0, 0.5)");
-        a->deadzone = v;
-      } else {
-        return fail("unknown key '" + key + "'");
-      }
-      continue;
-    }
-    double v = 0.0;
-    if (key == "accel_max" || key == "brake_max") {
-      if (!parse_double(value, &v) || !(v > 0.0) || v > 12.0)
-        return fail("'" + key + "' must be in (0, 12] m/s^2");
-      (key == "accel_max" ? m.accel_max : m.brake_max) = v;
-      continue;
-    }
-    return fail("unknown key '" + key + "'");
+    const std::string why = set_key(key, value, &m, &have_api);
+    if (!why.empty()) return fail(why);
   }
   line_no = 0;
-  if (!have_api) return fail("'api = controller|joystick' is missing");
-  struct Need {
-    AxisMap* a;
-    const char* name;
-  } needs[] = {{&m.steer, "steer"}, {&m.throttle, "throttle"}, {&m.brake, "brake"}};
-  for (const Need& n : needs) {
-    std::string why;
-    if (n.a->axis.empty()) return fail(std::string(n.name) + ".axis is missing");
-    if (!resolve_axis(m.joystick_api, n.a, &why)) return fail(std::string(n.name) + ".axis: " + why);
-    if (n.a->from == n.a->to) {
-      return fail(std::string(n.name) + (n.a == &m.steer ? ".left and .right" : ".released and .pressed") +
-                  " must differ");
-    }
-  }
-  if (m.steer_max_rad <= 0.0) return fail("steer.max_rad is missing");
-  if (m.accel_max <= 0.0) return fail("accel_max is missing");
-  if (m.brake_max <= 0.0) return fail("brake_max is missing");
+  const std::string missing = check_complete(&m, have_api);
+  if (!missing.empty()) return fail(missing);
   *out = m;
   return true;
 }
@@ -288,6 +297,71 @@ bool write_inputs_csv(const std::string& path, const std::vector<InputRow>& rows
   return true;
 }
 
+namespace {
+
+using Columns = std::map<std::string, size_t>;
+
+// The header (comment lines may come before it): its columns by name; "" or what is wrong.
+std::string read_header(std::istream& in, const std::string& path, int* line_no, Columns* col) {
+  std::string line;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    const std::string l = trim(line);
+    if (!l.empty() && l[0] != '#') {
+      have_header = true;
+      break;
+    }
+    ++*line_no;
+  }
+  if (!have_header) return path + ": empty file";
+  std::stringstream ss(trim(line));
+  std::string name;
+  size_t i = 0;
+  while (std::getline(ss, name, ',')) (*col)[trim(name)] = i++;
+  for (const char* r : {"t", "steer", "throttle", "brake"}) {
+    if (!col->count(r)) {
+      return path + ":" + std::to_string(*line_no) + ": missing column '" + r + "' (need t,steer,throttle,brake)";
+    }
+  }
+  return "";
+}
+
+// One data row's cells into an InputRow; "" or what is wrong (without the file:line prefix).
+std::string parse_row(const std::vector<std::string>& cells, const Columns& col, const DriveGains& g,
+                      InputRow* r) {
+  std::string bad;
+  const auto num = [&](const char* name, double* out) {
+    const auto it = col.find(name);
+    if (it == col.end() || parse_double(cells[it->second], out)) return true;
+    bad = std::string("column '") + name + "': not a number ('" + cells[it->second] + "')";
+    return false;
+  };
+  r->source = InputSource::kScript;
+  double keys = 0.0;
+  if (!num("t", &r->t) || !num("steer", &r->mapped.steer) || !num("throttle", &r->mapped.throttle) ||
+      !num("brake", &r->mapped.brake) || !num("raw_steer", &r->raw_steer) || !num("raw_throttle", &r->raw_throttle) ||
+      !num("raw_brake", &r->raw_brake) || !num("keys", &keys)) {
+    return bad;
+  }
+  if (r->mapped.steer < -1.0 || r->mapped.steer > 1.0 || r->mapped.throttle < 0.0 || r->mapped.throttle > 1.0 ||
+      r->mapped.brake < 0.0 || r->mapped.brake > 1.0) {
+    return "steer must be in [-1, 1], throttle and brake in [0, 1]";
+  }
+  r->keys = static_cast<unsigned>(keys);
+  const auto source = col.find("source");
+  if (source != col.end() && !parse_input_source(cells[source->second], &r->source)) {
+    return "source must be keyboard, controller or script";
+  }
+  if (col.count("delta_cmd") && col.count("ax_cmd")) {
+    if (!num("delta_cmd", &r->delta_cmd) || !num("ax_cmd", &r->ax_cmd)) return bad;
+  } else {
+    apply_gains(g, r);
+  }
+  return "";
+}
+
+}  // namespace
+
 bool read_inputs_csv(const std::string& path, const DriveGains& g, std::vector<InputRow>* rows,
                      std::string* err) {
   std::ifstream in(path);
@@ -295,90 +369,38 @@ bool read_inputs_csv(const std::string& path, const DriveGains& g, std::vector<I
     *err = path + ": cannot open (" + std::strerror(errno) + ")";
     return false;
   }
-  std::string line;
   int line_no = 1;
-  bool have_header = false;
-  while (std::getline(in, line)) {  // comment lines (#) may come before the header
-    const std::string l = trim(line);
-    if (!l.empty() && l[0] != '#') {
-      have_header = true;
-      break;
-    }
-    ++line_no;
-  }
-  if (!have_header) {
-    *err = path + ": empty file";
-    return false;
-  }
-  const int header_line = line_no;
-  std::map<std::string, size_t> col;
-  {
-    std::stringstream ss(trim(line));
-    std::string name;
-    size_t i = 0;
-    while (std::getline(ss, name, ',')) col[trim(name)] = i++;
-  }
-  for (const char* r : {"t", "steer", "throttle", "brake"}) {
-    if (!col.count(r)) {
-      *err = path + ":" + std::to_string(header_line) + ": missing column '" + r +
-             "' (need t,steer,throttle,brake)";
-      return false;
-    }
-  }
-  const bool have_cmds = col.count("delta_cmd") && col.count("ax_cmd");
+  Columns col;
+  *err = read_header(in, path, &line_no, &col);
+  if (!err->empty()) return false;
   rows->clear();
+  std::string line;
   std::vector<std::string> cells;
   double last_t = -1.0;
   while (std::getline(in, line)) {
     ++line_no;
     line = trim(line);
     if (line.empty() || line[0] == '#') continue;
+    const std::string where = path + ":" + std::to_string(line_no) + ": ";
     cells.clear();
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) cells.push_back(trim(cell));
     if (cells.size() < col.size()) {
-      *err = path + ":" + std::to_string(line_no) + ": " + std::to_string(cells.size()) +
-             " fields, expected " + std::to_string(col.size());
+      *err = where + std::to_string(cells.size()) + " fields, expected " + std::to_string(col.size());
       return false;
     }
-    const auto num = [&](const char* name, double* out) {
-      const auto it = col.find(name);
-      if (it == col.end()) return true;
-      if (parse_double(cells[it->second], out)) return true;
-      *err = path + ":" + std::to_string(line_no) + ": column '" + name + "': not a number ('" +
-             cells[it->second] + "')";
-      return false;
-    };
     InputRow r;
-    r.source = InputSource::kScript;
-    double keys = 0.0;
-    if (!num("t", &r.t) || !num("steer", &r.mapped.steer) || !num("throttle", &r.mapped.throttle) ||
-        !num("brake", &r.mapped.brake) || !num("raw_steer", &r.raw_steer) ||
-        !num("raw_throttle", &r.raw_throttle) || !num("raw_brake", &r.raw_brake) || !num("keys", &keys)) {
+    const std::string why = parse_row(cells, col, g, &r);
+    if (!why.empty()) {
+      *err = where + why;
       return false;
     }
     if (r.t < last_t) {
-      *err = path + ":" + std::to_string(line_no) + ": t goes backwards";
+      *err = where + "t goes backwards";
       return false;
     }
     last_t = r.t;
-    if (r.mapped.steer < -1.0 || r.mapped.steer > 1.0 || r.mapped.throttle < 0.0 || r.mapped.throttle > 1.0 ||
-        r.mapped.brake < 0.0 || r.mapped.brake > 1.0) {
-      *err =
-          path + ":" + std::to_string(line_no) + ": steer must be in [-1, 1], throttle and brake in [0, 1]";
-      return false;
-    }
-    r.keys = static_cast<unsigned>(keys);
-    if (col.count("source") && !parse_input_source(cells[col["source"]], &r.source)) {
-      *err = path + ":" + std::to_string(line_no) + ": source must be keyboard, controller or script";
-      return false;
-    }
-    if (have_cmds) {
-      if (!num("delta_cmd", &r.delta_cmd) || !num("ax_cmd", &r.ax_cmd)) return false;
-    } else {
-      apply_gains(g, &r);
-    }
     rows->push_back(r);
   }
   if (rows->empty()) {

@@ -102,94 +102,118 @@ const char* fault_kind_name(FaultKind k) {
   return "?";
 }
 
+namespace {
+
+// KIND[:MSG] before the '@'.
+bool parse_head(const std::string& text, const std::string& head, FaultSpec* f, const KindName** kn,
+                std::string* err) {
+  const size_t colon = head.find(':');
+  const std::string kind = head.substr(0, colon);
+  *kn = nullptr;
+  for (const auto& n : kKinds) {
+    if (kind == n.name) *kn = &n;
+  }
+  if (*kn == nullptr) {
+    return fail(err, text, "unknown kind '" + kind + "' (drop corrupt freeze range delay flood spoof reset actuator)");
+  }
+  const std::string name = (*kn)->name;
+  f->kind = (*kn)->kind;
+  if (!(*kn)->needs_msg) return colon == std::string::npos || fail(err, text, name + " takes no :MSG");
+  if (colon == std::string::npos) return fail(err, text, name + " needs :MSG");
+  const std::string msg = head.substr(colon + 1);
+  if (!parse_message(msg, &f->msg_id)) return fail(err, text, "unknown message '" + msg + "'");
+  if (f->kind == FaultKind::kSpoof) {
+    if (f->msg_id != can::EcuSteeringCmd::kId && f->msg_id != can::EcuAccelCmd::kId) {
+      return fail(err, text, "spoof applies to ECU_SteeringCmd or ECU_AccelCmd");
+    }
+  } else if (!vehicle_message(f->msg_id)) {
+    return fail(err, text, name + " applies to the vehicle's messages (VEH_*)");
+  }
+  return true;
+}
+
+// START[+DURATION] after the '@'.
+bool parse_when(const std::string& text, const std::string& when, const KindName& kn, FaultSpec* f,
+                std::string* err) {
+  const size_t plus = when.find('+');
+  if (!parse_double(when.substr(0, plus), &f->start_s) || f->start_s < 0.0 || f->start_s > kMaxTime) {
+    return fail(err, text, "START must be a time in [0, 3600] s");
+  }
+  if (!kn.needs_duration) {
+    if (plus != std::string::npos) return fail(err, text, std::string(kn.name) + " takes no +DURATION");
+    f->duration_s = kCycleS;  // one cycle
+    return true;
+  }
+  if (plus == std::string::npos) return fail(err, text, std::string(kn.name) + " needs +DURATION");
+  if (!parse_double(when.substr(plus + 1), &f->duration_s) || !(f->duration_s > 0.0) || f->duration_s > kMaxTime) {
+    return fail(err, text, "DURATION must be in (0, 3600] s");
+  }
+  return true;
+}
+
+// The signal named `val` of the range fault's message (not COUNTER or CHECKSUM).
+bool parse_signal(const std::string& text, const std::string& val, FaultSpec* f, std::string* err) {
+  const can::MessageOps* o = ops_of(f->msg_id);
+  f->signal = -1;
+  for (int i = o->first_signal; o != nullptr && i < o->first_signal + o->signal_count; ++i) {
+    if (val == can::kSignals[i].name && std::strcmp(can::kSignals[i].name, "COUNTER") != 0 &&
+        std::strcmp(can::kSignals[i].name, "CHECKSUM") != 0) {
+      f->signal = i;
+    }
+  }
+  return f->signal >= 0 || fail(err, text, "no signal '" + val + "' in this message");
+}
+
+// One key=value option of the kind.
+bool parse_option(const std::string& text, const std::string& kv, const KindName& kn, FaultSpec* f,
+                  std::string* err) {
+  const size_t eq = kv.find('=');
+  if (eq == std::string::npos) return fail(err, text, "option '" + kv + "' is not key=value");
+  const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+  if (key == "share" && f->kind == FaultKind::kCorrupt) {
+    return (parse_double(val, &f->share) && f->share > 0.0 && f->share <= 1.0) ||
+           fail(err, text, "share must be in (0, 1]");
+  }
+  if (key == "by" && f->kind == FaultKind::kDelay) {
+    return (parse_double(val, &f->delay_s) && f->delay_s >= kCycleS && f->delay_s <= 10.0) ||
+           fail(err, text, "by must be in [0.01, 10] s");
+  }
+  if (key == "rate" && f->kind == FaultKind::kFlood) {
+    return (parse_double(val, &f->rate) && f->rate >= 1.0 && f->rate <= 4000.0) ||
+           fail(err, text, "rate must be in [1, 4000] frames/s");
+  }
+  if (key == "id" && f->kind == FaultKind::kFlood) {
+    return parse_id(val, &f->flood_id) || fail(err, text, "id must be an 11-bit identifier");
+  }
+  if (key == "value" && (f->kind == FaultKind::kRange || f->kind == FaultKind::kSpoof)) {
+    f->has_value = true;
+    return (parse_double(val, &f->value) && std::fabs(f->value) <= 1e6) || fail(err, text, "value must be a number");
+  }
+  if (key == "signal" && f->kind == FaultKind::kRange) return parse_signal(text, val, f, err);
+  return fail(err, text, "option '" + key + "' does not apply to " + kn.name);
+}
+
+}  // namespace
+
 bool parse_fault_spec(const std::string& text, FaultSpec* out, std::string* err) {
   if (text.size() > 256) return fail(err, text.substr(0, 32) + "...", "longer than 256 characters");
   FaultSpec f;
   f.text = text;
   const size_t at = text.find('@');
-  if (at == std::string::npos) return fail(err, text, "no '@START' (syntax KIND[:MSG]@START[+DURATION][,key=value]...)");
-  const std::string head = text.substr(0, at);
-  const size_t colon = head.find(':');
-  const std::string kind = head.substr(0, colon);
+  if (at == std::string::npos) {
+    return fail(err, text, "no '@START' (syntax KIND[:MSG]@START[+DURATION][,key=value]...)");
+  }
   const KindName* kn = nullptr;
-  for (const auto& n : kKinds) {
-    if (kind == n.name) kn = &n;
-  }
-  if (kn == nullptr) {
-    return fail(err, text, "unknown kind '" + kind +
-                               "' (drop corrupt freeze range delay flood spoof reset actuator)");
-  }
-  f.kind = kn->kind;
-  if (kn->needs_msg) {
-    if (colon == std::string::npos) return fail(err, text, std::string(kn->name) + " needs :MSG");
-    const std::string msg = head.substr(colon + 1);
-    if (!parse_message(msg, &f.msg_id)) return fail(err, text, "unknown message '" + msg + "'");
-    if (f.kind == FaultKind::kSpoof) {
-      if (f.msg_id != can::EcuSteeringCmd::kId && f.msg_id != can::EcuAccelCmd::kId) {
-        return fail(err, text, "spoof applies to ECU_SteeringCmd or ECU_AccelCmd");
-      }
-    } else if (!vehicle_message(f.msg_id)) {
-      return fail(err, text, std::string(kn->name) + " applies to the vehicle's messages (VEH_*)");
-    }
-  } else if (colon != std::string::npos) {
-    return fail(err, text, std::string(kn->name) + " takes no :MSG");
-  }
-  // START[+DURATION] then ,key=value...
-  std::string rest = text.substr(at + 1);
+  if (!parse_head(text, text.substr(0, at), &f, &kn, err)) return false;
+  const std::string rest = text.substr(at + 1);
   const size_t comma = rest.find(',');
-  const std::string when = rest.substr(0, comma);
+  if (!parse_when(text, rest.substr(0, comma), *kn, &f, err)) return false;
   std::string opts = comma == std::string::npos ? "" : rest.substr(comma + 1);
-  const size_t plus = when.find('+');
-  if (!parse_double(when.substr(0, plus), &f.start_s) || f.start_s < 0.0 || f.start_s > kMaxTime) {
-    return fail(err, text, "START must be a time in [0, 3600] s");
-  }
-  if (kn->needs_duration) {
-    if (plus == std::string::npos) return fail(err, text, std::string(kn->name) + " needs +DURATION");
-    if (!parse_double(when.substr(plus + 1), &f.duration_s) || !(f.duration_s > 0.0) ||
-        f.duration_s > kMaxTime) {
-      return fail(err, text, "DURATION must be in (0, 3600] s");
-    }
-  } else {
-    if (plus != std::string::npos) return fail(err, text, std::string(kn->name) + " takes no +DURATION");
-    f.duration_s = kCycleS;  // one cycle
-  }
   for (int guard = 0; guard < 16 && !opts.empty(); ++guard) {
     const size_t c = opts.find(',');
     const std::string kv = opts.substr(0, c);
     opts = c == std::string::npos ? "" : opts.substr(c + 1);
-    const size_t eq = kv.find('=');
-    if (eq == std::string::npos) return fail(err, text, "option '" + kv + "' is not key=value");
-    const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
-    if (key == "share" && f.kind == FaultKind::kCorrupt) {
-      if (!parse_double(val, &f.share) || !(f.share > 0.0) || f.share > 1.0) {
-        return fail(err, text, "share must be in (0, 1]");
-      }
-    } else if (key == "by" && f.kind == FaultKind::kDelay) {
-      if (!parse_double(val, &f.delay_s) || !(f.delay_s >= kCycleS) || f.delay_s > 10.0) {
-        return fail(err, text, "by must be in [0.01, 10] s");
-      }
-    } else if (key == "rate" && f.kind == FaultKind::kFlood) {
-      if (!parse_double(val, &f.rate) || !(f.rate >= 1.0) || f.rate > 4000.0) {
-        return fail(err, text, "rate must be in [1, 4000] frames/s");
-      }
-    } else if (key == "id" && f.kind == FaultKind::kFlood) {
-      if (!parse_id(val, &f.flood_id)) return fail(err, text, "id must be an 11-bit identifier");
-    } else if (key == "value" && (f.kind == FaultKind::kRange || f.kind == FaultKind::kSpoof)) {
-      if (!parse_double(val, &f.value) || std::fabs(f.value) > 1e6) return fail(err, text, "value must be a number");
-      f.has_value = true;
-    } else if (key == "signal" && f.kind == FaultKind::kRange) {
-      const can::MessageOps* o = ops_of(f.msg_id);
-      f.signal = -1;
-      for (int i = o->first_signal; o != nullptr && i < o->first_signal + o->signal_count; ++i) {
-        if (val == can::kSignals[i].name && std::strcmp(can::kSignals[i].name, "COUNTER") != 0 &&
-            std::strcmp(can::kSignals[i].name, "CHECKSUM") != 0) {
-          f.signal = i;
-        }
-      }
-      if (f.signal < 0) return fail(err, text, "no signal '" + val + "' in this message");
-    } else {
-      return fail(err, text, "option '" + key + "' does not apply to " + kn->name);
-    }
+    if (!parse_option(text, kv, *kn, &f, err)) return false;
   }
   if (!opts.empty()) return fail(err, text, "more than 16 options");
   if (f.kind == FaultKind::kRange && f.signal < 0) f.signal = first_physical_signal(f.msg_id);
@@ -285,6 +309,26 @@ void set_signal(hal::CanFrame* f, const FaultSpec& spec) {
 void FaultInjector::to_ecu(double t, std::vector<hal::CanFrame>* frames) {
   std::vector<hal::CanFrame> out;
   out.reserve(frames->size() + 8);
+  release_delayed(t, &out);
+  hal::CanFrame sync{};
+  bool have_sync = false;
+  for (hal::CanFrame f : *frames) {
+    if (f.id == can::SimSync::kId) {  // simulation machinery, not the vehicle bus
+      sync = f;
+      have_sync = true;
+      continue;
+    }
+    if (apply_frame_faults(t, &f)) out.push_back(f);
+  }
+  std::vector<hal::CanFrame> result = arbitrate(t, &out);
+  if (have_sync) {
+    request_reset(t, &sync);
+    result.push_back(sync);  // last: the lock-step SYNC
+  }
+  frames->swap(result);
+}
+
+void FaultInjector::release_delayed(double t, std::vector<hal::CanFrame>* out) {
   // Delayed frames due now (in order); pending ones of a fault that ended are superseded.
   std::vector<Delayed> still;
   for (const Delayed& d : delayed_) {
@@ -294,66 +338,67 @@ void FaultInjector::to_ecu(double t, std::vector<hal::CanFrame>* frames) {
     }
     if (!live) continue;
     if (d.release_s <= t + 1e-9) {
-      out.push_back(d.f);
+      out->push_back(d.f);
     } else {
       still.push_back(d);
     }
   }
   delayed_.swap(still);
-  hal::CanFrame sync{};
-  bool have_sync = false;
-  for (hal::CanFrame f : *frames) {
-    if (f.id == can::SimSync::kId) {  // simulation machinery, not the vehicle bus
-      sync = f;
-      have_sync = true;
-      continue;
+}
+
+bool FaultInjector::apply_frame_faults(double t, hal::CanFrame* f) {
+  const int mi = message_index(f->id);
+  bool keep = true;
+  for (const FaultSpec& spec : faults_) {
+    if (!keep || !spec.active(t)) continue;
+    const bool mine = spec.msg_id == f->id;
+    switch (spec.kind) {
+      case FaultKind::kDrop:
+        keep = !mine;
+        break;
+      case FaultKind::kActuator:
+        keep = f->id != can::VehSteerStatus::kId && f->id != can::VehPowertrainStatus::kId;
+        break;
+      case FaultKind::kCorrupt:
+        if (mine && mi >= 0) corrupt(spec, mi, f);
+        break;
+      case FaultKind::kFreeze:
+        if (mine && mi >= 0) freeze(mi, f);
+        break;
+      case FaultKind::kRange:
+        if (mine) set_signal(f, spec);
+        break;
+      case FaultKind::kDelay:
+        if (mine) {
+          delayed_.push_back(Delayed{t + spec.delay_s, *f});
+          keep = false;
+        }
+        break;
+      default:
+        break;
     }
-    const int mi = message_index(f.id);
-    bool keep = true;
-    for (const FaultSpec& spec : faults_) {
-      if (!keep || !spec.active(t)) continue;
-      const bool mine = spec.msg_id == f.id;
-      switch (spec.kind) {
-        case FaultKind::kDrop:
-          keep = !mine;
-          break;
-        case FaultKind::kActuator:
-          keep = f.id != can::VehSteerStatus::kId && f.id != can::VehPowertrainStatus::kId;
-          break;
-        case FaultKind::kCorrupt:
-          if (mine && mi >= 0) {
-            corrupt_acc_[mi] += spec.share;  // an exact share: every frame once the sum passes 1
-            if (corrupt_acc_[mi] >= 1.0 - 1e-9) {
-              corrupt_acc_[mi] -= 1.0;
-              f.data[7] = static_cast<uint8_t>(f.data[7] ^ 0xA5U);
-            }
-          }
-          break;
-        case FaultKind::kFreeze:
-          if (mine && mi >= 0) {
-            if (!freeze_have_[mi]) {
-              freeze_value_[mi] = counter_of(f);
-              freeze_have_[mi] = true;
-            }
-            set_counter(&f, freeze_value_[mi]);
-            reseal(&f);
-          }
-          break;
-        case FaultKind::kRange:
-          if (mine) set_signal(&f, spec);
-          break;
-        case FaultKind::kDelay:
-          if (mine) {
-            delayed_.push_back(Delayed{t + spec.delay_s, f});
-            keep = false;
-          }
-          break;
-        default:
-          break;
-      }
-    }
-    if (keep) out.push_back(f);
   }
+  return keep;
+}
+
+void FaultInjector::corrupt(const FaultSpec& spec, int mi, hal::CanFrame* f) {
+  corrupt_acc_[mi] += spec.share;  // an exact share: every frame once the sum passes 1
+  if (corrupt_acc_[mi] >= 1.0 - 1e-9) {
+    corrupt_acc_[mi] -= 1.0;
+    f->data[7] = static_cast<uint8_t>(f->data[7] ^ 0xA5U);
+  }
+}
+
+void FaultInjector::freeze(int mi, hal::CanFrame* f) {
+  if (!freeze_have_[mi]) {
+    freeze_value_[mi] = counter_of(*f);
+    freeze_have_[mi] = true;
+  }
+  set_counter(f, freeze_value_[mi]);
+  reseal(f);
+}
+
+std::vector<hal::CanFrame> FaultInjector::arbitrate(double t, std::vector<hal::CanFrame>* out) {
   // The bus hog: its frames win every arbitration; what is left carries the rest by priority.
   hog_on_ = false;
   uint32_t hog_id = 0;
@@ -367,46 +412,46 @@ void FaultInjector::to_ecu(double t, std::vector<hal::CanFrame>* frames) {
   }
   hog_this_cycle_ = 0;
   std::vector<hal::CanFrame> result;
-  if (hog_on_) {
-    hog_acc_ += rate * kCycleS;
-    hog_this_cycle_ = std::min(kFramesPerCycle, static_cast<int>(hog_acc_ + 1e-9));
-    hog_acc_ -= hog_this_cycle_;
-    int left = kFramesPerCycle - hog_this_cycle_;
-    ecu_high_slots_ = std::min(2, left);  // ECU_SteeringCmd/AccelCmd outrank every vehicle frame
-    left -= ecu_high_slots_;
-    std::stable_sort(out.begin(), out.end(),
-                     [](const hal::CanFrame& a, const hal::CanFrame& b) { return a.id < b.id; });
-    for (const hal::CanFrame& f : out) {
-      if (left > 0) {
-        result.push_back(f);
-        --left;
-      } else {
-        ++lost_to_hog_;
-      }
-    }
-    ecu_low_slots_ = left;
-    for (int i = 0; i < hog_this_cycle_; ++i) {
-      hal::CanFrame h;
-      h.id = hog_id;
-      h.dlc = 8;
-      std::memset(h.data, 0xFF, sizeof h.data);
-      result.push_back(h);  // into the ECU's acceptance filters
-    }
-  } else {
-    result.swap(out);
+  if (!hog_on_) {
+    result.swap(*out);
+    return result;
   }
-  if (have_sync) {
-    for (const FaultSpec& spec : faults_) {
-      if (spec.kind == FaultKind::kReset && spec.active(t)) {
-        can::SimSync s{};
-        (void)can::unpack(sync.data, sync.dlc, &s);
-        s.mode_req = can::SimSync::kModeReqReset;
-        can::pack(s, sync.data);
-      }
+  hog_acc_ += rate * kCycleS;
+  hog_this_cycle_ = std::min(kFramesPerCycle, static_cast<int>(hog_acc_ + 1e-9));
+  hog_acc_ -= hog_this_cycle_;
+  int left = kFramesPerCycle - hog_this_cycle_;
+  ecu_high_slots_ = std::min(2, left);  // ECU_SteeringCmd/AccelCmd outrank every vehicle frame
+  left -= ecu_high_slots_;
+  std::stable_sort(out->begin(), out->end(),
+                   [](const hal::CanFrame& a, const hal::CanFrame& b) { return a.id < b.id; });
+  for (const hal::CanFrame& f : *out) {
+    if (left > 0) {
+      result.push_back(f);
+      --left;
+    } else {
+      ++lost_to_hog_;
     }
-    result.push_back(sync);  // last: the lock-step SYNC
   }
-  frames->swap(result);
+  ecu_low_slots_ = left;
+  for (int i = 0; i < hog_this_cycle_; ++i) {
+    hal::CanFrame h;
+    h.id = hog_id;
+    h.dlc = 8;
+    std::memset(h.data, 0xFF, sizeof h.data);
+    result.push_back(h);  // into the ECU's acceptance filters
+  }
+  return result;
+}
+
+void FaultInjector::request_reset(double t, hal::CanFrame* sync) const {
+  for (const FaultSpec& spec : faults_) {
+    if (spec.kind == FaultKind::kReset && spec.active(t)) {
+      can::SimSync s{};
+      (void)can::unpack(sync->data, sync->dlc, &s);
+      s.mode_req = can::SimSync::kModeReqReset;
+      can::pack(s, sync->data);
+    }
+  }
 }
 
 void FaultInjector::from_ecu(double t, std::vector<hal::CanFrame>* frames) {

@@ -114,6 +114,13 @@ class FaultInjector {
     double release_s;
     hal::CanFrame f;
   };
+  // The phases of to_ecu.
+  void release_delayed(double t, std::vector<hal::CanFrame>* out);
+  bool apply_frame_faults(double t, hal::CanFrame* f);  // false: the frame is not sent now
+  void corrupt(const FaultSpec& spec, int message, hal::CanFrame* f);
+  void freeze(int message, hal::CanFrame* f);
+  std::vector<hal::CanFrame> arbitrate(double t, std::vector<hal::CanFrame>* out);
+  void request_reset(double t, hal::CanFrame* sync) const;
   std::vector<FaultSpec> faults_;
   std::vector<Delayed> delayed_;
   // Per message (index into can::kMessages).
