@@ -6,7 +6,7 @@
 
 Flash = every allocated section loaded from flash (vectors, code and constants, unwind index,
 the .data initialisers); static RAM = .data + .bss (the 4 KiB .stack reservation is the stack
-budget, reported apart). Limits (issue 8): flash <= 128 KiB, static RAM <= 32 KiB, worst-case
+budget, reported apart). Limits (firmware/target/README.md): flash <= 128 KiB, static RAM <= 32 KiB, worst-case
 stack <= 4 KiB (tools/stack_usage.py). Python 3 standard library.
 """
 import argparse

@@ -1,4 +1,5 @@
-// hlad-sim kappa: the firmware's instantaneous aggressiveness kappa_lookup(v, r) (SPEC 2).
+// hlad-sim kappa: the firmware's instantaneous aggressiveness kappa_lookup(v, r) (docs/model.md,
+// "Aggressiveness").
 //   hlad-sim kappa V R            one kappa for speed V (m/s), yaw rate R (rad/s)
 //   hlad-sim kappa -              "V R" pairs from stdin, one kappa per line
 //   hlad-sim kappa --map FILE.png the map over the universe (the paper's Fig. 5), with gnuplot

@@ -1,5 +1,5 @@
 // hlad-sim ts A.csv B.csv: trajectory similarity (Eq. 39-40) of two trajectory files' host paths,
-// resampled to 10 Hz, eps = 0.5 m (SPEC 7).
+// resampled to 10 Hz, eps = 0.5 m (docs/model.md, "Metrics").
 #include <cstdio>
 #include <cstring>
 #include <string>

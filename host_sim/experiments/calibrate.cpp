@@ -1,4 +1,5 @@
-// Calibration against the paper's Table V (issue 9): run-time parameter sets, the error, NLopt.
+// Calibration against the paper's Table V (docs/model.md, "Calibration"): run-time parameter sets,
+// the error, NLopt.
 #include "host_sim/experiments/calibrate.hpp"
 
 #include "host_sim/loop/ecu_link_embedded.hpp"
@@ -115,7 +116,7 @@ int anchor_violations(const ecu::Config& c) {
     o.track_id = 1;
     return o;
   };
-  // Host in the right lane's centre at 12 m/s, the neighbour in the left lane's centre (SPEC 6).
+  // Host in the right lane's centre at 12 m/s, the neighbour in the left lane's centre (docs/model.md, "Scenarios").
   const double yh = params::kRoad.right_lane_centre, yn = params::kRoad.left_lane_centre;
   auto fires = [&](double dx, double k) {
     return decision::apf_risk(p, car(0.0, yh, 12.0, 0.5), car(dx, yn, 12.0, k)) > p.apf_y_sf;
@@ -160,7 +161,7 @@ constexpr double kSyDeadBand = 0.05;
 constexpr double kPenaltyCollision = 2.0;
 constexpr double kPenaltyYield = 2.0;
 constexpr double kPenaltyAnchor = 10.0;
-constexpr double kTargetMean = 0.10;  // issue 9: mean relative error per metric and model
+constexpr double kTargetMean = 0.10;  // docs/model.md, "Calibration": mean relative error per metric and model
 constexpr double kWeightTarget = 3.0;
 
 }  // namespace
@@ -294,27 +295,28 @@ double* field(params::Model* m, const std::string& name) {
 
 // The initial amygdala gains g_i = eta_i * W_Ai_0 (rad/m, rad/rad, s) are the knobs: Table IV's
 // eta stay as the paper gives them, the weights follow (W = g / eta), and the weight bounds keep
-// their ratios to W_Ai_0 (issue 4's +-5 % / +-15 % boxes, W_Ath and W_P3 with W_A3_0).
+// their ratios to W_Ai_0 (the +-5 % / +-15 % boxes of docs/model.md, "Steering: two-point preview and BELCM"; W_Ath
+// and W_P3 with W_A3_0).
 const char* const kGainKnobs[] = {"g_1", "g_2", "g_3"};
 
 }  // namespace
 
-// Documented bounds of the fitted parameters (issue 9).
+// Documented bounds of the fitted parameters (docs/model.md, "Calibration").
 const std::vector<Knob>& knobs() {
   static const std::vector<Knob> k = {
-      {"tau_N", 0.6, 2.0, false, "s; SPEC 3's 0.6 s up to a 2 s near point (issue 4: 1.2 s stable)"},
+      {"tau_N", 0.6, 2.0, false, "s; the paper's 0.6 s up to a 2 s near point (1.2 s measured stable)"},
       {"tau_F", 0.6, 3.0, false, "s; far point 0.6-3 s ahead (Salvucci & Gray: 1-3 s)"},
       {"tau_d", 0.1, 0.4, false, "s; neuromuscular lag, 0.1-0.4 s in driver-model literature"},
-      {"g_1", 0.002, 0.008, true, "rad/m; eta_1*W_A1_0, 0.5x-2x issue 4's stable 0.004"},
-      {"g_2", 0.1, 0.4, true, "rad/rad; eta_2*W_A2_0, 0.5x-2x issue 4's stable 0.2"},
-      {"g_3", 0.1, 0.6, true, "s; eta_3*W_A3_0, 0.5x-2x issue 4's 0.2-0.3 s far-point damping"},
-      {"vartheta", 0.02, 0.5, true, "-; SPEC 5 normalisation of Gamma_e, 0.2x-5x the 0.1 default"},
-      {"k_c", 0.0, 4.0, false, "s^4/m^2; SPEC 5 comfort weight, 0 (paper) .. 4 (1 m/s^2 costs as 2 m/s below v_max at k_e 8)"},
-      {"apf_b_x", 0.4, 1.5, false, "-; sigma_x = b_x e^kappa L; the SPEC 4 anchors are checked per candidate"},
-      {"apf_b_y", 2.0, 8.0, false, "-; sigma_y = b_y W of the order of the lane width (SPEC 4 note)"},
+      {"g_1", 0.002, 0.008, true, "rad/m; eta_1*W_A1_0, 0.5x-2x the stable 0.004"},
+      {"g_2", 0.1, 0.4, true, "rad/rad; eta_2*W_A2_0, 0.5x-2x the stable 0.2"},
+      {"g_3", 0.1, 0.6, true, "s; eta_3*W_A3_0, 0.5x-2x the 0.2-0.3 s far-point damping"},
+      {"vartheta", 0.02, 0.5, true, "-; normalisation of Gamma_e (model.md \"Cost\"), 0.2x-5x the 0.1 default"},
+      {"k_c", 0.0, 4.0, false, "s^4/m^2; comfort weight (model.md \"Cost\"), 0 (paper) .. 4 (1 m/s^2 costs as 2 m/s below v_max at k_e 8)"},
+      {"apf_b_x", 0.4, 1.5, false, "-; sigma_x = b_x e^kappa L; the trigger's anchors are checked per candidate"},
+      {"apf_b_y", 2.0, 8.0, false, "-; sigma_y = b_y W of the order of the lane width (model.md \"Collision risk and trigger\")"},
       {"apf_y_sf", 0.3, 3.0, true, "-; Y_sf of Eq. 25 (lambda0 stays: only lambda0/Y_sf matters)"},
-      {"lc_path_time", 0.0, 8.0, false, "s; near point's minimum-jerk path per lane width, 0 (SPEC 3 step) .. 8 s"},
-      {"tau_kappa", 0.05, 2.0, true, "s; the kappa filter (SPEC 2's 0.5 s), 0.05 s (5 cycles) .. 2 s"},
+      {"lc_path_time", 0.0, 8.0, false, "s; near point's minimum-jerk path per lane width, 0 (the paper's step) .. 8 s"},
+      {"tau_kappa", 0.05, 2.0, true, "s; the kappa filter (0.5 s to start from), 0.05 s (5 cycles) .. 2 s"},
   };
   return k;
 }
@@ -412,7 +414,7 @@ ErrorSummary evaluate(const ModelSet& s, int jobs) {
   const int bad = anchor_violations(cfg);
   if (bad > 0) {
     ErrorSummary e;
-    e.objective = kPenaltyAnchor + bad;  // no runs: the candidate breaks SPEC 4's anchors
+    e.objective = kPenaltyAnchor + bad;  // no runs: the candidate breaks the trigger's anchors
     return e;
   }
   return table_v_error(s.name, run_interaction_set(s, jobs));

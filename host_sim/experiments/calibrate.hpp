@@ -1,4 +1,5 @@
-// Calibration of the parameters the paper does not give (issue 9) against its Table V, and the
+// Calibration of the parameters the paper does not give (docs/model.md, "Calibration") against its
+// Table V, and the
 // paper's figures as data. Host only (double precision, NLopt).
 //
 //   - kTableV: the paper's Table V (HD-A, HLM-A, HD-B, HLM-B x 3 cases x 3 competitors), copied
@@ -107,7 +108,8 @@ std::unique_ptr<EcuLink> make_config_link(const ecu::Config& c);
 // The 9 interaction runs (competitor 1..3 x case 1..3) of one set, on `jobs` threads.
 std::vector<CaseResult> run_interaction_set(const ModelSet& s, int jobs);
 
-// SPEC 4's anchors on the fixed-point trigger of a parameter set: fires for a same-size neighbour
+// The trigger's anchors (docs/model.md, "Collision risk and trigger") on the fixed-point trigger of
+// a parameter set: fires for a same-size neighbour
 // alongside (|dx| <= one car length, equal speed, kappa 0.2..1, and kappa 0..1 at dx = 0), never
 // 20 m behind at equal speed (kappa 0..1); and the decision's design anchors 10 m behind (HLM-A
 // fires for kappa >= 0.6, HLM-B not up to 0.7). Returns the number of violated points.

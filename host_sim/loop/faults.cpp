@@ -1,4 +1,4 @@
-// Fault SPEC parser and the injector on the simulator's bus path (host_sim/faults.hpp).
+// Fault SPEC parser and the injector on the simulator's bus path (host_sim/loop/faults.hpp).
 #include "host_sim/loop/faults.hpp"
 
 #include <algorithm>

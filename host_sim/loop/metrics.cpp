@@ -1,4 +1,4 @@
-// SPEC 7 metrics, rectangle distance, LCSS/TS.
+// The run's metrics (docs/model.md, "Metrics"), rectangle distance, LCSS/TS.
 #include "host_sim/loop/metrics.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Metrics of a run (SPEC 7; paper Sec. V, Tables III and V, Eq. 39-40) on the host's trajectory
+// Metrics of a run (docs/model.md, "Metrics"; paper Sec. V, Tables III and V, Eq. 39-40) on the host's trajectory
 // sampled at 100 Hz, t = 0 at scenario start.
 #pragma once
 
@@ -9,7 +9,7 @@
 
 namespace hlad::sim {
 
-// One row of trajectory.csv (the leading columns fixed by issue 7, then extras).
+// One row of trajectory.csv (the fixed leading columns of host_sim/README.md, then extras).
 struct Sample {
   double t = 0.0;
   VehicleState host;
@@ -30,11 +30,11 @@ struct Sample {
   int v2_triggered = 0;          // the competitor's trigger has fired (interaction set)
 };
 
-// Road geometry used by the metrics (SPEC 0, 7).
-inline constexpr double kSyWindow = 2.0;     // s | SPEC 7: SY = mean Y over the last 2 s
-inline constexpr double kLctBand = 0.1;      // m | SPEC 7: LCT band around SY
-inline constexpr double kLcssEps = 0.5;      // m | SPEC 7: LCSS match threshold
-inline constexpr double kLcssRateHz = 10.0;  // Hz | SPEC 7: LCSS resampling
+// The metrics' windows and thresholds (docs/model.md, "Metrics").
+inline constexpr double kSyWindow = 2.0;     // s | SY = mean Y over the last 2 s
+inline constexpr double kLctBand = 0.1;      // m | LCT band around SY
+inline constexpr double kLcssEps = 0.5;      // m | LCSS match threshold
+inline constexpr double kLcssRateHz = 10.0;  // Hz | LCSS resampling
 
 struct Metrics {
   std::optional<double> ttl_s;  // first crossing of the lane line (linear interpolation)
@@ -55,7 +55,7 @@ Metrics compute_metrics(const std::vector<Sample>& samples);
 // TTL alone on (t, y): first crossing of y = line in either direction, linearly interpolated.
 std::optional<double> time_to_line(const std::vector<double>& t, const std::vector<double>& y,
                                    double line);
-// SY and LCT on (t, y) (SPEC 7).
+// SY and LCT on (t, y).
 double steady_y(const std::vector<double>& t, const std::vector<double>& y, double window);
 std::optional<double> lane_change_time(const std::vector<double>& t, const std::vector<double>& y,
                                        double sy, double band);

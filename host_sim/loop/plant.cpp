@@ -1,4 +1,4 @@
-// Single-track plant in double precision (SPEC 1), RK4, actuators.
+// Single-track plant in double precision (docs/model.md, "Vehicle model"), RK4, actuators.
 #include "host_sim/loop/plant.hpp"
 
 #include <algorithm>
@@ -49,7 +49,7 @@ VehicleState rk4_step(const VehicleState& s, double a_x, double delta_f, double 
   n.yaw = s.yaw + dt / 6 * (k1.yaw + 2 * k2.yaw + 2 * k3.yaw + k4.yaw);
   n.x = s.x + dt / 6 * (k1.x + 2 * k2.x + 2 * k3.x + k4.x);
   n.y = s.y + dt / 6 * (k1.y + 2 * k2.y + 2 * k3.y + k4.y);
-  n.vx = std::clamp(n.vx, 0.0, params::kVehicle.v_phys_max);  // SPEC 1 clamp
+  n.vx = std::clamp(n.vx, 0.0, params::kVehicle.v_phys_max);  // the model's speed bound
   return n;
 }
 

@@ -1,4 +1,4 @@
-// The host plant in double precision: every vehicle is the single-track kinematic model of SPEC 1
+// The host plant in double precision: every vehicle is the single-track kinematic model of
 // (paper Eq. 1-4) integrated with classic RK4 at 1 ms; the host car adds a steering actuator
 // (rate limit + first-order lag) and a powertrain (first-order lag on a_x). The firmware's own
 // fixed-point model (firmware/vehicle) is not used here: the plant is an independent double model.
@@ -11,7 +11,7 @@ namespace hlad::sim {
 // Plant constants, each with its unit and reason (the plant is not part of the ECU's parameter
 // set: these describe the simulated car, not the controller).
 struct PlantConstants {
-  double dt = 0.001;               // s | issue 7: plant integration step (RK4)
+  double dt = 0.001;               // s | choice: plant integration step (RK4), a tenth of the control cycle
   // Steering actuator (EPS position loop seen at the road wheels).
   double steer_tau = 0.05;         // s | choice: EPS position-loop bandwidth ~3 Hz
   double steer_rate_max = 0.5;     // rad/s | choice: ~460 deg/s at the hand wheel with a 16:1 rack
@@ -37,7 +37,7 @@ struct VehicleGeometry {
   double b_r = params::kVehicle.b_r;        // m, CG to rear axle
 };
 
-// Time derivative of the single-track model (SPEC 1) under (a_x, delta_f).
+// Time derivative of the single-track model under (a_x, delta_f).
 VehicleState single_track_derivative(const VehicleState& s, double a_x, double delta_f,
                                      const VehicleGeometry& g);
 // Yaw rate r = v_x tan(beta) / b_r (Eq. 2) and lateral speed dY/dt (Eq. 4).

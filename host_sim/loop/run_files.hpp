@@ -13,7 +13,7 @@
 
 namespace hlad::sim {
 
-// The fixed leading columns of trajectory.csv (issue 7), then the extras.
+// The fixed leading columns of trajectory.csv (host_sim/README.md), then the extras.
 inline constexpr const char* kTrajectoryHeader =
     "t,host_x,host_y,host_vx,host_yaw,host_delta_f,host_ax_cmd,host_kappa,host_mode,"
     "host_decision,v2_x,v2_y,v2_vx,v2_yaw,v3_x,v3_y,v3_vx,v3_yaw,"

@@ -1,4 +1,4 @@
-// Scenario tables (SPEC 6) and the competitors' IDM drivers.
+// Scenario tables (docs/model.md, "Scenarios") and the competitors' IDM drivers.
 #include "host_sim/loop/scenario.hpp"
 
 #include <algorithm>
@@ -7,7 +7,7 @@
 namespace hlad::sim {
 namespace {
 
-// SPEC 6 common initial conditions.
+// The common initial conditions of both sets.
 constexpr double kHostX = -100.0, kHostV = 12.0;   // V1 at (-100, -3), 12 m/s
 constexpr double kV3X = -65.0, kV3V = 5.0;         // V3 at (-65, -3), 5 m/s
 // Table II: X_V2 in {-130,-120,-110} (outer) x v_V2 in {8,10,12} (inner).

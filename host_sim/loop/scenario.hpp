@@ -1,4 +1,4 @@
-// The paper's experiments (SPEC 6, Sec. V): initial conditions of the constant-speed set (Table II,
+// The paper's experiments (docs/model.md, "Scenarios"; Sec. V): initial conditions of the constant-speed set (Table II,
 // 9 cases) and the interaction set (Table V, 3 cases x Competitor-1/2/3), and the competitors'
 // IDM drivers with their triggers.
 #pragma once
@@ -33,9 +33,9 @@ struct InitialConditions {
 };
 InitialConditions initial_conditions(const ScenarioId& id);
 
-inline constexpr double kRunDuration = 15.0;  // s | SPEC 6 [choice]
+inline constexpr double kRunDuration = 15.0;  // s | "Scenarios" [choice]
 
-// IDM driver (Treiber) of a competitor, SPEC 6 [choice].
+// IDM driver (Treiber) of a competitor (docs/model.md, "Scenarios" [choice]).
 enum class TriggerKind {
   kAcrossLaneLine,  // host centre across the lane line (Competitor-1, assertive)
   kIntoLaneChange,  // host 0.5 m into its lane change (Competitor-2)
@@ -43,7 +43,7 @@ enum class TriggerKind {
 };
 
 struct IdmParams {
-  double v0 = params::kRoad.v_max;  // m/s | SPEC 6: desired speed = the speed limit
+  double v0 = params::kRoad.v_max;  // m/s | "Scenarios": desired speed = the speed limit
   double T = 1.2;                   // s, time headway
   double a = 1.8;                   // m/s^2, maximum acceleration
   double b = 2.0;                   // m/s^2, comfortable deceleration
@@ -55,15 +55,15 @@ IdmParams competitor_params(int competitor);  // 1..3
 
 inline constexpr double kIdmMaxDecel = 9.0;       // m/s^2 | choice: the plant's tyre limit
 inline constexpr double kIdmMinGap = 0.1;         // m | choice: keeps s*/s finite at contact
-inline constexpr double kTriggerIntoLane = 0.5;   // m | SPEC 6 (Competitor-2)
-inline constexpr double kTriggerLatSpeed = 0.2;   // m/s | SPEC 6 (Competitor-3)
+inline constexpr double kTriggerIntoLane = 0.5;   // m | "Scenarios" (Competitor-2)
+inline constexpr double kTriggerLatSpeed = 0.2;   // m/s | "Scenarios" (Competitor-3)
 
 // IDM acceleration; gap <= 0 or no leader: pass has_leader = false for the free-road term only.
 double idm_accel(const IdmParams& p, double v, bool has_leader, double gap, double v_leader);
 
 // A competitor: IDM on the free road until its trigger fires (latched), then it takes the host as
-// its leader whenever the host is ahead of it (SPEC 6). The lane line and the host's start lane are
-// the road's (SPEC 0); the competitor is in the left lane.
+// its leader whenever the host is ahead of it. The lane line and the host's start lane are the
+// road's (docs/model.md, "Frame, units and road"); the competitor is in the left lane.
 class Competitor {
  public:
   explicit Competitor(const IdmParams& p) : p_(p) {}

@@ -15,7 +15,7 @@ namespace {
 const char* const kText =
     "# header\n"
     "[limits]\n"
-    "delta_max = 0.5   # rad | issue 6\n"
+    "delta_max = 0.5   # rad | \"Output limits\"\n"
     "[steering]\n"
     "delta_f_max = limits.delta_max  # rad | = [limits] delta_max\n"
     "gain = 2.0        # - | choice\n";
@@ -75,7 +75,7 @@ static void test_set_value_keeps_the_layout_and_reads_back(void**) {
   assert_string_equal(g.section("steering")->entries[1].source.c_str(), "calibrated: test");
 }
 
-// Issue 9: no parameter lives twice. The steering's output limits are the supervisor's bounds.
+// No parameter lives twice. The steering's output limits are the supervisor's bounds.
 static void test_shipped_file_keeps_the_steering_limits_in_one_place(void**) {
   pf::File f;
   std::string err;
@@ -91,7 +91,7 @@ static void test_shipped_file_keeps_the_steering_limits_in_one_place(void**) {
   assert_int_equal(refs, 2);
   assert_true(hlad::params::kSteering.delta_f_max == hlad::params::kSupervisor.delta_max);
   assert_true(hlad::params::kSteering.delta_f_rate_max == hlad::params::kSupervisor.delta_rate_max);
-  // The SPEC 5 choices fitted per model live in the model sections only.
+  // The cost's choices fitted per model live in the model sections only.
   assert_false(f.value("decision", "vartheta").has_value());
   assert_false(f.value("decision", "k_c").has_value());
   for (const auto* m : f.models()) {

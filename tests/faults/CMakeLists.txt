@@ -1,4 +1,4 @@
-# Fault injection (host_sim/faults.hpp): the SPEC parser, the injector on the bus path, and the
+# Fault injection (host_sim/loop/faults.hpp): the fault SPEC parser, the injector on the bus path, and the
 # fault matrix in the embedded default (every kind x lane change in progress / lane keeping x
 # HLM-A/HLM-B) with its checks: no collision, safe mode within the message timeout + one cycle,
 # spoofing detected at the actuators, normal operation afterwards.

@@ -1,4 +1,4 @@
-// Fault injection: SPEC parser (accepted forms, refused forms with their message), the injector's
+// Fault injection: the fault SPEC parser (accepted forms, refused forms with their message), the injector's
 // effect on a cycle's frames (checked against the codec), and the fault matrix's assertions.
 #include "tests/cmocka_cxx.hpp"
 

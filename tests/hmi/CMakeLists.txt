@@ -1,4 +1,4 @@
-# The person in the loop (issue 11): inputs (mapping files, keyboard, virtual controllers and their
+# The person in the loop (host_sim/hmi): inputs (mapping files, keyboard, virtual controllers and their
 # unplugging, no display needed), scripted drives and their exact replays, and the window
 # (screenshots of `drive` and `watch` checked pixel by pixel) under Xvfb (xvfb-run -a).
 find_program(HLAD_XVFB_RUN xvfb-run)

@@ -84,7 +84,7 @@ void test_scripted_v2_drive_reaches_v2_through_its_powertrain(void** /*state*/) 
   assert_int_equal(r.run.samples.size(), 801);
   assert_int_equal(r.inputs.size(), 800);
   assert_false(r.stopped_early);
-  // Case 2: V2 starts at 10.5 m/s (SPEC 6). a_cmd = 0.6 * 2.5 m/s^2 through the lag tau = 0.25 s:
+  // Case 2: V2 starts at 10.5 m/s (docs/model.md, "Scenarios"). a_cmd = 0.6 * 2.5 m/s^2 through the lag tau = 0.25 s:
   // v(3) = 10.5 + 1.5 (3 - 0.25 (1 - e^-12)) = 14.6250.
   const Sample& s3 = r.run.samples[300];
   HLAD_ASSERT_NEAR(s3.t, 3.0, 1e-12);
@@ -170,7 +170,7 @@ void test_command_line_drive_replay_and_ts(void** /*state*/) {
   std::ifstream in(kTmp + "/cli_replay.txt");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   assert_non_null(std::strstr(text.c_str(), "replay: trajectory.csv  identical"));
-  // Table VI: TS of the human drive against the model in the same case (issue 11, README).
+  // Table VI: TS of the human drive against the model in the same case (host_sim/README.md).
   const std::string run = kTmp + "/cli_run";
   assert_int_equal(
       std::system((bin + " run --scenario interaction --case 1 --competitor 3 --model HLM-A --out " + run +

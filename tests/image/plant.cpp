@@ -23,7 +23,7 @@ struct Deriv {
   float dv, dyaw, dx, dy;
 };
 
-// SPEC 1 (Eq. 1-4): beta = atan(b_r/(b_f+b_r) tan delta_f), dX = v cos(yaw+beta)/cos(beta), ...
+// docs/model.md, "Vehicle model" (Eq. 1-4): beta = atan(b_r/(b_f+b_r) tan delta_f), dX = v cos(yaw+beta)/cos(beta), ...
 Deriv deriv(float v, float yaw, float a_x, float delta_f) {
   const float beta = atanf(kBr / (kBf + kBr) * tanf(delta_f));
   const float cb = cosf(beta);
@@ -41,8 +41,8 @@ ScenarioCase constant_speed_case(int index) {
 }
 
 void Plant::reset(const ScenarioCase& c) {
-  host_ = Car{-100.0f, kRightLane, 0.0f, 12.0f, 0.0f, 0.0f};  // SPEC 6: V1
-  v3_ = Car{-65.0f, kRightLane, 0.0f, 5.0f, 0.0f, 0.0f};      // SPEC 6: slow leader
+  host_ = Car{-100.0f, kRightLane, 0.0f, 12.0f, 0.0f, 0.0f};  // "Scenarios": V1
+  v3_ = Car{-65.0f, kRightLane, 0.0f, 5.0f, 0.0f, 0.0f};      // "Scenarios": slow leader
   v2_ = Car{c.x_v2, kLeftLane, 0.0f, c.v_v2, 0.0f, 0.0f};     // Table II case
   t_ = 0.0f;
   delta_f_ = 0.0f;

@@ -1,6 +1,7 @@
-// The plant of the qemu image: the three cars of a SPEC section 6 constant-speed case, in single
+// The plant of the qemu image: the three cars of a constant-speed case
+// (docs/model.md, "Scenarios"), in single
 // precision float on the M4F's FPU (plant, not firmware core: the controller stays fixed point).
-// The host follows the single-track kinematic model (SPEC 1, RK4, 1 ms substeps) under the
+// The host follows the single-track kinematic model ("Vehicle model", RK4, 1 ms substeps) under the
 // controller's commands; V2 (left lane) and V3 (slow leader) drive straight at constant speed.
 #pragma once
 
@@ -17,7 +18,7 @@ struct Car {
   float a_x;       // m/s^2, applied
 };
 
-// SPEC 6 common start and the constant-speed set (Table II): case 1..9, X outer, v inner.
+// The common start and the constant-speed set (Table II): case 1..9, X outer, v inner.
 struct ScenarioCase {
   int index;
   float x_v2;
@@ -27,12 +28,12 @@ ScenarioCase constant_speed_case(int index);
 
 class Plant {
  public:
-  static constexpr int kSubsteps = 10;       // 1 ms RK4 substeps per 10 ms cycle (SPEC 1)
+  static constexpr int kSubsteps = 10;       // 1 ms RK4 substeps per 10 ms cycle
   static constexpr float kCycleS = 0.01f;
 
   void reset(const ScenarioCase& c);
   // Advances 10 ms with the host's commands held (the actuators are ideal: the ECU models the
-  // neuromuscular lag itself, SPEC 3).
+  // neuromuscular lag itself).
   void step(float a_x_cmd, float delta_f_cmd);
 
   const Car& host() const { return host_; }
@@ -43,7 +44,7 @@ class Plant {
 
   bool collided() const { return collided_; }
   bool off_road() const { return off_road_; }
-  // Time the host's centre first crossed the lane line (SPEC 7 TTL), < 0 when never.
+  // Time the host's centre first crossed the lane line (TTL, docs/model.md "Metrics"), < 0 when never.
   float ttl_s() const { return ttl_; }
   float max_abs_delta_f() const { return max_delta_; }
   float min_gap_m() const { return min_gap_; }  // smallest centre distance to V2 or V3

@@ -11,7 +11,7 @@ hlad_add_test(test_sim_findings SOURCES test_sim_closed_loop.cpp LIBS hlad_sim_e
               TIMEOUT 240)
 target_compile_definitions(test_sim_findings PRIVATE HLAD_SIM_FINDINGS=1
                            HLAD_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-# The paper's findings as asserted facts (issue 7): no collision in any of the 36 runs; HLM-B
+# The paper's findings as asserted facts: no collision in any of the 36 runs; HLM-B
 # changes lanes earlier and faster and drives faster than HLM-A in every constant-speed case; in
 # case 3 the host yields to the assertive competitors more often than to the cautious one.
 set_tests_properties(test_sim_findings PROPERTIES LABELS "sim;findings" TIMEOUT 300)

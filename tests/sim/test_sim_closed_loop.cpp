@@ -130,11 +130,11 @@ std::string slurp(const std::string& p) {
   }
   std::printf("yields in case 3 (of 2 models): C1 %d, C2 %d, C3 %d\n", yields[1], yields[2],
               yields[3]);
-  // Issue 7's finding: the host yields to the assertive competitors (Competitors 1 and 2 together,
+  // The finding asserted here: the host yields to the assertive competitors (Competitors 1 and 2 together,
   // 4 runs) more often than to the cautious one (Competitor 3, 2 runs): compare the rates.
   assert_true((yields[1] + yields[2]) * 2 > yields[3] * 4);
   // Competitor-1, the most assertive, is yielded to at least as often as the cautious one. The
-  // paper's stricter pattern (HLM-A yields to both 1 and 2) is issue 9's target: hlad-sim report.
+  // paper's stricter pattern (HLM-A yields to both 1 and 2) is a calibration target (docs/results.md).
   assert_true(yields[1] > yields[3]);
 }
 

@@ -1,4 +1,4 @@
-// SPEC 7 metrics on hand-made trajectories with answers worked out by hand (not by the code).
+// The metrics (docs/model.md, "Metrics") on hand-made trajectories with answers worked out by hand (not by the code).
 #include <cmath>
 #include <vector>
 

@@ -1,4 +1,4 @@
-// The aggressiveness fuzzy system (paper Sec. III-B, Table I; SPEC section 2) as an exact
+// The aggressiveness fuzzy system (paper Sec. III-B, Table I; docs/model.md, "Aggressiveness") as an exact
 // double-precision Mamdani inference. HOST ONLY (doubles, std): the table generator
 // (hlad-kappagen), the tests and the benchmarks use it; the firmware only reads the table that
 // hlad-kappagen builds from it.
@@ -15,11 +15,11 @@
 
 namespace hlad::fuzzy {
 
-// Universe maxima (SPEC 2): the inputs are clamped to [0, max]; at or beyond max the override holds.
+// Universe maxima: the inputs are clamped to [0, max]; at or beyond max the override holds.
 inline constexpr double kVMax = 20.0;   // m/s
 inline constexpr double kRMax = 0.24;   // rad/s
 
-// SPEC 2: the centroid is computed on at least this many points.
+// The centroid is computed on at least this many points.
 inline constexpr int kMinResolution = 1000;
 // Resolution used to build the firmware table and as the tests' "exact" value: the midpoint
 // rule's error on this piecewise-linear output is below 1e-6 at 1000 points (measured against
@@ -56,7 +56,7 @@ struct ZShape {
   }
 };
 
-// Input terms VS S M L VL (SPEC 2 [choice], the paper's Fig. 4 is not in the text).
+// Input terms VS S M L VL ([choice]: the paper's Fig. 4 is not in the text).
 inline constexpr int kInputTerms = 5;
 inline constexpr ZShape kVVerySmall{0.0, 5.0};
 inline constexpr std::array<Triangle, kInputTerms - 1> kVTriangles{{
@@ -65,7 +65,7 @@ inline constexpr ZShape kRVerySmall{0.0, 0.06};
 inline constexpr std::array<Triangle, kInputTerms - 1> kRTriangles{{
     {0.0, 0.06, 0.12}, {0.06, 0.12, 0.18}, {0.12, 0.18, 0.24}, {0.18, 0.24, 0.30}}};
 
-// Output terms on [0, 1]: conservative, normal, aggressive (SPEC 2).
+// Output terms on [0, 1]: conservative, normal, aggressive.
 enum Output : int { kC = 0, kN = 1, kA = 2 };
 inline constexpr int kOutputTerms = 3;
 inline constexpr std::array<Triangle, kOutputTerms> kOutputSets{{

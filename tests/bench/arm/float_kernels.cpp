@@ -37,7 +37,7 @@ float kappa_lookup(float v, float r) {
   return clampf((a0 + (a1 - a0) * wr) * (1.0f / 16384.0f), 0.0f, 1.0f);
 }
 
-// ---- BELCM (SPEC 3), gain form g = eta W as in the fixed-point module.
+// ---- BELCM (docs/model.md, "Steering: two-point preview and BELCM"), gain form g = eta W as in the fixed-point module.
 void Belcm::reset() {
   for (int i = 0; i < 3; ++i) {
     ga_[i] = p_.ga0[i];
@@ -88,7 +88,7 @@ float Belcm::step(float y, float yaw, float v_x, float y_target) {
   return out_;
 }
 
-// ---- the game (SPEC 5), structure of decision/game.cpp in float.
+// ---- the game (docs/model.md, "Game"), structure of decision/game.cpp in float.
 namespace {
 // The constants of the fixed-point decision (decision::make_params of HLM-A), in float.
 constexpr decision::Params kP = decision::make_params(params::kHlmA);
