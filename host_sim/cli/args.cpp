@@ -14,7 +14,9 @@ std::string text_of(double v) {
 
 }  // namespace
 
-bool is_help(const char* arg) { return std::strcmp(arg, "--help") == 0 || std::strcmp(arg, "-h") == 0; }
+bool is_help(const char* arg) {
+  return std::strcmp(arg, "--help") == 0 || std::strcmp(arg, "-h") == 0;
+}
 
 bool take_value(int argc, const char* const* argv, int* i, std::string* out, std::string* err) {
   if (*i + 1 >= argc) {
@@ -32,18 +34,21 @@ bool number_flag(const std::string& flag, const std::string& text, double lo, do
     *out = v;
     return true;
   }
-  const std::string interval = range.empty() ? "a number in [" + text_of(lo) + ", " + text_of(hi) + "]" : range;
+  const std::string interval =
+      range.empty() ? "a number in [" + text_of(lo) + ", " + text_of(hi) + "]" : range;
   *err = flag + " must be " + interval + " (got '" + text + "')";
   return false;
 }
 
-bool number_flag(const std::string& flag, const std::string& text, int lo, int hi, int* out, std::string* err) {
+bool number_flag(const std::string& flag, const std::string& text, int lo, int hi, int* out,
+                 std::string* err) {
   int v = 0;
   if (parse_int(text, &v) && v >= lo && v <= hi) {
     *out = v;
     return true;
   }
-  *err = flag + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got '" + text + "')";
+  *err = flag + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got '" +
+         text + "')";
   return false;
 }
 

@@ -10,18 +10,19 @@
 #include <ctime>
 #include <string>
 
-#include "host_sim/experiments/calibrate.hpp"
 #include "host_sim/cli/args.hpp"
+#include "host_sim/experiments/calibrate.hpp"
 
 namespace hlad::sim {
 
 namespace {
 
 void print_error(const char* label, const calib::ErrorSummary& e) {
-  std::printf("%-7s J %.4f | mean rel. error vs HLM column: TTL %.1f%%  LCT %.1f%%  vx avg %.2f%%  "
-              "kappa avg %.1f%% | max |SY err| %.3f m | yield mismatches %d | collisions %d\n",
-              label, e.objective, 100 * e.mean_ttl, 100 * e.mean_lct, 100 * e.mean_vx_avg,
-              100 * e.mean_kappa, e.max_sy_abs, e.yield_mismatches, e.collisions);
+  std::printf(
+      "%-7s J %.4f | mean rel. error vs HLM column: TTL %.1f%%  LCT %.1f%%  vx avg %.2f%%  "
+      "kappa avg %.1f%% | max |SY err| %.3f m | yield mismatches %d | collisions %d\n",
+      label, e.objective, 100 * e.mean_ttl, 100 * e.mean_lct, 100 * e.mean_vx_avg, 100 * e.mean_kappa,
+      e.max_sy_abs, e.yield_mismatches, e.collisions);
 }
 
 std::string utc_date() {
@@ -96,7 +97,8 @@ bool take_flag(int argc, char** argv, int* i, CalibrateArgs* c, std::string* err
     c->o.progress = c->o.progress && a != "--quiet";
     return true;
   }
-  static const char* const kValued[] = {"--model", "--seed", "--max-evals", "--jobs", "--params", "--set", "--only"};
+  static const char* const kValued[] = {"--model",  "--seed", "--max-evals", "--jobs",
+                                        "--params", "--set",  "--only"};
   bool valued = false;
   for (const char* k : kValued) valued = valued || a == k;
   if (!valued) {
@@ -120,13 +122,15 @@ void print_result(const calib::Options& o, const calib::Result& r) {
 
 // Evaluate only: the 9 cells, simulated against the paper's HLM column.
 void print_cells(const calib::Options& o, const calib::Result& r) {
-  std::printf("comp case   TTL sim/paper    LCT sim/paper   vx avg sim/paper  kappa sim/paper  yielded  min gap\n");
+  std::printf(
+      "comp case   TTL sim/paper    LCT sim/paper   vx avg sim/paper  kappa sim/paper  yielded  min gap\n");
   for (const auto& x : calib::run_interaction_set(r.before, o.jobs)) {
     const calib::PaperCell* p = calib::paper_cell(x.id.competitor, x.id.case_no, o.model);
     const Metrics& m = x.metrics;
     std::printf("%4d %4d  %5.2f / %5.2f  %5.2f / %5.2f  %6.2f / %6.2f  %5.2f / %5.2f  %-7s  %.2f\n",
-                x.id.competitor, x.id.case_no, m.ttl_s.value_or(NAN), p->ttl_s, m.lct_s.value_or(NAN), p->lct_s,
-                m.vx_avg_mps, p->vx_avg_mps, m.kappa_avg, p->kappa_avg, m.yielded ? "yes" : "no", m.min_gap_m);
+                x.id.competitor, x.id.case_no, m.ttl_s.value_or(NAN), p->ttl_s, m.lct_s.value_or(NAN),
+                p->lct_s, m.vx_avg_mps, p->vx_avg_mps, m.kappa_avg, p->kappa_avg, m.yielded ? "yes" : "no",
+                m.min_gap_m);
   }
 }
 

@@ -65,9 +65,12 @@ dec::VehicleObs obs(const double v[3], double kappa) {
 
 const char* kind_name(dec::SolutionKind k) {
   switch (k) {
-    case dec::SolutionKind::kNash: return "nash";
-    case dec::SolutionKind::kSecurity: return "security";
-    default: return "none";
+    case dec::SolutionKind::kNash:
+      return "nash";
+    case dec::SolutionKind::kSecurity:
+      return "security";
+    default:
+      return "none";
   }
 }
 
@@ -99,7 +102,8 @@ int take_flag(int argc, char** argv, int* i, DecideArgs* d) {
     if (!cli::parse_double(v, &k) || k < 0.0 || k > 1.0) return bad(a, v, "a number in [0, 1]");
     (std::strcmp(a, "--kappa-host") == 0 ? d->k_host : d->k_nv) = k;
   } else {
-    double* dst = std::strcmp(a, "--host") == 0 ? d->host : (std::strcmp(a, "--leader") == 0 ? d->leader : d->nv);
+    double* dst =
+        std::strcmp(a, "--host") == 0 ? d->host : (std::strcmp(a, "--leader") == 0 ? d->leader : d->nv);
     if (!parse_xyv(v, dst)) return bad(a, v, "X,Y,V: three numbers separated by commas");
     if (dst[2] < 0.0 || dst[2] > params::kVehicle.v_phys_max) return bad(a, v, "V in [0, 40] m/s");
     if (std::fabs(dst[0]) > 30000.0 || std::fabs(dst[1]) > 1000.0) return bad(a, v, "X, Y out of range");

@@ -16,23 +16,24 @@ namespace hlad::sim {
 namespace {
 
 void usage(FILE* f) {
-  std::fprintf(f,
-               "usage: hlad-sim drive --scenario interaction|constant-speed --case N --model HLM-A|HLM-B\n"
-               "                      [--as V2|V1] [--competitor 1|2|3] [--out DIR] [--duration S]\n"
-               "                      [--mapping FILE] [--inputs FILE.csv [--fast] [--no-window]]\n"
-               "                      [--screenshot FILE.bmp --at T]\n"
-               "  you drive V2 (default; the competitor, against the host's controller) or V1 (the host:\n"
-               "  a human reference drive; V2 is then the IDM --competitor, default 2). A window follows\n"
-               "  your car in real time at 100 Hz.\n"
-               "  inputs: a game controller (SDL game-controller API, built-in gamepad mapping) or a wheel\n"
-               "  (--mapping host_sim/hmi/mappings/g29.map); the keyboard's arrows when none is plugged in or\n"
-               "  it is unplugged (left/right steer, up throttle, down brake). q or Esc ends the drive,\n"
-               "  space pauses.\n"
-               "  --inputs FILE.csv: scripted inputs (columns t,steer,throttle,brake; each row holds until\n"
-               "  the next) instead of live ones; --fast: not paced; --no-window: no window at all.\n"
-               "  writes DIR/trajectory.csv, metrics.json, can.log (as `run`), inputs.csv (every 10 ms\n"
-               "  step: source, raw axes/keys, mapped steer/throttle/brake, commands) and drive.json;\n"
-               "  DIR defaults to drives/<case>_<as>_<model>_<UTC time>.\n");
+  std::fprintf(
+      f,
+      "usage: hlad-sim drive --scenario interaction|constant-speed --case N --model HLM-A|HLM-B\n"
+      "                      [--as V2|V1] [--competitor 1|2|3] [--out DIR] [--duration S]\n"
+      "                      [--mapping FILE] [--inputs FILE.csv [--fast] [--no-window]]\n"
+      "                      [--screenshot FILE.bmp --at T]\n"
+      "  you drive V2 (default; the competitor, against the host's controller) or V1 (the host:\n"
+      "  a human reference drive; V2 is then the IDM --competitor, default 2). A window follows\n"
+      "  your car in real time at 100 Hz.\n"
+      "  inputs: a game controller (SDL game-controller API, built-in gamepad mapping) or a wheel\n"
+      "  (--mapping host_sim/hmi/mappings/g29.map); the keyboard's arrows when none is plugged in or\n"
+      "  it is unplugged (left/right steer, up throttle, down brake). q or Esc ends the drive,\n"
+      "  space pauses.\n"
+      "  --inputs FILE.csv: scripted inputs (columns t,steer,throttle,brake; each row holds until\n"
+      "  the next) instead of live ones; --fast: not paced; --no-window: no window at all.\n"
+      "  writes DIR/trajectory.csv, metrics.json, can.log (as `run`), inputs.csv (every 10 ms\n"
+      "  step: source, raw axes/keys, mapped steer/throttle/brake, commands) and drive.json;\n"
+      "  DIR defaults to drives/<case>_<as>_<model>_<UTC time>.\n");
 }
 
 // The drive's own flags: --as, --inputs, --mapping, --screenshot, --at, --fast, --no-window.
@@ -94,7 +95,8 @@ std::string check(DriveArgs* d) {
   if (interaction && opt.driven == kDrivenNeighbour) check.competitor = 2;
   const std::string bad = validate(check);
   if (!bad.empty()) return bad;
-  if (opt.inputs_path.empty() && !opt.window) return "--no-window needs --inputs FILE.csv (live input needs the window)";
+  if (opt.inputs_path.empty() && !opt.window)
+    return "--no-window needs --inputs FILE.csv (live input needs the window)";
   if (opt.inputs_path.empty() && !opt.realtime) return "--fast applies to scripted drives (--inputs) only";
   if (!opt.screenshot.empty() && !opt.window) return "--screenshot needs the window";
   if (d->have_at && opt.screenshot.empty()) return "--at goes with --screenshot FILE.bmp";
@@ -134,7 +136,8 @@ int cmd_drive(int argc, char** argv) {
       return 0;
     }
     const cli::Taken taken = cli::take_scenario_flag(argc, argv, &i, &d.scene, &err);
-    if (taken == cli::Taken::kError || (taken == cli::Taken::kNo && !take_drive_flag(argc, argv, &i, &d, &err))) {
+    if (taken == cli::Taken::kError ||
+        (taken == cli::Taken::kNo && !take_drive_flag(argc, argv, &i, &d, &err))) {
       cli::usage_error("drive", err);
       usage(stderr);
       return cli::kUsage;

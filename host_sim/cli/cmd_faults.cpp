@@ -17,12 +17,13 @@ int cmd_faults(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string v, err;
     if (cli::is_help(argv[i])) {
-      std::printf("usage: hlad-sim faults [--out DIR] [--threads N]\n"
-                  "  every fault kind x a lane change in progress (at the lane line) and lane keeping\n"
-                  "  (2 s after it) x HLM-A/HLM-B, constant-speed case 5, faults lasting %.1f s;\n"
-                  "  --out DIR: each run's trajectory.csv (mode column), metrics.json, can.log.\n"
-                  "  Fault SPECs: hlad-sim run --help, host_sim/faults.hpp.\n",
-                  kFaultDuration);
+      std::printf(
+          "usage: hlad-sim faults [--out DIR] [--threads N]\n"
+          "  every fault kind x a lane change in progress (at the lane line) and lane keeping\n"
+          "  (2 s after it) x HLM-A/HLM-B, constant-speed case 5, faults lasting %.1f s;\n"
+          "  --out DIR: each run's trajectory.csv (mode column), metrics.json, can.log.\n"
+          "  Fault SPECs: hlad-sim run --help, host_sim/faults.hpp.\n",
+          kFaultDuration);
       return 0;
     }
     if (std::strcmp(argv[i], "--out") == 0) {
@@ -32,7 +33,8 @@ int cmd_faults(int argc, char** argv) {
         return 1;
       }
     } else if (std::strcmp(argv[i], "--threads") == 0) {
-      if (!cli::take_value(argc, argv, &i, &v, &err) || !cli::number_flag("--threads", v, 1, 64, &threads, &err)) {
+      if (!cli::take_value(argc, argv, &i, &v, &err) ||
+          !cli::number_flag("--threads", v, 1, 64, &threads, &err)) {
         return cli::usage_error("faults", err);
       }
     } else {

@@ -17,16 +17,18 @@ namespace hlad::sim {
 namespace {
 
 void usage(FILE* out) {
-  std::fprintf(out,
-               "usage: hlad-sim kappa V R             kappa for speed V (m/s) and yaw rate R (rad/s)\n"
-               "       hlad-sim kappa -               read \"V R\" pairs from stdin, one kappa per line\n"
-               "       hlad-sim kappa --map FILE.png  plot kappa over v in [0, 20], |r| in [0, 0.24] (gnuplot)\n"
-               "The value is the firmware's fixed-point table lookup (negative V is standstill, |R| is used,\n"
-               "kappa = 1 at V >= 20 m/s or |R| >= 0.24 rad/s).\n");
+  std::fprintf(
+      out,
+      "usage: hlad-sim kappa V R             kappa for speed V (m/s) and yaw rate R (rad/s)\n"
+      "       hlad-sim kappa -               read \"V R\" pairs from stdin, one kappa per line\n"
+      "       hlad-sim kappa --map FILE.png  plot kappa over v in [0, 20], |r| in [0, 0.24] (gnuplot)\n"
+      "The value is the firmware's fixed-point table lookup (negative V is standstill, |R| is used,\n"
+      "kappa = 1 at V >= 20 m/s or |R| >= 0.24 rad/s).\n");
 }
 
 double kappa_of(double v, double r) {
-  return aggressiveness::kappa_lookup(MetersPerSecond::from_double(v), RadiansPerSecond::from_double(r)).to_double();
+  return aggressiveness::kappa_lookup(MetersPerSecond::from_double(v), RadiansPerSecond::from_double(r))
+      .to_double();
 }
 
 // "V R" with optional surrounding blanks; nothing else on the line.
@@ -49,7 +51,8 @@ int run_stdin() {
     if (len > 0 && line[len - 1] == '\n') line[len - 1] = '\0';
     double v = 0.0, r = 0.0;
     if (!parse_pair(line, &v, &r)) {
-      std::fprintf(stderr, "hlad-sim kappa: line %ld: expected \"V R\" (two numbers), got \"%s\"\n", number, line);
+      std::fprintf(stderr, "hlad-sim kappa: line %ld: expected \"V R\" (two numbers), got \"%s\"\n", number,
+                   line);
       return 1;
     }
     std::printf("%.6f\n", kappa_of(v, r));

@@ -12,12 +12,14 @@ int cmd_plot(int argc, char** argv) {
   std::string out;
   for (int i = 1; i < argc; ++i) {
     if (cli::is_help(argv[i])) {
-      std::printf("usage: hlad-sim plot --out DIR\n  PNG figures like the paper's Figs. 11-18 "
-                  "(gnuplot) into DIR/plots from DIR/runs/*/trajectory.csv\n");
+      std::printf(
+          "usage: hlad-sim plot --out DIR\n  PNG figures like the paper's Figs. 11-18 "
+          "(gnuplot) into DIR/plots from DIR/runs/*/trajectory.csv\n");
       return 0;
     }
     std::string err;
-    if (std::strcmp(argv[i], "--out") != 0) return cli::usage_error("plot", std::string("unknown argument '") + argv[i] + "'");
+    if (std::strcmp(argv[i], "--out") != 0)
+      return cli::usage_error("plot", std::string("unknown argument '") + argv[i] + "'");
     if (!cli::take_value(argc, argv, &i, &out, &err)) return cli::usage_error("plot", err);
   }
   if (out.empty()) return cli::usage_error("plot", "--out DIR is required");

@@ -9,8 +9,8 @@
 
 #include <sys/stat.h>
 
-#include "host_sim/experiments/calibrate.hpp"
 #include "host_sim/cli/args.hpp"
+#include "host_sim/experiments/calibrate.hpp"
 #include "host_sim/experiments/plot.hpp"
 #include "host_sim/experiments/report.hpp"
 #include "host_sim/experiments/tables.hpp"
@@ -83,7 +83,7 @@ int cmd_report(int argc, char** argv) {
     std::fprintf(stderr, "hlad-sim report: %s: cannot create the directory\n", out.c_str());
     return 1;
   }
-  struct stat st{};
+  struct stat st {};
   if ((run || ::stat((out + "/metrics.csv").c_str(), &st) != 0) && !run_all(out, jobs, plots)) return 1;
   report::Report rep;
   const std::string err = report::build(out, params_path, &rep);

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "host_sim/cli/args.hpp"
-#include "host_sim/loop/faults.hpp"
 #include "host_sim/cli/run_args.hpp"
+#include "host_sim/loop/faults.hpp"
 #include "host_sim/loop/simulation.hpp"
 
 namespace hlad::sim {
@@ -72,9 +72,9 @@ int cmd_run(int argc, char** argv) {
     return 1;
   }
   std::unique_ptr<EcuLink> link =
-      can_iface.empty() ? make_embedded_link()
-                        : make_hil_link(can_iface, ecu_path.empty() ? default_ecu_path() : ecu_path,
-                                        realtime);
+      can_iface.empty()
+          ? make_embedded_link()
+          : make_hil_link(can_iface, ecu_path.empty() ? default_ecu_path() : ecu_path, realtime);
   opt.progress = ::isatty(2) != 0 || !can_iface.empty();
   FaultInjector injector(faults);
   if (!faults.empty()) opt.faults = &injector;

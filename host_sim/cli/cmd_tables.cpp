@@ -59,8 +59,8 @@ int cmd_tables(int argc, char** argv) {
     std::fprintf(stderr, "hlad-sim tables: %s: cannot write\n", csv.c_str());
     return 1;
   }
-  std::fprintf(stderr, "tables: %zu runs (%.0f simulated s) in %.2f s wall on %d threads; %s\n",
-               r.size(), static_cast<double>(r.size()) * kRunDuration, wall, jobs, csv.c_str());
+  std::fprintf(stderr, "tables: %zu runs (%.0f simulated s) in %.2f s wall on %d threads; %s\n", r.size(),
+               static_cast<double>(r.size()) * kRunDuration, wall, jobs, csv.c_str());
   if (plots) {
     std::string err;
     const int n = write_plots(out, &err);

@@ -16,13 +16,15 @@ int cmd_ts(int argc, char** argv) {
   double eps = kLcssEps;
   for (int i = 1; i < argc; ++i) {
     if (cli::is_help(argv[i])) {
-      std::printf("usage: hlad-sim ts A.csv B.csv [--eps M]\n  TS = LCSS / min(m, n) of the host's "
-                  "(X, Y) in two trajectory.csv files, 10 Hz, eps 0.5 m\n");
+      std::printf(
+          "usage: hlad-sim ts A.csv B.csv [--eps M]\n  TS = LCSS / min(m, n) of the host's "
+          "(X, Y) in two trajectory.csv files, 10 Hz, eps 0.5 m\n");
       return 0;
     }
     if (std::strcmp(argv[i], "--eps") == 0) {
       std::string v, err;
-      if (!cli::take_value(argc, argv, &i, &v, &err) || !cli::number_flag("--eps", v, 1e-9, 1e9, &eps, &err, "a positive number")) {
+      if (!cli::take_value(argc, argv, &i, &v, &err) ||
+          !cli::number_flag("--eps", v, 1e-9, 1e9, &eps, &err, "a positive number")) {
         return cli::usage_error("ts", err);
       }
     } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
@@ -51,16 +53,15 @@ int cmd_ts(int argc, char** argv) {
     const auto* xc = t.col("host_x");
     const auto* yc = t.col("host_y");
     if (tc == nullptr || xc == nullptr || yc == nullptr) {
-      std::fprintf(stderr, "hlad-sim ts: %s: needs the columns t, host_x, host_y\n",
-                   files[k].c_str());
+      std::fprintf(stderr, "hlad-sim ts: %s: needs the columns t, host_x, host_y\n", files[k].c_str());
       return 1;
     }
     p[k] = resample(*tc, *xc, *yc, kLcssRateHz);
   }
   const int l = lcss(p[0], p[1], eps);
   const double ts = trajectory_similarity(p[0], p[1], eps);
-  std::printf("TS %.4f (LCSS %d of min(%zu, %zu) points at 10 Hz, eps %.2f m)\n", ts, l,
-              p[0].size(), p[1].size(), eps);
+  std::printf("TS %.4f (LCSS %d of min(%zu, %zu) points at 10 Hz, eps %.2f m)\n", ts, l, p[0].size(),
+              p[1].size(), eps);
   return 0;
 }
 

@@ -11,9 +11,10 @@ namespace hlad::sim {
 namespace {
 
 int usage(FILE* out, int code) {
-  std::fprintf(out,
-               "usage: hlad-sim watch DIR [--follow V1|V2|V3] [--speed X] [--screenshot FILE.bmp --at T]\n"
-               "  replays DIR/trajectory.csv; keys: space pause, right step, up/down speed, 1/2/3 follow, q quit\n");
+  std::fprintf(
+      out,
+      "usage: hlad-sim watch DIR [--follow V1|V2|V3] [--speed X] [--screenshot FILE.bmp --at T]\n"
+      "  replays DIR/trajectory.csv; keys: space pause, right step, up/down speed, 1/2/3 follow, q quit\n");
   return code;
 }
 
@@ -42,7 +43,8 @@ bool take_flag(int argc, const char* const* argv, int* i, WatchArgs* w, std::str
     if (w->follow < 0) *err = "--follow takes V1, V2 or V3, not '" + v + "'";
     return w->follow >= 0;
   }
-  if (a == "--speed") return cli::number_flag("--speed", v, 1e-9, 64.0, &w->speed, err, "a factor in (0, 64]");
+  if (a == "--speed")
+    return cli::number_flag("--speed", v, 1e-9, 64.0, &w->speed, err, "a factor in (0, 64]");
   if (a == "--at") return cli::number_flag("--at", v, 0.0, 1e9, &w->at, err, "a time >= 0 s");
   w->screenshot = v;
   return true;

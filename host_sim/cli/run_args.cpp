@@ -16,7 +16,8 @@ bool take_run_flag(int argc, const char* const* argv, int* i, RunArgs* a, std::s
     a->realtime = true;
     return true;
   }
-  const bool valued = std::strcmp(f, "--can") == 0 || std::strcmp(f, "--ecu") == 0 || std::strcmp(f, "--fault") == 0;
+  const bool valued =
+      std::strcmp(f, "--can") == 0 || std::strcmp(f, "--ecu") == 0 || std::strcmp(f, "--fault") == 0;
   if (!valued) {
     *err = std::string("unknown argument '") + f + "'";
     return false;

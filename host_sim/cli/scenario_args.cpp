@@ -44,7 +44,8 @@ bool parse_flag(const char* flag, const std::string& v, ScenarioArgs* a, std::st
 }  // namespace
 
 Taken take_scenario_flag(int argc, const char* const* argv, int* i, ScenarioArgs* a, std::string* err) {
-  static const char* const kFlags[] = {"--scenario", "--case", "--model", "--competitor", "--duration", "--out"};
+  static const char* const kFlags[] = {"--scenario",   "--case",     "--model",
+                                       "--competitor", "--duration", "--out"};
   const char* flag = argv[*i];
   bool mine = false;
   for (const char* f : kFlags) mine = mine || std::strcmp(flag, f) == 0;

@@ -80,7 +80,9 @@ std::string config_of(const ModelSet& s, ecu::Config* out) {
   return "";
 }
 
-std::unique_ptr<EcuLink> make_config_link(const ecu::Config& c) { return std::make_unique<EmbeddedLink>(c); }
+std::unique_ptr<EcuLink> make_config_link(const ecu::Config& c) {
+  return std::make_unique<EmbeddedLink>(c);
+}
 
 std::vector<CaseResult> run_interaction_set(const ModelSet& s, int jobs) {
   std::vector<ScenarioId> ids;
@@ -97,7 +99,8 @@ std::vector<CaseResult> run_interaction_set(const ModelSet& s, int jobs) {
     }
     return out;
   }
-  return run_cases(ids, jobs, [&cfg]() { return make_config_link(cfg); }, "", false);
+  return run_cases(
+      ids, jobs, [&cfg]() { return make_config_link(cfg); }, "", false);
 }
 
 int anchor_violations(const ecu::Config& c) {
@@ -116,7 +119,8 @@ int anchor_violations(const ecu::Config& c) {
     o.track_id = 1;
     return o;
   };
-  // Host in the right lane's centre at 12 m/s, the neighbour in the left lane's centre (docs/model.md, "Scenarios").
+  // Host in the right lane's centre at 12 m/s, the neighbour in the left lane's centre (docs/model.md,
+  // "Scenarios").
   const double yh = params::kRoad.right_lane_centre, yn = params::kRoad.left_lane_centre;
   auto fires = [&](double dx, double k) {
     return decision::apf_risk(p, car(0.0, yh, 12.0, 0.5), car(dx, yn, 12.0, k)) > p.apf_y_sf;
@@ -130,17 +134,18 @@ int anchor_violations(const ecu::Config& c) {
     if (!fires(-10.0, 0.6)) ++bad;
     if (!fires(-10.0, 0.8)) ++bad;
     if (fires(-10.0, 0.4)) ++bad;
-    const bool closing = decision::apf_risk(p, car(0.0, yh, 12.0, 0.5), car(-10.0, yn, 14.0, 0.4)) > p.apf_y_sf;
+    const bool closing =
+        decision::apf_risk(p, car(0.0, yh, 12.0, 0.5), car(-10.0, yn, 14.0, 0.4)) > p.apf_y_sf;
     if (!closing) ++bad;  // 2 m/s closing at 10 m: fires for kappa 0.4 (Eq. 23)
   } else if (model == "HLM-B") {
     if (fires(-10.0, 0.7)) ++bad;
   }
   for (int ki = 0; ki <= 10; ++ki) {
     const double k = 0.1 * ki;
-    if (fires(-20.0, k)) ++bad;             // 20 m behind: never
-    if (!fires(0.0, k)) ++bad;              // directly alongside: always
+    if (fires(-20.0, k)) ++bad;  // 20 m behind: never
+    if (!fires(0.0, k)) ++bad;   // directly alongside: always
     if (ki < 2) continue;
-    for (int j = -3; j <= 3; ++j) {         // within one car length, kappa 0.2..1
+    for (int j = -3; j <= 3; ++j) {  // within one car length, kappa 0.2..1
       if (!fires(len * j / 3.0, k)) ++bad;
     }
   }
@@ -150,7 +155,9 @@ int anchor_violations(const ecu::Config& c) {
 // ---- error against Table V ----
 namespace {
 
-double rel(double sim, double paper) { return std::fabs(sim - paper) / std::fabs(paper); }
+double rel(double sim, double paper) {
+  return std::fabs(sim - paper) / std::fabs(paper);
+}
 
 // Weights of the objective: the model's HLM column is the target; the HD column pulls with a
 // quarter weight (the paper's claim is HLM ~ HD); SY counts beyond a 0.05 m dead band per 0.1 m
@@ -161,7 +168,8 @@ constexpr double kSyDeadBand = 0.05;
 constexpr double kPenaltyCollision = 2.0;
 constexpr double kPenaltyYield = 2.0;
 constexpr double kPenaltyAnchor = 10.0;
-constexpr double kTargetMean = 0.10;  // docs/model.md, "Calibration": mean relative error per metric and model
+constexpr double kTargetMean =
+    0.10;  // docs/model.md, "Calibration": mean relative error per metric and model
 constexpr double kWeightTarget = 3.0;
 
 }  // namespace
@@ -272,17 +280,17 @@ struct Field {
   const char* name;
   double params::Model::*member;
 };
-#define HLAD_FIELD(f) {#f, &params::Model::f}
+#define HLAD_FIELD(f) \
+  { #f, &params::Model::f }
 const Field kFields[] = {
-    HLAD_FIELD(tau_N),    HLAD_FIELD(tau_F),    HLAD_FIELD(tau_d),    HLAD_FIELD(vartheta),
-    HLAD_FIELD(k_c),      HLAD_FIELD(apf_b_x),  HLAD_FIELD(apf_b_y),  HLAD_FIELD(apf_y_sf),
-    HLAD_FIELD(apf_lambda0), HLAD_FIELD(eta_1), HLAD_FIELD(eta_2),    HLAD_FIELD(eta_3),
-    HLAD_FIELD(W_A1_0),   HLAD_FIELD(W_A2_0),   HLAD_FIELD(W_A3_0),   HLAD_FIELD(W_Ath_0),
-    HLAD_FIELD(W_A1_min), HLAD_FIELD(W_A1_max), HLAD_FIELD(W_A2_min), HLAD_FIELD(W_A2_max),
-    HLAD_FIELD(W_A3_min), HLAD_FIELD(W_A3_max), HLAD_FIELD(W_Ath_min), HLAD_FIELD(W_Ath_max),
-    HLAD_FIELD(W_P1_min), HLAD_FIELD(W_P1_max), HLAD_FIELD(W_P2_min), HLAD_FIELD(W_P2_max),
-    HLAD_FIELD(W_P3_min), HLAD_FIELD(W_P3_max), HLAD_FIELD(lc_path_time),
-    HLAD_FIELD(tau_kappa),
+    HLAD_FIELD(tau_N),       HLAD_FIELD(tau_F),    HLAD_FIELD(tau_d),        HLAD_FIELD(vartheta),
+    HLAD_FIELD(k_c),         HLAD_FIELD(apf_b_x),  HLAD_FIELD(apf_b_y),      HLAD_FIELD(apf_y_sf),
+    HLAD_FIELD(apf_lambda0), HLAD_FIELD(eta_1),    HLAD_FIELD(eta_2),        HLAD_FIELD(eta_3),
+    HLAD_FIELD(W_A1_0),      HLAD_FIELD(W_A2_0),   HLAD_FIELD(W_A3_0),       HLAD_FIELD(W_Ath_0),
+    HLAD_FIELD(W_A1_min),    HLAD_FIELD(W_A1_max), HLAD_FIELD(W_A2_min),     HLAD_FIELD(W_A2_max),
+    HLAD_FIELD(W_A3_min),    HLAD_FIELD(W_A3_max), HLAD_FIELD(W_Ath_min),    HLAD_FIELD(W_Ath_max),
+    HLAD_FIELD(W_P1_min),    HLAD_FIELD(W_P1_max), HLAD_FIELD(W_P2_min),     HLAD_FIELD(W_P2_max),
+    HLAD_FIELD(W_P3_min),    HLAD_FIELD(W_P3_max), HLAD_FIELD(lc_path_time), HLAD_FIELD(tau_kappa),
 };
 #undef HLAD_FIELD
 
@@ -295,8 +303,8 @@ double* field(params::Model* m, const std::string& name) {
 
 // The initial amygdala gains g_i = eta_i * W_Ai_0 (rad/m, rad/rad, s) are the knobs: Table IV's
 // eta stay as the paper gives them, the weights follow (W = g / eta), and the weight bounds keep
-// their ratios to W_Ai_0 (the +-5 % / +-15 % boxes of docs/model.md, "Steering: two-point preview and BELCM"; W_Ath
-// and W_P3 with W_A3_0).
+// their ratios to W_Ai_0 (the +-5 % / +-15 % boxes of docs/model.md, "Steering: two-point preview and BELCM";
+// W_Ath and W_P3 with W_A3_0).
 const char* const kGainKnobs[] = {"g_1", "g_2", "g_3"};
 
 }  // namespace
@@ -310,12 +318,18 @@ const std::vector<Knob>& knobs() {
       {"g_1", 0.002, 0.008, true, "rad/m; eta_1*W_A1_0, 0.5x-2x the stable 0.004"},
       {"g_2", 0.1, 0.4, true, "rad/rad; eta_2*W_A2_0, 0.5x-2x the stable 0.2"},
       {"g_3", 0.1, 0.6, true, "s; eta_3*W_A3_0, 0.5x-2x the 0.2-0.3 s far-point damping"},
-      {"vartheta", 0.02, 0.5, true, "-; normalisation of Gamma_e (model.md \"Cost\"), 0.2x-5x the 0.1 default"},
-      {"k_c", 0.0, 4.0, false, "s^4/m^2; comfort weight (model.md \"Cost\"), 0 (paper) .. 4 (1 m/s^2 costs as 2 m/s below v_max at k_e 8)"},
-      {"apf_b_x", 0.4, 1.5, false, "-; sigma_x = b_x e^kappa L; the trigger's anchors are checked per candidate"},
-      {"apf_b_y", 2.0, 8.0, false, "-; sigma_y = b_y W of the order of the lane width (model.md \"Collision risk and trigger\")"},
+      {"vartheta", 0.02, 0.5, true,
+       "-; normalisation of Gamma_e (model.md \"Cost\"), 0.2x-5x the 0.1 default"},
+      {"k_c", 0.0, 4.0, false,
+       "s^4/m^2; comfort weight (model.md \"Cost\"), 0 (paper) .. 4 (1 m/s^2 costs as 2 m/s below v_max at "
+       "k_e 8)"},
+      {"apf_b_x", 0.4, 1.5, false,
+       "-; sigma_x = b_x e^kappa L; the trigger's anchors are checked per candidate"},
+      {"apf_b_y", 2.0, 8.0, false,
+       "-; sigma_y = b_y W of the order of the lane width (model.md \"Collision risk and trigger\")"},
       {"apf_y_sf", 0.3, 3.0, true, "-; Y_sf of Eq. 25 (lambda0 stays: only lambda0/Y_sf matters)"},
-      {"lc_path_time", 0.0, 8.0, false, "s; near point's minimum-jerk path per lane width, 0 (the paper's step) .. 8 s"},
+      {"lc_path_time", 0.0, 8.0, false,
+       "s; near point's minimum-jerk path per lane width, 0 (the paper's step) .. 8 s"},
       {"tau_kappa", 0.05, 2.0, true, "s; the kappa filter (0.5 s to start from), 0.05 s (5 cycles) .. 2 s"},
   };
   return k;
@@ -437,9 +451,8 @@ double objective(unsigned n, const double* u, double* grad, void* data) {
     std::fprintf(stderr,
                  "calibrate %s: eval %d/%d  J %.4f  best %.4f (TTL %.1f%% LCT %.1f%% vx %.1f%% kappa "
                  "%.1f%% yield-mismatch %d)  %.0f s\n",
-                 c->opt->model.c_str(), c->evals, c->opt->max_evals, e.objective, c->best,
-                 100 * b.mean_ttl, 100 * b.mean_lct, 100 * b.mean_vx_avg, 100 * b.mean_kappa,
-                 b.yield_mismatches, t);
+                 c->opt->model.c_str(), c->evals, c->opt->max_evals, e.objective, c->best, 100 * b.mean_ttl,
+                 100 * b.mean_lct, 100 * b.mean_vx_avg, 100 * b.mean_kappa, b.yield_mismatches, t);
   }
   return e.objective;
 }
@@ -517,11 +530,16 @@ nlopt_result local_search(const Options& o, std::vector<double>* u, Context* c) 
 
 std::string status_text(nlopt_result res) {
   switch (res) {
-    case NLOPT_MAXEVAL_REACHED: return "evaluation budget reached";
-    case NLOPT_XTOL_REACHED: return "converged (x tolerance)";
-    case NLOPT_FTOL_REACHED: return "converged (f tolerance)";
-    case NLOPT_SUCCESS: return "success";
-    default: return "nlopt status " + std::to_string(static_cast<int>(res));
+    case NLOPT_MAXEVAL_REACHED:
+      return "evaluation budget reached";
+    case NLOPT_XTOL_REACHED:
+      return "converged (x tolerance)";
+    case NLOPT_FTOL_REACHED:
+      return "converged (f tolerance)";
+    case NLOPT_SUCCESS:
+      return "success";
+    default:
+      return "nlopt status " + std::to_string(static_cast<int>(res));
   }
 }
 

@@ -20,8 +20,8 @@
 
 #include "firmware/cycle/ecu.hpp"
 #include "hlad/params.hpp"
-#include "host_sim/loop/simulation.hpp"
 #include "host_sim/experiments/tables.hpp"
+#include "host_sim/loop/simulation.hpp"
 
 namespace hlad::sim::calib {
 
@@ -120,7 +120,7 @@ struct CellError {
   int competitor = 0, case_no = 0;
   // Relative errors |sim - paper| / paper against the model's HLM column (NaN: not comparable).
   double ttl = 0, lct = 0, vx_avg = 0, kappa = 0;
-  double sy_abs = 0;    // |SY_sim - SY_paper|, m
+  double sy_abs = 0;              // |SY_sim - SY_paper|, m
   bool crossed_mismatch = false;  // one of sim / paper has a value where the other has "--"
   bool collision = false;
 };
@@ -136,9 +136,9 @@ ErrorSummary table_v_error(const std::string& model, const std::vector<CaseResul
 
 // ---- the knobs ----
 struct Knob {
-  const char* name;     // entry in the [model] sections
-  double lo, hi;        // documented bounds (calibrate.cpp says why)
-  bool log_scale;       // searched on log(value)
+  const char* name;  // entry in the [model] sections
+  double lo, hi;     // documented bounds (calibrate.cpp says why)
+  bool log_scale;    // searched on log(value)
   const char* why;
 };
 const std::vector<Knob>& knobs();

@@ -19,15 +19,15 @@ std::vector<std::string> matrix_specs(double t, double d) {
   char r[32];
   std::snprintf(r, sizeof r, "@%.2f", t);
   return {
-      "drop:VEH_EgoMotion" + at,               // fault class lost: fault
-      "corrupt:VEH_EgoPose" + at + ",share=1", // every checksum wrong: 5 in a row, fault
-      "freeze:VEH_SteerStatus" + at,           // stuck alive counter: degraded
-      "range:VEH_ObjMotion_0" + at,            // DX at the DBC's maximum (327 m > 200 m): degraded
-      "delay:VEH_LaneInfo" + at + ",by=0.6",   // later than its 0.5 s timeout: degraded
-      "flood" + at,                            // bus hog at 4,000 frames/s of id 0x000
-      "spoof:ECU_SteeringCmd" + at,            // a second sender of the steering command
-      "reset" + std::string(r),                // SIM_Sync MODE_REQ = 1: init, then active again
-      "actuator" + at,                         // actuator status lost: degraded
+      "drop:VEH_EgoMotion" + at,                // fault class lost: fault
+      "corrupt:VEH_EgoPose" + at + ",share=1",  // every checksum wrong: 5 in a row, fault
+      "freeze:VEH_SteerStatus" + at,            // stuck alive counter: degraded
+      "range:VEH_ObjMotion_0" + at,             // DX at the DBC's maximum (327 m > 200 m): degraded
+      "delay:VEH_LaneInfo" + at + ",by=0.6",    // later than its 0.5 s timeout: degraded
+      "flood" + at,                             // bus hog at 4,000 frames/s of id 0x000
+      "spoof:ECU_SteeringCmd" + at,             // a second sender of the steering command
+      "reset" + std::string(r),                 // SIM_Sync MODE_REQ = 1: init, then active again
+      "actuator" + at,                          // actuator status lost: degraded
   };
 }
 
@@ -58,7 +58,8 @@ void read_modes(const FaultSpec& f, const RunResult& r, double timeout, FaultRow
 
 // The actuator side, where spoofing and the bus hog are seen: E2E counter errors during the run, a
 // spoofed request applied, when the requests were withdrawn (-1 never).
-double read_actuators(const FaultSpec& f, const std::vector<ActuatorSample>& tr, double timeout, FaultRow* row) {
+double read_actuators(const FaultSpec& f, const std::vector<ActuatorSample>& tr, double timeout,
+                      FaultRow* row) {
   const double end = f.start_s + row->duration_s;
   uint32_t ce0 = 0;
   double fallback = -1.0;
@@ -98,9 +99,10 @@ void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* 
     const bool in_time = row->t_reach_s >= 0.0 && row->t_reach_s <= row->limit_s;
     ok = ok && in_time;
     if (f.kind == FaultKind::kFlood) {
-      std::snprintf(b, sizeof b,
-                    "actuators fell back in %.2f s (limit %.2f); ECU seen in mode %d after the hog; %u frames lost",
-                    row->t_reach_s, row->limit_s, row->mode_reached, lost_to_hog);
+      std::snprintf(
+          b, sizeof b,
+          "actuators fell back in %.2f s (limit %.2f); ECU seen in mode %d after the hog; %u frames lost",
+          row->t_reach_s, row->limit_s, row->mode_reached, lost_to_hog);
     } else {
       std::snprintf(b, sizeof b, "%s in %.2f s (limit %.2f)", in_time ? "reacted" : "LATE or NO REACTION",
                     row->t_reach_s, row->limit_s);
@@ -155,7 +157,8 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
     row.limit_s = can::EcuSteeringCmd::kTimeoutMs * 1e-3 + kCycle + 1e-6;
   }
   const ActuatorSample last = tr.empty() ? ActuatorSample{} : tr.back();
-  row.resumed = !r.samples.empty() && r.samples.back().host_mode == 1 && last.steer_active && last.accel_active;
+  row.resumed =
+      !r.samples.empty() && r.samples.back().host_mode == 1 && last.steer_active && last.accel_active;
   judge(f, fallback, inj.frames_lost_to_hog(), &row);
   return row;
 }
@@ -239,8 +242,7 @@ std::string fault_table(const std::vector<FaultRow>& rows) {
     }
     std::snprintf(b, sizeof b, "%-40s %-6s %-20s %-9s %-9s %-8s %-9.2f %s %s\n", r.spec.c_str(),
                   r.model.c_str(), when, r.expected_mode < 0 ? "none" : mode_name(r.expected_mode),
-                  mode_name(r.mode_reached), t, r.min_gap_m, r.pass ? "PASS" : "FAIL",
-                  r.outcome.c_str());
+                  mode_name(r.mode_reached), t, r.min_gap_m, r.pass ? "PASS" : "FAIL", r.outcome.c_str());
     out += b;
   }
   return out;

@@ -16,15 +16,15 @@ namespace hlad::sim {
 struct FaultRow {
   std::string spec, model, phase;  // phase: "changing" (lane change in progress) | "keeping"
   double start_s = 0.0, duration_s = 0.0;
-  int lc_state_at_start = 0;       // ECU_Status LC_STATE when the fault starts (observed)
-  int expected_mode = -1;          // expected_mode(): 0 init, 2 degraded, 3 fault, -1 none
-  int mode_reached = 1;            // the mode column's most severe value during the fault
-  double t_reach_s = -1.0;         // time from the fault's start to the expected reaction
-  double limit_s = 0.0;            // the bound on t_reach_s (timeout + one cycle)
+  int lc_state_at_start = 0;  // ECU_Status LC_STATE when the fault starts (observed)
+  int expected_mode = -1;     // expected_mode(): 0 init, 2 degraded, 3 fault, -1 none
+  int mode_reached = 1;       // the mode column's most severe value during the fault
+  double t_reach_s = -1.0;    // time from the fault's start to the expected reaction
+  double limit_s = 0.0;       // the bound on t_reach_s (timeout + one cycle)
   double min_gap_m = 0.0;
-  bool resumed = false;            // active (mode 1, requests applied) at the end of the run
-  uint32_t e2e_counter_errors = 0; // at the actuator side, during the run
-  bool spoof_applied = false;      // a spoofed request reached the actuators
+  bool resumed = false;             // active (mode 1, requests applied) at the end of the run
+  uint32_t e2e_counter_errors = 0;  // at the actuator side, during the run
+  bool spoof_applied = false;       // a spoofed request reached the actuators
   bool pass = false;
   std::string outcome;
 };
@@ -38,7 +38,7 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
 std::vector<FaultRow> run_fault_matrix(int threads, const std::string& out_dir);
 std::string fault_table(const std::vector<FaultRow>& rows);
 
-inline constexpr double kFaultDuration = 1.0;     // s
+inline constexpr double kFaultDuration = 1.0;  // s
 
 // When the faults start, per model, from a fault-free run of the same case (so a recalibration
 // that moves the lane change keeps the phases true): `changing` is when the host crosses the lane

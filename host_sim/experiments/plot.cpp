@@ -54,18 +54,20 @@ std::string page(const std::string& png, const std::string& title, const Quantit
   g << "set grid\nset key bottom right font ',8'\n";
   g << "set multiplot layout " << rows << "," << cols << " title '" << title << "'\n";
   for (const Panel& p : panels) {
-    g << "set title '" << p.title << "'\nset xlabel '" << q.xlabel << "'\nset ylabel '"
-      << q.ylabel << "'\n";
-    if (q.tag == std::string("xy")) g << "set yrange [-5:3]\n";
-    else if (q.tag == std::string("kappa")) g << "set yrange [0:1]\n";
-    else g << "set yrange [*:*]\n";
+    g << "set title '" << p.title << "'\nset xlabel '" << q.xlabel << "'\nset ylabel '" << q.ylabel << "'\n";
+    if (q.tag == std::string("xy"))
+      g << "set yrange [-5:3]\n";
+    else if (q.tag == std::string("kappa"))
+      g << "set yrange [0:1]\n";
+    else
+      g << "set yrange [*:*]\n";
     g << "plot ";
     bool first = true;
     for (const auto& [file, label] : p.runs) {
       if (!first) g << ", ";
       first = false;
-      g << "'" << file << "' skip 1 every 5 using " << q.host_using << " with lines lw 2 title '"
-        << label << "'";
+      g << "'" << file << "' skip 1 every 5 using " << q.host_using << " with lines lw 2 title '" << label
+        << "'";
     }
     if (q.v2_using != nullptr && !p.runs.empty()) {
       g << ", '" << p.runs.front().first << "' skip 1 every 5 using " << q.v2_using
@@ -106,7 +108,8 @@ std::string trajectory(const std::string& dir, const ScenarioId& id, int* found)
 // Constant-speed set: one panel per case, both models in each (Figs. 11, 12).
 void constant_speed_pages(const std::string& dir, std::vector<Page>* pages, int* found) {
   const Quantity cs_q[3] = {kXY, kVx, kKappa};
-  const char* cs_names[3] = {"fig11_constant_speed_xy", "fig12_constant_speed_vx", "fig12k_constant_speed_kappa"};
+  const char* cs_names[3] = {"fig11_constant_speed_xy", "fig12_constant_speed_vx",
+                             "fig12k_constant_speed_kappa"};
   for (int qi = 0; qi < 3; ++qi) {
     Page pg{cs_names[qi], std::string("Constant-speed set: ") + kTitles[qi], cs_q[qi], {}, 3, 3};
     for (int c = 1; c <= 9; ++c) {
@@ -130,13 +133,17 @@ void interaction_pages(const std::string& dir, std::vector<Page>* pages, int* fo
     const Quantity iq[3] = {kXY, kVx, kKappa};
     for (int qi = 0; qi < 3; ++qi) {
       Page pg{"fig" + std::to_string(fig_base[mi % 2] + qi) + "_interaction_" + m->name + "_" + iq[qi].tag,
-              std::string("Interaction set, ") + m->name + ": " + kTitles[qi], iq[qi], {}, 3, 3};
+              std::string("Interaction set, ") + m->name + ": " + kTitles[qi],
+              iq[qi],
+              {},
+              3,
+              3};
       int letter = 0;
       for (int comp = 1; comp <= 3; ++comp) {
         for (int c = 1; c <= 3; ++c) {
           Panel p;
-          p.title = "(" + std::string(1, static_cast<char>('a' + letter++)) + ") Competitor-" + std::to_string(comp) +
-                    " vs " + m->name + ", Case " + std::to_string(c);
+          p.title = "(" + std::string(1, static_cast<char>('a' + letter++)) + ") Competitor-" +
+                    std::to_string(comp) + " vs " + m->name + ", Case " + std::to_string(c);
           const std::string f = trajectory(dir, {ScenarioSet::kInteraction, c, comp, m->name}, found);
           if (exists(f)) p.runs.emplace_back(f, m->name);
           pg.panels.push_back(p);

@@ -12,9 +12,9 @@
 
 #include "hlad/params.hpp"
 #include "host_sim/experiments/calibrate.hpp"
+#include "host_sim/experiments/plot.hpp"
 #include "host_sim/loop/metrics.hpp"
 #include "host_sim/loop/parse.hpp"
-#include "host_sim/experiments/plot.hpp"
 #include "host_sim/loop/run_files.hpp"
 #include "host_sim/loop/scenario.hpp"
 #include "tools/gen/params_file.hpp"
@@ -40,16 +40,24 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-bool num(const std::string& t, double* v) { return parse_double(t, v); }
+bool num(const std::string& t, double* v) {
+  return parse_double(t, v);
+}
 
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
 }
-std::string opt2(const std::optional<double>& v) { return v ? fmt("%.2f", *v) : "--"; }
-std::string paper2(double v) { return std::isnan(v) ? "--" : fmt("%.2f", v); }
-std::string pct(double v) { return std::isnan(v) ? "n/a" : fmt("%.1f %%", 100.0 * v); }
+std::string opt2(const std::optional<double>& v) {
+  return v ? fmt("%.2f", *v) : "--";
+}
+std::string paper2(double v) {
+  return std::isnan(v) ? "--" : fmt("%.2f", v);
+}
+std::string pct(double v) {
+  return std::isnan(v) ? "n/a" : fmt("%.1f %%", 100.0 * v);
+}
 
 const CsvRow* find(const std::vector<CsvRow>& rows, int comp, int c, const std::string& model) {
   for (const auto& r : rows) {
@@ -90,7 +98,7 @@ double rel(const std::optional<double>& sim, double paper, bool* counted) {
   *counted = false;
   if (std::isnan(paper)) return NAN;  // the paper's "--": not comparable
   *counted = true;
-  if (!sim) return 1.0;                // the paper has a value, the run none: 100 %
+  if (!sim) return 1.0;  // the paper has a value, the run none: 100 %
   return std::fabs(*sim - paper) / std::fabs(paper);
 }
 
@@ -173,8 +181,8 @@ std::string check_rows(const Runs& runs) {
     for (int comp = 1; comp <= 3; ++comp) {
       for (int c = 1; c <= 3; ++c) {
         if (find(runs.rows, comp, c, m) == nullptr) {
-          return runs.dir + "/metrics.csv: no interaction row for " + std::string(m) + " case " + std::to_string(c) +
-                 " competitor " + std::to_string(comp);
+          return runs.dir + "/metrics.csv: no interaction row for " + std::string(m) + " case " +
+                 std::to_string(c) + " competitor " + std::to_string(comp);
         }
       }
     }
@@ -190,8 +198,8 @@ std::string cost_form() {
   std::ostringstream cost;
   cost << "**with the comfort term** k_c*a_x^2 (docs/model.md, \"Cost\"): k_c = ";
   for (size_t i = 0; i < params::kModelCount; ++i) {
-    cost << (i ? ", " : "") << paramfile::format_value(params::kModels[i]->k_c) << " (" << params::kModels[i]->name
-         << ")";
+    cost << (i ? ", " : "") << paramfile::format_value(params::kModels[i]->k_c) << " ("
+         << params::kModels[i]->name << ")";
   }
   cost << " s^4/m^2";
   return cost.str();
@@ -220,7 +228,8 @@ ModelSummary summarise(const Runs& runs, const char* model) {
         means[k][3].add(e, counted);
       }
       const calib::PaperCell* p = cols[0];
-      if (r->sy_m && !std::isnan(p->sy_m)) s.max_sy_abs = std::max(s.max_sy_abs, std::fabs(*r->sy_m - p->sy_m));
+      if (r->sy_m && !std::isnan(p->sy_m))
+        s.max_sy_abs = std::max(s.max_sy_abs, std::fabs(*r->sy_m - p->sy_m));
       if (!std::isnan(p->sy_m) && !r->sy_m) s.max_sy_abs = std::max(s.max_sy_abs, 99.0);
       const std::optional<bool> y = yielded(runs.dir, {ScenarioSet::kInteraction, c, comp, model});
       ++s.yield_cells;
@@ -235,8 +244,9 @@ ModelSummary summarise(const Runs& runs, const char* model) {
   s.mean_lct_hd = m_hd[1].get();
   s.mean_vx_avg_hd = m_hd[2].get();
   s.mean_kappa_hd = m_hd[3].get();
-  s.target_met = s.mean_ttl <= kTargetMeanRel && s.mean_lct <= kTargetMeanRel && s.mean_vx_avg <= kTargetMeanRel &&
-                 s.mean_kappa <= kTargetMeanRel && s.max_sy_abs <= kTargetSy && s.yield_ok == s.yield_cells;
+  s.target_met = s.mean_ttl <= kTargetMeanRel && s.mean_lct <= kTargetMeanRel &&
+                 s.mean_vx_avg <= kTargetMeanRel && s.mean_kappa <= kTargetMeanRel &&
+                 s.max_sy_abs <= kTargetSy && s.yield_ok == s.yield_cells;
   return s;
 }
 
@@ -246,15 +256,17 @@ std::string summary_table(const std::vector<ModelSummary>& models, const std::st
          "model: 3 cases x 3 competitors; a cell where the paper has a value and the run none counts "
          "100 %, the paper's \"--\" cells are left out). Targets (docs/model.md, \"Calibration\"): each mean "
          "<= 10 % against the HLM column, SY within 0.1 m, the yielding pattern as in the paper.\n\n";
-  sum << "| model | vs | TTL | LCT | v_x avg | kappa avg | max abs SY error | yielding as the paper | targets |\n";
+  sum << "| model | vs | TTL | LCT | v_x avg | kappa avg | max abs SY error | yielding as the paper | "
+         "targets |\n";
   sum << "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : models) {
     sum << "| " << s.model << " | " << s.model << " (paper) | " << pct(s.mean_ttl) << " | " << pct(s.mean_lct)
         << " | " << pct(s.mean_vx_avg) << " | " << pct(s.mean_kappa) << " | "
         << (s.max_sy_abs >= 99.0 ? std::string("no SY") : fmt("%.3f m", s.max_sy_abs)) << " | " << s.yield_ok
         << "/" << s.yield_cells << " | " << (s.target_met ? "PASS" : "FAIL") << " |\n";
-    sum << "| " << s.model << " | " << calib::human_of(s.model) << " (paper) | " << pct(s.mean_ttl_hd) << " | "
-        << pct(s.mean_lct_hd) << " | " << pct(s.mean_vx_avg_hd) << " | " << pct(s.mean_kappa_hd) << " | | | |\n";
+    sum << "| " << s.model << " | " << calib::human_of(s.model) << " (paper) | " << pct(s.mean_ttl_hd)
+        << " | " << pct(s.mean_lct_hd) << " | " << pct(s.mean_vx_avg_hd) << " | " << pct(s.mean_kappa_hd)
+        << " | | | |\n";
   }
   sum << "\nCost form: " << cost << ".\n";
   return sum.str();
@@ -303,8 +315,8 @@ Finding more_aggressive(const Runs& runs) {
     const CsvRow* a = find(runs.rows, comp, 3, "HLM-A");
     const CsvRow* b = find(runs.rows, comp, 3, "HLM-B");
     ok = ok && b->kappa_avg > a->kappa_avg;
-    seen += (comp > 1 ? "; " : "") + std::string("C") + std::to_string(comp) + ": " + fmt("%.2f", b->kappa_avg) +
-            " vs " + fmt("%.2f", a->kappa_avg);
+    seen += (comp > 1 ? "; " : "") + std::string("C") + std::to_string(comp) + ": " +
+            fmt("%.2f", b->kappa_avg) + " vs " + fmt("%.2f", a->kappa_avg);
   }
   return {"HLM-B is more aggressive than HLM-A (kappa avg) in case 3 against Competitors 1 and 2", seen, ok};
 }
@@ -373,7 +385,8 @@ std::string cell_table(const Runs& runs, const char* model) {
   md << "Each cell: the paper's " << hd << " / the paper's " << model << " / simulated " << model
      << " (relative error of the simulation against the paper's " << model << ").\n\n";
   md << "| competitor | metric | Case 1 | Case 2 | Case 3 |\n|---|---|---|---|---|\n";
-  const char* const names[6] = {"TTL / s", "LCT / s", "SY / m", "v_x max / (m/s)", "v_x avg / (m/s)", "kappa avg"};
+  const char* const names[6] = {"TTL / s",         "LCT / s",         "SY / m",
+                                "v_x max / (m/s)", "v_x avg / (m/s)", "kappa avg"};
   for (int comp = 1; comp <= 3; ++comp) {
     for (int mi = 0; mi < 6; ++mi) {
       md << "| " << (mi == 0 ? "Competitor-" + std::to_string(comp) : std::string()) << " | " << names[mi];
@@ -384,12 +397,36 @@ std::string cell_table(const Runs& runs, const char* model) {
         std::optional<double> sim;
         double pv = 0, hv = 0;
         switch (mi) {
-          case 0: sim = r->ttl_s; pv = p->ttl_s; hv = h->ttl_s; break;
-          case 1: sim = r->lct_s; pv = p->lct_s; hv = h->lct_s; break;
-          case 2: sim = r->sy_m; pv = p->sy_m; hv = h->sy_m; break;
-          case 3: sim = r->vx_max_mps; pv = p->vx_max_mps; hv = h->vx_max_mps; break;
-          case 4: sim = r->vx_avg_mps; pv = p->vx_avg_mps; hv = h->vx_avg_mps; break;
-          default: sim = r->kappa_avg; pv = p->kappa_avg; hv = h->kappa_avg; break;
+          case 0:
+            sim = r->ttl_s;
+            pv = p->ttl_s;
+            hv = h->ttl_s;
+            break;
+          case 1:
+            sim = r->lct_s;
+            pv = p->lct_s;
+            hv = h->lct_s;
+            break;
+          case 2:
+            sim = r->sy_m;
+            pv = p->sy_m;
+            hv = h->sy_m;
+            break;
+          case 3:
+            sim = r->vx_max_mps;
+            pv = p->vx_max_mps;
+            hv = h->vx_max_mps;
+            break;
+          case 4:
+            sim = r->vx_avg_mps;
+            pv = p->vx_avg_mps;
+            hv = h->vx_avg_mps;
+            break;
+          default:
+            sim = r->kappa_avg;
+            pv = p->kappa_avg;
+            hv = h->kappa_avg;
+            break;
         }
         bool k = false;
         const double e = rel(sim, pv, &k);
@@ -433,10 +470,11 @@ std::string ts_section(const Runs& runs) {
 
 std::string findings_table(const std::vector<Finding>& fs) {
   std::ostringstream md;
-  md << "## The paper's qualitative findings, one by one\n\n| # | finding | simulated | result |\n|---|---|---|---|\n";
+  md << "## The paper's qualitative findings, one by one\n\n| # | finding | simulated | result "
+        "|\n|---|---|---|---|\n";
   for (size_t i = 0; i < fs.size(); ++i) {
-    md << "| " << i + 1 << " | " << fs[i].text << " | " << fs[i].seen << " | " << (fs[i].pass ? "PASS" : "FAIL")
-       << " |\n";
+    md << "| " << i + 1 << " | " << fs[i].text << " | " << fs[i].seen << " | "
+       << (fs[i].pass ? "PASS" : "FAIL") << " |\n";
   }
   return md.str();
 }
@@ -460,8 +498,8 @@ std::string shortfalls(const std::vector<ModelSummary>& models) {
       short_any = true;
     }
     if (s.yield_ok != s.yield_cells) {
-      md << "- " << s.model << ": the yielding pattern differs from the paper's in " << s.yield_cells - s.yield_ok
-         << " of " << s.yield_cells << " cells.\n";
+      md << "- " << s.model << ": the yielding pattern differs from the paper's in "
+         << s.yield_cells - s.yield_ok << " of " << s.yield_cells << " cells.\n";
       short_any = true;
     }
   }
@@ -489,7 +527,9 @@ std::string figures(const std::string& dir) {
   return md.str();
 }
 
-std::string cell(const std::optional<double>& v) { return v ? fmt("%.2f", *v) : "--"; }
+std::string cell(const std::optional<double>& v) {
+  return v ? fmt("%.2f", *v) : "--";
+}
 
 // Every run of both sets, as metrics.csv has it, with the yielding flag of its metrics.json.
 std::string runs_table(const Runs& runs) {
@@ -497,17 +537,19 @@ std::string runs_table(const Runs& runs) {
   md << "## The 36 runs\n\n";
   md << "Both sets for both models (docs/model.md, \"Scenarios\"; metrics as in \"Metrics\"); \"--\" where "
         "the host never crossed the lane line.\n\n";
-  md << "| set | case | competitor | model | TTL / s | LCT / s | SY / m | v_x max / (m/s) | v_x avg / (m/s) | "
+  md << "| set | case | competitor | model | TTL / s | LCT / s | SY / m | v_x max / (m/s) | v_x avg / (m/s) "
+        "| "
         "kappa avg | min gap / m | yielded |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs.rows) {
     ScenarioSet set = ScenarioSet::kConstantSpeed;
     const bool known_set = parse_set(r.set, &set);
     const std::optional<bool> y =
         known_set ? yielded(runs.dir, {set, r.case_no, r.competitor, r.model}) : std::nullopt;
-    md << "| " << r.set << " | " << r.case_no << " | " << (r.competitor > 0 ? std::to_string(r.competitor) : "")
-       << " | " << r.model << " | " << cell(r.ttl_s) << " | " << cell(r.lct_s) << " | " << cell(r.sy_m) << " | "
-       << fmt("%.2f", r.vx_max_mps) << " | " << fmt("%.2f", r.vx_avg_mps) << " | " << fmt("%.2f", r.kappa_avg)
-       << " | " << fmt("%.2f", r.min_gap_m) << " | " << (y ? (*y ? "yes" : "no") : "n/a") << " |\n";
+    md << "| " << r.set << " | " << r.case_no << " | "
+       << (r.competitor > 0 ? std::to_string(r.competitor) : "") << " | " << r.model << " | " << cell(r.ttl_s)
+       << " | " << cell(r.lct_s) << " | " << cell(r.sy_m) << " | " << fmt("%.2f", r.vx_max_mps) << " | "
+       << fmt("%.2f", r.vx_avg_mps) << " | " << fmt("%.2f", r.kappa_avg) << " | " << fmt("%.2f", r.min_gap_m)
+       << " | " << (y ? (*y ? "yes" : "no") : "n/a") << " |\n";
   }
   md << "\n";
   return md.str();
@@ -528,8 +570,9 @@ std::string build(const std::string& dir, const std::string& params_path, Report
   for (const auto& f : fs) out->findings_passed += f.pass ? 1 : 0;
   out->findings_total = static_cast<int>(fs.size());
   std::ostringstream sum;
-  sum << summary_table(out->models, cost) << "Qualitative findings of the paper (Sec. V): " << out->findings_passed
-      << " of " << out->findings_total << " PASS.\n";
+  sum << summary_table(out->models, cost)
+      << "Qualitative findings of the paper (Sec. V): " << out->findings_passed << " of "
+      << out->findings_total << " PASS.\n";
   out->summary = sum.str();
   // The comparison with the paper, shared by report.md and results.md.
   std::ostringstream body;

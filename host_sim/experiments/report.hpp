@@ -27,7 +27,7 @@ std::string read_metrics_csv(const std::string& path, std::vector<CsvRow>* out);
 // The summary per model.
 struct ModelSummary {
   std::string model;
-  double mean_ttl = 0, mean_lct = 0, mean_vx_avg = 0, mean_kappa = 0;  // vs the HLM column
+  double mean_ttl = 0, mean_lct = 0, mean_vx_avg = 0, mean_kappa = 0;              // vs the HLM column
   double mean_ttl_hd = 0, mean_lct_hd = 0, mean_vx_avg_hd = 0, mean_kappa_hd = 0;  // vs HD
   double max_sy_abs = 0;
   int yield_ok = 0, yield_cells = 0;

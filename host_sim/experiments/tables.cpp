@@ -9,7 +9,6 @@
 
 #include <unistd.h>
 
-
 namespace hlad::sim {
 
 std::vector<ScenarioId> all_cases() {
@@ -86,7 +85,9 @@ std::string cell(const std::optional<double>& v, int prec) {
   std::snprintf(b, sizeof b, "%.*f", prec, *v);
   return b;
 }
-std::string cell(double v, int prec) { return cell(std::optional<double>(v), prec); }
+std::string cell(double v, int prec) {
+  return cell(std::optional<double>(v), prec);
+}
 
 struct Row {
   const char* name;
@@ -163,8 +164,8 @@ std::string format_table_v(const std::vector<CaseResult>& r) {
   for (int comp = 1; comp <= 3; ++comp) {
     bool first = true;
     for (const Row& row : kRows) {
-      std::snprintf(b, sizeof b, "%-14s %-16s",
-                    first ? ("Competitor-" + std::to_string(comp)).c_str() : "", row.name);
+      std::snprintf(b, sizeof b, "%-14s %-16s", first ? ("Competitor-" + std::to_string(comp)).c_str() : "",
+                    row.name);
       first = false;
       o << b;
       for (int c = 1; c <= 3; ++c) {

@@ -15,11 +15,11 @@
 
 #include "firmware/cycle/ecu.hpp"
 #include "hal/loopback/loopback.hpp"
+#include "host_sim/hmi/viewer.hpp"
 #include "host_sim/loop/ecu_link_embedded.hpp"
+#include "host_sim/loop/parse.hpp"
 #include "host_sim/loop/scripted_world.hpp"
 #include "host_sim/loop/vehicle_bus.hpp"
-#include "host_sim/hmi/viewer.hpp"
-#include "host_sim/loop/parse.hpp"
 
 namespace hlad::sim {
 namespace {
@@ -354,7 +354,8 @@ bool read_drive_json(const std::string& path, DriveOptions* opt, std::string* er
     *err = path + ": no valid \"competitor\"";
     return false;
   }
-  if (!parse_double(json_value(text, "duration_s"), &o.duration_s) || !(o.duration_s > 0.0 && o.duration_s <= 3600.0)) {
+  if (!parse_double(json_value(text, "duration_s"), &o.duration_s) ||
+      !(o.duration_s > 0.0 && o.duration_s <= 3600.0)) {
     *err = path + ": no valid \"duration_s\"";
     return false;
   }

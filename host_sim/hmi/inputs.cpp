@@ -99,7 +99,10 @@ namespace {
 std::string set_axis_key(const std::string& key, const std::string& value, Mapping* m) {
   const size_t dot = key.find('.');
   const std::string part = key.substr(0, dot), field = key.substr(dot + 1);
-  AxisMap* a = part == "steer" ? &m->steer : part == "throttle" ? &m->throttle : part == "brake" ? &m->brake : nullptr;
+  AxisMap* a = part == "steer"      ? &m->steer
+               : part == "throttle" ? &m->throttle
+               : part == "brake"    ? &m->brake
+                                    : nullptr;
   if (a == nullptr) return "unknown key '" + key + "'";
   if (field == "axis") {
     a->axis = value;
@@ -162,7 +165,8 @@ std::string check_complete(Mapping* m, bool have_api) {
     if (n.a->axis.empty()) return std::string(n.name) + ".axis is missing";
     if (!resolve_axis(m->joystick_api, n.a, &why)) return std::string(n.name) + ".axis: " + why;
     if (n.a->from == n.a->to) {
-      return std::string(n.name) + (n.a == &m->steer ? ".left and .right" : ".released and .pressed") + " must differ";
+      return std::string(n.name) + (n.a == &m->steer ? ".left and .right" : ".released and .pressed") +
+             " must differ";
     }
   }
   if (m->steer_max_rad <= 0.0) return "steer.max_rad is missing";
@@ -320,7 +324,8 @@ std::string read_header(std::istream& in, const std::string& path, int* line_no,
   while (std::getline(ss, name, ',')) (*col)[trim(name)] = i++;
   for (const char* r : {"t", "steer", "throttle", "brake"}) {
     if (!col->count(r)) {
-      return path + ":" + std::to_string(*line_no) + ": missing column '" + r + "' (need t,steer,throttle,brake)";
+      return path + ":" + std::to_string(*line_no) + ": missing column '" + r +
+             "' (need t,steer,throttle,brake)";
     }
   }
   return "";
@@ -339,12 +344,12 @@ std::string parse_row(const std::vector<std::string>& cells, const Columns& col,
   r->source = InputSource::kScript;
   double keys = 0.0;
   if (!num("t", &r->t) || !num("steer", &r->mapped.steer) || !num("throttle", &r->mapped.throttle) ||
-      !num("brake", &r->mapped.brake) || !num("raw_steer", &r->raw_steer) || !num("raw_throttle", &r->raw_throttle) ||
-      !num("raw_brake", &r->raw_brake) || !num("keys", &keys)) {
+      !num("brake", &r->mapped.brake) || !num("raw_steer", &r->raw_steer) ||
+      !num("raw_throttle", &r->raw_throttle) || !num("raw_brake", &r->raw_brake) || !num("keys", &keys)) {
     return bad;
   }
-  if (r->mapped.steer < -1.0 || r->mapped.steer > 1.0 || r->mapped.throttle < 0.0 || r->mapped.throttle > 1.0 ||
-      r->mapped.brake < 0.0 || r->mapped.brake > 1.0) {
+  if (r->mapped.steer < -1.0 || r->mapped.steer > 1.0 || r->mapped.throttle < 0.0 ||
+      r->mapped.throttle > 1.0 || r->mapped.brake < 0.0 || r->mapped.brake > 1.0) {
     return "steer must be in [-1, 1], throttle and brake in [0, 1]";
   }
   r->keys = static_cast<unsigned>(keys);

@@ -14,21 +14,28 @@ namespace {
 
 // Debian's fonts-dejavu-core (tools/deps.sh).
 constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf";
-constexpr int kRoadCentrePx = 150;         // screen row of the lane line
-constexpr double kLookAheadM = 15.0;       // the view leads the followed car a little
+constexpr int kRoadCentrePx = 150;    // screen row of the lane line
+constexpr double kLookAheadM = 15.0;  // the view leads the followed car a little
 constexpr int kDashboardTopPx = 250;
 
 const char* mode_name(int mode) {
   switch (mode) {
-    case 0: return "init";
-    case 1: return "active";
-    case 2: return "degraded";
-    case 3: return "fault";
-    default: return "?";
+    case 0:
+      return "init";
+    case 1:
+      return "active";
+    case 2:
+      return "degraded";
+    case 3:
+      return "fault";
+    default:
+      return "?";
   }
 }
 
-const char* decision_name(int d) { return d < 0 ? "change left" : (d > 0 ? "change right" : "keep lane"); }
+const char* decision_name(int d) {
+  return d < 0 ? "change left" : (d > 0 ? "change right" : "keep lane");
+}
 
 }  // namespace
 
@@ -45,7 +52,8 @@ bool Viewer::open(const std::string& title, std::string* error) {
     *error = std::string("cannot start SDL video (is there a display? DISPLAY or Xvfb): ") + SDL_GetError();
     return false;
   }
-  window_ = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, kWidth, kHeight, 0);
+  window_ =
+      SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, kWidth, kHeight, 0);
   if (!window_) {
     *error = std::string("cannot open a window: ") + SDL_GetError();
     return false;
@@ -68,7 +76,8 @@ void Viewer::to_screen(double x, double y, int* px, int* py) const {
 }
 
 void Viewer::text(int x, int y, const std::string& s, Rgb colour) {
-  SDL_Surface* surface = TTF_RenderUTF8_Blended(font_, s.c_str(), SDL_Color{colour.r, colour.g, colour.b, 255});
+  SDL_Surface* surface =
+      TTF_RenderUTF8_Blended(font_, s.c_str(), SDL_Color{colour.r, colour.g, colour.b, 255});
   if (!surface) return;
   SDL_Texture* texture = SDL_CreateTextureFromSurface(renderer_, surface);
   const SDL_Rect dst{x, y, surface->w, surface->h};
@@ -116,8 +125,9 @@ void Viewer::draw(const ViewFrame& f, int follow) {
     for (int k = 0; k < 4; ++k) {
       const double gx = v.x + c * corners[k][0] - s * corners[k][1];
       const double gy = v.y + s * corners[k][0] + c * corners[k][1];
-      vert[k].position = SDL_FPoint{static_cast<float>(kWidth / 2.0 + (gx - centre_x_) * kPixelsPerMetre),
-                                    static_cast<float>(kRoadCentrePx - (gy - params::kRoad.lane_line) * kPixelsPerMetre)};
+      vert[k].position =
+          SDL_FPoint{static_cast<float>(kWidth / 2.0 + (gx - centre_x_) * kPixelsPerMetre),
+                     static_cast<float>(kRoadCentrePx - (gy - params::kRoad.lane_line) * kPixelsPerMetre)};
       vert[k].color = SDL_Color{kColourVehicle[i].r, kColourVehicle[i].g, kColourVehicle[i].b, 255};
       vert[k].tex_coord = SDL_FPoint{0.0f, 0.0f};
     }
@@ -141,13 +151,16 @@ void Viewer::draw(const ViewFrame& f, int follow) {
   char risk[32] = "--";
   if (f.kappa_neighbour >= 0.0) std::snprintf(kn, sizeof kn, "%.2f", f.kappa_neighbour);
   if (f.apf_risk >= 0.0) std::snprintf(risk, sizeof risk, "%.3g", f.apf_risk);
-  std::snprintf(line, sizeof line, "kappa host %.2f   kappa neighbour %s   APF risk %s", f.kappa_host, kn, risk);
+  std::snprintf(line, sizeof line, "kappa host %.2f   kappa neighbour %s   APF risk %s", f.kappa_host, kn,
+                risk);
   text(16, kDashboardTopPx + 68, line);
   if (!f.status.empty()) text(16, kDashboardTopPx + 98, f.status);
   if (!f.notice.empty()) text(16, kDashboardTopPx + 122, f.notice, Rgb{255, 190, 60});
 }
 
-void Viewer::present() { SDL_RenderPresent(renderer_); }
+void Viewer::present() {
+  SDL_RenderPresent(renderer_);
+}
 
 bool Viewer::save_bmp(const std::string& path, std::string* error) {
   SDL_Surface* surface = SDL_CreateRGBSurfaceWithFormat(0, kWidth, kHeight, 32, SDL_PIXELFORMAT_RGB888);
@@ -155,8 +168,8 @@ bool Viewer::save_bmp(const std::string& path, std::string* error) {
     *error = SDL_GetError();
     return false;
   }
-  const bool ok = SDL_RenderReadPixels(renderer_, nullptr, SDL_PIXELFORMAT_RGB888, surface->pixels, surface->pitch) ==
-                      0 &&
+  const bool ok = SDL_RenderReadPixels(renderer_, nullptr, SDL_PIXELFORMAT_RGB888, surface->pixels,
+                                       surface->pitch) == 0 &&
                   SDL_SaveBMP(surface, path.c_str()) == 0;
   if (!ok) *error = path + ": " + SDL_GetError();
   SDL_FreeSurface(surface);

@@ -22,9 +22,9 @@ struct ViewFrame {
   ViewVehicle vehicles[3];  // V1 host, V2 neighbour, V3 leader
   double host_vx = 0.0;
   double v2_vx = 0.0;
-  int mode = 0;             // supervisor mode (README: 0 init, 1 active, 2 degraded, 3 fault)
-  int decision = 0;         // alpha: -1 left, 0 keep, +1 right
-  int lc_state = 0;         // ECU_Status LC_STATE: 0 keep, 1 changing, 2 aborting
+  int mode = 0;      // supervisor mode (README: 0 init, 1 active, 2 degraded, 3 fault)
+  int decision = 0;  // alpha: -1 left, 0 keep, +1 right
+  int lc_state = 0;  // ECU_Status LC_STATE: 0 keep, 1 changing, 2 aborting
   double kappa_host = 0.0;
   double kappa_neighbour = -1.0;  // < 0: not recorded
   double apf_risk = -1.0;         // < 0: not recorded

@@ -76,8 +76,9 @@ bool load_frames(const std::string& path, std::vector<ViewFrame>* frames, std::s
     int i = 0;
     while (std::getline(ss, name, ',')) col[name] = i++;
   }
-  const char* required[] = {"t", "host_x", "host_y", "host_vx", "host_yaw", "host_kappa", "host_mode",
-                            "host_decision", "v2_x", "v2_y", "v2_vx", "v2_yaw", "v3_x", "v3_y", "v3_yaw"};
+  const char* required[] = {"t",          "host_x",    "host_y",        "host_vx", "host_yaw",
+                            "host_kappa", "host_mode", "host_decision", "v2_x",    "v2_y",
+                            "v2_vx",      "v2_yaw",    "v3_x",          "v3_y",    "v3_yaw"};
   for (const char* r : required) {
     if (!col.count(r)) {
       *error = path + ": missing column '" + r + "'";
@@ -147,15 +148,31 @@ bool handle_keys(bool* paused, bool* step, double* speed, int* follow) {
     if (e.type != SDL_KEYDOWN) continue;
     switch (e.key.keysym.sym) {
       case SDLK_q:
-      case SDLK_ESCAPE: return false;
-      case SDLK_SPACE: *paused = !*paused; break;
-      case SDLK_RIGHT: *step = true; break;
-      case SDLK_UP: *speed = *speed * 2.0 > 64.0 ? 64.0 : *speed * 2.0; break;
-      case SDLK_DOWN: *speed = *speed / 2.0 < 1.0 / 16.0 ? 1.0 / 16.0 : *speed / 2.0; break;
-      case SDLK_1: *follow = 0; break;
-      case SDLK_2: *follow = 1; break;
-      case SDLK_3: *follow = 2; break;
-      default: break;
+      case SDLK_ESCAPE:
+        return false;
+      case SDLK_SPACE:
+        *paused = !*paused;
+        break;
+      case SDLK_RIGHT:
+        *step = true;
+        break;
+      case SDLK_UP:
+        *speed = *speed * 2.0 > 64.0 ? 64.0 : *speed * 2.0;
+        break;
+      case SDLK_DOWN:
+        *speed = *speed / 2.0 < 1.0 / 16.0 ? 1.0 / 16.0 : *speed / 2.0;
+        break;
+      case SDLK_1:
+        *follow = 0;
+        break;
+      case SDLK_2:
+        *follow = 1;
+        break;
+      case SDLK_3:
+        *follow = 2;
+        break;
+      default:
+        break;
     }
   }
   return true;

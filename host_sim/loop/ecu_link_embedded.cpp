@@ -2,12 +2,15 @@
 
 namespace hlad::sim {
 
-EmbeddedLink::EmbeddedLink() : bus_(std::make_unique<hal::LoopbackBus>()), ecu_(std::make_unique<ecu::Ecu>()) {
+EmbeddedLink::EmbeddedLink()
+    : bus_(std::make_unique<hal::LoopbackBus>()), ecu_(std::make_unique<ecu::Ecu>()) {
   sim_ = bus_->open();
   ecu_port_ = bus_->open();
 }
 
-EmbeddedLink::EmbeddedLink(const ecu::Config& c) : EmbeddedLink() { fixed_config_ = c; }
+EmbeddedLink::EmbeddedLink(const ecu::Config& c) : EmbeddedLink() {
+  fixed_config_ = c;
+}
 
 bool EmbeddedLink::start(const std::string& model, std::string* err) {
   const ecu::Config* config = fixed_config_ ? &*fixed_config_ : nullptr;
@@ -27,7 +30,9 @@ bool EmbeddedLink::start(const std::string& model, std::string* err) {
   return true;
 }
 
-bool EmbeddedLink::send(const hal::CanFrame& f) { return sim_->send(f) == hal::CanStatus::kOk; }
+bool EmbeddedLink::send(const hal::CanFrame& f) {
+  return sim_->send(f) == hal::CanStatus::kOk;
+}
 
 bool EmbeddedLink::cycle(uint32_t /*k*/, uint64_t now_us, std::vector<hal::CanFrame>* out) {
   bus_->set_time_us(now_us);
@@ -41,6 +46,8 @@ std::string EmbeddedLink::transport() const {
   return fixed_config_ ? "loopback (run-time parameter set)" : "loopback";
 }
 
-std::unique_ptr<EcuLink> make_embedded_link() { return std::make_unique<EmbeddedLink>(); }
+std::unique_ptr<EcuLink> make_embedded_link() {
+  return std::make_unique<EmbeddedLink>();
+}
 
 }  // namespace hlad::sim

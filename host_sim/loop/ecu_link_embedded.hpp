@@ -17,8 +17,8 @@ namespace hlad::sim {
 
 class EmbeddedLink final : public EcuLink {
  public:
-  EmbeddedLink();                                 // start(model) picks the shipped parameter set
-  explicit EmbeddedLink(const ecu::Config& c);    // start() uses this set whatever the name
+  EmbeddedLink();                               // start(model) picks the shipped parameter set
+  explicit EmbeddedLink(const ecu::Config& c);  // start() uses this set whatever the name
 
   bool start(const std::string& model, std::string* err) override;
   bool send(const hal::CanFrame& f) override;

@@ -21,8 +21,8 @@
 namespace hlad::sim {
 namespace {
 
-constexpr int kAnswerTimeoutMs = 1000;   // lock-step: an ECU cycle that takes longer is missed
-constexpr int kStartupTimeoutMs = 10000; // hlad-ecu start-up (process, socket) before the run
+constexpr int kAnswerTimeoutMs = 1000;    // lock-step: an ECU cycle that takes longer is missed
+constexpr int kStartupTimeoutMs = 10000;  // hlad-ecu start-up (process, socket) before the run
 
 uint64_t mono_us() {
   timespec ts;
@@ -89,8 +89,7 @@ class HilLink final : public EcuLink {
     while (text.find(", model ") == std::string::npos) {
       const uint64_t now = mono_us();
       if (now >= deadline) {
-        *err = ecu_ + ": not ready on " + iface_ + " within " + std::to_string(kStartupTimeoutMs) +
-               " ms";
+        *err = ecu_ + ": not ready on " + iface_ + " within " + std::to_string(kStartupTimeoutMs) + " ms";
         return false;
       }
       pollfd p{ecu_err_, POLLIN, 0};
@@ -212,8 +211,7 @@ class HilLink final : public EcuLink {
 
 }  // namespace
 
-std::unique_ptr<EcuLink> make_hil_link(const std::string& iface, const std::string& ecu_path,
-                                       bool realtime) {
+std::unique_ptr<EcuLink> make_hil_link(const std::string& iface, const std::string& ecu_path, bool realtime) {
   return std::make_unique<HilLink>(iface, ecu_path, realtime);
 }
 

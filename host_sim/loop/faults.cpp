@@ -16,9 +16,9 @@
 namespace hlad::sim {
 namespace {
 
-constexpr int kFramesPerCycle = 40;     // 500 kbit/s, ~125 bits per 8-byte frame, 10 ms
+constexpr int kFramesPerCycle = 40;  // 500 kbit/s, ~125 bits per 8-byte frame, 10 ms
 constexpr double kCycleS = 0.01;
-constexpr double kMaxTime = 3600.0;     // s: the longest run hlad-sim run accepts
+constexpr double kMaxTime = 3600.0;  // s: the longest run hlad-sim run accepts
 
 struct KindName {
   FaultKind kind;
@@ -27,10 +27,10 @@ struct KindName {
   bool needs_duration;
 };
 constexpr KindName kKinds[kFaultKindCount] = {
-    {FaultKind::kDrop, "drop", true, true},       {FaultKind::kCorrupt, "corrupt", true, true},
-    {FaultKind::kFreeze, "freeze", true, true},   {FaultKind::kRange, "range", true, true},
-    {FaultKind::kDelay, "delay", true, true},     {FaultKind::kFlood, "flood", false, true},
-    {FaultKind::kSpoof, "spoof", true, true},     {FaultKind::kReset, "reset", false, false},
+    {FaultKind::kDrop, "drop", true, true},          {FaultKind::kCorrupt, "corrupt", true, true},
+    {FaultKind::kFreeze, "freeze", true, true},      {FaultKind::kRange, "range", true, true},
+    {FaultKind::kDelay, "delay", true, true},        {FaultKind::kFlood, "flood", false, true},
+    {FaultKind::kSpoof, "spoof", true, true},        {FaultKind::kReset, "reset", false, false},
     {FaultKind::kActuator, "actuator", false, true},
 };
 
@@ -75,8 +75,8 @@ bool parse_message(const std::string& s, uint32_t* id) {
 
 bool vehicle_message(uint32_t id) {
   const int i = message_index(id);
-  return i >= 0 && id != can::SimSync::kId && id != can::EcuSteeringCmd::kId &&
-         id != can::EcuAccelCmd::kId && id != can::EcuStatus::kId;
+  return i >= 0 && id != can::SimSync::kId && id != can::EcuSteeringCmd::kId && id != can::EcuAccelCmd::kId &&
+         id != can::EcuStatus::kId;
 }
 
 bool fail(std::string* err, const std::string& text, const std::string& why) {
@@ -114,7 +114,8 @@ bool parse_head(const std::string& text, const std::string& head, FaultSpec* f, 
     if (kind == n.name) *kn = &n;
   }
   if (*kn == nullptr) {
-    return fail(err, text, "unknown kind '" + kind + "' (drop corrupt freeze range delay flood spoof reset actuator)");
+    return fail(err, text,
+                "unknown kind '" + kind + "' (drop corrupt freeze range delay flood spoof reset actuator)");
   }
   const std::string name = (*kn)->name;
   f->kind = (*kn)->kind;
@@ -145,7 +146,8 @@ bool parse_when(const std::string& text, const std::string& when, const KindName
     return true;
   }
   if (plus == std::string::npos) return fail(err, text, std::string(kn.name) + " needs +DURATION");
-  if (!parse_double(when.substr(plus + 1), &f->duration_s) || !(f->duration_s > 0.0) || f->duration_s > kMaxTime) {
+  if (!parse_double(when.substr(plus + 1), &f->duration_s) || !(f->duration_s > 0.0) ||
+      f->duration_s > kMaxTime) {
     return fail(err, text, "DURATION must be in (0, 3600] s");
   }
   return true;
@@ -187,7 +189,8 @@ bool parse_option(const std::string& text, const std::string& kv, const KindName
   }
   if (key == "value" && (f->kind == FaultKind::kRange || f->kind == FaultKind::kSpoof)) {
     f->has_value = true;
-    return (parse_double(val, &f->value) && std::fabs(f->value) <= 1e6) || fail(err, text, "value must be a number");
+    return (parse_double(val, &f->value) && std::fabs(f->value) <= 1e6) ||
+           fail(err, text, "value must be a number");
   }
   if (key == "signal" && f->kind == FaultKind::kRange) return parse_signal(text, val, f, err);
   return fail(err, text, "option '" + key + "' does not apply to " + kn.name);
@@ -217,7 +220,8 @@ bool parse_fault_spec(const std::string& text, FaultSpec* out, std::string* err)
   }
   if (!opts.empty()) return fail(err, text, "more than 16 options");
   if (f.kind == FaultKind::kRange && f.signal < 0) f.signal = first_physical_signal(f.msg_id);
-  if (f.kind == FaultKind::kRange && f.signal < 0) return fail(err, text, "the message has no physical signal");
+  if (f.kind == FaultKind::kRange && f.signal < 0)
+    return fail(err, text, "the message has no physical signal");
   *out = f;
   return true;
 }
@@ -274,9 +278,13 @@ int expected_mode(const FaultSpec& f) {
 
 namespace {
 
-void reseal(hal::CanFrame* f) { can::e2e_seal(f->id, f->data, f->dlc); }
+void reseal(hal::CanFrame* f) {
+  can::e2e_seal(f->id, f->data, f->dlc);
+}
 
-uint8_t counter_of(const hal::CanFrame& f) { return static_cast<uint8_t>(f.data[6] >> 4); }
+uint8_t counter_of(const hal::CanFrame& f) {
+  return static_cast<uint8_t>(f.data[6] >> 4);
+}
 void set_counter(hal::CanFrame* f, uint8_t c) {
   f->data[6] = static_cast<uint8_t>((f->data[6] & 0x0FU) | ((c & 0x0FU) << 4));
 }
@@ -285,7 +293,8 @@ void set_counter(hal::CanFrame* f, uint8_t c) {
 // default is one step beyond the DBC's maximum when the field can hold it (the codec reports
 // kOutOfRange), else the DBC's maximum (outside every plausibility range of the check table).
 void set_signal(hal::CanFrame* f, const FaultSpec& spec) {
-  if (spec.signal < 0 || spec.signal >= static_cast<int>(sizeof(can::kSignals) / sizeof(can::kSignals[0]))) return;
+  if (spec.signal < 0 || spec.signal >= static_cast<int>(sizeof(can::kSignals) / sizeof(can::kSignals[0])))
+    return;
   const can::SignalInfo& s = can::kSignals[spec.signal];
   if (s.message_id != f->id || s.motorola || s.length == 0 || s.length > 32) return;
   const int64_t field_max = s.is_signed ? (INT64_C(1) << (s.length - 1)) - 1 : (INT64_C(1) << s.length) - 1;
@@ -293,7 +302,8 @@ void set_signal(hal::CanFrame* f, const FaultSpec& spec) {
   int64_t raw = s.raw_max < field_max ? s.raw_max + 1 : s.raw_max;
   if (spec.has_value) {
     const double off = static_cast<double>(s.offset_num) / static_cast<double>(s.offset_den);
-    const double x = (spec.value - off) * static_cast<double>(s.factor_den) / static_cast<double>(s.factor_num);
+    const double x =
+        (spec.value - off) * static_cast<double>(s.factor_den) / static_cast<double>(s.factor_num);
     raw = std::clamp(static_cast<int64_t>(std::llround(std::clamp(x, -9e15, 9e15))), field_min, field_max);
   }
   uint64_t le = 0;

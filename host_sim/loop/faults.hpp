@@ -41,11 +41,11 @@ class ActuatorGateway;  // host_sim/vehicle_bus.hpp
 // What the actuator side held after each cycle (FaultInjector::observe).
 struct ActuatorSample {
   double t = 0.0;
-  bool steer_active = false, accel_active = false;  // a fresh, E2E-checked request is applied
-  double steer_target = 0.0, accel_target = 0.0;    // what the actuators apply (rad, m/s^2)
+  bool steer_active = false, accel_active = false;                 // a fresh, E2E-checked request is applied
+  double steer_target = 0.0, accel_target = 0.0;                   // what the actuators apply (rad, m/s^2)
   uint32_t counter_errors = 0, checksum_errors = 0, timeouts = 0;  // running E2E counts
-  int mode = 0;                                     // ECU_Status MODE as last received
-  uint16_t fault_bits = 0;                          // ECU_Status FAULT_BITS as last received
+  int mode = 0;                                                    // ECU_Status MODE as last received
+  uint16_t fault_bits = 0;                                         // ECU_Status FAULT_BITS as last received
 };
 
 enum class FaultKind : uint8_t {
@@ -64,17 +64,17 @@ const char* fault_kind_name(FaultKind k);
 
 struct FaultSpec {
   FaultKind kind = FaultKind::kDrop;
-  uint32_t msg_id = 0;       // the message (kinds with MSG)
+  uint32_t msg_id = 0;  // the message (kinds with MSG)
   double start_s = 0.0;
-  double duration_s = 0.0;   // reset: 0
-  double share = 1.0;        // corrupt
-  double delay_s = 0.1;      // delay
-  double rate = 4000.0;      // flood, frames/s
-  uint32_t flood_id = 0x000; // flood
-  bool has_value = false;    // range, spoof
+  double duration_s = 0.0;    // reset: 0
+  double share = 1.0;         // corrupt
+  double delay_s = 0.1;       // delay
+  double rate = 4000.0;       // flood, frames/s
+  uint32_t flood_id = 0x000;  // flood
+  bool has_value = false;     // range, spoof
   double value = 0.0;
-  int signal = -1;           // range: index into can::kSignals, -1 = the message's first physical one
-  std::string text;          // the SPEC as given
+  int signal = -1;   // range: index into can::kSignals, -1 = the message's first physical one
+  std::string text;  // the SPEC as given
   bool active(double t) const { return t >= start_s - 1e-9 && t < start_s + duration_s - 1e-9; }
 };
 

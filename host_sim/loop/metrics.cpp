@@ -7,8 +7,7 @@
 
 namespace hlad::sim {
 
-std::optional<double> time_to_line(const std::vector<double>& t, const std::vector<double>& y,
-                                   double line) {
+std::optional<double> time_to_line(const std::vector<double>& t, const std::vector<double>& y, double line) {
   for (size_t i = 1; i < y.size(); ++i) {
     const double a = y[i - 1] - line, b = y[i] - line;
     if (a == 0.0 && i == 1) return t[0];
@@ -34,8 +33,8 @@ double steady_y(const std::vector<double>& t, const std::vector<double>& y, doub
   return n > 0 ? sum / n : y.back();
 }
 
-std::optional<double> lane_change_time(const std::vector<double>& t, const std::vector<double>& y,
-                                       double sy, double band) {
+std::optional<double> lane_change_time(const std::vector<double>& t, const std::vector<double>& y, double sy,
+                                       double band) {
   if (t.empty()) return std::nullopt;
   // Last sample outside the band; the answer is the band crossing just after it.
   size_t last_out = t.size();
@@ -45,7 +44,7 @@ std::optional<double> lane_change_time(const std::vector<double>& t, const std::
       break;
     }
   }
-  if (last_out == t.size()) return t[0];       // inside the band from the start
+  if (last_out == t.size()) return t[0];              // inside the band from the start
   if (last_out + 1 >= t.size()) return std::nullopt;  // never settles
   const size_t i = last_out + 1;
   const double a = std::fabs(y[i - 1] - sy) - band, b = std::fabs(y[i] - sy) - band;
@@ -128,8 +127,7 @@ int lcss(const std::vector<Point>& a, const std::vector<Point>& b, double eps) {
   return next[0];
 }
 
-double trajectory_similarity(const std::vector<Point>& a, const std::vector<Point>& b,
-                             double eps) {
+double trajectory_similarity(const std::vector<Point>& a, const std::vector<Point>& b, double eps) {
   const size_t k = std::min(a.size(), b.size());
   if (k == 0) return 0.0;
   return static_cast<double>(lcss(a, b, eps)) / static_cast<double>(k);  // Eq. 40

@@ -1,5 +1,5 @@
-// Metrics of a run (docs/model.md, "Metrics"; paper Sec. V, Tables III and V, Eq. 39-40) on the host's trajectory
-// sampled at 100 Hz, t = 0 at scenario start.
+// Metrics of a run (docs/model.md, "Metrics"; paper Sec. V, Tables III and V, Eq. 39-40) on the host's
+// trajectory sampled at 100 Hz, t = 0 at scenario start.
 #pragma once
 
 #include <optional>
@@ -13,21 +13,21 @@ namespace hlad::sim {
 struct Sample {
   double t = 0.0;
   VehicleState host;
-  double host_delta_f = 0.0;   // rad, road-wheel angle acting on the host (actuator output)
-  double host_ax_cmd = 0.0;    // m/s^2, the ECU's ACCEL_REQ (0 while inactive)
-  double host_kappa = 0.0;     // -, the ECU's KAPPA_EGO (its filtered own aggressiveness)
-  int host_mode = 0;           // ECU_Status MODE: 0 init, 1 active, 2 degraded, 3 fault
-  int host_decision = 0;       // ECU_Status DECISION: -1 left, 0 keep, +1 right
+  double host_delta_f = 0.0;  // rad, road-wheel angle acting on the host (actuator output)
+  double host_ax_cmd = 0.0;   // m/s^2, the ECU's ACCEL_REQ (0 while inactive)
+  double host_kappa = 0.0;    // -, the ECU's KAPPA_EGO (its filtered own aggressiveness)
+  int host_mode = 0;          // ECU_Status MODE: 0 init, 1 active, 2 degraded, 3 fault
+  int host_decision = 0;      // ECU_Status DECISION: -1 left, 0 keep, +1 right
   VehicleState v2, v3;
   // Extras (after the fixed columns).
-  double host_ax = 0.0;          // m/s^2, powertrain output acting on the host
-  double host_delta_cmd = 0.0;   // rad, the ECU's STEER_ANGLE_REQ
-  double host_yaw_rate = 0.0;    // rad/s
-  int host_lc_state = 0;         // ECU_Status LC_STATE: 0 keep, 1 changing, 2 aborting
-  double host_target_y = 0.0;    // m, ECU_Status TARGET_Y
-  bool kappa_valid = false;      // a status frame has been received
-  double v2_ax = 0.0;            // m/s^2
-  int v2_triggered = 0;          // the competitor's trigger has fired (interaction set)
+  double host_ax = 0.0;         // m/s^2, powertrain output acting on the host
+  double host_delta_cmd = 0.0;  // rad, the ECU's STEER_ANGLE_REQ
+  double host_yaw_rate = 0.0;   // rad/s
+  int host_lc_state = 0;        // ECU_Status LC_STATE: 0 keep, 1 changing, 2 aborting
+  double host_target_y = 0.0;   // m, ECU_Status TARGET_Y
+  bool kappa_valid = false;     // a status frame has been received
+  double v2_ax = 0.0;           // m/s^2
+  int v2_triggered = 0;         // the competitor's trigger has fired (interaction set)
 };
 
 // The metrics' windows and thresholds (docs/model.md, "Metrics").
@@ -42,9 +42,9 @@ struct Metrics {
   std::optional<double> sy_m;   // mean Y over the last 2 s
   double vx_max_mps = 0.0;
   double vx_avg_mps = 0.0;
-  double kappa_avg = 0.0;       // mean over the samples with a received status frame
-  double min_gap_m = 0.0;       // smallest distance host rectangle - any other rectangle (0: touch)
-  bool yielded = false;         // host crossed behind V2, or never crossed
+  double kappa_avg = 0.0;                // mean over the samples with a received status frame
+  double min_gap_m = 0.0;                // smallest distance host rectangle - any other rectangle (0: touch)
+  bool yielded = false;                  // host crossed behind V2, or never crossed
   std::vector<double> decision_times_s;  // t of every change of host_decision
   double duration_s = 0.0;
 };
@@ -53,12 +53,11 @@ struct Metrics {
 Metrics compute_metrics(const std::vector<Sample>& samples);
 
 // TTL alone on (t, y): first crossing of y = line in either direction, linearly interpolated.
-std::optional<double> time_to_line(const std::vector<double>& t, const std::vector<double>& y,
-                                   double line);
+std::optional<double> time_to_line(const std::vector<double>& t, const std::vector<double>& y, double line);
 // SY and LCT on (t, y).
 double steady_y(const std::vector<double>& t, const std::vector<double>& y, double window);
-std::optional<double> lane_change_time(const std::vector<double>& t, const std::vector<double>& y,
-                                       double sy, double band);
+std::optional<double> lane_change_time(const std::vector<double>& t, const std::vector<double>& y, double sy,
+                                       double band);
 
 // Oriented rectangles (centre, yaw, length along the heading, width): the Euclidean distance
 // between them, 0 when they touch or overlap.

@@ -22,8 +22,8 @@ VehicleState single_track_derivative(const VehicleState& s, double a_x, double d
   const double beta = slip_angle(delta_f, g);
   const double v = std::max(0.0, s.vx);
   VehicleState d;
-  d.vx = (v <= 0.0 && a_x < 0.0) ? 0.0 : a_x;  // a car does not reverse on braking
-  d.yaw = v * std::tan(beta) / g.b_r;           // Eq. 2
+  d.vx = (v <= 0.0 && a_x < 0.0) ? 0.0 : a_x;         // a car does not reverse on braking
+  d.yaw = v * std::tan(beta) / g.b_r;                 // Eq. 2
   d.x = v * std::cos(s.yaw + beta) / std::cos(beta);  // Eq. 3
   d.y = v * std::sin(s.yaw + beta) / std::cos(beta);  // Eq. 4
   return d;
@@ -33,8 +33,7 @@ double single_track_yaw_rate(const VehicleState& s, double delta_f, const Vehicl
   return single_track_derivative(s, 0.0, delta_f, g).yaw;
 }
 
-double single_track_lateral_speed(const VehicleState& s, double delta_f,
-                                  const VehicleGeometry& g) {
+double single_track_lateral_speed(const VehicleState& s, double delta_f, const VehicleGeometry& g) {
   return single_track_derivative(s, 0.0, delta_f, g).y;
 }
 
@@ -55,8 +54,7 @@ VehicleState rk4_step(const VehicleState& s, double a_x, double delta_f, double 
 
 void SteeringActuator::step(double delta_cmd, double dt, const PlantConstants& c) {
   const double target = std::clamp(delta_cmd, -c.steer_max, c.steer_max);
-  const double rate = std::clamp((target - delta_) / c.steer_tau, -c.steer_rate_max,
-                                 c.steer_rate_max);
+  const double rate = std::clamp((target - delta_) / c.steer_tau, -c.steer_rate_max, c.steer_rate_max);
   double next = delta_ + rate * dt;
   // Never step past the target (the lag's exact solution does not overshoot).
   if ((target - delta_) * (target - next) < 0.0) next = target;

@@ -11,15 +11,15 @@ namespace hlad::sim {
 // Plant constants, each with its unit and reason (the plant is not part of the ECU's parameter
 // set: these describe the simulated car, not the controller).
 struct PlantConstants {
-  double dt = 0.001;               // s | choice: plant integration step (RK4), a tenth of the control cycle
+  double dt = 0.001;  // s | choice: plant integration step (RK4), a tenth of the control cycle
   // Steering actuator (EPS position loop seen at the road wheels).
-  double steer_tau = 0.05;         // s | choice: EPS position-loop bandwidth ~3 Hz
-  double steer_rate_max = 0.5;     // rad/s | choice: ~460 deg/s at the hand wheel with a 16:1 rack
-  double steer_max = 0.6;          // rad | choice: mechanical end stop at the road wheels
+  double steer_tau = 0.05;      // s | choice: EPS position-loop bandwidth ~3 Hz
+  double steer_rate_max = 0.5;  // rad/s | choice: ~460 deg/s at the hand wheel with a 16:1 rack
+  double steer_max = 0.6;       // rad | choice: mechanical end stop at the road wheels
   // Powertrain and brakes (engine/brake torque build-up).
-  double ax_tau = 0.25;            // s | choice: typical drive/brake torque build-up time constant
-  double ax_min = -9.0;            // m/s^2 | choice: tyre limit on dry asphalt (~0.9 g)
-  double ax_max = 4.0;             // m/s^2 | choice: a mid-size car's traction/power limit
+  double ax_tau = 0.25;  // s | choice: typical drive/brake torque build-up time constant
+  double ax_min = -9.0;  // m/s^2 | choice: tyre limit on dry asphalt (~0.9 g)
+  double ax_max = 4.0;   // m/s^2 | choice: a mid-size car's traction/power limit
 };
 inline constexpr PlantConstants kPlant{};
 
@@ -44,8 +44,7 @@ VehicleState single_track_derivative(const VehicleState& s, double a_x, double d
 double single_track_yaw_rate(const VehicleState& s, double delta_f, const VehicleGeometry& g);
 double single_track_lateral_speed(const VehicleState& s, double delta_f, const VehicleGeometry& g);
 // One classic RK4 step of length dt with the control held; v_x clamped to [0, v_phys_max].
-VehicleState rk4_step(const VehicleState& s, double a_x, double delta_f, double dt,
-                      const VehicleGeometry& g);
+VehicleState rk4_step(const VehicleState& s, double a_x, double delta_f, double dt, const VehicleGeometry& g);
 
 // Steering actuator: d(delta)/dt = clamp((delta_cmd - delta)/tau, +-rate_max), |delta| <= max.
 class SteeringActuator {

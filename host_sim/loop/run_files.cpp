@@ -35,10 +35,10 @@ bool write_trajectory_csv(const std::string& path, const std::vector<Sample>& sa
     std::fprintf(f,
                  "%.2f,%.6f,%.6f,%.6f,%.7f,%.7f,%.4f,%.4f,%d,%d,%.6f,%.6f,%.6f,%.7f,%.6f,%.6f,%.6f,"
                  "%.7f,%.5f,%.5f,%.7f,%d,%.3f,%.5f,%d\n",
-                 s.t, s.host.x, s.host.y, s.host.vx, s.host.yaw, s.host_delta_f, s.host_ax_cmd,
-                 s.host_kappa, s.host_mode, s.host_decision, s.v2.x, s.v2.y, s.v2.vx, s.v2.yaw,
-                 s.v3.x, s.v3.y, s.v3.vx, s.v3.yaw, s.host_ax, s.host_delta_cmd, s.host_yaw_rate,
-                 s.host_lc_state, s.host_target_y, s.v2_ax, s.v2_triggered);
+                 s.t, s.host.x, s.host.y, s.host.vx, s.host.yaw, s.host_delta_f, s.host_ax_cmd, s.host_kappa,
+                 s.host_mode, s.host_decision, s.v2.x, s.v2.y, s.v2.vx, s.v2.yaw, s.v3.x, s.v3.y, s.v3.vx,
+                 s.v3.yaw, s.host_ax, s.host_delta_cmd, s.host_yaw_rate, s.host_lc_state, s.host_target_y,
+                 s.v2_ax, s.v2_triggered);
   }
   return std::fclose(f) == 0;
 }
@@ -74,8 +74,8 @@ std::string read_csv(const std::string& path, Table* out) {
       if (c >= out->names.size()) return path + ":" + std::to_string(lineno) + ": too many fields";
       double v = 0.0;
       if (!parse_double(cell, &v)) {
-        return path + ":" + std::to_string(lineno) + ": field " + out->names[c] +
-               " is not a number ('" + cell + "')";
+        return path + ":" + std::to_string(lineno) + ": field " + out->names[c] + " is not a number ('" +
+               cell + "')";
       }
       out->cols[c++].push_back(v);
     }
@@ -94,8 +94,12 @@ std::string num(double v, int prec) {
 std::string opt_json(const std::optional<double>& v, int prec) {
   return v ? num(*v, prec) : "null";
 }
-std::string opt_csv(const std::optional<double>& v, int prec) { return v ? num(*v, prec) : ""; }
-std::string opt_text(const std::optional<double>& v, int prec) { return v ? num(*v, prec) : "--"; }
+std::string opt_csv(const std::optional<double>& v, int prec) {
+  return v ? num(*v, prec) : "";
+}
+std::string opt_text(const std::optional<double>& v, int prec) {
+  return v ? num(*v, prec) : "--";
+}
 
 }  // namespace
 
@@ -144,9 +148,9 @@ bool write_text(const std::string& path, const std::string& text) {
 std::string metrics_csv_row(const ScenarioId& id, const Metrics& m) {
   std::ostringstream o;
   o << set_name(id.set) << ',' << id.case_no << ',' << id.model << ','
-    << (id.competitor > 0 ? std::to_string(id.competitor) : "") << ',' << opt_csv(m.ttl_s, 3)
-    << ',' << opt_csv(m.lct_s, 3) << ',' << opt_csv(m.sy_m, 3) << ',' << num(m.vx_max_mps, 3)
-    << ',' << num(m.vx_avg_mps, 3) << ',' << num(m.kappa_avg, 3) << ',' << num(m.min_gap_m, 3);
+    << (id.competitor > 0 ? std::to_string(id.competitor) : "") << ',' << opt_csv(m.ttl_s, 3) << ','
+    << opt_csv(m.lct_s, 3) << ',' << opt_csv(m.sy_m, 3) << ',' << num(m.vx_max_mps, 3) << ','
+    << num(m.vx_avg_mps, 3) << ',' << num(m.kappa_avg, 3) << ',' << num(m.min_gap_m, 3);
   return o.str();
 }
 
@@ -164,12 +168,14 @@ std::string metrics_text(const ScenarioId& id, const Metrics& m, const RunFacts&
   o << "  decisions  ";
   for (double t : m.decision_times_s) o << num(t, 2) << " ";
   o << "s\n";
-  o << "  E2E at the actuators: " << f.e2e_checksum_errors << " checksum, "
-    << f.e2e_counter_errors << " counter, " << f.command_timeouts << " timeouts\n";
+  o << "  E2E at the actuators: " << f.e2e_checksum_errors << " checksum, " << f.e2e_counter_errors
+    << " counter, " << f.command_timeouts << " timeouts\n";
   return o.str();
 }
 
-CanLog::~CanLog() { close(); }
+CanLog::~CanLog() {
+  close();
+}
 
 bool CanLog::open(const std::string& path, const std::string& iface) {
   close();
@@ -180,8 +186,8 @@ bool CanLog::open(const std::string& path, const std::string& iface) {
 
 void CanLog::log(uint64_t t_us, const hal::CanFrame& f) {
   if (file_ == nullptr) return;
-  std::fprintf(file_, "(%" PRIu64 ".%06" PRIu64 ") %s %03" PRIX32 "#", t_us / 1000000,
-               t_us % 1000000, iface_.c_str(), f.id);
+  std::fprintf(file_, "(%" PRIu64 ".%06" PRIu64 ") %s %03" PRIX32 "#", t_us / 1000000, t_us % 1000000,
+               iface_.c_str(), f.id);
   for (int i = 0; i < f.dlc && i < 8; ++i) std::fprintf(file_, "%02X", f.data[i]);
   std::fputc('\n', file_);
 }

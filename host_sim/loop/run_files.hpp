@@ -34,12 +34,12 @@ std::string read_csv(const std::string& path, Table* out);
 
 // Extra run facts for metrics.json.
 struct RunFacts {
-  uint32_t frames_sent = 0;       // by the simulator
-  uint32_t frames_received = 0;   // from the ECU
+  uint32_t frames_sent = 0;      // by the simulator
+  uint32_t frames_received = 0;  // from the ECU
   uint32_t e2e_checksum_errors = 0;
   uint32_t e2e_counter_errors = 0;
   uint32_t command_timeouts = 0;
-  uint32_t missed_cycles = 0;     // HIL: cycles whose ECU frames did not arrive in time
+  uint32_t missed_cycles = 0;  // HIL: cycles whose ECU frames did not arrive in time
   int mode_max = 0;
   double competitor_trigger_s = -1.0;
   std::string transport = "loopback";

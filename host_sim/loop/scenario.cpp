@@ -8,8 +8,8 @@ namespace hlad::sim {
 namespace {
 
 // The common initial conditions of both sets.
-constexpr double kHostX = -100.0, kHostV = 12.0;   // V1 at (-100, -3), 12 m/s
-constexpr double kV3X = -65.0, kV3V = 5.0;         // V3 at (-65, -3), 5 m/s
+constexpr double kHostX = -100.0, kHostV = 12.0;  // V1 at (-100, -3), 12 m/s
+constexpr double kV3X = -65.0, kV3V = 5.0;        // V3 at (-65, -3), 5 m/s
 // Table II: X_V2 in {-130,-120,-110} (outer) x v_V2 in {8,10,12} (inner).
 constexpr double kCsV2X[3] = {-130.0, -120.0, -110.0};
 constexpr double kCsV2V[3] = {8.0, 10.0, 12.0};
@@ -35,7 +35,9 @@ bool parse_set(const std::string& text, ScenarioSet* out) {
   return false;
 }
 
-int case_count(ScenarioSet s) { return s == ScenarioSet::kConstantSpeed ? 9 : 3; }
+int case_count(ScenarioSet s) {
+  return s == ScenarioSet::kConstantSpeed ? 9 : 3;
+}
 
 std::string validate(const ScenarioId& id) {
   if (id.case_no < 1 || id.case_no > case_count(id.set)) {
@@ -93,8 +95,7 @@ IdmParams competitor_params(int competitor) {
 double idm_accel(const IdmParams& p, double v, bool has_leader, double gap, double v_leader) {
   double acc = p.a * (1.0 - std::pow(std::max(v, 0.0) / p.v0, p.delta));
   if (has_leader) {
-    const double s_star =
-        p.s0 + std::max(0.0, v * p.T + v * (v - v_leader) / (2.0 * std::sqrt(p.a * p.b)));
+    const double s_star = p.s0 + std::max(0.0, v * p.T + v * (v - v_leader) / (2.0 * std::sqrt(p.a * p.b)));
     const double s = std::max(gap, kIdmMinGap);
     acc -= p.a * (s_star / s) * (s_star / s);
   }
@@ -108,9 +109,15 @@ double Competitor::update(const VehicleState& host, double host_lat_speed, doubl
     const double start = params::kRoad.right_lane_centre;
     bool fire = false;
     switch (p_.trigger) {
-      case TriggerKind::kAcrossLaneLine: fire = host.y > line; break;
-      case TriggerKind::kIntoLaneChange: fire = host.y > start + kTriggerIntoLane; break;
-      case TriggerKind::kLateralSpeed: fire = host_lat_speed > kTriggerLatSpeed; break;
+      case TriggerKind::kAcrossLaneLine:
+        fire = host.y > line;
+        break;
+      case TriggerKind::kIntoLaneChange:
+        fire = host.y > start + kTriggerIntoLane;
+        break;
+      case TriggerKind::kLateralSpeed:
+        fire = host_lat_speed > kTriggerLatSpeed;
+        break;
     }
     if (fire) {
       triggered_ = true;

@@ -1,6 +1,6 @@
-// The paper's experiments (docs/model.md, "Scenarios"; Sec. V): initial conditions of the constant-speed set (Table II,
-// 9 cases) and the interaction set (Table V, 3 cases x Competitor-1/2/3), and the competitors'
-// IDM drivers with their triggers.
+// The paper's experiments (docs/model.md, "Scenarios"; Sec. V): initial conditions of the constant-speed set
+// (Table II, 9 cases) and the interaction set (Table V, 3 cases x Competitor-1/2/3), and the competitors' IDM
+// drivers with their triggers.
 #pragma once
 
 #include <string>
@@ -20,7 +20,7 @@ struct ScenarioId {
 
 const char* set_name(ScenarioSet s);  // "constant-speed" | "interaction"
 bool parse_set(const std::string& text, ScenarioSet* out);
-int case_count(ScenarioSet s);         // 9 | 3
+int case_count(ScenarioSet s);  // 9 | 3
 // "" when valid, else what is wrong (names the field).
 std::string validate(const ScenarioId& id);
 // A short file-system-safe name: cs_case5_HLM-B, ia_case3_c1_HLM-A.
@@ -53,10 +53,10 @@ struct IdmParams {
 };
 IdmParams competitor_params(int competitor);  // 1..3
 
-inline constexpr double kIdmMaxDecel = 9.0;       // m/s^2 | choice: the plant's tyre limit
-inline constexpr double kIdmMinGap = 0.1;         // m | choice: keeps s*/s finite at contact
-inline constexpr double kTriggerIntoLane = 0.5;   // m | "Scenarios" (Competitor-2)
-inline constexpr double kTriggerLatSpeed = 0.2;   // m/s | "Scenarios" (Competitor-3)
+inline constexpr double kIdmMaxDecel = 9.0;      // m/s^2 | choice: the plant's tyre limit
+inline constexpr double kIdmMinGap = 0.1;        // m | choice: keeps s*/s finite at contact
+inline constexpr double kTriggerIntoLane = 0.5;  // m | "Scenarios" (Competitor-2)
+inline constexpr double kTriggerLatSpeed = 0.2;  // m/s | "Scenarios" (Competitor-3)
 
 // IDM acceleration; gap <= 0 or no leader: pass has_leader = false for the free-road term only.
 double idm_accel(const IdmParams& p, double v, bool has_leader, double gap, double v_leader);
@@ -68,8 +68,8 @@ class Competitor {
  public:
   explicit Competitor(const IdmParams& p) : p_(p) {}
   // Host state, its lateral speed (m/s) and geometry; own state. Returns a_x for this step.
-  double update(const VehicleState& host, double host_lat_speed, double host_length,
-                const VehicleState& self, double self_length);
+  double update(const VehicleState& host, double host_lat_speed, double host_length, const VehicleState& self,
+                double self_length);
   bool triggered() const { return triggered_; }
   double trigger_time() const { return trigger_time_; }
   void set_time(double t) { t_ = t; }

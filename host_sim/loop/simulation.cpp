@@ -14,7 +14,9 @@
 namespace hlad::sim {
 namespace {
 
-double seconds(uint64_t us) { return static_cast<double>(us) * 1e-6; }
+double seconds(uint64_t us) {
+  return static_cast<double>(us) * 1e-6;
+}
 
 // One run's parts and the phases of its 10 ms cycle.
 class ClosedLoop {

@@ -7,12 +7,12 @@ namespace hlad::sim {
 
 void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::vector<WorldObject>& objects,
                               std::vector<hal::CanFrame>* out) {
-  const EgoSignals<double> ego{host.state.x,       host.state.y,   host.state.yaw,         host.state.vx,
+  const EgoSignals<double> ego{host.state.x,    host.state.y,       host.state.yaw,         host.state.vx,
                                host.yaw_rate(), host.steer.angle(), host.powertrain.accel()};
   ObjectSignals<double> slots[kObjectSlots] = {};
   for (size_t i = 0; i < objects.size() && i < static_cast<size_t>(kObjectSlots); ++i) {
     const WorldObject& o = objects[i];
-    slots[i] = ObjectSignals<double>{true,       o.track_id,     o.state.x,     o.state.y,
+    slots[i] = ObjectSignals<double>{true,       o.track_id, o.state.x,     o.state.y,
                                      o.state.vx, o.yaw_rate, o.geom.length, o.geom.width};
   }
   hal::CanFrame frames[kMaxVehicleFrames];
@@ -20,7 +20,9 @@ void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::ve
   out->insert(out->end(), frames, frames + n);
 }
 
-void ActuatorGateway::reset() { *this = ActuatorGateway{}; }
+void ActuatorGateway::reset() {
+  *this = ActuatorGateway{};
+}
 
 bool ActuatorGateway::check(int slot, const hal::CanFrame& f, uint64_t now_us) {
   if (f.dlc != 8) {

@@ -33,9 +33,9 @@ class SensorPublisher {
 
 // Actuator-side reception of ECU_SteeringCmd, ECU_AccelCmd and ECU_Status.
 struct CommandState {
-  double steer_req = 0.0;   // rad, last accepted request
+  double steer_req = 0.0;  // rad, last accepted request
   bool steer_active = false;
-  double accel_req = 0.0;   // m/s^2
+  double accel_req = 0.0;  // m/s^2
   bool accel_active = false;
   // ECU_Status as last received (checked like the commands).
   bool status_valid = false;

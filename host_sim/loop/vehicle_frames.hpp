@@ -45,10 +45,16 @@ namespace frames_detail {
 
 // Round to nearest Q16 the way each publisher's own arithmetic does: double through the fixed
 // point type's constructor, float on the FPU (no double at run time on the M4F).
-inline Q16 to_q16(double v) { return Q16::from_double(v); }
-inline Q16 to_q16(float v) { return Q16::from_raw(static_cast<int32_t>(lrintf(v * 65536.0f))); }
+inline Q16 to_q16(double v) {
+  return Q16::from_double(v);
+}
+inline Q16 to_q16(float v) {
+  return Q16::from_raw(static_cast<int32_t>(lrintf(v * 65536.0f)));
+}
 
-inline double wrap_pi(double a) { return remainder(a, 2.0 * 3.14159265358979323846); }
+inline double wrap_pi(double a) {
+  return remainder(a, 2.0 * 3.14159265358979323846);
+}
 inline float wrap_pi(float a) {
   constexpr float kPi = 3.14159265f;
   return a - 2.0f * kPi * floorf((a + kPi) / (2.0f * kPi));

@@ -25,9 +25,9 @@ struct WorldObject {
   uint8_t track_id = 0;  // the sensors' track number (the scripted scenes: the paper's vehicle number)
   VehicleState state;
   VehicleGeometry geom;
-  double yaw_rate = 0.0;  // rad/s
-  double ax = 0.0;        // m/s^2 acting on it in the last step
-  bool reacting = false;  // its driver reacts to the host (a competitor's trigger has fired)
+  double yaw_rate = 0.0;           // rad/s
+  double ax = 0.0;                 // m/s^2 acting on it in the last step
+  bool reacting = false;           // its driver reacts to the host (a competitor's trigger has fired)
   double reacting_since_s = -1.0;  // when it started to, -1 never
 };
 

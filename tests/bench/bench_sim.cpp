@@ -5,8 +5,8 @@
 
 #include <chrono>
 
-#include "host_sim/loop/simulation.hpp"
 #include "host_sim/experiments/tables.hpp"
+#include "host_sim/loop/simulation.hpp"
 
 namespace {
 
@@ -42,8 +42,7 @@ void BM_SimTables(benchmark::State& state) {
     benchmark::DoNotOptimize(r.data());
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  const double sim_s =
-      hlad::sim::kRunDuration * static_cast<double>(ids.size() * state.iterations());
+  const double sim_s = hlad::sim::kRunDuration * static_cast<double>(ids.size() * state.iterations());
   state.counters["runs"] = static_cast<double>(ids.size());
   state.counters["wall_ms_per_sim_s"] = wall * 1e3 / sim_s;
 }

@@ -20,7 +20,8 @@ inline constexpr int kBusFramesPerCycle = 40;
 inline bool ecu_consumes(uint32_t id) {
   return id == can::SimSync::kId || id == can::VehEgoMotion::kId || id == can::VehEgoPose::kId ||
          id == can::VehLaneInfo::kId || id == can::VehSteerStatus::kId ||
-         id == can::VehPowertrainStatus::kId || (id >= can::VehObjMotion0::kId && id <= can::VehObjInfo3::kId);
+         id == can::VehPowertrainStatus::kId ||
+         (id >= can::VehObjMotion0::kId && id <= can::VehObjInfo3::kId);
 }
 
 // The i-th flood frame: identifiers that are not the ECU's (the filters must drop them), spread

@@ -10,8 +10,8 @@
 #include <sys/stat.h>
 
 #include "host_sim/experiments/calibrate.hpp"
-#include "tools/gen/params_file.hpp"
 #include "tests/cmocka_cxx.hpp"
+#include "tools/gen/params_file.hpp"
 
 namespace calib = hlad::sim::calib;
 
@@ -127,7 +127,8 @@ static void test_write_changes_only_the_fitted_entries_and_the_note(void**) {
     if (now.lines[i] == orig.lines[i]) continue;
     const std::string& l = now.lines[i];
     if (l.size() > 12 && l.compare(l.size() - 12, 12, "| calibrated") == 0) ++entries;
-    if (l.find("--model HLM-B --seed 42 --max-evals 20 --write  (on 2026-01-01)") != std::string::npos) ++notes;
+    if (l.find("--model HLM-B --seed 42 --max-evals 20 --write  (on 2026-01-01)") != std::string::npos)
+      ++notes;
   }
   std::printf("write: %d entries and %d note line changed\n", entries, notes);
   assert_int_equal(entries, 1 + 1 + 4 + 1);  // tau_d, W_A3_0, W_A3/W_P3 min max, W_Ath_max (min is 0)

@@ -5,8 +5,8 @@
 #include <sys/stat.h>
 
 #include "hlad/params.hpp"
-#include "tools/gen/params_file.hpp"
 #include "tests/cmocka_cxx.hpp"
+#include "tools/gen/params_file.hpp"
 
 namespace pf = hlad::paramfile;
 
@@ -41,12 +41,12 @@ static void test_setting_a_reference_is_refused_and_names_the_target(void**) {
 
 static void test_bad_references_are_errors_with_the_line(void**) {
   const char* cases[] = {
-      "[a]\nx = b.y  # - | s\n",                                // unknown section
-      "[a]\nx = 1  # - | s\n[b]\ny = a.z  # - | s\n",            // unknown name
-      "[b]\ny = a.x  # - | s\n[a]\nx = 1  # - | s\n",            // defined later
-      "[a]\nx = 1  # m | s\n[b]\ny = a.x  # s | s\n",            // other unit
+      "[a]\nx = b.y  # - | s\n",                                    // unknown section
+      "[a]\nx = 1  # - | s\n[b]\ny = a.z  # - | s\n",               // unknown name
+      "[b]\ny = a.x  # - | s\n[a]\nx = 1  # - | s\n",               // defined later
+      "[a]\nx = 1  # m | s\n[b]\ny = a.x  # s | s\n",               // other unit
       "[a]\nx = 1  # - | s\ny = a.x  # - | s\nz = a.y  # - | s\n",  // chain
-      "[a]\nx = 1  # - | s\n[model M]\ny = a  # - | s\n",        // not section.name
+      "[a]\nx = 1  # - | s\n[model M]\ny = a  # - | s\n",           // not section.name
   };
   for (const char* t : cases) {
     pf::File f;
@@ -98,8 +98,8 @@ static void test_shipped_file_keeps_the_steering_limits_in_one_place(void**) {
     assert_true(f.value(m->name, "vartheta").has_value());
     assert_true(f.value(m->name, "k_c").has_value());
   }
-  std::printf("steering limits: delta_f_max = %s, delta_f_rate_max = %s\n",
-              s->entries[0].ref.c_str(), s->entries[1].ref.c_str());
+  std::printf("steering limits: delta_f_max = %s, delta_f_rate_max = %s\n", s->entries[0].ref.c_str(),
+              s->entries[1].ref.c_str());
 }
 
 int main() {

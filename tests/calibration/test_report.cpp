@@ -9,8 +9,8 @@
 #include <sys/stat.h>
 
 #include "host_sim/experiments/report.hpp"
-#include "host_sim/loop/run_files.hpp"
 #include "host_sim/experiments/tables.hpp"
+#include "host_sim/loop/run_files.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad::sim;
@@ -72,12 +72,24 @@ static void test_report_cells_are_the_numbers_of_metrics_csv(void**) {
           assert_non_null(r);
           std::string want;
           switch (mi) {
-            case 0: want = r->ttl_s ? f2(*r->ttl_s) : "--"; break;
-            case 1: want = r->lct_s ? f2(*r->lct_s) : "--"; break;
-            case 2: want = r->sy_m ? f2(*r->sy_m) : "--"; break;
-            case 3: want = f2(r->vx_max_mps); break;
-            case 4: want = f2(r->vx_avg_mps); break;
-            default: want = f2(r->kappa_avg); break;
+            case 0:
+              want = r->ttl_s ? f2(*r->ttl_s) : "--";
+              break;
+            case 1:
+              want = r->lct_s ? f2(*r->lct_s) : "--";
+              break;
+            case 2:
+              want = r->sy_m ? f2(*r->sy_m) : "--";
+              break;
+            case 3:
+              want = f2(r->vx_max_mps);
+              break;
+            case 4:
+              want = f2(r->vx_avg_mps);
+              break;
+            default:
+              want = f2(r->kappa_avg);
+              break;
           }
           const size_t b = md.find("**", pos);
           assert_true(b != std::string::npos);
@@ -103,9 +115,10 @@ static void test_shipped_parameters_reproduce_docs_results_md(void**) {
   const std::string expected = slurp(HLAD_RESULTS_MD);
   std::printf("%s", g_rep.summary.c_str());
   if (g_rep.results != expected) {
-    print_error("%s differs from what the shipped parameters produce (%s/results.md); after a\n"
-                "deliberate change of the parameters or the models run `make results`\n",
-                HLAD_RESULTS_MD, kDir.c_str());
+    print_error(
+        "%s differs from what the shipped parameters produce (%s/results.md); after a\n"
+        "deliberate change of the parameters or the models run `make results`\n",
+        HLAD_RESULTS_MD, kDir.c_str());
     fail();
   }
 }

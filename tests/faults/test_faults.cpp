@@ -143,7 +143,8 @@ void test_injector_drops_corrupts_freezes_and_resets_inside_the_window_only(void
 void test_injector_range_is_out_of_the_checked_range_but_sealed(void**) {
   Vehicle h;
   SensorPublisher pub;
-  FaultInjector inj({parse_ok("range:VEH_EgoMotion@0+1"), parse_ok("range:VEH_EgoPose@0+1,signal=POS_Y,value=-30")});
+  FaultInjector inj(
+      {parse_ok("range:VEH_EgoMotion@0+1"), parse_ok("range:VEH_EgoPose@0+1,signal=POS_Y,value=-30")});
   std::vector<hal::CanFrame> v = cycle_frames(&pub, 0, h);
   inj.to_ecu(0.0, &v);
   for (const auto& f : v) {
@@ -194,7 +195,9 @@ void test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes(void
   printf("%s", fault_table(rows).c_str());
   assert_int_equal(rows.size(), 2 * 2 * kFaultKindCount);
   for (const FaultRow& r : rows) {
-    if (!r.pass) print_error("FAIL: %s %s %s: %s\n", r.spec.c_str(), r.model.c_str(), r.phase.c_str(), r.outcome.c_str());
+    if (!r.pass)
+      print_error("FAIL: %s %s %s: %s\n", r.spec.c_str(), r.model.c_str(), r.phase.c_str(),
+                  r.outcome.c_str());
     assert_true(r.min_gap_m > 0.0);  // no collision anywhere
     assert_true(r.resumed);          // normal operation once the fault is over
     if (r.spec.rfind("spoof", 0) == 0) {

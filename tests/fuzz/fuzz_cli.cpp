@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "host_sim/loop/faults.hpp"
 #include "host_sim/cli/run_args.hpp"
+#include "host_sim/loop/faults.hpp"
 
 using namespace hlad::sim;
 

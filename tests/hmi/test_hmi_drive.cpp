@@ -84,8 +84,8 @@ void test_scripted_v2_drive_reaches_v2_through_its_powertrain(void** /*state*/) 
   assert_int_equal(r.run.samples.size(), 801);
   assert_int_equal(r.inputs.size(), 800);
   assert_false(r.stopped_early);
-  // Case 2: V2 starts at 10.5 m/s (docs/model.md, "Scenarios"). a_cmd = 0.6 * 2.5 m/s^2 through the lag tau = 0.25 s:
-  // v(3) = 10.5 + 1.5 (3 - 0.25 (1 - e^-12)) = 14.6250.
+  // Case 2: V2 starts at 10.5 m/s (docs/model.md, "Scenarios"). a_cmd = 0.6 * 2.5 m/s^2 through the lag tau =
+  // 0.25 s: v(3) = 10.5 + 1.5 (3 - 0.25 (1 - e^-12)) = 14.6250.
   const Sample& s3 = r.run.samples[300];
   HLAD_ASSERT_NEAR(s3.t, 3.0, 1e-12);
   std::printf("V2 v_x at 3 s: %.5f m/s (hand: 14.62500)\n", s3.v2.vx);

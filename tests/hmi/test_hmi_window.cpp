@@ -268,10 +268,11 @@ void test_live_keyboard_drive_in_the_window_is_recorded_and_replays(void** /*sta
 void test_gamepad_unplugged_mid_drive_hands_over_to_the_keyboard(void** /*state*/) {
   const std::string out = kTmp + "/win_unplug";
   const std::string map = kTmp + "/virtual_pad.map";
-  std::ofstream(map) << "api = controller\ndevice = hlad virtual pad\nsteer.axis = leftx\nsteer.left = -32768\n"
-                        "steer.right = 32767\nsteer.max_rad = 0.1\nthrottle.axis = righttrigger\n"
-                        "throttle.released = 0\nthrottle.pressed = 32767\nbrake.axis = lefttrigger\n"
-                        "brake.released = 0\nbrake.pressed = 32767\naccel_max = 2.5\nbrake_max = 8\n";
+  std::ofstream(map)
+      << "api = controller\ndevice = hlad virtual pad\nsteer.axis = leftx\nsteer.left = -32768\n"
+         "steer.right = 32767\nsteer.max_rad = 0.1\nthrottle.axis = righttrigger\n"
+         "throttle.released = 0\nthrottle.pressed = 32767\nbrake.axis = lefttrigger\n"
+         "brake.released = 0\nbrake.pressed = 32767\naccel_max = 2.5\nbrake_max = 8\n";
   DriveOptions o;
   o.id.set = ScenarioSet::kInteraction;
   o.id.case_no = 2;
@@ -330,9 +331,11 @@ void test_gamepad_unplugged_mid_drive_hands_over_to_the_keyboard(void** /*state*
     kb_after += r.inputs[k].source == InputSource::kKeyboard;
     braking += (r.inputs[k].keys & kKeyDown) != 0U && r.inputs[k].mapped.brake > 0.0;
   }
-  std::printf("unplug drive: %zu steps, %d by the controller (%d at full throttle, half left), then %d by the keyboard "
-              "(%d braking); notice: %s\n",
-              r.inputs.size(), ctrl, full, kb_after, braking, r.message.c_str());
+  std::printf(
+      "unplug drive: %zu steps, %d by the controller (%d at full throttle, half left), then %d by the "
+      "keyboard "
+      "(%d braking); notice: %s\n",
+      r.inputs.size(), ctrl, full, kb_after, braking, r.message.c_str());
   assert_true(ctrl > 0 && full > 0);
   assert_int_equal(kb_after, static_cast<int>(r.inputs.size() - last_ctrl - 1));
   assert_true(kb_after > 0 && braking > 0);

@@ -23,14 +23,17 @@ struct Deriv {
   float dv, dyaw, dx, dy;
 };
 
-// docs/model.md, "Vehicle model" (Eq. 1-4): beta = atan(b_r/(b_f+b_r) tan delta_f), dX = v cos(yaw+beta)/cos(beta), ...
+// docs/model.md, "Vehicle model" (Eq. 1-4): beta = atan(b_r/(b_f+b_r) tan delta_f), dX = v
+// cos(yaw+beta)/cos(beta), ...
 Deriv deriv(float v, float yaw, float a_x, float delta_f) {
   const float beta = atanf(kBr / (kBf + kBr) * tanf(delta_f));
   const float cb = cosf(beta);
   return Deriv{a_x, v * tanf(beta) / kBr, v * cosf(yaw + beta) / cb, v * sinf(yaw + beta) / cb};
 }
 
-float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+float clampf(float x, float lo, float hi) {
+  return x < lo ? lo : (x > hi ? hi : x);
+}
 }  // namespace
 
 ScenarioCase constant_speed_case(int index) {

@@ -10,10 +10,10 @@
 namespace hlad::target::qemu {
 
 struct Car {
-  float x;    // m, ISO 8855 ground frame
-  float y;    // m
-  float yaw;  // rad
-  float v;    // m/s
+  float x;         // m, ISO 8855 ground frame
+  float y;         // m
+  float yaw;       // rad
+  float v;         // m/s
   float yaw_rate;  // rad/s, last substep
   float a_x;       // m/s^2, applied
 };
@@ -28,7 +28,7 @@ ScenarioCase constant_speed_case(int index);
 
 class Plant {
  public:
-  static constexpr int kSubsteps = 10;       // 1 ms RK4 substeps per 10 ms cycle
+  static constexpr int kSubsteps = 10;  // 1 ms RK4 substeps per 10 ms cycle
   static constexpr float kCycleS = 0.01f;
 
   void reset(const ScenarioCase& c);

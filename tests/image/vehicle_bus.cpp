@@ -9,7 +9,9 @@ constexpr int kMaxRxPerCycle = 16;
 constexpr float kLength = static_cast<float>(params::kVehicle.length);
 constexpr float kWidth = static_cast<float>(params::kVehicle.width);
 
-float f(Q16 v) { return static_cast<float>(v.raw()) * (1.0f / 65536.0f); }
+float f(Q16 v) {
+  return static_cast<float>(v.raw()) * (1.0f / 65536.0f);
+}
 
 // V2 and V3 drive straight: no yaw rate.
 sim::ObjectSignals<float> object(const Car& c, uint8_t track_id) {

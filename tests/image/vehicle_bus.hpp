@@ -6,9 +6,9 @@
 
 #include <cstdint>
 
-#include "tests/image/plant.hpp"
 #include "hal/can.hpp"
 #include "host_sim/loop/vehicle_frames.hpp"
+#include "tests/image/plant.hpp"
 
 namespace hlad::target::qemu {
 
@@ -16,17 +16,17 @@ inline constexpr uint8_t kTrackIdV2 = 2;  // the paper's vehicle numbers, as hos
 inline constexpr uint8_t kTrackIdV3 = 3;
 
 struct Commands {
-  float steer = 0.0f;   // rad, applied when active and fresh
-  float accel = 0.0f;   // m/s^2
+  float steer = 0.0f;  // rad, applied when active and fresh
+  float accel = 0.0f;  // m/s^2
   bool steer_active = false;
   bool accel_active = false;
-  uint8_t mode = 0;     // ECU_Status
+  uint8_t mode = 0;  // ECU_Status
   int8_t decision = 0;
   uint8_t lc_state = 0;
   uint16_t fault_bits = 0;
   uint32_t kappa_raw = 0;  // ECU_Status kappa_ego, Q16 raw
   uint32_t accepted = 0;
-  uint32_t rejected = 0;   // checksum, counter or length errors
+  uint32_t rejected = 0;  // checksum, counter or length errors
   uint32_t timeouts = 0;
 };
 

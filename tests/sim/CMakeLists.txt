@@ -19,3 +19,6 @@ set_tests_properties(test_sim_findings PROPERTIES LABELS "sim;findings" TIMEOUT 
 add_test(NAME test_sim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_cli.sh
          $<TARGET_FILE:hlad-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp)
 set_tests_properties(test_sim_cli PROPERTIES LABELS "sim;cli" TIMEOUT 120)
+# host_sim's layering: no lower layer includes a higher one, no Eigen in host_sim.
+add_test(NAME test_sim_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_layers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_sim_layers PROPERTIES LABELS "sim" TIMEOUT 30)

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "host_sim/loop/simulation.hpp"
 #include "host_sim/experiments/tables.hpp"
+#include "host_sim/loop/simulation.hpp"
 #include "tests/cmocka_cxx.hpp"
 
 using namespace hlad::sim;
@@ -103,15 +103,14 @@ std::string slurp(const std::string& p) {
     const bool lct = b.lct_s && (!a.lct_s || *b.lct_s < *a.lct_s);
     const bool vx = b.vx_avg_mps > a.vx_avg_mps;
     ttl_ok += ttl, lct_ok += lct, vx_ok += vx;
-    std::printf("case %d: TTL A %s B %s | LCT A %s B %s | vx avg A %.2f B %.2f %s\n", c,
-                a.ttl_s ? std::to_string(*a.ttl_s).c_str() : "--",
-                b.ttl_s ? std::to_string(*b.ttl_s).c_str() : "--",
-                a.lct_s ? std::to_string(*a.lct_s).c_str() : "--",
-                b.lct_s ? std::to_string(*b.lct_s).c_str() : "--", a.vx_avg_mps, b.vx_avg_mps,
-                ttl && lct && vx ? "" : "<- finding does not hold");
+    std::printf(
+        "case %d: TTL A %s B %s | LCT A %s B %s | vx avg A %.2f B %.2f %s\n", c,
+        a.ttl_s ? std::to_string(*a.ttl_s).c_str() : "--", b.ttl_s ? std::to_string(*b.ttl_s).c_str() : "--",
+        a.lct_s ? std::to_string(*a.lct_s).c_str() : "--", b.lct_s ? std::to_string(*b.lct_s).c_str() : "--",
+        a.vx_avg_mps, b.vx_avg_mps, ttl && lct && vx ? "" : "<- finding does not hold");
   }
-  std::printf("HLM-B < HLM-A: TTL in %d/9 cases, LCT in %d/9, vx avg larger in %d/9\n", ttl_ok,
-              lct_ok, vx_ok);
+  std::printf("HLM-B < HLM-A: TTL in %d/9 cases, LCT in %d/9, vx avg larger in %d/9\n", ttl_ok, lct_ok,
+              vx_ok);
   assert_int_equal(ttl_ok, 9);
   assert_int_equal(lct_ok, 9);
   assert_int_equal(vx_ok, 9);
@@ -123,13 +122,11 @@ std::string slurp(const std::string& p) {
     for (const char* m : {"HLM-A", "HLM-B"}) {
       const Metrics& x = find(ScenarioSet::kInteraction, 3, comp, m).metrics;
       yields[comp] += x.yielded;
-      std::printf("case 3, Competitor-%d vs %s: %s (TTL %s)\n", comp, m,
-                  x.yielded ? "yields" : "goes first",
+      std::printf("case 3, Competitor-%d vs %s: %s (TTL %s)\n", comp, m, x.yielded ? "yields" : "goes first",
                   x.ttl_s ? std::to_string(*x.ttl_s).c_str() : "--");
     }
   }
-  std::printf("yields in case 3 (of 2 models): C1 %d, C2 %d, C3 %d\n", yields[1], yields[2],
-              yields[3]);
+  std::printf("yields in case 3 (of 2 models): C1 %d, C2 %d, C3 %d\n", yields[1], yields[2], yields[3]);
   // The finding asserted here: the host yields to the assertive competitors (Competitors 1 and 2 together,
   // 4 runs) more often than to the cautious one (Competitor 3, 2 runs): compare the rates.
   assert_true((yields[1] + yields[2]) * 2 > yields[3] * 4);
@@ -145,12 +142,12 @@ std::string slurp(const std::string& p) {
 int main() {
   const struct CMUnitTest tests[] = {
 #if HLAD_SIM_FINDINGS
-      cmocka_unit_test(test_no_collision_in_any_case),
-      cmocka_unit_test(test_hlm_b_changes_lanes_earlier_faster_and_drives_faster_than_hlm_a),
-      cmocka_unit_test(test_host_yields_to_assertive_competitors_more_often_in_case_3),
+    cmocka_unit_test(test_no_collision_in_any_case),
+    cmocka_unit_test(test_hlm_b_changes_lanes_earlier_faster_and_drives_faster_than_hlm_a),
+    cmocka_unit_test(test_host_yields_to_assertive_competitors_more_often_in_case_3),
 #else
-      cmocka_unit_test(test_scenario_run_is_deterministic_two_runs_identical_files),
-      cmocka_unit_test(test_every_case_runs_with_a_clean_e2e_stream_and_no_missed_cycle),
+    cmocka_unit_test(test_scenario_run_is_deterministic_two_runs_identical_files),
+    cmocka_unit_test(test_every_case_runs_with_a_clean_e2e_stream_and_no_missed_cycle),
 #endif
   };
   return cmocka_run_group_tests(tests, setup_all, nullptr);

@@ -1,4 +1,5 @@
-// The metrics (docs/model.md, "Metrics") on hand-made trajectories with answers worked out by hand (not by the code).
+// The metrics (docs/model.md, "Metrics") on hand-made trajectories with answers worked out by hand (not by
+// the code).
 #include <cmath>
 #include <vector>
 
@@ -22,8 +23,10 @@ std::vector<Sample> hand_lane_change(double vx_of_t_scale = 0.0) {
     Sample r;
     r.t = k * 0.01;
     double y = -3.0;
-    if (r.t >= 6.0) y = 1.0;
-    else if (r.t > 2.0) y = -1.0 - 2.0 * std::cos(kPi * (r.t - 2.0) / 4.0);
+    if (r.t >= 6.0)
+      y = 1.0;
+    else if (r.t > 2.0)
+      y = -1.0 - 2.0 * std::cos(kPi * (r.t - 2.0) / 4.0);
     r.host = VehicleState{12.0 + vx_of_t_scale * r.t, 0.0, -100.0 + 12.0 * r.t, y};
     r.v2 = VehicleState{10.0, 0.0, -200.0, 1.0};
     r.v3 = VehicleState{5.0, 0.0, 0.0, -3.0};
@@ -40,11 +43,11 @@ void test_metrics_hand_made_lane_change_gives_known_ttl_lct_sy(void** /*state*/)
   assert_true(m.lct_s.has_value());
   assert_true(m.sy_m.has_value());
   const double lct = 2.0 + 4.0 * (kPi - std::acos(0.95)) / kPi;  // 5.7128 s
-  HLAD_ASSERT_NEAR(*m.ttl_s, 4.0, 1e-9);        // symmetric crossing: interpolation is exact
+  HLAD_ASSERT_NEAR(*m.ttl_s, 4.0, 1e-9);                         // symmetric crossing: interpolation is exact
   HLAD_ASSERT_NEAR(*m.sy_m, 1.0, 1e-12);
-  HLAD_ASSERT_NEAR(*m.lct_s, lct, 2e-4);       // linear interpolation between 10 ms samples
-  std::printf("hand lane change: TTL %.4f s (4), LCT %.4f s (%.4f), SY %.4f m (1)\n", *m.ttl_s,
-              *m.lct_s, lct, *m.sy_m);
+  HLAD_ASSERT_NEAR(*m.lct_s, lct, 2e-4);  // linear interpolation between 10 ms samples
+  std::printf("hand lane change: TTL %.4f s (4), LCT %.4f s (%.4f), SY %.4f m (1)\n", *m.ttl_s, *m.lct_s, lct,
+              *m.sy_m);
 }
 
 void test_metrics_speed_statistics_and_kappa_average(void** /*state*/) {
@@ -89,11 +92,9 @@ void test_rect_distance_side_by_side_behind_and_rotated(void** /*state*/) {
   // In line, 10 m apart, length 4.5: gap 10 - 4.5 = 5.5.
   HLAD_ASSERT_NEAR(rect_distance({0, 0, 0, 4.5, 1.8}, {10, 0, 0, 4.5, 1.8}), 5.5, 1e-12);
   // Diagonal: corners (2.25, 0.9) and (10 - 2.25, 5 - 0.9): hypot(5.5, 3.2).
-  HLAD_ASSERT_NEAR(rect_distance({0, 0, 0, 4.5, 1.8}, {10, 5, 0, 4.5, 1.8}), std::hypot(5.5, 3.2),
-                   1e-12);
+  HLAD_ASSERT_NEAR(rect_distance({0, 0, 0, 4.5, 1.8}, {10, 5, 0, 4.5, 1.8}), std::hypot(5.5, 3.2), 1e-12);
   // A 2x2 square turned by 45 deg at (3, 0): its corner at 3 - sqrt(2) faces the other's side x = 1.
-  HLAD_ASSERT_NEAR(rect_distance({0, 0, 0, 2, 2}, {3, 0, kPi / 4, 2, 2}), 2.0 - std::sqrt(2.0),
-                   1e-12);
+  HLAD_ASSERT_NEAR(rect_distance({0, 0, 0, 2, 2}, {3, 0, kPi / 4, 2, 2}), 2.0 - std::sqrt(2.0), 1e-12);
   // Overlap: 0.
   HLAD_ASSERT_NEAR(rect_distance({0, 0, 0, 4.5, 1.8}, {3, 1, 0.3, 4.5, 1.8}), 0.0, 0.0);
   // Axis-aligned would say these overlap in X; the yawed car's corner clears: oriented matters.

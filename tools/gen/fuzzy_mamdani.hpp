@@ -16,8 +16,8 @@
 namespace hlad::fuzzy {
 
 // Universe maxima: the inputs are clamped to [0, max]; at or beyond max the override holds.
-inline constexpr double kVMax = 20.0;   // m/s
-inline constexpr double kRMax = 0.24;   // rad/s
+inline constexpr double kVMax = 20.0;  // m/s
+inline constexpr double kRMax = 0.24;  // rad/s
 
 // The centroid is computed on at least this many points.
 inline constexpr int kMinResolution = 1000;
@@ -59,27 +59,24 @@ struct ZShape {
 // Input terms VS S M L VL ([choice]: the paper's Fig. 4 is not in the text).
 inline constexpr int kInputTerms = 5;
 inline constexpr ZShape kVVerySmall{0.0, 5.0};
-inline constexpr std::array<Triangle, kInputTerms - 1> kVTriangles{{
-    {0.0, 5.0, 10.0}, {5.0, 10.0, 15.0}, {10.0, 15.0, 20.0}, {15.0, 20.0, 25.0}}};
+inline constexpr std::array<Triangle, kInputTerms - 1> kVTriangles{
+    {{0.0, 5.0, 10.0}, {5.0, 10.0, 15.0}, {10.0, 15.0, 20.0}, {15.0, 20.0, 25.0}}};
 inline constexpr ZShape kRVerySmall{0.0, 0.06};
-inline constexpr std::array<Triangle, kInputTerms - 1> kRTriangles{{
-    {0.0, 0.06, 0.12}, {0.06, 0.12, 0.18}, {0.12, 0.18, 0.24}, {0.18, 0.24, 0.30}}};
+inline constexpr std::array<Triangle, kInputTerms - 1> kRTriangles{
+    {{0.0, 0.06, 0.12}, {0.06, 0.12, 0.18}, {0.12, 0.18, 0.24}, {0.18, 0.24, 0.30}}};
 
 // Output terms on [0, 1]: conservative, normal, aggressive.
 enum Output : int { kC = 0, kN = 1, kA = 2 };
 inline constexpr int kOutputTerms = 3;
-inline constexpr std::array<Triangle, kOutputTerms> kOutputSets{{
-    {0.0, 0.0, 0.5}, {0.25, 0.5, 0.75}, {0.5, 1.0, 1.0}}};
+inline constexpr std::array<Triangle, kOutputTerms> kOutputSets{
+    {{0.0, 0.0, 0.5}, {0.25, 0.5, 0.75}, {0.5, 1.0, 1.0}}};
 inline constexpr double kOutMin = 0.0;
 inline constexpr double kOutMax = 1.0;
 
 // Table I: kRules[velocity term][yaw-rate term] (rows VS..VL of v, columns VS..VL of |r|).
 inline constexpr int kRules[kInputTerms][kInputTerms] = {
-    {kC, kC, kC, kN, kN},
-    {kC, kC, kN, kN, kA},
-    {kC, kN, kN, kA, kA},
-    {kN, kN, kA, kA, kA},
-    {kN, kA, kA, kA, kA},
+    {kC, kC, kC, kN, kN}, {kC, kC, kN, kN, kA}, {kC, kN, kN, kA, kA},
+    {kN, kN, kA, kA, kA}, {kN, kA, kA, kA, kA},
 };
 
 inline std::array<double, kInputTerms> fuzzify_v(double v) {

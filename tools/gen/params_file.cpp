@@ -38,7 +38,9 @@ bool parse_number(const std::string& text, double* out) {
   return true;
 }
 
-std::string where(const std::string& path, int line) { return path + ":" + std::to_string(line) + ": "; }
+std::string where(const std::string& path, int line) {
+  return path + ":" + std::to_string(line) + ": ";
+}
 
 }  // namespace
 
@@ -260,8 +262,10 @@ bool set_value(File* file, const std::string& section, const std::string& name, 
     const size_t hash = line.find('#');
     std::string value_field = " " + e.value_text;
     const size_t old_width = hash - eq - 1;
-    if (value_field.size() + 2 <= old_width) value_field.append(old_width - value_field.size(), ' ');
-    else value_field += "  ";
+    if (value_field.size() + 2 <= old_width)
+      value_field.append(old_width - value_field.size(), ' ');
+    else
+      value_field += "  ";
     line = line.substr(0, eq + 1) + value_field + "# " + e.unit + " | " + e.source;
     return true;
   }
@@ -279,8 +283,8 @@ bool save(const File& file, std::string* error) {
   return static_cast<bool>(out);
 }
 
-bool set_note(File* file, const std::string& section, const std::string& tag, const std::vector<std::string>& note,
-              std::string* error) {
+bool set_note(File* file, const std::string& section, const std::string& tag,
+              const std::vector<std::string>& note, std::string* error) {
   Section* s = file->section(section);
   if (!s) {
     *error = file->path + ": no section [" + section + "]";

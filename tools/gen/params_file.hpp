@@ -27,7 +27,7 @@ struct Entry {
 };
 
 struct Section {
-  std::string name;        // "road", or the model's name for model sections ("HLM-A")
+  std::string name;  // "road", or the model's name for model sections ("HLM-A")
   bool is_model = false;
   std::vector<Entry> entries;
   int line = 0;
@@ -56,8 +56,8 @@ bool save(const File& file, std::string* error);
 // Replaces the comment block of [section] that starts with "# TAG" (with its continuation lines,
 // "#   ...") by `note` (whole comment lines), or inserts `note` after the section's header; the
 // entries' line numbers follow the lines that moved.
-bool set_note(File* file, const std::string& section, const std::string& tag, const std::vector<std::string>& note,
-              std::string* error);
+bool set_note(File* file, const std::string& section, const std::string& tag,
+              const std::vector<std::string>& note, std::string* error);
 
 // Shortest decimal text that reads back as exactly `value`.
 std::string format_value(double value);

@@ -6,9 +6,9 @@
 #include "firmware/aggressiveness/aggressiveness.hpp"
 #include "firmware/decision/decision.hpp"
 #include "firmware/steering/steering.hpp"
-#include "tests/bench/arm/float_kernels.hpp"
 #include "firmware/target/common/markers.hpp"
 #include "firmware/target/qemu/semihost.hpp"
+#include "tests/bench/arm/float_kernels.hpp"
 
 namespace hlad::target::bench {
 namespace {

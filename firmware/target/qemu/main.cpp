@@ -13,11 +13,11 @@
 #include "firmware/target/common/markers.hpp"
 #include "firmware/target/common/startup.hpp"
 #include "firmware/target/qemu/board.hpp"
-#include "tests/image/plant.hpp"
 #include "firmware/target/qemu/semihost.hpp"
-#include "tests/image/vehicle_bus.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/params.hpp"
+#include "tests/image/plant.hpp"
+#include "tests/image/vehicle_bus.hpp"
 
 namespace {
 using namespace hlad;

@@ -8,11 +8,19 @@
 namespace hlad::bench_float {
 namespace {
 namespace tbl = aggressiveness::table;
-constexpr float F(double v) { return static_cast<float>(v); }
-float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
-float maxf(float a, float b) { return a > b ? a : b; }
+constexpr float F(double v) {
+  return static_cast<float>(v);
+}
+float clampf(float x, float lo, float hi) {
+  return x < lo ? lo : (x > hi ? hi : x);
+}
+float maxf(float a, float b) {
+  return a > b ? a : b;
+}
 constexpr float kPi = 3.14159265f;
-float wrap_pi(float a) { return a - 2.0f * kPi * floorf((a + kPi) / (2.0f * kPi)); }
+float wrap_pi(float a) {
+  return a - 2.0f * kPi * floorf((a + kPi) / (2.0f * kPi));
+}
 }  // namespace
 
 // ---- kappa: the same table, bilinear in float.
@@ -27,8 +35,14 @@ float kappa_lookup(float v, float r) {
   int ir = static_cast<int>(pr);
   float wv = pv - static_cast<float>(iv);
   float wr = pr - static_cast<float>(ir);
-  if (iv >= tbl::kVIntervals) { iv = tbl::kVIntervals - 1; wv = 1.0f; }
-  if (ir >= tbl::kRIntervals) { ir = tbl::kRIntervals - 1; wr = 1.0f; }
+  if (iv >= tbl::kVIntervals) {
+    iv = tbl::kVIntervals - 1;
+    wv = 1.0f;
+  }
+  if (ir >= tbl::kRIntervals) {
+    ir = tbl::kRIntervals - 1;
+    wr = 1.0f;
+  }
   const auto node = [](int i, int j) {
     return static_cast<float>(tbl::kKappaQ14[static_cast<unsigned>(i)][static_cast<unsigned>(j)]);
   };
@@ -37,7 +51,8 @@ float kappa_lookup(float v, float r) {
   return clampf((a0 + (a1 - a0) * wr) * (1.0f / 16384.0f), 0.0f, 1.0f);
 }
 
-// ---- BELCM (docs/model.md, "Steering: two-point preview and BELCM"), gain form g = eta W as in the fixed-point module.
+// ---- BELCM (docs/model.md, "Steering: two-point preview and BELCM"), gain form g = eta W as in the
+// fixed-point module.
 void Belcm::reset() {
   for (int i = 0; i < 3; ++i) {
     ga_[i] = p_.ga0[i];
@@ -48,14 +63,13 @@ void Belcm::reset() {
   have_prev_ = false;
 }
 
-
 float Belcm::step(float y, float yaw, float v_x, float y_target) {
   const float phi = wrap_pi(yaw);
   const float v = maxf(v_x, p_.v_min);
   const float dy = y_target - y;
   const float near_len = p_.tau_n * v, far_len = p_.tau_f * v;
   const float e_n = clampf(dy - near_len * phi, -p_.e_n_max, p_.e_n_max);  // Eq. 13
-  const float theta_n = atan2f(dy, near_len) - phi;                             // Eq. 14
+  const float theta_n = atan2f(dy, near_len) - phi;                        // Eq. 14
   const float far_now = atan2f(dy, far_len);
   if (have_prev_) {
     const float far_prev = atan2f(y_target - y_prev_, far_len_prev_);
@@ -64,27 +78,34 @@ float Belcm::step(float y, float yaw, float v_x, float y_target) {
     dtheta_ += p_.filter_gain * (raw - dtheta_);
   }
   have_prev_ = true;
-  y_prev_ = y; phi_prev_ = phi; far_len_prev_ = far_len;
+  y_prev_ = y;
+  phi_prev_ = phi;
+  far_len_prev_ = far_len;
   const float s[3] = {e_n, theta_n, dtheta_};
   float si[3];
-  for (int i = 0; i < 3; ++i) si[i] = p_.eta[i] * s[i];                 // Eq. 16
-  const float a_th = maxf(si[0], maxf(si[1], si[2]));                  // Eq. 5
+  for (int i = 0; i < 3; ++i) si[i] = p_.eta[i] * s[i];  // Eq. 16
+  const float a_th = maxf(si[0], maxf(si[1], si[2]));    // Eq. 5
   float a_sum = 0.0f, pfc = 0.0f;
-  for (int i = 0; i < 3; ++i) { a_sum += ga_[i] * s[i]; pfc += gp_[i] * s[i]; }
+  for (int i = 0; i < 3; ++i) {
+    a_sum += ga_[i] * s[i];
+    pfc += gp_[i] * s[i];
+  }
   const float amyg = a_sum + wth_ * a_th;
-  const float es = p_.varpi[0] * e_n + p_.varpi[1] * theta_n + p_.varpi[2] * dtheta_ + p_.varpi[3] * lag_;  // Eq. 17
-  const float reward = maxf(es - amyg, 0.0f);                          // Eq. 9
-  const float correction = (a_sum - pfc) - es;                         // Eq. 12
+  const float es =
+      p_.varpi[0] * e_n + p_.varpi[1] * theta_n + p_.varpi[2] * dtheta_ + p_.varpi[3] * lag_;  // Eq. 17
+  const float reward = maxf(es - amyg, 0.0f);                                                  // Eq. 9
+  const float correction = (a_sum - pfc) - es;                                                 // Eq. 12
   for (int i = 0; i < 3; ++i) {
     ga_[i] = clampf(ga_[i] + p_.rate_a[i] * s[i] * reward, p_.ga_lo[i], p_.ga_hi[i]);
     gp_[i] = clampf(gp_[i] + p_.rate_p[i] * s[i] * correction, p_.gp_lo[i], p_.gp_hi[i]);
   }
   wth_ = clampf(wth_ + p_.alpha_a * a_th * reward, p_.wth_lo, p_.wth_hi);
   float star = wth_ * a_th;
-  for (int i = 0; i < 3; ++i) star += (ga_[i] - gp_[i]) * s[i];      // Eq. 18
+  for (int i = 0; i < 3; ++i) star += (ga_[i] - gp_[i]) * s[i];  // Eq. 18
   star = clampf(star, -p_.delta_star_max, p_.delta_star_max);
-  lag_ += p_.lag_gain * (star - lag_);                                   // Eq. 21
-  out_ = clampf(clampf(lag_, -p_.delta_f_max, p_.delta_f_max), out_ - p_.delta_step_max, out_ + p_.delta_step_max);
+  lag_ += p_.lag_gain * (star - lag_);  // Eq. 21
+  out_ = clampf(clampf(lag_, -p_.delta_f_max, p_.delta_f_max), out_ - p_.delta_step_max,
+                out_ + p_.delta_step_max);
   return out_;
 }
 
@@ -93,7 +114,9 @@ namespace {
 // The constants of the fixed-point decision (decision::make_params of HLM-A), in float.
 constexpr decision::Params kP = decision::make_params(params::kHlmA);
 template <typename T>
-constexpr float Fx(T v) { return static_cast<float>(v.to_double()); }
+constexpr float Fx(T v) {
+  return static_cast<float>(v.to_double());
+}
 constexpr float kEpsGap = Fx(kP.eps_gap), kTtcMax = Fx(kP.ttc_max), kKc = Fx(kP.k_c);
 constexpr float kWvlog = Fx(kP.k_slog) * Fx(kP.omega_vlog), kWslog = Fx(kP.k_slog) * Fx(kP.omega_slog);
 constexpr float kWvlat = Fx(kP.k_slat) * Fx(kP.omega_vlat), kWslat = Fx(kP.k_slat) * Fx(kP.omega_slat);
@@ -111,9 +134,13 @@ constexpr float kVMax = Fx(kP.v_max);
 // The fixed game's horizon: samples of 0.5 s, kHostSubsteps host model steps per sample.
 constexpr float kSampleDt = Fx(decision::kSampleDt), kSubDt = Fx(decision::kHostSubDt);
 constexpr float kDeltaMax = 0.5f;
-float ax_of(int k) { return -4.0f + 0.5f * static_cast<float>(k); }
+float ax_of(int k) {
+  return -4.0f + 0.5f * static_cast<float>(k);
+}
 
-struct St { float v, yaw, x, y; };
+struct St {
+  float v, yaw, x, y;
+};
 // Heun step of the kinematic model with the speed clamp, as vehicle::Model::step.
 St heun(const St& s, float ax, float delta, float dt) {
   const float tb = kBr / (kBf + kBr) * tanf(delta);
@@ -129,13 +156,15 @@ St heun(const St& s, float ax, float delta, float dt) {
   d(p, &y2, &x2, &yy2);
   return St{p.v, s.yaw + 0.5f * dt * (y1 + y2), s.x + 0.5f * dt * (x1 + x2), s.y + 0.5f * dt * (yy1 + yy2)};
 }
-float inv_gap(float dx, float dy) { return 1.0f / (dx * dx + dy * dy + kEpsGap); }
-struct W { float vlog, slog, vlat, slat, e; };
+float inv_gap(float dx, float dy) {
+  return 1.0f / (dx * dx + dy * dy + kEpsGap);
+}
+struct W {
+  float vlog, slog, vlat, slat, e;
+};
 W weights(float k) {
   const float ks = 1.0f - k;
-  return W{ks * kWvlog, ks * kWslog,
-           ks * kWvlat, ks * kWslat,
-           k * kWe};
+  return W{ks * kWvlog, ks * kWslog, ks * kWvlat, ks * kWslat, k * kWe};
 }
 float ttc(float xh, float vh, float xn, float vn) {
   const float closing = xn <= xh ? vn - vh : vh - vn;
@@ -161,8 +190,11 @@ Result Game::solve(const Situation& s) {
   const int apf_a = kApfA;
   for (int i = 0; i < kSamples; ++i) {
     const float t = kSampleDt * static_cast<float>(i + 1);
-    leader_.x[i] = s.leader.x + s.leader.v * t; leader_.y[i] = s.leader.y; leader_.v[i] = s.leader.v;
-    nv_leader_.x[i] = s.nv_leader.x + s.nv_leader.v * t; nv_leader_.y[i] = s.nv_leader.y;
+    leader_.x[i] = s.leader.x + s.leader.v * t;
+    leader_.y[i] = s.leader.y;
+    leader_.v[i] = s.leader.v;
+    nv_leader_.x[i] = s.nv_leader.x + s.nv_leader.v * t;
+    nv_leader_.y[i] = s.nv_leader.y;
     nv_leader_.v[i] = s.nv_leader.v;
   }
   for (int c = 0; c < cols && nv; ++c) {  // NV trajectories and column costs
@@ -170,7 +202,9 @@ Result Game::solve(const Situation& s) {
     float base = 0.0f, lead = 0.0f;
     for (int i = 0; i < kSamples; ++i) {
       st = heun(st, ax_of(c), 0.0f, kSampleDt);
-      nv_[c].x[i] = st.x; nv_[c].y[i] = st.y; nv_[c].v[i] = st.v;
+      nv_[c].x[i] = st.x;
+      nv_[c].y[i] = st.y;
+      nv_[c].v[i] = st.v;
       base += wn.e * (st.v - kVMax) * (st.v - kVMax) + kKc * ax_of(c) * ax_of(c);
       if (s.nv_leader.valid) {
         const float dv = nv_leader_.v[i] - st.v;
@@ -195,15 +229,14 @@ Result Game::solve(const Situation& s) {
     for (int i = 0; i < kSamples; ++i) {
       for (int k = 0; k < decision::kHostSubsteps; ++k) {
         const float v_eff = maxf(st.v, kVMinP);
-        const float yaw_d = clampf((y_target - st.y) / (v_eff * kTLat), -kYawMax,
-                                   kYawMax);
-        const float delta = clampf(wheelbase * (yaw_d - st.yaw) / (v_eff * kTYaw),
-                                   -kDeltaMax, kDeltaMax);
+        const float yaw_d = clampf((y_target - st.y) / (v_eff * kTLat), -kYawMax, kYawMax);
+        const float delta = clampf(wheelbase * (yaw_d - st.yaw) / (v_eff * kTYaw), -kDeltaMax, kDeltaMax);
         st = heun(st, ax, delta, kSubDt);
       }
-      host_[r].x[i] = st.x; host_[r].y[i] = st.y; host_[r].v[i] = st.v;
-      on_road = on_road && st.y - half_w >= kRightEdge &&
-                st.y + half_w <= kLeftEdge;
+      host_[r].x[i] = st.x;
+      host_[r].y[i] = st.y;
+      host_[r].v[i] = st.v;
+      on_road = on_road && st.y - half_w >= kRightEdge && st.y + half_w <= kLeftEdge;
       cost += wh.e * (st.v - kVMax) * (st.v - kVMax) + kKc * ax * ax;
       if (alpha == 0 && s.leader.valid) {
         const float dv = leader_.v[i] - st.v;
@@ -272,11 +305,11 @@ Result Game::solve(const Situation& s) {
   int br = -1, bc = -1;
   for (int r = 0; r < kRows; ++r) {
     for (int c = 0; c < cols; ++c) {
-      const bool nash = feasible_[r][c] && hcost_[r][c] <= col_min[c] + tol && ncost_[r][c] <= row_min[r] + tol;
+      const bool nash =
+          feasible_[r][c] && hcost_[r][c] <= col_min[c] + tol && ncost_[r][c] <= row_min[r] + tol;
       if (!nash || hcost_[r][c] > lowest + tol) continue;
       const bool a0 = r < kAx, b0 = br >= 0 && br < kAx;
-      if (br < 0 || (a0 && !b0) ||
-          (a0 == b0 && fabsf(ax_of(r % kAx)) < fabsf(ax_of(br % kAx)))) {
+      if (br < 0 || (a0 && !b0) || (a0 == b0 && fabsf(ax_of(r % kAx)) < fabsf(ax_of(br % kAx)))) {
         br = r;
         bc = c;
       }

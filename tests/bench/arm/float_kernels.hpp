@@ -39,7 +39,9 @@ constexpr float pow2f(int e) {
 constexpr float scaled(const steering::Scaled& c) {
   return static_cast<float>(c.mantissa) * pow2f(-c.shift);
 }
-constexpr float w48(int64_t v) { return static_cast<float>(v) * pow2f(-steering::kW48Frac); }
+constexpr float w48(int64_t v) {
+  return static_cast<float>(v) * pow2f(-steering::kW48Frac);
+}
 }  // namespace detail
 
 // From the fixed-point module's own parameters, so both builds run the same calibration.
