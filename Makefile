@@ -134,7 +134,7 @@ fuzz: fuzz-build
 fuzz-short: fuzz-build
 	tools/fuzz.sh $(FUZZ) 30
 
-# Fault injection in the simulator (hlad-sim run --fault SPEC; host_sim/faults.hpp): the matrix of
+# Fault injection in the simulator (hlad-sim run --fault SPEC; host_sim/loop/faults.hpp): the matrix of
 # every fault kind x a lane change in progress / lane keeping x HLM-A/HLM-B in the embedded default,
 # printed as a table (fault, when, mode reached, time to reach it, min_gap_m, outcome); runs in
 # $(BUILD)/faults/. Asserted in make test by the ctest test_faults.

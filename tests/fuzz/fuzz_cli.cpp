@@ -1,5 +1,5 @@
-// libFuzzer target hlad-fuzz-cli: `hlad-sim run`'s argument parser (host_sim/run_args.cpp) and the
-// fault SPEC parser (host_sim/faults.cpp) on arbitrary text. The input is split at '\n' into
+// libFuzzer target hlad-fuzz-cli: `hlad-sim run`'s argument parser (host_sim/cli/run_args.cpp) and the
+// fault SPEC parser (host_sim/loop/faults.cpp) on arbitrary text. The input is split at '\n' into
 // argv tokens (at most 32). Invariants (abort on a break):
 //   P1 no crash, no sanitizer report, whatever the text;
 //   P2 a parse either succeeds or names what is wrong (non-empty message);

@@ -1,4 +1,4 @@
-// Scripted drives (host_sim/drive.hpp) without a window: the person's commands reach the car they
+// Scripted drives (host_sim/hmi/drive.hpp) without a window: the person's commands reach the car they
 // drive (hand-worked speed through the powertrain lag), a drive's recording equals its replay byte
 // for byte (trajectory.csv, can.log, metrics.json, inputs.csv), replays are deterministic, a drive
 // ended early replays to the same end, and the command line (drive, replay, ts) works on them.

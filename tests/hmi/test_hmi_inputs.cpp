@@ -1,4 +1,4 @@
-// The person's inputs (host_sim/inputs.hpp): mapping files, axis mapping by hand-worked numbers,
+// The person's inputs (host_sim/hmi/inputs.hpp): mapping files, axis mapping by hand-worked numbers,
 // the keyboard's ramps, the keyboard fallback through real SDL events (SDL_PushEvent), a virtual
 // game controller and a virtual G29 (SDL's virtual joysticks) driving and then unplugged (the
 // device-removed events SDL sends, and a synthetic one) without a crash. No display needed.

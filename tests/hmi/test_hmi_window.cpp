@@ -1,6 +1,6 @@
 // The window (under Xvfb): a scripted drive's screenshot and `hlad-sim watch`'s screenshot of the
 // recorded drive show the road (grass, surface, edges, dashed lane line), the three vehicles in
-// their colours (host_sim/viewer.hpp kColour*) at the screen positions Viewer::to_screen gives for
+// their colours (host_sim/hmi/viewer.hpp kColour*) at the screen positions Viewer::to_screen gives for
 // the recorded states, and the dashboard; a live keyboard drive through the real window (SDL key
 // events pushed while it runs, q to end) is recorded and replays exactly.
 #include <SDL2/SDL.h>
