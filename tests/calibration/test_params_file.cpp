@@ -5,8 +5,8 @@
 #include <sys/stat.h>
 
 #include "hlad/params.hpp"
-#include "tools/gen/params_file.hpp"
 #include "tests/cmocka_cxx.hpp"
+#include "tools/gen/params_file.hpp"
 
 namespace pf = hlad::paramfile;
 
@@ -15,7 +15,7 @@ namespace {
 const char* const kText =
     "# header\n"
     "[limits]\n"
-    "delta_max = 0.5   # rad | issue 6\n"
+    "delta_max = 0.5   # rad | \"Output limits\"\n"
     "[steering]\n"
     "delta_f_max = limits.delta_max  # rad | = [limits] delta_max\n"
     "gain = 2.0        # - | choice\n";
@@ -41,12 +41,12 @@ static void test_setting_a_reference_is_refused_and_names_the_target(void**) {
 
 static void test_bad_references_are_errors_with_the_line(void**) {
   const char* cases[] = {
-      "[a]\nx = b.y  # - | s\n",                                // unknown section
-      "[a]\nx = 1  # - | s\n[b]\ny = a.z  # - | s\n",            // unknown name
-      "[b]\ny = a.x  # - | s\n[a]\nx = 1  # - | s\n",            // defined later
-      "[a]\nx = 1  # m | s\n[b]\ny = a.x  # s | s\n",            // other unit
+      "[a]\nx = b.y  # - | s\n",                                    // unknown section
+      "[a]\nx = 1  # - | s\n[b]\ny = a.z  # - | s\n",               // unknown name
+      "[b]\ny = a.x  # - | s\n[a]\nx = 1  # - | s\n",               // defined later
+      "[a]\nx = 1  # m | s\n[b]\ny = a.x  # s | s\n",               // other unit
       "[a]\nx = 1  # - | s\ny = a.x  # - | s\nz = a.y  # - | s\n",  // chain
-      "[a]\nx = 1  # - | s\n[model M]\ny = a  # - | s\n",        // not section.name
+      "[a]\nx = 1  # - | s\n[model M]\ny = a  # - | s\n",           // not section.name
   };
   for (const char* t : cases) {
     pf::File f;
@@ -75,7 +75,7 @@ static void test_set_value_keeps_the_layout_and_reads_back(void**) {
   assert_string_equal(g.section("steering")->entries[1].source.c_str(), "calibrated: test");
 }
 
-// Issue 9: no parameter lives twice. The steering's output limits are the supervisor's bounds.
+// No parameter lives twice. The steering's output limits are the supervisor's bounds.
 static void test_shipped_file_keeps_the_steering_limits_in_one_place(void**) {
   pf::File f;
   std::string err;
@@ -91,15 +91,15 @@ static void test_shipped_file_keeps_the_steering_limits_in_one_place(void**) {
   assert_int_equal(refs, 2);
   assert_true(hlad::params::kSteering.delta_f_max == hlad::params::kSupervisor.delta_max);
   assert_true(hlad::params::kSteering.delta_f_rate_max == hlad::params::kSupervisor.delta_rate_max);
-  // The SPEC 5 choices fitted per model live in the model sections only.
+  // The cost's choices fitted per model live in the model sections only.
   assert_false(f.value("decision", "vartheta").has_value());
   assert_false(f.value("decision", "k_c").has_value());
   for (const auto* m : f.models()) {
     assert_true(f.value(m->name, "vartheta").has_value());
     assert_true(f.value(m->name, "k_c").has_value());
   }
-  std::printf("steering limits: delta_f_max = %s, delta_f_rate_max = %s\n",
-              s->entries[0].ref.c_str(), s->entries[1].ref.c_str());
+  std::printf("steering limits: delta_f_max = %s, delta_f_rate_max = %s\n", s->entries[0].ref.c_str(),
+              s->entries[1].ref.c_str());
 }
 
 int main() {

@@ -1,4 +1,4 @@
-// Fault injection: SPEC parser (accepted forms, refused forms with their message), the injector's
+// Fault injection: the fault SPEC parser (accepted forms, refused forms with their message), the injector's
 // effect on a cycle's frames (checked against the codec), and the fault matrix's assertions.
 #include "tests/cmocka_cxx.hpp"
 
@@ -7,9 +7,10 @@
 #include <vector>
 
 #include "hlad/can_codec.hpp"
-#include "host_sim/fault_matrix.hpp"
-#include "host_sim/faults.hpp"
-#include "host_sim/vehicle_bus.hpp"
+#include "host_sim/experiments/fault_matrix.hpp"
+#include "host_sim/loop/faults.hpp"
+#include "host_sim/loop/scripted_world.hpp"
+#include "host_sim/loop/vehicle_bus.hpp"
 
 using namespace hlad;
 using namespace hlad::sim;
@@ -85,7 +86,12 @@ void test_fault_spec_refuses_malformed_forms_naming_the_problem(void**) {
 
 std::vector<hal::CanFrame> cycle_frames(SensorPublisher* p, uint32_t k, const Vehicle& h) {
   std::vector<hal::CanFrame> v;
-  p->publish(k, WorldView{&h, &h, &h}, &v);
+  std::vector<WorldObject> others(2);
+  others[0].track_id = kTrackIdV2;
+  others[0].state = h.state;
+  others[1].track_id = kTrackIdV3;
+  others[1].state = h.state;
+  p->publish(k, h, others, &v);
   v.push_back(SensorPublisher::sync_frame(k, 0));
   return v;
 }
@@ -137,7 +143,8 @@ void test_injector_drops_corrupts_freezes_and_resets_inside_the_window_only(void
 void test_injector_range_is_out_of_the_checked_range_but_sealed(void**) {
   Vehicle h;
   SensorPublisher pub;
-  FaultInjector inj({parse_ok("range:VEH_EgoMotion@0+1"), parse_ok("range:VEH_EgoPose@0+1,signal=POS_Y,value=-30")});
+  FaultInjector inj(
+      {parse_ok("range:VEH_EgoMotion@0+1"), parse_ok("range:VEH_EgoPose@0+1,signal=POS_Y,value=-30")});
   std::vector<hal::CanFrame> v = cycle_frames(&pub, 0, h);
   inj.to_ecu(0.0, &v);
   for (const auto& f : v) {
@@ -188,7 +195,9 @@ void test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes(void
   printf("%s", fault_table(rows).c_str());
   assert_int_equal(rows.size(), 2 * 2 * kFaultKindCount);
   for (const FaultRow& r : rows) {
-    if (!r.pass) print_error("FAIL: %s %s %s: %s\n", r.spec.c_str(), r.model.c_str(), r.phase.c_str(), r.outcome.c_str());
+    if (!r.pass)
+      print_error("FAIL: %s %s %s: %s\n", r.spec.c_str(), r.model.c_str(), r.phase.c_str(),
+                  r.outcome.c_str());
     assert_true(r.min_gap_m > 0.0);  // no collision anywhere
     assert_true(r.resumed);          // normal operation once the fault is over
     if (r.spec.rfind("spoof", 0) == 0) {

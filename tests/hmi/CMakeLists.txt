@@ -1,4 +1,4 @@
-# The person in the loop (issue 11): inputs (mapping files, keyboard, virtual controllers and their
+# The person in the loop (host_sim/hmi): inputs (mapping files, keyboard, virtual controllers and their
 # unplugging, no display needed), scripted drives and their exact replays, and the window
 # (screenshots of `drive` and `watch` checked pixel by pixel) under Xvfb (xvfb-run -a).
 find_program(HLAD_XVFB_RUN xvfb-run)
@@ -9,7 +9,7 @@ function(hlad_add_hmi_test name source)
   cmake_parse_arguments(T "DISPLAY" "" "" ${ARGN})
   add_executable(${name} ${source})
   target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
-  target_link_libraries(${name} PRIVATE ${CMOCKA_LIBRARY} hlad_reference hlad_sim_lib)
+  target_link_libraries(${name} PRIVATE ${CMOCKA_LIBRARY} hlad_reference hlad_sim_hmi)
   target_compile_definitions(${name} PRIVATE HLAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              HLAD_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
                              HLAD_SIM_BIN="$<TARGET_FILE:hlad-sim>")
