@@ -9,6 +9,7 @@
 
 #include <cstdint>
 
+#include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
 #include "hlad/params.hpp"
 
@@ -35,30 +36,11 @@ struct Params {
   UnitInterval gain;   // 1 - exp(-dt/tau): the exact discretisation of the first-order lag
 };
 
-namespace detail {
-// exp(-x) for x >= 0 in double, for compile-time parameter folding only: halve x until <= 1/64,
-// Taylor to 12 terms (error < 1e-30 there), square back. Bounded loops.
-constexpr double exp_neg(double x) {
-  int halvings = 0;
-  while (x > 1.0 / 64.0 && halvings < 60) {
-    x *= 0.5;
-    ++halvings;
-  }
-  double term = 1.0, sum = 1.0;
-  for (int k = 1; k <= 12; ++k) {
-    term *= -x / k;
-    sum += term;
-  }
-  for (int i = 0; i < halvings; ++i) sum *= sum;
-  return sum;
-}
-}  // namespace detail
-
 // Compile-time conversion of the parameter file (no floating point at run time). tau > 0.
 // tau_kappa belongs to the model's parameter set (the calibration fits it per model, issue 9).
 constexpr Params make_params(const params::Model& m, const params::Control& c) {
   return Params{Seconds::from_double(m.tau_kappa), Period::from_double(c.cycle_time),
-                UnitInterval::from_double(1.0 - detail::exp_neg(c.cycle_time / m.tau_kappa))};
+                UnitInterval::from_double(1.0 - ct::exp(-c.cycle_time / m.tau_kappa))};
 }
 constexpr bool every_tau_kappa_positive() {
   for (int i = 0; i < params::kModelCount; ++i) {

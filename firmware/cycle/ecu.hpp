@@ -21,6 +21,7 @@
 #include <cstdint>
 
 #include "firmware/aggressiveness/aggressiveness.hpp"
+#include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
 #include "firmware/supervisor/supervisor.hpp"
 #include "firmware/vehicle/vehicle_model.hpp"
@@ -68,7 +69,7 @@ constexpr Config make_config(const params::Model& m) {
   c.lane_path = steering::make_lane_path_params(m);
   c.road.right_lane_centre = Meters::from_double(params::kRoad.right_lane_centre);
   c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
-  c.road.lane_count = supervisor::round_nonneg(
+  c.road.lane_count = ct::round_nonneg(
       (params::kRoad.left_road_edge - params::kRoad.right_road_edge) / params::kRoad.lane_width);
   c.road.v_max = MetersPerSecond::from_double(params::kRoad.v_max);
   c.road.governor_gain = Q16::from_double(1.0 / params::kControl.speed_governor_tau);

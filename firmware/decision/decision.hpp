@@ -11,6 +11,7 @@
 
 #include <cstdint>
 
+#include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
 #include "firmware/vehicle/vehicle_model.hpp"
 #include "hlad/params.hpp"
@@ -57,31 +58,6 @@ constexpr MetersPerSecond2 ax_of(int k) { return kAxMin + kAxStep.mul_int(k); }
 // Deliberately undefined: reached only by make_params in a constant expression when a parameter is
 // out of its supported range, which turns the mistake into a compile error.
 void decision_params_out_of_range();
-
-namespace detail {
-// Natural logarithm for constexpr parameter folding only (compile time): x = m*2^e, atanh series.
-constexpr double cln(double x) {
-  if (x <= 0.0) return -1e300;
-  int e = 0;
-  while (x > 2.0 && e < 2000) { x /= 2.0; ++e; }   // bounded
-  while (x < 1.0 && e > -2000) { x *= 2.0; --e; }  // bounded
-  const double z = (x - 1.0) / (x + 1.0);
-  double term = z, sum = 0.0;
-  for (int k = 1; k < 60; k += 2) {  // bounded: z <= 1/3, 30 terms reach 1e-16
-    sum += term / k;
-    term *= z * z;
-  }
-  return 2.0 * sum + e * 0.69314718055994530942;
-}
-constexpr double cexp(double x) {  // compile time only
-  double term = 1.0, sum = 1.0;
-  for (int k = 1; k < 60; ++k) {  // bounded; used for |x| <= 1
-    term *= x / k;
-    sum += term;
-  }
-  return sum;
-}
-}  // namespace detail
 
 struct Params {
   // road (SPEC 0)
@@ -144,7 +120,7 @@ constexpr Params make_params(const params::Model& m) {
   if (worst > 0.5 * (2147483647.0 / 1024.0)) {
     decision_params_out_of_range();
   }
-  const double log_l = detail::cln(m.apf_lambda0 / m.apf_y_sf);
+  const double log_l = ct::ln(m.apf_lambda0 / m.apf_y_sf);
   int lanes = 0;  // lanes that fit between the road edges (2 on the SPEC road)
   for (int k = 1; k <= 8; ++k) {  // bounded
     if (r.right_road_edge + k * r.lane_width <= r.left_road_edge + 1e-6) {
@@ -176,8 +152,8 @@ constexpr Params make_params(const params::Model& m) {
   p.apf_eps = Seconds::from_double(m.apf_eps);
   p.apf_y_sf = Q16::from_double(m.apf_y_sf);
   p.ttc_max = Seconds::from_double(d.ttc_max);
-  p.apf_log_cut = Q16::from_double(log_l - 2.0 * detail::cln(m.apf_eps));
-  p.apf_log_sure = Q16::from_double(log_l - 2.0 * detail::cln(d.ttc_max + m.apf_eps));
+  p.apf_log_cut = Q16::from_double(log_l - 2.0 * ct::ln(m.apf_eps));
+  p.apf_log_sure = Q16::from_double(log_l - 2.0 * ct::ln(d.ttc_max + m.apf_eps));
   p.apf_cap_rhs = Q16::from_double(m.apf_y_sf * (d.ttc_max + m.apf_eps) * (d.ttc_max + m.apf_eps));
   p.pred_t_lat = Seconds::from_double(d.pred_t_lat);
   p.pred_t_yaw = Seconds::from_double(d.pred_t_yaw);

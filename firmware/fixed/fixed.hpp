@@ -15,6 +15,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "firmware/fixed/compile_time.hpp"
+
 namespace hlad {
 
 namespace fixed_detail {
@@ -100,14 +102,6 @@ constexpr Raw saturate(int64_t v) {
   return static_cast<Raw>(v > kMax ? kMax : (v < kMin ? kMin : v));
 }
 
-constexpr double pow2(int e) {
-  double r = 1.0;
-  for (int i = 0; i < e; ++i) {  // bounded: e <= 62
-    r *= 2.0;
-  }
-  return r;
-}
-
 }  // namespace fixed_detail
 
 template <typename RawT, int FracBits>
@@ -138,7 +132,7 @@ class Fixed {
   }
   // Compile-time constants (and host code): nearest representable value, saturated.
   static constexpr Fixed from_double(double v) {
-    const double scaled = v * fixed_detail::pow2(FracBits);
+    const double scaled = v * ct::pow2(FracBits);
     constexpr double kMax = static_cast<double>(std::numeric_limits<Raw>::max());
     constexpr double kMin = static_cast<double>(std::numeric_limits<Raw>::min());
     if (!(scaled == scaled)) {  // NaN has no value: zero is the defined answer
@@ -163,7 +157,7 @@ class Fixed {
   constexpr Raw raw() const { return raw_; }
   // Host tools and tests only (see the file comment).
   constexpr double to_double() const {
-    return static_cast<double>(raw_) / fixed_detail::pow2(FracBits);
+    return static_cast<double>(raw_) / ct::pow2(FracBits);
   }
   // Truncation toward negative infinity of the integer part.
   constexpr int32_t floor_int() const { return static_cast<int32_t>(raw_ >> FracBits); }

@@ -1,2 +1,3 @@
-# Fixed-point numerics: the Q-format type, the signal formats and the transcendental functions.
-target_sources(hlad_firmware PRIVATE ${CMAKE_CURRENT_LIST_DIR}/fixmath.cpp)
+# Fixed-point numerics: the Q-format type, the signal formats, the transcendental functions, the
+# wide-integer helpers and the compile-time math that folds the parameter file.
+target_sources(hlad_firmware PRIVATE ${CMAKE_CURRENT_LIST_DIR}/fixmath.cpp ${CMAKE_CURRENT_LIST_DIR}/wide.cpp)

@@ -12,8 +12,8 @@
 
 #include <cstdint>
 
+#include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
-#include "firmware/supervisor/supervisor.hpp"
 #include "hlad/params.hpp"
 
 namespace hlad::steering {
@@ -25,7 +25,7 @@ struct LanePathParams {
 
 // Compile-time conversion of the model's lc_path_time (>= 0; nearest whole cycle).
 constexpr LanePathParams make_lane_path_params(const params::Model& m) {
-  return LanePathParams{static_cast<uint32_t>(supervisor::round_nonneg(m.lc_path_time / params::kControl.cycle_time)),
+  return LanePathParams{static_cast<uint32_t>(ct::round_nonneg(m.lc_path_time / params::kControl.cycle_time)),
                         Meters::from_double(params::kRoad.lane_width)};
 }
 

@@ -1,62 +1,18 @@
 #include "firmware/steering/steering.hpp"
 
 #include "firmware/fixed/fixmath.hpp"
+#include "firmware/fixed/wide.hpp"
 
 namespace hlad::steering {
-namespace detail {
-
-int64_t mul_shift(int64_t a, int32_t b, int s) {
-  if (a == 0 || b == 0) {
-    return 0;
-  }
-  const bool negative = (a < 0) != (b < 0);
-  const uint64_t ma = fixed_detail::magnitude(a);  // <= 2^63
-  const uint64_t mb = fixed_detail::magnitude(b);  // <= 2^31
-  // ma * mb = hi * 2^32 + lo with hi, lo the partial products of ma's halves (each < 2^63).
-  const uint64_t lo = (ma & 0xFFFFFFFFU) * mb;
-  const uint64_t hi = (ma >> 32) * mb;
-  // 96-bit product as upper (bits 32..95, < 2^63 + 2^33) and low32 (bits 0..31).
-  const uint64_t upper = hi + (lo >> 32);
-  const uint64_t low32 = lo & 0xFFFFFFFFU;
-  uint64_t mag = 0;
-  if (s >= 96) {
-    return 0;
-  }
-  if (s >= 32) {
-    const int t = s - 32;
-    const uint64_t round_bit = t == 0 ? (low32 >> 31) & 1U : (upper >> (t - 1)) & 1U;
-    mag = (t >= 64 ? 0U : (upper >> t)) + round_bit;
-  } else {
-    const int up = 32 - s;  // upper must be shifted left by up bits
-    if ((upper >> (63 - up)) != 0U) {
-      mag = ~uint64_t{0};  // beyond int64: saturate
-    } else {
-      const uint64_t round_bit = s == 0 ? 0U : (low32 >> (s - 1)) & 1U;
-      mag = (upper << up) + (low32 >> s) + round_bit;
-    }
-  }
-  return fixed_detail::with_sign(mag, negative);
-}
-
-}  // namespace detail
-
 namespace {
 
-using detail::mul_shift;
+using wide::mul_shift;
 
 constexpr int64_t kQ24ToW48 = int64_t{1} << (kW48Frac - 24);  // exact widening (multiply: no shift of negatives)
 
 // x * mantissa / 2^shift for a 32-bit raw x, into W48 (product < 2^60, see params_in_range).
 int64_t scale32(int32_t x, const Scaled& c, int shift) {
   return fixed_detail::shift_right_round(static_cast<int64_t>(x) * c.mantissa, shift);
-}
-
-int64_t clamp64(int64_t v, int64_t lo, int64_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
-
-int64_t add_sat(int64_t a, int64_t b) {
-  if (b > 0 && a > INT64_MAX - b) return INT64_MAX;
-  if (b < 0 && a < INT64_MIN - b) return INT64_MIN;
-  return a + b;
 }
 
 // W48 -> Q16 / Q24 / Q28, rounded and saturated.
@@ -147,13 +103,13 @@ Outputs LateralController::step(const Inputs& in) {
   for (int i = 0; i < kChannels; ++i) {
     const int64_t sr = static_cast<int64_t>(s[i]) * reward.raw();      // < 2^58, exact
     const int64_t sc = static_cast<int64_t>(s[i]) * correction.raw();
-    w_.g_A[i] = clamp64(add_sat(w_.g_A[i], mul_shift(sr, p_.rate_A[i].mantissa, p_.rate_shift_A[i])),
+    w_.g_A[i] = wide::clamp(wide::add_sat(w_.g_A[i], mul_shift(sr, p_.rate_A[i].mantissa, p_.rate_shift_A[i])),
                         p_.g_A_min[i], p_.g_A_max[i]);
-    w_.g_P[i] = clamp64(add_sat(w_.g_P[i], mul_shift(sc, p_.rate_P[i].mantissa, p_.rate_shift_P[i])),
+    w_.g_P[i] = wide::clamp(wide::add_sat(w_.g_P[i], mul_shift(sc, p_.rate_P[i].mantissa, p_.rate_shift_P[i])),
                         p_.g_P_min[i], p_.g_P_max[i]);
   }
   const int64_t thr = static_cast<int64_t>(a_th28) * reward.raw();
-  w_.w_th = clamp64(add_sat(w_.w_th, mul_shift(thr, p_.alpha_A.mantissa, p_.alpha_shift)),
+  w_.w_th = wide::clamp(wide::add_sat(w_.w_th, mul_shift(thr, p_.alpha_A.mantissa, p_.alpha_shift)),
                     p_.w_th_min, p_.w_th_max);
 
   // delta_f* = A - P with the new weights (Eq. 18), range-guarded.

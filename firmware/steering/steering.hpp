@@ -47,6 +47,7 @@
 
 #include <cstdint>
 
+#include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
 #include "hlad/params.hpp"
 
@@ -64,14 +65,6 @@ struct Scaled {
 };
 
 namespace detail {
-
-constexpr double pow2(int e) {
-  double r = 1.0;
-  for (int i = 0; i < (e < 0 ? -e : e) && i < 400; ++i) {  // bounded
-    r = e < 0 ? r * 0.5 : r * 2.0;
-  }
-  return r;
-}
 
 constexpr Scaled make_scaled(double c) {
   if (!(c > 0.0)) {
@@ -98,29 +91,9 @@ constexpr Scaled make_scaled(double c) {
   return Scaled{static_cast<int32_t>(r), k};
 }
 
-// e^x for compile-time constants (std::exp is not constexpr in C++17): halve x until |x| < 2^-4,
-// Taylor to 20 terms, square back. Relative error < 1e-15 for |x| <= 40.
-constexpr double cexp(double x) {
-  int halvings = 0;
-  for (int i = 0; i < 16 && (x > 0.0625 || x < -0.0625); ++i) {
-    x *= 0.5;
-    ++halvings;
-  }
-  double term = 1.0;
-  double sum = 1.0;
-  for (int n = 1; n < 20; ++n) {
-    term *= x / n;
-    sum += term;
-  }
-  for (int i = 0; i < halvings; ++i) {
-    sum *= sum;
-  }
-  return sum;
-}
-
 // Nearest W48 value (ties away from zero) of a compile-time constant.
 constexpr int64_t to_w48(double v) {
-  const double s = v * pow2(kW48Frac);
+  const double s = v * ct::pow2(kW48Frac);
   const double mag = s < 0.0 ? -s : s;
   int64_t r = static_cast<int64_t>(mag);
   if (mag - static_cast<double>(r) >= 0.5) {
@@ -128,10 +101,6 @@ constexpr int64_t to_w48(double v) {
   }
   return s < 0.0 ? -r : r;
 }
-
-// round(a * b / 2^s), ties away from zero, saturated to int64; s in [0, 95]. The 96-bit product is
-// built from 32-bit halves, so it needs no __int128 (not available on arm-none-eabi).
-int64_t mul_shift(int64_t a, int32_t b, int s);
 
 }  // namespace detail
 
@@ -207,8 +176,8 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   p.varpi_4 = Q16::from_double(m.varpi_4);
   p.tau_N = Q24::from_double(m.tau_N);
   p.tau_F = Q24::from_double(m.tau_F);
-  p.lag_gain = Q30::from_double(1.0 - detail::cexp(-dt / m.tau_d));
-  p.filter_gain = Q30::from_double(1.0 - detail::cexp(-dt / s.tau_dtheta_f));
+  p.lag_gain = Q30::from_double(1.0 - ct::exp(-dt / m.tau_d));
+  p.filter_gain = Q30::from_double(1.0 - ct::exp(-dt / s.tau_dtheta_f));
   p.inv_dt = Q16::from_double(1.0 / dt);
   p.e_n_max = Meters::from_double(s.e_n_max);
   p.dtheta_f_max = RadiansPerSecond::from_double(s.dtheta_f_max);

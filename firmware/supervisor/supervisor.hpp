@@ -12,6 +12,7 @@
 
 #include <cstdint>
 
+#include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/fixmath.hpp"
 #include "firmware/fixed/units.hpp"
 #include "hlad/params.hpp"
@@ -21,12 +22,6 @@ namespace hlad::supervisor {
 // ---------------------------------------------------------------------------------------------
 // Parameters ([supervisor] of hlad.params, converted at compile time)
 // ---------------------------------------------------------------------------------------------
-// Nearest integer of a non-negative double, for compile-time parameter folding only.
-constexpr int round_nonneg(double x) {
-  const int whole = static_cast<int>(x);
-  return x - static_cast<double>(whole) >= 0.5 ? whole + 1 : whole;
-}
-
 struct Params {
   Radians delta_max;              // |delta_f| bound
   Radians delta_step_max;         // steering rate bound per cycle (delta_rate_max * dt)
@@ -62,7 +57,7 @@ constexpr Params make_params(const params::Supervisor& s, const params::Vehicle&
       static_cast<uint8_t>(s.max_rejections),
       static_cast<uint8_t>(s.max_counter_jump),
       static_cast<uint8_t>(s.recovery_frames),
-      static_cast<uint16_t>(round_nonneg(s.recover_hold / c.cycle_time)),
+      static_cast<uint16_t>(ct::round_nonneg(s.recover_hold / c.cycle_time)),
   };
 }
 inline constexpr Params kDefaultParams =

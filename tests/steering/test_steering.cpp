@@ -76,31 +76,6 @@ steering::Inputs to_inputs(const Sample& s) {
 }  // namespace
 
 // ---------------------------------------------------------------- numerics of the scaling
-static void test_mul_shift_matches_a_128_bit_product(void** /*state*/) {
-  const int64_t as[] = {0, 1, -1, 3, -3, INT64_MAX, INT64_MIN, INT64_MIN + 1, 0x123456789ABCDEFLL,
-                        -0x7EDCBA9876543210LL, int64_t{1} << 40, -(int64_t{1} << 50) + 7};
-  const int32_t bs[] = {0, 1, -1, 2, INT32_MAX, INT32_MIN, 0x40000000, -123456789, 1126999418};
-  const int ss[] = {0, 1, 16, 31, 32, 33, 48, 55, 62, 63, 64, 80, 94, 95};
-  for (int64_t a : as) {
-    for (int32_t b : bs) {
-      for (int s : ss) {
-        const __int128 p = static_cast<__int128>(a) * b;
-        const unsigned __int128 mag = p < 0 ? static_cast<unsigned __int128>(-p) : static_cast<unsigned __int128>(p);
-        unsigned __int128 r = s == 0 ? mag : ((mag >> s) + ((mag >> (s - 1)) & 1U));
-        __int128 expect = p < 0 ? -static_cast<__int128>(r) : static_cast<__int128>(r);
-        if (expect > INT64_MAX) expect = INT64_MAX;
-        if (expect < INT64_MIN) expect = INT64_MIN;
-        const int64_t got = steering::detail::mul_shift(a, b, s);
-        if (got != static_cast<int64_t>(expect)) {
-          print_error("mul_shift(%lld, %d, %d) = %lld, expected %lld\n", static_cast<long long>(a), b, s,
-                      static_cast<long long>(got), static_cast<long long>(expect));
-          fail();
-        }
-      }
-    }
-  }
-}
-
 static void test_compile_time_constants_are_exact(void** /*state*/) {
   for (int m = 0; m < 2; ++m) {
     const params::Model& pm = model_of(m);
@@ -493,7 +468,6 @@ static void test_belcm_weights_stay_bounded_over_60_s_with_noisy_inputs(void** /
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_mul_shift_matches_a_128_bit_product),
       cmocka_unit_test(test_compile_time_constants_are_exact),
       cmocka_unit_test(test_scaling_holds_at_the_range_ends),
       cmocka_unit_test(test_configure_refuses_parameters_outside_the_proved_ranges),

@@ -1,0 +1,79 @@
+// The wide-integer helpers: the 96-bit mul_shift against a 128-bit product, the half-up product
+// shift, the saturating sum and the clamp on hand-worked values.
+#include <cstdint>
+
+#include "firmware/fixed/wide.hpp"
+#include "tests/cmocka_cxx.hpp"
+
+using hlad::wide::add_sat;
+using hlad::wide::clamp;
+using hlad::wide::mul_round_up;
+
+static void test_mul_shift_matches_a_128_bit_product(void** /*state*/) {
+  const int64_t as[] = {0,
+                        1,
+                        -1,
+                        3,
+                        -3,
+                        INT64_MAX,
+                        INT64_MIN,
+                        INT64_MIN + 1,
+                        0x123456789ABCDEFLL,
+                        -0x7EDCBA9876543210LL,
+                        int64_t{1} << 40,
+                        -(int64_t{1} << 50) + 7};
+  const int32_t bs[] = {0, 1, -1, 2, INT32_MAX, INT32_MIN, 0x40000000, -123456789, 1126999418};
+  const int ss[] = {0, 1, 16, 31, 32, 33, 48, 55, 62, 63, 64, 80, 94, 95};
+  for (int64_t a : as) {
+    for (int32_t b : bs) {
+      for (int s : ss) {
+        const __int128 p = static_cast<__int128>(a) * b;
+        const unsigned __int128 mag =
+            p < 0 ? static_cast<unsigned __int128>(-p) : static_cast<unsigned __int128>(p);
+        unsigned __int128 r = s == 0 ? mag : ((mag >> s) + ((mag >> (s - 1)) & 1U));
+        __int128 expect = p < 0 ? -static_cast<__int128>(r) : static_cast<__int128>(r);
+        if (expect > INT64_MAX) expect = INT64_MAX;
+        if (expect < INT64_MIN) expect = INT64_MIN;
+        const int64_t got = hlad::wide::mul_shift(a, b, s);
+        if (got != static_cast<int64_t>(expect)) {
+          print_error("mul_shift(%lld, %d, %d) = %lld, expected %lld\n", static_cast<long long>(a), b, s,
+                      static_cast<long long>(got), static_cast<long long>(expect));
+          fail();
+        }
+      }
+    }
+  }
+}
+static void test_mul_round_up_rounds_half_towards_plus_infinity(void** /*state*/) {
+  assert_int_equal(mul_round_up(7, 3, 2), 5);    // 21/4 = 5.25
+  assert_int_equal(mul_round_up(-7, 3, 2), -5);  // -21/4 = -5.25
+  assert_int_equal(mul_round_up(1, 2, 2), 1);    // 2/4 = 0.5: up
+  assert_int_equal(mul_round_up(-1, 2, 2), 0);   // -2/4 = -0.5: up, towards +infinity
+  assert_int_equal(mul_round_up(3, 2, 2), 2);    // 6/4 = 1.5: up
+  // Q16 * Q16 -> Q16: 1.5 * -2.25 = -3.375 exactly.
+  assert_int_equal(mul_round_up(98304, -147456, 16), -221184);
+}
+
+static void test_add_sat_saturates_at_both_ends(void** /*state*/) {
+  assert_true(add_sat(INT64_MAX, 1) == INT64_MAX);
+  assert_true(add_sat(INT64_MIN, -1) == INT64_MIN);
+  assert_true(add_sat(INT64_MAX - 5, 5) == INT64_MAX);
+  assert_true(add_sat(INT64_MAX, INT64_MIN) == -1);
+  assert_int_equal(add_sat(5, -7), -2);
+}
+
+static void test_clamp_keeps_values_inside(void** /*state*/) {
+  assert_int_equal(clamp(-3, -2, 4), -2);
+  assert_int_equal(clamp(9, -2, 4), 4);
+  assert_int_equal(clamp(1, -2, 4), 1);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_mul_shift_matches_a_128_bit_product),
+      cmocka_unit_test(test_mul_round_up_rounds_half_towards_plus_infinity),
+      cmocka_unit_test(test_add_sat_saturates_at_both_ends),
+      cmocka_unit_test(test_clamp_keeps_values_inside),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
