@@ -152,7 +152,7 @@ int cmd_decide(int argc, char** argv) {
   const vehicle::State ego{s.host.v_x, s.host.yaw, s.host.x, s.host.y};
   const dec::Scene scene = dec::interpret_scene(p, ego, lane, objects);
   s.y_lane = dec::lane_centre(p, lane);
-  s.alpha_side = lane + 1 < p.lane_count ? int8_t{-1} : (lane > 0 ? int8_t{1} : int8_t{0});
+  s.alpha_side = lane + 1 < p.lanes.count ? int8_t{-1} : (lane > 0 ? int8_t{1} : int8_t{0});
   const dec::SideScene& side = s.alpha_side < 0 ? scene.left : scene.right;
   const auto pick = [&](int index) { return index >= 0 ? objects[index] : dec::VehicleObs{}; };
   s.leader = pick(scene.leader_index);

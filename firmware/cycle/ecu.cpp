@@ -134,23 +134,6 @@ void Ecu::reset() {
   tx_failed_last_ = false;
 }
 
-Meters Ecu::nearest_lane_centre(Meters y) const {
-  const Road& r = config_.road;
-  Meters best = r.right_lane_centre;
-  Meters best_d = abs(y - best);
-  for (int k = 1; k < 8; ++k) {  // bounded: at most 8 lanes
-    if (k < r.lane_count) {
-      const Meters c = r.right_lane_centre + r.lane_width.mul_int(k);
-      const Meters d = abs(y - c);
-      if (d < best_d) {
-        best = c;
-        best_d = d;
-      }
-    }
-  }
-  return best;
-}
-
 bool Ecu::accept(sv::Msg m, const sv::FrameFacts& facts, bool decoded, uint64_t now_us) {
   if (monitor_.on_frame(m, facts, now_us) != sv::Verdict::kAccepted) {
     ++status_.rx_rejected;
@@ -356,7 +339,7 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   Meters y_target = status_.y_target;
   const bool driving = mode == sv::Mode::kActive || mode == sv::Mode::kDegraded;
   if (mode != sv::Mode::kActive && mode != sv::Mode::kDegraded) {
-    y_target = nearest_lane_centre(in_.y);
+    y_target = road::nearest_lane_centre(config_.road.lanes, in_.y);
     near_path_.reset();  // re-engaging starts settled on the lane it finds (no stale transition)
   }
   if (driving) {

@@ -21,16 +21,16 @@
 #include <cstdint>
 
 #include "firmware/aggressiveness/aggressiveness.hpp"
+#include "firmware/decision/decision.hpp"
 #include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
+#include "firmware/road/lanes.hpp"
+#include "firmware/steering/lane_path.hpp"
+#include "firmware/steering/steering.hpp"
 #include "firmware/supervisor/supervisor.hpp"
 #include "firmware/vehicle/vehicle_model.hpp"
 #include "hal/can.hpp"
 #include "hlad/params.hpp"
-
-#include "firmware/decision/decision.hpp"
-#include "firmware/steering/lane_path.hpp"
-#include "firmware/steering/steering.hpp"
 
 namespace hlad::ecu {
 
@@ -40,10 +40,8 @@ inline constexpr int kMaxRxPerCycle = 64;
 inline constexpr uint64_t kCycleUs = 10000;  // SPEC 6: control at 100 Hz
 
 struct Road {
-  Meters right_lane_centre;  // lane 0
-  Meters lane_width;
-  int lane_count;            // lanes between the road edges
-  MetersPerSecond v_max;     // speed limit (SPEC 0)
+  road::Lanes lanes;
+  MetersPerSecond v_max;     // speed limit
   Q16 governor_gain;         // 1 / speed_governor_tau: a_x <= (v_max - v_x) * gain
 };
 
@@ -58,8 +56,36 @@ struct Config {
   const char* model_name;
 };
 
-// Constexpr: folded at compile time for the shipped models (kConfigs), and callable at run time on
-// the host (the simulator's calibration builds a Config from a modified params::Model).
+// Why a [model] parameter set cannot configure the ECU (kOk: it can).
+enum class ConfigCheck : uint8_t {
+  kOk = 0,
+  kDecision,        // decision::check_params refuses it (the reason is its ParamsCheck)
+  kSteering,        // tau_N, tau_F or tau_d not positive, or outside steering::params_in_range
+  kAggressiveness,  // tau_kappa not positive
+  kLanePath,        // lc_path_time negative
+};
+
+// The shipped sets are checked at compile time (below); a set built at run time on the host (the
+// simulator's calibration) is checked with this before make_config.
+constexpr ConfigCheck check_config(const params::Model& m) {
+  if (decision::check_params(m) != decision::ParamsCheck::kOk) {
+    return ConfigCheck::kDecision;
+  }
+  if (!(m.tau_kappa > 0.0)) {
+    return ConfigCheck::kAggressiveness;
+  }
+  if (!(m.lc_path_time >= 0.0)) {
+    return ConfigCheck::kLanePath;
+  }
+  if (!(m.tau_N > 0.0 && m.tau_F > 0.0 && m.tau_d > 0.0) ||
+      !steering::params_in_range(steering::make_params(m))) {
+    return ConfigCheck::kSteering;
+  }
+  return ConfigCheck::kOk;
+}
+
+// Folds a parameter set (one that passes check_config): at compile time for the shipped models
+// (kConfigs), at run time on the host for the calibration's sets.
 constexpr Config make_config(const params::Model& m) {
   Config c{};
   c.supervisor = supervisor::make_params(params::kSupervisor, params::kVehicle, params::kControl);
@@ -67,15 +93,20 @@ constexpr Config make_config(const params::Model& m) {
   c.decision = decision::make_params(m);
   c.steering = steering::make_params(m);
   c.lane_path = steering::make_lane_path_params(m);
-  c.road.right_lane_centre = Meters::from_double(params::kRoad.right_lane_centre);
-  c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
-  c.road.lane_count = ct::round_nonneg(
-      (params::kRoad.left_road_edge - params::kRoad.right_road_edge) / params::kRoad.lane_width);
+  c.road.lanes = road::make_lanes(params::kRoad);
   c.road.v_max = MetersPerSecond::from_double(params::kRoad.v_max);
   c.road.governor_gain = Q16::from_double(1.0 / params::kControl.speed_governor_tau);
   c.model_name = m.name;
   return c;
 }
+
+constexpr bool every_model_configures() {
+  for (int i = 0; i < params::kModelCount; ++i) {
+    if (check_config(*params::kModels[i]) != ConfigCheck::kOk) return false;
+  }
+  return true;
+}
+static_assert(every_model_configures(), "a [model] section cannot configure the ECU");
 
 // The shipped models, folded at compile time: kConfigs[i] belongs to params::kModels[i].
 inline constexpr Config kConfigHlmA = make_config(params::kHlmA);
@@ -169,7 +200,6 @@ class Ecu {
   // The supervisor's verdict on one frame; true when it was accepted and decoded.
   bool accept(supervisor::Msg m, const supervisor::FrameFacts& facts, bool decoded, uint64_t now_us);
   void on_mode_change(supervisor::Mode from, supervisor::Mode to);
-  Meters nearest_lane_centre(Meters y) const;
   void send_all(hal::CanPort& port);
 
   Config config_ = kConfigHlmA;

@@ -1,10 +1,46 @@
-// The discrete dynamic game of SPEC 5 (Eq. 37-39), resumable in slices so that one solve spreads
-// over kCyclesPerSolve 10 ms cycles. Included by decision.hpp (needs its types).
+// The discrete dynamic game between the host (HV) and the neighbour in the target lane (NV)
+// (Eq. 26-39; docs/model.md, "Cost" and "Game"), resumable in slices so that one solve spreads over
+// kCyclesPerSolve 10 ms cycles.
 #pragma once
 
 #include <cstdint>
 
+#include "firmware/decision/apf.hpp"
+#include "firmware/decision/params.hpp"
+#include "firmware/decision/vehicle_obs.hpp"
+#include "firmware/vehicle/vehicle_model.hpp"
+
 namespace hlad::decision {
+
+// What the game needs: the host and the three other vehicles that enter its costs.
+struct Situation {
+  VehicleObs host;           // host kappa in host.kappa
+  VehicleObs leader;         // host's leader in the reference lane (valid = false: none)
+  // NV: the closest target-lane vehicle not entirely ahead of the host (behind or alongside; the
+  // game's 2nd player, interpret_scene). A vehicle entirely ahead is the target-lane leader (LV).
+  VehicleObs neighbour;
+  VehicleObs nv_leader;      // the NV's own leader; without an NV, the target-lane leader
+  Meters y_lane;             // centre of the reference lane (alpha is relative to it)
+  // The lane-change direction the game considers: -1 (left) or +1 (right); 0 = none (only lane
+  // keeping). On a two-lane road at most one direction stays on the road.
+  int8_t alpha_side;
+  // true: only the rows of fixed_alpha (0 or alpha_side) are in the host's set: a change in
+  // progress (a_x only), an abort or an inhibited / triggered start (lane keeping only).
+  bool alpha_fixed;
+  int8_t fixed_alpha;
+};
+
+enum class SolutionKind : uint8_t { kNone = 0, kNash = 1, kSecurity = 2 };
+
+struct GameResult {
+  int8_t alpha;
+  MetersPerSecond2 hv_ax;
+  MetersPerSecond2 nv_ax;
+  SolutionKind kind;
+  Cost hv_cost;
+  Cost nv_cost;
+  int nash_count;
+};
 
 // Rows: r < kRowsPerAlpha is alpha = 0 with a_x = ax_of(r); r >= kRowsPerAlpha is alpha_side with
 // a_x = ax_of(r - kRowsPerAlpha). Columns: the NV's a_x = ax_of(c) (one column when no NV).
@@ -18,11 +54,10 @@ class GameSolver {
   static constexpr int kJobCount = kJobsNv + kJobsHost + kJobsRows + 1;
   // Worst-case weight of each job in units of 1000 Cortex-M4 instructions, measured under QEMU with
   // tools/insncount (`make bench-arm`, per slice) and tools/insn_profile.py: an NV trajectory (6
-  // model steps + its costs) 9.2k, a host trajectory (6 model steps + the steering law) 10.5-11.5k,
-  // a lane-keeping bimatrix row (13 x 6 overlap tests + cost assembly) ~3k, a lane-change row
-  // (13 x 6 pair terms + trigger tests, the bench's case has the trigger's exp band) ~13k, the
-  // search ~24k; rounded up. The leaders' overlap and braking-option tests (game.cpp) add ~0.55k
-  // per host trajectory (solve 646k -> 660k, worst slice 73k -> 77k, image-test worst cycle 92k).
+  // model steps + its costs) 9.2k, a host trajectory (6 model steps + the steering law + the
+  // leaders' overlap and braking-option tests) 11-12k, a lane-keeping bimatrix row (13 x 6 overlap
+  // tests + cost assembly) ~3k, a lane-change row (13 x 6 pair terms + trigger tests, the bench's
+  // case has the trigger's exp band) ~13k, the search ~24k; rounded up.
   // Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
   static constexpr int kWeightNv = 9;
   static constexpr int kWeightHost = 12;
@@ -85,10 +120,19 @@ class GameSolver {
   struct Weights {   // per player, per solve (kappa known): Q16
     Q16 vlog, slog, vlat, slat, e;
   };
+  struct Cell {      // a cell of the bimatrix, -1: none
+    int r;
+    int c;
+  };
+  // Cost evaluation (game.cpp).
   void job_nv(int c);
   void job_host(int r);
   void job_row(int r);
+  Radians predictor_steer(const vehicle::State& st, Meters y_target) const;
+  // The solution (equilibrium.cpp): the Nash equilibrium, else the security strategy, else braking.
   void job_search();
+  Cell nash_equilibrium(int* count) const;
+  Cell security_strategy() const;
   bool better(int8_t a1, int ax1, Cost c1, int8_t a2, int ax2, Cost c2) const;
 
   Params p_{};
@@ -119,7 +163,6 @@ class GameSolver {
   bool started_ = false;
 };
 
-static_assert(GameSolver::slices_needed() <= kCyclesPerSolve,
-              "one solve must fit kCyclesPerSolve slices");
+static_assert(GameSolver::slices_needed() <= kCyclesPerSolve, "one solve must fit kCyclesPerSolve slices");
 
 }  // namespace hlad::decision

@@ -15,15 +15,6 @@
 using namespace hlad;
 namespace sv = hlad::supervisor;
 
-// decision::make_params calls this (undefined in the firmware: a compile error in constant
-// evaluation) for an out-of-range parameter set; a host that folds a Config at run time supplies
-// it, as hlad-sim calibrate does.
-namespace hlad::decision {
-void decision_params_out_of_range() {
-  fail_msg("decision parameters out of range");
-}
-}  // namespace hlad::decision
-
 namespace {
 
 struct Car {
@@ -455,6 +446,23 @@ void test_make_config_at_run_time_equals_compile_time(void**) {
   assert_string_equal(c.model_name, "HLM-B");
 }
 
+// check_config: a [model] set the ECU cannot take is refused with the module that refuses it.
+void test_check_config_names_the_refusing_module(void**) {
+  const auto check = [](auto change) {
+    params::Model m = params::kHlmB;
+    change(m);
+    return ecu::check_config(m);
+  };
+  assert_true(ecu::check_config(params::kHlmA) == ecu::ConfigCheck::kOk);
+  assert_true(check([](params::Model&) {}) == ecu::ConfigCheck::kOk);
+  assert_true(check([](params::Model& m) { m.apf_a = 0.0; }) == ecu::ConfigCheck::kDecision);
+  assert_true(check([](params::Model& m) { m.tau_kappa = 0.0; }) == ecu::ConfigCheck::kAggressiveness);
+  assert_true(check([](params::Model& m) { m.lc_path_time = -1.0; }) == ecu::ConfigCheck::kLanePath);
+  assert_true(check([](params::Model& m) { m.tau_d = 0.0; }) == ecu::ConfigCheck::kSteering);
+  assert_true(check([](params::Model& m) { m.tau_N = -1.0; }) == ecu::ConfigCheck::kSteering);
+  assert_true(check([](params::Model& m) { m.varpi_1 = 200.0; }) == ecu::ConfigCheck::kSteering);  // > 100 rad/m
+}
+
 }  // namespace
 
 int main() {
@@ -471,6 +479,7 @@ int main() {
       cmocka_unit_test_setup(test_cycle_actuator_unavailable_degrades, setup),
       cmocka_unit_test_setup(test_cycle_sync_reset_returns_to_init, setup),
       cmocka_unit_test_setup(test_make_config_at_run_time_equals_compile_time, setup),
+      cmocka_unit_test_setup(test_check_config_names_the_refusing_module, setup),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

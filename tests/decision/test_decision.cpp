@@ -644,6 +644,42 @@ static void test_abort_taken_when_it_can_stop_else_change_completes(void**) {
               static_cast<int>(o.solution));
 }
 
+// The supported ranges (check_params): each kind of unsupported set is refused with its reason.
+// The cost bound by hand for HLM-A (v_max 16.67, omega_vlat 3, omega_slat 8, eps_gap 1, k_e 8 and
+// the file's vartheta 0.15088, k_c 0.01343): 6 (k_slat (3 * 277.89 + 8) + 0.15088 * 8 * 277.89 +
+// 0.01343 * 16) <= 2^31 / 2048 holds up to k_slat = 207.24.
+static void test_params_check_refuses_unsupported_sets(void**) {
+  using hlad::params::Model;
+  using hlad::params::Decision;
+  const auto model = [](auto change) {
+    Model m = hlad::params::kHlmA;
+    change(m);
+    return d::check_params(m);
+  };
+  const auto decision = [](auto change) {
+    Decision dp = hlad::params::kDecision;
+    change(dp);
+    return d::check_params(hlad::params::kHlmA, dp);
+  };
+  assert_true(d::check_params(hlad::params::kHlmA) == d::ParamsCheck::kOk);
+  assert_true(d::check_params(hlad::params::kHlmB) == d::ParamsCheck::kOk);
+  assert_true(model([](Model& m) { m.apf_a = 2.5; }) == d::ParamsCheck::kApfShape);
+  assert_true(model([](Model& m) { m.apf_a = 5.0; }) == d::ParamsCheck::kApfShape);
+  assert_true(model([](Model& m) { m.apf_eps = 0.05; }) == d::ParamsCheck::kApfShape);
+  assert_true(model([](Model& m) { m.apf_y_sf = 0.0; }) == d::ParamsCheck::kApfShape);
+  assert_true(model([](Model& m) { m.apf_lambda0 = -1.0; }) == d::ParamsCheck::kApfShape);
+  assert_true(model([](Model& m) { m.vartheta = -0.1; }) == d::ParamsCheck::kCostWeights);
+  assert_true(model([](Model& m) { m.k_c = -0.1; }) == d::ParamsCheck::kCostWeights);
+  assert_true(decision([](Decision& dp) { dp.eps_gap = 0.5; }) == d::ParamsCheck::kCostWeights);
+  assert_true(model([](Model& m) { m.k_slat = 207.0; }) == d::ParamsCheck::kOk);
+  assert_true(model([](Model& m) { m.k_slat = 208.0; }) == d::ParamsCheck::kCostFormat);
+  assert_true(decision([](Decision& dp) { dp.pred_v_min = 0.5; }) == d::ParamsCheck::kPredictor);
+  assert_true(decision([](Decision& dp) { dp.overlap_margin_x = -1.0; }) == d::ParamsCheck::kSafetyRules);
+  assert_true(decision([](Decision& dp) { dp.abort_decel = 12.0; }) == d::ParamsCheck::kSafetyRules);
+  assert_true(decision([](Decision& dp) { dp.abort_t_react = 6.0; }) == d::ParamsCheck::kSafetyRules);
+  assert_true(decision([](Decision& dp) { dp.abort_margin = -0.5; }) == d::ParamsCheck::kSafetyRules);
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_apf_trigger_meets_spec4_anchors),
@@ -665,6 +701,7 @@ int main() {
       cmocka_unit_test(test_all_strategies_excluded_falls_back_to_strongest_braking),
       cmocka_unit_test(test_abort_stop_check_matches_hand_numbers),
       cmocka_unit_test(test_abort_taken_when_it_can_stop_else_change_completes),
+      cmocka_unit_test(test_params_check_refuses_unsupported_sets),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -104,8 +104,8 @@ constexpr int kApfA = kP.apf_a;
 constexpr float kVMinP = Fx(kP.pred_v_min), kTLat = Fx(kP.pred_t_lat), kTYaw = Fx(kP.pred_t_yaw);
 constexpr float kYawMax = Fx(kP.pred_yaw_max), kTol = Fx(kP.tie_tolerance);
 constexpr float kLength = Fx(kP.default_length), kWidth = Fx(kP.default_width);
-constexpr float kLaneWidth = Fx(kP.lane_width);
-constexpr float kRightEdge = Fx(kP.right_road_edge), kLeftEdge = Fx(kP.left_road_edge);
+constexpr float kLaneWidth = Fx(kP.lanes.lane_width);
+constexpr float kRightEdge = Fx(kP.lanes.right_edge), kLeftEdge = Fx(kP.lanes.left_edge);
 constexpr float kBf = Fx(kP.vehicle.b_f), kBr = Fx(kP.vehicle.b_r);
 constexpr float kVMax = Fx(kP.v_max);
 // The fixed game's horizon: samples of 0.5 s, kHostSubsteps host model steps per sample.

@@ -1,0 +1,190 @@
+// The decision's parameter set, the strategy sets and the horizon, folded from the parameter file at
+// compile time (docs/model.md, "Cost", "Game", "Decision rules").
+//
+// Formats: positions, speeds, accelerations Q16; angles Q24; kappa Q16 in [0, 1]; costs Cost
+// (Q21.10, see below); the APF field Q16. No floating point at run time.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/fixed/compile_time.hpp"
+#include "firmware/fixed/units.hpp"
+#include "firmware/road/lanes.hpp"
+#include "firmware/vehicle/vehicle_model.hpp"
+#include "hlad/params.hpp"
+
+namespace hlad::decision {
+
+// Cost format Q21.10 (range +-2.1e6, step 1e-3). Per horizon sample the largest realistic term is
+// (1-kappa)*k_slat*(omega_vlat*v_max^2 + omega_slat/eps_gap) + kappa*vartheta*k_e*v_max^2
+// = 80*(3*278 + 8) + 0.1*15*278 = 67.8e3 (HLM-A, speeds clamped to [0, v_max] by the prediction),
+// times 6 samples = 4.1e5: 5x inside the range, so no reachable state saturates (check_params
+// bounds it for the actual parameters). Q16 would saturate at 32768 in the same case.
+using Cost = Fixed<int32_t, 10>;
+inline constexpr double kCostBound = 0.5 * (2147483647.0 / 1024.0);  // half the Cost range
+
+// ---- the strategy sets and the horizon (docs/model.md, "Game") ----
+inline constexpr int kAxCount = 13;                        // a_x = -4 .. +2 in 0.5 steps
+inline constexpr int kHorizonSamples = 6;                  // 3 s evaluated every 0.5 s
+// Host model steps per sample. One 0.5 s Heun step: with pred_t_yaw = 0.5 s the yaw loop is
+// dead-beat and the lateral loop (dt / pred_t_lat = 0.42) well damped; Y stays within 0.4 m of a
+// 1/16 s integration (two 0.25 s steps: 0.16 m, for 156 more model steps per solve, which the
+// cycle budget does not afford).
+inline constexpr int kHostSubsteps = 1;
+inline constexpr int kRowsPerAlpha = kAxCount;
+inline constexpr int kMaxRows = 2 * kRowsPerAlpha;         // alpha in {0, alpha_side}, see Situation
+inline constexpr int kMaxCols = kAxCount;                  // the NV chooses a_x only
+inline constexpr int kMaxObjects = 16;                     // fixed-size object list of the inputs
+inline constexpr int kCyclesPerSolve = 10;                 // 10 ms cycles per solve: 10 Hz
+inline constexpr Period kSampleDt = Period::from_double(0.5);
+inline constexpr Period kHostSubDt = Period::from_double(0.5 / kHostSubsteps);
+inline constexpr MetersPerSecond2 kAxMin = MetersPerSecond2::from_double(-4.0);
+inline constexpr MetersPerSecond2 kAxStep = MetersPerSecond2::from_double(0.5);
+static_assert(kHorizonSamples * kHostSubsteps <= vehicle::kMaxPredictionSteps, "prediction storage");
+
+// Compile-time work of one full solve (worst case: every row in the set, every trigger test in the
+// band where it needs exp). The cycle budget is checked against these in tests/bench.
+inline constexpr int kModelStepsPerSolve =
+    kMaxCols * kHorizonSamples + kMaxRows * kHorizonSamples * kHostSubsteps;   // 78 + 156 = 234
+inline constexpr int kPairSamplesPerSolve = kMaxRows * kMaxCols * kHorizonSamples;  // 2028
+inline constexpr int kApfEvalsPerSolve = kRowsPerAlpha * kMaxCols * kHorizonSamples; // 1014
+inline constexpr int kCostSamplesPerSolve =
+    kMaxRows * kHorizonSamples + kMaxCols * kHorizonSamples + kRowsPerAlpha * kMaxCols * kHorizonSamples;
+
+constexpr MetersPerSecond2 ax_of(int k) { return kAxMin + kAxStep.mul_int(k); }
+
+struct Params {
+  road::Lanes lanes;
+  MetersPerSecond v_max;
+  // cost (Eq. 26-36, Table IV)
+  Q16 k_slog, k_slat, k_e;
+  Q16 omega_vlog, omega_slog, omega_vlat, omega_slat;
+  Q16 vartheta;       // normalisation of Gamma_e
+  Q16 k_c;            // comfort weight (0: the paper's cost)
+  Q16 eps_gap;        // m^2, epsilon of Eq. 28/31 (>= 1, see Cost)
+  Cost tie_tolerance;
+  // APF (Eq. 22-24) and trigger (Eq. 25)
+  int apf_a;          // integer shape exponent 1..4
+  Q16 apf_b_x, apf_b_y;
+  Q16 apf_lambda0;    // s^2
+  Seconds apf_eps;    // s
+  Q16 apf_y_sf;
+  Seconds ttc_max;
+  Q16 apf_log_cut;    // ln(lambda0 / (eps^2 * Y_sf)): above q^a >= this + kappa nothing can fire
+  Q16 apf_log_sure;   // ln(lambda0 / ((ttc_max+eps)^2 * Y_sf)): below this - kappa it always fires
+  Q16 apf_cap_rhs;    // Y_sf * (ttc_max + eps)^2, s^2: the trigger's bound at the TTC cap
+  // the host predictor's lane-change law (game.cpp)
+  Seconds pred_t_lat, pred_t_yaw;
+  Q16 pred_inv_t_lat;       // 1 / pred_t_lat, 1/s
+  Q16 pred_l_over_t_yaw;    // (b_f + b_r) / pred_t_yaw, m/s
+  Radians pred_yaw_max;
+  Radians pred_delta_max;   // the predictor's steering bound: the ECU's absolute |delta_f| bound
+  MetersPerSecond pred_v_min;
+  Meters lc_done_tol;
+  // Safety rules beyond the paper's cost (docs/model.md, "Decision rules"): the overlap
+  // exclusion's margins (every vehicle of the scene) and the abort rule's stop check.
+  Meters overlap_margin_x, overlap_margin_y;
+  MetersPerSecond2 abort_decel;   // > 0, braking assumed for an abort
+  Seconds abort_t_react;          // dead time before that braking acts
+  Meters abort_margin;            // bumper gap left after the stop
+  // vehicle: the prediction model clamps speed to [0, v_max]
+  vehicle::Params vehicle;
+  Meters default_length, default_width;
+};
+
+// Why a parameter set is outside the ranges the fixed-point decision supports (kOk: inside).
+enum class ParamsCheck : uint8_t {
+  kOk = 0,
+  kApfShape,     // apf_a not an integer in 1..4, apf_eps < 0.1 s, Y_sf or lambda0 not positive
+  kCostWeights,  // vartheta or k_c negative, or eps_gap < 1 m^2
+  kCostFormat,   // the worst horizon sum of a cost exceeds half the Cost range
+  kPredictor,    // pred_v_min < 1 m/s (its reciprocal must fit Q16 below 1)
+  kSafetyRules,  // a negative margin, abort_decel outside [0.5, 10], abort_t_react outside [0, 5]
+};
+
+// The supported ranges, for the shipped sets at compile time (static_assert below) and for sets
+// built at run time on the host (the calibration), which must check before make_params.
+constexpr ParamsCheck check_params(const params::Model& m, const params::Decision& d = params::kDecision,
+                                   const params::Road& r = params::kRoad) {
+  if (m.apf_a < 1.0 || m.apf_a > 4.0 || static_cast<double>(static_cast<int>(m.apf_a)) != m.apf_a ||
+      m.apf_eps < 0.1 || m.apf_y_sf <= 0.0 || m.apf_lambda0 <= 0.0) {
+    return ParamsCheck::kApfShape;
+  }
+  if (m.vartheta < 0.0 || m.k_c < 0.0 || d.eps_gap < 1.0) {
+    return ParamsCheck::kCostWeights;
+  }
+  const double w_lat = m.k_slat * (m.omega_vlat * r.v_max * r.v_max + m.omega_slat / d.eps_gap);
+  const double w_log = m.k_slog * (m.omega_vlog * r.v_max * r.v_max + m.omega_slog / d.eps_gap);
+  const double w_e = m.vartheta * m.k_e * r.v_max * r.v_max + m.k_c * 16.0;
+  if (kHorizonSamples * ((w_lat > w_log ? w_lat : w_log) + w_e) > kCostBound) {
+    return ParamsCheck::kCostFormat;
+  }
+  if (d.pred_v_min < 1.0) {
+    return ParamsCheck::kPredictor;
+  }
+  if (d.overlap_margin_x < 0.0 || d.overlap_margin_y < 0.0 || d.abort_decel < 0.5 || d.abort_decel > 10.0 ||
+      d.abort_t_react < 0.0 || d.abort_t_react > 5.0 || d.abort_margin < 0.0) {
+    return ParamsCheck::kSafetyRules;
+  }
+  return ParamsCheck::kOk;
+}
+
+// Folds a parameter set into fixed point; the set must pass check_params.
+constexpr Params make_params(const params::Model& m) {
+  const params::Road& r = params::kRoad;
+  const params::Vehicle& v = params::kVehicle;
+  const params::Decision& d = params::kDecision;
+  const double log_l = ct::ln(m.apf_lambda0 / m.apf_y_sf);
+  Params p{};
+  p.lanes = road::make_lanes(r);
+  p.v_max = MetersPerSecond::from_double(r.v_max);
+  p.k_slog = Q16::from_double(m.k_slog);
+  p.k_slat = Q16::from_double(m.k_slat);
+  p.k_e = Q16::from_double(m.k_e);
+  p.omega_vlog = Q16::from_double(m.omega_vlog);
+  p.omega_slog = Q16::from_double(m.omega_slog);
+  p.omega_vlat = Q16::from_double(m.omega_vlat);
+  p.omega_slat = Q16::from_double(m.omega_slat);
+  p.vartheta = Q16::from_double(m.vartheta);
+  p.k_c = Q16::from_double(m.k_c);
+  p.eps_gap = Q16::from_double(d.eps_gap);
+  p.tie_tolerance = Cost::from_double(d.tie_tolerance);
+  p.apf_a = static_cast<int>(m.apf_a);
+  p.apf_b_x = Q16::from_double(m.apf_b_x);
+  p.apf_b_y = Q16::from_double(m.apf_b_y);
+  p.apf_lambda0 = Q16::from_double(m.apf_lambda0);
+  p.apf_eps = Seconds::from_double(m.apf_eps);
+  p.apf_y_sf = Q16::from_double(m.apf_y_sf);
+  p.ttc_max = Seconds::from_double(d.ttc_max);
+  p.apf_log_cut = Q16::from_double(log_l - 2.0 * ct::ln(m.apf_eps));
+  p.apf_log_sure = Q16::from_double(log_l - 2.0 * ct::ln(d.ttc_max + m.apf_eps));
+  p.apf_cap_rhs = Q16::from_double(m.apf_y_sf * (d.ttc_max + m.apf_eps) * (d.ttc_max + m.apf_eps));
+  p.pred_t_lat = Seconds::from_double(d.pred_t_lat);
+  p.pred_t_yaw = Seconds::from_double(d.pred_t_yaw);
+  p.pred_inv_t_lat = Q16::from_double(1.0 / d.pred_t_lat);
+  p.pred_l_over_t_yaw = Q16::from_double((v.b_f + v.b_r) / d.pred_t_yaw);
+  p.pred_yaw_max = Radians::from_double(d.pred_yaw_max);
+  p.pred_delta_max = Radians::from_double(params::kSupervisor.delta_max);
+  p.pred_v_min = MetersPerSecond::from_double(d.pred_v_min);
+  p.lc_done_tol = Meters::from_double(d.lc_done_tol);
+  p.overlap_margin_x = Meters::from_double(d.overlap_margin_x);
+  p.overlap_margin_y = Meters::from_double(d.overlap_margin_y);
+  p.abort_decel = MetersPerSecond2::from_double(d.abort_decel);
+  p.abort_t_react = Seconds::from_double(d.abort_t_react);
+  p.abort_margin = Meters::from_double(d.abort_margin);
+  p.vehicle = vehicle::Params{Meters::from_double(v.b_f), Meters::from_double(v.b_r),
+                              MetersPerSecond::from_double(r.v_max)};
+  p.default_length = Meters::from_double(v.length);
+  p.default_width = Meters::from_double(v.width);
+  return p;
+}
+
+constexpr bool every_model_in_range() {
+  for (int i = 0; i < params::kModelCount; ++i) {
+    if (check_params(*params::kModels[i]) != ParamsCheck::kOk) return false;
+  }
+  return true;
+}
+static_assert(every_model_in_range(), "a [model] section is outside the decision's supported ranges");
+
+}  // namespace hlad::decision

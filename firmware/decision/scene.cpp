@@ -1,0 +1,80 @@
+// Scene interpretation: the leader, and per side the NV and the NV's leader.
+//
+// Roles (paper Sec. II: "after finishing the lane-change, the black bus is the LV"): a target-lane
+// vehicle entirely ahead of the host (its rear bumper at or ahead of the host's front bumper) is
+// the host's leader after the change (LV), not the conflict vehicle; the NV of Eq. 31-34 and the
+// game is the nearest target-lane vehicle that is not entirely ahead (behind or alongside).
+// Otherwise a faster vehicle that passed the host keeps Eq. 32's zeta term (v_host - v_nv < 0) on
+// every lane-change row and the host never changes into the free gap behind it.
+#include "firmware/decision/scene.hpp"
+
+namespace hlad::decision {
+namespace {
+
+// The nearest vehicle ahead of the host in the reference lane, -1: none.
+int8_t find_leader(const vehicle::State& ego, int ref_lane, const VehicleObs (&objects)[kMaxObjects],
+                   const int (&lanes)[kMaxObjects]) {
+  int8_t leader = -1;
+  for (int i = 0; i < kMaxObjects; ++i) {  // bounded
+    if (lanes[i] == ref_lane && ref_lane >= 0 && objects[i].x > ego.x &&
+        (leader < 0 || objects[i].x < objects[leader].x)) {
+      leader = static_cast<int8_t>(i);
+    }
+  }
+  return leader;
+}
+
+// The NV and its leader in `lane` (the target lane of one side).
+SideScene find_side(const Params& p, const vehicle::State& ego, int lane, const VehicleObs (&objects)[kMaxObjects],
+                    const int (&lanes)[kMaxObjects]) {
+  SideScene ss{-1, -1};
+  const Meters host_front = ego.x + p.default_length.div_int(2);
+  int8_t lv_index = -1;  // the target-lane leader: the nearest vehicle entirely ahead
+  for (int i = 0; i < kMaxObjects; ++i) {  // bounded
+    if (lanes[i] != lane) {
+      continue;
+    }
+    if (objects[i].x - length_of(p, objects[i]).div_int(2) >= host_front) {
+      if (lv_index < 0 || objects[i].x < objects[lv_index].x) {
+        lv_index = static_cast<int8_t>(i);
+      }
+    } else if (ss.nv_index < 0 || abs(objects[i].x - ego.x) < abs(objects[ss.nv_index].x - ego.x)) {
+      ss.nv_index = static_cast<int8_t>(i);  // NV: closest longitudinally, behind or alongside
+    }
+  }
+  if (ss.nv_index < 0) {
+    // No NV: the game has one column and no Gamma_slat vehicle term; the target-lane leader
+    // still enters the lane-change rows' overlap exclusion through the nv_leader slot.
+    ss.nv_leader_index = lv_index;
+    return ss;
+  }
+  const Meters x_nv = objects[ss.nv_index].x;
+  for (int i = 0; i < kMaxObjects; ++i) {  // the NV's leader (the target-lane leader or nearer)
+    if (lanes[i] == lane && i != ss.nv_index && objects[i].x > x_nv &&
+        (ss.nv_leader_index < 0 || objects[i].x < objects[ss.nv_leader_index].x)) {
+      ss.nv_leader_index = static_cast<int8_t>(i);
+    }
+  }
+  return ss;
+}
+
+}  // namespace
+
+Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
+                      const VehicleObs (&objects)[kMaxObjects]) {
+  Scene sc{static_cast<int8_t>(ref_lane), -1, {-1, -1}, {-1, -1}};
+  int lanes[kMaxObjects];
+  for (int i = 0; i < kMaxObjects; ++i) {
+    lanes[i] = objects[i].valid ? lane_of(p, objects[i].y) : -1;
+  }
+  sc.leader_index = find_leader(ego, ref_lane, objects, lanes);
+  for (int side = 0; side < 2; ++side) {  // 0: left (+Y, lane + 1), 1: right
+    const int lane = side == 0 ? ref_lane + 1 : ref_lane - 1;
+    if (ref_lane >= 0 && lane >= 0 && lane < p.lanes.count) {
+      (side == 0 ? sc.left : sc.right) = find_side(p, ego, lane, objects, lanes);
+    }
+  }
+  return sc;
+}
+
+}  // namespace hlad::decision

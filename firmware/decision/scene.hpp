@@ -1,0 +1,36 @@
+// Scene interpretation (docs/model.md, "Game"): which vehicles of the object list play the game or
+// enter its costs, per lane-change side: the host's leader in the reference lane, the neighbour
+// (NV) in the target lane and the NV's leader.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/decision/params.hpp"
+#include "firmware/decision/vehicle_obs.hpp"
+#include "firmware/road/lanes.hpp"
+#include "firmware/vehicle/vehicle_model.hpp"
+
+namespace hlad::decision {
+
+struct SideScene {
+  // NV: nearest (|dx|) target-lane vehicle whose rear bumper is behind the host's front bumper
+  // (behind or alongside); index into the object list, -1: none.
+  int8_t nv_index;
+  // The NV's leader (nearest ahead of the NV); with no NV, the target-lane leader (the nearest
+  // vehicle entirely ahead of the host). -1: none.
+  int8_t nv_leader_index;
+};
+struct Scene {
+  int8_t lane;              // reference lane index (0 = rightmost), -1 if off the lanes
+  int8_t leader_index;      // -1: none
+  SideScene left, right;
+};
+
+// The road's lanes as the decision's parameters hold them.
+inline int lane_of(const Params& p, Meters y) { return road::lane_of(p.lanes, y); }
+inline Meters lane_centre(const Params& p, int lane) { return road::lane_centre(p.lanes, lane); }
+
+Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
+                      const VehicleObs (&objects)[kMaxObjects]);
+
+}  // namespace hlad::decision

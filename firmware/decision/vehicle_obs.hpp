@@ -1,0 +1,29 @@
+// One tracked vehicle as the decision sees it (ground frame, CG), and the default footprint used
+// where the object list reports none.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/decision/params.hpp"
+
+namespace hlad::decision {
+
+struct VehicleObs {
+  bool valid;
+  Meters x, y;
+  MetersPerSecond v_x;
+  Radians yaw;
+  Q16 kappa;            // estimated aggressiveness, [0, 1]
+  Meters length, width;
+  uint8_t track_id;
+};
+
+// The footprint of o; a size not reported (<= 0) is the parameter file's vehicle size.
+inline Meters length_of(const Params& p, const VehicleObs& o) {
+  return o.length > Meters::zero() ? o.length : p.default_length;
+}
+inline Meters width_of(const Params& p, const VehicleObs& o) {
+  return o.width > Meters::zero() ? o.width : p.default_width;
+}
+
+}  // namespace hlad::decision

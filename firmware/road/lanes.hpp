@@ -1,0 +1,49 @@
+// The lanes of the straight road, computed once from [road] of the parameter file and used by the
+// decision and the cycle (docs/model.md, "Frame, units and road"): lane k's centre is at
+// right_lane_centre + k * lane_width, lane 0 the rightmost, Y growing to the left.
+#pragma once
+
+#include "firmware/fixed/units.hpp"
+#include "hlad/params.hpp"
+
+namespace hlad::road {
+
+inline constexpr int kMaxLanes = 8;
+
+struct Lanes {
+  Meters right_lane_centre;  // centre of lane 0
+  Meters lane_width;
+  Meters right_edge;         // the road's edges: a prediction beyond them leaves the road
+  Meters left_edge;
+  int count;                 // whole lanes between the edges, at most kMaxLanes
+};
+
+// Lanes that fit between the edges (a micrometre of slack for the decimal parameter values).
+constexpr int lanes_between(const params::Road& r) {
+  int lanes = 0;
+  for (int k = 1; k <= kMaxLanes; ++k) {  // bounded
+    if (r.right_road_edge + k * r.lane_width <= r.left_road_edge + 1e-6) {
+      lanes = k;
+    }
+  }
+  return lanes;
+}
+
+constexpr Lanes make_lanes(const params::Road& r) {
+  return Lanes{Meters::from_double(r.right_lane_centre), Meters::from_double(r.lane_width),
+               Meters::from_double(r.right_road_edge), Meters::from_double(r.left_road_edge),
+               lanes_between(r)};
+}
+inline constexpr Lanes kLanes = make_lanes(params::kRoad);
+static_assert(kLanes.count >= 1, "the road must hold at least one lane between its edges");
+
+inline Meters lane_centre(const Lanes& l, int lane) { return l.right_lane_centre + l.lane_width.mul_int(lane); }
+
+// Lane index of a lateral position (the lane whose half-width band holds y, a boundary belongs to
+// the lane on its left), -1 outside the lanes.
+int lane_of(const Lanes& l, Meters y);
+
+// Centre of the lane nearest to y, clamped to the road's lanes (a tie goes to the right lane).
+Meters nearest_lane_centre(const Lanes& l, Meters y);
+
+}  // namespace hlad::road
