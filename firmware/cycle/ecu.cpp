@@ -8,29 +8,6 @@ namespace sv = hlad::supervisor;
 
 namespace {
 
-// The check table and the DBC must agree (the table is written by hand, the codec generated).
-template <typename M>
-constexpr bool row_matches(sv::Msg m) {
-  return sv::kChecks[m].id == M::kId && sv::kChecks[m].length == M::kLength &&
-         sv::kChecks[m].period_ms == M::kPeriodMs && sv::kChecks[m].timeout_ms == M::kTimeoutMs &&
-         sv::kChecks[m].e2e == M::kHasE2E;
-}
-static_assert(row_matches<can::VehEgoMotion>(sv::kEgoMotion), "check row vs DBC: VEH_EgoMotion");
-static_assert(row_matches<can::VehEgoPose>(sv::kEgoPose), "check row vs DBC: VEH_EgoPose");
-static_assert(row_matches<can::VehLaneInfo>(sv::kLaneInfo), "check row vs DBC: VEH_LaneInfo");
-static_assert(row_matches<can::VehSteerStatus>(sv::kSteerStatus), "check row vs DBC: VEH_SteerStatus");
-static_assert(row_matches<can::VehPowertrainStatus>(sv::kPowertrainStatus),
-              "check row vs DBC: VEH_PowertrainStatus");
-static_assert(row_matches<can::VehObjMotion0>(sv::kObjMotion0) &&
-                  row_matches<can::VehObjMotion1>(sv::kObjMotion1) &&
-                  row_matches<can::VehObjMotion2>(sv::kObjMotion2) &&
-                  row_matches<can::VehObjMotion3>(sv::kObjMotion3),
-              "check rows vs DBC: VEH_ObjMotion_k");
-static_assert(row_matches<can::VehObjInfo0>(sv::kObjInfo0) &&
-                  row_matches<can::VehObjInfo1>(sv::kObjInfo1) &&
-                  row_matches<can::VehObjInfo2>(sv::kObjInfo2) &&
-                  row_matches<can::VehObjInfo3>(sv::kObjInfo3),
-              "check rows vs DBC: VEH_ObjInfo_k");
 static_assert(can::EcuSteeringCmd::kHasE2E && can::EcuAccelCmd::kHasE2E && can::EcuStatus::kHasE2E,
               "the ECU's frames carry COUNTER/CHECKSUM");
 static_assert(kMaxRxPerCycle >= 4 * (6 + 8 + 1 + 1), "RX bound: 4x the worst cycle's frames");
@@ -50,27 +27,28 @@ bool decode(const hal::CanFrame& f, M* out, sv::FrameFacts* facts) {
   return st != can::DecodeStatus::kBadLength;
 }
 
+// An object slot's motion (M: VEH_ObjMotion_k) or info (VEH_ObjInfo_k) frame into a staged copy
+// of the slot: the caller keeps it only when the frame is accepted.
 template <typename M>
-void decode_obj_motion(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFacts* facts,
-                       bool* use) {
+bool decode_obj_motion(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFacts* facts) {
   M m{};
-  *use = decode(f, &m, facts);
+  const bool ok = decode(f, &m, facts);
   facts->occupied = m.valid;
   facts->signal[0] = m.dx;
   facts->signal[1] = m.dy;
   facts->signal[2] = m.vx;
-  slot->dx = m.dx;  // staged: the caller keeps it only when the frame is accepted
+  slot->dx = m.dx;
   slot->dy = m.dy;
   slot->v_x = m.vx;
   slot->motion_track = m.track_id;
   slot->valid = m.valid;
+  return ok;
 }
 
 template <typename M>
-void decode_obj_info(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFacts* facts,
-                     bool* use) {
+bool decode_obj_info(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFacts* facts) {
   M m{};
-  *use = decode(f, &m, facts);
+  const bool ok = decode(f, &m, facts);
   facts->occupied = m.track_id != 0U;
   facts->signal[0] = m.yaw_rate;
   facts->signal[1] = m.length;
@@ -79,9 +57,23 @@ void decode_obj_info(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFac
   slot->length = m.length;
   slot->width = m.width;
   slot->info_track = m.track_id;
+  return ok;
 }
 
-constexpr uint8_t mode_code(sv::Mode m) { return static_cast<uint8_t>(m); }
+// Packs M with the next alive counter, seals it (E2E) and sends it; true when the port took it.
+template <typename M>
+bool send_sealed(hal::CanPort& port, M msg, uint8_t* counter) {
+  msg.counter = *counter;
+  *counter = static_cast<uint8_t>((*counter + 1U) & 0x0FU);
+  hal::CanFrame f;
+  f.id = M::kId;
+  f.dlc = M::kLength;
+  can::pack(msg, f.data);
+  can::e2e_seal(f.id, f.data, f.dlc);
+  return port.send(f) == hal::CanStatus::kOk;
+}
+
+bool driving(sv::Mode mode) { return mode == sv::Mode::kActive || mode == sv::Mode::kDegraded; }
 
 }  // namespace
 
@@ -134,150 +126,7 @@ void Ecu::reset() {
   tx_failed_last_ = false;
 }
 
-bool Ecu::accept(sv::Msg m, const sv::FrameFacts& facts, bool decoded, uint64_t now_us) {
-  if (monitor_.on_frame(m, facts, now_us) != sv::Verdict::kAccepted) {
-    ++status_.rx_rejected;
-    return false;
-  }
-  return decoded;
-}
-
-// Decodes into locals; the held data (in_) changes only when the supervisor accepts the frame.
-void Ecu::on_frame(const hal::CanFrame& f, uint64_t now_us) {
-  sv::FrameFacts facts;
-  switch (f.id) {
-    case can::SimSync::kId: {
-      can::SimSync s{};
-      if (can::unpack(f.data, f.dlc, &s) == can::DecodeStatus::kOk &&
-          s.mode_req == can::SimSync::kModeReqReset) {
-        const uint32_t rejected = status_.rx_rejected;
-        reset();  // the simulator restarts the scenario: start again from init
-        status_.rx_rejected = rejected;
-        status_.reset_requested = true;
-      }
-      return;
-    }
-    case can::VehEgoMotion::kId: {
-      can::VehEgoMotion d{};
-      const bool ok = decode(f, &d, &facts);
-      facts.signal[0] = d.vx;
-      facts.signal[1] = d.yaw_rate;
-      facts.signal[2] = d.yaw;
-      if (accept(sv::kEgoMotion, facts, ok, now_us)) {
-        in_.v_x = d.vx;
-        in_.yaw_rate = fixed_cast<RadiansPerSecond>(d.yaw_rate);
-        in_.yaw = fixed_cast<Radians>(d.yaw);
-      }
-      return;
-    }
-    case can::VehEgoPose::kId: {
-      can::VehEgoPose d{};
-      const bool ok = decode(f, &d, &facts);
-      facts.signal[0] = d.pos_x;
-      facts.signal[1] = d.pos_y;
-      if (accept(sv::kEgoPose, facts, ok, now_us)) {
-        in_.x = d.pos_x;
-        in_.y = d.pos_y;
-      }
-      return;
-    }
-    case can::VehLaneInfo::kId: {
-      can::VehLaneInfo d{};
-      const bool ok = decode(f, &d, &facts);
-      facts.signal[0] = d.lane_centre_y;
-      facts.signal[1] = d.lane_width;
-      facts.signal[2] = Q16::from_int(d.lane_index);
-      facts.signal[3] = Q16::from_int(d.lane_count);
-      if (accept(sv::kLaneInfo, facts, ok, now_us)) {
-        in_.lane_centre_y = d.lane_centre_y;
-        in_.lane_seen = true;
-      }
-      return;
-    }
-    case can::VehSteerStatus::kId: {
-      can::VehSteerStatus d{};
-      const bool ok = decode(f, &d, &facts);
-      facts.signal[0] = d.steer_angle;
-      if (accept(sv::kSteerStatus, facts, ok, now_us)) {
-        in_.steer_angle = fixed_cast<Radians>(d.steer_angle);
-        in_.steer_available = d.steer_available;
-        in_.steer_fault = d.steer_fault;
-      }
-      return;
-    }
-    case can::VehPowertrainStatus::kId: {
-      can::VehPowertrainStatus d{};
-      const bool ok = decode(f, &d, &facts);
-      facts.signal[0] = d.ax_meas;
-      if (accept(sv::kPowertrainStatus, facts, ok, now_us)) {
-        in_.a_meas = d.ax_meas;
-        in_.pt_available = d.pt_available;
-        in_.pt_fault = d.pt_fault;
-      }
-      return;
-    }
-    default:
-      break;
-  }
-  // Object slots: motion k at 0x200 + 2k, info k at 0x201 + 2k.
-  ObjectSlot slot;
-  bool ok = false;
-  int k = -1;
-  bool motion = true;
-  switch (f.id) {
-    case can::VehObjMotion0::kId:
-      k = 0;
-      slot = in_.obj[0];
-      decode_obj_motion<can::VehObjMotion0>(f, &slot, &facts, &ok);
-      break;
-    case can::VehObjMotion1::kId:
-      k = 1;
-      slot = in_.obj[1];
-      decode_obj_motion<can::VehObjMotion1>(f, &slot, &facts, &ok);
-      break;
-    case can::VehObjMotion2::kId:
-      k = 2;
-      slot = in_.obj[2];
-      decode_obj_motion<can::VehObjMotion2>(f, &slot, &facts, &ok);
-      break;
-    case can::VehObjMotion3::kId:
-      k = 3;
-      slot = in_.obj[3];
-      decode_obj_motion<can::VehObjMotion3>(f, &slot, &facts, &ok);
-      break;
-    case can::VehObjInfo0::kId:
-      k = 0;
-      motion = false;
-      slot = in_.obj[0];
-      decode_obj_info<can::VehObjInfo0>(f, &slot, &facts, &ok);
-      break;
-    case can::VehObjInfo1::kId:
-      k = 1;
-      motion = false;
-      slot = in_.obj[1];
-      decode_obj_info<can::VehObjInfo1>(f, &slot, &facts, &ok);
-      break;
-    case can::VehObjInfo2::kId:
-      k = 2;
-      motion = false;
-      slot = in_.obj[2];
-      decode_obj_info<can::VehObjInfo2>(f, &slot, &facts, &ok);
-      break;
-    case can::VehObjInfo3::kId:
-      k = 3;
-      motion = false;
-      slot = in_.obj[3];
-      decode_obj_info<can::VehObjInfo3>(f, &slot, &facts, &ok);
-      break;
-    default:
-      ++status_.rx_unknown;  // not ours (the filters normally keep these out)
-      return;
-  }
-  const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + k);
-  if (accept(m, facts, ok, now_us)) {
-    in_.obj[k] = slot;
-  }
-}
+// ---- receiving --------------------------------------------------------------------------------
 
 void Ecu::receive_all(hal::CanPort& port, uint64_t now_us) {
   status_.rx_frames = 0;
@@ -293,33 +142,161 @@ void Ecu::receive_all(hal::CanPort& port, uint64_t now_us) {
   backlog_ = true;  // the bound was reached: frames may still be pending (counted as a condition)
 }
 
-void Ecu::on_mode_change(sv::Mode from, sv::Mode to) {
-  (void)from;
-  if (to == sv::Mode::kFault || to == sv::Mode::kInit) {
-    decider_.reset();
-    steering_.reset();
+bool Ecu::accept(sv::Msg m, const sv::FrameFacts& facts, bool decoded, uint64_t now_us) {
+  if (monitor_.on_frame(m, facts, now_us) != sv::Verdict::kAccepted) {
+    ++status_.rx_rejected;
+    return false;
+  }
+  return decoded;
+}
+
+void Ecu::on_frame(const hal::CanFrame& f, uint64_t now_us) {
+  if (f.id == can::SimSync::kId) {
+    on_sync(f);
+    return;
+  }
+  // The object list, one row per slot k: VEH_ObjMotion_k and VEH_ObjInfo_k.
+  static_assert(sv::kObjectSlots == 4, "one row per object slot below");
+  const bool known = on_vehicle_frame(f, now_us) ||
+                     on_object_frame<0, can::VehObjMotion0, can::VehObjInfo0>(f, now_us) ||
+                     on_object_frame<1, can::VehObjMotion1, can::VehObjInfo1>(f, now_us) ||
+                     on_object_frame<2, can::VehObjMotion2, can::VehObjInfo2>(f, now_us) ||
+                     on_object_frame<3, can::VehObjMotion3, can::VehObjInfo3>(f, now_us);
+  if (!known) {
+    ++status_.rx_unknown;  // not ours (the filters normally keep these out)
   }
 }
+
+// SIM_Sync with MODE_REQ = 1: the simulator restarts the scenario, the ECU starts again from init.
+void Ecu::on_sync(const hal::CanFrame& f) {
+  can::SimSync s{};
+  if (can::unpack(f.data, f.dlc, &s) == can::DecodeStatus::kOk && s.mode_req == can::SimSync::kModeReqReset) {
+    const uint32_t rejected = status_.rx_rejected;
+    reset();
+    status_.rx_rejected = rejected;
+    status_.reset_requested = true;
+  }
+}
+
+// The ego vehicle's frames; false when f is none of them.
+bool Ecu::on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us) {
+  sv::FrameFacts facts;
+  switch (f.id) {
+    case can::VehEgoMotion::kId: {
+      can::VehEgoMotion d{};
+      const bool ok = decode(f, &d, &facts);
+      facts.signal[0] = d.vx;
+      facts.signal[1] = d.yaw_rate;
+      facts.signal[2] = d.yaw;
+      if (accept(sv::kEgoMotion, facts, ok, now_us)) {
+        in_.v_x = d.vx;
+        in_.yaw_rate = fixed_cast<RadiansPerSecond>(d.yaw_rate);
+        in_.yaw = fixed_cast<Radians>(d.yaw);
+      }
+      return true;
+    }
+    case can::VehEgoPose::kId: {
+      can::VehEgoPose d{};
+      const bool ok = decode(f, &d, &facts);
+      facts.signal[0] = d.pos_x;
+      facts.signal[1] = d.pos_y;
+      if (accept(sv::kEgoPose, facts, ok, now_us)) {
+        in_.x = d.pos_x;
+        in_.y = d.pos_y;
+      }
+      return true;
+    }
+    case can::VehLaneInfo::kId: {
+      can::VehLaneInfo d{};
+      const bool ok = decode(f, &d, &facts);
+      facts.signal[0] = d.lane_centre_y;
+      facts.signal[1] = d.lane_width;
+      facts.signal[2] = Q16::from_int(d.lane_index);
+      facts.signal[3] = Q16::from_int(d.lane_count);
+      if (accept(sv::kLaneInfo, facts, ok, now_us)) {
+        in_.lane_centre_y = d.lane_centre_y;
+        in_.lane_seen = true;
+      }
+      return true;
+    }
+    case can::VehSteerStatus::kId: {
+      can::VehSteerStatus d{};
+      const bool ok = decode(f, &d, &facts);
+      facts.signal[0] = d.steer_angle;
+      if (accept(sv::kSteerStatus, facts, ok, now_us)) {
+        in_.steer_angle = fixed_cast<Radians>(d.steer_angle);
+        in_.steer_available = d.steer_available;
+        in_.steer_fault = d.steer_fault;
+      }
+      return true;
+    }
+    case can::VehPowertrainStatus::kId: {
+      can::VehPowertrainStatus d{};
+      const bool ok = decode(f, &d, &facts);
+      facts.signal[0] = d.ax_meas;
+      if (accept(sv::kPowertrainStatus, facts, ok, now_us)) {
+        in_.a_meas = d.ax_meas;
+        in_.pt_available = d.pt_available;
+        in_.pt_fault = d.pt_fault;
+      }
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+// Object slot K's frames (Motion: VEH_ObjMotion_K, Info: VEH_ObjInfo_K); false when f is neither.
+template <int K, typename Motion, typename Info>
+bool Ecu::on_object_frame(const hal::CanFrame& f, uint64_t now_us) {
+  const bool motion = f.id == Motion::kId;
+  if (!motion && f.id != Info::kId) {
+    return false;
+  }
+  sv::FrameFacts facts;
+  ObjectSlot slot = in_.obj[K];
+  const bool ok = motion ? decode_obj_motion<Motion>(f, &slot, &facts) : decode_obj_info<Info>(f, &slot, &facts);
+  const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + K);
+  if (accept(m, facts, ok, now_us)) {
+    in_.obj[K] = slot;
+  }
+  return true;
+}
+
+// ---- the cycle --------------------------------------------------------------------------------
 
 void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   status_.reset_requested = false;
   receive_all(port, now_us);
   monitor_.update(now_us);
+  const sv::Mode mode = update_mode();
+  estimate_kappa();
+  const sv::Requests nominal = drive(mode);
+  limit_outputs(mode, nominal);
+  report(port, mode, now_us);
+  send_all(port);
+}
 
-  // ---- modes ----
-  const bool actuators_ok = in_.steer_available && !in_.steer_fault && in_.pt_available &&
-                            !in_.pt_fault;
-  const bool ego_ok = monitor_.valid(sv::kEgoMotion) && monitor_.valid(sv::kEgoPose);
+bool Ecu::actuators_ok() const {
+  return in_.steer_available && !in_.steer_fault && in_.pt_available && !in_.pt_fault;
+}
+
+// The mode machine on this cycle's validity; entering fault resets the decision and the steering
+// (they restart clean when the ego data returns). Only reset() enters init.
+sv::Mode Ecu::update_mode() {
   sv::ModeInputs mi{};
   mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && config_valid_;
-  mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok && config_valid_;
-  const sv::Mode before = modes_.mode();
+  mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && config_valid_;
   const sv::Mode mode = modes_.step(mi);
-  if (modes_.changed()) {
-    on_mode_change(before, mode);
+  if (modes_.changed() && mode == sv::Mode::kFault) {
+    decider_.reset();
+    steering_.reset();
   }
+  return mode;
+}
 
-  // ---- aggressiveness: the ego and every occupied, consistent object slot ----
+// kappa of the ego and of every occupied, consistent object slot.
+void Ecu::estimate_kappa() {
   if (monitor_.valid(sv::kEgoMotion)) {
     status_.kappa_ego = ego_kappa_.step(in_.v_x, in_.yaw_rate);
   }
@@ -333,37 +310,15 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
     status_.kappa_track[k] = usable ? tracks_.update(o.motion_track, o.v_x, o.yaw_rate) : Q16::zero();
   }
   tracks_.end_cycle();
+}
 
-  // ---- decision and lateral control (active and degraded) ----
+// The nominal requests: in active and degraded the decision (one slice) and the lateral control;
+// otherwise none, and Y_N settles on the lane the car is in.
+sv::Requests Ecu::drive(sv::Mode mode) {
   sv::Requests nominal{Radians::zero(), MetersPerSecond2::zero(), true, false};
   Meters y_target = status_.y_target;
-  const bool driving = mode == sv::Mode::kActive || mode == sv::Mode::kDegraded;
-  if (mode != sv::Mode::kActive && mode != sv::Mode::kDegraded) {
-    y_target = road::nearest_lane_centre(config_.road.lanes, in_.y);
-    near_path_.reset();  // re-engaging starts settled on the lane it finds (no stale transition)
-  }
-  if (driving) {
-    decision::Inputs& di = decision_in_;
-    di.ego = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
-    di.ego_kappa = status_.kappa_ego;
-    for (int i = 0; i < sv::kObjectSlots; ++i) {  // entries beyond the slots stay invalid (reset)
-      const ObjectSlot& o = in_.obj[i];
-      decision::VehicleObs& ob = di.objects[i];
-      ob = decision::VehicleObs{};
-      ob.valid = status_.track_id[i] != 0U;
-      if (ob.valid) {
-        ob.x = in_.x + o.dx;  // relative ground-frame offsets (CAN contract)
-        ob.y = in_.y + o.dy;
-        ob.v_x = o.v_x;
-        ob.yaw = Radians::zero();  // the object list carries no heading: along the road
-        ob.kappa = status_.kappa_track[i];
-        ob.length = o.length;
-        ob.width = o.width;
-        ob.track_id = o.motion_track;
-      }
-    }
-    di.lane_change_inhibited = mode != sv::Mode::kActive;
-    const decision::Outputs dout = decider_.step(di);
+  if (driving(mode)) {
+    const decision::Outputs dout = decider_.step(decision_inputs(mode));
     y_target = dout.y_target;
     // Longitudinal control: the game's a_x, capped by the speed governor so v_x settles at v_max.
     nominal.a_x = min(dout.a_x, (config_.road.v_max - in_.v_x) * config_.road.governor_gain);
@@ -371,26 +326,62 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
     status_.lc_state = dout.lc_state;
     status_.apf_risk = dout.apf_risk;
     status_.trigger = dout.trigger;
+    if (monitor_.valid(sv::kEgoMotion) && monitor_.valid(sv::kEgoPose)) {
+      nominal.delta_f = steer(y_target);
+    }
   } else {
+    y_target = road::nearest_lane_centre(config_.road.lanes, in_.y);
+    near_path_.reset();  // re-engaging starts settled on the lane it finds (no stale transition)
     status_.decision = 0;
     status_.lc_state = 0;
     status_.apf_risk = Q16::zero();
     status_.trigger = false;
   }
-  if (driving && ego_ok) {
-    steering::Inputs si{};
-    si.y = in_.y;
-    si.yaw = in_.yaw;
-    si.v_x = in_.v_x;
-    // The decision's lane centre, reached along the path; an abort goes straight back (SPEC 4).
-    si.y_target = near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort));
-    nominal.delta_f = steering_.step(si).delta_f;
-  }
   status_.y_target = y_target;
   status_.delta_req = nominal.delta_f;
   status_.a_req = nominal.a_x;
+  return nominal;
+}
 
-  // ---- arbitration, then the output limits (last) ----
+// The decision's view of the held data: the ego state and the usable object slots (entries
+// beyond the slots stay invalid from reset()).
+const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
+  decision::Inputs& di = decision_in_;
+  di.ego = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
+  di.ego_kappa = status_.kappa_ego;
+  for (int i = 0; i < sv::kObjectSlots; ++i) {
+    const ObjectSlot& o = in_.obj[i];
+    decision::VehicleObs& ob = di.objects[i];
+    ob = decision::VehicleObs{};
+    ob.valid = status_.track_id[i] != 0U;
+    if (ob.valid) {
+      ob.x = in_.x + o.dx;  // relative ground-frame offsets (CAN contract)
+      ob.y = in_.y + o.dy;
+      ob.v_x = o.v_x;
+      ob.yaw = Radians::zero();  // the object list carries no heading: along the road
+      ob.kappa = status_.kappa_track[i];
+      ob.length = o.length;
+      ob.width = o.width;
+      ob.track_id = o.motion_track;
+    }
+  }
+  di.lane_change_inhibited = mode != sv::Mode::kActive;
+  return di;
+}
+
+// The lateral control towards the decision's lane centre, reached along the near point's path;
+// an abort goes straight back.
+Radians Ecu::steer(Meters y_target) {
+  steering::Inputs si{};
+  si.y = in_.y;
+  si.yaw = in_.yaw;
+  si.v_x = in_.v_x;
+  si.y_target = near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort));
+  return steering_.step(si).delta_f;
+}
+
+// Mode arbitration, then the output limits (last).
+void Ecu::limit_outputs(sv::Mode mode, const sv::Requests& nominal) {
   const sv::Requests req = sv::arbitrate(config_.supervisor, mode, nominal);
   if (!req.active) {
     limiter_.track(in_.steer_angle, in_.a_meas);  // init: bumpless engagement
@@ -407,10 +398,12 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   status_.a_limited = req.active && lo.a_limited;
   status_.delta_limited_cycles += status_.delta_limited ? 1U : 0U;
   status_.a_limited_cycles += status_.a_limited ? 1U : 0U;
+}
 
-  // ---- status ----
+// The cycle's status: FAULT_BITS (invalid messages, then conditions) and the mode.
+void Ecu::report(const hal::CanPort& port, sv::Mode mode, uint64_t now_us) {
   uint16_t bits = monitor_.invalid_bits();
-  if (!actuators_ok) {
+  if (!actuators_ok()) {
     bits = static_cast<uint16_t>(bits | sv::kFaultActuator);
   }
   if (tx_failed_last_ || port.bus_state() == hal::BusState::kBusOff) {
@@ -428,54 +421,31 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   status_.config_valid = config_valid_;
   status_.now_us = now_us;
   ++status_.cycle;
-
-  send_all(port);
 }
 
 void Ecu::send_all(hal::CanPort& port) {
-  bool failed = false;
-  hal::CanFrame f;
-  f.dlc = 8;
-
-  can::EcuSteeringCmd sc{};
-  sc.steer_angle_req = fixed_cast<Q16>(status_.delta_cmd);
-  sc.steer_req_active = status_.cmd_active;
-  sc.counter = tx_counter_steer_;
-  f.id = can::EcuSteeringCmd::kId;
-  can::pack(sc, f.data);
-  can::e2e_seal(f.id, f.data, f.dlc);
-  failed = port.send(f) != hal::CanStatus::kOk || failed;
-  tx_counter_steer_ = static_cast<uint8_t>((tx_counter_steer_ + 1U) & 0x0FU);
-
-  can::EcuAccelCmd ac{};
-  ac.accel_req = status_.a_cmd;
-  ac.accel_req_active = status_.cmd_active;
-  ac.counter = tx_counter_accel_;
-  f.id = can::EcuAccelCmd::kId;
-  can::pack(ac, f.data);
-  can::e2e_seal(f.id, f.data, f.dlc);
-  failed = port.send(f) != hal::CanStatus::kOk || failed;
-  tx_counter_accel_ = static_cast<uint8_t>((tx_counter_accel_ + 1U) & 0x0FU);
-
+  can::EcuSteeringCmd steer{};
+  steer.steer_angle_req = fixed_cast<Q16>(status_.delta_cmd);
+  steer.steer_req_active = status_.cmd_active;
+  can::EcuAccelCmd accel{};
+  accel.accel_req = status_.a_cmd;
+  accel.accel_req_active = status_.cmd_active;
   can::EcuStatus st{};
-  st.mode = mode_code(status_.mode);
+  st.mode = static_cast<uint8_t>(status_.mode);
   st.decision = status_.decision;
   st.lc_state = status_.lc_state;
   st.kappa_ego = status_.kappa_ego;
   st.fault_bits = status_.fault_bits;
   st.cycle_load = status_.cycle_load;
   st.target_y = status_.y_target;  // ground-frame Y of the target lane centre
-  st.counter = tx_counter_status_;
-  f.id = can::EcuStatus::kId;
-  can::pack(st, f.data);
-  can::e2e_seal(f.id, f.data, f.dlc);
-  failed = port.send(f) != hal::CanStatus::kOk || failed;
-  tx_counter_status_ = static_cast<uint8_t>((tx_counter_status_ + 1U) & 0x0FU);
 
-  if (failed) {
+  bool sent = send_sealed(port, steer, &tx_counter_steer_);
+  sent = send_sealed(port, accel, &tx_counter_accel_) && sent;
+  sent = send_sealed(port, st, &tx_counter_status_) && sent;
+  if (!sent) {
     ++status_.tx_failed;
   }
-  tx_failed_last_ = failed;
+  tx_failed_last_ = !sent;
 }
 
 }  // namespace hlad::ecu

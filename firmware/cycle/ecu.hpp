@@ -12,8 +12,9 @@
 //            angle and a_x so that the engagement is bumpless; kappa is estimated already.
 //  active    decision -> steering -> limits.
 //  degraded  the decision runs with new lane changes inhibited (a change in progress finishes or
-//            aborts by its own rule, SPEC 4), objects of invalid messages withheld; the steering
-//            keeps the lane it gives; a_x = a_degraded (-2 m/s^2) under the jerk bound.
+//            aborts by its own rule), objects of invalid messages withheld; the steering keeps the
+//            lane it gives; a_x = a_degraded (-2 m/s^2) under the jerk bound.
+// (docs/model.md, "Supervisor and modes".)
 //  fault     steering to straight (0 rad, rate-limited), a_x = a_fault (-3 m/s^2) under the fault
 //            jerk bound; decision and steering reset (they restart clean when ego data returns).
 #pragma once
@@ -37,7 +38,8 @@ namespace hlad::ecu {
 // Frames read per cycle at most: the DBC sends 14 frames to the ECU per 10 ms in the worst cycle
 // (6 at 10 ms + 8 object frames at 20 ms, lane info at 100 ms) plus SIM_Sync; 4x margin.
 inline constexpr int kMaxRxPerCycle = 64;
-inline constexpr uint64_t kCycleUs = 10000;  // SPEC 6: control at 100 Hz
+// The control cycle, [control] cycle_time (10 ms: 100 Hz).
+inline constexpr uint64_t kCycleUs = static_cast<uint64_t>(ct::round_nonneg(params::kControl.cycle_time * 1e6));
 
 struct Road {
   road::Lanes lanes;
@@ -195,12 +197,26 @@ class Ecu {
   const Latest& latest() const { return in_; }
 
  private:
+  // Receiving: every pending frame (bounded), each decoded and checked; the held data (in_)
+  // changes only when the supervisor accepts a frame.
   void receive_all(hal::CanPort& port, uint64_t now_us);
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
+  void on_sync(const hal::CanFrame& f);
+  bool on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us);
+  template <int K, typename Motion, typename Info>
+  bool on_object_frame(const hal::CanFrame& f, uint64_t now_us);
   // The supervisor's verdict on one frame; true when it was accepted and decoded.
   bool accept(supervisor::Msg m, const supervisor::FrameFacts& facts, bool decoded, uint64_t now_us);
-  void on_mode_change(supervisor::Mode from, supervisor::Mode to);
+  // The cycle's phases after receiving, in order.
+  supervisor::Mode update_mode();
+  void estimate_kappa();
+  supervisor::Requests drive(supervisor::Mode mode);
+  const decision::Inputs& decision_inputs(supervisor::Mode mode);
+  Radians steer(Meters y_target);
+  void limit_outputs(supervisor::Mode mode, const supervisor::Requests& nominal);
+  void report(const hal::CanPort& port, supervisor::Mode mode, uint64_t now_us);
   void send_all(hal::CanPort& port);
+  bool actuators_ok() const;
 
   Config config_ = kConfigHlmA;
   supervisor::RxMonitor monitor_;
@@ -211,7 +227,7 @@ class Ecu {
   decision::Decider decider_;
   decision::Inputs decision_in_{};
   steering::LateralController steering_;
-  steering::LanePath near_path_;  // Y_N between lane centres at a lane change (issue 9 [choice])
+  steering::LanePath near_path_;  // Y_N between lane centres at a lane change
   Latest in_;
   Status status_;
   uint8_t tx_counter_steer_ = 0;

@@ -15,6 +15,7 @@
 #include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/fixmath.hpp"
 #include "firmware/fixed/units.hpp"
+#include "hlad/can_codec.hpp"
 #include "hlad/params.hpp"
 
 namespace hlad::supervisor {
@@ -111,7 +112,7 @@ struct SignalRange {
 };
 
 struct MessageCheck {
-  uint32_t id;           // 11-bit identifier (the DBC's; the cycle static_asserts the match)
+  uint32_t id;           // 11-bit identifier
   uint8_t length;        // expected DLC: anything else is a different or corrupt frame
   uint16_t period_ms;    // nominal send period (documentation; timeout is a multiple of it)
   uint16_t timeout_ms;   // later than this after the last accepted frame: data invalid
@@ -126,67 +127,75 @@ namespace detail {
 constexpr SignalRange r(double lo, double hi) {
   return SignalRange{Q16::from_double(lo), Q16::from_double(hi)};
 }
-constexpr MessageCheck obj_motion(uint32_t id) {
-  return MessageCheck{
-      .id = id, .length = 8, .period_ms = 20, .timeout_ms = 100, .e2e = true,
-      .loss = Loss::kDegraded,  // a lost neighbour list stops new lane changes, not the car
-      .gated = true,            // slots with VALID = 0 carry no object: nothing to range-check
-      .signal_count = 3,
-      .range = {r(-200.0, 200.0),   // DX: the object sensor's useful range, 200 m
-                r(-20.0, 20.0),     // DY: five lanes either side
-                r(0.0, 40.0),       // VX: no reversing traffic; v_phys_max
-                r(0.0, 0.0)}};
+constexpr SignalRange kUnused = r(0.0, 0.0);
+// The row of message M: identifier, length, period, timeout and E2E from the generated codec (the
+// DBC), the reaction to its loss and its plausibility ranges from here.
+template <typename M>
+constexpr MessageCheck row(Loss loss, bool gated, uint8_t signal_count, SignalRange r0,
+                           SignalRange r1 = kUnused, SignalRange r2 = kUnused, SignalRange r3 = kUnused) {
+  static_assert(M::kTimeoutMs > 0, "a supervised message has a timeout in the DBC");
+  return MessageCheck{M::kId,
+                      M::kLength,
+                      static_cast<uint16_t>(M::kPeriodMs),
+                      static_cast<uint16_t>(M::kTimeoutMs),
+                      M::kHasE2E,
+                      loss,
+                      gated,
+                      signal_count,
+                      {r0, r1, r2, r3}};
 }
-constexpr MessageCheck obj_info(uint32_t id) {
-  return MessageCheck{
-      .id = id, .length = 8, .period_ms = 20, .timeout_ms = 100, .e2e = true,
-      .loss = Loss::kDegraded,  // the neighbour's kappa and footprint are decision inputs only
-      .gated = true,            // TRACK_ID = 0: empty slot
-      .signal_count = 3,
-      .range = {r(-1.6, 1.6),       // YAW_RATE: v*r <= 8 m/s^2 (0.8 g) at 5 m/s
-                r(2.0, 12.0),       // LENGTH: motorcycle .. rigid truck
-                r(0.5, 2.6),        // WIDTH: bicycle .. EU maximum vehicle width 2.55 m
-                r(0.0, 0.0)}};
+template <typename M>
+constexpr MessageCheck obj_motion() {
+  return row<M>(Loss::kDegraded,  // a lost neighbour list stops new lane changes, not the car
+                true,             // slots with VALID = 0 carry no object: nothing to range-check
+                3,
+                r(-200.0, 200.0),  // DX: the object sensor's useful range, 200 m
+                r(-20.0, 20.0),    // DY: five lanes either side
+                r(0.0, 40.0));     // VX: no reversing traffic; v_phys_max
+}
+template <typename M>
+constexpr MessageCheck obj_info() {
+  return row<M>(Loss::kDegraded,  // the neighbour's kappa and footprint are decision inputs only
+                true,             // TRACK_ID = 0: empty slot
+                3,
+                r(-1.6, 1.6),   // YAW_RATE: v*r <= 8 m/s^2 (0.8 g) at 5 m/s
+                r(2.0, 12.0),   // LENGTH: motorcycle .. rigid truck
+                r(0.5, 2.6));   // WIDTH: bicycle .. EU maximum vehicle width 2.55 m
 }
 }  // namespace detail
 
-// The check table (ids, lengths, periods and timeouts of can_dbc/hlad.dbc).
+// The check table, in Msg order.
 inline constexpr MessageCheck kChecks[kMsgCount] = {
     // VEH_EgoMotion: the state every module integrates from; without it nothing is known.
-    {.id = 0x110, .length = 8, .period_ms = 10, .timeout_ms = 50, .e2e = true,
-     .loss = Loss::kFault, .gated = false, .signal_count = 3,
-     .range = {detail::r(0.0, params::kVehicle.v_phys_max),  // VX: the model's speed bound
-               detail::r(-1.6, 1.6),                         // YAW_RATE: 0.8 g at 5 m/s
-               detail::r(-3.1416, 3.1416),                   // YAW: wrapped to +-pi
-               detail::r(0.0, 0.0)}},
+    detail::row<can::VehEgoMotion>(Loss::kFault, false, 3,
+                                   detail::r(0.0, params::kVehicle.v_phys_max),  // VX: the model's speed bound
+                                   detail::r(-1.6, 1.6),                         // YAW_RATE: 0.8 g at 5 m/s
+                                   detail::r(-3.1416, 3.1416)),                  // YAW: wrapped to +-pi
     // VEH_EgoPose: the lateral position the steering closes its loop on.
-    {.id = 0x111, .length = 8, .period_ms = 10, .timeout_ms = 50, .e2e = true,
-     .loss = Loss::kFault, .gated = false, .signal_count = 2,
-     .range = {detail::r(-8000.0, 8000.0),  // POS_X: the map's extent (DBC range 8388 m)
-               detail::r(params::kRoad.right_road_edge - 2.0 * params::kRoad.lane_width,
-                         params::kRoad.left_road_edge + 2.0 * params::kRoad.lane_width),  // POS_Y
-               detail::r(0.0, 0.0), detail::r(0.0, 0.0)}},
+    detail::row<can::VehEgoPose>(Loss::kFault, false, 2,
+                                 detail::r(-8000.0, 8000.0),  // POS_X: the map's extent (DBC range 8388 m)
+                                 detail::r(params::kRoad.right_road_edge - 2.0 * params::kRoad.lane_width,
+                                           params::kRoad.left_road_edge + 2.0 * params::kRoad.lane_width)),  // POS_Y
     // VEH_LaneInfo: the lane the ego is in; the degraded mode keeps its last valid centre.
-    {.id = 0x120, .length = 8, .period_ms = 100, .timeout_ms = 500, .e2e = true,
-     .loss = Loss::kDegraded, .gated = false, .signal_count = 4,
-     .range = {detail::r(params::kRoad.right_road_edge, params::kRoad.left_road_edge),  // centre
-               detail::r(2.5, 5.0),   // LANE_WIDTH: narrowest .. widest public-road lanes
-               detail::r(0.0, 1.0),   // LANE_INDEX: 0 right, 1 left (SPEC 0 two-lane road)
-               detail::r(1.0, 2.0)}}, // LANE_COUNT: the two-lane road of SPEC 0
+    detail::row<can::VehLaneInfo>(Loss::kDegraded, false, 4,
+                                  detail::r(params::kRoad.right_road_edge, params::kRoad.left_road_edge),  // centre
+                                  detail::r(2.5, 5.0),  // LANE_WIDTH: narrowest .. widest public-road lanes
+                                  detail::r(0.0, 1.0),  // LANE_INDEX: 0 right, 1 left (the two-lane road)
+                                  detail::r(1.0, 2.0)),  // LANE_COUNT: the two-lane road
     // VEH_SteerStatus: the measured wheel angle (bumpless engagement) and availability.
-    {.id = 0x130, .length = 8, .period_ms = 10, .timeout_ms = 50, .e2e = true,
-     .loss = Loss::kDegraded, .gated = false, .signal_count = 1,
-     .range = {detail::r(-0.6, 0.6),  // STEER_ANGLE: the 0.5 rad command bound plus overshoot
-               detail::r(0.0, 0.0), detail::r(0.0, 0.0), detail::r(0.0, 0.0)}},
+    detail::row<can::VehSteerStatus>(Loss::kDegraded, false, 1,
+                                     detail::r(-0.6, 0.6)),  // STEER_ANGLE: the 0.5 rad command bound plus overshoot
     // VEH_PowertrainStatus: the measured a_x (bumpless engagement) and availability.
-    {.id = 0x131, .length = 8, .period_ms = 10, .timeout_ms = 50, .e2e = true,
-     .loss = Loss::kDegraded, .gated = false, .signal_count = 1,
-     .range = {detail::r(-10.0, 10.0),  // AX_MEAS: 1 g either way
-               detail::r(0.0, 0.0), detail::r(0.0, 0.0), detail::r(0.0, 0.0)}},
-    detail::obj_motion(0x200), detail::obj_motion(0x202), detail::obj_motion(0x204),
-    detail::obj_motion(0x206),
-    detail::obj_info(0x201), detail::obj_info(0x203), detail::obj_info(0x205),
-    detail::obj_info(0x207),
+    detail::row<can::VehPowertrainStatus>(Loss::kDegraded, false, 1,
+                                          detail::r(-10.0, 10.0)),  // AX_MEAS: 1 g either way
+    detail::obj_motion<can::VehObjMotion0>(),
+    detail::obj_motion<can::VehObjMotion1>(),
+    detail::obj_motion<can::VehObjMotion2>(),
+    detail::obj_motion<can::VehObjMotion3>(),
+    detail::obj_info<can::VehObjInfo0>(),
+    detail::obj_info<can::VehObjInfo1>(),
+    detail::obj_info<can::VehObjInfo2>(),
+    detail::obj_info<can::VehObjInfo3>(),
 };
 
 // What the cycle learnt from decoding one frame of message m.

@@ -97,19 +97,28 @@ uint8_t load_percent(uint64_t used_us) {
   return static_cast<uint8_t>(pct > 255U ? 255U : pct);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   const char* iface = nullptr;
-  const char* model = "HLM-A";
+  const hlad::ecu::Config* config = nullptr;
   bool sync = false;
+};
+
+struct Tally {
+  uint64_t cycles = 0;
+  uint64_t overruns = 0;
+  uint64_t worst_us = 0;
+};
+
+// -1: run with *o; otherwise the exit status (0 after --help, 2 for a wrong command line).
+int parse_args(int argc, char** argv, Options* o) {
+  const char* model = "HLM-A";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--can") == 0 && i + 1 < argc) {
-      iface = argv[++i];
+      o->iface = argv[++i];
     } else if (std::strcmp(argv[i], "--model") == 0 && i + 1 < argc) {
       model = argv[++i];
     } else if (std::strcmp(argv[i], "--sync") == 0) {
-      sync = true;
+      o->sync = true;
     } else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
       usage(stdout);
       return 0;
@@ -119,29 +128,105 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (iface == nullptr) {
+  if (o->iface == nullptr) {
     (void)std::fprintf(stderr, "hlad-ecu: --can IFACE is required\n");
     usage(stderr);
     return 2;
   }
-  const hlad::ecu::Config* config = nullptr;
   for (int i = 0; i < hlad::params::kModelCount; ++i) {
-    if (std::strcmp(model, hlad::params::kModels[i]->name) == 0) config = hlad::ecu::kConfigs[i];
+    if (std::strcmp(model, hlad::params::kModels[i]->name) == 0) o->config = hlad::ecu::kConfigs[i];
   }
-  if (config == nullptr) {
+  if (o->config == nullptr) {
     (void)std::fprintf(stderr, "hlad-ecu: unknown model '%s'\n", model);
     usage(stderr);
     return 2;
   }
+  return -1;
+}
 
+// One cycle on port at now_us, measured for the load report.
+void timed_step(hlad::hal::CanPort& port, uint64_t now_us, Tally* t) {
+  const uint64_t start = mono_us();
+  g_ecu.step(port, now_us);
+  const uint64_t used = mono_us() - start;
+  t->worst_us = used > t->worst_us ? used : t->worst_us;
+  g_ecu.set_cycle_load(load_percent(used));
+  ++t->cycles;
+}
+
+// Real time: one cycle per 10 ms deadline; missed deadlines are skipped and counted.
+void run_real_time(hlad::hal::SocketCanPort& port, Tally* t) {
+  const long period_ns = static_cast<long>(hlad::ecu::kCycleUs) * 1000L;
+  const uint64_t t0 = mono_us();
+  timespec deadline{};
+  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  while (g_stop == 0) {
+    timed_step(port, mono_us() - t0, t);
+    add_ns(&deadline, period_ns);
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (later(now, deadline)) {
+      ++t->overruns;
+      while (later(now, deadline)) add_ns(&deadline, period_ns);
+    }
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
+      if (g_stop != 0) break;
+    }
+  }
+}
+
+// Lock-step: the frames up to each SIM_Sync are that cycle's input. Returns the exit status.
+int run_lock_step(hlad::hal::SocketCanPort& port, const char* iface, Tally* t) {
+  static CycleBuffer buffer(port);
+  pollfd pfd{};
+  pfd.fd = port.fd();
+  pfd.events = POLLIN;
+  while (g_stop == 0) {
+    const int r = poll(&pfd, 1, 100);  // wake up regularly to see SIGINT/SIGTERM
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      (void)std::fprintf(stderr, "hlad-ecu: poll: %s\n", std::strerror(errno));
+      return 1;
+    }
+    for (int i = 0; i < 512 && g_stop == 0; ++i) {  // bounded drain of the socket
+      hlad::hal::CanFrame f;
+      const hlad::hal::CanStatus st = port.receive(&f);
+      if (st == hlad::hal::CanStatus::kEmpty) break;
+      if (st != hlad::hal::CanStatus::kOk) {
+        if (st == hlad::hal::CanStatus::kIoError) {
+          (void)std::fprintf(stderr, "hlad-ecu: %s: receive failed (interface down?)\n", iface);
+          return 1;
+        }
+        break;
+      }
+      buffer.push(f);
+      if (f.id == hlad::can::SimSync::kId) {
+        hlad::can::SimSync s{};
+        if (hlad::can::unpack(f.data, f.dlc, &s) != hlad::can::DecodeStatus::kOk) continue;
+        timed_step(buffer, static_cast<uint64_t>(s.cycle) * hlad::ecu::kCycleUs, t);
+        buffer.clear();
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  const int parsed = parse_args(argc, argv, &o);
+  if (parsed >= 0) {
+    return parsed;
+  }
   static hlad::hal::SocketCanPort port;
   char err[256] = {};
-  if (port.open(iface, err, sizeof err) != hlad::hal::CanStatus::kOk) {
-    (void)std::fprintf(stderr, "hlad-ecu: cannot open %s: %s\n", iface, err[0] != 0 ? err : "unknown error");
+  if (port.open(o.iface, err, sizeof err) != hlad::hal::CanStatus::kOk) {
+    (void)std::fprintf(stderr, "hlad-ecu: cannot open %s: %s\n", o.iface, err[0] != 0 ? err : "unknown error");
     return 1;
   }
   if (hlad::ecu::Ecu::install_filters(port) != hlad::hal::CanStatus::kOk) {
-    (void)std::fprintf(stderr, "hlad-ecu: %s: cannot set the acceptance filters\n", iface);
+    (void)std::fprintf(stderr, "hlad-ecu: %s: cannot set the acceptance filters\n", o.iface);
     return 1;
   }
 
@@ -151,80 +236,25 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  g_ecu.configure(*config);
-  (void)std::fprintf(stderr, "hlad-ecu: %s, model %s, %s\n", iface, config->model_name,
-               sync ? "lock-step on SIM_Sync" : "real time 10 ms");
-
-  uint64_t cycles = 0;
-  uint64_t overruns = 0;
-  uint64_t worst_us = 0;
-  if (!sync) {
-    const uint64_t t0 = mono_us();
-    timespec deadline{};
-    clock_gettime(CLOCK_MONOTONIC, &deadline);
-    while (g_stop == 0) {
-      const uint64_t start = mono_us();
-      g_ecu.step(port, start - t0);
-      const uint64_t used = mono_us() - start;
-      worst_us = used > worst_us ? used : worst_us;
-      g_ecu.set_cycle_load(load_percent(used));
-      ++cycles;
-      add_ns(&deadline, static_cast<long>(hlad::ecu::kCycleUs) * 1000L);
-      timespec now{};
-      clock_gettime(CLOCK_MONOTONIC, &now);
-      if (later(now, deadline)) {
-        ++overruns;
-        while (later(now, deadline)) add_ns(&deadline, static_cast<long>(hlad::ecu::kCycleUs) * 1000L);
-      }
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
-        if (g_stop != 0) break;
-      }
+  g_ecu.configure(*o.config);
+  (void)std::fprintf(stderr, "hlad-ecu: %s, model %s, %s\n", o.iface, o.config->model_name,
+                     o.sync ? "lock-step on SIM_Sync" : "real time 10 ms");
+  Tally t;
+  if (o.sync) {
+    const int rc = run_lock_step(port, o.iface, &t);
+    if (rc != 0) {
+      return rc;
     }
   } else {
-    static CycleBuffer buffer(port);
-    pollfd pfd{};
-    pfd.fd = port.fd();
-    pfd.events = POLLIN;
-    while (g_stop == 0) {
-      const int r = poll(&pfd, 1, 100);  // wake up regularly to see SIGINT/SIGTERM
-      if (r < 0) {
-        if (errno == EINTR) continue;
-        (void)std::fprintf(stderr, "hlad-ecu: poll: %s\n", std::strerror(errno));
-        return 1;
-      }
-      for (int i = 0; i < 512 && g_stop == 0; ++i) {  // bounded drain of the socket
-        hlad::hal::CanFrame f;
-        const hlad::hal::CanStatus st = port.receive(&f);
-        if (st == hlad::hal::CanStatus::kEmpty) break;
-        if (st != hlad::hal::CanStatus::kOk) {
-          if (st == hlad::hal::CanStatus::kIoError) {
-            (void)std::fprintf(stderr, "hlad-ecu: %s: receive failed (interface down?)\n", iface);
-            return 1;
-          }
-          break;
-        }
-        buffer.push(f);
-        if (f.id == hlad::can::SimSync::kId) {
-          hlad::can::SimSync s{};
-          if (hlad::can::unpack(f.data, f.dlc, &s) != hlad::can::DecodeStatus::kOk) continue;
-          const uint64_t start = mono_us();
-          g_ecu.step(buffer, static_cast<uint64_t>(s.cycle) * hlad::ecu::kCycleUs);
-          const uint64_t used = mono_us() - start;
-          worst_us = used > worst_us ? used : worst_us;
-          g_ecu.set_cycle_load(load_percent(used));
-          ++cycles;
-          buffer.clear();
-        }
-      }
-    }
+    run_real_time(port, &t);
   }
   const hlad::hal::CanCounters c = port.counters();
   (void)std::fprintf(stderr,
-               "hlad-ecu: stopped after %llu cycles, %llu overruns, worst cycle %llu us; "
-               "rx %u tx %u tx_dropped %u rx_overflows %u; mode %u, fault bits 0x%04x\n",
-               static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(overruns),
-               static_cast<unsigned long long>(worst_us), c.rx_frames, c.tx_frames, c.tx_dropped,
-               c.rx_overflows, static_cast<unsigned>(g_ecu.status().mode),
-               static_cast<unsigned>(g_ecu.status().fault_bits));
+                     "hlad-ecu: stopped after %llu cycles, %llu overruns, worst cycle %llu us; "
+                     "rx %u tx %u tx_dropped %u rx_overflows %u; mode %u, fault bits 0x%04x\n",
+                     static_cast<unsigned long long>(t.cycles), static_cast<unsigned long long>(t.overruns),
+                     static_cast<unsigned long long>(t.worst_us), c.rx_frames, c.tx_frames, c.tx_dropped,
+                     c.rx_overflows, static_cast<unsigned>(g_ecu.status().mode),
+                     static_cast<unsigned>(g_ecu.status().fault_bits));
   return 0;
 }
