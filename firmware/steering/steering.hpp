@@ -266,6 +266,10 @@ class LateralController {
   const Params& params() const { return p_; }
 
  private:
+  void preview(const Inputs& in, Outputs* o);
+  Radians brain(Outputs* o);
+  void learn(const int32_t (&s)[kChannels], int32_t a_th28, Q16 reward, Q16 correction);
+
   Params p_{};
   Weights w_{};
   int64_t lag_ = 0;       // W48 rad, unlimited lag output
