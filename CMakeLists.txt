@@ -18,6 +18,7 @@ include(HladFlags)
 include(HladTools)
 
 option(HLAD_SANITIZE "Build host code with ASan+UBSan" OFF)
+option(HLAD_COVERAGE "Build host code with gcov instrumentation (make coverage)" OFF)
 set(HLAD_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${HLAD_GENERATED_DIR}/hlad)
 
@@ -28,6 +29,10 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
                         -fno-omit-frame-pointer)
     add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+  endif()
+  if(HLAD_COVERAGE)
+    add_compile_options(--coverage)
+    add_link_options(--coverage)
   endif()
   add_subdirectory(tools/gen)      # build-time generators (host only)
 endif()

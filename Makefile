@@ -6,14 +6,14 @@ ASAN    := build/asan
 ARM     := build/arm
 CMAKE_Q := cmake -S . -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps build asan arm run test test-host test-asan image image-test size bench-arm bench format lint clean help
+.PHONY: all deps build asan arm run test test-host test-asan image image-test size bench-arm bench format lint coverage clean help
 
 all: build
 
 help:
 	@echo "make run    the paper's scenarios in closed loop (embedded default): tables, plots"
 	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
-	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | clean"
+	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | coverage | clean"
 
 deps:
 	@tools/deps.sh
@@ -102,6 +102,11 @@ hil: build
 
 bench: build
 	$(BUILD)/bin/hlad-bench
+
+# Line, function and branch coverage of firmware/ and hal/ (gcovr) from the host ctests and the vcan
+# runs, in a Debug --coverage tree (build/coverage/); printed per file and summed (tools/coverage.sh).
+coverage: deps
+	JOBS=$(JOBS) tools/coverage.sh build/coverage
 
 format:
 	find firmware hal can_dbc host_sim tests tools -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \
