@@ -1,4 +1,4 @@
-// Aggressiveness estimation: the table lookup, the per-vehicle filter, the track bank (SPEC 2).
+// Aggressiveness estimation: the table lookup, the per-vehicle filter, the track bank.
 #include "firmware/aggressiveness/aggressiveness.hpp"
 
 #include "hlad/kappa_table.hpp"
@@ -12,7 +12,7 @@ namespace tbl = table;
 constexpr int kNv = tbl::kVIntervals;
 constexpr int kNr = tbl::kRIntervals;
 static_assert(tbl::kFracBits == 14, "the table stores Q14 kappa");
-static_assert(tbl::kVMax == 20.0 && tbl::kRMax == 0.24, "table universe = SPEC 2 universe");
+static_assert(tbl::kVMax == 20.0 && tbl::kRMax == 0.24, "table universe = the estimator's universe (Table I)");
 static_assert(kVMax.raw() == 20 * 65536, "20 m/s is exact in Q16");
 static_assert(kNv >= 1 && kNv <= 256 && kNr >= 1 && kNr <= 256, "table size (the scale formats below)");
 

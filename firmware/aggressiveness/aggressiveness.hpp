@@ -1,9 +1,9 @@
-// Aggressiveness estimation (paper Sec. III-B, Table I; SPEC section 2) in fixed point.
+// Aggressiveness estimation (paper Sec. III-B, Table I; docs/model.md, "Aggressiveness") in fixed point.
 //
 // kappa_lookup: the instantaneous aggressiveness kappa(v, |r|) in [0, 1], read by bilinear
 // interpolation from a table that the build generates from the exact double Mamdani inference
 // (tools/gen/fuzzy_mamdani.hpp -> hlad-kappagen -> hlad/kappa_table.hpp). The firmware never runs
-// the inference. Estimator: one vehicle's kappa low-pass filtered (tau_kappa, SPEC 2 [choice]).
+// the inference. Estimator: one vehicle's kappa low-pass filtered (tau_kappa).
 // TrackBank: an Estimator per tracked vehicle (the neighbours and the ego), keyed by track id.
 #pragma once
 
@@ -15,7 +15,7 @@
 
 namespace hlad::aggressiveness {
 
-// Universe maxima (SPEC 2). At or beyond either one the override gives kappa = 1.
+// Universe maxima of the fuzzy inputs (Table I). At or beyond either one the override gives kappa = 1.
 inline constexpr MetersPerSecond kVMax = MetersPerSecond::from_double(20.0);
 // 0.24 rad/s is not a Q24 value: the override starts at the first raw >= 0.24 (the ceiling).
 inline constexpr RadiansPerSecond kRMax = RadiansPerSecond::from_raw(4026532);
@@ -31,13 +31,13 @@ static_assert(4026531.0 / 16777216.0 < 0.24 && 4026532.0 / 16777216.0 >= 0.24,
 Q16 kappa_lookup(MetersPerSecond v, RadiansPerSecond r);
 
 struct Params {
-  Seconds tau_kappa;   // filter time constant, SPEC 2 [choice]
+  Seconds tau_kappa;   // filter time constant
   Period dt;           // the estimator's step (the 10 ms cycle)
   UnitInterval gain;   // 1 - exp(-dt/tau): the exact discretisation of the first-order lag
 };
 
 // Compile-time conversion of the parameter file (no floating point at run time). tau > 0.
-// tau_kappa belongs to the model's parameter set (the calibration fits it per model, issue 9).
+// tau_kappa belongs to the model's parameter set (the calibration fits it per model).
 constexpr Params make_params(const params::Model& m, const params::Control& c) {
   return Params{Seconds::from_double(m.tau_kappa), Period::from_double(c.cycle_time),
                 UnitInterval::from_double(1.0 - ct::exp(-c.cycle_time / m.tau_kappa))};

@@ -1,4 +1,4 @@
-# Aggressiveness estimation (SPEC 2): the kappa table generated from the exact Mamdani inference
+# Aggressiveness estimation (docs/model.md, "Aggressiveness"): the kappa table generated from the exact Mamdani inference
 # by hlad-kappagen (host tool; the cross build runs the host build's copy), its bilinear lookup,
 # the per-vehicle low-pass estimator and the track bank.
 # Table size chosen by measurement (`hlad-kappagen --search`): the smallest uniform grid, node

@@ -1,13 +1,12 @@
-// The near point's path at a lane change (issue 9 [choice], beyond SPEC 3's jump of Y_N).
+// The near point's path at a lane change (docs/model.md, "Lane-change path").
 //
-// SPEC 3 moves the near point to the target lane's centre in one step when a lane change starts;
-// the preview law then steers hardest at once and the car crosses the lane line early and creeps
-// into the lane (measured TTL 1.9-2.1 s, LCT 4.6-6.1 s against Table V's 3.0-4.2 s and 5.0-6.9 s).
-// Human lane changes are S-shaped: the lateral position follows a minimum-jerk transition
-// (Nelson 1983; Flash & Hogan 1985). So Y_N moves from where it is to the new goal along
+// Moving the near point to the target lane's centre in one step makes the preview law steer
+// hardest at once: the car crosses the lane line early and creeps into the lane. Human lane
+// changes are S-shaped, the lateral position following a minimum-jerk transition (Nelson 1983;
+// Flash & Hogan 1985). So Y_N moves from where it is to the new goal along
 //   Y_N(t) = from + (goal - from) * s(t / T),  s(u) = 10u^3 - 15u^4 + 6u^5,
 // with T = lc_path_time * |goal - from| / lane_width (a half-way return takes half the time).
-// lc_path_time = 0 is SPEC 3's step. Integer cycle counts and Q30 arithmetic: bounded, no float.
+// lc_path_time = 0 is the step. Integer cycle counts and Q30 arithmetic: bounded, no float.
 #pragma once
 
 #include <cstdint>
@@ -38,9 +37,9 @@ class LanePath {
   // Forget any transition: the next step() starts settled at its goal.
   void reset() { started_ = false; }
   // One control cycle: the near point's Y for the lane centre `goal` (a new goal starts a new
-  // transition from the current Y_N). `immediate`: Y_N jumps to the goal (SPEC 3's step). The ECU
-  // sets it for an abort (SPEC 4): the way back must be the fastest the preview law can steer, a
-  // slow path there let the car drift on into the neighbour's lane (constant-speed case 9, HLM-A).
+  // transition from the current Y_N). `immediate`: Y_N jumps to the goal. The ECU sets it for an
+  // abort: the way back must be the fastest the preview law can steer, a slow path there lets the
+  // car drift on into the neighbour's lane (constant-speed case 9, HLM-A).
   Meters step(Meters goal, bool immediate = false);
   Meters value() const { return y_; }
   bool moving() const { return started_ && k_ < n_; }

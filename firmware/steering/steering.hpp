@@ -1,8 +1,8 @@
-// Human-like lateral control (SPEC 3, paper Sec. III-C/D, Eq. 5-21, Algorithm 1): two-point preview
-// on a straight road, the BELCM learner, the neuromuscular lag and the output limits, at the fixed
-// 10 ms step (params::kControl.cycle_time).
+// Human-like lateral control (paper Sec. III-C/D, Eq. 5-21, Algorithm 1): two-point preview on a
+// straight road, the BELCM learner, the neuromuscular lag and the output limits, at the fixed 10 ms
+// step (params::kControl.cycle_time). docs/model.md, "Steering: two-point preview and BELCM".
 //
-// Choices (SPEC 3 leaves them open; the double reference tests/reference/belcm_reference.hpp
+// Choices (the paper leaves them open; the double reference tests/reference/belcm_reference.hpp
 // implements the same ones):
 // - dtheta_F is the finite difference of theta_F "on measurement": the previous far-point angle is
 //   re-evaluated with the current Y_N, so a Y_N switch gives no derivative kick (a step of the
@@ -236,7 +236,7 @@ struct Outputs {
   Radians delta_lag;       // Eq. 21 before the limits
   Meters e_n;              // Eq. 13
   Radians theta_n;         // Eq. 14
-  Radians theta_f;         // SPEC 3 far-point angle
+  Radians theta_f;         // far-point angle (the far point on the lane centre)
   RadiansPerSecond dtheta_f;  // filtered derivative of theta_F (on measurement)
   Q16 es;                  // Eq. 17
   bool limited;            // the magnitude or the rate limit acted this step

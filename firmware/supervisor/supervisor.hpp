@@ -27,8 +27,8 @@ struct Params {
   Radians delta_max;              // |delta_f| bound
   Radians delta_step_max;         // steering rate bound per cycle (delta_rate_max * dt)
   MetersPerSecond2 a_lat_max;     // steady-state lateral acceleration bound
-  Meters wheelbase;               // L = b_f + b_r (kinematic model, SPEC 1)
-  UnitInterval rear_ratio;        // b_r / L (slip angle of the kinematic model, SPEC 1)
+  Meters wheelbase;               // L = b_f + b_r (kinematic model, Eq. 1-4)
+  UnitInterval rear_ratio;        // b_r / L (slip angle of the kinematic model, Eq. 3)
   MetersPerSecond2 a_x_min;       // a_x range, lower end (also holds the fault deceleration)
   MetersPerSecond2 a_x_max;       // a_x range, upper end
   MetersPerSecond2 a_step_max;    // jerk bound per cycle in active and degraded (jerk_max * dt)
@@ -333,7 +333,7 @@ struct LimiterOutputs {
   bool a_limited;          // the range or the jerk was cut
 };
 
-// Speed-dependent angle bound. Kinematic model (SPEC 1) in steady state (dbeta = 0): the CG moves
+// Speed-dependent angle bound (docs/model.md, "Output limits"). Kinematic model (Eq. 1-4) in steady state (dbeta = 0): the CG moves
 // on a circle at speed v_x/cos(beta) with yaw rate r = v_x tan(beta)/b_r = v_x tan(delta)/L, so
 //   a_y = v_x^2 tan(delta) / (L cos(beta)) = (v_x^2/L) t sqrt(1 + k^2 t^2),
 // with t = tan(delta), k = b_r/L (tan(beta) = k t). a_y <= a_max with g = a_max L / v_x^2 is

@@ -1,4 +1,4 @@
-// Single-track kinematic vehicle model (paper Eq. 1-4, SPEC section 1) in fixed point.
+// Single-track kinematic vehicle model (paper Eq. 1-4; docs/model.md, "Vehicle model") in fixed point.
 // State x = [v_x, phi, X, Y], control u = [a_x, delta_f]; one Heun (trapezoidal RK2) step with the
 // control held over the step, and a multi-step prediction for the decision's game.
 #pragma once
@@ -11,7 +11,7 @@ namespace hlad::vehicle {
 struct Params {
   Meters b_f;                 // CG to front axle
   Meters b_r;                 // CG to rear axle
-  MetersPerSecond v_x_max;    // clamp of the speed state, SPEC 1
+  MetersPerSecond v_x_max;    // clamp of the speed state (v_phys_max)
 };
 
 // Compile-time conversion of the parameter file's values (no floating point at run time).

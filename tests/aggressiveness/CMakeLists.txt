@@ -1,4 +1,4 @@
-# Aggressiveness (SPEC 2): firmware table/estimator/track bank, the exact inference vs fuzzylite,
+# Aggressiveness: firmware table/estimator/track bank, the exact inference vs fuzzylite,
 # and the `hlad-sim kappa` command line.
 find_library(FUZZYLITE_LIBRARY fuzzylite REQUIRED)   # libfuzzylite-dev (host tests only: LGPL, exceptions)
 find_path(FUZZYLITE_INCLUDE_DIR fl/Headers.h REQUIRED)

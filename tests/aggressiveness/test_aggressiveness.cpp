@@ -1,4 +1,4 @@
-// Aggressiveness estimation (SPEC 2): the firmware's fixed-point table lookup against the exact
+// Aggressiveness estimation: the firmware's fixed-point table lookup against the exact
 // double Mamdani inference (tools/gen/fuzzy_mamdani.hpp, itself checked against fuzzylite in
 // test_fuzzy_vs_fuzzylite), the override, out-of-range inputs, monotonicity, the low-pass
 // estimator against its analytic step response, and the track bank.
@@ -18,9 +18,9 @@ using hlad::RadiansPerSecond;
 
 namespace {
 
-constexpr int kDenseV = 400;  // the dense grid, both ends included
+constexpr int kDenseV = 400;  // the dense check grid, both ends included
 constexpr int kDenseR = 240;
-constexpr double kTableTol = 0.005;  // SPEC 2 table accuracy target
+constexpr double kTableTol = 0.005;  // the table's accuracy target (firmware/aggressiveness/module.cmake)
 
 double lookup(double v, double r) {
   return agg::kappa_lookup(MetersPerSecond::from_double(v), RadiansPerSecond::from_double(r)).to_double();
@@ -136,7 +136,7 @@ static void test_kappa_stays_in_unit_interval_for_any_raw_input(void** /*state*/
 }
 
 static void test_map_is_not_strictly_monotone_but_bounded_and_monotone_on_average(void** /*state*/) {
-  // The paper's Fig. 5 claim (kappa grows with v and |r|) does NOT hold pointwise with the SPEC 2
+  // The paper's Fig. 5 claim (kappa grows with v and |r|) does NOT hold pointwise with the
   // membership functions: e.g. at v = 0, kappa(|r| = 0.03) > kappa(|r| = 0.06), because between
   // the peaks the Z-shape and the triangles both fire C at partial strength and the clipped C set
   // has its centroid further right. Asserted here so a change of the definitions is noticed:

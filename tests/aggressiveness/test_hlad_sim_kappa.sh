@@ -1,7 +1,7 @@
 #!/bin/sh
 # `hlad-sim kappa`: one value, the stdin mode, the malformed-line error path, the map.
 #   test_hlad_sim_kappa.sh HLAD_SIM WORKDIR
-# Expected values: 1 = the override (SPEC 2); 0.166667 / 0.5 / 0.833333 = the centroids of C, N, A
+# Expected values: 1 = the override at the universe maxima; 0.166667 / 0.5 / 0.833333 = the centroids of C, N, A
 # where exactly one rule fires (v = 5a, |r| = 0.06b), worked out by hand from the triangles.
 set -u
 sim=$1

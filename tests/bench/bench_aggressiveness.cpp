@@ -1,6 +1,6 @@
-// Aggressiveness (SPEC 2): ns per firmware table lookup (fixed-point bilinear) against one exact
+// Aggressiveness: ns per firmware table lookup (fixed-point bilinear) against one exact
 // Mamdani inference, ours (tools/gen/fuzzy_mamdani.hpp, the table's source, centroid on 1000 and
-// on 4000 points) and fuzzylite's (centroid resolution 1000, its default 100 is below SPEC 2).
+// on 4000 points) and fuzzylite's (centroid resolution 1000, its default 100 is below the table's 0.005 target).
 #include <benchmark/benchmark.h>
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // One ECU cycle (firmware/cycle) on the loopback bus with a full frame set per cycle: receive and
 // check 9..15 frames, kappa for the ego and 2 tracks, one decision slice, steering, limits, 3 sealed
-// frames out. The scenario is SPEC 6 case 5's start (host 12 m/s behind a slow leader, V2 in the
+// frames out. The scenario is constant-speed case 5's start (host 12 m/s behind a slow leader, V2 in the
 // left lane), open loop. "worst_us" is the slowest single cycle seen in thread CPU time (host, not the MCU).
 #include <benchmark/benchmark.h>
 

@@ -1,6 +1,6 @@
 // Lane-change decision (firmware/decision): APF anchors, the cost against hand-computed values,
 // the fixed-point game against the double reference (tests/reference/decision_reference.hpp) over
-// random states, the qualitative cases of issue 5, and the state machine.
+// random states, the qualitative cases of the lane-change decision, and the state machine.
 #include "tests/cmocka_cxx.hpp"
 
 #include <cstdlib>
@@ -80,7 +80,7 @@ bool fires_at(const d::Params& p, double dx, double kappa, double dv = 0.0) {
 
 }  // namespace
 
-// SPEC 4 anchors: fires alongside (|dx| <= one car length, equal speed), not 20 m behind.
+// Trigger anchors (docs/model.md, "Collision risk and trigger"): fires alongside (|dx| <= one car length, equal speed), not 20 m behind.
 static void test_apf_trigger_meets_spec4_anchors(void**) {
   for (double k = 0.2; k <= 1.0001; k += 0.1) {
     for (double dx = -4.5; dx <= 4.5001; dx += 1.5) {
@@ -130,8 +130,8 @@ static void test_apf_field_matches_double(void**) {
 // Cost against hand-computed values (HLM-A: k_slog 10, k_slat 80, k_e 8, omega_v 3, omega_s 8,
 // vartheta 0.1, eps_gap 1, v_max 16.67; kappa 0.5 for both, so W_vlog = 0.5*10*3 = 15,
 // W_slog = 0.5*10*8 = 40, W_vlat = 0.5*80*3 = 120, W_slat = 0.5*80*8 = 320, W_e = 0.5*0.1*8 = 0.4).
-// The hand values assume SPEC 5's defaults vartheta = 0.1 and k_c = 0 (the paper's cost); the file's
-// HLM-A may carry calibrated ones (issue 9), so the set is pinned here.
+// The hand values assume vartheta = 0.1 and k_c = 0 (the paper's cost); the file's HLM-A carries
+// calibrated ones, so the set is pinned here.
 constexpr hlad::params::Model hand_model() {
   hlad::params::Model m = hlad::params::kHlmA;
   m.vartheta = 0.1;
@@ -298,7 +298,7 @@ static void test_free_road_keeps_lane_and_accelerates(void**) {
 }
 
 // An aggressive neighbour (high kappa) makes the host yield where a conservative one does not
-// (SPEC 6 case 3 geometry: NV 10 m behind at equal speed). HLM-B does not yield up to kappa 0.7.
+// (interaction case 3 geometry: NV 10 m behind at equal speed). HLM-B does not yield up to kappa 0.7.
 static void test_aggressive_neighbour_makes_host_yield(void**) {
   const auto run = [](const d::Params& p, double k_nv) {
     g_solver.configure(p);
@@ -409,7 +409,7 @@ static void test_state_machine_start_keep_abort_complete(void**) {
 }
 
 // Roles in the target lane (paper Sec. II: after the lane change the vehicle ahead is the LV;
-// SPEC 5 [choice]). Hand-derived: host (0, -3), L = 4.5 m, front bumper at X = 2.25 m; a target-lane
+// docs/model.md, "Game"). Hand-derived: host (0, -3), L = 4.5 m, front bumper at X = 2.25 m; a target-lane
 // car (Y = 1) whose rear bumper X - 2.25 is at or ahead of 2.25 (X >= 4.5) is entirely ahead: the
 // target-lane leader, not the NV; behind or alongside (X < 4.5): an NV candidate (nearest |dx|).
 namespace {
@@ -436,8 +436,8 @@ static void test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead(void**
   assert_int_equal(sc.left.nv_leader_index, -1);
   sc = scene_of({car(-10, 1, 10)});                  // behind: NV
   assert_int_equal(sc.left.nv_index, 0);
-  // Case 3 after the host yielded: V2 passed (8 m ahead, faster), V3 20 m behind. Before, V2
-  // (|dx| 8 < 20) was the NV; now V3 is, and V2 is its leader (the target-lane leader).
+  // Case 3 after the host yielded: V2 passed (8 m ahead, faster), V3 20 m behind. V2 is nearer
+  // (|dx| 8 < 20) but entirely ahead: V3 is the NV, and V2 its leader (the target-lane leader).
   sc = scene_of({car(8, 1, 15), car(-20, 1, 11), car(25, -3, 8)});
   assert_int_equal(sc.left.nv_index, 1);
   assert_int_equal(sc.left.nv_leader_index, 0);
@@ -496,7 +496,7 @@ static void test_scene_roles_agree_with_double_reference(void**) {
 // Closed-loop symptom (interaction case 3 after yielding): the host behind a slow leader, V2 has
 // passed and is entirely ahead in the target lane and faster, the gap behind it free. V2 is the
 // target-lane leader, so the game has no NV and the host starts the change at the first solve.
-// With V2 taken as the NV (the former rule), Eq. 32's zeta term penalises every lane-change row.
+// Were V2 the NV (the nearest vehicle), Eq. 32's zeta term would penalise every lane-change row.
 static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   g_dec.configure(kA);
   g_in = d::Inputs{};
@@ -520,7 +520,7 @@ static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   assert_int_equal(r.alpha, 0);  // the former role keeps the lane: the role is what changes it
 }
 
-// Overlap exclusion extended to the leaders (SPEC 5 [choice]): a lane-keeping strategy predicted
+// Overlap exclusion extended to the leaders (docs/model.md, "Decision rules"): a lane-keeping strategy predicted
 // to run into the origin-lane leader is out of the set. Hand-derived: host (0,-3) 12 m/s, leader
 // (20,-3) 5 m/s; window |dx| < 4.5 + 2 = 6.5 m. a_x = +2: at t = 2 s host 28 m, leader 30 m ->
 // overlap; a_x = -4: the host stops at t = 3 s at 18 m, leader 35 m -> clear.
@@ -604,7 +604,7 @@ static void test_abort_stop_check_matches_hand_numbers(void**) {
   assert_int_equal(agree, n);
 }
 
-// SPEC 4 refined: the trigger before the line aborts only while the host can still stop behind the
+// The abort rule (docs/model.md, "Decision rules"): the trigger before the line aborts only while the host can still stop behind the
 // origin-lane leader; otherwise the change completes (and the game keeps a feasible a_x for it).
 static void test_abort_taken_when_it_can_stop_else_change_completes(void**) {
   const auto start_change = [] {

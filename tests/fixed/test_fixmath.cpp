@@ -45,7 +45,7 @@ static void test_exp_matches_std_over_its_range(void** /*state*/) {
   }
   std::printf("exp Q16: max relative error %.3g (x=%.4f) where e^x >= 0.01; "
               "excess over half a step %.3g\n", rel.error, rel.at, abs_err.error);
-  assert_true(rel.error <= 1e-3);         // the aim
+  assert_true(rel.error <= 1e-3);         // the required accuracy
   assert_true(abs_err.error <= 0.0);      // i.e. |error| <= half a step + 1e-8 relative
 }
 
@@ -86,7 +86,7 @@ static void test_sqrt_matches_std_and_rounds(void** /*state*/) {
   }
   std::printf("sqrt Q16: max relative error %.3g (x=%.4g) where sqrt >= 0.1, max %.3f output steps\n",
               rel.error, rel.at, steps.error);
-  assert_true(rel.error <= 1e-4);   // the aim
+  assert_true(rel.error <= 1e-4);   // the required accuracy
   assert_true(steps.error <= 0.5);  // correctly rounded
   assert_true(fx::sqrt(Q16::zero()) == Q16::zero());
   assert_true(fx::sqrt(Q16::from_double(-4.0)) == Q16::zero());  // out of domain: defined 0
@@ -121,7 +121,7 @@ static void test_atan_and_atan2_match_std(void** /*state*/) {
   }
   std::printf("atan: max abs error %.3g rad (x=%.4g); atan2: %.3g rad (angle %.4f)\n", e1.error, e1.at,
               e2.error, e2.at);
-  assert_true(e1.error <= 2e-4 && e2.error <= 2e-4);  // the aim
+  assert_true(e1.error <= 2e-4 && e2.error <= 2e-4);  // the required accuracy
   assert_true(e1.error <= 1e-7 && e2.error <= 1e-7);  // what the kernel delivers
   assert_true(fx::atan2(Q16::zero(), Q16::zero()) == Radians::zero());  // defined
   HLAD_ASSERT_NEAR(fx::atan(Q16::max()).to_double(), M_PI / 2, 1e-4);

@@ -1,11 +1,11 @@
 // libFuzzer target hlad-fuzz-cli: `hlad-sim run`'s argument parser (host_sim/run_args.cpp) and the
-// fault SPEC parser (host_sim/faults.cpp) on arbitrary text. The input is split at '\n' into
+// --fault parser (host_sim/faults.cpp) on arbitrary text. The input is split at '\n' into
 // argv tokens (at most 32). Invariants (abort on a break):
 //   P1 no crash, no sanitizer report, whatever the text;
 //   P2 a parse either succeeds or names what is wrong (non-empty message);
 //   P3 an accepted run has the required fields in range (case, competitor, duration, model), and
 //      every accepted fault window is inside [0, 3600] s with its kind's options in range;
-//   P4 a fault SPEC that parses is re-parsed from its own text to the same fault.
+//   P4 a --fault argument that parses is re-parsed from its own text to the same fault.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -35,7 +35,7 @@ void check_fault(const FaultSpec& f) {
   (void)fault_timeout_s(f);
   FaultSpec again;
   std::string err;
-  if (!parse_fault_spec(f.text, &again, &err)) broken("P4 accepted SPEC does not re-parse");
+  if (!parse_fault_spec(f.text, &again, &err)) broken("P4 accepted fault does not re-parse");
   if (again.kind != f.kind || again.msg_id != f.msg_id || again.start_s != f.start_s ||
       again.duration_s != f.duration_s || again.signal != f.signal) {
     broken("P4 re-parse differs");
@@ -51,7 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (parse_fault_spec(text, &f, &err)) {
     check_fault(f);
   } else if (err.empty()) {
-    broken("P2 fault SPEC refused without a message");
+    broken("P2 fault refused without a message");
   }
   // The run command line.
   std::vector<std::string> tokens{"run"};

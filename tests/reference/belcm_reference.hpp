@@ -1,9 +1,9 @@
-// Independent double-precision reference of the human-like lateral controller (SPEC 3, paper
+// Independent double-precision reference of the human-like lateral controller (paper
 // Eq. 5-21, Algorithm 1): two-point preview on a straight road, the BELCM learner, the
-// neuromuscular lag and the output limits. Written from SPEC.md and the paper, not from the
+// neuromuscular lag and the output limits. It follows the paper and docs/model.md, not the
 // fixed-point code: it keeps the paper's weights W (not the firmware's eta-scaled gains), uses
 // Eigen vectors for the three stimulus channels and std:: maths in double.
-// It reproduces the firmware's documented [choices] (firmware/steering/steering.hpp):
+// It reproduces the firmware's documented choices (firmware/steering/steering.hpp):
 //   - derivative of theta_F "on measurement": the previous far-point angle is re-evaluated with the
 //     current Y_N, so a switch of Y_N gives no derivative kick; yaw differences are wrapped;
 //   - the raw finite difference is clamped to +-dtheta_f_max, then low-pass filtered (ZOH, tau);
@@ -117,7 +117,7 @@ class BelcmReference {
     o.e_n = std::clamp(dy - p_.tau_N * v * phi, -p_.e_n_max, p_.e_n_max);  // Eq. 13
     o.theta_n = std::atan(dy / (p_.tau_N * v)) - phi;                      // Eq. 14
     const double far_now = std::atan(dy / (p_.tau_F * v));
-    o.theta_f = far_now - phi;                                              // SPEC 3 far point
+    o.theta_f = far_now - phi;                                              // far point on the centre line
     if (have_prev_) {
       const double far_prev = std::atan((y_target - y_prev_) / (p_.tau_F * v_prev_));
       const double raw = ((far_now - far_prev) - wrap(phi - phi_prev_)) / p_.dt;
@@ -134,7 +134,7 @@ class BelcmReference {
     const Eigen::Vector3d si = p_.eta.cwiseProduct(s);  // Eq. 16
     const double a_th = si.maxCoeff();                  // Eq. 5
     const double a_sum = W_A_.dot(si);                  // sum A_i, Eq. 7-8
-    const double a = W_Ath_ * a_th + a_sum;             // A with W_Ath (SPEC 3 choice)
+    const double a = W_Ath_ * a_th + a_sum;             // A with W_Ath
     const double pfc = W_P_.dot(si);                    // P, Eq. 10-11
     o.es = p_.varpi.dot(Eigen::Vector4d(o.e_n, o.theta_n, o.dtheta_f, lag_));  // Eq. 17
 
@@ -176,7 +176,7 @@ class BelcmReference {
   double v_prev_ = 1.0;
 };
 
-// Double kinematic single-track plant (SPEC 1, Eq. 1-4), RK4; for closed-loop reference runs.
+// Double kinematic single-track plant (Eq. 1-4), RK4; for closed-loop reference runs.
 struct KinematicPlantRef {
   double b_f = params::kVehicle.b_f;
   double b_r = params::kVehicle.b_r;

@@ -1,5 +1,5 @@
-// Independent double-precision reference of the lane-change decision (SPEC 4-5, Eq. 22-39): APF,
-// TTC, trigger, cost, host/NV prediction and the bimatrix game. Written from SPEC and the paper in
+// Independent double-precision reference of the lane-change decision (Eq. 22-39): APF, TTC,
+// trigger, cost, host/NV prediction and the bimatrix game. It follows the paper and docs/model.md in
 // plain double arithmetic (std::exp, std::atan, full cost re-evaluation per cell), sharing no code
 // with firmware/decision. The host predictor law is the one documented in firmware/decision/game.cpp
 // (it is a modelling choice, so both must implement it; here it is re-derived in double).
@@ -35,7 +35,7 @@ struct P {
 inline double ax_of(int k) { return -4.0 + 0.5 * k; }
 constexpr int kAx = 13, kN = 6;
 
-// ---- APF (Eq. 22-24), TTC (SPEC 4) ----
+// ---- APF (Eq. 22-24), TTC ----
 inline double ttc(const P& p, double xh, double vh, double xn, double vn) {
   const double closing = xn <= xh ? vn - vh : vh - vn;
   if (closing <= 0) return p.d.ttc_max;
@@ -53,7 +53,7 @@ inline bool fires(const P& p, const Car& nv, double dx, double dy, double t) {
   return field(p, nv, dx, dy, t) > p.m.apf_y_sf;
 }
 
-// ---- vehicle model (SPEC 1), Heun with the speed clamped to [0, v_max] ----
+// ---- vehicle model (Eq. 1-4), Heun with the speed clamped to [0, v_max] ----
 struct St {
   double v, yaw, x, y;
 };
@@ -136,7 +136,7 @@ inline double cost(const P& p, double kappa, int alpha, double a, const Traj& se
   return sum;
 }
 
-// The abort rule's stop check (SPEC 4 refined): the bumper gap to the origin-lane leader exceeds
+// The abort rule's stop check: the bumper gap to the origin-lane leader exceeds
 // v_c * t_react + v_c^2 / (2 b) + margin (v_c the closing speed; not closing: any positive gap).
 inline bool can_stop_behind(const P& p, const Car& host, const Car& leader) {
   if (!leader.valid) return true;
@@ -146,7 +146,7 @@ inline bool can_stop_behind(const P& p, const Car& host, const Car& leader) {
   return gap > vc * p.d.abort_t_react + vc * vc / (2 * p.d.abort_decel) + p.d.abort_margin;
 }
 
-// ---- roles in the target lane (paper Sec. II, SPEC 5 [choice]) ----
+// ---- roles in the target lane (paper Sec. II) ----
 // Of the cars in the target lane (centre lane_y, |y - lane_y| < lane_width / 2): a car whose rear
 // bumper (x - L/2) is at or ahead of the host's front bumper (x_h + L_h/2) is entirely ahead: it is
 // the host's leader after the change (LV), not the conflict vehicle. The NV is the car nearest to
@@ -225,7 +225,7 @@ inline Game solve(const P& p, const Situation& s) {
         if (ht.y[i] - hw < p.r.right_road_edge || ht.y[i] + hw > p.r.left_road_edge) ok = false;
     }
     // Overlap of the host's rectangle with another's, each enlarged by the documented margins
-    // (SPEC 5's exclusion extended to the leaders: origin-lane leader always, the target-lane
+    // (the overlap exclusion extended to the leaders: origin-lane leader always, the target-lane
     // leader = the NV's leader in lane-change rows).
     auto overlap = [&](const Car& o, double ox, double oy, double hx, double hy) {
       return std::fabs(ox - hx) < (s.host.length + o.length) / 2 + p.d.overlap_margin_x &&

@@ -1,7 +1,7 @@
-// The aggressiveness fuzzy system (SPEC 2, paper Table I) built through fuzzylite 6's own API:
+// The aggressiveness fuzzy system (paper Table I; docs/model.md, "Aggressiveness") built through fuzzylite 6's own API:
 // the independent oracle for tools/gen/fuzzy_mamdani.hpp (tests) and the bench's third contender.
 // Host only: link fuzzylite (LGPL, exceptions, heap); the MF numbers and the rules are written
-// here again from SPEC 2 and the paper, not taken from our arrays.
+// here again from docs/model.md and the paper, not taken from our arrays.
 #pragma once
 
 #include <fl/Headers.h>

@@ -39,7 +39,7 @@ struct VehicleRef {
     return next;
   }
 
-  // Heun with the speed clamped in the predictor, as SPEC 1 clamps v_x.
+  // Heun with the speed clamped in the predictor, as the firmware's model clamps v_x.
   State heun(const State& x, double a_x, double delta_f, double dt) const {
     const State k1 = derivative(x, a_x, delta_f);
     State pred = x + dt * k1;

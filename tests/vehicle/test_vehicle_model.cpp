@@ -53,7 +53,7 @@ static void test_fixed_heun_tracks_double_heun_within_5cm_over_15s(void** /*stat
               "double Heun vs RK4: %.2e m\n",
               final_err, worst, std::fabs(s.yaw.to_double() - x(1)), std::fabs(s.v_x.to_double() - x(0)),
               heun_vs_rk4);
-  assert_true(worst <= 0.05);  // the aim: 5 cm at 15 s
+  assert_true(worst <= 0.05);  // 5 cm after 15 s of integration
   assert_true(std::fabs(s.yaw.to_double() - x(1)) <= 1e-4);
   assert_true(heun_vs_rk4 <= 0.01);  // the 10 ms Heun step itself is accurate against RK4
   assert_true(std::fabs(x(3) - (-3.0)) > 0.5);  // the profile really moved the car sideways

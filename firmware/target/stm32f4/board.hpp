@@ -11,7 +11,7 @@ inline constexpr uint32_t kHseHz = 8000000U;     // the board's crystal
 inline constexpr uint32_t kSysclkHz = 168000000U;
 inline constexpr uint32_t kApb1Hz = 42000000U;   // bxCAN's clock (hal/bxcan's 500k timing)
 inline constexpr uint32_t kApb2Hz = 84000000U;
-inline constexpr uint32_t kCycleHz = 100U;       // SPEC 6: control at 100 Hz
+inline constexpr uint32_t kCycleHz = 100U;       // the 10 ms control cycle ([control] cycle_time)
 
 // NVIC numbers (RM0090 table 61).
 inline constexpr uint32_t kIrqCan1Rx0 = 20U;
