@@ -117,7 +117,8 @@ lint: build
 
 # libFuzzer (clang 14 + ASan + UBSan): the ECU cycle on a loopback bus with its command-limit
 # invariants, the codec, hlad-sim run's argument and --fault parsers, the DBC parser. Seeds in
-# tests/fuzz/corpus/<target>/; tools/fuzz.sh prints executions, cov/ft and time per target.
+# tests/fuzz/corpus/<target>/, the DBC parser's made by the build from can_dbc/hlad.dbc;
+# tools/fuzz.sh prints executions, cov/ft and time per target.
 FUZZ    := build/fuzz
 FUZZ_TARGETS := hlad-fuzz-ecu hlad-fuzz-codec hlad-fuzz-cli hlad-fuzz-dbc
 .PHONY: fuzz fuzz-short fuzz-build

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # make fuzz / make fuzz-short: every libFuzzer target for SECONDS each, from its checked-in seed
-# corpus (tests/fuzz/corpus/<t>/, read only) into a work corpus under BUILD/fuzz-work/. Any crash,
+# corpus (tests/fuzz/corpus/<t>/; dbc: BUILD/fuzz-seeds/dbc/, made by the build; read only) into
+# a work corpus under BUILD/fuzz-work/. Any crash,
 # sanitizer report, invariant break (the harnesses abort()), timeout or out-of-memory fails.
 # Prints per target: time, executions, exec/s, coverage (cov: edges, ft: features, libFuzzer's
 # final DONE line), corpus size; the reproducer of a failure is BUILD/fuzz-work/<t>-crash-*.
@@ -21,6 +22,7 @@ for t in "${targets[@]}"; do
   exe=$build/bin/hlad-fuzz-$t
   [ -x "$exe" ] || { echo "fuzz: $exe missing (make fuzz-build)"; exit 1; }
   seeds=tests/fuzz/corpus/$t
+  [ "$t" != dbc ] || seeds=$build/fuzz-seeds/dbc  # made by the build from can_dbc/hlad.dbc
   [ -d "$seeds" ] || { echo "fuzz: $seeds missing"; exit 1; }
   mkdir -p "$work/$t"
   log=$work/$t.log

@@ -1,5 +1,5 @@
 # Fuzz harnesses (tests/fuzz/fuzz_*.cpp, one per target) and their seed corpora
-# (tests/fuzz/corpus/<target>/).
+# (tests/fuzz/corpus/<target>/; the DBC seeds are made by the build, below).
 #  - every build: hlad-fuzz-<t>-replay runs the harness on its checked-in corpus (CTest
 #    fuzz_replay_<t>), so the invariants are exercised by gcc, ASan and UBSan builds too;
 #  - -DHLAD_FUZZ=ON with clang: the libFuzzer executables hlad-fuzz-<t>, with the libraries they
@@ -39,4 +39,27 @@ if(HLAD_FUZZ)
                            -fno-sanitize=vptr -fno-sanitize-recover=all)
     target_link_options(hlad-fuzz-${t} PRIVATE -fsanitize=fuzzer,address,undefined)
   endforeach()
+endif()
+
+# The DBC parser's seeds are made at build time from the DBCs they stand for (can_dbc/hlad.dbc and
+# the layout-test DBC), so no checked-in copy can drift. fuzz_replay_dbc runs the parser harness
+# (can_dbc/dbcgen/fuzz_dbc.cpp) on them in every build; hlad-fuzz-dbc starts from them.
+set(HLAD_FUZZ_DBC_SEEDS ${CMAKE_BINARY_DIR}/fuzz-seeds/dbc)
+set(hlad_dbc_seed_sources ${HLAD_DBC_FILE} ${PROJECT_SOURCE_DIR}/tests/can_dbc/layouts.dbc)
+add_custom_command(
+  OUTPUT ${HLAD_FUZZ_DBC_SEEDS}/hlad.dbc ${HLAD_FUZZ_DBC_SEEDS}/layouts.dbc
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${HLAD_FUZZ_DBC_SEEDS}
+  COMMAND ${CMAKE_COMMAND} -E copy ${hlad_dbc_seed_sources} ${HLAD_FUZZ_DBC_SEEDS}
+  DEPENDS ${hlad_dbc_seed_sources}
+  COMMENT "DBC fuzz seeds from can_dbc/hlad.dbc and tests/can_dbc/layouts.dbc")
+add_custom_target(hlad_fuzz_dbc_seeds ALL DEPENDS ${HLAD_FUZZ_DBC_SEEDS}/hlad.dbc ${HLAD_FUZZ_DBC_SEEDS}/layouts.dbc)
+add_executable(hlad-fuzz-dbc-replay ${PROJECT_SOURCE_DIR}/can_dbc/dbcgen/fuzz_dbc.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cpp)
+target_link_libraries(hlad-fuzz-dbc-replay PRIVATE hlad_dbc_parser)
+hlad_host_target(hlad-fuzz-dbc-replay)
+add_dependencies(hlad-fuzz-dbc-replay hlad_fuzz_dbc_seeds)
+add_test(NAME fuzz_replay_dbc COMMAND hlad-fuzz-dbc-replay ${HLAD_FUZZ_DBC_SEEDS})
+set_tests_properties(fuzz_replay_dbc PROPERTIES TIMEOUT 120 LABELS "unit;fuzz")
+if(HLAD_FUZZ)
+  add_dependencies(hlad-fuzz-dbc hlad_fuzz_dbc_seeds)
 endif()
