@@ -80,8 +80,8 @@ GameSolver::Cell GameSolver::nash_equilibrium(int* count) const {
 // excluded cell first (an excluded reply is a risk the host cannot bound). Then the NV's best reply
 // to it (ties: smaller |a_x|). {-1, -1}: no row has a feasible cell.
 GameSolver::Cell GameSolver::security_strategy() const {
-  Cost worst_of[kMaxRows];
-  bool usable[kMaxRows];
+  Cost worst_of[kMaxRows]{};
+  bool usable[kMaxRows]{};
   Cost lowest_worst = Cost::max();
   for (int pass = 0; pass < 2 && lowest_worst == Cost::max(); ++pass) {
     for (int r = 0; r < kMaxRows; ++r) {
