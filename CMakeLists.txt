@@ -18,7 +18,7 @@ include(HladFlags)
 include(HladTools)
 
 option(HLAD_SANITIZE "Build host code with ASan+UBSan" OFF)
-option(HLAD_COVERAGE "Build host code with gcov instrumentation (make coverage)" OFF)
+option(HLAD_COVERAGE "Instrument the firmware and HAL for gcov (make coverage)" OFF)
 set(HLAD_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${HLAD_GENERATED_DIR}/hlad)
 
@@ -31,7 +31,14 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
   endif()
   if(HLAD_COVERAGE)
-    add_compile_options(--coverage)
+    # Only the functions of firmware/ and hal/ files get counters, wherever they are compiled (the
+    # tests' and tools' own loops stay fast); atomic, since hlad-sim runs ECUs on threads and
+    # plain counters race (gcov then reports negative branch counts).
+    # The files as GCC names them: the repository path, then firmware/ or hal/ reached directly or
+    # through an include directory such as tests/.. (not tests/hal/).
+    string(REGEX REPLACE "([][+.*()^$?|\\\\{}])" "\\\\\\1" hlad_root_re "${PROJECT_SOURCE_DIR}")
+    add_compile_options(--coverage -fprofile-update=atomic
+                        "-fprofile-filter-files=^${hlad_root_re}/([^/]+/\\.\\./)*(firmware|hal)/")
     add_link_options(--coverage)
   endif()
   add_subdirectory(tools/gen)      # build-time generators (host only)

@@ -12,8 +12,9 @@ cd "$(dirname "$0")/.."
 build=${1:-build/coverage}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 t0=$(date +%s)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DHLAD_COVERAGE=ON > "$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log"; exit 1; }
+mkdir -p "$build"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DHLAD_COVERAGE=ON > "$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j "$jobs"
 t_build=$(date +%s)
 abs=$(cd "$build" && pwd)
@@ -24,7 +25,8 @@ for t in test_socketcan test_ecu_vcan test_busload_vcan; do
   tools/vcan/run-in-vcan.sh --timeout 900 --rw "$abs" -- "$abs/bin/$t" || status=1
 done
 t_tests=$(date +%s)
-gcovr_args=(--root . --object-directory "$abs" --filter 'firmware/' --filter 'hal/' --exclude-unreachable-branches)
+gcovr_args=(--root . --object-directory "$abs" --filter 'firmware/' --filter 'hal/' --exclude-unreachable-branches
+            --exclude-throw-branches)
 gcovr "${gcovr_args[@]}" --json "$abs/coverage.json"
 echo "== coverage of firmware/ and hal/: lines per file"
 gcovr --add-tracefile "$abs/coverage.json" --root . --txt

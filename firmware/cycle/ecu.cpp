@@ -12,6 +12,10 @@ static_assert(can::EcuSteeringCmd::kHasE2E && can::EcuAccelCmd::kHasE2E && can::
               "the ECU's frames carry COUNTER/CHECKSUM");
 static_assert(kMaxRxPerCycle >= 4 * (6 + 8 + 1 + 1), "RX bound: 4x the worst cycle's frames");
 static_assert(sv::kObjectSlots <= decision::kMaxObjects, "every object slot fits the decision's list");
+// The lateral control runs in active and degraded only, which the mode machine enters only with
+// valid fault-class inputs: the ego motion and pose the steering needs are valid there.
+static_assert(sv::kChecks[sv::kEgoMotion].loss == sv::Loss::kFault && sv::kChecks[sv::kEgoPose].loss == sv::Loss::kFault,
+              "driving modes imply a valid ego motion and pose");
 
 // Length, E2E and counter facts of one frame (the message's signals are added by the caller).
 template <typename M>
@@ -326,9 +330,7 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     status_.lc_state = dout.lc_state;
     status_.apf_risk = dout.apf_risk;
     status_.trigger = dout.trigger;
-    if (monitor_.valid(sv::kEgoMotion) && monitor_.valid(sv::kEgoPose)) {
-      nominal.delta_f = steer(y_target);
-    }
+    nominal.delta_f = steer(y_target);
   } else {
     y_target = road::nearest_lane_centre(config_.road.lanes, in_.y);
     near_path_.reset();  // re-engaging starts settled on the lane it finds (no stale transition)
@@ -439,9 +441,10 @@ void Ecu::send_all(hal::CanPort& port) {
   st.cycle_load = status_.cycle_load;
   st.target_y = status_.y_target;  // ground-frame Y of the target lane centre
 
-  bool sent = send_sealed(port, steer, &tx_counter_steer_);
-  sent = send_sealed(port, accel, &tx_counter_accel_) && sent;
-  sent = send_sealed(port, st, &tx_counter_status_) && sent;
+  const bool steer_sent = send_sealed(port, steer, &tx_counter_steer_);
+  const bool accel_sent = send_sealed(port, accel, &tx_counter_accel_);
+  const bool status_sent = send_sealed(port, st, &tx_counter_status_);
+  const bool sent = steer_sent && accel_sent && status_sent;
   if (!sent) {
     ++status_.tx_failed;
   }

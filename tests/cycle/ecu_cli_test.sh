@@ -16,8 +16,12 @@ expect() {  # expect CODE PATTERN ARGS...: exit code CODE and PATTERN in stderr
 expect 2 "usage:" --bogus
 expect 2 "usage:"                         # no --can
 expect 2 "usage:" --can                   # --can without a value
+expect 2 "usage:" --can vcan0 --model     # --model without a value
 expect 2 "unknown model" --can vcan0 --model HLM-Z
 expect 2 "usage:" --can vcan0 --sync extra
 expect 1 "hlad-no-such0" --can hlad-no-such0   # missing interface (or no CAN in this kernel)
-"$ecu" --help >/dev/null || { echo "FAIL: --help"; fail=1; }
+for h in --help -h; do
+  out=$("$ecu" "$h" 2>/dev/null) || { echo "FAIL: $h: exit $?"; fail=1; }
+  printf '%s' "$out" | grep -q "usage: hlad-ecu" || { echo "FAIL: $h: no usage on stdout"; fail=1; }
+done
 exit $fail

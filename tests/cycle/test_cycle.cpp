@@ -9,6 +9,7 @@
 #include <new>
 
 #include "firmware/cycle/ecu.hpp"
+#include "hal/bxcan/bxcan.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/can_codec.hpp"
 
@@ -31,9 +32,11 @@ struct Script {
   bool corrupt_ego_checksum = false;
   bool freeze_ego_counter = false;
   bool steer_available = true;
+  uint8_t v2_track = 2;       // slot 0's TRACK_ID in VEH_ObjMotion_0
+  uint8_t v2_info_track = 2;  // and in VEH_ObjInfo_0
 };
 
-// The test's vehicle: the ego (kinematic single-track in double, SPEC 1 written again here) and
+// The test's vehicle: the ego (kinematic single-track in double, Eq. 1-4 written again here) and
 // up to two neighbours at constant speed.
 class Rig {
  public:
@@ -107,15 +110,16 @@ class Rig {
       send(m.kId, d, true);
     }
     if (script.send_objects && k % 2 == 0) {
-      publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, 2, v2_valid ? &v2 : nullptr);
-      publish_slot<can::VehObjMotion1, can::VehObjInfo1>(1, 3, v3_valid ? &v3 : nullptr);
-      publish_slot<can::VehObjMotion2, can::VehObjInfo2>(2, 0, nullptr);
-      publish_slot<can::VehObjMotion3, can::VehObjInfo3>(3, 0, nullptr);
+      publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, script.v2_track, script.v2_info_track,
+                                                         v2_valid ? &v2 : nullptr);
+      publish_slot<can::VehObjMotion1, can::VehObjInfo1>(1, 3, 3, v3_valid ? &v3 : nullptr);
+      publish_slot<can::VehObjMotion2, can::VehObjInfo2>(2, 0, 0, nullptr);
+      publish_slot<can::VehObjMotion3, can::VehObjInfo3>(3, 0, 0, nullptr);
     }
   }
 
   template <typename Mo, typename In>
-  void publish_slot(int slot, uint8_t track, const Car* c) {
+  void publish_slot(int slot, uint8_t track, uint8_t info_track, const Car* c) {
     uint8_t d[8];
     Mo m{};
     In i{};
@@ -127,7 +131,7 @@ class Rig {
       m.valid = true;
       i.length = Q16::from_double(c->length);
       i.width = Q16::from_double(c->width);
-      i.track_id = track;
+      i.track_id = info_track;
     }
     m.counter = next(5 + 2 * slot);
     i.counter = next(6 + 2 * slot);
@@ -436,6 +440,97 @@ void test_cycle_sync_reset_returns_to_init(void**) {
   assert_int_equal(r.ecu_.status().mode_transitions, 1);  // init -> active on the same cycle's data
 }
 
+// A parameter set the steering refuses (e_n_max = 0 is outside params_in_range) keeps the ECU in
+// init with every input valid: no request ever active, config_valid false in the status.
+void test_cycle_refused_parameter_set_stays_in_init(void**) {
+  Rig& r = *g_rig;
+  ecu::Config c = ecu::kConfigHlmA;
+  c.steering.e_n_max = Meters::zero();
+  r.ecu_.configure(c);
+  r.run(30);
+  assert_false(r.ecu_.status().config_valid);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeInit);
+  assert_false(r.steer.steer_req_active);
+  assert_false(r.accel.accel_req_active);
+  assert_int_equal(r.ecu_.status().mode_transitions, 0);
+}
+
+// An object slot is estimated and handed to the decision only when VALID is set, the track id is
+// not 0 and the motion and info frames agree on it; otherwise its track id reads 0 in the status.
+void test_cycle_object_slot_needs_one_nonzero_track_id(void**) {
+  Rig& r = *g_rig;
+  r.run(10);
+  assert_int_equal(r.ecu_.status().track_id[0], 2);  // V2: motion and info both say track 2
+  assert_int_equal(r.ecu_.status().track_id[1], 3);
+  assert_true(r.ecu_.status().kappa_track[0] > Q16::zero());
+  r.script.v2_info_track = 5;  // the info frame names another track
+  r.run(4);
+  assert_int_equal(r.ecu_.status().track_id[0], 0);
+  assert_true(r.ecu_.status().kappa_track[0] == Q16::zero());
+  assert_int_equal(r.ecu_.status().track_id[1], 3);  // the other slot is unaffected
+  r.script.v2_track = 0;  // VALID set, but no track id (and the info frame says 0 too)
+  r.script.v2_info_track = 0;
+  r.run(4);
+  assert_int_equal(r.ecu_.status().track_id[0], 0);
+  r.script.v2_track = 2;
+  r.script.v2_info_track = 2;
+  r.run(4);
+  assert_int_equal(r.ecu_.status().track_id[0], 2);  // consistent again: used again
+}
+
+// The ECU on the bxCAN driver over a register block: each TXRQ makes its mailbox pending (TME
+// cleared) until the test frees it, so the number of free mailboxes decides how many of the
+// cycle's three frames (steering, accel, status, in that order) go out. A frame not sent counts
+// in tx_failed and sets the CAN-bus fault bit in the next cycle's status; so does bus-off (ESR.BOFF).
+struct PendingMailboxes {
+  hal::BxcanRegs regs{};
+  static void model(void* self) {
+    hal::BxcanRegs& r = static_cast<PendingMailboxes*>(self)->regs;
+    for (int m = 0; m < 3; ++m) {
+      if ((r.tx[m].TIR & hal::bxcan::kIrTxrq) != 0U) {
+        r.tx[m].TIR &= ~hal::bxcan::kIrTxrq;
+        r.TSR &= ~(hal::bxcan::kTsrTme0 << m);
+      }
+    }
+  }
+  void free_mailboxes(int n) {
+    regs.TSR = 0;
+    for (int m = 0; m < n; ++m) regs.TSR |= hal::bxcan::kTsrTme0 << m;
+  }
+};
+
+void test_cycle_unsent_frames_set_the_can_bus_bit(void**) {
+  static PendingMailboxes hw;
+  static hal::BxcanPort port(&hw.regs, &PendingMailboxes::model, &hw);
+  static ecu::Ecu e;
+  e.configure(ecu::kConfigHlmA);
+  uint64_t t = 0;
+  const auto cycle = [&](int free_mailboxes) {
+    hw.free_mailboxes(free_mailboxes);
+    e.step(port, t);
+    t += ecu::kCycleUs;
+    return (e.status().fault_bits & sv::kFaultCanBus) != 0U;
+  };
+  assert_false(cycle(3));  // all three sent
+  assert_int_equal(e.status().tx_failed, 0);
+  assert_false(cycle(0));  // none sent: the bit follows in the next status
+  assert_int_equal(e.status().tx_failed, 1);
+  assert_true(cycle(1));   // steering sent, accel and status not
+  assert_int_equal(e.status().tx_failed, 2);
+  assert_true(cycle(2));   // steering and accel sent, status not
+  assert_int_equal(e.status().tx_failed, 3);
+  assert_true(cycle(3));   // all sent: this status still reports the last cycle's loss
+  assert_int_equal(e.status().tx_failed, 3);
+  assert_false(cycle(3));
+  hw.regs.ESR = hal::bxcan::kEsrBoff;  // bus-off: reported at once, and nothing is sent
+  assert_true(cycle(3));
+  assert_int_equal(e.status().tx_failed, 4);
+  hw.regs.ESR = 0;
+  assert_true(cycle(3));   // the bus-off cycle's sends failed
+  assert_false(cycle(3));
+  assert_int_equal(e.status().tx_failed, 4);
+}
+
 void test_make_config_at_run_time_equals_compile_time(void**) {
   volatile int index = 1;  // defeats constant folding: a real run-time call
   const ecu::Config c = ecu::make_config(*params::kModels[index]);
@@ -460,6 +555,7 @@ void test_check_config_names_the_refusing_module(void**) {
   assert_true(check([](params::Model& m) { m.lc_path_time = -1.0; }) == ecu::ConfigCheck::kLanePath);
   assert_true(check([](params::Model& m) { m.tau_d = 0.0; }) == ecu::ConfigCheck::kSteering);
   assert_true(check([](params::Model& m) { m.tau_N = -1.0; }) == ecu::ConfigCheck::kSteering);
+  assert_true(check([](params::Model& m) { m.tau_F = 0.0; }) == ecu::ConfigCheck::kSteering);
   assert_true(check([](params::Model& m) { m.varpi_1 = 200.0; }) == ecu::ConfigCheck::kSteering);  // > 100 rad/m
 }
 
@@ -480,6 +576,9 @@ int main() {
       cmocka_unit_test_setup(test_cycle_sync_reset_returns_to_init, setup),
       cmocka_unit_test_setup(test_make_config_at_run_time_equals_compile_time, setup),
       cmocka_unit_test_setup(test_check_config_names_the_refusing_module, setup),
+      cmocka_unit_test_setup(test_cycle_refused_parameter_set_stays_in_init, setup),
+      cmocka_unit_test_setup(test_cycle_object_slot_needs_one_nonzero_track_id, setup),
+      cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -1,5 +1,6 @@
-// hlad-ecu as a process on real SocketCAN (vcan0): lock-step on SIM_Sync, real time on its own
-// 10 ms clock, clean exit on SIGTERM/SIGINT, a clear error for a missing interface. Needs a kernel
+// hlad-ecu as a process on real SocketCAN (vcan0, vcan1): lock-step on SIM_Sync, real time on its
+// own 10 ms clock, clean exit on SIGTERM/SIGINT, a malformed SIM_Sync, the lock-step buffer's
+// bound, a clear error for a missing interface and for one that goes down. Needs a kernel
 // with vcan: run through tools/vcan/run-in-vcan.sh (not a CTest test: on a host without CAN it
 // must not pass silently). The hlad-ecu binary is the one next to this test's executable.
 #include "tests/cmocka_cxx.hpp"
@@ -12,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -293,6 +295,98 @@ void test_ecu_vcan_real_time_10ms(void**) {
   assert_int_equal(rc, 0);  // clean exit on SIGINT
 }
 
+// Receives the ECU's frames for up to timeout_ms; returns how many there were.
+int ecu_frames_within(hal::SocketCanPort& port, EcuFrames* ecu, int timeout_ms) {
+  int got = 0;
+  const uint64_t t0 = mono_us();
+  while (mono_us() - t0 < static_cast<uint64_t>(timeout_ms) * 1000U) {
+    hal::CanFrame f;
+    if (port.receive(&f) == hal::CanStatus::kOk) {
+      if (ecu->take(f) >= 0) ++got;
+      continue;
+    }
+    pollfd p{port.fd(), POLLIN, 0};
+    poll(&p, 1, 20);
+  }
+  return got;
+}
+
+// Lock-step: a SIM_Sync the codec refuses (DLC 4) runs no cycle; the next sound one runs one.
+void test_ecu_vcan_malformed_sim_sync_runs_no_cycle(void**) {
+  hal::SocketCanPort port;
+  assert_true(open_port(&port));
+  const pid_t pid = spawn({"--can", kIface, "--sync"}, err_file("badsync"));
+  usleep(300000);
+  Vehicle veh(port);
+  EcuFrames ecu;
+  hal::CanFrame bad;
+  bad.id = can::SimSync::kId;
+  bad.dlc = 4;
+  assert_true(port.send(bad) == hal::CanStatus::kOk);
+  const int after_bad = ecu_frames_within(port, &ecu, 300);
+  veh.sync(0);
+  const int after_good = ecu_frames_within(port, &ecu, 1000);
+  kill(pid, SIGTERM);
+  const int rc = wait_exit(pid, 3000);
+  const std::string err = slurp(err_file("badsync"));
+  printf("malformed SIM_Sync: %d ECU frames, then %d after a sound one; exit %d; %s", after_bad, after_good,
+         rc, err.c_str());
+  assert_int_equal(after_bad, 0);
+  assert_int_equal(after_good, 3);
+  assert_true(err.find("stopped after 1 cycles") != std::string::npos);
+  assert_int_equal(rc, 0);
+}
+
+// Lock-step: the frames before one SIM_Sync are kept up to the cycle buffer's 256; 300 lane-info
+// frames and the SIM_Sync (301 frames, paced so the socket never overflows) leave 45 over.
+void test_ecu_vcan_cycle_buffer_keeps_256_frames(void**) {
+  hal::SocketCanPort port;
+  assert_true(open_port(&port));
+  const pid_t pid = spawn({"--can", kIface, "--sync"}, err_file("flood"));
+  usleep(300000);
+  Vehicle veh(port);
+  uint8_t d[8] = {};
+  for (int i = 0; i < 300; ++i) {
+    veh.send(can::VehLaneInfo::kId, d, true);  // accepted by the ECU's filters
+    if (i % 25 == 24) usleep(20000);
+  }
+  veh.sync(0);
+  EcuFrames ecu;
+  const int got = ecu_frames_within(port, &ecu, 1000);
+  kill(pid, SIGTERM);
+  const int rc = wait_exit(pid, 3000);
+  const std::string err = slurp(err_file("flood"));
+  printf("cycle buffer: %d ECU frames; exit %d; %s", got, rc, err.c_str());
+  assert_int_equal(got, 3);
+  assert_true(err.find("rx_overflows 0 buffer_dropped 45;") != std::string::npos);
+  assert_int_equal(rc, 0);
+}
+
+// The interface going down under a running lock-step ECU: receive fails, hlad-ecu says so and
+// exits 1 (vcan1, brought up again afterwards).
+void test_ecu_vcan_interface_down_exits_1(void**) {
+  hal::SocketCanPort port;
+  char e[200] = {};
+  assert_true(port.open("vcan1", e, sizeof e) == hal::CanStatus::kOk);
+  const pid_t pid = spawn({"--can", "vcan1", "--sync"}, err_file("down"));
+  usleep(300000);
+  Vehicle veh(port);
+  EcuFrames ecu;
+  veh.sync(0);
+  const int got = ecu_frames_within(port, &ecu, 1000);
+  const int down = system("ip link set vcan1 down");
+  const int rc = wait_exit(pid, 3000);
+  const int up = system("ip link set vcan1 up");
+  const std::string err = slurp(err_file("down"));
+  printf("interface down: %d ECU frames before, ip link down %d / up %d, exit %d: %s", got, down, up, rc,
+         err.c_str());
+  assert_int_equal(got, 3);
+  assert_int_equal(down, 0);
+  assert_int_equal(rc, 1);
+  assert_true(err.find("vcan1: receive failed") != std::string::npos);
+  assert_int_equal(up, 0);
+}
+
 void test_ecu_vcan_missing_interface_exits_1_with_its_name(void**) {
   const pid_t pid = spawn({"--can", "vcan7"}, err_file("missing"));
   const int rc = wait_exit(pid, 3000);
@@ -315,6 +409,9 @@ int main(int argc, char** argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ecu_vcan_lock_step_on_sim_sync),
       cmocka_unit_test(test_ecu_vcan_real_time_10ms),
+      cmocka_unit_test(test_ecu_vcan_malformed_sim_sync_runs_no_cycle),
+      cmocka_unit_test(test_ecu_vcan_cycle_buffer_keeps_256_frames),
+      cmocka_unit_test(test_ecu_vcan_interface_down_exits_1),
       cmocka_unit_test(test_ecu_vcan_missing_interface_exits_1_with_its_name),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -1,5 +1,6 @@
 // Supervisor: every receive rule, every mode transition, every output limit.
-// Oracles: the rules as written in issue 6 / the params file, hand-derived numbers, and the
+// Oracles: the rules as written in supervisor.hpp and docs/model.md ("Supervisor and modes",
+// "Output limits") / the params file, hand-derived numbers, and the
 // steady-state lateral acceleration of the kinematic model recomputed in double.
 #include "tests/cmocka_cxx.hpp"
 
@@ -199,6 +200,26 @@ void test_supervisor_five_rejections_in_a_row_invalidate(void**) {
   assert_int_equal(mon.state(kEgoMotion).stats.timeouts, 0);
 }
 
+// The rejection counter saturates at 255 (it never wraps to 0, which would restart the run): after
+// 300 bad frames it reads 255, the message stays invalid, and one good frame clears the run.
+void test_supervisor_rejection_count_saturates(void**) {
+  RxMonitor mon;
+  mon.reset();
+  uint8_t c = 0;
+  uint64_t t = feed_good(mon, 3, &c, 0);
+  for (int i = 0; i < 300; ++i) {
+    FrameFacts f = good_ego(static_cast<uint8_t>(c + 1));
+    f.checksum_ok = false;
+    assert_true(mon.on_frame(kEgoMotion, f, t) == Verdict::kBadChecksum);
+  }
+  assert_int_equal(mon.state(kEgoMotion).rejects_in_row, 255);
+  assert_int_equal(mon.state(kEgoMotion).stats.bad_checksum, 300);
+  assert_int_equal(mon.state(kEgoMotion).stats.rejection_runs, 1);  // one run, counted once
+  assert_false(mon.valid(kEgoMotion));
+  feed_good(mon, 1, &c, t);
+  assert_int_equal(mon.state(kEgoMotion).rejects_in_row, 0);
+}
+
 void test_supervisor_interleaved_good_frames_reset_the_rejection_run(void**) {
   RxMonitor mon;
   mon.reset();
@@ -386,7 +407,7 @@ void test_arbitrate_commands_per_mode(void**) {
 
 // ---- limits ---------------------------------------------------------------------------------
 
-// Steady-state lateral acceleration of the kinematic model (SPEC 1), written independently.
+// Steady-state lateral acceleration of the kinematic model (Eq. 1-4), written independently.
 double lateral_accel(double v, double delta) {
   const double L = params::kVehicle.b_f + params::kVehicle.b_r;
   const double beta = std::atan(params::kVehicle.b_r / L * std::tan(delta));
@@ -503,6 +524,7 @@ int main() {
       cmocka_unit_test(test_supervisor_out_of_range_rejected),
       cmocka_unit_test(test_supervisor_empty_object_slot_is_not_range_checked),
       cmocka_unit_test(test_supervisor_five_rejections_in_a_row_invalidate),
+      cmocka_unit_test(test_supervisor_rejection_count_saturates),
       cmocka_unit_test(test_supervisor_interleaved_good_frames_reset_the_rejection_run),
       cmocka_unit_test(test_supervisor_recovery_needs_consecutive_good_frames),
       cmocka_unit_test(test_supervisor_recovery_after_a_rejection_run_reseeds_the_counter),

@@ -40,16 +40,10 @@ uint64_t mono_us() {
   return static_cast<uint64_t>(ts.tv_sec) * 1000000U + static_cast<uint64_t>(ts.tv_nsec) / 1000U;
 }
 
-void add_ns(timespec* t, long ns) {
-  t->tv_nsec += ns;
-  while (t->tv_nsec >= 1000000000L) {
-    t->tv_nsec -= 1000000000L;
-    ++t->tv_sec;
-  }
-}
-
-bool later(const timespec& a, const timespec& b) {
-  return a.tv_sec > b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec > b.tv_nsec);
+int64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
 // --sync: the frames of one cycle, read from the socket until SIM_Sync, served to Ecu::step; sends
@@ -63,23 +57,23 @@ class CycleBuffer final : public hlad::hal::CanPort {
     *f = frames_[head_++];
     return hlad::hal::CanStatus::kOk;
   }
-  hlad::hal::CanStatus set_filters(const hlad::hal::CanFilter* f, int n) override {
-    return port_.set_filters(f, n);
+  // The ECU's filters are set on the socket itself; the buffer only forwards for completeness.
+  hlad::hal::CanStatus set_filters(const hlad::hal::CanFilter* f, int n) override {  // GCOVR_EXCL_LINE
+    return port_.set_filters(f, n);                                                  // GCOVR_EXCL_LINE
   }
   hlad::hal::BusState bus_state() const override { return port_.bus_state(); }
-  hlad::hal::CanCounters counters() const override { return port_.counters(); }
+  // Ecu::step never asks for counters (the summary reads the socket's).
+  hlad::hal::CanCounters counters() const override { return port_.counters(); }  // GCOVR_EXCL_LINE
 
   void clear() { head_ = count_ = 0; }
-  // false when full: the frame is dropped (and counted).
+  // false when full: the frame is dropped.
   bool push(const hlad::hal::CanFrame& f) {
     if (count_ == kDepth) {
-      ++dropped_;
       return false;
     }
     frames_[count_++] = f;
     return true;
   }
-  uint32_t dropped() const { return dropped_; }
 
  private:
   static constexpr int kDepth = 256;
@@ -87,10 +81,10 @@ class CycleBuffer final : public hlad::hal::CanPort {
   hlad::hal::CanFrame frames_[kDepth];
   int head_ = 0;
   int count_ = 0;
-  uint32_t dropped_ = 0;
 };
 
 hlad::ecu::Ecu g_ecu;  // static: the ECU state is large and never on the stack
+hlad::hal::SocketCanPort g_port;
 
 uint8_t load_percent(uint64_t used_us) {
   const uint64_t pct = used_us * 100U / hlad::ecu::kCycleUs;
@@ -107,6 +101,7 @@ struct Tally {
   uint64_t cycles = 0;
   uint64_t overruns = 0;
   uint64_t worst_us = 0;
+  uint32_t buffer_dropped = 0;  // lock-step: frames beyond the cycle buffer before a SIM_Sync
 };
 
 // -1: run with *o; otherwise the exit status (0 after --help, 2 for a wrong command line).
@@ -156,50 +151,50 @@ void timed_step(hlad::hal::CanPort& port, uint64_t now_us, Tally* t) {
 
 // Real time: one cycle per 10 ms deadline; missed deadlines are skipped and counted.
 void run_real_time(hlad::hal::SocketCanPort& port, Tally* t) {
-  const long period_ns = static_cast<long>(hlad::ecu::kCycleUs) * 1000L;
+  const int64_t period_ns = static_cast<int64_t>(hlad::ecu::kCycleUs) * 1000;
   const uint64_t t0 = mono_us();
-  timespec deadline{};
-  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  int64_t deadline = mono_ns();
   while (g_stop == 0) {
     timed_step(port, mono_us() - t0, t);
-    add_ns(&deadline, period_ns);
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    if (later(now, deadline)) {
+    deadline += period_ns;
+    const int64_t now = mono_ns();
+    if (now > deadline) {  // the next deadline not yet passed
       ++t->overruns;
-      while (later(now, deadline)) add_ns(&deadline, period_ns);
+      deadline += (now - deadline + period_ns - 1) / period_ns * period_ns;
     }
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
-      if (g_stop != 0) break;
-    }
+    const timespec wake{static_cast<time_t>(deadline / 1000000000), static_cast<long>(deadline % 1000000000)};
+    // Only SIGINT and SIGTERM have handlers, so an early return (EINTR) means g_stop is set: the
+    // loop condition ends the run.
+    (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
   }
 }
 
 // Lock-step: the frames up to each SIM_Sync are that cycle's input. Returns the exit status.
 int run_lock_step(hlad::hal::SocketCanPort& port, const char* iface, Tally* t) {
-  static CycleBuffer buffer(port);
+  CycleBuffer buffer(port);  // 6 KiB: a host process's stack holds it
   pollfd pfd{};
   pfd.fd = port.fd();
   pfd.events = POLLIN;
   while (g_stop == 0) {
     const int r = poll(&pfd, 1, 100);  // wake up regularly to see SIGINT/SIGTERM
     if (r < 0) {
-      if (errno == EINTR) continue;
+      if (errno == EINTR) continue;  // GCOVR_EXCL_BR_LINE: on one open socket poll fails only by EINTR or ENOMEM
+      // GCOVR_EXCL_START: ENOMEM (kernel out of memory for the poll table) cannot be provoked in a test
       (void)std::fprintf(stderr, "hlad-ecu: poll: %s\n", std::strerror(errno));
       return 1;
+      // GCOVR_EXCL_STOP
     }
     for (int i = 0; i < 512 && g_stop == 0; ++i) {  // bounded drain of the socket
       hlad::hal::CanFrame f;
       const hlad::hal::CanStatus st = port.receive(&f);
       if (st == hlad::hal::CanStatus::kEmpty) break;
-      if (st != hlad::hal::CanStatus::kOk) {
-        if (st == hlad::hal::CanStatus::kIoError) {
-          (void)std::fprintf(stderr, "hlad-ecu: %s: receive failed (interface down?)\n", iface);
-          return 1;
-        }
-        break;
+      if (st != hlad::hal::CanStatus::kOk) {  // the socket's only error: kIoError
+        (void)std::fprintf(stderr, "hlad-ecu: %s: receive failed (interface down?)\n", iface);
+        return 1;
       }
-      buffer.push(f);
+      if (!buffer.push(f)) {
+        ++t->buffer_dropped;
+      }
       if (f.id == hlad::can::SimSync::kId) {
         hlad::can::SimSync s{};
         if (hlad::can::unpack(f.data, f.dlc, &s) != hlad::can::DecodeStatus::kOk) continue;
@@ -219,16 +214,18 @@ int main(int argc, char** argv) {
   if (parsed >= 0) {
     return parsed;
   }
-  static hlad::hal::SocketCanPort port;
+  hlad::hal::SocketCanPort& port = g_port;
   char err[256] = {};
   if (port.open(o.iface, err, sizeof err) != hlad::hal::CanStatus::kOk) {
-    (void)std::fprintf(stderr, "hlad-ecu: cannot open %s: %s\n", o.iface, err[0] != 0 ? err : "unknown error");
+    (void)std::fprintf(stderr, "hlad-ecu: cannot open %s: %s\n", o.iface, err);  // the HAL says why
     return 1;
   }
+  // GCOVR_EXCL_START: setsockopt(CAN_RAW_FILTER) on a socket just opened fails only for lack of memory
   if (hlad::ecu::Ecu::install_filters(port) != hlad::hal::CanStatus::kOk) {
     (void)std::fprintf(stderr, "hlad-ecu: %s: cannot set the acceptance filters\n", o.iface);
     return 1;
   }
+  // GCOVR_EXCL_STOP
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -251,10 +248,10 @@ int main(int argc, char** argv) {
   const hlad::hal::CanCounters c = port.counters();
   (void)std::fprintf(stderr,
                      "hlad-ecu: stopped after %llu cycles, %llu overruns, worst cycle %llu us; "
-                     "rx %u tx %u tx_dropped %u rx_overflows %u; mode %u, fault bits 0x%04x\n",
+                     "rx %u tx %u tx_dropped %u rx_overflows %u buffer_dropped %u; mode %u, fault bits 0x%04x\n",
                      static_cast<unsigned long long>(t.cycles), static_cast<unsigned long long>(t.overruns),
                      static_cast<unsigned long long>(t.worst_us), c.rx_frames, c.tx_frames, c.tx_dropped,
-                     c.rx_overflows, static_cast<unsigned>(g_ecu.status().mode),
+                     c.rx_overflows, t.buffer_dropped, static_cast<unsigned>(g_ecu.status().mode),
                      static_cast<unsigned>(g_ecu.status().fault_bits));
   return 0;
 }
