@@ -12,7 +12,8 @@ namespace tbl = table;
 constexpr int kNv = tbl::kVIntervals;
 constexpr int kNr = tbl::kRIntervals;
 static_assert(tbl::kFracBits == 14, "the table stores Q14 kappa");
-static_assert(tbl::kVMax == 20.0 && tbl::kRMax == 0.24, "table universe = the estimator's universe (Table I)");
+static_assert(tbl::kVMax == 20.0 && tbl::kRMax == 0.24,
+              "table universe = the estimator's universe (Table I)");
 static_assert(kVMax.raw() == 20 * 65536, "20 m/s is exact in Q16");
 static_assert(kNv >= 1 && kNv <= 256 && kNr >= 1 && kNr <= 256, "table size (the scale formats below)");
 
@@ -46,7 +47,7 @@ constexpr Cell cell(int64_t pos, int intervals) {
 }  // namespace
 
 Q16 kappa_lookup(MetersPerSecond v, RadiansPerSecond r) {
-  const RadiansPerSecond r_abs = abs(r);  // saturating: |min()| = max(), which overrides below
+  const RadiansPerSecond r_abs = abs(r);                // saturating: |min()| = max(), which overrides below
   if (v >= kVMax || r_abs >= kRMax) return Q16::one();  // the paper's override, exactly
   const int64_t v_raw = v.raw() < 0 ? 0 : v.raw();      // negative speed -> standstill
   const Cell cv = cell((v_raw * kVScale) >> kVShift, kNv);

@@ -31,9 +31,9 @@ static_assert(4026531.0 / 16777216.0 < 0.24 && 4026532.0 / 16777216.0 >= 0.24,
 Q16 kappa_lookup(MetersPerSecond v, RadiansPerSecond r);
 
 struct Params {
-  Seconds tau_kappa;   // filter time constant
-  Period dt;           // the estimator's step (the 10 ms cycle)
-  UnitInterval gain;   // 1 - exp(-dt/tau): the exact discretisation of the first-order lag
+  Seconds tau_kappa;  // filter time constant
+  Period dt;          // the estimator's step (the 10 ms cycle)
+  UnitInterval gain;  // 1 - exp(-dt/tau): the exact discretisation of the first-order lag
 };
 
 // Compile-time conversion of the parameter file (no floating point at run time). tau > 0.

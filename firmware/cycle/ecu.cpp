@@ -14,7 +14,8 @@ static_assert(kMaxRxPerCycle >= 4 * (6 + 8 + 1 + 1), "RX bound: 4x the worst cyc
 static_assert(sv::kObjectSlots <= decision::kMaxObjects, "every object slot fits the decision's list");
 // The lateral control runs in active and degraded only, which the mode machine enters only with
 // valid fault-class inputs: the ego motion and pose the steering needs are valid there.
-static_assert(sv::kChecks[sv::kEgoMotion].loss == sv::Loss::kFault && sv::kChecks[sv::kEgoPose].loss == sv::Loss::kFault,
+static_assert(sv::kChecks[sv::kEgoMotion].loss == sv::Loss::kFault &&
+                  sv::kChecks[sv::kEgoPose].loss == sv::Loss::kFault,
               "driving modes imply a valid ego motion and pose");
 
 // Length, E2E and counter facts of one frame (the message's signals are added by the caller).
@@ -77,7 +78,9 @@ bool send_sealed(hal::CanPort& port, M msg, uint8_t* counter) {
   return port.send(f) == hal::CanStatus::kOk;
 }
 
-bool driving(sv::Mode mode) { return mode == sv::Mode::kActive || mode == sv::Mode::kDegraded; }
+bool driving(sv::Mode mode) {
+  return mode == sv::Mode::kActive || mode == sv::Mode::kDegraded;
+}
 
 }  // namespace
 
@@ -85,10 +88,8 @@ hal::CanStatus Ecu::install_filters(hal::CanPort& port) {
   // SIM_Sync; ego motion + pose (0x110-0x111); lane info; actuator status (0x130-0x131); objects
   // (0x200-0x207).
   static const hal::CanFilter kFilters[] = {
-      {can::SimSync::kId, hal::kCanStdIdMask},
-      {can::VehEgoMotion::kId, 0x7FEU},
-      {can::VehLaneInfo::kId, hal::kCanStdIdMask},
-      {can::VehSteerStatus::kId, 0x7FEU},
+      {can::SimSync::kId, hal::kCanStdIdMask},     {can::VehEgoMotion::kId, 0x7FEU},
+      {can::VehLaneInfo::kId, hal::kCanStdIdMask}, {can::VehSteerStatus::kId, 0x7FEU},
       {can::VehObjMotion0::kId, 0x7F8U},
   };
   static_assert(can::VehEgoPose::kId == (can::VehEgoMotion::kId | 1U), "0x110/0x111 share a filter");
@@ -259,7 +260,8 @@ bool Ecu::on_object_frame(const hal::CanFrame& f, uint64_t now_us) {
   }
   sv::FrameFacts facts;
   ObjectSlot slot = in_.obj[K];
-  const bool ok = motion ? decode_obj_motion<Motion>(f, &slot, &facts) : decode_obj_info<Info>(f, &slot, &facts);
+  const bool ok =
+      motion ? decode_obj_motion<Motion>(f, &slot, &facts) : decode_obj_info<Info>(f, &slot, &facts);
   const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + K);
   if (accept(m, facts, ok, now_us)) {
     in_.obj[K] = slot;
@@ -378,7 +380,8 @@ Radians Ecu::steer(Meters y_target) {
   si.y = in_.y;
   si.yaw = in_.yaw;
   si.v_x = in_.v_x;
-  si.y_target = near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort));
+  si.y_target =
+      near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort));
   return steering_.step(si).delta_f;
 }
 

@@ -39,12 +39,13 @@ namespace hlad::ecu {
 // (6 at 10 ms + 8 object frames at 20 ms, lane info at 100 ms) plus SIM_Sync; 4x margin.
 inline constexpr int kMaxRxPerCycle = 64;
 // The control cycle, [control] cycle_time (10 ms: 100 Hz).
-inline constexpr uint64_t kCycleUs = static_cast<uint64_t>(ct::round_nonneg(params::kControl.cycle_time * 1e6));
+inline constexpr uint64_t kCycleUs =
+    static_cast<uint64_t>(ct::round_nonneg(params::kControl.cycle_time * 1e6));
 
 struct Road {
   road::Lanes lanes;
-  MetersPerSecond v_max;     // speed limit
-  Q16 governor_gain;         // 1 / speed_governor_tau: a_x <= (v_max - v_x) * gain
+  MetersPerSecond v_max;  // speed limit
+  Q16 governor_gain;      // 1 / speed_governor_tau: a_x <= (v_max - v_x) * gain
 };
 
 // Every module's fixed-point parameter set.
@@ -119,38 +120,38 @@ static_assert(sizeof(kConfigs) / sizeof(kConfigs[0]) == params::kModelCount,
 
 // What one cycle did, for the status frame and the simulator's logs.
 struct Status {
-  uint32_t cycle = 0;              // cycles run since reset()
-  uint64_t now_us = 0;             // the time of the last step
+  uint32_t cycle = 0;   // cycles run since reset()
+  uint64_t now_us = 0;  // the time of the last step
   supervisor::Mode mode = supervisor::Mode::kInit;
   supervisor::Mode previous_mode = supervisor::Mode::kInit;
   uint32_t mode_transitions = 0;
-  bool mode_changed = false;       // this cycle made a transition
-  int8_t decision = 0;             // alpha of the lane change in progress: -1 left, 0 keep, +1 right
-  uint8_t lc_state = 0;            // 0 keep, 1 changing, 2 aborting
-  uint16_t fault_bits = 0;         // as sent in ECU_Status
+  bool mode_changed = false;  // this cycle made a transition
+  int8_t decision = 0;        // alpha of the lane change in progress: -1 left, 0 keep, +1 right
+  uint8_t lc_state = 0;       // 0 keep, 1 changing, 2 aborting
+  uint16_t fault_bits = 0;    // as sent in ECU_Status
   Q16 kappa_ego = Q16::zero();
   uint8_t track_id[supervisor::kObjectSlots] = {};  // per object slot, 0 = none
   Q16 kappa_track[supervisor::kObjectSlots] = {};
   Q16 apf_risk = Q16::zero();
-  bool trigger = false;            // APF event trigger (Eq. 25) fires
+  bool trigger = false;  // APF event trigger (Eq. 25) fires
   Meters y_target = Meters::zero();
-  Radians delta_req = Radians::zero();          // before arbitration and limits
+  Radians delta_req = Radians::zero();  // before arbitration and limits
   MetersPerSecond2 a_req = MetersPerSecond2::zero();
-  Radians delta_cmd = Radians::zero();          // as sent
+  Radians delta_cmd = Radians::zero();  // as sent
   MetersPerSecond2 a_cmd = MetersPerSecond2::zero();
   bool cmd_active = false;
-  Radians delta_bound = Radians::zero();        // this cycle's speed-dependent angle bound
-  bool delta_limited = false;      // the angle bound or the rate limit cut the request this cycle
-  bool a_limited = false;          // the a_x range or the jerk bound cut the request this cycle
-  uint32_t delta_limited_cycles = 0;  // active cycles with delta_limited, since reset
-  uint32_t a_limited_cycles = 0;      // active cycles with a_limited, since reset
-  uint16_t rx_frames = 0;          // frames read this cycle
-  uint32_t rx_rejected = 0;        // supervised frames rejected since reset
-  uint32_t rx_unknown = 0;         // frames with an id the ECU does not consume, since reset
-  uint32_t tx_failed = 0;          // command/status frames the port refused, since reset
-  uint8_t cycle_load = 0;          // as sent (set by the host loop, set_cycle_load)
-  bool reset_requested = false;    // a SIM_Sync with MODE_REQ = 1 reset the ECU this cycle
-  bool config_valid = true;        // false: a module refused its parameters, the ECU stays in init
+  Radians delta_bound = Radians::zero();  // this cycle's speed-dependent angle bound
+  bool delta_limited = false;             // the angle bound or the rate limit cut the request this cycle
+  bool a_limited = false;                 // the a_x range or the jerk bound cut the request this cycle
+  uint32_t delta_limited_cycles = 0;      // active cycles with delta_limited, since reset
+  uint32_t a_limited_cycles = 0;          // active cycles with a_limited, since reset
+  uint16_t rx_frames = 0;                 // frames read this cycle
+  uint32_t rx_rejected = 0;               // supervised frames rejected since reset
+  uint32_t rx_unknown = 0;                // frames with an id the ECU does not consume, since reset
+  uint32_t tx_failed = 0;                 // command/status frames the port refused, since reset
+  uint8_t cycle_load = 0;                 // as sent (set by the host loop, set_cycle_load)
+  bool reset_requested = false;           // a SIM_Sync with MODE_REQ = 1 reset the ECU this cycle
+  bool config_valid = true;               // false: a module refused its parameters, the ECU stays in init
 };
 
 class Ecu {
@@ -172,7 +173,7 @@ class Ecu {
     Meters dy = Meters::zero();
     MetersPerSecond v_x = MetersPerSecond::zero();
     uint8_t motion_track = 0;
-    bool valid = false;            // the motion frame's VALID bit
+    bool valid = false;  // the motion frame's VALID bit
     RadiansPerSecond yaw_rate = RadiansPerSecond::zero();
     Meters length = Meters::zero();
     Meters width = Meters::zero();

@@ -7,9 +7,13 @@
 namespace hlad::decision {
 namespace {
 
-Q16 clamp01(Q16 k) { return clamp(k, Q16::zero(), Q16::one()); }
+Q16 clamp01(Q16 k) {
+  return clamp(k, Q16::zero(), Q16::one());
+}
 
-Q16 shape_q(const ApfShape& s, Meters dx, Meters dy) { return apf_q_sq(s, sq_q8(abs_q8(dx)), sq_q8(abs_q8(dy))); }
+Q16 shape_q(const ApfShape& s, Meters dx, Meters dy) {
+  return apf_q_sq(s, sq_q8(abs_q8(dx)), sq_q8(abs_q8(dy)));
+}
 
 // 1 / (2 s^2) in Q30, clamped below 2^31 (s >= 0.5 m gives <= 2^31).
 uint32_t inv_2s2_q30(Meters s) {
@@ -81,7 +85,8 @@ bool apf_fires_band(const Params& p, const ApfShape& s, Q16 qa, Meters gap, Mete
   return wide::mul_round_up(le, c2, 16) > wide::mul_round_up(g2, p.apf_y_sf.raw(), 16);
 }
 
-bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Meters gap, MetersPerSecond closing) {
+bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Meters gap,
+               MetersPerSecond closing) {
   return fires_sq(p, s, sq_q8(abs_q8(dx)), sq_q8(abs_q8(dy)), gap, closing);
 }
 

@@ -30,7 +30,7 @@ bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Meters 
 Q16 apf_risk(const Params& p, const VehicleObs& host, const VehicleObs& nv);
 
 // ---- the kernels of Eq. 22 and 25, shared with the game's pair loop ----
-inline constexpr Q16 kApfQMax = Q16::from_double(16.0);   // q beyond: exp(-q^a) is 0 in Q30
+inline constexpr Q16 kApfQMax = Q16::from_double(16.0);  // q beyond: exp(-q^a) is 0 in Q30
 // ln(field / Y_sf) = ln(lambda0/Y_sf) + kappa - 2 ln(TTC + eps) - q^a is certain outside the
 // band [apf_log_sure + kappa, apf_log_cut + kappa) of q^a; this margin keeps the fast paths exact.
 inline constexpr Q16 kApfLogMargin = Q16::from_raw(256);  // 0.004
@@ -49,14 +49,15 @@ inline Q16 apf_power(Q16 q, int a) {
 
 // q of Eq. 22 from the Q8 squares of the offsets.
 inline Q16 apf_q_sq(const ApfShape& s, uint32_t dx2_q8, uint32_t dy2_q8) {
-  const uint64_t q = static_cast<uint64_t>(dx2_q8) * s.inv_2sx2_q30 +
-                     static_cast<uint64_t>(dy2_q8) * s.inv_2sy2_q30;  // Q38
+  const uint64_t q =
+      static_cast<uint64_t>(dx2_q8) * s.inv_2sx2_q30 + static_cast<uint64_t>(dy2_q8) * s.inv_2sy2_q30;  // Q38
   const uint64_t q16 = (q + (uint64_t{1} << 21)) >> 22;
   return q16 >= static_cast<uint64_t>(kApfQMax.raw()) ? kApfQMax : Q16::from_raw(static_cast<int32_t>(q16));
 }
 
 // Eq. 25 for a given q^a without a division (the M4 has no 64-bit divide): with TTC = gap/closing,
-// lambda0 e^kappa e^-q^a / (TTC + eps)^2 > Y_sf  <=>  L c^2 > Y_sf (gap + eps c)^2, L = lambda0 e^kappa e^-q^a.
+// lambda0 e^kappa e^-q^a / (TTC + eps)^2 > Y_sf  <=>  L c^2 > Y_sf (gap + eps c)^2, L = lambda0 e^kappa
+// e^-q^a.
 bool apf_fires_band(const Params& p, const ApfShape& s, Q16 qa, Meters gap, MetersPerSecond closing);
 
 }  // namespace hlad::decision

@@ -24,17 +24,17 @@ struct Inputs {
   vehicle::State ego;
   Q16 ego_kappa;
   VehicleObs objects[kMaxObjects];
-  bool lane_change_inhibited;   // degraded mode: no new lane change starts
+  bool lane_change_inhibited;  // degraded mode: no new lane change starts
 };
 
 struct Outputs {
-  Meters y_target;              // Y_N for the steering (target lane centre)
-  MetersPerSecond2 a_x;         // for the longitudinal control
-  int8_t alpha;                 // the lane change in progress (0: none), for the status frame
-  uint8_t lc_state;             // LcState
-  Q16 apf_risk;                 // field of the target-side neighbour at the host
-  bool trigger;                 // Eq. 25 fires now
-  SolutionKind solution;        // kind of the last applied solve
+  Meters y_target;        // Y_N for the steering (target lane centre)
+  MetersPerSecond2 a_x;   // for the longitudinal control
+  int8_t alpha;           // the lane change in progress (0: none), for the status frame
+  uint8_t lc_state;       // LcState
+  Q16 apf_risk;           // field of the target-side neighbour at the host
+  bool trigger;           // Eq. 25 fires now
+  SolutionKind solution;  // kind of the last applied solve
 };
 
 class Decider {

@@ -66,8 +66,9 @@ GameSolver::Cell GameSolver::nash_equilibrium(int* count) const {
       if (!is_nash(r, c) || hcost_[r][c] > lowest + p_.tie_tolerance) {
         continue;
       }
-      if (best.r < 0 || better(row_alpha(r), r % kRowsPerAlpha, hcost_[r][c], row_alpha(best.r),
-                               best.r % kRowsPerAlpha, hcost_[best.r][best.c]) ||
+      if (best.r < 0 ||
+          better(row_alpha(r), r % kRowsPerAlpha, hcost_[r][c], row_alpha(best.r), best.r % kRowsPerAlpha,
+                 hcost_[best.r][best.c]) ||
           (r == best.r && abs(ax_of(c)) < abs(ax_of(best.c)))) {
         best = Cell{r, c};
       }
@@ -136,9 +137,13 @@ void GameSolver::job_search() {
     result_ = keep_lane_and_brake();
     return;
   }
-  result_ = GameResult{row_alpha(best.r), ax_of(best.r % kRowsPerAlpha),
-                       nv_present_ ? ax_of(best.c) : MetersPerSecond2::zero(), kind,
-                       hcost_[best.r][best.c], ncost_[best.r][best.c], count};
+  result_ = GameResult{row_alpha(best.r),
+                       ax_of(best.r % kRowsPerAlpha),
+                       nv_present_ ? ax_of(best.c) : MetersPerSecond2::zero(),
+                       kind,
+                       hcost_[best.r][best.c],
+                       ncost_[best.r][best.c],
+                       count};
 }
 
 }  // namespace hlad::decision

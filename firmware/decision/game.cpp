@@ -36,13 +36,21 @@ namespace {
 constexpr Meters kRelXMax = Meters::from_double(8192.0);  // host-relative X range of the game
 
 // a^2 in Q16 for |a| <= 181 m/s (speed differences of clamped speeds, accelerations).
-int32_t sq_q16(Q16 a) { return static_cast<int32_t>(wide::mul_round_up(a.raw(), a.raw(), 16)); }
+int32_t sq_q16(Q16 a) {
+  return static_cast<int32_t>(wide::mul_round_up(a.raw(), a.raw(), 16));
+}
 
 // w * x for w, x >= 0 (weights and squares): Q16 * Q16 -> Q10 and Q16 * Q24 -> Q10, half up.
-int64_t w_q16(Q16 w, int32_t x_q16) { return wide::mul_round_up(w.raw(), x_q16, 22); }
-int64_t w_q24(Q16 w, uint32_t x_q24) { return wide::mul_round_up(w.raw(), static_cast<int64_t>(x_q24), 30); }
+int64_t w_q16(Q16 w, int32_t x_q16) {
+  return wide::mul_round_up(w.raw(), x_q16, 22);
+}
+int64_t w_q24(Q16 w, uint32_t x_q24) {
+  return wide::mul_round_up(w.raw(), static_cast<int64_t>(x_q24), 30);
+}
 
-Q16 clamp01(Q16 k) { return clamp(k, Q16::zero(), Q16::one()); }
+Q16 clamp01(Q16 k) {
+  return clamp(k, Q16::zero(), Q16::one());
+}
 
 }  // namespace
 
@@ -74,8 +82,7 @@ void GameSolver::start(const Situation& s) {
   const auto weights = [this](Q16 k) {  // Eq. 26-27, 36 distributed: (1-kappa) k_s omega, kappa theta k_e
     const Q16 ks = Q16::one() - k;
     return Weights{ks * p_.k_slog * p_.omega_vlog, ks * p_.k_slog * p_.omega_slog,
-                   ks * p_.k_slat * p_.omega_vlat, ks * p_.k_slat * p_.omega_slat,
-                   k * p_.vartheta * p_.k_e};
+                   ks * p_.k_slat * p_.omega_vlat, ks * p_.k_slat * p_.omega_slat, k * p_.vartheta * p_.k_e};
   };
   wh_ = weights(kh);
   wn_ = weights(kn);  // the NV's cost uses the host's parameter set with its own kappa
@@ -97,8 +104,9 @@ void GameSolver::start(const Situation& s) {
   next_job_ = 0;
   slices_ = 0;
   started_ = true;
-  result_ = GameResult{0, MetersPerSecond2::zero(), MetersPerSecond2::zero(), SolutionKind::kNone,
-                       Cost::zero(), Cost::zero(), 0};
+  result_ = GameResult{
+      0, MetersPerSecond2::zero(), MetersPerSecond2::zero(), SolutionKind::kNone, Cost::zero(), Cost::zero(),
+      0};
 }
 
 bool GameSolver::run_slice() {
@@ -167,7 +175,7 @@ void GameSolver::job_nv(int c) {
 // Q16) and products (SMULL): no 64-bit division on the M4.
 Radians GameSolver::predictor_steer(const vehicle::State& st, Meters y_target) const {
   const MetersPerSecond v_eff = max(st.v_x, p_.pred_v_min);
-  const int64_t inv_v = 0xFFFFFFFFU / static_cast<uint32_t>(v_eff.raw());  // Q16
+  const int64_t inv_v = 0xFFFFFFFFU / static_cast<uint32_t>(v_eff.raw());           // Q16
   const int64_t g_lat = wide::mul_round_up(inv_v, p_.pred_inv_t_lat.raw(), 16);     // Q16
   const int64_t g_yaw = wide::mul_round_up(inv_v, p_.pred_l_over_t_yaw.raw(), 16);  // Q16
   const int64_t yd = wide::mul_round_up((y_target - st.y).raw(), g_lat, 8);         // Q24
@@ -179,8 +187,8 @@ Radians GameSolver::predictor_steer(const vehicle::State& st, Meters y_target) c
 // Host trajectory of row r and its row-only costs.
 void GameSolver::job_host(int r) {
   const int8_t alpha = row_alpha(r);
-  const bool in_set = (r < kRowsPerAlpha || sit_.alpha_side != 0) &&
-                      (!sit_.alpha_fixed || sit_.fixed_alpha == alpha);
+  const bool in_set =
+      (r < kRowsPerAlpha || sit_.alpha_side != 0) && (!sit_.alpha_fixed || sit_.fixed_alpha == alpha);
   row_ok_[r] = in_set;
   if (!in_set) {
     return;
@@ -226,11 +234,12 @@ void GameSolver::job_host(int r) {
       clear = false;
     }
     before_line = before_line && (alpha < 0 ? st.y <= line : st.y >= line);
-    if (keep_brake && before_line && !stop_check(p_, leader_.x[i] - st.x - lead_half_l, st.v_x - leader_.v[i])) {
+    if (keep_brake && before_line &&
+        !stop_check(p_, leader_.x[i] - st.x - lead_half_l, st.v_x - leader_.v[i])) {
       clear = false;
     }
     cost += w_q16(wh_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
-    if (alpha == 0 && sit_.leader.valid) {  // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
+    if (alpha == 0 && sit_.leader.valid) {               // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
       const MetersPerSecond dv = leader_.v[i] - st.v_x;  // Eq. 29
       if (dv < MetersPerSecond::zero()) {                // zeta_vlog, Eq. 31
         cost += w_q16(wh_.vlog, sq_q16(dv));
@@ -274,11 +283,11 @@ void GameSolver::job_row(int r) {
           continue;
         }
         const int32_t dv = host_[r].v[i].raw() - nv_[c].v[i].raw();  // Eq. 32 (and Eq. 29 for the NV)
-        const int32_t dv2 = dv < 0 ? sq_q16(Q16::from_raw(dv)) : 0;   // zeta, Eq. 34 / 31
+        const int32_t dv2 = dv < 0 ? sq_q16(Q16::from_raw(dv)) : 0;  // zeta, Eq. 34 / 31
         const uint32_t dx2 = sq_q8(q8_of(adx));
         const uint32_t dy2 = sq_q8(q8_of(ady));
-        const uint32_t inv = inv_gap_q24(dx2, dy2, eps_q8_);         // Eq. 33 in Eq. 31, Q24
-        hc += w_q16(wh_.vlat, dv2) + w_q24(wh_.slat, inv);           // alpha^2 k_slat Gamma_slat
+        const uint32_t inv = inv_gap_q24(dx2, dy2, eps_q8_);  // Eq. 33 in Eq. 31, Q24
+        hc += w_q16(wh_.vlat, dv2) + w_q24(wh_.slat, inv);    // alpha^2 k_slat Gamma_slat
         if (follows) {  // the NV's leader is the HV: Gamma_slog of the NV on the same pair
           nc += w_q16(wn_.vlog, dv2) + w_q24(wn_.slog, inv);
         }

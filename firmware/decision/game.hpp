@@ -14,13 +14,13 @@ namespace hlad::decision {
 
 // What the game needs: the host and the three other vehicles that enter its costs.
 struct Situation {
-  VehicleObs host;           // host kappa in host.kappa
-  VehicleObs leader;         // host's leader in the reference lane (valid = false: none)
+  VehicleObs host;    // host kappa in host.kappa
+  VehicleObs leader;  // host's leader in the reference lane (valid = false: none)
   // NV: the closest target-lane vehicle not entirely ahead of the host (behind or alongside; the
   // game's 2nd player, interpret_scene). A vehicle entirely ahead is the target-lane leader (LV).
   VehicleObs neighbour;
-  VehicleObs nv_leader;      // the NV's own leader; without an NV, the target-lane leader
-  Meters y_lane;             // centre of the reference lane (alpha is relative to it)
+  VehicleObs nv_leader;  // the NV's own leader; without an NV, the target-lane leader
+  Meters y_lane;         // centre of the reference lane (alpha is relative to it)
   // The lane-change direction the game considers: -1 (left) or +1 (right); 0 = none (only lane
   // keeping). On a two-lane road at most one direction stays on the road.
   int8_t alpha_side;
@@ -67,11 +67,11 @@ class GameSolver {
   static constexpr int kSliceBudget = 72;
   static constexpr int kMaxJobsPerSlice = 40;
   static constexpr int job_weight(int j) {
-    return j < kJobsNv ? kWeightNv
-           : j < kJobsNv + kJobsHost ? kWeightHost
+    return j < kJobsNv                               ? kWeightNv
+           : j < kJobsNv + kJobsHost                 ? kWeightHost
            : j < kJobsNv + kJobsHost + kRowsPerAlpha ? kWeightRowKeep
-           : j < kJobCount - 1 ? kWeightRowChange
-                               : kWeightSearch;
+           : j < kJobCount - 1                       ? kWeightRowChange
+                                                     : kWeightSearch;
   }
   // Slices the greedy schedule of run_slice needs (a slice runs jobs while their weights fit
   // kSliceBudget, at least one).
@@ -117,10 +117,10 @@ class GameSolver {
     Meters y[kHorizonSamples];
     MetersPerSecond v[kHorizonSamples];
   };
-  struct Weights {   // per player, per solve (kappa known): Q16
+  struct Weights {  // per player, per solve (kappa known): Q16
     Q16 vlog, slog, vlat, slat, e;
   };
-  struct Cell {      // a cell of the bimatrix, -1: none
+  struct Cell {  // a cell of the bimatrix, -1: none
     int r;
     int c;
   };
@@ -136,23 +136,23 @@ class GameSolver {
   bool better(int8_t a1, int ax1, Cost c1, int8_t a2, int ax2, Cost c2) const;
 
   Params p_{};
-  uint32_t eps_q8_ = 256;          // eps_gap in Q8
-  int32_t cut_hi_ = 0;             // q^a (raw Q16) at and above which the trigger cannot fire
-  int32_t cut_lo_ = 0;             // q^a below which it fires whatever the TTC
+  uint32_t eps_q8_ = 256;  // eps_gap in Q8
+  int32_t cut_hi_ = 0;     // q^a (raw Q16) at and above which the trigger cannot fire
+  int32_t cut_lo_ = 0;     // q^a below which it fires whatever the TTC
   vehicle::Model model_{};
   Situation sit_{};
   Weights wh_{}, wn_{};
   ApfShape shape_{};
   bool nv_present_ = false;
-  bool nv_follows_host_ = false;   // the NV's leader is the HV in lane-change rows
-  bool brake_option_ = false;      // lane-change rows must keep the stop behind the leader (game.cpp)
+  bool nv_follows_host_ = false;  // the NV's leader is the HV in lane-change rows
+  bool brake_option_ = false;     // lane-change rows must keep the stop behind the leader (game.cpp)
   int cols_ = 1;
   Track leader_{}, nv_leader_{};
   Track host_[kMaxRows]{};
   Track nv_[kMaxCols]{};
-  int64_t nv_base_cost_[kMaxCols]{};  // Q10, NV efficiency + comfort (column only)
-  int64_t nv_lead_cost_[kMaxCols]{};  // Q10, NV Gamma_slog terms with its own leader
-  int64_t host_row_cost_[kMaxRows]{}; // Q10, host terms that depend on the row only
+  int64_t nv_base_cost_[kMaxCols]{};   // Q10, NV efficiency + comfort (column only)
+  int64_t nv_lead_cost_[kMaxCols]{};   // Q10, NV Gamma_slog terms with its own leader
+  int64_t host_row_cost_[kMaxRows]{};  // Q10, host terms that depend on the row only
   bool row_ok_[kMaxRows]{};
   bool feasible_[kMaxRows][kMaxCols]{};
   Cost hcost_[kMaxRows][kMaxCols]{};

@@ -16,8 +16,12 @@ inline uint32_t q8_of(uint32_t magnitude_q16) {
   const uint32_t m = (magnitude_q16 >> 8) + ((magnitude_q16 >> 7) & 1U);  // rounded, no overflow
   return m > kDistClampQ8 ? kDistClampQ8 : m;
 }
-inline uint32_t abs_q8(Meters a) { return q8_of(static_cast<uint32_t>(fixed_detail::magnitude(a.raw()))); }
-inline uint32_t sq_q8(uint32_t m_q8) { return (m_q8 * m_q8 + 128U) >> 8; }  // <= 2^32 - 2^25
+inline uint32_t abs_q8(Meters a) {
+  return q8_of(static_cast<uint32_t>(fixed_detail::magnitude(a.raw())));
+}
+inline uint32_t sq_q8(uint32_t m_q8) {
+  return (m_q8 * m_q8 + 128U) >> 8;
+}  // <= 2^32 - 2^25
 
 // 1 / (dx^2 + dy^2 + eps) in Q24 (Eq. 28/31 with Eq. 30/33); eps >= 1 m^2 keeps it <= 2^24.
 inline uint32_t inv_gap_q24(uint32_t dx2_q8, uint32_t dy2_q8, uint32_t eps_q8) {

@@ -24,18 +24,18 @@ using Cost = Fixed<int32_t, 10>;
 inline constexpr double kCostBound = 0.5 * (2147483647.0 / 1024.0);  // half the Cost range
 
 // ---- the strategy sets and the horizon (docs/model.md, "Game") ----
-inline constexpr int kAxCount = 13;                        // a_x = -4 .. +2 in 0.5 steps
-inline constexpr int kHorizonSamples = 6;                  // 3 s evaluated every 0.5 s
+inline constexpr int kAxCount = 13;        // a_x = -4 .. +2 in 0.5 steps
+inline constexpr int kHorizonSamples = 6;  // 3 s evaluated every 0.5 s
 // Host model steps per sample. One 0.5 s Heun step: with pred_t_yaw = 0.5 s the yaw loop is
 // dead-beat and the lateral loop (dt / pred_t_lat = 0.42) well damped; Y stays within 0.4 m of a
 // 1/16 s integration (two 0.25 s steps: 0.16 m, for 156 more model steps per solve, which the
 // cycle budget does not afford).
 inline constexpr int kHostSubsteps = 1;
 inline constexpr int kRowsPerAlpha = kAxCount;
-inline constexpr int kMaxRows = 2 * kRowsPerAlpha;         // alpha in {0, alpha_side}, see Situation
-inline constexpr int kMaxCols = kAxCount;                  // the NV chooses a_x only
-inline constexpr int kMaxObjects = 16;                     // fixed-size object list of the inputs
-inline constexpr int kCyclesPerSolve = 10;                 // 10 ms cycles per solve: 10 Hz
+inline constexpr int kMaxRows = 2 * kRowsPerAlpha;  // alpha in {0, alpha_side}, see Situation
+inline constexpr int kMaxCols = kAxCount;           // the NV chooses a_x only
+inline constexpr int kMaxObjects = 16;              // fixed-size object list of the inputs
+inline constexpr int kCyclesPerSolve = 10;          // 10 ms cycles per solve: 10 Hz
 inline constexpr Period kSampleDt = Period::from_double(0.5);
 inline constexpr Period kHostSubDt = Period::from_double(0.5 / kHostSubsteps);
 inline constexpr MetersPerSecond2 kAxMin = MetersPerSecond2::from_double(-4.0);
@@ -45,13 +45,15 @@ static_assert(kHorizonSamples * kHostSubsteps <= vehicle::kMaxPredictionSteps, "
 // Compile-time work of one full solve (worst case: every row in the set, every trigger test in the
 // band where it needs exp). The cycle budget is checked against these in tests/bench.
 inline constexpr int kModelStepsPerSolve =
-    kMaxCols * kHorizonSamples + kMaxRows * kHorizonSamples * kHostSubsteps;   // 78 + 156 = 234
-inline constexpr int kPairSamplesPerSolve = kMaxRows * kMaxCols * kHorizonSamples;  // 2028
-inline constexpr int kApfEvalsPerSolve = kRowsPerAlpha * kMaxCols * kHorizonSamples; // 1014
+    kMaxCols * kHorizonSamples + kMaxRows * kHorizonSamples * kHostSubsteps;          // 78 + 156 = 234
+inline constexpr int kPairSamplesPerSolve = kMaxRows * kMaxCols * kHorizonSamples;    // 2028
+inline constexpr int kApfEvalsPerSolve = kRowsPerAlpha * kMaxCols * kHorizonSamples;  // 1014
 inline constexpr int kCostSamplesPerSolve =
     kMaxRows * kHorizonSamples + kMaxCols * kHorizonSamples + kRowsPerAlpha * kMaxCols * kHorizonSamples;
 
-constexpr MetersPerSecond2 ax_of(int k) { return kAxMin + kAxStep.mul_int(k); }
+constexpr MetersPerSecond2 ax_of(int k) {
+  return kAxMin + kAxStep.mul_int(k);
+}
 
 struct Params {
   road::Lanes lanes;
@@ -59,34 +61,34 @@ struct Params {
   // cost (Eq. 26-36, Table IV)
   Q16 k_slog, k_slat, k_e;
   Q16 omega_vlog, omega_slog, omega_vlat, omega_slat;
-  Q16 vartheta;       // normalisation of Gamma_e
-  Q16 k_c;            // comfort weight (0: the paper's cost)
-  Q16 eps_gap;        // m^2, epsilon of Eq. 28/31 (>= 1, see Cost)
+  Q16 vartheta;  // normalisation of Gamma_e
+  Q16 k_c;       // comfort weight (0: the paper's cost)
+  Q16 eps_gap;   // m^2, epsilon of Eq. 28/31 (>= 1, see Cost)
   Cost tie_tolerance;
   // APF (Eq. 22-24) and trigger (Eq. 25)
-  int apf_a;          // integer shape exponent 1..4
+  int apf_a;  // integer shape exponent 1..4
   Q16 apf_b_x, apf_b_y;
-  Q16 apf_lambda0;    // s^2
-  Seconds apf_eps;    // s
+  Q16 apf_lambda0;  // s^2
+  Seconds apf_eps;  // s
   Q16 apf_y_sf;
   Seconds ttc_max;
-  Q16 apf_log_cut;    // ln(lambda0 / (eps^2 * Y_sf)): above q^a >= this + kappa nothing can fire
-  Q16 apf_log_sure;   // ln(lambda0 / ((ttc_max+eps)^2 * Y_sf)): below this - kappa it always fires
-  Q16 apf_cap_rhs;    // Y_sf * (ttc_max + eps)^2, s^2: the trigger's bound at the TTC cap
+  Q16 apf_log_cut;   // ln(lambda0 / (eps^2 * Y_sf)): above q^a >= this + kappa nothing can fire
+  Q16 apf_log_sure;  // ln(lambda0 / ((ttc_max+eps)^2 * Y_sf)): below this - kappa it always fires
+  Q16 apf_cap_rhs;   // Y_sf * (ttc_max + eps)^2, s^2: the trigger's bound at the TTC cap
   // the host predictor's lane-change law (game.cpp)
   Seconds pred_t_lat, pred_t_yaw;
-  Q16 pred_inv_t_lat;       // 1 / pred_t_lat, 1/s
-  Q16 pred_l_over_t_yaw;    // (b_f + b_r) / pred_t_yaw, m/s
+  Q16 pred_inv_t_lat;     // 1 / pred_t_lat, 1/s
+  Q16 pred_l_over_t_yaw;  // (b_f + b_r) / pred_t_yaw, m/s
   Radians pred_yaw_max;
-  Radians pred_delta_max;   // the predictor's steering bound: the ECU's absolute |delta_f| bound
+  Radians pred_delta_max;  // the predictor's steering bound: the ECU's absolute |delta_f| bound
   MetersPerSecond pred_v_min;
   Meters lc_done_tol;
   // Safety rules beyond the paper's cost (docs/model.md, "Decision rules"): the overlap
   // exclusion's margins (every vehicle of the scene) and the abort rule's stop check.
   Meters overlap_margin_x, overlap_margin_y;
-  MetersPerSecond2 abort_decel;   // > 0, braking assumed for an abort
-  Seconds abort_t_react;          // dead time before that braking acts
-  Meters abort_margin;            // bumper gap left after the stop
+  MetersPerSecond2 abort_decel;  // > 0, braking assumed for an abort
+  Seconds abort_t_react;         // dead time before that braking acts
+  Meters abort_margin;           // bumper gap left after the stop
   // vehicle: the prediction model clamps speed to [0, v_max]
   vehicle::Params vehicle;
   Meters default_length, default_width;

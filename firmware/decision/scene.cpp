@@ -25,11 +25,11 @@ int8_t find_leader(const vehicle::State& ego, int ref_lane, const VehicleObs (&o
 }
 
 // The NV and its leader in `lane` (the target lane of one side).
-SideScene find_side(const Params& p, const vehicle::State& ego, int lane, const VehicleObs (&objects)[kMaxObjects],
-                    const int (&lanes)[kMaxObjects]) {
+SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
+                    const VehicleObs (&objects)[kMaxObjects], const int (&lanes)[kMaxObjects]) {
   SideScene ss{-1, -1};
   const Meters host_front = ego.x + p.default_length.div_int(2);
-  int8_t lv_index = -1;  // the target-lane leader: the nearest vehicle entirely ahead
+  int8_t lv_index = -1;                    // the target-lane leader: the nearest vehicle entirely ahead
   for (int i = 0; i < kMaxObjects; ++i) {  // bounded
     if (lanes[i] != lane) {
       continue;

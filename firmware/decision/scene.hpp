@@ -21,14 +21,18 @@ struct SideScene {
   int8_t nv_leader_index;
 };
 struct Scene {
-  int8_t lane;              // reference lane index (0 = rightmost), -1 if off the lanes
-  int8_t leader_index;      // -1: none
+  int8_t lane;          // reference lane index (0 = rightmost), -1 if off the lanes
+  int8_t leader_index;  // -1: none
   SideScene left, right;
 };
 
 // The road's lanes as the decision's parameters hold them.
-inline int lane_of(const Params& p, Meters y) { return road::lane_of(p.lanes, y); }
-inline Meters lane_centre(const Params& p, int lane) { return road::lane_centre(p.lanes, lane); }
+inline int lane_of(const Params& p, Meters y) {
+  return road::lane_of(p.lanes, y);
+}
+inline Meters lane_centre(const Params& p, int lane) {
+  return road::lane_centre(p.lanes, lane);
+}
 
 Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
                       const VehicleObs (&objects)[kMaxObjects]);

@@ -13,7 +13,7 @@ struct VehicleObs {
   Meters x, y;
   MetersPerSecond v_x;
   Radians yaw;
-  Q16 kappa;            // estimated aggressiveness, [0, 1]
+  Q16 kappa;  // estimated aggressiveness, [0, 1]
   Meters length, width;
   uint8_t track_id;
 };

@@ -124,9 +124,7 @@ class Fixed {
     return f;
   }
   // Saturating construction from a wide raw value with the same fraction bits.
-  static constexpr Fixed from_wide_raw(int64_t raw) {
-    return from_raw(fixed_detail::saturate<Raw>(raw));
-  }
+  static constexpr Fixed from_wide_raw(int64_t raw) { return from_raw(fixed_detail::saturate<Raw>(raw)); }
   static constexpr Fixed from_int(int64_t v) {
     return from_wide_raw(fixed_detail::shift_left_saturate(v, FracBits));
   }
@@ -156,29 +154,22 @@ class Fixed {
 
   constexpr Raw raw() const { return raw_; }
   // Host tools and tests only (see the file comment).
-  constexpr double to_double() const {
-    return static_cast<double>(raw_) / ct::pow2(FracBits);
-  }
+  constexpr double to_double() const { return static_cast<double>(raw_) / ct::pow2(FracBits); }
   // Truncation toward negative infinity of the integer part.
   constexpr int32_t floor_int() const { return static_cast<int32_t>(raw_ >> FracBits); }
 
   constexpr Fixed operator-() const { return from_wide_raw(-static_cast<int64_t>(raw_)); }
-  constexpr Fixed operator+(Fixed o) const {
-    return from_wide_raw(static_cast<int64_t>(raw_) + o.raw_);
-  }
-  constexpr Fixed operator-(Fixed o) const {
-    return from_wide_raw(static_cast<int64_t>(raw_) - o.raw_);
-  }
+  constexpr Fixed operator+(Fixed o) const { return from_wide_raw(static_cast<int64_t>(raw_) + o.raw_); }
+  constexpr Fixed operator-(Fixed o) const { return from_wide_raw(static_cast<int64_t>(raw_) - o.raw_); }
   constexpr Fixed operator*(Fixed o) const {
-    return from_wide_raw(
-        fixed_detail::shift_right_round(static_cast<int64_t>(raw_) * o.raw_, FracBits));
+    return from_wide_raw(fixed_detail::shift_right_round(static_cast<int64_t>(raw_) * o.raw_, FracBits));
   }
   constexpr Fixed operator/(Fixed o) const {
     if (o.raw_ == 0) {
       return raw_ > 0 ? max() : (raw_ < 0 ? min() : Fixed{});
     }
-    return from_wide_raw(fixed_detail::divide_round(
-        fixed_detail::shift_left_saturate(raw_, FracBits), static_cast<int64_t>(o.raw_)));
+    return from_wide_raw(fixed_detail::divide_round(fixed_detail::shift_left_saturate(raw_, FracBits),
+                                                    static_cast<int64_t>(o.raw_)));
   }
   constexpr Fixed& operator+=(Fixed o) { return *this = *this + o; }
   constexpr Fixed& operator-=(Fixed o) { return *this = *this - o; }

@@ -13,9 +13,9 @@ inline constexpr int kMaxLanes = 8;
 struct Lanes {
   Meters right_lane_centre;  // centre of lane 0
   Meters lane_width;
-  Meters right_edge;         // the road's edges: a prediction beyond them leaves the road
+  Meters right_edge;  // the road's edges: a prediction beyond them leaves the road
   Meters left_edge;
-  int count;                 // whole lanes between the edges, at most kMaxLanes
+  int count;  // whole lanes between the edges, at most kMaxLanes
 };
 
 // Lanes that fit between the edges (a micrometre of slack for the decimal parameter values).
@@ -37,7 +37,9 @@ constexpr Lanes make_lanes(const params::Road& r) {
 inline constexpr Lanes kLanes = make_lanes(params::kRoad);
 static_assert(kLanes.count >= 1, "the road must hold at least one lane between its edges");
 
-inline Meters lane_centre(const Lanes& l, int lane) { return l.right_lane_centre + l.lane_width.mul_int(lane); }
+inline Meters lane_centre(const Lanes& l, int lane) {
+  return l.right_lane_centre + l.lane_width.mul_int(lane);
+}
 
 // Lane index of a lateral position (the lane whose half-width band holds y, a boundary belongs to
 // the lane on its left), -1 outside the lanes.

@@ -18,8 +18,8 @@
 namespace hlad::steering {
 
 struct LanePathParams {
-  uint32_t full_cycles;   // lc_path_time / cycle_time: one lane width's transition, 0 = step
-  Meters lane_width;      // the distance full_cycles belongs to
+  uint32_t full_cycles;  // lc_path_time / cycle_time: one lane width's transition, 0 = step
+  Meters lane_width;     // the distance full_cycles belongs to
 };
 
 // Compile-time conversion of the model's lc_path_time (>= 0; nearest whole cycle).

@@ -8,7 +8,8 @@ namespace {
 
 using wide::mul_shift;
 
-constexpr int64_t kQ24ToW48 = int64_t{1} << (kW48Frac - 24);  // exact widening (multiply: no shift of negatives)
+constexpr int64_t kQ24ToW48 = int64_t{1}
+                              << (kW48Frac - 24);  // exact widening (multiply: no shift of negatives)
 // Fraction bits of the stimuli s = [e_N, theta_N, dtheta_F] (Eq. 16).
 constexpr int kFrac[kChannels] = {Meters::kFracBits, Radians::kFracBits, RadiansPerSecond::kFracBits};
 
@@ -18,8 +19,12 @@ int64_t scale32(int32_t x, const Scaled& c, int shift) {
 }
 
 // W48 -> Q16 / Q24 / Q28, rounded and saturated.
-Q16 w48_to_q16(int64_t v) { return Q16::from_wide_raw(fixed_detail::shift_right_round(v, kW48Frac - 16)); }
-Q24 w48_to_q24(int64_t v) { return Q24::from_wide_raw(fixed_detail::shift_right_round(v, kW48Frac - 24)); }
+Q16 w48_to_q16(int64_t v) {
+  return Q16::from_wide_raw(fixed_detail::shift_right_round(v, kW48Frac - 16));
+}
+Q24 w48_to_q24(int64_t v) {
+  return Q24::from_wide_raw(fixed_detail::shift_right_round(v, kW48Frac - 24));
+}
 int32_t w48_to_q28(int64_t v) {
   return fixed_detail::saturate<int32_t>(fixed_detail::shift_right_round(v, kW48Frac - 28));
 }
@@ -74,10 +79,10 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   const Radians phi = fx::wrap_pi(in.yaw);
   const MetersPerSecond v = max(in.v_x, p_.v_min);
   const Meters dy = in.y_target - in.y;
-  const Meters near_len = mul<Meters>(p_.tau_N, v);  // tau_N v_x
-  const Meters far_len = mul<Meters>(p_.tau_F, v);   // tau_F v_x
+  const Meters near_len = mul<Meters>(p_.tau_N, v);                          // tau_N v_x
+  const Meters far_len = mul<Meters>(p_.tau_F, v);                           // tau_F v_x
   o->e_n = clamp(dy - mul<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
-  o->theta_n = fx::atan2(dy, near_len) - phi;                                 // Eq. 14
+  o->theta_n = fx::atan2(dy, near_len) - phi;                                // Eq. 14
   const Radians far_now = fx::atan2(dy, far_len);
   o->theta_f = far_now - phi;  // the far point on the centre line
   if (have_prev_) {
@@ -105,7 +110,8 @@ Radians LateralController::brain(Outputs* o) {
   for (int i = 0; i < kChannels; ++i) {
     si[i] = scale32(s[i], p_.eta[i], p_.eta_shift[i]);
   }
-  const int64_t a_th = si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
+  const int64_t a_th =
+      si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
   const int32_t a_th28 = w48_to_q28(a_th);
 
   // Amygdala and prefrontal outputs of the old weights (Eq. 7-8, 10-11).
@@ -118,8 +124,8 @@ Radians LateralController::brain(Outputs* o) {
   const int64_t amyg = a_sum + mul_shift(w_.w_th, a_th28, 28);  // A with W_Ath
 
   // ES (Eq. 17) with the previous, unlimited lag output.
-  o->es = mul<Q16>(p_.varpi_1, o->e_n) + mul<Q16>(p_.varpi_2, o->theta_n) + mul<Q16>(p_.varpi_3, o->dtheta_f) +
-          mul<Q16>(p_.varpi_4, w48_to_q24(lag_));
+  o->es = mul<Q16>(p_.varpi_1, o->e_n) + mul<Q16>(p_.varpi_2, o->theta_n) +
+          mul<Q16>(p_.varpi_3, o->dtheta_f) + mul<Q16>(p_.varpi_4, w48_to_q24(lag_));
   learn(s, a_th28, max(o->es - w48_to_q16(amyg), Q16::zero()), w48_to_q16(a_sum - pfc) - o->es);
 
   int64_t star = mul_shift(w_.w_th, a_th28, 28);
@@ -135,14 +141,16 @@ void LateralController::learn(const int32_t (&s)[kChannels], int32_t a_th28, Q16
   for (int i = 0; i < kChannels; ++i) {
     const int64_t sr = static_cast<int64_t>(s[i]) * reward.raw();  // < 2^58, exact
     const int64_t sc = static_cast<int64_t>(s[i]) * correction.raw();
-    w_.g_A[i] = wide::clamp(wide::add_sat(w_.g_A[i], mul_shift(sr, p_.rate_A[i].mantissa, p_.rate_shift_A[i])),
-                            p_.g_A_min[i], p_.g_A_max[i]);
-    w_.g_P[i] = wide::clamp(wide::add_sat(w_.g_P[i], mul_shift(sc, p_.rate_P[i].mantissa, p_.rate_shift_P[i])),
-                            p_.g_P_min[i], p_.g_P_max[i]);
+    w_.g_A[i] =
+        wide::clamp(wide::add_sat(w_.g_A[i], mul_shift(sr, p_.rate_A[i].mantissa, p_.rate_shift_A[i])),
+                    p_.g_A_min[i], p_.g_A_max[i]);
+    w_.g_P[i] =
+        wide::clamp(wide::add_sat(w_.g_P[i], mul_shift(sc, p_.rate_P[i].mantissa, p_.rate_shift_P[i])),
+                    p_.g_P_min[i], p_.g_P_max[i]);
   }
   const int64_t thr = static_cast<int64_t>(a_th28) * reward.raw();
-  w_.w_th = wide::clamp(wide::add_sat(w_.w_th, mul_shift(thr, p_.alpha_A.mantissa, p_.alpha_shift)), p_.w_th_min,
-                        p_.w_th_max);
+  w_.w_th = wide::clamp(wide::add_sat(w_.w_th, mul_shift(thr, p_.alpha_A.mantissa, p_.alpha_shift)),
+                        p_.w_th_min, p_.w_th_max);
 }
 
 }  // namespace hlad::steering

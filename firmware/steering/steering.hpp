@@ -55,8 +55,8 @@ namespace hlad::steering {
 
 // int64 with 48 fraction bits: weights, gains, SI, A, P, lag and filter states.
 inline constexpr int kW48Frac = 48;
-inline constexpr double kGainLimit = 16.0;    // |g|, |W_Ath| bound, see the file comment
-inline constexpr int kChannels = 3;           // e_N, theta_N, dtheta_F (Eq. 16)
+inline constexpr double kGainLimit = 16.0;  // |g|, |W_Ath| bound, see the file comment
+inline constexpr int kChannels = 3;         // e_N, theta_N, dtheta_F (Eq. 16)
 
 // A non-negative compile-time constant c = mantissa * 2^-shift, mantissa in [2^30, 2^31) (or 0).
 struct Scaled {
@@ -113,19 +113,19 @@ struct Params {
   Scaled rate_P[kChannels];
   int rate_shift_A[kChannels];  // from s_raw * E_raw (Fs + 16 bits) * mantissa to W48
   int rate_shift_P[kChannels];
-  Scaled alpha_A;               // W_Ath's rate (Eq. 9 with A_th)
-  int alpha_shift;              // from A_th(Q28) * E(Q16) * mantissa to W48
+  Scaled alpha_A;   // W_Ath's rate (Eq. 9 with A_th)
+  int alpha_shift;  // from A_th(Q28) * E(Q16) * mantissa to W48
   // Initial weights and bounds, gains g = eta_i W in W48 (W_Ath as itself).
   int64_t g_A0[kChannels], g_A_min[kChannels], g_A_max[kChannels];
   int64_t g_P0[kChannels], g_P_min[kChannels], g_P_max[kChannels];
   int64_t w_th0, w_th_min, w_th_max;
   // Eq. 17 (formats from the magnitudes: 1500 needs Q16, 3e-3 needs Q30).
-  Q16 varpi_1;  // rad/m
-  Q30 varpi_2;  // -
-  Q30 varpi_3;  // s
-  Q16 varpi_4;  // -
-  Q24 tau_N;    // s
-  Q24 tau_F;    // s
+  Q16 varpi_1;      // rad/m
+  Q30 varpi_2;      // -
+  Q30 varpi_3;      // s
+  Q16 varpi_4;      // -
+  Q24 tau_N;        // s
+  Q24 tau_F;        // s
   Q30 lag_gain;     // 1 - exp(-dt/tau_d), Eq. 21 exact for the 10 ms hold
   Q30 filter_gain;  // 1 - exp(-dt/tau_dtheta_f)
   Q16 inv_dt;       // 1/dt, 1/s
@@ -190,21 +190,20 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
 
 // The ranges the file comment's proof assumes (integer-only: configure() runs it on the ECU).
 constexpr bool params_in_range(const Params& p) {
-  constexpr int64_t kLim = int64_t{16} << kW48Frac;                 // kGainLimit
+  constexpr int64_t kLim = int64_t{16} << kW48Frac;                        // kGainLimit
   constexpr int64_t kSiMax = int64_t{79} * (int64_t{1} << kW48Frac) / 10;  // 7.9: Q28 holds A_th
   constexpr int64_t kThetaNMax = int64_t{472} * (int64_t{1} << 24) / 100;  // 3pi/2 < 4.72 rad
   const int64_t s_max[kChannels] = {p.e_n_max.raw(), kThetaNMax, p.dtheta_f_max.raw()};
-  bool ok = p.e_n_max.raw() > 0 && p.e_n_max.raw() <= (int64_t{32} << 16) &&
-            p.dtheta_f_max.raw() > 0 && p.dtheta_f_max.raw() <= (int64_t{16} << 24) &&
-            p.delta_star_max.raw() > 0 && p.delta_star_max.raw() <= (int64_t{3} << 23) &&
-            p.delta_f_max.raw() > 0 && p.delta_step_max.raw() > 0 && p.varpi_1.raw() >= 0 &&
-            p.varpi_1.raw() <= (int64_t{100} << 16) && p.varpi_2.raw() >= 0 &&
-            p.varpi_3.raw() >= 0 && p.varpi_4.raw() >= 0 &&
+  bool ok = p.e_n_max.raw() > 0 && p.e_n_max.raw() <= (int64_t{32} << 16) && p.dtheta_f_max.raw() > 0 &&
+            p.dtheta_f_max.raw() <= (int64_t{16} << 24) && p.delta_star_max.raw() > 0 &&
+            p.delta_star_max.raw() <= (int64_t{3} << 23) && p.delta_f_max.raw() > 0 &&
+            p.delta_step_max.raw() > 0 && p.varpi_1.raw() >= 0 && p.varpi_1.raw() <= (int64_t{100} << 16) &&
+            p.varpi_2.raw() >= 0 && p.varpi_3.raw() >= 0 && p.varpi_4.raw() >= 0 &&
             p.varpi_4.raw() <= (int64_t{5000} << 16) && p.tau_N.raw() > 0 && p.tau_F.raw() > 0 &&
             p.v_min.raw() > 0 && p.lag_gain.raw() > 0 && p.lag_gain.raw() <= (int64_t{1} << 30) &&
-            p.filter_gain.raw() > 0 && p.filter_gain.raw() <= (int64_t{1} << 30) &&
-            p.alpha_shift >= 0 && p.alpha_shift <= 95 && p.w_th_min <= p.w_th0 &&
-            p.w_th0 <= p.w_th_max && p.w_th_min >= -kLim && p.w_th_max <= kLim;
+            p.filter_gain.raw() > 0 && p.filter_gain.raw() <= (int64_t{1} << 30) && p.alpha_shift >= 0 &&
+            p.alpha_shift <= 95 && p.w_th_min <= p.w_th0 && p.w_th0 <= p.w_th_max && p.w_th_min >= -kLim &&
+            p.w_th_max <= kLim;
   for (int i = 0; i < kChannels; ++i) {
     const bool shifts = p.eta_shift[i] >= 0 && p.eta_shift[i] <= 62 && p.rate_shift_A[i] >= 0 &&
                         p.rate_shift_A[i] <= 95 && p.rate_shift_P[i] >= 0 && p.rate_shift_P[i] <= 95;
@@ -224,22 +223,22 @@ static_assert(params_in_range(kHlmA), "HLM-A steering parameters outside the pro
 static_assert(params_in_range(kHlmB), "HLM-B steering parameters outside the proved ranges");
 
 struct Inputs {
-  Meters y;                // vehicle lateral position Y (ISO 8855)
-  Radians yaw;             // phi (any value; wrapped to +-pi inside)
-  MetersPerSecond v_x;     // longitudinal speed
-  Meters y_target;         // Y_N: centre of the lane being followed (switched at a lane change)
+  Meters y;             // vehicle lateral position Y (ISO 8855)
+  Radians yaw;          // phi (any value; wrapped to +-pi inside)
+  MetersPerSecond v_x;  // longitudinal speed
+  Meters y_target;      // Y_N: centre of the lane being followed (switched at a lane change)
 };
 
 struct Outputs {
-  Radians delta_f;         // front wheel angle to the vehicle, limited (|.| <= delta_f_max, rate)
-  Radians delta_f_star;    // Eq. 18 (range-guarded), the brain's ideal angle
-  Radians delta_lag;       // Eq. 21 before the limits
-  Meters e_n;              // Eq. 13
-  Radians theta_n;         // Eq. 14
-  Radians theta_f;         // far-point angle (the far point on the lane centre)
+  Radians delta_f;            // front wheel angle to the vehicle, limited (|.| <= delta_f_max, rate)
+  Radians delta_f_star;       // Eq. 18 (range-guarded), the brain's ideal angle
+  Radians delta_lag;          // Eq. 21 before the limits
+  Meters e_n;                 // Eq. 13
+  Radians theta_n;            // Eq. 14
+  Radians theta_f;            // far-point angle (the far point on the lane centre)
   RadiansPerSecond dtheta_f;  // filtered derivative of theta_F (on measurement)
-  Q16 es;                  // Eq. 17
-  bool limited;            // the magnitude or the rate limit acted this step
+  Q16 es;                     // Eq. 17
+  bool limited;               // the magnitude or the rate limit acted this step
 };
 
 // The learner's state, gains in W48 (g = eta_i W; W_Ath as itself). For diagnostics and tests.
@@ -272,9 +271,9 @@ class LateralController {
 
   Params p_{};
   Weights w_{};
-  int64_t lag_ = 0;       // W48 rad, unlimited lag output
-  int64_t dtheta_ = 0;    // W48 rad/s, filter state
-  Radians out_{};         // last limited output (rate limiter state)
+  int64_t lag_ = 0;     // W48 rad, unlimited lag output
+  int64_t dtheta_ = 0;  // W48 rad/s, filter state
+  Radians out_{};       // last limited output (rate limiter state)
   bool have_prev_ = false;
   Meters y_prev_{};
   Radians phi_prev_{};

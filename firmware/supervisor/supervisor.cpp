@@ -32,7 +32,7 @@ Verdict RxMonitor::on_frame(Msg m, const FrameFacts& f, uint64_t now_us) {
     return Verdict::kBadLength;
   }
   if (row.e2e && !f.checksum_ok) {  // GCOVR_EXCL_BR_LINE: every supervised message of hlad.dbc has E2E
-    ++s.stats.bad_checksum;  // the counter of a corrupt frame is not a reference either
+    ++s.stats.bad_checksum;         // the counter of a corrupt frame is not a reference either
     reject(s);
     return Verdict::kBadChecksum;
   }
@@ -184,16 +184,16 @@ Requests arbitrate(const Params& p, Mode mode, const Requests& nominal) {
 }
 
 Radians speed_angle_limit(const Params& p, MetersPerSecond v_x) {
-  const Q16 v2 = v_x * v_x;                            // <= 1600 for v_x <= 40 m/s
+  const Q16 v2 = v_x * v_x;                                 // <= 1600 for v_x <= 40 m/s
   const Q16 g16 = div<Q16>(p.a_lat_max * p.wheelbase, v2);  // g = a_max L / v_x^2; v = 0 saturates
   if (g16 >= Q16::one()) {
     return p.delta_max;  // t(g = 1) = 0.89 > tan(0.5): the absolute bound binds at low speed
   }
   const Q24 g = div<Q24>(p.a_lat_max * p.wheelbase, v2) - Q24::epsilon();  // round towards safe
-  const Q24 kg = mul<Q24>(p.rear_ratio, g);            // k g < 0.58
-  const Q24 w = fx::sqrt(Q24::one() + (kg * kg).mul_int(4));  // sqrt(1 + 4 k^2 g^2) < 1.6
-  const Q30 ratio = div<Q30>(Q24::from_int(2), Q24::one() + w);  // 2 / (1 + w), in (0.77, 1]
-  const Q24 t = mul<Q24>(g, fx::sqrt(ratio));          // tan(delta) at a_y = a_max
+  const Q24 kg = mul<Q24>(p.rear_ratio, g);                                // k g < 0.58
+  const Q24 w = fx::sqrt(Q24::one() + (kg * kg).mul_int(4));               // sqrt(1 + 4 k^2 g^2) < 1.6
+  const Q30 ratio = div<Q30>(Q24::from_int(2), Q24::one() + w);            // 2 / (1 + w), in (0.77, 1]
+  const Q24 t = mul<Q24>(g, fx::sqrt(ratio));                              // tan(delta) at a_y = a_max
   return min(fx::atan(t), p.delta_max);
 }
 
@@ -211,8 +211,7 @@ LimiterOutputs OutputLimiter::step(const LimiterInputs& in) {
   LimiterOutputs out{};
   const Radians bound = speed_angle_limit(params_, in.v_x);
   const Radians d_target = clamp(in.req.delta_f, -bound, bound);
-  const Radians d_step =
-      clamp(d_target - delta_prev_, -params_.delta_step_max, params_.delta_step_max);
+  const Radians d_step = clamp(d_target - delta_prev_, -params_.delta_step_max, params_.delta_step_max);
   Radians delta = clamp(delta_prev_ + d_step, -bound, bound);  // the absolute bound wins
   out.delta_limited = delta != in.req.delta_f;
 

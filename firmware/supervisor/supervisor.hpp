@@ -61,8 +61,7 @@ constexpr Params make_params(const params::Supervisor& s, const params::Vehicle&
       static_cast<uint16_t>(ct::round_nonneg(s.recover_hold / c.cycle_time)),
   };
 }
-inline constexpr Params kDefaultParams =
-    make_params(params::kSupervisor, params::kVehicle, params::kControl);
+inline constexpr Params kDefaultParams = make_params(params::kSupervisor, params::kVehicle, params::kControl);
 
 static_assert(params::kSupervisor.max_rejections >= 1 && params::kSupervisor.max_rejections <= 255,
               "max_rejections must fit the per-message counter");
@@ -97,9 +96,9 @@ enum Msg : uint8_t {
 inline constexpr int kObjectSlots = 4;
 
 // FAULT_BITS: bit m (m < kMsgCount) = message m invalid; then conditions.
-inline constexpr uint16_t kFaultActuator = 1U << 13;    // steering or powertrain not available/faulted
-inline constexpr uint16_t kFaultCanBus = 1U << 14;      // bus-off, or a command frame not sent
-inline constexpr uint16_t kFaultRxBacklog = 1U << 15;   // more frames pending than one cycle reads
+inline constexpr uint16_t kFaultActuator = 1U << 13;   // steering or powertrain not available/faulted
+inline constexpr uint16_t kFaultCanBus = 1U << 14;     // bus-off, or a command frame not sent
+inline constexpr uint16_t kFaultRxBacklog = 1U << 15;  // more frames pending than one cycle reads
 static_assert(kMsgCount <= 13, "message bits must not collide with the condition bits");
 
 // Which mode the loss of a message leads to.
@@ -146,45 +145,45 @@ constexpr MessageCheck row(Loss loss, bool gated, uint8_t signal_count, SignalRa
 }
 template <typename M>
 constexpr MessageCheck obj_motion() {
-  return row<M>(Loss::kDegraded,  // a lost neighbour list stops new lane changes, not the car
-                true,             // slots with VALID = 0 carry no object: nothing to range-check
-                3,
-                r(-200.0, 200.0),  // DX: the object sensor's useful range, 200 m
-                r(-20.0, 20.0),    // DY: five lanes either side
-                r(0.0, 40.0));     // VX: no reversing traffic; v_phys_max
+  return row<M>(Loss::kDegraded,      // a lost neighbour list stops new lane changes, not the car
+                true,                 // slots with VALID = 0 carry no object: nothing to range-check
+                3, r(-200.0, 200.0),  // DX: the object sensor's useful range, 200 m
+                r(-20.0, 20.0),       // DY: five lanes either side
+                r(0.0, 40.0));        // VX: no reversing traffic; v_phys_max
 }
 template <typename M>
 constexpr MessageCheck obj_info() {
   return row<M>(Loss::kDegraded,  // the neighbour's kappa and footprint are decision inputs only
                 true,             // TRACK_ID = 0: empty slot
-                3,
-                r(-1.6, 1.6),   // YAW_RATE: v*r <= 8 m/s^2 (0.8 g) at 5 m/s
-                r(2.0, 12.0),   // LENGTH: motorcycle .. rigid truck
-                r(0.5, 2.6));   // WIDTH: bicycle .. EU maximum vehicle width 2.55 m
+                3, r(-1.6, 1.6),  // YAW_RATE: v*r <= 8 m/s^2 (0.8 g) at 5 m/s
+                r(2.0, 12.0),     // LENGTH: motorcycle .. rigid truck
+                r(0.5, 2.6));     // WIDTH: bicycle .. EU maximum vehicle width 2.55 m
 }
 }  // namespace detail
 
 // The check table, in Msg order.
 inline constexpr MessageCheck kChecks[kMsgCount] = {
     // VEH_EgoMotion: the state every module integrates from; without it nothing is known.
-    detail::row<can::VehEgoMotion>(Loss::kFault, false, 3,
-                                   detail::r(0.0, params::kVehicle.v_phys_max),  // VX: the model's speed bound
-                                   detail::r(-1.6, 1.6),                         // YAW_RATE: 0.8 g at 5 m/s
-                                   detail::r(-3.1416, 3.1416)),                  // YAW: wrapped to +-pi
+    detail::row<can::VehEgoMotion>(
+        Loss::kFault, false, 3, detail::r(0.0, params::kVehicle.v_phys_max),  // VX: the model's speed bound
+        detail::r(-1.6, 1.6),                                                 // YAW_RATE: 0.8 g at 5 m/s
+        detail::r(-3.1416, 3.1416)),                                          // YAW: wrapped to +-pi
     // VEH_EgoPose: the lateral position the steering closes its loop on.
-    detail::row<can::VehEgoPose>(Loss::kFault, false, 2,
-                                 detail::r(-8000.0, 8000.0),  // POS_X: the map's extent (DBC range 8388 m)
-                                 detail::r(params::kRoad.right_road_edge - 2.0 * params::kRoad.lane_width,
-                                           params::kRoad.left_road_edge + 2.0 * params::kRoad.lane_width)),  // POS_Y
+    detail::row<can::VehEgoPose>(
+        Loss::kFault, false, 2, detail::r(-8000.0, 8000.0),  // POS_X: the map's extent (DBC range 8388 m)
+        detail::r(params::kRoad.right_road_edge - 2.0 * params::kRoad.lane_width,
+                  params::kRoad.left_road_edge + 2.0 * params::kRoad.lane_width)),  // POS_Y
     // VEH_LaneInfo: the lane the ego is in; the degraded mode keeps its last valid centre.
-    detail::row<can::VehLaneInfo>(Loss::kDegraded, false, 4,
-                                  detail::r(params::kRoad.right_road_edge, params::kRoad.left_road_edge),  // centre
-                                  detail::r(2.5, 5.0),  // LANE_WIDTH: narrowest .. widest public-road lanes
-                                  detail::r(0.0, 1.0),  // LANE_INDEX: 0 right, 1 left (the two-lane road)
-                                  detail::r(1.0, 2.0)),  // LANE_COUNT: the two-lane road
+    detail::row<can::VehLaneInfo>(
+        Loss::kDegraded, false, 4,
+        detail::r(params::kRoad.right_road_edge, params::kRoad.left_road_edge),  // centre
+        detail::r(2.5, 5.0),   // LANE_WIDTH: narrowest .. widest public-road lanes
+        detail::r(0.0, 1.0),   // LANE_INDEX: 0 right, 1 left (the two-lane road)
+        detail::r(1.0, 2.0)),  // LANE_COUNT: the two-lane road
     // VEH_SteerStatus: the measured wheel angle (bumpless engagement) and availability.
-    detail::row<can::VehSteerStatus>(Loss::kDegraded, false, 1,
-                                     detail::r(-0.6, 0.6)),  // STEER_ANGLE: the 0.5 rad command bound plus overshoot
+    detail::row<can::VehSteerStatus>(
+        Loss::kDegraded, false, 1,
+        detail::r(-0.6, 0.6)),  // STEER_ANGLE: the 0.5 rad command bound plus overshoot
     // VEH_PowertrainStatus: the measured a_x (bumpless engagement) and availability.
     detail::row<can::VehPowertrainStatus>(Loss::kDegraded, false, 1,
                                           detail::r(-10.0, 10.0)),  // AX_MEAS: 1 g either way
@@ -201,10 +200,10 @@ inline constexpr MessageCheck kChecks[kMsgCount] = {
 // What the cycle learnt from decoding one frame of message m.
 struct FrameFacts {
   uint8_t dlc = 0;
-  bool checksum_ok = false;  // the codec's E2E verdict (ignored when the row has no E2E)
-  bool codec_in_range = true;  // false when the codec reported a raw value outside the DBC range
-  uint8_t counter = 0;       // COUNTER, 0..15
-  bool occupied = true;      // object slots: VALID (motion) / TRACK_ID != 0 (info)
+  bool checksum_ok = false;      // the codec's E2E verdict (ignored when the row has no E2E)
+  bool codec_in_range = true;    // false when the codec reported a raw value outside the DBC range
+  uint8_t counter = 0;           // COUNTER, 0..15
+  bool occupied = true;          // object slots: VALID (motion) / TRACK_ID != 0 (info)
   Q16 signal[kMaxSignals] = {};  // physical values in the row's range order
 };
 
@@ -224,14 +223,14 @@ struct MessageStats {
   uint32_t frozen_counter = 0;
   uint32_t counter_jump = 0;
   uint32_t out_of_range = 0;
-  uint32_t timeouts = 0;       // valid -> invalid by timeout
-  uint32_t rejection_runs = 0; // valid -> invalid by max_rejections in a row
+  uint32_t timeouts = 0;        // valid -> invalid by timeout
+  uint32_t rejection_runs = 0;  // valid -> invalid by max_rejections in a row
 };
 
 struct MessageState {
   bool valid = false;
-  bool lost_once = false;       // invalidated at least once since reset: recovery_frames apply
-  bool has_counter = false;     // last_counter is a reference for the next frame
+  bool lost_once = false;    // invalidated at least once since reset: recovery_frames apply
+  bool has_counter = false;  // last_counter is a reference for the next frame
   uint8_t last_counter = 0;
   uint8_t rejects_in_row = 0;
   uint8_t good_in_row = 0;
@@ -293,7 +292,7 @@ class ModeManager {
   Mode mode() const { return mode_; }
   Mode previous() const { return previous_; }  // the mode before the last transition
   uint32_t transitions() const { return transitions_; }
-  bool changed() const { return changed_; }     // the last step made a transition
+  bool changed() const { return changed_; }  // the last step made a transition
 
  private:
   void go(Mode m);
@@ -309,10 +308,10 @@ class ModeManager {
 // Mode arbitration and output limits
 // ---------------------------------------------------------------------------------------------
 struct Requests {
-  Radians delta_f;        // front wheel angle request
-  MetersPerSecond2 a_x;   // longitudinal acceleration request
-  bool active;            // *_REQ_ACTIVE: the vehicle follows the commands
-  bool emergency;         // fault-mode jerk bound
+  Radians delta_f;       // front wheel angle request
+  MetersPerSecond2 a_x;  // longitudinal acceleration request
+  bool active;           // *_REQ_ACTIVE: the vehicle follows the commands
+  bool emergency;        // fault-mode jerk bound
 };
 
 // What mode `mode` commands, given the nominal requests of the controller chain (which in degraded
@@ -328,13 +327,14 @@ struct LimiterInputs {
 struct LimiterOutputs {
   Radians delta_f;
   MetersPerSecond2 a_x;
-  Radians delta_bound;     // min(delta_max, the speed-dependent bound) this cycle
-  bool delta_limited;      // the angle or its rate was cut
-  bool a_limited;          // the range or the jerk was cut
+  Radians delta_bound;  // min(delta_max, the speed-dependent bound) this cycle
+  bool delta_limited;   // the angle or its rate was cut
+  bool a_limited;       // the range or the jerk was cut
 };
 
-// Speed-dependent angle bound (docs/model.md, "Output limits"). Kinematic model (Eq. 1-4) in steady state (dbeta = 0): the CG moves
-// on a circle at speed v_x/cos(beta) with yaw rate r = v_x tan(beta)/b_r = v_x tan(delta)/L, so
+// Speed-dependent angle bound (docs/model.md, "Output limits"). Kinematic model (Eq. 1-4) in steady state
+// (dbeta = 0): the CG moves on a circle at speed v_x/cos(beta) with yaw rate r = v_x tan(beta)/b_r = v_x
+// tan(delta)/L, so
 //   a_y = v_x^2 tan(delta) / (L cos(beta)) = (v_x^2/L) t sqrt(1 + k^2 t^2),
 // with t = tan(delta), k = b_r/L (tan(beta) = k t). a_y <= a_max with g = a_max L / v_x^2 is
 //   k^2 t^4 + t^2 - g^2 <= 0   <=>   t <= g sqrt(2 / (1 + sqrt(1 + 4 k^2 g^2)))

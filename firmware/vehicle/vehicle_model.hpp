@@ -9,9 +9,9 @@
 namespace hlad::vehicle {
 
 struct Params {
-  Meters b_f;                 // CG to front axle
-  Meters b_r;                 // CG to rear axle
-  MetersPerSecond v_x_max;    // clamp of the speed state (v_phys_max)
+  Meters b_f;               // CG to front axle
+  Meters b_r;               // CG to rear axle
+  MetersPerSecond v_x_max;  // clamp of the speed state (v_phys_max)
 };
 
 // Compile-time conversion of the parameter file's values (no floating point at run time).

@@ -27,10 +27,15 @@ double lookup(double v, double r) {
 }
 // The exact value at the inputs as the firmware sees them (after quantisation to Q16 / Q24).
 double exact_q(double v, double r) {
-  return fz::kappa_exact(MetersPerSecond::from_double(v).to_double(), RadiansPerSecond::from_double(r).to_double());
+  return fz::kappa_exact(MetersPerSecond::from_double(v).to_double(),
+                         RadiansPerSecond::from_double(r).to_double());
 }
-double dense_v(int i) { return fz::kVMax * i / (kDenseV - 1); }
-double dense_r(int j) { return fz::kRMax * j / (kDenseR - 1); }
+double dense_v(int i) {
+  return fz::kVMax * i / (kDenseV - 1);
+}
+double dense_r(int j) {
+  return fz::kRMax * j / (kDenseR - 1);
+}
 
 // The firmware table on the dense grid, computed once (used by several tests).
 const std::vector<double>& dense_table() {
@@ -38,7 +43,8 @@ const std::vector<double>& dense_table() {
   if (k.empty()) {
     k.resize(kDenseV * kDenseR);
     for (int i = 0; i < kDenseV; ++i)
-      for (int j = 0; j < kDenseR; ++j) k[static_cast<size_t>(i * kDenseR + j)] = lookup(dense_v(i), dense_r(j));
+      for (int j = 0; j < kDenseR; ++j)
+        k[static_cast<size_t>(i * kDenseR + j)] = lookup(dense_v(i), dense_r(j));
   }
   return k;
 }
@@ -59,8 +65,8 @@ static void test_table_matches_exact_inference_within_0_005_on_dense_grid(void**
       }
     }
   }
-  std::printf("table vs exact on %d x %d: worst %.5f at v=%.3f |r|=%.4f, mean %.6f\n", kDenseV, kDenseR, worst,
-              wv, wr, sum / (kDenseV * kDenseR));
+  std::printf("table vs exact on %d x %d: worst %.5f at v=%.3f |r|=%.4f, mean %.6f\n", kDenseV, kDenseR,
+              worst, wv, wr, sum / (kDenseV * kDenseR));
   assert_true(worst <= kTableTol);
 }
 
@@ -128,7 +134,8 @@ static void test_kappa_stays_in_unit_interval_for_any_raw_input(void** /*state*/
   for (int i = -40; i <= 40; ++i) {
     for (int j = -40; j <= 40; ++j) {
       const MetersPerSecond v = MetersPerSecond::from_raw(static_cast<int32_t>(int64_t{INT32_MAX} / 40 * i));
-      const RadiansPerSecond r = RadiansPerSecond::from_raw(static_cast<int32_t>(int64_t{INT32_MAX} / 40 * j));
+      const RadiansPerSecond r =
+          RadiansPerSecond::from_raw(static_cast<int32_t>(int64_t{INT32_MAX} / 40 * j));
       const Q16 k = agg::kappa_lookup(v, r);
       assert_true(k >= Q16::zero() && k <= Q16::one());
     }

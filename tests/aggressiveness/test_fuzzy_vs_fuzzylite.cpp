@@ -1,8 +1,8 @@
 // The exact host inference (tools/gen/fuzzy_mamdani.hpp, the source of the firmware table)
 // against fuzzylite 6, an independent Mamdani implementation, built here through its own API from
-// the membership functions of docs/model.md "Aggressiveness" and the paper's Table I (rules as fuzzylite rule text, not from our arrays).
-// Host only: fuzzylite is LGPL and uses exceptions and the heap.
-// fuzzylite before CMocka: cmocka.h defines a _fail macro that breaks fl/Operation.h.
+// the membership functions of docs/model.md "Aggressiveness" and the paper's Table I (rules as fuzzylite rule
+// text, not from our arrays). Host only: fuzzylite is LGPL and uses exceptions and the heap. fuzzylite before
+// CMocka: cmocka.h defines a _fail macro that breaks fl/Operation.h.
 #include <fl/Headers.h>
 
 #include <algorithm>

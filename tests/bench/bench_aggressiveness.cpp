@@ -1,6 +1,7 @@
 // Aggressiveness: ns per firmware table lookup (fixed-point bilinear) against one exact
 // Mamdani inference, ours (tools/gen/fuzzy_mamdani.hpp, the table's source, centroid on 1000 and
-// on 4000 points) and fuzzylite's (centroid resolution 1000, its default 100 is below the table's 0.005 target).
+// on 4000 points) and fuzzylite's (centroid resolution 1000, its default 100 is below the table's 0.005
+// target).
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -55,7 +56,8 @@ void BM_kappa_fuzzylite_inference(benchmark::State& s) {
   for (auto _ : s) {
     // fuzzylite has no override: inputs clamped to its universe, as the table's nodes are built.
     const double v = kIn.v[i] < 20.0 ? kIn.v[i] : 20.0;
-    const double r = kIn.r[i] < 0.0 ? (-kIn.r[i] < 0.24 ? -kIn.r[i] : 0.24) : (kIn.r[i] < 0.24 ? kIn.r[i] : 0.24);
+    const double r =
+        kIn.r[i] < 0.0 ? (-kIn.r[i] < 0.24 ? -kIn.r[i] : 0.24) : (kIn.r[i] < 0.24 ? kIn.r[i] : 0.24);
     benchmark::DoNotOptimize(fl_kappa(v, r));
     i = (i + 1) & 63;
   }

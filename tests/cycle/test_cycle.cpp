@@ -226,8 +226,8 @@ class Rig {
   ecu::Ecu ecu_;
   Script script;
   Car ego{-100.0, -3.0, 12.0, 0.0};
-  Car v2{-130.0, 1.0, 8.0, 0.0};   // left lane, behind
-  Car v3{-65.0, -3.0, 5.0, 0.0};   // slow leader
+  Car v2{-130.0, 1.0, 8.0, 0.0};  // left lane, behind
+  Car v3{-65.0, -3.0, 5.0, 0.0};  // slow leader
   bool v2_valid = true;
   bool v3_valid = true;
   can::EcuSteeringCmd steer{};
@@ -293,10 +293,11 @@ void test_cycle_steers_towards_target_lane_when_lane_change_decided(void**) {
     if (first_left < 0 && r.status.decision == can::EcuStatus::kDecisionLeft) first_left = i;
     max_delta = std::max(max_delta, r.steer.steer_angle_req.to_double());
   }
-  printf("lane change left decided at cycle %d; target Y %.2f m; max delta_f %.4f rad; ego Y %.2f m"
-         " after %u cycles; limits acted on delta in %u, on a_x in %u cycles\n",
-         first_left, r.status.target_y.to_double(), max_delta, r.ego.y, r.k_,
-         r.ecu_.status().delta_limited_cycles, r.ecu_.status().a_limited_cycles);
+  printf(
+      "lane change left decided at cycle %d; target Y %.2f m; max delta_f %.4f rad; ego Y %.2f m"
+      " after %u cycles; limits acted on delta in %u, on a_x in %u cycles\n",
+      first_left, r.status.target_y.to_double(), max_delta, r.ego.y, r.k_,
+      r.ecu_.status().delta_limited_cycles, r.ecu_.status().a_limited_cycles);
   assert_true(first_left >= 0);
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), 1.0, 0.01);  // the left lane's centre
   assert_true(max_delta > 0.0);                                // steering to the left (+Y)
@@ -313,8 +314,8 @@ void test_cycle_brakes_and_centres_steering_in_fault(void**) {
     r.cycle();
     if (fault_at < 0 && r.status.mode == can::EcuStatus::kModeFault) fault_at = i;
   }
-  printf("ego motion lost: fault after %d cycles; ACCEL_REQ %.3f m/s^2, STEER %.4f rad\n",
-         fault_at + 1, r.accel.accel_req.to_double(), r.steer.steer_angle_req.to_double());
+  printf("ego motion lost: fault after %d cycles; ACCEL_REQ %.3f m/s^2, STEER %.4f rad\n", fault_at + 1,
+         r.accel.accel_req.to_double(), r.steer.steer_angle_req.to_double());
   assert_true(fault_at >= 4 && fault_at <= 6);  // the 50 ms timeout, then the next cycle
   assert_true((r.status.fault_bits & (1U << sv::kEgoMotion)) != 0U);
   HLAD_ASSERT_NEAR(r.accel.accel_req.to_double(), params::kSupervisor.a_fault, 1e-3);
@@ -336,8 +337,8 @@ void test_cycle_fault_braking_ramps_with_the_fault_jerk(void**) {
     worst_step = std::max(worst_step, std::fabs(a - prev));
     prev = a;
   }
-  printf("fault ramp from %.3f: largest a_x step %.4f m/s^2 per cycle (bound %.3f)\n", a0,
-         worst_step, params::kSupervisor.jerk_fault * 0.01);
+  printf("fault ramp from %.3f: largest a_x step %.4f m/s^2 per cycle (bound %.3f)\n", a0, worst_step,
+         params::kSupervisor.jerk_fault * 0.01);
   assert_true(worst_step <= params::kSupervisor.jerk_fault * 0.01 + 2e-3);  // + CAN resolution
 }
 
@@ -354,8 +355,8 @@ void test_cycle_degrades_when_objects_are_lost(void**) {
     worst_step = std::max(worst_step, std::fabs(r.accel.accel_req.to_double() - prev));
     prev = r.accel.accel_req.to_double();
   }
-  printf("objects lost: degraded after %d cycles, ACCEL_REQ %.3f m/s^2, largest step %.4f\n",
-         degraded_at + 1, r.accel.accel_req.to_double(), worst_step);
+  printf("objects lost: degraded after %d cycles, ACCEL_REQ %.3f m/s^2, largest step %.4f\n", degraded_at + 1,
+         r.accel.accel_req.to_double(), worst_step);
   assert_true(degraded_at >= 9 && degraded_at <= 12);  // 100 ms timeout after the last frame
   assert_true((r.status.fault_bits & (1U << sv::kObjMotion0)) != 0U);
   HLAD_ASSERT_NEAR(r.accel.accel_req.to_double(), params::kSupervisor.a_degraded, 1e-3);
@@ -384,8 +385,8 @@ void test_cycle_degraded_starts_no_new_lane_change(void**) {
     y_min = std::min(y_min, r.ego.y);
     y_max = std::max(y_max, r.ego.y);
   }
-  printf("degraded with a slow leader 35 m ahead: %d cycles in a lane change, Y in [%.3f, %.3f]\n",
-         changes, y_min, y_max);
+  printf("degraded with a slow leader 35 m ahead: %d cycles in a lane change, Y in [%.3f, %.3f]\n", changes,
+         y_min, y_max);
   assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
   assert_int_equal(changes, 0);
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), -3.0, 0.01);  // keeps its lane
@@ -399,7 +400,7 @@ void test_cycle_bad_checksums_and_frozen_counters_lead_to_fault(void**) {
   r.run(4);
   assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);  // 4 rejections: still valid
   r.cycle();
-  assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);   // the 5th in a row
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);  // the 5th in a row
   assert_int_equal(r.ecu_.monitor().state(sv::kEgoMotion).stats.bad_checksum, 5);
   // recovery: valid frames return -> after recovery_frames the ego is valid, fault -> degraded
   r.script.corrupt_ego_checksum = false;
@@ -436,7 +437,7 @@ void test_cycle_sync_reset_returns_to_init(void**) {
   r.sync(r.k_, can::SimSync::kModeReqReset);  // the reset request arrives before the cycle's data
   r.cycle();
   assert_true(r.ecu_.status().reset_requested);
-  assert_int_equal(r.ecu_.status().cycle, 1);  // the ECU counts cycles from zero again
+  assert_int_equal(r.ecu_.status().cycle, 1);             // the ECU counts cycles from zero again
   assert_int_equal(r.ecu_.status().mode_transitions, 1);  // init -> active on the same cycle's data
 }
 
@@ -515,18 +516,18 @@ void test_cycle_unsent_frames_set_the_can_bus_bit(void**) {
   assert_int_equal(e.status().tx_failed, 0);
   assert_false(cycle(0));  // none sent: the bit follows in the next status
   assert_int_equal(e.status().tx_failed, 1);
-  assert_true(cycle(1));   // steering sent, accel and status not
+  assert_true(cycle(1));  // steering sent, accel and status not
   assert_int_equal(e.status().tx_failed, 2);
-  assert_true(cycle(2));   // steering and accel sent, status not
+  assert_true(cycle(2));  // steering and accel sent, status not
   assert_int_equal(e.status().tx_failed, 3);
-  assert_true(cycle(3));   // all sent: this status still reports the last cycle's loss
+  assert_true(cycle(3));  // all sent: this status still reports the last cycle's loss
   assert_int_equal(e.status().tx_failed, 3);
   assert_false(cycle(3));
   hw.regs.ESR = hal::bxcan::kEsrBoff;  // bus-off: reported at once, and nothing is sent
   assert_true(cycle(3));
   assert_int_equal(e.status().tx_failed, 4);
   hw.regs.ESR = 0;
-  assert_true(cycle(3));   // the bus-off cycle's sends failed
+  assert_true(cycle(3));  // the bus-off cycle's sends failed
   assert_false(cycle(3));
   assert_int_equal(e.status().tx_failed, 4);
 }
@@ -556,7 +557,8 @@ void test_check_config_names_the_refusing_module(void**) {
   assert_true(check([](params::Model& m) { m.tau_d = 0.0; }) == ecu::ConfigCheck::kSteering);
   assert_true(check([](params::Model& m) { m.tau_N = -1.0; }) == ecu::ConfigCheck::kSteering);
   assert_true(check([](params::Model& m) { m.tau_F = 0.0; }) == ecu::ConfigCheck::kSteering);
-  assert_true(check([](params::Model& m) { m.varpi_1 = 200.0; }) == ecu::ConfigCheck::kSteering);  // > 100 rad/m
+  assert_true(check([](params::Model& m) { m.varpi_1 = 200.0; }) ==
+              ecu::ConfigCheck::kSteering);  // > 100 rad/m
 }
 
 }  // namespace

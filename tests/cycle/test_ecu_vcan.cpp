@@ -237,11 +237,11 @@ void test_ecu_vcan_lock_step_on_sim_sync(void**) {
   kill(pid, SIGTERM);
   const int rc = wait_exit(pid, 3000);
   std::sort(latency_us.begin(), latency_us.end());
-  printf("lock-step: %d cycles, frames %d/%d/%d, counter errors %d, checksum errors %d, mode %d, "
-         "SIM_Sync -> 3rd ECU frame latency median %.0f us, max %.0f us; exit %d\n",
-         kCycles, ecu.count[0], ecu.count[1], ecu.count[2], ecu.counter_errors,
-         ecu.checksum_errors, ecu.status.mode, latency_us[latency_us.size() / 2],
-         latency_us.back(), rc);
+  printf(
+      "lock-step: %d cycles, frames %d/%d/%d, counter errors %d, checksum errors %d, mode %d, "
+      "SIM_Sync -> 3rd ECU frame latency median %.0f us, max %.0f us; exit %d\n",
+      kCycles, ecu.count[0], ecu.count[1], ecu.count[2], ecu.counter_errors, ecu.checksum_errors,
+      ecu.status.mode, latency_us[latency_us.size() / 2], latency_us.back(), rc);
   printf("hlad-ecu stderr: %s", slurp(err_file("sync")).c_str());
   assert_int_equal(ecu.counter_errors, 0);
   assert_int_equal(ecu.checksum_errors, 0);
@@ -281,10 +281,11 @@ void test_ecu_vcan_real_time_10ms(void**) {
   kill(pid, SIGINT);
   const int rc = wait_exit(pid, 3000);
   const double rate = ecu.count[2] / secs;
-  printf("real time: %.2f s, ECU frames %d/%d/%d (%.1f status frames/s), counter errors %d, "
-         "checksum errors %d, mode %d; exit %d\n",
-         secs, ecu.count[0], ecu.count[1], ecu.count[2], rate, ecu.counter_errors,
-         ecu.checksum_errors, ecu.status.mode, rc);
+  printf(
+      "real time: %.2f s, ECU frames %d/%d/%d (%.1f status frames/s), counter errors %d, "
+      "checksum errors %d, mode %d; exit %d\n",
+      secs, ecu.count[0], ecu.count[1], ecu.count[2], rate, ecu.counter_errors, ecu.checksum_errors,
+      ecu.status.mode, rc);
   printf("hlad-ecu stderr: %s", slurp(err_file("rt")).c_str());
   // 100 Hz nominal; never faster (absolute deadlines, no catch-up burst). Under qemu/tcg one vCPU
   // runs the vehicle and the ECU, so overruns (counted by hlad-ecu, printed above) lower the rate.

@@ -3,8 +3,8 @@
 // random states, the qualitative cases of the lane-change decision, and the state machine.
 #include "tests/cmocka_cxx.hpp"
 
-#include <cstdlib>
 #include <algorithm>
+#include <cstdlib>
 #include <initializer_list>
 #include <random>
 
@@ -24,11 +24,19 @@ const d::Params kA = d::make_params(hlad::params::kHlmA);
 const d::Params kB = d::make_params(hlad::params::kHlmB);
 
 d::VehicleObs car(double x, double y, double v, double kappa = 0.5, bool valid = true) {
-  return d::VehicleObs{valid, Meters::from_double(x), Meters::from_double(y), MetersPerSecond::from_double(v),
-                       Radians::zero(), Q16::from_double(kappa), Meters::from_double(4.5),
-                       Meters::from_double(1.8), 1};
+  return d::VehicleObs{valid,
+                       Meters::from_double(x),
+                       Meters::from_double(y),
+                       MetersPerSecond::from_double(v),
+                       Radians::zero(),
+                       Q16::from_double(kappa),
+                       Meters::from_double(4.5),
+                       Meters::from_double(1.8),
+                       1};
 }
-d::VehicleObs none() { return car(0, 0, 0, 0, false); }
+d::VehicleObs none() {
+  return car(0, 0, 0, 0, false);
+}
 
 // Host in the right lane (alpha_side = -1: left), free choice of alpha.
 d::Situation situation(d::VehicleObs host, d::VehicleObs leader, d::VehicleObs nv, d::VehicleObs nvl) {
@@ -80,7 +88,8 @@ bool fires_at(const d::Params& p, double dx, double kappa, double dv = 0.0) {
 
 }  // namespace
 
-// Trigger anchors (docs/model.md, "Collision risk and trigger"): fires alongside (|dx| <= one car length, equal speed), not 20 m behind.
+// Trigger anchors (docs/model.md, "Collision risk and trigger"): fires alongside (|dx| <= one car length,
+// equal speed), not 20 m behind.
 static void test_apf_trigger_meets_spec4_anchors(void**) {
   for (double k = 0.2; k <= 1.0001; k += 0.1) {
     for (double dx = -4.5; dx <= 4.5001; dx += 1.5) {
@@ -188,8 +197,10 @@ static void game_sweep(uint32_t seed, int kStates, bool started) {
     const double vh = 4 + 12.67 * U(rng);
     const d::VehicleObs host = car(0, -3 + 0.4 * (U(rng) - 0.5), vh, 0.1 + 0.8 * U(rng));
     const d::VehicleObs leader = U(rng) < 0.85 ? car(8 + 52 * U(rng), -3, 16 * U(rng)) : none();
-    const d::VehicleObs nv = U(rng) < 0.9 ? car(-45 + 75 * U(rng), 1, 3 + 13.67 * U(rng), 0.1 + 0.8 * U(rng)) : none();
-    const d::VehicleObs nvl = (nv.valid && U(rng) < 0.5) ? car(nv.x.to_double() + 10 + 40 * U(rng), 1, 16 * U(rng)) : none();
+    const d::VehicleObs nv =
+        U(rng) < 0.9 ? car(-45 + 75 * U(rng), 1, 3 + 13.67 * U(rng), 0.1 + 0.8 * U(rng)) : none();
+    const d::VehicleObs nvl =
+        (nv.valid && U(rng) < 0.5) ? car(nv.x.to_double() + 10 + 40 * U(rng), 1, 16 * U(rng)) : none();
     d::Situation s = situation(host, leader, nv, nvl);
     if (started) {
       s.host.y = Meters::from_double(-3 + 4 * U(rng));
@@ -204,7 +215,8 @@ static void game_sweep(uint32_t seed, int kStates, bool started) {
     for (int r = 0; r < 26; ++r)
       for (int c = 0; c < g_solver.cols(); ++c)
         if (g_solver.cell_feasible(r, c))
-          max_cost = std::max({max_cost, g_solver.host_cost(r, c).to_double(), g_solver.nv_cost(r, c).to_double()});
+          max_cost =
+              std::max({max_cost, g_solver.host_cost(r, c).to_double(), g_solver.nv_cost(r, c).to_double()});
     const bool same = fr.alpha == rg.res.alpha && fr.hv_ax.to_double() == rg.res.hv_ax &&
                       fr.nv_ax.to_double() == rg.res.nv_ax && static_cast<int>(fr.kind) == rg.res.kind;
     if (same) {
@@ -220,38 +232,51 @@ static void game_sweep(uint32_t seed, int kStates, bool started) {
     if (rg.res.row >= 0 && rg.feas[fr_row][fr_col]) {
       const double dh = std::fabs(rg.H[fr_row][fr_col] - rg.H[rg.res.row][rg.res.col]);
       double col_min = 1e300, row_min = 1e300;
-      for (int r = 0; r < 26; ++r) if (rg.feas[r][fr_col]) col_min = std::min(col_min, rg.H[r][fr_col]);
-      for (int c = 0; c < rg.cols; ++c) if (rg.feas[fr_row][c]) row_min = std::min(row_min, rg.N[fr_row][c]);
+      for (int r = 0; r < 26; ++r)
+        if (rg.feas[r][fr_col]) col_min = std::min(col_min, rg.H[r][fr_col]);
+      for (int c = 0; c < rg.cols; ++c)
+        if (rg.feas[fr_row][c]) row_min = std::min(row_min, rg.N[fr_row][c]);
       const bool eps_nash = rg.H[fr_row][fr_col] <= col_min + tol && rg.N[fr_row][fr_col] <= row_min + tol;
       near = dh <= 2 * tol || eps_nash;
     }
     // A trigger/overlap exclusion exactly at its boundary also counts as a near-tie.
-    if (!near && rg.res.row >= 0 && g_solver.cell_feasible(rg.res.row, rg.res.col) != rg.feas[rg.res.row][rg.res.col]) {
+    if (!near && rg.res.row >= 0 &&
+        g_solver.cell_feasible(rg.res.row, rg.res.col) != rg.feas[rg.res.row][rg.res.col]) {
       near = true;
     }
     if (!near && rg.feas[fr_row][fr_col] != g_solver.cell_feasible(fr_row, fr_col)) near = true;
     explained += near ? 1 : 0;
     if (std::getenv("HLAD_DEC_DEBUG") && rg.res.row >= 0) {
-      std::printf("   fixed H[fr]=%.4f H[dr]=%.4f N[fr]=%.4f N[dr]=%.4f | double H[fr]=%.4f H[dr]=%.4f N[fr]=%.4f N[dr]=%.4f\n",
-                  g_solver.host_cost(fr_row, fr_col).to_double(), g_solver.host_cost(rg.res.row, rg.res.col).to_double(),
-                  g_solver.nv_cost(fr_row, fr_col).to_double(), g_solver.nv_cost(rg.res.row, rg.res.col).to_double(),
-                  rg.H[fr_row][fr_col], rg.H[rg.res.row][rg.res.col], rg.N[fr_row][fr_col], rg.N[rg.res.row][rg.res.col]);
+      std::printf(
+          "   fixed H[fr]=%.4f H[dr]=%.4f N[fr]=%.4f N[dr]=%.4f | double H[fr]=%.4f H[dr]=%.4f N[fr]=%.4f "
+          "N[dr]=%.4f\n",
+          g_solver.host_cost(fr_row, fr_col).to_double(),
+          g_solver.host_cost(rg.res.row, rg.res.col).to_double(),
+          g_solver.nv_cost(fr_row, fr_col).to_double(), g_solver.nv_cost(rg.res.row, rg.res.col).to_double(),
+          rg.H[fr_row][fr_col], rg.H[rg.res.row][rg.res.col], rg.N[fr_row][fr_col],
+          rg.N[rg.res.row][rg.res.col]);
     }
-    std::printf("  disagreement %d: fixed a=%d ax=%.1f nv=%.1f k=%d | double a=%d ax=%.1f nv=%.1f k=%d | near-tie %s\n",
-                n, fr.alpha, fr.hv_ax.to_double(), fr.nv_ax.to_double(), static_cast<int>(fr.kind), rg.res.alpha,
-                rg.res.hv_ax, rg.res.nv_ax, rg.res.kind, near ? "yes" : "NO");
+    std::printf(
+        "  disagreement %d: fixed a=%d ax=%.1f nv=%.1f k=%d | double a=%d ax=%.1f nv=%.1f k=%d | near-tie "
+        "%s\n",
+        n, fr.alpha, fr.hv_ax.to_double(), fr.nv_ax.to_double(), static_cast<int>(fr.kind), rg.res.alpha,
+        rg.res.hv_ax, rg.res.nv_ax, rg.res.kind, near ? "yes" : "NO");
   }
   const double rate = 100.0 * agree / total;
-  std::printf("largest feasible cost in the sweep: %.1f (Cost range %.0f)\n", max_cost, d::Cost::max().to_double());
+  std::printf("largest feasible cost in the sweep: %.1f (Cost range %.0f)\n", max_cost,
+              d::Cost::max().to_double());
   assert_true(max_cost < 0.5 * d::Cost::max().to_double());
-  std::printf("fixed vs double game%s: %d/%d agree (%.2f %%), %d of %d disagreements explained by near-ties\n",
-              started ? " (lane change in progress)" : "", agree, total, rate, explained, total - agree);
+  std::printf(
+      "fixed vs double game%s: %d/%d agree (%.2f %%), %d of %d disagreements explained by near-ties\n",
+      started ? " (lane change in progress)" : "", agree, total, rate, explained, total - agree);
   assert_true(total >= 500);
   assert_true(rate >= 99.0);
   assert_int_equal(explained, total - agree);
 }
 
-static void test_fixed_game_agrees_with_double_game(void**) { game_sweep(20261214, 2000, false); }
+static void test_fixed_game_agrees_with_double_game(void**) {
+  game_sweep(20261214, 2000, false);
+}
 static void test_fixed_game_agrees_with_double_game_in_a_started_change(void**) {
   game_sweep(20261215, 500, true);
 }
@@ -308,8 +333,8 @@ static void test_aggressive_neighbour_makes_host_yield(void**) {
   assert_int_equal(run(kA, 0.3).alpha, -1);
   assert_int_equal(run(kB, 0.7).alpha, -1);
   assert_int_equal(run(kB, 0.3).alpha, -1);
-  std::printf("case 3: HLM-A kappa_nv 0.8 -> a=%d ax=%.1f; 0.3 -> a=%d; HLM-B 0.7 -> a=%d\n", run(kA, 0.8).alpha,
-              run(kA, 0.8).hv_ax.to_double(), run(kA, 0.3).alpha, run(kB, 0.7).alpha);
+  std::printf("case 3: HLM-A kappa_nv 0.8 -> a=%d ax=%.1f; 0.3 -> a=%d; HLM-B 0.7 -> a=%d\n",
+              run(kA, 0.8).alpha, run(kA, 0.8).hv_ax.to_double(), run(kA, 0.3).alpha, run(kB, 0.7).alpha);
 }
 
 // The game works on host-relative X: shifting the whole scene along X changes nothing.
@@ -362,13 +387,13 @@ static void test_state_machine_start_keep_abort_complete(void**) {
   g_in = d::Inputs{};
   g_in.ego_kappa = Q16::from_double(0.5);
   for (auto& o : g_in.objects) o = none();
-  g_in.objects[0] = car(-75, -3, 5);          // slow leader
-  g_in.objects[1] = car(-150, 1, 10, 0.5);    // NV far behind
+  g_in.objects[0] = car(-75, -3, 5);        // slow leader
+  g_in.objects[1] = car(-150, 1, 10, 0.5);  // NV far behind
   set_inputs(-100, -3, 12);
   d::Outputs o = run_cycles(9);
-  assert_int_equal(o.lc_state, 0);             // no decision before the first solve completes
+  assert_int_equal(o.lc_state, 0);  // no decision before the first solve completes
   o = run_cycles(1);
-  assert_int_equal(o.lc_state, 1);             // started
+  assert_int_equal(o.lc_state, 1);  // started
   assert_int_equal(o.alpha, -1);
   HLAD_ASSERT_NEAR(o.y_target.to_double(), 1.0, 1e-9);
   // kept while the host moves (no trigger)
@@ -390,12 +415,12 @@ static void test_state_machine_start_keep_abort_complete(void**) {
   g_in.objects[1] = car(-200, 1, 10, 0.5);
   o = run_cycles(20);  // the solve in flight was started with the neighbour alongside
   assert_int_equal(o.lc_state, 1);
-  set_inputs(-85, -0.5, 12, 0.05);             // across the lane line Y = -1
-  g_in.objects[1] = car(-85, 1, 12, 0.5);      // now alongside: fires, but too late to abort
+  set_inputs(-85, -0.5, 12, 0.05);         // across the lane line Y = -1
+  g_in.objects[1] = car(-85, 1, 12, 0.5);  // now alongside: fires, but too late to abort
   o = run_cycles(1);
   assert_true(o.trigger);
   assert_int_equal(o.lc_state, 1);
-  set_inputs(-80, 0.9, 12, 0.0);               // within lc_done_tol of the target centre
+  set_inputs(-80, 0.9, 12, 0.0);  // within lc_done_tol of the target centre
   o = run_cycles(1);
   assert_int_equal(o.lc_state, 0);
   HLAD_ASSERT_NEAR(o.y_target.to_double(), 1.0, 1e-9);
@@ -425,24 +450,24 @@ d::Scene scene_of(std::initializer_list<d::VehicleObs> cars) {
 }  // namespace
 
 static void test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead(void**) {
-  d::Scene sc = scene_of({car(5, 1, 14)});           // rear bumper 2.75 > 2.25: entirely ahead
+  d::Scene sc = scene_of({car(5, 1, 14)});  // rear bumper 2.75 > 2.25: entirely ahead
   assert_int_equal(sc.left.nv_index, -1);
-  assert_int_equal(sc.left.nv_leader_index, 0);      // the target-lane leader (LV)
-  sc = scene_of({car(4.5, 1, 14)});                  // rear bumper 2.25 = front bumper: ahead
+  assert_int_equal(sc.left.nv_leader_index, 0);  // the target-lane leader (LV)
+  sc = scene_of({car(4.5, 1, 14)});              // rear bumper 2.25 = front bumper: ahead
   assert_int_equal(sc.left.nv_index, -1);
   assert_int_equal(sc.left.nv_leader_index, 0);
-  sc = scene_of({car(4.0, 1, 14)});                  // rear bumper 1.75 < 2.25: alongside, NV
+  sc = scene_of({car(4.0, 1, 14)});  // rear bumper 1.75 < 2.25: alongside, NV
   assert_int_equal(sc.left.nv_index, 0);
   assert_int_equal(sc.left.nv_leader_index, -1);
-  sc = scene_of({car(-10, 1, 10)});                  // behind: NV
+  sc = scene_of({car(-10, 1, 10)});  // behind: NV
   assert_int_equal(sc.left.nv_index, 0);
   // Case 3 after the host yielded: V2 passed (8 m ahead, faster), V3 20 m behind. V2 is nearer
   // (|dx| 8 < 20) but entirely ahead: V3 is the NV, and V2 its leader (the target-lane leader).
   sc = scene_of({car(8, 1, 15), car(-20, 1, 11), car(25, -3, 8)});
   assert_int_equal(sc.left.nv_index, 1);
   assert_int_equal(sc.left.nv_leader_index, 0);
-  assert_int_equal(sc.leader_index, 2);              // origin-lane leader unchanged
-  assert_int_equal(sc.right.nv_index, -1);           // no lane on the right
+  assert_int_equal(sc.leader_index, 2);     // origin-lane leader unchanged
+  assert_int_equal(sc.right.nv_index, -1);  // no lane on the right
   // Alongside and nearer than one behind: alongside wins; its leader the car 30 m ahead.
   sc = scene_of({car(-30, 1, 10), car(3, 1, 10), car(30, 1, 10)});
   assert_int_equal(sc.left.nv_index, 1);
@@ -487,8 +512,10 @@ static void test_scene_roles_agree_with_double_reference(void**) {
     if (r.nv == sc.left.nv_index && r.nv_leader == sc.left.nv_leader_index) ++agree;
     if (r.nv < 0 && r.nv_leader >= 0) ++with_lv_only;
   }
-  print_message("scene roles: %d of %d random scenes agree with the reference (%d with only a "
-                "target-lane leader)\n", agree, kScenes, with_lv_only);
+  print_message(
+      "scene roles: %d of %d random scenes agree with the reference (%d with only a "
+      "target-lane leader)\n",
+      agree, kScenes, with_lv_only);
   assert_int_equal(agree, kScenes);
   assert_true(with_lv_only > 100);
 }
@@ -502,8 +529,8 @@ static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   g_in = d::Inputs{};
   g_in.ego_kappa = Q16::from_double(0.5);
   for (auto& o : g_in.objects) o = none();
-  g_in.objects[0] = car(25, -3, 8);    // slow origin-lane leader
-  g_in.objects[1] = car(12, 1, 16);    // V2: passed, 12 m ahead, 6 m/s faster
+  g_in.objects[0] = car(25, -3, 8);  // slow origin-lane leader
+  g_in.objects[1] = car(12, 1, 16);  // V2: passed, 12 m ahead, 6 m/s faster
   set_inputs(0, -3, 10);
   const d::Scene sc = d::interpret_scene(kA, g_in.ego, 0, g_in.objects);
   assert_int_equal(sc.left.nv_index, -1);
@@ -520,8 +547,8 @@ static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   assert_int_equal(r.alpha, 0);  // the former role keeps the lane: the role is what changes it
 }
 
-// Overlap exclusion extended to the leaders (docs/model.md, "Decision rules"): a lane-keeping strategy predicted
-// to run into the origin-lane leader is out of the set. Hand-derived: host (0,-3) 12 m/s, leader
+// Overlap exclusion extended to the leaders (docs/model.md, "Decision rules"): a lane-keeping strategy
+// predicted to run into the origin-lane leader is out of the set. Hand-derived: host (0,-3) 12 m/s, leader
 // (20,-3) 5 m/s; window |dx| < 4.5 + 2 = 6.5 m. a_x = +2: at t = 2 s host 28 m, leader 30 m ->
 // overlap; a_x = -4: the host stops at t = 3 s at 18 m, leader 35 m -> clear.
 static void test_strategy_predicted_to_hit_the_leader_is_excluded(void**) {
@@ -604,8 +631,9 @@ static void test_abort_stop_check_matches_hand_numbers(void**) {
   assert_int_equal(agree, n);
 }
 
-// The abort rule (docs/model.md, "Decision rules"): the trigger before the line aborts only while the host can still stop behind the
-// origin-lane leader; otherwise the change completes (and the game keeps a feasible a_x for it).
+// The abort rule (docs/model.md, "Decision rules"): the trigger before the line aborts only while the host
+// can still stop behind the origin-lane leader; otherwise the change completes (and the game keeps a feasible
+// a_x for it).
 static void test_abort_taken_when_it_can_stop_else_change_completes(void**) {
   const auto start_change = [] {
     g_dec.configure(kA);
@@ -636,7 +664,7 @@ static void test_abort_taken_when_it_can_stop_else_change_completes(void**) {
   assert_true(o.trigger);
   assert_int_equal(o.lc_state, 1);
   HLAD_ASSERT_NEAR(o.y_target.to_double(), 1.0, 1e-9);
-  o = run_cycles(10);  // still firing a full solve later: kept, and a_x from a feasible cell (the
+  o = run_cycles(10);      // still firing a full solve later: kept, and a_x from a feasible cell (the
   assert_true(o.trigger);  // trigger does not exclude the cells of a started change)
   assert_int_equal(o.lc_state, 1);
   assert_int_not_equal(static_cast<int>(o.solution), static_cast<int>(d::SolutionKind::kNone));
@@ -649,8 +677,8 @@ static void test_abort_taken_when_it_can_stop_else_change_completes(void**) {
 // the file's vartheta 0.15088, k_c 0.01343): 6 (k_slat (3 * 277.89 + 8) + 0.15088 * 8 * 277.89 +
 // 0.01343 * 16) <= 2^31 / 2048 holds up to k_slat = 207.24.
 static void test_params_check_refuses_unsupported_sets(void**) {
-  using hlad::params::Model;
   using hlad::params::Decision;
+  using hlad::params::Model;
   const auto model = [](auto change) {
     Model m = hlad::params::kHlmA;
     change(m);

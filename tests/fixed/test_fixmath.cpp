@@ -43,10 +43,12 @@ static void test_exp_matches_std_over_its_range(void** /*state*/) {
     abs_err.take(std::fabs(got - exact) - 0.5 * kStepQ16 - 1e-8 * exact, x);
     if (exact >= 0.01) rel.take(std::fabs(got - exact) / exact, x);
   }
-  std::printf("exp Q16: max relative error %.3g (x=%.4f) where e^x >= 0.01; "
-              "excess over half a step %.3g\n", rel.error, rel.at, abs_err.error);
-  assert_true(rel.error <= 1e-3);         // the required accuracy
-  assert_true(abs_err.error <= 0.0);      // i.e. |error| <= half a step + 1e-8 relative
+  std::printf(
+      "exp Q16: max relative error %.3g (x=%.4f) where e^x >= 0.01; "
+      "excess over half a step %.3g\n",
+      rel.error, rel.at, abs_err.error);
+  assert_true(rel.error <= 1e-3);     // the required accuracy
+  assert_true(abs_err.error <= 0.0);  // i.e. |error| <= half a step + 1e-8 relative
 }
 
 static void test_exp_of_negative_arguments_in_q30(void** /*state*/) {
@@ -59,8 +61,8 @@ static void test_exp_of_negative_arguments_in_q30(void** /*state*/) {
     const double got = fx::exp<Q30>(xf).to_double();
     if (exact >= 1e-6) rel.take((std::fabs(got - exact) - 0.5 * kStepQ30) / exact, x);
   }
-  std::printf("exp Q16->Q30: max relative error beyond rounding %.3g (x=%.4f) for e^x >= 1e-6\n",
-              rel.error, rel.at);
+  std::printf("exp Q16->Q30: max relative error beyond rounding %.3g (x=%.4f) for e^x >= 1e-6\n", rel.error,
+              rel.at);
   assert_true(rel.error <= 1e-8);
 }
 
@@ -97,8 +99,7 @@ static void test_sqrt_matches_std_and_rounds(void** /*state*/) {
 static void test_hypot_has_no_overflow_of_the_squares(void** /*state*/) {
   HLAD_ASSERT_NEAR(fx::hypot(Q16::from_double(3.0), Q16::from_double(-4.0)).to_double(), 5.0, kStepQ16);
   // 300^2 overflows Q16, the 64-bit sum of squares does not.
-  HLAD_ASSERT_NEAR(fx::hypot(Q16::from_double(300.0), Q16::from_double(400.0)).to_double(), 500.0,
-                   kStepQ16);
+  HLAD_ASSERT_NEAR(fx::hypot(Q16::from_double(300.0), Q16::from_double(400.0)).to_double(), 500.0, kStepQ16);
   assert_true(fx::hypot(Q16::max(), Q16::max()) == Q16::max());
 }
 
@@ -121,8 +122,8 @@ static void test_atan_and_atan2_match_std(void** /*state*/) {
   }
   std::printf("atan: max abs error %.3g rad (x=%.4g); atan2: %.3g rad (angle %.4f)\n", e1.error, e1.at,
               e2.error, e2.at);
-  assert_true(e1.error <= 2e-4 && e2.error <= 2e-4);  // the required accuracy
-  assert_true(e1.error <= 1e-7 && e2.error <= 1e-7);  // what the kernel delivers
+  assert_true(e1.error <= 2e-4 && e2.error <= 2e-4);                    // the required accuracy
+  assert_true(e1.error <= 1e-7 && e2.error <= 1e-7);                    // what the kernel delivers
   assert_true(fx::atan2(Q16::zero(), Q16::zero()) == Radians::zero());  // defined
   HLAD_ASSERT_NEAR(fx::atan(Q16::max()).to_double(), M_PI / 2, 1e-4);
   HLAD_ASSERT_NEAR(fx::atan2(Q16::zero(), -Q16::one()).to_double(), M_PI, 1e-7);
@@ -168,7 +169,7 @@ static void test_acos_matches_std_and_clamps(void** /*state*/) {
   }
   std::printf("acos: max abs error %.3g rad (u=%.6f)\n", e.error, e.at);
   assert_true(e.error <= 2e-4);
-  HLAD_ASSERT_NEAR(fx::acos(Q30::max()).to_double(), 0.0, 1e-4);  // beyond 1: clamped
+  HLAD_ASSERT_NEAR(fx::acos(Q30::max()).to_double(), 0.0, 1e-4);   // beyond 1: clamped
   HLAD_ASSERT_NEAR(fx::acos(Q30::min()).to_double(), M_PI, 1e-7);  // below -1: clamped
 }
 

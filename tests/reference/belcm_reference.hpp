@@ -117,7 +117,7 @@ class BelcmReference {
     o.e_n = std::clamp(dy - p_.tau_N * v * phi, -p_.e_n_max, p_.e_n_max);  // Eq. 13
     o.theta_n = std::atan(dy / (p_.tau_N * v)) - phi;                      // Eq. 14
     const double far_now = std::atan(dy / (p_.tau_F * v));
-    o.theta_f = far_now - phi;                                              // far point on the centre line
+    o.theta_f = far_now - phi;  // far point on the centre line
     if (have_prev_) {
       const double far_prev = std::atan((y_target - y_prev_) / (p_.tau_F * v_prev_));
       const double raw = ((far_now - far_prev) - wrap(phi - phi_prev_)) / p_.dt;
@@ -131,17 +131,17 @@ class BelcmReference {
     o.dtheta_f = dtheta_;
 
     const Eigen::Vector3d s(o.e_n, o.theta_n, o.dtheta_f);
-    const Eigen::Vector3d si = p_.eta.cwiseProduct(s);  // Eq. 16
-    const double a_th = si.maxCoeff();                  // Eq. 5
-    const double a_sum = W_A_.dot(si);                  // sum A_i, Eq. 7-8
-    const double a = W_Ath_ * a_th + a_sum;             // A with W_Ath
-    const double pfc = W_P_.dot(si);                    // P, Eq. 10-11
+    const Eigen::Vector3d si = p_.eta.cwiseProduct(s);                         // Eq. 16
+    const double a_th = si.maxCoeff();                                         // Eq. 5
+    const double a_sum = W_A_.dot(si);                                         // sum A_i, Eq. 7-8
+    const double a = W_Ath_ * a_th + a_sum;                                    // A with W_Ath
+    const double pfc = W_P_.dot(si);                                           // P, Eq. 10-11
     o.es = p_.varpi.dot(Eigen::Vector4d(o.e_n, o.theta_n, o.dtheta_f, lag_));  // Eq. 17
 
-    const double reward = std::max(0.0, o.es - a);                  // Eq. 9
+    const double reward = std::max(0.0, o.es - a);  // Eq. 9
     W_A_ += p_.alpha_A * reward * si;
     W_Ath_ += p_.alpha_A * reward * a_th;
-    W_P_ += p_.alpha_P * (a_sum - pfc - o.es) * si;                 // Eq. 12
+    W_P_ += p_.alpha_P * (a_sum - pfc - o.es) * si;  // Eq. 12
     W_A_ = W_A_.cwiseMax(p_.W_A_min).cwiseMin(p_.W_A_max);
     W_P_ = W_P_.cwiseMax(p_.W_P_min).cwiseMin(p_.W_P_max);
     W_Ath_ = std::clamp(W_Ath_, p_.W_Ath_min, p_.W_Ath_max);

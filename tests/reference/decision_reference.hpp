@@ -32,7 +32,9 @@ struct P {
   params::Decision d = params::kDecision;
 };
 
-inline double ax_of(int k) { return -4.0 + 0.5 * k; }
+inline double ax_of(int k) {
+  return -4.0 + 0.5 * k;
+}
 constexpr int kAx = 13, kN = 6;
 
 // ---- APF (Eq. 22-24), TTC ----
@@ -83,12 +85,15 @@ inline Traj predict_host(const P& p, const Car& h, double a, double y_target) {
   for (int i = 0; i < kN; ++i) {
     for (int k = 0; k < 1; ++k) {
       const double ve = std::max(s.v, p.d.pred_v_min);
-      const double yd = std::clamp((y_target - s.y) / (ve * p.d.pred_t_lat), -p.d.pred_yaw_max, p.d.pred_yaw_max);
-      const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw), -params::kSupervisor.delta_max,
-                                     params::kSupervisor.delta_max);
+      const double yd =
+          std::clamp((y_target - s.y) / (ve * p.d.pred_t_lat), -p.d.pred_yaw_max, p.d.pred_yaw_max);
+      const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw),
+                                      -params::kSupervisor.delta_max, params::kSupervisor.delta_max);
       s = heun(p, s, a, delta, 0.5);
     }
-    t.x[i] = s.x; t.y[i] = s.y; t.v[i] = s.v;
+    t.x[i] = s.x;
+    t.y[i] = s.y;
+    t.v[i] = s.v;
   }
   return t;
 }
@@ -97,14 +102,18 @@ inline Traj predict_straight(const P& p, const Car& c, double a) {
   St s{std::clamp(c.v, 0.0, p.r.v_max), c.yaw, c.x, c.y};
   for (int i = 0; i < kN; ++i) {
     s = heun(p, s, a, 0.0, 0.5);
-    t.x[i] = s.x; t.y[i] = s.y; t.v[i] = s.v;
+    t.x[i] = s.x;
+    t.y[i] = s.y;
+    t.v[i] = s.v;
   }
   return t;
 }
 inline Traj constant_speed(const Car& c) {
   Traj t{};
   for (int i = 0; i < kN; ++i) {
-    t.x[i] = c.x + c.v * 0.5 * (i + 1); t.y[i] = c.y; t.v[i] = c.v;
+    t.x[i] = c.x + c.v * 0.5 * (i + 1);
+    t.y[i] = c.y;
+    t.v[i] = c.v;
   }
   return t;
 }
@@ -119,17 +128,17 @@ inline double cost(const P& p, double kappa, int alpha, double a, const Traj& se
   for (int i = 0; i < kN; ++i) {
     double g_slog = 0, g_slat = 0;
     if (lv) {
-      const double dv = lv->v[i] - self.v[i];                                  // Eq. 29
+      const double dv = lv->v[i] - self.v[i];                                    // Eq. 29
       const double ds = std::hypot(lv->x[i] - self.x[i], lv->y[i] - self.y[i]);  // Eq. 30
       g_slog = p.m.omega_vlog * (dv < 0 ? 1.0 : 0.0) * dv * dv + p.m.omega_slog / (ds * ds + p.d.eps_gap);
     }
     if (nv) {
-      const double dv = self.v[i] - nv->v[i];                                  // Eq. 32
+      const double dv = self.v[i] - nv->v[i];                                    // Eq. 32
       const double ds = std::hypot(nv->x[i] - self.x[i], nv->y[i] - self.y[i]);  // Eq. 33
       g_slat = p.m.omega_vlat * (dv < 0 ? 1.0 : 0.0) * dv * dv + p.m.omega_slat / (ds * ds + p.d.eps_gap);
     }
     const double a2 = alpha * alpha;
-    const double gs = p.m.k_slog * (1 - a2) * g_slog + p.m.k_slat * a2 * g_slat;  // Eq. 27
+    const double gs = p.m.k_slog * (1 - a2) * g_slog + p.m.k_slat * a2 * g_slat;    // Eq. 27
     const double ge = p.m.k_e * (self.v[i] - p.r.v_max) * (self.v[i] - p.r.v_max);  // Eq. 36
     sum += (1 - k) * gs + k * p.m.vartheta * ge + p.m.k_c * a * a;                  // Eq. 26
   }
@@ -243,7 +252,10 @@ inline Game solve(const P& p, const Situation& s) {
           ok = false;
         before = before && (alpha < 0 ? ht.y[i] <= line : ht.y[i] >= line);
         Car hp = s.host, lp = s.leader;
-        hp.x = ht.x[i]; hp.v = ht.v[i]; lp.x = lead.x[i]; lp.v = lead.v[i];
+        hp.x = ht.x[i];
+        hp.v = ht.v[i];
+        lp.x = lead.x[i];
+        lp.v = lead.v[i];
         if (keep_brake && before && !can_stop_behind(p, hp, lp)) ok = false;
       }
     g.row_ok[r] = ok;
@@ -278,11 +290,16 @@ inline Game solve(const P& p, const Situation& s) {
   for (int r = 0; r < 2 * kAx; ++r) {
     rowmin[r] = 1e300;
     for (int c = 0; c < g.cols; ++c)
-      if (g.feas[r][c]) { colmin[c] = std::min(colmin[c], g.H[r][c]); rowmin[r] = std::min(rowmin[r], g.N[r][c]); }
+      if (g.feas[r][c]) {
+        colmin[c] = std::min(colmin[c], g.H[r][c]);
+        rowmin[r] = std::min(rowmin[r], g.N[r][c]);
+      }
   }
   auto alpha_of = [&](int r) { return r < kAx ? 0 : s.alpha_side; };
   const double tol = p.d.tie_tolerance;
-  auto nash = [&](int r, int c) { return g.feas[r][c] && g.H[r][c] <= colmin[c] + tol && g.N[r][c] <= rowmin[r] + tol; };
+  auto nash = [&](int r, int c) {
+    return g.feas[r][c] && g.H[r][c] <= colmin[c] + tol && g.N[r][c] <= rowmin[r] + tol;
+  };
   double lowest = 1e300;
   for (int r = 0; r < 2 * kAx; ++r)
     for (int c = 0; c < g.cols; ++c)
@@ -291,8 +308,12 @@ inline Game solve(const P& p, const Situation& s) {
   for (int r = 0; r < 2 * kAx; ++r)
     for (int c = 0; c < g.cols; ++c) {
       if (!nash(r, c) || g.H[r][c] > lowest + tol) continue;
-      if (br < 0 || better(alpha_of(r), ax_of(r % kAx), g.H[r][c], alpha_of(br), ax_of(br % kAx), g.H[br][bc]) ||
-          (r == br && std::fabs(ax_of(c)) < std::fabs(ax_of(bc)))) { br = r; bc = c; }
+      if (br < 0 ||
+          better(alpha_of(r), ax_of(r % kAx), g.H[r][c], alpha_of(br), ax_of(br % kAx), g.H[br][bc]) ||
+          (r == br && std::fabs(ax_of(c)) < std::fabs(ax_of(bc)))) {
+        br = r;
+        bc = c;
+      }
     }
   int kind = 1;
   if (br < 0) {
@@ -302,8 +323,15 @@ inline Game solve(const P& p, const Situation& s) {
     double lw = 1e300;
     for (int pass = 0; pass < 2 && lw == 1e300; ++pass)
       for (int r = 0; r < 2 * kAx; ++r) {
-        double w = -1e300; bool any = false, all = true;
-        for (int c = 0; c < g.cols; ++c) { if (g.feas[r][c]) { w = std::max(w, g.H[r][c]); any = true; } else all = false; }
+        double w = -1e300;
+        bool any = false, all = true;
+        for (int c = 0; c < g.cols; ++c) {
+          if (g.feas[r][c]) {
+            w = std::max(w, g.H[r][c]);
+            any = true;
+          } else
+            all = false;
+        }
         usable[r] = g.row_ok[r] && any && (pass == 1 || all);
         worst[r] = w;
         if (usable[r]) lw = std::min(lw, w);
@@ -318,8 +346,12 @@ inline Game solve(const P& p, const Situation& s) {
                               (g.N[br][c] == g.N[br][bc] && std::fabs(ax_of(c)) < std::fabs(ax_of(bc)))))
           bc = c;
   }
-  if (br < 0 || bc < 0) { g.res = Result{0, -4.0, 0.0, 0, 0, 0, -1, -1}; return g; }
-  g.res = Result{alpha_of(br), ax_of(br % kAx), nvp ? ax_of(bc) : 0.0, kind, g.H[br][bc], g.N[br][bc], br, bc};
+  if (br < 0 || bc < 0) {
+    g.res = Result{0, -4.0, 0.0, 0, 0, 0, -1, -1};
+    return g;
+  }
+  g.res =
+      Result{alpha_of(br), ax_of(br % kAx), nvp ? ax_of(bc) : 0.0, kind, g.H[br][bc], g.N[br][bc], br, bc};
   return g;
 }
 

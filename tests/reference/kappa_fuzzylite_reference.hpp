@@ -1,6 +1,6 @@
-// The aggressiveness fuzzy system (paper Table I; docs/model.md, "Aggressiveness") built through fuzzylite 6's own API:
-// the independent oracle for tools/gen/fuzzy_mamdani.hpp (tests) and the bench's third contender.
-// Host only: link fuzzylite (LGPL, exceptions, heap); the MF numbers and the rules are written
+// The aggressiveness fuzzy system (paper Table I; docs/model.md, "Aggressiveness") built through fuzzylite
+// 6's own API: the independent oracle for tools/gen/fuzzy_mamdani.hpp (tests) and the bench's third
+// contender. Host only: link fuzzylite (LGPL, exceptions, heap); the MF numbers and the rules are written
 // here again from docs/model.md and the paper, not taken from our arrays.
 #pragma once
 
@@ -53,9 +53,9 @@ struct FuzzyliteKappa {
     const char* r_terms[5] = {"VS", "S", "M", "L", "VL"};
     for (auto& row : table) {
       for (int j = 0; j < 5; ++j) {
-        rules->addRule(fl::Rule::parse(std::string("if v is ") + row[0] + " and r is " + r_terms[j] +
-                                           " then kappa is " + row[j + 1],
-                                       &engine));
+        rules->addRule(fl::Rule::parse(
+            std::string("if v is ") + row[0] + " and r is " + r_terms[j] + " then kappa is " + row[j + 1],
+            &engine));
       }
     }
     engine.addRuleBlock(rules);

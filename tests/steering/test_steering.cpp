@@ -12,22 +12,30 @@
 #include "tests/reference/belcm_reference.hpp"
 
 using namespace hlad;
+using reference::BelcmReference;
 using steering::LateralController;
 using steering::Params;
-using reference::BelcmReference;
 
 namespace {
 
 constexpr double kDt = params::kControl.cycle_time;
 constexpr double kW48 = 281474976710656.0;  // 2^48
 
-double w48(int64_t v) { return static_cast<double>(v) / kW48; }
+double w48(int64_t v) {
+  return static_cast<double>(v) / kW48;
+}
 
-const params::Model& model_of(int m) { return m == 0 ? params::kHlmA : params::kHlmB; }
+const params::Model& model_of(int m) {
+  return m == 0 ? params::kHlmA : params::kHlmB;
+}
 
 // xi_i = g_Ai - g_Pi (Eq. 20) of the fixed controller.
-double xi_fixed(const LateralController& c, int i) { return w48(c.weights().g_A[i] - c.weights().g_P[i]); }
-double xi_ref(const BelcmReference& r, int i) { return r.params().eta(i) * (r.W_A()(i) - r.W_P()(i)); }
+double xi_fixed(const LateralController& c, int i) {
+  return w48(c.weights().g_A[i] - c.weights().g_P[i]);
+}
+double xi_ref(const BelcmReference& r, int i) {
+  return r.params().eta(i) * (r.W_A()(i) - r.W_P()(i));
+}
 
 // Small deterministic generator (xorshift) and Gaussian noise for recorded input sequences.
 struct Rng {
@@ -117,8 +125,8 @@ static void test_scaling_holds_at_the_range_ends(void** /*state*/) {
       const double sign = (corner & 2) != 0 ? -1.0 : 1.0;
       // 60 m lateral error, yaw near -+pi, 40 m/s: e_N clamps, theta_N near its 3pi/2 bound; then
       // a yaw jump of 3 rad in one step: the raw dtheta_F (300 rad/s) clamps to dtheta_f_max.
-      const Sample seq[] = {{0.0, -sign * 3.1, 40.0, sign * 60.0}, {0.0, -sign * 3.1, 40.0, sign * 60.0},
-                            {0.0, sign * 0.1, 40.0, sign * 60.0},  {0.0, sign * 0.1, 0.0, sign * 60.0},
+      const Sample seq[] = {{0.0, -sign * 3.1, 40.0, sign * 60.0},  {0.0, -sign * 3.1, 40.0, sign * 60.0},
+                            {0.0, sign * 0.1, 40.0, sign * 60.0},   {0.0, sign * 0.1, 0.0, sign * 60.0},
                             {-sign * 30.0, 0.0, 40.0, sign * 30.0}, {0.0, 0.0, 12.0, 0.0}};
       for (const Sample& s : seq) {
         const steering::Outputs o = c.step(to_inputs(s));
@@ -178,9 +186,10 @@ static void test_fixed_learner_matches_double_step_by_step_on_recorded_sequences
         for (int i = 0; i < 3; ++i) e_xi[i] = std::fmax(e_xi[i], std::fabs(xi_fixed(c, i) - xi_ref(r, i)));
         e_th = std::fmax(e_th, std::fabs(w48(c.weights().w_th) - r.W_Ath()));
       }
-      std::printf("fixed vs double %s v0=%4.1f: max |d delta*| %.2e rad, |d delta_f| %.2e rad, |d ES| %.2e, "
-                  "|d dtheta_F| %.2e rad/s, |d xi| %.2e %.2e %.2e, |d W_Ath| %.2e\n",
-                  model_of(m).name, v0, e_star, e_out, e_es, e_dth, e_xi[0], e_xi[1], e_xi[2], e_th);
+      std::printf(
+          "fixed vs double %s v0=%4.1f: max |d delta*| %.2e rad, |d delta_f| %.2e rad, |d ES| %.2e, "
+          "|d dtheta_F| %.2e rad/s, |d xi| %.2e %.2e %.2e, |d W_Ath| %.2e\n",
+          model_of(m).name, v0, e_star, e_out, e_es, e_dth, e_xi[0], e_xi[1], e_xi[2], e_th);
       assert_true(e_star <= 2e-6);
       assert_true(e_out <= 1e-6);
       assert_true(e_es <= 1e-3);
@@ -315,20 +324,22 @@ static void test_limits_bound_the_output_without_wind_up(void** /*state*/) {
         assert_true(d < params::kSteering.delta_f_max);
       }
       const double moved = prev_before - d;
-      assert_true(std::fabs(d - lag) < 1e-7 || std::fabs(moved - step) < 1e-7 || d <= -params::kSteering.delta_f_max + 1e-9);
+      assert_true(std::fabs(d - lag) < 1e-7 || std::fabs(moved - step) < 1e-7 ||
+                  d <= -params::kSteering.delta_f_max + 1e-9);
     }
     prev_before = d;
   }
-  std::printf("limits: %d steps with the lag beyond %.2f rad\n", steps_saturated, params::kSteering.delta_f_max);
+  std::printf("limits: %d steps with the lag beyond %.2f rad\n", steps_saturated,
+              params::kSteering.delta_f_max);
   assert_true(was_saturated);
 }
 
 // ---------------------------------------------------------------- closed loop
 struct LaneChange {
-  double ttl;      // from the Y_N switch to crossing the middle (2 m)
-  double settle;   // from the switch until |Y - Y_N| <= 0.1 m for good
+  double ttl;     // from the Y_N switch to crossing the middle (2 m)
+  double settle;  // from the switch until |Y - Y_N| <= 0.1 m for good
   double overshoot;
-  double a_lat;    // peak |v * yaw rate|
+  double a_lat;  // peak |v * yaw rate|
 };
 
 // Host at Y = y0 on the fixed-point vehicle model, the lane centre switched to y1 after 2 s, 15 s
@@ -375,9 +386,10 @@ static void test_lane_change_settles_within_iso_11270_for_both_models(void** /*s
         const steering::LanePathParams path = steering::make_lane_path_params(model_of(m));
         r[m][dir] = dir == 0 ? lane_change(p, v, -3.0, 1.0, path) : lane_change(p, v, 1.0, -3.0, path);
         const LaneChange& x = r[m][dir];
-        std::printf("closed loop %s v=%4.1f m/s %s: TTL-like (to 2 m) %.2f s, settling (0.1 m) %.2f s, "
-                    "overshoot %.3f m, peak lateral acceleration %.2f m/s^2\n",
-                    model_of(m).name, v, dir == 0 ? "left " : "right", x.ttl, x.settle, x.overshoot, x.a_lat);
+        std::printf(
+            "closed loop %s v=%4.1f m/s %s: TTL-like (to 2 m) %.2f s, settling (0.1 m) %.2f s, "
+            "overshoot %.3f m, peak lateral acceleration %.2f m/s^2\n",
+            model_of(m).name, v, dir == 0 ? "left " : "right", x.ttl, x.settle, x.overshoot, x.a_lat);
         assert_true(x.settle > 0.0);
         assert_true(x.settle <= 12.0);
         assert_true(x.overshoot <= 0.3);
@@ -403,7 +415,8 @@ static void test_every_corner_of_the_weight_bounds_is_a_safe_preview_law(void** 
       pm.alpha_A = 0.0;
       pm.alpha_P = 0.0;
       // xi_i at its smallest (A at min, P at max) or largest (A at max, P at min).
-      const auto pick = [&](int bit, double& wa, double& wp, double amin, double amax, double pmin, double pmax) {
+      const auto pick = [&](int bit, double& wa, double& wp, double amin, double amax, double pmin,
+                            double pmax) {
         wa = (mask & bit) ? amax : amin;
         wp = (mask & bit) ? pmin : pmax;
       };
@@ -423,8 +436,9 @@ static void test_every_corner_of_the_weight_bounds_is_a_safe_preview_law(void** 
       }
     }
   }
-  std::printf("weight-box corners: worst overshoot %.3f m, peak lateral acceleration %.2f m/s^2, settling %.2f s\n",
-              worst_over, worst_alat, worst_settle);
+  std::printf(
+      "weight-box corners: worst overshoot %.3f m, peak lateral acceleration %.2f m/s^2, settling %.2f s\n",
+      worst_over, worst_alat, worst_settle);
 }
 
 // 60 s closed loop with noisy measurements and a lane change every 15 s: every weight stays inside
@@ -434,7 +448,8 @@ static void test_belcm_weights_stay_bounded_over_60_s_with_noisy_inputs(void** /
     const Params& p = m == 0 ? steering::kHlmA : steering::kHlmB;
     LateralController c(p);
     const vehicle::Model car;
-    vehicle::State s{MetersPerSecond::from_double(14.0), Radians::zero(), Meters::zero(), Meters::from_double(-3.0)};
+    vehicle::State s{MetersPerSecond::from_double(14.0), Radians::zero(), Meters::zero(),
+                     Meters::from_double(-3.0)};
     const Period dt = Period::from_double(kDt);
     Rng rng;
     bool touched = false;
@@ -442,9 +457,9 @@ static void test_belcm_weights_stay_bounded_over_60_s_with_noisy_inputs(void** /
     for (int k = 0; k < 6000; ++k) {
       const double t = k * kDt;
       const double target = (static_cast<int>(t / 15.0) % 2) == 0 ? -3.0 : 1.0;
-      const steering::Inputs in{s.y + Meters::from_double(0.05 * rng.gauss()),
-                                s.yaw + Radians::from_double(0.005 * rng.gauss()),
-                                s.v_x + MetersPerSecond::from_double(0.1 * rng.gauss()), Meters::from_double(target)};
+      const steering::Inputs in{
+          s.y + Meters::from_double(0.05 * rng.gauss()), s.yaw + Radians::from_double(0.005 * rng.gauss()),
+          s.v_x + MetersPerSecond::from_double(0.1 * rng.gauss()), Meters::from_double(target)};
       const steering::Outputs o = c.step(in);
       const steering::Weights& w = c.weights();
       for (int i = 0; i < 3; ++i) {
@@ -459,8 +474,10 @@ static void test_belcm_weights_stay_bounded_over_60_s_with_noisy_inputs(void** /
         y_max = std::fmax(y_max, s.y.to_double());
       }
     }
-    std::printf("%s 60 s noisy run: weights inside bounds, Y in [%.2f, %.2f] m, xi = %.4f %.4f %.4f, W_Ath %.4f\n",
-                model_of(m).name, y_min, y_max, xi_fixed(c, 0), xi_fixed(c, 1), xi_fixed(c, 2), w48(c.weights().w_th));
+    std::printf(
+        "%s 60 s noisy run: weights inside bounds, Y in [%.2f, %.2f] m, xi = %.4f %.4f %.4f, W_Ath %.4f\n",
+        model_of(m).name, y_min, y_max, xi_fixed(c, 0), xi_fixed(c, 1), xi_fixed(c, 2),
+        w48(c.weights().w_th));
     assert_true(touched);
     assert_true(y_min > -4.0 && y_max < 2.0);  // still on the road, inside the lanes
   }

@@ -18,9 +18,9 @@ FrameFacts good_ego(uint8_t counter) {
   f.dlc = 8;
   f.checksum_ok = true;
   f.counter = counter;
-  f.signal[0] = Q16::from_double(12.0);   // VX
-  f.signal[1] = Q16::from_double(0.01);   // YAW_RATE
-  f.signal[2] = Q16::from_double(0.0);    // YAW
+  f.signal[0] = Q16::from_double(12.0);  // VX
+  f.signal[1] = Q16::from_double(0.01);  // YAW_RATE
+  f.signal[2] = Q16::from_double(0.0);   // YAW
   return f;
 }
 
@@ -74,7 +74,7 @@ void test_supervisor_timeout_invalidates_message(void**) {
   mon.reset();
   uint8_t c = 0;
   const uint64_t t_last = feed_good(mon, 3, &c, 0) - kCycleUs;  // last frame at 20 ms
-  mon.update(t_last + 50000);  // exactly the timeout: still valid
+  mon.update(t_last + 50000);                                   // exactly the timeout: still valid
   assert_true(mon.valid(kEgoMotion));
   mon.update(t_last + 50001);  // later than 50 ms
   assert_false(mon.valid(kEgoMotion));
@@ -105,8 +105,7 @@ void test_supervisor_bad_checksum_rejected_and_counted(void**) {
   assert_int_equal(mon.state(kEgoMotion).stats.bad_checksum, 1);
   assert_true(mon.valid(kEgoMotion));  // one rejection does not withdraw the data
   // the corrupt frame's counter is no reference: the next frame continues from the last good one
-  assert_true(mon.on_frame(kEgoMotion, good_ego(static_cast<uint8_t>(c + 1)), t) ==
-              Verdict::kAccepted);
+  assert_true(mon.on_frame(kEgoMotion, good_ego(static_cast<uint8_t>(c + 1)), t) == Verdict::kAccepted);
 }
 
 void test_supervisor_bad_length_rejected(void**) {
@@ -171,7 +170,7 @@ void test_supervisor_empty_object_slot_is_not_range_checked(void**) {
   f.dlc = 8;
   f.checksum_ok = true;
   f.counter = 1;
-  f.occupied = false;                    // VALID = 0: zeros everywhere
+  f.occupied = false;  // VALID = 0: zeros everywhere
   f.signal[0] = Q16::from_double(0.0);
   assert_true(mon.on_frame(kObjInfo0, f, 0) == Verdict::kAccepted);  // LENGTH 0 is fine when empty
   f.counter = 2;
@@ -430,7 +429,8 @@ void test_limit_speed_angle_bound_gives_3_mps2(void**) {
     }
   }
   // slow: the absolute bound applies
-  HLAD_ASSERT_NEAR(speed_angle_limit(kDefaultParams, MetersPerSecond::from_double(1.0)).to_double(), 0.5, 1e-7);
+  HLAD_ASSERT_NEAR(speed_angle_limit(kDefaultParams, MetersPerSecond::from_double(1.0)).to_double(), 0.5,
+                   1e-7);
   HLAD_ASSERT_NEAR(speed_angle_limit(kDefaultParams, MetersPerSecond::zero()).to_double(), 0.5, 1e-7);
 }
 
@@ -494,8 +494,8 @@ void test_limit_accel_range_and_jerk(void**) {
   // fault: the emergency jerk bound
   in.req = Requests{Radians::zero(), MetersPerSecond2::from_double(-3.0), true, true};
   out = lim.step(in);
-  HLAD_ASSERT_NEAR(out.a_x.to_double(),
-                   2.0 - params::kSupervisor.jerk_fault * params::kControl.cycle_time, 1e-4);
+  HLAD_ASSERT_NEAR(out.a_x.to_double(), 2.0 - params::kSupervisor.jerk_fault * params::kControl.cycle_time,
+                   1e-4);
 }
 
 void test_limit_track_makes_engagement_bumpless(void**) {

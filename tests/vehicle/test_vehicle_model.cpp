@@ -49,13 +49,14 @@ static void test_fixed_heun_tracks_double_heun_within_5cm_over_15s(void** /*stat
   }
   const double final_err = std::hypot(s.x.to_double() - x(2), s.y.to_double() - x(3));
   const double heun_vs_rk4 = std::hypot(x(2) - x_rk4(2), x(3) - x_rk4(3));
-  std::printf("fixed Heun vs double Heun: %.2e m at 15 s (worst %.2e m), yaw %.2e rad, v %.2e m/s; "
-              "double Heun vs RK4: %.2e m\n",
-              final_err, worst, std::fabs(s.yaw.to_double() - x(1)), std::fabs(s.v_x.to_double() - x(0)),
-              heun_vs_rk4);
+  std::printf(
+      "fixed Heun vs double Heun: %.2e m at 15 s (worst %.2e m), yaw %.2e rad, v %.2e m/s; "
+      "double Heun vs RK4: %.2e m\n",
+      final_err, worst, std::fabs(s.yaw.to_double() - x(1)), std::fabs(s.v_x.to_double() - x(0)),
+      heun_vs_rk4);
   assert_true(worst <= 0.05);  // 5 cm after 15 s of integration
   assert_true(std::fabs(s.yaw.to_double() - x(1)) <= 1e-4);
-  assert_true(heun_vs_rk4 <= 0.01);  // the 10 ms Heun step itself is accurate against RK4
+  assert_true(heun_vs_rk4 <= 0.01);             // the 10 ms Heun step itself is accurate against RK4
   assert_true(std::fabs(x(3) - (-3.0)) > 0.5);  // the profile really moved the car sideways
 }
 

@@ -24,14 +24,16 @@
 namespace {
 
 volatile sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 void usage(FILE* to) {
   (void)std::fprintf(to,
-               "usage: hlad-ecu --can IFACE [--sync] [--model HLM-A|HLM-B]\n"
-               "  --can IFACE   SocketCAN interface (e.g. vcan0)\n"
-               "  --sync        one cycle per SIM_Sync frame (lock-step with hlad-sim)\n"
-               "  --model NAME  parameter set (default HLM-A)\n");
+                     "usage: hlad-ecu --can IFACE [--sync] [--model HLM-A|HLM-B]\n"
+                     "  --can IFACE   SocketCAN interface (e.g. vcan0)\n"
+                     "  --sync        one cycle per SIM_Sync frame (lock-step with hlad-sim)\n"
+                     "  --model NAME  parameter set (default HLM-A)\n");
 }
 
 uint64_t mono_us() {
@@ -178,7 +180,8 @@ int run_lock_step(hlad::hal::SocketCanPort& port, const char* iface, Tally* t) {
   while (g_stop == 0) {
     const int r = poll(&pfd, 1, 100);  // wake up regularly to see SIGINT/SIGTERM
     if (r < 0) {
-      if (errno == EINTR) continue;  // GCOVR_EXCL_BR_LINE: on one open socket poll fails only by EINTR or ENOMEM
+      if (errno == EINTR)
+        continue;  // GCOVR_EXCL_BR_LINE: on one open socket poll fails only by EINTR or ENOMEM
       // GCOVR_EXCL_START: ENOMEM (kernel out of memory for the poll table) cannot be provoked in a test
       (void)std::fprintf(stderr, "hlad-ecu: poll: %s\n", std::strerror(errno));
       return 1;
@@ -246,12 +249,13 @@ int main(int argc, char** argv) {
     run_real_time(port, &t);
   }
   const hlad::hal::CanCounters c = port.counters();
-  (void)std::fprintf(stderr,
-                     "hlad-ecu: stopped after %llu cycles, %llu overruns, worst cycle %llu us; "
-                     "rx %u tx %u tx_dropped %u rx_overflows %u buffer_dropped %u; mode %u, fault bits 0x%04x\n",
-                     static_cast<unsigned long long>(t.cycles), static_cast<unsigned long long>(t.overruns),
-                     static_cast<unsigned long long>(t.worst_us), c.rx_frames, c.tx_frames, c.tx_dropped,
-                     c.rx_overflows, t.buffer_dropped, static_cast<unsigned>(g_ecu.status().mode),
-                     static_cast<unsigned>(g_ecu.status().fault_bits));
+  (void)std::fprintf(
+      stderr,
+      "hlad-ecu: stopped after %llu cycles, %llu overruns, worst cycle %llu us; "
+      "rx %u tx %u tx_dropped %u rx_overflows %u buffer_dropped %u; mode %u, fault bits 0x%04x\n",
+      static_cast<unsigned long long>(t.cycles), static_cast<unsigned long long>(t.overruns),
+      static_cast<unsigned long long>(t.worst_us), c.rx_frames, c.tx_frames, c.tx_dropped, c.rx_overflows,
+      t.buffer_dropped, static_cast<unsigned>(g_ecu.status().mode),
+      static_cast<unsigned>(g_ecu.status().fault_bits));
   return 0;
 }

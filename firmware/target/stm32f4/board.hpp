@@ -7,15 +7,15 @@
 
 namespace hlad::target::stm32f4 {
 
-inline constexpr uint32_t kHseHz = 8000000U;     // the board's crystal
+inline constexpr uint32_t kHseHz = 8000000U;  // the board's crystal
 inline constexpr uint32_t kSysclkHz = 168000000U;
-inline constexpr uint32_t kApb1Hz = 42000000U;   // bxCAN's clock (hal/bxcan's 500k timing)
+inline constexpr uint32_t kApb1Hz = 42000000U;  // bxCAN's clock (hal/bxcan's 500k timing)
 inline constexpr uint32_t kApb2Hz = 84000000U;
-inline constexpr uint32_t kCycleHz = 100U;       // the 10 ms control cycle ([control] cycle_time)
+inline constexpr uint32_t kCycleHz = 100U;  // the 10 ms control cycle ([control] cycle_time)
 
 // NVIC numbers (RM0090 table 61).
 inline constexpr uint32_t kIrqCan1Rx0 = 20U;
-inline constexpr uint32_t kIrqCount = 82U;       // STM32F407: IRQ 0..81 (81 = FPU)
+inline constexpr uint32_t kIrqCount = 82U;  // STM32F407: IRQ 0..81 (81 = FPU)
 
 enum class ClockStatus : uint8_t {
   kHsePll = 0,     // HSE 8 MHz -> PLL -> 168 MHz, as designed
