@@ -83,16 +83,15 @@ MUTANTS = [
     ("ax-max-raised", SUPH, "MetersPerSecond2::from_double(s.a_x_max),",
      "MetersPerSecond2::from_double(s.a_x_max + 1.0),", "a_x upper bound +1 m/s^2"),
     ("actuator-fault-ignored", ECU,
-     "const bool actuators_ok = in_.steer_available && !in_.steer_fault && in_.pt_available &&\n"
-     "                            !in_.pt_fault;",
-     "const bool actuators_ok = in_.steer_available && in_.pt_available;",
+     "return in_.steer_available && !in_.steer_fault && in_.pt_available && !in_.pt_fault;",
+     "return in_.steer_available && in_.pt_available;",
      "STEER_FAULT / PT_FAULT ignored"),
     ("rejected-data-used", ECU, "    ++status_.rx_rejected;\n    return false;\n",
      "    ++status_.rx_rejected;\n", "the data of rejected frames is used"),
     ("tx-unsealed", ECU,
-     "  f.id = can::EcuSteeringCmd::kId;\n  can::pack(sc, f.data);\n  can::e2e_seal(f.id, f.data, f.dlc);",
-     "  f.id = can::EcuSteeringCmd::kId;\n  can::pack(sc, f.data);",
-     "ECU_SteeringCmd sent without its CHECKSUM"),
+     "  can::pack(msg, f.data);\n  can::e2e_seal(f.id, f.data, f.dlc);",
+     "  can::pack(msg, f.data);",
+     "the ECU's frames sent without their CHECKSUM"),
 ]
 
 # The safety tests (target, how to run it from the build dir).
