@@ -6,7 +6,7 @@ ASAN    := build/asan
 ARM     := build/arm
 CMAKE_Q := cmake -S . -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps build asan arm run results test test-host test-asan image image-test size bench-arm bench format lint clean help
+.PHONY: all deps build asan arm run results test test-host test-asan image image-test size bench-arm bench format lint coverage clean help
 
 all: build
 
@@ -14,7 +14,7 @@ help:
 	@echo "make run    the paper's scenarios in closed loop (embedded default): tables, plots"
 	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
 	@echo "make results  make run, then docs/results.md refreshed from build/results/results.md"
-	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | clean"
+	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | coverage | clean"
 
 deps:
 	@tools/deps.sh
@@ -109,6 +109,11 @@ hil: build
 bench: build
 	$(BUILD)/bin/hlad-bench
 
+# Line, function and branch coverage of firmware/ and hal/ (gcovr) from the host ctests and the vcan
+# runs, in a Debug --coverage tree (build/coverage/); printed per file and summed (tools/coverage.sh).
+coverage: deps
+	JOBS=$(JOBS) tools/coverage.sh build/coverage
+
 format:
 	find firmware hal can_dbc host_sim tests tools -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \
 	  | xargs clang-format -i
@@ -118,7 +123,8 @@ lint: build
 
 # libFuzzer (clang 14 + ASan + UBSan): the ECU cycle on a loopback bus with its command-limit
 # invariants, the codec, hlad-sim run's argument and --fault parsers, the DBC parser. Seeds in
-# tests/fuzz/corpus/<target>/; tools/fuzz.sh prints executions, cov/ft and time per target.
+# tests/fuzz/corpus/<target>/, the DBC parser's made by the build from can_dbc/hlad.dbc;
+# tools/fuzz.sh prints executions, cov/ft and time per target.
 FUZZ    := build/fuzz
 FUZZ_TARGETS := hlad-fuzz-ecu hlad-fuzz-codec hlad-fuzz-cli hlad-fuzz-dbc
 .PHONY: fuzz fuzz-short fuzz-build

@@ -12,8 +12,9 @@
 //            angle and a_x so that the engagement is bumpless; kappa is estimated already.
 //  active    decision -> steering -> limits.
 //  degraded  the decision runs with new lane changes inhibited (a change in progress finishes or
-//            aborts by its own rule, SPEC 4), objects of invalid messages withheld; the steering
-//            keeps the lane it gives; a_x = a_degraded (-2 m/s^2) under the jerk bound.
+//            aborts by its own rule), objects of invalid messages withheld; the steering keeps the
+//            lane it gives; a_x = a_degraded (-2 m/s^2) under the jerk bound.
+// (docs/model.md, "Supervisor and modes".)
 //  fault     steering to straight (0 rad, rate-limited), a_x = a_fault (-3 m/s^2) under the fault
 //            jerk bound; decision and steering reset (they restart clean when ego data returns).
 #pragma once
@@ -21,29 +22,30 @@
 #include <cstdint>
 
 #include "firmware/aggressiveness/aggressiveness.hpp"
+#include "firmware/decision/decision.hpp"
+#include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
+#include "firmware/road/lanes.hpp"
+#include "firmware/steering/lane_path.hpp"
+#include "firmware/steering/steering.hpp"
 #include "firmware/supervisor/supervisor.hpp"
 #include "firmware/vehicle/vehicle_model.hpp"
 #include "hal/can.hpp"
 #include "hlad/params.hpp"
-
-#include "firmware/decision/decision.hpp"
-#include "firmware/steering/lane_path.hpp"
-#include "firmware/steering/steering.hpp"
 
 namespace hlad::ecu {
 
 // Frames read per cycle at most: the DBC sends 14 frames to the ECU per 10 ms in the worst cycle
 // (6 at 10 ms + 8 object frames at 20 ms, lane info at 100 ms) plus SIM_Sync; 4x margin.
 inline constexpr int kMaxRxPerCycle = 64;
-inline constexpr uint64_t kCycleUs = 10000;  // SPEC 6: control at 100 Hz
+// The control cycle, [control] cycle_time (10 ms: 100 Hz).
+inline constexpr uint64_t kCycleUs =
+    static_cast<uint64_t>(ct::round_nonneg(params::kControl.cycle_time * 1e6));
 
 struct Road {
-  Meters right_lane_centre;  // lane 0
-  Meters lane_width;
-  int lane_count;            // lanes between the road edges
-  MetersPerSecond v_max;     // speed limit (SPEC 0)
-  Q16 governor_gain;         // 1 / speed_governor_tau: a_x <= (v_max - v_x) * gain
+  road::Lanes lanes;
+  MetersPerSecond v_max;  // speed limit
+  Q16 governor_gain;      // 1 / speed_governor_tau: a_x <= (v_max - v_x) * gain
 };
 
 // Every module's fixed-point parameter set.
@@ -57,8 +59,36 @@ struct Config {
   const char* model_name;
 };
 
-// Constexpr: folded at compile time for the shipped models (kConfigs), and callable at run time on
-// the host (the simulator's calibration builds a Config from a modified params::Model).
+// Why a [model] parameter set cannot configure the ECU (kOk: it can).
+enum class ConfigCheck : uint8_t {
+  kOk = 0,
+  kDecision,        // decision::check_params refuses it (the reason is its ParamsCheck)
+  kSteering,        // tau_N, tau_F or tau_d not positive, or outside steering::params_in_range
+  kAggressiveness,  // tau_kappa not positive
+  kLanePath,        // lc_path_time negative
+};
+
+// The shipped sets are checked at compile time (below); a set built at run time on the host (the
+// simulator's calibration) is checked with this before make_config.
+constexpr ConfigCheck check_config(const params::Model& m) {
+  if (decision::check_params(m) != decision::ParamsCheck::kOk) {
+    return ConfigCheck::kDecision;
+  }
+  if (!(m.tau_kappa > 0.0)) {
+    return ConfigCheck::kAggressiveness;
+  }
+  if (!(m.lc_path_time >= 0.0)) {
+    return ConfigCheck::kLanePath;
+  }
+  if (!(m.tau_N > 0.0 && m.tau_F > 0.0 && m.tau_d > 0.0) ||
+      !steering::params_in_range(steering::make_params(m))) {
+    return ConfigCheck::kSteering;
+  }
+  return ConfigCheck::kOk;
+}
+
+// Folds a parameter set (one that passes check_config): at compile time for the shipped models
+// (kConfigs), at run time on the host for the calibration's sets.
 constexpr Config make_config(const params::Model& m) {
   Config c{};
   c.supervisor = supervisor::make_params(params::kSupervisor, params::kVehicle, params::kControl);
@@ -66,15 +96,20 @@ constexpr Config make_config(const params::Model& m) {
   c.decision = decision::make_params(m);
   c.steering = steering::make_params(m);
   c.lane_path = steering::make_lane_path_params(m);
-  c.road.right_lane_centre = Meters::from_double(params::kRoad.right_lane_centre);
-  c.road.lane_width = Meters::from_double(params::kRoad.lane_width);
-  c.road.lane_count = supervisor::round_nonneg(
-      (params::kRoad.left_road_edge - params::kRoad.right_road_edge) / params::kRoad.lane_width);
+  c.road.lanes = road::make_lanes(params::kRoad);
   c.road.v_max = MetersPerSecond::from_double(params::kRoad.v_max);
   c.road.governor_gain = Q16::from_double(1.0 / params::kControl.speed_governor_tau);
   c.model_name = m.name;
   return c;
 }
+
+constexpr bool every_model_configures() {
+  for (int i = 0; i < params::kModelCount; ++i) {
+    if (check_config(*params::kModels[i]) != ConfigCheck::kOk) return false;
+  }
+  return true;
+}
+static_assert(every_model_configures(), "a [model] section cannot configure the ECU");
 
 // The shipped models, folded at compile time: kConfigs[i] belongs to params::kModels[i].
 inline constexpr Config kConfigHlmA = make_config(params::kHlmA);
@@ -85,38 +120,38 @@ static_assert(sizeof(kConfigs) / sizeof(kConfigs[0]) == params::kModelCount,
 
 // What one cycle did, for the status frame and the simulator's logs.
 struct Status {
-  uint32_t cycle = 0;              // cycles run since reset()
-  uint64_t now_us = 0;             // the time of the last step
+  uint32_t cycle = 0;   // cycles run since reset()
+  uint64_t now_us = 0;  // the time of the last step
   supervisor::Mode mode = supervisor::Mode::kInit;
   supervisor::Mode previous_mode = supervisor::Mode::kInit;
   uint32_t mode_transitions = 0;
-  bool mode_changed = false;       // this cycle made a transition
-  int8_t decision = 0;             // alpha of the lane change in progress: -1 left, 0 keep, +1 right
-  uint8_t lc_state = 0;            // 0 keep, 1 changing, 2 aborting
-  uint16_t fault_bits = 0;         // as sent in ECU_Status
+  bool mode_changed = false;  // this cycle made a transition
+  int8_t decision = 0;        // alpha of the lane change in progress: -1 left, 0 keep, +1 right
+  uint8_t lc_state = 0;       // 0 keep, 1 changing, 2 aborting
+  uint16_t fault_bits = 0;    // as sent in ECU_Status
   Q16 kappa_ego = Q16::zero();
   uint8_t track_id[supervisor::kObjectSlots] = {};  // per object slot, 0 = none
   Q16 kappa_track[supervisor::kObjectSlots] = {};
   Q16 apf_risk = Q16::zero();
-  bool trigger = false;            // APF event trigger (Eq. 25) fires
+  bool trigger = false;  // APF event trigger (Eq. 25) fires
   Meters y_target = Meters::zero();
-  Radians delta_req = Radians::zero();          // before arbitration and limits
+  Radians delta_req = Radians::zero();  // before arbitration and limits
   MetersPerSecond2 a_req = MetersPerSecond2::zero();
-  Radians delta_cmd = Radians::zero();          // as sent
+  Radians delta_cmd = Radians::zero();  // as sent
   MetersPerSecond2 a_cmd = MetersPerSecond2::zero();
   bool cmd_active = false;
-  Radians delta_bound = Radians::zero();        // this cycle's speed-dependent angle bound
-  bool delta_limited = false;      // the angle bound or the rate limit cut the request this cycle
-  bool a_limited = false;          // the a_x range or the jerk bound cut the request this cycle
-  uint32_t delta_limited_cycles = 0;  // active cycles with delta_limited, since reset
-  uint32_t a_limited_cycles = 0;      // active cycles with a_limited, since reset
-  uint16_t rx_frames = 0;          // frames read this cycle
-  uint32_t rx_rejected = 0;        // supervised frames rejected since reset
-  uint32_t rx_unknown = 0;         // frames with an id the ECU does not consume, since reset
-  uint32_t tx_failed = 0;          // command/status frames the port refused, since reset
-  uint8_t cycle_load = 0;          // as sent (set by the host loop, set_cycle_load)
-  bool reset_requested = false;    // a SIM_Sync with MODE_REQ = 1 reset the ECU this cycle
-  bool config_valid = true;        // false: a module refused its parameters, the ECU stays in init
+  Radians delta_bound = Radians::zero();  // this cycle's speed-dependent angle bound
+  bool delta_limited = false;             // the angle bound or the rate limit cut the request this cycle
+  bool a_limited = false;                 // the a_x range or the jerk bound cut the request this cycle
+  uint32_t delta_limited_cycles = 0;      // active cycles with delta_limited, since reset
+  uint32_t a_limited_cycles = 0;          // active cycles with a_limited, since reset
+  uint16_t rx_frames = 0;                 // frames read this cycle
+  uint32_t rx_rejected = 0;               // supervised frames rejected since reset
+  uint32_t rx_unknown = 0;                // frames with an id the ECU does not consume, since reset
+  uint32_t tx_failed = 0;                 // command/status frames the port refused, since reset
+  uint8_t cycle_load = 0;                 // as sent (set by the host loop, set_cycle_load)
+  bool reset_requested = false;           // a SIM_Sync with MODE_REQ = 1 reset the ECU this cycle
+  bool config_valid = true;               // false: a module refused its parameters, the ECU stays in init
 };
 
 class Ecu {
@@ -138,7 +173,7 @@ class Ecu {
     Meters dy = Meters::zero();
     MetersPerSecond v_x = MetersPerSecond::zero();
     uint8_t motion_track = 0;
-    bool valid = false;            // the motion frame's VALID bit
+    bool valid = false;  // the motion frame's VALID bit
     RadiansPerSecond yaw_rate = RadiansPerSecond::zero();
     Meters length = Meters::zero();
     Meters width = Meters::zero();
@@ -163,13 +198,26 @@ class Ecu {
   const Latest& latest() const { return in_; }
 
  private:
+  // Receiving: every pending frame (bounded), each decoded and checked; the held data (in_)
+  // changes only when the supervisor accepts a frame.
   void receive_all(hal::CanPort& port, uint64_t now_us);
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
+  void on_sync(const hal::CanFrame& f);
+  bool on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us);
+  template <int K, typename Motion, typename Info>
+  bool on_object_frame(const hal::CanFrame& f, uint64_t now_us);
   // The supervisor's verdict on one frame; true when it was accepted and decoded.
   bool accept(supervisor::Msg m, const supervisor::FrameFacts& facts, bool decoded, uint64_t now_us);
-  void on_mode_change(supervisor::Mode from, supervisor::Mode to);
-  Meters nearest_lane_centre(Meters y) const;
+  // The cycle's phases after receiving, in order.
+  supervisor::Mode update_mode();
+  void estimate_kappa();
+  supervisor::Requests drive(supervisor::Mode mode);
+  const decision::Inputs& decision_inputs(supervisor::Mode mode);
+  Radians steer(Meters y_target);
+  void limit_outputs(supervisor::Mode mode, const supervisor::Requests& nominal);
+  void report(const hal::CanPort& port, supervisor::Mode mode, uint64_t now_us);
   void send_all(hal::CanPort& port);
+  bool actuators_ok() const;
 
   Config config_ = kConfigHlmA;
   supervisor::RxMonitor monitor_;
@@ -180,7 +228,7 @@ class Ecu {
   decision::Decider decider_;
   decision::Inputs decision_in_{};
   steering::LateralController steering_;
-  steering::LanePath near_path_;  // Y_N between lane centres at a lane change (issue 9 [choice])
+  steering::LanePath near_path_;  // Y_N between lane centres at a lane change
   Latest in_;
   Status status_;
   uint8_t tx_counter_steer_ = 0;

@@ -1,8 +1,8 @@
-// Human-like lateral control (SPEC 3, paper Sec. III-C/D, Eq. 5-21, Algorithm 1): two-point preview
-// on a straight road, the BELCM learner, the neuromuscular lag and the output limits, at the fixed
-// 10 ms step (params::kControl.cycle_time).
+// Human-like lateral control (paper Sec. III-C/D, Eq. 5-21, Algorithm 1): two-point preview on a
+// straight road, the BELCM learner, the neuromuscular lag and the output limits, at the fixed 10 ms
+// step (params::kControl.cycle_time). docs/model.md, "Steering: two-point preview and BELCM".
 //
-// Choices (SPEC 3 leaves them open; the double reference tests/reference/belcm_reference.hpp
+// Choices (the paper leaves them open; the double reference tests/reference/belcm_reference.hpp
 // implements the same ones):
 // - dtheta_F is the finite difference of theta_F "on measurement": the previous far-point angle is
 //   re-evaluated with the current Y_N, so a Y_N switch gives no derivative kick (a step of the
@@ -47,6 +47,7 @@
 
 #include <cstdint>
 
+#include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
 #include "hlad/params.hpp"
 
@@ -54,8 +55,8 @@ namespace hlad::steering {
 
 // int64 with 48 fraction bits: weights, gains, SI, A, P, lag and filter states.
 inline constexpr int kW48Frac = 48;
-inline constexpr double kGainLimit = 16.0;    // |g|, |W_Ath| bound, see the file comment
-inline constexpr int kChannels = 3;           // e_N, theta_N, dtheta_F (Eq. 16)
+inline constexpr double kGainLimit = 16.0;  // |g|, |W_Ath| bound, see the file comment
+inline constexpr int kChannels = 3;         // e_N, theta_N, dtheta_F (Eq. 16)
 
 // A non-negative compile-time constant c = mantissa * 2^-shift, mantissa in [2^30, 2^31) (or 0).
 struct Scaled {
@@ -64,14 +65,6 @@ struct Scaled {
 };
 
 namespace detail {
-
-constexpr double pow2(int e) {
-  double r = 1.0;
-  for (int i = 0; i < (e < 0 ? -e : e) && i < 400; ++i) {  // bounded
-    r = e < 0 ? r * 0.5 : r * 2.0;
-  }
-  return r;
-}
 
 constexpr Scaled make_scaled(double c) {
   if (!(c > 0.0)) {
@@ -98,29 +91,9 @@ constexpr Scaled make_scaled(double c) {
   return Scaled{static_cast<int32_t>(r), k};
 }
 
-// e^x for compile-time constants (std::exp is not constexpr in C++17): halve x until |x| < 2^-4,
-// Taylor to 20 terms, square back. Relative error < 1e-15 for |x| <= 40.
-constexpr double cexp(double x) {
-  int halvings = 0;
-  for (int i = 0; i < 16 && (x > 0.0625 || x < -0.0625); ++i) {
-    x *= 0.5;
-    ++halvings;
-  }
-  double term = 1.0;
-  double sum = 1.0;
-  for (int n = 1; n < 20; ++n) {
-    term *= x / n;
-    sum += term;
-  }
-  for (int i = 0; i < halvings; ++i) {
-    sum *= sum;
-  }
-  return sum;
-}
-
 // Nearest W48 value (ties away from zero) of a compile-time constant.
 constexpr int64_t to_w48(double v) {
-  const double s = v * pow2(kW48Frac);
+  const double s = v * ct::pow2(kW48Frac);
   const double mag = s < 0.0 ? -s : s;
   int64_t r = static_cast<int64_t>(mag);
   if (mag - static_cast<double>(r) >= 0.5) {
@@ -128,10 +101,6 @@ constexpr int64_t to_w48(double v) {
   }
   return s < 0.0 ? -r : r;
 }
-
-// round(a * b / 2^s), ties away from zero, saturated to int64; s in [0, 95]. The 96-bit product is
-// built from 32-bit halves, so it needs no __int128 (not available on arm-none-eabi).
-int64_t mul_shift(int64_t a, int32_t b, int s);
 
 }  // namespace detail
 
@@ -144,19 +113,19 @@ struct Params {
   Scaled rate_P[kChannels];
   int rate_shift_A[kChannels];  // from s_raw * E_raw (Fs + 16 bits) * mantissa to W48
   int rate_shift_P[kChannels];
-  Scaled alpha_A;               // W_Ath's rate (Eq. 9 with A_th)
-  int alpha_shift;              // from A_th(Q28) * E(Q16) * mantissa to W48
+  Scaled alpha_A;   // W_Ath's rate (Eq. 9 with A_th)
+  int alpha_shift;  // from A_th(Q28) * E(Q16) * mantissa to W48
   // Initial weights and bounds, gains g = eta_i W in W48 (W_Ath as itself).
   int64_t g_A0[kChannels], g_A_min[kChannels], g_A_max[kChannels];
   int64_t g_P0[kChannels], g_P_min[kChannels], g_P_max[kChannels];
   int64_t w_th0, w_th_min, w_th_max;
   // Eq. 17 (formats from the magnitudes: 1500 needs Q16, 3e-3 needs Q30).
-  Q16 varpi_1;  // rad/m
-  Q30 varpi_2;  // -
-  Q30 varpi_3;  // s
-  Q16 varpi_4;  // -
-  Q24 tau_N;    // s
-  Q24 tau_F;    // s
+  Q16 varpi_1;      // rad/m
+  Q30 varpi_2;      // -
+  Q30 varpi_3;      // s
+  Q16 varpi_4;      // -
+  Q24 tau_N;        // s
+  Q24 tau_F;        // s
   Q30 lag_gain;     // 1 - exp(-dt/tau_d), Eq. 21 exact for the 10 ms hold
   Q30 filter_gain;  // 1 - exp(-dt/tau_dtheta_f)
   Q16 inv_dt;       // 1/dt, 1/s
@@ -207,8 +176,8 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   p.varpi_4 = Q16::from_double(m.varpi_4);
   p.tau_N = Q24::from_double(m.tau_N);
   p.tau_F = Q24::from_double(m.tau_F);
-  p.lag_gain = Q30::from_double(1.0 - detail::cexp(-dt / m.tau_d));
-  p.filter_gain = Q30::from_double(1.0 - detail::cexp(-dt / s.tau_dtheta_f));
+  p.lag_gain = Q30::from_double(1.0 - ct::exp(-dt / m.tau_d));
+  p.filter_gain = Q30::from_double(1.0 - ct::exp(-dt / s.tau_dtheta_f));
   p.inv_dt = Q16::from_double(1.0 / dt);
   p.e_n_max = Meters::from_double(s.e_n_max);
   p.dtheta_f_max = RadiansPerSecond::from_double(s.dtheta_f_max);
@@ -221,21 +190,20 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
 
 // The ranges the file comment's proof assumes (integer-only: configure() runs it on the ECU).
 constexpr bool params_in_range(const Params& p) {
-  constexpr int64_t kLim = int64_t{16} << kW48Frac;                 // kGainLimit
+  constexpr int64_t kLim = int64_t{16} << kW48Frac;                        // kGainLimit
   constexpr int64_t kSiMax = int64_t{79} * (int64_t{1} << kW48Frac) / 10;  // 7.9: Q28 holds A_th
   constexpr int64_t kThetaNMax = int64_t{472} * (int64_t{1} << 24) / 100;  // 3pi/2 < 4.72 rad
   const int64_t s_max[kChannels] = {p.e_n_max.raw(), kThetaNMax, p.dtheta_f_max.raw()};
-  bool ok = p.e_n_max.raw() > 0 && p.e_n_max.raw() <= (int64_t{32} << 16) &&
-            p.dtheta_f_max.raw() > 0 && p.dtheta_f_max.raw() <= (int64_t{16} << 24) &&
-            p.delta_star_max.raw() > 0 && p.delta_star_max.raw() <= (int64_t{3} << 23) &&
-            p.delta_f_max.raw() > 0 && p.delta_step_max.raw() > 0 && p.varpi_1.raw() >= 0 &&
-            p.varpi_1.raw() <= (int64_t{100} << 16) && p.varpi_2.raw() >= 0 &&
-            p.varpi_3.raw() >= 0 && p.varpi_4.raw() >= 0 &&
+  bool ok = p.e_n_max.raw() > 0 && p.e_n_max.raw() <= (int64_t{32} << 16) && p.dtheta_f_max.raw() > 0 &&
+            p.dtheta_f_max.raw() <= (int64_t{16} << 24) && p.delta_star_max.raw() > 0 &&
+            p.delta_star_max.raw() <= (int64_t{3} << 23) && p.delta_f_max.raw() > 0 &&
+            p.delta_step_max.raw() > 0 && p.varpi_1.raw() >= 0 && p.varpi_1.raw() <= (int64_t{100} << 16) &&
+            p.varpi_2.raw() >= 0 && p.varpi_3.raw() >= 0 && p.varpi_4.raw() >= 0 &&
             p.varpi_4.raw() <= (int64_t{5000} << 16) && p.tau_N.raw() > 0 && p.tau_F.raw() > 0 &&
             p.v_min.raw() > 0 && p.lag_gain.raw() > 0 && p.lag_gain.raw() <= (int64_t{1} << 30) &&
-            p.filter_gain.raw() > 0 && p.filter_gain.raw() <= (int64_t{1} << 30) &&
-            p.alpha_shift >= 0 && p.alpha_shift <= 95 && p.w_th_min <= p.w_th0 &&
-            p.w_th0 <= p.w_th_max && p.w_th_min >= -kLim && p.w_th_max <= kLim;
+            p.filter_gain.raw() > 0 && p.filter_gain.raw() <= (int64_t{1} << 30) && p.alpha_shift >= 0 &&
+            p.alpha_shift <= 95 && p.w_th_min <= p.w_th0 && p.w_th0 <= p.w_th_max && p.w_th_min >= -kLim &&
+            p.w_th_max <= kLim;
   for (int i = 0; i < kChannels; ++i) {
     const bool shifts = p.eta_shift[i] >= 0 && p.eta_shift[i] <= 62 && p.rate_shift_A[i] >= 0 &&
                         p.rate_shift_A[i] <= 95 && p.rate_shift_P[i] >= 0 && p.rate_shift_P[i] <= 95;
@@ -255,22 +223,22 @@ static_assert(params_in_range(kHlmA), "HLM-A steering parameters outside the pro
 static_assert(params_in_range(kHlmB), "HLM-B steering parameters outside the proved ranges");
 
 struct Inputs {
-  Meters y;                // vehicle lateral position Y (ISO 8855)
-  Radians yaw;             // phi (any value; wrapped to +-pi inside)
-  MetersPerSecond v_x;     // longitudinal speed
-  Meters y_target;         // Y_N: centre of the lane being followed (switched at a lane change)
+  Meters y;             // vehicle lateral position Y (ISO 8855)
+  Radians yaw;          // phi (any value; wrapped to +-pi inside)
+  MetersPerSecond v_x;  // longitudinal speed
+  Meters y_target;      // Y_N: centre of the lane being followed (switched at a lane change)
 };
 
 struct Outputs {
-  Radians delta_f;         // front wheel angle to the vehicle, limited (|.| <= delta_f_max, rate)
-  Radians delta_f_star;    // Eq. 18 (range-guarded), the brain's ideal angle
-  Radians delta_lag;       // Eq. 21 before the limits
-  Meters e_n;              // Eq. 13
-  Radians theta_n;         // Eq. 14
-  Radians theta_f;         // SPEC 3 far-point angle
+  Radians delta_f;            // front wheel angle to the vehicle, limited (|.| <= delta_f_max, rate)
+  Radians delta_f_star;       // Eq. 18 (range-guarded), the brain's ideal angle
+  Radians delta_lag;          // Eq. 21 before the limits
+  Meters e_n;                 // Eq. 13
+  Radians theta_n;            // Eq. 14
+  Radians theta_f;            // far-point angle (the far point on the lane centre)
   RadiansPerSecond dtheta_f;  // filtered derivative of theta_F (on measurement)
-  Q16 es;                  // Eq. 17
-  bool limited;            // the magnitude or the rate limit acted this step
+  Q16 es;                     // Eq. 17
+  bool limited;               // the magnitude or the rate limit acted this step
 };
 
 // The learner's state, gains in W48 (g = eta_i W; W_Ath as itself). For diagnostics and tests.
@@ -297,11 +265,15 @@ class LateralController {
   const Params& params() const { return p_; }
 
  private:
+  void preview(const Inputs& in, Outputs* o);
+  Radians brain(Outputs* o);
+  void learn(const int32_t (&s)[kChannels], int32_t a_th28, Q16 reward, Q16 correction);
+
   Params p_{};
   Weights w_{};
-  int64_t lag_ = 0;       // W48 rad, unlimited lag output
-  int64_t dtheta_ = 0;    // W48 rad/s, filter state
-  Radians out_{};         // last limited output (rate limiter state)
+  int64_t lag_ = 0;     // W48 rad, unlimited lag output
+  int64_t dtheta_ = 0;  // W48 rad/s, filter state
+  Radians out_{};       // last limited output (rate limiter state)
   bool have_prev_ = false;
   Meters y_prev_{};
   Radians phi_prev_{};

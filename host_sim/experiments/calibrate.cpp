@@ -17,17 +17,6 @@
 #include "hal/loopback/loopback.hpp"
 #include "tools/gen/params_file.hpp"
 
-// The firmware's make_params calls this (deliberately undefined there) only for a parameter set
-// outside its supported range, which is a compile error for the shipped sets. On the host the
-// calibration folds sets at run time; config_of checks the same ranges first, so reaching this is
-// a bug: say so and stop.
-namespace hlad::decision {
-void decision_params_out_of_range() {
-  std::fprintf(stderr, "hlad-sim: decision parameters out of range (calibration bounds bug)\n");
-  std::abort();
-}
-}  // namespace hlad::decision
-
 namespace hlad::sim::calib {
 
 const PaperCell* paper_cell(int competitor, int case_no, const std::string& driver) {
@@ -57,26 +46,20 @@ bool shipped_model(const std::string& model, ModelSet* out) {
 }
 
 std::string config_of(const ModelSet& s, ecu::Config* out) {
-  const params::Model& m = s.m;
-  const params::Road& r = params::kRoad;
-  const params::Decision& d = params::kDecision;
-  // The ranges decision::make_params enforces (see decision.hpp), checked before folding.
-  if (m.apf_a < 1.0 || m.apf_a > 4.0 || static_cast<double>(static_cast<int>(m.apf_a)) != m.apf_a ||
-      m.apf_eps < 0.1 || m.apf_y_sf <= 0.0 || m.apf_lambda0 <= 0.0 || m.vartheta < 0.0 || m.k_c < 0.0) {
-    return "APF/cost parameters out of the decision's supported range";
+  switch (ecu::check_config(s.m)) {
+    case ecu::ConfigCheck::kOk:
+      break;
+    case ecu::ConfigCheck::kDecision:
+      return "APF/cost parameters out of the decision's supported range";
+    case ecu::ConfigCheck::kSteering:
+      return "the steering refuses the parameter set (preview/lag times, gain box)";
+    case ecu::ConfigCheck::kAggressiveness:
+      return "tau_kappa must be positive";
+    case ecu::ConfigCheck::kLanePath:
+      return "lc_path_time must be >= 0";
   }
-  const double w_lat = m.k_slat * (m.omega_vlat * r.v_max * r.v_max + m.omega_slat / d.eps_gap);
-  const double w_log = m.k_slog * (m.omega_vlog * r.v_max * r.v_max + m.omega_slog / d.eps_gap);
-  const double w_e = m.vartheta * m.k_e * r.v_max * r.v_max + m.k_c * 16.0;
-  if (decision::kHorizonSamples * (std::max(w_lat, w_log) + w_e) > 0.5 * (2147483647.0 / 1024.0)) {
-    return "cost weights beyond the decision's cost format";
-  }
-  if (m.tau_N <= 0.0 || m.tau_F <= 0.0 || m.tau_d <= 0.0 || m.tau_kappa <= 0.0 || m.lc_path_time < 0.0) {
-    return "preview/lag/filter times must be positive (lc_path_time >= 0)";
-  }
-  *out = ecu::make_config(m);
-  out->model_name = m.name;
-  if (!steering::params_in_range(out->steering)) return "the steering refuses the parameter set";
+  *out = ecu::make_config(s.m);
+  out->model_name = s.m.name;
   return "";
 }
 

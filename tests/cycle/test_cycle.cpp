@@ -9,20 +9,12 @@
 #include <new>
 
 #include "firmware/cycle/ecu.hpp"
+#include "hal/bxcan/bxcan.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/can_codec.hpp"
 
 using namespace hlad;
 namespace sv = hlad::supervisor;
-
-// decision::make_params calls this (undefined in the firmware: a compile error in constant
-// evaluation) for an out-of-range parameter set; a host that folds a Config at run time supplies
-// it, as hlad-sim calibrate does.
-namespace hlad::decision {
-void decision_params_out_of_range() {
-  fail_msg("decision parameters out of range");
-}
-}  // namespace hlad::decision
 
 namespace {
 
@@ -40,9 +32,11 @@ struct Script {
   bool corrupt_ego_checksum = false;
   bool freeze_ego_counter = false;
   bool steer_available = true;
+  uint8_t v2_track = 2;       // slot 0's TRACK_ID in VEH_ObjMotion_0
+  uint8_t v2_info_track = 2;  // and in VEH_ObjInfo_0
 };
 
-// The test's vehicle: the ego (kinematic single-track in double, SPEC 1 written again here) and
+// The test's vehicle: the ego (kinematic single-track in double, Eq. 1-4 written again here) and
 // up to two neighbours at constant speed.
 class Rig {
  public:
@@ -116,15 +110,16 @@ class Rig {
       send(m.kId, d, true);
     }
     if (script.send_objects && k % 2 == 0) {
-      publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, 2, v2_valid ? &v2 : nullptr);
-      publish_slot<can::VehObjMotion1, can::VehObjInfo1>(1, 3, v3_valid ? &v3 : nullptr);
-      publish_slot<can::VehObjMotion2, can::VehObjInfo2>(2, 0, nullptr);
-      publish_slot<can::VehObjMotion3, can::VehObjInfo3>(3, 0, nullptr);
+      publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, script.v2_track, script.v2_info_track,
+                                                         v2_valid ? &v2 : nullptr);
+      publish_slot<can::VehObjMotion1, can::VehObjInfo1>(1, 3, 3, v3_valid ? &v3 : nullptr);
+      publish_slot<can::VehObjMotion2, can::VehObjInfo2>(2, 0, 0, nullptr);
+      publish_slot<can::VehObjMotion3, can::VehObjInfo3>(3, 0, 0, nullptr);
     }
   }
 
   template <typename Mo, typename In>
-  void publish_slot(int slot, uint8_t track, const Car* c) {
+  void publish_slot(int slot, uint8_t track, uint8_t info_track, const Car* c) {
     uint8_t d[8];
     Mo m{};
     In i{};
@@ -136,7 +131,7 @@ class Rig {
       m.valid = true;
       i.length = Q16::from_double(c->length);
       i.width = Q16::from_double(c->width);
-      i.track_id = track;
+      i.track_id = info_track;
     }
     m.counter = next(5 + 2 * slot);
     i.counter = next(6 + 2 * slot);
@@ -231,8 +226,8 @@ class Rig {
   ecu::Ecu ecu_;
   Script script;
   Car ego{-100.0, -3.0, 12.0, 0.0};
-  Car v2{-130.0, 1.0, 8.0, 0.0};   // left lane, behind
-  Car v3{-65.0, -3.0, 5.0, 0.0};   // slow leader
+  Car v2{-130.0, 1.0, 8.0, 0.0};  // left lane, behind
+  Car v3{-65.0, -3.0, 5.0, 0.0};  // slow leader
   bool v2_valid = true;
   bool v3_valid = true;
   can::EcuSteeringCmd steer{};
@@ -298,10 +293,11 @@ void test_cycle_steers_towards_target_lane_when_lane_change_decided(void**) {
     if (first_left < 0 && r.status.decision == can::EcuStatus::kDecisionLeft) first_left = i;
     max_delta = std::max(max_delta, r.steer.steer_angle_req.to_double());
   }
-  printf("lane change left decided at cycle %d; target Y %.2f m; max delta_f %.4f rad; ego Y %.2f m"
-         " after %u cycles; limits acted on delta in %u, on a_x in %u cycles\n",
-         first_left, r.status.target_y.to_double(), max_delta, r.ego.y, r.k_,
-         r.ecu_.status().delta_limited_cycles, r.ecu_.status().a_limited_cycles);
+  printf(
+      "lane change left decided at cycle %d; target Y %.2f m; max delta_f %.4f rad; ego Y %.2f m"
+      " after %u cycles; limits acted on delta in %u, on a_x in %u cycles\n",
+      first_left, r.status.target_y.to_double(), max_delta, r.ego.y, r.k_,
+      r.ecu_.status().delta_limited_cycles, r.ecu_.status().a_limited_cycles);
   assert_true(first_left >= 0);
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), 1.0, 0.01);  // the left lane's centre
   assert_true(max_delta > 0.0);                                // steering to the left (+Y)
@@ -318,8 +314,8 @@ void test_cycle_brakes_and_centres_steering_in_fault(void**) {
     r.cycle();
     if (fault_at < 0 && r.status.mode == can::EcuStatus::kModeFault) fault_at = i;
   }
-  printf("ego motion lost: fault after %d cycles; ACCEL_REQ %.3f m/s^2, STEER %.4f rad\n",
-         fault_at + 1, r.accel.accel_req.to_double(), r.steer.steer_angle_req.to_double());
+  printf("ego motion lost: fault after %d cycles; ACCEL_REQ %.3f m/s^2, STEER %.4f rad\n", fault_at + 1,
+         r.accel.accel_req.to_double(), r.steer.steer_angle_req.to_double());
   assert_true(fault_at >= 4 && fault_at <= 6);  // the 50 ms timeout, then the next cycle
   assert_true((r.status.fault_bits & (1U << sv::kEgoMotion)) != 0U);
   HLAD_ASSERT_NEAR(r.accel.accel_req.to_double(), params::kSupervisor.a_fault, 1e-3);
@@ -341,8 +337,8 @@ void test_cycle_fault_braking_ramps_with_the_fault_jerk(void**) {
     worst_step = std::max(worst_step, std::fabs(a - prev));
     prev = a;
   }
-  printf("fault ramp from %.3f: largest a_x step %.4f m/s^2 per cycle (bound %.3f)\n", a0,
-         worst_step, params::kSupervisor.jerk_fault * 0.01);
+  printf("fault ramp from %.3f: largest a_x step %.4f m/s^2 per cycle (bound %.3f)\n", a0, worst_step,
+         params::kSupervisor.jerk_fault * 0.01);
   assert_true(worst_step <= params::kSupervisor.jerk_fault * 0.01 + 2e-3);  // + CAN resolution
 }
 
@@ -359,8 +355,8 @@ void test_cycle_degrades_when_objects_are_lost(void**) {
     worst_step = std::max(worst_step, std::fabs(r.accel.accel_req.to_double() - prev));
     prev = r.accel.accel_req.to_double();
   }
-  printf("objects lost: degraded after %d cycles, ACCEL_REQ %.3f m/s^2, largest step %.4f\n",
-         degraded_at + 1, r.accel.accel_req.to_double(), worst_step);
+  printf("objects lost: degraded after %d cycles, ACCEL_REQ %.3f m/s^2, largest step %.4f\n", degraded_at + 1,
+         r.accel.accel_req.to_double(), worst_step);
   assert_true(degraded_at >= 9 && degraded_at <= 12);  // 100 ms timeout after the last frame
   assert_true((r.status.fault_bits & (1U << sv::kObjMotion0)) != 0U);
   HLAD_ASSERT_NEAR(r.accel.accel_req.to_double(), params::kSupervisor.a_degraded, 1e-3);
@@ -389,8 +385,8 @@ void test_cycle_degraded_starts_no_new_lane_change(void**) {
     y_min = std::min(y_min, r.ego.y);
     y_max = std::max(y_max, r.ego.y);
   }
-  printf("degraded with a slow leader 35 m ahead: %d cycles in a lane change, Y in [%.3f, %.3f]\n",
-         changes, y_min, y_max);
+  printf("degraded with a slow leader 35 m ahead: %d cycles in a lane change, Y in [%.3f, %.3f]\n", changes,
+         y_min, y_max);
   assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
   assert_int_equal(changes, 0);
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), -3.0, 0.01);  // keeps its lane
@@ -404,7 +400,7 @@ void test_cycle_bad_checksums_and_frozen_counters_lead_to_fault(void**) {
   r.run(4);
   assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);  // 4 rejections: still valid
   r.cycle();
-  assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);   // the 5th in a row
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);  // the 5th in a row
   assert_int_equal(r.ecu_.monitor().state(sv::kEgoMotion).stats.bad_checksum, 5);
   // recovery: valid frames return -> after recovery_frames the ego is valid, fault -> degraded
   r.script.corrupt_ego_checksum = false;
@@ -441,8 +437,99 @@ void test_cycle_sync_reset_returns_to_init(void**) {
   r.sync(r.k_, can::SimSync::kModeReqReset);  // the reset request arrives before the cycle's data
   r.cycle();
   assert_true(r.ecu_.status().reset_requested);
-  assert_int_equal(r.ecu_.status().cycle, 1);  // the ECU counts cycles from zero again
+  assert_int_equal(r.ecu_.status().cycle, 1);             // the ECU counts cycles from zero again
   assert_int_equal(r.ecu_.status().mode_transitions, 1);  // init -> active on the same cycle's data
+}
+
+// A parameter set the steering refuses (e_n_max = 0 is outside params_in_range) keeps the ECU in
+// init with every input valid: no request ever active, config_valid false in the status.
+void test_cycle_refused_parameter_set_stays_in_init(void**) {
+  Rig& r = *g_rig;
+  ecu::Config c = ecu::kConfigHlmA;
+  c.steering.e_n_max = Meters::zero();
+  r.ecu_.configure(c);
+  r.run(30);
+  assert_false(r.ecu_.status().config_valid);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeInit);
+  assert_false(r.steer.steer_req_active);
+  assert_false(r.accel.accel_req_active);
+  assert_int_equal(r.ecu_.status().mode_transitions, 0);
+}
+
+// An object slot is estimated and handed to the decision only when VALID is set, the track id is
+// not 0 and the motion and info frames agree on it; otherwise its track id reads 0 in the status.
+void test_cycle_object_slot_needs_one_nonzero_track_id(void**) {
+  Rig& r = *g_rig;
+  r.run(10);
+  assert_int_equal(r.ecu_.status().track_id[0], 2);  // V2: motion and info both say track 2
+  assert_int_equal(r.ecu_.status().track_id[1], 3);
+  assert_true(r.ecu_.status().kappa_track[0] > Q16::zero());
+  r.script.v2_info_track = 5;  // the info frame names another track
+  r.run(4);
+  assert_int_equal(r.ecu_.status().track_id[0], 0);
+  assert_true(r.ecu_.status().kappa_track[0] == Q16::zero());
+  assert_int_equal(r.ecu_.status().track_id[1], 3);  // the other slot is unaffected
+  r.script.v2_track = 0;  // VALID set, but no track id (and the info frame says 0 too)
+  r.script.v2_info_track = 0;
+  r.run(4);
+  assert_int_equal(r.ecu_.status().track_id[0], 0);
+  r.script.v2_track = 2;
+  r.script.v2_info_track = 2;
+  r.run(4);
+  assert_int_equal(r.ecu_.status().track_id[0], 2);  // consistent again: used again
+}
+
+// The ECU on the bxCAN driver over a register block: each TXRQ makes its mailbox pending (TME
+// cleared) until the test frees it, so the number of free mailboxes decides how many of the
+// cycle's three frames (steering, accel, status, in that order) go out. A frame not sent counts
+// in tx_failed and sets the CAN-bus fault bit in the next cycle's status; so does bus-off (ESR.BOFF).
+struct PendingMailboxes {
+  hal::BxcanRegs regs{};
+  static void model(void* self) {
+    hal::BxcanRegs& r = static_cast<PendingMailboxes*>(self)->regs;
+    for (int m = 0; m < 3; ++m) {
+      if ((r.tx[m].TIR & hal::bxcan::kIrTxrq) != 0U) {
+        r.tx[m].TIR &= ~hal::bxcan::kIrTxrq;
+        r.TSR &= ~(hal::bxcan::kTsrTme0 << m);
+      }
+    }
+  }
+  void free_mailboxes(int n) {
+    regs.TSR = 0;
+    for (int m = 0; m < n; ++m) regs.TSR |= hal::bxcan::kTsrTme0 << m;
+  }
+};
+
+void test_cycle_unsent_frames_set_the_can_bus_bit(void**) {
+  static PendingMailboxes hw;
+  static hal::BxcanPort port(&hw.regs, &PendingMailboxes::model, &hw);
+  static ecu::Ecu e;
+  e.configure(ecu::kConfigHlmA);
+  uint64_t t = 0;
+  const auto cycle = [&](int free_mailboxes) {
+    hw.free_mailboxes(free_mailboxes);
+    e.step(port, t);
+    t += ecu::kCycleUs;
+    return (e.status().fault_bits & sv::kFaultCanBus) != 0U;
+  };
+  assert_false(cycle(3));  // all three sent
+  assert_int_equal(e.status().tx_failed, 0);
+  assert_false(cycle(0));  // none sent: the bit follows in the next status
+  assert_int_equal(e.status().tx_failed, 1);
+  assert_true(cycle(1));  // steering sent, accel and status not
+  assert_int_equal(e.status().tx_failed, 2);
+  assert_true(cycle(2));  // steering and accel sent, status not
+  assert_int_equal(e.status().tx_failed, 3);
+  assert_true(cycle(3));  // all sent: this status still reports the last cycle's loss
+  assert_int_equal(e.status().tx_failed, 3);
+  assert_false(cycle(3));
+  hw.regs.ESR = hal::bxcan::kEsrBoff;  // bus-off: reported at once, and nothing is sent
+  assert_true(cycle(3));
+  assert_int_equal(e.status().tx_failed, 4);
+  hw.regs.ESR = 0;
+  assert_true(cycle(3));  // the bus-off cycle's sends failed
+  assert_false(cycle(3));
+  assert_int_equal(e.status().tx_failed, 4);
 }
 
 void test_make_config_at_run_time_equals_compile_time(void**) {
@@ -453,6 +540,25 @@ void test_make_config_at_run_time_equals_compile_time(void**) {
   assert_true(c.decision.k_slat == ecu::kConfigHlmB.decision.k_slat);
   assert_true(c.steering.delta_f_max == ecu::kConfigHlmB.steering.delta_f_max);
   assert_string_equal(c.model_name, "HLM-B");
+}
+
+// check_config: a [model] set the ECU cannot take is refused with the module that refuses it.
+void test_check_config_names_the_refusing_module(void**) {
+  const auto check = [](auto change) {
+    params::Model m = params::kHlmB;
+    change(m);
+    return ecu::check_config(m);
+  };
+  assert_true(ecu::check_config(params::kHlmA) == ecu::ConfigCheck::kOk);
+  assert_true(check([](params::Model&) {}) == ecu::ConfigCheck::kOk);
+  assert_true(check([](params::Model& m) { m.apf_a = 0.0; }) == ecu::ConfigCheck::kDecision);
+  assert_true(check([](params::Model& m) { m.tau_kappa = 0.0; }) == ecu::ConfigCheck::kAggressiveness);
+  assert_true(check([](params::Model& m) { m.lc_path_time = -1.0; }) == ecu::ConfigCheck::kLanePath);
+  assert_true(check([](params::Model& m) { m.tau_d = 0.0; }) == ecu::ConfigCheck::kSteering);
+  assert_true(check([](params::Model& m) { m.tau_N = -1.0; }) == ecu::ConfigCheck::kSteering);
+  assert_true(check([](params::Model& m) { m.tau_F = 0.0; }) == ecu::ConfigCheck::kSteering);
+  assert_true(check([](params::Model& m) { m.varpi_1 = 200.0; }) ==
+              ecu::ConfigCheck::kSteering);  // > 100 rad/m
 }
 
 }  // namespace
@@ -471,6 +577,10 @@ int main() {
       cmocka_unit_test_setup(test_cycle_actuator_unavailable_degrades, setup),
       cmocka_unit_test_setup(test_cycle_sync_reset_returns_to_init, setup),
       cmocka_unit_test_setup(test_make_config_at_run_time_equals_compile_time, setup),
+      cmocka_unit_test_setup(test_check_config_names_the_refusing_module, setup),
+      cmocka_unit_test_setup(test_cycle_refused_parameter_set_stays_in_init, setup),
+      cmocka_unit_test_setup(test_cycle_object_slot_needs_one_nonzero_track_id, setup),
+      cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

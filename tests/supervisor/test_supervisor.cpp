@@ -1,5 +1,6 @@
 // Supervisor: every receive rule, every mode transition, every output limit.
-// Oracles: the rules as written in issue 6 / the params file, hand-derived numbers, and the
+// Oracles: the rules as written in supervisor.hpp and docs/model.md ("Supervisor and modes",
+// "Output limits") / the params file, hand-derived numbers, and the
 // steady-state lateral acceleration of the kinematic model recomputed in double.
 #include "tests/cmocka_cxx.hpp"
 
@@ -17,9 +18,9 @@ FrameFacts good_ego(uint8_t counter) {
   f.dlc = 8;
   f.checksum_ok = true;
   f.counter = counter;
-  f.signal[0] = Q16::from_double(12.0);   // VX
-  f.signal[1] = Q16::from_double(0.01);   // YAW_RATE
-  f.signal[2] = Q16::from_double(0.0);    // YAW
+  f.signal[0] = Q16::from_double(12.0);  // VX
+  f.signal[1] = Q16::from_double(0.01);  // YAW_RATE
+  f.signal[2] = Q16::from_double(0.0);   // YAW
   return f;
 }
 
@@ -73,7 +74,7 @@ void test_supervisor_timeout_invalidates_message(void**) {
   mon.reset();
   uint8_t c = 0;
   const uint64_t t_last = feed_good(mon, 3, &c, 0) - kCycleUs;  // last frame at 20 ms
-  mon.update(t_last + 50000);  // exactly the timeout: still valid
+  mon.update(t_last + 50000);                                   // exactly the timeout: still valid
   assert_true(mon.valid(kEgoMotion));
   mon.update(t_last + 50001);  // later than 50 ms
   assert_false(mon.valid(kEgoMotion));
@@ -104,8 +105,7 @@ void test_supervisor_bad_checksum_rejected_and_counted(void**) {
   assert_int_equal(mon.state(kEgoMotion).stats.bad_checksum, 1);
   assert_true(mon.valid(kEgoMotion));  // one rejection does not withdraw the data
   // the corrupt frame's counter is no reference: the next frame continues from the last good one
-  assert_true(mon.on_frame(kEgoMotion, good_ego(static_cast<uint8_t>(c + 1)), t) ==
-              Verdict::kAccepted);
+  assert_true(mon.on_frame(kEgoMotion, good_ego(static_cast<uint8_t>(c + 1)), t) == Verdict::kAccepted);
 }
 
 void test_supervisor_bad_length_rejected(void**) {
@@ -170,7 +170,7 @@ void test_supervisor_empty_object_slot_is_not_range_checked(void**) {
   f.dlc = 8;
   f.checksum_ok = true;
   f.counter = 1;
-  f.occupied = false;                    // VALID = 0: zeros everywhere
+  f.occupied = false;  // VALID = 0: zeros everywhere
   f.signal[0] = Q16::from_double(0.0);
   assert_true(mon.on_frame(kObjInfo0, f, 0) == Verdict::kAccepted);  // LENGTH 0 is fine when empty
   f.counter = 2;
@@ -197,6 +197,26 @@ void test_supervisor_five_rejections_in_a_row_invalidate(void**) {
   assert_false(mon.valid(kEgoMotion));
   assert_int_equal(mon.state(kEgoMotion).stats.rejection_runs, 1);
   assert_int_equal(mon.state(kEgoMotion).stats.timeouts, 0);
+}
+
+// The rejection counter saturates at 255 (it never wraps to 0, which would restart the run): after
+// 300 bad frames it reads 255, the message stays invalid, and one good frame clears the run.
+void test_supervisor_rejection_count_saturates(void**) {
+  RxMonitor mon;
+  mon.reset();
+  uint8_t c = 0;
+  uint64_t t = feed_good(mon, 3, &c, 0);
+  for (int i = 0; i < 300; ++i) {
+    FrameFacts f = good_ego(static_cast<uint8_t>(c + 1));
+    f.checksum_ok = false;
+    assert_true(mon.on_frame(kEgoMotion, f, t) == Verdict::kBadChecksum);
+  }
+  assert_int_equal(mon.state(kEgoMotion).rejects_in_row, 255);
+  assert_int_equal(mon.state(kEgoMotion).stats.bad_checksum, 300);
+  assert_int_equal(mon.state(kEgoMotion).stats.rejection_runs, 1);  // one run, counted once
+  assert_false(mon.valid(kEgoMotion));
+  feed_good(mon, 1, &c, t);
+  assert_int_equal(mon.state(kEgoMotion).rejects_in_row, 0);
 }
 
 void test_supervisor_interleaved_good_frames_reset_the_rejection_run(void**) {
@@ -386,7 +406,7 @@ void test_arbitrate_commands_per_mode(void**) {
 
 // ---- limits ---------------------------------------------------------------------------------
 
-// Steady-state lateral acceleration of the kinematic model (SPEC 1), written independently.
+// Steady-state lateral acceleration of the kinematic model (Eq. 1-4), written independently.
 double lateral_accel(double v, double delta) {
   const double L = params::kVehicle.b_f + params::kVehicle.b_r;
   const double beta = std::atan(params::kVehicle.b_r / L * std::tan(delta));
@@ -409,7 +429,8 @@ void test_limit_speed_angle_bound_gives_3_mps2(void**) {
     }
   }
   // slow: the absolute bound applies
-  HLAD_ASSERT_NEAR(speed_angle_limit(kDefaultParams, MetersPerSecond::from_double(1.0)).to_double(), 0.5, 1e-7);
+  HLAD_ASSERT_NEAR(speed_angle_limit(kDefaultParams, MetersPerSecond::from_double(1.0)).to_double(), 0.5,
+                   1e-7);
   HLAD_ASSERT_NEAR(speed_angle_limit(kDefaultParams, MetersPerSecond::zero()).to_double(), 0.5, 1e-7);
 }
 
@@ -473,8 +494,8 @@ void test_limit_accel_range_and_jerk(void**) {
   // fault: the emergency jerk bound
   in.req = Requests{Radians::zero(), MetersPerSecond2::from_double(-3.0), true, true};
   out = lim.step(in);
-  HLAD_ASSERT_NEAR(out.a_x.to_double(),
-                   2.0 - params::kSupervisor.jerk_fault * params::kControl.cycle_time, 1e-4);
+  HLAD_ASSERT_NEAR(out.a_x.to_double(), 2.0 - params::kSupervisor.jerk_fault * params::kControl.cycle_time,
+                   1e-4);
 }
 
 void test_limit_track_makes_engagement_bumpless(void**) {
@@ -503,6 +524,7 @@ int main() {
       cmocka_unit_test(test_supervisor_out_of_range_rejected),
       cmocka_unit_test(test_supervisor_empty_object_slot_is_not_range_checked),
       cmocka_unit_test(test_supervisor_five_rejections_in_a_row_invalidate),
+      cmocka_unit_test(test_supervisor_rejection_count_saturates),
       cmocka_unit_test(test_supervisor_interleaved_good_frames_reset_the_rejection_run),
       cmocka_unit_test(test_supervisor_recovery_needs_consecutive_good_frames),
       cmocka_unit_test(test_supervisor_recovery_after_a_rejection_run_reseeds_the_counter),
