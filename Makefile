@@ -115,10 +115,10 @@ coverage: deps
 	JOBS=$(JOBS) tools/coverage.sh build/coverage
 
 format:
-	find firmware hal can_dbc host_sim tests tools -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \
-	  | xargs clang-format -i
+	tools/format.sh
 
 lint: build
+	tools/format.sh --check
 	tools/lint.sh $(BUILD)
 
 # libFuzzer (clang 14 + ASan + UBSan): the ECU cycle on a loopback bus with its command-limit
