@@ -11,19 +11,19 @@ inline constexpr uint8_t kCanMaxDlc = 8;
 inline constexpr uint32_t kCanStdIdMask = 0x7FFU;
 
 struct CanFrame {
-  uint32_t id = 0;            // 11-bit standard identifier
-  uint8_t dlc = 0;            // 0..8
+  uint32_t id = 0;  // 11-bit standard identifier
+  uint8_t dlc = 0;  // 0..8
   uint8_t data[kCanMaxDlc] = {};
   uint64_t timestamp_us = 0;  // receive time stamp (backend's clock), 0 when unknown
 };
 
 enum class CanStatus : int8_t {
   kOk = 0,
-  kEmpty = 1,        // receive: no frame pending
-  kFull = 2,         // send: no free mailbox / queue slot (frame dropped, counted)
-  kBusOff = -1,      // controller is bus-off
-  kInvalid = -2,     // bad argument (dlc > 8, id > 11 bits, too many filters)
-  kIoError = -3,     // backend failure (socket error, interface down)
+  kEmpty = 1,     // receive: no frame pending
+  kFull = 2,      // send: no free mailbox / queue slot (frame dropped, counted)
+  kBusOff = -1,   // controller is bus-off
+  kInvalid = -2,  // bad argument (dlc > 8, id > 11 bits, too many filters)
+  kIoError = -3,  // backend failure (socket error, interface down)
 };
 
 enum class BusState : uint8_t { kErrorActive, kErrorPassive, kBusOff };

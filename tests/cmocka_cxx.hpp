@@ -17,11 +17,11 @@ extern "C" {
 #include <cstdio>
 
 // assert_true with a message on failure: prints both values and the tolerance.
-#define HLAD_ASSERT_NEAR(actual, expected, tol)                                                \
-  do {                                                                                         \
-    const double hlad_a_ = (actual), hlad_e_ = (expected), hlad_t_ = (tol);                    \
-    if (!(std::fabs(hlad_a_ - hlad_e_) <= hlad_t_)) {                                          \
+#define HLAD_ASSERT_NEAR(actual, expected, tol)                                                  \
+  do {                                                                                           \
+    const double hlad_a_ = (actual), hlad_e_ = (expected), hlad_t_ = (tol);                      \
+    if (!(std::fabs(hlad_a_ - hlad_e_) <= hlad_t_)) {                                            \
       print_error("%s = %.9g, expected %.9g within %.3g\n", #actual, hlad_a_, hlad_e_, hlad_t_); \
-      fail();                                                                                  \
-    }                                                                                          \
+      fail();                                                                                    \
+    }                                                                                            \
   } while (0)

@@ -210,10 +210,9 @@ class Parser {
       } else if (kw == "SIG_VALTYPE_") {
         return fail(k, "float signals (SIG_VALTYPE_) are not supported");
       } else if (kw == "BO_TX_BU_" || kw == "SIG_GROUP_" || kw == "EV_" || kw == "ENVVAR_DATA_" ||
-                 kw == "BA_DEF_REL_" || kw == "BA_REL_" || kw == "BA_DEF_DEF_REL_" ||
-                 kw == "SGTYPE_" || kw == "SIG_TYPE_REF_" || kw == "CAT_DEF_" || kw == "CAT_" ||
-                 kw == "FILTER" || kw == "BU_SG_REL_" || kw == "BU_EV_REL_" || kw == "BU_BO_REL_" ||
-                 kw == "SG_MUL_VAL_") {
+                 kw == "BA_DEF_REL_" || kw == "BA_REL_" || kw == "BA_DEF_DEF_REL_" || kw == "SGTYPE_" ||
+                 kw == "SIG_TYPE_REF_" || kw == "CAT_DEF_" || kw == "CAT_" || kw == "FILTER" ||
+                 kw == "BU_SG_REL_" || kw == "BU_EV_REL_" || kw == "BU_BO_REL_" || kw == "SG_MUL_VAL_") {
         if (!skip_statement()) return false;
       } else {
         return fail(k, "unknown keyword '" + kw + "'");
@@ -294,7 +293,8 @@ class Parser {
       return true;
     }
     // Reported on the line of the statement's last token, where the ';' belongs.
-    return fail(pos_ > 0 ? t_[pos_ - 1] : start, "missing ';' after " + start.text + " (found " + show(peek()) + ")");
+    return fail(pos_ > 0 ? t_[pos_ - 1] : start,
+                "missing ';' after " + start.text + " (found " + show(peek()) + ")");
   }
 
   Message* find_message(int64_t id) {
@@ -333,8 +333,9 @@ class Parser {
     if (!integer(&id, "a message id")) return false;
     if (id < 0) return fail(start, "negative message id");
     if (id > 0x7FF) {
-      return fail(start, "message id " + std::to_string(id) + " is not an 11-bit standard id "
-                  "(extended ids are not supported)");
+      return fail(start, "message id " + std::to_string(id) +
+                             " is not an 11-bit standard id "
+                             "(extended ids are not supported)");
     }
     m.id = static_cast<uint32_t>(id);
     if (!ident(&m.name, "a message name")) return false;
@@ -343,13 +344,13 @@ class Parser {
     if (!integer(&dlc, "the message length")) return false;
     if (dlc < 0 || dlc > 8) {
       return fail(start, "message " + m.name + " length " + std::to_string(dlc) +
-                  " is not a classic CAN length (0..8)");
+                             " is not a classic CAN length (0..8)");
     }
     m.dlc = static_cast<unsigned>(dlc);
     if (!ident(&m.sender, "the sender node")) return false;
     for (const auto& other : db_->messages) {
-      if (other.id == m.id) return fail(start, "duplicate message id " + std::to_string(id) +
-                                        " (also " + other.name + ")");
+      if (other.id == m.id)
+        return fail(start, "duplicate message id " + std::to_string(id) + " (also " + other.name + ")");
       if (other.name == m.name) return fail(start, "duplicate message name " + m.name);
     }
     while (peek().kind == Tok::kIdent && peek().text == "SG_") {
@@ -370,12 +371,14 @@ class Parser {
     if (!punct(":")) return false;
     int64_t v = 0;
     if (!integer(&v, "the start bit")) return false;
-    if (v < 0 || v > 63) return fail(start, "start bit " + std::to_string(v) + " of " + s.name + " is outside 0..63");
+    if (v < 0 || v > 63)
+      return fail(start, "start bit " + std::to_string(v) + " of " + s.name + " is outside 0..63");
     s.start_bit = static_cast<unsigned>(v);
     if (!punct("|")) return false;
     if (!integer(&v, "the signal length")) return false;
     if (v < 1 || v > 32) {
-      return fail(start, "signal " + s.name + " length " + std::to_string(v) + " is not supported (1..32 bits)");
+      return fail(start,
+                  "signal " + s.name + " length " + std::to_string(v) + " is not supported (1..32 bits)");
     }
     s.length = static_cast<unsigned>(v);
     if (!punct("@")) return false;
@@ -383,7 +386,8 @@ class Parser {
     const Token& order = peek();
     std::string ot;
     if (!number_text(&ot, "the byte order (0 or 1)")) return false;
-    if (ot != "0" && ot != "1") return fail(order, "byte order must be 0 (Motorola) or 1 (Intel), found '" + ot + "'");
+    if (ot != "0" && ot != "1")
+      return fail(order, "byte order must be 0 (Motorola) or 1 (Intel), found '" + ot + "'");
     s.motorola = ot == "0";
     const Token& sign = peek();
     if (sign.kind != Tok::kPunct || (sign.text != "+" && sign.text != "-")) {
@@ -512,8 +516,8 @@ class Parser {
         return fail(at, "value " + *text + " is not an index of attribute " + def.name + "'s values");
       }
     } else if (*value < def.min || *value > def.max) {
-      return fail(at, "attribute " + def.name + " value " + *text + " outside its range [" +
-                  format(def.min) + "|" + format(def.max) + "]");
+      return fail(at, "attribute " + def.name + " value " + *text + " outside its range [" + format(def.min) +
+                          "|" + format(def.max) + "]");
     }
     return true;
   }
@@ -546,7 +550,8 @@ class Parser {
     std::string object;
     if (peek().kind == Tok::kIdent) object = next().text;
     if (object != def->object) {
-      return fail(start, "attribute \"" + name + "\" is defined for '" + def->object + "' objects, used on '" + object + "'");
+      return fail(start, "attribute \"" + name + "\" is defined for '" + def->object +
+                             "' objects, used on '" + object + "'");
     }
     Message* m = nullptr;
     Signal* s = nullptr;
@@ -586,7 +591,8 @@ class Parser {
       if (!integer(&vn.value, "a value")) return false;
       if (!string(&vn.name)) return false;
       for (const auto& o : *out) {
-        if (o.value == vn.value) return fail(start, "duplicate value " + std::to_string(vn.value) + " in value table");
+        if (o.value == vn.value)
+          return fail(start, "duplicate value " + std::to_string(vn.value) + " in value table");
       }
       out->push_back(vn);
     }
@@ -604,11 +610,14 @@ __int128 floor_div(__int128 n, __int128 d) {  // d > 0
   if ((n % d != 0) && (n < 0)) --q;
   return q;
 }
-__int128 ceil_div(__int128 n, __int128 d) { return -floor_div(-n, d); }
+__int128 ceil_div(__int128 n, __int128 d) {
+  return -floor_div(-n, d);
+}
 
 // (x - offset) / factor as a reduced fraction n/d with d > 0 (exact).
 void raw_of(const Rational& x, const Signal& s, __int128* n, __int128* d) {
-  *n = (static_cast<__int128>(x.num) * s.offset.den - static_cast<__int128>(s.offset.num) * x.den) * s.factor.den;
+  *n = (static_cast<__int128>(x.num) * s.offset.den - static_cast<__int128>(s.offset.num) * x.den) *
+       s.factor.den;
   *d = static_cast<__int128>(x.den) * s.offset.den * s.factor.num;
 }
 
@@ -660,7 +669,6 @@ std::string snake(const std::string& s) {
   return out;
 }
 
-
 FieldKind field_kind(const Signal& s) {
   if (s.factor.is_one() && s.offset.is_zero()) {
     return (s.length == 1 && !s.is_signed) ? FieldKind::kBool : FieldKind::kInt;
@@ -680,15 +688,18 @@ namespace {
 
 bool is_cpp_keyword(const std::string& s) {
   static const char* const kWords[] = {
-      "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case",
-      "catch", "char", "char16_t", "char32_t", "class", "compl", "const", "constexpr", "const_cast",
-      "continue", "decltype", "default", "delete", "do", "double", "dynamic_cast", "else", "enum",
-      "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int",
-      "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or",
-      "or_eq", "private", "protected", "public", "register", "reinterpret_cast", "return", "short",
-      "signed", "sizeof", "static", "static_assert", "static_cast", "struct", "switch", "template",
-      "this", "thread_local", "throw", "true", "try", "typedef", "typeid", "typename", "union",
-      "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq"};
+      "alignas",   "alignof",  "and",      "and_eq",    "asm",          "auto",          "bitand",
+      "bitor",     "bool",     "break",    "case",      "catch",        "char",          "char16_t",
+      "char32_t",  "class",    "compl",    "const",     "constexpr",    "const_cast",    "continue",
+      "decltype",  "default",  "delete",   "do",        "double",       "dynamic_cast",  "else",
+      "enum",      "explicit", "export",   "extern",    "false",        "float",         "for",
+      "friend",    "goto",     "if",       "inline",    "int",          "long",          "mutable",
+      "namespace", "new",      "noexcept", "not",       "not_eq",       "nullptr",       "operator",
+      "or",        "or_eq",    "private",  "protected", "public",       "register",      "reinterpret_cast",
+      "return",    "short",    "signed",   "sizeof",    "static",       "static_assert", "static_cast",
+      "struct",    "switch",   "template", "this",      "thread_local", "throw",         "true",
+      "try",       "typedef",  "typeid",   "typename",  "union",        "unsigned",      "using",
+      "virtual",   "void",     "volatile", "wchar_t",   "while",        "xor",           "xor_eq"};
   for (const char* w : kWords) {
     if (s == w) return true;
   }
@@ -704,26 +715,30 @@ bool check_names(Database* db, Error* err) {
       return fail_at(db, err, m.line, "message name " + m.name + " gives no valid C++ struct name");
     }
     if (!structs.insert(sn).second) {
-      return fail_at(db, err, m.line, "message " + m.name + " maps to C++ struct " + sn +
-                     ", which another message or the codec already uses");
+      return fail_at(db, err, m.line,
+                     "message " + m.name + " maps to C++ struct " + sn +
+                         ", which another message or the codec already uses");
     }
     std::set<std::string> fields;
     std::set<std::string> constants = {"kId", "kLength", "kPeriodMs", "kTimeoutMs", "kHasE2E", "kName"};
     for (const auto& s : m.signals) {
       const std::string f = snake(s.name);
       if (f[0] == '_' || is_cpp_keyword(f)) {
-        return fail_at(db, err, s.line, "signal " + s.name + " of " + m.name + " gives the C++ field name '" + f +
-                       "', which is reserved");
+        return fail_at(db, err, s.line,
+                       "signal " + s.name + " of " + m.name + " gives the C++ field name '" + f +
+                           "', which is reserved");
       }
       if (!fields.insert(f).second) {
-        return fail_at(db, err, s.line, "signal " + s.name + " of " + m.name + " maps to field '" + f +
-                       "', which another signal already uses");
+        return fail_at(db, err, s.line,
+                       "signal " + s.name + " of " + m.name + " maps to field '" + f +
+                           "', which another signal already uses");
       }
       for (const auto& v : s.values) {
         const std::string k = "k" + camel(s.name) + camel(v.name);
         if (!constants.insert(k).second) {
-          return fail_at(db, err, s.line, "VAL_ " + std::to_string(v.value) + " \"" + v.name + "\" of " + s.name +
-                         " maps to constant " + k + ", which is already used in " + sn);
+          return fail_at(db, err, s.line,
+                         "VAL_ " + std::to_string(v.value) + " \"" + v.name + "\" of " + s.name +
+                             " maps to constant " + k + ", which is already used in " + sn);
         }
       }
     }
@@ -761,9 +776,10 @@ bool check_dbc(Database* db, Error* err) {
       uint64_t mask = 0;
       if (!s.motorola) {
         if (s.start_bit + s.length > 8 * m.dlc) {
-          return fail_at(db, err, s.line, where + " (bits " + std::to_string(s.start_bit) + ".." +
-                         std::to_string(s.start_bit + s.length - 1) + ") does not fit in " +
-                         std::to_string(m.dlc) + " bytes");
+          return fail_at(db, err, s.line,
+                         where + " (bits " + std::to_string(s.start_bit) + ".." +
+                             std::to_string(s.start_bit + s.length - 1) + ") does not fit in " +
+                             std::to_string(m.dlc) + " bytes");
         }
         for (unsigned b = 0; b < s.length; ++b) mask |= uint64_t{1} << (s.start_bit + b);
         s.first_bit = s.start_bit;
@@ -772,9 +788,10 @@ bool check_dbc(Database* db, Error* err) {
         // bit 7 of the next byte).
         const unsigned be_msb = 8 * (s.start_bit / 8) + (7 - s.start_bit % 8);
         if (be_msb + s.length > 8 * m.dlc) {
-          return fail_at(db, err, s.line, where + " (Motorola, start bit " + std::to_string(s.start_bit) +
-                         ", " + std::to_string(s.length) + " bits) does not fit in " +
-                         std::to_string(m.dlc) + " bytes");
+          return fail_at(db, err, s.line,
+                         where + " (Motorola, start bit " + std::to_string(s.start_bit) + ", " +
+                             std::to_string(s.length) + " bits) does not fit in " + std::to_string(m.dlc) +
+                             " bytes");
         }
         unsigned lowest = 64;
         for (unsigned k = 0; k < s.length; ++k) {
@@ -789,15 +806,18 @@ bool check_dbc(Database* db, Error* err) {
       used |= mask;
       s.bit_mask = mask;
       // Scale, offset and range.
-      if (s.factor.num <= 0) return fail_at(db, err, s.line, "factor of " + where + " must be positive, found " + s.factor_text);
+      if (s.factor.num <= 0)
+        return fail_at(db, err, s.line, "factor of " + where + " must be positive, found " + s.factor_text);
       const int64_t bit_lo = s.is_signed ? -(int64_t{1} << (s.length - 1)) : 0;
       const int64_t bit_hi = s.is_signed ? (int64_t{1} << (s.length - 1)) - 1 : (int64_t{1} << s.length) - 1;
       if (s.minimum.is_zero() && s.maximum.is_zero()) {
         s.raw_min = bit_lo;  // [0|0]: no range given, the bit width is the range
         s.raw_max = bit_hi;
       } else {
-        if (static_cast<__int128>(s.minimum.num) * s.maximum.den > static_cast<__int128>(s.maximum.num) * s.minimum.den) {
-          return fail_at(db, err, s.line, "minimum " + s.minimum_text + " above maximum " + s.maximum_text + " for " + where);
+        if (static_cast<__int128>(s.minimum.num) * s.maximum.den >
+            static_cast<__int128>(s.maximum.num) * s.minimum.den) {
+          return fail_at(db, err, s.line,
+                         "minimum " + s.minimum_text + " above maximum " + s.maximum_text + " for " + where);
         }
         __int128 n = 0, d = 0;
         raw_of(s.minimum, s, &n, &d);
@@ -805,10 +825,11 @@ bool check_dbc(Database* db, Error* err) {
         raw_of(s.maximum, s, &n, &d);
         const __int128 hi = floor_div(n, d);
         if (lo < bit_lo || hi > bit_hi) {
-          return fail_at(db, err, s.line, "range [" + s.minimum_text + "|" + s.maximum_text + "] of " + where +
-                         " is not representable in " + std::to_string(s.length) + " bits " +
-                         (s.is_signed ? "signed" : "unsigned") + " with factor " + s.factor_text +
-                         " and offset " + s.offset_text);
+          return fail_at(db, err, s.line,
+                         "range [" + s.minimum_text + "|" + s.maximum_text + "] of " + where +
+                             " is not representable in " + std::to_string(s.length) + " bits " +
+                             (s.is_signed ? "signed" : "unsigned") + " with factor " + s.factor_text +
+                             " and offset " + s.offset_text);
         }
         if (lo > hi) return fail_at(db, err, s.line, "range of " + where + " contains no raw value");
         s.raw_min = static_cast<int64_t>(lo);
@@ -823,34 +844,41 @@ bool check_dbc(Database* db, Error* err) {
           return fail_at(db, err, s.line, "physical range of " + where + " does not fit Q16 (+-32767)");
         }
         if (s.factor.to_double() < 1.0 / 32768.0) {
-          return fail_at(db, err, s.line, "factor " + s.factor_text + " of " + where + " is finer than Q16 can carry (>= 2^-15)");
+          return fail_at(
+              db, err, s.line,
+              "factor " + s.factor_text + " of " + where + " is finer than Q16 can carry (>= 2^-15)");
         }
         if (s.factor.den > (int64_t{1} << 20) || s.offset.den > (int64_t{1} << 20) ||
             s.factor.num > (int64_t{1} << 20)) {
-          return fail_at(db, err, s.line, "factor/offset of " + where + " too precise for the fixed-point codec");
+          return fail_at(db, err, s.line,
+                         "factor/offset of " + where + " too precise for the fixed-point codec");
         }
       }
       for (const auto& v : s.values) {
         if (v.value < bit_lo || v.value > bit_hi) {
-          return fail_at(db, err, s.line, "VAL_ value " + std::to_string(v.value) + " of " + where + " does not fit its bits");
+          return fail_at(db, err, s.line,
+                         "VAL_ value " + std::to_string(v.value) + " of " + where + " does not fit its bits");
         }
       }
       if (s.name == "COUNTER") counter = &s;
       if (s.name == "CHECKSUM") checksum = &s;
     }
     if ((counter == nullptr) != (checksum == nullptr)) {
-      return fail_at(db, err, m.line, m.name + " has " + (counter ? "COUNTER without CHECKSUM" : "CHECKSUM without COUNTER") +
-                     " (E2E needs both)");
+      return fail_at(db, err, m.line,
+                     m.name + " has " + (counter ? "COUNTER without CHECKSUM" : "CHECKSUM without COUNTER") +
+                         " (E2E needs both)");
     }
     if (counter) {
       if (counter->length != 4 || counter->is_signed || field_kind(*counter) != FieldKind::kInt) {
-        return fail_at(db, err, counter->line, "COUNTER of " + m.name + " must be 4-bit unsigned with factor 1, offset 0");
+        return fail_at(db, err, counter->line,
+                       "COUNTER of " + m.name + " must be 4-bit unsigned with factor 1, offset 0");
       }
       const uint64_t last_byte = uint64_t{0xFF} << (8 * (m.dlc - 1));
       if (checksum->length != 8 || checksum->is_signed || field_kind(*checksum) != FieldKind::kInt ||
           checksum->bit_mask != last_byte) {
-        return fail_at(db, err, checksum->line, "CHECKSUM of " + m.name + " must be 8-bit unsigned in the last byte (byte " +
-                       std::to_string(m.dlc - 1) + ")");
+        return fail_at(db, err, checksum->line,
+                       "CHECKSUM of " + m.name + " must be 8-bit unsigned in the last byte (byte " +
+                           std::to_string(m.dlc - 1) + ")");
       }
       m.e2e = true;
     }

@@ -69,7 +69,7 @@ struct Message {
 struct AttributeDef {
   std::string object;  // "", "BU_", "BO_", "SG_", "EV_"
   std::string name;
-  std::string type;    // INT HEX FLOAT STRING ENUM
+  std::string type;  // INT HEX FLOAT STRING ENUM
   double min = 0, max = 0;
   std::vector<std::string> enum_values;
   std::string default_text;

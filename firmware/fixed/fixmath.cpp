@@ -19,27 +19,28 @@ constexpr int64_t kOneQ30 = int64_t{1} << 30;
 constexpr int64_t kHalfPiQ30 = q30(1.57079632679489661923);
 constexpr int64_t kPiQ30 = q30(3.14159265358979323846);
 // ln 2 and pi/2 with more fraction bits for argument reduction (exact products of a power of 2).
-constexpr int64_t kLn2Q40 = 762123384786;          // round(ln 2 * 2^40)
-constexpr int64_t kHalfPiQ52 = 7074237752028440;   // round(pi/2 * 2^52)
+constexpr int64_t kLn2Q40 = 762123384786;         // round(ln 2 * 2^40)
+constexpr int64_t kHalfPiQ52 = 7074237752028440;  // round(pi/2 * 2^52)
 constexpr int64_t kTwoPiQ52 = 4 * kHalfPiQ52;
 
 // Q30 product of two Q30 values.
-constexpr int64_t mul_q30(int64_t a, int64_t b) { return shift_right_round(a * b, 30); }
+constexpr int64_t mul_q30(int64_t a, int64_t b) {
+  return shift_right_round(a * b, 30);
+}
 
 // A&S 4.2.45: e^-x = 1 + a1 x + ... + a7 x^7 on [0, ln 2], |error| <= 2e-10.
-constexpr int64_t kExpNeg[] = {q30(1.0),           q30(-0.9999999995), q30(0.4999999206),
-                               q30(-0.1666653019), q30(0.0416573475),  q30(-0.0083013598),
-                               q30(0.0013298820),  q30(-0.0001413161)};
+constexpr int64_t kExpNeg[] = {q30(1.0),          q30(-0.9999999995), q30(0.4999999206), q30(-0.1666653019),
+                               q30(0.0416573475), q30(-0.0083013598), q30(0.0013298820), q30(-0.0001413161)};
 // A&S 4.4.49: atan(x)/x = 1 + a2 x^2 + ... + a16 x^16 on [0, 1], |error| <= 2e-8.
 constexpr int64_t kAtan[] = {q30(1.0),           q30(-0.3333314528), q30(0.1999355085),
                              q30(-0.1420889944), q30(0.1065626393),  q30(-0.0752896400),
                              q30(0.0429096138),  q30(-0.0161657367), q30(0.0028662257)};
 // A&S 4.3.97: sin(x)/x = 1 + a2 x^2 + ... + a10 x^10 on [0, pi/2], |error| <= 2e-9.
-constexpr int64_t kSin[] = {q30(1.0),          q30(-0.1666666664), q30(0.0083333315),
-                            q30(-0.0001984090), q30(0.0000027526), q30(-0.0000000239)};
+constexpr int64_t kSin[] = {q30(1.0),           q30(-0.1666666664), q30(0.0083333315),
+                            q30(-0.0001984090), q30(0.0000027526),  q30(-0.0000000239)};
 // A&S 4.3.99: cos(x) = 1 + a2 x^2 + ... + a10 x^10 on [0, pi/2], |error| <= 2e-9.
-constexpr int64_t kCos[] = {q30(1.0),          q30(-0.4999999963), q30(0.0416666418),
-                            q30(-0.0013888397), q30(0.0000247609), q30(-0.0000002605)};
+constexpr int64_t kCos[] = {q30(1.0),           q30(-0.4999999963), q30(0.0416666418),
+                            q30(-0.0013888397), q30(0.0000247609),  q30(-0.0000002605)};
 
 template <size_t N>
 constexpr int64_t horner_q30(const int64_t (&c)[N], int64_t x) {
@@ -54,13 +55,21 @@ constexpr int64_t horner_q30(const int64_t (&c)[N], int64_t x) {
 
 namespace kernel {
 
-int64_t exp_neg_q30(int64_t r_q30) { return horner_q30(kExpNeg, r_q30); }
+int64_t exp_neg_q30(int64_t r_q30) {
+  return horner_q30(kExpNeg, r_q30);
+}
 
-int64_t atan_unit_q30(int64_t t_q30) { return mul_q30(t_q30, horner_q30(kAtan, mul_q30(t_q30, t_q30))); }
+int64_t atan_unit_q30(int64_t t_q30) {
+  return mul_q30(t_q30, horner_q30(kAtan, mul_q30(t_q30, t_q30)));
+}
 
-int64_t sin_small_q30(int64_t r_q30) { return mul_q30(r_q30, horner_q30(kSin, mul_q30(r_q30, r_q30))); }
+int64_t sin_small_q30(int64_t r_q30) {
+  return mul_q30(r_q30, horner_q30(kSin, mul_q30(r_q30, r_q30)));
+}
 
-int64_t cos_small_q30(int64_t r_q30) { return horner_q30(kCos, mul_q30(r_q30, r_q30)); }
+int64_t cos_small_q30(int64_t r_q30) {
+  return horner_q30(kCos, mul_q30(r_q30, r_q30));
+}
 
 uint32_t isqrt64(uint64_t v) {
   uint64_t remainder = v;

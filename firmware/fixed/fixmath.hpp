@@ -61,9 +61,8 @@ template <typename Out, typename R, int F>
 Out exp(Fixed<R, F> x) {
   static_assert(F <= 30, "exp takes inputs with at most 30 fraction bits");
   const int64_t x_q30 = static_cast<int64_t>(x.raw()) * (int64_t{1} << (30 - F));
-  return Out::from_raw(
-      static_cast<typename Out::Raw>(fixed_detail::saturate<typename Out::Raw>(
-          kernel::exp_q30_to(x_q30, Out::kFracBits))));
+  return Out::from_raw(static_cast<typename Out::Raw>(
+      fixed_detail::saturate<typename Out::Raw>(kernel::exp_q30_to(x_q30, Out::kFracBits))));
 }
 template <typename R, int F>
 Fixed<R, F> exp(Fixed<R, F> x) {
@@ -117,8 +116,7 @@ inline Radians acos(UnitInterval u) {
   const UnitInterval one = UnitInterval::one();
   const UnitInterval c = clamp(u, -one, one);
   const UnitInterval s = sqrt(UnitInterval::from_wide_raw(
-      fixed_detail::shift_right_round(
-          (int64_t{1} << 60) - static_cast<int64_t>(c.raw()) * c.raw(), 30)));
+      fixed_detail::shift_right_round((int64_t{1} << 60) - static_cast<int64_t>(c.raw()) * c.raw(), 30)));
   return atan2(s, c);
 }
 

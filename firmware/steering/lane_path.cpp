@@ -10,9 +10,9 @@ Q30 min_jerk(Q30 u) {
   // with u uses u in Q28 so that it stays below 2^63.
   const int64_t ur = u.raw();
   const int64_t u28 = ur >> 2;
-  const int64_t inner = -(15LL << 30) + 6 * ur;             // -15 + 6u
+  const int64_t inner = -(15LL << 30) + 6 * ur;               // -15 + 6u
   const int64_t poly = (10LL << 30) + ((inner * u28) >> 28);  // 10 + u(-15 + 6u), in [1, 10]
-  const int64_t u3 = (((ur * ur) >> 30) * ur) >> 30;         // u^3
+  const int64_t u3 = (((ur * ur) >> 30) * ur) >> 30;          // u^3
   const int64_t s = (poly * (u3 >> 2)) >> 28;
   return Q30::from_raw(static_cast<int32_t>(s < 0 ? 0 : (s > (1LL << 30) ? (1LL << 30) : s)));
 }

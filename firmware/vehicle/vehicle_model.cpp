@@ -27,8 +27,8 @@ Derivative derivative(const Params& p, const State& s, MetersPerSecond2 a_x, Q24
   const Q24 along_x = fixed_cast<Q24>(sc.cos) - mul<Q24>(sc.sin, tb);
   const Q24 along_y = fixed_cast<Q24>(sc.sin) + mul<Q24>(sc.cos, tb);
   return Derivative{a_x, div<RadiansPerSecond>(mul<Q24>(s.v_x, tb), p.b_r),  // Eq. 2, row 2
-                    mul<MetersPerSecond>(s.v_x, along_x),                      // Eq. 2, row 3
-                    mul<MetersPerSecond>(s.v_x, along_y)};                     // Eq. 2, row 4
+                    mul<MetersPerSecond>(s.v_x, along_x),                    // Eq. 2, row 3
+                    mul<MetersPerSecond>(s.v_x, along_y)};                   // Eq. 2, row 4
 }
 
 MetersPerSecond clamp_speed(const Params& p, MetersPerSecond v) {

@@ -62,8 +62,7 @@ void BxcanPort::set_clock(BxcanClock clock, void* context) {
 }
 
 CanStatus BxcanPort::set_filters(const CanFilter* filters, int count) {
-  if (count < 0 || count > kFilterBanks || count > kCanMaxFilters ||
-      (count > 0 && filters == nullptr)) {
+  if (count < 0 || count > kFilterBanks || count > kCanMaxFilters || (count > 0 && filters == nullptr)) {
     return CanStatus::kInvalid;
   }
   for (int i = 0; i < count; ++i) {
@@ -74,8 +73,8 @@ CanStatus BxcanPort::set_filters(const CanFilter* filters, int count) {
   const int banks = count == 0 ? 1 : count;
   regs_->FMR = regs_->FMR | kFmrFinit;  // filter init mode; CAN2SB (bits 8..13) kept
   regs_->FA1R = regs_->FA1R & ~kCan1BankMask;
-  regs_->FM1R = regs_->FM1R & ~kCan1BankMask;  // mask mode
-  regs_->FS1R = regs_->FS1R | kCan1BankMask;   // 32-bit scale
+  regs_->FM1R = regs_->FM1R & ~kCan1BankMask;    // mask mode
+  regs_->FS1R = regs_->FS1R | kCan1BankMask;     // 32-bit scale
   regs_->FFA1R = regs_->FFA1R & ~kCan1BankMask;  // all to FIFO0
   uint32_t active = 0;
   for (int i = 0; i < banks; ++i) {

@@ -32,28 +32,28 @@ struct BxcanFilterBank {
   volatile uint32_t FR2;  // 32-bit mask mode: mask
 };
 struct BxcanRegs {
-  volatile uint32_t MCR;   // 0x000
-  volatile uint32_t MSR;   // 0x004
-  volatile uint32_t TSR;   // 0x008
-  volatile uint32_t RF0R;  // 0x00C
-  volatile uint32_t RF1R;  // 0x010
-  volatile uint32_t IER;   // 0x014
-  volatile uint32_t ESR;   // 0x018
-  volatile uint32_t BTR;   // 0x01C
-  uint32_t reserved0[88];  // 0x020..0x17F
-  BxcanTxMailbox tx[3];    // 0x180, 0x190, 0x1A0
-  BxcanRxMailbox rx[2];    // 0x1B0 FIFO0, 0x1C0 FIFO1
-  uint32_t reserved1[12];  // 0x1D0..0x1FF
-  volatile uint32_t FMR;   // 0x200
-  volatile uint32_t FM1R;  // 0x204
-  uint32_t reserved2;      // 0x208
-  volatile uint32_t FS1R;  // 0x20C
-  uint32_t reserved3;      // 0x210
-  volatile uint32_t FFA1R; // 0x214
-  uint32_t reserved4;      // 0x218
-  volatile uint32_t FA1R;  // 0x21C
-  uint32_t reserved5[8];   // 0x220..0x23F
-  BxcanFilterBank bank[28];// 0x240..0x31C
+  volatile uint32_t MCR;     // 0x000
+  volatile uint32_t MSR;     // 0x004
+  volatile uint32_t TSR;     // 0x008
+  volatile uint32_t RF0R;    // 0x00C
+  volatile uint32_t RF1R;    // 0x010
+  volatile uint32_t IER;     // 0x014
+  volatile uint32_t ESR;     // 0x018
+  volatile uint32_t BTR;     // 0x01C
+  uint32_t reserved0[88];    // 0x020..0x17F
+  BxcanTxMailbox tx[3];      // 0x180, 0x190, 0x1A0
+  BxcanRxMailbox rx[2];      // 0x1B0 FIFO0, 0x1C0 FIFO1
+  uint32_t reserved1[12];    // 0x1D0..0x1FF
+  volatile uint32_t FMR;     // 0x200
+  volatile uint32_t FM1R;    // 0x204
+  uint32_t reserved2;        // 0x208
+  volatile uint32_t FS1R;    // 0x20C
+  uint32_t reserved3;        // 0x210
+  volatile uint32_t FFA1R;   // 0x214
+  uint32_t reserved4;        // 0x218
+  volatile uint32_t FA1R;    // 0x21C
+  uint32_t reserved5[8];     // 0x220..0x23F
+  BxcanFilterBank bank[28];  // 0x240..0x31C
 };
 static_assert(offsetof(BxcanRegs, BTR) == 0x01C, "RM0090 register map");
 static_assert(offsetof(BxcanRegs, tx) == 0x180, "RM0090 register map");
@@ -123,7 +123,9 @@ struct BxcanTiming {
   uint8_t sjw;         // 1..4 tq
 };
 
-constexpr uint32_t bxcan_tq_per_bit(const BxcanTiming& t) { return 1U + t.bs1 + t.bs2; }
+constexpr uint32_t bxcan_tq_per_bit(const BxcanTiming& t) {
+  return 1U + t.bs1 + t.bs2;
+}
 constexpr uint32_t bxcan_bitrate(const BxcanTiming& t) {
   return t.apb1_hz / (static_cast<uint32_t>(t.prescaler) * bxcan_tq_per_bit(t));
 }
@@ -132,8 +134,8 @@ constexpr uint32_t bxcan_sample_point_permille(const BxcanTiming& t) {
   return (1000U * (1U + t.bs1) + bxcan_tq_per_bit(t) / 2U) / bxcan_tq_per_bit(t);
 }
 constexpr bool bxcan_timing_valid(const BxcanTiming& t) {
-  return t.prescaler >= 1 && t.prescaler <= 1024 && t.bs1 >= 1 && t.bs1 <= 16 && t.bs2 >= 1 &&
-         t.bs2 <= 8 && t.sjw >= 1 && t.sjw <= 4 && t.sjw <= t.bs2;
+  return t.prescaler >= 1 && t.prescaler <= 1024 && t.bs1 >= 1 && t.bs1 <= 16 && t.bs2 >= 1 && t.bs2 <= 8 &&
+         t.sjw >= 1 && t.sjw <= 4 && t.sjw <= t.bs2;
 }
 constexpr uint32_t bxcan_btr(const BxcanTiming& t) {
   return (static_cast<uint32_t>(t.sjw - 1U) << 24) | (static_cast<uint32_t>(t.bs2 - 1U) << 20) |
@@ -163,8 +165,7 @@ class BxcanPort final : public CanPort {
   static constexpr int kRxRingDepth = 32;  // frames; a power of two (index masking)
   static_assert((kRxRingDepth & (kRxRingDepth - 1)) == 0, "ring depth must be a power of two");
 
-  explicit BxcanPort(BxcanRegs* regs, BxcanHardwareModel model = nullptr,
-                     void* model_context = nullptr);
+  explicit BxcanPort(BxcanRegs* regs, BxcanHardwareModel model = nullptr, void* model_context = nullptr);
 
   // INRQ handshake, MCR options (ABOM auto bus-off recovery, TXFP chronological TX order, RFLM
   // FIFO locked so an overrun drops the newest frame), BTR, accept-all filter, FIFO0 interrupts,

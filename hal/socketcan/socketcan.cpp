@@ -26,15 +26,16 @@ static_assert(IFNAMSIZ == 16, "ifname_ buffer");
 constexpr int kMaxErrorFramesPerReceive = 64;
 constexpr canid_t kStdDataOnly = CAN_EFF_FLAG | CAN_RTR_FLAG;
 
-CanStatus fail(char* err, size_t n, CanStatus status, const char* fmt, const char* a,
-               const char* b) {
+CanStatus fail(char* err, size_t n, CanStatus status, const char* fmt, const char* a, const char* b) {
   if (err != nullptr && n > 0) (void)std::snprintf(err, n, fmt, a, b);
   return status;
 }
 
 }  // namespace
 
-SocketCanPort::~SocketCanPort() { close(); }
+SocketCanPort::~SocketCanPort() {
+  close();
+}
 
 void SocketCanPort::close() {
   if (fd_ >= 0) ::close(fd_);
@@ -53,9 +54,8 @@ CanStatus SocketCanPort::open(const char* ifname, char* err, size_t n) {
   if (s < 0) {
     const int e = errno;
     if (e == EAFNOSUPPORT || e == EPROTONOSUPPORT) {
-      return fail(err, n, CanStatus::kIoError,
-                  "this kernel has no CAN support (socket(AF_CAN) failed: %s)%s", std::strerror(e),
-                  "");
+      return fail(err, n, CanStatus::kIoError, "this kernel has no CAN support (socket(AF_CAN) failed: %s)%s",
+                  std::strerror(e), "");
     }
     return fail(err, n, CanStatus::kIoError, "socket(AF_CAN) failed: %s%s", std::strerror(e), "");
   }
@@ -74,8 +74,7 @@ CanStatus SocketCanPort::open(const char* ifname, char* err, size_t n) {
   }
   if (::ioctl(s, SIOCGIFFLAGS, &ifr) < 0 || (ifr.ifr_flags & IFF_UP) == 0) {
     ::close(s);
-    return fail(err, n, CanStatus::kIoError, "%s: CAN interface is down (ip link set up %s)", ifname,
-                ifname);
+    return fail(err, n, CanStatus::kIoError, "%s: CAN interface is down (ip link set up %s)", ifname, ifname);
   }
   // Every class of error frame; they are consumed in receive().
   const can_err_mask_t err_mask = CAN_ERR_MASK;

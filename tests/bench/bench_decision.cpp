@@ -11,9 +11,15 @@ namespace d = hlad::decision;
 namespace rd = hlad::ref::decision;
 
 d::VehicleObs car(double x, double y, double v, double k) {
-  return d::VehicleObs{true, hlad::Meters::from_double(x), hlad::Meters::from_double(y),
-                       hlad::MetersPerSecond::from_double(v), hlad::Radians::zero(), hlad::Q16::from_double(k),
-                       hlad::Meters::from_double(4.5), hlad::Meters::from_double(1.8), 1};
+  return d::VehicleObs{true,
+                       hlad::Meters::from_double(x),
+                       hlad::Meters::from_double(y),
+                       hlad::MetersPerSecond::from_double(v),
+                       hlad::Radians::zero(),
+                       hlad::Q16::from_double(k),
+                       hlad::Meters::from_double(4.5),
+                       hlad::Meters::from_double(1.8),
+                       1};
 }
 
 d::Situation fixed_situation() {

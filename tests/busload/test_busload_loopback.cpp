@@ -30,7 +30,8 @@ struct Rig {
   uint32_t relevant_sent = 0;
   Rig() {
     // The vehicle listens to the ECU's frames only (the flood must not fill its own ring).
-    static const hal::CanFilter kEcuOut[] = {{can::EcuSteeringCmd::kId, 0x7FEU}, {can::EcuStatus::kId, 0x7FFU}};
+    static const hal::CanFilter kEcuOut[] = {{can::EcuSteeringCmd::kId, 0x7FEU},
+                                             {can::EcuStatus::kId, 0x7FFU}};
     (void)veh->set_filters(kEcuOut, 2);
   }
 
@@ -39,7 +40,8 @@ struct Rig {
     int n = 0;
     hal::CanFrame f;
     while (veh->receive(&f) == hal::CanStatus::kOk) {
-      if (f.id == can::EcuSteeringCmd::kId || f.id == can::EcuAccelCmd::kId || f.id == can::EcuStatus::kId) ++n;
+      if (f.id == can::EcuSteeringCmd::kId || f.id == can::EcuAccelCmd::kId || f.id == can::EcuStatus::kId)
+        ++n;
     }
     hal::CanFrame g;
     while (flood->receive(&g) == hal::CanStatus::kOk) {
@@ -66,8 +68,8 @@ void test_filters_pass_exactly_the_frames_the_ecu_consumes(void**) {
     if (arrived != test::ecu_consumes(id)) print_error("id 0x%03X: arrived %d\n", id, arrived ? 1 : 0);
     assert_true(arrived == test::ecu_consumes(id));
   }
-  printf("filters: %d of 2048 identifiers pass (the %d the ECU consumes), %u filtered\n", passed,
-         consumed, ecu->counters().rx_filtered);
+  printf("filters: %d of 2048 identifiers pass (the %d the ECU consumes), %u filtered\n", passed, consumed,
+         ecu->counters().rx_filtered);
   assert_int_equal(ecu->counters().rx_filtered, 2048 - consumed);
 }
 
@@ -100,7 +102,8 @@ void test_cycle_keeps_its_commands_under_a_full_rate_flood(void**) {
     assert_true(rig.veh->send(test::VehicleFrames::sync(static_cast<uint32_t>(k))) == hal::CanStatus::kOk);
     const auto c0 = std::chrono::steady_clock::now();
     g_ecu.step(*rig.ecu, t);
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
     cpu_sum += us;
     cpu_max = us > cpu_max ? us : cpu_max;
     const int n = rig.collect();
@@ -117,15 +120,16 @@ void test_cycle_keeps_its_commands_under_a_full_rate_flood(void**) {
     assert_int_equal(s.timeouts, 0);
     assert_int_equal(s.rejection_runs, 0);
   }
-  printf("loopback flood: %u unrelated frames in %d cycles (%.0f frames/s of simulated time) + %u "
-         "relevant; ECU rx %u, filtered %u, overflows %u, supervised frames accepted %u, rejected "
-         "%u; active %d/%d cycles; CPU per cycle mean %.1f us, worst %.1f us\n",
-         rig.flood_sent, kCycles, rig.flood_sent / (kCycles * 0.01), rig.relevant_sent, c.rx_frames,
-         c.rx_filtered, c.rx_overflows, accepted, g_ecu.status().rx_rejected, active_cycles, kCycles,
-         cpu_sum / kCycles, cpu_max);
-  assert_int_equal(c.rx_filtered, rig.flood_sent);   // every unrelated frame stopped at the filter
+  printf(
+      "loopback flood: %u unrelated frames in %d cycles (%.0f frames/s of simulated time) + %u "
+      "relevant; ECU rx %u, filtered %u, overflows %u, supervised frames accepted %u, rejected "
+      "%u; active %d/%d cycles; CPU per cycle mean %.1f us, worst %.1f us\n",
+      rig.flood_sent, kCycles, rig.flood_sent / (kCycles * 0.01), rig.relevant_sent, c.rx_frames,
+      c.rx_filtered, c.rx_overflows, accepted, g_ecu.status().rx_rejected, active_cycles, kCycles,
+      cpu_sum / kCycles, cpu_max);
+  assert_int_equal(c.rx_filtered, rig.flood_sent);  // every unrelated frame stopped at the filter
   assert_int_equal(c.rx_overflows, 0);
-  assert_int_equal(accepted, rig.relevant_sent);      // every relevant frame reached the supervisor
+  assert_int_equal(accepted, rig.relevant_sent);               // every relevant frame reached the supervisor
   assert_int_equal(c.rx_frames, rig.relevant_sent + kCycles);  // + SIM_Sync
   assert_int_equal(g_ecu.status().rx_rejected, 0);
 }
@@ -147,7 +151,8 @@ void test_burst_beyond_the_rx_ring_is_counted_and_reported(void**) {
     for (int i = 0; i < nv; ++i) assert_true(rig.veh->send(vf[i]) == hal::CanStatus::kOk);
     const bool burst = k >= 10 && k < 13;  // 3 cycles with 2.5x the ring in unrelated frames
     const int flood_n = burst ? 160 : 0;
-    for (int j = 0; j < flood_n; ++j) assert_true(rig.flood->send(test::flood_frame(rig.flood_sent++)) == hal::CanStatus::kOk);
+    for (int j = 0; j < flood_n; ++j)
+      assert_true(rig.flood->send(test::flood_frame(rig.flood_sent++)) == hal::CanStatus::kOk);
     assert_true(rig.veh->send(test::VehicleFrames::sync(static_cast<uint32_t>(k))) == hal::CanStatus::kOk);
     const int offered = nv + flood_n + 1;
     const int room = depth - queued_before;
@@ -157,9 +162,10 @@ void test_burst_beyond_the_rx_ring_is_counted_and_reported(void**) {
     assert_int_equal(rig.collect(), 3);  // the cycle still commands, every cycle
     if ((g_ecu.status().fault_bits & sv::kFaultRxBacklog) != 0U) ++reported;
   }
-  printf("RX ring (%d frames): %u frames lost to overflow, counted by the HAL; RX backlog reported "
-         "in FAULT_BITS in %d cycles; mode at the end %d\n",
-         depth, rig.ecu->counters().rx_overflows, reported, static_cast<int>(g_ecu.status().mode));
+  printf(
+      "RX ring (%d frames): %u frames lost to overflow, counted by the HAL; RX backlog reported "
+      "in FAULT_BITS in %d cycles; mode at the end %d\n",
+      depth, rig.ecu->counters().rx_overflows, reported, static_cast<int>(g_ecu.status().mode));
   assert_true(expected_overflows > 0);
   assert_true(reported >= 3);  // every burst cycle read a full ring: backlog bit set
 }

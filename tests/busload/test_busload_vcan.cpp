@@ -61,8 +61,8 @@ void next_tick(timespec* t) {
 
 // The ECU's filters (firmware/cycle/ecu.cpp install_filters), spelled from the DBC ids.
 const hal::CanFilter kEcuFilters[] = {
-    {can::SimSync::kId, hal::kCanStdIdMask},      {can::VehEgoMotion::kId, 0x7FEU},
-    {can::VehLaneInfo::kId, hal::kCanStdIdMask},  {can::VehSteerStatus::kId, 0x7FEU},
+    {can::SimSync::kId, hal::kCanStdIdMask},     {can::VehEgoMotion::kId, 0x7FEU},
+    {can::VehLaneInfo::kId, hal::kCanStdIdMask}, {can::VehSteerStatus::kId, 0x7FEU},
     {can::VehObjMotion0::kId, 0x7F8U},
 };
 
@@ -82,8 +82,10 @@ void test_socketcan_queue_drops_are_counted_exactly(void**) {
   usleep(20000);
   while (rx.receive(&f) == hal::CanStatus::kOk) ++received;
   const hal::CanCounters c = rx.counters();
-  printf("socketcan: %d frames sent in a burst to a socket with SO_RCVBUF %d: %d received, %u "
-         "dropped (rx_overflows)\n", kBurst + 1, small, received, c.rx_overflows);
+  printf(
+      "socketcan: %d frames sent in a burst to a socket with SO_RCVBUF %d: %d received, %u "
+      "dropped (rx_overflows)\n",
+      kBurst + 1, small, received, c.rx_overflows);
   assert_true(c.rx_overflows > 0);
   assert_int_equal(static_cast<int>(c.rx_overflows) + received, kBurst + 1);
 }
@@ -116,20 +118,27 @@ void test_socketcan_filters_pass_every_relevant_frame_under_a_flood(void**) {
     }
     hal::CanFrame f;
     while (ecu.receive(&f) == hal::CanStatus::kOk) {
-      if (test::ecu_consumes(f.id)) ++relevant_got; else ++unrelated_got;
+      if (test::ecu_consumes(f.id))
+        ++relevant_got;
+      else
+        ++unrelated_got;
     }
     next_tick(&t);
   }
   usleep(50000);
   hal::CanFrame f;
   while (ecu.receive(&f) == hal::CanStatus::kOk) {
-    if (test::ecu_consumes(f.id)) ++relevant_got; else ++unrelated_got;
+    if (test::ecu_consumes(f.id))
+      ++relevant_got;
+    else
+      ++unrelated_got;
   }
   const double secs = static_cast<double>(mono_us() - t0) * 1e-6;
-  printf("socketcan flood: %u unrelated frames in %.2f s (%.0f frames/s) + %d relevant; the ECU's "
-         "filters passed %d relevant, %d unrelated; rx_overflows %u\n",
-         flood_sent, secs, flood_sent / secs, relevant_sent, relevant_got, unrelated_got,
-         ecu.counters().rx_overflows);
+  printf(
+      "socketcan flood: %u unrelated frames in %.2f s (%.0f frames/s) + %d relevant; the ECU's "
+      "filters passed %d relevant, %d unrelated; rx_overflows %u\n",
+      flood_sent, secs, flood_sent / secs, relevant_sent, relevant_got, unrelated_got,
+      ecu.counters().rx_overflows);
   assert_int_equal(relevant_got, relevant_sent);
   assert_int_equal(unrelated_got, 0);
   assert_int_equal(ecu.counters().rx_overflows, 0);
@@ -217,15 +226,15 @@ void test_hlad_ecu_keeps_its_cycle_under_a_full_rate_flood(void**) {
     unlink(err_path.c_str());
   }
   const double rate = status_n / secs;
-  printf("hlad-ecu under a flood of %u unrelated frames in %.2f s (%.0f frames/s): %d status, %d "
-         "steering frames (%.1f/s), status period mean %.2f ms, worst %.2f ms, counter errors %d, "
-         "status frames with a message fault bit %d, final mode %d; exit %d\n",
-         flood_sent, secs, flood_sent / secs, status_n, cmd_n, rate,
-         gaps > 0 ? gap_sum / 1000.0 / gaps : 0.0, max_gap / 1000.0, counter_errors, fault_cycles,
-         mode, rc);
+  printf(
+      "hlad-ecu under a flood of %u unrelated frames in %.2f s (%.0f frames/s): %d status, %d "
+      "steering frames (%.1f/s), status period mean %.2f ms, worst %.2f ms, counter errors %d, "
+      "status frames with a message fault bit %d, final mode %d; exit %d\n",
+      flood_sent, secs, flood_sent / secs, status_n, cmd_n, rate, gaps > 0 ? gap_sum / 1000.0 / gaps : 0.0,
+      max_gap / 1000.0, counter_errors, fault_cycles, mode, rc);
   printf("hlad-ecu stderr: %s", err.c_str());
   assert_true(rate > 50.0 && rate < 102.0);  // 100 Hz nominal (qemu/tcg overruns lower it)
-  assert_int_equal(cmd_n, status_n);          // a command with every status: every cycle commands
+  assert_int_equal(cmd_n, status_n);         // a command with every status: every cycle commands
   assert_int_equal(counter_errors, 0);
   assert_int_equal(mode, can::EcuStatus::kModeActive);
   assert_int_equal(rc, 0);

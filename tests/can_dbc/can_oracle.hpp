@@ -34,10 +34,14 @@ inline uint8_t e2e_oracle(uint32_t id, const uint8_t* data, unsigned dlc) {
   return crc8_bitwise(buf, 2 + (dlc > 0 ? dlc - 1 : 0));
 }
 
-inline unsigned frame_bit(const uint8_t* d, unsigned n) { return (d[n / 8] >> (n % 8)) & 1u; }
+inline unsigned frame_bit(const uint8_t* d, unsigned n) {
+  return (d[n / 8] >> (n % 8)) & 1u;
+}
 
 // Next bit position when walking a Motorola signal from its MSB (DBC sawtooth numbering).
-inline unsigned motorola_next(unsigned n) { return (n % 8 == 0) ? n + 15 : n - 1; }
+inline unsigned motorola_next(unsigned n) {
+  return (n % 8 == 0) ? n + 15 : n - 1;
+}
 
 // Raw bits of a signal, walked one bit at a time from the DBC start bit.
 inline uint64_t get_raw(const uint8_t* d, unsigned start, unsigned len, bool motorola) {
@@ -75,8 +79,9 @@ inline int64_t to_signed(uint64_t raw, unsigned len, bool is_signed) {
 template <typename Sig>
 int64_t field_of_raw(const Sig& s, int64_t raw) {
   if (static_cast<int>(s.kind) != 2) return raw;
-  const double phys = static_cast<double>(raw) * static_cast<double>(s.factor_num) / static_cast<double>(s.factor_den) +
-                      static_cast<double>(s.offset_num) / static_cast<double>(s.offset_den);
+  const double phys =
+      static_cast<double>(raw) * static_cast<double>(s.factor_num) / static_cast<double>(s.factor_den) +
+      static_cast<double>(s.offset_num) / static_cast<double>(s.offset_den);
   return std::llround(phys * 65536.0);
 }
 
@@ -111,7 +116,7 @@ RoundTripResult round_trip_all(const Sig (&sigs)[NS], const Ops (&ops)[NM], int 
       for (int k = 0; k < op.signal_count; ++k) {
         const Sig& s = sigs[op.first_signal + k];
         const uint64_t span = static_cast<uint64_t>(s.raw_max - s.raw_min) + 1u;
-        raw[k] = frame == 0 ? s.raw_min
+        raw[k] = frame == 0   ? s.raw_min
                  : frame == 1 ? s.raw_max
                               : s.raw_min + static_cast<int64_t>(xorshift(&seed) % span);
         values[k] = field_of_raw(s, raw[k]);
@@ -124,7 +129,8 @@ RoundTripResult round_trip_all(const Sig (&sigs)[NS], const Ops (&ops)[NM], int 
         const Sig& s = sigs[op.first_signal + k];
         const bool is_checksum = std::strcmp(s.name, "CHECKSUM") == 0;
         const int64_t want = is_checksum ? 0 : raw[k];
-        const int64_t got = to_signed(get_raw(data, s.start_bit, s.length, s.motorola), s.length, s.is_signed);
+        const int64_t got =
+            to_signed(get_raw(data, s.start_bit, s.length, s.motorola), s.length, s.is_signed);
         ++r.signal_checks;
         if (got != want) {
           ++r.failures;
@@ -147,8 +153,9 @@ RoundTripResult round_trip_all(const Sig (&sigs)[NS], const Ops (&ops)[NM], int 
       for (int k = 0; k < op.signal_count; ++k) {
         if (back[k] != values[k]) {
           ++r.failures;
-          std::printf("%s.%s: unpacked %lld, expected %lld (frame %d)\n", op.name, sigs[op.first_signal + k].name,
-                      static_cast<long long>(back[k]), static_cast<long long>(values[k]), frame);
+          std::printf("%s.%s: unpacked %lld, expected %lld (frame %d)\n", op.name,
+                      sigs[op.first_signal + k].name, static_cast<long long>(back[k]),
+                      static_cast<long long>(values[k]), frame);
         }
       }
     }

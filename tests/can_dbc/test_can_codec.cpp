@@ -14,15 +14,19 @@ using namespace hlad::can;
 using can_oracle::crc8_bitwise;
 using can_oracle::e2e_oracle;
 
-hlad::Q16 q(double v) { return hlad::Q16::from_double(v); }
+hlad::Q16 q(double v) {
+  return hlad::Q16::from_double(v);
+}
 
 void expect_bytes(const uint8_t (&got)[8], const uint8_t (&want)[8], const char* what) {
   bool same = true;
   for (int i = 0; i < 8; ++i) same = same && got[i] == want[i];
   if (!same) {
-    print_error("%s:\n  got  %02X %02X %02X %02X %02X %02X %02X %02X\n  want %02X %02X %02X %02X %02X %02X %02X %02X\n",
-                what, got[0], got[1], got[2], got[3], got[4], got[5], got[6], got[7], want[0], want[1],
-                want[2], want[3], want[4], want[5], want[6], want[7]);
+    print_error(
+        "%s:\n  got  %02X %02X %02X %02X %02X %02X %02X %02X\n  want %02X %02X %02X %02X %02X %02X %02X "
+        "%02X\n",
+        what, got[0], got[1], got[2], got[3], got[4], got[5], got[6], got[7], want[0], want[1], want[2],
+        want[3], want[4], want[5], want[6], want[7]);
     fail();
   }
 }
@@ -64,7 +68,8 @@ void test_crc8_matches_the_autosar_vectors_and_a_bitwise_crc(void**) {
     for (int rep = 0; rep < 200; ++rep) {
       uint8_t buf[9];
       for (int i = 0; i < len; ++i) buf[i] = static_cast<uint8_t>(can_oracle::xorshift(&seed));
-      assert_int_equal(crc8_sae_j1850(buf, static_cast<size_t>(len)), crc8_bitwise(buf, static_cast<size_t>(len)));
+      assert_int_equal(crc8_sae_j1850(buf, static_cast<size_t>(len)),
+                       crc8_bitwise(buf, static_cast<size_t>(len)));
     }
   }
   assert_int_equal(crc8_sae_j1850(nullptr, 0), 0x00);  // init 0xFF xor 0xFF
@@ -304,7 +309,8 @@ void test_e2e_seal_writes_the_crc_of_id_and_payload_and_check_detects_corruption
   m.counter = 11;
   uint8_t data[8];
   pack(m, data);
-  assert_false(e2e_checksum_ok(VehEgoPose::kId, data, 8));  // CHECKSUM 0 from pack (this frame's CRC is not 0)
+  assert_false(
+      e2e_checksum_ok(VehEgoPose::kId, data, 8));  // CHECKSUM 0 from pack (this frame's CRC is not 0)
   e2e_seal(VehEgoPose::kId, data, 8);
   assert_int_equal(data[7], e2e_oracle(VehEgoPose::kId, data, 8));
   assert_int_equal(e2e_checksum(VehEgoPose::kId, data, 8), data[7]);
@@ -363,10 +369,10 @@ void test_message_table_matches_the_can_contract(void**) {
     uint32_t id;
     uint32_t period, timeout;
   };
-  const Row rows[] = {{0x010, 10, 0},    {0x100, 10, 50},   {0x101, 10, 50},   {0x110, 10, 50},
-                      {0x111, 10, 50},   {0x120, 100, 500}, {0x130, 10, 50},   {0x131, 10, 50},
-                      {0x200, 20, 100},  {0x201, 20, 100},  {0x202, 20, 100},  {0x203, 20, 100},
-                      {0x204, 20, 100},  {0x205, 20, 100},  {0x206, 20, 100},  {0x207, 20, 100},
+  const Row rows[] = {{0x010, 10, 0},   {0x100, 10, 50},   {0x101, 10, 50},  {0x110, 10, 50},
+                      {0x111, 10, 50},  {0x120, 100, 500}, {0x130, 10, 50},  {0x131, 10, 50},
+                      {0x200, 20, 100}, {0x201, 20, 100},  {0x202, 20, 100}, {0x203, 20, 100},
+                      {0x204, 20, 100}, {0x205, 20, 100},  {0x206, 20, 100}, {0x207, 20, 100},
                       {0x300, 10, 0}};
   assert_int_equal(kMessageCount, 17);
   for (int i = 0; i < kMessageCount; ++i) {
@@ -375,8 +381,9 @@ void test_message_table_matches_the_can_contract(void**) {
     assert_int_equal(kMessages[i].period_ms, rows[i].period);
     assert_int_equal(kMessages[i].timeout_ms, rows[i].timeout);
   }
-  static_assert(EcuSteeringCmd::kId == 0x100 && EcuSteeringCmd::kLength == 8 && EcuSteeringCmd::kPeriodMs == 10 &&
-                    EcuSteeringCmd::kTimeoutMs == 50 && EcuSteeringCmd::kHasE2E,
+  static_assert(EcuSteeringCmd::kId == 0x100 && EcuSteeringCmd::kLength == 8 &&
+                    EcuSteeringCmd::kPeriodMs == 10 && EcuSteeringCmd::kTimeoutMs == 50 &&
+                    EcuSteeringCmd::kHasE2E,
                 "ECU_SteeringCmd per the contract");
   static_assert(VehObjInfo3::kId == 0x207, "VEH_ObjInfo_3 per the contract");
   assert_int_equal(kBitrate, 500000);

@@ -88,8 +88,8 @@ void test_short_e2e_frame_has_its_checksum_in_the_last_byte(void**) {
 
 void test_layouts_every_signal_round_trips_at_min_max_and_random_values(void**) {
   const auto r = can_oracle::round_trip_all(kSignals, kMessageOps, 2000);
-  std::printf("layouts round trip: %d signals, %d signal checks, %d failures\n", kSignalCount, r.signal_checks,
-              r.failures);
+  std::printf("layouts round trip: %d signals, %d signal checks, %d failures\n", kSignalCount,
+              r.signal_checks, r.failures);
   assert_int_equal(r.failures, 0);
   assert_int_equal(r.signal_checks, kSignalCount * 2002);
 }

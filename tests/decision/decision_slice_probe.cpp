@@ -13,13 +13,21 @@ namespace {
 d::GameSolver g_solver;
 
 d::VehicleObs car(double x, double y, double v, double k) {
-  return d::VehicleObs{true, hlad::Meters::from_double(x), hlad::Meters::from_double(y),
-                       hlad::MetersPerSecond::from_double(v), hlad::Radians::zero(), hlad::Q16::from_double(k),
-                       hlad::Meters::from_double(4.5), hlad::Meters::from_double(1.8), 1};
+  return d::VehicleObs{true,
+                       hlad::Meters::from_double(x),
+                       hlad::Meters::from_double(y),
+                       hlad::MetersPerSecond::from_double(v),
+                       hlad::Radians::zero(),
+                       hlad::Q16::from_double(k),
+                       hlad::Meters::from_double(4.5),
+                       hlad::Meters::from_double(1.8),
+                       1};
 }
 }  // namespace
 
-extern "C" __attribute__((noinline)) int measured_slice() { return g_solver.run_slice() ? 1 : 0; }
+extern "C" __attribute__((noinline)) int measured_slice() {
+  return g_solver.run_slice() ? 1 : 0;
+}
 
 int main(int argc, char** argv) {
   const int k = argc > 1 ? std::atoi(argv[1]) : 0;

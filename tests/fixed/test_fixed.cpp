@@ -46,7 +46,7 @@ static void test_multiply_rounds_and_saturates(void** /*state*/) {
 }
 
 static void test_divide_rounds_and_defines_division_by_zero(void** /*state*/) {
-  assert_int_equal((Q16::one() / Q16::from_int(3)).raw(), 21845);  // 65536/3 = 21845.33
+  assert_int_equal((Q16::one() / Q16::from_int(3)).raw(), 21845);        // 65536/3 = 21845.33
   assert_int_equal((Q16::from_int(2) / Q16::from_int(3)).raw(), 43691);  // 43690.67
   assert_int_equal((-Q16::from_int(2) / Q16::from_int(3)).raw(), -43691);
   assert_true(Q16::one() / Q16::zero() == Q16::max());

@@ -37,12 +37,11 @@ namespace sv = hlad::supervisor;
 
 namespace {
 
-constexpr int kMaxCycles = 300;   // per input: 3 s of driving
-constexpr int kTailCycles = 30;   // sound cycles after the input ends (timeouts, recovery)
+constexpr int kMaxCycles = 300;  // per input: 3 s of driving
+constexpr int kTailCycles = 30;  // sound cycles after the input ends (timeouts, recovery)
 
 [[noreturn]] void broken(const char* what, int cycle, double a, double b) {
-  std::fprintf(stderr, "hlad-fuzz-ecu: INVARIANT BROKEN at cycle %d: %s (%.9g, %.9g)\n", cycle,
-               what, a, b);
+  std::fprintf(stderr, "hlad-fuzz-ecu: INVARIANT BROKEN at cycle %d: %s (%.9g, %.9g)\n", cycle, what, a, b);
   std::abort();
 }
 
@@ -79,8 +78,9 @@ class Harness {
       cycle(k, r);
     }
     if (std::getenv("HLAD_FUZZ_VERBOSE") != nullptr) {  // what a seed reaches (corpus upkeep)
-      std::fprintf(stderr, "hlad-fuzz-ecu: %d cycles, cycles per mode init/active/degraded/fault %d/%d/%d/%d\n",
-                   k, mode_cycles_[0], mode_cycles_[1], mode_cycles_[2], mode_cycles_[3]);
+      std::fprintf(stderr,
+                   "hlad-fuzz-ecu: %d cycles, cycles per mode init/active/degraded/fault %d/%d/%d/%d\n", k,
+                   mode_cycles_[0], mode_cycles_[1], mode_cycles_[2], mode_cycles_[3]);
     }
   }
 
@@ -124,8 +124,7 @@ class Harness {
   }
 
   template <typename Mo, typename In>
-  void slot(int s, uint8_t track, bool present, double x, double y, double v, uint8_t mut,
-            fuzz::Reader& r) {
+  void slot(int s, uint8_t track, bool present, double x, double y, double v, uint8_t mut, fuzz::Reader& r) {
     Mo m{};
     In i{};
     if (present) {
@@ -263,7 +262,8 @@ class Harness {
       }
       if (!ok) broken("I1 ECU frame does not decode", k, f.id, 0);
     }
-    if (seen[0] != 1 || seen[1] != 1 || seen[2] != 1) broken("I1 one frame each per cycle", k, seen[0], seen[1]);
+    if (seen[0] != 1 || seen[1] != 1 || seen[2] != 1)
+      broken("I1 one frame each per cycle", k, seen[0], seen[1]);
 
     const double d = st.delta_cmd.to_double(), a = st.a_cmd.to_double();
     const bool active = st.mode != sv::Mode::kInit;
@@ -282,26 +282,32 @@ class Harness {
     if (std::fabs(wire_a - a) > 0.5e-3 + 2.0 / 65536.0) broken("I8 wire a_x", k, a, wire_a);
     if (active) {
       // I3
-      if (abs(st.delta_cmd) > st.delta_bound) broken("I3 |delta| > speed bound", k, d, st.delta_bound.to_double());
+      if (abs(st.delta_cmd) > st.delta_bound)
+        broken("I3 |delta| > speed bound", k, d, st.delta_bound.to_double());
       if (st.delta_bound > p_.delta_max) broken("I3 bound > delta_max", k, st.delta_bound.to_double(), 0);
       if (std::fabs(wire_d) > 0.5 + 0.5e-4) broken("I3 wire |delta| > 0.5", k, d, wire_d);
       if (st.a_cmd < p_.a_x_min || st.a_cmd > p_.a_x_max) broken("I3 a_x outside its range", k, a, 0);
       if (prev_active_) {
         // I4
         const Radians dd = abs(st.delta_cmd - prev_delta_);
-        const bool cut_by_bound = abs(st.delta_cmd) == st.delta_bound && abs(st.delta_cmd) <= abs(prev_delta_);
-        if (dd > p_.delta_step_max && !cut_by_bound) broken("I4 steering rate", k, d, prev_delta_.to_double());
+        const bool cut_by_bound =
+            abs(st.delta_cmd) == st.delta_bound && abs(st.delta_cmd) <= abs(prev_delta_);
+        if (dd > p_.delta_step_max && !cut_by_bound)
+          broken("I4 steering rate", k, d, prev_delta_.to_double());
         const MetersPerSecond2 jerk = st.mode == sv::Mode::kFault ? p_.a_step_fault : p_.a_step_max;
         if (abs(st.a_cmd - prev_a_) > jerk) broken("I4 jerk", k, a, prev_a_.to_double());
         // I5
-        if (st.mode == sv::Mode::kFault && abs(st.delta_cmd) > abs(prev_delta_)) broken("I5 fault steering grows", k, d, prev_delta_.to_double());
+        if (st.mode == sv::Mode::kFault && abs(st.delta_cmd) > abs(prev_delta_))
+          broken("I5 fault steering grows", k, d, prev_delta_.to_double());
       }
     }
     // I6
     if (st.mode == sv::Mode::kActive) {
       const ecu::Ecu::Latest& in = ecu_.latest();
-      if (ecu_.monitor().invalid_bits() != 0U) broken("I6 active with an invalid message", k, ecu_.monitor().invalid_bits(), 0);
-      if (!in.steer_available || in.steer_fault || !in.pt_available || in.pt_fault) broken("I6 active without actuators", k, 0, 0);
+      if (ecu_.monitor().invalid_bits() != 0U)
+        broken("I6 active with an invalid message", k, ecu_.monitor().invalid_bits(), 0);
+      if (!in.steer_available || in.steer_fault || !in.pt_available || in.pt_fault)
+        broken("I6 active without actuators", k, 0, 0);
     }
     // I7
     if (st.mode != prev_mode_) {
@@ -313,7 +319,8 @@ class Harness {
                          (a0 == sv::Mode::kFault && b0 == sv::Mode::kDegraded);
       // A reset in this cycle may also be followed by init->active in the same step.
       const bool reset_then_active = st.reset_requested && b0 == sv::Mode::kActive;
-      if (!legal && !reset_then_active) broken("I7 illegal mode transition", k, static_cast<int>(a0), static_cast<int>(b0));
+      if (!legal && !reset_then_active)
+        broken("I7 illegal mode transition", k, static_cast<int>(a0), static_cast<int>(b0));
     }
     prev_mode_ = st.mode;
     ++mode_cycles_[static_cast<int>(st.mode) & 3];

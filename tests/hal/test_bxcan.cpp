@@ -25,7 +25,7 @@ struct FakeBxcan {
   int init_entries = 0;      // INAK rising edges
   uint32_t btr_in_init = 0;  // BTR when the driver left init mode
   uint32_t mcr_in_init = 0;
-  int releases = 0;          // RFOM0 writes seen
+  int releases = 0;  // RFOM0 writes seen
   HwFrame fifo[3] = {};
   int fmp = 0;
   bool fovr = false;
@@ -42,8 +42,8 @@ struct FakeBxcan {
   }
 
   void sync_rf0r() {
-    regs.RF0R = static_cast<uint32_t>(fmp) | (fmp == 3 ? bxcan::kRfFull : 0U) |
-                (fovr ? bxcan::kRfFovr : 0U) | kMarker;
+    regs.RF0R = static_cast<uint32_t>(fmp) | (fmp == 3 ? bxcan::kRfFull : 0U) | (fovr ? bxcan::kRfFovr : 0U) |
+                kMarker;
     regs.rx[0].RIR = fifo[0].rir;
     regs.rx[0].RDTR = fifo[0].rdtr;
     regs.rx[0].RDLR = fifo[0].rdlr;
@@ -149,9 +149,9 @@ void test_bxcan_filters_programmed_in_32bit_mask_mode_for_standard_ids(void**) {
   assert_int_equal(hw.regs.bank[2].FR1, 0xFFE00000U);
   assert_int_equal(hw.regs.bank[2].FR2, 0x00000006U);
   assert_int_equal(hw.regs.FA1R, 0x7U | (1U << 20));
-  assert_int_equal(hw.regs.FM1R, 1U << 21);             // banks 0..13 in mask mode
-  assert_int_equal(hw.regs.FS1R & 0x3FFFU, 0x3FFFU);   // 32-bit scale
-  assert_int_equal(hw.regs.FFA1R & 0x3FFFU, 0U);       // FIFO0
+  assert_int_equal(hw.regs.FM1R, 1U << 21);           // banks 0..13 in mask mode
+  assert_int_equal(hw.regs.FS1R & 0x3FFFU, 0x3FFFU);  // 32-bit scale
+  assert_int_equal(hw.regs.FFA1R & 0x3FFFU, 0U);      // FIFO0
   assert_int_equal(hw.regs.FMR & bxcan::kFmrFinit, 0U);
   CanFilter many[15] = {};
   ASSERT_STATUS(port.set_filters(many, 15), kInvalid);  // CAN1 owns 14 banks

@@ -112,8 +112,8 @@ void test_socketcan_two_ports_round_trip(void**) {
     ASSERT_STATUS(receive_wait(a, &rx, 1000), kOk);
     assert_int_equal(rx.data[0], static_cast<uint8_t>(i));
   }
-  printf("socketcan: %d round trips on %s in %.3f s (%.1f us each)\n", n, ifname(),
-         mono_s() - t0, (mono_s() - t0) / n * 1e6);
+  printf("socketcan: %d round trips on %s in %.3f s (%.1f us each)\n", n, ifname(), mono_s() - t0,
+         (mono_s() - t0) / n * 1e6);
 }
 
 void test_socketcan_kernel_filters_drop_non_matching_ids(void**) {
@@ -309,8 +309,8 @@ void test_socketcan_kernel_drops_are_counted_as_overflows(void**) {
   ASSERT_STATUS(receive_wait(b, &rx, 1000), kOk);
   assert_int_equal(rx.id, 0x301);
   const uint32_t lost = b.counters().rx_overflows;
-  printf("socketcan: %d sent (%u kFull retries), %d received, %u dropped by the kernel (SO_RXQ_OVFL)\n",
-         sent, static_cast<unsigned>(a.counters().tx_dropped), got, static_cast<unsigned>(lost));
+  printf("socketcan: %d sent (%u kFull retries), %d received, %u dropped by the kernel (SO_RXQ_OVFL)\n", sent,
+         static_cast<unsigned>(a.counters().tx_dropped), got, static_cast<unsigned>(lost));
   assert_int_equal(sent, 2000);
   assert_true(got > 0);
   assert_true(lost > 0);

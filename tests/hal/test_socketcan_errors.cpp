@@ -24,8 +24,7 @@ void test_socketcan_open_explains_missing_can_support_or_interface(void**) {
                    static_cast<int>(CanStatus::kIoError));
   if (probe < 0 && probe_errno == EAFNOSUPPORT) {
     char expected[200];
-    std::snprintf(expected, sizeof expected,
-                  "this kernel has no CAN support (socket(AF_CAN) failed: %s)",
+    std::snprintf(expected, sizeof expected, "this kernel has no CAN support (socket(AF_CAN) failed: %s)",
                   std::strerror(EAFNOSUPPORT));
     assert_string_equal(err, expected);
     printf("socketcan: no CAN in this kernel; open() says: %s\n", err);

@@ -101,7 +101,8 @@ void test_rejected_frames_leave_the_held_inputs_unchanged(void**) {
 
   // 4. A repeated COUNTER (the previous frame's), sealed, with the plausible pose.
   static uint8_t last_counter = 0;
-  rig.cycle(can::VehEgoPose::kId, [](hal::CanFrame* f) { last_counter = static_cast<uint8_t>(f->data[6] >> 4); });
+  rig.cycle(can::VehEgoPose::kId,
+            [](hal::CanFrame* f) { last_counter = static_cast<uint8_t>(f->data[6] >> 4); });
   rig.cycle(can::VehEgoPose::kId, [](hal::CanFrame* f) {
     other_pose(f);
     f->data[6] = static_cast<uint8_t>((f->data[6] & 0x0FU) | (last_counter << 4));

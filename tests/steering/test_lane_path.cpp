@@ -18,13 +18,16 @@ double s_ref(double u) {
   return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
 }
 
-Meters m(double v) { return Meters::from_double(v); }
+Meters m(double v) {
+  return Meters::from_double(v);
+}
 
 void test_min_jerk_matches_the_closed_form(void**) {
   double worst = 0.0;
   for (int i = -10; i <= 1010; ++i) {
     const double u = i / 1000.0;
-    const double got = steering::min_jerk(Q30::from_double(u < -0.5 ? -0.5 : (u > 1.5 ? 1.5 : u))).to_double();
+    const double got =
+        steering::min_jerk(Q30::from_double(u < -0.5 ? -0.5 : (u > 1.5 ? 1.5 : u))).to_double();
     worst = std::fmax(worst, std::fabs(got - s_ref(u)));
   }
   std::printf("min_jerk: worst error vs the closed form %.3g\n", worst);
@@ -66,7 +69,7 @@ void test_an_abort_turns_back_from_where_the_near_point_is(void**) {
   for (int k = 0; k < 100; ++k) p.step(m(1.0));  // half-way: s(1/2) = 1/2, Y_N = -1
   HLAD_ASSERT_NEAR(p.value().to_double(), -1.0, 2e-5);
   const double first = p.step(m(-3.0)).to_double();  // abort: back to the origin lane
-  HLAD_ASSERT_NEAR(first, -1.0, 1e-3);                // continuous: no jump
+  HLAD_ASSERT_NEAR(first, -1.0, 1e-3);               // continuous: no jump
   int cycles = 1;
   while (p.moving() && cycles < 1000) {
     p.step(m(-3.0));

@@ -93,8 +93,8 @@ int main(int argc, char** argv) {
     md << "| section | parameter | value | unit | source |\n|---|---|---|---|---|\n";
     for (const auto& s : file.sections) {
       for (const auto& e : s.entries) {
-        md << "| " << s.name << " | " << e.name << " | " << e.value_text << " | " << e.unit << " | " << e.source
-           << " |\n";
+        md << "| " << s.name << " | " << e.name << " | " << e.value_text << " | " << e.unit << " | "
+           << e.source << " |\n";
       }
     }
   }

@@ -30,7 +30,7 @@ struct region {
   uint64_t snap;
   int inside;
   size_t n;
-  uint64_t *counts; /* MAX_PASSES, allocated at install */
+  uint64_t* counts; /* MAX_PASSES, allocated at install */
   uint64_t dropped; /* passes beyond MAX_PASSES */
 };
 
@@ -42,41 +42,43 @@ struct tb_rec {
   uint64_t pc;
   uint64_t n_insns;
   uint64_t execs;
-  struct tb_rec *next;
+  struct tb_rec* next;
 };
-static const char *profile_path;
-static struct tb_rec *tb_list;
+static const char* profile_path;
+static struct tb_rec* tb_list;
 static struct region regions[MAX_REGIONS];
 static size_t n_regions;
-static const char *out_path;
+static const char* out_path;
 
-static void on_begin(unsigned int vcpu, void *u) {
-  struct region *r = u;
+static void on_begin(unsigned int vcpu, void* u) {
+  struct region* r = u;
   (void)vcpu;
   r->snap = total;
   r->inside = 1;
 }
 
-static void on_end(unsigned int vcpu, void *u) {
-  struct region *r = u;
+static void on_end(unsigned int vcpu, void* u) {
+  struct region* r = u;
   (void)vcpu;
   if (!r->inside) return;
-  if (r->n < MAX_PASSES) r->counts[r->n++] = total - r->snap;
-  else r->dropped++;
+  if (r->n < MAX_PASSES)
+    r->counts[r->n++] = total - r->snap;
+  else
+    r->dropped++;
   r->inside = 0;
 }
 
-static void on_tb_exec(unsigned int vcpu, void *u) {
-  struct tb_rec *r = u;
+static void on_tb_exec(unsigned int vcpu, void* u) {
+  struct tb_rec* r = u;
   (void)vcpu;
   if (regions[0].inside) r->execs++;
 }
 
-static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
+static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
   (void)id;
   size_t n = qemu_plugin_tb_n_insns(tb);
   if (profile_path && n > 0) {
-    struct tb_rec *r = calloc(1, sizeof *r);
+    struct tb_rec* r = calloc(1, sizeof *r);
     if (r) {
       r->pc = qemu_plugin_insn_vaddr(qemu_plugin_tb_get_insn(tb, 0));
       r->n_insns = n;
@@ -86,7 +88,7 @@ static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
     }
   }
   for (size_t i = 0; i < n; i++) {
-    struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
+    struct qemu_plugin_insn* insn = qemu_plugin_tb_get_insn(tb, i);
     uint64_t pc = qemu_plugin_insn_vaddr(insn);
     qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &total, 1);
     for (size_t k = 0; k < n_regions; k++) {
@@ -100,18 +102,20 @@ static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
   }
 }
 
-static void emit(FILE *f, const char *s) {
-  if (f) fputs(s, f);
-  else qemu_plugin_outs(s);
+static void emit(FILE* f, const char* s) {
+  if (f)
+    fputs(s, f);
+  else
+    qemu_plugin_outs(s);
 }
 
-static void at_exit(qemu_plugin_id_t id, void *u) {
+static void at_exit(qemu_plugin_id_t id, void* u) {
   (void)id;
   (void)u;
   char buf[160];
-  FILE *f = out_path ? fopen(out_path, "w") : NULL;
+  FILE* f = out_path ? fopen(out_path, "w") : NULL;
   for (size_t k = 0; k < n_regions; k++) {
-    const struct region *r = &regions[k];
+    const struct region* r = &regions[k];
     for (size_t i = 0; i < r->n; i++) {
       snprintf(buf, sizeof buf, "%.31s[%zu]=%" PRIu64 "\n", r->name, i, r->counts[i]);
       emit(f, buf);
@@ -125,18 +129,18 @@ static void at_exit(qemu_plugin_id_t id, void *u) {
   emit(f, buf);
   if (f) fclose(f);
   if (profile_path) {
-    FILE *p = fopen(profile_path, "w");
-    for (const struct tb_rec *r = tb_list; p && r; r = r->next) {
+    FILE* p = fopen(profile_path, "w");
+    for (const struct tb_rec* r = tb_list; p && r; r = r->next) {
       if (r->execs) fprintf(p, "tb 0x%" PRIx64 " %" PRIu64 " %" PRIu64 "\n", r->pc, r->n_insns, r->execs);
     }
     if (p) fclose(p);
   }
 }
 
-static int parse_region(const char *spec) {
-  struct region *r;
-  const char *c1 = strchr(spec, ':');
-  char *end;
+static int parse_region(const char* spec) {
+  struct region* r;
+  const char* c1 = strchr(spec, ':');
+  char* end;
   if (n_regions == MAX_REGIONS || c1 == NULL || c1 == spec || (size_t)(c1 - spec) >= sizeof r->name)
     return -1;
   r = &regions[n_regions];
@@ -152,8 +156,8 @@ static int parse_region(const char *spec) {
   return 0;
 }
 
-QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc,
-                                           char **argv) {
+QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t* info, int argc,
+                                           char** argv) {
   (void)info;
   for (int i = 0; i < argc; i++) {
     if (strncmp(argv[i], "region=", 7) == 0) {

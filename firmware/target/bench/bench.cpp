@@ -27,10 +27,15 @@ void name(const char* n) {
 }
 
 constexpr decision::VehicleObs obs(double x, double y, double v, double kappa) {
-  return decision::VehicleObs{true, Meters::from_double(x), Meters::from_double(y),
-                              MetersPerSecond::from_double(v), Radians::zero(),
-                              Q16::from_double(kappa), Meters::from_double(4.5),
-                              Meters::from_double(1.8), 0};
+  return decision::VehicleObs{true,
+                              Meters::from_double(x),
+                              Meters::from_double(y),
+                              MetersPerSecond::from_double(v),
+                              Radians::zero(),
+                              Q16::from_double(kappa),
+                              Meters::from_double(4.5),
+                              Meters::from_double(1.8),
+                              0};
 }
 constexpr decision::Situation make_situation() {
   decision::Situation sit{};
@@ -72,8 +77,8 @@ bool run() {
   // kappa lookup
   name("kappa lookup, fixed (Q16 bilinear)");
   hlad_bench_begin();
-  const Q16 k = aggressiveness::kappa_lookup(MetersPerSecond::from_raw(g_v_raw),
-                                             RadiansPerSecond::from_raw(g_r_raw));
+  const Q16 k =
+      aggressiveness::kappa_lookup(MetersPerSecond::from_raw(g_v_raw), RadiansPerSecond::from_raw(g_r_raw));
   hlad_bench_end();
   g_sink = k.raw();
   name("kappa lookup, float");
@@ -115,8 +120,14 @@ bool run() {
   g_game.start(sit);
   for (int s = 0; s < decision::kCyclesPerSolve; ++s) {
     Line line;
-    line.str("bench_kernel[").i32(g_index++).str("] game slice ").i32(s + 1).str(" of ")
-        .i32(decision::GameSolver::slices_needed()).str(", fixed").flush();
+    line.str("bench_kernel[")
+        .i32(g_index++)
+        .str("] game slice ")
+        .i32(s + 1)
+        .str(" of ")
+        .i32(decision::GameSolver::slices_needed())
+        .str(", fixed")
+        .flush();
     hlad_bench_begin();
     const bool done = g_game.run_slice();
     hlad_bench_end();
@@ -138,13 +149,28 @@ bool run() {
   g_sinkf = fr.hv_ax;
 
   Line line;
-  line.str("bench: kappa fixed ").fixed(k.raw(), 16, 5).str(" float ")
-      .fixed(static_cast<int32_t>(kf * 65536.0f), 16, 5).str("; BELCM delta_f fixed ")
-      .fixed(so.delta_f.raw(), 24, 6).str(" float ").fixed(static_cast<int32_t>(sf * 16777216.0f), 24, 6)
-      .str(" rad").flush();
-  line.str("bench: game fixed alpha ").i32(gr.alpha).str(" a_x ").fixed(gr.hv_ax.raw(), 16, 2)
-      .str(" nash ").i32(gr.nash_count).str("; float alpha ").i32(fr.alpha).str(" a_x ")
-      .fixed(static_cast<int32_t>(fr.hv_ax * 65536.0f), 16, 2).str(" nash ").i32(fr.nash_count)
+  line.str("bench: kappa fixed ")
+      .fixed(k.raw(), 16, 5)
+      .str(" float ")
+      .fixed(static_cast<int32_t>(kf * 65536.0f), 16, 5)
+      .str("; BELCM delta_f fixed ")
+      .fixed(so.delta_f.raw(), 24, 6)
+      .str(" float ")
+      .fixed(static_cast<int32_t>(sf * 16777216.0f), 24, 6)
+      .str(" rad")
+      .flush();
+  line.str("bench: game fixed alpha ")
+      .i32(gr.alpha)
+      .str(" a_x ")
+      .fixed(gr.hv_ax.raw(), 16, 2)
+      .str(" nash ")
+      .i32(gr.nash_count)
+      .str("; float alpha ")
+      .i32(fr.alpha)
+      .str(" a_x ")
+      .fixed(static_cast<int32_t>(fr.hv_ax * 65536.0f), 16, 2)
+      .str(" nash ")
+      .i32(fr.nash_count)
       .flush();
   return true;
 }

@@ -6,4 +6,4 @@
 namespace hlad::target::bench {
 // Runs the bench; false when a self-check failed (none at present: the results are printed).
 bool run();
-}
+}  // namespace hlad::target::bench

@@ -10,7 +10,9 @@ extern "C" void SysTick_Handler(void) {}  // SysTick is not started in this imag
 int main() {
   const bool ok = hlad::target::bench::run();
   hlad::target::semihost::Line line;
-  line.str("hlad-bench-qemu: stack high water ").u32(hlad::target::stack_high_water_bytes())
-      .str(" B").flush();
+  line.str("hlad-bench-qemu: stack high water ")
+      .u32(hlad::target::stack_high_water_bytes())
+      .str(" B")
+      .flush();
   hlad::target::semihost::exit(ok ? hlad::target::qemu::kExitOk : hlad::target::qemu::kExitFault);
 }

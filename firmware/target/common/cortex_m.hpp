@@ -28,7 +28,9 @@ inline constexpr uint32_t kSysTickMaxReload = 0x00FFFFFFU;
 inline constexpr uint32_t kNvicIser0 = 0xE000E100U;
 inline constexpr uint32_t kNvicIpr0 = 0xE000E400U;
 
-inline void nvic_enable(uint32_t irq) { reg(kNvicIser0 + 4U * (irq / 32U)) = 1U << (irq % 32U); }
+inline void nvic_enable(uint32_t irq) {
+  reg(kNvicIser0 + 4U * (irq / 32U)) = 1U << (irq % 32U);
+}
 
 // Cortex-M4 implements 4 priority bits in the top of each byte (STM32F4 and the AN386 alike).
 inline void nvic_set_priority(uint32_t irq, uint32_t prio) {
@@ -47,9 +49,17 @@ inline bool systick_start(uint32_t cpu_hz, uint32_t rate_hz) {
   return true;
 }
 
-inline void enable_irq() { __asm volatile("cpsie i" ::: "memory"); }
-inline void disable_irq() { __asm volatile("cpsid i" ::: "memory"); }
-inline void wait_for_interrupt() { __asm volatile("wfi" ::: "memory"); }
-inline void dsb_isb() { __asm volatile("dsb\n\tisb" ::: "memory"); }
+inline void enable_irq() {
+  __asm volatile("cpsie i" ::: "memory");
+}
+inline void disable_irq() {
+  __asm volatile("cpsid i" ::: "memory");
+}
+inline void wait_for_interrupt() {
+  __asm volatile("wfi" ::: "memory");
+}
+inline void dsb_isb() {
+  __asm volatile("dsb\n\tisb" ::: "memory");
+}
 
 }  // namespace hlad::target::cm4

@@ -12,8 +12,12 @@ bool cycle_init(hal::CanPort& port) {
   return ecu::Ecu::install_filters(port) == hal::CanStatus::kOk;
 }
 
-void cycle_step(hal::CanPort& port, uint64_t now_us) { g_ecu.step(port, now_us); }
+void cycle_step(hal::CanPort& port, uint64_t now_us) {
+  g_ecu.step(port, now_us);
+}
 
-const ecu::Status& cycle_status() { return g_ecu.status(); }
+const ecu::Status& cycle_status() {
+  return g_ecu.status();
+}
 
 }  // namespace hlad::target

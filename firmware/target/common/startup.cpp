@@ -68,7 +68,6 @@ uint32_t stack_high_water_bytes() {
   while (p < __stack_end__ && *p == kStackPaint) {
     ++p;
   }
-  return static_cast<uint32_t>(reinterpret_cast<uintptr_t>(__stack_end__) -
-                               reinterpret_cast<uintptr_t>(p));
+  return static_cast<uint32_t>(reinterpret_cast<uintptr_t>(__stack_end__) - reinterpret_cast<uintptr_t>(p));
 }
 }  // namespace hlad::target

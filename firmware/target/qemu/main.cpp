@@ -24,8 +24,8 @@ using namespace hlad;
 using namespace hlad::target;
 using hlad::target::semihost::Line;
 
-constexpr int kScenarioCase = 5;      // SPEC 6 constant-speed case 5: X_V2 = -120, v_V2 = 10
-constexpr uint32_t kCycles = 1500U;   // 15 s at 100 Hz (SPEC 6)
+constexpr int kScenarioCase = 5;     // SPEC 6 constant-speed case 5: X_V2 = -120, v_V2 = 10
+constexpr uint32_t kCycles = 1500U;  // 15 s at 100 Hz (SPEC 6)
 constexpr uint64_t kCycleUs = 10000U;
 // Sanity verdict: the host ends in the left lane, its centre within this of the lane centre.
 constexpr float kSettledTolerance = 0.5f;  // m
@@ -36,10 +36,14 @@ volatile uint32_t g_ticks = 0U;
 qemu::Plant g_plant;
 hal::LoopbackBus g_bus;
 
-int64_t q16(float v) { return static_cast<int64_t>(lrintf(v * 65536.0f)); }
+int64_t q16(float v) {
+  return static_cast<int64_t>(lrintf(v * 65536.0f));
+}
 }  // namespace
 
-extern "C" void SysTick_Handler(void) { g_ticks = g_ticks + 1U; }
+extern "C" void SysTick_Handler(void) {
+  g_ticks = g_ticks + 1U;
+}
 
 int main() {
   g_plant.reset(qemu::constant_speed_case(kScenarioCase));
@@ -85,28 +89,64 @@ int main() {
   const bool crossed = g_plant.ttl_s() >= 0.0f;
   const bool settled = fabsf(h.y - kLeftLane) <= kSettledTolerance;
   Line line;
-  line.str("hlad-ecu-qemu: SPEC 6 constant-speed case ").i32(kScenarioCase)
-      .str(" (X_V2 -120 m, v_V2 10 m/s), HLM-A, ").u32(kCycles).str(" cycles of 10 ms")
+  line.str("hlad-ecu-qemu: SPEC 6 constant-speed case ")
+      .i32(kScenarioCase)
+      .str(" (X_V2 -120 m, v_V2 10 m/s), HLM-A, ")
+      .u32(kCycles)
+      .str(" cycles of 10 ms")
       .flush();
-  line.str("  lane change: decided at t = ").fixed(q16(ttl_decision), 16, 2)
-      .str(" s, TTL (centre across Y = -1) = ").fixed(q16(g_plant.ttl_s()), 16, 2)
-      .str(" s, final Y = ").fixed(q16(h.y), 16, 3).str(" m, yaw ").fixed(q16(h.yaw), 16, 4)
-      .str(" rad").flush();
-  line.str("  final X = ").fixed(q16(h.x), 16, 2).str(" m, v_x = ").fixed(q16(h.v), 16, 2)
-      .str(" m/s; min centre distance ").fixed(q16(g_plant.min_gap_m()), 16, 2)
-      .str(" m; max |delta_f| ").fixed(q16(g_plant.max_abs_delta_f()), 16, 4).str(" rad")
+  line.str("  lane change: decided at t = ")
+      .fixed(q16(ttl_decision), 16, 2)
+      .str(" s, TTL (centre across Y = -1) = ")
+      .fixed(q16(g_plant.ttl_s()), 16, 2)
+      .str(" s, final Y = ")
+      .fixed(q16(h.y), 16, 3)
+      .str(" m, yaw ")
+      .fixed(q16(h.yaw), 16, 4)
+      .str(" rad")
       .flush();
-  line.str("  collision ").str(g_plant.collided() ? "YES" : "no").str(", off road ")
-      .str(g_plant.off_road() ? "YES" : "no").str("; ECU mode ").u32(static_cast<uint32_t>(st.mode))
-      .str(", mode transitions ").u32(st.mode_transitions).str(", fault bits 0x")
-      .u32(st.fault_bits).str(", cycles with both commands active ").u32(active_cycles)
+  line.str("  final X = ")
+      .fixed(q16(h.x), 16, 2)
+      .str(" m, v_x = ")
+      .fixed(q16(h.v), 16, 2)
+      .str(" m/s; min centre distance ")
+      .fixed(q16(g_plant.min_gap_m()), 16, 2)
+      .str(" m; max |delta_f| ")
+      .fixed(q16(g_plant.max_abs_delta_f()), 16, 4)
+      .str(" rad")
       .flush();
-  line.str("  commands accepted ").u32(c.accepted).str(", rejected ").u32(c.rejected)
-      .str(", timeouts ").u32(c.timeouts).str("; ECU rx rejected ").u32(st.rx_rejected)
-      .str(", tx failed ").u32(st.tx_failed).str("; frames on bus ").u32(g_bus.frames_on_bus())
+  line.str("  collision ")
+      .str(g_plant.collided() ? "YES" : "no")
+      .str(", off road ")
+      .str(g_plant.off_road() ? "YES" : "no")
+      .str("; ECU mode ")
+      .u32(static_cast<uint32_t>(st.mode))
+      .str(", mode transitions ")
+      .u32(st.mode_transitions)
+      .str(", fault bits 0x")
+      .u32(st.fault_bits)
+      .str(", cycles with both commands active ")
+      .u32(active_cycles)
       .flush();
-  line.str("  overruns ").u32(overruns).str("; stack high water ").u32(stack_high_water_bytes())
-      .str(" B").flush();
+  line.str("  commands accepted ")
+      .u32(c.accepted)
+      .str(", rejected ")
+      .u32(c.rejected)
+      .str(", timeouts ")
+      .u32(c.timeouts)
+      .str("; ECU rx rejected ")
+      .u32(st.rx_rejected)
+      .str(", tx failed ")
+      .u32(st.tx_failed)
+      .str("; frames on bus ")
+      .u32(g_bus.frames_on_bus())
+      .flush();
+  line.str("  overruns ")
+      .u32(overruns)
+      .str("; stack high water ")
+      .u32(stack_high_water_bytes())
+      .str(" B")
+      .flush();
 
   uint32_t status = qemu::kExitOk;
   if (g_plant.collided()) {
@@ -118,7 +158,10 @@ int main() {
   } else if (overruns != 0U) {
     status = qemu::kExitOverrun;
   }
-  line.str("hlad-ecu-qemu: ").str(status == qemu::kExitOk ? "sane run" : "NOT sane").str(", exit ")
-      .u32(status).flush();
+  line.str("hlad-ecu-qemu: ")
+      .str(status == qemu::kExitOk ? "sane run" : "NOT sane")
+      .str(", exit ")
+      .u32(status)
+      .flush();
   semihost::exit(status);
 }

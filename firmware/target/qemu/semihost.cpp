@@ -14,7 +14,9 @@ uint32_t call(uint32_t op, const void* arg) {
 }
 }  // namespace
 
-void write0(const char* s) { (void)call(kSysWrite0, s); }
+void write0(const char* s) {
+  (void)call(kSysWrite0, s);
+}
 
 void exit(uint32_t code) {
   const uint32_t block[2] = {kAdpStoppedApplicationExit, code};

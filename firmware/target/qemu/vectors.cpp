@@ -11,11 +11,21 @@ void qemu_fault(const char* what) {
   hlad::target::semihost::write0(what);
   hlad::target::semihost::exit(hlad::target::qemu::kExitFault);
 }
-void NMI_Handler(void) { qemu_fault("hlad-ecu-qemu: NMI\n"); }
-void HardFault_Handler(void) { qemu_fault("hlad-ecu-qemu: HardFault\n"); }
-void MemManage_Handler(void) { qemu_fault("hlad-ecu-qemu: MemManage\n"); }
-void BusFault_Handler(void) { qemu_fault("hlad-ecu-qemu: BusFault\n"); }
-void UsageFault_Handler(void) { qemu_fault("hlad-ecu-qemu: UsageFault\n"); }
+void NMI_Handler(void) {
+  qemu_fault("hlad-ecu-qemu: NMI\n");
+}
+void HardFault_Handler(void) {
+  qemu_fault("hlad-ecu-qemu: HardFault\n");
+}
+void MemManage_Handler(void) {
+  qemu_fault("hlad-ecu-qemu: MemManage\n");
+}
+void BusFault_Handler(void) {
+  qemu_fault("hlad-ecu-qemu: BusFault\n");
+}
+void UsageFault_Handler(void) {
+  qemu_fault("hlad-ecu-qemu: UsageFault\n");
+}
 void SysTick_Handler(void);
 }
 
@@ -33,18 +43,46 @@ const Vector hlad_vector_table[16 + kExternalIrqs] = {
     MemManage_Handler,
     BusFault_Handler,
     UsageFault_Handler,
-    nullptr, nullptr, nullptr, nullptr,  // reserved
-    Default_Handler,                     // SVCall
-    Default_Handler,                     // DebugMonitor
-    nullptr,                             // reserved
-    Default_Handler,                     // PendSV
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,          // reserved
+    Default_Handler,  // SVCall
+    Default_Handler,  // DebugMonitor
+    nullptr,          // reserved
+    Default_Handler,  // PendSV
     SysTick_Handler,
     // External interrupts 0..31: none enabled.
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
 };

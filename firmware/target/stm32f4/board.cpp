@@ -115,8 +115,7 @@ void can1_pins_and_clock() {
   // PA11 = CAN1_RX, PA12 = CAN1_TX (DS8626 table 9): MODER = 10 (alternate function),
   // OSPEEDR = 10 (high speed), AFRH nibbles 3 and 4 = 9 (AF9 = CAN1).
   reg(kGpioaModer) = (reg(kGpioaModer) & ~((3U << 22) | (3U << 24))) | (2U << 22) | (2U << 24);
-  reg(kGpioaOspeedr) =
-      (reg(kGpioaOspeedr) & ~((3U << 22) | (3U << 24))) | (2U << 22) | (2U << 24);
+  reg(kGpioaOspeedr) = (reg(kGpioaOspeedr) & ~((3U << 22) | (3U << 24))) | (2U << 22) | (2U << 24);
   reg(kGpioaAfrh) = (reg(kGpioaAfrh) & ~((0xFU << 12) | (0xFU << 16))) | (9U << 12) | (9U << 16);
 }
 
@@ -142,7 +141,9 @@ void watchdog_start() {
   reg(kIwdgKr) = kIwdgKeyRefresh;
 }
 
-void watchdog_refresh() { reg(kIwdgKr) = kIwdgKeyRefresh; }
+void watchdog_refresh() {
+  reg(kIwdgKr) = kIwdgKeyRefresh;
+}
 
 void watchdog_freeze_in_debug() {
   constexpr uint32_t kDbgmcuApb1Fz = 0xE0042008U;  // RM0090 38.16.4

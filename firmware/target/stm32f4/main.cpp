@@ -33,8 +33,12 @@ volatile uint32_t hlad_cycle_overruns = 0U;
 volatile uint32_t hlad_boot_flags = 0U;  // bit 0: last reset by IWDG, bits 8..15: ClockStatus
 }
 
-extern "C" void SysTick_Handler(void) { g_ticks = g_ticks + 1U; }
-extern "C" void CAN1_RX0_IRQHandler(void) { g_can.on_rx_fifo0_irq(); }
+extern "C" void SysTick_Handler(void) {
+  g_ticks = g_ticks + 1U;
+}
+extern "C" void CAN1_RX0_IRQHandler(void) {
+  g_can.on_rx_fifo0_irq();
+}
 
 int main() {
   // The table is at 0x08000000 (aliased at 0 when booting from flash); VTOR says so explicitly,

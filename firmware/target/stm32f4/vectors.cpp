@@ -1,6 +1,6 @@
 // Vector table of the STM32F407 image (RM0090 table 61): 16 core exceptions + 82 interrupts.
-// Only SysTick (the 100 Hz cycle tick) and CAN1 RX0 (FIFO 0 message pending) are used; every other vector points
-// at Default_Handler (which spins until the watchdog resets the ECU).
+// Only SysTick (the 100 Hz cycle tick) and CAN1 RX0 (FIFO 0 message pending) are used; every other vector
+// points at Default_Handler (which spins until the watchdog resets the ECU).
 #include <cstdint>
 
 #include "firmware/target/common/startup.hpp"
@@ -42,4 +42,5 @@ static_assert(sizeof(VectorTable) == 4 * (16 + kIrqCount), "98 words, no padding
 }  // namespace hlad::target::stm32f4
 
 extern "C" __attribute__((section(".isr_vector"), used))
-const hlad::target::stm32f4::VectorTable hlad_vector_table = {__stack_end__, hlad::target::stm32f4::make_handlers()};
+const hlad::target::stm32f4::VectorTable hlad_vector_table = {__stack_end__,
+                                                              hlad::target::stm32f4::make_handlers()};
