@@ -8,7 +8,7 @@
 #   2. HIL: hlad-sim run ... --can vcan0, which drives build/bin/hlad-ecu --can vcan0 --sync as a
 #      separate process over SocketCAN, lock-stepped by SIM_Sync. Where the host kernel has no CAN,
 #      all HIL runs share one boot of Debian's kernel under QEMU (tools/vcan/run-in-vcan.sh);
-#   3. compares: TS (LCSS, Eq. 39-40, eps 0.5 m, 10 Hz) >= 0.99 and the same decision times within
+#   3. compares: TS (LCSS, Eq. 40-41, eps 0.5 m, 10 Hz) >= 0.99 and the same decision times within
 #      one 10 ms cycle.
 # Exit 0 when every case agrees. Inside the harness this script is re-entered with --guest.
 set -euo pipefail

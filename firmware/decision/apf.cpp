@@ -1,4 +1,4 @@
-// The APF of a neighbour (Eq. 22-24) and the event trigger (Eq. 25).
+// The APF of a neighbour (Eq. 23-24) and the event trigger (Eq. 25).
 #include "firmware/decision/apf.hpp"
 
 #include "firmware/fixed/fixmath.hpp"
@@ -51,9 +51,9 @@ ApfShape apf_shape(const Params& p, const VehicleObs& nv) {
   const Q16 kappa = clamp01(nv.kappa);
   const Q16 ek = fx::exp<Q16>(kappa);
   ApfShape s{};
-  s.inv_2sx2_q30 = inv_2s2_q30(p.apf_b_x * ek * length_of(p, nv));  // sigma_x = b_x e^kappa L (Eq. 22)
-  s.inv_2sy2_q30 = inv_2s2_q30(p.apf_b_y * width_of(p, nv));        // sigma_y = b_y W (Eq. 22)
-  s.lam_num = p.apf_lambda0 * ek;                                   // lambda0 e^kappa (Eq. 23)
+  s.inv_2sx2_q30 = inv_2s2_q30(p.apf_b_x * ek * length_of(p, nv));  // sigma_x = b_x e^kappa L (Eq. 23)
+  s.inv_2sy2_q30 = inv_2s2_q30(p.apf_b_y * width_of(p, nv));        // sigma_y = b_y W (Eq. 23)
+  s.lam_num = p.apf_lambda0 * ek;                                   // lambda0 e^kappa (Eq. 24)
   s.kappa = kappa;
   return s;
 }
@@ -68,8 +68,8 @@ Q16 apf_field(const Params& p, const ApfShape& s, Meters dx, Meters dy, Seconds 
   const Q16 qa = apf_power(shape_q(s, dx, dy), p.apf_a);
   const UnitInterval e = fx::exp<UnitInterval>(-qa);
   const Seconds t = ttc + p.apf_eps;
-  const Q16 lambda = s.lam_num / (t * t);  // Eq. 23
-  return mul<Q16>(lambda, e);              // Eq. 22
+  const Q16 lambda = s.lam_num / (t * t);  // Eq. 24
+  return mul<Q16>(lambda, e);              // Eq. 23
 }
 
 bool apf_fires_band(const Params& p, const ApfShape& s, Q16 qa, Meters gap, MetersPerSecond closing) {

@@ -1,4 +1,4 @@
-// The artificial potential field of a neighbour (Eq. 22-24) and its event trigger (Eq. 25)
+// The artificial potential field of a neighbour (Eq. 23-24) and its event trigger (Eq. 25)
 // (docs/model.md, "Collision risk and trigger").
 #pragma once
 
@@ -21,7 +21,7 @@ struct ApfShape {
 ApfShape apf_shape(const Params& p, const VehicleObs& nv);
 // TTC: longitudinal centre gap / closing speed when closing, else capped at ttc_max.
 Seconds apf_ttc(const Params& p, Meters x_host, MetersPerSecond v_host, Meters x_nv, MetersPerSecond v_nv);
-// The field of the NV at the host's position (Eq. 22), Q16.
+// The field of the NV at the host's position (Eq. 23), Q16.
 Q16 apf_field(const Params& p, const ApfShape& s, Meters dx, Meters dy, Seconds ttc);
 // Eq. 25: field > Y_sf, with the TTC from the longitudinal gap and the closing speed computed
 // only where the answer depends on it. Same arithmetic as apf_field where it is not certain.
@@ -29,7 +29,7 @@ bool apf_fires(const Params& p, const ApfShape& s, Meters dx, Meters dy, Meters 
 // Convenience: field of nv at the host (both states).
 Q16 apf_risk(const Params& p, const VehicleObs& host, const VehicleObs& nv);
 
-// ---- the kernels of Eq. 22 and 25, shared with the game's pair loop ----
+// ---- the kernels of Eq. 23 and 25, shared with the game's pair loop ----
 inline constexpr Q16 kApfQMax = Q16::from_double(16.0);  // q beyond: exp(-q^a) is 0 in Q30
 // ln(field / Y_sf) = ln(lambda0/Y_sf) + kappa - 2 ln(TTC + eps) - q^a is certain outside the
 // band [apf_log_sure + kappa, apf_log_cut + kappa) of q^a; this margin keeps the fast paths exact.
@@ -47,7 +47,7 @@ inline Q16 apf_power(Q16 q, int a) {
   return Q16::from_raw(static_cast<int32_t>(r));
 }
 
-// q of Eq. 22 from the Q8 squares of the offsets.
+// q of Eq. 23 from the Q8 squares of the offsets.
 inline Q16 apf_q_sq(const ApfShape& s, uint32_t dx2_q8, uint32_t dy2_q8) {
   const uint64_t q =
       static_cast<uint64_t>(dx2_q8) * s.inv_2sx2_q30 + static_cast<uint64_t>(dy2_q8) * s.inv_2sy2_q30;  // Q38

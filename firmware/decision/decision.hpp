@@ -1,4 +1,4 @@
-// The lane-change decision (paper Sec. IV, Eq. 22-39): the state machine (lane keeping / lane
+// The lane-change decision (paper Sec. IV, Eq. 23-39): the state machine (lane keeping / lane
 // change / abort) that runs the sliced game at 10 Hz and hands Y_N to the steering and a_x to the
 // longitudinal control (docs/model.md, "Decision rules"). Its parts: params.hpp (the parameter
 // set), apf.hpp (risk and trigger), scene.hpp (who plays), stop_check.hpp (the abort rule's

@@ -282,11 +282,11 @@ void GameSolver::job_row(int r) {
         if (alpha == 0) {
           continue;
         }
-        const int32_t dv = host_[r].v[i].raw() - nv_[c].v[i].raw();  // Eq. 32 (and Eq. 29 for the NV)
-        const int32_t dv2 = dv < 0 ? sq_q16(Q16::from_raw(dv)) : 0;  // zeta, Eq. 34 / 31
+        const int32_t dv = host_[r].v[i].raw() - nv_[c].v[i].raw();  // Eq. 33 (and Eq. 29 for the NV)
+        const int32_t dv2 = dv < 0 ? sq_q16(Q16::from_raw(dv)) : 0;  // zeta, Eq. 35 / 31
         const uint32_t dx2 = sq_q8(q8_of(adx));
         const uint32_t dy2 = sq_q8(q8_of(ady));
-        const uint32_t inv = inv_gap_q24(dx2, dy2, eps_q8_);  // Eq. 33 in Eq. 31, Q24
+        const uint32_t inv = inv_gap_q24(dx2, dy2, eps_q8_);  // Eq. 34 in Eq. 32, Q24
         hc += w_q16(wh_.vlat, dv2) + w_q24(wh_.slat, inv);    // alpha^2 k_slat Gamma_slat
         if (follows) {  // the NV's leader is the HV: Gamma_slog of the NV on the same pair
           nc += w_q16(wn_.vlog, dv2) + w_q24(wn_.slog, inv);

@@ -1,4 +1,4 @@
-// The distance kernels the APF (Eq. 22) and the cost's gap terms (Eq. 28/31) share, sized for the
+// The distance kernels the APF (Eq. 23) and the cost's gap terms (Eq. 28/32) share, sized for the
 // Cortex-M4: 32x32->64 multiplies (SMULL/UMULL) and one 32-bit UDIV, no 64-bit division (a
 // __udivmoddi4 call costs ~100 instructions there).
 #pragma once
@@ -23,7 +23,7 @@ inline uint32_t sq_q8(uint32_t m_q8) {
   return (m_q8 * m_q8 + 128U) >> 8;
 }  // <= 2^32 - 2^25
 
-// 1 / (dx^2 + dy^2 + eps) in Q24 (Eq. 28/31 with Eq. 30/33); eps >= 1 m^2 keeps it <= 2^24.
+// 1 / (dx^2 + dy^2 + eps) in Q24 (Eq. 28/32 with Eq. 30/34); eps >= 1 m^2 keeps it <= 2^24.
 inline uint32_t inv_gap_q24(uint32_t dx2_q8, uint32_t dy2_q8, uint32_t eps_q8) {
   return 0xFFFFFFFFU / (dx2_q8 + dy2_q8 + eps_q8);  // the sum is <= 3.4e7 in Q8
 }

@@ -63,9 +63,9 @@ struct Params {
   Q16 omega_vlog, omega_slog, omega_vlat, omega_slat;
   Q16 vartheta;  // normalisation of Gamma_e
   Q16 k_c;       // comfort weight (0: the paper's cost)
-  Q16 eps_gap;   // m^2, epsilon of Eq. 28/31 (>= 1, see Cost)
+  Q16 eps_gap;   // m^2, epsilon of Eq. 28/32 (>= 1, see Cost)
   Cost tie_tolerance;
-  // APF (Eq. 22-24) and trigger (Eq. 25)
+  // APF (Eq. 23-24) and trigger (Eq. 25)
   int apf_a;  // integer shape exponent 1..4
   Q16 apf_b_x, apf_b_y;
   Q16 apf_lambda0;  // s^2

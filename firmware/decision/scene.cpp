@@ -2,9 +2,9 @@
 //
 // Roles (paper Sec. II: "after finishing the lane-change, the black bus is the LV"): a target-lane
 // vehicle entirely ahead of the host (its rear bumper at or ahead of the host's front bumper) is
-// the host's leader after the change (LV), not the conflict vehicle; the NV of Eq. 31-34 and the
+// the host's leader after the change (LV), not the conflict vehicle; the NV of Eq. 32-35 and the
 // game is the nearest target-lane vehicle that is not entirely ahead (behind or alongside).
-// Otherwise a faster vehicle that passed the host keeps Eq. 32's zeta term (v_host - v_nv < 0) on
+// Otherwise a faster vehicle that passed the host keeps Eq. 35's zeta term (v_host - v_nv < 0) on
 // every lane-change row and the host never changes into the free gap behind it.
 #include "firmware/decision/scene.hpp"
 

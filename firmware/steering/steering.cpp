@@ -60,7 +60,7 @@ Outputs LateralController::step(const Inputs& in) {
   preview(in, &o);
   o.delta_f_star = brain(&o);
 
-  // Neuromuscular lag (Eq. 21), exact for the held input.
+  // Neuromuscular lag (Eq. 22), exact for the held input.
   const int64_t star48 = static_cast<int64_t>(o.delta_f_star.raw()) * kQ24ToW48;
   lag_ += mul_shift(star48 - lag_, p_.lag_gain.raw(), 30);
   o.delta_lag = w48_to_q24(lag_);

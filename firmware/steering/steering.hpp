@@ -1,4 +1,4 @@
-// Human-like lateral control (paper Sec. III-C/D, Eq. 5-21, Algorithm 1): two-point preview on a
+// Human-like lateral control (paper Sec. III-C/D, Eq. 5-22, Algorithm 1): two-point preview on a
 // straight road, the BELCM learner, the neuromuscular lag and the output limits, at the fixed 10 ms
 // step (params::kControl.cycle_time). docs/model.md, "Steering: two-point preview and BELCM".
 //
@@ -11,7 +11,7 @@
 //   exactly (zero-order hold): d_k = d_{k-1} + (1 - b)(raw_k - d_{k-1}), b = exp(-dt/tau).
 // - Algorithm 1 order: SI and ES (ES with the previous lag output), Eq. 9 and 12 with the A and P
 //   of the old weights, clamp every weight to its bounds, then delta_f* = A - P with the new ones.
-// - The lag 1/(1 + tau_d s) (Eq. 21) for a held input: y_k = y_{k-1} + (1 - a)(u_k - y_{k-1}),
+// - The lag 1/(1 + tau_d s) (Eq. 22) for a held input: y_k = y_{k-1} + (1 - a)(u_k - y_{k-1}),
 //   a = exp(-dt/tau_d) folded at compile time.
 // - No wind-up: the limits (|delta_f| <= delta_f_max, then the rate limit) act on the output only.
 //   The lag state and ES keep the unlimited lag output (the driver's own muscle output; feeding the
@@ -24,7 +24,7 @@
 // - signals s = [e_N (Q16 m, clamped +-e_n_max <= 32), theta_N (Q24 rad, |.| < 3pi/2 since phi is
 //   wrapped to +-pi), dtheta_F (Q24 rad/s, clamped +-dtheta_f_max <= 16)].
 // - The weights are stored as the gains they make: g_Ai = eta_i W_Ai, g_Pi = eta_i W_Pi (then
-//   xi_i = g_Ai - g_Pi, Eq. 20); W_Ath as itself. With eta_1 = 2e-6 the paper's W_A1 is ~2000 while
+//   xi_i = g_Ai - g_Pi, Eq. 21); W_Ath as itself. With eta_1 = 2e-6 the paper's W_A1 is ~2000 while
 //   g_A1 = 0.004 rad/m; every gain is O(1). Format: int64 with 48 fraction bits ("W48", range
 //   +-32768, step 3.6e-15), bounds |g|, |W_Ath| <= kGainLimit = 16.
 // - Learning in gain form: dg_Ai = eta_i dW_Ai = (alpha_A eta_i^2) s_i max(0, ES - A). The rate
@@ -126,7 +126,7 @@ struct Params {
   Q16 varpi_4;      // -
   Q24 tau_N;        // s
   Q24 tau_F;        // s
-  Q30 lag_gain;     // 1 - exp(-dt/tau_d), Eq. 21 exact for the 10 ms hold
+  Q30 lag_gain;     // 1 - exp(-dt/tau_d), Eq. 22 exact for the 10 ms hold
   Q30 filter_gain;  // 1 - exp(-dt/tau_dtheta_f)
   Q16 inv_dt;       // 1/dt, 1/s
   // Range guards and output limits (firmware/params/hlad.params [steering]).
@@ -232,7 +232,7 @@ struct Inputs {
 struct Outputs {
   Radians delta_f;            // front wheel angle to the vehicle, limited (|.| <= delta_f_max, rate)
   Radians delta_f_star;       // Eq. 18 (range-guarded), the brain's ideal angle
-  Radians delta_lag;          // Eq. 21 before the limits
+  Radians delta_lag;          // Eq. 22 before the limits
   Meters e_n;                 // Eq. 13
   Radians theta_n;            // Eq. 14
   Radians theta_f;            // far-point angle (the far point on the lane centre)

@@ -1,4 +1,4 @@
-// hlad-sim ts A.csv B.csv: trajectory similarity (Eq. 39-40) of two trajectory files' host paths,
+// hlad-sim ts A.csv B.csv: trajectory similarity (Eq. 40-41) of two trajectory files' host paths,
 // resampled to 10 Hz, eps = 0.5 m (docs/model.md, "Metrics").
 #include <cstdio>
 #include <cstring>

@@ -33,7 +33,7 @@ const Command kCommands[] = {
     {"tables", "every case of both sets, both models: Tables III and V, metrics.csv, plots",
      hlad::sim::cmd_tables},
     {"plot", "figures like the paper's Figs. 11-18 from `tables` runs (gnuplot PNG)", hlad::sim::cmd_plot},
-    {"ts", "trajectory similarity TS (LCSS, Eq. 39-40) of two trajectory.csv files", hlad::sim::cmd_ts},
+    {"ts", "trajectory similarity TS (LCSS, Eq. 40-41) of two trajectory.csv files", hlad::sim::cmd_ts},
     {"decide", "one lane-change game of the firmware (fixed point) for a given situation",
      hlad::sim::cmd_decide},
     {"drive", "drive V2 (or V1) yourself against the controller: keyboard, gamepad, wheel",

@@ -119,7 +119,7 @@ int anchor_violations(const ecu::Config& c) {
     if (fires(-10.0, 0.4)) ++bad;
     const bool closing =
         decision::apf_risk(p, car(0.0, yh, 12.0, 0.5), car(-10.0, yn, 14.0, 0.4)) > p.apf_y_sf;
-    if (!closing) ++bad;  // 2 m/s closing at 10 m: fires for kappa 0.4 (Eq. 23)
+    if (!closing) ++bad;  // 2 m/s closing at 10 m: fires for kappa 0.4 (Eq. 24)
   } else if (model == "HLM-B") {
     if (fires(-10.0, 0.7)) ++bad;
   }

@@ -78,7 +78,7 @@ std::optional<bool> yielded(const std::string& dir, const ScenarioId& id) {
   return s.find("true", p) == s.find_first_not_of(" ", p + 10);
 }
 
-// TS of two runs' host trajectories (Eq. 39-40: eps 0.5 m, 10 Hz); NaN if unreadable.
+// TS of two runs' host trajectories (Eq. 40-41: eps 0.5 m, 10 Hz); NaN if unreadable.
 double ts_of(const std::string& dir, const ScenarioId& a, const ScenarioId& b) {
   std::vector<Point> pts[2];
   const ScenarioId ids[2] = {a, b};
@@ -444,7 +444,7 @@ std::string cell_table(const Runs& runs, const char* model) {
 std::string ts_section(const Runs& runs) {
   std::ostringstream md;
   md << "## Trajectory similarity between the models\n\n";
-  md << "TS (Eq. 39-40; LCSS on (X, Y) at 10 Hz, eps 0.5 m) of each simulated HLM-A lane change "
+  md << "TS (Eq. 40-41; LCSS on (X, Y) at 10 Hz, eps 0.5 m) of each simulated HLM-A lane change "
         "against HLM-B's in the same case and against the same competitor. The paper's Table VI "
         "gives TS of HLM against HD (0.68-1.00); the human trajectories are not published, so this "
         "shows how far apart the two models drive.\n\n";

@@ -30,7 +30,7 @@ struct DriveOptions {
 // Per-sample ECU internals the dashboard shows and trajectory.csv appends (v2_kappa, apf_risk).
 struct EcuDiag {
   double v2_kappa = -1.0;  // the ECU's kappa estimate of track 2 (V2), -1 while it has none
-  double apf_risk = 0.0;   // the APF risk of the target-side neighbour (Eq. 22-24)
+  double apf_risk = 0.0;   // the APF risk of the target-side neighbour (Eq. 23-24)
 };
 
 struct DriveResult {

@@ -3,7 +3,7 @@
 // input file. Everything ends in one normalised triple per 10 ms step:
 //   steer in [-1, 1] (+1 = full lock to the left, ISO 8855), throttle and brake in [0, 1].
 //
-// Mapping file format (host_sim/hmi/mappings/*.map; README "Drive it yourself"): one `key = value` a
+// Mapping file format (host_sim/hmi/mappings/*.map; docs/drive.md): one `key = value` a
 // line, `#` starts a comment, unknown keys are errors (with the line number).
 //   name = TEXT                 shown on screen
 //   api = controller|joystick   controller: SDL game-controller axes by name (leftx, lefty, rightx,

@@ -110,7 +110,7 @@ double rect_distance(const Rect& ra, const Rect& rb) {
 }
 
 int lcss(const std::vector<Point>& a, const std::vector<Point>& b, double eps) {
-  // Bottom-up form of Eq. 39's recursion: L[i][j] = LCSS of a[i..] and b[j..].
+  // Bottom-up form of Eq. 40's recursion: L[i][j] = LCSS of a[i..] and b[j..].
   const size_t m = a.size(), n = b.size();
   std::vector<int> next(n + 1, 0), cur(n + 1, 0);
   for (size_t i = m; i-- > 0;) {
@@ -130,7 +130,7 @@ int lcss(const std::vector<Point>& a, const std::vector<Point>& b, double eps) {
 double trajectory_similarity(const std::vector<Point>& a, const std::vector<Point>& b, double eps) {
   const size_t k = std::min(a.size(), b.size());
   if (k == 0) return 0.0;
-  return static_cast<double>(lcss(a, b, eps)) / static_cast<double>(k);  // Eq. 40
+  return static_cast<double>(lcss(a, b, eps)) / static_cast<double>(k);  // Eq. 41
 }
 
 std::vector<Point> resample(const std::vector<double>& t, const std::vector<double>& x,

@@ -1,4 +1,4 @@
-// Metrics of a run (docs/model.md, "Metrics"; paper Sec. V, Tables III and V, Eq. 39-40) on the host's
+// Metrics of a run (docs/model.md, "Metrics"; paper Sec. V, Tables III and V, Eq. 40-41) on the host's
 // trajectory sampled at 100 Hz, t = 0 at scenario start.
 #pragma once
 
@@ -66,7 +66,7 @@ struct Rect {
 };
 double rect_distance(const Rect& a, const Rect& b);
 
-// LCSS of two point sequences (Eq. 39) and TS (Eq. 40), Euclidean distance, threshold eps.
+// LCSS of two point sequences (Eq. 40) and TS (Eq. 41), Euclidean distance, threshold eps.
 struct Point {
   double x, y;
 };

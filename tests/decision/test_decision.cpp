@@ -109,7 +109,7 @@ static void test_apf_trigger_meets_spec4_anchors(void**) {
   assert_true(fires_at(kA, -10, 0.8));
   assert_false(fires_at(kA, -10, 0.4));
   assert_false(fires_at(kB, -10, 0.7));
-  // Closing speed raises lambda (Eq. 23): 2 m/s closing at 10 m makes HLM-A fire for kappa 0.4.
+  // Closing speed raises lambda (Eq. 24): 2 m/s closing at 10 m makes HLM-A fire for kappa 0.4.
   assert_true(fires_at(kA, -10, 0.4, 2.0));
   std::printf("APF HLM-A 10 m behind: kappa 0.4 -> %.3f, 0.6 -> %.3f; HLM-B kappa 0.7 -> %.3f (Y_sf 1)\n",
               d::apf_risk(kA, car(0, -3, 12), car(-10, 1, 12, 0.4)).to_double(),
@@ -523,7 +523,7 @@ static void test_scene_roles_agree_with_double_reference(void**) {
 // Closed-loop symptom (interaction case 3 after yielding): the host behind a slow leader, V2 has
 // passed and is entirely ahead in the target lane and faster, the gap behind it free. V2 is the
 // target-lane leader, so the game has no NV and the host starts the change at the first solve.
-// Were V2 the NV (the nearest vehicle), Eq. 32's zeta term would penalise every lane-change row.
+// Were V2 the NV (the nearest vehicle), Eq. 35's zeta term would penalise every lane-change row.
 static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   g_dec.configure(kA);
   g_in = d::Inputs{};

@@ -1,5 +1,5 @@
 // Independent double-precision reference of the human-like lateral controller (paper
-// Eq. 5-21, Algorithm 1): two-point preview on a straight road, the BELCM learner, the
+// Eq. 5-22, Algorithm 1): two-point preview on a straight road, the BELCM learner, the
 // neuromuscular lag and the output limits. It follows the paper and docs/model.md, not the
 // fixed-point code: it keeps the paper's weights W (not the firmware's eta-scaled gains), uses
 // Eigen vectors for the three stimulus channels and std:: maths in double.
@@ -79,7 +79,7 @@ inline BelcmRefParams belcm_ref_params(const params::Model& m) {
 
 struct BelcmRefOutputs {
   double delta_f = 0.0;       // limited output to the vehicle
-  double delta_lag = 0.0;     // unlimited lag output (Eq. 21)
+  double delta_lag = 0.0;     // unlimited lag output (Eq. 22)
   double delta_f_star = 0.0;  // Eq. 18
   double e_n = 0.0;
   double theta_n = 0.0;
@@ -148,7 +148,7 @@ class BelcmReference {
 
     const double star = W_Ath_ * si.maxCoeff() + W_A_.dot(si) - W_P_.dot(si);  // Eq. 18
     o.delta_f_star = std::clamp(star, -p_.delta_star_max, p_.delta_star_max);
-    const double lag_a = std::exp(-p_.dt / p_.tau_d);  // Eq. 21, exact for a held input
+    const double lag_a = std::exp(-p_.dt / p_.tau_d);  // Eq. 22, exact for a held input
     lag_ = lag_a * lag_ + (1.0 - lag_a) * o.delta_f_star;
     o.delta_lag = lag_;
     const double limited = std::clamp(lag_, -p_.delta_max, p_.delta_max);

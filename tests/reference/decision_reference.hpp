@@ -1,4 +1,4 @@
-// Independent double-precision reference of the lane-change decision (Eq. 22-39): APF, TTC,
+// Independent double-precision reference of the lane-change decision (Eq. 23-39): APF, TTC,
 // trigger, cost, host/NV prediction and the bimatrix game. It follows the paper and docs/model.md in
 // plain double arithmetic (std::exp, std::atan, full cost re-evaluation per cell), sharing no code
 // with firmware/decision. The host predictor law is the one documented in firmware/decision/game.cpp
@@ -37,7 +37,7 @@ inline double ax_of(int k) {
 }
 constexpr int kAx = 13, kN = 6;
 
-// ---- APF (Eq. 22-24), TTC ----
+// ---- APF (Eq. 23-24), TTC ----
 inline double ttc(const P& p, double xh, double vh, double xn, double vn) {
   const double closing = xn <= xh ? vn - vh : vh - vn;
   if (closing <= 0) return p.d.ttc_max;
@@ -133,8 +133,8 @@ inline double cost(const P& p, double kappa, int alpha, double a, const Traj& se
       g_slog = p.m.omega_vlog * (dv < 0 ? 1.0 : 0.0) * dv * dv + p.m.omega_slog / (ds * ds + p.d.eps_gap);
     }
     if (nv) {
-      const double dv = self.v[i] - nv->v[i];                                    // Eq. 32
-      const double ds = std::hypot(nv->x[i] - self.x[i], nv->y[i] - self.y[i]);  // Eq. 33
+      const double dv = self.v[i] - nv->v[i];                                    // Eq. 33
+      const double ds = std::hypot(nv->x[i] - self.x[i], nv->y[i] - self.y[i]);  // Eq. 34
       g_slat = p.m.omega_vlat * (dv < 0 ? 1.0 : 0.0) * dv * dv + p.m.omega_slat / (ds * ds + p.d.eps_gap);
     }
     const double a2 = alpha * alpha;

@@ -118,7 +118,7 @@ void test_lcss_matches_a_hand_worked_example(void** /*state*/) {
   // Threshold: with eps = 0.05 nothing matches; with eps = 1 every a_i meets some b in order.
   assert_int_equal(lcss(a, b, 0.05), 0);
   assert_int_equal(lcss(a, b, 1.0), 3);  // b has 4 points but a2 (1,0) is 1.02 from b2: still 3
-  // Empty sequence: 0 (Eq. 39's base case) and TS 0.
+  // Empty sequence: 0 (Eq. 40's base case) and TS 0.
   assert_int_equal(lcss({}, b, 0.5), 0);
   HLAD_ASSERT_NEAR(trajectory_similarity(a, {}, 0.5), 0.0, 0.0);
   // Identical trajectories: TS = 1.

@@ -29,7 +29,7 @@ const params::Model& model_of(int m) {
   return m == 0 ? params::kHlmA : params::kHlmB;
 }
 
-// xi_i = g_Ai - g_Pi (Eq. 20) of the fixed controller.
+// xi_i = g_Ai - g_Pi (Eq. 21) of the fixed controller.
 double xi_fixed(const LateralController& c, int i) {
   return w48(c.weights().g_A[i] - c.weights().g_P[i]);
 }
@@ -96,7 +96,7 @@ static void test_compile_time_constants_are_exact(void** /*state*/) {
       HLAD_ASSERT_NEAR(r / (pm.alpha_A * eta[i] * eta[i]), 1.0, 1e-9);
       assert_true(p.eta[i].mantissa >= (1 << 30));
     }
-    // Eq. 21 discretised exactly: a = exp(-dt/tau_d) at compile time.
+    // Eq. 22 discretised exactly: a = exp(-dt/tau_d) at compile time.
     HLAD_ASSERT_NEAR(p.lag_gain.to_double(), 1.0 - std::exp(-kDt / pm.tau_d), 2e-9);
     HLAD_ASSERT_NEAR(p.filter_gain.to_double(), 1.0 - std::exp(-kDt / params::kSteering.tau_dtheta_f), 2e-9);
   }

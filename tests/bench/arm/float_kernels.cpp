@@ -103,7 +103,7 @@ float Belcm::step(float y, float yaw, float v_x, float y_target) {
   float star = wth_ * a_th;
   for (int i = 0; i < 3; ++i) star += (ga_[i] - gp_[i]) * s[i];  // Eq. 18
   star = clampf(star, -p_.delta_star_max, p_.delta_star_max);
-  lag_ += p_.lag_gain * (star - lag_);  // Eq. 21
+  lag_ += p_.lag_gain * (star - lag_);  // Eq. 22
   out_ = clampf(clampf(lag_, -p_.delta_f_max, p_.delta_f_max), out_ - p_.delta_step_max,
                 out_ + p_.delta_step_max);
   return out_;
@@ -181,7 +181,7 @@ Result Game::solve(const Situation& s) {
   const int cols = nv ? kAx : 1;
   const bool nv_follows = nv && h.x >= n.x;
   const W wh = weights(clampf(h.kappa, 0.0f, 1.0f)), wn = weights(clampf(n.kappa, 0.0f, 1.0f));
-  // APF shape (Eq. 22-23).
+  // APF shape (Eq. 23-24).
   const float ek = expf(clampf(n.kappa, 0.0f, 1.0f));
   const float sx = kBx * ek * (n.length > 0.0f ? n.length : kLength);
   const float sy = kBy * (n.width > 0.0f ? n.width : kWidth);
@@ -265,7 +265,7 @@ Result Game::solve(const Situation& s) {
           const float inv = inv_gap(dx, dy);
           hc += wh.vlat * dv2 + wh.slat * inv;
           if (follows) nc += wn.vlog * dv2 + wn.slog * inv;
-          if (ok) {  // Eq. 22-25 along the prediction
+          if (ok) {  // Eq. 23-25 along the prediction
             const float q = dx * dx * i2sx2 + dy * dy * i2sy2;
             float qa = q;
             for (int k = 1; k < apf_a && k < 4; ++k) qa *= q;
