@@ -1,5 +1,5 @@
 // Fixed point (the product modules) against the single-precision float build of the same
-// equations (bench/float_kernels), on one situation of SPEC 6 case 5 (t = 0): host at (-100, -3)
+// equations (bench/float_kernels), on one situation of constant-speed case 5 (t = 0): host at (-100, -3)
 // 12 m/s behind V3 (-65, -3, 5 m/s), V2 in the left lane at (-120, 1) 10 m/s.
 #include "firmware/target/bench/bench.hpp"
 
@@ -60,9 +60,18 @@ steering::LateralController g_steer;
 bench_float::Belcm g_steer_f;
 decision::GameSolver g_game;
 bench_float::Game g_game_f;
-}  // namespace
 
-bool run() {
+// What the kernels returned, printed side by side (fixed beside float).
+struct Results {
+  Q16 kappa;
+  float kappa_f = 0.0f;
+  Radians delta_f;
+  float delta_f_f = 0.0f;
+  decision::GameResult game{};
+  bench_float::Result game_f{};
+};
+
+void bench_division() {
   // libgcc's 64-bit division (__aeabi_uldivmod -> __udivmoddi4): 11 % of a cycle by count of
   // calls (fixed-point div<>, the game's 1/(d^2 + eps)); its cost per call, for the note.
   name("64-bit division, libgcc (2^46 + 12345) / 6553600");
@@ -73,20 +82,24 @@ bool run() {
   const uint64_t dq = dn / dd;
   hlad_bench_end();
   g_div_n = dq;
+}
 
+void bench_kappa(Results& r) {
   // kappa lookup
   name("kappa lookup, fixed (Q16 bilinear)");
   hlad_bench_begin();
-  const Q16 k =
+  r.kappa =
       aggressiveness::kappa_lookup(MetersPerSecond::from_raw(g_v_raw), RadiansPerSecond::from_raw(g_r_raw));
   hlad_bench_end();
-  g_sink = k.raw();
+  g_sink = r.kappa.raw();
   name("kappa lookup, float");
   hlad_bench_begin();
-  const float kf = bench_float::kappa_lookup(g_vf, g_rf);
+  r.kappa_f = bench_float::kappa_lookup(g_vf, g_rf);
   hlad_bench_end();
-  g_sinkf = kf;
+  g_sinkf = r.kappa_f;
+}
 
+void bench_belcm(Results& r) {
   // BELCM step, after 5 warm-up steps (the far-point derivative has its previous sample).
   g_steer.configure(steering::kHlmA);
   g_steer_f.configure(kBelcmA);
@@ -97,25 +110,27 @@ bool run() {
   }
   name("BELCM step, fixed (W48 gains)");
   hlad_bench_begin();
-  const steering::Outputs so = g_steer.step(in);
+  r.delta_f = g_steer.step(in).delta_f;
   hlad_bench_end();
-  g_sink = so.delta_f.raw();
+  g_sink = r.delta_f.raw();
   name("BELCM step, float");
   hlad_bench_begin();
-  const float sf = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
+  r.delta_f_f = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
   hlad_bench_end();
-  g_sinkf = sf;
+  g_sinkf = r.delta_f_f;
+}
 
+void bench_game(Results& r) {
   // One full game solve (13 NV columns x 26 host rows).
   const decision::Situation& sit = kSituation;
   g_game.configure(kDecisionA);
   name("game solve, fixed (full, all slices)");
   hlad_solve_begin();
   hlad_bench_begin();
-  const decision::GameResult& gr = g_game.solve(sit);
+  r.game = g_game.solve(sit);
   hlad_bench_end();
   hlad_solve_end();
-  g_sink = gr.hv_ax.raw() + gr.alpha;
+  g_sink = r.game.hv_ax.raw() + r.game.alpha;
   // The same solve slice by slice, as the cycle runs it.
   g_game.start(sit);
   for (int s = 0; s < decision::kCyclesPerSolve; ++s) {
@@ -144,34 +159,46 @@ bool run() {
   sf_sit.alpha_side = -1;
   name("game solve, float (full)");
   hlad_bench_begin();
-  const bench_float::Result fr = g_game_f.solve(sf_sit);
+  r.game_f = g_game_f.solve(sf_sit);
   hlad_bench_end();
-  g_sinkf = fr.hv_ax;
+  g_sinkf = r.game_f.hv_ax;
+}
 
+void print_results(const Results& r) {
   Line line;
   line.str("bench: kappa fixed ")
-      .fixed(k.raw(), 16, 5)
+      .fixed(r.kappa.raw(), 16, 5)
       .str(" float ")
-      .fixed(static_cast<int32_t>(kf * 65536.0f), 16, 5)
+      .fixed(static_cast<int32_t>(r.kappa_f * 65536.0f), 16, 5)
       .str("; BELCM delta_f fixed ")
-      .fixed(so.delta_f.raw(), 24, 6)
+      .fixed(r.delta_f.raw(), 24, 6)
       .str(" float ")
-      .fixed(static_cast<int32_t>(sf * 16777216.0f), 24, 6)
+      .fixed(static_cast<int32_t>(r.delta_f_f * 16777216.0f), 24, 6)
       .str(" rad")
       .flush();
   line.str("bench: game fixed alpha ")
-      .i32(gr.alpha)
+      .i32(r.game.alpha)
       .str(" a_x ")
-      .fixed(gr.hv_ax.raw(), 16, 2)
+      .fixed(r.game.hv_ax.raw(), 16, 2)
       .str(" nash ")
-      .i32(gr.nash_count)
+      .i32(r.game.nash_count)
       .str("; float alpha ")
-      .i32(fr.alpha)
+      .i32(r.game_f.alpha)
       .str(" a_x ")
-      .fixed(static_cast<int32_t>(fr.hv_ax * 65536.0f), 16, 2)
+      .fixed(static_cast<int32_t>(r.game_f.hv_ax * 65536.0f), 16, 2)
       .str(" nash ")
-      .i32(fr.nash_count)
+      .i32(r.game_f.nash_count)
       .flush();
+}
+}  // namespace
+
+bool run() {
+  Results r;
+  bench_division();
+  bench_kappa(r);
+  bench_belcm(r);
+  bench_game(r);
+  print_results(r);
   return true;
 }
 

@@ -7,7 +7,7 @@
 namespace hlad::target::qemu {
 
 inline constexpr uint32_t kCpuHz = 25000000U;  // hw/arm/mps2.c SYSCLK_FRQ
-inline constexpr uint32_t kCycleHz = 100U;     // SPEC 6: control at 100 Hz
+inline constexpr uint32_t kCycleHz = 100U;     // control at 100 Hz (docs/model.md, "Frame, units and road")
 
 // Exit status of the run (SYS_EXIT_EXTENDED): 0 only for a sane run.
 inline constexpr uint32_t kExitOk = 0U;
