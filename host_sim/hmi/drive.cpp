@@ -98,6 +98,7 @@ class Session final : public Driver {
     }
     row.t = s.t;
     out_->inputs.push_back(row);
+    if (opt_.on_input) opt_.on_input(row);
     if (viewer_ != nullptr) show(s, row);
     cmd.delta_cmd = row.delta_cmd;
     cmd.ax_cmd = row.ax_cmd;

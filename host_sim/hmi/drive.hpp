@@ -4,6 +4,7 @@
 // Table III). The closed loop is run_scenario's; the driver is called once per 10 ms cycle.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct DriveOptions {
   bool realtime = true;       // pace at 100 Hz wall time (live input always is)
   std::string screenshot;     // BMP of the window at screenshot_at (s)
   double screenshot_at = 0.0;
+  // Called with every input row as it is recorded (on the drive's thread): lets a caller follow a
+  // live drive by its steps rather than by the wall clock.
+  std::function<void(const InputRow&)> on_input;
 };
 
 // Per-sample ECU internals the dashboard shows and trajectory.csv appends (v2_kappa, apf_risk).

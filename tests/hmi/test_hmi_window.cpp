@@ -20,6 +20,14 @@
 using namespace hlad::sim;
 
 namespace {
+// Waits until the drive has recorded at least n rows of a kind (counted by its on_input hook), or
+// 30 s of wall time have passed (a drive that never sees the input then fails its assertions).
+void wait_for_rows(const std::atomic<int>& rows, int n) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (rows < n && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
 
 const std::string kTmp = HLAD_TEST_TMP;
 
@@ -209,7 +217,9 @@ void test_live_keyboard_drive_in_the_window_is_recorded_and_replays(void** /*sta
   o.out_dir = out;
   o.mapping_path = map;
   make_dirs(out);
-  std::thread person([] {
+  std::atomic<int> left_rows{0};  // rows the drive recorded with the left arrow held
+  o.on_input = [&left_rows](const InputRow& row) { left_rows += (row.keys & kKeyLeft) != 0U; };
+  std::thread person([&left_rows] {
     while (!SDL_WasInit(SDL_INIT_VIDEO)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const auto key = [](SDL_Keycode k, bool down) {
       SDL_Event e{};
@@ -220,11 +230,11 @@ void test_live_keyboard_drive_in_the_window_is_recorded_and_replays(void** /*sta
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     key(SDLK_LEFT, true);
     key(SDLK_UP, true);
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    key(SDLK_SPACE, true);  // pause, then resume: wall time that the drive does not see
+    wait_for_rows(left_rows, 10);  // the drive has seen the keys, however loaded the machine
+    key(SDLK_SPACE, true);         // pause, then resume: wall time that the drive does not see
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     key(SDLK_SPACE, true);
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    wait_for_rows(left_rows, 20);
     key(SDLK_LEFT, false);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     key(SDLK_q, true);  // the person ends the drive
@@ -282,7 +292,13 @@ void test_gamepad_unplugged_mid_drive_hands_over_to_the_keyboard(void** /*state*
   o.mapping_path = map;
   make_dirs(out);
   std::atomic<bool> attached{false};
-  std::thread person([&attached] {
+  std::atomic<int> pad_rows{0};   // rows the drive recorded from the controller
+  std::atomic<int> full_rows{0};  // of those, at full throttle
+  o.on_input = [&pad_rows, &full_rows](const InputRow& row) {
+    pad_rows += row.source == InputSource::kController;
+    full_rows += row.source == InputSource::kController && row.mapped.throttle == 1.0;
+  };
+  std::thread person([&attached, &pad_rows, &full_rows] {
     while (!SDL_WasInit(SDL_INIT_GAMECONTROLLER)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
     SDL_VirtualJoystickDesc d{};
@@ -298,10 +314,10 @@ void test_gamepad_unplugged_mid_drive_hands_over_to_the_keyboard(void** /*state*
     attached = true;
     SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, -32768);  // pedals released
     SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERLEFT, -32768);
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    wait_for_rows(pad_rows, 10);  // the drive has seen the released pedals (they arm the controller)
     SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, 32767);  // full throttle
     SDL_JoystickSetVirtualAxis(j, SDL_CONTROLLER_AXIS_LEFTX, -16384);        // half left
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    wait_for_rows(full_rows, 20);  // held until the drive has used it, however loaded the machine
     SDL_JoystickClose(j);
     SDL_JoystickDetachVirtual(dev);  // unplugged mid-drive
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
