@@ -188,8 +188,16 @@ void CanLog::log(uint64_t t_us, const hal::CanFrame& f) {
   if (file_ == nullptr) return;
   std::fprintf(file_, "(%" PRIu64 ".%06" PRIu64 ") %s %03" PRIX32 "#", t_us / 1000000, t_us % 1000000,
                iface_.c_str(), f.id);
-  for (int i = 0; i < f.dlc && i < 8; ++i) std::fprintf(file_, "%02X", f.data[i]);
-  std::fputc('\n', file_);
+  // The data bytes in hex, formatted here: a printf per byte was most of a traffic episode's logging.
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  char hex[2 * 8 + 1];
+  int n = 0;
+  for (int i = 0; i < f.dlc && i < 8; ++i) {
+    hex[n++] = kHex[f.data[i] >> 4];
+    hex[n++] = kHex[f.data[i] & 0x0F];
+  }
+  hex[n++] = '\n';
+  std::fwrite(hex, 1, static_cast<size_t>(n), file_);
 }
 
 void CanLog::close() {
