@@ -10,6 +10,7 @@ packages=(
   qemu-system-arm                                                             # ECU image under emulation
   qemu-system-x86 busybox-static can-utils kmod cpio iproute2 xz-utils zstd time  # vcan harness
   gnuplot-nox                                                                 # plots
+  sumo sumo-tools parallel                                                    # mixed traffic (hlad-sim traffic)
   valgrind                                                                    # tools/decision_callgrind.sh
   gcovr universal-ctags                                                       # make coverage, function lengths
   libsdl2-dev libsdl2-ttf-dev fonts-dejavu-core xvfb xauth                  # person in the loop
