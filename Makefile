@@ -14,6 +14,7 @@ help:
 	@echo "make run    the paper's scenarios in closed loop (embedded default): tables, plots"
 	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
 	@echo "make results  make run, then docs/results.md refreshed from build/results/results.md"
+	@echo "make traffic  hlad in SUMO's mixed traffic beside SUMO's own drivers (build/traffic/)"
 	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | coverage | clean"
 
 deps:
@@ -139,6 +140,13 @@ fuzz: fuzz-build
 
 fuzz-short: fuzz-build
 	tools/fuzz.sh $(FUZZ) 30
+
+# Mixed traffic in SUMO (docs/traffic.md): hlad's two models beside SUMO's LC2013 and SL2015
+# drivers, three densities, 20 seeds a cell, into $(BUILD)/traffic/ (tools/traffic.sh): the table
+# printed, summary.csv, lane_changes.csv, plots/; each cell's line gives the episodes' speed.
+.PHONY: traffic
+traffic: build
+	tools/traffic.sh $(BUILD) 1-20 $(JOBS)
 
 # Fault injection in the simulator (hlad-sim run --fault SPEC; host_sim/loop/faults.hpp): the matrix of
 # every fault kind x a lane change in progress / lane keeping x HLM-A/HLM-B in the embedded default,

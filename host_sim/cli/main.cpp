@@ -18,6 +18,7 @@ int cmd_replay(int argc, char** argv);
 int cmd_calibrate(int argc, char** argv);
 int cmd_report(int argc, char** argv);
 int cmd_faults(int argc, char** argv);
+int cmd_traffic(int argc, char** argv);
 }  // namespace hlad::sim
 
 namespace {
@@ -46,6 +47,8 @@ const Command kCommands[] = {
      hlad::sim::cmd_report},
     {"faults", "the fault-injection matrix (every --fault kind x phase x model): modes, timing, gaps",
      hlad::sim::cmd_faults},
+    {"traffic", "the ECU (or SUMO's own driver) drives one host through SUMO's mixed traffic",
+     hlad::sim::cmd_traffic},
 };
 
 void usage(FILE* out) {
