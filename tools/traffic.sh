@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # make traffic: the default traffic study (docs/traffic.md, "The default study") into BUILD/traffic/.
 #
-#   tools/traffic.sh BUILD_DIR [SEEDS] [JOBS]     (defaults: build, 1-20, nproc)
+#   tools/traffic.sh BUILD_DIR [SEEDS] [JOBS] [full]     (defaults: build, 1-20, nproc)
 #
 # Cells: per density light/medium/dense, hlad HLM-A and HLM-B and SUMO's LC2013 driver in LC2013
-# traffic, SUMO's SL2015 driver in SL2015 (sublane) traffic, and hlad HLM-A and HLM-B in SL2015
-# traffic; each cell over SEEDS with JOBS episodes in parallel (BUILD/traffic/cells/<cell>/), then
-# one merge: BUILD/traffic/summary.csv, lane_changes.csv, table.md (printed) and plots/.
+# traffic, SUMO's SL2015 driver in SL2015 (sublane) traffic; with `full` also hlad HLM-A and
+# HLM-B in SL2015 traffic (the sublane model costs 3-5x, so not in the default). Each cell over
+# SEEDS with JOBS episodes in parallel (BUILD/traffic/cells/<cell>/), then one merge:
+# BUILD/traffic/summary.csv, lane_changes.csv, table.md (printed) and plots/.
 set -euo pipefail
 BUILD=$(cd "${1:-build}" && pwd)
 SEEDS=${2:-1-20}
 JOBS=${3:-$(nproc 2>/dev/null || echo 2)}
+FULL=${4:-}
 SIM=$BUILD/bin/hlad-sim
 OUT=$BUILD/traffic
 [ -x "$SIM" ] || { echo "traffic: $SIM missing (make build)" >&2; exit 1; }
@@ -34,8 +36,10 @@ for density in light medium dense; do
   run_cell "hlad_HLM-B_${density}_lc2013" --model HLM-B --driver hlad --density "$density"
   run_cell "lc2013_${density}_lc2013" --driver lc2013 --density "$density"
   run_cell "sl2015_${density}_sl2015" --driver sl2015 --density "$density"
-  run_cell "hlad_HLM-A_${density}_sl2015" --model HLM-A --driver hlad --density "$density" --lc-model sl2015
-  run_cell "hlad_HLM-B_${density}_sl2015" --model HLM-B --driver hlad --density "$density" --lc-model sl2015
+  if [ "$FULL" = full ]; then
+    run_cell "hlad_HLM-A_${density}_sl2015" --model HLM-A --driver hlad --density "$density" --lc-model sl2015
+    run_cell "hlad_HLM-B_${density}_sl2015" --model HLM-B --driver hlad --density "$density" --lc-model sl2015
+  fi
 done
 "$SIM" traffic --merge "${dirs[@]}" --out "$OUT"
 wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN{printf "%.0f", b - a}')

@@ -39,6 +39,7 @@ void usage(FILE* f) {
       "  --fault SPEC (repeatable): on the bus path as in hlad-sim run (times from the host's entry).\n"
       "  --warmup S: SUMO time before the host enters (default: the road's for the duration).\n"
       "  --net FILE.net.xml: another build of the default road (default: the build's).\n"
+      "  --no-plots: DIR/table.md without DIR/plots/ (gnuplot).\n"
       "  --merge DIR...: join shards (each a --seeds range run anywhere) into DIR.\n",
       road::kHostInsertX, road::max_duration());
 }
@@ -77,7 +78,7 @@ int cmd_traffic(int argc, char** argv) {
     usage(stdout);
     return 0;
   }
-  if (!a.merge.empty()) return merge_traffic_studies(a.merge, a.out_dir);
+  if (!a.merge.empty()) return merge_traffic_studies(a.merge, a.out_dir, a.plots);
   // An earlier run's summary must not outlive a failure of this one.
   std::remove((a.out_dir + "/summary.csv").c_str());
   ::signal(SIGPIPE, SIG_IGN);  // a SUMO server that goes away is an error, not a signal
@@ -116,6 +117,7 @@ int cmd_traffic(int argc, char** argv) {
   s.traci_host = a.traci_host;
   s.traci_port = a.traci_port;
   s.out_dir = a.out_dir;
+  s.plots = a.plots;
   return run_traffic_study(s);
 }
 

@@ -136,6 +136,10 @@ int parse_traffic_args(int argc, const char* const* argv, double max_duration, T
       a.realtime = true;
       continue;
     }
+    if (std::strcmp(f, "--no-plots") == 0) {
+      a.plots = false;
+      continue;
+    }
     if (std::strcmp(f, "--merge") == 0) {
       while (i + 1 < argc && std::strncmp(argv[i + 1], "--", 2) != 0) a.merge.push_back(argv[++i]);
       if (a.merge.empty()) {

@@ -2,8 +2,8 @@
 //   --model HLM-A|HLM-B --driver hlad|lc2013|sl2015 --density light|medium|dense
 //   [--demand FILE.rou.xml] [--lc-model lc2013|sl2015] [--seeds A-B] [--duration S] [--jobs N]
 //   [--traci HOST:PORT] [--can IFACE [--realtime] [--ecu PATH]] [--fault SPEC]... [--warmup S]
-//   [--net FILE.net.xml] --out DIR
-//   --merge DIR... --out DIR
+//   [--net FILE.net.xml] [--no-plots] --out DIR
+//   --merge DIR... [--no-plots] --out DIR
 #pragma once
 
 #include <string>
@@ -29,6 +29,7 @@ struct TrafficArgs {
   int traci_port = 0;
   std::string can_iface, ecu_path;
   bool realtime = false;
+  bool plots = true;  // --no-plots: the table only
   std::vector<FaultSpec> faults;
   std::string net;  // "" the build's default road
   std::string out_dir;

@@ -170,6 +170,10 @@ std::string metrics_text(const EpisodeOptions& o, const EpisodeResult& r, const 
   j << "  \"rect_collisions\": " << m.rect_collisions << ",\n";
   j << "  \"traffic_collisions\": " << m.traffic_collisions << ",\n";
   j << "  \"min_gap_m\": " << num(m.min_gap_m, 3) << ",\n";
+  if (!m.min_gap_with.empty()) {
+    j << "  \"min_gap_at_s\": " << num(m.min_gap_t, 2) << ",\n";
+    j << "  \"min_gap_with\": \"" << m.min_gap_with << "\",\n";
+  }
   j << "  \"min_ttc_s\": " << opt_json(m.min_ttc_s, 3) << ",\n";
   if (m.min_ttc_s) {
     j << "  \"min_ttc_at_s\": " << num(m.min_ttc_t, 2) << ",\n";

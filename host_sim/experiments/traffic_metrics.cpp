@@ -170,7 +170,7 @@ TrafficMetrics traffic_metrics(const TrafficTrace& tr) {
     const TrafficVehicle* ttc_other = nullptr;
     for (const TrafficVehicle& o : s.others) {
       const double gap = rect_distance(rect_of(s.host), rect_of(o));
-      m.min_gap_m = std::min(m.min_gap_m, gap);
+      if (gap < m.min_gap_m) m.min_gap_m = gap, m.min_gap_t = s.t, m.min_gap_with = o.id;
       const bool by_sumo =
           std::find(s.sumo_collisions.begin(), s.sumo_collisions.end(), o.id) != s.sumo_collisions.end();
       if ((gap <= 0.0 || by_sumo) && touching.count(o.id) == 0) {

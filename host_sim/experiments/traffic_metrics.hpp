@@ -51,6 +51,8 @@ struct TrafficMetrics {
   int rect_collisions = 0;           // of which the oriented rectangles overlapped
   int traffic_collisions = 0;        // SUMO collisions between other vehicles (step-vehicle pairs)
   double min_gap_m = 0.0;            // smallest rectangle distance to any vehicle within the watch range
+  double min_gap_t = 0.0;            // s, when
+  std::string min_gap_with;          // to whom
   std::optional<double> min_ttc_s;   // none: never closing on any vehicle in its path
   double min_ttc_t = 0.0;            // s, when
   std::string min_ttc_with;          // with whom

@@ -425,7 +425,7 @@ SummaryKey summary_key(const std::string& row) {
   return k;
 }
 
-int traffic_report(const std::string& dir, std::string* table, std::string* err) {
+int traffic_report(const std::string& dir, bool with_plots, std::string* table, std::string* err) {
   std::vector<Row> rows, lcs;
   if (!read_rows(dir + "/summary.csv", &rows, err) || !read_rows(dir + "/lane_changes.csv", &lcs, err))
     return 1;
@@ -443,7 +443,7 @@ int traffic_report(const std::string& dir, std::string* table, std::string* err)
     *err = dir + "/table.md: cannot write";
     return 1;
   }
-  return plots(dir, cells, err) ? 0 : 1;
+  return !with_plots || plots(dir, cells, err) ? 0 : 1;
 }
 
 }  // namespace hlad::sim

@@ -19,7 +19,8 @@ struct SummaryKey {
 };
 SummaryKey summary_key(const std::string& row);
 
-// Writes DIR/table.md and DIR/plots/*.png (gnuplot); *table is the Markdown. 0, or 1 with *err.
-int traffic_report(const std::string& dir, std::string* table, std::string* err);
+// Writes DIR/table.md and (with_plots) DIR/plots/*.png (gnuplot); *table is the Markdown. 0, or 1
+// with *err.
+int traffic_report(const std::string& dir, bool with_plots, std::string* table, std::string* err);
 
 }  // namespace hlad::sim

@@ -312,13 +312,13 @@ int run_traffic_study(const StudyOptions& o) {
                 progress.simulated(), progress.wall(), progress.wall_sum(), o.jobs);
   write_text(o.out_dir + "/timing.csv", timing);
   std::string table;
-  if (traffic_report(o.out_dir, &table, &err) != 0) return fail(err);
+  if (traffic_report(o.out_dir, o.plots, &table, &err) != 0) return fail(err);
   std::printf("%s", table.c_str());
   std::fprintf(stderr, "%s\n", progress.summary(o.jobs).c_str());
   return 0;
 }
 
-int merge_traffic_studies(const std::vector<std::string>& dirs, const std::string& out) {
+int merge_traffic_studies(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
   std::map<std::pair<std::string, int>, std::string> rows;  // (cell, seed) -> row
   std::map<std::pair<std::string, int>, std::vector<std::string>> lcs;
   double sim = 0.0, wall_sum = 0.0;
@@ -357,7 +357,7 @@ int merge_traffic_studies(const std::vector<std::string>& dirs, const std::strin
   }
   if (!write_summary(out, all_rows, all_lcs)) return fail(out + "/summary.csv: cannot write");
   std::string table, err;
-  if (traffic_report(out, &table, &err) != 0) return fail(err);
+  if (traffic_report(out, plots, &table, &err) != 0) return fail(err);
   std::printf("%s", table.c_str());
   if (wall_sum > 0) {
     std::fprintf(stderr,

@@ -20,6 +20,7 @@ struct StudyOptions {
   int traci_port = 0;
   std::string out_dir;
   bool progress = true;  // a line per episode on stderr, with the ETA
+  bool plots = true;     // DIR/plots/ (gnuplot) beside DIR/table.md
 };
 
 // 0: every episode ran (the summary written); 1: one failed (message on stderr, no summary.csv).
@@ -27,6 +28,6 @@ int run_traffic_study(const StudyOptions& o);
 
 // Joins the shards' summaries (DIR/summary.csv, lane_changes.csv) into out: summary.csv,
 // lane_changes.csv, table.md (printed) and the plots. 0, or 1 with the message on stderr.
-int merge_traffic_studies(const std::vector<std::string>& dirs, const std::string& out);
+int merge_traffic_studies(const std::vector<std::string>& dirs, const std::string& out, bool plots);
 
 }  // namespace hlad::sim

@@ -85,9 +85,9 @@ else
   say "skip: SUMO missing (needs root for a private mount namespace)"
 fi
 
-# The same seeds again, one job: identical files (timing.csv is the wall clock, the PNGs not compared).
-expect 0 "hlad HLM-A" -- "$SIM" traffic --model HLM-A "${SHORT[@]}" --seeds 1-2 --jobs 1 --out "$TMP/b"
-diff -r -x timing.csv -x '*.png' "$TMP/a" "$TMP/b" > "$TMP/determinism.diff" && say "ok: the same seeds give identical files" ||
+# The same seeds again, one job: identical files (timing.csv is the wall clock; no plots this time).
+expect 0 "hlad HLM-A" -- "$SIM" traffic --model HLM-A "${SHORT[@]}" --seeds 1-2 --jobs 1 --no-plots --out "$TMP/b"
+diff -r -x timing.csv -x plots "$TMP/a" "$TMP/b" > "$TMP/determinism.diff" && say "ok: the same seeds give identical files" ||
   bad "the same seeds differ: $(head -n 5 "$TMP/determinism.diff")"
 
 # The same seed through TraCI to a sumo server on a free port: identical files.
@@ -98,7 +98,7 @@ for _ in $(seq 50); do
   grep -q ":$(printf '%04X' "$port") .* 0A " /proc/net/tcp 2> /dev/null && break  # LISTEN, without connecting
   sleep 0.1
 done
-expect 0 "hlad HLM-A" -- "$SIM" traffic --model HLM-A "${SHORT[@]}" --seeds 1-1 --traci "127.0.0.1:$port" --out "$TMP/t"
+expect 0 "hlad HLM-A" -- "$SIM" traffic --model HLM-A "${SHORT[@]}" --seeds 1-1 --traci "127.0.0.1:$port" --no-plots --out "$TMP/t"
 for f in trajectory.csv metrics.json can.log episode.csv; do
   cmp -s "$TMP/a/1/$f" "$TMP/t/1/$f" && say "ok: TraCI = in-process: $f" || bad "TraCI and in-process differ in $f"
 done
@@ -106,9 +106,9 @@ kill "$server" 2> /dev/null
 wait "$server" 2> /dev/null
 
 # Two shards through GNU parallel, merged: the one run's summary.
-parallel --will-cite "$SIM" traffic --model HLM-A "${SHORT[@]}" --seeds {}-{} --out "$TMP/shard{}" '>' /dev/null '2>&1' ::: 1 2 ||
+parallel --will-cite "$SIM" traffic --model HLM-A "${SHORT[@]}" --seeds {}-{} --no-plots --out "$TMP/shard{}" '>' /dev/null '2>&1' ::: 1 2 ||
   bad "parallel shards failed"
-expect 0 "hlad HLM-A" -- "$SIM" traffic --merge "$TMP/shard1" "$TMP/shard2" --out "$TMP/m"
+expect 0 "hlad HLM-A" -- "$SIM" traffic --merge "$TMP/shard1" "$TMP/shard2" --no-plots --out "$TMP/m"
 for f in summary.csv lane_changes.csv table.md; do
   cmp -s "$TMP/a/$f" "$TMP/m/$f" && say "ok: merged shards = one run: $f" || bad "merged shards differ from one run in $f"
 done
@@ -116,10 +116,10 @@ expect 1 "is in another shard too" -- "$SIM" traffic --merge "$TMP/shard1" "$TMP
 expect 1 "no complete summary.csv" -- "$SIM" traffic --merge "$TMP/e" --out "$TMP/m3"
 
 # SUMO's own driver, and a fault on the bus path in traffic (the ECU leaves active).
-expect 0 "SUMO sl2015" -- "$SIM" traffic --driver sl2015 "${SHORT[@]}" --seeds 1-1 --out "$TMP/p"
+expect 0 "SUMO sl2015" -- "$SIM" traffic --driver sl2015 "${SHORT[@]}" --seeds 1-1 --no-plots --out "$TMP/p"
 awk -F, 'NR == 2 && ($2 != "sl2015" || $3 != "" || $5 != "sl2015" || $19 != "") {exit 1}' "$TMP/p/summary.csv" ||
   bad "SUMO driver row: $(sed -n 2p "$TMP/p/summary.csv")"
-expect 0 "hlad HLM-B" -- "$SIM" traffic --model HLM-B "${SHORT[@]}" --seeds 1-1 --fault drop:VEH_EgoMotion@3+1 --out "$TMP/f"
+expect 0 "hlad HLM-B" -- "$SIM" traffic --model HLM-B "${SHORT[@]}" --seeds 1-1 --fault drop:VEH_EgoMotion@3+1 --no-plots --out "$TMP/f"
 awk -F, 'NR == 2 && ($19 < 1 || $20 != 3) {exit 1}' "$TMP/f/summary.csv" &&
   say "ok: the dropped ego motion takes the ECU to fault in traffic" ||
   bad "fault in traffic: $(sed -n 2p "$TMP/f/summary.csv")"
