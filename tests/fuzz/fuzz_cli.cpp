@@ -1,11 +1,14 @@
-// libFuzzer target hlad-fuzz-cli: `hlad-sim run`'s argument parser (host_sim/cli/run_args.cpp) and the
-// fault SPEC parser (host_sim/loop/faults.cpp) on arbitrary text. The input is split at '\n' into
-// argv tokens (at most 32). Invariants (abort on a break):
+// libFuzzer target hlad-fuzz-cli: `hlad-sim run`'s and `hlad-sim traffic`'s argument parsers
+// (host_sim/cli/run_args.cpp, traffic_args.cpp) and the fault SPEC parser (host_sim/loop/faults.cpp)
+// on arbitrary text. The input is split at '\n' into argv tokens (at most 32). Invariants (abort on
+// a break):
 //   P1 no crash, no sanitizer report, whatever the text;
 //   P2 a parse either succeeds or names what is wrong (non-empty message);
 //   P3 an accepted run has the required fields in range (case, competitor, duration, model), and
 //      every accepted fault window is inside [0, 3600] s with its kind's options in range;
-//   P4 a --fault argument that parses is re-parsed from its own text to the same fault.
+//   P4 a --fault argument that parses is re-parsed from its own text to the same fault;
+//   P5 an accepted traffic command line has --out, and either shards to merge or one driver, one
+//      of density and demand, ordered seeds, a duration inside the road and its faults before its end.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "host_sim/cli/run_args.hpp"
+#include "host_sim/cli/traffic_args.hpp"
 #include "host_sim/loop/faults.hpp"
 
 using namespace hlad::sim;
@@ -41,6 +45,31 @@ void check_fault(const FaultSpec& f) {
     broken("P4 re-parse differs");
   }
 }
+
+constexpr double kRoadDuration = 150.0;  // s, the traffic road's longest episode (any bound will do)
+
+void check_traffic(std::vector<const char*> argv) {
+  argv[0] = "traffic";
+  TrafficArgs t;
+  std::string err;
+  if (parse_traffic_args(static_cast<int>(argv.size()), argv.data(), kRoadDuration, &t, &err) != 0) {
+    if (err.empty()) broken("P2 traffic arguments refused without a message");
+    return;
+  }
+  if (t.help) return;
+  if (t.out_dir.empty()) broken("P5 traffic without --out");
+  if (!t.merge.empty()) return;
+  if (t.driver != "hlad" && t.driver != "lc2013" && t.driver != "sl2015") broken("P5 driver");
+  if (t.driver == "hlad" && t.model != "HLM-A" && t.model != "HLM-B") broken("P5 model");
+  if (t.density.empty() == t.demand.empty()) broken("P5 density and demand");
+  if (t.seed_from < 0 || t.seed_to < t.seed_from) broken("P5 seeds");
+  if (!(t.duration_s > 0.0 && t.duration_s <= kRoadDuration)) broken("P5 duration");
+  if (t.jobs < 1 || t.jobs > 64 || (t.jobs > 1 && t.traci_port > 0)) broken("P5 jobs");
+  for (const auto& s : t.faults) {
+    check_fault(s);
+    if (s.start_s >= t.duration_s) broken("P5 fault after the episode");
+  }
+}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -64,6 +93,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   std::vector<const char*> argv;
   for (const auto& t : tokens) argv.push_back(t.c_str());
+  check_traffic(argv);
   RunArgs a;
   err.clear();
   const int rc = parse_run_args(static_cast<int>(argv.size()), argv.data(), &a, &err);
