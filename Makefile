@@ -102,10 +102,12 @@ vcan-test: build
 	@echo "vcan-test: harness measured: $$(cat build/vcan/last-run.txt)"
 
 # HIL: hlad-sim drives hlad-ecu --sync as a separate process over vcan (in the QEMU-booted
-# kernel where this one has no CAN), compared with the embedded default (tools/hil.sh).
+# kernel where this one has no CAN), compared with the embedded default (tools/hil.sh); the same
+# for one episode in SUMO's traffic (tools/traffic_hil.sh, ~20 s).
 .PHONY: hil
 hil: build
 	tools/hil.sh $(BUILD)
+	tools/traffic_hil.sh $(BUILD)
 
 bench: build
 	$(BUILD)/bin/hlad-bench
@@ -144,9 +146,13 @@ fuzz-short: fuzz-build
 # Mixed traffic in SUMO (docs/traffic.md): hlad's two models beside SUMO's LC2013 and SL2015
 # drivers, three densities, 20 seeds a cell, into $(BUILD)/traffic/ (tools/traffic.sh): the table
 # printed, summary.csv, lane_changes.csv, plots/; each cell's line gives the episodes' speed.
-.PHONY: traffic
+# traffic-full adds hlad in SL2015 (sublane) traffic.
+.PHONY: traffic traffic-full
 traffic: build
 	tools/traffic.sh $(BUILD) 1-20 $(JOBS)
+
+traffic-full: build
+	tools/traffic.sh $(BUILD) 1-20 $(JOBS) full
 
 # Fault injection in the simulator (hlad-sim run --fault SPEC; host_sim/loop/faults.hpp): the matrix of
 # every fault kind x a lane change in progress / lane keeping x HLM-A/HLM-B in the embedded default,
