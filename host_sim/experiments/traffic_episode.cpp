@@ -89,6 +89,7 @@ std::vector<std::string> sumo_args(const EpisodeOptions& o) {
                                 // A stuck vehicle stays stuck (no teleport out of a jam).
                                 "--time-to-teleport", "-1", "--no-step-log", "true", "--duration-log.disable",
                                 "true", "--xml-validation", "never"};
+  if (o.gui_start) a.push_back("--start");
   if (o.cell.lc_model == LcModel::kLc2013) {
     a.insert(a.end(), {"--lanechange.duration", num(kLc2013Duration, 1)});
   } else {

@@ -53,6 +53,8 @@ struct EpisodeOptions {
   std::string can_iface, ecu_path;
   bool realtime = false;
   std::vector<FaultSpec> faults;
+  // Through TraCI: a sumo-gui server runs each reloaded episode without waiting for its play button.
+  bool gui_start = false;
 };
 
 // SUMO's command-line options for the episode.

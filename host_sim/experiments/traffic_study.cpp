@@ -238,7 +238,7 @@ bool run_traci(const StudyOptions& o, StudyProgress* progress, std::map<int, Out
   api->connect(o.traci_host, o.traci_port);
   if (!api->ok()) {
     first.error = "--traci " + where + ": no SUMO server answers there (libtraci: " + api->error() +
-                  "); start one with sumo-gui --remote-port " + std::to_string(o.traci_port) +
+                  "); start one with sumo-gui --start --remote-port " + std::to_string(o.traci_port) +
                   " -c build/sumo/road.sumocfg";
     return false;
   }
@@ -246,6 +246,7 @@ bool run_traci(const StudyOptions& o, StudyProgress* progress, std::map<int, Out
     EpisodeOptions eo = o.episode;
     eo.seed = seed;
     eo.out_dir = episode_dir(o.out_dir, seed);
+    eo.gui_start = true;
     const Clock::time_point t0 = Clock::now();
     const EpisodeResult r = run_episode(*api, eo);
     Outcome& out = (*outcomes)[seed];

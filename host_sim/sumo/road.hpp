@@ -41,9 +41,10 @@ inline double lane_centre(int lane) {
   return params::kRoad.right_lane_centre + lane * params::kRoad.lane_width;
 }
 
-// The longest episode the road holds: the host at v_max ends a watch range before the end.
+// The longest episode the road holds, in whole seconds: the host at v_max ends a watch range
+// before the end.
 inline double max_duration() {
-  return (kEndX - kWatchRange - kHostInsertX) / params::kRoad.v_max;
+  return std::floor((kEndX - kWatchRange - kHostInsertX) / params::kRoad.v_max);
 }
 // The warm-up before the host enters: the slowest class that entered at t = 0 has passed the
 // host's last position plus the watch range by the end of the episode, so the traffic around
