@@ -2,6 +2,7 @@
 #include "host_sim/sumo/sumo_traffic.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "host_sim/sumo/road.hpp"
@@ -57,7 +58,7 @@ bool SumoTraffic::start(const TrafficSetup& setup, std::string* err) {
 bool SumoTraffic::check_road(std::string* err) {
   const int n = api_.lane_count(road::kEdge);
   if (!api_.ok()) {
-    *err = "the network has no edge '" + std::string(road::kEdge) + "' (" + api_.error() + ")";
+    *err = "the network's edge '" + std::string(road::kEdge) + "': " + api_.error();
     return false;
   }
   std::string why;
