@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <set>
 #include <sstream>
 #include <tuple>
 
+#include "firmware/supervisor/supervisor.hpp"
 #include "host_sim/loop/simulation.hpp"
 #include "host_sim/loop/vehicle_bus.hpp"
 #include "host_sim/sumo/object_selection.hpp"
@@ -202,6 +204,7 @@ std::string metrics_text(const EpisodeOptions& o, const EpisodeResult& r, const 
   j << (m.lane_changes.empty() ? "" : "\n  ") << "],\n";
   j << "  \"ecu_mode_changes\": " << r.mode_changes << ",\n";
   j << "  \"ecu_mode_max\": " << r.mode_max << ",\n";
+  j << "  \"vehicles_outside_ecu_ranges\": " << r.outside_ecu_ranges << ",\n";
   if (facts != nullptr) {
     j << "  \"transport\": \"" << facts->transport << "\",\n";
     j << "  \"frames_sent\": " << facts->frames_sent << ",\n";
@@ -244,6 +247,27 @@ std::vector<std::string> lane_change_rows(const EpisodeOptions& o, const Traffic
     rows.push_back(s.str());
   }
   return rows;
+}
+
+// The distinct vehicles whose length or width lies outside VEH_ObjInfo's plausibility ranges.
+int outside_ecu_ranges(const TrafficTrace& trace) {
+  const supervisor::MessageCheck* info = nullptr;
+  for (const supervisor::MessageCheck& c : supervisor::kChecks) {
+    if (c.id == can::VehObjInfo0::kId) info = &c;
+  }
+  if (info == nullptr) return 0;
+  const supervisor::SignalRange& len = info->range[1];  // YAW_RATE, LENGTH, WIDTH
+  const supervisor::SignalRange& wid = info->range[2];
+  std::set<std::string> seen;
+  for (const TrafficStep& s : trace.steps) {
+    for (const TrafficVehicle& v : s.others) {
+      if (v.length < len.lo.to_double() || v.length > len.hi.to_double() || v.width < wid.lo.to_double() ||
+          v.width > wid.hi.to_double()) {
+        seen.insert(v.id);
+      }
+    }
+  }
+  return static_cast<int>(seen.size());
 }
 
 // The ECU's mode changes after it first became active (a clean run: none).
@@ -304,6 +328,7 @@ void run_hlad(const EpisodeOptions& o, SumoTraffic& traffic, double t0, EpisodeR
     s.lc_state = r.samples[j].host_lc_state;
   }
   out->metrics = traffic_metrics(trace);
+  out->outside_ecu_ranges = outside_ecu_ranges(trace);
   count_modes(r.samples, out);
   std::vector<TrajectoryRow> rows;
   const std::vector<SlotSample>& slots = world.slots();

@@ -74,8 +74,11 @@ struct EpisodeResult {
   std::string error;  // non-empty: the episode failed (no files to trust)
   TrafficMetrics metrics;
   int mode_changes = 0, mode_max = 0;  // the ECU's; SUMO's drivers: 0
-  double simulated_s = 0.0;            // warm-up and episode
-  std::string summary_row;             // kSummaryHeader's columns
+  // Vehicles within the watch range whose size the ECU's plausibility check refuses (a user's
+  // demand with a 16.5 m trailer: the ECU never becomes active or degrades while it is in a slot).
+  int outside_ecu_ranges = 0;
+  double simulated_s = 0.0;  // warm-up and episode
+  std::string summary_row;   // kSummaryHeader's columns
   std::vector<std::string> lane_change_rows;
 };
 
