@@ -1,14 +1,15 @@
 // The lane-change decision (paper Sec. IV, Eq. 23-39): the state machine (lane keeping / lane
 // change / abort) that runs the sliced game at 10 Hz and hands Y_N to the steering and a_x to the
 // longitudinal control (docs/model.md, "Decision rules"). Its parts: params.hpp (the parameter
-// set), apf.hpp (risk and trigger), scene.hpp (who plays), stop_check.hpp (the abort rule's
-// check), game.hpp (cost and equilibrium).
+// set), apf.hpp (risk and trigger), scene.hpp (who plays, the lane-change reason), gap_rule.hpp
+// (the safe-gap rule), stop_check.hpp (the abort rule's check), game.hpp (cost and equilibrium).
 #pragma once
 
 #include <cstdint>
 
 #include "firmware/decision/apf.hpp"
 #include "firmware/decision/game.hpp"
+#include "firmware/decision/gap_rule.hpp"
 #include "firmware/decision/params.hpp"
 #include "firmware/decision/scene.hpp"
 #include "firmware/decision/stop_check.hpp"

@@ -1,14 +1,16 @@
-// The game's solution (Eq. 37-39; docs/model.md, "Game"): the pure Nash equilibrium over the
-// feasible cells; without one, the host's security strategy and the NV's best reply to it; with no
-// feasible cell at all, the strongest braking in the current lane (alpha 0, a_x = -4,
-// SolutionKind::kNone).
+// The game's solution (Eq. 37-39; docs/model.md, "Game" and "Decision rules"): in a free choice the
+// lane-change rule picks alpha (a lane change when the leader holds the host back and the target
+// lane has room), then, over that alpha's rows, the pure Nash equilibrium of the feasible cells;
+// without one, the host's security strategy and the NV's best reply to it; with no feasible cell
+// at all, the strongest braking in the current lane (alpha 0, a_x = -4, SolutionKind::kNone).
 #include "firmware/decision/game.hpp"
 
 namespace hlad::decision {
 namespace {
 
-GameResult keep_lane_and_brake() {
-  return GameResult{0, kAxMin, MetersPerSecond2::zero(), SolutionKind::kNone, Cost::zero(), Cost::zero(), 0};
+GameResult keep_lane_and_brake(bool reason, bool room) {
+  return GameResult{
+      0, kAxMin, MetersPerSecond2::zero(), SolutionKind::kNone, Cost::zero(), Cost::zero(), 0, reason, room};
 }
 
 }  // namespace
@@ -30,14 +32,15 @@ bool GameSolver::better(int8_t a1, int ax1, Cost c1, int8_t a2, int ax2, Cost c2
 
 // Pure Nash equilibria (Eq. 37): no player gains more than tie_tolerance by a unilateral change
 // among the feasible cells (the tolerance makes equal costs in double equal in fixed point too).
-// Returns the selected one ({-1, -1}: none) and how many there are.
-GameSolver::Cell GameSolver::nash_equilibrium(int* count) const {
+// Rows r_lo .. r_hi - 1 are the host's strategies. Returns the selected one ({-1, -1}: none) and
+// how many there are.
+GameSolver::Cell GameSolver::nash_equilibrium(int r_lo, int r_hi, int* count) const {
   Cost col_min[kMaxCols];
   Cost row_min[kMaxRows];
   for (int c = 0; c < cols_; ++c) {
     col_min[c] = Cost::max();
   }
-  for (int r = 0; r < kMaxRows; ++r) {
+  for (int r = r_lo; r < r_hi; ++r) {
     row_min[r] = Cost::max();
     for (int c = 0; c < cols_; ++c) {
       if (feasible_[r][c]) {
@@ -52,7 +55,7 @@ GameSolver::Cell GameSolver::nash_equilibrium(int* count) const {
   };
   Cost lowest = Cost::max();
   *count = 0;
-  for (int r = 0; r < kMaxRows; ++r) {
+  for (int r = r_lo; r < r_hi; ++r) {
     for (int c = 0; c < cols_; ++c) {
       if (is_nash(r, c)) {
         ++*count;
@@ -61,7 +64,7 @@ GameSolver::Cell GameSolver::nash_equilibrium(int* count) const {
     }
   }
   Cell best{-1, -1};
-  for (int r = 0; r < kMaxRows; ++r) {
+  for (int r = r_lo; r < r_hi; ++r) {
     for (int c = 0; c < cols_; ++c) {
       if (!is_nash(r, c) || hcost_[r][c] > lowest + p_.tie_tolerance) {
         continue;
@@ -79,13 +82,13 @@ GameSolver::Cell GameSolver::nash_equilibrium(int* count) const {
 
 // Security strategy: min over rows of the max over the NV's feasible replies; rows without an
 // excluded cell first (an excluded reply is a risk the host cannot bound). Then the NV's best reply
-// to it (ties: smaller |a_x|). {-1, -1}: no row has a feasible cell.
-GameSolver::Cell GameSolver::security_strategy() const {
+// to it (ties: smaller |a_x|). Rows r_lo .. r_hi - 1; {-1, -1}: no row has a feasible cell.
+GameSolver::Cell GameSolver::security_strategy(int r_lo, int r_hi) const {
   Cost worst_of[kMaxRows]{};
   bool usable[kMaxRows]{};
   Cost lowest_worst = Cost::max();
   for (int pass = 0; pass < 2 && lowest_worst == Cost::max(); ++pass) {
-    for (int r = 0; r < kMaxRows; ++r) {
+    for (int r = r_lo; r < r_hi; ++r) {
       Cost worst = Cost::min();
       bool any = false;
       bool all = true;
@@ -105,7 +108,7 @@ GameSolver::Cell GameSolver::security_strategy() const {
     }
   }
   Cell best{-1, -1};
-  for (int r = 0; r < kMaxRows; ++r) {
+  for (int r = r_lo; r < r_hi; ++r) {
     if (usable[r] && worst_of[r] <= lowest_worst + p_.tie_tolerance &&
         (best.r < 0 || better(row_alpha(r), r % kRowsPerAlpha, worst_of[r], row_alpha(best.r),
                               best.r % kRowsPerAlpha, worst_of[best.r]))) {
@@ -126,15 +129,30 @@ GameSolver::Cell GameSolver::security_strategy() const {
 }
 
 void GameSolver::job_search() {
+  // The lane-change rule of a free choice: a change exactly when the leader holds the host back
+  // and some lane-change row has room (the trigger quiet now); the game then plays that alpha's
+  // rows. A fixed alpha (a change in progress, an abort, an inhibited start) keeps its rows.
+  int r_lo = 0;
+  int r_hi = kMaxRows;
+  bool room = false;
+  if (free_choice_ && sit_.alpha_side != 0) {
+    for (int r = kRowsPerAlpha; r < kMaxRows; ++r) {
+      room = room || room_[r];
+    }
+    room = room && !fires_now_;
+    const bool change = reason_ && room;
+    r_lo = change ? kRowsPerAlpha : 0;
+    r_hi = change ? kMaxRows : kRowsPerAlpha;
+  }
   int count = 0;
-  Cell best = nash_equilibrium(&count);
+  Cell best = nash_equilibrium(r_lo, r_hi, &count);
   SolutionKind kind = SolutionKind::kNash;
   if (best.r < 0) {
     kind = SolutionKind::kSecurity;
-    best = security_strategy();
+    best = security_strategy(r_lo, r_hi);
   }
   if (best.r < 0 || best.c < 0) {  // nothing feasible: keep the lane and brake
-    result_ = keep_lane_and_brake();
+    result_ = keep_lane_and_brake(reason_, room);
     return;
   }
   result_ = GameResult{row_alpha(best.r),
@@ -143,7 +161,9 @@ void GameSolver::job_search() {
                        kind,
                        hcost_[best.r][best.c],
                        ncost_[best.r][best.c],
-                       count};
+                       count,
+                       reason_,
+                       room};
 }
 
 }  // namespace hlad::decision

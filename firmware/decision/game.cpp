@@ -19,15 +19,18 @@
 // each enlarged by overlap_margin_x/_y (yaw neglected; the margin covers it). The leaders are
 // predicted at constant speed, as in the cost. The 0.5 s samples cannot step over a leader: the
 // overlap window along X is L_h/2 + L_l/2 + 2 m_x = 13 m wide, a v_max closing covers 8.3 m per
-// sample. The braking option: a lane-change row is also excluded if, at a sample where its
-// predicted centre has not yet crossed the lane line, the host could no longer stop behind the
-// origin-lane leader (stop_check on the predicted states, as the abort rule of decision.cpp), so
-// that an abort stays possible until the line. Applied only when the host can stop now (else the
-// change is committed, or a start is an evasive one, and the rule would exclude every row).
+// sample.
+// The safe-gap rule (docs/model.md, "Safe-gap rule"; free choice only): a lane-change row has room
+// when, with the NV holding its speed (column kAxSteady) and the target-lane leader at constant
+// speed, the host keeps the safe gap (gap_rule.hpp) to both at every sample where its rectangle
+// reaches into the target lane and at the horizon's end, and that cell is feasible (no overlap,
+// the trigger quiet). A row without room is excluded; the lane-change rule (job_search) changes
+// lanes only when some row has room.
 #include "firmware/decision/game.hpp"
 
 #include "firmware/decision/gap_math.hpp"
-#include "firmware/decision/stop_check.hpp"
+#include "firmware/decision/gap_rule.hpp"
+#include "firmware/decision/scene.hpp"
 #include "firmware/fixed/wide.hpp"
 
 namespace hlad::decision {
@@ -74,8 +77,12 @@ void GameSolver::start(const Situation& s) {
   sit_.nv_leader.x = rel(s.nv_leader.x);
   sit_.host.x = Meters::zero();
   nv_present_ = s.neighbour.valid && s.alpha_side != 0;
-  brake_option_ = s.leader.valid && s.alpha_side != 0 && can_stop_behind(p_, sit_.host, sit_.leader);
+  free_choice_ = !s.alpha_fixed;
+  reason_ = free_choice_ && s.alpha_side != 0 && leader_holds_back(p_, sit_.host, sit_.leader);
+  fires_now_ = nv_present_ && apf_risk(p_, sit_.host, sit_.neighbour) > p_.apf_y_sf;  // Eq. 25 now
+  leader_met_below_ = false;
   cols_ = nv_present_ ? kMaxCols : 1;
+  col_steady_ = nv_present_ ? kAxSteady : 0;
   nv_follows_host_ = nv_present_ && s.host.x >= s.neighbour.x;  // the NV's leader is the HV if ahead
   const Q16 kh = clamp01(h.kappa);
   const Q16 kn = clamp01(s.neighbour.kappa);
@@ -104,9 +111,15 @@ void GameSolver::start(const Situation& s) {
   next_job_ = 0;
   slices_ = 0;
   started_ = true;
-  result_ = GameResult{
-      0, MetersPerSecond2::zero(), MetersPerSecond2::zero(), SolutionKind::kNone, Cost::zero(), Cost::zero(),
-      0};
+  result_ = GameResult{0,
+                       MetersPerSecond2::zero(),
+                       MetersPerSecond2::zero(),
+                       SolutionKind::kNone,
+                       Cost::zero(),
+                       Cost::zero(),
+                       0,
+                       false,
+                       false};
 }
 
 bool GameSolver::run_slice() {
@@ -178,7 +191,9 @@ Radians GameSolver::predictor_steer(const vehicle::State& st, Meters y_target) c
   const int64_t inv_v = 0xFFFFFFFFU / static_cast<uint32_t>(v_eff.raw());           // Q16
   const int64_t g_lat = wide::mul_round_up(inv_v, p_.pred_inv_t_lat.raw(), 16);     // Q16
   const int64_t g_yaw = wide::mul_round_up(inv_v, p_.pred_l_over_t_yaw.raw(), 16);  // Q16
-  const int64_t yd = wide::mul_round_up((y_target - st.y).raw(), g_lat, 8);         // Q24
+  // The lateral speed bound: e_y clamped to pred_v_lat_max * pred_t_lat before the quotient.
+  const Meters e_y = clamp(y_target - st.y, -p_.pred_e_lat_max, p_.pred_e_lat_max);
+  const int64_t yd = wide::mul_round_up(e_y.raw(), g_lat, 8);  // Q24
   const Radians yaw_d = clamp(Radians::from_wide_raw(yd), -p_.pred_yaw_max, p_.pred_yaw_max);
   const int64_t dl = wide::mul_round_up((yaw_d - st.yaw).raw(), g_yaw, 16);
   return clamp(Radians::from_wide_raw(dl), -p_.pred_delta_max, p_.pred_delta_max);
@@ -197,6 +212,7 @@ void GameSolver::job_host(int r) {
   const MetersPerSecond2 ax = ax_of(r % kRowsPerAlpha);
   const Meters y_target = sit_.y_lane - p_.lanes.lane_width.mul_int(alpha);  // alpha = -1: left, +Y
   const Meters half_w = width_of(p_, h).div_int(2);
+  const Meters half_l = length_of(p_, h).div_int(2);
   // Overlap windows (half sums + margins) of the two leaders; the NV's leader counts only in the
   // lane-change rows (it is ahead of the host in the target lane, or ahead of the NV).
   const auto window_x = [&](const VehicleObs& o) {
@@ -209,12 +225,13 @@ void GameSolver::job_host(int r) {
   const bool check_nv_lead = alpha != 0 && sit_.nv_leader.valid && sit_.alpha_side != 0;
   const Meters lx = window_x(sit_.leader), ly = window_y(sit_.leader);
   const Meters nx = window_x(sit_.nv_leader), ny = window_y(sit_.nv_leader);
-  // The braking option before the line (lane-change rows, when the host can stop now).
-  const bool keep_brake = alpha != 0 && brake_option_;
+  // The safe-gap rule's samples: the host's rectangle reaches past the lane line, or the last one.
+  const bool gap_rule = alpha != 0 && free_choice_;
   const Meters line = sit_.y_lane - p_.lanes.lane_width.div_int(2).mul_int(alpha);
-  const Meters lead_half_l = lx - p_.overlap_margin_x;
-  bool before_line = true;
+  const Meters nv_lead_half_l = nx - p_.overlap_margin_x;
+  uint8_t gap_samples = 0;
   bool clear = true;
+  bool meets_leader = false;
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
   int64_t cost = 0;
   bool on_road = true;
@@ -225,18 +242,25 @@ void GameSolver::job_host(int r) {
     host_[r].x[i] = st.x;
     host_[r].y[i] = st.y;
     host_[r].v[i] = st.v_x;
-    on_road = on_road && st.y - half_w >= p_.lanes.right_edge && st.y + half_w <= p_.lanes.left_edge;
+    // The host's yawed rectangle reaches (L/2)|psi| further sideways (|sin psi| <= |psi|).
+    const Meters ext = mul<Meters>(half_l, abs(st.yaw));
+    host_ext_[r][i] = ext;
+    const Meters reach = half_w + ext;
+    on_road = on_road && st.y - reach >= p_.lanes.right_edge && st.y + reach <= p_.lanes.left_edge;
     // The leaders' rectangles (host-relative X, constant speed): an overlap excludes the row.
-    if (check_lead && abs(leader_.x[i] - st.x) < lx && abs(leader_.y[i] - st.y) < ly) {
+    if (check_lead && abs(leader_.x[i] - st.x) < lx && abs(leader_.y[i] - st.y) < ly + ext) {
+      clear = false;
+      meets_leader = true;
+    }
+    if (check_nv_lead && abs(nv_leader_.x[i] - st.x) < nx && abs(nv_leader_.y[i] - st.y) < ny + ext) {
       clear = false;
     }
-    if (check_nv_lead && abs(nv_leader_.x[i] - st.x) < nx && abs(nv_leader_.y[i] - st.y) < ny) {
-      clear = false;
-    }
-    before_line = before_line && (alpha < 0 ? st.y <= line : st.y >= line);
-    if (keep_brake && before_line &&
-        !stop_check(p_, leader_.x[i] - st.x - lead_half_l, st.v_x - leader_.v[i])) {
-      clear = false;
+    const bool in_target = alpha < 0 ? st.y + reach > line : st.y - reach < line;
+    if (gap_rule && (in_target || i == kHorizonSamples - 1)) {
+      gap_samples = static_cast<uint8_t>(gap_samples | (1U << i));
+      if (check_nv_lead && !gap_safe(p_, st.x, st.v_x, nv_leader_.x[i], nv_leader_.v[i], nv_lead_half_l)) {
+        clear = false;  // the target-lane leader ahead: the host is the rear vehicle
+      }
     }
     cost += w_q16(wh_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
     if (alpha == 0 && sit_.leader.valid) {               // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
@@ -247,7 +271,15 @@ void GameSolver::job_host(int r) {
       cost += w_q24(wh_.slog, inv_gap_q24(leader_.x[i] - st.x, leader_.y[i] - st.y, eps_q8_));
     }
   }
+  // No swerve past the leader (free choice): a change row faster than one that meets the origin-lane
+  // leader passes it only by moving over sooner, which is the predictor's lateral speed growing with
+  // v, not a driver's way; it is out too (rows run in order of a_x).
+  if (gap_rule) {
+    clear = clear && !leader_met_below_;
+    leader_met_below_ = leader_met_below_ || meets_leader;
+  }
   row_ok_[r] = on_road && clear;  // strategies that leave the road or hit a leader are excluded
+  gap_samples_[r] = gap_samples;
   host_row_cost_[r] = cost;
 }
 
@@ -256,13 +288,14 @@ void GameSolver::job_row(int r) {
   const int8_t alpha = row_alpha(r);
   const VehicleObs& h = sit_.host;
   const VehicleObs& n = sit_.neighbour;
-  const uint32_t half_l =
-      static_cast<uint32_t>(((length_of(p_, h) + length_of(p_, n)).div_int(2) + p_.overlap_margin_x).raw());
+  const Meters half_l_sum = (length_of(p_, h) + length_of(p_, n)).div_int(2);
+  const uint32_t half_l = static_cast<uint32_t>((half_l_sum + p_.overlap_margin_x).raw());
   const uint32_t half_w =
       static_cast<uint32_t>(((width_of(p_, h) + width_of(p_, n)).div_int(2) + p_.overlap_margin_y).raw());
-  // A started change (alpha fixed != 0) is not re-decided by the trigger here: the state machine
-  // alone aborts it (decision.cpp); its rows choose a_x under the overlap rule.
-  const bool trigger_rule = !(sit_.alpha_fixed && sit_.fixed_alpha != 0);
+  // A started change (alpha fixed != 0) is not re-decided by the trigger or the safe-gap rule here:
+  // the state machine alone aborts it (decision.cpp); its rows choose a_x under the overlap rule.
+  const bool trigger_rule = free_choice_;
+  bool nv_gap_ok = true;  // the safe-gap rule against the NV holding its speed
   for (int c = 0; c < cols_; ++c) {
     bool ok = row_ok_[r];
     int64_t hc = host_row_cost_[r];
@@ -276,11 +309,15 @@ void GameSolver::job_row(int r) {
         const int32_t dy = nv_[c].y[i].raw() - host_[r].y[i].raw();
         const uint32_t adx = dx < 0 ? static_cast<uint32_t>(-dx) : static_cast<uint32_t>(dx);
         const uint32_t ady = dy < 0 ? static_cast<uint32_t>(-dy) : static_cast<uint32_t>(dy);
-        if (adx < half_l && ady < half_w) {
-          ok = false;  // predicted overlap of the two rectangles (+ margins; yaw neglected: <= 0.12 rad)
+        if (adx < half_l && ady < half_w + static_cast<uint32_t>(host_ext_[r][i].raw())) {
+          ok = false;  // predicted overlap of the two rectangles (+ margins, the host's yaw)
         }
         if (alpha == 0) {
           continue;
+        }
+        if (c == col_steady_ && trigger_rule && ((gap_samples_[r] >> i) & 1U) != 0 &&
+            !gap_safe(p_, host_[r].x[i], host_[r].v[i], nv_[c].x[i], nv_[c].v[i], half_l_sum)) {
+          nv_gap_ok = false;
         }
         const int32_t dv = host_[r].v[i].raw() - nv_[c].v[i].raw();  // Eq. 33 (and Eq. 29 for the NV)
         const int32_t dv2 = dv < 0 ? sq_q16(Q16::from_raw(dv)) : 0;  // zeta, Eq. 35 / 31
@@ -310,6 +347,13 @@ void GameSolver::job_row(int r) {
     feasible_[r][c] = ok;
     hcost_[r][c] = Cost::from_wide_raw(hc);
     ncost_[r][c] = Cost::from_wide_raw(nc);
+  }
+  // The safe-gap rule: a free-choice lane-change row without room is out of the set.
+  room_[r] = alpha != 0 && trigger_rule && row_ok_[r] && feasible_[r][col_steady_] && nv_gap_ok;
+  if (alpha != 0 && trigger_rule && !room_[r]) {
+    for (int c = 0; c < cols_; ++c) {
+      feasible_[r][c] = false;
+    }
   }
 }
 

@@ -40,10 +40,17 @@ struct GameResult {
   Cost hv_cost;
   Cost nv_cost;
   int nash_count;
+  // The lane-change rule of a free choice (docs/model.md, "Decision rules"): the origin-lane leader
+  // holds the host back (reason), and the target lane has room for some lane-change row by the
+  // safe-gap rule with the trigger quiet (room). alpha != 0 exactly when both hold.
+  bool reason;
+  bool room;
 };
 
 // Rows: r < kRowsPerAlpha is alpha = 0 with a_x = ax_of(r); r >= kRowsPerAlpha is alpha_side with
 // a_x = ax_of(r - kRowsPerAlpha). Columns: the NV's a_x = ax_of(c) (one column when no NV).
+// In a free choice (alpha not fixed) the lane-change rule picks the alpha and the game is solved
+// over that alpha's rows: the host's a_x and the NV's reply (docs/model.md, "Decision rules").
 class GameSolver {
  public:
   // Work items of one solve, in order: one NV trajectory (+ its own-leader cost) per column, one
@@ -55,7 +62,7 @@ class GameSolver {
   // Worst-case weight of each job in units of 1000 Cortex-M4 instructions, measured under QEMU with
   // tools/insncount (`make bench-arm`, per slice) and tools/insn_profile.py: an NV trajectory (6
   // model steps + its costs) 9.2k, a host trajectory (6 model steps + the steering law + the
-  // leaders' overlap and braking-option tests) 11-12k, a lane-keeping bimatrix row (13 x 6 overlap
+  // leaders' overlap and safe-gap tests) 11-12k, a lane-keeping bimatrix row (13 x 6 overlap
   // tests + cost assembly) ~3k, a lane-change row (13 x 6 pair terms + trigger tests, the bench's
   // case has the trigger's exp band) ~13k, the search ~24k; rounded up.
   // Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
@@ -105,6 +112,9 @@ class GameSolver {
 
   // Inspection (tests, hlad-sim).
   bool row_in_set(int r) const { return row_ok_[r]; }
+  // A lane-change row of a free choice that passes the safe-gap rule and the trigger with the NV at
+  // constant speed (docs/model.md, "Safe-gap rule").
+  bool row_has_room(int r) const { return room_[r]; }
   bool cell_feasible(int r, int c) const { return feasible_[r][c]; }
   Cost host_cost(int r, int c) const { return hcost_[r][c]; }
   Cost nv_cost(int r, int c) const { return ncost_[r][c]; }
@@ -131,8 +141,8 @@ class GameSolver {
   Radians predictor_steer(const vehicle::State& st, Meters y_target) const;
   // The solution (equilibrium.cpp): the Nash equilibrium, else the security strategy, else braking.
   void job_search();
-  Cell nash_equilibrium(int* count) const;
-  Cell security_strategy() const;
+  Cell nash_equilibrium(int r_lo, int r_hi, int* count) const;
+  Cell security_strategy(int r_lo, int r_hi) const;
   bool better(int8_t a1, int ax1, Cost c1, int8_t a2, int ax2, Cost c2) const;
 
   Params p_{};
@@ -144,9 +154,13 @@ class GameSolver {
   Weights wh_{}, wn_{};
   ApfShape shape_{};
   bool nv_present_ = false;
-  bool nv_follows_host_ = false;  // the NV's leader is the HV in lane-change rows
-  bool brake_option_ = false;     // lane-change rows must keep the stop behind the leader (game.cpp)
+  bool nv_follows_host_ = false;   // the NV's leader is the HV in lane-change rows
+  bool free_choice_ = false;       // alpha not fixed: the lane-change rule and the safe-gap rule apply
+  bool reason_ = false;            // the origin-lane leader holds the host back (start)
+  bool fires_now_ = false;         // Eq. 25 on the current positions (start)
+  bool leader_met_below_ = false;  // a change row of lower a_x meets the origin-lane leader (job_host)
   int cols_ = 1;
+  int col_steady_ = 0;  // the NV's constant-speed column (a_x = 0), the safe-gap rule's
   Track leader_{}, nv_leader_{};
   Track host_[kMaxRows]{};
   Track nv_[kMaxCols]{};
@@ -154,6 +168,9 @@ class GameSolver {
   int64_t nv_lead_cost_[kMaxCols]{};   // Q10, NV Gamma_slog terms with its own leader
   int64_t host_row_cost_[kMaxRows]{};  // Q10, host terms that depend on the row only
   bool row_ok_[kMaxRows]{};
+  bool room_[kMaxRows]{};
+  uint8_t gap_samples_[kMaxRows]{};               // bit i: sample i is checked by the safe-gap rule
+  Meters host_ext_[kMaxRows][kHorizonSamples]{};  // (L/2)|psi|: the host's yawed rectangle's extra half width
   bool feasible_[kMaxRows][kMaxCols]{};
   Cost hcost_[kMaxRows][kMaxCols]{};
   Cost ncost_[kMaxRows][kMaxCols]{};

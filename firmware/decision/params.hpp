@@ -54,6 +54,9 @@ inline constexpr int kCostSamplesPerSolve =
 constexpr MetersPerSecond2 ax_of(int k) {
   return kAxMin + kAxStep.mul_int(k);
 }
+// The index of a_x = 0: holding the speed (the NV's prediction of the safe-gap rule).
+inline constexpr int kAxSteady = 8;
+static_assert(ax_of(kAxSteady) == MetersPerSecond2::zero(), "kAxSteady is a_x = 0");
 
 struct Params {
   road::Lanes lanes;
@@ -80,6 +83,7 @@ struct Params {
   Q16 pred_inv_t_lat;     // 1 / pred_t_lat, 1/s
   Q16 pred_l_over_t_yaw;  // (b_f + b_r) / pred_t_yaw, m/s
   Radians pred_yaw_max;
+  Meters pred_e_lat_max;   // pred_v_lat_max * pred_t_lat: e_y beyond it asks no faster lateral motion
   Radians pred_delta_max;  // the predictor's steering bound: the ECU's absolute |delta_f| bound
   MetersPerSecond pred_v_min;
   Meters lc_done_tol;
@@ -89,6 +93,16 @@ struct Params {
   MetersPerSecond2 abort_decel;  // > 0, braking assumed for an abort
   Seconds abort_t_react;         // dead time before that braking acts
   Meters abort_margin;           // bumper gap left after the stop
+  // The safe-gap rule (docs/model.md, "Safe-gap rule"): the rear vehicle's reaction and braking,
+  // the front vehicle's braking, the gap that always remains; 1/(2b) folded for a division-free test.
+  Seconds gap_t_react;
+  Q16 gap_inv_2b_rear;   // 1 / (2 gap_rear_decel), s^2/m
+  Q16 gap_inv_2b_front;  // 1 / (2 gap_front_decel), s^2/m
+  Meters gap_min;
+  // The lane-change reason (docs/model.md, "Decision rules"): a leader at or below v_max - lc_reason_dv
+  // within (v_max - v_leader) * lc_reason_time of bumper gap.
+  MetersPerSecond lc_reason_dv;
+  Seconds lc_reason_time;
   // vehicle: the prediction model clamps speed to [0, v_max]
   vehicle::Params vehicle;
   Meters default_length, default_width;
@@ -100,8 +114,10 @@ enum class ParamsCheck : uint8_t {
   kApfShape,     // apf_a not an integer in 1..4, apf_eps < 0.1 s, Y_sf or lambda0 not positive
   kCostWeights,  // vartheta or k_c negative, or eps_gap < 1 m^2
   kCostFormat,   // the worst horizon sum of a cost exceeds half the Cost range
-  kPredictor,    // pred_v_min < 1 m/s (its reciprocal must fit Q16 below 1)
+  kPredictor,    // pred_v_min < 1 m/s (its reciprocal must fit Q16 below 1), pred_v_lat_max not positive
   kSafetyRules,  // a negative margin, abort_decel outside [0.5, 10], abort_t_react outside [0, 5]
+  kGapRule,      // gap_t_react outside [0, 5], a gap deceleration outside [0.5, 10], a negative gap_min,
+                 // lc_reason_dv outside [0, v_max], lc_reason_time outside [0, 60]
 };
 
 // The supported ranges, for the shipped sets at compile time (static_assert below) and for sets
@@ -121,12 +137,17 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
   if (kHorizonSamples * ((w_lat > w_log ? w_lat : w_log) + w_e) > kCostBound) {
     return ParamsCheck::kCostFormat;
   }
-  if (d.pred_v_min < 1.0) {
+  if (d.pred_v_min < 1.0 || d.pred_v_lat_max <= 0.0) {
     return ParamsCheck::kPredictor;
   }
   if (d.overlap_margin_x < 0.0 || d.overlap_margin_y < 0.0 || d.abort_decel < 0.5 || d.abort_decel > 10.0 ||
       d.abort_t_react < 0.0 || d.abort_t_react > 5.0 || d.abort_margin < 0.0) {
     return ParamsCheck::kSafetyRules;
+  }
+  if (d.gap_t_react < 0.0 || d.gap_t_react > 5.0 || d.gap_rear_decel < 0.5 || d.gap_rear_decel > 10.0 ||
+      d.gap_front_decel < 0.5 || d.gap_front_decel > 10.0 || d.gap_min < 0.0 || d.lc_reason_dv < 0.0 ||
+      d.lc_reason_dv > r.v_max || d.lc_reason_time < 0.0 || d.lc_reason_time > 60.0) {
+    return ParamsCheck::kGapRule;
   }
   return ParamsCheck::kOk;
 }
@@ -166,6 +187,7 @@ constexpr Params make_params(const params::Model& m) {
   p.pred_inv_t_lat = Q16::from_double(1.0 / d.pred_t_lat);
   p.pred_l_over_t_yaw = Q16::from_double((v.b_f + v.b_r) / d.pred_t_yaw);
   p.pred_yaw_max = Radians::from_double(d.pred_yaw_max);
+  p.pred_e_lat_max = Meters::from_double(d.pred_v_lat_max * d.pred_t_lat);
   p.pred_delta_max = Radians::from_double(params::kSupervisor.delta_max);
   p.pred_v_min = MetersPerSecond::from_double(d.pred_v_min);
   p.lc_done_tol = Meters::from_double(d.lc_done_tol);
@@ -174,6 +196,12 @@ constexpr Params make_params(const params::Model& m) {
   p.abort_decel = MetersPerSecond2::from_double(d.abort_decel);
   p.abort_t_react = Seconds::from_double(d.abort_t_react);
   p.abort_margin = Meters::from_double(d.abort_margin);
+  p.gap_t_react = Seconds::from_double(d.gap_t_react);
+  p.gap_inv_2b_rear = Q16::from_double(0.5 / d.gap_rear_decel);
+  p.gap_inv_2b_front = Q16::from_double(0.5 / d.gap_front_decel);
+  p.gap_min = Meters::from_double(d.gap_min);
+  p.lc_reason_dv = MetersPerSecond::from_double(d.lc_reason_dv);
+  p.lc_reason_time = Seconds::from_double(d.lc_reason_time);
   p.vehicle = vehicle::Params{Meters::from_double(v.b_f), Meters::from_double(v.b_r),
                               MetersPerSecond::from_double(r.v_max)};
   p.default_length = Meters::from_double(v.length);

@@ -77,4 +77,13 @@ Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
   return sc;
 }
 
+bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs& leader) {
+  if (!leader.valid) {
+    return false;
+  }
+  const MetersPerSecond deficit = p.v_max - max(leader.v_x, MetersPerSecond::zero());
+  const Meters gap = leader.x - host.x - (length_of(p, host) + length_of(p, leader)).div_int(2);
+  return deficit >= p.lc_reason_dv && gap <= deficit * p.lc_reason_time;
+}
+
 }  // namespace hlad::decision

@@ -1,6 +1,5 @@
 // The abort rule's kinematic check (docs/model.md, "Decision rules"): can the host still stop
-// behind the origin-lane leader? Used by the state machine (is an abort still possible?) and along
-// the game's predicted rows (the braking option before the lane line).
+// behind the origin-lane leader? Used by the state machine: an abort is taken only while it can.
 #pragma once
 
 #include "firmware/decision/params.hpp"

@@ -1,15 +1,24 @@
-// hlad-sim decide: one lane-change game of the firmware (fixed point, run to completion) for a
-// hand-given situation; prints exactly one line
-//   hv_alpha=<-1|0|1> hv_ax=<m/s^2> nv_ax=<m/s^2> solution=<nash|security|none> hv_cost=<..> nv_cost=<..>
+// hlad-sim decide: the firmware's lane-change decision (fixed point, one solve run to completion).
+//
+// One situation given by hand; prints exactly one line
+//   hv_alpha=<-1|0|1> hv_ax=<m/s^2> nv_ax=<m/s^2> solution=<nash|security|none> hv_cost=<..>
+//   nv_cost=<..> reason=<0|1> room=<0|1>
 // Omitted vehicles are absent (no NV: nv_ax=0 nv_cost=0). The host's lane is the one its Y lies in;
 // the game considers the lane change that stays on the road (left first), as the Decider does.
+//
+// --sweep: the decision map (host_sim/experiments/decision_map.hpp): the standard maps of the
+// docs for both models (or --model), or one map of two swept variables over a base scene given by
+// flags; CSV and gnuplot heat maps in --out DIR.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "firmware/decision/decision.hpp"
 #include "host_sim/cli/args.hpp"
+#include "host_sim/experiments/decision_map.hpp"
 
 namespace hlad::sim {
 namespace {
@@ -23,7 +32,17 @@ void usage(FILE* out) {
                "usage: hlad-sim decide --model HLM-A|HLM-B --host X,Y,V [--leader X,Y,V]\n"
                "                       [--neighbour X,Y,V] [--kappa-host K] [--kappa-neighbour K]\n"
                "  X, Y in m (ground frame, Y left), V in m/s (0..40); K in [0, 1] (default 0.5).\n"
-               "  Runs the firmware's fixed-point game once and prints one line.\n");
+               "  Runs the firmware's fixed-point game once and prints one line.\n"
+               "\n"
+               "       hlad-sim decide --sweep [VAR=LO:HI:STEP,VAR=LO:HI:STEP] --out DIR [--model M]\n"
+               "                       [--host-speed V] [--leader-gap G] [--leader-speed V] [--nv-gap G]\n"
+               "                       [--nv-dv DV] [--kappa-host K] [--kappa-neighbour K]\n"
+               "                       [--no-leader] [--no-neighbour] [--no-png]\n"
+               "  The decision map: host in the right lane at X = 0, leader ahead in its lane, NV behind\n"
+               "  in the left lane; gaps are bumper gaps in m, DV = v_NV - v_host. Without VAR=...: the\n"
+               "  maps of the docs (docs/model.md, \"Decision rules\"), both models unless --model.\n"
+               "  VAR: leader-gap leader-speed nv-gap nv-dv nv-kappa host-speed (first: x axis).\n"
+               "  Writes DIR/decision_<model>_<map>.csv/.png and DIR/decision_map.csv.\n");
 }
 
 // "X,Y,V" -> three numbers.
@@ -74,29 +93,83 @@ const char* kind_name(dec::SolutionKind k) {
   }
 }
 
-// The command line: the model, the vehicles given, the kappas.
+// The command line: the model, the vehicles given, the kappas; the sweep's flags.
 struct DecideArgs {
   const char* model = nullptr;
   double host[3] = {}, leader[3] = {}, nv[3] = {};
   bool has_host = false, has_leader = false, has_nv = false;
   double k_host = 0.5, k_nv = 0.5;
+  bool sweep = false, png = true;
+  std::string sweep_axes, out;
+  MapScene scene;
 };
+
+bool is_flag(const char* a, const char* const* names) {
+  for (const char* const* n = names; *n != nullptr; ++n) {
+    if (std::strcmp(a, *n) == 0) return true;
+  }
+  return false;
+}
+
+// A map flag with a number: the base scene of --sweep.
+int take_scene_number(const char* a, const char* v, DecideArgs* d) {
+  struct Field {
+    const char* flag;
+    double* dst;
+    double lo, hi;
+  };
+  MapScene& s = d->scene;
+  const Field fields[] = {{"--host-speed", &s.host_speed, 0.0, 40.0},
+                          {"--leader-gap", &s.leader_gap, -4.5, 500.0},
+                          {"--leader-speed", &s.leader_speed, 0.0, 40.0},
+                          {"--nv-gap", &s.nv_gap, -4.5, 500.0},
+                          {"--nv-dv", &s.nv_dv, -40.0, 40.0}};
+  for (const Field& f : fields) {
+    if (std::strcmp(a, f.flag) != 0) continue;
+    double x = 0;
+    if (!cli::parse_double(v, &x) || x < f.lo || x > f.hi) {
+      char what[64];
+      std::snprintf(what, sizeof what, "a number in [%g, %g]", f.lo, f.hi);
+      return bad(a, v, what);
+    }
+    *f.dst = x;
+    return 0;
+  }
+  return -1;
+}
 
 // One flag and its value; 0 when taken, else the exit status (the message printed).
 int take_flag(int argc, char** argv, int* i, DecideArgs* d) {
+  static const char* const kSwitches[] = {"--no-leader", "--no-neighbour", "--no-png", nullptr};
+  static const char* const kValued[] = {
+      "--model",           "--host",  "--leader",     "--neighbour",  "--kappa-host",
+      "--kappa-neighbour", "--out",   "--host-speed", "--leader-gap", "--leader-speed",
+      "--nv-gap",          "--nv-dv", nullptr};
   const char* a = argv[*i];
-  const bool known = std::strcmp(a, "--model") == 0 || std::strcmp(a, "--host") == 0 ||
-                     std::strcmp(a, "--leader") == 0 || std::strcmp(a, "--neighbour") == 0 ||
-                     std::strcmp(a, "--kappa-host") == 0 || std::strcmp(a, "--kappa-neighbour") == 0;
-  if (!known) {
+  if (std::strcmp(a, "--sweep") == 0) {
+    d->sweep = true;
+    if (*i + 1 < argc && argv[*i + 1][0] != '-') d->sweep_axes = argv[++*i];
+    return 0;
+  }
+  if (is_flag(a, kSwitches)) {
+    if (std::strcmp(a, "--no-leader") == 0) d->scene.leader = false;
+    if (std::strcmp(a, "--no-neighbour") == 0) d->scene.nv = false;
+    if (std::strcmp(a, "--no-png") == 0) d->png = false;
+    return 0;
+  }
+  if (!is_flag(a, kValued)) {
     cli::usage_error("decide", std::string("unknown argument '") + a + "'");
     usage(stderr);
     return cli::kUsage;
   }
   if (*i + 1 >= argc) return cli::usage_error("decide", std::string(a) + " needs a value");
   const char* v = argv[++*i];
+  const int scene_rc = take_scene_number(a, v, d);
+  if (scene_rc >= 0) return scene_rc;
   if (std::strcmp(a, "--model") == 0) {
     d->model = v;
+  } else if (std::strcmp(a, "--out") == 0) {
+    d->out = v;
   } else if (std::strcmp(a, "--kappa-host") == 0 || std::strcmp(a, "--kappa-neighbour") == 0) {
     double k = 0;
     if (!cli::parse_double(v, &k) || k < 0.0 || k > 1.0) return bad(a, v, "a number in [0, 1]");
@@ -112,29 +185,52 @@ int take_flag(int argc, char** argv, int* i, DecideArgs* d) {
   return 0;
 }
 
-// The game's situation; the vehicles' roles come from the firmware's own scene interpretation
-// (interpret_scene), as in the ECU cycle: a target-lane vehicle entirely ahead is the target-lane
-// leader, not the NV. False when the host is not on the road.
-bool situation_of(const DecideArgs& d, const dec::Params& p, dec::Situation* s) {
-  *s = dec::Situation{};
-  s->host = obs(d.host, d.k_host);
-  const int lane = dec::lane_of(p, s->host.y);
-  if (lane < 0) return false;
-  dec::VehicleObs objects[dec::kMaxObjects] = {};
-  if (d.has_leader) objects[0] = obs(d.leader, 0.5);
-  if (d.has_nv) objects[1] = obs(d.nv, d.k_nv);
-  const vehicle::State ego{s->host.v_x, s->host.yaw, s->host.x, s->host.y};
-  const dec::Scene scene = dec::interpret_scene(p, ego, lane, objects);
-  s->y_lane = dec::lane_centre(p, lane);
-  s->alpha_side = lane + 1 < p.lanes.count ? int8_t{-1} : (lane > 0 ? int8_t{1} : int8_t{0});
-  const dec::SideScene& side = s->alpha_side < 0 ? scene.left : scene.right;
-  const auto pick = [&](int index) { return index >= 0 ? objects[index] : dec::VehicleObs{}; };
-  s->leader = pick(scene.leader_index);
-  s->neighbour = s->alpha_side != 0 ? pick(side.nv_index) : dec::VehicleObs{};
-  s->nv_leader = s->alpha_side != 0 ? pick(side.nv_leader_index) : dec::VehicleObs{};
-  s->alpha_fixed = false;
-  s->fixed_alpha = 0;
-  return true;
+// "VAR=LO:HI:STEP" -> an axis.
+bool parse_axis(const std::string& text, MapAxis* out) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || !parse_map_var(text.substr(0, eq), &out->var)) return false;
+  const std::string rest = text.substr(eq + 1);
+  const size_t c1 = rest.find(':');
+  const size_t c2 = c1 == std::string::npos ? c1 : rest.find(':', c1 + 1);
+  if (c2 == std::string::npos) return false;
+  return cli::parse_double(rest.substr(0, c1), &out->lo) &&
+         cli::parse_double(rest.substr(c1 + 1, c2 - c1 - 1), &out->hi) &&
+         cli::parse_double(rest.substr(c2 + 1), &out->step) && out->step > 0.0 && out->hi >= out->lo &&
+         out->count() <= 2000;
+}
+
+int run_sweep(const DecideArgs& d, const params::Model* model) {
+  if (d.out.empty()) return cli::usage_error("decide", "--sweep needs --out DIR");
+  std::vector<MapSpec> specs;
+  if (d.sweep_axes.empty()) {
+    specs = standard_maps();
+  } else {
+    const size_t comma = d.sweep_axes.find(',');
+    MapSpec spec{"sweep", "", d.scene, {}, {}};
+    spec.base.nv_kappa = d.k_nv;
+    spec.base.host_kappa = d.k_host;
+    if (comma == std::string::npos || !parse_axis(d.sweep_axes.substr(0, comma), &spec.x) ||
+        !parse_axis(d.sweep_axes.substr(comma + 1), &spec.y) || spec.x.var == spec.y.var) {
+      return bad("--sweep", d.sweep_axes.c_str(),
+                 "VAR=LO:HI:STEP,VAR=LO:HI:STEP with two different variables, at most 2000 steps each");
+    }
+    spec.name = std::string(map_var_name(spec.x.var)) + "_" + map_var_name(spec.y.var);
+    spec.title = spec.name;
+    specs.push_back(spec);
+  }
+  std::vector<const params::Model*> models;
+  for (const auto* m : params::kModels) {
+    if (model == nullptr || m == model) models.push_back(m);
+  }
+  std::string err;
+  const long cells = write_decision_maps(specs, models, d.out, d.png, &err);
+  if (cells < 0) {
+    std::fprintf(stderr, "hlad-sim decide: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("decision map: %ld scenes (%zu maps x %zu models) in %s\n", cells, specs.size(), models.size(),
+              d.out.c_str());
+  return 0;
 }
 
 }  // namespace
@@ -149,28 +245,34 @@ int cmd_decide(int argc, char** argv) {
     const int rc = take_flag(argc, argv, &i, &d);
     if (rc != 0) return rc;
   }
-  if (d.model == nullptr) return cli::usage_error("decide", "--model is required (HLM-A or HLM-B)");
   const params::Model* m = nullptr;
-  for (const auto* c : params::kModels) {
-    if (std::strcmp(c->name, d.model) == 0) m = c;
+  if (d.model != nullptr) {
+    for (const auto* c : params::kModels) {
+      if (std::strcmp(c->name, d.model) == 0) m = c;
+    }
+    if (m == nullptr) return bad("--model", d.model, "HLM-A or HLM-B");
   }
-  if (m == nullptr) return bad("--model", d.model, "HLM-A or HLM-B");
+  if (d.sweep) return run_sweep(d, m);
+  if (d.model == nullptr) return cli::usage_error("decide", "--model is required (HLM-A or HLM-B)");
   if (!d.has_host) return cli::usage_error("decide", "--host X,Y,V is required");
   // The firmware's parameters are folded at compile time; pick the matching set.
   static constexpr dec::Params kA = dec::make_params(params::kHlmA);
   static constexpr dec::Params kB = dec::make_params(params::kHlmB);
   const dec::Params& p = (m == &params::kHlmA) ? kA : kB;
+  dec::VehicleObs objects[dec::kMaxObjects] = {};
+  if (d.has_leader) objects[0] = obs(d.leader, 0.5);
+  if (d.has_nv) objects[1] = obs(d.nv, d.k_nv);
   dec::Situation s;
-  if (!situation_of(d, p, &s)) {
+  if (!free_choice_situation(p, obs(d.host, d.k_host), objects, &s)) {
     char msg[80];
     std::snprintf(msg, sizeof msg, "the host's Y %.2f is not on the road", d.host[1]);
     return cli::usage_error("decide", msg);
   }
   g_solver.configure(p);
   const dec::GameResult& r = g_solver.solve(s);
-  std::printf("hv_alpha=%d hv_ax=%.1f nv_ax=%.1f solution=%s hv_cost=%.3f nv_cost=%.3f\n", r.alpha,
-              r.hv_ax.to_double(), r.nv_ax.to_double(), kind_name(r.kind), r.hv_cost.to_double(),
-              r.nv_cost.to_double());
+  std::printf("hv_alpha=%d hv_ax=%.1f nv_ax=%.1f solution=%s hv_cost=%.3f nv_cost=%.3f reason=%d room=%d\n",
+              r.alpha, r.hv_ax.to_double(), r.nv_ax.to_double(), kind_name(r.kind), r.hv_cost.to_double(),
+              r.nv_cost.to_double(), r.reason ? 1 : 0, r.room ? 1 : 0);
   return 0;
 }
 

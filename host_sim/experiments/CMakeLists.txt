@@ -1,8 +1,8 @@
 # The paper's experiments on the closed loop. The calibration fits with NLopt (Debian
 # libnlopt-dev, tools/deps.sh) and writes the source tree's parameter file.
 find_package(NLopt REQUIRED)
-add_library(hlad_sim_experiments STATIC calibrate.cpp fault_matrix.cpp plot.cpp report.cpp tables.cpp
-            traffic_episode.cpp traffic_metrics.cpp traffic_report.cpp traffic_study.cpp)
+add_library(hlad_sim_experiments STATIC calibrate.cpp decision_map.cpp fault_matrix.cpp plot.cpp report.cpp
+            tables.cpp traffic_episode.cpp traffic_metrics.cpp traffic_report.cpp traffic_study.cpp)
 target_link_libraries(hlad_sim_experiments PUBLIC hlad_sim_loop hlad_sim_sumo hlad_params_file NLopt::nlopt)
 target_compile_definitions(hlad_sim_experiments PRIVATE
                            HLAD_PARAMS_FILE="${PROJECT_SOURCE_DIR}/firmware/params/hlad.params")

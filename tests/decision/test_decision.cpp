@@ -4,6 +4,7 @@
 #include "tests/cmocka_cxx.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <initializer_list>
 #include <random>
@@ -281,17 +282,126 @@ static void test_fixed_game_agrees_with_double_game_in_a_started_change(void**) 
   game_sweep(20261215, 500, true);
 }
 
-// Slow leader close ahead, neighbour far behind -> change lane (both models). 30 m ahead closing at
-// 7 m/s: with the calibrated HLM-B (vartheta 0.28, comfort weight k_c 0.09) a leader 25 m ahead is
-// answered by braking at -2 m/s^2 in the lane instead (it stops 8 m behind it: also safe).
+// Slow leader close ahead, neighbour far behind -> change lane (both models), 30 m and 25 m ahead
+// closing at 7 m/s; and the first example of docs/model.md, "Decision rules": the NV 40 m behind
+// and slower (8 m/s) leaves room, so HLM-B changes lanes too (it kept the lane and braked at
+// -2 m/s^2 when the braking option excluded the accelerating change rows).
 static void test_game_changes_lane_behind_slow_leader_with_free_target_lane(void**) {
   for (const d::Params* p : {&kA, &kB}) {
-    const d::Situation s = situation(car(-100, -3, 12), car(-70, -3, 5), car(-150, 1, 10, 0.5), none());
-    g_solver.configure(*p);
-    const d::GameResult r = g_solver.solve(s);
-    assert_int_equal(r.alpha, -1);
-    assert_int_equal(static_cast<int>(r.kind), static_cast<int>(d::SolutionKind::kNash));
+    for (const double x_leader : {-70.0, -75.0}) {
+      for (const double x_nv : {-150.0, -140.0}) {
+        const double v_nv = x_nv < -145 ? 10.0 : 8.0;
+        const d::Situation s =
+            situation(car(-100, -3, 12), car(x_leader, -3, 5), car(x_nv, 1, v_nv, 0.5), none());
+        g_solver.configure(*p);
+        const d::GameResult r = g_solver.solve(s);
+        assert_true(r.reason);
+        assert_true(r.room);
+        assert_int_equal(r.alpha, -1);
+        assert_int_equal(static_cast<int>(r.kind), static_cast<int>(d::SolutionKind::kNash));
+      }
+    }
   }
+}
+
+// The safe-gap rule's kernel against hand numbers and the double reference (docs/model.md,
+// "Safe-gap rule"; t_react 1 s, both decelerations 4 m/s^2, gap_min 2 m):
+//   rear 12, front 5 m/s: 12 + 144/8 - 25/8 = 26.875 m; rear 8, front 12: 8 + 8 - 18 < 2: 2 m;
+//   rear 16.67, front 0: 16.67 + 34.74 = 51.41 m.
+static void test_safe_gap_matches_hand_numbers_and_reference(void**) {
+  const auto sg = [](double vr, double vf) {
+    return d::safe_gap(kA, MetersPerSecond::from_double(vr), MetersPerSecond::from_double(vf)).to_double();
+  };
+  HLAD_ASSERT_NEAR(sg(12, 5), 26.875, 1e-3);
+  HLAD_ASSERT_NEAR(sg(8, 12), 2.0, 1e-9);
+  HLAD_ASSERT_NEAR(sg(16.67, 0), 16.67 + 16.67 * 16.67 / 8, 2e-3);
+  HLAD_ASSERT_NEAR(sg(-3, 0), 2.0, 1e-9);  // a negative speed counts as standing
+  // The pair test picks the rear vehicle by position: the host 20 m (centres) behind a car at 5 m/s.
+  const auto pair = [](double xa, double va, double xb, double vb) {
+    return d::gap_safe(kA, Meters::from_double(xa), MetersPerSecond::from_double(va), Meters::from_double(xb),
+                       MetersPerSecond::from_double(vb), Meters::from_double(4.5));
+  };
+  assert_false(pair(0, 12, 31.0, 5));  // bumper 26.5 < 26.875
+  assert_true(pair(0, 12, 31.5, 5));   // bumper 27.0
+  assert_true(pair(31.5, 5, 0, 12));   // the same pair, named the other way round
+  const rd::P rp{hlad::params::kHlmA};
+  int agree = 0, n = 0;
+  double worst = 0;
+  for (double vr = 0; vr <= 16.7; vr += 0.7) {
+    for (double vf = 0; vf <= 16.7; vf += 0.9) {
+      worst = std::max(worst, std::fabs(sg(vr, vf) - rd::safe_gap(rp, vr, vf)));
+      for (double gap = 0; gap <= 60; gap += 1.3) {
+        agree += pair(0, vr, gap + 4.5, vf) == rd::gap_safe(rp, 0, vr, 4.5, gap + 4.5, vf, 4.5) ? 1 : 0;
+        ++n;
+      }
+    }
+  }
+  std::printf("safe gap fixed vs double: worst %.2e m; the pair test %d/%d agree\n", worst, agree, n);
+  assert_true(worst < 2e-3);
+  assert_true(agree >= n - n / 500);  // only where the gap falls within the rounding of the need
+}
+
+// The lane-change reason (docs/model.md, "Decision rules"; lc_reason_dv 1 m/s, lc_reason_time 8 s,
+// v_max 16.67): a leader at 5 m/s matters up to (16.67 - 5) * 8 = 93.4 m of bumper gap, one at
+// 15.67 m/s or faster never; no leader, no reason. Against the reference over a grid.
+static void test_lane_change_reason_matches_hand_numbers_and_reference(void**) {
+  const auto holds = [](double gap, double v) {
+    return d::leader_holds_back(kA, car(0, -3, 12), car(gap + 4.5, -3, v));
+  };
+  assert_true(holds(93.0, 5));
+  assert_false(holds(94.0, 5));
+  assert_true(holds(7.9, 15.67 - 0.01));
+  assert_false(holds(1.0, 15.7));
+  assert_false(d::leader_holds_back(kA, car(0, -3, 12), none()));
+  const rd::P rp{hlad::params::kHlmA};
+  int agree = 0, n = 0;
+  for (double gap = -2; gap <= 130; gap += 0.77) {
+    for (double v = 0; v <= 17; v += 0.29) {
+      rd::Car h;
+      h.valid = true;
+      h.y = -3;
+      rd::Car l = h;
+      l.x = gap + 4.5;
+      l.v = v;
+      agree += holds(gap, v) == rd::leader_holds_back(rp, h, l) ? 1 : 0;
+      ++n;
+    }
+  }
+  std::printf("lane-change reason fixed vs double: %d/%d agree\n", agree, n);
+  assert_true(agree >= n - n / 500);
+}
+
+// No swerve past the leader (docs/model.md, "Decision rules"): in a free choice the lane-change rows
+// clear of the origin-lane leader are those below the first that meets it, in the firmware as in
+// the reference; scenes where some change row meets the leader, over a grid of gaps and speeds.
+static void test_change_rows_clear_of_the_leader_are_the_slow_ones(void**) {
+  const rd::P rp{hlad::params::kHlmA};
+  int scenes = 0, agree = 0;
+  for (double gap = 2; gap <= 30; gap += 1.0) {
+    for (double vl = 0; vl <= 10; vl += 1.0) {
+      for (double vh : {8.0, 12.0, 16.0}) {
+        const d::Situation s = situation(car(0, -3, vh), car(gap + 4.5, -3, vl), none(), none());
+        g_solver.configure(kA);
+        g_solver.solve(s);
+        const rd::Game rg = rd::solve(rp, rsit(s));
+        bool any_meets = false, clear_after_meeting = false, same = true;
+        for (int k = 0; k < 13; ++k) {
+          const bool in = g_solver.row_in_set(13 + k);
+          clear_after_meeting = clear_after_meeting || (any_meets && in);
+          any_meets = any_meets || rg.meets_leader[13 + k];
+          same = same && in == rg.row_ok[13 + k];
+        }
+        if (!any_meets) continue;
+        ++scenes;
+        agree += same ? 1 : 0;
+        assert_false(clear_after_meeting);
+      }
+    }
+  }
+  std::printf("change rows near the leader: %d scenes, rows in the set as the reference's in %d\n", scenes,
+              agree);
+  assert_true(scenes > 200);
+  assert_true(agree >= scenes - scenes / 50);
 }
 
 // Neighbour alongside at the same speed: the trigger fires, keep lane, slow down behind the leader.
@@ -522,8 +632,8 @@ static void test_scene_roles_agree_with_double_reference(void**) {
 
 // Closed-loop symptom (interaction case 3 after yielding): the host behind a slow leader, V2 has
 // passed and is entirely ahead in the target lane and faster, the gap behind it free. V2 is the
-// target-lane leader, so the game has no NV and the host starts the change at the first solve.
-// Were V2 the NV (the nearest vehicle), Eq. 35's zeta term would penalise every lane-change row.
+// target-lane leader, so the game has no NV, the safe-gap rule holds behind V2 (the host the rear
+// vehicle, slower than V2) and the host starts the change at the first solve.
 static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   g_dec.configure(kA);
   g_in = d::Inputs{};
@@ -540,11 +650,18 @@ static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
                 o.a_x.to_double());
   assert_int_equal(o.lc_state, 1);
   assert_int_equal(o.alpha, -1);
-  // The former role (V2 as the NV) for comparison: the game's choice with V2 in the NV slot.
-  d::Situation old = situation(car(0, -3, 10), car(25, -3, 8), car(12, 1, 16), none());
-  const d::GameResult& r = g_solver.solve(old);
-  print_message("V2 as the NV (former rule): alpha %d a_x %.1f\n", r.alpha, r.hv_ax.to_double());
-  assert_int_equal(r.alpha, 0);  // the former role keeps the lane: the role is what changes it
+  // V2 close ahead and slower (6 m of bumper gap at 8 m/s): the safe-gap rule with the host as the
+  // rear vehicle. Row +2, about where the host reaches into the target lane (t = 1 s): host at 11 m
+  // and 12 m/s, V2 at 18.5 m, bumper gap 3 m < 12 * 1.0 + 144/8 - 64/8 = 22 m: no room. Row -3
+  // falls back first: t = 1 s 8.5 m at 7 m/s, gap 5.5 m >= 7 + 49/8 - 8 = 5.1 m; later the host is
+  // slower still: room. The change goes in behind V2, braking.
+  d::Situation s = situation(car(0, -3, 10), car(25, -3, 8), none(), car(10.5, 1, 8));
+  const d::GameResult& r = g_solver.solve(s);
+  print_message("V2 6 m ahead at 8 m/s: alpha %d a_x %.1f room %d\n", r.alpha, r.hv_ax.to_double(), r.room);
+  assert_false(g_solver.row_has_room(13 + 12));
+  assert_true(g_solver.row_has_room(13 + 2));
+  assert_int_equal(r.alpha, -1);
+  assert_true(g_solver.row_has_room(13 + static_cast<int>(std::lround((r.hv_ax.to_double() + 4.0) * 2.0))));
 }
 
 // Overlap exclusion extended to the leaders (docs/model.md, "Decision rules"): a lane-keeping strategy
@@ -706,6 +823,14 @@ static void test_params_check_refuses_unsupported_sets(void**) {
   assert_true(decision([](Decision& dp) { dp.abort_decel = 12.0; }) == d::ParamsCheck::kSafetyRules);
   assert_true(decision([](Decision& dp) { dp.abort_t_react = 6.0; }) == d::ParamsCheck::kSafetyRules);
   assert_true(decision([](Decision& dp) { dp.abort_margin = -0.5; }) == d::ParamsCheck::kSafetyRules);
+  assert_true(decision([](Decision& dp) { dp.pred_v_lat_max = 0.0; }) == d::ParamsCheck::kPredictor);
+  assert_true(decision([](Decision& dp) { dp.gap_t_react = -0.1; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.gap_t_react = 5.5; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.gap_rear_decel = 0.2; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.gap_front_decel = 11.0; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.gap_min = -1.0; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.lc_reason_dv = 20.0; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.lc_reason_time = 61.0; }) == d::ParamsCheck::kGapRule);
 }
 
 int main() {
@@ -716,6 +841,9 @@ int main() {
       cmocka_unit_test(test_fixed_game_agrees_with_double_game),
       cmocka_unit_test(test_fixed_game_agrees_with_double_game_in_a_started_change),
       cmocka_unit_test(test_game_changes_lane_behind_slow_leader_with_free_target_lane),
+      cmocka_unit_test(test_safe_gap_matches_hand_numbers_and_reference),
+      cmocka_unit_test(test_lane_change_reason_matches_hand_numbers_and_reference),
+      cmocka_unit_test(test_change_rows_clear_of_the_leader_are_the_slow_ones),
       cmocka_unit_test(test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader),
       cmocka_unit_test(test_free_road_keeps_lane_and_accelerates),
       cmocka_unit_test(test_aggressive_neighbour_makes_host_yield),

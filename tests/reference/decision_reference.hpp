@@ -76,6 +76,7 @@ inline St heun(const P& p, const St& s, double a, double delta, double dt) {
 
 struct Traj {
   double x[kN], y[kN], v[kN];
+  double yaw[kN] = {};
 };
 // Host: one 0.5 s step per sample, steered to y_target by the documented cascade (steer held).
 inline Traj predict_host(const P& p, const Car& h, double a, double y_target) {
@@ -85,8 +86,10 @@ inline Traj predict_host(const P& p, const Car& h, double a, double y_target) {
   for (int i = 0; i < kN; ++i) {
     for (int k = 0; k < 1; ++k) {
       const double ve = std::max(s.v, p.d.pred_v_min);
-      const double yd =
-          std::clamp((y_target - s.y) / (ve * p.d.pred_t_lat), -p.d.pred_yaw_max, p.d.pred_yaw_max);
+      // lateral speed bound pred_v_lat_max: e_y limited to pred_v_lat_max * pred_t_lat
+      const double e_lat = p.d.pred_v_lat_max * p.d.pred_t_lat;
+      const double yd = std::clamp(std::clamp(y_target - s.y, -e_lat, e_lat) / (ve * p.d.pred_t_lat),
+                                   -p.d.pred_yaw_max, p.d.pred_yaw_max);
       const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw),
                                       -params::kSupervisor.delta_max, params::kSupervisor.delta_max);
       s = heun(p, s, a, delta, 0.5);
@@ -94,6 +97,7 @@ inline Traj predict_host(const P& p, const Car& h, double a, double y_target) {
     t.x[i] = s.x;
     t.y[i] = s.y;
     t.v[i] = s.v;
+    t.yaw[i] = s.yaw;
   }
   return t;
 }
@@ -155,6 +159,32 @@ inline bool can_stop_behind(const P& p, const Car& host, const Car& leader) {
   return gap > vc * p.d.abort_t_react + vc * vc / (2 * p.d.abort_decel) + p.d.abort_margin;
 }
 
+// ---- the safe-gap rule (docs/model.md, "Safe-gap rule") ----
+// RSS-style: the vehicle behind reacts after gap_t_react and brakes at gap_rear_decel, the one ahead
+// brakes at gap_front_decel; the bumper gap must cover the difference of their stopping distances
+// and never fall below gap_min.
+inline double safe_gap(const P& p, double v_rear, double v_front) {
+  const double vr = std::max(v_rear, 0.0), vf = std::max(v_front, 0.0);
+  const double need =
+      vr * p.d.gap_t_react + vr * vr / (2 * p.d.gap_rear_decel) - vf * vf / (2 * p.d.gap_front_decel);
+  return std::max(need, p.d.gap_min);
+}
+// Two cars of one lane, centres xa, xb: the one behind keeps its safe gap to the one ahead.
+inline bool gap_safe(const P& p, double xa, double va, double la, double xb, double vb, double lb) {
+  const double bumper = std::fabs(xb - xa) - (la + lb) / 2;
+  return xa <= xb ? bumper >= safe_gap(p, va, vb) : bumper >= safe_gap(p, vb, va);
+}
+
+// ---- the lane-change reason (docs/model.md, "Decision rules") ----
+// A leader at v_max - lc_reason_dv or slower whose bumper gap the host at v_max would close within
+// lc_reason_time.
+inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
+  if (!leader.valid) return false;
+  const double deficit = p.r.v_max - std::max(leader.v, 0.0);
+  const double bumper = leader.x - host.x - (host.length + leader.length) / 2;
+  return deficit >= p.d.lc_reason_dv && bumper <= deficit * p.d.lc_reason_time;
+}
+
 // ---- roles in the target lane (paper Sec. II) ----
 // Of the cars in the target lane (centre lane_y, |y - lane_y| < lane_width / 2): a car whose rear
 // bumper (x - L/2) is at or ahead of the host's front bumper (x_h + L_h/2) is entirely ahead: it is
@@ -194,12 +224,16 @@ struct Result {
   int kind = 0;  // 1 nash, 2 security, 0 none
   double hv_cost = 0, nv_cost = 0;
   int row = -1, col = -1;
+  bool reason = false, room = false;  // the lane-change rule's two conditions (free choice)
 };
 
 struct Game {
   int rows_alpha[2] = {0, 0};
   int cols = 1;
   bool row_ok[2 * kAx] = {};
+  bool room[2 * kAx] = {};          // lane-change rows with room by the safe-gap rule (free choice)
+  bool meets_leader[2 * kAx] = {};  // the row's prediction meets the origin-lane leader (overlap)
+  bool fires_now = false;
   bool feas[2 * kAx][kAx] = {};
   double H[2 * kAx][kAx] = {}, N[2 * kAx][kAx] = {};
   Result res;
@@ -221,43 +255,57 @@ inline Game solve(const P& p, const Situation& s) {
   Traj nvt[kAx];
   Car hnow = s.host;
   hnow.v = std::clamp(hnow.v, 0.0, p.r.v_max);
-  const bool brake_option = s.leader.valid && s.alpha_side != 0 && can_stop_behind(p, hnow, s.leader);
+  const bool free = !s.alpha_fixed;
+  const bool reason = free && s.alpha_side != 0 && leader_holds_back(p, hnow, s.leader);
+  g.fires_now =
+      nvp && fires(p, s.nv, s.host.x - s.nv.x, s.host.y - s.nv.y, ttc(p, s.host.x, hnow.v, s.nv.x, s.nv.v));
+  // The safe-gap rule's NV holds its speed.
+  const Traj nv_steady = nvp ? predict_straight(p, s.nv, 0.0) : Traj{};
   for (int c = 0; c < g.cols && nvp; ++c) nvt[c] = predict_straight(p, s.nv, ax_of(c));
+  bool leader_met_below = false;  // a lane-change row of smaller a_x met the origin-lane leader
   for (int r = 0; r < 2 * kAx; ++r) {
     const int alpha = r < kAx ? 0 : s.alpha_side;
     const double a = ax_of(r % kAx);
     bool ok = (r < kAx || s.alpha_side != 0) && (!s.alpha_fixed || s.fixed_alpha == alpha);
     Traj ht{};
+    // The host's yawed rectangle reaches (L/2)|psi| beyond its half width sideways (upper bound).
+    auto reach = [&](int i) { return hw + s.host.length / 2 * std::fabs(ht.yaw[i]); };
     if (ok) {
       ht = predict_host(p, s.host, a, s.y_lane - 4.0 * alpha);
       for (int i = 0; i < kN; ++i)
-        if (ht.y[i] - hw < p.r.right_road_edge || ht.y[i] + hw > p.r.left_road_edge) ok = false;
+        if (ht.y[i] - reach(i) < p.r.right_road_edge || ht.y[i] + reach(i) > p.r.left_road_edge) ok = false;
     }
-    // Overlap of the host's rectangle with another's, each enlarged by the documented margins
-    // (the overlap exclusion extended to the leaders: origin-lane leader always, the target-lane
-    // leader = the NV's leader in lane-change rows).
-    auto overlap = [&](const Car& o, double ox, double oy, double hx, double hy) {
-      return std::fabs(ox - hx) < (s.host.length + o.length) / 2 + p.d.overlap_margin_x &&
-             std::fabs(oy - hy) < (s.host.width + o.width) / 2 + p.d.overlap_margin_y;
+    // Overlap of the host's rectangle (at sample i, with its yaw) with another's, each enlarged by
+    // the documented margins (the overlap exclusion extended to the leaders: origin-lane leader
+    // always, the target-lane leader = the NV's leader in lane-change rows).
+    auto overlap = [&](const Car& o, double ox, double oy, int i) {
+      return std::fabs(ox - ht.x[i]) < (s.host.length + o.length) / 2 + p.d.overlap_margin_x &&
+             std::fabs(oy - ht.y[i]) < reach(i) + o.width / 2 + p.d.overlap_margin_y;
     };
-    // The braking option: lane-change rows keep the stop behind the origin-lane leader at every
-    // sample before the predicted centre crosses the line (only when the host can stop now).
-    const bool keep_brake = alpha != 0 && brake_option;
+    // The safe-gap rule's samples: where the host's rectangle reaches past the lane line into the
+    // target lane, and the last one (free-choice lane-change rows).
+    const bool gap_rule = alpha != 0 && free;
     const double line = s.y_lane - 2.0 * alpha;
-    bool before = true;
+    bool checked[kN] = {};
+    bool meets_leader = false;
     if (ok)
       for (int i = 0; i < kN; ++i) {
-        if (s.leader.valid && overlap(s.leader, lead.x[i], lead.y[i], ht.x[i], ht.y[i])) ok = false;
-        if (alpha != 0 && s.nv_leader.valid && overlap(s.nv_leader, nlead.x[i], nlead.y[i], ht.x[i], ht.y[i]))
+        if (s.leader.valid && overlap(s.leader, lead.x[i], lead.y[i], i)) meets_leader = true;
+        if (alpha != 0 && s.nv_leader.valid && overlap(s.nv_leader, nlead.x[i], nlead.y[i], i)) ok = false;
+        const bool reaches = alpha < 0 ? ht.y[i] + reach(i) > line : ht.y[i] - reach(i) < line;
+        checked[i] = gap_rule && (reaches || i == kN - 1);
+        if (checked[i] && s.nv_leader.valid &&
+            !gap_safe(p, ht.x[i], ht.v[i], s.host.length, nlead.x[i], nlead.v[i], s.nv_leader.length))
           ok = false;
-        before = before && (alpha < 0 ? ht.y[i] <= line : ht.y[i] >= line);
-        Car hp = s.host, lp = s.leader;
-        hp.x = ht.x[i];
-        hp.v = ht.v[i];
-        lp.x = lead.x[i];
-        lp.v = lead.v[i];
-        if (keep_brake && before && !can_stop_behind(p, hp, lp)) ok = false;
       }
+    g.meets_leader[r] = meets_leader;
+    if (meets_leader) ok = false;
+    // No swerve past the leader: in a free choice, a lane-change row faster than one that meets the
+    // origin-lane leader is out as well.
+    if (gap_rule) {
+      if (leader_met_below) ok = false;
+      leader_met_below = leader_met_below || meets_leader;
+    }
     g.row_ok[r] = ok;
     // A started change (alpha fixed != 0) is not re-decided by the trigger (the state machine aborts).
     const bool trigger_rule = !(s.alpha_fixed && s.fixed_alpha != 0);
@@ -266,7 +314,7 @@ inline Game solve(const P& p, const Situation& s) {
       if (ok && nvp) {
         for (int i = 0; i < kN; ++i) {
           const double dx = nvt[c].x[i] - ht.x[i], dy = nvt[c].y[i] - ht.y[i];
-          if (overlap(s.nv, nvt[c].x[i], nvt[c].y[i], ht.x[i], ht.y[i])) f = false;
+          if (overlap(s.nv, nvt[c].x[i], nvt[c].y[i], i)) f = false;
           if (alpha != 0 && trigger_rule &&
               fires(p, s.nv, -dx, -dy, ttc(p, ht.x[i], ht.v[i], nvt[c].x[i], nvt[c].v[i])))
             f = false;
@@ -274,6 +322,14 @@ inline Game solve(const P& p, const Situation& s) {
       }
       g.feas[r][c] = f;
       if (!ok) continue;
+      if (gap_rule && nvp && ax_of(c) == 0.0) {  // the NV holding its speed: the safe-gap rule's column
+        bool gap_ok = true;
+        for (int i = 0; i < kN; ++i)
+          if (checked[i] &&
+              !gap_safe(p, ht.x[i], ht.v[i], s.host.length, nv_steady.x[i], nv_steady.v[i], s.nv.length))
+            gap_ok = false;
+        g.room[r] = f && gap_ok;
+      }
       P ph = p;
       g.H[r][c] = cost(ph, s.host.kappa, alpha, a, ht, s.leader.valid ? &lead : nullptr,
                        (nvp && alpha != 0) ? &nvt[c] : nullptr);
@@ -283,11 +339,28 @@ inline Game solve(const P& p, const Situation& s) {
         g.N[r][c] = cost(p, s.nv.kappa, 0, ax_of(c), nvt[c], lv, nullptr);
       }
     }
+    if (gap_rule) {  // a lane-change row without room is out of the set
+      if (!nvp) g.room[r] = ok;
+      if (!g.room[r])
+        for (int c = 0; c < g.cols; ++c) g.feas[r][c] = false;
+    }
+  }
+  // The lane-change rule of a free choice: change exactly when the leader holds the host back and
+  // some lane-change row has room with the trigger quiet now; the search then plays that alpha's
+  // rows only.
+  int r_lo = 0, r_hi = 2 * kAx;
+  bool any_room = false;
+  if (free && s.alpha_side != 0) {
+    for (int r = kAx; r < 2 * kAx; ++r) any_room = any_room || g.room[r];
+    any_room = any_room && !g.fires_now;
+    const bool change = reason && any_room;
+    r_lo = change ? kAx : 0;
+    r_hi = change ? 2 * kAx : kAx;
   }
   // Nash search
   double colmin[kAx], rowmin[2 * kAx];
   for (int c = 0; c < g.cols; ++c) colmin[c] = 1e300;
-  for (int r = 0; r < 2 * kAx; ++r) {
+  for (int r = r_lo; r < r_hi; ++r) {
     rowmin[r] = 1e300;
     for (int c = 0; c < g.cols; ++c)
       if (g.feas[r][c]) {
@@ -297,8 +370,9 @@ inline Game solve(const P& p, const Situation& s) {
   }
   auto alpha_of = [&](int r) { return r < kAx ? 0 : s.alpha_side; };
   const double tol = p.d.tie_tolerance;
+  auto in_play = [&](int r) { return r >= r_lo && r < r_hi; };
   auto nash = [&](int r, int c) {
-    return g.feas[r][c] && g.H[r][c] <= colmin[c] + tol && g.N[r][c] <= rowmin[r] + tol;
+    return in_play(r) && g.feas[r][c] && g.H[r][c] <= colmin[c] + tol && g.N[r][c] <= rowmin[r] + tol;
   };
   double lowest = 1e300;
   for (int r = 0; r < 2 * kAx; ++r)
@@ -332,7 +406,7 @@ inline Game solve(const P& p, const Situation& s) {
           } else
             all = false;
         }
-        usable[r] = g.row_ok[r] && any && (pass == 1 || all);
+        usable[r] = in_play(r) && g.row_ok[r] && any && (pass == 1 || all);
         worst[r] = w;
         if (usable[r]) lw = std::min(lw, w);
       }
@@ -347,11 +421,11 @@ inline Game solve(const P& p, const Situation& s) {
           bc = c;
   }
   if (br < 0 || bc < 0) {
-    g.res = Result{0, -4.0, 0.0, 0, 0, 0, -1, -1};
+    g.res = Result{0, -4.0, 0.0, 0, 0, 0, -1, -1, reason, any_room};
     return g;
   }
-  g.res =
-      Result{alpha_of(br), ax_of(br % kAx), nvp ? ax_of(bc) : 0.0, kind, g.H[br][bc], g.N[br][bc], br, bc};
+  g.res = Result{alpha_of(br), ax_of(br % kAx), nvp ? ax_of(bc) : 0.0, kind, g.H[br][bc], g.N[br][bc], br, bc,
+                 reason,       any_room};
   return g;
 }
 

@@ -126,6 +126,7 @@ constexpr float kApfEps = Fx(kP.apf_eps), kYsf = Fx(kP.apf_y_sf);
 constexpr int kApfA = kP.apf_a;
 constexpr float kVMinP = Fx(kP.pred_v_min), kTLat = Fx(kP.pred_t_lat), kTYaw = Fx(kP.pred_t_yaw);
 constexpr float kYawMax = Fx(kP.pred_yaw_max), kTol = Fx(kP.tie_tolerance);
+constexpr float kELatMax = Fx(kP.pred_e_lat_max);
 constexpr float kLength = Fx(kP.default_length), kWidth = Fx(kP.default_width);
 constexpr float kLaneWidth = Fx(kP.lanes.lane_width);
 constexpr float kRightEdge = Fx(kP.lanes.right_edge), kLeftEdge = Fx(kP.lanes.left_edge);
@@ -229,7 +230,8 @@ Result Game::solve(const Situation& s) {
     for (int i = 0; i < kSamples; ++i) {
       for (int k = 0; k < decision::kHostSubsteps; ++k) {
         const float v_eff = maxf(st.v, kVMinP);
-        const float yaw_d = clampf((y_target - st.y) / (v_eff * kTLat), -kYawMax, kYawMax);
+        const float e_y = clampf(y_target - st.y, -kELatMax, kELatMax);
+        const float yaw_d = clampf(e_y / (v_eff * kTLat), -kYawMax, kYawMax);
         const float delta = clampf(wheelbase * (yaw_d - st.yaw) / (v_eff * kTYaw), -kDeltaMax, kDeltaMax);
         st = heun(st, ax, delta, kSubDt);
       }

@@ -1,0 +1,19 @@
+// The safe-gap rule (docs/model.md, "Safe-gap rule"): RSS-style longitudinal room between two
+// vehicles in one lane (Shalev-Shwartz et al. 2017): the vehicle behind, after its reaction time
+// and braking, must still stop behind the one ahead braking, with gap_min left.
+#pragma once
+
+#include "firmware/decision/params.hpp"
+
+namespace hlad::decision {
+
+// The bumper gap the rear vehicle needs: max(gap_min, v_r t_react + v_r^2/(2 b_r) - v_f^2/(2 b_f)),
+// speeds below 0 taken as 0.
+Meters safe_gap(const Params& p, MetersPerSecond v_rear, MetersPerSecond v_front);
+
+// Two vehicles of one lane at centre positions x_a, x_b with their speeds and the sum of their
+// half lengths: true when the one behind has its safe gap to the one ahead.
+bool gap_safe(const Params& p, Meters x_a, MetersPerSecond v_a, Meters x_b, MetersPerSecond v_b,
+              Meters half_lengths);
+
+}  // namespace hlad::decision
