@@ -15,6 +15,7 @@ help:
 	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
 	@echo "make results  make run, then docs/results.md refreshed from build/results/results.md"
 	@echo "make traffic  hlad in SUMO's mixed traffic beside SUMO's own drivers (build/traffic/)"
+	@echo "make decision-maps  the decision map's heat maps (both models) into docs/img/"
 	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | coverage | clean"
 
 deps:
@@ -81,6 +82,14 @@ run: build
 # After a deliberate change of the parameters or the models: the checked-in results document.
 results: run
 	cp $(BUILD)/results/results.md docs/results.md
+
+# The decision map of docs/model.md, "The decision map": heat maps of alpha and a_x over swept
+# scenes, both models, from the firmware's fixed-point solve (CSV in build/decision_map/).
+.PHONY: decision-maps
+decision-maps: build
+	$(BUILD)/bin/hlad-sim decide --sweep --out $(BUILD)/decision_map
+	mkdir -p docs/img
+	cp $(BUILD)/decision_map/decision_*.png docs/img/
 
 test-host: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
