@@ -1,8 +1,9 @@
 // The decision state machine and its 10 Hz sliced game (docs/model.md, "Decision rules").
-//   lane keeping --(equilibrium alpha != 0, trigger quiet, not inhibited)--> lane change
+//   lane keeping --(equilibrium alpha != 0, trigger quiet, not inhibited, not held)--> lane change
 //   lane change  --(trigger fires, host centre not across the lane line, and the host can still
 //                   stop behind the origin-lane leader)--> abort
-//   lane change  --(|Y - Y_target| < lc_done_tol)--> lane keeping in the target lane
+//   lane change  --(|Y - Y_target| < lc_done_tol)--> lane keeping in the target lane, no new change
+//                   for lc_hold_time
 //   abort        --(|Y - Y_origin| < lc_done_tol)--> lane keeping in the origin lane
 // A started change is kept otherwise; the game keeps running for its a_x (alpha fixed, the trigger
 // exclusion off for it, the overlap exclusion on).
@@ -44,6 +45,7 @@ void Decider::reset() {
   origin_lane_ = -1;
   target_lane_ = -1;
   cycle_ = 0;
+  hold_left_ = 0;
   a_x_ = MetersPerSecond2::zero();  // until the first solve completes (100 ms): no demand
   last_kind_ = SolutionKind::kNone;
 }
@@ -88,6 +90,7 @@ void Decider::follow_change(const Inputs& in, const Scene& sc, bool trigger) {
     } else if (abs(ego.y - target_y) < params_.lc_done_tol) {
       state_ = LcState::kLaneKeeping;
       lc_alpha_ = 0;
+      hold_left_ = params_.lc_hold_cycles;  // settle in the new lane before another change
     }
   } else if (state_ == LcState::kAbort) {
     if (abs(ego.y - lane_centre(params_, origin_lane_)) < params_.lc_done_tol) {
@@ -169,8 +172,11 @@ Outputs Decider::step(const Inputs& in) {
   const Q16 risk = apf_risk(params_, to_obs(params_, in.ego, in.ego_kappa), nv);
   const bool trigger = nv.valid && risk > params_.apf_y_sf;  // Eq. 25
 
+  if (hold_left_ > 0) {
+    --hold_left_;
+  }
   follow_change(in, sc, trigger);
-  const bool allow_change = !in.lane_change_inhibited && !trigger;
+  const bool allow_change = !in.lane_change_inhibited && !trigger && hold_left_ == 0;
   run_game(in, sc, ref_lane, side, allow_change);
 
   Outputs out{};

@@ -63,6 +63,7 @@ class Decider {
   int8_t origin_lane_ = -1;
   int8_t target_lane_ = -1;
   int cycle_ = 0;
+  uint32_t hold_left_ = 0;  // cycles until a new lane change may start (lc_hold_cycles after one)
   MetersPerSecond2 a_x_ = MetersPerSecond2::zero();
   SolutionKind last_kind_ = SolutionKind::kNone;
 };

@@ -100,9 +100,12 @@ struct Params {
   Q16 gap_inv_2b_front;  // 1 / (2 gap_front_decel), s^2/m
   Meters gap_min;
   // The lane-change reason (docs/model.md, "Decision rules"): a leader at or below v_max - lc_reason_dv
-  // within (v_max - v_leader) * lc_reason_time of bumper gap.
+  // within (v_max - v_leader) * lc_reason_time + v_leader * lc_reason_headway of bumper gap.
   MetersPerSecond lc_reason_dv;
   Seconds lc_reason_time;
+  Seconds lc_reason_headway;
+  // Cycles after a completed lane change before a new one may start (lc_hold_time).
+  uint32_t lc_hold_cycles;
   // vehicle: the prediction model clamps speed to [0, v_max]
   vehicle::Params vehicle;
   Meters default_length, default_width;
@@ -117,7 +120,8 @@ enum class ParamsCheck : uint8_t {
   kPredictor,    // pred_v_min < 1 m/s (its reciprocal must fit Q16 below 1), pred_v_lat_max not positive
   kSafetyRules,  // a negative margin, abort_decel outside [0.5, 10], abort_t_react outside [0, 5]
   kGapRule,      // gap_t_react outside [0, 5], a gap deceleration outside [0.5, 10], a negative gap_min,
-                 // lc_reason_dv outside [0, v_max], lc_reason_time outside [0, 60]
+                 // lc_reason_dv outside [0, v_max], lc_reason_time or lc_hold_time outside [0, 60],
+                 // lc_reason_headway outside [0, lc_reason_time)
 };
 
 // The supported ranges, for the shipped sets at compile time (static_assert below) and for sets
@@ -146,7 +150,9 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
   }
   if (d.gap_t_react < 0.0 || d.gap_t_react > 5.0 || d.gap_rear_decel < 0.5 || d.gap_rear_decel > 10.0 ||
       d.gap_front_decel < 0.5 || d.gap_front_decel > 10.0 || d.gap_min < 0.0 || d.lc_reason_dv < 0.0 ||
-      d.lc_reason_dv > r.v_max || d.lc_reason_time < 0.0 || d.lc_reason_time > 60.0) {
+      d.lc_reason_dv > r.v_max || d.lc_reason_time < 0.0 || d.lc_reason_time > 60.0 ||
+      d.lc_reason_headway < 0.0 || d.lc_reason_headway >= d.lc_reason_time || d.lc_hold_time < 0.0 ||
+      d.lc_hold_time > 60.0) {
     return ParamsCheck::kGapRule;
   }
   return ParamsCheck::kOk;
@@ -202,6 +208,8 @@ constexpr Params make_params(const params::Model& m) {
   p.gap_min = Meters::from_double(d.gap_min);
   p.lc_reason_dv = MetersPerSecond::from_double(d.lc_reason_dv);
   p.lc_reason_time = Seconds::from_double(d.lc_reason_time);
+  p.lc_reason_headway = Seconds::from_double(d.lc_reason_headway);
+  p.lc_hold_cycles = static_cast<uint32_t>(ct::round_nonneg(d.lc_hold_time / params::kControl.cycle_time));
   p.vehicle = vehicle::Params{Meters::from_double(v.b_f), Meters::from_double(v.b_r),
                               MetersPerSecond::from_double(r.v_max)};
   p.default_length = Meters::from_double(v.length);

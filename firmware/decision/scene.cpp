@@ -81,9 +81,11 @@ bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs
   if (!leader.valid) {
     return false;
   }
-  const MetersPerSecond deficit = p.v_max - max(leader.v_x, MetersPerSecond::zero());
+  const MetersPerSecond v_leader = max(leader.v_x, MetersPerSecond::zero());
+  const MetersPerSecond deficit = p.v_max - v_leader;
   const Meters gap = leader.x - host.x - (length_of(p, host) + length_of(p, leader)).div_int(2);
-  return deficit >= p.lc_reason_dv && gap <= deficit * p.lc_reason_time;
+  // what the host at v_max closes in lc_reason_time, or the gap at which it follows the leader
+  return deficit >= p.lc_reason_dv && gap <= deficit * p.lc_reason_time + v_leader * p.lc_reason_headway;
 }
 
 }  // namespace hlad::decision

@@ -39,7 +39,8 @@ Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
 
 // The lane-change reason (docs/model.md, "Decision rules"): the origin-lane leader holds the host
 // back: it drives at v_max - lc_reason_dv or slower, and its bumper gap is within what the host at
-// v_max would close in lc_reason_time, (v_max - v_leader) * lc_reason_time. No leader: no reason.
+// v_max would close in lc_reason_time plus a following time gap at the leader's speed,
+// (v_max - v_leader) * lc_reason_time + v_leader * lc_reason_headway. No leader: no reason.
 bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs& leader);
 
 }  // namespace hlad::decision

@@ -342,20 +342,22 @@ static void test_safe_gap_matches_hand_numbers_and_reference(void**) {
 }
 
 // The lane-change reason (docs/model.md, "Decision rules"; lc_reason_dv 1 m/s, lc_reason_time 8 s,
-// v_max 16.67): a leader at 5 m/s matters up to (16.67 - 5) * 8 = 93.4 m of bumper gap, one at
-// 15.67 m/s or faster never; no leader, no reason. Against the reference over a grid.
+// lc_reason_headway 4 s, v_max 16.67): a leader at 5 m/s matters up to (16.67 - 5) * 8 + 5 * 4 =
+// 113.4 m of bumper gap, one at 15.66 m/s up to 1.01 * 8 + 15.66 * 4 = 70.7 m, one at 15.7 m/s or
+// faster never; no leader, no reason. Against the reference over a grid.
 static void test_lane_change_reason_matches_hand_numbers_and_reference(void**) {
   const auto holds = [](double gap, double v) {
     return d::leader_holds_back(kA, car(0, -3, 12), car(gap + 4.5, -3, v));
   };
-  assert_true(holds(93.0, 5));
-  assert_false(holds(94.0, 5));
-  assert_true(holds(7.9, 15.67 - 0.01));
+  assert_true(holds(113.0, 5));
+  assert_false(holds(114.0, 5));
+  assert_true(holds(70.5, 15.66));
+  assert_false(holds(71.0, 15.66));
   assert_false(holds(1.0, 15.7));
   assert_false(d::leader_holds_back(kA, car(0, -3, 12), none()));
   const rd::P rp{hlad::params::kHlmA};
   int agree = 0, n = 0;
-  for (double gap = -2; gap <= 130; gap += 0.77) {
+  for (double gap = -2; gap <= 150; gap += 0.77) {
     for (double v = 0; v <= 17; v += 0.29) {
       rd::Car h;
       h.valid = true;
@@ -541,6 +543,34 @@ static void test_state_machine_start_keep_abort_complete(void**) {
   set_inputs(-100, -3, 12);
   o = run_cycles(30);
   assert_int_equal(o.lc_state, 0);
+}
+
+// After a completed change no new one starts for lc_hold_time (3 s = 300 cycles), even with a
+// reason and room; an abort sets no hold (the state machine test above restarts after one).
+static void test_no_new_change_within_the_hold_time_after_one_completes(void**) {
+  g_dec.configure(kA);
+  g_in = d::Inputs{};
+  g_in.ego_kappa = Q16::from_double(0.5);
+  for (auto& o : g_in.objects) o = none();
+  g_in.objects[0] = car(-75, -3, 5);  // slow leader, the left lane free
+  set_inputs(-100, -3, 12);
+  d::Outputs o = run_cycles(10);
+  assert_int_equal(o.lc_state, 1);
+  set_inputs(-80, 0.9, 12);  // within lc_done_tol of the left lane's centre: complete
+  o = run_cycles(1);
+  assert_int_equal(o.lc_state, 0);
+  // now a slow leader ahead in the left lane and the right lane free: a reason and room
+  g_in.objects[0] = car(-55, 1, 5);
+  const int hold = static_cast<int>(kA.lc_hold_cycles);
+  assert_int_equal(hold, 300);
+  for (int i = 1; i < hold; ++i) {
+    o = g_dec.step(g_in);
+    assert_int_equal(o.lc_state, 0);
+  }
+  o = run_cycles(2 * d::kCyclesPerSolve);  // the first solve started after the hold
+  assert_int_equal(o.lc_state, 1);
+  assert_int_equal(o.alpha, 1);
+  HLAD_ASSERT_NEAR(o.y_target.to_double(), -3.0, 1e-9);
 }
 
 // Roles in the target lane (paper Sec. II: after the lane change the vehicle ahead is the LV;
@@ -791,8 +821,9 @@ static void test_abort_taken_when_it_can_stop_else_change_completes(void**) {
 
 // The supported ranges (check_params): each kind of unsupported set is refused with its reason.
 // The cost bound by hand for HLM-A (v_max 16.67, omega_vlat 3, omega_slat 8, eps_gap 1, k_e 8 and
-// the file's vartheta 0.15088, k_c 0.01343): 6 (k_slat (3 * 277.89 + 8) + 0.15088 * 8 * 277.89 +
-// 0.01343 * 16) <= 2^31 / 2048 holds up to k_slat = 207.24.
+// vartheta 0.15088, k_c 0.01343, set here so that a calibration does not move the hand number):
+// 6 (k_slat (3 * 277.89 + 8) + 0.15088 * 8 * 277.89 + 0.01343 * 16) <= 2^31 / 2048 holds up to
+// k_slat = 207.24.
 static void test_params_check_refuses_unsupported_sets(void**) {
   using hlad::params::Decision;
   using hlad::params::Model;
@@ -816,8 +847,13 @@ static void test_params_check_refuses_unsupported_sets(void**) {
   assert_true(model([](Model& m) { m.vartheta = -0.1; }) == d::ParamsCheck::kCostWeights);
   assert_true(model([](Model& m) { m.k_c = -0.1; }) == d::ParamsCheck::kCostWeights);
   assert_true(decision([](Decision& dp) { dp.eps_gap = 0.5; }) == d::ParamsCheck::kCostWeights);
-  assert_true(model([](Model& m) { m.k_slat = 207.0; }) == d::ParamsCheck::kOk);
-  assert_true(model([](Model& m) { m.k_slat = 208.0; }) == d::ParamsCheck::kCostFormat);
+  const auto hand_cost = [](Model& m, double k_slat) {
+    m.vartheta = 0.15087890625;
+    m.k_c = 0.013427734375;
+    m.k_slat = k_slat;
+  };
+  assert_true(model([&](Model& m) { hand_cost(m, 207.0); }) == d::ParamsCheck::kOk);
+  assert_true(model([&](Model& m) { hand_cost(m, 208.0); }) == d::ParamsCheck::kCostFormat);
   assert_true(decision([](Decision& dp) { dp.pred_v_min = 0.5; }) == d::ParamsCheck::kPredictor);
   assert_true(decision([](Decision& dp) { dp.overlap_margin_x = -1.0; }) == d::ParamsCheck::kSafetyRules);
   assert_true(decision([](Decision& dp) { dp.abort_decel = 12.0; }) == d::ParamsCheck::kSafetyRules);
@@ -831,6 +867,8 @@ static void test_params_check_refuses_unsupported_sets(void**) {
   assert_true(decision([](Decision& dp) { dp.gap_min = -1.0; }) == d::ParamsCheck::kGapRule);
   assert_true(decision([](Decision& dp) { dp.lc_reason_dv = 20.0; }) == d::ParamsCheck::kGapRule);
   assert_true(decision([](Decision& dp) { dp.lc_reason_time = 61.0; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.lc_hold_time = -1.0; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.lc_reason_headway = 8.0; }) == d::ParamsCheck::kGapRule);
 }
 
 int main() {
@@ -850,6 +888,7 @@ int main() {
       cmocka_unit_test(test_game_is_invariant_to_a_shift_along_x),
       cmocka_unit_test(test_solver_finishes_within_ten_slices),
       cmocka_unit_test(test_state_machine_start_keep_abort_complete),
+      cmocka_unit_test(test_no_new_change_within_the_hold_time_after_one_completes),
       cmocka_unit_test(test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead),
       cmocka_unit_test(test_scene_roles_agree_with_double_reference),
       cmocka_unit_test(test_host_changes_lane_behind_a_faster_vehicle_that_passed),

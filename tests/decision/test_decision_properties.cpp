@@ -205,10 +205,10 @@ Rules rules(const rd::P& p, const Scene& s, double sign) {
   const rd::Car host = rcar(0, kYRight, std::clamp(s.vh, 0.0, vmax), s.kh);
   const rd::Car lead = rcar(leader_x(s), kYRight, s.lv, 0.5);
   const rd::Car nv = rcar(nv_x(s), kYLeft, s.vh + s.ndv, s.nk);
-  if (s.leader) {  // the reason: v_L <= v_max - dv_min, bumper gap <= (v_max - v_L) T
+  if (s.leader) {  // the reason: v_L <= v_max - dv_min, bumper gap <= (v_max - v_L) T + v_L H
     const double deficit = vmax - lead.v;
-    o.reason =
-        deficit - p.d.lc_reason_dv >= sign * kEpsV && deficit * p.d.lc_reason_time - s.lg >= sign * kEpsD;
+    const double range = deficit * p.d.lc_reason_time + lead.v * p.d.lc_reason_headway;
+    o.reason = deficit - p.d.lc_reason_dv >= sign * kEpsV && range - s.lg >= sign * kEpsD;
   }
   const auto fires = [&](double dx, double dy, double t) {
     return rd::field(p, nv, dx, dy, t) > p.m.apf_y_sf * (1.0 - sign * kEpsF);

@@ -177,12 +177,13 @@ inline bool gap_safe(const P& p, double xa, double va, double la, double xb, dou
 
 // ---- the lane-change reason (docs/model.md, "Decision rules") ----
 // A leader at v_max - lc_reason_dv or slower whose bumper gap the host at v_max would close within
-// lc_reason_time.
+// lc_reason_time, or that the host follows within lc_reason_headway at the leader's speed.
 inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
   if (!leader.valid) return false;
-  const double deficit = p.r.v_max - std::max(leader.v, 0.0);
+  const double v = std::max(leader.v, 0.0);
+  const double range = (p.r.v_max - v) * p.d.lc_reason_time + v * p.d.lc_reason_headway;
   const double bumper = leader.x - host.x - (host.length + leader.length) / 2;
-  return deficit >= p.d.lc_reason_dv && bumper <= deficit * p.d.lc_reason_time;
+  return p.r.v_max - v >= p.d.lc_reason_dv && bumper <= range;
 }
 
 // ---- roles in the target lane (paper Sec. II) ----
