@@ -51,7 +51,9 @@ void read_modes(const FaultSpec& f, const RunResult& r, double timeout, FaultRow
                      : row->expected_mode == 3 ? s.host_mode == 3
                      : row->expected_mode == 2 ? s.host_mode >= 2
                                                : false;
-    if (hit && row->t_reach_s < 0.0 && f.kind != FaultKind::kFlood) row->t_reach_s = s.t - f.start_s;
+    // a sample time a rounding below the start (t accumulates 0.01 s steps) reacts at 0, not -0
+    if (hit && row->t_reach_s < 0.0 && f.kind != FaultKind::kFlood)
+      row->t_reach_s = std::max(0.0, s.t - f.start_s);
   }
   row->mode_reached = worst;
 }

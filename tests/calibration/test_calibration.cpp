@@ -139,7 +139,8 @@ static void test_write_changes_only_the_fitted_entries_and_the_note(void**) {
 }
 
 // The writer writes the shipped format: fitting every calibrated entry of both models to the
-// shipped values with the shipped command gives the shipped file byte for byte.
+// shipped values with the shipped command (as each section's note records it) gives the shipped
+// file byte for byte.
 static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
   std::string err;
   hlad::paramfile::File shipped;
@@ -155,11 +156,34 @@ static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
       calib::set_knob(&r.before.m, e.name, e.value + 1.0);  // every calibrated entry "moves"
       ++written;
     }
+    // The shipped command and date, read back from the section's calibration note.
     calib::Options o;
     o.model = sec->name;
-    o.seed = 1;
-    o.max_evals = 700;
-    assert_true(calib::write_fitted(path, r, o, "2026-12-17", &err));
+    const std::string text = slurp(HLAD_PARAMS_FILE);
+    const std::string head = "#   hlad-sim calibrate --model " + o.model + " ";
+    const size_t at = text.find(head);
+    assert_true(at != std::string::npos);
+    std::istringstream note(text.substr(at + head.size(), text.find('\n', at) - at - head.size()));
+    std::string word, date;
+    while (note >> word) {
+      if (word == "--seed") note >> o.seed;
+      if (word == "--max-evals") note >> o.max_evals;
+      if (word == "--bobyqa") o.bobyqa = true;
+      if (word == "--only") {
+        std::string list;
+        note >> list;
+        for (size_t a = 0, b; a <= list.size(); a = b + 1) {
+          b = std::min(list.find(',', a), list.size());
+          o.only.push_back(list.substr(a, b - a));
+        }
+      }
+      if (word == "(on") {
+        note >> date;
+        date = date.substr(0, date.find(')'));
+      }
+    }
+    assert_false(date.empty());
+    assert_true(calib::write_fitted(path, r, o, date, &err));
   }
   std::printf("%d calibrated entries written back\n", written);
   assert_int_equal(written, 2 * 26);
