@@ -37,6 +37,38 @@ struct VehicleGeometry {
   double b_r = params::kVehicle.b_r;        // m, CG to rear axle
 };
 
+// What a real car meets and the kinematic model cannot express, for the host plant (the steering
+// study, host_sim/experiments/belcm_study). Additive: the default is none, and then the plant is
+// exactly the kinematic model (the same code path). docs/model.md, "Steering: two-point preview
+// and BELCM" (the study's plant).
+//
+// With compliant_tyres each axle's lateral force is linear in its slip (on the slip's tangent),
+// F = C (tan(wheel heading) - tan(velocity direction)), and the body is quasi-static: the tyres
+// carry the centripetal force and the external side force, F_f + F_r = m v r - F_ext, and balance
+// the side force's yaw moment, F_f b_f - F_r b_r = -F_side arm (no yaw or lateral inertia: the
+// steady state of the linear single-track model at every instant, with its understeer). Solved
+// in closed form: r = v (tan delta - c_f/C_f + c_r/C_r) / (L + K v^2), K = m (b_r/C_f - b_f/C_r)/L.
+// Stiff tyres (C -> inf) and no force give the kinematic model.
+struct PlantDisturbance {
+  bool compliant_tyres = false;  // false: the kinematic model (side forces need compliant tyres)
+  double mass = 1500.0;          // kg | choice: a mid-size car with driver
+  double c_f = 80000.0;          // N/rad | choice: front axle cornering stiffness (~10 kN/rad per kN of load)
+  double c_r = 80000.0;          // N/rad | choice: rear axle; K = 2.7e-3 rad/(m/s^2), 1.5 deg/g understeer
+  double side_force = 0.0;       // N along the body's +Y: a steady crosswind's side force
+  double side_force_arm = 0.0;   // m: its centre of pressure ahead of the CG (yaw moment)
+  double bank = 0.0;             // rad: road cross slope, > 0 rising to +Y (gravity pulls towards -Y)
+  double steer_offset = 0.0;     // rad at the road wheels, added to the actuator's angle
+  double steer_scale = 1.0;      // road-wheel angle per actuator angle (a steering-ratio error)
+
+  // The kinematic plant with the actuator's angle unchanged.
+  bool none() const { return !compliant_tyres && steer_offset == 0.0 && steer_scale == 1.0; }
+};
+inline constexpr double kGravity = 9.80665;  // m/s^2, standard gravity
+
+// Why d cannot be simulated (nullptr: it can): non-finite values, non-positive mass or stiffness,
+// a steering scale outside (0, 2], a side force or bank without compliant tyres, |bank| > 0.3 rad.
+const char* plant_disturbance_error(const PlantDisturbance& d);
+
 // Time derivative of the single-track model under (a_x, delta_f).
 VehicleState single_track_derivative(const VehicleState& s, double a_x, double delta_f,
                                      const VehicleGeometry& g);
@@ -45,6 +77,13 @@ double single_track_yaw_rate(const VehicleState& s, double delta_f, const Vehicl
 double single_track_lateral_speed(const VehicleState& s, double delta_f, const VehicleGeometry& g);
 // One classic RK4 step of length dt with the control held; v_x clamped to [0, v_phys_max].
 VehicleState rk4_step(const VehicleState& s, double a_x, double delta_f, double dt, const VehicleGeometry& g);
+
+// The same under a disturbance (delta_f is the road-wheel angle acting on the body: the offset and
+// the scale are the actuator side's, Vehicle applies them). d.none(): exactly the functions above.
+VehicleState single_track_derivative(const VehicleState& s, double a_x, double delta_f,
+                                     const VehicleGeometry& g, const PlantDisturbance& d);
+VehicleState rk4_step(const VehicleState& s, double a_x, double delta_f, double dt, const VehicleGeometry& g,
+                      const PlantDisturbance& d);
 
 // Steering actuator: d(delta)/dt = clamp((delta_cmd - delta)/tau, +-rate_max), |delta| <= max.
 class SteeringActuator {
@@ -75,11 +114,17 @@ struct Vehicle {
   VehicleGeometry geom;
   SteeringActuator steer;
   Powertrain powertrain;
-  double ax_applied = 0.0;     // m/s^2 acting on the body in the last step
-  double delta_applied = 0.0;  // rad acting on the body in the last step
+  PlantDisturbance disturbance;  // host only; none by default
+  double ax_applied = 0.0;       // m/s^2 acting on the body in the last step
+  double delta_applied = 0.0;    // rad acting on the body in the last step (after offset and scale)
 
-  double yaw_rate() const { return single_track_yaw_rate(state, delta_applied, geom); }
-  double lateral_speed() const { return single_track_lateral_speed(state, delta_applied, geom); }
+  double yaw_rate() const {
+    return single_track_derivative(state, 0.0, delta_applied, geom, disturbance).yaw;
+  }
+  // dY/dt in the ground frame.
+  double lateral_speed() const {
+    return single_track_derivative(state, 0.0, delta_applied, geom, disturbance).y;
+  }
   // Host: advance the actuators towards the commands, then the body, one step of dt.
   void step_with_actuators(double delta_cmd, double ax_cmd, double dt);
   // Other traffic: a driver model sets a_x directly (the IDM is driver plus car), wheels straight.

@@ -194,6 +194,94 @@ void test_plant_rk4_straight_and_circle_match_closed_form(void** /*state*/) {
   HLAD_ASSERT_NEAR(s.yaw, 10.0 * std::tan(beta) / g.b_r * 5.0, 1e-9);
 }
 
+// The disturbance path of the plant (plant.hpp) against the linear single-track model's steady
+// state, solved here from its two balance equations (lateral force, yaw moment) by Cramer's rule:
+// F_f = C_f (tan delta - (v_y + b_f r)/u), F_r = C_r (-(v_y - b_r r)/u),
+// m u r = F_f + F_r + F_ext, 0 = b_f F_f - b_r F_r + F_side arm.
+void test_plant_compliant_tyres_match_the_linear_single_track_steady_state(void** /*state*/) {
+  VehicleGeometry g;
+  for (double u : {5.0, 16.67, 30.0}) {
+    for (double f_side : {0.0, 700.0, -400.0}) {
+      for (double bank : {0.0, 0.04}) {
+        PlantDisturbance d;
+        d.compliant_tyres = true;
+        d.mass = 1800.0;
+        d.c_f = 70000.0;
+        d.c_r = 90000.0;
+        d.side_force = f_side;
+        d.side_force_arm = 0.4;
+        d.bank = bank;
+        assert_true(plant_disturbance_error(d) == nullptr);
+        const double delta = 0.01;
+        const double f_ext = f_side - d.mass * kGravity * std::sin(bank);
+        // Unknowns (v_y, r): a11 v_y + a12 r = b1 (lateral), a21 v_y + a22 r = b2 (yaw).
+        const double cf = d.c_f, cr = d.c_r, bf = g.b_f, br = g.b_r, t = std::tan(delta);
+        const double a11 = -(cf + cr) / u, a12 = -(cf * bf - cr * br) / u - d.mass * u;
+        const double b1 = -cf * t - f_ext;
+        const double a21 = -(bf * cf - br * cr) / u, a22 = -(bf * bf * cf + br * br * cr) / u;
+        const double b2 = -bf * cf * t - f_side * d.side_force_arm;
+        const double det = a11 * a22 - a12 * a21;
+        const double v_y = (b1 * a22 - a12 * b2) / det, r = (a11 * b2 - b1 * a21) / det;
+        const VehicleState s{u, 0.3, 0.0, 0.0};
+        const VehicleState dd = single_track_derivative(s, 0.0, delta, g, d);
+        HLAD_ASSERT_NEAR(dd.yaw, r, 1e-12);
+        // Ground-frame velocity of the CG at yaw 0.3 rad.
+        HLAD_ASSERT_NEAR(dd.x, u * std::cos(0.3) - v_y * std::sin(0.3), 1e-9);
+        HLAD_ASSERT_NEAR(dd.y, u * std::sin(0.3) + v_y * std::cos(0.3), 1e-9);
+      }
+    }
+  }
+  // Understeer: the yaw-rate gain r / tan(delta) = u / (L + K u^2), K = m (b_r/C_f - b_f/C_r) / L.
+  PlantDisturbance d;
+  d.compliant_tyres = true;
+  const double len = g.b_f + g.b_r, k = d.mass * (g.b_r / d.c_f - g.b_f / d.c_r) / len;
+  const VehicleState dd = single_track_derivative(VehicleState{25.0, 0.0, 0.0, 0.0}, 0.0, 0.02, g, d);
+  HLAD_ASSERT_NEAR(dd.yaw / std::tan(0.02), 25.0 / (len + k * 625.0), 1e-12);
+}
+
+// No disturbance is the kinematic model itself; stiff tyres without force converge to it; bad
+// disturbance values are named, not simulated.
+void test_plant_disturbance_none_is_the_kinematic_model(void** /*state*/) {
+  VehicleGeometry g;
+  const PlantDisturbance none;
+  assert_true(none.none());
+  const VehicleState s{14.0, 0.1, 3.0, -2.0};
+  const VehicleState a = rk4_step(s, 0.5, 0.03, 0.001, g), b = rk4_step(s, 0.5, 0.03, 0.001, g, none);
+  assert_true(a.vx == b.vx && a.yaw == b.yaw && a.x == b.x && a.y == b.y);
+  Vehicle plain, with;
+  plain.state = with.state = s;
+  with.disturbance = none;
+  for (int i = 0; i < 2000; ++i) {
+    plain.step_with_actuators(0.02, 0.3, 0.001);
+    with.step_with_actuators(0.02, 0.3, 0.001);
+  }
+  assert_true(plain.state.y == with.state.y && plain.state.yaw == with.state.yaw);
+  PlantDisturbance stiff;
+  stiff.compliant_tyres = true;
+  stiff.c_f = stiff.c_r = 1e14;  // the difference shrinks as 1/C: 2e-8 m/s at 1e12
+  const VehicleState k1 = single_track_derivative(s, 0.0, 0.03, g);
+  const VehicleState k2 = single_track_derivative(s, 0.0, 0.03, g, stiff);
+  HLAD_ASSERT_NEAR(k2.yaw, k1.yaw, 1e-9);
+  HLAD_ASSERT_NEAR(k2.y, k1.y, 1e-9);
+  // The offset and the scale act on the actuator's angle.
+  Vehicle off;
+  off.state = VehicleState{10.0, 0.0, 0.0, 0.0};
+  off.disturbance.steer_offset = 0.01;
+  off.disturbance.steer_scale = 1.2;
+  for (int i = 0; i < 200; ++i) off.step_with_actuators(0.05, 0.0, 0.001);
+  HLAD_ASSERT_NEAR(off.delta_applied, 1.2 * off.steer.angle() + 0.01, 1e-15);
+  PlantDisturbance bad;
+  bad.side_force = 100.0;  // no lateral force path without compliant tyres
+  assert_true(plant_disturbance_error(bad) != nullptr);
+  bad = PlantDisturbance{};
+  bad.steer_scale = 0.0;
+  assert_true(plant_disturbance_error(bad) != nullptr);
+  bad = PlantDisturbance{};
+  bad.compliant_tyres = true;
+  bad.mass = std::nan("");
+  assert_true(plant_disturbance_error(bad) != nullptr);
+}
+
 void test_actuators_rate_limit_and_lag(void** /*state*/) {
   SteeringActuator st;
   // A 0.2 rad step: the rate limit (0.5 rad/s) holds for the first part: after 0.1 s, 0.05 rad.
@@ -223,6 +311,8 @@ int main() {
       cmocka_unit_test(test_idm_free_road_and_following_match_hand_values),
       cmocka_unit_test(test_scenario_tables_match_spec_section_6),
       cmocka_unit_test(test_plant_rk4_straight_and_circle_match_closed_form),
+      cmocka_unit_test(test_plant_compliant_tyres_match_the_linear_single_track_steady_state),
+      cmocka_unit_test(test_plant_disturbance_none_is_the_kinematic_model),
       cmocka_unit_test(test_actuators_rate_limit_and_lag),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
