@@ -12,10 +12,13 @@ constexpr int64_t kQ24ToW48 = int64_t{1}
                               << (kW48Frac - 24);  // exact widening (multiply: no shift of negatives)
 // Fraction bits of the stimuli s = [e_N, theta_N, dtheta_F] (Eq. 16).
 constexpr int kFrac[kChannels] = {Meters::kFracBits, Radians::kFracBits, RadiansPerSecond::kFracBits};
+constexpr int64_t kSiNormMax = int64_t{8} << 24;  // |SI| in the normaliser, Q24 (file comment)
 
-// x * mantissa / 2^shift for a 32-bit raw x, into W48 (product < 2^60, see params_in_range).
+// x * mantissa / 2^shift for a 32-bit raw x, into W48 (product < 2^60.3; a negative shift, at
+// least -8, multiplies: the result is |SI| <= 512 in W48, see params_in_range).
 int64_t scale32(int32_t x, const Scaled& c, int shift) {
-  return fixed_detail::shift_right_round(static_cast<int64_t>(x) * c.mantissa, shift);
+  const int64_t v = static_cast<int64_t>(x) * c.mantissa;
+  return shift >= 0 ? fixed_detail::shift_right_round(v, shift) : v * (int64_t{1} << -shift);
 }
 
 // W48 -> Q16 / Q24 / Q28, rounded and saturated.
@@ -27,6 +30,13 @@ Q24 w48_to_q24(int64_t v) {
 }
 int32_t w48_to_q28(int64_t v) {
   return fixed_detail::saturate<int32_t>(fixed_detail::shift_right_round(v, kW48Frac - 28));
+}
+
+// v projected onto [lo, hi]; *moved is set when that changed it.
+int64_t project(int64_t v, int64_t lo, int64_t hi, bool* moved) {
+  const int64_t r = wide::clamp(v, lo, hi);
+  *moved = *moved || r != v;
+  return r;
 }
 
 }  // namespace
@@ -53,6 +63,8 @@ void LateralController::reset() {
   y_prev_ = Meters::zero();
   phi_prev_ = Radians::zero();
   far_len_prev_ = Meters::zero();
+  target_prev_ = Meters::zero();
+  still_ = 0;
 }
 
 Outputs LateralController::step(const Inputs& in) {
@@ -74,7 +86,8 @@ Outputs LateralController::step(const Inputs& in) {
   return o;
 }
 
-// The two-point preview: e_N (Eq. 13), theta_N (Eq. 14), theta_F and its filtered derivative.
+// The two-point preview: e_N (Eq. 13), theta_N (Eq. 14), theta_F and its filtered derivative;
+// and how long Y_N has been still (the learning gate).
 void LateralController::preview(const Inputs& in, Outputs* o) {
   const Radians phi = fx::wrap_pi(in.yaw);
   const MetersPerSecond v = max(in.v_x, p_.v_min);
@@ -94,15 +107,19 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
     const int64_t raw48 = static_cast<int64_t>(raw.raw()) * kQ24ToW48;
     dtheta_ += mul_shift(raw48 - dtheta_, p_.filter_gain.raw(), 30);  // ZOH low-pass
   }
+  // The gate counts the steps since Y_N last moved (a lane change, an abort, the first step).
+  const bool moved = !have_prev_ || in.y_target != target_prev_;
+  still_ = moved ? 0U : (still_ < p_.hold_cycles ? still_ + 1U : still_);
   have_prev_ = true;
   y_prev_ = in.y;
   phi_prev_ = phi;
   far_len_prev_ = far_len;
+  target_prev_ = in.y_target;
   o->dtheta_f = w48_to_q24(dtheta_);
 }
 
 // The BELCM (Algorithm 1): ES (Eq. 17) against the old weights' amygdala and prefrontal outputs,
-// the learning step, then delta_f* = A - P with the new weights (Eq. 18), range-guarded.
+// the learning step, then delta_f* = A - P with the new weights (Eq. 18), trimmed, range-guarded.
 Radians LateralController::brain(Outputs* o) {
   // Stimuli s (raw, with their fraction bits) and SI = eta s in W48 (Eq. 16).
   const int32_t s[kChannels] = {o->e_n.raw(), o->theta_n.raw(), o->dtheta_f.raw()};
@@ -114,43 +131,72 @@ Radians LateralController::brain(Outputs* o) {
       si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
   const int32_t a_th28 = w48_to_q28(a_th);
 
-  // Amygdala and prefrontal outputs of the old weights (Eq. 7-8, 10-11).
+  // Amygdala and prefrontal outputs of the old weights (Eq. 7-8, 10-11), ES (Eq. 17) with the
+  // previous, unlimited lag output, all in W48.
   int64_t a_sum = 0;
   int64_t pfc = 0;
+  int64_t es = mul_shift(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()), 24);
   for (int i = 0; i < kChannels; ++i) {
     a_sum += mul_shift(w_.g_A[i], s[i], kFrac[i]);
     pfc += mul_shift(w_.g_P[i], s[i], kFrac[i]);
+    es += mul_shift(p_.es_w[i], s[i], kFrac[i]);
   }
   const int64_t amyg = a_sum + mul_shift(w_.w_th, a_th28, 28);  // A with W_Ath
-
-  // ES (Eq. 17) with the previous, unlimited lag output.
-  o->es = mul<Q16>(p_.varpi_1, o->e_n) + mul<Q16>(p_.varpi_2, o->theta_n) +
-          mul<Q16>(p_.varpi_3, o->dtheta_f) + mul<Q16>(p_.varpi_4, w48_to_q24(lag_));
-  learn(s, a_th28, max(o->es - w48_to_q16(amyg), Q16::zero()), w48_to_q16(a_sum - pfc) - o->es);
+  o->es = w48_to_q16(es);
+  o->learning = still_ >= p_.hold_cycles;
+  if (o->learning) {
+    const int64_t reward = es > amyg ? es - amyg : 0;  // Eq. 9
+    o->projected = learn(s, si, a_th28, reward, a_sum - pfc - es);
+  }
 
   int64_t star = mul_shift(w_.w_th, a_th28, 28);
+  int64_t base = 0;
   for (int i = 0; i < kChannels; ++i) {
     star += mul_shift(w_.g_A[i] - w_.g_P[i], s[i], kFrac[i]);
+    base += mul_shift(p_.g_base[i], s[i], kFrac[i]);
   }
-  return clamp(w48_to_q24(star), -p_.delta_star_max, p_.delta_star_max);
+  // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
+  const int64_t trim = wide::clamp(star - base, -p_.trim_max, p_.trim_max);
+  o->trim = w48_to_q24(trim);
+  return clamp(w48_to_q24(base + trim), -p_.delta_star_max, p_.delta_star_max);
+}
+
+// e / (1 + |SI|^2) for the normalised rule (|SI_i| clamped to 8; the file comment's formats).
+int64_t LateralController::normalise(const int64_t (&si)[kChannels], int64_t e) const {
+  if (!p_.normalised) {
+    return e;
+  }
+  int64_t n2 = int64_t{1} << kW48Frac;  // 1 in Q24^2 = W48
+  for (int i = 0; i < kChannels; ++i) {
+    const int64_t q = wide::clamp(w48_to_q24(si[i]).raw(), -kSiNormMax, kSiNormMax);
+    n2 += q * q;
+  }
+  const int64_t inv30 = fixed_detail::divide_round(int64_t{1} << 60, n2 >> 18);  // Q30, <= 2^30
+  return mul_shift(e, static_cast<int32_t>(inv30), 30);
 }
 
 // Learning (Eq. 9 and 12) in gain form, then the bounds: reward = max(0, ES - A) drives the
-// amygdala weights, correction = A - P - ES the prefrontal ones.
-void LateralController::learn(const int32_t (&s)[kChannels], int32_t a_th28, Q16 reward, Q16 correction) {
+// amygdala weights, correction = A - P - ES the prefrontal ones; the law xi = g_A - g_P is then
+// projected onto [xi_min, xi_max] through g_P. Returns whether a bound changed a weight.
+bool LateralController::learn(const int32_t (&s)[kChannels], const int64_t (&si)[kChannels], int32_t a_th28,
+                              int64_t reward, int64_t correction) {
+  const int shift = kW48Frac - p_.e_frac;
+  const int64_t r = fixed_detail::shift_right_round(normalise(si, reward), shift);  // |.| < 2^31
+  const int64_t c = fixed_detail::shift_right_round(normalise(si, correction), shift);
+  bool moved = false;
   for (int i = 0; i < kChannels; ++i) {
-    const int64_t sr = static_cast<int64_t>(s[i]) * reward.raw();  // < 2^58, exact
-    const int64_t sc = static_cast<int64_t>(s[i]) * correction.raw();
-    w_.g_A[i] =
-        wide::clamp(wide::add_sat(w_.g_A[i], mul_shift(sr, p_.rate_A[i].mantissa, p_.rate_shift_A[i])),
-                    p_.g_A_min[i], p_.g_A_max[i]);
-    w_.g_P[i] =
-        wide::clamp(wide::add_sat(w_.g_P[i], mul_shift(sc, p_.rate_P[i].mantissa, p_.rate_shift_P[i])),
-                    p_.g_P_min[i], p_.g_P_max[i]);
+    const int64_t sr = static_cast<int64_t>(s[i]) * r;  // < 2^60.3, exact
+    const int64_t sc = static_cast<int64_t>(s[i]) * c;
+    const int64_t ga = wide::add_sat(w_.g_A[i], mul_shift(sr, p_.rate_A[i].mantissa, p_.rate_shift_A[i]));
+    const int64_t gp = wide::add_sat(w_.g_P[i], mul_shift(sc, p_.rate_P[i].mantissa, p_.rate_shift_P[i]));
+    w_.g_A[i] = project(ga, p_.g_A_min[i], p_.g_A_max[i], &moved);
+    const int64_t gp_box = project(gp, p_.g_P_min[i], p_.g_P_max[i], &moved);
+    w_.g_P[i] = project(gp_box, w_.g_A[i] - p_.xi_max[i], w_.g_A[i] - p_.xi_min[i], &moved);
   }
-  const int64_t thr = static_cast<int64_t>(a_th28) * reward.raw();
-  w_.w_th = wide::clamp(wide::add_sat(w_.w_th, mul_shift(thr, p_.alpha_A.mantissa, p_.alpha_shift)),
-                        p_.w_th_min, p_.w_th_max);
+  const int64_t thr = static_cast<int64_t>(a_th28) * r;
+  const int64_t th = wide::add_sat(w_.w_th, mul_shift(thr, p_.alpha_A.mantissa, p_.alpha_shift));
+  w_.w_th = project(th, p_.w_th_min, p_.w_th_max, &moved);
+  return moved;
 }
 
 }  // namespace hlad::steering

@@ -3,6 +3,12 @@
 // neuromuscular lag and the output limits. It follows the paper and docs/model.md, not the
 // fixed-point code: it keeps the paper's weights W (not the firmware's eta-scaled gains), uses
 // Eigen vectors for the three stimulus channels and std:: maths in double.
+// Both learning rules of docs/model.md ("Steering: two-point preview and BELCM", [steering]
+// learn_design): Table IV's as written, and the normalised rule (SI_i = s_i / si_ref_i, ES the
+// learn_target-fold initial near-point law, the errors over 1 + |SI|^2, alpha = dt / learn_tau,
+// learning after Y_N has been still for learn_hold, the far point and W_Ath frozen, W_Ai - W_Pi
+// projected onto [1, learn_box] x its initial value through W_Pi, the learned part of delta_f*
+// limited to +-learn_trim_max).
 // It reproduces the firmware's documented choices (firmware/steering/steering.hpp):
 //   - derivative of theta_F "on measurement": the previous far-point angle is re-evaluated with the
 //     current Y_N, so a switch of Y_N gives no derivative kick; yaw differences are wrapped;
@@ -25,10 +31,16 @@
 namespace hlad::reference {
 
 struct BelcmRefParams {
-  Eigen::Vector3d eta;    // Eq. 16 channel weights [1/m, 1/rad, s/rad]
-  Eigen::Vector4d varpi;  // Eq. 17 ES weights
-  double alpha_A = 0.0;
-  double alpha_P = 0.0;
+  Eigen::Vector3d eta;                                // Eq. 16 channel weights [1/m, 1/rad, s/rad]
+  Eigen::Vector4d varpi;                              // Eq. 17 ES weights
+  Eigen::Vector3d alpha_A = Eigen::Vector3d::Zero();  // Eq. 9 per channel
+  Eigen::Vector3d alpha_P = Eigen::Vector3d::Zero();  // Eq. 12 per channel
+  double alpha_th = 0.0;                              // Eq. 9 with A_th
+  bool normalised = false;                            // errors over 1 + |SI|^2 (|SI_i| <= 8)
+  int hold_steps = 0;                                 // learn after Y_N still this many steps
+  Eigen::Vector3d xi_min, xi_max;                     // W_A - W_P in paper units (times eta: xi)
+  Eigen::Vector3d W_base;                             // the initial law's W_A (trim reference)
+  double trim_max = 1e9;
   double tau_N = 0.6;
   double tau_F = 2.0;
   double tau_d = 0.2;
@@ -47,13 +59,14 @@ struct BelcmRefParams {
   double v_min = 1.0;
 };
 
-inline BelcmRefParams belcm_ref_params(const params::Model& m) {
-  const params::Steering& s = params::kSteering;
+inline BelcmRefParams belcm_ref_params(const params::Model& m,
+                                       const params::Steering& s = params::kSteering) {
   BelcmRefParams p;
   p.eta << m.eta_1, m.eta_2, m.eta_3;
   p.varpi << m.varpi_1, m.varpi_2, m.varpi_3, m.varpi_4;
-  p.alpha_A = m.alpha_A;
-  p.alpha_P = m.alpha_P;
+  p.alpha_A.setConstant(m.alpha_A);
+  p.alpha_P.setConstant(m.alpha_P);
+  p.alpha_th = m.alpha_A;
   p.tau_N = m.tau_N;
   p.tau_F = m.tau_F;
   p.tau_d = m.tau_d;
@@ -74,6 +87,36 @@ inline BelcmRefParams belcm_ref_params(const params::Model& m) {
   p.dtheta_max = s.dtheta_f_max;
   p.delta_star_max = s.delta_star_max;
   p.v_min = s.v_x_min_preview;
+  p.xi_min = p.W_A_min - p.W_P_max;  // Table IV: the box alone bounds the law
+  p.xi_max = p.W_A_max - p.W_P_min;
+  p.W_base = p.W_A0;
+  if (s.learn_design < 0.5) return p;
+  // The normalised rule: the same initial law (the calibrated gains eta_i W_Ai_0 of the file, in
+  // Table IV's eta) written in the normalised stimuli, W = gain / eta_new.
+  const Eigen::Vector3d gain0 = p.eta.cwiseProduct(p.W_A0);
+  p.eta << 1.0 / s.si_ref_1, 1.0 / s.si_ref_2, 1.0 / s.si_ref_3;
+  p.W_A0 = gain0.cwiseQuotient(p.eta);
+  p.W_P0.setZero();
+  p.W_Ath0 = 0.0;
+  const Eigen::Vector3d ratio_target(s.learn_target, s.learn_target, 1.0);
+  const Eigen::Vector3d ratio_box(s.learn_box, s.learn_box, 1.0);
+  p.varpi.head<3>() = ratio_target.cwiseProduct(gain0);  // ES = the stiffer near-point law
+  p.varpi(3) = 0.0;
+  const double a = p.dt / s.learn_tau;
+  p.alpha_A << a, a, 0.0;
+  p.alpha_P << a, a, 0.0;
+  p.alpha_th = 0.0;
+  p.W_A_min = p.W_A0;
+  p.W_A_max = ratio_box.cwiseProduct(p.W_A0);
+  p.W_P_max = (ratio_box - Eigen::Vector3d::Ones()).cwiseProduct(p.W_A0);
+  p.W_P_min = -p.W_P_max;
+  p.W_Ath_min = p.W_Ath_max = 0.0;
+  p.xi_min = p.W_A0;
+  p.xi_max = ratio_box.cwiseProduct(p.W_A0);
+  p.W_base = p.W_A0;
+  p.normalised = true;
+  p.hold_steps = static_cast<int>(std::lround(s.learn_hold / p.dt));
+  p.trim_max = s.learn_trim_max;
   return p;
 }
 
@@ -81,6 +124,8 @@ struct BelcmRefOutputs {
   double delta_f = 0.0;       // limited output to the vehicle
   double delta_lag = 0.0;     // unlimited lag output (Eq. 22)
   double delta_f_star = 0.0;  // Eq. 18
+  double trim = 0.0;          // delta_f* minus the initial law
+  bool learning = false;
   double e_n = 0.0;
   double theta_n = 0.0;
   double theta_f = 0.0;
@@ -100,6 +145,7 @@ class BelcmReference {
     out_ = 0.0;
     dtheta_ = 0.0;
     have_prev_ = false;
+    still_ = 0;
   }
 
   static double wrap(double a) {
@@ -124,10 +170,12 @@ class BelcmReference {
       const double b = std::exp(-p_.dt / p_.tau_dtheta);
       dtheta_ = b * dtheta_ + (1.0 - b) * std::clamp(raw, -p_.dtheta_max, p_.dtheta_max);
     }
+    still_ = (!have_prev_ || y_target != target_prev_) ? 0 : std::min(still_ + 1, p_.hold_steps);
     have_prev_ = true;
     y_prev_ = y;
     phi_prev_ = phi;
     v_prev_ = v;
+    target_prev_ = y_target;
     o.dtheta_f = dtheta_;
 
     const Eigen::Vector3d s(o.e_n, o.theta_n, o.dtheta_f);
@@ -138,16 +186,24 @@ class BelcmReference {
     const double pfc = W_P_.dot(si);                                           // P, Eq. 10-11
     o.es = p_.varpi.dot(Eigen::Vector4d(o.e_n, o.theta_n, o.dtheta_f, lag_));  // Eq. 17
 
-    const double reward = std::max(0.0, o.es - a);  // Eq. 9
-    W_A_ += p_.alpha_A * reward * si;
-    W_Ath_ += p_.alpha_A * reward * a_th;
-    W_P_ += p_.alpha_P * (a_sum - pfc - o.es) * si;  // Eq. 12
-    W_A_ = W_A_.cwiseMax(p_.W_A_min).cwiseMin(p_.W_A_max);
-    W_P_ = W_P_.cwiseMax(p_.W_P_min).cwiseMin(p_.W_P_max);
-    W_Ath_ = std::clamp(W_Ath_, p_.W_Ath_min, p_.W_Ath_max);
+    o.learning = still_ >= p_.hold_steps;
+    if (o.learning) {
+      // The normalised LMS divides both errors by 1 + |SI|^2 (each |SI_i| taken at most 8).
+      const double n = p_.normalised ? 1.0 / (1.0 + si.cwiseMax(-8.0).cwiseMin(8.0).squaredNorm()) : 1.0;
+      const double reward = std::max(0.0, o.es - a) * n;  // Eq. 9
+      W_A_ += p_.alpha_A.cwiseProduct(si) * reward;
+      W_Ath_ += p_.alpha_th * reward * a_th;
+      W_P_ += p_.alpha_P.cwiseProduct(si) * ((a_sum - pfc - o.es) * n);  // Eq. 12
+      W_A_ = W_A_.cwiseMax(p_.W_A_min).cwiseMin(p_.W_A_max);
+      W_P_ = W_P_.cwiseMax(p_.W_P_min).cwiseMin(p_.W_P_max);
+      W_P_ = W_P_.cwiseMax(W_A_ - p_.xi_max).cwiseMin(W_A_ - p_.xi_min);  // the law's projection
+      W_Ath_ = std::clamp(W_Ath_, p_.W_Ath_min, p_.W_Ath_max);
+    }
 
     const double star = W_Ath_ * si.maxCoeff() + W_A_.dot(si) - W_P_.dot(si);  // Eq. 18
-    o.delta_f_star = std::clamp(star, -p_.delta_star_max, p_.delta_star_max);
+    const double base = p_.W_base.dot(si);
+    o.trim = std::clamp(star - base, -p_.trim_max, p_.trim_max);
+    o.delta_f_star = std::clamp(base + o.trim, -p_.delta_star_max, p_.delta_star_max);
     const double lag_a = std::exp(-p_.dt / p_.tau_d);  // Eq. 22, exact for a held input
     lag_ = lag_a * lag_ + (1.0 - lag_a) * o.delta_f_star;
     o.delta_lag = lag_;
@@ -174,6 +230,8 @@ class BelcmReference {
   double y_prev_ = 0.0;
   double phi_prev_ = 0.0;
   double v_prev_ = 1.0;
+  double target_prev_ = 0.0;
+  int still_ = 0;
 };
 
 // Double kinematic single-track plant (Eq. 1-4), RK4; for closed-loop reference runs.
@@ -181,15 +239,18 @@ struct KinematicPlantRef {
   double b_f = params::kVehicle.b_f;
   double b_r = params::kVehicle.b_r;
   double v = 0.0, yaw = 0.0, x = 0.0, y = 0.0;
+  double steer_offset = 0.0;  // rad added to the commanded angle (a misaligned steering)
   void deriv(const double s[4], double delta, double d[4]) const {
-    const double tb = b_r / (b_f + b_r) * std::tan(delta);
+    const double tb = b_r / (b_f + b_r) * std::tan(delta + steer_offset);
     const double beta = std::atan(tb);
     d[0] = 0.0;
     d[1] = s[0] * tb / b_r;
     d[2] = s[0] * std::cos(s[1] + beta) / std::cos(beta);
     d[3] = s[0] * std::sin(s[1] + beta) / std::cos(beta);
   }
-  double yaw_rate(double delta) const { return v * (b_r / (b_f + b_r) * std::tan(delta)) / b_r; }
+  double yaw_rate(double delta) const {
+    return v * (b_r / (b_f + b_r) * std::tan(delta + steer_offset)) / b_r;
+  }
   void step(double delta, double h) {
     double s[4] = {v, yaw, x, y}, k1[4], k2[4], k3[4], k4[4], t[4];
     deriv(s, delta, k1);

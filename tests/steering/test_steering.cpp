@@ -1,6 +1,7 @@
 // Lateral controller (firmware/steering): fixed point against the independent double reference
-// (tests/reference/belcm_reference.hpp), closed loop with the fixed-point vehicle model, the weight
-// bounds, the limits without wind-up and the scaling at its range ends.
+// (tests/reference/belcm_reference.hpp) for both learning rules (the shipped normalised rule and
+// Table IV's), closed loop with the fixed-point vehicle model, the weight bounds, the learning
+// gate, the limits without wind-up and the scaling at its range ends.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -27,6 +28,20 @@ double w48(int64_t v) {
 
 const params::Model& model_of(int m) {
   return m == 0 ? params::kHlmA : params::kHlmB;
+}
+
+// The two learning rules: the shipped [steering] and the same with Table IV's rule.
+constexpr params::Steering table_iv() {
+  params::Steering s = params::kSteering;
+  s.learn_design = 0.0;
+  return s;
+}
+constexpr params::Steering kTableIV = table_iv();
+const params::Steering& rule_of(int r) {
+  return r == 0 ? params::kSteering : kTableIV;
+}
+const char* rule_name(int r) {
+  return r == 0 ? "normalised" : "Table IV";
 }
 
 // xi_i = g_Ai - g_Pi (Eq. 21) of the fixed controller.
@@ -58,13 +73,15 @@ struct Sample {
 };
 
 // A recorded input sequence: the double plant under the double controller through a left and a
-// right lane change with measurement noise (sigma: 2 cm, 2 mrad, 0.05 m/s).
+// right lane change with measurement noise (sigma: 2 cm, 2 mrad, 0.05 m/s); `offset` misaligns
+// the plant's steering (rad), so that the normalised rule has a persistent error to learn from.
 constexpr int kRecordSteps = 3000;
-void record(int m, double v0, Sample* out) {
-  BelcmReference ctl(reference::belcm_ref_params(model_of(m)));
+void record(int m, const params::Steering& rule, double v0, double offset, Sample* out) {
+  BelcmReference ctl(reference::belcm_ref_params(model_of(m), rule));
   reference::KinematicPlantRef plant;
   plant.v = v0;
   plant.y = -3.0;
+  plant.steer_offset = offset;
   Rng rng;
   for (int k = 0; k < kRecordSteps; ++k) {
     const double t = k * kDt;
@@ -81,133 +98,198 @@ steering::Inputs to_inputs(const Sample& s) {
                           MetersPerSecond::from_double(s.v), Meters::from_double(s.y_target)};
 }
 
+// Start both controllers at a corner of the reachable law: every channel whose bit of `mask` is
+// set at its largest xi (g_A at its maximum, g_P as low as the box and the law's projection let
+// it), the others at their smallest; W_Ath at its upper (bit 3) or lower bound. The reference gets
+// the same start in its own weights (W = g / eta).
+void start_at_corner(Params* p, reference::BelcmRefParams* r, int mask) {
+  for (int i = 0; i < steering::kChannels; ++i) {
+    const bool hi = (mask & (1 << i)) != 0;
+    p->g_A0[i] = hi ? p->g_A_max[i] : p->g_A_min[i];
+    const int64_t lo_p =
+        p->g_A0[i] - p->xi_max[i] > p->g_P_min[i] ? p->g_A0[i] - p->xi_max[i] : p->g_P_min[i];
+    const int64_t hi_p =
+        p->g_A0[i] - p->xi_min[i] < p->g_P_max[i] ? p->g_A0[i] - p->xi_min[i] : p->g_P_max[i];
+    p->g_P0[i] = hi ? lo_p : hi_p;
+    if (r != nullptr) {
+      r->W_A0(i) = w48(p->g_A0[i]) / r->eta(i);
+      r->W_P0(i) = w48(p->g_P0[i]) / r->eta(i);
+    }
+  }
+  p->w_th0 = (mask & 8) != 0 ? p->w_th_max : p->w_th_min;
+  if (r != nullptr) r->W_Ath0 = w48(p->w_th0);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- numerics of the scaling
+// The folded constants against the reference's own derivation of the rule's eta and rates.
 static void test_compile_time_constants_are_exact(void** /*state*/) {
-  for (int m = 0; m < 2; ++m) {
-    const params::Model& pm = model_of(m);
-    const Params p = m == 0 ? steering::kHlmA : steering::kHlmB;
-    const double eta[3] = {pm.eta_1, pm.eta_2, pm.eta_3};
-    for (int i = 0; i < 3; ++i) {
-      const double e = p.eta[i].mantissa / std::ldexp(1.0, p.eta[i].shift);
-      HLAD_ASSERT_NEAR(e / eta[i], 1.0, 1e-9);
-      const double r = p.rate_A[i].mantissa / std::ldexp(1.0, p.rate_A[i].shift);
-      HLAD_ASSERT_NEAR(r / (pm.alpha_A * eta[i] * eta[i]), 1.0, 1e-9);
-      assert_true(p.eta[i].mantissa >= (1 << 30));
+  for (int rule = 0; rule < 2; ++rule) {
+    for (int m = 0; m < 2; ++m) {
+      const params::Model& pm = model_of(m);
+      const Params p = steering::make_params(pm, rule_of(rule));
+      const reference::BelcmRefParams r = reference::belcm_ref_params(pm, rule_of(rule));
+      for (int i = 0; i < 3; ++i) {
+        const double e = p.eta[i].mantissa / std::ldexp(1.0, p.eta[i].shift);
+        HLAD_ASSERT_NEAR(e / r.eta(i), 1.0, 1e-9);
+        assert_true(p.eta[i].mantissa >= (1 << 30));
+        const double want_a = r.alpha_A(i) * r.eta(i) * r.eta(i);
+        const double ra = p.rate_A[i].mantissa / std::ldexp(1.0, p.rate_A[i].shift);
+        if (want_a == 0.0) {
+          assert_true(p.rate_A[i].mantissa == 0);
+        } else {
+          HLAD_ASSERT_NEAR(ra / want_a, 1.0, 1e-9);
+        }
+        HLAD_ASSERT_NEAR(w48(p.es_w[i]), r.varpi(i), 1e-14 + 1e-12 * std::fabs(r.varpi(i)));
+      }
+      HLAD_ASSERT_NEAR(w48(p.es_w_lag), r.varpi(3), 1e-12 * std::fabs(r.varpi(3)) + 1e-14);
+      assert_true(p.normalised == r.normalised);
+      assert_true(static_cast<int>(p.hold_cycles) == r.hold_steps);
+      // Eq. 22 discretised exactly: a = exp(-dt/tau_d) at compile time.
+      HLAD_ASSERT_NEAR(p.lag_gain.to_double(), 1.0 - std::exp(-kDt / pm.tau_d), 2e-9);
+      HLAD_ASSERT_NEAR(p.filter_gain.to_double(), 1.0 - std::exp(-kDt / params::kSteering.tau_dtheta_f),
+                       2e-9);
+      assert_true(steering::params_in_range(p));
     }
-    // Eq. 22 discretised exactly: a = exp(-dt/tau_d) at compile time.
-    HLAD_ASSERT_NEAR(p.lag_gain.to_double(), 1.0 - std::exp(-kDt / pm.tau_d), 2e-9);
-    HLAD_ASSERT_NEAR(p.filter_gain.to_double(), 1.0 - std::exp(-kDt / params::kSteering.tau_dtheta_f), 2e-9);
   }
   static_assert(steering::params_in_range(steering::kHlmA), "A in range");
+  static_assert(steering::design_of(params::kSteering) == steering::Design::kNormalised, "shipped rule");
 }
 
 // Inputs and weights at the ends of their ranges: the fixed step still agrees with the double
 // reference (no product left its format), e_N and dtheta_F are clamped as documented.
 static void test_scaling_holds_at_the_range_ends(void** /*state*/) {
-  for (int m = 0; m < 2; ++m) {
-    for (int corner = 0; corner < 4; ++corner) {
-      params::Model pm = model_of(m);
-      // Weights start at the upper (or lower) bound: the largest gains the learner can reach.
-      const bool hi = (corner & 1) != 0;
-      pm.W_A1_0 = hi ? pm.W_A1_max : pm.W_A1_min;
-      pm.W_A2_0 = hi ? pm.W_A2_max : pm.W_A2_min;
-      pm.W_A3_0 = hi ? pm.W_A3_max : pm.W_A3_min;
-      pm.W_P1_0 = hi ? pm.W_P1_min : pm.W_P1_max;
-      pm.W_P2_0 = hi ? pm.W_P2_min : pm.W_P2_max;
-      pm.W_P3_0 = hi ? pm.W_P3_min : pm.W_P3_max;
-      pm.W_Ath_0 = hi ? pm.W_Ath_max : pm.W_Ath_min;
-      const Params p = steering::make_params(pm);
-      assert_true(steering::params_in_range(p));
-      LateralController c(p);
-      BelcmReference r(reference::belcm_ref_params(pm));
-      const double sign = (corner & 2) != 0 ? -1.0 : 1.0;
-      // 60 m lateral error, yaw near -+pi, 40 m/s: e_N clamps, theta_N near its 3pi/2 bound; then
-      // a yaw jump of 3 rad in one step: the raw dtheta_F (300 rad/s) clamps to dtheta_f_max.
-      const Sample seq[] = {{0.0, -sign * 3.1, 40.0, sign * 60.0},  {0.0, -sign * 3.1, 40.0, sign * 60.0},
-                            {0.0, sign * 0.1, 40.0, sign * 60.0},   {0.0, sign * 0.1, 0.0, sign * 60.0},
-                            {-sign * 30.0, 0.0, 40.0, sign * 30.0}, {0.0, 0.0, 12.0, 0.0}};
-      for (const Sample& s : seq) {
-        const steering::Outputs o = c.step(to_inputs(s));
-        const reference::BelcmRefOutputs e = r.step(s.y, s.yaw, s.v, s.y_target);
-        HLAD_ASSERT_NEAR(o.e_n.to_double(), e.e_n, 1e-4);
-        assert_true(std::fabs(o.e_n.to_double()) <= params::kSteering.e_n_max);
-        HLAD_ASSERT_NEAR(o.theta_n.to_double(), e.theta_n, 1e-6);
-        HLAD_ASSERT_NEAR(o.dtheta_f.to_double(), e.dtheta_f, 1e-5);
-        assert_true(std::fabs(o.dtheta_f.to_double()) <= params::kSteering.dtheta_f_max);
-        HLAD_ASSERT_NEAR(o.es.to_double(), e.es, 1e-3 + 1e-6 * std::fabs(e.es));
-        HLAD_ASSERT_NEAR(o.delta_f_star.to_double(), e.delta_f_star, 1e-5);
-        HLAD_ASSERT_NEAR(o.delta_lag.to_double(), e.delta_lag, 1e-5);
-        for (int i = 0; i < 3; ++i) {
-          HLAD_ASSERT_NEAR(xi_fixed(c, i), xi_ref(r, i), 1e-6 * (1.0 + std::fabs(xi_ref(r, i))));
+  for (int rule = 0; rule < 2; ++rule) {
+    for (int m = 0; m < 2; ++m) {
+      for (int corner = 0; corner < 4; ++corner) {
+        Params p = steering::make_params(model_of(m), rule_of(rule));
+        reference::BelcmRefParams rp = reference::belcm_ref_params(model_of(m), rule_of(rule));
+        // Weights start at the upper (or lower) corner: the largest gains the learner can reach.
+        start_at_corner(&p, &rp, (corner & 1) != 0 ? 15 : 0);
+        assert_true(steering::params_in_range(p));
+        LateralController c(p);
+        BelcmReference r(rp);
+        const double sign = (corner & 2) != 0 ? -1.0 : 1.0;
+        // 60 m lateral error, yaw near -+pi, 40 m/s: e_N clamps, theta_N near its 3pi/2 bound; then
+        // a yaw jump of 3 rad in one step: the raw dtheta_F (300 rad/s) clamps to dtheta_f_max.
+        const Sample seq[] = {{0.0, -sign * 3.1, 40.0, sign * 60.0},  {0.0, -sign * 3.1, 40.0, sign * 60.0},
+                              {0.0, sign * 0.1, 40.0, sign * 60.0},   {0.0, sign * 0.1, 0.0, sign * 60.0},
+                              {-sign * 30.0, 0.0, 40.0, sign * 30.0}, {0.0, 0.0, 12.0, 0.0}};
+        for (const Sample& s : seq) {
+          const steering::Outputs o = c.step(to_inputs(s));
+          const reference::BelcmRefOutputs e = r.step(s.y, s.yaw, s.v, s.y_target);
+          HLAD_ASSERT_NEAR(o.e_n.to_double(), e.e_n, 1e-4);
+          assert_true(std::fabs(o.e_n.to_double()) <= params::kSteering.e_n_max);
+          HLAD_ASSERT_NEAR(o.theta_n.to_double(), e.theta_n, 1e-6);
+          HLAD_ASSERT_NEAR(o.dtheta_f.to_double(), e.dtheta_f, 1e-5);
+          assert_true(std::fabs(o.dtheta_f.to_double()) <= params::kSteering.dtheta_f_max);
+          HLAD_ASSERT_NEAR(o.es.to_double(), e.es, 1e-3 + 1e-6 * std::fabs(e.es));
+          HLAD_ASSERT_NEAR(o.delta_f_star.to_double(), e.delta_f_star, 1e-5);
+          HLAD_ASSERT_NEAR(o.trim.to_double(), e.trim, 1e-5);
+          HLAD_ASSERT_NEAR(o.delta_lag.to_double(), e.delta_lag, 1e-5);
+          for (int i = 0; i < 3; ++i) {
+            HLAD_ASSERT_NEAR(xi_fixed(c, i), xi_ref(r, i), 1e-6 * (1.0 + std::fabs(xi_ref(r, i))));
+          }
+          HLAD_ASSERT_NEAR(w48(c.weights().w_th), r.W_Ath(), 1e-6);
         }
-        HLAD_ASSERT_NEAR(w48(c.weights().w_th), r.W_Ath(), 1e-6);
       }
     }
   }
 }
 
 static void test_configure_refuses_parameters_outside_the_proved_ranges(void** /*state*/) {
-  params::Model pm = params::kHlmA;
-  pm.W_A3_max = 100.0;  // g_A3 = 30 > kGainLimit
   LateralController c(steering::kHlmB);
-  assert_true(c.configure(steering::make_params(pm)) == steering::Status::kInvalidParams);
-  assert_true(c.params().varpi_4 == steering::kHlmB.varpi_4);  // the old set stays
+  params::Model pm = params::kHlmA;
+  pm.W_A3_max = 100.0;  // g_A3 = 30 > kGainLimit (Table IV's box)
+  assert_true(c.configure(steering::make_params(pm, kTableIV)) == steering::Status::kInvalidParams);
+  assert_true(c.params().tau_N == steering::kHlmB.tau_N);  // the old set stays
   params::Steering s = params::kSteering;
   s.e_n_max = 100.0;
   assert_true(c.configure(steering::make_params(params::kHlmA, s)) == steering::Status::kInvalidParams);
+  s = params::kSteering;
+  s.learn_box = 200.0;  // g_A2 up to 42 > kGainLimit
+  assert_true(c.configure(steering::make_params(params::kHlmA, s)) == steering::Status::kInvalidParams);
+  s = params::kSteering;
+  s.si_ref_2 = 1e-4;  // SI_2 up to 47200 > 512
+  assert_true(c.configure(steering::make_params(params::kHlmA, s)) == steering::Status::kInvalidParams);
+  s = params::kSteering;
+  s.learn_trim_max = 3.0;  // beyond the 2 rad the trim's format allows
+  assert_true(c.configure(steering::make_params(params::kHlmA, s)) == steering::Status::kInvalidParams);
+  assert_true(c.params().tau_N == steering::kHlmB.tau_N);
   assert_true(c.configure(steering::kHlmA) == steering::Status::kOk);
 }
 
 // ---------------------------------------------------------------- fixed against double
-// Tolerances: the fixed preview angles carry atan's 1e-7 rad and Q16/Q24 input rounding; their
-// finite difference turns 1e-7 rad into 1e-5 rad/s, which the far-point learner (rate
-// alpha_A eta_3^2 = 0.018) integrates. Tolerances: delta* 2e-6 rad (1e-4 deg), ES 1e-3, dtheta_F
-// 5e-6 rad/s, xi 1e-11 / 1e-10 / 2e-5, W_Ath 1e-5; the measured maxima (printed) are below a tenth.
+// Table IV's rule. Tolerances: the fixed preview angles carry atan's 1e-7 rad and Q16/Q24 input
+// rounding; their finite difference turns 1e-7 rad into 1e-5 rad/s, which the far-point learner
+// (rate alpha_A eta_3^2 = 0.018) integrates. Tolerances: delta* 2e-6 rad (1e-4 deg), ES 1e-3,
+// dtheta_F 5e-6 rad/s, xi 1e-11 / 1e-10 / 2e-5, W_Ath 1e-5; the measured maxima (printed) are
+// below a tenth.
+// The normalised rule, with and without a 0.2 deg steering offset of the recording plant (the
+// weights then move by several times their size): delta* 2e-6 rad, xi 1e-6 of their range.
 static void test_fixed_learner_matches_double_step_by_step_on_recorded_sequences(void** /*state*/) {
   static Sample seq[kRecordSteps];
-  for (int m = 0; m < 2; ++m) {
-    for (double v0 : {12.0, 16.0}) {
-      record(m, v0, seq);
-      LateralController c(m == 0 ? steering::kHlmA : steering::kHlmB);
-      BelcmReference r(reference::belcm_ref_params(model_of(m)));
-      double e_star = 0, e_out = 0, e_es = 0, e_xi[3] = {0, 0, 0}, e_th = 0, e_dth = 0;
-      for (int k = 0; k < kRecordSteps; ++k) {
-        const steering::Outputs o = c.step(to_inputs(seq[k]));
-        // The reference sees exactly the quantised inputs the fixed controller sees.
-        const steering::Inputs q = to_inputs(seq[k]);
-        const reference::BelcmRefOutputs e =
-            r.step(q.y.to_double(), q.yaw.to_double(), q.v_x.to_double(), q.y_target.to_double());
-        e_star = std::fmax(e_star, std::fabs(o.delta_f_star.to_double() - e.delta_f_star));
-        e_out = std::fmax(e_out, std::fabs(o.delta_f.to_double() - e.delta_f));
-        e_es = std::fmax(e_es, std::fabs(o.es.to_double() - e.es));
-        e_dth = std::fmax(e_dth, std::fabs(o.dtheta_f.to_double() - e.dtheta_f));
-        for (int i = 0; i < 3; ++i) e_xi[i] = std::fmax(e_xi[i], std::fabs(xi_fixed(c, i) - xi_ref(r, i)));
-        e_th = std::fmax(e_th, std::fabs(w48(c.weights().w_th) - r.W_Ath()));
+  for (int rule = 0; rule < 2; ++rule) {
+    for (int m = 0; m < 2; ++m) {
+      for (double v0 : {12.0, 16.0}) {
+        for (double offset : {0.0, 0.0035}) {
+          if (rule == 1 && offset != 0.0) continue;
+          record(m, rule_of(rule), v0, offset, seq);
+          LateralController c(steering::make_params(model_of(m), rule_of(rule)));
+          BelcmReference r(reference::belcm_ref_params(model_of(m), rule_of(rule)));
+          double e_star = 0, e_out = 0, e_es = 0, e_xi[3] = {0, 0, 0}, e_th = 0, e_dth = 0, moved = 0;
+          int learned = 0;
+          for (int k = 0; k < kRecordSteps; ++k) {
+            const steering::Outputs o = c.step(to_inputs(seq[k]));
+            // The reference sees exactly the quantised inputs the fixed controller sees.
+            const steering::Inputs q = to_inputs(seq[k]);
+            const reference::BelcmRefOutputs e =
+                r.step(q.y.to_double(), q.yaw.to_double(), q.v_x.to_double(), q.y_target.to_double());
+            assert_true(o.learning == e.learning);
+            learned += o.learning ? 1 : 0;
+            e_star = std::fmax(e_star, std::fabs(o.delta_f_star.to_double() - e.delta_f_star));
+            e_out = std::fmax(e_out, std::fabs(o.delta_f.to_double() - e.delta_f));
+            e_es = std::fmax(e_es, std::fabs(o.es.to_double() - e.es));
+            e_dth = std::fmax(e_dth, std::fabs(o.dtheta_f.to_double() - e.dtheta_f));
+            for (int i = 0; i < 3; ++i)
+              e_xi[i] = std::fmax(e_xi[i], std::fabs(xi_fixed(c, i) - xi_ref(r, i)));
+            e_th = std::fmax(e_th, std::fabs(w48(c.weights().w_th) - r.W_Ath()));
+            moved = std::fmax(moved, std::fabs(xi_ref(r, 0) / r.params().eta(0) / r.params().W_A0(0) - 1.0));
+          }
+          std::printf(
+              "fixed vs double %s %s v0=%4.1f offset %.4f: max |d delta*| %.2e rad, |d delta_f| %.2e rad, "
+              "|d ES| %.2e, |d dtheta_F| %.2e rad/s, |d xi| %.2e %.2e %.2e, |d W_Ath| %.2e; learned in %d "
+              "steps, xi_1 moved %.2f of itself\n",
+              rule_name(rule), model_of(m).name, v0, offset, e_star, e_out, e_es, e_dth, e_xi[0], e_xi[1],
+              e_xi[2], e_th, learned, moved);
+          assert_true(e_star <= 2e-6);
+          assert_true(e_out <= 1e-6);
+          assert_true(e_es <= 1e-3);
+          assert_true(e_dth <= 5e-6);
+          if (rule == 1) {
+            assert_true(e_xi[0] <= 1e-11 && e_xi[1] <= 1e-10 && e_xi[2] <= 2e-5);
+            assert_true(e_th <= 1e-5);
+          } else {
+            const Params& p = c.params();
+            for (int i = 0; i < 3; ++i) assert_true(e_xi[i] <= 1e-6 * w48(p.xi_max[i] - p.xi_min[i]) + 1e-15);
+            assert_true(learned > 0);
+            if (offset != 0.0) assert_true(moved > 1.0);  // the weights did move a long way
+          }
+        }
       }
-      std::printf(
-          "fixed vs double %s v0=%4.1f: max |d delta*| %.2e rad, |d delta_f| %.2e rad, |d ES| %.2e, "
-          "|d dtheta_F| %.2e rad/s, |d xi| %.2e %.2e %.2e, |d W_Ath| %.2e\n",
-          model_of(m).name, v0, e_star, e_out, e_es, e_dth, e_xi[0], e_xi[1], e_xi[2], e_th);
-      assert_true(e_star <= 2e-6);
-      assert_true(e_out <= 1e-6);
-      assert_true(e_es <= 1e-3);
-      assert_true(e_dth <= 5e-6);
-      assert_true(e_xi[0] <= 1e-11 && e_xi[1] <= 1e-10 && e_xi[2] <= 2e-5);
-      assert_true(e_th <= 1e-5);
     }
   }
 }
 
-// The slow channels learn at alpha eta^2 = 8e-13 (HLM-A, e_N): the fixed update must follow the
-// double's drift, not round it to zero.
+// Table IV's slow channels learn at alpha eta^2 = 8e-13 (HLM-A, e_N): the fixed update must follow
+// the double's drift, not round it to zero.
 static void test_slow_channel_learning_is_not_rounded_to_zero(void** /*state*/) {
   static Sample seq[kRecordSteps];
   for (int m = 0; m < 2; ++m) {
-    record(m, 14.0, seq);
-    LateralController c(m == 0 ? steering::kHlmA : steering::kHlmB);
-    BelcmReference r(reference::belcm_ref_params(model_of(m)));
+    record(m, kTableIV, 14.0, 0.0, seq);
+    LateralController c(steering::make_params(model_of(m), kTableIV));
+    BelcmReference r(reference::belcm_ref_params(model_of(m), kTableIV));
     const double g0[2] = {w48(c.weights().g_A[0]), w48(c.weights().g_A[1])};
     const double p0[2] = {w48(c.weights().g_P[0]), w48(c.weights().g_P[1])};
     const double r0[2] = {r.params().eta(0) * r.W_A()(0), r.params().eta(1) * r.W_A()(1)};
@@ -231,43 +313,47 @@ static void test_slow_channel_learning_is_not_rounded_to_zero(void** /*state*/) 
 }
 
 // ---------------------------------------------------------------- wiring and limits
-// alpha_A = alpha_P = 0: delta_f* = xi_1 e_N + xi_2 theta_N + xi_3 dtheta_F + W_Ath A_th (Eq. 18)
-// with the initial weights, computed here from the controller's own e_N, theta_N, dtheta_F.
-static void test_zero_learning_rates_reduce_to_the_fixed_preview_law(void** /*state*/) {
+// Learning off (every rate at zero): the weights never change and delta_f* is exactly the
+// fixed-gain preview law xi_1 e_N + xi_2 theta_N + xi_3 dtheta_F + W_Ath A_th of the initial
+// weights (Eq. 18), computed here in double from the controller's own e_N, theta_N, dtheta_F: at
+// most one Q24 rounding (6e-8 rad) away. Both rules; Table IV's with W_Ath_0 = 0.1 (the thalamus
+// path too) on a recording with a steering offset (large, persistent stimuli).
+static void test_learning_off_reproduces_the_fixed_gain_law_exactly(void** /*state*/) {
   static Sample seq[kRecordSteps];
-  for (int m = 0; m < 2; ++m) {
-    record(m, 14.0, seq);
-    params::Model pm = model_of(m);
-    pm.alpha_A = 0.0;
-    pm.alpha_P = 0.0;
-    pm.W_Ath_0 = 0.1;  // exercise the thalamus path too
-    LateralController c(steering::make_params(pm));
-    const double xi[3] = {pm.eta_1 * (pm.W_A1_0 - pm.W_P1_0), pm.eta_2 * (pm.W_A2_0 - pm.W_P2_0),
-                          pm.eta_3 * (pm.W_A3_0 - pm.W_P3_0)};
-    const steering::Weights w0 = c.weights();
-    double worst = 0.0;
-    for (int k = 0; k < kRecordSteps; ++k) {
-      const steering::Outputs o = c.step(to_inputs(seq[k]));
-      const double s[3] = {o.e_n.to_double(), o.theta_n.to_double(), o.dtheta_f.to_double()};
-      const double a_th = std::fmax(pm.eta_1 * s[0], std::fmax(pm.eta_2 * s[1], pm.eta_3 * s[2]));
-      const double law = xi[0] * s[0] + xi[1] * s[1] + xi[2] * s[2] + pm.W_Ath_0 * a_th;
-      worst = std::fmax(worst, std::fabs(o.delta_f_star.to_double() - law));
+  for (int rule = 0; rule < 2; ++rule) {
+    for (int m = 0; m < 2; ++m) {
+      record(m, rule_of(rule), 14.0, 0.0035, seq);
+      params::Model pm = model_of(m);
+      if (rule == 1) pm.W_Ath_0 = 0.1;
+      const Params p = steering::frozen(steering::make_params(pm, rule_of(rule)));
+      LateralController c(p);
+      const reference::BelcmRefParams r = reference::belcm_ref_params(pm, rule_of(rule));
+      const steering::Weights w0 = c.weights();
+      double worst = 0.0;
+      for (int k = 0; k < kRecordSteps; ++k) {
+        const steering::Outputs o = c.step(to_inputs(seq[k]));
+        const double s[3] = {o.e_n.to_double(), o.theta_n.to_double(), o.dtheta_f.to_double()};
+        const double a_th = std::fmax(r.eta(0) * s[0], std::fmax(r.eta(1) * s[1], r.eta(2) * s[2]));
+        double law = r.W_Ath0 * a_th;
+        for (int i = 0; i < 3; ++i) law += r.eta(i) * (r.W_A0(i) - r.W_P0(i)) * s[i];
+        worst = std::fmax(worst, std::fabs(o.delta_f_star.to_double() - law));
+        assert_true(o.trim.raw() == 0 || rule == 1);
+      }
+      std::printf("%s %s learning off: max |delta* - fixed-gain law| = %.2e rad\n", rule_name(rule), pm.name,
+                  worst);
+      assert_true(worst <= 6.5e-8);
+      for (int i = 0; i < 3; ++i) {
+        assert_true(c.weights().g_A[i] == w0.g_A[i] && c.weights().g_P[i] == w0.g_P[i]);
+      }
+      assert_true(c.weights().w_th == w0.w_th);
     }
-    std::printf("%s alpha = 0: max |delta* - preview law| = %.2e rad\n", pm.name, worst);
-    assert_true(worst <= 1e-6);
-    for (int i = 0; i < 3; ++i) {
-      assert_true(c.weights().g_A[i] == w0.g_A[i] && c.weights().g_P[i] == w0.g_P[i]);
-    }
-    assert_true(c.weights().w_th == w0.w_th);
   }
 }
 
 // The lag is exact for a held input: a constant delta_f* gives delta*(1 - a^k) after k steps.
 static void test_lag_is_the_exact_zero_order_hold_discretisation(void** /*state*/) {
-  params::Model pm = params::kHlmA;
-  pm.alpha_A = 0.0;
-  pm.alpha_P = 0.0;
-  LateralController c(steering::make_params(pm));
+  const params::Model& pm = params::kHlmA;
+  LateralController c(steering::frozen(steering::kHlmA));
   const steering::Inputs in{Meters::from_double(-3.0), Radians::zero(), MetersPerSecond::from_double(12.0),
                             Meters::from_double(-2.0)};  // constant 1 m error, no motion
   double star = 0.0;
@@ -405,47 +491,41 @@ static void test_lane_change_settles_within_iso_11270_for_both_models(void** /*s
   }
 }
 
-// Every corner of the weight box (learning off) is still a lane change inside the limits: the
-// bounds are the envelope the learner may reach.
+// Every corner of the reachable weights (learning off) is still a lane change inside the limits:
+// the bounds (and, for the normalised rule, the trim limit) are the envelope the learner may reach.
+// Y_N jumps (the abort's way back), the hardest way the law can be asked to steer.
 static void test_every_corner_of_the_weight_bounds_is_a_safe_preview_law(void** /*state*/) {
-  double worst_over = 0.0, worst_alat = 0.0, worst_settle = 0.0;
-  for (int m = 0; m < 2; ++m) {
-    for (int mask = 0; mask < 16; ++mask) {
-      params::Model pm = model_of(m);
-      pm.alpha_A = 0.0;
-      pm.alpha_P = 0.0;
-      // xi_i at its smallest (A at min, P at max) or largest (A at max, P at min).
-      const auto pick = [&](int bit, double& wa, double& wp, double amin, double amax, double pmin,
-                            double pmax) {
-        wa = (mask & bit) ? amax : amin;
-        wp = (mask & bit) ? pmin : pmax;
-      };
-      pick(1, pm.W_A1_0, pm.W_P1_0, pm.W_A1_min, pm.W_A1_max, pm.W_P1_min, pm.W_P1_max);
-      pick(2, pm.W_A2_0, pm.W_P2_0, pm.W_A2_min, pm.W_A2_max, pm.W_P2_min, pm.W_P2_max);
-      pick(4, pm.W_A3_0, pm.W_P3_0, pm.W_A3_min, pm.W_A3_max, pm.W_P3_min, pm.W_P3_max);
-      pm.W_Ath_0 = (mask & 8) ? pm.W_Ath_max : pm.W_Ath_min;
-      const Params p = steering::make_params(pm);
-      for (double v : {12.0, 16.0}) {
-        for (int dir = 0; dir < 2; ++dir) {
-          const LaneChange x = dir == 0 ? lane_change(p, v, -3.0, 1.0) : lane_change(p, v, 1.0, -3.0);
-          worst_over = std::fmax(worst_over, x.overshoot);
-          worst_alat = std::fmax(worst_alat, x.a_lat);
-          worst_settle = std::fmax(worst_settle, x.settle);
-          assert_true(x.settle > 0.0 && x.overshoot <= 0.3 && x.a_lat <= 3.0);
+  for (int rule = 0; rule < 2; ++rule) {
+    double worst_over = 0.0, worst_alat = 0.0, worst_settle = 0.0;
+    for (int m = 0; m < 2; ++m) {
+      for (int mask = 0; mask < 16; ++mask) {
+        Params p = steering::frozen(steering::make_params(model_of(m), rule_of(rule)));
+        start_at_corner(&p, nullptr, mask);
+        assert_true(steering::params_in_range(p));
+        for (double v : {12.0, 16.0}) {
+          for (int dir = 0; dir < 2; ++dir) {
+            const LaneChange x = dir == 0 ? lane_change(p, v, -3.0, 1.0) : lane_change(p, v, 1.0, -3.0);
+            worst_over = std::fmax(worst_over, x.overshoot);
+            worst_alat = std::fmax(worst_alat, x.a_lat);
+            worst_settle = std::fmax(worst_settle, x.settle);
+            assert_true(x.settle > 0.0 && x.overshoot <= 0.3 && x.a_lat <= 3.0);
+          }
         }
       }
     }
+    std::printf(
+        "%s weight-box corners: worst overshoot %.3f m, peak lateral acceleration %.2f m/s^2, settling %.2f "
+        "s\n",
+        rule_name(rule), worst_over, worst_alat, worst_settle);
   }
-  std::printf(
-      "weight-box corners: worst overshoot %.3f m, peak lateral acceleration %.2f m/s^2, settling %.2f s\n",
-      worst_over, worst_alat, worst_settle);
 }
 
-// 60 s closed loop with noisy measurements and a lane change every 15 s: every weight stays inside
-// its bounds at every step (and the far-point channel, which learns fast, does reach them).
-static void test_belcm_weights_stay_bounded_over_60_s_with_noisy_inputs(void** /*state*/) {
+// Table IV's rule, 60 s closed loop with noisy measurements and a lane change every 15 s: every
+// weight stays inside its bounds at every step (and the far-point channel, which learns fast,
+// does reach them).
+static void test_table_iv_weights_stay_bounded_over_60_s_with_noisy_inputs(void** /*state*/) {
   for (int m = 0; m < 2; ++m) {
-    const Params& p = m == 0 ? steering::kHlmA : steering::kHlmB;
+    const Params p = steering::make_params(model_of(m), kTableIV);
     LateralController c(p);
     const vehicle::Model car;
     vehicle::State s{MetersPerSecond::from_double(14.0), Radians::zero(), Meters::zero(),
@@ -475,12 +555,99 @@ static void test_belcm_weights_stay_bounded_over_60_s_with_noisy_inputs(void** /
       }
     }
     std::printf(
-        "%s 60 s noisy run: weights inside bounds, Y in [%.2f, %.2f] m, xi = %.4f %.4f %.4f, W_Ath %.4f\n",
+        "%s Table IV 60 s noisy run: weights inside bounds, Y in [%.2f, %.2f] m, xi = %.4f %.4f %.4f, "
+        "W_Ath %.4f\n",
         model_of(m).name, y_min, y_max, xi_fixed(c, 0), xi_fixed(c, 1), xi_fixed(c, 2),
         w48(c.weights().w_th));
     assert_true(touched);
     assert_true(y_min > -4.0 && y_max < 2.0);  // still on the road, inside the lanes
   }
+}
+
+// ---------------------------------------------------------------- what the normalised rule learns
+// Lane keeping on the fixed-point vehicle model with a steering offset (rad) added to the command:
+// the mean of Y - Y_N over the last 10 s of `seconds`, the steps a bound acted and the final xi_1.
+struct Keep {
+  double steady;
+  int projected;
+  double xi1;
+};
+Keep keep_lane(const Params& p, double v, double offset, double seconds) {
+  LateralController c(p);
+  const vehicle::Model car;
+  vehicle::State s{MetersPerSecond::from_double(v), Radians::zero(), Meters::zero(),
+                   Meters::from_double(-3.0)};
+  const Period dt = Period::from_double(kDt);
+  const Radians off = Radians::from_double(offset);
+  const int n = static_cast<int>(seconds / kDt);
+  Keep r{0.0, 0, 0.0};
+  for (int k = 0; k < n; ++k) {
+    const steering::Outputs o = c.step(steering::Inputs{s.y, s.yaw, s.v_x, Meters::from_double(-3.0)});
+    r.projected += o.projected ? 1 : 0;
+    if (k >= n - 1000) r.steady += (s.y.to_double() + 3.0) / 1000.0;
+    s = car.step(s, vehicle::Control{MetersPerSecond2::zero(), o.delta_f + off}, dt);
+  }
+  r.xi1 = xi_fixed(c, 0);
+  return r;
+}
+
+// The acceptance property on the ECU's own model: with learning on, the steady lateral error of a
+// 0.2 deg steering offset (either side) falls to at most half of the frozen law's within 120 s, and
+// no bound acts on the way (the law settles inside its box).
+static void test_learning_halves_the_steady_error_of_a_steering_offset(void** /*state*/) {
+  for (int m = 0; m < 2; ++m) {
+    const Params& p = m == 0 ? steering::kHlmA : steering::kHlmB;
+    for (double v : {12.0, 16.0}) {
+      for (double offset : {0.0035, -0.0035}) {
+        const Keep on = keep_lane(p, v, offset, 120.0);
+        const Keep off = keep_lane(steering::frozen(p), v, offset, 120.0);
+        std::printf(
+            "%s v=%4.1f offset %+.4f rad: steady Y - Y_N learning %+.4f m, frozen %+.4f m (ratio %.2f), xi_1 "
+            "%.2f x initial, bound acted in %d steps\n",
+            model_of(m).name, v, offset, on.steady, off.steady, on.steady / off.steady,
+            on.xi1 / w48(p.g_A0[0]), on.projected);
+        assert_true(std::fabs(off.steady) > 0.05);  // the offset does make a steady error
+        assert_true(on.steady * off.steady > 0.0);  // same side, no overcompensation
+        assert_true(std::fabs(on.steady) <= 0.5 * std::fabs(off.steady));
+        assert_true(on.projected == 0);
+      }
+    }
+  }
+}
+
+// The gate: while Y_N moves (a lane change along the model's path) and for learn_hold after it
+// stops, the weights do not move, even with a persistent error; after that they do.
+static void test_learning_waits_until_the_near_point_has_been_still(void** /*state*/) {
+  const Params& p = steering::kHlmA;
+  const uint32_t hold = p.hold_cycles;
+  assert_true(hold > 0U);
+  LateralController c(p);
+  steering::LanePath near;
+  near.configure(steering::make_lane_path_params(params::kHlmA));
+  near.step(Meters::from_double(-3.0));
+  const vehicle::Model car;
+  vehicle::State s{MetersPerSecond::from_double(14.0), Radians::zero(), Meters::zero(),
+                   Meters::from_double(-3.0)};
+  const Period dt = Period::from_double(kDt);
+  const Radians off = Radians::from_double(0.0035);
+  const steering::Weights w0 = c.weights();
+  int still = -1;  // steps since Y_N last moved
+  Meters last = Meters::from_double(-3.0);
+  bool learned_after = false;
+  for (int k = 0; k < 3000; ++k) {
+    const Meters goal = Meters::from_double(k < 100 ? -3.0 : 1.0);
+    const Meters y_n = near.step(goal);
+    still = (k == 0 || y_n != last) ? 0 : still + 1;
+    last = y_n;
+    const steering::Outputs o = c.step(steering::Inputs{s.y, s.yaw, s.v_x, y_n});
+    const bool unchanged = c.weights().g_A[0] == w0.g_A[0] && c.weights().g_P[0] == w0.g_P[0] &&
+                           c.weights().g_A[1] == w0.g_A[1] && c.weights().g_P[1] == w0.g_P[1];
+    assert_true(o.learning == (static_cast<uint32_t>(still) >= hold));
+    if (k < 100 + static_cast<int>(hold)) assert_true(unchanged);  // never before the first hold
+    if (o.learning && !unchanged) learned_after = true;
+    s = car.step(s, vehicle::Control{MetersPerSecond2::zero(), o.delta_f + off}, dt);
+  }
+  assert_true(learned_after);
 }
 
 int main(void) {
@@ -490,12 +657,14 @@ int main(void) {
       cmocka_unit_test(test_configure_refuses_parameters_outside_the_proved_ranges),
       cmocka_unit_test(test_fixed_learner_matches_double_step_by_step_on_recorded_sequences),
       cmocka_unit_test(test_slow_channel_learning_is_not_rounded_to_zero),
-      cmocka_unit_test(test_zero_learning_rates_reduce_to_the_fixed_preview_law),
+      cmocka_unit_test(test_learning_off_reproduces_the_fixed_gain_law_exactly),
       cmocka_unit_test(test_lag_is_the_exact_zero_order_hold_discretisation),
       cmocka_unit_test(test_limits_bound_the_output_without_wind_up),
       cmocka_unit_test(test_lane_change_settles_within_iso_11270_for_both_models),
       cmocka_unit_test(test_every_corner_of_the_weight_bounds_is_a_safe_preview_law),
-      cmocka_unit_test(test_belcm_weights_stay_bounded_over_60_s_with_noisy_inputs),
+      cmocka_unit_test(test_table_iv_weights_stay_bounded_over_60_s_with_noisy_inputs),
+      cmocka_unit_test(test_learning_halves_the_steady_error_of_a_steering_offset),
+      cmocka_unit_test(test_learning_waits_until_the_near_point_has_been_still),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

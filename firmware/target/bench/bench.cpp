@@ -51,6 +51,14 @@ constexpr decision::Situation make_situation() {
 constexpr decision::Situation kSituation = make_situation();
 constexpr decision::Params kDecisionA = decision::make_params(params::kHlmA);
 constexpr bench_float::BelcmParams kBelcmA = bench_float::make_belcm_params(steering::kHlmA);
+// The same set with the learning gate open from the first step: the step that learns (normalised
+// LMS, its division, the projections), the cycle's worst BELCM step.
+constexpr steering::Params open_gate(steering::Params p) {
+  p.hold_cycles = 0U;
+  return p;
+}
+constexpr steering::Params kHlmALearning = open_gate(steering::kHlmA);
+constexpr bench_float::BelcmParams kBelcmALearning = bench_float::make_belcm_params(kHlmALearning);
 constexpr steering::Inputs kSteerIn{Meters::from_double(-2.9), Radians::from_double(0.02),
                                     MetersPerSecond::from_double(12.0), Meters::from_double(1.0)};
 
@@ -67,6 +75,8 @@ struct Results {
   float kappa_f = 0.0f;
   Radians delta_f;
   float delta_f_f = 0.0f;
+  Radians delta_f_learning;
+  float delta_f_learning_f = 0.0f;
   decision::GameResult game{};
   bench_float::Result game_f{};
 };
@@ -99,25 +109,35 @@ void bench_kappa(Results& r) {
   g_sinkf = r.kappa_f;
 }
 
-void bench_belcm(Results& r) {
-  // BELCM step, after 5 warm-up steps (the far-point derivative has its previous sample).
-  g_steer.configure(steering::kHlmA);
-  g_steer_f.configure(kBelcmA);
+// BELCM step, after 5 warm-up steps (the far-point derivative has its previous sample): with the
+// shipped set the gate is still closed (lane keeping has not lasted learn_hold yet), with the open
+// gate the step learns.
+void bench_belcm_step(const steering::Params& p, const bench_float::BelcmParams& pf, const char* fixed_name,
+                      const char* float_name, Radians* out, float* out_f) {
+  g_steer.configure(p);
+  g_steer_f.configure(pf);
   const steering::Inputs in = kSteerIn;
   for (int i = 0; i < 5; ++i) {
     g_sink = g_steer.step(in).delta_f.raw();
     g_sinkf = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
   }
-  name("BELCM step, fixed (W48 gains)");
+  name(fixed_name);
   hlad_bench_begin();
-  r.delta_f = g_steer.step(in).delta_f;
+  *out = g_steer.step(in).delta_f;
   hlad_bench_end();
-  g_sink = r.delta_f.raw();
-  name("BELCM step, float");
+  g_sink = out->raw();
+  name(float_name);
   hlad_bench_begin();
-  r.delta_f_f = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
+  *out_f = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
   hlad_bench_end();
-  g_sinkf = r.delta_f_f;
+  g_sinkf = *out_f;
+}
+
+void bench_belcm(Results& r) {
+  bench_belcm_step(steering::kHlmA, kBelcmA, "BELCM step, fixed (W48 gains)", "BELCM step, float", &r.delta_f,
+                   &r.delta_f_f);
+  bench_belcm_step(kHlmALearning, kBelcmALearning, "BELCM step, fixed, learning (W48 gains)",
+                   "BELCM step, float, learning", &r.delta_f_learning, &r.delta_f_learning_f);
 }
 
 void bench_game(Results& r) {
@@ -174,6 +194,10 @@ void print_results(const Results& r) {
       .fixed(r.delta_f.raw(), 24, 6)
       .str(" float ")
       .fixed(static_cast<int32_t>(r.delta_f_f * 16777216.0f), 24, 6)
+      .str(" rad; learning fixed ")
+      .fixed(r.delta_f_learning.raw(), 24, 6)
+      .str(" float ")
+      .fixed(static_cast<int32_t>(r.delta_f_learning_f * 16777216.0f), 24, 6)
       .str(" rad")
       .flush();
   line.str("bench: game fixed alpha ")

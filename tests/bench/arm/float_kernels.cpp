@@ -61,6 +61,7 @@ void Belcm::reset() {
   wth_ = p_.wth0;
   lag_ = dtheta_ = out_ = 0.0f;
   have_prev_ = false;
+  still_ = 0;
 }
 
 float Belcm::step(float y, float yaw, float v_x, float y_target) {
@@ -77,10 +78,13 @@ float Belcm::step(float y, float yaw, float v_x, float y_target) {
     const float raw = clampf(change * p_.inv_dt, -p_.dtheta_f_max, p_.dtheta_f_max);
     dtheta_ += p_.filter_gain * (raw - dtheta_);
   }
+  const bool moved = !have_prev_ || y_target != target_prev_;
+  still_ = moved ? 0U : (still_ < p_.hold_cycles ? still_ + 1U : still_);
   have_prev_ = true;
   y_prev_ = y;
   phi_prev_ = phi;
   far_len_prev_ = far_len;
+  target_prev_ = y_target;
   const float s[3] = {e_n, theta_n, dtheta_};
   float si[3];
   for (int i = 0; i < 3; ++i) si[i] = p_.eta[i] * s[i];  // Eq. 16
@@ -93,16 +97,28 @@ float Belcm::step(float y, float yaw, float v_x, float y_target) {
   const float amyg = a_sum + wth_ * a_th;
   const float es =
       p_.varpi[0] * e_n + p_.varpi[1] * theta_n + p_.varpi[2] * dtheta_ + p_.varpi[3] * lag_;  // Eq. 17
-  const float reward = maxf(es - amyg, 0.0f);                                                  // Eq. 9
-  const float correction = (a_sum - pfc) - es;                                                 // Eq. 12
-  for (int i = 0; i < 3; ++i) {
-    ga_[i] = clampf(ga_[i] + p_.rate_a[i] * s[i] * reward, p_.ga_lo[i], p_.ga_hi[i]);
-    gp_[i] = clampf(gp_[i] + p_.rate_p[i] * s[i] * correction, p_.gp_lo[i], p_.gp_hi[i]);
+  if (still_ >= p_.hold_cycles) {
+    float n = 1.0f;
+    if (p_.normalised) {
+      float n2 = 1.0f;
+      for (int i = 0; i < 3; ++i) n2 += clampf(si[i], -8.0f, 8.0f) * clampf(si[i], -8.0f, 8.0f);
+      n = 1.0f / n2;
+    }
+    const float reward = maxf(es - amyg, 0.0f) * n;     // Eq. 9
+    const float correction = ((a_sum - pfc) - es) * n;  // Eq. 12
+    for (int i = 0; i < 3; ++i) {
+      ga_[i] = clampf(ga_[i] + p_.rate_a[i] * s[i] * reward, p_.ga_lo[i], p_.ga_hi[i]);
+      gp_[i] = clampf(gp_[i] + p_.rate_p[i] * s[i] * correction, p_.gp_lo[i], p_.gp_hi[i]);
+      gp_[i] = clampf(gp_[i], ga_[i] - p_.xi_hi[i], ga_[i] - p_.xi_lo[i]);
+    }
+    wth_ = clampf(wth_ + p_.alpha_a * a_th * reward, p_.wth_lo, p_.wth_hi);
   }
-  wth_ = clampf(wth_ + p_.alpha_a * a_th * reward, p_.wth_lo, p_.wth_hi);
-  float star = wth_ * a_th;
-  for (int i = 0; i < 3; ++i) star += (ga_[i] - gp_[i]) * s[i];  // Eq. 18
-  star = clampf(star, -p_.delta_star_max, p_.delta_star_max);
+  float star = wth_ * a_th, base = 0.0f;
+  for (int i = 0; i < 3; ++i) {
+    star += (ga_[i] - gp_[i]) * s[i];  // Eq. 18
+    base += p_.g_base[i] * s[i];
+  }
+  star = clampf(base + clampf(star - base, -p_.trim_max, p_.trim_max), -p_.delta_star_max, p_.delta_star_max);
   lag_ += p_.lag_gain * (star - lag_);  // Eq. 22
   out_ = clampf(clampf(lag_, -p_.delta_f_max, p_.delta_f_max), out_ - p_.delta_step_max,
                 out_ + p_.delta_step_max);

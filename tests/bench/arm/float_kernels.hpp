@@ -2,7 +2,8 @@
 // kernels written the way a user might pick instead of fixed point, in single-precision float on
 // the M4F's FPU, with the same equations and the same choices as the fixed-point modules:
 //   kappa_lookup  aggressiveness/aggressiveness.cpp (bilinear on the same Q14 table in flash)
-//   Belcm::step   steering/steering.cpp (preview, SI/A/P, gain-form learning, lag, limits)
+//   Belcm::step   steering/steering.cpp (preview, SI/A/P, gain-form learning, projection, trim, lag,
+//                 limits)
 //   Game::solve   decision/game.cpp (NV and host predictions, costs, APF trigger, Nash search;
 //                 the security-strategy fallback is left out: the bench situation has a Nash)
 // No attempt is made here to make float numerically adequate (e.g. the BELCM's 1e-11 learning
@@ -22,10 +23,12 @@ float kappa_lookup(float v, float r);
 // BELCM parameters in float, folded at compile time (no double at run time, as in the product).
 struct BelcmParams {
   float eta[3], rate_a[3], rate_p[3], alpha_a;
-  float ga0[3], ga_lo[3], ga_hi[3], gp0[3], gp_lo[3], gp_hi[3];
-  float wth0, wth_lo, wth_hi;
+  float ga0[3], ga_lo[3], ga_hi[3], gp0[3], gp_lo[3], gp_hi[3], xi_lo[3], xi_hi[3], g_base[3];
+  float wth0, wth_lo, wth_hi, trim_max;
   float varpi[4], tau_n, tau_f, lag_gain, filter_gain;
   float e_n_max, dtheta_f_max, delta_star_max, delta_f_max, delta_step_max, v_min, inv_dt;
+  bool normalised;
+  uint32_t hold_cycles;
 };
 
 namespace detail {
@@ -57,15 +60,19 @@ constexpr BelcmParams make_belcm_params(const steering::Params& q) {
     p.gp0[i] = detail::w48(q.g_P0[i]);
     p.gp_lo[i] = detail::w48(q.g_P_min[i]);
     p.gp_hi[i] = detail::w48(q.g_P_max[i]);
+    p.xi_lo[i] = detail::w48(q.xi_min[i]);
+    p.xi_hi[i] = detail::w48(q.xi_max[i]);
+    p.g_base[i] = detail::w48(q.g_base[i]);
+    p.varpi[i] = detail::w48(q.es_w[i]);
   }
+  p.varpi[3] = detail::w48(q.es_w_lag);
+  p.trim_max = detail::w48(q.trim_max);
+  p.normalised = q.normalised;
+  p.hold_cycles = q.hold_cycles;
   p.alpha_a = detail::scaled(q.alpha_A);
   p.wth0 = detail::w48(q.w_th0);
   p.wth_lo = detail::w48(q.w_th_min);
   p.wth_hi = detail::w48(q.w_th_max);
-  p.varpi[0] = static_cast<float>(q.varpi_1.to_double());
-  p.varpi[1] = static_cast<float>(q.varpi_2.to_double());
-  p.varpi[2] = static_cast<float>(q.varpi_3.to_double());
-  p.varpi[3] = static_cast<float>(q.varpi_4.to_double());
   p.tau_n = static_cast<float>(q.tau_N.to_double());
   p.tau_f = static_cast<float>(q.tau_F.to_double());
   p.lag_gain = static_cast<float>(q.lag_gain.to_double());
@@ -94,7 +101,8 @@ class Belcm {
   float ga_[3] = {}, gp_[3] = {}, wth_ = 0.0f;
   float lag_ = 0.0f, dtheta_ = 0.0f, out_ = 0.0f;
   bool have_prev_ = false;
-  float y_prev_ = 0.0f, phi_prev_ = 0.0f, far_len_prev_ = 0.0f;
+  float y_prev_ = 0.0f, phi_prev_ = 0.0f, far_len_prev_ = 0.0f, target_prev_ = 0.0f;
+  uint32_t still_ = 0;
 };
 
 struct Car {
