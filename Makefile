@@ -6,7 +6,7 @@ ASAN    := build/asan
 ARM     := build/arm
 CMAKE_Q := cmake -S . -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps build asan arm run results test test-host test-asan image image-test size bench-arm bench format lint coverage clean help
+.PHONY: all deps build asan arm run results belcm-study test test-host test-asan image image-test size bench-arm bench format lint coverage clean help
 
 all: build
 
@@ -15,6 +15,7 @@ help:
 	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
 	@echo "make results  make run, then docs/results.md refreshed from build/results/results.md"
 	@echo "make traffic  hlad in SUMO's mixed traffic beside SUMO's own drivers (build/traffic/)"
+	@echo "make belcm-study  what the BELCM learns (docs/belcm.md, figures in build/belcm/plots)"
 	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | coverage | clean"
 
 deps:
@@ -78,9 +79,17 @@ run: build
 	$(BUILD)/bin/hlad-sim plot --out $(BUILD)/results
 	$(BUILD)/bin/hlad-sim report --out $(BUILD)/results
 
-# After a deliberate change of the parameters or the models: the checked-in results document.
-results: run
+# After a deliberate change of the parameters or the models: the checked-in results documents
+# (docs/results.md, and docs/belcm.md from belcm-study; the ctests test_report and test_belcm_study
+# compare them).
+results: run belcm-study
 	cp $(BUILD)/results/results.md docs/results.md
+
+# What the BELCM learns: learning on vs frozen vs Table IV's rule under disturbances, 12-25 m/s
+# (docs/belcm.md; the traces and gnuplot figures in build/belcm/).
+belcm-study: build
+	$(BUILD)/bin/hlad-sim belcm-study --out $(BUILD)/belcm
+	cp $(BUILD)/belcm/belcm.md docs/belcm.md
 
 test-host: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -19,6 +19,7 @@ int cmd_calibrate(int argc, char** argv);
 int cmd_report(int argc, char** argv);
 int cmd_faults(int argc, char** argv);
 int cmd_traffic(int argc, char** argv);
+int cmd_belcm_study(int argc, char** argv);
 }  // namespace hlad::sim
 
 namespace {
@@ -49,6 +50,8 @@ const Command kCommands[] = {
      hlad::sim::cmd_faults},
     {"traffic", "the ECU (or SUMO's own driver) drives one host through SUMO's mixed traffic",
      hlad::sim::cmd_traffic},
+    {"belcm-study", "what the BELCM learns: learning on vs frozen vs Table IV under disturbances",
+     hlad::sim::cmd_belcm_study},
 };
 
 void usage(FILE* out) {

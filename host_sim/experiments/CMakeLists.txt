@@ -1,7 +1,7 @@
 # The paper's experiments on the closed loop. The calibration fits with NLopt (Debian
 # libnlopt-dev, tools/deps.sh) and writes the source tree's parameter file.
 find_package(NLopt REQUIRED)
-add_library(hlad_sim_experiments STATIC calibrate.cpp fault_matrix.cpp plot.cpp report.cpp tables.cpp
+add_library(hlad_sim_experiments STATIC belcm_study.cpp calibrate.cpp fault_matrix.cpp plot.cpp report.cpp tables.cpp
             traffic_episode.cpp traffic_metrics.cpp traffic_report.cpp traffic_study.cpp)
 target_link_libraries(hlad_sim_experiments PUBLIC hlad_sim_loop hlad_sim_sumo hlad_params_file NLopt::nlopt)
 target_compile_definitions(hlad_sim_experiments PRIVATE

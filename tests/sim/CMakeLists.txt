@@ -22,3 +22,7 @@ set_tests_properties(test_sim_cli PROPERTIES LABELS "sim;cli" TIMEOUT 120)
 # host_sim's layering: no lower layer includes a higher one, no Eigen in host_sim.
 add_test(NAME test_sim_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_layers.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_sim_layers PROPERTIES LABELS "sim" TIMEOUT 30)
+# The BELCM study: its invariants, and the shipped parameters reproduce docs/belcm.md.
+hlad_add_test(test_belcm_study SOURCES test_belcm_study.cpp LIBS hlad_sim_experiments LABELS sim TIMEOUT 300)
+target_compile_definitions(test_belcm_study PRIVATE HLAD_BELCM_MD="${PROJECT_SOURCE_DIR}/docs/belcm.md"
+                           HLAD_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
