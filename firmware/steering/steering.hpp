@@ -40,12 +40,13 @@
 //   shift multiplies). |SI_i| <= eta_i |s_i|max <= 512
 //   (params_in_range). A_th = max SI_i is reduced to Q28 (saturating at +-8) for W_Ath * A_th; a
 //   set whose |SI| can pass 7.9 must have W_Ath and its rate at 0 (its thalamus path is off).
-// - A, P, the initial law and ES in W48: sum |g_i| |s_i|max (and |varpi_i| |s_i|max, varpi_4
-//   delta_star_max) <= 2^14 each (params_in_range, an upper bound in Q32 integers).
+// - A, P, the initial law and ES in W48: |A| + |P| + |base| < 2^14 and |ES| < 2^14 from sum
+//   |g_i| |s_i|max (|varpi_i| |s_i|max, varpi_4 delta_star_max), params_in_range's upper bounds in
+//   Q32 integers.
 // - Learning in gain form: dg_Ai = eta_i dW_Ai = (alpha_A eta_i^2) s_i max(0, ES - A) n with
 //   n = 1/(1 + |SI|^2) (rule 1; 1 for rule 0). n: |SI_i| clamped to 8 and squared in Q24^2 = W48
 //   (sum < 3 * 2^54), 1 + sum >> 18 in Q30 (>= 2^30), n = 2^60 / that in Q30 (<= 2^30). The error
-//   E (reward or correction, W48, |E| <= |ES| + |A| + |P| < 2^16) times n is reduced to e_frac
+//   E (reward or correction, W48, |E| <= |ES| + |A| + |P| < 2^15) times n is reduced to e_frac
 //   fraction bits, chosen by make_params so that |E| 2^e_frac < 2^31 (params_in_range checks the
 //   bound). s_raw * E_raw < 2^29.3 * 2^31 is exact in int64, then times the rate's 31-bit mantissa
 //   in 96 bits (mul_shift) and rounded once to W48: Table IV's rates in gain form (alpha eta_1^2 =
@@ -53,7 +54,8 @@
 // - dg <= c |s| |E| may exceed the W48 range for big rates: mul_shift saturates to +-2^63, and the
 //   clamp to the bounds (|bound| <= 16) then gives exactly the clamped double result.
 // - The trim: base = sum g_base,i s_i (the initial law) in W48, delta_f* = base + clamp(A - P -
-//   base, +-trim_max) (|trim_max| <= 2 rad, rule 0 sets it beyond any |A - P|).
+//   base, +-trim_max): |A| + |P| + |base| < 2^14 (params_in_range) keeps A - P - base inside it;
+//   trim_max <= 2^14 rad, and rule 0 sets 2^14: no limit.
 // - The lag and the dtheta_F filter keep their state in W48 too, so their rounding (3.6e-15 per
 //   step) never accumulates to an output LSB.
 #pragma once
@@ -68,9 +70,10 @@ namespace hlad::steering {
 
 // int64 with 48 fraction bits: weights, gains, SI, A, P, ES, lag and filter states.
 inline constexpr int kW48Frac = 48;
-inline constexpr double kGainLimit = 16.0;  // |g|, |W_Ath| bound, see the file comment
-inline constexpr int kChannels = 3;         // e_N, theta_N, dtheta_F (Eq. 16)
-inline constexpr int kNearChannels = 2;     // e_N, theta_N: the near point's channels
+inline constexpr double kGainLimit = 16.0;    // |g|, |W_Ath| bound, see the file comment
+inline constexpr int kChannels = 3;           // e_N, theta_N, dtheta_F (Eq. 16)
+inline constexpr int kNearChannels = 2;       // e_N, theta_N: the near point's channels
+inline constexpr double kTrimNone = 16384.0;  // rad: the trim limit of a rule without one (2^14)
 
 // A non-negative compile-time constant c = mantissa * 2^-shift, mantissa in [2^30, 2^31) (or 0).
 struct Scaled {
@@ -241,7 +244,7 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   p.normalised = norm;
   p.hold_cycles =
       norm ? static_cast<uint32_t>(ct::round_nonneg(s.learn_hold > 0.0 ? s.learn_hold / dt : 0.0)) : 0U;
-  p.trim_max = detail::to_w48(norm ? s.learn_trim_max : 2.0);
+  p.trim_max = detail::to_w48(norm ? s.learn_trim_max : kTrimNone);
   for (int i = 0; i < kChannels; ++i) {
     p.rate_shift_A[i] = p.rate_A[i].mantissa == 0 ? 0 : frac[i] + p.e_frac + p.rate_A[i].shift - kW48Frac;
     p.rate_shift_P[i] = p.rate_P[i].mantissa == 0 ? 0 : frac[i] + p.e_frac + p.rate_P[i].shift - kW48Frac;
@@ -311,7 +314,8 @@ constexpr bool params_in_range(const Params& p) {
             p.lag_gain.raw() > 0 && p.lag_gain.raw() <= (int64_t{1} << 30) && p.filter_gain.raw() > 0 &&
             p.filter_gain.raw() <= (int64_t{1} << 30) && p.alpha_shift >= 0 && p.alpha_shift <= 95 &&
             p.w_th_min <= p.w_th0 && p.w_th0 <= p.w_th_max && p.w_th_min >= -kLim && p.w_th_max <= kLim &&
-            p.e_frac >= 0 && p.e_frac <= 40 && p.trim_max >= 0 && p.trim_max <= (int64_t{2} << kW48Frac);
+            p.e_frac >= 0 && p.e_frac <= 40 && p.trim_max >= 0 &&
+            p.trim_max <= (int64_t{1} << (14 + kW48Frac));
   const bool thalamus_off = p.w_th_min == 0 && p.w_th_max == 0 && p.alpha_A.mantissa == 0;
   int64_t es = detail::product_bound_q32(p.es_w_lag, p.delta_star_max.raw(), 24);
   int64_t a = detail::product_bound_q32(detail::abs_max(p.w_th_min, p.w_th_max), int64_t{8} << 24, 24);
@@ -338,11 +342,11 @@ constexpr bool params_in_range(const Params& p) {
     pf += detail::product_bound_q32(detail::abs_max(p.g_P_min[i], p.g_P_max[i]), s_max[i], frac[i]);
     base += detail::product_bound_q32(p.g_base[i], s_max[i], frac[i]);
   }
-  // |ES|, |A|, |P|, the base law each < 2^14; |E| <= |ES| + |A| + |P| with E 2^e_frac < 2^31.
+  // |A| + |P| + |base| < 2^14, |ES| < 2^14; |E| <= |ES| + |A| + |P| with E 2^e_frac < 2^31.
   const int64_t e_bound = es + a + pf;  // Q32, < 3 * 2^46
   const bool e_fits = p.e_frac <= 32 ? e_bound < (int64_t{1} << (63 - p.e_frac))
                                      : (e_bound << (p.e_frac - 32)) < (int64_t{1} << 31);
-  return ok && es < kSum && a < kSum && pf < kSum && base < kSum && e_fits;
+  return ok && es < kSum && a + pf + base < kSum && e_fits;
 }
 
 inline constexpr Params kHlmA = make_params(params::kHlmA);

@@ -214,7 +214,7 @@ static void test_configure_refuses_parameters_outside_the_proved_ranges(void** /
   s.si_ref_2 = 1e-4;  // SI_2 up to 47200 > 512
   assert_true(c.configure(steering::make_params(params::kHlmA, s)) == steering::Status::kInvalidParams);
   s = params::kSteering;
-  s.learn_trim_max = 3.0;  // beyond the 2 rad the trim's format allows
+  s.learn_trim_max = 20000.0;  // beyond the 2^14 rad the trim's format allows
   assert_true(c.configure(steering::make_params(params::kHlmA, s)) == steering::Status::kInvalidParams);
   assert_true(c.params().tau_N == steering::kHlmB.tau_N);
   assert_true(c.configure(steering::kHlmA) == steering::Status::kOk);
