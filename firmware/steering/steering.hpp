@@ -150,6 +150,7 @@ struct Params {
   int alpha_shift;       // from A_th(Q28) * E(e_frac) * mantissa to W48
   int e_frac;            // fraction bits of the learning errors in the products
   bool normalised;       // the errors divided by 1 + |SI|^2 (normalised LMS)
+  bool table_iv_ok;      // the model's varpi inside rule 0's proved ranges, whichever rule runs
   uint32_t hold_cycles;  // learn only when Y_N has not moved for this many steps
   // Initial weights and bounds, gains g = eta_i W in W48 (W_Ath as itself).
   int64_t g_A0[kChannels], g_A_min[kChannels], g_A_max[kChannels];
@@ -242,6 +243,10 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   bound_a += detail::dmax(detail::dabs(th_lo), detail::dabs(th_hi)) * 8.0;  // |A_th| <= 8 (Q28)
   p.e_frac = detail::error_frac(bound_es + bound_a + bound_p);
   p.normalised = norm;
+  // Rule 0 stays available, so its set is checked even when rule 1 runs (ES of rule 0 proved for
+  // varpi_1 <= 100 rad/m, varpi_4 <= 5000).
+  p.table_iv_ok = m.varpi_1 >= 0.0 && m.varpi_1 <= 100.0 && m.varpi_2 >= 0.0 && m.varpi_3 >= 0.0 &&
+                  m.varpi_4 >= 0.0 && m.varpi_4 <= 5000.0;
   p.hold_cycles =
       norm ? static_cast<uint32_t>(ct::round_nonneg(s.learn_hold > 0.0 ? s.learn_hold / dt : 0.0)) : 0U;
   p.trim_max = detail::to_w48(norm ? s.learn_trim_max : kTrimNone);
@@ -346,7 +351,7 @@ constexpr bool params_in_range(const Params& p) {
   const int64_t e_bound = es + a + pf;  // Q32, < 3 * 2^46
   const bool e_fits = p.e_frac <= 32 ? e_bound < (int64_t{1} << (63 - p.e_frac))
                                      : (e_bound << (p.e_frac - 32)) < (int64_t{1} << 31);
-  return ok && es < kSum && a + pf + base < kSum && e_fits;
+  return ok && p.table_iv_ok && es < kSum && a + pf + base < kSum && e_fits;
 }
 
 inline constexpr Params kHlmA = make_params(params::kHlmA);

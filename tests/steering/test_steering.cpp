@@ -272,7 +272,10 @@ static void test_fixed_learner_matches_double_step_by_step_on_recorded_sequences
             assert_true(e_th <= 1e-5);
           } else {
             const Params& p = c.params();
-            for (int i = 0; i < 3; ++i) assert_true(e_xi[i] <= 1e-6 * w48(p.xi_max[i] - p.xi_min[i]) + 1e-15);
+            // plus half a W48 LSB: a collapsed box (xi_max = xi_min) holds the gain rounded once to W48
+            for (int i = 0; i < 3; ++i)
+              assert_true(e_xi[i] <=
+                          1e-6 * w48(p.xi_max[i] - p.xi_min[i]) + std::ldexp(1.0, -(steering::kW48Frac + 1)));
             assert_true(learned > 0);
             if (offset != 0.0) assert_true(moved > 1.0);  // the weights did move a long way
           }
