@@ -3,6 +3,7 @@
 // reject a candidate that breaks them; the writer changes only the fitted entries and their note,
 // in the shipped file's format; the paper's Table V is in the code as the paper prints it.
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -155,11 +156,22 @@ static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
       calib::set_knob(&r.before.m, e.name, e.value + 1.0);  // every calibrated entry "moves"
       ++written;
     }
+    // The shipped command and date, as the file's note for this model records them.
+    const std::string text = slurp(HLAD_PARAMS_FILE);
+    const std::string key = "hlad-sim calibrate --model " + sec->name + " --seed ";
+    const size_t at = text.find(key);
+    assert_true(at != std::string::npos);
     calib::Options o;
     o.model = sec->name;
-    o.seed = 1;
-    o.max_evals = 700;
-    assert_true(calib::write_fitted(path, r, o, "2026-12-17", &err));
+    unsigned seed = 0;
+    int evals = 0;
+    char date[16] = {0};
+    assert_int_equal(std::sscanf(text.c_str() + at + key.size(), "%u --max-evals %d --write  (on %10[0-9-])",
+                                 &seed, &evals, date),
+                     3);
+    o.seed = seed;
+    o.max_evals = evals;
+    assert_true(calib::write_fitted(path, r, o, date, &err));
   }
   std::printf("%d calibrated entries written back\n", written);
   assert_int_equal(written, 2 * 26);
