@@ -61,10 +61,11 @@ static void test_shipped_parameters_reproduce_docs_belcm_md(void**) {
   if (want != have) {
     make_dirs(HLAD_TEST_TMP);
     write_text(std::string(HLAD_TEST_TMP) + "/belcm.md", want);
-    std::fprintf(stderr,
-                 "%s differs from what the shipped parameters produce (%s/belcm.md); after a deliberate change "
-                 "run `make belcm-study`\n",
-                 HLAD_BELCM_MD, HLAD_TEST_TMP);
+    std::fprintf(
+        stderr,
+        "%s differs from what the shipped parameters produce (%s/belcm.md); after a deliberate change "
+        "run `make belcm-study`\n",
+        HLAD_BELCM_MD, HLAD_TEST_TMP);
   }
   assert_true(want == have);
 }
