@@ -3,6 +3,7 @@
 // reject a candidate that breaks them; the writer changes only the fitted entries and their note,
 // in the shipped file's format; the paper's Table V is in the code as the paper prints it.
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
