@@ -110,6 +110,9 @@ void Ecu::configure(const Config& c) {
   // A parameter set the steering refuses keeps the ECU in init (no request ever active).
   config_valid_ = steering_.configure(c.steering) == steering::Status::kOk;
   near_path_.configure(c.lane_path);
+  ego_est_.configure(vehicle::make_params(params::kVehicle), c.supervisor.cycle_time);
+  coast_.configure(c.supervisor.track_coast_cycles, c.supervisor.cycle_time);
+  mrm_.configure(c.supervisor.degraded_stop_cycles);
   reset();
 }
 
@@ -122,6 +125,10 @@ void Ecu::reset() {
   decider_.reset();
   steering_.reset();
   near_path_.reset();
+  ego_est_.reset();
+  coast_.reset();
+  mrm_.reset();
+  v_hold_ = MetersPerSecond::zero();
   in_ = Latest{};
   status_ = Status{};
   decision_in_ = decision::Inputs{};  // every object entry invalid
@@ -276,6 +283,7 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   receive_all(port, now_us);
   monitor_.update(now_us);
   const sv::Mode mode = update_mode();
+  estimate_ego();
   estimate_kappa();
   const sv::Requests nominal = drive(mode);
   limit_outputs(mode, nominal);
@@ -287,47 +295,117 @@ bool Ecu::actuators_ok() const {
   return in_.steer_available && !in_.steer_fault && in_.pt_available && !in_.pt_fault;
 }
 
-// The mode machine on this cycle's validity; entering fault resets the decision and the steering
-// (they restart clean when the ego data returns). Only reset() enters init.
+// The mode machine on this cycle's validity (only reset() enters init); the time outside active
+// for the controlled stop.
 sv::Mode Ecu::update_mode() {
   sv::ModeInputs mi{};
   mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && config_valid_;
   mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && config_valid_;
   const sv::Mode mode = modes_.step(mi);
-  if (modes_.changed() && mode == sv::Mode::kFault) {
-    decider_.reset();
-    steering_.reset();
-  }
+  status_.controlled_stop = mrm_.step(mode);
   return mode;
 }
 
-// kappa of the ego and of every occupied, consistent object slot.
+// The host's best estimate: the measurements where valid, the rest predicted (minimal_risk.hpp).
+void Ecu::estimate_ego() {
+  sv::EgoMeasurement m{};
+  m.motion_valid = monitor_.valid(sv::kEgoMotion);
+  m.pose_valid = monitor_.valid(sv::kEgoPose);
+  m.steer_valid = monitor_.valid(sv::kSteerStatus);
+  m.powertrain_valid = monitor_.valid(sv::kPowertrainStatus);
+  m.measured = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
+  m.delta_meas = in_.steer_angle;
+  m.a_meas = in_.a_meas;
+  m.delta_cmd = status_.delta_cmd;
+  m.a_cmd = status_.a_cmd;
+  (void)ego_est_.step(m);
+  status_.ego_estimated = !(m.motion_valid && m.pose_valid);
+}
+
+// kappa of the ego and of every occupied, consistent object slot; the object list the decision
+// sees: the measured slots, and the lost ones coasted for track_coast.
 void Ecu::estimate_kappa() {
   if (monitor_.valid(sv::kEgoMotion)) {
     status_.kappa_ego = ego_kappa_.step(in_.v_x, in_.yaw_rate);
   }
+  const vehicle::State& ego = ego_est_.state();
   tracks_.begin_cycle();
   for (int k = 0; k < sv::kObjectSlots; ++k) {
     const ObjectSlot& o = in_.obj[k];
-    const bool usable = monitor_.valid(static_cast<sv::Msg>(sv::kObjMotion0 + k)) &&
-                        monitor_.valid(static_cast<sv::Msg>(sv::kObjInfo0 + k)) && o.valid &&
-                        o.motion_track != 0U && o.motion_track == o.info_track;
+    const bool sound = monitor_.valid(static_cast<sv::Msg>(sv::kObjMotion0 + k)) &&
+                       monitor_.valid(static_cast<sv::Msg>(sv::kObjInfo0 + k));
+    const bool usable = sound && o.valid && o.motion_track != 0U && o.motion_track == o.info_track;
     status_.track_id[k] = usable ? o.motion_track : 0U;
     status_.kappa_track[k] = usable ? tracks_.update(o.motion_track, o.v_x, o.yaw_rate) : Q16::zero();
+    if (usable) {
+      sv::CoastedTrack t{};
+      t.x = ego.x + o.dx;  // relative ground-frame offsets (CAN contract)
+      t.y = ego.y + o.dy;
+      t.v_x = o.v_x;
+      t.length = o.length;
+      t.width = o.width;
+      t.kappa = status_.kappa_track[k];
+      t.track_id = o.motion_track;
+      coast_.live(k, t);
+    } else if (sound) {
+      coast_.clear(k);  // an empty slot by sound frames: the object has left
+    } else {
+      coast_.lost(k);
+    }
   }
   tracks_.end_cycle();
+  status_.coasting = 0;
+  for (int k = 0; k < sv::kObjectSlots; ++k) {
+    const sv::CoastedTrack& t = coast_.track(k);
+    bool seen_elsewhere = false;  // the sensor re-reported the same track in another slot
+    for (int j = 0; j < sv::kObjectSlots; ++j) {
+      seen_elsewhere =
+          seen_elsewhere || (j != k && coast_.track(j).live && coast_.track(j).track_id == t.track_id);
+    }
+    if (t.valid && !t.live && seen_elsewhere) {
+      coast_.clear(k);
+    } else if (t.valid && !t.live) {
+      ++status_.coasting;
+    }
+  }
 }
 
-// The nominal requests: in active and degraded the decision (one slice) and the lateral control;
-// otherwise none, and Y_N settles on the lane the car is in.
+// Outside active a change in progress is kept only while the safe-gap rule holds against every
+// known vehicle of the target lane (docs/model.md, "Minimal-risk manoeuvres").
+bool Ecu::target_lane_unsafe() const {
+  if (status_.lc_state != static_cast<uint8_t>(decision::LcState::kLaneChange)) {
+    return false;
+  }
+  const vehicle::State& ego = ego_est_.state();
+  const Meters half_lane = config_.road.lanes.lane_width.div_int(2);
+  bool unsafe = false;
+  for (int k = 0; k < sv::kObjectSlots; ++k) {
+    const sv::CoastedTrack& t = coast_.track(k);
+    if (t.valid && abs(t.y - status_.y_target) < half_lane) {
+      const Meters half_l = (config_.decision.default_length + t.length).div_int(2);
+      unsafe = unsafe || !decision::gap_safe(config_.decision, ego.x, ego.v_x, t.x, t.v_x, half_l);
+    }
+  }
+  return unsafe;
+}
+
+// The nominal requests: in active, degraded and fault (on the best estimate) the decision (one
+// slice) and the lateral control; otherwise none, and Y_N settles on the lane the car is in.
 sv::Requests Ecu::drive(sv::Mode mode) {
   sv::Requests nominal{Radians::zero(), MetersPerSecond2::zero(), true, false};
   Meters y_target = status_.y_target;
-  if (driving(mode)) {
+  const vehicle::State& ego = ego_est_.state();
+  if (mode == sv::Mode::kActive) {
+    v_hold_ = ego.v_x;
+  }
+  if (driving(mode) || (mode == sv::Mode::kFault && ego_est_.seeded())) {
     const decision::Outputs dout = decider_.step(decision_inputs(mode));
     y_target = dout.y_target;
-    // Longitudinal control: the game's a_x, capped by the speed governor so v_x settles at v_max.
-    nominal.a_x = min(dout.a_x, (config_.road.v_max - in_.v_x) * config_.road.governor_gain);
+    // Longitudinal control: the game's a_x, capped by the speed governor so v_x settles at v_max;
+    // outside active at the speed the ECU had when it left active (held, not raised).
+    const MetersPerSecond v_cap =
+        mode == sv::Mode::kActive ? config_.road.v_max : min(config_.road.v_max, v_hold_);
+    nominal.a_x = min(dout.a_x, (v_cap - ego.v_x) * config_.road.governor_gain);
     status_.decision = dout.alpha;
     status_.lc_state = dout.lc_state;
     status_.apf_risk = dout.apf_risk;
@@ -351,35 +429,38 @@ sv::Requests Ecu::drive(sv::Mode mode) {
 // beyond the slots stay invalid from reset()).
 const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
   decision::Inputs& di = decision_in_;
-  di.ego = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
+  di.ego = ego_est_.state();
   di.ego_kappa = status_.kappa_ego;
   for (int i = 0; i < sv::kObjectSlots; ++i) {
-    const ObjectSlot& o = in_.obj[i];
+    const sv::CoastedTrack& t = coast_.track(i);
     decision::VehicleObs& ob = di.objects[i];
     ob = decision::VehicleObs{};
-    ob.valid = status_.track_id[i] != 0U;
+    ob.valid = t.valid;
     if (ob.valid) {
-      ob.x = in_.x + o.dx;  // relative ground-frame offsets (CAN contract)
-      ob.y = in_.y + o.dy;
-      ob.v_x = o.v_x;
+      ob.x = t.x;
+      ob.y = t.y;
+      ob.v_x = t.v_x;
       ob.yaw = Radians::zero();  // the object list carries no heading: along the road
-      ob.kappa = status_.kappa_track[i];
-      ob.length = o.length;
-      ob.width = o.width;
-      ob.track_id = o.motion_track;
+      ob.kappa = t.kappa;
+      ob.length = t.length;
+      ob.width = t.width;
+      ob.track_id = t.track_id;
     }
   }
   di.lane_change_inhibited = mode != sv::Mode::kActive;
+  status_.abort_requested = mode != sv::Mode::kActive && target_lane_unsafe();
+  di.abort_change = status_.abort_requested;
   return di;
 }
 
 // The lateral control towards the decision's lane centre, reached along the near point's path;
 // an abort goes straight back.
 Radians Ecu::steer(Meters y_target) {
+  const vehicle::State& ego = ego_est_.state();
   steering::Inputs si{};
-  si.y = in_.y;
-  si.yaw = in_.yaw;
-  si.v_x = in_.v_x;
+  si.y = ego.y;
+  si.yaw = ego.yaw;
+  si.v_x = ego.v_x;
   si.y_target =
       near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort));
   return steering_.step(si).delta_f;
@@ -387,13 +468,13 @@ Radians Ecu::steer(Meters y_target) {
 
 // Mode arbitration, then the output limits (last).
 void Ecu::limit_outputs(sv::Mode mode, const sv::Requests& nominal) {
-  const sv::Requests req = sv::arbitrate(config_.supervisor, mode, nominal);
+  const sv::Requests req = sv::arbitrate(config_.supervisor, mode, nominal, status_.controlled_stop);
   if (!req.active) {
     limiter_.track(in_.steer_angle, in_.a_meas);  // init: bumpless engagement
   }
   sv::LimiterInputs li{};
   li.req = req;
-  li.v_x = in_.v_x;  // last valid speed (fault: the speed at the loss)
+  li.v_x = ego_est_.state().v_x;  // the best speed estimate
   const sv::LimiterOutputs lo = limiter_.step(li);
   status_.delta_cmd = req.active ? lo.delta_f : Radians::zero();
   status_.a_cmd = req.active ? lo.a_x : MetersPerSecond2::zero();
@@ -418,6 +499,10 @@ void Ecu::report(const hal::CanPort& port, sv::Mode mode, uint64_t now_us) {
     bits = static_cast<uint16_t>(bits | sv::kFaultRxBacklog);
   }
   status_.fault_bits = bits;
+  // The hazard lights while a minimal-risk manoeuvre runs: fault, the controlled stop, or an
+  // actuator that does not apply the commands (docs/model.md, "Minimal-risk manoeuvres").
+  status_.hazard_req =
+      mode == sv::Mode::kFault || status_.controlled_stop || (mode == sv::Mode::kDegraded && !actuators_ok());
   status_.mode = mode;
   status_.previous_mode = modes_.previous();
   status_.mode_transitions = modes_.transitions();
@@ -443,6 +528,7 @@ void Ecu::send_all(hal::CanPort& port) {
   st.fault_bits = status_.fault_bits;
   st.cycle_load = status_.cycle_load;
   st.target_y = status_.y_target;  // ground-frame Y of the target lane centre
+  st.hazard_req = status_.hazard_req;
 
   const bool steer_sent = send_sealed(port, steer, &tx_counter_steer_);
   const bool accel_sent = send_sealed(port, accel, &tx_counter_accel_);

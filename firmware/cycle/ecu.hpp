@@ -11,12 +11,15 @@
 //  init      no request active (STEER/ACCEL_REQ_ACTIVE = 0); the limiter tracks the measured wheel
 //            angle and a_x so that the engagement is bumpless; kappa is estimated already.
 //  active    decision -> steering -> limits.
-//  degraded  the decision runs with new lane changes inhibited (a change in progress finishes or
-//            aborts by its own rule), objects of invalid messages withheld; the steering keeps the
-//            lane it gives; a_x = a_degraded (-2 m/s^2) under the jerk bound.
-// (docs/model.md, "Supervisor and modes".)
-//  fault     steering to straight (0 rad, rate-limited), a_x = a_fault (-3 m/s^2) under the fault
-//            jerk bound; decision and steering reset (they restart clean when ego data returns).
+//  degraded  the decision runs with new lane changes inhibited (a change in progress completes, or
+//            aborts when the safe-gap rule fails in the target lane), lost tracks coasted for
+//            track_coast; the steering keeps the lane it gives; a_x the decision's (the known
+//            traffic followed), the speed held; after degraded_stop_after a controlled stop at
+//            a_degraded (-2 m/s^2) with the hazard request.
+//  fault     the same chain on the best ego estimate left (the other ego message, the wheel angle,
+//            the measured a_x), keeping the car straight in its lane; a_x <= a_fault (-3 m/s^2)
+//            under the fault jerk bound; the hazard request.
+// (docs/model.md, "Supervisor and modes", "Minimal-risk manoeuvres".)
 #pragma once
 
 #include <cstdint>
@@ -28,6 +31,7 @@
 #include "firmware/road/lanes.hpp"
 #include "firmware/steering/lane_path.hpp"
 #include "firmware/steering/steering.hpp"
+#include "firmware/supervisor/minimal_risk.hpp"
 #include "firmware/supervisor/supervisor.hpp"
 #include "firmware/vehicle/vehicle_model.hpp"
 #include "hal/can.hpp"
@@ -152,6 +156,11 @@ struct Status {
   uint8_t cycle_load = 0;                 // as sent (set by the host loop, set_cycle_load)
   bool reset_requested = false;           // a SIM_Sync with MODE_REQ = 1 reset the ECU this cycle
   bool config_valid = true;               // false: a module refused its parameters, the ECU stays in init
+  bool hazard_req = false;                // ECU_Status HAZARD_REQ: a minimal-risk manoeuvre is running
+  bool controlled_stop = false;           // degraded for degraded_stop_after: stopping
+  bool ego_estimated = false;             // part of the ego state is predicted this cycle
+  uint8_t coasting = 0;                   // object slots predicted from a lost track this cycle
+  bool abort_requested = false;           // the safe-gap rule fails in the target lane outside active
 };
 
 class Ecu {
@@ -210,7 +219,9 @@ class Ecu {
   bool accept(supervisor::Msg m, const supervisor::FrameFacts& facts, bool decoded, uint64_t now_us);
   // The cycle's phases after receiving, in order.
   supervisor::Mode update_mode();
+  void estimate_ego();
   void estimate_kappa();
+  bool target_lane_unsafe() const;
   supervisor::Requests drive(supervisor::Mode mode);
   const decision::Inputs& decision_inputs(supervisor::Mode mode);
   Radians steer(Meters y_target);
@@ -229,6 +240,10 @@ class Ecu {
   decision::Inputs decision_in_{};
   steering::LateralController steering_;
   steering::LanePath near_path_;  // Y_N between lane centres at a lane change
+  supervisor::EgoEstimate ego_est_;
+  supervisor::TrackCoast coast_;
+  supervisor::MrmTimer mrm_;
+  MetersPerSecond v_hold_ = MetersPerSecond::zero();  // the speed when the ECU left active
   Latest in_;
   Status status_;
   uint8_t tx_counter_steer_ = 0;

@@ -83,7 +83,8 @@ void Decider::follow_change(const Inputs& in, const Scene& sc, bool trigger) {
     const Meters line = (lane_centre(params_, origin_lane_) + target_y).div_int(2);
     const bool crossed = lc_alpha_ < 0 ? ego.y > line : ego.y < line;
     const VehicleObs host = to_obs(params_, ego, in.ego_kappa);
-    if (trigger && !crossed && can_stop_behind(params_, host, pick(in.objects, sc.leader_index))) {
+    if ((trigger || in.abort_change) && !crossed &&
+        can_stop_behind(params_, host, pick(in.objects, sc.leader_index))) {
       state_ = LcState::kAbort;
     } else if (abs(ego.y - target_y) < params_.lc_done_tol) {
       state_ = LcState::kLaneKeeping;

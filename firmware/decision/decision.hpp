@@ -26,6 +26,7 @@ struct Inputs {
   Q16 ego_kappa;
   VehicleObs objects[kMaxObjects];
   bool lane_change_inhibited;  // degraded mode: no new lane change starts
+  bool abort_change;           // outside active: the safe-gap rule fails in the target lane
 };
 
 struct Outputs {

@@ -169,14 +169,15 @@ Mode ModeManager::step(const ModeInputs& in) {
 
 // ---- arbitration and limits -----------------------------------------------------------------
 
-Requests arbitrate(const Params& p, Mode mode, const Requests& nominal) {
+Requests arbitrate(const Params& p, Mode mode, const Requests& nominal, bool controlled_stop) {
   switch (mode) {
     case Mode::kActive:
       return Requests{nominal.delta_f, nominal.a_x, true, false};
     case Mode::kDegraded:
-      return Requests{nominal.delta_f, p.a_degraded, true, false};
+      return Requests{nominal.delta_f, controlled_stop ? min(nominal.a_x, p.a_degraded) : nominal.a_x, true,
+                      false};
     case Mode::kFault:
-      return Requests{Radians::zero(), p.a_fault, true, true};
+      return Requests{nominal.delta_f, min(nominal.a_x, p.a_fault), true, true};
     case Mode::kInit:
     default:
       return Requests{Radians::zero(), MetersPerSecond2::zero(), false, false};

@@ -39,6 +39,9 @@ struct Params {
   uint8_t max_counter_jump;       // largest accepted COUNTER advance (mod 16)
   uint8_t recovery_frames;        // consecutive accepted frames to re-validate a lost message
   uint16_t recover_hold_cycles;   // cycles of all-valid inputs before degraded -> active
+  uint16_t track_coast_cycles;    // cycles a lost track is predicted before it counts as unknown
+  uint16_t degraded_stop_cycles;  // cycles outside active before the controlled stop in degraded
+  Period cycle_time;              // the control cycle (the estimates' step)
 };
 
 constexpr Params make_params(const params::Supervisor& s, const params::Vehicle& v,
@@ -59,6 +62,9 @@ constexpr Params make_params(const params::Supervisor& s, const params::Vehicle&
       static_cast<uint8_t>(s.max_counter_jump),
       static_cast<uint8_t>(s.recovery_frames),
       static_cast<uint16_t>(ct::round_nonneg(s.recover_hold / c.cycle_time)),
+      static_cast<uint16_t>(ct::round_nonneg(s.track_coast / c.cycle_time)),
+      static_cast<uint16_t>(ct::round_nonneg(s.degraded_stop_after / c.cycle_time)),
+      Period::from_double(c.cycle_time),
   };
 }
 inline constexpr Params kDefaultParams = make_params(params::kSupervisor, params::kVehicle, params::kControl);
@@ -72,6 +78,12 @@ static_assert(params::kSupervisor.recovery_frames >= 1 && params::kSupervisor.re
 static_assert(params::kSupervisor.a_fault >= params::kSupervisor.a_x_min &&
                   params::kSupervisor.a_degraded >= params::kSupervisor.a_x_min,
               "the fail-safe decelerations must lie inside the a_x range (no wider emergency range)");
+static_assert(params::kSupervisor.track_coast >= 0.0 &&
+                  params::kSupervisor.track_coast / params::kControl.cycle_time < 65535.0 &&
+                  params::kSupervisor.degraded_stop_after / params::kControl.cycle_time < 65535.0,
+              "the minimal-risk times must fit their cycle counters");
+static_assert(params::kSupervisor.degraded_stop_after > params::kSupervisor.track_coast,
+              "the controlled stop comes after a lost track has counted as unknown");
 
 // ---------------------------------------------------------------------------------------------
 // Receive checks
@@ -315,9 +327,11 @@ struct Requests {
 };
 
 // What mode `mode` commands, given the nominal requests of the controller chain (which in degraded
-// already steers to the held lane). init: inactive; active: nominal; degraded: nominal steering,
-// a_degraded; fault: steering straight, a_fault with the fault jerk bound.
-Requests arbitrate(const Params& p, Mode mode, const Requests& nominal);
+// and fault already steers to the held lane on the best estimate, docs/model.md, "Minimal-risk
+// manoeuvres"). init: inactive; active: nominal; degraded: nominal (the known traffic followed,
+// no stop without a reason ahead), and once `controlled_stop` is due at most a_degraded; fault:
+// nominal steering, at most a_fault with the fault jerk bound.
+Requests arbitrate(const Params& p, Mode mode, const Requests& nominal, bool controlled_stop);
 
 struct LimiterInputs {
   Requests req;

@@ -1,5 +1,6 @@
-// hlad-sim faults [--out DIR] [--threads N]: the fault matrix (host_sim/fault_matrix.hpp) in the
-// embedded default, printed as a table; exit 1 when a check fails (make faults).
+// hlad-sim faults [--matrix full|ctest|classic] [--out DIR] [--threads N]: the fault matrix
+// (host_sim/experiments/fault_matrix.hpp) in the embedded default, printed as a table with its
+// counts; exit 1 when a check fails (make faults).
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -12,21 +13,30 @@
 namespace hlad::sim {
 
 int cmd_faults(int argc, char** argv) {
-  std::string out;
+  std::string out, which = "full";
   int threads = 2;
   for (int i = 1; i < argc; ++i) {
     std::string v, err;
     if (cli::is_help(argv[i])) {
       std::printf(
-          "usage: hlad-sim faults [--out DIR] [--threads N]\n"
-          "  every fault kind x a lane change in progress (at the lane line) and lane keeping\n"
-          "  (2 s after it) x HLM-A/HLM-B, constant-speed case 5, faults lasting %.1f s;\n"
+          "usage: hlad-sim faults [--matrix full|ctest|classic] [--out DIR] [--threads N]\n"
+          "  every fault kind x when it starts (lane keeping, before the lane line, at it, after it)\n"
+          "  x how long it lasts x HLM-A/HLM-B x the scenes:\n"
+          "  full (default): every constant-speed case, every interaction case x competitor,\n"
+          "    0.2, 1, 5 and 30 s;\n"
+          "  ctest: constant-speed cases 5 and 9, interaction case 3 with Competitor-1, 0.2 and 5 s;\n"
+          "  classic: constant-speed case 5, at the line and lane keeping, %.1f s (36 rows).\n"
           "  --out DIR: each run's trajectory.csv (mode column), metrics.json, can.log.\n"
-          "  Fault SPECs: hlad-sim run --help, host_sim/faults.hpp.\n",
+          "  Fault SPECs: hlad-sim run --help, host_sim/loop/faults.hpp.\n",
           kFaultDuration);
       return 0;
     }
-    if (std::strcmp(argv[i], "--out") == 0) {
+    if (std::strcmp(argv[i], "--matrix") == 0) {
+      if (!cli::take_value(argc, argv, &i, &which, &err)) return cli::usage_error("faults", err);
+      if (which != "full" && which != "ctest" && which != "classic") {
+        return cli::usage_error("faults", "--matrix must be full, ctest or classic, not '" + which + "'");
+      }
+    } else if (std::strcmp(argv[i], "--out") == 0) {
       if (!cli::take_value(argc, argv, &i, &out, &err)) return cli::usage_error("faults", err);
       if (!make_dirs(out)) {
         std::fprintf(stderr, "hlad-sim faults: --out %s: cannot create the directory\n", out.c_str());
@@ -42,12 +52,16 @@ int cmd_faults(int argc, char** argv) {
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<FaultRow> rows = run_fault_matrix(threads, out);
+  const FaultMatrixSpec m = which == "ctest"     ? ctest_fault_matrix()
+                            : which == "classic" ? classic_fault_matrix()
+                                                 : full_fault_matrix();
+  const std::vector<FaultRow> rows = run_fault_matrix(m, threads, out);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%s", fault_table(rows).c_str());
   int failed = 0;
   for (const FaultRow& r : rows) failed += r.pass ? 0 : 1;
-  std::printf("faults: %zu runs, %d failed, %.1f s wall\n", rows.size(), failed, wall);
+  std::printf("%s", fault_summary(rows).c_str());
+  std::printf("faults (%s): %zu runs, %d failed, %.1f s wall\n", which.c_str(), rows.size(), failed, wall);
   return failed == 0 ? 0 : 1;
 }
 

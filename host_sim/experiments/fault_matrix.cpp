@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "hlad/can_codec.hpp"
@@ -85,9 +86,18 @@ double read_actuators(const FaultSpec& f, const std::vector<ActuatorSample>& tr,
 
 // Pass or fail, and the outcome column.
 void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* row) {
-  bool ok = row->min_gap_m > 0.0 && row->resumed;
+  bool front_side = false, rear = false;
+  for (const Collision& c : row->collisions) {
+    front_side = front_side || c.cls == CollisionClass::kHostFrontSide;
+    rear = rear || c.cls == CollisionClass::kRearIntoHost;
+  }
+  // The host never hits anything; the IDM competitors brake, so there no collision at all; the
+  // constant-speed V2 never brakes: a rear-end collision there is listed, not failed.
+  bool ok = !front_side && !(rear && row->set == ScenarioSet::kInteraction) && row->resumed;
   std::string why;
-  if (row->min_gap_m <= 0.0) why += "COLLISION; ";
+  if (front_side) why += "HOST FRONT/SIDE COLLISION; ";
+  if (rear)
+    why += row->set == ScenarioSet::kInteraction ? "REAR-END COLLISION; " : "rear-end (V2 never brakes); ";
   if (!row->resumed) why += "not active again at the end; ";
   char b[200];
   if (f.kind == FaultKind::kSpoof) {
@@ -96,7 +106,8 @@ void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* 
                   row->spoof_applied ? "APPLIED" : "never applied",
                   fallback >= 0.0 ? "withdrew the request (command timeout)" : "kept the ECU's commands");
   } else {
-    const bool in_time = row->t_reach_s >= 0.0 && row->t_reach_s <= row->limit_s;
+    const bool none_expected = row->expected_mode < 0 && f.kind != FaultKind::kFlood;
+    const bool in_time = none_expected || (row->t_reach_s >= 0.0 && row->t_reach_s <= row->limit_s);
     ok = ok && in_time;
     if (f.kind == FaultKind::kFlood) {
       std::snprintf(
@@ -104,7 +115,10 @@ void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* 
           "actuators fell back in %.2f s (limit %.2f); ECU seen in mode %d after the hog; %u frames lost",
           row->t_reach_s, row->limit_s, row->mode_reached, lost_to_hog);
     } else {
-      std::snprintf(b, sizeof b, "%s in %.2f s (limit %.2f)", in_time ? "reacted" : "LATE or NO REACTION",
+      std::snprintf(b, sizeof b, "%s in %.2f s (limit %.2f)",
+                    none_expected ? "no reaction expected"
+                    : in_time     ? "reacted"
+                                  : "LATE or NO REACTION",
                     row->t_reach_s, row->limit_s);
     }
   }
@@ -116,11 +130,51 @@ void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* 
 
 }  // namespace
 
-FaultRow run_fault_case(const std::string& spec, const std::string& model, const std::string& phase,
+const char* phase_name(FaultPhase p) {
+  static const char* kNames[kFaultPhaseCount] = {"keeping", "before", "at", "after"};
+  return kNames[static_cast<int>(p)];
+}
+
+std::string scene_name(const ScenarioId& id) {
+  char b[32];
+  if (id.set == ScenarioSet::kInteraction) {
+    std::snprintf(b, sizeof b, "ia%dc%d", id.case_no, id.competitor);
+  } else {
+    std::snprintf(b, sizeof b, "cs%d", id.case_no);
+  }
+  return b;
+}
+
+namespace {
+
+// After the fault: the hold (1 s), re-validation and a few seconds of driving on.
+constexpr double kRecoveryS = 6.0;
+
+// Lane at the end, speeds, the hazard request, from the samples.
+void read_outcome(const FaultSpec& f, const RunResult& r, FaultRow* row) {
+  const Sample& last = r.samples.back();
+  const double line = params::kRoad.lane_line;
+  const double half = 0.5 * params::kRoad.lane_width;
+  row->lane_end = std::fabs(last.host.y - line) < 0.5 ? -1 : last.host.y < line ? 0 : 1;
+  if (last.host.y < line - 2.0 * half || last.host.y > line + 2.0 * half) row->lane_end = -2;  // off the road
+  row->vx_end = last.host.vx;
+  row->vx_min = last.host.vx;
+  for (const Sample& s : r.samples) {
+    if (s.t + 1e-9 >= f.start_s) row->vx_min = std::min(row->vx_min, s.host.vx);
+    row->hazard_seen = row->hazard_seen || s.host_hazard;
+  }
+  row->collisions = r.metrics.collisions;
+}
+
+}  // namespace
+
+FaultRow run_fault_case(const std::string& spec, const ScenarioId& id, const std::string& phase,
                         const std::string& out_dir) {
   FaultRow row;
   row.spec = spec;
-  row.model = model;
+  row.model = id.model;
+  row.scene = scene_name(id);
+  row.set = id.set;
   row.phase = phase;
   FaultSpec f;
   std::string err;
@@ -133,15 +187,14 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
   row.expected_mode = expected_mode(f);
   FaultInjector inj({f});
   RunOptions opt;
-  opt.id.set = ScenarioSet::kConstantSpeed;
-  opt.id.case_no = 5;
-  opt.id.model = model;
+  opt.id = id;
+  opt.duration_s = std::max(kRunDuration, f.start_s + row.duration_s + kRecoveryS);
   opt.out_dir = out_dir;
   opt.write_can_log = !out_dir.empty();
   opt.faults = &inj;
   std::unique_ptr<EcuLink> link = make_embedded_link();
   const RunResult r = run_scenario(opt, *link);
-  if (!r.error.empty()) {
+  if (!r.error.empty() || r.samples.empty()) {
     row.outcome = "run failed: " + r.error;
     return row;
   }
@@ -150,6 +203,7 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
   row.limit_s = timeout + kCycle + 1e-6;
   row.min_gap_m = r.metrics.min_gap_m;
   read_modes(f, r, timeout, &row);
+  read_outcome(f, r, &row);
   const std::vector<ActuatorSample>& tr = inj.trace();
   const double fallback = read_actuators(f, tr, timeout, &row);
   if (f.kind == FaultKind::kFlood) {  // the hog also silences ECU_Status: judged at the actuators
@@ -163,18 +217,32 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
   return row;
 }
 
-FaultTimes fault_times(const std::string& model) {
+double FaultTimes::at_phase(FaultPhase p) const {
+  switch (p) {
+    case FaultPhase::kBefore:
+      return before;
+    case FaultPhase::kAt:
+      return at;
+    case FaultPhase::kAfter:
+      return after;
+    default:
+      return keeping;
+  }
+}
+
+FaultTimes fault_times(const ScenarioId& id) {
   FaultTimes ft;
   RunOptions opt;
-  opt.id.set = ScenarioSet::kConstantSpeed;
-  opt.id.case_no = 5;
-  opt.id.model = model;
+  opt.id = id;
   std::unique_ptr<EcuLink> link = make_embedded_link();
   const RunResult r = run_scenario(opt, *link);
   const std::vector<Sample>& s = r.samples;
   size_t a = 0;
   while (a < s.size() && s[a].host_lc_state != 1) ++a;
-  if (a == s.size()) return ft;  // no lane change: the defaults (the table shows LC_STATE)
+  if (a == s.size()) {
+    ft.keeping = 2.0;  // no lane change: lane keeping only
+    return ft;
+  }
   size_t b = a;
   while (b < s.size() && s[b].host_lc_state == 1) ++b;
   ft.lane_change_seen = true;
@@ -182,27 +250,77 @@ FaultTimes fault_times(const std::string& model) {
   // The host crossing the lane line (TTL) is the lane change's most exposed moment.
   double t_c = 0.5 * (t_a + t_b);
   if (r.metrics.ttl_s && *r.metrics.ttl_s > t_a && *r.metrics.ttl_s < t_b) t_c = *r.metrics.ttl_s;
-  ft.changing = std::round(t_c * 100.0) / 100.0;
+  const auto cs = [](double t) { return std::round(t * 100.0) / 100.0; };
+  ft.at = cs(t_c);
+  ft.before = cs(0.5 * (t_a + t_c));
+  ft.after = cs(0.5 * (t_c + t_b));
   for (size_t i = b; i < s.size(); ++i) {
     if (s[i].t >= t_b + 2.0 && s[i].host_lc_state == 0 && s[i].t <= s.back().t - 4.0) {
-      ft.keeping = std::round(s[i].t * 100.0) / 100.0;
+      ft.keeping = cs(s[i].t);
       break;
     }
   }
   return ft;
 }
 
-std::vector<FaultRow> run_fault_matrix(int threads, const std::string& out_dir) {
+namespace {
+
+std::vector<ScenarioId> all_scenes() {
+  std::vector<ScenarioId> v;
+  for (int c = 1; c <= case_count(ScenarioSet::kConstantSpeed); ++c) {
+    v.push_back(ScenarioId{ScenarioSet::kConstantSpeed, c, 0, ""});
+  }
+  for (int c = 1; c <= case_count(ScenarioSet::kInteraction); ++c) {
+    for (int k = 1; k <= 3; ++k) v.push_back(ScenarioId{ScenarioSet::kInteraction, c, k, ""});
+  }
+  return v;
+}
+
+const std::vector<FaultPhase> kAllPhases = {FaultPhase::kKeeping, FaultPhase::kBefore, FaultPhase::kAt,
+                                            FaultPhase::kAfter};
+
+}  // namespace
+
+FaultMatrixSpec full_fault_matrix() {
+  return FaultMatrixSpec{all_scenes(), {"HLM-A", "HLM-B"}, {0.2, 1.0, 5.0, 30.0}, kAllPhases};
+}
+
+FaultMatrixSpec ctest_fault_matrix() {
+  return FaultMatrixSpec{
+      {ScenarioId{ScenarioSet::kConstantSpeed, 5, 0, ""}, ScenarioId{ScenarioSet::kConstantSpeed, 9, 0, ""},
+       ScenarioId{ScenarioSet::kInteraction, 3, 1, ""}},
+      {"HLM-A", "HLM-B"},
+      {0.2, 5.0},
+      kAllPhases};
+}
+
+FaultMatrixSpec classic_fault_matrix() {
+  return FaultMatrixSpec{{ScenarioId{ScenarioSet::kConstantSpeed, 5, 0, ""}},
+                         {"HLM-A", "HLM-B"},
+                         {kFaultDuration},
+                         {FaultPhase::kAt, FaultPhase::kKeeping}};
+}
+
+std::vector<FaultRow> run_fault_matrix(const FaultMatrixSpec& m, int threads, const std::string& out_dir) {
   struct Job {
-    std::string spec, model, phase;
+    std::string spec, phase;
+    ScenarioId id;
   };
   std::vector<Job> jobs;
-  for (const char* model : {"HLM-A", "HLM-B"}) {
-    const FaultTimes ft = fault_times(model);
-    for (int p = 0; p < 2; ++p) {
-      const double t = p == 0 ? ft.changing : ft.keeping;
-      for (const std::string& s : matrix_specs(t, kFaultDuration)) {
-        jobs.push_back({s, model, p == 0 ? "changing" : "keeping"});
+  for (const ScenarioId& scene : m.scenes) {
+    for (const std::string& model : m.models) {
+      ScenarioId id = scene;
+      id.model = model;
+      const FaultTimes ft = fault_times(id);
+      for (FaultPhase p : m.phases) {
+        if (p != FaultPhase::kKeeping && !ft.lane_change_seen) continue;  // no change: no phase of one
+        const double t = ft.at_phase(p);
+        for (size_t d = 0; d < m.durations.size(); ++d) {
+          for (const std::string& s : matrix_specs(t, m.durations[d])) {
+            if (d > 0 && s.rfind("reset", 0) == 0) continue;  // a reset has no duration: once per phase
+            jobs.push_back({s, phase_name(p), id});
+          }
+        }
       }
     }
   }
@@ -212,10 +330,16 @@ std::vector<FaultRow> run_fault_matrix(int threads, const std::string& out_dir) 
     for (size_t i = next++; i < jobs.size(); i = next++) {
       std::string dir;
       if (!out_dir.empty()) {
+        char d[32];
+        std::snprintf(d, sizeof d, "%g",
+                      jobs[i].spec.find('+') == std::string::npos
+                          ? 0.0
+                          : std::atof(jobs[i].spec.c_str() + jobs[i].spec.find('+') + 1));
         std::string name = jobs[i].spec.substr(0, jobs[i].spec.find_first_of(":@"));
-        dir = out_dir + "/" + name + "_" + jobs[i].phase + "_" + jobs[i].model;
+        dir = out_dir + "/" + scene_name(jobs[i].id) + "_" + name + "_" + jobs[i].phase + "_" + d + "s_" +
+              jobs[i].id.model;
       }
-      rows[i] = run_fault_case(jobs[i].spec, jobs[i].model, jobs[i].phase, dir);
+      rows[i] = run_fault_case(jobs[i].spec, jobs[i].id, jobs[i].phase, dir);
     }
   };
   std::vector<std::thread> pool;
@@ -228,23 +352,80 @@ std::string fault_table(const std::vector<FaultRow>& rows) {
   static const char* kModes[] = {"init", "active", "degraded", "fault"};
   const auto mode_name = [](int m) { return m >= 0 && m <= 3 ? kModes[m] : "-"; };
   std::string out;
-  char b[512];
-  std::snprintf(b, sizeof b, "%-40s %-6s %-20s %-9s %-9s %-8s %-9s %s\n", "fault", "model", "when",
-                "expected", "reached", "time_s", "min_gap_m", "outcome");
+  char b[768];
+  std::snprintf(b, sizeof b, "%-6s %-6s %-40s %-16s %-9s %-9s %-6s %-4s %-6s %-9s %-30s %s\n", "scene",
+                "model", "fault", "when", "expected", "reached", "t_s", "lane", "v_end", "min_gap_m",
+                "collision", "outcome");
   out += b;
   for (const FaultRow& r : rows) {
-    char when[48], t[16];
+    char when[48], t[16], coll[96];
     std::snprintf(when, sizeof when, "%.2f %s(LC %d)", r.start_s, r.phase.c_str(), r.lc_state_at_start);
     if (r.t_reach_s >= 0.0) {
       std::snprintf(t, sizeof t, "%.2f", r.t_reach_s);
     } else {
       std::snprintf(t, sizeof t, "-");
     }
-    std::snprintf(b, sizeof b, "%-40s %-6s %-20s %-9s %-9s %-8s %-9.2f %s %s\n", r.spec.c_str(),
-                  r.model.c_str(), when, r.expected_mode < 0 ? "none" : mode_name(r.expected_mode),
-                  mode_name(r.mode_reached), t, r.min_gap_m, r.pass ? "PASS" : "FAIL", r.outcome.c_str());
+    if (r.collisions.empty()) {
+      std::snprintf(coll, sizeof coll, "-");
+    } else {
+      const Collision& c = r.collisions.front();
+      std::snprintf(coll, sizeof coll, "%s V%d t=%.2f ax=%.2f %s", collision_class_name(c.cls), c.other, c.t,
+                    c.host_ax, mode_name(c.host_mode));
+    }
+    std::snprintf(b, sizeof b, "%-6s %-6s %-40s %-16s %-9s %-9s %-6s %-4d %-6.2f %-9.2f %-30s %s %s\n",
+                  r.scene.c_str(), r.model.c_str(), r.spec.c_str(), when,
+                  r.expected_mode < 0 ? "none" : mode_name(r.expected_mode), mode_name(r.mode_reached), t,
+                  r.lane_end, r.vx_end, r.min_gap_m, coll, r.pass ? "PASS" : "FAIL", r.outcome.c_str());
     out += b;
   }
+  return out;
+}
+
+std::string fault_summary(const std::vector<FaultRow>& rows) {
+  int failed = 0, front_side = 0, rear = 0, rear_cs = 0, any_ia = 0, hazard = 0;
+  int per_kind[kFaultKindCount] = {};
+  std::string rear_list;
+  char b[512];
+  for (const FaultRow& r : rows) {
+    failed += r.pass ? 0 : 1;
+    hazard += r.hazard_seen ? 1 : 0;
+    FaultSpec f;
+    std::string err;
+    if (parse_fault_spec(r.spec, &f, &err)) ++per_kind[static_cast<int>(f.kind)];
+    for (const Collision& c : r.collisions) {
+      if (c.cls == CollisionClass::kHostFrontSide) ++front_side;
+      if (c.cls == CollisionClass::kRearIntoHost) {
+        ++rear;
+        if (r.set == ScenarioSet::kConstantSpeed) ++rear_cs;
+        std::snprintf(
+            b, sizeof b,
+            "  %s %s %s: V%d into the host's rear at %.2f s, host %.2f m/s (V%d %.2f), host a_x %.2f "
+            "(cmd %.2f) in %s\n",
+            r.scene.c_str(), r.model.c_str(), r.spec.c_str(), c.other, c.t, c.host_vx, c.other, c.other_vx,
+            c.host_ax, c.host_ax_cmd,
+            c.host_mode == 3   ? "fault"
+            : c.host_mode == 2 ? "degraded"
+            : c.host_mode == 1 ? "active"
+                               : "init");
+        rear_list += b;
+      }
+      if (r.set == ScenarioSet::kInteraction) ++any_ia;
+    }
+  }
+  std::string out;
+  std::snprintf(b, sizeof b, "runs %zu, failed %d; faults by kind:", rows.size(), failed);
+  out += b;
+  for (int k = 0; k < kFaultKindCount; ++k) {
+    std::snprintf(b, sizeof b, " %s %d", fault_kind_name(static_cast<FaultKind>(k)), per_kind[k]);
+    out += b;
+  }
+  std::snprintf(
+      b, sizeof b,
+      "\ncollisions: host front/side %d, rear into host %d (constant-speed %d), interaction set %d; "
+      "hazard request in %d runs\n",
+      front_side, rear, rear_cs, any_ia, hazard);
+  out += b;
+  if (!rear_list.empty()) out += "rear-end collisions:\n" + rear_list;
   return out;
 }
 

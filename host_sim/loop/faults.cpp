@@ -254,6 +254,8 @@ int expected_mode(const FaultSpec& f) {
   };
   switch (f.kind) {
     case FaultKind::kDrop:
+      // A gap no longer than the timeout is no loss.
+      return f.duration_s > fault_timeout_s(f) ? loss_of(f.msg_id) : -1;
     case FaultKind::kFreeze:
     case FaultKind::kRange:
       return loss_of(f.msg_id);
@@ -261,11 +263,13 @@ int expected_mode(const FaultSpec& f) {
       // max_rejections in a row are needed: a share below 1 may never make 5 in a row.
       return f.share >= 1.0 ? loss_of(f.msg_id) : -1;
     case FaultKind::kDelay:
-      return f.delay_s > fault_timeout_s(f) ? loss_of(f.msg_id) : -1;
+      // The frames after the window arrive on time: the reception gap is the shorter of the
+      // window and the delay.
+      return std::min(f.delay_s, f.duration_s) > fault_timeout_s(f) ? loss_of(f.msg_id) : -1;
     case FaultKind::kFlood:
       return f.rate * kCycleS >= kFramesPerCycle ? 3 : -1;
     case FaultKind::kActuator:
-      return 2;
+      return f.duration_s > fault_timeout_s(f) ? 2 : -1;
     case FaultKind::kReset:
       return 0;
     case FaultKind::kSpoof:

@@ -109,6 +109,25 @@ double rect_distance(const Rect& ra, const Rect& rb) {
   return d;
 }
 
+const char* collision_class_name(CollisionClass c) {
+  switch (c) {
+    case CollisionClass::kHostFrontSide:
+      return "host front/side";
+    case CollisionClass::kRearIntoHost:
+      return "rear into host";
+    default:
+      return "none";
+  }
+}
+
+CollisionClass classify_contact(const Rect& host, double host_vx, const Rect& other, double other_vx) {
+  // The other's centre along the host's heading: behind its rear bumper and faster means it ran
+  // into the host from behind.
+  const double along = (other.x - host.x) * std::cos(host.yaw) + (other.y - host.y) * std::sin(host.yaw);
+  if (along < -0.5 * host.length && other_vx > host_vx) return CollisionClass::kRearIntoHost;
+  return CollisionClass::kHostFrontSide;
+}
+
 int lcss(const std::vector<Point>& a, const std::vector<Point>& b, double eps) {
   // Bottom-up form of Eq. 40's recursion: L[i][j] = LCSS of a[i..] and b[j..].
   const size_t m = a.size(), n = b.size();
@@ -178,8 +197,18 @@ Metrics compute_metrics(const std::vector<Sample>& s) {
     if (r.kappa_valid) ksum += r.host_kappa, ++kn;
     const VehicleGeometry g;
     const Rect h{r.host.x, r.host.y, r.host.yaw, g.length, g.width};
-    m.min_gap_m = std::min(m.min_gap_m, rect_distance(h, Rect{r.v2.x, r.v2.y, r.v2.yaw, g.length, g.width}));
-    m.min_gap_m = std::min(m.min_gap_m, rect_distance(h, Rect{r.v3.x, r.v3.y, r.v3.yaw, g.length, g.width}));
+    for (int k = 2; k <= 3; ++k) {
+      const VehicleState& o = k == 2 ? r.v2 : r.v3;
+      const Rect ro{o.x, o.y, o.yaw, g.length, g.width};
+      const double d = rect_distance(h, ro);
+      m.min_gap_m = std::min(m.min_gap_m, d);
+      bool seen = false;
+      for (const Collision& c : m.collisions) seen = seen || c.other == k;
+      if (d <= 0.0 && !seen) {
+        m.collisions.push_back(Collision{classify_contact(h, r.host.vx, ro, o.vx), r.t, k, r.host.vx, o.vx,
+                                         r.host_ax, r.host_ax_cmd, r.host_mode});
+      }
+    }
     if (r.host_decision != last_decision) {
       m.decision_times_s.push_back(r.t);
       last_decision = r.host_decision;

@@ -2,6 +2,7 @@
 // trajectory sampled at 100 Hz, t = 0 at scenario start.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct Sample {
   bool kappa_valid = false;     // a status frame has been received
   double v2_ax = 0.0;           // m/s^2
   int v2_triggered = 0;         // the competitor's trigger has fired (interaction set)
+  bool host_hazard = false;     // ECU_Status HAZARD_REQ (a minimal-risk manoeuvre runs)
 };
 
 // The metrics' windows and thresholds (docs/model.md, "Metrics").
@@ -35,6 +37,24 @@ inline constexpr double kSyWindow = 2.0;     // s | SY = mean Y over the last 2 
 inline constexpr double kLctBand = 0.1;      // m | LCT band around SY
 inline constexpr double kLcssEps = 0.5;      // m | LCSS match threshold
 inline constexpr double kLcssRateHz = 10.0;  // Hz | LCSS resampling
+
+// Who hit whom at the first contact with a vehicle (docs/model.md, "Metrics"): another vehicle
+// into the host's rear (its centre behind the host's rear bumper and closing on the host), or
+// else the host's front or side into it (every other contact counts against the host).
+enum class CollisionClass : uint8_t { kNone = 0, kHostFrontSide, kRearIntoHost };
+const char* collision_class_name(CollisionClass c);  // "none", "host front/side", "rear into host"
+struct Collision {
+  CollisionClass cls = CollisionClass::kNone;
+  double t = 0.0;        // s, the first contact
+  int other = 0;         // 2 = V2, 3 = V3
+  double host_vx = 0.0;  // m/s, at the contact
+  double other_vx = 0.0;
+  double host_ax = 0.0;      // m/s^2, the host's deceleration acting then (powertrain output)
+  double host_ax_cmd = 0.0;  // m/s^2, what the ECU commanded then
+  int host_mode = 0;         // ECU_Status MODE then
+};
+struct Rect;
+CollisionClass classify_contact(const Rect& host, double host_vx, const Rect& other, double other_vx);
 
 struct Metrics {
   std::optional<double> ttl_s;  // first crossing of the lane line (linear interpolation)
@@ -44,6 +64,7 @@ struct Metrics {
   double vx_avg_mps = 0.0;
   double kappa_avg = 0.0;                // mean over the samples with a received status frame
   double min_gap_m = 0.0;                // smallest distance host rectangle - any other rectangle (0: touch)
+  std::vector<Collision> collisions;     // the first contact with each vehicle, in time order
   bool yielded = false;                  // host crossed behind V2, or never crossed
   std::vector<double> decision_times_s;  // t of every change of host_decision
   double duration_s = 0.0;

@@ -37,6 +37,7 @@ class ClosedLoop {
   // frames through the actuator side's E2E check.
   void exchange(uint32_t k, uint64_t now_us) {
     tx_.clear();
+    sensors_.set_available(actuators_.steer_following(), actuators_.accel_following());
     sensors_.publish(k, host_, world_.objects(), &tx_);
     tx_.push_back(SensorPublisher::sync_frame(k, 0));
     if (opt_.faults != nullptr) opt_.faults->to_ecu(seconds(now_us), &tx_);
@@ -81,6 +82,7 @@ class ClosedLoop {
     s.host_yaw_rate = host_.yaw_rate();
     s.host_lc_state = c.lc_state;
     s.host_target_y = c.target_y;
+    s.host_hazard = c.hazard;
     return s;
   }
 

@@ -1,6 +1,8 @@
 // Sensors (through the shared frame builder) and the actuator side's E2E check.
 #include "host_sim/loop/vehicle_bus.hpp"
 
+#include <algorithm>
+
 #include "hlad/can_codec.hpp"
 
 namespace hlad::sim {
@@ -73,6 +75,7 @@ void ActuatorGateway::on_frame(const hal::CanFrame& f, uint64_t now_us) {
     cmd_.kappa = m.kappa_ego.to_double();
     cmd_.target_y = m.target_y.to_double();
     cmd_.fault_bits = m.fault_bits;
+    cmd_.hazard = m.hazard_req;
   }
 }
 
@@ -87,6 +90,21 @@ void ActuatorGateway::supervise(uint64_t now_us) {
       if (s == 0) cmd_.steer_active = false;
       if (s == 1) cmd_.accel_active = false;
     }
+  }
+  const bool active[2] = {cmd_.steer_active, cmd_.accel_active};
+  const double req[2] = {cmd_.steer_req, cmd_.accel_req};
+  for (int s = 0; s < 2; ++s) {
+    if (active[s]) {
+      out_[s] = req[s];
+    } else {
+      if (was_active_[s]) {
+        ramp_from_[s] = out_[s];
+        ramp_start_us_[s] = now_us;
+      }
+      const double done = static_cast<double>(now_us - ramp_start_us_[s]) * 1e-6 / kFallbackRampS;
+      out_[s] = ramp_from_[s] * (1.0 - std::min(1.0, std::max(0.0, done)));
+    }
+    was_active_[s] = active[s];
   }
 }
 

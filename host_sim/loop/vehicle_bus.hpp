@@ -26,6 +26,8 @@ class SensorPublisher {
   static hal::CanFrame sync_frame(uint32_t cycle, uint8_t mode_req) {
     return VehicleFrameBuilder::sync_frame(cycle, mode_req);
   }
+  // STEER_AVAILABLE / PT_AVAILABLE of the next status frames.
+  void set_available(bool steer, bool powertrain) { frames_.set_available(steer, powertrain); }
 
  private:
   VehicleFrameBuilder frames_;
@@ -42,6 +44,7 @@ struct CommandState {
   int mode = 0, decision = 0, lc_state = 0;
   double kappa = 0.0, target_y = 0.0;
   uint16_t fault_bits = 0;
+  bool hazard = false;  // HAZARD_REQ
 };
 
 struct E2ECounters {
@@ -59,10 +62,16 @@ class ActuatorGateway {
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
   // Timeout supervision at now_us (call once per cycle after the frames).
   void supervise(uint64_t now_us);
-  // What the actuators apply: the request when active and fresh, else the safe value (wheel
-  // straight, no acceleration: the actuator hands control back).
-  double steer_target() const { return cmd_.steer_active ? cmd_.steer_req : 0.0; }
-  double accel_target() const { return cmd_.accel_active ? cmd_.accel_req : 0.0; }
+  // What the actuators apply: the request while it is active and fresh; once it is withdrawn (by
+  // the ECU, or lost: timeout, a stream it cannot trust) a ramp from the last applied value to the
+  // safe value (wheel straight, no acceleration) over kFallbackRampS, not a step (the EPS and
+  // brake systems hand control back gradually). Updated by supervise().
+  double steer_target() const { return out_[0]; }
+  double accel_target() const { return out_[1]; }
+  // The actuator applies the ECU's requests (its command stream is not lost): STEER_AVAILABLE /
+  // PT_AVAILABLE in its status, so the ECU sees when its commands are not applied.
+  bool steer_following() const { return !timed_out_[0]; }
+  bool accel_following() const { return !timed_out_[1]; }
   const CommandState& commands() const { return cmd_; }
   const E2ECounters& e2e() const { return e2e_; }
 
@@ -75,6 +84,14 @@ class ActuatorGateway {
   uint64_t last_ok_us_[3] = {0, 0, 0};
   bool seen_[3] = {false, false, false};
   bool timed_out_[3] = {false, false, false};
+  double out_[2] = {0.0, 0.0};        // applied targets (steering rad, a_x m/s^2)
+  double ramp_from_[2] = {0.0, 0.0};  // the value when the request was withdrawn
+  uint64_t ramp_start_us_[2] = {0, 0};
+  bool was_active_[2] = {false, false};
 };
+
+// The fallback ramp's length: production EPS and brake controllers fade an ADAS request out over
+// about a second when it ends or is lost (docs/model.md, "Minimal-risk manoeuvres").
+inline constexpr double kFallbackRampS = 1.0;
 
 }  // namespace hlad::sim

@@ -70,6 +70,14 @@ class VehicleFrameBuilder {
  public:
   void reset() {
     for (uint8_t& c : counters_) c = 0U;
+    steer_available_ = true;
+    pt_available_ = true;
+  }
+  // What the actuators report in their status: false while they do not apply the ECU's requests
+  // (their fallback after a lost or ambiguous command stream).
+  void set_available(bool steer, bool powertrain) {
+    steer_available_ = steer;
+    pt_available_ = powertrain;
   }
 
   // The frames due in 10 ms cycle k (a frame of period P ms when k * 10 % P == 0) into out, which
@@ -81,8 +89,10 @@ class VehicleFrameBuilder {
     int n = 0;
     if (due(cycle, can::VehEgoMotion::kPeriodMs)) out[n++] = seal(ego_motion(ego), 0);
     if (due(cycle, can::VehEgoPose::kPeriodMs)) out[n++] = seal(ego_pose(ego), 1);
-    if (due(cycle, can::VehSteerStatus::kPeriodMs)) out[n++] = seal(steer_status(ego), 2);
-    if (due(cycle, can::VehPowertrainStatus::kPeriodMs)) out[n++] = seal(powertrain_status(ego), 3);
+    if (due(cycle, can::VehSteerStatus::kPeriodMs)) out[n++] = seal(steer_status(ego, steer_available_), 2);
+    if (due(cycle, can::VehPowertrainStatus::kPeriodMs)) {
+      out[n++] = seal(powertrain_status(ego, pt_available_), 3);
+    }
     if (due(cycle, can::VehLaneInfo::kPeriodMs)) out[n++] = seal(lane_info(ego), 4);
     if (due(cycle, can::VehObjMotion0::kPeriodMs)) {
       n = object_slot<can::VehObjMotion0, can::VehObjInfo0>(objects[0], ego, 5, out, n);
@@ -122,17 +132,17 @@ class VehicleFrameBuilder {
     return m;
   }
   template <typename Real>
-  static can::VehSteerStatus steer_status(const EgoSignals<Real>& e) {
+  static can::VehSteerStatus steer_status(const EgoSignals<Real>& e, bool available) {
     can::VehSteerStatus m{};
     m.steer_angle = frames_detail::to_q16(e.steer_angle);
-    m.steer_available = true;
+    m.steer_available = available;
     return m;
   }
   template <typename Real>
-  static can::VehPowertrainStatus powertrain_status(const EgoSignals<Real>& e) {
+  static can::VehPowertrainStatus powertrain_status(const EgoSignals<Real>& e, bool available) {
     can::VehPowertrainStatus m{};
     m.ax_meas = frames_detail::to_q16(e.ax);
-    m.pt_available = true;
+    m.pt_available = available;
     return m;
   }
   // The lane the host's CG is in.
@@ -187,6 +197,8 @@ class VehicleFrameBuilder {
   }
 
   uint8_t counters_[13] = {};  // one COUNTER per message, in the order above
+  bool steer_available_ = true;
+  bool pt_available_ = true;
 };
 
 }  // namespace hlad::sim

@@ -190,26 +190,90 @@ void test_injector_bus_hog_leaves_the_rest_of_the_cycle_by_priority(void**) {
   assert_int_equal(w.size() - 20 - 1, std::min<size_t>(18, vehicle_n));
 }
 
-void test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes(void**) {
-  const std::vector<FaultRow> rows = run_fault_matrix(2, "");
-  printf("%s", fault_table(rows).c_str());
-  assert_int_equal(rows.size(), 2 * 2 * kFaultKindCount);
+void check_rows(const std::vector<FaultRow>& rows) {
   for (const FaultRow& r : rows) {
     if (!r.pass)
-      print_error("FAIL: %s %s %s: %s\n", r.spec.c_str(), r.model.c_str(), r.phase.c_str(),
-                  r.outcome.c_str());
-    assert_true(r.min_gap_m > 0.0);  // no collision anywhere
-    assert_true(r.resumed);          // normal operation once the fault is over
+      print_error("FAIL: %s %s %s %s: %s\n", r.scene.c_str(), r.spec.c_str(), r.model.c_str(),
+                  r.phase.c_str(), r.outcome.c_str());
+    for (const Collision& c : r.collisions) {
+      assert_true(c.cls == CollisionClass::kRearIntoHost);     // the host never hits anything
+      assert_true(r.set == ScenarioSet::kConstantSpeed);       // the IDM competitors: no collision at all
+      assert_true(c.other_vx > c.host_vx && c.host_ax < 0.0);  // listed with the host's deceleration
+    }
+    assert_true(r.resumed);  // normal operation once the fault is over
     if (r.spec.rfind("spoof", 0) == 0) {
       assert_true(r.e2e_counter_errors > 0);  // detected by the actuator side's E2E check
       assert_false(r.spoof_applied);
-    } else {
+    } else if (r.expected_mode >= 0 || r.spec.rfind("flood", 0) == 0) {
       assert_true(r.t_reach_s >= 0.0 && r.t_reach_s <= r.limit_s);  // timeout + one cycle
       if (r.expected_mode >= 0) assert_int_equal(r.mode_reached, r.expected_mode);
     }
-    // The phases are what they claim: a lane change in progress, then lane keeping.
-    assert_int_equal(r.lc_state_at_start, r.phase == "changing" ? 1 : 0);
+    // The phases are what they claim: lane keeping, or a lane change in progress.
+    if (r.phase == "keeping") {
+      assert_int_equal(r.lc_state_at_start, 0);
+    } else {
+      assert_true(r.lc_state_at_start == 1 || r.lc_state_at_start == 2);
+    }
     assert_true(r.pass);
+  }
+}
+
+// The matrix before the minimal-risk manoeuvres (1 s faults in constant-speed case 5): no
+// collision at all there, as before.
+void test_classic_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes(void**) {
+  const std::vector<FaultRow> rows = run_fault_matrix(classic_fault_matrix(), 2, "");
+  printf("%s%s", fault_table(rows).c_str(), fault_summary(rows).c_str());
+  assert_int_equal(rows.size(), 2 * 2 * kFaultKindCount);
+  check_rows(rows);
+  for (const FaultRow& r : rows) assert_true(r.min_gap_m > 0.0);
+}
+
+// Every kind x phase x both sets x both models, 0.2 and 5 s.
+void test_fault_matrix_subset_every_kind_phase_and_set(void**) {
+  const std::vector<FaultRow> rows = run_fault_matrix(ctest_fault_matrix(), 2, "");
+  printf("%s", fault_summary(rows).c_str());
+  int phases[kFaultPhaseCount] = {}, sets[2] = {};
+  for (const FaultRow& r : rows) {
+    for (int p = 0; p < kFaultPhaseCount; ++p) phases[p] += r.phase == phase_name(static_cast<FaultPhase>(p));
+    ++sets[r.set == ScenarioSet::kInteraction ? 1 : 0];
+  }
+  for (int p = 0; p < kFaultPhaseCount; ++p) assert_true(phases[p] > 0);
+  assert_true(sets[0] > 0 && sets[1] > 0);
+  check_rows(rows);
+}
+
+// The 5 s examples that opened the work on the minimal-risk manoeuvres: each one a run that must
+// not end in a collision any more, with the behaviour the example asked for.
+struct Example {
+  const char* spec;
+  ScenarioSet set;
+  int case_no, competitor;
+  const char* model;
+};
+void test_five_second_examples_end_without_collision(void**) {
+  const Example kExamples[] = {
+      {"drop:VEH_ObjMotion_0@2+5", ScenarioSet::kConstantSpeed, 5, 0, "HLM-A"},
+      {"actuator@2+5", ScenarioSet::kConstantSpeed, 5, 0, "HLM-A"},
+      {"freeze:VEH_SteerStatus@2+5", ScenarioSet::kConstantSpeed, 5, 0, "HLM-A"},
+      {"flood@2+5", ScenarioSet::kConstantSpeed, 5, 0, "HLM-A"},
+      {"drop:VEH_EgoMotion@2+5", ScenarioSet::kConstantSpeed, 5, 0, "HLM-A"},
+      {"spoof:ECU_SteeringCmd@2+5", ScenarioSet::kConstantSpeed, 9, 0, "HLM-A"},
+      {"spoof:ECU_SteeringCmd@2+5", ScenarioSet::kConstantSpeed, 9, 0, "HLM-B"},
+      {"reset@2.5", ScenarioSet::kConstantSpeed, 5, 0, "HLM-A"},
+  };
+  for (const Example& e : kExamples) {
+    const ScenarioId id{e.set, e.case_no, e.competitor, e.model};
+    const FaultRow r = run_fault_case(e.spec, id, "example", "");
+    printf("%-28s %s %s: reached %d, lane %d, v_end %.2f, v_min %.2f, min gap %.2f m, %zu collisions, %s\n",
+           e.spec, r.scene.c_str(), e.model, r.mode_reached, r.lane_end, r.vx_end, r.vx_min, r.min_gap_m,
+           r.collisions.size(), r.outcome.c_str());
+    assert_true(r.collisions.empty());
+    assert_true(r.min_gap_m > 0.0);
+    assert_true(r.lane_end == 0 || r.lane_end == 1);  // in a lane, not on the line
+    assert_true(r.resumed);
+    if (std::string(e.spec).rfind("drop:VEH_ObjMotion", 0) == 0) {
+      assert_true(r.vx_min > 5.0);  // one lost track is no reason to stop in a live lane
+    }
   }
 }
 
@@ -222,7 +286,9 @@ int main() {
       cmocka_unit_test(test_injector_drops_corrupts_freezes_and_resets_inside_the_window_only),
       cmocka_unit_test(test_injector_range_is_out_of_the_checked_range_but_sealed),
       cmocka_unit_test(test_injector_bus_hog_leaves_the_rest_of_the_cycle_by_priority),
-      cmocka_unit_test(test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes),
+      cmocka_unit_test(test_classic_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes),
+      cmocka_unit_test(test_fault_matrix_subset_every_kind_phase_and_set),
+      cmocka_unit_test(test_five_second_examples_end_without_collision),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

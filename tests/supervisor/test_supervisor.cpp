@@ -391,17 +391,27 @@ void test_mode_reset_returns_to_init(void**) {
 void test_arbitrate_commands_per_mode(void**) {
   const Params& p = kDefaultParams;
   const Requests nominal{Radians::from_double(0.02), MetersPerSecond2::from_double(1.5), true, false};
-  Requests r = arbitrate(p, Mode::kInit, nominal);
+  const Requests braking{Radians::from_double(0.02), MetersPerSecond2::from_double(-3.5), true, false};
+  Requests r = arbitrate(p, Mode::kInit, nominal, false);
   assert_false(r.active);
-  r = arbitrate(p, Mode::kActive, nominal);
+  r = arbitrate(p, Mode::kActive, nominal, false);
   assert_true(r.active && r.delta_f == nominal.delta_f && r.a_x == nominal.a_x);
-  r = arbitrate(p, Mode::kDegraded, nominal);
+  // degraded: the controllers' requests (the known traffic followed, no braking without a reason)
+  r = arbitrate(p, Mode::kDegraded, nominal, false);
+  assert_true(r.active && !r.emergency && r.delta_f == nominal.delta_f && r.a_x == nominal.a_x);
+  // ... and once the controlled stop is due at most -2 m/s^2, harder when the traffic asks for it
+  r = arbitrate(p, Mode::kDegraded, nominal, true);
   assert_true(r.active && r.delta_f == nominal.delta_f);
   HLAD_ASSERT_NEAR(r.a_x.to_double(), -2.0, 1e-9);
-  r = arbitrate(p, Mode::kFault, nominal);
+  r = arbitrate(p, Mode::kDegraded, braking, true);
+  HLAD_ASSERT_NEAR(r.a_x.to_double(), -3.5, 1e-9);
+  // fault: steering on the best estimate (the car held straight in its lane), at most -3 m/s^2
+  r = arbitrate(p, Mode::kFault, nominal, false);
   assert_true(r.active && r.emergency);
-  assert_true(r.delta_f == Radians::zero());
+  assert_true(r.delta_f == nominal.delta_f);
   HLAD_ASSERT_NEAR(r.a_x.to_double(), -3.0, 1e-9);
+  r = arbitrate(p, Mode::kFault, braking, false);
+  HLAD_ASSERT_NEAR(r.a_x.to_double(), -3.5, 1e-9);
 }
 
 // ---- limits ---------------------------------------------------------------------------------
