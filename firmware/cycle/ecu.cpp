@@ -129,6 +129,7 @@ void Ecu::reset() {
   coast_.reset();
   mrm_.reset();
   v_hold_ = MetersPerSecond::zero();
+  engaged_cycles_ = UINT16_MAX;  // power-up: the first engagement starts on a lane centre
   in_ = Latest{};
   status_ = Status{};
   decision_in_ = decision::Inputs{};  // every object entry invalid
@@ -370,23 +371,34 @@ void Ecu::estimate_kappa() {
   }
 }
 
-// Outside active a change in progress is kept only while the safe-gap rule holds against every
-// known vehicle of the target lane (docs/model.md, "Minimal-risk manoeuvres").
-bool Ecu::target_lane_unsafe() const {
-  if (status_.lc_state != static_cast<uint8_t>(decision::LcState::kLaneChange)) {
+// Outside active a change in progress completes, or aborts to the origin lane when the safe-gap
+// rule fails in the target lane and holds in the origin lane, against every known vehicle there
+// (docs/model.md, "Minimal-risk manoeuvres"). The decision's own abort rule then checks that the
+// host can still stop behind the origin-lane leader.
+bool Ecu::abort_by_gap_rule() const {
+  if (status_.lc_state != static_cast<uint8_t>(decision::LcState::kLaneChange) || status_.decision == 0) {
     return false;
   }
   const vehicle::State& ego = ego_est_.state();
-  const Meters half_lane = config_.road.lanes.lane_width.div_int(2);
-  bool unsafe = false;
+  const Meters width = config_.road.lanes.lane_width;
+  const Meters half_lane = width.div_int(2);
+  const Meters origin_y = status_.decision < 0 ? status_.y_target - width : status_.y_target + width;
+  bool target_ok = true;
+  bool origin_ok = true;
   for (int k = 0; k < sv::kObjectSlots; ++k) {
     const sv::CoastedTrack& t = coast_.track(k);
-    if (t.valid && abs(t.y - status_.y_target) < half_lane) {
-      const Meters half_l = (config_.decision.default_length + t.length).div_int(2);
-      unsafe = unsafe || !decision::gap_safe(config_.decision, ego.x, ego.v_x, t.x, t.v_x, half_l);
+    if (!t.valid) {
+      continue;
+    }
+    const Meters half_l = (config_.decision.default_length + t.length).div_int(2);
+    const bool ok = decision::gap_safe(config_.decision, ego.x, ego.v_x, t.x, t.v_x, half_l);
+    if (abs(t.y - status_.y_target) < half_lane) {
+      target_ok = target_ok && ok;
+    } else if (abs(t.y - origin_y) < half_lane) {
+      origin_ok = origin_ok && ok;
     }
   }
-  return unsafe;
+  return !target_ok && origin_ok;
 }
 
 // The nominal requests: in active, degraded and fault (on the best estimate) the decision (one
@@ -402,9 +414,11 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     const decision::Outputs dout = decider_.step(decision_inputs(mode));
     y_target = dout.y_target;
     // Longitudinal control: the game's a_x, capped by the speed governor so v_x settles at v_max;
-    // outside active at the speed the ECU had when it left active (held, not raised).
-    const MetersPerSecond v_cap =
-        mode == sv::Mode::kActive ? config_.road.v_max : min(config_.road.v_max, v_hold_);
+    // outside active, once no change is in progress, at the speed the ECU had when it left active
+    // (held, not raised). A change in progress keeps the game's a_x: completing it in front of
+    // the neighbour may need the speed.
+    const bool hold = mode != sv::Mode::kActive && dout.lc_state == 0U;
+    const MetersPerSecond v_cap = hold ? min(config_.road.v_max, v_hold_) : config_.road.v_max;
     nominal.a_x = min(dout.a_x, (v_cap - ego.v_x) * config_.road.governor_gain);
     status_.decision = dout.alpha;
     status_.lc_state = dout.lc_state;
@@ -413,7 +427,10 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     nominal.delta_f = steer(y_target);
   } else {
     y_target = road::nearest_lane_centre(config_.road.lanes, in_.y);
-    near_path_.reset();  // re-engaging starts settled on the lane it finds (no stale transition)
+    near_path_.settle_at(in_.y);  // re-engaging starts from where the car is (no stale transition)
+    // Off its lane centre the car is in the middle of a manoeuvre (a reset during a lane change).
+    const bool off_centre = abs(in_.y - y_target) > config_.decision.lc_done_tol;
+    engaged_cycles_ = off_centre ? uint16_t{0} : uint16_t{UINT16_MAX};
     status_.decision = 0;
     status_.lc_state = 0;
     status_.apf_risk = Q16::zero();
@@ -448,21 +465,28 @@ const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
     }
   }
   di.lane_change_inhibited = mode != sv::Mode::kActive;
-  status_.abort_requested = mode != sv::Mode::kActive && target_lane_unsafe();
+  status_.abort_requested = mode != sv::Mode::kActive && abort_by_gap_rule();
   di.abort_change = status_.abort_requested;
   return di;
 }
 
 // The lateral control towards the decision's lane centre, reached along the near point's path;
-// an abort goes straight back.
+// an abort goes straight back, and so does a change decided right after an engagement: the car
+// may already be on its way across (a reset during a lane change), and a slow path from where it
+// is would first take its lateral speed away (docs/model.md, "Minimal-risk manoeuvres").
 Radians Ecu::steer(Meters y_target) {
   const vehicle::State& ego = ego_est_.state();
   steering::Inputs si{};
   si.y = ego.y;
   si.yaw = ego.yaw;
   si.v_x = ego.v_x;
+  const bool fresh = engaged_cycles_ < config_.lane_path.full_cycles;
+  if (engaged_cycles_ < UINT16_MAX) {
+    ++engaged_cycles_;
+  }
   si.y_target =
-      near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort));
+      near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort) ||
+                                    (fresh && status_.lc_state != 0U));
   return steering_.step(si).delta_f;
 }
 

@@ -160,7 +160,7 @@ struct Status {
   bool controlled_stop = false;           // degraded for degraded_stop_after: stopping
   bool ego_estimated = false;             // part of the ego state is predicted this cycle
   uint8_t coasting = 0;                   // object slots predicted from a lost track this cycle
-  bool abort_requested = false;           // the safe-gap rule fails in the target lane outside active
+  bool abort_requested = false;           // outside active: the safe-gap rule sends the change back
 };
 
 class Ecu {
@@ -221,7 +221,7 @@ class Ecu {
   supervisor::Mode update_mode();
   void estimate_ego();
   void estimate_kappa();
-  bool target_lane_unsafe() const;
+  bool abort_by_gap_rule() const;
   supervisor::Requests drive(supervisor::Mode mode);
   const decision::Inputs& decision_inputs(supervisor::Mode mode);
   Radians steer(Meters y_target);
@@ -244,6 +244,7 @@ class Ecu {
   supervisor::TrackCoast coast_;
   supervisor::MrmTimer mrm_;
   MetersPerSecond v_hold_ = MetersPerSecond::zero();  // the speed when the ECU left active
+  uint16_t engaged_cycles_ = 0;                       // driving cycles since the last engagement
   Latest in_;
   Status status_;
   uint8_t tx_counter_steer_ = 0;

@@ -36,6 +36,17 @@ class LanePath {
   }
   // Forget any transition: the next step() starts settled at its goal.
   void reset() { started_ = false; }
+  // Settled where the car is (y): the next goal starts its transition from there, so a re-engaged
+  // controller does not first pull the car to the lane centre it left (docs/model.md,
+  // "Minimal-risk manoeuvres").
+  void settle_at(Meters y) {
+    started_ = true;
+    from_ = y;
+    goal_ = y;
+    y_ = y;
+    k_ = 0;
+    n_ = 0;
+  }
   // One control cycle: the near point's Y for the lane centre `goal` (a new goal starts a new
   // transition from the current Y_N). `immediate`: Y_N jumps to the goal. The ECU sets it for an
   // abort: the way back must be the fastest the preview law can steer, a slow path there lets the

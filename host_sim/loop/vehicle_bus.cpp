@@ -36,11 +36,12 @@ bool ActuatorGateway::check(int slot, const hal::CanFrame& f, uint64_t now_us) {
     return false;
   }
   const int counter = (f.data[6] >> 4) & 0x0F;  // COUNTER @52, 4 bit
-  if (seen_[slot] && counter != ((last_counter_[slot] + 1) & 0x0F)) {
+  const int advance = (counter - last_counter_[slot]) & 0x0F;
+  if (seen_[slot] && !timed_out_[slot] && (advance == 0 || advance > kMaxCounterAdvance)) {
+    // Not the continuation of the established sequence (a repeat, or a second sender): rejected,
+    // and the sequence is kept, so an intruder cannot take the stream over while the ECU sends.
+    // After the stream's timeout the next sound frame starts a new sequence.
     ++e2e_.counter_errors;
-    // Resynchronise on the new sequence (a lost frame must not lock the actuator out for good);
-    // the frame itself is rejected.
-    last_counter_[slot] = counter;
     return false;
   }
   seen_[slot] = true;
@@ -91,6 +92,11 @@ void ActuatorGateway::supervise(uint64_t now_us) {
       if (s == 1) cmd_.accel_active = false;
     }
   }
+  // ECU_Status has no timeout of its own in the DBC: after five of its periods without an accepted
+  // frame (as the commands' timeouts) its next sound frame starts a new sequence.
+  if (seen_[2] && !timed_out_[2] && now_us - last_ok_us_[2] > 5U * can::EcuStatus::kPeriodMs * 1000U) {
+    timed_out_[2] = true;
+  }
   const bool active[2] = {cmd_.steer_active, cmd_.accel_active};
   const double req[2] = {cmd_.steer_req, cmd_.accel_req};
   for (int s = 0; s < 2; ++s) {
@@ -102,9 +108,11 @@ void ActuatorGateway::supervise(uint64_t now_us) {
         ramp_start_us_[s] = now_us;
       }
       const double done = static_cast<double>(now_us - ramp_start_us_[s]) * 1e-6 / kFallbackRampS;
-      out_[s] = ramp_from_[s] * (1.0 - std::min(1.0, std::max(0.0, done)));
+      const double safe = s == 0 || !engaged_[s] ? 0.0 : kFallbackDecel;  // never engaged: nothing to stop
+      out_[s] = ramp_from_[s] + (safe - ramp_from_[s]) * std::min(1.0, std::max(0.0, done));
     }
     was_active_[s] = active[s];
+    engaged_[s] = engaged_[s] || active[s];
   }
 }
 

@@ -49,11 +49,15 @@ struct CommandState {
 
 struct E2ECounters {
   uint32_t checksum_errors = 0;  // CHECKSUM mismatch: frame rejected
-  uint32_t counter_errors = 0;   // COUNTER not last+1 mod 16 (repeat, skip, second sender): rejected
+  uint32_t counter_errors = 0;   // COUNTER not 1..4 past the last accepted (repeat, second sender): rejected
   uint32_t length_errors = 0;    // DLC != 8: rejected
   uint32_t timeouts = 0;         // a command not received within its timeout: request withdrawn
   uint32_t accepted = 0;
 };
+
+// The largest COUNTER advance the actuators accept (AUTOSAR E2E's MaxDeltaCounter): up to three
+// lost frames, as the ECU's own receive check ([supervisor] max_counter_jump = 4).
+inline constexpr int kMaxCounterAdvance = 4;
 
 class ActuatorGateway {
  public:
@@ -64,8 +68,9 @@ class ActuatorGateway {
   void supervise(uint64_t now_us);
   // What the actuators apply: the request while it is active and fresh; once it is withdrawn (by
   // the ECU, or lost: timeout, a stream it cannot trust) a ramp from the last applied value to the
-  // safe value (wheel straight, no acceleration) over kFallbackRampS, not a step (the EPS and
-  // brake systems hand control back gradually). Updated by supervise().
+  // safe value over kFallbackRampS, not a step: the wheel straight, and the brake system's own
+  // fallback deceleration kFallbackDecel (a car without a driver must not coast on into what is
+  // ahead). Updated by supervise().
   double steer_target() const { return out_[0]; }
   double accel_target() const { return out_[1]; }
   // The actuator applies the ECU's requests (its command stream is not lost): STEER_AVAILABLE /
@@ -88,10 +93,16 @@ class ActuatorGateway {
   double ramp_from_[2] = {0.0, 0.0};  // the value when the request was withdrawn
   uint64_t ramp_start_us_[2] = {0, 0};
   bool was_active_[2] = {false, false};
+  bool engaged_[2] = {false, false};  // the ECU has driven the car since reset()
 };
 
 // The fallback ramp's length: production EPS and brake controllers fade an ADAS request out over
 // about a second when it ends or is lost (docs/model.md, "Minimal-risk manoeuvres").
 inline constexpr double kFallbackRampS = 1.0;
+// The brake system's fallback when the ECU's acceleration stream is lost or withdrawn after it has
+// driven the car: a moderate deceleration to a standstill, the ECU's own fault reaction
+// ([supervisor] a_fault): without the ECU nobody sees the traffic, and a car that coasts on runs
+// into a slower leader (interaction case 3, HLM-A, a 5 s bus hog).
+inline constexpr double kFallbackDecel = -3.0;
 
 }  // namespace hlad::sim

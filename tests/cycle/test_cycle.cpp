@@ -304,22 +304,42 @@ void test_cycle_steers_towards_target_lane_when_lane_change_decided(void**) {
   assert_true(r.ego.y > -1.0);                                 // and it crossed the lane line
 }
 
-void test_cycle_brakes_and_centres_steering_in_fault(void**) {
+// Fault: the car, not the wheels, is kept straight in its lane on the best estimate left (here
+// the pose and the wheel angle), braking moderately, with the hazard request. The car is given a
+// heading error when the ego motion goes: straightened wheels would let it drift on at that
+// heading (12 m/s x 0.03 rad = 0.36 m/s, a metre in 3 s).
+void test_cycle_fault_keeps_the_car_straight_in_its_lane_and_brakes(void**) {
   Rig& r = *g_rig;
+  r.v3_valid = false;  // an empty road: no lane change, no reason to brake but the fault
   r.run(50);
   assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  assert_false(r.status.hazard_req);
   r.script.send_ego_motion = false;  // ego motion lost
+  r.ego.yaw = 0.03;
   int fault_at = -1;
-  for (int i = 0; i < 100; ++i) {
+  double worst_y = 0.0;
+  for (int i = 0; i < 300; ++i) {
     r.cycle();
     if (fault_at < 0 && r.status.mode == can::EcuStatus::kModeFault) fault_at = i;
+    worst_y = std::max(worst_y, std::fabs(r.ego.y + 3.0));
+    if (i >= 10) {
+      assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);
+      assert_true(r.status.hazard_req);
+    }
+    if (i >= 70) {  // the timeout, then at most 0.6 s of the fault jerk ramp from +2 m/s^2
+      assert_true(r.accel.accel_req.to_double() <= params::kSupervisor.a_fault + 1e-3);
+    }
   }
-  printf("ego motion lost: fault after %d cycles; ACCEL_REQ %.3f m/s^2, STEER %.4f rad\n", fault_at + 1,
-         r.accel.accel_req.to_double(), r.steer.steer_angle_req.to_double());
+  printf(
+      "ego motion lost: fault after %d cycles; ACCEL_REQ %.3f m/s^2; after 3 s Y %.3f m (worst %.3f off the "
+      "centre), yaw %.4f rad, v %.2f m/s\n",
+      fault_at + 1, r.accel.accel_req.to_double(), r.ego.y, worst_y, r.ego.yaw, r.ego.v);
   assert_true(fault_at >= 4 && fault_at <= 6);  // the 50 ms timeout, then the next cycle
   assert_true((r.status.fault_bits & (1U << sv::kEgoMotion)) != 0U);
-  HLAD_ASSERT_NEAR(r.accel.accel_req.to_double(), params::kSupervisor.a_fault, 1e-3);
-  HLAD_ASSERT_NEAR(r.steer.steer_angle_req.to_double(), 0.0, 1e-4);
+  assert_true(r.ecu_.status().ego_estimated);
+  assert_true(worst_y < 0.5);                // held in its lane (straight wheels: 1.08 m and growing)
+  assert_true(std::fabs(r.ego.yaw) < 0.01);  // straight along it
+  assert_true(r.ego.v < 12.0 - 3.0 * 1.5);   // braking (a_fault after the fault jerk ramp)
   assert_true(r.accel.accel_req_active && r.steer.steer_req_active);
 }
 
@@ -342,24 +362,44 @@ void test_cycle_fault_braking_ramps_with_the_fault_jerk(void**) {
   assert_true(worst_step <= params::kSupervisor.jerk_fault * 0.01 + 2e-3);  // + CAN resolution
 }
 
+// Degraded by lost objects: the lost tracks are coasted for track_coast, the speed is held (no
+// stop in a live lane without a reason ahead), and only after degraded_stop_after the controlled
+// stop at a_degraded with the hazard request.
 void test_cycle_degrades_when_objects_are_lost(void**) {
   Rig& r = *g_rig;
+  r.v3_valid = false;
+  r.v2.x = r.ego.x - 60.0;  // far behind in the left lane: a track to coast, no reason to change
   r.run(50);
+  const double v_entry = r.ego.v;
   r.script.send_objects = false;
-  int degraded_at = -1;
-  double worst_step = 0.0;
+  int degraded_at = -1, coast_cycles = 0;
+  double worst_step = 0.0, v_low = r.ego.v;
   double prev = r.accel.accel_req.to_double();
-  for (int i = 0; i < 150; ++i) {
+  const int stop_cycle = static_cast<int>(params::kSupervisor.degraded_stop_after / 0.01);
+  for (int i = 0; i < stop_cycle + 150; ++i) {
     r.cycle();
     if (degraded_at < 0 && r.status.mode == can::EcuStatus::kModeDegraded) degraded_at = i;
     worst_step = std::max(worst_step, std::fabs(r.accel.accel_req.to_double() - prev));
     prev = r.accel.accel_req.to_double();
+    coast_cycles += r.ecu_.status().coasting > 0 ? 1 : 0;
+    if (i < stop_cycle) {
+      v_low = std::min(v_low, r.ego.v);
+      assert_false(r.status.hazard_req);
+    }
   }
-  printf("objects lost: degraded after %d cycles, ACCEL_REQ %.3f m/s^2, largest step %.4f\n", degraded_at + 1,
-         r.accel.accel_req.to_double(), worst_step);
+  printf(
+      "objects lost: degraded after %d cycles, a track coasted for %d cycles, speed %.2f -> lowest %.2f m/s "
+      "before the stop; then ACCEL_REQ %.3f m/s^2, hazard %d, largest step %.4f\n",
+      degraded_at + 1, coast_cycles, v_entry, v_low, r.accel.accel_req.to_double(),
+      static_cast<int>(r.status.hazard_req), worst_step);
   assert_true(degraded_at >= 9 && degraded_at <= 12);  // 100 ms timeout after the last frame
   assert_true((r.status.fault_bits & (1U << sv::kObjMotion0)) != 0U);
+  // track_coast = 1 s counted from the loss (the 100 ms timeout before it shows as degraded)
+  const int coast = static_cast<int>(params::kSupervisor.track_coast / 0.01);
+  assert_true(coast_cycles >= coast - 12 && coast_cycles <= coast + 1);
+  assert_true(v_low > v_entry - 0.5);  // the speed held: no braking without a reason
   HLAD_ASSERT_NEAR(r.accel.accel_req.to_double(), params::kSupervisor.a_degraded, 1e-3);
+  assert_true(r.status.hazard_req);
   assert_true(worst_step <= params::kSupervisor.jerk_max * 0.01 + 2e-3);
   assert_true(r.steer.steer_req_active);
 }
@@ -569,7 +609,7 @@ int main() {
       cmocka_unit_test_setup(test_cycle_goes_active_when_every_input_is_valid, setup),
       cmocka_unit_test_setup(test_cycle_stays_init_without_inputs, setup),
       cmocka_unit_test_setup(test_cycle_steers_towards_target_lane_when_lane_change_decided, setup),
-      cmocka_unit_test_setup(test_cycle_brakes_and_centres_steering_in_fault, setup),
+      cmocka_unit_test_setup(test_cycle_fault_keeps_the_car_straight_in_its_lane_and_brakes, setup),
       cmocka_unit_test_setup(test_cycle_fault_braking_ramps_with_the_fault_jerk, setup),
       cmocka_unit_test_setup(test_cycle_degrades_when_objects_are_lost, setup),
       cmocka_unit_test_setup(test_cycle_degraded_starts_no_new_lane_change, setup),
