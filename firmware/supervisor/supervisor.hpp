@@ -4,7 +4,8 @@
 //     message late beyond its timeout, or with max_rejections rejections in a row, is invalid until
 //     recovery_frames consecutive accepted frames arrive again.
 //  2. ModeManager: init -> active -> degraded / fault and back (rules at the class).
-//  3. arbitrate(): what each mode commands (degraded: keep lane, -2 m/s^2; fault: straight, -3).
+//  3. arbitrate(): what each mode commands (degraded: the controllers' requests, the controlled
+//     stop at -2 m/s^2 when due; fault: the controllers' steering on the best estimate, <= -3).
 //  4. OutputLimiter, applied last: |delta_f|, steering rate, the speed-dependent angle bound that
 //     keeps the steady-state lateral acceleration <= a_lat_max, the a_x range and the jerk.
 // Pure computation: the cycle decodes frames (the codec) and hands the facts in. No I/O, no clock.
