@@ -164,12 +164,19 @@ traffic-full: build
 	tools/traffic.sh $(BUILD) 1-20 $(JOBS) full
 
 # Fault injection in the simulator (hlad-sim run --fault SPEC; host_sim/loop/faults.hpp): the matrix of
-# every fault kind x a lane change in progress / lane keeping x HLM-A/HLM-B in the embedded default,
-# printed as a table (fault, when, mode reached, time to reach it, min_gap_m, outcome); runs in
-# $(BUILD)/faults/. Asserted in make test by the ctest test_faults.
-.PHONY: faults mutation
+# every fault kind x start x duration x HLM-A/HLM-B x scene of both sets in the embedded default
+# (docs/model.md, "Minimal-risk manoeuvres"), printed as a table (scene, fault, when, mode reached
+# and how soon, lane and speed at the end, min gap, who hit whom, outcome) and its counts into
+# $(BUILD)/faults.txt; exit 1 when a row fails. A subset is asserted in make test (test_faults).
+.PHONY: faults traffic-faults mutation
 faults: build
-	$(BUILD)/bin/hlad-sim faults --out $(BUILD)/faults
+	$(BUILD)/bin/hlad-sim faults --matrix full --threads $(JOBS) > $(BUILD)/faults.txt; rc=$$?; \
+	  tail -n 40 $(BUILD)/faults.txt; exit $$rc
+
+# The fault kinds in SUMO traffic, on the same bus path (tools/traffic_faults.sh): 5 and 30 s at
+# 10 s after the host's entry, both models, seeds 1-2, medium density; exit 1 on a collision.
+traffic-faults: build
+	tools/traffic_faults.sh $(BUILD) 1-2 $(JOBS)
 
 # Mutation check of the safety tests: tools/mutation.py mutates the supervisor/limit code one
 # mutant at a time in a copy of the tree (build/mutation/), rebuilds, runs the safety tests;

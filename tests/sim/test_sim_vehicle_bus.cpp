@@ -134,48 +134,103 @@ void test_actuators_accept_a_valid_command_sequence(void** /*state*/) {
   assert_int_equal(g.e2e().checksum_errors + g.e2e().counter_errors + g.e2e().timeouts, 0);
 }
 
+hal::CanFrame accel_frame(double a, uint8_t counter, bool active = true) {
+  can::EcuAccelCmd m{};
+  m.accel_req = Q16::from_double(a);
+  m.accel_req_active = active;
+  m.counter = counter;
+  hal::CanFrame f;
+  f.id = m.kId;
+  f.dlc = 8;
+  can::pack(m, f.data);
+  can::e2e_seal(f.id, f.data, f.dlc);
+  return f;
+}
+
 void test_actuators_reject_a_bad_checksum_and_keep_the_last_command(void** /*state*/) {
   ActuatorGateway g;
   g.on_frame(steer_frame(0.05, 0), 0);
+  g.supervise(0);
   hal::CanFrame bad = steer_frame(0.3, 1);
   bad.data[7] ^= 0x01;
   g.on_frame(bad, 10000);
+  g.supervise(10000);
   assert_int_equal(g.e2e().checksum_errors, 1);
   HLAD_ASSERT_NEAR(g.steer_target(), 0.05, 1e-4);
 }
 
 void test_actuators_detect_a_spoofing_second_sender(void** /*state*/) {
   // The ECU counts 0,1,2,...; a second sender injects frames with a valid checksum and its own
-  // counter (here 8, 9, ...): every injected frame breaks the sequence and is rejected; the
-  // resynchronisation then costs the ECU's next frame too.
+  // counter, running 5 ahead of the ECU's (as the injector's spoofer): no injected frame continues
+  // the established sequence, so each is rejected and counted, and the ECU's frames keep being
+  // accepted (the sequence is not handed over to the intruder). A counter 1..4 ahead would be
+  // taken for lost frames: E2E is no authentication (docs/model.md, "Minimal-risk manoeuvres").
   ActuatorGateway g;
-  uint8_t ecu = 0, spoof = 8;
+  uint8_t ecu = 0;
   int injected = 0;
   for (int k = 0; k < 20; ++k) {
-    g.on_frame(steer_frame(0.0, ecu), k * 10000u);
-    ecu = static_cast<uint8_t>((ecu + 1) & 15);
+    g.on_frame(steer_frame(0.01, ecu), k * 10000u);
     if (k % 5 == 4) {
-      g.on_frame(steer_frame(0.4, spoof), k * 10000u + 5000u);
-      spoof = static_cast<uint8_t>((spoof + 1) & 15);
+      g.on_frame(steer_frame(0.4, static_cast<uint8_t>((ecu + 5) & 15)), k * 10000u + 5000u);
       ++injected;
     }
+    ecu = static_cast<uint8_t>((ecu + 1) & 15);
+    g.supervise(k * 10000u + 5000u);
+    HLAD_ASSERT_NEAR(g.steer_target(), 0.01, 1e-4);  // the spoofed 0.4 rad never reaches the wheels
   }
-  assert_true(g.e2e().counter_errors >= static_cast<uint32_t>(injected));
-  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 1e-9);  // the spoofed 0.4 rad never reached the wheels
+  assert_int_equal(g.e2e().counter_errors, static_cast<uint32_t>(injected));
+  assert_int_equal(g.e2e().accepted, 20);
+  assert_true(g.steer_following());
   std::printf("spoofing: %d frames injected, %u counter violations, %u accepted\n", injected,
               g.e2e().counter_errors, g.e2e().accepted);
 }
 
-void test_actuators_withdraw_a_command_after_its_timeout(void** /*state*/) {
+void test_actuators_accept_up_to_three_lost_frames_not_a_repeat(void** /*state*/) {
+  ActuatorGateway g;
+  g.on_frame(steer_frame(0.01, 3), 0);
+  g.on_frame(steer_frame(0.02, 3), 10000);   // a repeat: rejected
+  g.on_frame(steer_frame(0.03, 7), 20000);   // three frames lost (advance 4): accepted
+  g.on_frame(steer_frame(0.04, 12), 30000);  // advance 5: rejected, the sequence kept
+  g.on_frame(steer_frame(0.05, 8), 40000);   // continues 7: accepted
+  g.supervise(40000);
+  assert_int_equal(g.e2e().counter_errors, 2);
+  assert_int_equal(g.e2e().accepted, 3);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.05, 1e-4);
+}
+
+// A lost stream: the request fades out over kFallbackRampS (steering to straight, a_x to the
+// brake system's fallback deceleration), the status reports that the commands are not applied,
+// and fresh frames restore the stream (a new sequence after the timeout).
+void test_actuators_withdraw_a_command_after_its_timeout_by_a_ramp(void** /*state*/) {
   ActuatorGateway g;
   g.on_frame(steer_frame(0.1, 0), 0);
+  g.on_frame(accel_frame(1.0, 0), 0);
   g.supervise(50000);  // exactly the 50 ms timeout: still valid
   HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
-  g.supervise(60000);
-  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 0.0);
-  assert_int_equal(g.e2e().timeouts, 1);
-  g.on_frame(steer_frame(0.1, 1), 70000);  // fresh frames restore it
+  HLAD_ASSERT_NEAR(g.accel_target(), 1.0, 1e-3);
+  assert_true(g.steer_following() && g.accel_following());
+  g.supervise(60000);  // timed out: the ramp starts from the last applied value
+  assert_int_equal(g.e2e().timeouts, 2);
+  assert_false(g.steer_following() || g.accel_following());
   HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
+  g.supervise(60000 + static_cast<uint64_t>(0.5 * kFallbackRampS * 1e6));  // halfway
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.05, 1e-4);
+  HLAD_ASSERT_NEAR(g.accel_target(), 0.5 * (1.0 + kFallbackDecel), 1e-3);
+  g.supervise(60000 + static_cast<uint64_t>(2.0 * kFallbackRampS * 1e6));  // done, and held
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 1e-12);
+  HLAD_ASSERT_NEAR(g.accel_target(), kFallbackDecel, 1e-12);
+  g.on_frame(steer_frame(0.1, 9), 3000000);  // fresh frames, a new sequence: restored
+  g.supervise(3000000);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
+  assert_true(g.steer_following());
+}
+
+// Before the ECU has ever driven the car, nothing is faded to a braking fallback.
+void test_actuators_never_engaged_apply_nothing(void** /*state*/) {
+  ActuatorGateway g;
+  for (uint64_t t = 0; t < 2000000; t += 10000) g.supervise(t);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 0.0);
+  HLAD_ASSERT_NEAR(g.accel_target(), 0.0, 0.0);
 }
 
 }  // namespace
@@ -187,7 +242,9 @@ int main() {
       cmocka_unit_test(test_actuators_accept_a_valid_command_sequence),
       cmocka_unit_test(test_actuators_reject_a_bad_checksum_and_keep_the_last_command),
       cmocka_unit_test(test_actuators_detect_a_spoofing_second_sender),
-      cmocka_unit_test(test_actuators_withdraw_a_command_after_its_timeout),
+      cmocka_unit_test(test_actuators_accept_up_to_three_lost_frames_not_a_repeat),
+      cmocka_unit_test(test_actuators_withdraw_a_command_after_its_timeout_by_a_ramp),
+      cmocka_unit_test(test_actuators_never_engaged_apply_nothing),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
