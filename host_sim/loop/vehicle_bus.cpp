@@ -2,6 +2,7 @@
 #include "host_sim/loop/vehicle_bus.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "hlad/can_codec.hpp"
 
@@ -14,6 +15,7 @@ void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::ve
   ObjectSignals<double> slots[kObjectSlots] = {};
   for (size_t i = 0; i < objects.size() && i < static_cast<size_t>(kObjectSlots); ++i) {
     const WorldObject& o = objects[i];
+    if (std::fabs(o.state.x - host.state.x) > kObjectSensorRange) continue;  // out of sight: an empty slot
     slots[i] = ObjectSignals<double>{true,       o.track_id, o.state.x,     o.state.y,
                                      o.state.vx, o.yaw_rate, o.geom.length, o.geom.width};
   }

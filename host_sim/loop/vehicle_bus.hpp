@@ -16,8 +16,12 @@ namespace hlad::sim {
 
 inline constexpr uint32_t kCycleUs = kVehicleCycleMs * 1000U;  // us, the 10 ms control cycle
 
+// The object sensor's range along the road: farther objects are not reported (an empty slot), as
+// the ECU's check row expects (DX +-200 m); a run longer than 15 s leaves V3 that far behind.
+inline constexpr double kObjectSensorRange = 200.0;  // m
+
 // Publishes the vehicle frames due in 10 ms cycle k from the host and the world's objects (the
-// first kObjectSlots of them; the slots left over are sent empty).
+// first kObjectSlots of them, within kObjectSensorRange; the other slots are sent empty).
 class SensorPublisher {
  public:
   void reset() { frames_.reset(); }
