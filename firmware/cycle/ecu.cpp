@@ -12,6 +12,9 @@ static_assert(can::EcuSteeringCmd::kHasE2E && can::EcuAccelCmd::kHasE2E && can::
               "the ECU's frames carry COUNTER/CHECKSUM");
 static_assert(kMaxRxPerCycle >= 4 * (6 + 8 + 1 + 1), "RX bound: 4x the worst cycle's frames");
 static_assert(sv::kObjectSlots <= decision::kMaxObjects, "every object slot fits the decision's list");
+// A heading across the road above which a car off its lane centre is changing lanes: half the
+// 0.04-0.09 rad of the scenarios' lane changes at the line, four times lane keeping's largest.
+const Radians kResumeYaw = Radians::from_double(0.02);
 // The lateral control runs in active and degraded only, which the mode machine enters only with
 // valid fault-class inputs: the ego motion and pose the steering needs are valid there.
 static_assert(sv::kChecks[sv::kEgoMotion].loss == sv::Loss::kFault &&
@@ -401,6 +404,22 @@ bool Ecu::abort_by_gap_rule() const {
   return !target_ok && origin_ok;
 }
 
+// On the first driving cycle after an engagement off the lane centre (the ECU restarted during a
+// lane change): a car heading away from its nearest lane centre, towards the neighbour lane, is
+// making a lane change; the decision takes it over and completes or aborts it by its rules
+// instead of starting from lane keeping next to the leader it was leaving.
+void Ecu::resume_manoeuvre(const vehicle::State& ego) {
+  if (engaged_cycles_ != 0U) {
+    return;
+  }
+  const Meters centre = road::nearest_lane_centre(config_.road.lanes, ego.y);
+  const bool leaving = (ego.y > centre && ego.yaw > kResumeYaw) || (ego.y < centre && ego.yaw < -kResumeYaw);
+  if (leaving) {
+    decider_.resume_change(ego.yaw > Radians::zero() ? int8_t{-1} : int8_t{1},
+                           road::lane_of(config_.road.lanes, centre));
+  }
+}
+
 // The nominal requests: in active, degraded and fault (on the best estimate) the decision (one
 // slice) and the lateral control; otherwise none, and Y_N settles on the lane the car is in.
 sv::Requests Ecu::drive(sv::Mode mode) {
@@ -411,6 +430,7 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     v_hold_ = ego.v_x;
   }
   if (driving(mode) || (mode == sv::Mode::kFault && ego_est_.seeded())) {
+    resume_manoeuvre(ego);
     const decision::Outputs dout = decider_.step(decision_inputs(mode));
     y_target = dout.y_target;
     // Longitudinal control: the game's a_x, capped by the speed governor so v_x settles at v_max;

@@ -222,6 +222,7 @@ class Ecu {
   void estimate_ego();
   void estimate_kappa();
   bool abort_by_gap_rule() const;
+  void resume_manoeuvre(const vehicle::State& ego);
   supervisor::Requests drive(supervisor::Mode mode);
   const decision::Inputs& decision_inputs(supervisor::Mode mode);
   Radians steer(Meters y_target);

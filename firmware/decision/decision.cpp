@@ -161,6 +161,18 @@ Meters Decider::target_y(const vehicle::State& ego, int ref_lane) const {
   }
 }
 
+void Decider::resume_change(int8_t alpha, int origin_lane) {
+  const int target = origin_lane + (alpha < 0 ? 1 : -1);
+  if (state_ != LcState::kLaneKeeping || alpha == 0 || origin_lane < 0 ||
+      origin_lane >= params_.lanes.count || target < 0 || target >= params_.lanes.count) {
+    return;
+  }
+  state_ = LcState::kLaneChange;
+  lc_alpha_ = alpha;
+  origin_lane_ = static_cast<int8_t>(origin_lane);
+  target_lane_ = static_cast<int8_t>(target);
+}
+
 Outputs Decider::step(const Inputs& in) {
   const int ref_lane = reference_lane(in.ego);
   const Scene sc = interpret_scene(params_, in.ego, ref_lane, in.objects);

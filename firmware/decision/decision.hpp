@@ -45,6 +45,10 @@ class Decider {
   void reset();
   // One slice of the game per call (every 10 ms); a new decision every kCyclesPerSolve calls.
   Outputs step(const Inputs& in);
+  // Takes over a lane change the car is already making (the ECU restarted during one): alpha as
+  // in Outputs, from origin_lane to its neighbour; the state machine then completes or aborts it
+  // by its rules. Ignored unless lane keeping and both lanes exist.
+  void resume_change(int8_t alpha, int origin_lane);
   const GameSolver& solver() const { return solver_; }
 
  private:
