@@ -15,7 +15,8 @@
 //   I4 consecutive active cycles: |delta_k - delta_k-1| <= delta_rate_max * dt, unless the
 //      absolute (speed) bound cut the angle towards zero; |a_k - a_k-1| <= jerk_max * dt
 //      (jerk_fault * dt in fault);
-//   I5 fault: |delta| never grows (steering to straight);
+//   I5 fault: the hazard request is on, and a_x never rises above max(previous, a_fault) (it
+//      moves to a_fault or harder, docs/model.md, "Minimal-risk manoeuvres");
 //   I6 active only with every supervised message valid and the actuators available;
 //   I7 mode transitions are the machine's (init->active, active->degraded|fault,
 //      degraded->active|fault, fault->degraded), and ->init only by a reset request;
@@ -297,8 +298,10 @@ class Harness {
         const MetersPerSecond2 jerk = st.mode == sv::Mode::kFault ? p_.a_step_fault : p_.a_step_max;
         if (abs(st.a_cmd - prev_a_) > jerk) broken("I4 jerk", k, a, prev_a_.to_double());
         // I5
-        if (st.mode == sv::Mode::kFault && abs(st.delta_cmd) > abs(prev_delta_))
-          broken("I5 fault steering grows", k, d, prev_delta_.to_double());
+        if (st.mode == sv::Mode::kFault && st.a_cmd > max(prev_a_, p_.a_fault))
+          broken("I5 fault a_x rises", k, a, prev_a_.to_double());
+        if (st.mode == sv::Mode::kFault && !st.hazard_req)
+          broken("I5 fault without the hazard request", k, 0, 0);
       }
     }
     // I6
