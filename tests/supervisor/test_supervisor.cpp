@@ -4,6 +4,7 @@
 // steady-state lateral acceleration of the kinematic model recomputed in double.
 #include "tests/cmocka_cxx.hpp"
 
+#include "firmware/supervisor/minimal_risk.hpp"
 #include "firmware/supervisor/supervisor.hpp"
 
 using namespace hlad;
@@ -388,6 +389,80 @@ void test_mode_reset_returns_to_init(void**) {
   assert_true(mm.mode() == Mode::kInit);
 }
 
+// The ego estimate, against the kinematic model written again in double (Eq. 1-4): with ego
+// motion lost for 1 s the speed and yaw are predicted under the measured wheel angle and a_x,
+// while the measured position is taken as it comes; back valid, the measurement wins at once.
+void test_ego_estimate_predicts_the_lost_part_and_takes_the_measured_one(void**) {
+  EgoEstimate est;
+  est.configure(vehicle::kDefaultParams, Period::from_double(0.01));
+  EgoMeasurement m{};
+  m.motion_valid = m.pose_valid = m.steer_valid = m.powertrain_valid = true;
+  m.measured = vehicle::State{MetersPerSecond::from_double(12.0), Radians::from_double(0.02),
+                              Meters::from_double(-100.0), Meters::from_double(-3.0)};
+  m.delta_meas = Radians::from_double(0.01);
+  m.a_meas = MetersPerSecond2::from_double(-2.0);
+  est.step(m);
+  assert_true(est.seeded());
+  m.motion_valid = false;  // speed and yaw are predicted from here on
+  const double L = params::kVehicle.b_f + params::kVehicle.b_r, br = params::kVehicle.b_r;
+  double v = 12.0, yaw = 0.02;
+  for (int k = 0; k < 100; ++k) {
+    const double beta = std::atan(br / L * std::tan(0.01));
+    yaw += 0.01 * v * std::tan(beta) / br;  // Eq. 2
+    v += 0.01 * -2.0;
+    est.step(m);
+  }
+  printf("ego estimate after 1 s without ego motion: v %.4f (double %.4f) m/s, yaw %.5f (double %.5f) rad\n",
+         est.state().v_x.to_double(), v, est.state().yaw.to_double(), yaw);
+  HLAD_ASSERT_NEAR(est.state().v_x.to_double(), v, 1e-3);
+  HLAD_ASSERT_NEAR(est.state().yaw.to_double(), yaw, 2e-4);
+  HLAD_ASSERT_NEAR(est.state().y.to_double(), -3.0, 1e-9);  // the pose is still measured
+  m.motion_valid = true;
+  est.step(m);
+  HLAD_ASSERT_NEAR(est.state().v_x.to_double(), 12.0, 1e-9);
+  HLAD_ASSERT_NEAR(est.state().yaw.to_double(), 0.02, 1e-6);
+}
+
+// A lost track moves on at its last speed for exactly track_coast cycles, then is unknown; an
+// empty slot by sound frames is not coasted.
+void test_track_coast_predicts_for_the_coast_time_then_forgets(void**) {
+  TrackCoast tc;
+  tc.configure(100, Period::from_double(0.01));
+  CoastedTrack t{};
+  t.x = Meters::from_double(-120.0);
+  t.y = Meters::from_double(1.0);
+  t.v_x = MetersPerSecond::from_double(10.0);
+  t.track_id = 7;
+  tc.live(0, t);
+  tc.live(1, t);
+  for (int k = 0; k < 100; ++k) {
+    tc.lost(0);
+    assert_true(tc.track(0).valid && !tc.track(0).live);
+  }
+  HLAD_ASSERT_NEAR(tc.track(0).x.to_double(), -110.0, 1e-3);  // 1 s at 10 m/s
+  tc.lost(0);
+  assert_false(tc.track(0).valid);
+  tc.clear(1);
+  assert_false(tc.track(1).valid);
+  tc.lost(1);
+  assert_false(tc.track(1).valid);  // nothing to coast
+}
+
+// The controlled stop is due after degraded_stop_after outside active (fault time counted), in
+// degraded only; active resets the time.
+void test_mrm_timer_counts_outside_active(void**) {
+  MrmTimer t;
+  t.configure(kDefaultParams.degraded_stop_cycles);
+  assert_int_equal(kDefaultParams.degraded_stop_cycles, 1000);  // 10 s at 10 ms
+  for (int k = 0; k < 400; ++k) assert_false(t.step(Mode::kFault));
+  for (int k = 0; k < 599; ++k) assert_false(t.step(Mode::kDegraded));
+  assert_true(t.step(Mode::kDegraded));
+  assert_false(t.step(Mode::kFault));  // fault brakes anyway: no controlled stop there
+  assert_true(t.step(Mode::kDegraded));
+  assert_false(t.step(Mode::kActive));
+  assert_false(t.step(Mode::kDegraded));
+}
+
 void test_arbitrate_commands_per_mode(void**) {
   const Params& p = kDefaultParams;
   const Requests nominal{Radians::from_double(0.02), MetersPerSecond2::from_double(1.5), true, false};
@@ -546,6 +621,9 @@ int main() {
       cmocka_unit_test(test_mode_degraded_to_active_after_hold),
       cmocka_unit_test(test_mode_fault_to_degraded_when_ego_returns),
       cmocka_unit_test(test_mode_reset_returns_to_init),
+      cmocka_unit_test(test_ego_estimate_predicts_the_lost_part_and_takes_the_measured_one),
+      cmocka_unit_test(test_track_coast_predicts_for_the_coast_time_then_forgets),
+      cmocka_unit_test(test_mrm_timer_counts_outside_active),
       cmocka_unit_test(test_arbitrate_commands_per_mode),
       cmocka_unit_test(test_limit_speed_angle_bound_gives_3_mps2),
       cmocka_unit_test(test_limit_absolute_angle_and_rate),
