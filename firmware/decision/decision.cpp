@@ -85,7 +85,8 @@ void Decider::follow_change(const Inputs& in, const Scene& sc, bool trigger) {
     const Meters line = (lane_centre(params_, origin_lane_) + target_y).div_int(2);
     const bool crossed = lc_alpha_ < 0 ? ego.y > line : ego.y < line;
     const VehicleObs host = to_obs(params_, ego, in.ego_kappa);
-    if (trigger && !crossed && can_stop_behind(params_, host, pick(in.objects, sc.leader_index))) {
+    if ((trigger || in.abort_change) && !crossed &&
+        can_stop_behind(params_, host, pick(in.objects, sc.leader_index))) {
       state_ = LcState::kAbort;
     } else if (abs(ego.y - target_y) < params_.lc_done_tol) {
       state_ = LcState::kLaneKeeping;
@@ -161,6 +162,18 @@ Meters Decider::target_y(const vehicle::State& ego, int ref_lane) const {
     default:
       return lane_centre(params_, current_lane(ego, ref_lane));
   }
+}
+
+void Decider::resume_change(int8_t alpha, int origin_lane) {
+  const int target = origin_lane + (alpha < 0 ? 1 : -1);
+  if (state_ != LcState::kLaneKeeping || alpha == 0 || origin_lane < 0 ||
+      origin_lane >= params_.lanes.count || target < 0 || target >= params_.lanes.count) {
+    return;
+  }
+  state_ = LcState::kLaneChange;
+  lc_alpha_ = alpha;
+  origin_lane_ = static_cast<int8_t>(origin_lane);
+  target_lane_ = static_cast<int8_t>(target);
 }
 
 Outputs Decider::step(const Inputs& in) {
