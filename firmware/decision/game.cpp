@@ -136,10 +136,14 @@ bool GameSolver::run_slice() {
     used += job_weight(j);
     if (j < kJobsNv) {
       job_nv(j);
-    } else if (j < kJobsNv + kJobsHost) {
-      job_host(j - kJobsNv);
-    } else if (j < kJobsNv + kJobsHost + kJobsRows) {
-      job_row(j - kJobsNv - kJobsHost);
+    } else if (j < kJobCount - 1) {
+      const int k = j - kJobsNv;  // groups of 4: keep host, keep row, change host, change row
+      const int r = k / 4 + (k % 4 >= 2 ? kRowsPerAlpha : 0);
+      if (k % 2 == 0) {
+        job_host(r);
+      } else {
+        job_row(r);
+      }
     } else {
       job_search();
     }

@@ -53,32 +53,42 @@ struct GameResult {
 // over that alpha's rows: the host's a_x and the NV's reply (docs/model.md, "Decision rules").
 class GameSolver {
  public:
-  // Work items of one solve, in order: one NV trajectory (+ its own-leader cost) per column, one
-  // host trajectory per row, one bimatrix row per row, the equilibrium search.
+  // Work items of one solve, in order: one NV trajectory (+ its own-leader cost) per column, then
+  // for each a_x the lane-keeping row and the lane-change row, each its host trajectory at once
+  // followed by its bimatrix row (a row needs only its own host trajectory and the NV's; the
+  // lane-change rows keep their order of a_x), the equilibrium search last. The interleaving
+  // spreads the heavy lane-change rows evenly over the slices.
   static constexpr int kJobsNv = kMaxCols;
   static constexpr int kJobsHost = kMaxRows;
   static constexpr int kJobsRows = kMaxRows;
   static constexpr int kJobCount = kJobsNv + kJobsHost + kJobsRows + 1;
-  // Worst-case weight of each job in units of 1000 Cortex-M4 instructions, measured under QEMU with
-  // tools/insncount (`make bench-arm`, per slice) and tools/insn_profile.py: an NV trajectory (6
-  // model steps + its costs) 9.2k, a host trajectory (6 model steps + the steering law + the
-  // leaders' overlap and safe-gap tests) 11-12k, a lane-keeping bimatrix row (13 x 6 overlap
-  // tests + cost assembly) ~3k, a lane-change row (13 x 6 pair terms + trigger tests, the bench's
-  // case has the trigger's exp band) ~13k, the search ~24k; rounded up.
+  // Worst-case weight of each job in units of 100 Cortex-M4 instructions, measured under QEMU with
+  // tools/insncount (`make bench-arm`, one job per slice) and tools/insn_profile.py, with margin: an
+  // NV trajectory (6 model steps at delta = 0 + its costs) 5.3k, a host trajectory (6 model steps
+  // + the steering law + the leaders' overlap and safe-gap tests) 7.5k unsteered and 11.5-11.8k
+  // steered, for either alpha (a lane-keeping row steers back when the host is off its lane
+  // centre), a lane-keeping bimatrix row (13 x 6 overlap tests + cost assembly) 3.0k, a
+  // lane-change row (13 x 6 pair terms + trigger tests, the bench's case has the trigger's exp
+  // band) 14.2-17.0k, up to 17.6k seen in the ECU run, the search 9.5k (15.7k per solve in the ECU
+  // run's profile).
   // Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
-  static constexpr int kWeightNv = 9;
-  static constexpr int kWeightHost = 12;
-  static constexpr int kWeightRowKeep = 3;
-  static constexpr int kWeightRowChange = 15;
-  static constexpr int kWeightSearch = 25;
-  static constexpr int kSliceBudget = 72;
+  static constexpr int kWeightNv = 65;
+  static constexpr int kWeightHost = 120;
+  static constexpr int kWeightRowKeep = 38;
+  static constexpr int kWeightRowChange = 176;
+  static constexpr int kWeightSearch = 160;
+  static constexpr int kSliceBudget = 750;
   static constexpr int kMaxJobsPerSlice = 40;
   static constexpr int job_weight(int j) {
-    return j < kJobsNv                               ? kWeightNv
-           : j < kJobsNv + kJobsHost                 ? kWeightHost
-           : j < kJobsNv + kJobsHost + kRowsPerAlpha ? kWeightRowKeep
-           : j < kJobCount - 1                       ? kWeightRowChange
-                                                     : kWeightSearch;
+    if (j < kJobsNv) {
+      return kWeightNv;
+    }
+    if (j == kJobCount - 1) {
+      return kWeightSearch;
+    }
+    const int k = j - kJobsNv;  // in groups of 4: keep host, keep row, change host, change row
+    const bool change = k % 4 >= 2;
+    return k % 2 == 0 ? kWeightHost : (change ? kWeightRowChange : kWeightRowKeep);
   }
   // Slices the greedy schedule of run_slice needs (a slice runs jobs while their weights fit
   // kSliceBudget, at least one).

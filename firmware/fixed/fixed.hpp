@@ -89,6 +89,14 @@ constexpr int64_t divide_round(int64_t n, int64_t d) {
   }
   const uint64_t mn = magnitude(n);
   const uint64_t md = magnitude(d);
+  if (((mn | md) >> 32) == 0) {  // both within 32 bits: the M4's UDIV, not libgcc's 64-bit divide
+    const uint32_t n32 = static_cast<uint32_t>(mn);
+    const uint32_t d32 = static_cast<uint32_t>(md);
+    const uint32_t q32 = n32 / d32;
+    const uint32_t r32 = n32 - q32 * d32;
+    const uint64_t rounded32 = uint64_t{q32} + ((r32 >= d32 - r32) ? 1U : 0U);
+    return with_sign(rounded32, (n < 0) != (d < 0));
+  }
   const uint64_t q = mn / md;
   const uint64_t r = mn % md;
   const uint64_t rounded = q + ((r >= md - r) ? 1U : 0U);  // r >= d/2 without overflow

@@ -144,7 +144,9 @@ int32_t atan2_raw_q24(int64_t y, int64_t x) {
 void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
   // a = n * pi/2 + r with |r| <= pi/4, in Q52 (|a| < 128 rad, so a * 2^52 < 2^59).
   const int64_t a_q52 = static_cast<int64_t>(angle_q24) * (int64_t{1} << 28);
-  const int64_t n = divide_round(a_q52, kHalfPiQ52);
+  // |a| < pi/4 (the usual yaw and steer angles): n = 0 without the 64-bit division.
+  const bool small = 2 * magnitude(a_q52) < static_cast<uint64_t>(kHalfPiQ52);
+  const int64_t n = small ? 0 : divide_round(a_q52, kHalfPiQ52);
   const int64_t r_q30 = shift_right_round(a_q52 - n * kHalfPiQ52, 22);
   const int64_t s = sin_small_q30(r_q30);
   const int64_t c = cos_small_q30(r_q30);
@@ -170,7 +172,8 @@ void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
 
 Radians wrap_pi(Radians a) {
   const int64_t a_q52 = static_cast<int64_t>(a.raw()) * (int64_t{1} << 28);
-  const int64_t n = divide_round(a_q52, kTwoPiQ52);
+  const bool small = 2 * magnitude(a_q52) < static_cast<uint64_t>(kTwoPiQ52);  // |a| < pi: n = 0
+  const int64_t n = small ? 0 : divide_round(a_q52, kTwoPiQ52);
   int64_t r_q24 = shift_right_round(a_q52 - n * kTwoPiQ52, 28);
   const int64_t pi_q24 = kPi.raw();
   if (r_q24 >= pi_q24) {  // the half-open end: +pi maps to -pi

@@ -16,8 +16,11 @@ struct Derivative {
 // cos(phi + beta) / cos(beta) = cos(phi) - sin(phi) tan(beta) and
 // sin(phi + beta) / cos(beta) = sin(phi) + cos(phi) tan(beta)  (Eq. 2 and 4, rewritten).
 // Computed as share * sin / cos in Q30/Q24: fx::tan's Q16 result would cost 1e-4 relative.
-Q24 tan_beta(const Params& p, Radians delta_f) {
-  const Q30 rear_share = div<Q30>(p.b_r, p.b_f + p.b_r);
+// delta_f = 0 (the NV's and the leaders' straight runs) gives sin = 0 and so exactly 0.
+Q24 tan_beta(Q30 rear_share, Radians delta_f) {
+  if (delta_f == Radians::zero()) {
+    return Q24::zero();
+  }
   const fx::SinCos sc = fx::sincos(delta_f);
   return div<Q24>(mul<Q30>(rear_share, sc.sin), sc.cos);
 }
@@ -38,11 +41,11 @@ MetersPerSecond clamp_speed(const Params& p, MetersPerSecond v) {
 }  // namespace
 
 RadiansPerSecond Model::yaw_rate(const State& s, const Control& u) const {
-  return div<RadiansPerSecond>(mul<Q24>(s.v_x, tan_beta(params_, u.delta_f)), params_.b_r);
+  return div<RadiansPerSecond>(mul<Q24>(s.v_x, tan_beta(rear_share_, u.delta_f)), params_.b_r);
 }
 
 State Model::step(const State& s, const Control& u, Period dt) const {
-  const Q24 tb = tan_beta(params_, u.delta_f);
+  const Q24 tb = tan_beta(rear_share_, u.delta_f);
   const Derivative k1 = derivative(params_, s, u.a_x, tb);
   State predicted{clamp_speed(params_, s.v_x + mul<MetersPerSecond>(k1.dv, dt)),
                   s.yaw + mul<Radians>(k1.dyaw, dt), s.x + mul<Meters>(k1.dx, dt),

@@ -36,11 +36,19 @@ struct Control {
 // Upper bound of predict()'s horizon, in steps: storage is the caller's, sized by this.
 inline constexpr int kMaxPredictionSteps = 64;
 
+// b_r / (b_f + b_r), the rear share of the wheelbase in tan(beta) (Eq. 3).
+constexpr Q30 rear_share_of(const Params& p) {
+  return div<Q30>(p.b_r, p.b_f + p.b_r);
+}
+
 class Model {
  public:
   constexpr Model() = default;
-  explicit constexpr Model(const Params& p) : params_(p) {}
-  void configure(const Params& p) { params_ = p; }
+  explicit constexpr Model(const Params& p) : params_(p), rear_share_(rear_share_of(p)) {}
+  void configure(const Params& p) {
+    params_ = p;
+    rear_share_ = rear_share_of(p);
+  }
   const Params& params() const { return params_; }
 
   // One step of length dt with u held (Heun). The speed stays in [0, v_x_max].
@@ -55,6 +63,7 @@ class Model {
 
  private:
   Params params_ = kDefaultParams;
+  Q30 rear_share_ = rear_share_of(kDefaultParams);  // per configuration, not per step
 };
 
 }  // namespace hlad::vehicle

@@ -56,6 +56,26 @@ static void test_divide_rounds_and_defines_division_by_zero(void** /*state*/) {
   assert_true(Q16::one().div_int(0) == Q16::max());
 }
 
+// The rounded quotient on both sides of the 32-bit fast path (UDIV) and at its ties.
+static void test_divide_round_across_the_32_bit_boundary(void** /*state*/) {
+  using hlad::fixed_detail::divide_round;
+  assert_true(divide_round(7, 2) == 4);  // 3.5, ties away from zero
+  assert_true(divide_round(-7, 2) == -4);
+  assert_true(divide_round(7, -2) == -4);
+  assert_true(divide_round(5, 3) == 2);  // 1.67
+  assert_true(divide_round(4, 3) == 1);  // 1.33
+  assert_true(divide_round(4294967295LL, 1) == 4294967295LL);
+  assert_true(divide_round(4294967295LL, 4294967295LL) == 1);
+  assert_true(divide_round(4294967295LL, 2) == 2147483648LL);    // 2147483647.5
+  assert_true(divide_round(-4294967295LL, 2) == -2147483648LL);  // the same magnitude, negative
+  assert_true(divide_round(4294967296LL, 2) == 2147483648LL);    // numerator past 32 bits
+  assert_true(divide_round(4294967297LL, 2) == 2147483649LL);    // 2147483648.5
+  assert_true(divide_round(2147483648LL, 4294967295LL) == 1);    // just above one half
+  assert_true(divide_round(2147483647LL, 4294967295LL) == 0);    // just below one half
+  assert_true(divide_round(3, 4294967296LL) == 0);               // denominator past 32 bits
+  assert_true(divide_round(6442450944LL, 4294967296LL) == 2);    // 1.5 in the 64-bit path
+}
+
 static void test_format_conversion_rounds_and_saturates(void** /*state*/) {
   // Q24 -> Q16 drops 8 bits: raw 384 = 1.5 Q16 steps rounds to 2.
   assert_int_equal(hlad::fixed_cast<Q16>(Q24::from_raw(384)).raw(), 2);
@@ -95,6 +115,7 @@ int main(void) {
       cmocka_unit_test(test_add_subtract_saturate),
       cmocka_unit_test(test_multiply_rounds_and_saturates),
       cmocka_unit_test(test_divide_rounds_and_defines_division_by_zero),
+      cmocka_unit_test(test_divide_round_across_the_32_bit_boundary),
       cmocka_unit_test(test_format_conversion_rounds_and_saturates),
       cmocka_unit_test(test_mixed_format_multiply_and_divide),
       cmocka_unit_test(test_comparisons_and_helpers),
