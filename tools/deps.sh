@@ -6,6 +6,7 @@ packages=(
   build-essential cmake g++ clang clang-tidy clang-format cppcheck python3  # toolchain, lint
   libcmocka-dev libeigen3-dev libfuzzylite-dev libbenchmark-dev libnlopt-dev  # tests, bench, fit
   libclang-rt-14-dev                                                          # libFuzzer runtime
+  libssl-dev                                                                  # OpenSSL: the CMAC cross-check (host tests)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib   # ECU cross build
   qemu-system-arm                                                             # ECU image under emulation
   qemu-system-x86 busybox-static can-utils kmod cpio iproute2 xz-utils zstd time  # vcan harness

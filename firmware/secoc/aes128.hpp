@@ -1,0 +1,42 @@
+// AES-128 encryption (FIPS-197) in constant time: bitsliced, two blocks at once, no table and no
+// branch that depends on the key or the data (firmware/secoc/README.md, "Constant time").
+//
+// The state of two blocks is held as eight 32-bit bit planes: plane i holds bit i of each of the
+// 32 bytes, the byte in row r, column c of block b at bit 8r + 2c + b. SubBytes is a Boolean
+// circuit over the planes (inversion in GF(((2^2)^2)^2), tools/gen/aes_sbox.py derives the basis
+// changes); ShiftRows is never applied to the state: round j works on the state permuted by
+// ShiftRows^-j (a "fixsliced" representation), so its MixColumns mixes rotated diagonals instead
+// of columns and its round key is stored permuted the same way.
+#pragma once
+
+#include <cstdint>
+
+namespace hlad::secoc {
+
+inline constexpr int kBlockBytes = 16;
+struct Block {
+  uint8_t b[kBlockBytes];
+};
+// An AES-128 key. Never logged: nothing in hlad prints or stores one outside the key slot.
+struct Key {
+  uint8_t b[kBlockBytes];
+};
+
+class Aes128 {
+ public:
+  // Expands the key (once, at start: about 3,000 instructions on the Cortex-M4).
+  void configure(const Key& key);
+  // Encrypts two blocks with the key at the cost of one (in and out may alias).
+  void encrypt2(const Block& in0, const Block& in1, Block* out0, Block* out1) const;
+  void encrypt(const Block& in, Block* out) const;
+  // Forgets the key (the round keys are overwritten).
+  void reset();
+
+  static constexpr int kRounds = 10;
+  static constexpr int kPlanes = 8;
+
+ private:
+  uint32_t rk_[kRounds + 1][kPlanes] = {};  // bitsliced round keys, permuted for the fixslicing
+};
+
+}  // namespace hlad::secoc
