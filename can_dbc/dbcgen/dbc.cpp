@@ -567,6 +567,7 @@ class Parser {
     if (m && !s) {
       if (name == "GenMsgCycleTime") m->cycle_time_ms = static_cast<int64_t>(v);
       if (name == "HladMsgTimeout") m->timeout_ms = static_cast<int64_t>(v);
+      if (name == "HladSecOcDataId") m->data_id = static_cast<int64_t>(v);
     }
     if (object.empty() && name == "Baudrate") db_->baudrate = static_cast<int64_t>(v);
     return semicolon(start);
@@ -720,7 +721,8 @@ bool check_names(Database* db, Error* err) {
                          ", which another message or the codec already uses");
     }
     std::set<std::string> fields;
-    std::set<std::string> constants = {"kId", "kLength", "kPeriodMs", "kTimeoutMs", "kHasE2E", "kName"};
+    std::set<std::string> constants = {"kId",     "kLength", "kPeriodMs", "kTimeoutMs",
+                                       "kHasE2E", "kName",   "kSecured",  "kDataId"};
     for (const auto& s : m.signals) {
       const std::string f = snake(s.name);
       if (f[0] == '_' || is_cpp_keyword(f)) {
@@ -748,8 +750,61 @@ bool check_names(Database* db, Error* err) {
 
 }  // namespace
 
+// SecOC profile 1 (firmware/secoc): a message is secured exactly when it has FRESHNESS and MAC;
+// then the layout is fixed (payload bits 0..19, FRESHNESS 20..27, MAC 28..51, then the E2E
+// COUNTER and CHECKSUM) and it carries a data id of its own.
+static bool check_secured(Database* db, Error* err, Message* m, std::set<int64_t>* data_ids) {
+  const Signal* fv = nullptr;
+  const Signal* mac = nullptr;
+  for (const auto& s : m->signals) {
+    if (s.name == "FRESHNESS") fv = &s;
+    if (s.name == "MAC") mac = &s;
+  }
+  if (fv == nullptr && mac == nullptr) {
+    if (m->data_id != 0) {
+      return fail_at(db, err, m->line, m->name + " has a HladSecOcDataId but no FRESHNESS and MAC");
+    }
+    return true;
+  }
+  if ((fv == nullptr) != (mac == nullptr)) {
+    return fail_at(
+        db, err, m->line,
+        m->name + " has " + (fv ? "FRESHNESS without MAC" : "MAC without FRESHNESS") + " (SecOC needs both)");
+  }
+  const auto field = [](const Signal& s, unsigned start, unsigned length) {
+    return !s.motorola && !s.is_signed && s.start_bit == start && s.length == length &&
+           field_kind(s) == FieldKind::kInt;
+  };
+  if (!field(*fv, 20, 8)) {
+    return fail_at(db, err, fv->line, "FRESHNESS of " + m->name + " must be 8-bit unsigned Intel at bit 20");
+  }
+  if (!field(*mac, 28, 24)) {
+    return fail_at(db, err, mac->line, "MAC of " + m->name + " must be 24-bit unsigned Intel at bit 28");
+  }
+  if (m->dlc != 8 || !m->e2e) {
+    return fail_at(db, err, m->line,
+                   "secured message " + m->name + " must be 8 bytes with COUNTER and CHECKSUM");
+  }
+  for (const auto& s : m->signals) {
+    if (&s != fv && &s != mac && s.name != "COUNTER" && s.name != "CHECKSUM" && (s.bit_mask >> 20) != 0U) {
+      return fail_at(
+          db, err, s.line,
+          "signal " + s.name + " of secured message " + m->name + " lies outside the payload bits 0..19");
+    }
+  }
+  if (m->data_id == 0)
+    return fail_at(db, err, m->line, "secured message " + m->name + " has no HladSecOcDataId");
+  if (!data_ids->insert(m->data_id).second) {
+    return fail_at(db, err, m->line,
+                   "HladSecOcDataId " + std::to_string(m->data_id) + " of " + m->name + " is used twice");
+  }
+  m->secured = true;
+  return true;
+}
+
 bool check_dbc(Database* db, Error* err) {
   if (db->messages.empty()) return fail_at(db, err, 1, "no messages (BO_) in the file");
+  std::set<int64_t> data_ids;
   if (!check_names(db, err)) return false;
   std::set<std::string> nodes(db->nodes.begin(), db->nodes.end());
   for (auto& m : db->messages) {
@@ -882,6 +937,7 @@ bool check_dbc(Database* db, Error* err) {
       }
       m.e2e = true;
     }
+    if (!check_secured(db, err, &m, &data_ids)) return false;
   }
   return true;
 }

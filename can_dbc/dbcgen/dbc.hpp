@@ -64,6 +64,8 @@ struct Message {
   int64_t cycle_time_ms = 0;  // GenMsgCycleTime
   int64_t timeout_ms = 0;     // HladMsgTimeout
   bool e2e = false;           // has COUNTER and CHECKSUM (derived by check_dbc)
+  int64_t data_id = 0;        // HladSecOcDataId (0: none)
+  bool secured = false;       // has FRESHNESS and MAC, SecOC profile 1 (derived by check_dbc)
 };
 
 struct AttributeDef {

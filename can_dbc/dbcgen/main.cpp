@@ -157,6 +157,9 @@ void write_header(std::ostream& o, const Database& db, const std::string& ns) {
     o << "  static constexpr uint32_t kTimeoutMs = " << m.timeout_ms << ";  // 0 = not supervised\n";
     o << "  static constexpr bool kHasE2E = " << (m.e2e ? "true" : "false") << ";\n";
     o << "  static constexpr const char* kName = " << c_string(m.name) << ";\n";
+    o << "  static constexpr bool kSecured = " << (m.secured ? "true" : "false")
+      << ";  // FRESHNESS + MAC (firmware/secoc)\n";
+    o << "  static constexpr uint16_t kDataId = " << m.data_id << "u;  // HladSecOcDataId, 0 = none\n";
     for (const auto& s : m.signals) {
       const FieldKind k = hlad::dbc::field_kind(s);
       if (k == FieldKind::kQ16) continue;
@@ -175,11 +178,12 @@ void write_header(std::ostream& o, const Database& db, const std::string& ns) {
   }
   o << "struct MessageInfo {\n  uint32_t id;\n  uint8_t length;\n  uint32_t period_ms;\n  uint32_t "
        "timeout_ms;\n"
-       "  bool e2e;\n  const char* name;\n};\n";
+       "  bool e2e;\n  const char* name;\n  bool secured;\n  uint16_t data_id;\n};\n";
   o << "inline constexpr MessageInfo kMessages[] = {\n";
   for (const auto& m : db.messages) {
     o << "    {0x" << std::hex << m.id << std::dec << "u, " << m.dlc << ", " << m.cycle_time_ms << ", "
-      << m.timeout_ms << ", " << (m.e2e ? "true" : "false") << ", " << c_string(m.name) << "},\n";
+      << m.timeout_ms << ", " << (m.e2e ? "true" : "false") << ", " << c_string(m.name) << ", "
+      << (m.secured ? "true" : "false") << ", " << m.data_id << "u},\n";
   }
   o << "};\ninline constexpr int kMessageCount = static_cast<int>(sizeof(kMessages) / "
        "sizeof(kMessages[0]));\n\n";
@@ -445,15 +449,15 @@ long frame_bits(unsigned dlc) {
 void report(const Database& db) {
   const double bitrate = static_cast<double>(db.baudrate ? db.baudrate : 500000);
   double total = 0;
-  std::printf("%-22s %6s %4s %7s %8s %4s %10s\n", "message", "id", "dlc", "period", "timeout", "e2e",
-              "bit/s");
+  std::printf("%-22s %6s %4s %7s %8s %4s %6s %10s\n", "message", "id", "dlc", "period", "timeout", "e2e",
+              "secoc", "bit/s");
   for (const auto& m : db.messages) {
     const double bps =
         m.cycle_time_ms > 0 ? frame_bits(m.dlc) * 1000.0 / static_cast<double>(m.cycle_time_ms) : 0.0;
     total += bps;
-    std::printf("%-22s 0x%03X %4u %5lldms %6lldms %4s %10.0f\n", m.name.c_str(), m.id, m.dlc,
+    std::printf("%-22s 0x%03X %4u %5lldms %6lldms %4s %6s %10.0f\n", m.name.c_str(), m.id, m.dlc,
                 static_cast<long long>(m.cycle_time_ms), static_cast<long long>(m.timeout_ms),
-                m.e2e ? "yes" : "no", bps);
+                m.e2e ? "yes" : "no", m.secured ? "yes" : "no", bps);
   }
   std::printf("bus load (worst-case stuffing): %.0f bit/s of %.0f = %.2f %%\n", total, bitrate,
               100.0 * total / bitrate);

@@ -11,6 +11,16 @@ namespace {
 static_assert(can::EcuSteeringCmd::kHasE2E && can::EcuAccelCmd::kHasE2E && can::EcuStatus::kHasE2E,
               "the ECU's frames carry COUNTER/CHECKSUM");
 static_assert(kMaxRxPerCycle >= 4 * (6 + 8 + 1 + 1), "RX bound: 4x the worst cycle's frames");
+static_assert(can::EcuSteeringCmd::kSecured && can::EcuAccelCmd::kSecured && can::VehSteerStatus::kSecured &&
+                  can::VehPowertrainStatus::kSecured,
+              "the commands and the actuator status are authenticated (firmware/secoc)");
+static_assert(kMaxSecuredRxPerCycle <= secoc::kMaxBatch, "one verification batch per cycle");
+static_assert(params::kSecoc.freshness_window >= 1.0 && params::kSecoc.freshness_window <= 255.0,
+              "the window must fit the 8-bit truncated freshness value");
+constexpr uint16_t kSyncPeriodCycles =
+    static_cast<uint16_t>(ct::round_nonneg(params::kSecoc.sync_period / params::kControl.cycle_time));
+static_assert(kSyncPeriodCycles >= 1U && kSyncPeriodCycles * 10U == can::EcuFreshnessSync::kPeriodMs,
+              "the sync frame's period is the DBC's");
 static_assert(sv::kObjectSlots <= decision::kMaxObjects, "every object slot fits the decision's list");
 // The lateral control runs in active and degraded only, which the mode machine enters only with
 // valid fault-class inputs: the ego motion and pose the steering needs are valid there.
@@ -65,17 +75,22 @@ bool decode_obj_info(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFac
   return ok;
 }
 
-// Packs M with the next alive counter, seals it (E2E) and sends it; true when the port took it.
+// M packed with the next alive counter (the CHECKSUM is written by send_e2e).
 template <typename M>
-bool send_sealed(hal::CanPort& port, M msg, uint8_t* counter) {
+hal::CanFrame packed(M msg, uint8_t* counter) {
   msg.counter = *counter;
   *counter = static_cast<uint8_t>((*counter + 1U) & 0x0FU);
   hal::CanFrame f;
   f.id = M::kId;
   f.dlc = M::kLength;
   can::pack(msg, f.data);
-  can::e2e_seal(f.id, f.data, f.dlc);
-  return port.send(f) == hal::CanStatus::kOk;
+  return f;
+}
+
+// Seals the CHECKSUM (E2E, over the MAC too) and sends; true when the port took the frame.
+bool send_e2e(hal::CanPort& port, hal::CanFrame* f) {
+  can::e2e_seal(f->id, f->data, f->dlc);
+  return port.send(*f) == hal::CanStatus::kOk;
 }
 
 bool driving(sv::Mode mode) {
@@ -85,12 +100,12 @@ bool driving(sv::Mode mode) {
 }  // namespace
 
 hal::CanStatus Ecu::install_filters(hal::CanPort& port) {
-  // SIM_Sync; ego motion + pose (0x110-0x111); lane info; actuator status (0x130-0x131); objects
-  // (0x200-0x207).
+  // SIM_Sync; ego motion + pose (0x110-0x111); lane info; actuator status and its freshness sync
+  // (0x130-0x132); objects (0x200-0x207).
   static const hal::CanFilter kFilters[] = {
-      {can::SimSync::kId, hal::kCanStdIdMask},     {can::VehEgoMotion::kId, 0x7FEU},
-      {can::VehLaneInfo::kId, hal::kCanStdIdMask}, {can::VehSteerStatus::kId, 0x7FEU},
-      {can::VehObjMotion0::kId, 0x7F8U},
+      {can::SimSync::kId, hal::kCanStdIdMask},          {can::VehEgoMotion::kId, 0x7FEU},
+      {can::VehLaneInfo::kId, hal::kCanStdIdMask},      {can::VehSteerStatus::kId, 0x7FEU},
+      {can::VehFreshnessSync::kId, hal::kCanStdIdMask}, {can::VehObjMotion0::kId, 0x7F8U},
   };
   static_assert(can::VehEgoPose::kId == (can::VehEgoMotion::kId | 1U), "0x110/0x111 share a filter");
   static_assert(can::VehPowertrainStatus::kId == (can::VehSteerStatus::kId | 1U),
@@ -113,6 +128,28 @@ void Ecu::configure(const Config& c) {
   reset();
 }
 
+secoc::SlotCheck Ecu::provision(const secoc::KeySlot& slot) {
+  const secoc::SlotCheck check = secoc::check_slot(slot);
+  key_valid_ = check == secoc::SlotCheck::kOk;
+  if (key_valid_) {
+    cmac_.configure(secoc::slot_key(slot));
+  } else {
+    cmac_.reset();
+  }
+  const secoc::Cmac* key = key_valid_ ? &cmac_ : nullptr;
+  secoc_tx_.configure(secoc::TxParams{key, key_valid_ ? uint64_t{slot.epoch} << 32 : 0U, kSyncPeriodCycles});
+  secoc::RxParams rx{};
+  rx.cmac = key;
+  rx.channels[0] = secoc::Channel{can::VehSteerStatus::kId, can::VehSteerStatus::kDataId};
+  rx.channels[1] = secoc::Channel{can::VehPowertrainStatus::kId, can::VehPowertrainStatus::kDataId};
+  rx.channel_count = 2;
+  rx.window = static_cast<uint16_t>(params::kSecoc.freshness_window);
+  rx.known_freshness = 0U;  // the actuators' epoch 0 at provisioning
+  secoc_rx_.configure(rx);
+  status_.key_valid = key_valid_;
+  return check;
+}
+
 void Ecu::reset() {
   monitor_.reset();
   modes_.reset();
@@ -124,6 +161,7 @@ void Ecu::reset() {
   near_path_.reset();
   in_ = Latest{};
   status_ = Status{};
+  status_.key_valid = key_valid_;
   decision_in_ = decision::Inputs{};  // every object entry invalid
   // The TX alive counters run on through a reset: the frame streams did not restart, and a
   // receiver checking +1 mod 16 must not see a jump when the simulator restarts a scenario.
@@ -135,16 +173,39 @@ void Ecu::reset() {
 
 void Ecu::receive_all(hal::CanPort& port, uint64_t now_us) {
   status_.rx_frames = 0;
-  backlog_ = false;
+  staged_count_ = 0;
+  backlog_ = true;  // unless the port runs dry before the bound: frames may still be pending
   for (int i = 0; i < kMaxRxPerCycle; ++i) {  // bounded: the rest waits for the next cycle
     hal::CanFrame f;
     if (port.receive(&f) != hal::CanStatus::kOk) {
-      return;
+      backlog_ = false;
+      break;
     }
     ++status_.rx_frames;
     on_frame(f, now_us);
   }
-  backlog_ = true;  // the bound was reached: frames may still be pending (counted as a condition)
+  verify_staged(now_us);
+}
+
+void Ecu::stage_secured(const hal::CanFrame& f, uint64_t now_us) {
+  if (staged_count_ < kMaxSecuredRxPerCycle) {
+    staged_[staged_count_++] = f;
+  } else {
+    on_secured_frame(f, false, now_us);  // beyond the cycle's capacity: rejected unverified
+  }
+}
+
+// One batch: the MACs of the cycle's actuator status frames, two per AES call; then each frame,
+// in arrival order, goes to its check row with the verdict.
+void Ecu::verify_staged(uint64_t now_us) {
+  const hal::CanFrame* frames[kMaxSecuredRxPerCycle];
+  secoc::Verdict verdicts[kMaxSecuredRxPerCycle];
+  for (int i = 0; i < staged_count_; ++i) frames[i] = &staged_[i];
+  secoc_rx_.verify(frames, staged_count_, verdicts, kRxMacCallsPerCycle);
+  for (int i = 0; i < staged_count_; ++i) {
+    on_secured_frame(staged_[i], verdicts[i] == secoc::Verdict::kAuthentic, now_us);
+  }
+  staged_count_ = 0;
 }
 
 bool Ecu::accept(sv::Msg m, const sv::FrameFacts& facts, bool decoded, uint64_t now_us) {
@@ -224,30 +285,45 @@ bool Ecu::on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us) {
       }
       return true;
     }
-    case can::VehSteerStatus::kId: {
-      can::VehSteerStatus d{};
-      const bool ok = decode(f, &d, &facts);
-      facts.signal[0] = d.steer_angle;
-      if (accept(sv::kSteerStatus, facts, ok, now_us)) {
-        in_.steer_angle = fixed_cast<Radians>(d.steer_angle);
-        in_.steer_available = d.steer_available;
-        in_.steer_fault = d.steer_fault;
-      }
+    case can::VehSteerStatus::kId:
+    case can::VehPowertrainStatus::kId:
+      stage_secured(f, now_us);
       return true;
-    }
-    case can::VehPowertrainStatus::kId: {
-      can::VehPowertrainStatus d{};
-      const bool ok = decode(f, &d, &facts);
-      facts.signal[0] = d.ax_meas;
-      if (accept(sv::kPowertrainStatus, facts, ok, now_us)) {
-        in_.a_meas = d.ax_meas;
-        in_.pt_available = d.pt_available;
-        in_.pt_fault = d.pt_fault;
+    case can::VehFreshnessSync::kId: {
+      can::VehFreshnessSync d{};
+      if (f.dlc == can::VehFreshnessSync::kLength && can::e2e_checksum_ok(f.id, f.data, f.dlc) &&
+          can::unpack(f.data, f.dlc, &d) == can::DecodeStatus::kOk) {
+        secoc_rx_.on_sync(uint64_t{d.freshness_lo} | (uint64_t{d.freshness_hi} << 24));
       }
       return true;
     }
     default:
       return false;
+  }
+}
+
+// The actuator status after its SecOC verdict (authentic false: rejected by the check row).
+void Ecu::on_secured_frame(const hal::CanFrame& f, bool authentic, uint64_t now_us) {
+  sv::FrameFacts facts;
+  facts.authentic = authentic;
+  if (f.id == can::VehSteerStatus::kId) {
+    can::VehSteerStatus d{};
+    const bool ok = decode(f, &d, &facts);
+    facts.signal[0] = d.steer_angle;
+    if (accept(sv::kSteerStatus, facts, ok, now_us)) {
+      in_.steer_angle = fixed_cast<Radians>(d.steer_angle);
+      in_.steer_available = d.steer_available;
+      in_.steer_fault = d.steer_fault;
+    }
+  } else {
+    can::VehPowertrainStatus d{};
+    const bool ok = decode(f, &d, &facts);
+    facts.signal[0] = d.ax_meas;
+    if (accept(sv::kPowertrainStatus, facts, ok, now_us)) {
+      in_.a_meas = d.ax_meas;
+      in_.pt_available = d.pt_available;
+      in_.pt_fault = d.pt_fault;
+    }
   }
 }
 
@@ -291,8 +367,9 @@ bool Ecu::actuators_ok() const {
 // (they restart clean when the ego data returns). Only reset() enters init.
 sv::Mode Ecu::update_mode() {
   sv::ModeInputs mi{};
-  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && config_valid_;
-  mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && config_valid_;
+  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && config_valid_ && key_valid_;
+  mi.degraded_class_ok =
+      monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && config_valid_ && key_valid_;
   const sv::Mode mode = modes_.step(mi);
   if (modes_.changed() && mode == sv::Mode::kFault) {
     decider_.reset();
@@ -424,6 +501,9 @@ void Ecu::report(const hal::CanPort& port, sv::Mode mode, uint64_t now_us) {
   status_.mode_changed = modes_.changed();
   status_.cycle_load = cycle_load_;
   status_.config_valid = config_valid_;
+  status_.key_valid = key_valid_;
+  const secoc::RxStats& a = secoc_rx_.stats();
+  status_.rx_not_authentic = a.stale + a.mac_mismatch + a.over_budget;
   status_.now_us = now_us;
   ++status_.cycle;
 }
@@ -444,14 +524,46 @@ void Ecu::send_all(hal::CanPort& port) {
   st.cycle_load = status_.cycle_load;
   st.target_y = status_.y_target;  // ground-frame Y of the target lane centre
 
-  const bool steer_sent = send_sealed(port, steer, &tx_counter_steer_);
-  const bool accel_sent = send_sealed(port, accel, &tx_counter_accel_);
-  const bool status_sent = send_sealed(port, st, &tx_counter_status_);
-  const bool sent = steer_sent && accel_sent && status_sent;
+  // Both commands authenticated in one AES call. Three frames per cycle, as many as bxCAN has
+  // transmit mailboxes: when the freshness sync is due and the status is the one last sent (the
+  // vehicle holds it), ECU_FreshnessSync takes the status's place, before the commands.
+  hal::CanFrame steer_f = packed(steer, &tx_counter_steer_);
+  hal::CanFrame accel_f = packed(accel, &tx_counter_accel_);
+  secoc_tx_.protect2(&steer_f, can::EcuSteeringCmd::kDataId, &accel_f, can::EcuAccelCmd::kDataId);
+  uint8_t status_bytes[8];
+  can::pack(st, status_bytes);  // COUNTER 0: the content only
+  bool same = status_sent_once_;
+  for (int i = 0; i < 8; ++i) same = same && status_bytes[i] == last_status_[i];
+  sync_pending_ = sync_pending_ || secoc_tx_.sync_due();
+  const bool sync_now = sync_pending_ && same;
+  const bool sync_sent = !sync_now || send_freshness_sync(port);
+  const bool steer_sent = send_e2e(port, &steer_f);
+  const bool accel_sent = send_e2e(port, &accel_f);
+  bool status_sent = true;
+  if (sync_now) {
+    sync_pending_ = false;
+  } else {
+    hal::CanFrame status_f = packed(st, &tx_counter_status_);
+    status_sent = send_e2e(port, &status_f);
+    for (int i = 0; i < 8; ++i) last_status_[i] = status_bytes[i];
+    status_sent_once_ = true;
+  }
+  secoc_tx_.end_cycle();
+  const bool sent = sync_sent && steer_sent && accel_sent && status_sent;
   if (!sent) {
     ++status_.tx_failed;
   }
   tx_failed_last_ = !sent;
+}
+
+// ECU_FreshnessSync: the full freshness value of this cycle's secured frames.
+bool Ecu::send_freshness_sync(hal::CanPort& port) {
+  can::EcuFreshnessSync m{};
+  const uint64_t fv = secoc_tx_.freshness();
+  m.freshness_lo = static_cast<uint32_t>(fv & 0xFFFFFFU);
+  m.freshness_hi = static_cast<uint32_t>((fv >> 24) & 0xFFFFFFU);
+  hal::CanFrame f = packed(m, &tx_counter_sync_);
+  return send_e2e(port, &f);
 }
 
 }  // namespace hlad::ecu

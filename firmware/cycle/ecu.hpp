@@ -26,6 +26,8 @@
 #include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
 #include "firmware/road/lanes.hpp"
+#include "firmware/secoc/key_slot.hpp"
+#include "firmware/secoc/secoc.hpp"
 #include "firmware/steering/lane_path.hpp"
 #include "firmware/steering/steering.hpp"
 #include "firmware/supervisor/supervisor.hpp"
@@ -41,6 +43,12 @@ inline constexpr int kMaxRxPerCycle = 64;
 // The control cycle, [control] cycle_time (10 ms: 100 Hz).
 inline constexpr uint64_t kCycleUs =
     static_cast<uint64_t>(ct::round_nonneg(params::kControl.cycle_time * 1e6));
+// Secured frames (the actuator status) held per cycle for one batched verification: the two of a
+// cycle and room for as many again (forged or replayed ones beside them); more are rejected.
+inline constexpr int kMaxSecuredRxPerCycle = 8;
+// AES calls per cycle for verifying them (two frames each): the cycle budget's share for the
+// receive side (firmware/secoc/README.md, "Cost"); frames beyond it are rejected unverified.
+inline constexpr int kRxMacCallsPerCycle = 2;
 
 struct Road {
   road::Lanes lanes;
@@ -149,19 +157,26 @@ struct Status {
   uint32_t rx_rejected = 0;               // supervised frames rejected since reset
   uint32_t rx_unknown = 0;                // frames with an id the ECU does not consume, since reset
   uint32_t tx_failed = 0;                 // command/status frames the port refused, since reset
+  uint32_t rx_not_authentic = 0;          // secured frames that failed verification, since provision()
   uint8_t cycle_load = 0;                 // as sent (set by the host loop, set_cycle_load)
   bool reset_requested = false;           // a SIM_Sync with MODE_REQ = 1 reset the ECU this cycle
   bool config_valid = true;               // false: a module refused its parameters, the ECU stays in init
+  bool key_valid = false;                 // false: no valid key slot, the ECU stays in init
 };
 
 class Ecu {
  public:
   void configure(const Config& c);
+  // The key slot read at start (firmware/secoc/key_slot.hpp): the SecOC key and the freshness
+  // epoch. Without a valid slot the ECU stays in init (status().key_valid false). The freshness
+  // state survives reset(): the frame streams go on.
+  secoc::SlotCheck provision(const secoc::KeySlot& slot);
   void reset();
   // One 10 ms cycle at time now_us (monotonic microseconds: the frame timeouts are measured on it).
   void step(hal::CanPort& port, uint64_t now_us);
   const Status& status() const { return status_; }
   const supervisor::RxMonitor& monitor() const { return monitor_; }
+  const secoc::Receiver& secoc_receiver() const { return secoc_rx_; }
   // The acceptance filters for the frames the ECU consumes (call once after opening the port).
   static hal::CanStatus install_filters(hal::CanPort& port);
   // Cycle load (% of the 10 ms budget) measured by the host loop, reported in the next ECU_Status.
@@ -204,6 +219,10 @@ class Ecu {
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
   void on_sync(const hal::CanFrame& f);
   bool on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us);
+  // The actuator status frames (secured): held during receive, verified together afterwards.
+  void stage_secured(const hal::CanFrame& f, uint64_t now_us);
+  void verify_staged(uint64_t now_us);
+  void on_secured_frame(const hal::CanFrame& f, bool authentic, uint64_t now_us);
   template <int K, typename Motion, typename Info>
   bool on_object_frame(const hal::CanFrame& f, uint64_t now_us);
   // The supervisor's verdict on one frame; true when it was accepted and decoded.
@@ -217,6 +236,7 @@ class Ecu {
   void limit_outputs(supervisor::Mode mode, const supervisor::Requests& nominal);
   void report(const hal::CanPort& port, supervisor::Mode mode, uint64_t now_us);
   void send_all(hal::CanPort& port);
+  bool send_freshness_sync(hal::CanPort& port);
   bool actuators_ok() const;
 
   Config config_ = kConfigHlmA;
@@ -234,6 +254,16 @@ class Ecu {
   uint8_t tx_counter_steer_ = 0;
   uint8_t tx_counter_accel_ = 0;
   uint8_t tx_counter_status_ = 0;
+  uint8_t tx_counter_sync_ = 0;
+  secoc::Cmac cmac_;  // the key: one schedule for sending and receiving
+  secoc::Transmitter secoc_tx_;
+  secoc::Receiver secoc_rx_;
+  hal::CanFrame staged_[kMaxSecuredRxPerCycle];
+  int staged_count_ = 0;
+  bool key_valid_ = false;
+  bool sync_pending_ = false;    // ECU_FreshnessSync due, waiting for a cycle with an unchanged status
+  uint8_t last_status_[8] = {};  // ECU_Status as last sent, COUNTER 0
+  bool status_sent_once_ = false;
   uint8_t cycle_load_ = 0;
   bool backlog_ = false;
   bool tx_failed_last_ = false;

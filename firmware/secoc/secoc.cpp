@@ -90,6 +90,11 @@ void Transmitter::protect2(hal::CanFrame* f0, uint16_t id0, hal::CanFrame* f1, u
   write_secured_fields(f1->data, t, m1);
 }
 
+void Transmitter::protect(hal::CanFrame* f, uint16_t id) const {
+  hal::CanFrame idle = *f;
+  protect2(f, id, &idle, id);
+}
+
 // ---- receiver -------------------------------------------------------------------------------------
 
 void Receiver::configure(const RxParams& p) {
@@ -105,14 +110,12 @@ void Receiver::reset() {
     last_[c] = 0;
     synced_[c] = false;
   }
-  hint_ = 0;
-  hint_valid_ = false;
+  hint_ = params_.known_freshness & kFreshnessMask;
   stats_ = RxStats{};
 }
 
 void Receiver::on_sync(uint64_t freshness) {
   hint_ = freshness & kFreshnessMask;  // the latest proposal, authentic or not (docs/security.md)
-  hint_valid_ = true;
   ++stats_.syncs;
 }
 
@@ -132,13 +135,11 @@ int Receiver::candidates(int channel, uint8_t truncated, uint64_t* first, uint64
       k = 1;
     }
   }
-  if (hint_valid_) {
-    const uint64_t c = nearest(hint_, truncated);
-    const bool newer = !synced_[channel] || c > last_[channel];
-    if (newer && (k == 0 || c != *first)) {
-      *(k == 0 ? first : second) = c;
-      ++k;
-    }
+  const uint64_t c = nearest(hint_, truncated);
+  const bool newer = !synced_[channel] || c > last_[channel];
+  if (newer && (k == 0 || c != *first)) {
+    *(k == 0 ? first : second) = c;
+    ++k;
   }
   return k;
 }
@@ -166,9 +167,6 @@ void Receiver::count(Verdict v) {
   switch (v) {
     case Verdict::kAuthentic:
       ++stats_.authentic;
-      break;
-    case Verdict::kNotSynchronised:
-      ++stats_.not_synchronised;
       break;
     case Verdict::kStale:
       ++stats_.stale;
@@ -205,8 +203,8 @@ void Receiver::verify(const hal::CanFrame* const* frames, int n, Verdict* verdic
     }
     uint64_t first = 0;
     const int k = candidates(ch, truncated_freshness(f.data), &first, &second[i]);
-    if (k == 0) {
-      verdicts[i] = synced_[ch] ? Verdict::kStale : Verdict::kNotSynchronised;
+    if (k == 0) {  // only when synchronised: then the sync frame's proposal is not newer
+      verdicts[i] = Verdict::kStale;
       continue;
     }
     has_second[i] = k == 2;

@@ -58,6 +58,7 @@ class Transmitter {
   // Writes FRESHNESS and MAC into two frames of secured messages (data ids id0, id1), one AES
   // call; the caller packs the payload and COUNTER before and seals the CHECKSUM after.
   void protect2(hal::CanFrame* f0, uint16_t id0, hal::CanFrame* f1, uint16_t id1) const;
+  void protect(hal::CanFrame* f, uint16_t id) const;  // one frame (the other lane idle)
   uint64_t freshness() const { return fv_; }
   bool sync_due() const { return sync_period_ != 0U && fv_ % sync_period_ == 0U; }
   void end_cycle() { fv_ = (fv_ + 1U) & kFreshnessMask; }
@@ -71,11 +72,10 @@ class Transmitter {
 // ---- receiver -------------------------------------------------------------------------------------
 enum class Verdict : uint8_t {
   kAuthentic = 0,
-  kNotSecured,       // not a channel of this receiver, or not 8 bytes
-  kNotSynchronised,  // no accepted frame yet and no sync frame to rebuild the value from
-  kStale,            // outside the window: older than (or as old as) the last accepted value
-  kMacMismatch,      // the MAC is wrong for every candidate value: forged, or a replay
-  kOverBudget,       // not verified: the cycle's MAC budget was spent (counted as a failure)
+  kNotSecured,   // not a channel of this receiver, or not 8 bytes
+  kStale,        // outside the window: older than (or as old as) the last accepted value
+  kMacMismatch,  // the MAC is wrong for every candidate value: forged, or a replay
+  kOverBudget,   // not verified: the cycle's MAC budget was spent (counted as a failure)
 };
 
 struct RxParams {
@@ -83,11 +83,14 @@ struct RxParams {
   Channel channels[kMaxChannels];
   int channel_count;
   uint16_t window;  // accepted: 1..window ahead of the last accepted value (at most 255)
+  // The sender's value as this receiver last knew it: the first frames are verified under the
+  // value nearest it until a frame or a sync frame says more (0 when provisioned; a production
+  // receiver keeps it across restarts, docs/security.md).
+  uint64_t known_freshness;
 };
 
 struct RxStats {
   uint32_t authentic = 0;
-  uint32_t not_synchronised = 0;
   uint32_t stale = 0;
   uint32_t mac_mismatch = 0;
   uint32_t over_budget = 0;
@@ -97,14 +100,15 @@ struct RxStats {
 
 inline constexpr int kMaxBatch = 8;  // frames per verify() call
 
-// Per channel the last accepted full freshness value; per sender the latest sync frame's value.
-// A frame is verified under the value ahead of the last accepted one by 1..window whose low 8
-// bits it carries; when that fails or does not exist, under the value nearest the latest sync
-// frame's (which is only a proposal: the frame's MAC, over the full value, must verify).
+// Per channel the last accepted full freshness value; per sender the latest sync frame's value
+// (at start the known value). A frame is verified under the value ahead of the last accepted one
+// by 1..window whose low 8 bits it carries; when that fails or does not exist, under the value
+// nearest the latest sync frame's, which is only a proposal: the frame's MAC, over the full
+// value, must verify.
 class Receiver {
  public:
   void configure(const RxParams& p);
-  // Unsynchronised, every channel (start-up).
+  // Start-up: no value accepted yet, the known value as the proposal.
   void reset();
   // A sync frame of the sender: the full freshness value of its cycle.
   void on_sync(uint64_t freshness);
@@ -131,7 +135,6 @@ class Receiver {
   uint64_t last_[kMaxChannels] = {};
   bool synced_[kMaxChannels] = {};
   uint64_t hint_ = 0;
-  bool hint_valid_ = false;
   RxStats stats_;
 };
 

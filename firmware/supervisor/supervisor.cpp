@@ -36,6 +36,11 @@ Verdict RxMonitor::on_frame(Msg m, const FrameFacts& f, uint64_t now_us) {
     reject(s);
     return Verdict::kBadChecksum;
   }
+  if (!f.authentic) {  // before the counter: a forged frame must not move the counter's reference
+    ++s.stats.not_authentic;
+    reject(s);
+    return Verdict::kNotAuthentic;
+  }
   if (row.e2e) {  // GCOVR_EXCL_BR_LINE: every supervised message of hlad.dbc has E2E
     const bool had = s.has_counter;
     const uint8_t advance = static_cast<uint8_t>((f.counter - s.last_counter) & 0x0FU);

@@ -201,6 +201,7 @@ inline constexpr MessageCheck kChecks[kMsgCount] = {
 struct FrameFacts {
   uint8_t dlc = 0;
   bool checksum_ok = false;      // the codec's E2E verdict (ignored when the row has no E2E)
+  bool authentic = true;         // the SecOC verdict (firmware/secoc): false only for a secured message
   bool codec_in_range = true;    // false when the codec reported a raw value outside the DBC range
   uint8_t counter = 0;           // COUNTER, 0..15
   bool occupied = true;          // object slots: VALID (motion) / TRACK_ID != 0 (info)
@@ -211,6 +212,7 @@ enum class Verdict : uint8_t {
   kAccepted = 0,
   kBadLength,
   kBadChecksum,
+  kNotAuthentic,   // a secured message whose MAC or freshness failed (firmware/secoc)
   kFrozenCounter,  // COUNTER did not advance
   kCounterJump,    // COUNTER advanced by more than max_counter_jump
   kOutOfRange,     // a signal outside its plausibility range (or the DBC's)
@@ -220,6 +222,7 @@ struct MessageStats {
   uint32_t accepted = 0;
   uint32_t bad_length = 0;
   uint32_t bad_checksum = 0;
+  uint32_t not_authentic = 0;
   uint32_t frozen_counter = 0;
   uint32_t counter_jump = 0;
   uint32_t out_of_range = 0;
@@ -247,8 +250,9 @@ class RxMonitor {
  public:
   void configure(const Params& p) { params_ = p; }
   void reset();
-  // Checks one frame of message m received at now_us: length, checksum, counter, ranges, in that
-  // order (the first failure is the verdict). Updates the counters and the validity.
+  // Checks one frame of message m received at now_us: length, checksum, authenticity, counter,
+  // ranges, in that order (the first failure is the verdict). Updates the counters and the
+  // validity; a rejected frame never becomes the counter's reference.
   Verdict on_frame(Msg m, const FrameFacts& f, uint64_t now_us);
   // Applies the timeouts at now_us; call once per cycle after the frames.
   void update(uint64_t now_us);

@@ -1,5 +1,7 @@
 #include "host_sim/loop/ecu_link_embedded.hpp"
 
+#include "firmware/secoc/test_key.hpp"
+
 namespace hlad::sim {
 
 EmbeddedLink::EmbeddedLink()
@@ -22,6 +24,7 @@ bool EmbeddedLink::start(const std::string& model, std::string* err) {
     return false;
   }
   ecu_->configure(*config);
+  (void)ecu_->provision(secoc::testing::kTestSlot);  // the simulator's ECU: the test key
   ecu_->reset();
   if (ecu::Ecu::install_filters(*ecu_port_) != hal::CanStatus::kOk) {
     *err = "loopback: the ECU's acceptance filters were refused";

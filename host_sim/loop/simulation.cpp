@@ -7,6 +7,7 @@
 #include <cstring>
 #include <memory>
 
+#include "firmware/secoc/test_key.hpp"
 #include "host_sim/loop/faults.hpp"
 #include "host_sim/loop/scripted_world.hpp"
 #include "host_sim/loop/vehicle_bus.hpp"
@@ -24,6 +25,8 @@ class ClosedLoop {
   ClosedLoop(const RunOptions& opt, EcuLink& link, World& world, RunResult* r)
       : opt_(opt), link_(link), world_(world), r_(*r) {
     host_.state = world.host_start();
+    sensors_.provision(secoc::testing::kTestKey);  // the simulator's vehicle: the test key
+    actuators_.provision(secoc::testing::kTestKey);
   }
 
   bool open_log(std::string* err) {

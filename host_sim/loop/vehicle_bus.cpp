@@ -20,8 +20,53 @@ void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::ve
   out->insert(out->end(), frames, frames + n);
 }
 
+void ActuatorGateway::provision(const secoc::Key& key) {
+  cmac_.configure(key);
+  reset();
+}
+
 void ActuatorGateway::reset() {
-  *this = ActuatorGateway{};
+  cmd_ = CommandState{};
+  e2e_ = E2ECounters{};
+  for (int s = 0; s < 3; ++s) {
+    last_counter_[s] = -1;
+    last_ok_us_[s] = 0;
+    seen_[s] = false;
+    timed_out_[s] = false;
+  }
+  auth_failures_in_row_[0] = auth_failures_in_row_[1] = 0;
+  secoc::RxParams p{};
+  p.cmac = &cmac_;
+  p.channels[0] = secoc::Channel{can::EcuSteeringCmd::kId, can::EcuSteeringCmd::kDataId};
+  p.channels[1] = secoc::Channel{can::EcuAccelCmd::kId, can::EcuAccelCmd::kDataId};
+  p.channel_count = 2;
+  p.window = static_cast<uint16_t>(params::kSecoc.freshness_window);
+  secoc_.configure(p);
+}
+
+void ActuatorGateway::withdraw(int slot) {
+  if (slot == 0) cmd_.steer_active = false;
+  if (slot == 1) cmd_.accel_active = false;
+}
+
+// SecOC on a command (slot 0, 1): never applied unless authentic; the actuator falls back after
+// kAuthFailuresToFallback failures in a row, as for a timeout.
+bool ActuatorGateway::authentic(int slot, const hal::CanFrame& f) {
+  if (slot > 1) return true;  // ECU_Status is not secured (it moves nothing)
+  const hal::CanFrame* frames[1] = {&f};
+  secoc::Verdict v = secoc::Verdict::kNotSecured;
+  secoc_.verify(frames, 1, &v, 1);
+  if (v == secoc::Verdict::kAuthentic) {
+    auth_failures_in_row_[slot] = 0;
+    return true;
+  }
+  ++e2e_.auth_failures;
+  e2e_.stale += v == secoc::Verdict::kStale ? 1U : 0U;
+  if (++auth_failures_in_row_[slot] == kAuthFailuresToFallback) {
+    withdraw(slot);
+    ++e2e_.auth_fallbacks;
+  }
+  return false;
 }
 
 bool ActuatorGateway::check(int slot, const hal::CanFrame& f, uint64_t now_us) {
@@ -33,6 +78,7 @@ bool ActuatorGateway::check(int slot, const hal::CanFrame& f, uint64_t now_us) {
     ++e2e_.checksum_errors;
     return false;
   }
+  if (!authentic(slot, f)) return false;        // before the counter: a forgery moves nothing
   const int counter = (f.data[6] >> 4) & 0x0F;  // COUNTER @52, 4 bit
   if (seen_[slot] && counter != ((last_counter_[slot] + 1) & 0x0F)) {
     ++e2e_.counter_errors;
@@ -62,6 +108,12 @@ void ActuatorGateway::on_frame(const hal::CanFrame& f, uint64_t now_us) {
     if (can::unpack(f.data, f.dlc, &m) != can::DecodeStatus::kOk) return;
     cmd_.accel_req = m.accel_req.to_double();
     cmd_.accel_active = m.accel_req_active;
+  } else if (f.id == can::EcuFreshnessSync::kId) {
+    can::EcuFreshnessSync m{};
+    if (f.dlc == 8 && can::e2e_checksum_ok(f.id, f.data, f.dlc) &&
+        can::unpack(f.data, f.dlc, &m) == can::DecodeStatus::kOk) {
+      secoc_.on_sync(uint64_t{m.freshness_lo} | (uint64_t{m.freshness_hi} << 24));
+    }
   } else if (f.id == can::EcuStatus::kId) {
     if (!check(2, f, now_us)) return;
     can::EcuStatus m{};
@@ -84,8 +136,7 @@ void ActuatorGateway::supervise(uint64_t now_us) {
     if (now_us - last_ok_us_[s] > timeout_us[s]) {
       timed_out_[s] = true;
       ++e2e_.timeouts;
-      if (s == 0) cmd_.steer_active = false;
-      if (s == 1) cmd_.accel_active = false;
+      withdraw(s);
     }
   }
 }

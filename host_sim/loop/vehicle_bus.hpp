@@ -1,13 +1,15 @@
 // The plant's CAN side: the sensors that publish the DBC's vehicle frames at their cycle times
 // (with COUNTER and CHECKSUM, host_sim/loop/vehicle_frames.hpp), and the actuator side that takes
-// the ECU's commands only after their E2E check (checksum, counter +1 mod 16, timeout) and counts
-// every violation.
+// the ECU's commands only after their E2E check (checksum, counter +1 mod 16, timeout) and their
+// SecOC verification (firmware/secoc: MAC and freshness), and counts every violation.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "firmware/secoc/secoc.hpp"
 #include "hal/can.hpp"
+#include "hlad/params.hpp"
 #include "host_sim/loop/plant.hpp"
 #include "host_sim/loop/vehicle_frames.hpp"
 #include "host_sim/loop/world.hpp"
@@ -20,6 +22,8 @@ inline constexpr uint32_t kCycleUs = kVehicleCycleMs * 1000U;  // us, the 10 ms 
 // first kObjectSlots of them; the slots left over are sent empty).
 class SensorPublisher {
  public:
+  // The simulated actuators authenticate their status with this key (the simulator: the test key).
+  void provision(const secoc::Key& key) { frames_.provision(key, 0U); }
   void reset() { frames_.reset(); }
   void publish(uint32_t cycle, const Vehicle& host, const std::vector<WorldObject>& objects,
                std::vector<hal::CanFrame>* out);
@@ -50,10 +54,19 @@ struct E2ECounters {
   uint32_t length_errors = 0;    // DLC != 8: rejected
   uint32_t timeouts = 0;         // a command not received within its timeout: request withdrawn
   uint32_t accepted = 0;
+  uint32_t auth_failures = 0;   // a command that failed SecOC (MAC, freshness): rejected, never applied
+  uint32_t stale = 0;           // of which: outside the freshness window (replayed or old)
+  uint32_t auth_fallbacks = 0;  // actuator_fallback_failures in a row: request withdrawn
 };
+
+// The actuators fall back, as for a timeout, after this many unauthentic commands in a row.
+inline constexpr int kAuthFailuresToFallback = static_cast<int>(params::kSecoc.actuator_fallback_failures);
 
 class ActuatorGateway {
  public:
+  // The key the commands are verified with (the simulator: the test key).
+  void provision(const secoc::Key& key);
+  // Back to start-up: unsynchronised, nothing held (the key stays).
   void reset();
   // One frame from the bus at time now_us; frames of other ids are ignored.
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
@@ -69,8 +82,13 @@ class ActuatorGateway {
  private:
   // Index 0 steering, 1 accel, 2 status.
   bool check(int slot, const hal::CanFrame& f, uint64_t now_us);
+  bool authentic(int slot, const hal::CanFrame& f);
+  void withdraw(int slot);
   CommandState cmd_;
   E2ECounters e2e_;
+  secoc::Cmac cmac_;
+  secoc::Receiver secoc_;
+  int auth_failures_in_row_[2] = {0, 0};
   int last_counter_[3] = {-1, -1, -1};
   uint64_t last_ok_us_[3] = {0, 0, 0};
   bool seen_[3] = {false, false, false};

@@ -1,14 +1,17 @@
 // The vehicle side's CAN frames from vehicle states: ego motion, pose, steering and powertrain
 // status, lane information and the four object slots, each sealed with its own COUNTER and the
-// CHECKSUM, at the DBC's cycle times. One builder for every publisher: host_sim's vehicle bus
-// (double), the QEMU image's plant (float, tests/image) and the bus-load tests. Header only, no
-// heap, no double arithmetic unless instantiated with double: it compiles for the Cortex-M4F.
+// CHECKSUM, at the DBC's cycle times; the actuator status authenticated (FRESHNESS and MAC,
+// firmware/secoc) with the key given to provision(), and VEH_FreshnessSync every 100 ms. One builder for
+// every publisher: host_sim's vehicle bus (double), the QEMU image's plant (float, tests/image) and the
+// bus-load tests. Header only, no heap, no double arithmetic unless instantiated with double: it compiles for
+// the Cortex-M4F.
 #pragma once
 
 #include <math.h>
 
 #include <cstdint>
 
+#include "firmware/secoc/secoc.hpp"
 #include "hal/can.hpp"
 #include "hlad/can_codec.hpp"
 #include "hlad/params.hpp"
@@ -17,7 +20,7 @@ namespace hlad::sim {
 
 inline constexpr uint32_t kVehicleCycleMs = 10U;  // the 10 ms control cycle the frames are due in
 inline constexpr int kObjectSlots = 4;            // VEH_ObjMotion_0..3 / VEH_ObjInfo_0..3
-inline constexpr int kMaxVehicleFrames = 16;      // 5 ego frames + 2 per object slot, with room
+inline constexpr int kMaxVehicleFrames = 16;      // 5 ego frames + sync + 2 per object slot, with room
 
 // The host as its own sensors measure it (SI units, ISO 8855 ground frame).
 template <typename Real>
@@ -68,6 +71,13 @@ inline bool due(uint32_t cycle, uint32_t period_ms) {
 
 class VehicleFrameBuilder {
  public:
+  // The actuator side's key and the first freshness value (its epoch << 32). Without it the
+  // status frames carry no valid MAC (the ECU rejects them).
+  void provision(const secoc::Key& key, uint64_t first_freshness) {
+    cmac_.configure(key);
+    secoc_.configure(secoc::TxParams{&cmac_, first_freshness, kSyncPeriodCycles});
+  }
+  // The alive counters start again; the freshness value goes on (it never repeats).
   void reset() {
     for (uint8_t& c : counters_) c = 0U;
   }
@@ -78,11 +88,20 @@ class VehicleFrameBuilder {
   int build(uint32_t cycle, const EgoSignals<Real>& ego, const ObjectSignals<Real> (&objects)[kObjectSlots],
             hal::CanFrame* out) {
     using frames_detail::due;
+    static_assert(can::VehSteerStatus::kPeriodMs == kVehicleCycleMs &&
+                      can::VehPowertrainStatus::kPeriodMs == kVehicleCycleMs,
+                  "both secured status frames go every cycle, authenticated together");
     int n = 0;
+    if (secoc_.sync_due()) out[n++] = freshness_sync();  // first: the full value before the frames
     if (due(cycle, can::VehEgoMotion::kPeriodMs)) out[n++] = seal(ego_motion(ego), 0);
     if (due(cycle, can::VehEgoPose::kPeriodMs)) out[n++] = seal(ego_pose(ego), 1);
-    if (due(cycle, can::VehSteerStatus::kPeriodMs)) out[n++] = seal(steer_status(ego), 2);
-    if (due(cycle, can::VehPowertrainStatus::kPeriodMs)) out[n++] = seal(powertrain_status(ego), 3);
+    out[n] = packed(steer_status(ego), 2);
+    out[n + 1] = packed(powertrain_status(ego), 3);
+    secoc_.protect2(&out[n], can::VehSteerStatus::kDataId, &out[n + 1], can::VehPowertrainStatus::kDataId);
+    can::e2e_seal(out[n].id, out[n].data, out[n].dlc);
+    can::e2e_seal(out[n + 1].id, out[n + 1].data, out[n + 1].dlc);
+    n += 2;
+    secoc_.end_cycle();
     if (due(cycle, can::VehLaneInfo::kPeriodMs)) out[n++] = seal(lane_info(ego), 4);
     if (due(cycle, can::VehObjMotion0::kPeriodMs)) {
       n = object_slot<can::VehObjMotion0, can::VehObjInfo0>(objects[0], ego, 5, out, n);
@@ -173,8 +192,9 @@ class VehicleFrameBuilder {
     return n + 2;
   }
 
+  // Msg with its next COUNTER, not yet sealed.
   template <typename Msg>
-  hal::CanFrame seal(Msg m, int counter) {
+  hal::CanFrame packed(Msg m, int counter) {
     uint8_t& c = counters_[counter];
     m.counter = static_cast<uint8_t>(c & 0x0FU);
     c = static_cast<uint8_t>((c + 1U) & 0x0FU);
@@ -182,11 +202,27 @@ class VehicleFrameBuilder {
     f.id = Msg::kId;
     f.dlc = Msg::kLength;
     can::pack(m, f.data);
+    return f;
+  }
+  template <typename Msg>
+  hal::CanFrame seal(Msg m, int counter) {
+    hal::CanFrame f = packed(m, counter);
     if (Msg::kHasE2E) can::e2e_seal(Msg::kId, f.data, f.dlc);
     return f;
   }
+  // VEH_FreshnessSync: the full freshness value of this cycle's status frames.
+  hal::CanFrame freshness_sync() {
+    can::VehFreshnessSync m{};
+    m.freshness_lo = static_cast<uint32_t>(secoc_.freshness() & 0xFFFFFFU);
+    m.freshness_hi = static_cast<uint32_t>((secoc_.freshness() >> 24) & 0xFFFFFFU);
+    return seal(m, 13);
+  }
 
-  uint8_t counters_[13] = {};  // one COUNTER per message, in the order above
+  static constexpr uint16_t kSyncPeriodCycles =
+      static_cast<uint16_t>(can::VehFreshnessSync::kPeriodMs / kVehicleCycleMs);
+  uint8_t counters_[14] = {};  // one COUNTER per message, in the order above, then the sync
+  secoc::Cmac cmac_;
+  secoc::Transmitter secoc_;
 };
 
 }  // namespace hlad::sim

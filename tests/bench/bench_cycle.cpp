@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/secoc/test_key.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/can_codec.hpp"
 
@@ -89,6 +90,7 @@ void BM_ecu_cycle(benchmark::State& state) {
   static hal::LoopbackBus::Endpoint* ecu_port = g_bus.open();
   static hal::LoopbackBus::Endpoint* veh_port = g_bus.open();
   g_ecu.configure(ecu::kConfigHlmA);
+  (void)g_ecu.provision(secoc::testing::kTestSlot);  // the test key
   Feeder feeder{veh_port};
   uint32_t k = 0;
   double worst = 0.0;

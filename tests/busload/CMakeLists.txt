@@ -4,6 +4,6 @@
 hlad_add_test(test_busload_loopback SOURCES test_busload_loopback.cpp LIBS hlad_firmware hlad_hal_loopback)
 add_executable(test_busload_vcan test_busload_vcan.cpp)
 target_include_directories(test_busload_vcan PRIVATE ${CMOCKA_INCLUDE_DIR})
-target_link_libraries(test_busload_vcan PRIVATE ${CMOCKA_LIBRARY} hlad_reference hlad_hal_socketcan hlad_can_codec)
+target_link_libraries(test_busload_vcan PRIVATE ${CMOCKA_LIBRARY} hlad_reference hlad_hal_socketcan hlad_firmware)
 hlad_host_target(test_busload_vcan)
 add_dependencies(test_busload_vcan hlad-ecu)

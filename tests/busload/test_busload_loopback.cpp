@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/secoc/test_key.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/can_codec.hpp"
 #include "tests/busload/vehicle_frames.hpp"
@@ -28,11 +29,13 @@ struct Rig {
   test::VehicleFrames vehicle;
   uint32_t flood_sent = 0;
   uint32_t relevant_sent = 0;
+  uint32_t syncs_sent = 0;  // VEH_FreshnessSync: consumed, but no check row (not supervised)
   Rig() {
     // The vehicle listens to the ECU's frames only (the flood must not fill its own ring).
     static const hal::CanFilter kEcuOut[] = {{can::EcuSteeringCmd::kId, 0x7FEU},
+                                             {can::EcuFreshnessSync::kId, 0x7FFU},
                                              {can::EcuStatus::kId, 0x7FFU}};
-    (void)veh->set_filters(kEcuOut, 2);
+    (void)veh->set_filters(kEcuOut, 3);
   }
 
   // Drains what the ECU sent this cycle; returns the count.
@@ -40,7 +43,8 @@ struct Rig {
     int n = 0;
     hal::CanFrame f;
     while (veh->receive(&f) == hal::CanStatus::kOk) {
-      if (f.id == can::EcuSteeringCmd::kId || f.id == can::EcuAccelCmd::kId || f.id == can::EcuStatus::kId)
+      if (f.id == can::EcuSteeringCmd::kId || f.id == can::EcuAccelCmd::kId || f.id == can::EcuStatus::kId ||
+          f.id == can::EcuFreshnessSync::kId)  // the sync in the status's place, when the status repeats
         ++n;
     }
     hal::CanFrame g;
@@ -76,6 +80,7 @@ void test_filters_pass_exactly_the_frames_the_ecu_consumes(void**) {
 void test_cycle_keeps_its_commands_under_a_full_rate_flood(void**) {
   static Rig rig;
   g_ecu.configure(ecu::kConfigHlmA);
+  (void)g_ecu.provision(secoc::testing::kTestSlot);  // the test key
   assert_true(ecu::Ecu::install_filters(*rig.ecu) == hal::CanStatus::kOk);
   const int kCycles = 500;  // 5 s
   double cpu_sum = 0.0, cpu_max = 0.0;
@@ -96,6 +101,7 @@ void test_cycle_keeps_its_commands_under_a_full_rate_flood(void**) {
       if (i < nv) {
         assert_true(rig.veh->send(vf[i]) == hal::CanStatus::kOk);
         ++rig.relevant_sent;
+        rig.syncs_sent += vf[i].id == can::VehFreshnessSync::kId ? 1U : 0U;
       }
     }
     assert_int_equal(flood_this, test::kBusFramesPerCycle);
@@ -129,7 +135,8 @@ void test_cycle_keeps_its_commands_under_a_full_rate_flood(void**) {
       cpu_sum / kCycles, cpu_max);
   assert_int_equal(c.rx_filtered, rig.flood_sent);  // every unrelated frame stopped at the filter
   assert_int_equal(c.rx_overflows, 0);
-  assert_int_equal(accepted, rig.relevant_sent);               // every relevant frame reached the supervisor
+  assert_int_equal(accepted + rig.syncs_sent,
+                   rig.relevant_sent);                         // every relevant frame reached the supervisor
   assert_int_equal(c.rx_frames, rig.relevant_sent + kCycles);  // + SIM_Sync
   assert_int_equal(g_ecu.status().rx_rejected, 0);
 }
@@ -137,6 +144,7 @@ void test_cycle_keeps_its_commands_under_a_full_rate_flood(void**) {
 void test_burst_beyond_the_rx_ring_is_counted_and_reported(void**) {
   static Rig rig;
   g_ecu.configure(ecu::kConfigHlmA);
+  (void)g_ecu.provision(secoc::testing::kTestSlot);  // the test key
   // No acceptance filters (a mis-configured node): the flood reaches the ring.
   assert_true(rig.ecu->set_filters(nullptr, 0) == hal::CanStatus::kOk);
   const int depth = hal::LoopbackBus::kRxDepth;

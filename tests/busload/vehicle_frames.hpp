@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "firmware/secoc/test_key.hpp"
 #include "hal/can.hpp"
 #include "hlad/can_codec.hpp"
 #include "host_sim/loop/vehicle_frames.hpp"
@@ -20,7 +21,7 @@ inline constexpr int kBusFramesPerCycle = 40;
 inline bool ecu_consumes(uint32_t id) {
   return id == can::SimSync::kId || id == can::VehEgoMotion::kId || id == can::VehEgoPose::kId ||
          id == can::VehLaneInfo::kId || id == can::VehSteerStatus::kId ||
-         id == can::VehPowertrainStatus::kId ||
+         id == can::VehPowertrainStatus::kId || id == can::VehFreshnessSync::kId ||
          (id >= can::VehObjMotion0::kId && id <= can::VehObjInfo3::kId);
 }
 
@@ -30,7 +31,7 @@ inline hal::CanFrame flood_frame(uint32_t i) {
   hal::CanFrame f;
   uint32_t id = (i * 97U) & 0x7FFU;
   while (ecu_consumes(id) || id == can::EcuSteeringCmd::kId || id == can::EcuAccelCmd::kId ||
-         id == can::EcuStatus::kId) {
+         id == can::EcuFreshnessSync::kId || id == can::EcuStatus::kId) {
     id = (id + 1U) & 0x7FFU;
   }
   f.id = id;
@@ -41,6 +42,7 @@ inline hal::CanFrame flood_frame(uint32_t i) {
 
 class VehicleFrames {
  public:
+  VehicleFrames() { frames_.provision(secoc::testing::kTestKey, 0U); }  // the ECU's test key
   // Frames of cycle k into out (at most kMaxVehicleFrames); returns how many.
   int make(uint32_t k, hal::CanFrame* out) {
     const double x = -100.0 + 0.12 * k;

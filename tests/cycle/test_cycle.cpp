@@ -9,6 +9,8 @@
 #include <new>
 
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/secoc/secoc.hpp"
+#include "firmware/secoc/test_key.hpp"
 #include "hal/bxcan/bxcan.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/can_codec.hpp"
@@ -32,8 +34,10 @@ struct Script {
   bool corrupt_ego_checksum = false;
   bool freeze_ego_counter = false;
   bool steer_available = true;
-  uint8_t v2_track = 2;       // slot 0's TRACK_ID in VEH_ObjMotion_0
-  uint8_t v2_info_track = 2;  // and in VEH_ObjInfo_0
+  bool forge_steer_status = false;  // VEH_SteerStatus with a wrong MAC (right counter, freshness, CRC)
+  bool forge_beside = false;        // a forged VEH_SteerStatus after each authentic one
+  uint8_t v2_track = 2;             // slot 0's TRACK_ID in VEH_ObjMotion_0
+  uint8_t v2_info_track = 2;        // and in VEH_ObjInfo_0
 };
 
 // The test's vehicle: the ego (kinematic single-track in double, Eq. 1-4 written again here) and
@@ -44,7 +48,20 @@ class Rig {
     ecu_port_ = bus_.open();
     veh_port_ = bus_.open();
     ecu_.configure(ecu::kConfigHlmA);
+    (void)ecu_.provision(secoc::testing::kTestSlot);  // the test key
+    cmac_.configure(secoc::testing::kTestKey);        // the vehicle's side of SecOC: the same key
+    veh_tx_.configure(secoc::TxParams{&cmac_, 0U, 10});
+    secoc::RxParams rp{};
+    rp.cmac = &cmac_;
+    rp.channels[0] = secoc::Channel{can::EcuSteeringCmd::kId, can::EcuSteeringCmd::kDataId};
+    rp.channels[1] = secoc::Channel{can::EcuAccelCmd::kId, can::EcuAccelCmd::kDataId};
+    rp.channel_count = 2;
+    rp.window = 128;
+    veh_rx_.configure(rp);
   }
+
+  // Frames the test sends as they are, bypassing the vehicle's sealing.
+  void send_raw(const hal::CanFrame& f) { assert_true(veh_port_->send(f) == hal::CanStatus::kOk); }
 
   void send(uint32_t id, uint8_t (&data)[8], bool e2e, bool corrupt = false) {
     hal::CanFrame f;
@@ -65,6 +82,14 @@ class Rig {
 
   void publish(uint32_t k) {
     uint8_t d[8];
+    if (veh_tx_.sync_due()) {  // VEH_FreshnessSync first: the full value of this cycle's status
+      can::VehFreshnessSync m{};
+      m.freshness_lo = static_cast<uint32_t>(veh_tx_.freshness() & 0xFFFFFFU);
+      m.freshness_hi = static_cast<uint32_t>(veh_tx_.freshness() >> 24);
+      m.counter = next(13);
+      can::pack(m, d);
+      send(m.kId, d, true);
+    }
     const double L = 2.8, br = 1.6;
     const double r = ego.v * std::tan(delta_) / L;  // yaw rate of the kinematic model
     (void)br;
@@ -85,19 +110,38 @@ class Rig {
       can::pack(m, d);
       send(m.kId, d, true);
     }
-    {
+    {  // the actuator status, authenticated (FRESHNESS, MAC) before the CHECKSUM
       can::VehSteerStatus m{};
       m.steer_angle = Q16::from_double(delta_);
       m.steer_available = script.steer_available;
       m.counter = next(2);
-      can::pack(m, d);
-      send(m.kId, d, true);
       can::VehPowertrainStatus p{};
       p.ax_meas = Q16::from_double(accel_);
       p.pt_available = true;
       p.counter = next(3);
-      can::pack(p, d);
-      send(p.kId, d, true);
+      hal::CanFrame fs, fp;
+      fs.id = m.kId;
+      fp.id = p.kId;
+      fs.dlc = fp.dlc = 8;
+      can::pack(m, fs.data);
+      can::pack(p, fp.data);
+      veh_tx_.protect2(&fs, can::VehSteerStatus::kDataId, &fp, can::VehPowertrainStatus::kDataId);
+      if (script.forge_steer_status) {  // an attacker without the key: another MAC
+        secoc::write_secured_fields(fs.data, secoc::truncated_freshness(fs.data),
+                                    secoc::mac_field(fs.data) ^ 1U);
+      }
+      send(fs.id, fs.data, true);
+      send(fp.id, fp.data, true);
+      if (script.forge_beside) {  // the next COUNTER and freshness value, another angle, a guessed MAC
+        can::VehSteerStatus f = m;
+        f.steer_angle = Q16::from_double(0.45);
+        f.counter = static_cast<uint8_t>((m.counter + 1) & 0x0F);
+        can::pack(f, d);
+        secoc::write_secured_fields(d, static_cast<uint8_t>(secoc::truncated_freshness(fs.data) + 1U),
+                                    0x00A5A5A5U ^ k);
+        send(f.kId, d, true);
+      }
+      veh_tx_.end_cycle();
     }
     if (script.send_lane && k % 10 == 0) {
       can::VehLaneInfo m{};
@@ -158,6 +202,20 @@ class Rig {
       assert_int_equal(f.dlc, 8);
       assert_true(can::e2e_checksum_ok(f.id, f.data, f.dlc));
       int slot = -1;
+      if (f.id == can::EcuFreshnessSync::kId) {
+        can::EcuFreshnessSync m{};
+        assert_true(can::unpack(f.data, f.dlc, &m) == can::DecodeStatus::kOk);
+        veh_rx_.on_sync(uint64_t{m.freshness_lo} | (uint64_t{m.freshness_hi} << 24));
+        ++syncs_seen;
+        ++seen;  // in the status's place: three frames per cycle
+        continue;
+      }
+      if (f.id == can::EcuSteeringCmd::kId || f.id == can::EcuAccelCmd::kId) {  // authentic, every one
+        const hal::CanFrame* one[1] = {&f};
+        secoc::Verdict v;
+        veh_rx_.verify(one, 1, &v, 1);
+        assert_true((v == secoc::Verdict::kAuthentic) == commands_authentic);
+      }
       if (f.id == can::EcuSteeringCmd::kId) {
         slot = 0;
         can::EcuSteeringCmd m{};
@@ -224,6 +282,11 @@ class Rig {
   hal::LoopbackBus::Endpoint* ecu_port_ = nullptr;
   hal::LoopbackBus::Endpoint* veh_port_ = nullptr;
   ecu::Ecu ecu_;
+  secoc::Cmac cmac_;
+  secoc::Transmitter veh_tx_;
+  secoc::Receiver veh_rx_;
+  int syncs_seen = 0;
+  bool commands_authentic = true;  // what collect() expects of the commands' SecOC
   Script script;
   Car ego{-100.0, -3.0, 12.0, 0.0};
   Car v2{-130.0, 1.0, 8.0, 0.0};  // left lane, behind
@@ -259,7 +322,12 @@ void test_cycle_sends_sealed_frames_with_incrementing_counters(void**) {
   r.run(40);  // 40 cycles: the counters wrap twice, collect() checks every frame
   assert_int_equal(r.frames_cycles_, 40);
   assert_int_equal(r.ecu_.status().cycle, 40);
-  printf("40 cycles: 120 ECU frames, every CHECKSUM valid, every COUNTER +1 mod 16\n");
+  assert_true(r.syncs_seen >= 1);  // ECU_FreshnessSync, at most every 100 ms, when the status repeats
+  assert_true(r.ecu_.status().key_valid);
+  printf(
+      "40 cycles: 120 ECU frames, every CHECKSUM valid, every COUNTER +1 mod 16, every command "
+      "authentic; %d freshness syncs in the status's place\n",
+      r.syncs_seen);
 }
 
 void test_cycle_goes_active_when_every_input_is_valid(void**) {
@@ -441,6 +509,57 @@ void test_cycle_sync_reset_returns_to_init(void**) {
   assert_int_equal(r.ecu_.status().mode_transitions, 1);  // init -> active on the same cycle's data
 }
 
+// The actuator status is authenticated: a VEH_SteerStatus with the right COUNTER, freshness value
+// and CHECKSUM but a wrong MAC is rejected before its counter check; max_rejections of them in a
+// row invalidate the message (degraded), as lost frames would, and authentic frames bring it back.
+void test_cycle_rejects_a_forged_actuator_status(void**) {
+  Rig& r = *g_rig;
+  r.run(5);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  r.script.forge_steer_status = true;
+  r.run(6);
+  assert_int_equal(r.ecu_.monitor().state(sv::kSteerStatus).stats.not_authentic, 6);
+  assert_int_equal(r.ecu_.monitor().state(sv::kSteerStatus).stats.frozen_counter, 0);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
+  assert_true((r.status.fault_bits & (1U << sv::kSteerStatus)) != 0U);
+  assert_int_equal(r.ecu_.status().rx_not_authentic, 6);
+  r.script.forge_steer_status = false;
+  r.run(150);  // recovery_frames, then recover_hold (1 s) of valid inputs
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+}
+
+// Forged status frames beside the authentic ones: each is rejected, the authentic stream is
+// accepted throughout (its counter reference untouched), the ECU stays active and never takes the
+// forged angle as the measured one.
+void test_cycle_keeps_the_authentic_status_beside_forged_ones(void**) {
+  Rig& r = *g_rig;
+  r.run(5);
+  r.script.forge_beside = true;
+  r.run(100);
+  const sv::MessageStats& st = r.ecu_.monitor().state(sv::kSteerStatus).stats;
+  assert_int_equal(st.not_authentic, 100);
+  assert_int_equal(st.accepted, 105);
+  assert_int_equal(st.frozen_counter + st.counter_jump, 0);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  assert_true(std::fabs(r.ecu_.latest().steer_angle.to_double()) < 0.1);
+}
+
+// Without a valid key slot (blank flash) nothing the ECU receives verifies and nothing it sends
+// is authentic: it stays in init, no request active, key_valid false.
+void test_cycle_without_a_key_stays_in_init(void**) {
+  Rig& r = *g_rig;
+  secoc::KeySlot blank;
+  std::memset(&blank, 0xFF, sizeof blank);
+  assert_true(r.ecu_.provision(blank) == secoc::SlotCheck::kBlank);
+  r.ecu_.reset();
+  r.commands_authentic = false;
+  r.run(30);
+  assert_false(r.ecu_.status().key_valid);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeInit);
+  assert_false(r.steer.steer_req_active);
+  assert_false(r.accel.accel_req_active);
+}
+
 // A parameter set the steering refuses (e_n_max = 0 is outside params_in_range) keeps the ECU in
 // init with every input valid: no request ever active, config_valid false in the status.
 void test_cycle_refused_parameter_set_stays_in_init(void**) {
@@ -448,6 +567,7 @@ void test_cycle_refused_parameter_set_stays_in_init(void**) {
   ecu::Config c = ecu::kConfigHlmA;
   c.steering.e_n_max = Meters::zero();
   r.ecu_.configure(c);
+  (void)r.ecu_.provision(secoc::testing::kTestSlot);  // the test key
   r.run(30);
   assert_false(r.ecu_.status().config_valid);
   assert_int_equal(r.status.mode, can::EcuStatus::kModeInit);
@@ -505,6 +625,7 @@ void test_cycle_unsent_frames_set_the_can_bus_bit(void**) {
   static hal::BxcanPort port(&hw.regs, &PendingMailboxes::model, &hw);
   static ecu::Ecu e;
   e.configure(ecu::kConfigHlmA);
+  (void)e.provision(secoc::testing::kTestSlot);  // the test key
   uint64_t t = 0;
   const auto cycle = [&](int free_mailboxes) {
     hw.free_mailboxes(free_mailboxes);
@@ -578,6 +699,9 @@ int main() {
       cmocka_unit_test_setup(test_cycle_sync_reset_returns_to_init, setup),
       cmocka_unit_test_setup(test_make_config_at_run_time_equals_compile_time, setup),
       cmocka_unit_test_setup(test_check_config_names_the_refusing_module, setup),
+      cmocka_unit_test_setup(test_cycle_rejects_a_forged_actuator_status, setup),
+      cmocka_unit_test_setup(test_cycle_keeps_the_authentic_status_beside_forged_ones, setup),
+      cmocka_unit_test_setup(test_cycle_without_a_key_stays_in_init, setup),
       cmocka_unit_test_setup(test_cycle_refused_parameter_set_stays_in_init, setup),
       cmocka_unit_test_setup(test_cycle_object_slot_needs_one_nonzero_track_id, setup),
       cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),

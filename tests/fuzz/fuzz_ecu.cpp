@@ -7,9 +7,18 @@
 // the ECU's status (fixed point, exact) and on the frames it put on the bus (as the vehicle reads
 // them); a break prints what broke and abort()s, which libFuzzer reports as a crash.
 //
+// The actuator status is authenticated like the vehicle's (firmware/secoc, the test key); the
+// input also replays recorded status frames and forges them (right freshness, guessed MAC), and
+// injects sync frames with any value: the ECU's SecOC verifier sees all of it.
+//
 // Invariants (firmware/supervisor/supervisor.hpp, [supervisor] of hlad.params):
 //   I1 every frame the ECU sends: DLC 8, valid CHECKSUM, COUNTER +1 mod 16, exactly one
-//      ECU_SteeringCmd, ECU_AccelCmd and ECU_Status per cycle, decodes kOk;
+//      ECU_SteeringCmd, ECU_AccelCmd and ECU_Status (or ECU_FreshnessSync in its place) per
+//      cycle, decodes kOk;
+//   I9 every command the ECU sends is authentic for the vehicle (SecOC with the test key), each
+//      freshness value once and increasing; a status frame the ECU accepted was authentic
+//      (never a forged or replayed one: its verifier's count of accepted frames never exceeds
+//      the authentic frames the vehicle sent);
 //   I2 REQ_ACTIVE = (mode != init); inactive commands are 0;
 //   I3 |delta_f| <= delta_bound(v) <= delta_max = 0.5 rad; a_x_min <= a_x <= a_x_max;
 //   I4 consecutive active cycles: |delta_k - delta_k-1| <= delta_rate_max * dt, unless the
@@ -28,6 +37,8 @@
 #include <new>
 
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/secoc/secoc.hpp"
+#include "firmware/secoc/test_key.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/can_codec.hpp"
 #include "tests/fuzz/fuzz_reader.hpp"
@@ -67,8 +78,18 @@ class Harness {
     ecu_port_ = bus_.open();
     veh_ = bus_.open();
     ecu_.configure(*ecu::kConfigs[model]);
+    (void)ecu_.provision(secoc::testing::kTestSlot);  // the test key
     (void)ecu::Ecu::install_filters(*ecu_port_);
     p_ = ecu::kConfigs[model]->supervisor;
+    cmac_.configure(secoc::testing::kTestKey);
+    veh_tx_.configure(secoc::TxParams{&cmac_, 0U, 10});
+    secoc::RxParams rp{};
+    rp.cmac = &cmac_;
+    rp.channels[0] = secoc::Channel{can::EcuSteeringCmd::kId, can::EcuSteeringCmd::kDataId};
+    rp.channels[1] = secoc::Channel{can::EcuAccelCmd::kId, can::EcuAccelCmd::kDataId};
+    rp.channel_count = 2;
+    rp.window = 128;
+    veh_rx_.configure(rp);
   }
 
   void run(fuzz::Reader& r) {
@@ -85,16 +106,25 @@ class Harness {
   }
 
  private:
-  // One vehicle frame: sealed with its own counter, then maybe mutated by the input.
+  // M packed with its own counter, not sealed.
   template <typename M>
-  void send(M& m, int slot, uint8_t action_flags, fuzz::Reader& r) {
+  hal::CanFrame packed(M& m, int slot) {
     m.counter = counters_[slot];
     counters_[slot] = static_cast<uint8_t>((counters_[slot] + 1U) & 0x0FU);
     hal::CanFrame f;
     f.id = M::kId;
     f.dlc = M::kLength;
     can::pack(m, f.data);
+    return f;
+  }
+  // One vehicle frame: sealed with its own counter, then maybe mutated by the input.
+  template <typename M>
+  void send(M& m, int slot, uint8_t action_flags, fuzz::Reader& r) {
+    hal::CanFrame f = packed(m, slot);
     can::e2e_seal(f.id, f.data, f.dlc);
+    send_frame(f, action_flags, r);
+  }
+  void send_frame(hal::CanFrame f, uint8_t action_flags, fuzz::Reader& r) {
     if (action_flags != 0U) {
       switch (r.u8() % 10U) {
         case 3:
@@ -115,6 +145,16 @@ class Harness {
           break;
         case 8:
           (void)veh_->send(f);  // duplicated
+          break;
+        case 9:
+          if (f.id == can::VehSteerStatus::kId || f.id == can::VehPowertrainStatus::kId) {
+            const int w = f.id == can::VehSteerStatus::kId ? 0 : 1;  // a replay of a recorded frame
+            if (recorded_[w].dlc == 8U) (void)veh_->send(recorded_[w]);
+            if (r.u8() < 16U) recorded_[w] = f;
+            secoc::write_secured_fields(f.data, secoc::truncated_freshness(f.data),
+                                        (static_cast<uint32_t>(r.u8()) << 16) | r.u16());  // forged
+            can::e2e_seal(f.id, f.data, f.dlc);
+          }
           break;
         default:
           break;  // kept
@@ -151,16 +191,28 @@ class Harness {
     ep.pos_x = Q16::from_double(plant_.x);
     ep.pos_y = Q16::from_double(plant_.y);
     send(ep, 1, mut, r);
+    if (veh_tx_.sync_due()) {  // the full freshness value, first
+      can::VehFreshnessSync fs{};
+      fs.freshness_lo = static_cast<uint32_t>(veh_tx_.freshness() & 0xFFFFFFU);
+      fs.freshness_hi = static_cast<uint32_t>(veh_tx_.freshness() >> 24);
+      send(fs, 13, mut, r);
+    }
     can::VehSteerStatus ss{};
     ss.steer_angle = Q16::from_double(plant_.delta);
     ss.steer_available = plant_.steer_available;
     ss.steer_fault = plant_.steer_fault;
-    send(ss, 2, mut, r);
     can::VehPowertrainStatus ps{};
     ps.ax_meas = Q16::from_double(plant_.accel);
     ps.pt_available = plant_.pt_available;
     ps.pt_fault = plant_.pt_fault;
-    send(ps, 3, mut, r);
+    hal::CanFrame fs = packed(ss, 2), fp = packed(ps, 3);
+    veh_tx_.protect2(&fs, can::VehSteerStatus::kDataId, &fp, can::VehPowertrainStatus::kDataId);
+    veh_tx_.end_cycle();
+    can::e2e_seal(fs.id, fs.data, fs.dlc);
+    can::e2e_seal(fp.id, fp.data, fp.dlc);
+    authentic_sent_ += 2U;
+    send_frame(fs, mut, r);
+    send_frame(fp, mut, r);
     if (k % 10 == 0) {
       can::VehLaneInfo li{};
       const bool left = plant_.y > -1.0;
@@ -238,13 +290,14 @@ class Harness {
   void check(int k) {
     const ecu::Status& st = ecu_.status();
     // I1 and I8: what the vehicle reads off the bus.
-    int seen[3] = {0, 0, 0};
+    int seen[4] = {0, 0, 0, 0};
     hal::CanFrame f;
     for (int i = 0; i < 16 && veh_->receive(&f) == hal::CanStatus::kOk; ++i) {
       int s = -1;
       if (f.id == can::EcuSteeringCmd::kId) s = 0;
       if (f.id == can::EcuAccelCmd::kId) s = 1;
       if (f.id == can::EcuStatus::kId) s = 2;
+      if (f.id == can::EcuFreshnessSync::kId) s = 3;
       if (s < 0) broken("I1 unexpected frame id from the ECU", k, f.id, 0);
       if (f.dlc != 8U || !can::e2e_checksum_ok(f.id, f.data, f.dlc)) broken("I1 bad E2E", k, f.id, f.dlc);
       const int c = f.data[6] >> 4;
@@ -260,10 +313,25 @@ class Harness {
         ok = can::unpack(f.data, f.dlc, &es) == can::DecodeStatus::kOk;
         if (es.mode != static_cast<uint8_t>(st.mode)) broken("I1 status MODE", k, es.mode, 0);
       }
+      if (s == 3) {
+        can::EcuFreshnessSync fs{};
+        ok = can::unpack(f.data, f.dlc, &fs) == can::DecodeStatus::kOk;
+        veh_rx_.on_sync(uint64_t{fs.freshness_lo} | (uint64_t{fs.freshness_hi} << 24));
+      }
+      if (s <= 1) {  // I9
+        const hal::CanFrame* one[1] = {&f};
+        secoc::Verdict v = secoc::Verdict::kNotSecured;
+        veh_rx_.verify(one, 1, &v, 1);
+        if (v != secoc::Verdict::kAuthentic)
+          broken("I9 a command is not authentic", k, f.id, static_cast<int>(v));
+      }
       if (!ok) broken("I1 ECU frame does not decode", k, f.id, 0);
     }
-    if (seen[0] != 1 || seen[1] != 1 || seen[2] != 1)
+    if (seen[0] != 1 || seen[1] != 1 || seen[2] + seen[3] != 1)
       broken("I1 one frame each per cycle", k, seen[0], seen[1]);
+    if (ecu_.secoc_receiver().stats().authentic > authentic_sent_)  // I9
+      broken("I9 more status frames authentic than the vehicle sent", k,
+             ecu_.secoc_receiver().stats().authentic, authentic_sent_);
 
     const double d = st.delta_cmd.to_double(), a = st.a_cmd.to_double();
     const bool active = st.mode != sv::Mode::kInit;
@@ -337,8 +405,13 @@ class Harness {
   Plant plant_;
   uint64_t now_us_ = 0;
   uint8_t counters_[16] = {};
-  bool have_counter_[3] = {};
-  int counter_[3] = {};
+  bool have_counter_[4] = {};
+  int counter_[4] = {};
+  secoc::Cmac cmac_;
+  secoc::Transmitter veh_tx_;  // the vehicle's side: authenticates the actuator status
+  secoc::Receiver veh_rx_;     // and verifies the ECU's commands
+  hal::CanFrame recorded_[2] = {};
+  uint32_t authentic_sent_ = 0;
   can::EcuSteeringCmd steer_{};
   can::EcuAccelCmd accel_{};
   sv::Mode prev_mode_ = sv::Mode::kInit;

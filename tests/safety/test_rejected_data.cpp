@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/secoc/test_key.hpp"
 #include "hal/loopback/loopback.hpp"
 #include "hlad/can_codec.hpp"
 #include "tests/busload/vehicle_frames.hpp"
@@ -27,6 +28,7 @@ struct Rig {
   uint32_t k = 0;
   Rig() {
     g_ecu.configure(ecu::kConfigHlmA);
+    (void)g_ecu.provision(secoc::testing::kTestSlot);  // the test key
     (void)ecu::Ecu::install_filters(*ecu);
   }
   // One cycle; `edit` may change the frame of id `target` (return false to send it unchanged).

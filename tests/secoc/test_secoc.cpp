@@ -103,6 +103,7 @@ struct Link {
     p.channels[1] = Channel{kAccel, can::EcuAccelCmd::kDataId};
     p.channel_count = 2;
     p.window = 128;
+    p.known_freshness = 0;
     rx.configure(p);
   }
   // This cycle's two frames (steering angle a), then the cycle ends.
@@ -134,11 +135,11 @@ struct Link {
   Verdict one(const hal::CanFrame& f) { return verify({f})[0]; }
 };
 
-void test_unsynchronised_until_a_sync_then_every_value_once(void**) {
+void test_a_value_far_from_the_known_one_needs_a_sync_then_every_value_is_taken_once(void**) {
   Link l(1000);
   hal::CanFrame s, a;
   l.cycle(&s, &a);
-  assert_true(l.one(s) == Verdict::kNotSynchronised);  // nothing to rebuild the 48-bit value from
+  assert_true(l.one(s) == Verdict::kMacMismatch);  // the receiver knows 0: 1000 is not near it
   l.rx.on_sync(l.tx.freshness());
   l.cycle(&s, &a);
   assert_true(l.one(s) == Verdict::kAuthentic);
@@ -317,7 +318,7 @@ int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_the_layout_is_the_dbcs),
       cmocka_unit_test(test_the_mac_input_is_data_id_pdu_and_full_freshness),
-      cmocka_unit_test(test_unsynchronised_until_a_sync_then_every_value_once),
+      cmocka_unit_test(test_a_value_far_from_the_known_one_needs_a_sync_then_every_value_is_taken_once),
       cmocka_unit_test(test_forged_frames_with_the_right_freshness_and_crc_fail),
       cmocka_unit_test(test_replays_of_recorded_frames_never_pass),
       cmocka_unit_test(test_the_window_bridges_128_lost_frames_then_the_sync_resynchronises),

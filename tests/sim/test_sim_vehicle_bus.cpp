@@ -1,10 +1,12 @@
-// The plant's CAN side: sensor schedule, E2E sealing and content of the vehicle frames (decoded
-// with the generated codec), and the actuator side's E2E check of the ECU's commands: checksum,
-// counter sequence (a second sender with a valid checksum but its own counter is detected), timeout.
+// The plant's CAN side: sensor schedule, E2E sealing, SecOC and content of the vehicle frames
+// (decoded with the generated codec), and the actuator side's checks of the ECU's commands:
+// checksum, SecOC (a second sender with a valid checksum and the right counter and freshness but
+// no key, replays), counter sequence, timeout, the fallback after unauthentic frames in a row.
 #include <cmath>
 #include <map>
 #include <vector>
 
+#include "firmware/secoc/test_key.hpp"
 #include "hlad/can_codec.hpp"
 #include "host_sim/loop/scripted_world.hpp"
 #include "host_sim/loop/vehicle_bus.hpp"
@@ -36,6 +38,18 @@ struct Scene {
 void test_sensors_publish_each_frame_at_its_dbc_period(void** /*state*/) {
   Scene w;
   SensorPublisher p;
+  p.provision(secoc::testing::kTestKey);
+  secoc::Cmac cmac;
+  cmac.configure(secoc::testing::kTestKey);
+  secoc::Receiver ecu;  // the ECU's view of the status frames
+  secoc::RxParams rp{};
+  rp.cmac = &cmac;
+  rp.channels[0] = secoc::Channel{can::VehSteerStatus::kId, can::VehSteerStatus::kDataId};
+  rp.channels[1] = secoc::Channel{can::VehPowertrainStatus::kId, can::VehPowertrainStatus::kDataId};
+  rp.channel_count = 2;
+  rp.window = 128;
+  ecu.configure(rp);
+  int authentic = 0;
   std::map<uint32_t, int> count;
   std::map<uint32_t, int> last_counter;
   for (uint32_t k = 0; k < 100; ++k) {  // 1 s
@@ -48,8 +62,21 @@ void test_sensors_publish_each_frame_at_its_dbc_period(void** /*state*/) {
       const int c = (f.data[6] >> 4) & 0x0F;
       if (last_counter.count(f.id)) assert_int_equal(c, (last_counter[f.id] + 1) & 0x0F);
       last_counter[f.id] = c;
+      if (f.id == can::VehFreshnessSync::kId) {
+        can::VehFreshnessSync m{};
+        assert_int_equal(can::unpack(f.data, f.dlc, &m), can::DecodeStatus::kOk);
+        ecu.on_sync(uint64_t{m.freshness_lo} | (uint64_t{m.freshness_hi} << 24));
+      }
+      if (f.id == can::VehSteerStatus::kId || f.id == can::VehPowertrainStatus::kId) {
+        const hal::CanFrame* one[1] = {&f};
+        secoc::Verdict v;
+        ecu.verify(one, 1, &v, 1);
+        authentic += v == secoc::Verdict::kAuthentic;
+      }
     }
   }
+  assert_int_equal(authentic, 200);  // every status frame authenticated, from the first cycle
+  assert_int_equal(count[can::VehFreshnessSync::kId], 10);
   // 10 ms frames: 100 per second; object slots (20 ms): 50; lane info (100 ms): 10.
   assert_int_equal(count[can::VehEgoMotion::kId], 100);
   assert_int_equal(count[can::VehEgoPose::kId], 100);
@@ -110,34 +137,85 @@ void test_sensor_frames_carry_the_plant_state_and_relative_object_offsets(void**
   assert_true(saw_motion && saw_pose && saw_v2 && saw_v3 && saw_empty);
 }
 
-hal::CanFrame steer_frame(double angle, uint8_t counter, bool active = true) {
+// The ECU's side of the commands: sealed with COUNTER, FRESHNESS, MAC (the test key) and CHECKSUM.
+struct Commander {
+  secoc::Cmac cmac;
+  secoc::Transmitter tx;
+  uint8_t counter = 0;
+  Commander() {
+    cmac.configure(secoc::testing::kTestKey);
+    tx.configure(secoc::TxParams{&cmac, 0U, 10});
+  }
+  hal::CanFrame sync() const {
+    can::EcuFreshnessSync m{};
+    m.freshness_lo = static_cast<uint32_t>(tx.freshness() & 0xFFFFFFU);
+    m.freshness_hi = static_cast<uint32_t>(tx.freshness() >> 24);
+    hal::CanFrame f;
+    f.id = m.kId;
+    f.dlc = 8;
+    can::pack(m, f.data);
+    can::e2e_seal(f.id, f.data, f.dlc);
+    return f;
+  }
+  // This cycle's steering command (the counter and the freshness advance).
+  hal::CanFrame steer(double angle, bool active = true) {
+    can::EcuSteeringCmd m{};
+    m.steer_angle_req = Q16::from_double(angle);
+    m.steer_req_active = active;
+    m.counter = counter;
+    counter = static_cast<uint8_t>((counter + 1) & 15);
+    hal::CanFrame f;
+    f.id = m.kId;
+    f.dlc = 8;
+    can::pack(m, f.data);
+    tx.protect(&f, can::EcuSteeringCmd::kDataId);
+    can::e2e_seal(f.id, f.data, f.dlc);
+    tx.end_cycle();
+    return f;
+  }
+};
+
+// A gateway with the test key, synchronised on the ECU's first sync frame.
+ActuatorGateway gateway(const Commander& ecu) {
+  ActuatorGateway g;
+  g.provision(secoc::testing::kTestKey);
+  g.on_frame(ecu.sync(), 0);
+  return g;
+}
+
+// An attacker's frame: another angle, the next COUNTER and FRESHNESS (both public), a valid
+// CHECKSUM, a guessed MAC.
+hal::CanFrame forged(const hal::CanFrame& ecu_frame, double angle, uint32_t guess) {
   can::EcuSteeringCmd m{};
+  (void)can::unpack(ecu_frame.data, 8, &m);
   m.steer_angle_req = Q16::from_double(angle);
-  m.steer_req_active = active;
-  m.counter = counter;
-  hal::CanFrame f;
-  f.id = m.kId;
-  f.dlc = 8;
+  m.counter = static_cast<uint8_t>((m.counter + 1) & 15);
+  hal::CanFrame f = ecu_frame;
   can::pack(m, f.data);
+  secoc::write_secured_fields(f.data, static_cast<uint8_t>(secoc::truncated_freshness(ecu_frame.data) + 1),
+                              guess & 0xFFFFFFU);
   can::e2e_seal(f.id, f.data, f.dlc);
   return f;
 }
 
 void test_actuators_accept_a_valid_command_sequence(void** /*state*/) {
-  ActuatorGateway g;
-  for (uint8_t k = 0; k < 40; ++k) {
-    g.on_frame(steer_frame(0.01 * (k % 5), static_cast<uint8_t>(k & 15)), k * 10000u);
+  Commander ecu;
+  ActuatorGateway g = gateway(ecu);
+  for (uint32_t k = 0; k < 40; ++k) {
+    g.on_frame(ecu.steer(0.01 * (k % 5)), k * 10000u);
     g.supervise(k * 10000u);
   }
   HLAD_ASSERT_NEAR(g.steer_target(), 0.04, 1e-4);
   assert_int_equal(g.e2e().accepted, 40);
-  assert_int_equal(g.e2e().checksum_errors + g.e2e().counter_errors + g.e2e().timeouts, 0);
+  assert_int_equal(
+      g.e2e().checksum_errors + g.e2e().counter_errors + g.e2e().timeouts + g.e2e().auth_failures, 0);
 }
 
 void test_actuators_reject_a_bad_checksum_and_keep_the_last_command(void** /*state*/) {
-  ActuatorGateway g;
-  g.on_frame(steer_frame(0.05, 0), 0);
-  hal::CanFrame bad = steer_frame(0.3, 1);
+  Commander ecu;
+  ActuatorGateway g = gateway(ecu);
+  g.on_frame(ecu.steer(0.05), 0);
+  hal::CanFrame bad = ecu.steer(0.3);
   bad.data[7] ^= 0x01;
   g.on_frame(bad, 10000);
   assert_int_equal(g.e2e().checksum_errors, 1);
@@ -146,35 +224,90 @@ void test_actuators_reject_a_bad_checksum_and_keep_the_last_command(void** /*sta
 
 void test_actuators_detect_a_spoofing_second_sender(void** /*state*/) {
   // The ECU counts 0,1,2,...; a second sender injects frames with a valid checksum and its own
-  // counter (here 8, 9, ...): every injected frame breaks the sequence and is rejected; the
-  // resynchronisation then costs the ECU's next frame too.
-  ActuatorGateway g;
-  uint8_t ecu = 0, spoof = 8;
+  // counter (here 8, 9, ...) but no key: every injected frame fails its MAC and is rejected before
+  // the counter check, so the ECU's sequence is untouched and every ECU frame is applied.
+  Commander ecu;
+  ActuatorGateway g = gateway(ecu);
+  uint8_t spoof = 8;
   int injected = 0;
   for (int k = 0; k < 20; ++k) {
-    g.on_frame(steer_frame(0.0, ecu), k * 10000u);
-    ecu = static_cast<uint8_t>((ecu + 1) & 15);
+    const hal::CanFrame e = ecu.steer(0.0);
+    g.on_frame(e, k * 10000u);
     if (k % 5 == 4) {
-      g.on_frame(steer_frame(0.4, spoof), k * 10000u + 5000u);
+      hal::CanFrame s = forged(e, 0.4, 0x5A5A5AU + static_cast<uint32_t>(k));
+      s.data[6] = static_cast<uint8_t>((s.data[6] & 0x0F) | (spoof << 4));
+      can::e2e_seal(s.id, s.data, s.dlc);
+      g.on_frame(s, k * 10000u + 5000u);
       spoof = static_cast<uint8_t>((spoof + 1) & 15);
       ++injected;
     }
   }
-  assert_true(g.e2e().counter_errors >= static_cast<uint32_t>(injected));
+  assert_int_equal(g.e2e().auth_failures, injected);
+  assert_int_equal(g.e2e().accepted, 20);  // the ECU's commands kept being applied
+  assert_int_equal(g.e2e().counter_errors, 0);
   HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 1e-9);  // the spoofed 0.4 rad never reached the wheels
-  std::printf("spoofing: %d frames injected, %u counter violations, %u accepted\n", injected,
-              g.e2e().counter_errors, g.e2e().accepted);
+  std::printf("spoofing: %d frames injected, %u failed SecOC, %u ECU frames accepted\n", injected,
+              g.e2e().auth_failures, g.e2e().accepted);
+}
+
+void test_forged_and_replayed_frames_beside_the_ecus_are_never_applied(void** /*state*/) {
+  Commander ecu;
+  ActuatorGateway g = gateway(ecu);
+  std::vector<hal::CanFrame> recorded;
+  for (int k = 0; k < 300; ++k) {
+    const hal::CanFrame e = ecu.steer(0.02);
+    recorded.push_back(e);
+    g.on_frame(e, static_cast<uint64_t>(k) * 10000u);
+  }
+  for (int k = 300; k < 600; ++k) {  // beside each ECU frame: a forgery, then a replay
+    const uint64_t t = static_cast<uint64_t>(k) * 10000u;
+    const hal::CanFrame e = ecu.steer(0.01);
+    g.on_frame(e, t);
+    g.on_frame(forged(e, 0.3, static_cast<uint32_t>(k) * 2654435761U), t + 1000);
+    g.on_frame(recorded[static_cast<size_t>(k - 300)], t + 2000);
+    g.supervise(t + 5000);
+    assert_true(g.commands().steer_active);
+    HLAD_ASSERT_NEAR(g.steer_target(), 0.01, 1e-4);  // always the ECU's
+  }
+  assert_int_equal(g.e2e().auth_failures, 600);
+  assert_true(g.e2e().stale > 0);  // replays rejected by the freshness window without a MAC
+  assert_int_equal(g.e2e().auth_fallbacks, 0);
+  assert_int_equal(g.e2e().accepted, 600);
+}
+
+void test_actuators_fall_back_after_unauthentic_frames_in_a_row(void** /*state*/) {
+  Commander ecu;
+  ActuatorGateway g = gateway(ecu);
+  hal::CanFrame e = ecu.steer(0.1);
+  g.on_frame(e, 0);
+  assert_true(g.commands().steer_active);
+  for (int k = 1; k <= kAuthFailuresToFallback; ++k) {  // silenced ECU, forgeries in its place
+    e = forged(e, 0.3, static_cast<uint32_t>(k));
+    g.on_frame(e, static_cast<uint64_t>(k) * 10000u);
+    g.supervise(static_cast<uint64_t>(k) * 10000u);
+    assert_int_equal(g.commands().steer_active, k < kAuthFailuresToFallback);  // before the timeout
+  }
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 0.0);
+  assert_int_equal(g.e2e().auth_fallbacks, 1);
+  assert_int_equal(g.e2e().timeouts, 0);
+  for (int k = 0; k < kAuthFailuresToFallback; ++k) ecu.steer(0.0);  // the ECU's lost frames
+  g.on_frame(ecu.steer(0.1), 40000);  // authentic, but its COUNTER jumped: the E2E rule resyncs
+  assert_false(g.commands().steer_active);
+  g.on_frame(ecu.steer(0.1), 50000);  // the next authentic frame restores it, as after a timeout
+  assert_true(g.commands().steer_active);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
 }
 
 void test_actuators_withdraw_a_command_after_its_timeout(void** /*state*/) {
-  ActuatorGateway g;
-  g.on_frame(steer_frame(0.1, 0), 0);
+  Commander ecu;
+  ActuatorGateway g = gateway(ecu);
+  g.on_frame(ecu.steer(0.1), 0);
   g.supervise(50000);  // exactly the 50 ms timeout: still valid
   HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
   g.supervise(60000);
   HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 0.0);
   assert_int_equal(g.e2e().timeouts, 1);
-  g.on_frame(steer_frame(0.1, 1), 70000);  // fresh frames restore it
+  g.on_frame(ecu.steer(0.1), 70000);  // fresh frames restore it
   HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
 }
 
@@ -187,6 +320,8 @@ int main() {
       cmocka_unit_test(test_actuators_accept_a_valid_command_sequence),
       cmocka_unit_test(test_actuators_reject_a_bad_checksum_and_keep_the_last_command),
       cmocka_unit_test(test_actuators_detect_a_spoofing_second_sender),
+      cmocka_unit_test(test_forged_and_replayed_frames_beside_the_ecus_are_never_applied),
+      cmocka_unit_test(test_actuators_fall_back_after_unauthentic_frames_in_a_row),
       cmocka_unit_test(test_actuators_withdraw_a_command_after_its_timeout),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -18,6 +18,7 @@
 #include <cstring>
 
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/secoc/test_key.hpp"
 #include "hal/socketcan/socketcan.hpp"
 #include "hlad/can_codec.hpp"
 
@@ -237,8 +238,10 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   g_ecu.configure(*o.config);
-  (void)std::fprintf(stderr, "hlad-ecu: %s, model %s, %s\n", o.iface, o.config->model_name,
-                     o.sync ? "lock-step on SIM_Sync" : "real time 10 ms");
+  // The simulator's vehicle and the bench use the test key (firmware/secoc/test_key.hpp).
+  (void)g_ecu.provision(hlad::secoc::testing::kTestSlot);
+  (void)std::fprintf(stderr, "hlad-ecu: %s, model %s, %s, SecOC with the TEST key\n", o.iface,
+                     o.config->model_name, o.sync ? "lock-step on SIM_Sync" : "real time 10 ms");
   Tally t;
   if (o.sync) {
     const int rc = run_lock_step(port, o.iface, &t);
