@@ -9,6 +9,7 @@
 
 #include "hlad/can_codec.hpp"
 #include "host_sim/loop/simulation.hpp"
+#include "host_sim/loop/vehicle_bus.hpp"
 
 namespace hlad::sim {
 
@@ -28,6 +29,11 @@ std::vector<std::string> matrix_specs(double t, double d) {
       "spoof:ECU_SteeringCmd" + at,             // a second sender of the steering command
       "reset" + std::string(r),                 // SIM_Sync MODE_REQ = 1: init, then active again
       "actuator" + at,                          // actuator status lost: degraded
+      "forge:ECU_SteeringCmd" + at,             // right COUNTER, CHECKSUM and freshness, no key
+      // The ECU's own frames of 1.75 s before (175 frames: the next COUNTER, the truncated freshness
+      // inside the window, so that only the MAC over the full value rejects them).
+      "replay:ECU_SteeringCmd" + at + ",by=1.75",
+      "silence+forge:ECU_SteeringCmd" + at,  // the ECU's frames suppressed, forged ones instead
   };
 }
 
@@ -61,25 +67,36 @@ void read_modes(const FaultSpec& f, const RunResult& r, double timeout, FaultRow
 double read_actuators(const FaultSpec& f, const std::vector<ActuatorSample>& tr, double timeout,
                       FaultRow* row) {
   const double end = f.start_s + row->duration_s;
-  uint32_t ce0 = 0;
+  uint32_t ce0 = 0, af0 = 0;
   double fallback = -1.0;
+  bool withdrawn_during = false;
   for (const ActuatorSample& a : tr) {
     if (a.t + 1e-9 < f.start_s) ce0 = a.counter_errors;
+    if (a.t + 1e-9 < f.start_s) af0 = a.auth_failures;
+    const bool in_fault = a.t + 1e-9 >= f.start_s && a.t < end - 1e-9;
+    if (in_fault && a.auth_failures > af0 && row->t_detect_s < 0.0) row->t_detect_s = a.t - f.start_s;
     // The bus hog silences both commands; a spoofed command loses (only) its own request.
-    const bool spoofed_steer = f.kind == FaultKind::kSpoof && f.msg_id == can::EcuSteeringCmd::kId;
-    const bool spoofed_accel = f.kind == FaultKind::kSpoof && f.msg_id == can::EcuAccelCmd::kId;
+    const bool spoofed_steer = attack_kind(f.kind) && f.msg_id == can::EcuSteeringCmd::kId;
+    const bool spoofed_accel = attack_kind(f.kind) && f.msg_id == can::EcuAccelCmd::kId;
     const bool withdrawn = spoofed_steer   ? !a.steer_active
                            : spoofed_accel ? !a.accel_active
                                            : !a.steer_active && !a.accel_active;
     if (a.t + 1e-9 >= f.start_s && a.t <= end + timeout && fallback < 0.0 && withdrawn) {
       fallback = a.t - f.start_s;
     }
-    if (f.kind == FaultKind::kSpoof && a.t + 1e-9 >= f.start_s && a.t <= end + kCycle && a.steer_active &&
-        std::fabs(a.steer_target - (f.has_value ? f.value : 0.3)) < 1e-3) {
-      row->spoof_applied = true;
-    }
+    withdrawn_during = withdrawn_during || (in_fault && withdrawn);
+    // A forged request at the wheels (the replayed frames carry the ECU's own earlier requests:
+    // they are never applied when every one of them is counted as rejected, below).
+    const bool forging =
+        f.kind == FaultKind::kSpoof || f.kind == FaultKind::kForge || f.kind == FaultKind::kSilenceForge;
+    const double v = f.has_value ? f.value : (spoofed_accel ? 2.0 : 0.3);
+    const bool at_wheels = spoofed_accel ? a.accel_active && std::fabs(a.accel_target - v) < 1e-3
+                                         : a.steer_active && std::fabs(a.steer_target - v) < 1e-3;
+    if (forging && a.t + 1e-9 >= f.start_s && a.t <= end + kCycle && at_wheels) row->spoof_applied = true;
   }
   row->e2e_counter_errors = tr.empty() ? 0 : tr.back().counter_errors - ce0;
+  row->auth_failures = tr.empty() ? 0 : tr.back().auth_failures - af0;
+  row->kept_ecu_commands = !withdrawn_during;
   return fallback;
 }
 
@@ -90,11 +107,27 @@ void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* 
   if (row->min_gap_m <= 0.0) why += "COLLISION; ";
   if (!row->resumed) why += "not active again at the end; ";
   char b[200];
-  if (f.kind == FaultKind::kSpoof) {
-    ok = ok && row->e2e_counter_errors > 0 && !row->spoof_applied;  // detected, never applied
-    std::snprintf(b, sizeof b, "E2E: %u counter errors, spoof %s; the actuator %s", row->e2e_counter_errors,
-                  row->spoof_applied ? "APPLIED" : "never applied",
-                  fallback >= 0.0 ? "withdrew the request (command timeout)" : "kept the ECU's commands");
+  if (attack_kind(f.kind)) {
+    // Every attack frame rejected by SecOC (never applied), the first within one cycle; beside the
+    // ECU's frames the ECU's commands kept, in their place a fallback within the failure rule.
+    const bool all_rejected = row->injected > 0 && row->auth_failures == row->injected && !row->spoof_applied;
+    const bool in_time = row->t_detect_s >= 0.0 && row->t_detect_s <= kCycle + 1e-6;
+    const bool reaction = f.kind == FaultKind::kSilenceForge
+                              ? row->t_fallback_s >= 0.0 && row->t_fallback_s <= row->limit_s
+                              : row->kept_ecu_commands;
+    ok = ok && all_rejected && in_time && reaction;
+    char what[96];
+    if (f.kind == FaultKind::kSilenceForge) {
+      std::snprintf(what, sizeof what,
+                    row->t_fallback_s >= 0.0 ? "fell back after %.2f s (limit %.2f)" : "DID NOT FALL BACK",
+                    row->t_fallback_s, row->limit_s);
+    } else {
+      std::snprintf(what, sizeof what, "%s",
+                    row->kept_ecu_commands ? "kept the ECU's commands" : "WITHDREW the ECU's commands");
+    }
+    std::snprintf(
+        b, sizeof b, "SecOC: %u of %u attack frames rejected, first after %.2f s%s; the actuators %s",
+        row->auth_failures, row->injected, row->t_detect_s, row->spoof_applied ? ", one APPLIED" : "", what);
   } else {
     const bool in_time = row->t_reach_s >= 0.0 && row->t_reach_s <= row->limit_s;
     ok = ok && in_time;
@@ -117,7 +150,7 @@ void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* 
 }  // namespace
 
 FaultRow run_fault_case(const std::string& spec, const std::string& model, const std::string& phase,
-                        const std::string& out_dir) {
+                        const std::string& out_dir, int case_no) {
   FaultRow row;
   row.spec = spec;
   row.model = model;
@@ -134,7 +167,7 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
   FaultInjector inj({f});
   RunOptions opt;
   opt.id.set = ScenarioSet::kConstantSpeed;
-  opt.id.case_no = 5;
+  opt.id.case_no = case_no;
   opt.id.model = model;
   opt.out_dir = out_dir;
   opt.write_can_log = !out_dir.empty();
@@ -151,7 +184,12 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
   row.min_gap_m = r.metrics.min_gap_m;
   read_modes(f, r, timeout, &row);
   const std::vector<ActuatorSample>& tr = inj.trace();
+  row.injected = inj.spoofed_frames();
   const double fallback = read_actuators(f, tr, timeout, &row);
+  if (f.kind == FaultKind::kSilenceForge) {  // in place of the ECU's: N unauthentic in a row
+    row.t_fallback_s = fallback;
+    row.limit_s = kAuthFailuresToFallback * kCycle + kCycle + 1e-6;
+  }
   if (f.kind == FaultKind::kFlood) {  // the hog also silences ECU_Status: judged at the actuators
     row.t_reach_s = fallback;
     row.limit_s = can::EcuSteeringCmd::kTimeoutMs * 1e-3 + kCycle + 1e-6;

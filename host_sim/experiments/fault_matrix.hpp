@@ -2,8 +2,10 @@
 // both models) in the embedded default, with the checks asserted by tests/faults:
 //   no collision (min_gap_m > 0); the safe mode reached within the message timeout plus one cycle
 //   (for the bus hog, which also silences ECU_Status, the actuators' fallback within the command
-//   timeout plus one cycle); spoofed commands detected by the actuator side's E2E check and never
-//   applied; normal operation (active) again when the fault has ended.
+//   timeout plus one cycle); attacks on the commands (spoof, forge, replay, silence+forge)
+//   detected by the actuators' SecOC check within one cycle and never applied: beside the ECU's
+//   frames the actuators keep applying the ECU's commands, in place of them they fall back within
+//   actuator_fallback_failures cycles; normal operation (active) again when the fault has ended.
 #pragma once
 
 #include <string>
@@ -25,15 +27,21 @@ struct FaultRow {
   bool resumed = false;             // active (mode 1, requests applied) at the end of the run
   uint32_t e2e_counter_errors = 0;  // at the actuator side, during the run
   bool spoof_applied = false;       // a spoofed request reached the actuators
+  uint32_t injected = 0;            // attack frames put on the bus
+  uint32_t auth_failures = 0;       // of them rejected by the actuators' SecOC check, during the run
+  double t_detect_s = -1.0;         // from the fault's start to the first rejected attack frame
+  bool kept_ecu_commands = false;   // attack beside the ECU's frames: never withdrawn meanwhile
+  double t_fallback_s = -1.0;       // attack in place of the ECU's frames: to the withdrawal
   bool pass = false;
   std::string outcome;
 };
 
 // The matrix's SPECs for a fault starting at start_s lasting duration_s (one per kind).
 std::vector<std::string> matrix_specs(double start_s, double duration_s);
-// One run: constant-speed case 5 of `model` for 15 s with the fault; out_dir empty: no files.
+// One run: constant-speed case `case_no` (the matrix: 5) of `model` for 15 s with the fault;
+// out_dir empty: no files.
 FaultRow run_fault_case(const std::string& spec, const std::string& model, const std::string& phase,
-                        const std::string& out_dir);
+                        const std::string& out_dir, int case_no = 5);
 // The whole matrix on `threads` threads (deterministic: each run is independent).
 std::vector<FaultRow> run_fault_matrix(int threads, const std::string& out_dir);
 std::string fault_table(const std::vector<FaultRow>& rows);

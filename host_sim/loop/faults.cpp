@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "firmware/secoc/secoc.hpp"
 #include "firmware/supervisor/supervisor.hpp"
 #include "hlad/can_codec.hpp"
 #include "hlad/can_codec_ops.hpp"
@@ -31,7 +32,8 @@ constexpr KindName kKinds[kFaultKindCount] = {
     {FaultKind::kFreeze, "freeze", true, true},      {FaultKind::kRange, "range", true, true},
     {FaultKind::kDelay, "delay", true, true},        {FaultKind::kFlood, "flood", false, true},
     {FaultKind::kSpoof, "spoof", true, true},        {FaultKind::kReset, "reset", false, false},
-    {FaultKind::kActuator, "actuator", false, true},
+    {FaultKind::kActuator, "actuator", false, true}, {FaultKind::kForge, "forge", true, true},
+    {FaultKind::kReplay, "replay", true, true},      {FaultKind::kSilenceForge, "silence+forge", true, true},
 };
 
 int message_index(uint32_t id) {
@@ -114,8 +116,10 @@ bool parse_head(const std::string& text, const std::string& head, FaultSpec* f, 
     if (kind == n.name) *kn = &n;
   }
   if (*kn == nullptr) {
-    return fail(err, text,
-                "unknown kind '" + kind + "' (drop corrupt freeze range delay flood spoof reset actuator)");
+    return fail(
+        err, text,
+        "unknown kind '" + kind +
+            "' (drop corrupt freeze range delay flood spoof reset actuator forge replay silence+forge)");
   }
   const std::string name = (*kn)->name;
   f->kind = (*kn)->kind;
@@ -123,9 +127,9 @@ bool parse_head(const std::string& text, const std::string& head, FaultSpec* f, 
   if (colon == std::string::npos) return fail(err, text, name + " needs :MSG");
   const std::string msg = head.substr(colon + 1);
   if (!parse_message(msg, &f->msg_id)) return fail(err, text, "unknown message '" + msg + "'");
-  if (f->kind == FaultKind::kSpoof) {
+  if (attack_kind(f->kind)) {
     if (f->msg_id != can::EcuSteeringCmd::kId && f->msg_id != can::EcuAccelCmd::kId) {
-      return fail(err, text, "spoof applies to ECU_SteeringCmd or ECU_AccelCmd");
+      return fail(err, text, name + " applies to ECU_SteeringCmd or ECU_AccelCmd");
     }
   } else if (!vehicle_message(f->msg_id)) {
     return fail(err, text, name + " applies to the vehicle's messages (VEH_*)");
@@ -176,7 +180,7 @@ bool parse_option(const std::string& text, const std::string& kv, const KindName
     return (parse_double(val, &f->share) && f->share > 0.0 && f->share <= 1.0) ||
            fail(err, text, "share must be in (0, 1]");
   }
-  if (key == "by" && f->kind == FaultKind::kDelay) {
+  if (key == "by" && (f->kind == FaultKind::kDelay || f->kind == FaultKind::kReplay)) {
     return (parse_double(val, &f->delay_s) && f->delay_s >= kCycleS && f->delay_s <= 10.0) ||
            fail(err, text, "by must be in [0.01, 10] s");
   }
@@ -187,7 +191,8 @@ bool parse_option(const std::string& text, const std::string& kv, const KindName
   if (key == "id" && f->kind == FaultKind::kFlood) {
     return parse_id(val, &f->flood_id) || fail(err, text, "id must be an 11-bit identifier");
   }
-  if (key == "value" && (f->kind == FaultKind::kRange || f->kind == FaultKind::kSpoof)) {
+  if (key == "value" && (f->kind == FaultKind::kRange || f->kind == FaultKind::kSpoof ||
+                         f->kind == FaultKind::kForge || f->kind == FaultKind::kSilenceForge)) {
     f->has_value = true;
     return (parse_double(val, &f->value) && std::fabs(f->value) <= 1e6) ||
            fail(err, text, "value must be a number");
@@ -219,6 +224,7 @@ bool parse_fault_spec(const std::string& text, FaultSpec* out, std::string* err)
     if (!parse_option(text, kv, *kn, &f, err)) return false;
   }
   if (!opts.empty()) return fail(err, text, "more than 16 options");
+  if (f.kind == FaultKind::kReplay && text.find(",by=") == std::string::npos) f.delay_s = 2.55;
   if (f.kind == FaultKind::kRange && f.signal < 0) f.signal = first_physical_signal(f.msg_id);
   if (f.kind == FaultKind::kRange && f.signal < 0)
     return fail(err, text, "the message has no physical signal");
@@ -233,6 +239,9 @@ double fault_timeout_s(const FaultSpec& f) {
     case FaultKind::kActuator:
       return can::VehSteerStatus::kTimeoutMs * 1e-3;
     case FaultKind::kSpoof:
+    case FaultKind::kForge:
+    case FaultKind::kReplay:
+    case FaultKind::kSilenceForge:
       return can::EcuSteeringCmd::kTimeoutMs * 1e-3;
     case FaultKind::kReset:
       return 0.0;
@@ -269,7 +278,10 @@ int expected_mode(const FaultSpec& f) {
     case FaultKind::kReset:
       return 0;
     case FaultKind::kSpoof:
-      return -1;
+    case FaultKind::kForge:
+    case FaultKind::kReplay:
+    case FaultKind::kSilenceForge:
+      return -1;  // the actuators detect it, the ECU sees nothing
   }
   return -1;
 }
@@ -480,6 +492,16 @@ void FaultInjector::from_ecu(double t, std::vector<hal::CanFrame>* frames) {
     }
     frames->swap(kept);
   }
+  for (const hal::CanFrame& e : *frames) {  // what a replaying attacker records
+    if (e.id == can::EcuSteeringCmd::kId) recorded_[0].push_back(e);
+    if (e.id == can::EcuAccelCmd::kId) recorded_[1].push_back(e);
+  }
+  for (const FaultSpec& spec : faults_) {
+    if (spec.active(t) && (spec.kind == FaultKind::kForge || spec.kind == FaultKind::kReplay ||
+                           spec.kind == FaultKind::kSilenceForge)) {
+      attack(spec, frames);
+    }
+  }
   for (const FaultSpec& spec : faults_) {
     if (spec.kind != FaultKind::kSpoof || !spec.active(t)) continue;
     hal::CanFrame f;
@@ -512,6 +534,62 @@ void FaultInjector::from_ecu(double t, std::vector<hal::CanFrame>* frames) {
   }
 }
 
+// A frame of command spec.msg_id from the ECU's frame e: COUNTER and freshness `ahead` frames
+// further, the attacker's request, REQ_ACTIVE = 1, a guessed MAC, a valid CHECKSUM.
+hal::CanFrame FaultInjector::forged(const FaultSpec& spec, const hal::CanFrame& e, int ahead) {
+  hal::CanFrame f = e;
+  const uint8_t counter = static_cast<uint8_t>((counter_of(e) + ahead) & 0x0FU);
+  if (e.id == can::EcuSteeringCmd::kId) {
+    can::EcuSteeringCmd m{};
+    (void)can::unpack(e.data, e.dlc, &m);
+    m.steer_angle_req = Q16::from_double(std::clamp(spec.has_value ? spec.value : 0.3, -3.0e4, 3.0e4));
+    m.steer_req_active = true;
+    m.counter = counter;
+    can::pack(m, f.data);
+  } else {
+    can::EcuAccelCmd m{};
+    (void)can::unpack(e.data, e.dlc, &m);
+    m.accel_req = Q16::from_double(std::clamp(spec.has_value ? spec.value : 2.0, -3.0e4, 3.0e4));
+    m.accel_req_active = true;
+    m.counter = counter;
+    can::pack(m, f.data);
+  }
+  guess_ ^= guess_ << 13;  // xorshift32: the attacker's guesses, deterministic per run
+  guess_ ^= guess_ >> 17;
+  guess_ ^= guess_ << 5;
+  secoc::write_secured_fields(f.data, static_cast<uint8_t>(secoc::truncated_freshness(e.data) + ahead),
+                              guess_);
+  reseal(&f);
+  ++spoofed_;
+  return f;
+}
+
+void FaultInjector::attack(const FaultSpec& spec, std::vector<hal::CanFrame>* frames) {
+  const int k = spec.msg_id == can::EcuSteeringCmd::kId ? 0 : 1;
+  std::vector<hal::CanFrame> out;
+  for (const hal::CanFrame& e : *frames) {
+    if (e.id != spec.msg_id) {
+      out.push_back(e);
+      continue;
+    }
+    if (spec.kind == FaultKind::kSilenceForge) {
+      out.push_back(forged(spec, e, 0));  // in the ECU frame's place, with its COUNTER and freshness
+      continue;
+    }
+    out.push_back(e);
+    if (spec.kind == FaultKind::kForge) out.push_back(forged(spec, e, 1));  // what comes next
+    if (spec.kind == FaultKind::kReplay) {
+      const size_t back = static_cast<size_t>(std::lround(spec.delay_s / kCycleS));
+      const std::vector<hal::CanFrame>& rec = recorded_[k];
+      if (rec.size() > back) {
+        out.push_back(rec[rec.size() - 1 - back]);  // authentic, recorded `by` seconds ago
+        ++spoofed_;
+      }
+    }
+  }
+  frames->swap(out);
+}
+
 void FaultInjector::observe(double t, const ActuatorGateway& a) {
   const CommandState& c = a.commands();
   ActuatorSample s;
@@ -523,6 +601,8 @@ void FaultInjector::observe(double t, const ActuatorGateway& a) {
   s.counter_errors = a.e2e().counter_errors;
   s.checksum_errors = a.e2e().checksum_errors;
   s.timeouts = a.e2e().timeouts;
+  s.auth_failures = a.e2e().auth_failures;
+  s.auth_fallbacks = a.e2e().auth_fallbacks;
   s.mode = c.mode;
   s.fault_bits = c.fault_bits;
   trace_.push_back(s);

@@ -21,6 +21,15 @@
 //                             every cycle: valid CHECKSUM, its own COUNTER (+1 per frame, started
 //                             5 ahead of the ECU's), request V (default 0.3 rad / +2 m/s^2),
 //                             REQ_ACTIVE = 1.
+//   forge:MSG@T+D[,value=V]   an attacker with the right COUNTER, CHECKSUM and freshness but no key:
+//                             after each ECU frame of command MSG, a frame with the next COUNTER
+//                             and freshness value, request V (defaults as spoof), a guessed MAC.
+//   replay:MSG@T+D[,by=S]     each ECU frame of command MSG recorded S seconds earlier (default
+//                             2.55 s = 255 frames, so that its COUNTER and truncated freshness are
+//                             exactly the next ones) sent again after the ECU's frame.
+//   silence+forge:MSG@T+D[,value=V]
+//                             the ECU's frames of command MSG suppressed, the attacker's sent in
+//                             their place (the ECU's COUNTER and freshness, request V, a guessed MAC).
 //   reset@T                   the simulator asks the ECU to reset (SIM_Sync MODE_REQ = 1).
 //   actuator@T+D              the actuator status is lost: VEH_SteerStatus and
 //                             VEH_PowertrainStatus are not sent.
@@ -44,6 +53,7 @@ struct ActuatorSample {
   bool steer_active = false, accel_active = false;                 // a fresh, E2E-checked request is applied
   double steer_target = 0.0, accel_target = 0.0;                   // what the actuators apply (rad, m/s^2)
   uint32_t counter_errors = 0, checksum_errors = 0, timeouts = 0;  // running E2E counts
+  uint32_t auth_failures = 0, auth_fallbacks = 0;                  // running SecOC counts
   int mode = 0;                                                    // ECU_Status MODE as last received
   uint16_t fault_bits = 0;                                         // ECU_Status FAULT_BITS as last received
 };
@@ -58,8 +68,16 @@ enum class FaultKind : uint8_t {
   kSpoof,
   kReset,
   kActuator,
+  kForge,
+  kReplay,
+  kSilenceForge,
 };
-inline constexpr int kFaultKindCount = 9;
+inline constexpr int kFaultKindCount = 12;
+// The kinds an attacker on the bus causes against the commands (detected by SecOC at the actuators).
+inline bool attack_kind(FaultKind k) {
+  return k == FaultKind::kSpoof || k == FaultKind::kForge || k == FaultKind::kReplay ||
+         k == FaultKind::kSilenceForge;
+}
 const char* fault_kind_name(FaultKind k);
 
 struct FaultSpec {
@@ -68,7 +86,7 @@ struct FaultSpec {
   double start_s = 0.0;
   double duration_s = 0.0;    // reset: 0
   double share = 1.0;         // corrupt
-  double delay_s = 0.1;       // delay
+  double delay_s = 0.1;       // delay; replay: how long ago the replayed frames were recorded
   double rate = 4000.0;       // flood, frames/s
   uint32_t flood_id = 0x000;  // flood
   bool has_value = false;     // range, spoof
@@ -107,7 +125,7 @@ class FaultInjector {
   // Hog frames put on the bus this cycle (they reach the ECU's acceptance filters).
   int hog_frames_this_cycle() const { return hog_this_cycle_; }
   uint32_t frames_lost_to_hog() const { return lost_to_hog_; }
-  uint32_t spoofed_frames() const { return spoofed_; }
+  uint32_t spoofed_frames() const { return spoofed_; }  // spoof, forge, replay, silence+forge
 
  private:
   struct Delayed {
@@ -129,6 +147,11 @@ class FaultInjector {
   double corrupt_acc_[32] = {};
   uint8_t spoof_counter_[2] = {0, 0};
   bool spoof_seeded_[2] = {false, false};
+  // The attacks on the commands (index 0 steering, 1 accel).
+  void attack(const FaultSpec& spec, std::vector<hal::CanFrame>* frames);
+  hal::CanFrame forged(const FaultSpec& spec, const hal::CanFrame& ecu, int ahead);
+  std::vector<hal::CanFrame> recorded_[2];  // every ECU frame of each command, for replay
+  uint32_t guess_ = 0x9E3779B9U;            // the forger's MAC guesses
   std::vector<ActuatorSample> trace_;
   double hog_acc_ = 0.0;
   int hog_this_cycle_ = 0;

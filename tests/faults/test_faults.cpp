@@ -2,7 +2,9 @@
 // effect on a cycle's frames (checked against the codec), and the fault matrix's assertions.
 #include "tests/cmocka_cxx.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include "host_sim/experiments/fault_matrix.hpp"
 #include "host_sim/loop/faults.hpp"
 #include "host_sim/loop/scripted_world.hpp"
+#include "host_sim/loop/simulation.hpp"
 #include "host_sim/loop/vehicle_bus.hpp"
 
 using namespace hlad;
@@ -60,6 +63,17 @@ void test_fault_spec_parses_every_documented_form(void**) {
   assert_true(f.kind == FaultKind::kActuator);
   f = parse_ok("freeze:VEH_SteerStatus@3+1");
   assert_true(f.kind == FaultKind::kFreeze);
+  f = parse_ok("forge:ECU_SteeringCmd@2+1,value=-0.2");
+  assert_true(f.kind == FaultKind::kForge);
+  HLAD_ASSERT_NEAR(f.value, -0.2, 0.0);
+  f = parse_ok("replay:ECU_AccelCmd@3+1");
+  assert_true(f.kind == FaultKind::kReplay);
+  HLAD_ASSERT_NEAR(f.delay_s, 2.55, 0.0);  // 255 frames: COUNTER and freshness line up
+  f = parse_ok("replay:ECU_SteeringCmd@3+1,by=1.6");
+  HLAD_ASSERT_NEAR(f.delay_s, 1.6, 0.0);
+  f = parse_ok("silence+forge:ECU_SteeringCmd@2+1");
+  assert_true(f.kind == FaultKind::kSilenceForge);
+  assert_int_equal(f.msg_id, 0x100);
 }
 
 void test_fault_spec_refuses_malformed_forms_naming_the_problem(void**) {
@@ -82,6 +96,10 @@ void test_fault_spec_refuses_malformed_forms_naming_the_problem(void**) {
   refused("drop:VEH_EgoMotion@1+1,share=0.5", "does not apply");
   refused("range:VEH_EgoMotion@1+1,signal=COUNTER", "no signal");
   refused("delay:VEH_LaneInfo@1+1,by=0", "by");
+  refused("forge:VEH_EgoMotion@1+1", "ECU_SteeringCmd or ECU_AccelCmd");
+  refused("replay:ECU_Status@1+1", "ECU_SteeringCmd or ECU_AccelCmd");
+  refused("silence+forge@1+1", "needs :MSG");
+  refused("replay:ECU_SteeringCmd@1+1,value=2", "does not apply");
 }
 
 std::vector<hal::CanFrame> cycle_frames(SensorPublisher* p, uint32_t k, const Vehicle& h) {
@@ -200,9 +218,21 @@ void test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes(void
                   r.outcome.c_str());
     assert_true(r.min_gap_m > 0.0);  // no collision anywhere
     assert_true(r.resumed);          // normal operation once the fault is over
-    if (r.spec.rfind("spoof", 0) == 0) {
-      assert_true(r.e2e_counter_errors > 0);  // detected by the actuator side's E2E check
+    FaultSpec f;
+    std::string err;
+    assert_true(parse_fault_spec(r.spec, &f, &err));
+    if (attack_kind(f.kind)) {
+      // Every attack frame rejected by the actuators' SecOC check, the first in the fault's first
+      // cycle; never applied; beside the ECU's frames its commands kept, in their place a fallback.
+      assert_true(r.injected > 0);
+      assert_int_equal(r.auth_failures, r.injected);
       assert_false(r.spoof_applied);
+      assert_true(r.t_detect_s >= 0.0 && r.t_detect_s <= 0.01 + 1e-6);
+      if (f.kind == FaultKind::kSilenceForge) {
+        assert_true(r.t_fallback_s >= 0.0 && r.t_fallback_s <= r.limit_s);
+      } else {
+        assert_true(r.kept_ecu_commands);
+      }
     } else {
       assert_true(r.t_reach_s >= 0.0 && r.t_reach_s <= r.limit_s);  // timeout + one cycle
       if (r.expected_mode >= 0) assert_int_equal(r.mode_reached, r.expected_mode);
@@ -210,6 +240,44 @@ void test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes(void
     // The phases are what they claim: a lane change in progress, then lane keeping.
     assert_int_equal(r.lc_state_at_start, r.phase == "changing" ? 1 : 0);
     assert_true(r.pass);
+  }
+}
+
+// The spoofing case of the security issue: in constant-speed case 9 a second sender of
+// ECU_SteeringCmd for 5 s from t = 2 s; without authentication both streams were dropped and the
+// car collided with V2 (both models). Authenticated, the actuators keep the ECU's commands through
+// it, and through the same with forged (right COUNTER, CHECKSUM and freshness) and replayed
+// frames: the lane change completes into the left lane and nothing collides.
+void test_case9_lane_change_completes_under_spoof_forge_and_replay(void**) {
+  const double left = params::kRoad.left_lane_centre;
+  for (const char* model : {"HLM-A", "HLM-B"}) {
+    for (const char* spec :
+         {"spoof:ECU_SteeringCmd@2+5", "forge:ECU_SteeringCmd@2+5", "replay:ECU_SteeringCmd@2+5"}) {
+      FaultSpec f;
+      std::string err;
+      assert_true(parse_fault_spec(spec, &f, &err));
+      FaultInjector inj({f});
+      RunOptions opt;
+      opt.id.set = ScenarioSet::kConstantSpeed;
+      opt.id.case_no = 9;
+      opt.id.model = model;
+      opt.faults = &inj;
+      std::unique_ptr<EcuLink> link = make_embedded_link();
+      const RunResult r = run_scenario(opt, *link);
+      assert_true(r.error.empty());
+      const double y_end = r.samples.back().host.y;
+      const ActuatorSample& last = inj.trace().back();
+      printf(
+          "case 9, %s, %s: min gap %.2f m, TTL %.2f s, final Y %.2f m, %u attack frames, %u rejected, "
+          "%u withdrawals\n",
+          model, spec, r.metrics.min_gap_m, r.metrics.ttl_s ? *r.metrics.ttl_s : -1.0, y_end,
+          inj.spoofed_frames(), last.auth_failures, last.timeouts + last.auth_fallbacks);
+      assert_true(r.metrics.min_gap_m > 0.0);  // no collision
+      assert_true(r.metrics.ttl_s.has_value());
+      assert_true(std::fabs(y_end - left) < 0.5);  // the lane change completed
+      assert_int_equal(last.auth_failures, inj.spoofed_frames());
+      assert_int_equal(last.timeouts + last.auth_fallbacks, 0);  // the ECU's commands were never withdrawn
+    }
   }
 }
 
@@ -223,6 +291,7 @@ int main() {
       cmocka_unit_test(test_injector_range_is_out_of_the_checked_range_but_sealed),
       cmocka_unit_test(test_injector_bus_hog_leaves_the_rest_of_the_cycle_by_priority),
       cmocka_unit_test(test_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes),
+      cmocka_unit_test(test_case9_lane_change_completes_under_spoof_forge_and_replay),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
