@@ -203,13 +203,15 @@ template <unsigned N>
 inline uint32_t next_diagonal(uint32_t x) {
   if (N == 0U) return rotr(x, 8U);
   constexpr uint32_t kLow = 0x01010101U * (0xFFU >> (2U * N));  // bits that stay in their byte
-  return (rotr(x, 8U + 2U * N) & kLow) | (rotr(x, 2U * N) & ~kLow);
+  const uint32_t v = rotr(x, 2U * N);
+  return v ^ ((v ^ rotr(v, 8U)) & kLow);
 }
 // Two steps of next_diagonal (two rows, 2n columns).
 template <unsigned N>
 inline uint32_t second_diagonal(uint32_t x) {
   if ((N & 1U) == 0U) return rotr(x, 16U);
-  return (rotr(x, 20U) & 0x0F0F0F0FU) | (rotr(x, 12U) & 0xF0F0F0F0U);
+  const uint32_t v = rotr(x, 12U);
+  return v ^ ((v ^ rotr(v, 8U)) & 0x0F0F0F0FU);
 }
 
 // With t = y + next(y): out = 2 t + next(y) + next(next(t)); 2 t is xtime on the planes.
@@ -296,8 +298,7 @@ void Aes128::reset() {
   }
 }
 
-void Aes128::encrypt2(const Block& in0, const Block& in1, Block* out0, Block* out1) const {
-  Planes s;
+void Aes128::rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) const {
   pack(in0.b, in1.b, s);
   add_round_key(s, rk_[0]);
   round<1>(s, rk_[1]);
@@ -311,16 +312,30 @@ void Aes128::encrypt2(const Block& in0, const Block& in1, Block* out0, Block* ou
   round<1>(s, rk_[9]);
   sub_bytes(s);
   add_round_key(s, rk_[10]);
-  // The state is permuted by ShiftRows^-10 = ShiftRows^-2: output byte (r, c) is state (r, c + 2r).
-  uint8_t x0[kBlockBytes], x1[kBlockBytes];
-  unpack(s, x0, x1);
+  untranspose(s);
+}
+
+// The state after the last round is permuted by ShiftRows^-10 = ShiftRows^-2: output byte (r, c)
+// is state byte (r, c + 2r), which after untranspose() is byte r of word 2 ((c + 2r) mod 4) + b.
+void Aes128::encrypt2(const Block& in0, const Block& in1, Block* out0, Block* out1) const {
+  uint32_t s[kPlanes];
+  rounds(in0, in1, s);
   for (unsigned c = 0; c < 4U; ++c) {
     for (unsigned r = 0; r < 4U; ++r) {
-      const unsigned from = 4U * ((c + 2U * r) & 3U) + r;
-      out0->b[4U * c + r] = x0[from];
-      out1->b[4U * c + r] = x1[from];
+      const unsigned w = 2U * ((c + 2U * r) & 3U);
+      out0->b[4U * c + r] = static_cast<uint8_t>(s[w] >> (8U * r));
+      out1->b[4U * c + r] = static_cast<uint8_t>(s[w + 1U] >> (8U * r));
     }
   }
+}
+
+void Aes128::encrypt2_first3(const Block& in0, const Block& in1, uint32_t* head0, uint32_t* head1) const {
+  uint32_t s[kPlanes];
+  rounds(in0, in1, s);
+  // Bytes 0, 1, 2 of the output: (r, c) = (0, 0), (1, 0), (2, 0), i.e. byte 0 of word 0, byte 1 of
+  // word 4 (column 2), byte 2 of word 0; the odd words are the second block.
+  *head0 = ((s[0] & 0xFFU) << 16) | (((s[4] >> 8) & 0xFFU) << 8) | ((s[0] >> 16) & 0xFFU);
+  *head1 = ((s[1] & 0xFFU) << 16) | (((s[5] >> 8) & 0xFFU) << 8) | ((s[1] >> 16) & 0xFFU);
 }
 
 void Aes128::encrypt(const Block& in, Block* out) const {

@@ -29,6 +29,8 @@ class Aes128 {
   // Encrypts two blocks with the key at the cost of one (in and out may alias).
   void encrypt2(const Block& in0, const Block& in1, Block* out0, Block* out1) const;
   void encrypt(const Block& in, Block* out) const;
+  // The first 3 bytes of each of the two outputs, big-endian (a truncated MAC's 24 bits).
+  void encrypt2_first3(const Block& in0, const Block& in1, uint32_t* head0, uint32_t* head1) const;
   // Forgets the key (the round keys are overwritten).
   void reset();
 
@@ -36,6 +38,9 @@ class Aes128 {
   static constexpr int kPlanes = 8;
 
  private:
+  // The ten rounds on two blocks; the state left untransposed (word 2c + b: column c of block b,
+  // permuted by ShiftRows^-2).
+  void rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) const;
   uint32_t rk_[kRounds + 1][kPlanes] = {};  // bitsliced round keys, permuted for the fixslicing
 };
 

@@ -75,4 +75,17 @@ void Cmac::tag2_short(const uint8_t* m0, size_t len0, const uint8_t* m1, size_t 
   aes_.encrypt2(b0, b1, t0, t1);
 }
 
+void Cmac::tag2_13_first24(const uint8_t (&m0)[13], const uint8_t (&m1)[13], uint32_t* t0,
+                           uint32_t* t1) const {
+  Block b0, b1;  // one incomplete block each: padded 10*, XOR K2
+  for (int i = 0; i < 13; ++i) {
+    b0.b[i] = static_cast<uint8_t>(m0[i] ^ k2_.b[i]);
+    b1.b[i] = static_cast<uint8_t>(m1[i] ^ k2_.b[i]);
+  }
+  b0.b[13] = b1.b[13] = static_cast<uint8_t>(0x80U ^ k2_.b[13]);
+  b0.b[14] = b1.b[14] = k2_.b[14];
+  b0.b[15] = b1.b[15] = k2_.b[15];
+  aes_.encrypt2_first3(b0, b1, t0, t1);
+}
+
 }  // namespace hlad::secoc

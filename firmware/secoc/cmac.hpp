@@ -20,6 +20,8 @@ class Cmac {
   void tag(const uint8_t* msg, size_t len, Block* out) const;
   // The tags of two messages of at most one block each, in one AES call (the per-frame path).
   void tag2_short(const uint8_t* m0, size_t len0, const uint8_t* m1, size_t len1, Block* t0, Block* t1) const;
+  // The first 24 bits of the tags of two 13-byte messages (the SecOC frames' inputs), one AES call.
+  void tag2_13_first24(const uint8_t (&m0)[13], const uint8_t (&m1)[13], uint32_t* t0, uint32_t* t1) const;
 
  private:
   // The last block of a message: complete -> XOR K1, else padded with 10* -> XOR K2.

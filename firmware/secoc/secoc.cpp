@@ -7,17 +7,9 @@ namespace {
 constexpr unsigned kFreshnessShift = 20U;  // FRESHNESS at bits 20..27
 constexpr unsigned kMacShift = 28U;        // MAC at bits 28..51
 constexpr unsigned kCounterShift = 52U;    // COUNTER at bits 52..55
-constexpr uint64_t kPayloadMask = (uint64_t{1} << kFreshnessShift) - 1U;
 constexpr uint64_t kTruncMask = (uint64_t{1} << kTruncatedFreshnessBits) - 1U;
-constexpr uint64_t kMacMask = (uint64_t{1} << kMacBits) - 1U;
 static_assert(kFreshnessShift + kTruncatedFreshnessBits == kMacShift && kMacShift + kMacBits == kCounterShift,
               "payload, FRESHNESS, MAC and COUNTER follow each other");
-
-uint64_t le64(const uint8_t (&data)[kFrameBytes]) {
-  uint64_t v = 0;
-  for (int i = kFrameBytes - 1; i >= 0; --i) v = (v << 8) | data[i];
-  return v;
-}
 
 // The value nearest h (within -128 .. +127) whose low 8 bits are t.
 uint64_t nearest(uint64_t h, uint8_t t) {
@@ -25,50 +17,42 @@ uint64_t nearest(uint64_t h, uint8_t t) {
   return (base + ((t - base) & kTruncMask)) & kFreshnessMask;
 }
 
-uint32_t truncated_mac(const Block& tag) {  // the most significant 24 bits (SecOC truncation)
-  return (static_cast<uint32_t>(tag.b[0]) << 16) | (static_cast<uint32_t>(tag.b[1]) << 8) | tag.b[2];
-}
-
 }  // namespace
 
+// FRESHNESS: bits 20..23 in byte 2's high nibble, 24..27 in byte 3's low nibble. MAC: bits 28..31
+// in byte 3's high nibble, bytes 4 and 5, bits 48..51 in byte 6's low nibble. COUNTER: byte 6's
+// high nibble.
 uint8_t truncated_freshness(const uint8_t (&data)[kFrameBytes]) {
-  return static_cast<uint8_t>((le64(data) >> kFreshnessShift) & kTruncMask);
+  return static_cast<uint8_t>((data[2] >> 4) | ((data[3] & 0x0FU) << 4));
 }
 
 uint32_t mac_field(const uint8_t (&data)[kFrameBytes]) {
-  return static_cast<uint32_t>((le64(data) >> kMacShift) & kMacMask);
+  return (static_cast<uint32_t>(data[3]) >> 4) | (static_cast<uint32_t>(data[4]) << 4) |
+         (static_cast<uint32_t>(data[5]) << 12) | ((static_cast<uint32_t>(data[6]) & 0x0FU) << 20);
 }
 
 void write_secured_fields(uint8_t (&data)[kFrameBytes], uint8_t truncated, uint32_t mac) {
-  uint64_t v = le64(data) & ~((kTruncMask << kFreshnessShift) | (kMacMask << kMacShift));
-  v |= (static_cast<uint64_t>(truncated) << kFreshnessShift) |
-       ((static_cast<uint64_t>(mac) & kMacMask) << kMacShift);
-  for (uint8_t& byte : data) {
-    byte = static_cast<uint8_t>(v);
-    v >>= 8;
-  }
+  data[2] = static_cast<uint8_t>((data[2] & 0x0FU) | ((truncated & 0x0FU) << 4));
+  data[3] = static_cast<uint8_t>((truncated >> 4) | ((mac & 0x0FU) << 4));
+  data[4] = static_cast<uint8_t>(mac >> 4);
+  data[5] = static_cast<uint8_t>(mac >> 12);
+  data[6] = static_cast<uint8_t>((data[6] & 0xF0U) | ((mac >> 20) & 0x0FU));
 }
 
 void mac_input(uint16_t data_id, const uint8_t (&data)[kFrameBytes], uint64_t freshness,
                uint8_t (&out)[kMacInputBytes]) {
-  const uint64_t v = le64(data);
-  // Authentic PDU: the payload (bits 0..19) and the COUNTER above it, 24 bits.
-  const uint32_t pdu =
-      static_cast<uint32_t>((v & kPayloadMask) | (((v >> kCounterShift) & 0x0FU) << kFreshnessShift));
   out[0] = static_cast<uint8_t>(data_id >> 8);
   out[1] = static_cast<uint8_t>(data_id);
-  out[2] = static_cast<uint8_t>(pdu);
-  out[3] = static_cast<uint8_t>(pdu >> 8);
-  out[4] = static_cast<uint8_t>(pdu >> 16);
+  // Authentic PDU: the payload (bits 0..19) and the COUNTER above it, 24 bits.
+  out[2] = data[0];
+  out[3] = data[1];
+  out[4] = static_cast<uint8_t>((data[2] & 0x0FU) | (data[6] & 0xF0U));
   for (int i = 0; i < 8; ++i) out[5 + i] = static_cast<uint8_t>(freshness >> (56 - 8 * i));
 }
 
 void mac2(const Cmac& cmac, const uint8_t (&in0)[kMacInputBytes], const uint8_t (&in1)[kMacInputBytes],
           uint32_t* mac0, uint32_t* mac1) {
-  Block t0, t1;
-  cmac.tag2_short(in0, kMacInputBytes, in1, kMacInputBytes, &t0, &t1);
-  *mac0 = truncated_mac(t0);
-  *mac1 = truncated_mac(t1);
+  cmac.tag2_13_first24(in0, in1, mac0, mac1);
 }
 
 // ---- sender ---------------------------------------------------------------------------------------
@@ -144,23 +128,25 @@ int Receiver::candidates(int channel, uint8_t truncated, uint64_t* first, uint64
   return k;
 }
 
-int Receiver::run(const Job* jobs, int n, const hal::CanFrame* const* frames, int budget, bool* ok) const {
-  int calls = 0;
-  for (int j = 0; j < n && calls < budget; j += 2) {  // bounded by n <= kMaxBatch
+// One AES call per two jobs (frame index, candidate value), while the budget lasts; ok[j] is the
+// MAC verdict of jobs[j]; returns how many jobs were verified.
+int Receiver::run(Job* jobs, int n, const hal::CanFrame* const* frames, int budget, bool* ok) const {
+  int done = 0;
+  for (int j = 0; j < n && j / 2 < budget; j += 2) {  // bounded by n <= kMaxBatch
     const Job& a = jobs[j];
     const Job& b = jobs[j + 1 < n ? j + 1 : j];
     const hal::CanFrame& fa = *frames[a.frame];
     const hal::CanFrame& fb = *frames[b.frame];
     uint8_t in_a[kMacInputBytes], in_b[kMacInputBytes];
-    mac_input(params_.channels[channel_of(fa.id)].data_id, fa.data, a.value, in_a);
-    mac_input(params_.channels[channel_of(fb.id)].data_id, fb.data, b.value, in_b);
+    mac_input(params_.channels[a.channel].data_id, fa.data, a.value, in_a);
+    mac_input(params_.channels[b.channel].data_id, fb.data, b.value, in_b);
     uint32_t mac_a = 0, mac_b = 0;
     mac2(*params_.cmac, in_a, in_b, &mac_a, &mac_b);
     ok[j] = mac_a == mac_field(fa.data);
-    if (j + 1 < n) ok[j + 1] = mac_b == mac_field(fb.data);
-    ++calls;
+    ok[j + 1 < n ? j + 1 : j] = j + 1 < n ? mac_b == mac_field(fb.data) : ok[j];
+    done = j + 1 < n ? j + 2 : j + 1;
   }
-  return calls;
+  return done;
 }
 
 void Receiver::count(Verdict v) {
@@ -183,76 +169,69 @@ void Receiver::count(Verdict v) {
 }
 
 void Receiver::verify(const hal::CanFrame* const* frames, int n, Verdict* verdicts, int mac_budget) {
-  if (n > kMaxBatch) {
-    for (int i = kMaxBatch; i < n; ++i) verdicts[i] = Verdict::kOverBudget;  // GCOVR_EXCL_LINE
-    n = kMaxBatch;
-  }
-  // Per frame: its candidates, whether each was verified and with which result.
-  uint64_t second[kMaxBatch] = {};
-  bool has_second[kMaxBatch] = {};
-  Job first_jobs[kMaxBatch] = {}, second_jobs[kMaxBatch] = {};
-  int job_of[kMaxBatch];  // index into first_jobs, -1: decided without a MAC
+  for (int i = kMaxBatch; i < n; ++i) verdicts[i] = Verdict::kOverBudget;  // beyond one batch
+  n = n > kMaxBatch ? kMaxBatch : n;
+  // First pass: every frame's first candidate (the window's, else the sync frame's).
+  Job first[kMaxBatch], second[kMaxBatch];
+  int job_of[kMaxBatch];  // -1: decided without a MAC
+  uint64_t alternative[kMaxBatch];
+  bool has_alternative[kMaxBatch];
   int n_first = 0;
   for (int i = 0; i < n; ++i) {
-    job_of[i] = -1;
     const hal::CanFrame& f = *frames[i];
     const int ch = channel_of(f.id);
-    if (ch < 0 || f.dlc != kFrameBytes || params_.cmac == nullptr) {
-      verdicts[i] = Verdict::kNotSecured;
-      continue;
-    }
-    uint64_t first = 0;
-    const int k = candidates(ch, truncated_freshness(f.data), &first, &second[i]);
+    job_of[i] = -1;
+    has_alternative[i] = false;
+    alternative[i] = 0;
+    verdicts[i] = Verdict::kNotSecured;
+    if (ch < 0 || f.dlc != kFrameBytes || params_.cmac == nullptr) continue;
+    uint64_t value = 0;
+    const int k = candidates(ch, truncated_freshness(f.data), &value, &alternative[i]);
     if (k == 0) {  // only when synchronised: then the sync frame's proposal is not newer
       verdicts[i] = Verdict::kStale;
       continue;
     }
-    has_second[i] = k == 2;
+    has_alternative[i] = k == 2;
     job_of[i] = n_first;
-    first_jobs[n_first++] = Job{i, first};
+    first[n_first++] = Job{i, ch, value};
   }
-  bool ok1[kMaxBatch] = {};
-  const int calls1 = run(first_jobs, n_first, frames, mac_budget, ok1);
-  const int ran1 = calls1 * 2 < n_first ? calls1 * 2 : n_first;
-  // Frames whose first candidate failed try the sync frame's.
-  int n_second = 0;
+  bool ok1[kMaxBatch];
+  const int ran1 = run(first, n_first, frames, mac_budget, ok1);
+  // Second pass: frames whose first candidate failed try the sync frame's.
   int second_of[kMaxBatch];
+  int n_second = 0;
   for (int i = 0; i < n; ++i) {
-    second_of[i] = -1;
     const int j = job_of[i];
-    if (j >= 0 && j < ran1 && !ok1[j] && has_second[i]) {
+    second_of[i] = -1;
+    if (j >= 0 && j < ran1 && !ok1[j] && has_alternative[i]) {
       second_of[i] = n_second;
-      second_jobs[n_second++] = Job{i, second[i]};
+      second[n_second++] = Job{i, first[j].channel, alternative[i]};
     }
   }
-  bool ok2[kMaxBatch] = {};
-  const int calls2 = run(second_jobs, n_second, frames, mac_budget - calls1, ok2);
-  const int ran2 = calls2 * 2 < n_second ? calls2 * 2 : n_second;
+  bool ok2[kMaxBatch];
+  const int ran2 = run(second, n_second, frames, mac_budget - (ran1 + 1) / 2, ok2);
   // In arrival order: each value is taken once, increasing.
   for (int i = 0; i < n; ++i) {
     const int j = job_of[i];
-    if (j < 0) {
-      count(verdicts[i]);
-      continue;
-    }
-    const int s = second_of[i];
-    const bool by_window = j < ran1 && ok1[j];
-    const bool by_sync = s >= 0 && s < ran2 && ok2[s];
-    if (!by_window && !by_sync) {
-      const bool unverified = j >= ran1 || (s >= 0 && s >= ran2);
-      verdicts[i] = unverified ? Verdict::kOverBudget : Verdict::kMacMismatch;
-      count(verdicts[i]);
-      continue;
-    }
-    const int ch = channel_of(frames[i]->id);
-    const uint64_t value = by_window ? first_jobs[j].value : second_jobs[s].value;
-    if (synced_[ch] && value <= last_[ch]) {
-      verdicts[i] = Verdict::kStale;  // the same value again within this batch: a replay
-    } else {
-      stats_.resynced += (synced_[ch] && value > last_[ch] + params_.window) || by_sync ? 1U : 0U;
-      last_[ch] = value;
-      synced_[ch] = true;
-      verdicts[i] = Verdict::kAuthentic;
+    if (j >= 0) {
+      const int s2 = second_of[i];
+      const bool by_window = j < ran1 && ok1[j];
+      const bool by_sync = s2 >= 0 && s2 < ran2 && ok2[s2];
+      const int ch = first[j].channel;
+      if (!by_window && !by_sync) {
+        const bool unverified = j >= ran1 || (s2 >= 0 && s2 >= ran2);
+        verdicts[i] = unverified ? Verdict::kOverBudget : Verdict::kMacMismatch;
+      } else {
+        const uint64_t value = by_window ? first[j].value : second[s2].value;
+        if (synced_[ch] && value <= last_[ch]) {
+          verdicts[i] = Verdict::kStale;  // the same value again within this batch: a replay
+        } else {
+          stats_.resynced += by_sync || (synced_[ch] && value > last_[ch] + params_.window) ? 1U : 0U;
+          last_[ch] = value;
+          synced_[ch] = true;
+          verdicts[i] = Verdict::kAuthentic;
+        }
+      }
     }
     count(verdicts[i]);
   }

@@ -123,12 +123,14 @@ class Receiver {
  private:
   struct Job {
     int frame;
+    int channel;
     uint64_t value;
   };
   // The candidate values of one frame (0, 1 or 2 of them, the window's first).
   int candidates(int channel, uint8_t truncated, uint64_t* first, uint64_t* second) const;
-  // MACs of the jobs, two per AES call, while the budget lasts; ok[j] for jobs[j].
-  int run(const Job* jobs, int n, const hal::CanFrame* const* frames, int budget, bool* ok) const;
+  // MACs of the jobs, two per AES call, while the budget lasts; ok[j] for jobs[j]; returns how many
+  // jobs were verified.
+  int run(Job* jobs, int n, const hal::CanFrame* const* frames, int budget, bool* ok) const;
   void count(Verdict v);
 
   RxParams params_{};

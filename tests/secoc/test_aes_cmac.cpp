@@ -1,6 +1,7 @@
 // AES-128 and AES-128-CMAC of firmware/secoc: the published vectors (FIPS-197 appendix C.1,
 // RFC 4493 section 4 = SP 800-38B appendix D.1), then OpenSSL as the independent implementation
-// over random keys, blocks and messages (both AES lanes, every message length 0..80 bytes).
+// over random keys, blocks and messages (both AES lanes, every message length 0..80 bytes, the
+// 24-bit frame path).
 #include "tests/cmocka_cxx.hpp"
 
 #include <openssl/evp.h>
@@ -161,6 +162,33 @@ void test_cmac_matches_openssl_over_random_keys_and_messages(void**) {
   assert_int_equal(short_mismatches, 0);
 }
 
+// The frame path: the first 24 bits of the CMAC of two 13-byte SecOC inputs in one AES call.
+void test_the_frame_path_matches_openssl_over_random_keys_and_inputs(void**) {
+  const OpenSsl ossl;
+  std::mt19937_64 rng(22);
+  int mismatches = 0;
+  for (int n = 0; n < kRandomCases; ++n) {
+    Key k;
+    for (uint8_t& b : k.b) b = static_cast<uint8_t>(rng());
+    uint8_t m0[13], m1[13];
+    for (uint8_t& b : m0) b = static_cast<uint8_t>(rng());
+    for (uint8_t& b : m1) b = static_cast<uint8_t>(rng());
+    Cmac cmac;
+    cmac.configure(k);
+    uint32_t t0 = 0, t1 = 0;
+    cmac.tag2_13_first24(m0, m1, &t0, &t1);
+    uint8_t r0[16], r1[16];
+    ossl.cmac(k, m0, 13, r0);
+    ossl.cmac(k, m1, 13, r1);
+    const uint32_t w0 = (uint32_t{r0[0]} << 16) | (uint32_t{r0[1]} << 8) | r0[2];
+    const uint32_t w1 = (uint32_t{r1[0]} << 16) | (uint32_t{r1[1]} << 8) | r1[2];
+    mismatches += t0 != w0 || t1 != w1;
+  }
+  printf("SecOC frame path: %d random keys x 2 inputs of 13 bytes, %d mismatches with OpenSSL (24-bit MAC)\n",
+         kRandomCases, mismatches);
+  assert_int_equal(mismatches, 0);
+}
+
 void test_reset_forgets_the_key(void**) {
   Cmac a, b;
   const Key k = key_of("2b7e151628aed2a6abf7158809cf4f3c");
@@ -183,6 +211,7 @@ int main() {
       cmocka_unit_test(test_cmac_rfc4493_vectors),
       cmocka_unit_test(test_aes_matches_openssl_over_random_keys_and_blocks),
       cmocka_unit_test(test_cmac_matches_openssl_over_random_keys_and_messages),
+      cmocka_unit_test(test_the_frame_path_matches_openssl_over_random_keys_and_inputs),
       cmocka_unit_test(test_reset_forgets_the_key),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
