@@ -47,6 +47,7 @@ arm: build $(ARM)/Makefile
 image: arm
 	tools/image_symbols_selftest.sh
 	tools/image_symbols.sh $(IMAGES) $(BENCH_IMAGE)
+	tools/keyslot.py check --blank $(ARM)/hlad-ecu.elf --test $(ARM)/hlad-ecu-qemu.elf
 
 # The QEMU instruction-count plugin (host gcc; Debian's QEMU ships no plugin header).
 INSNCOUNT := $(BUILD)/insncount/libinsncount.so

@@ -17,7 +17,7 @@ import sys
 FLASH_LIMIT = 128 * 1024
 RAM_LIMIT = 32 * 1024
 STACK_LIMIT = 4 * 1024
-FLASH_SECTIONS = (".isr_vector", ".text", ".ARM.exidx", ".data")
+FLASH_SECTIONS = (".isr_vector", ".text", ".ARM.exidx", ".data", ".hlad_key_slot")
 RAM_SECTIONS = (".data", ".bss")
 
 

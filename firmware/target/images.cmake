@@ -63,4 +63,5 @@ hlad_image(hlad-bench-qemu
   LDSCRIPT ${HLAD_TARGET_DIR}/qemu/mps2_an386.ld
   SOURCES ${HLAD_BENCH_SOURCES} ${PROJECT_SOURCE_DIR}/tests/bench/arm/float_kernels.cpp
           ${HLAD_TARGET_DIR}/qemu/vectors.cpp ${HLAD_TARGET_DIR}/qemu/semihost.cpp
+          ${HLAD_TARGET_DIR}/qemu/key_slot.cpp
   LIBS hlad_firmware)

@@ -1,5 +1,6 @@
 #include "tests/image/vehicle_bus.hpp"
 
+#include "firmware/secoc/test_key.hpp"
 #include "hlad/can_codec.hpp"
 #include "hlad/params.hpp"
 
@@ -19,6 +20,18 @@ sim::ObjectSignals<float> object(const Car& c, uint8_t track_id) {
 }
 }  // namespace
 
+VehicleBus::VehicleBus(hal::CanPort* port) : port_(port) {
+  frames_.provision(secoc::testing::kTestKey, 0U);
+  cmac_.configure(secoc::testing::kTestKey);
+  secoc::RxParams p{};
+  p.cmac = &cmac_;
+  p.channels[0] = secoc::Channel{can::EcuSteeringCmd::kId, can::EcuSteeringCmd::kDataId};
+  p.channels[1] = secoc::Channel{can::EcuAccelCmd::kId, can::EcuAccelCmd::kDataId};
+  p.channel_count = 2;
+  p.window = static_cast<uint16_t>(params::kSecoc.freshness_window);
+  secoc_.configure(p);
+}
+
 void VehicleBus::publish(uint32_t cycle, const Plant& plant) {
   const Car& h = plant.host();
   const sim::EgoSignals<float> ego{h.x, h.y, h.yaw, h.v, h.yaw_rate, plant.delta_f(), h.a_x};
@@ -35,6 +48,15 @@ bool VehicleBus::check(int slot, const hal::CanFrame& frame, uint64_t now_us) {
   if (frame.dlc != 8U || !can::e2e_checksum_ok(frame.id, frame.data, frame.dlc)) {
     ++cmd_.rejected;
     return false;
+  }
+  if (slot < 2) {  // the commands: SecOC before the counter
+    const hal::CanFrame* one[1] = {&frame};
+    secoc::Verdict v = secoc::Verdict::kNotSecured;
+    secoc_.verify(one, 1, &v, 1);
+    if (v != secoc::Verdict::kAuthentic) {
+      ++cmd_.rejected;
+      return false;
+    }
   }
   const int counter = (frame.data[6] >> 4) & 0x0F;  // COUNTER @52, 4 bit
   const bool in_sequence = last_counter_[slot] < 0 || counter == ((last_counter_[slot] + 1) & 0x0F);
@@ -62,6 +84,12 @@ void VehicleBus::receive(uint64_t now_us) {
       if (can::unpack(frame.data, frame.dlc, &m) == can::DecodeStatus::kOk) {
         cmd_.accel = f(m.accel_req);
         cmd_.accel_active = m.accel_req_active;
+      }
+    } else if (frame.id == can::EcuFreshnessSync::kId && frame.dlc == 8U &&
+               can::e2e_checksum_ok(frame.id, frame.data, frame.dlc)) {
+      can::EcuFreshnessSync m{};
+      if (can::unpack(frame.data, frame.dlc, &m) == can::DecodeStatus::kOk) {
+        secoc_.on_sync(uint64_t{m.freshness_lo} | (uint64_t{m.freshness_hi} << 24));
       }
     } else if (frame.id == can::EcuStatus::kId && check(2, frame, now_us)) {
       can::EcuStatus m{};

@@ -1,7 +1,8 @@
 // The plant's CAN side in the qemu image: publishes the DBC's vehicle frames at their cycle times
-// (COUNTER + CHECKSUM) from the plant's state through the simulator's frame builder
-// (host_sim/loop/vehicle_frames.hpp, float), and takes the ECU's commands after their E2E check
-// (checksum, counter +1 mod 16, 50 ms timeout), like the vehicle's actuator gateways would.
+// (COUNTER + CHECKSUM; the actuator status authenticated with the test key) from the plant's
+// state through the simulator's frame builder (host_sim/loop/vehicle_frames.hpp, float), and
+// takes the ECU's commands after their E2E check (checksum, counter +1 mod 16, 50 ms timeout) and
+// their SecOC verification, like the vehicle's actuator gateways would.
 #pragma once
 
 #include <cstdint>
@@ -26,13 +27,13 @@ struct Commands {
   uint16_t fault_bits = 0;
   uint32_t kappa_raw = 0;  // ECU_Status kappa_ego, Q16 raw
   uint32_t accepted = 0;
-  uint32_t rejected = 0;  // checksum, counter or length errors
+  uint32_t rejected = 0;  // checksum, SecOC, counter or length errors
   uint32_t timeouts = 0;
 };
 
 class VehicleBus {
  public:
-  explicit VehicleBus(hal::CanPort* port) : port_(port) {}
+  explicit VehicleBus(hal::CanPort* port);
   // The frames due in 10 ms cycle k (period P ms: due when 10 k % P == 0).
   void publish(uint32_t cycle, const Plant& plant);
   // Reads every pending ECU frame (bounded) and supervises the command timeouts at now_us.
@@ -45,6 +46,8 @@ class VehicleBus {
 
   hal::CanPort* port_;
   sim::VehicleFrameBuilder frames_;
+  secoc::Cmac cmac_;
+  secoc::Receiver secoc_;
   uint32_t tx_refused_ = 0;
   Commands cmd_;
   int last_counter_[3] = {-1, -1, -1};

@@ -1,5 +1,7 @@
 #include "firmware/target/common/cycle.hpp"
 
+#include "firmware/target/common/key_slot.hpp"
+
 namespace hlad::target {
 namespace {
 // Static storage: the whole ECU state lives in .bss (counted by make size).
@@ -7,7 +9,8 @@ ecu::Ecu g_ecu;
 }  // namespace
 
 bool cycle_init(hal::CanPort& port) {
-  g_ecu.configure(ecu::kConfigHlmA);  // folded at compile time (flash)
+  g_ecu.configure(ecu::kConfigHlmA);       // folded at compile time (flash)
+  (void)g_ecu.provision(read_key_slot());  // without a valid slot the ECU stays in init
   g_ecu.reset();
   return ecu::Ecu::install_filters(port) == hal::CanStatus::kOk;
 }

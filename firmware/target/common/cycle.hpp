@@ -10,8 +10,8 @@
 
 namespace hlad::target {
 
-// Configures the ECU (compile-time Config of HLM-A) and installs the acceptance filters on
-// port; false when the port refuses the filters.
+// Configures the ECU (compile-time Config of HLM-A), provisions it from the image's key slot and
+// installs the acceptance filters on port; false when the port refuses the filters.
 bool cycle_init(hal::CanPort& port);
 // One cycle at time now_us (microseconds since start).
 void cycle_step(hal::CanPort& port, uint64_t now_us);

@@ -59,6 +59,13 @@ SECTIONS
     __bss_end__ = .;
   } > RAM
 
+  /* The key slot (firmware/secoc/key_slot.hpp): 32 bytes at the start of its own flash sector,
+   * written at provisioning (tools/keyslot.py), read once at start. */
+  .hlad_key_slot ORIGIN(KEYSLOT) :
+  {
+    KEEP(*(.hlad_key_slot))
+  } > KEYSLOT
+
   /* Nothing may need these: their presence would mean C++ exception or destructor machinery. */
   /DISCARD/ :
   {
@@ -71,3 +78,4 @@ SECTIONS
 }
 
 ASSERT(__stack_end__ - __stack_start__ >= HLAD_STACK_SIZE, "stack region too small")
+ASSERT(SIZEOF(.hlad_key_slot) == 32, "the image defines exactly one 32-byte key slot")

@@ -4,7 +4,8 @@
  * the sizes below mirror the production image's regions. */
 MEMORY
 {
-  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 1024K
+  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 896K
+  KEYSLOT (r) : ORIGIN = 0x000E0000, LENGTH = 128K  /* where the STM32 has its sector 11 */
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
 }
 HLAD_STACK_SIZE = 4K;

@@ -3,7 +3,8 @@
  * The 64 KiB CCM RAM at 0x10000000 is not used (no DMA access; nothing here needs it). */
 MEMORY
 {
-  FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
+  FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 896K
+  KEYSLOT (r) : ORIGIN = 0x080E0000, LENGTH = 128K  /* sector 11: erased and written on its own */
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
 }
 HLAD_STACK_SIZE = 4K;  /* the budget checked by make size (tools/stack_usage.py) */
