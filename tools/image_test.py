@@ -48,6 +48,8 @@ def print_bench(passes, log):
             print(f"  {label:<48} {n:>9}")
             if label.startswith("game slice"):
                 slices += n
+            if label.startswith("SecOC: two frames authenticated"):
+                print(f"  {'  CMAC per frame (two frames per AES call)':<48} {n // 2:>9}")
         if slices:
             print(f"  {'sum of the slices':<48} {slices:>9}")
 

@@ -5,6 +5,8 @@
 
 #include "firmware/aggressiveness/aggressiveness.hpp"
 #include "firmware/decision/decision.hpp"
+#include "firmware/secoc/secoc.hpp"
+#include "firmware/secoc/test_key.hpp"
 #include "firmware/steering/steering.hpp"
 #include "firmware/target/common/markers.hpp"
 #include "firmware/target/qemu/semihost.hpp"
@@ -184,6 +186,53 @@ void bench_game(Results& r) {
   g_sinkf = r.game_f.hv_ax;
 }
 
+secoc::Cmac g_cmac;
+secoc::Transmitter g_tx;
+secoc::Receiver g_rx;
+volatile uint32_t g_mac_sink = 0;
+
+// SecOC on the ECU's frames: the key set-up once at start, then per cycle the two commands
+// authenticated in one AES call and the two actuator status frames verified in one batch.
+void bench_secoc() {
+  name("SecOC key set-up: AES-128 key schedule + CMAC subkeys (once at start)");
+  hlad_bench_begin();
+  g_cmac.configure(secoc::testing::kTestKey);
+  hlad_bench_end();
+  g_tx.configure(secoc::TxParams{&g_cmac, 0x12345678U, 10});
+  hal::CanFrame a, b;
+  a.id = 0x100;
+  b.id = 0x101;
+  a.dlc = b.dlc = 8;
+  for (uint8_t i = 0; i < 8; ++i) {
+    a.data[i] = static_cast<uint8_t>(0x11U * i);
+    b.data[i] = static_cast<uint8_t>(0x21U * i);
+  }
+  name("SecOC: one frame authenticated (CMAC of 13 bytes, one AES call)");
+  hlad_bench_begin();
+  g_tx.protect(&a, 0x100);
+  hlad_bench_end();
+  name("SecOC: two frames authenticated in one AES call (the ECU's commands)");
+  hlad_bench_begin();
+  g_tx.protect2(&a, 0x100, &b, 0x101);
+  hlad_bench_end();
+  secoc::RxParams rp{};
+  rp.cmac = &g_cmac;
+  rp.channels[0] = secoc::Channel{0x100, 0x100};
+  rp.channels[1] = secoc::Channel{0x101, 0x101};
+  rp.channel_count = 2;
+  rp.window = 128;
+  rp.known_freshness = 0x12345678U;
+  g_rx.configure(rp);
+  const hal::CanFrame* frames[2] = {&a, &b};
+  secoc::Verdict v[2];
+  name("SecOC: two frames verified in one batch (the actuator status)");
+  hlad_bench_begin();
+  g_rx.verify(frames, 2, v, 2);
+  hlad_bench_end();
+  g_mac_sink = static_cast<uint32_t>(v[0] == secoc::Verdict::kAuthentic) +
+               static_cast<uint32_t>(v[1] == secoc::Verdict::kAuthentic);
+}
+
 void print_results(const Results& r) {
   Line line;
   line.str("bench: kappa fixed ")
@@ -222,7 +271,10 @@ bool run() {
   bench_kappa(r);
   bench_belcm(r);
   bench_game(r);
+  bench_secoc();
   print_results(r);
+  Line line;
+  line.str("bench: SecOC verified ").u32(g_mac_sink).str(" of 2 frames").flush();
   return true;
 }
 
