@@ -30,7 +30,8 @@ void usage(FILE* f) {
                "    drop:VEH_EgoMotion@5.0+1.0  corrupt:VEH_EgoPose@4+2,share=0.5  freeze:MSG@T+D\n"
                "    range:MSG@T+D[,signal=NAME][,value=V]  delay:MSG@T+D[,by=S]\n"
                "    flood@T+D[,id=ID][,rate=R]  spoof:ECU_SteeringCmd@T+D[,value=V]  reset@T\n"
-               "    actuator@T+D   (host_sim/faults.hpp; hlad-sim faults runs the matrix)\n");
+               "    actuator@T+D  forge:MSG@T+D[,value=V]  replay:MSG@T+D[,by=S]  silence+forge:MSG@T+D\n"
+               "    (host_sim/loop/faults.hpp; hlad-sim faults runs the matrix)\n");
 }
 
 // hlad-ecu next to this executable (build/bin).
