@@ -101,7 +101,7 @@ double read_actuators(const FaultSpec& f, const std::vector<ActuatorSample>& tr,
 }
 
 // Pass or fail, and the outcome column.
-void judge(const FaultSpec& f, double fallback, uint32_t lost_to_hog, FaultRow* row) {
+void judge(const FaultSpec& f, uint32_t lost_to_hog, FaultRow* row) {
   bool ok = row->min_gap_m > 0.0 && row->resumed;
   std::string why;
   if (row->min_gap_m <= 0.0) why += "COLLISION; ";
@@ -197,7 +197,7 @@ FaultRow run_fault_case(const std::string& spec, const std::string& model, const
   const ActuatorSample last = tr.empty() ? ActuatorSample{} : tr.back();
   row.resumed =
       !r.samples.empty() && r.samples.back().host_mode == 1 && last.steer_active && last.accel_active;
-  judge(f, fallback, inj.frames_lost_to_hog(), &row);
+  judge(f, inj.frames_lost_to_hog(), &row);
   return row;
 }
 
