@@ -199,25 +199,37 @@ void sub_bytes(Planes s) {
 // Output byte (r, c) = 2 y(r, c) + 3 y(r+1, c+n) + y(r+2, c+2n) + y(r+3, c+3n) (indices mod 4).
 // rotate<n>(x) brings byte (r+1, c+n) to (r, c): a word rotation by one row, then a rotation of
 // each byte by n columns, folded into two rotations and a bit select.
+// Per n (compile-time index): the bit rotation of n columns, and the bits that stay in their byte.
+constexpr unsigned kColumnShift[4] = {0U, 2U, 4U, 6U};
+constexpr uint32_t kStayMask[4] = {0xFFFFFFFFU, 0x3F3F3F3FU, 0x0F0F0F0FU, 0x03030303U};
 template <unsigned N>
 inline uint32_t next_diagonal(uint32_t x) {
-  if (N == 0U) return rotr(x, 8U);
-  constexpr uint32_t kLow = 0x01010101U * (0xFFU >> (2U * N));  // bits that stay in their byte
-  const uint32_t v = rotr(x, 2U * N);
-  return v ^ ((v ^ rotr(v, 8U)) & kLow);
+  const uint32_t v = rotr(x, kColumnShift[N]);
+  return v ^ ((v ^ rotr(v, 8U)) & kStayMask[N]);
 }
-// Two steps of next_diagonal (two rows, 2n columns).
+template <>
+inline uint32_t next_diagonal<0U>(uint32_t x) {
+  return rotr(x, 8U);  // no column rotation: one row
+}
+// Two steps of next_diagonal (two rows, 2n columns): for odd n two columns, for even n none.
 template <unsigned N>
 inline uint32_t second_diagonal(uint32_t x) {
-  if ((N & 1U) == 0U) return rotr(x, 16U);
   const uint32_t v = rotr(x, 12U);
   return v ^ ((v ^ rotr(v, 8U)) & 0x0F0F0F0FU);
+}
+template <>
+inline uint32_t second_diagonal<0U>(uint32_t x) {
+  return rotr(x, 16U);
+}
+template <>
+inline uint32_t second_diagonal<2U>(uint32_t x) {
+  return rotr(x, 16U);
 }
 
 // With t = y + next(y): out = 2 t + next(y) + next(next(t)); 2 t is xtime on the planes.
 template <unsigned N>
 void mix_columns(Planes s) {
-  uint32_t y1[Aes128::kPlanes], t[Aes128::kPlanes];
+  uint32_t y1[Aes128::kPlanes] = {}, t[Aes128::kPlanes] = {};
   for (int i = 0; i < Aes128::kPlanes; ++i) {
     y1[i] = next_diagonal<N>(s[i]);
     t[i] = s[i] ^ y1[i];

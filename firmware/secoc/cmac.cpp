@@ -12,7 +12,8 @@ Block doubled(const Block& x) {
   for (int i = 0; i < kBlockBytes - 1; ++i) {
     y.b[i] = static_cast<uint8_t>((x.b[i] << 1) | (x.b[i + 1] >> 7));
   }
-  y.b[kBlockBytes - 1] = static_cast<uint8_t>((x.b[kBlockBytes - 1] << 1) ^ (carry_mask & 0x87U));
+  y.b[kBlockBytes - 1] =
+      static_cast<uint8_t>((static_cast<unsigned>(x.b[kBlockBytes - 1]) << 1U) ^ (carry_mask & 0x87U));
   return y;
 }
 

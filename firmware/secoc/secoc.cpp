@@ -173,9 +173,9 @@ void Receiver::verify(const hal::CanFrame* const* frames, int n, Verdict* verdic
   n = n > kMaxBatch ? kMaxBatch : n;
   // First pass: every frame's first candidate (the window's, else the sync frame's).
   Job first[kMaxBatch], second[kMaxBatch];
-  int job_of[kMaxBatch];  // -1: decided without a MAC
+  int job_of[kMaxBatch] = {};  // -1: decided without a MAC
   uint64_t alternative[kMaxBatch];
-  bool has_alternative[kMaxBatch];
+  bool has_alternative[kMaxBatch] = {};
   int n_first = 0;
   for (int i = 0; i < n; ++i) {
     const hal::CanFrame& f = *frames[i];
