@@ -7,6 +7,7 @@ packages=(
   libcmocka-dev libeigen3-dev libfuzzylite-dev libbenchmark-dev libnlopt-dev  # tests, bench, fit
   libclang-rt-14-dev                                                          # libFuzzer runtime
   libssl-dev                                                                  # OpenSSL: the CMAC cross-check (host tests)
+  python3-canmatrix                                                           # the DBC in a standard tool (host test)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib   # ECU cross build
   qemu-system-arm                                                             # ECU image under emulation
   qemu-system-x86 busybox-static can-utils kmod cpio iproute2 xz-utils zstd time  # vcan harness
