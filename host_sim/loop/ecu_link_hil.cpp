@@ -31,7 +31,12 @@ uint64_t mono_us() {
 }
 
 bool from_ecu(uint32_t id) {
-  return id == can::EcuSteeringCmd::kId || id == can::EcuAccelCmd::kId || id == can::EcuStatus::kId;
+  return id == can::EcuSteeringCmd::kId || id == can::EcuAccelCmd::kId || id == can::EcuStatus::kId ||
+         id == can::EcuFreshnessSync::kId;
+}
+// The ECU's last frame of a cycle: ECU_Status, or the sync frame sent in its place every 100 ms.
+bool ends_cycle(uint32_t id) {
+  return id == can::EcuStatus::kId || id == can::EcuFreshnessSync::kId;
 }
 
 class HilLink final : public EcuLink {
@@ -48,10 +53,11 @@ class HilLink final : public EcuLink {
       *err = "--can " + (m.compare(0, lead.size(), lead) == 0 ? m : lead + m);
       return false;
     }
-    const hal::CanFilter filters[3] = {{can::EcuSteeringCmd::kId, hal::kCanStdIdMask},
+    const hal::CanFilter filters[4] = {{can::EcuSteeringCmd::kId, hal::kCanStdIdMask},
                                        {can::EcuAccelCmd::kId, hal::kCanStdIdMask},
-                                       {can::EcuStatus::kId, hal::kCanStdIdMask}};
-    port_.set_filters(filters, 3);
+                                       {can::EcuStatus::kId, hal::kCanStdIdMask},
+                                       {can::EcuFreshnessSync::kId, hal::kCanStdIdMask}};
+    port_.set_filters(filters, 4);
     if (::access(ecu_.c_str(), X_OK) != 0) {
       *err = "--ecu " + ecu_ + ": not an executable (" + std::strerror(errno) + ")";
       return false;
@@ -170,8 +176,8 @@ class HilLink final : public EcuLink {
   }
 
  private:
-  // Receives ECU frames for up to timeout_ms; with until_status, returns true as soon as an
-  // ECU_Status arrived (the ECU's last frame of a cycle), else true if any frame arrived.
+  // Receives ECU frames for up to timeout_ms; with until_status, returns true as soon as the ECU's
+  // last frame of a cycle arrived (ends_cycle), else true if any frame arrived.
   bool wait_frames(int timeout_ms, std::vector<hal::CanFrame>* out, bool until_status) {
     const uint64_t deadline = mono_us() + static_cast<uint64_t>(timeout_ms) * 1000u;
     bool any = false;
@@ -181,7 +187,7 @@ class HilLink final : public EcuLink {
         if (!from_ecu(f.id)) continue;
         any = true;
         if (out != nullptr) out->push_back(f);
-        if (until_status && f.id == can::EcuStatus::kId) return true;
+        if (until_status && ends_cycle(f.id)) return true;
       }
       if (!until_status && any) return true;
       const uint64_t now = mono_us();

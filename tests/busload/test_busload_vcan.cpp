@@ -61,9 +61,9 @@ void next_tick(timespec* t) {
 
 // The ECU's filters (firmware/cycle/ecu.cpp install_filters), spelled from the DBC ids.
 const hal::CanFilter kEcuFilters[] = {
-    {can::SimSync::kId, hal::kCanStdIdMask},     {can::VehEgoMotion::kId, 0x7FEU},
-    {can::VehLaneInfo::kId, hal::kCanStdIdMask}, {can::VehSteerStatus::kId, 0x7FEU},
-    {can::VehObjMotion0::kId, 0x7F8U},
+    {can::SimSync::kId, hal::kCanStdIdMask},          {can::VehEgoMotion::kId, 0x7FEU},
+    {can::VehLaneInfo::kId, hal::kCanStdIdMask},      {can::VehSteerStatus::kId, 0x7FEU},
+    {can::VehFreshnessSync::kId, hal::kCanStdIdMask}, {can::VehObjMotion0::kId, 0x7F8U},
 };
 
 void test_socketcan_queue_drops_are_counted_exactly(void**) {
@@ -95,7 +95,7 @@ void test_socketcan_filters_pass_every_relevant_frame_under_a_flood(void**) {
   assert_true(open_port(&ecu));
   assert_true(open_port(&veh));
   assert_true(open_port(&flood));
-  assert_true(ecu.set_filters(kEcuFilters, 5) == hal::CanStatus::kOk);
+  assert_true(ecu.set_filters(kEcuFilters, 6) == hal::CanStatus::kOk);
   const hal::CanFilter none[] = {{0x7FFU, 0x7FFU}};  // the senders read nothing
   assert_true(veh.set_filters(none, 1) == hal::CanStatus::kOk);
   assert_true(flood.set_filters(none, 1) == hal::CanStatus::kOk);
@@ -148,8 +148,10 @@ void test_hlad_ecu_keeps_its_cycle_under_a_full_rate_flood(void**) {
   hal::SocketCanPort veh, flood;
   assert_true(open_port(&veh));
   assert_true(open_port(&flood));
-  const hal::CanFilter ecu_out[] = {{can::EcuSteeringCmd::kId, 0x7FEU}, {can::EcuStatus::kId, 0x7FFU}};
-  assert_true(veh.set_filters(ecu_out, 2) == hal::CanStatus::kOk);
+  const hal::CanFilter ecu_out[] = {{can::EcuSteeringCmd::kId, 0x7FEU},
+                                    {can::EcuStatus::kId, 0x7FFU},
+                                    {can::EcuFreshnessSync::kId, 0x7FFU}};
+  assert_true(veh.set_filters(ecu_out, 3) == hal::CanStatus::kOk);
   const hal::CanFilter none[] = {{0x7FFU, 0x7FFU}};
   assert_true(flood.set_filters(none, 1) == hal::CanStatus::kOk);
   const std::string err_path = "/tmp/hlad_busload_vcan_" + std::to_string(getpid()) + ".err";
@@ -166,12 +168,13 @@ void test_hlad_ecu_keeps_its_cycle_under_a_full_rate_flood(void**) {
   }
   test::VehicleFrames vehicle;
   uint32_t flood_sent = 0;
-  int status_n = 0, cmd_n = 0, counter_errors = 0, fault_cycles = 0, last_c = -1, mode = -1;
+  int status_n = 0, sync_n = 0, cmd_n = 0, counter_errors = 0, fault_cycles = 0, last_c = -1, mode = -1;
   uint64_t last_ts = 0, max_gap = 0, gap_sum = 0;
   int gaps = 0;
   can::EcuStatus st{};
   const auto take = [&](const hal::CanFrame& g) {
     if (g.id == can::EcuSteeringCmd::kId) ++cmd_n;
+    if (g.id == can::EcuFreshnessSync::kId) ++sync_n;  // in the status's place every 100 ms
     if (g.id != can::EcuStatus::kId) return;
     const int c = g.data[6] >> 4;
     if (last_c >= 0 && c != ((last_c + 1) & 0x0F)) ++counter_errors;
@@ -225,16 +228,16 @@ void test_hlad_ecu_keeps_its_cycle_under_a_full_rate_flood(void**) {
     fclose(e);
     unlink(err_path.c_str());
   }
-  const double rate = status_n / secs;
+  const double rate = (status_n + sync_n) / secs;  // one status or sync frame a cycle
   printf(
-      "hlad-ecu under a flood of %u unrelated frames in %.2f s (%.0f frames/s): %d status, %d "
-      "steering frames (%.1f/s), status period mean %.2f ms, worst %.2f ms, counter errors %d, "
+      "hlad-ecu under a flood of %u unrelated frames in %.2f s (%.0f frames/s): %d status, %d sync, %d "
+      "steering frames (%.1f cycles/s), status period mean %.2f ms, worst %.2f ms, counter errors %d, "
       "status frames with a message fault bit %d, final mode %d; exit %d\n",
-      flood_sent, secs, flood_sent / secs, status_n, cmd_n, rate, gaps > 0 ? gap_sum / 1000.0 / gaps : 0.0,
-      max_gap / 1000.0, counter_errors, fault_cycles, mode, rc);
+      flood_sent, secs, flood_sent / secs, status_n, sync_n, cmd_n, rate,
+      gaps > 0 ? gap_sum / 1000.0 / gaps : 0.0, max_gap / 1000.0, counter_errors, fault_cycles, mode, rc);
   printf("hlad-ecu stderr: %s", err.c_str());
-  assert_true(rate > 50.0 && rate < 102.0);  // 100 Hz nominal (qemu/tcg overruns lower it)
-  assert_int_equal(cmd_n, status_n);         // a command with every status: every cycle commands
+  assert_true(rate > 50.0 && rate < 102.0);    // 100 Hz nominal (qemu/tcg overruns lower it)
+  assert_int_equal(cmd_n, status_n + sync_n);  // a command with every status or sync: every cycle commands
   assert_int_equal(counter_errors, 0);
   assert_int_equal(mode, can::EcuStatus::kModeActive);
   assert_int_equal(rc, 0);

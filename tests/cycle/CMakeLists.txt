@@ -7,6 +7,6 @@ set_tests_properties(hlad_ecu_cli PROPERTIES TIMEOUT 30 LABELS "unit")
 # run only through tools/vcan/run-in-vcan.sh (no add_test: without CAN it must not pass silently).
 add_executable(test_ecu_vcan test_ecu_vcan.cpp)
 target_include_directories(test_ecu_vcan PRIVATE ${CMOCKA_INCLUDE_DIR})
-target_link_libraries(test_ecu_vcan PRIVATE ${CMOCKA_LIBRARY} hlad_reference hlad_hal_socketcan hlad_can_codec)
+target_link_libraries(test_ecu_vcan PRIVATE ${CMOCKA_LIBRARY} hlad_reference hlad_hal_socketcan hlad_can_codec hlad_firmware)
 hlad_host_target(test_ecu_vcan)
 add_dependencies(test_ecu_vcan hlad-ecu)

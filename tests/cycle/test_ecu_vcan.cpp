@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "firmware/secoc/secoc.hpp"
+#include "firmware/secoc/test_key.hpp"
 #include "hal/socketcan/socketcan.hpp"
 #include "hlad/can_codec.hpp"
 
@@ -80,14 +82,36 @@ std::string slurp(const std::string& path) {
 // A straight-driving vehicle at 12 m/s in the right lane, a neighbour in the left lane behind.
 class Vehicle {
  public:
-  explicit Vehicle(hal::SocketCanPort& p) : port_(p) {}
+  // The actuators authenticate their status with the test key hlad-ecu is provisioned with.
+  explicit Vehicle(hal::SocketCanPort& p) : port_(p) {
+    cmac_.configure(secoc::testing::kTestKey);
+    tx_.configure(secoc::TxParams{&cmac_, 0U, 10});
+  }
   void send(uint32_t id, uint8_t (&d)[8], bool e2e) {
     hal::CanFrame f;
     f.id = id;
     f.dlc = 8;
     std::memcpy(f.data, d, 8);
     if (e2e) can::e2e_seal(id, f.data, 8);
+    send(f);
+  }
+  void send(const hal::CanFrame& f) {
     for (int i = 0; i < 100 && port_.send(f) == hal::CanStatus::kFull; ++i) usleep(100);
+  }
+  // The two status frames of one cycle: FRESHNESS and MAC, then the CHECKSUM over them.
+  void send_status(uint8_t (&steer)[8], uint8_t (&pt)[8]) {
+    hal::CanFrame a, b;
+    a.id = can::VehSteerStatus::kId;
+    b.id = can::VehPowertrainStatus::kId;
+    a.dlc = b.dlc = 8;
+    std::memcpy(a.data, steer, 8);
+    std::memcpy(b.data, pt, 8);
+    tx_.protect2(&a, can::VehSteerStatus::kDataId, &b, can::VehPowertrainStatus::kDataId);
+    can::e2e_seal(a.id, a.data, 8);
+    can::e2e_seal(b.id, b.data, 8);
+    send(a);
+    send(b);
+    tx_.end_cycle();
   }
   uint8_t next(int i) {
     const uint8_t c = c_[i];
@@ -111,13 +135,13 @@ class Vehicle {
     can::VehSteerStatus ss{};
     ss.steer_available = true;
     ss.counter = next(2);
-    can::pack(ss, d);
-    send(ss.kId, d, true);
+    uint8_t ds[8];
+    can::pack(ss, ds);
     can::VehPowertrainStatus ps{};
     ps.pt_available = true;
     ps.counter = next(3);
     can::pack(ps, d);
-    send(ps.kId, d, true);
+    send_status(ds, d);
     if (k % 10 == 0) {
       can::VehLaneInfo li{};
       li.lane_centre_y = Q16::from_double(-3.0);
@@ -172,14 +196,17 @@ class Vehicle {
  private:
   hal::SocketCanPort& port_;
   uint8_t c_[16] = {};
+  secoc::Cmac cmac_;
+  secoc::Transmitter tx_;
 };
 
-// Checks one ECU frame (checksum, counter +1 mod 16 per id); returns the slot 0..2 or -1.
+// Checks one ECU frame (checksum, counter +1 mod 16 per id); returns the slot 0..3 or -1: steering,
+// acceleration, status, and the freshness sync frame that takes the status's place every 100 ms.
 struct EcuFrames {
-  int count[3] = {};
+  int count[4] = {};
   int counter_errors = 0;
   int checksum_errors = 0;
-  int last[3] = {-1, -1, -1};
+  int last[4] = {-1, -1, -1, -1};
   can::EcuStatus status{};
   can::EcuAccelCmd accel{};
   int take(const hal::CanFrame& f) {
@@ -187,6 +214,7 @@ struct EcuFrames {
     if (f.id == can::EcuSteeringCmd::kId) slot = 0;
     if (f.id == can::EcuAccelCmd::kId) slot = 1;
     if (f.id == can::EcuStatus::kId) slot = 2;
+    if (f.id == can::EcuFreshnessSync::kId) slot = 3;
     if (slot < 0) return -1;
     if (!can::e2e_checksum_ok(f.id, f.data, f.dlc)) ++checksum_errors;
     const int c = f.data[6] >> 4;
@@ -238,10 +266,10 @@ void test_ecu_vcan_lock_step_on_sim_sync(void**) {
   const int rc = wait_exit(pid, 3000);
   std::sort(latency_us.begin(), latency_us.end());
   printf(
-      "lock-step: %d cycles, frames %d/%d/%d, counter errors %d, checksum errors %d, mode %d, "
+      "lock-step: %d cycles, frames %d/%d/%d/%d, counter errors %d, checksum errors %d, mode %d, "
       "SIM_Sync -> 3rd ECU frame latency median %.0f us, max %.0f us; exit %d\n",
-      kCycles, ecu.count[0], ecu.count[1], ecu.count[2], ecu.counter_errors, ecu.checksum_errors,
-      ecu.status.mode, latency_us[latency_us.size() / 2], latency_us.back(), rc);
+      kCycles, ecu.count[0], ecu.count[1], ecu.count[2], ecu.count[3], ecu.counter_errors,
+      ecu.checksum_errors, ecu.status.mode, latency_us[latency_us.size() / 2], latency_us.back(), rc);
   printf("hlad-ecu stderr: %s", slurp(err_file("sync")).c_str());
   assert_int_equal(ecu.counter_errors, 0);
   assert_int_equal(ecu.checksum_errors, 0);
@@ -280,12 +308,12 @@ void test_ecu_vcan_real_time_10ms(void**) {
   while (port.receive(&f) == hal::CanStatus::kOk) ecu.take(f);
   kill(pid, SIGINT);
   const int rc = wait_exit(pid, 3000);
-  const double rate = ecu.count[2] / secs;
+  const double rate = (ecu.count[2] + ecu.count[3]) / secs;  // one status or sync frame a cycle
   printf(
-      "real time: %.2f s, ECU frames %d/%d/%d (%.1f status frames/s), counter errors %d, "
+      "real time: %.2f s, ECU frames %d/%d/%d/%d (%.1f status or sync frames/s), counter errors %d, "
       "checksum errors %d, mode %d; exit %d\n",
-      secs, ecu.count[0], ecu.count[1], ecu.count[2], rate, ecu.counter_errors, ecu.checksum_errors,
-      ecu.status.mode, rc);
+      secs, ecu.count[0], ecu.count[1], ecu.count[2], ecu.count[3], rate, ecu.counter_errors,
+      ecu.checksum_errors, ecu.status.mode, rc);
   printf("hlad-ecu stderr: %s", slurp(err_file("rt")).c_str());
   // 100 Hz nominal; never faster (absolute deadlines, no catch-up burst). Under qemu/tcg one vCPU
   // runs the vehicle and the ECU, so overruns (counted by hlad-ecu, printed above) lower the rate.
