@@ -34,9 +34,11 @@ bool from_ecu(uint32_t id) {
   return id == can::EcuSteeringCmd::kId || id == can::EcuAccelCmd::kId || id == can::EcuStatus::kId ||
          id == can::EcuFreshnessSync::kId;
 }
-// The ECU's last frame of a cycle: ECU_Status, or the sync frame sent in its place every 100 ms.
-bool ends_cycle(uint32_t id) {
-  return id == can::EcuStatus::kId || id == can::EcuFreshnessSync::kId;
+// Whether f is the ECU's last frame of a cycle: ECU_Status; or, in a cycle where the freshness
+// sync takes the status's place (sent first, then the two commands), ECU_AccelCmd after it.
+bool ends_cycle(uint32_t id, bool* sync_seen) {
+  if (id == can::EcuFreshnessSync::kId) *sync_seen = true;
+  return id == can::EcuStatus::kId || (*sync_seen && id == can::EcuAccelCmd::kId);
 }
 
 class HilLink final : public EcuLink {
@@ -180,14 +182,14 @@ class HilLink final : public EcuLink {
   // last frame of a cycle arrived (ends_cycle), else true if any frame arrived.
   bool wait_frames(int timeout_ms, std::vector<hal::CanFrame>* out, bool until_status) {
     const uint64_t deadline = mono_us() + static_cast<uint64_t>(timeout_ms) * 1000u;
-    bool any = false;
+    bool any = false, sync_seen = false;
     for (;;) {
       hal::CanFrame f;
       while (port_.receive(&f) == hal::CanStatus::kOk) {
         if (!from_ecu(f.id)) continue;
         any = true;
         if (out != nullptr) out->push_back(f);
-        if (until_status && ends_cycle(f.id)) return true;
+        if (until_status && ends_cycle(f.id, &sync_seen)) return true;
       }
       if (!until_status && any) return true;
       const uint64_t now = mono_us();
