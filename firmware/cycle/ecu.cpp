@@ -22,6 +22,9 @@ constexpr uint16_t kSyncPeriodCycles =
 static_assert(kSyncPeriodCycles >= 1U && kSyncPeriodCycles * 10U == can::EcuFreshnessSync::kPeriodMs,
               "the sync frame's period is the DBC's");
 static_assert(sv::kObjectSlots <= decision::kMaxObjects, "every object slot fits the decision's list");
+// A heading across the road above which a car off its lane centre is changing lanes: half the
+// 0.04-0.09 rad of the scenarios' lane changes at the line, four times lane keeping's largest.
+const Radians kResumeYaw = Radians::from_double(0.02);
 // The lateral control runs in active and degraded only, which the mode machine enters only with
 // valid fault-class inputs: the ego motion and pose the steering needs are valid there.
 static_assert(sv::kChecks[sv::kEgoMotion].loss == sv::Loss::kFault &&
@@ -125,6 +128,9 @@ void Ecu::configure(const Config& c) {
   // A parameter set the steering refuses keeps the ECU in init (no request ever active).
   config_valid_ = steering_.configure(c.steering) == steering::Status::kOk;
   near_path_.configure(c.lane_path);
+  ego_est_.configure(vehicle::make_params(params::kVehicle), c.supervisor.cycle_time);
+  coast_.configure(c.supervisor.track_coast_cycles, c.supervisor.cycle_time);
+  mrm_.configure(c.supervisor.degraded_stop_cycles);
   reset();
 }
 
@@ -159,6 +165,11 @@ void Ecu::reset() {
   decider_.reset();
   steering_.reset();
   near_path_.reset();
+  ego_est_.reset();
+  coast_.reset();
+  mrm_.reset();
+  v_hold_ = MetersPerSecond::zero();
+  engaged_cycles_ = UINT16_MAX;  // power-up: the first engagement starts on a lane centre
   in_ = Latest{};
   status_ = Status{};
   status_.key_valid = key_valid_;
@@ -352,6 +363,7 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   receive_all(port, now_us);
   monitor_.update(now_us);
   const sv::Mode mode = update_mode();
+  estimate_ego();
   estimate_kappa();
   const sv::Requests nominal = drive(mode);
   limit_outputs(mode, nominal);
@@ -363,48 +375,148 @@ bool Ecu::actuators_ok() const {
   return in_.steer_available && !in_.steer_fault && in_.pt_available && !in_.pt_fault;
 }
 
-// The mode machine on this cycle's validity; entering fault resets the decision and the steering
-// (they restart clean when the ego data returns). Only reset() enters init.
+// The mode machine on this cycle's validity (only reset() enters init); the time outside active
+// for the controlled stop.
 sv::Mode Ecu::update_mode() {
   sv::ModeInputs mi{};
   mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && config_valid_ && key_valid_;
   mi.degraded_class_ok =
       monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && config_valid_ && key_valid_;
   const sv::Mode mode = modes_.step(mi);
-  if (modes_.changed() && mode == sv::Mode::kFault) {
-    decider_.reset();
-    steering_.reset();
-  }
+  status_.controlled_stop = mrm_.step(mode);
   return mode;
 }
 
-// kappa of the ego and of every occupied, consistent object slot.
+// The host's best estimate: the measurements where valid, the rest predicted (minimal_risk.hpp).
+void Ecu::estimate_ego() {
+  sv::EgoMeasurement m{};
+  m.motion_valid = monitor_.valid(sv::kEgoMotion);
+  m.pose_valid = monitor_.valid(sv::kEgoPose);
+  m.steer_valid = monitor_.valid(sv::kSteerStatus);
+  m.powertrain_valid = monitor_.valid(sv::kPowertrainStatus);
+  m.measured = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
+  m.delta_meas = in_.steer_angle;
+  m.a_meas = in_.a_meas;
+  m.delta_cmd = status_.delta_cmd;
+  m.a_cmd = status_.a_cmd;
+  (void)ego_est_.step(m);
+  status_.ego_estimated = !(m.motion_valid && m.pose_valid);
+}
+
+// kappa of the ego and of every occupied, consistent object slot; the object list the decision
+// sees: the measured slots, and the lost ones coasted for track_coast.
 void Ecu::estimate_kappa() {
   if (monitor_.valid(sv::kEgoMotion)) {
     status_.kappa_ego = ego_kappa_.step(in_.v_x, in_.yaw_rate);
   }
+  const vehicle::State& ego = ego_est_.state();
   tracks_.begin_cycle();
   for (int k = 0; k < sv::kObjectSlots; ++k) {
     const ObjectSlot& o = in_.obj[k];
-    const bool usable = monitor_.valid(static_cast<sv::Msg>(sv::kObjMotion0 + k)) &&
-                        monitor_.valid(static_cast<sv::Msg>(sv::kObjInfo0 + k)) && o.valid &&
-                        o.motion_track != 0U && o.motion_track == o.info_track;
+    const bool sound = monitor_.valid(static_cast<sv::Msg>(sv::kObjMotion0 + k)) &&
+                       monitor_.valid(static_cast<sv::Msg>(sv::kObjInfo0 + k));
+    const bool usable = sound && o.valid && o.motion_track != 0U && o.motion_track == o.info_track;
     status_.track_id[k] = usable ? o.motion_track : 0U;
     status_.kappa_track[k] = usable ? tracks_.update(o.motion_track, o.v_x, o.yaw_rate) : Q16::zero();
+    if (usable) {
+      sv::CoastedTrack t{};
+      t.x = ego.x + o.dx;  // relative ground-frame offsets (CAN contract)
+      t.y = ego.y + o.dy;
+      t.v_x = o.v_x;
+      t.length = o.length;
+      t.width = o.width;
+      t.kappa = status_.kappa_track[k];
+      t.track_id = o.motion_track;
+      coast_.live(k, t);
+    } else if (sound) {
+      coast_.clear(k);  // an empty slot by sound frames: the object has left
+    } else {
+      coast_.lost(k);
+    }
   }
   tracks_.end_cycle();
+  status_.coasting = 0;
+  for (int k = 0; k < sv::kObjectSlots; ++k) {
+    const sv::CoastedTrack& t = coast_.track(k);
+    bool seen_elsewhere = false;  // the sensor re-reported the same track in another slot
+    for (int j = 0; j < sv::kObjectSlots; ++j) {
+      seen_elsewhere =
+          seen_elsewhere || (j != k && coast_.track(j).live && coast_.track(j).track_id == t.track_id);
+    }
+    if (t.valid && !t.live && seen_elsewhere) {
+      coast_.clear(k);
+    } else if (t.valid && !t.live) {
+      ++status_.coasting;
+    }
+  }
 }
 
-// The nominal requests: in active and degraded the decision (one slice) and the lateral control;
-// otherwise none, and Y_N settles on the lane the car is in.
+// Outside active a change in progress completes, or aborts to the origin lane when the safe-gap
+// rule fails in the target lane and holds in the origin lane, against every known vehicle there
+// (docs/model.md, "Minimal-risk manoeuvres"). The decision's own abort rule then checks that the
+// host can still stop behind the origin-lane leader.
+bool Ecu::abort_by_gap_rule() const {
+  if (status_.lc_state != static_cast<uint8_t>(decision::LcState::kLaneChange) || status_.decision == 0) {
+    return false;
+  }
+  const vehicle::State& ego = ego_est_.state();
+  const Meters width = config_.road.lanes.lane_width;
+  const Meters half_lane = width.div_int(2);
+  const Meters origin_y = status_.decision < 0 ? status_.y_target - width : status_.y_target + width;
+  bool target_ok = true;
+  bool origin_ok = true;
+  for (int k = 0; k < sv::kObjectSlots; ++k) {
+    const sv::CoastedTrack& t = coast_.track(k);
+    if (!t.valid) {
+      continue;
+    }
+    const Meters half_l = (config_.decision.default_length + t.length).div_int(2);
+    const bool ok = decision::gap_safe(config_.decision, ego.x, ego.v_x, t.x, t.v_x, half_l);
+    if (abs(t.y - status_.y_target) < half_lane) {
+      target_ok = target_ok && ok;
+    } else if (abs(t.y - origin_y) < half_lane) {
+      origin_ok = origin_ok && ok;
+    }
+  }
+  return !target_ok && origin_ok;
+}
+
+// On the first driving cycle after an engagement off the lane centre (the ECU restarted during a
+// lane change): a car heading away from its nearest lane centre, towards the neighbour lane, is
+// making a lane change; the decision takes it over and completes or aborts it by its rules
+// instead of starting from lane keeping next to the leader it was leaving.
+void Ecu::resume_manoeuvre(const vehicle::State& ego) {
+  if (engaged_cycles_ != 0U) {
+    return;
+  }
+  const Meters centre = road::nearest_lane_centre(config_.road.lanes, ego.y);
+  const bool leaving = (ego.y > centre && ego.yaw > kResumeYaw) || (ego.y < centre && ego.yaw < -kResumeYaw);
+  if (leaving) {
+    decider_.resume_change(ego.yaw > Radians::zero() ? int8_t{-1} : int8_t{1},
+                           road::lane_of(config_.road.lanes, centre));
+  }
+}
+
+// The nominal requests: in active, degraded and fault (on the best estimate) the decision (one
+// slice) and the lateral control; otherwise none, and Y_N settles on the lane the car is in.
 sv::Requests Ecu::drive(sv::Mode mode) {
   sv::Requests nominal{Radians::zero(), MetersPerSecond2::zero(), true, false};
   Meters y_target = status_.y_target;
-  if (driving(mode)) {
+  const vehicle::State& ego = ego_est_.state();
+  if (mode == sv::Mode::kActive) {
+    v_hold_ = ego.v_x;
+  }
+  if (driving(mode) || (mode == sv::Mode::kFault && ego_est_.seeded())) {
+    resume_manoeuvre(ego);
     const decision::Outputs dout = decider_.step(decision_inputs(mode));
     y_target = dout.y_target;
-    // Longitudinal control: the game's a_x, capped by the speed governor so v_x settles at v_max.
-    nominal.a_x = min(dout.a_x, (config_.road.v_max - in_.v_x) * config_.road.governor_gain);
+    // Longitudinal control: the game's a_x, capped by the speed governor so v_x settles at v_max;
+    // outside active, once no change is in progress, at the speed the ECU had when it left active
+    // (held, not raised). A change in progress keeps the game's a_x: completing it in front of
+    // the neighbour may need the speed.
+    const bool hold = mode != sv::Mode::kActive && dout.lc_state == 0U;
+    const MetersPerSecond v_cap = hold ? min(config_.road.v_max, v_hold_) : config_.road.v_max;
+    nominal.a_x = min(dout.a_x, (v_cap - ego.v_x) * config_.road.governor_gain);
     status_.decision = dout.alpha;
     status_.lc_state = dout.lc_state;
     status_.apf_risk = dout.apf_risk;
@@ -412,7 +524,10 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     nominal.delta_f = steer(y_target);
   } else {
     y_target = road::nearest_lane_centre(config_.road.lanes, in_.y);
-    near_path_.reset();  // re-engaging starts settled on the lane it finds (no stale transition)
+    near_path_.settle_at(in_.y);  // re-engaging starts from where the car is (no stale transition)
+    // Off its lane centre the car is in the middle of a manoeuvre (a reset during a lane change).
+    const bool off_centre = abs(in_.y - y_target) > config_.decision.lc_done_tol;
+    engaged_cycles_ = off_centre ? uint16_t{0} : uint16_t{UINT16_MAX};
     status_.decision = 0;
     status_.lc_state = 0;
     status_.apf_risk = Q16::zero();
@@ -428,49 +543,59 @@ sv::Requests Ecu::drive(sv::Mode mode) {
 // beyond the slots stay invalid from reset()).
 const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
   decision::Inputs& di = decision_in_;
-  di.ego = vehicle::State{in_.v_x, in_.yaw, in_.x, in_.y};
+  di.ego = ego_est_.state();
   di.ego_kappa = status_.kappa_ego;
   for (int i = 0; i < sv::kObjectSlots; ++i) {
-    const ObjectSlot& o = in_.obj[i];
+    const sv::CoastedTrack& t = coast_.track(i);
     decision::VehicleObs& ob = di.objects[i];
     ob = decision::VehicleObs{};
-    ob.valid = status_.track_id[i] != 0U;
+    ob.valid = t.valid;
     if (ob.valid) {
-      ob.x = in_.x + o.dx;  // relative ground-frame offsets (CAN contract)
-      ob.y = in_.y + o.dy;
-      ob.v_x = o.v_x;
+      ob.x = t.x;
+      ob.y = t.y;
+      ob.v_x = t.v_x;
       ob.yaw = Radians::zero();  // the object list carries no heading: along the road
-      ob.kappa = status_.kappa_track[i];
-      ob.length = o.length;
-      ob.width = o.width;
-      ob.track_id = o.motion_track;
+      ob.kappa = t.kappa;
+      ob.length = t.length;
+      ob.width = t.width;
+      ob.track_id = t.track_id;
     }
   }
   di.lane_change_inhibited = mode != sv::Mode::kActive;
+  status_.abort_requested = mode != sv::Mode::kActive && abort_by_gap_rule();
+  di.abort_change = status_.abort_requested;
   return di;
 }
 
 // The lateral control towards the decision's lane centre, reached along the near point's path;
-// an abort goes straight back.
+// an abort goes straight back, and so does a change decided right after an engagement: the car
+// may already be on its way across (a reset during a lane change), and a slow path from where it
+// is would first take its lateral speed away (docs/model.md, "Minimal-risk manoeuvres").
 Radians Ecu::steer(Meters y_target) {
+  const vehicle::State& ego = ego_est_.state();
   steering::Inputs si{};
-  si.y = in_.y;
-  si.yaw = in_.yaw;
-  si.v_x = in_.v_x;
+  si.y = ego.y;
+  si.yaw = ego.yaw;
+  si.v_x = ego.v_x;
+  const bool fresh = engaged_cycles_ < config_.lane_path.full_cycles;
+  if (engaged_cycles_ < UINT16_MAX) {
+    ++engaged_cycles_;
+  }
   si.y_target =
-      near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort));
+      near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort) ||
+                                    (fresh && status_.lc_state != 0U));
   return steering_.step(si).delta_f;
 }
 
 // Mode arbitration, then the output limits (last).
 void Ecu::limit_outputs(sv::Mode mode, const sv::Requests& nominal) {
-  const sv::Requests req = sv::arbitrate(config_.supervisor, mode, nominal);
+  const sv::Requests req = sv::arbitrate(config_.supervisor, mode, nominal, status_.controlled_stop);
   if (!req.active) {
     limiter_.track(in_.steer_angle, in_.a_meas);  // init: bumpless engagement
   }
   sv::LimiterInputs li{};
   li.req = req;
-  li.v_x = in_.v_x;  // last valid speed (fault: the speed at the loss)
+  li.v_x = ego_est_.state().v_x;  // the best speed estimate
   const sv::LimiterOutputs lo = limiter_.step(li);
   status_.delta_cmd = req.active ? lo.delta_f : Radians::zero();
   status_.a_cmd = req.active ? lo.a_x : MetersPerSecond2::zero();
@@ -495,6 +620,10 @@ void Ecu::report(const hal::CanPort& port, sv::Mode mode, uint64_t now_us) {
     bits = static_cast<uint16_t>(bits | sv::kFaultRxBacklog);
   }
   status_.fault_bits = bits;
+  // The hazard lights while a minimal-risk manoeuvre runs: fault, the controlled stop, or an
+  // actuator that does not apply the commands (docs/model.md, "Minimal-risk manoeuvres").
+  status_.hazard_req =
+      mode == sv::Mode::kFault || status_.controlled_stop || (mode == sv::Mode::kDegraded && !actuators_ok());
   status_.mode = mode;
   status_.previous_mode = modes_.previous();
   status_.mode_transitions = modes_.transitions();
@@ -523,6 +652,7 @@ void Ecu::send_all(hal::CanPort& port) {
   st.fault_bits = status_.fault_bits;
   st.cycle_load = status_.cycle_load;
   st.target_y = status_.y_target;  // ground-frame Y of the target lane centre
+  st.hazard_req = status_.hazard_req;
 
   // Both commands authenticated in one AES call. Three frames per cycle, as many as bxCAN has
   // transmit mailboxes: when the freshness sync is due and the status is the one last sent (the

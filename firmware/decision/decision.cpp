@@ -1,8 +1,9 @@
 // The decision state machine and its 10 Hz sliced game (docs/model.md, "Decision rules").
-//   lane keeping --(equilibrium alpha != 0, trigger quiet, not inhibited)--> lane change
+//   lane keeping --(equilibrium alpha != 0, trigger quiet, not inhibited, not held)--> lane change
 //   lane change  --(trigger fires, host centre not across the lane line, and the host can still
 //                   stop behind the origin-lane leader)--> abort
-//   lane change  --(|Y - Y_target| < lc_done_tol)--> lane keeping in the target lane
+//   lane change  --(|Y - Y_target| < lc_done_tol)--> lane keeping in the target lane, no new change
+//                   for lc_hold_time
 //   abort        --(|Y - Y_origin| < lc_done_tol)--> lane keeping in the origin lane
 // A started change is kept otherwise; the game keeps running for its a_x (alpha fixed, the trigger
 // exclusion off for it, the overlap exclusion on).
@@ -44,6 +45,7 @@ void Decider::reset() {
   origin_lane_ = -1;
   target_lane_ = -1;
   cycle_ = 0;
+  hold_left_ = 0;
   a_x_ = MetersPerSecond2::zero();  // until the first solve completes (100 ms): no demand
   last_kind_ = SolutionKind::kNone;
 }
@@ -83,11 +85,13 @@ void Decider::follow_change(const Inputs& in, const Scene& sc, bool trigger) {
     const Meters line = (lane_centre(params_, origin_lane_) + target_y).div_int(2);
     const bool crossed = lc_alpha_ < 0 ? ego.y > line : ego.y < line;
     const VehicleObs host = to_obs(params_, ego, in.ego_kappa);
-    if (trigger && !crossed && can_stop_behind(params_, host, pick(in.objects, sc.leader_index))) {
+    if ((trigger || in.abort_change) && !crossed &&
+        can_stop_behind(params_, host, pick(in.objects, sc.leader_index))) {
       state_ = LcState::kAbort;
     } else if (abs(ego.y - target_y) < params_.lc_done_tol) {
       state_ = LcState::kLaneKeeping;
       lc_alpha_ = 0;
+      hold_left_ = params_.lc_hold_cycles;  // settle in the new lane before another change
     }
   } else if (state_ == LcState::kAbort) {
     if (abs(ego.y - lane_centre(params_, origin_lane_)) < params_.lc_done_tol) {
@@ -160,6 +164,18 @@ Meters Decider::target_y(const vehicle::State& ego, int ref_lane) const {
   }
 }
 
+void Decider::resume_change(int8_t alpha, int origin_lane) {
+  const int target = origin_lane + (alpha < 0 ? 1 : -1);
+  if (state_ != LcState::kLaneKeeping || alpha == 0 || origin_lane < 0 ||
+      origin_lane >= params_.lanes.count || target < 0 || target >= params_.lanes.count) {
+    return;
+  }
+  state_ = LcState::kLaneChange;
+  lc_alpha_ = alpha;
+  origin_lane_ = static_cast<int8_t>(origin_lane);
+  target_lane_ = static_cast<int8_t>(target);
+}
+
 Outputs Decider::step(const Inputs& in) {
   const int ref_lane = reference_lane(in.ego);
   const Scene sc = interpret_scene(params_, in.ego, ref_lane, in.objects);
@@ -169,8 +185,11 @@ Outputs Decider::step(const Inputs& in) {
   const Q16 risk = apf_risk(params_, to_obs(params_, in.ego, in.ego_kappa), nv);
   const bool trigger = nv.valid && risk > params_.apf_y_sf;  // Eq. 25
 
+  if (hold_left_ > 0) {
+    --hold_left_;
+  }
   follow_change(in, sc, trigger);
-  const bool allow_change = !in.lane_change_inhibited && !trigger;
+  const bool allow_change = !in.lane_change_inhibited && !trigger && hold_left_ == 0;
   run_game(in, sc, ref_lane, side, allow_change);
 
   Outputs out{};

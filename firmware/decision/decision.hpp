@@ -1,14 +1,15 @@
 // The lane-change decision (paper Sec. IV, Eq. 23-39): the state machine (lane keeping / lane
 // change / abort) that runs the sliced game at 10 Hz and hands Y_N to the steering and a_x to the
 // longitudinal control (docs/model.md, "Decision rules"). Its parts: params.hpp (the parameter
-// set), apf.hpp (risk and trigger), scene.hpp (who plays), stop_check.hpp (the abort rule's
-// check), game.hpp (cost and equilibrium).
+// set), apf.hpp (risk and trigger), scene.hpp (who plays, the lane-change reason), gap_rule.hpp
+// (the safe-gap rule), stop_check.hpp (the abort rule's check), game.hpp (cost and equilibrium).
 #pragma once
 
 #include <cstdint>
 
 #include "firmware/decision/apf.hpp"
 #include "firmware/decision/game.hpp"
+#include "firmware/decision/gap_rule.hpp"
 #include "firmware/decision/params.hpp"
 #include "firmware/decision/scene.hpp"
 #include "firmware/decision/stop_check.hpp"
@@ -25,6 +26,7 @@ struct Inputs {
   Q16 ego_kappa;
   VehicleObs objects[kMaxObjects];
   bool lane_change_inhibited;  // degraded mode: no new lane change starts
+  bool abort_change;           // outside active: the safe-gap rule fails in the target lane
 };
 
 struct Outputs {
@@ -43,6 +45,10 @@ class Decider {
   void reset();
   // One slice of the game per call (every 10 ms); a new decision every kCyclesPerSolve calls.
   Outputs step(const Inputs& in);
+  // Takes over a lane change the car is already making (the ECU restarted during one): alpha as
+  // in Outputs, from origin_lane to its neighbour; the state machine then completes or aborts it
+  // by its rules. Ignored unless lane keeping and both lanes exist.
+  void resume_change(int8_t alpha, int origin_lane);
   const GameSolver& solver() const { return solver_; }
 
  private:
@@ -62,6 +68,7 @@ class Decider {
   int8_t origin_lane_ = -1;
   int8_t target_lane_ = -1;
   int cycle_ = 0;
+  uint32_t hold_left_ = 0;  // cycles until a new lane change may start (lc_hold_cycles after one)
   MetersPerSecond2 a_x_ = MetersPerSecond2::zero();
   SolutionKind last_kind_ = SolutionKind::kNone;
 };

@@ -77,4 +77,15 @@ Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
   return sc;
 }
 
+bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs& leader) {
+  if (!leader.valid) {
+    return false;
+  }
+  const MetersPerSecond v_leader = max(leader.v_x, MetersPerSecond::zero());
+  const MetersPerSecond deficit = p.v_max - v_leader;
+  const Meters gap = leader.x - host.x - (length_of(p, host) + length_of(p, leader)).div_int(2);
+  // what the host at v_max closes in lc_reason_time, or the gap at which it follows the leader
+  return deficit >= p.lc_reason_dv && gap <= deficit * p.lc_reason_time + v_leader * p.lc_reason_headway;
+}
+
 }  // namespace hlad::decision

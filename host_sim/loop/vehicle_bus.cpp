@@ -1,6 +1,9 @@
 // Sensors (through the shared frame builder) and the actuator side's E2E check.
 #include "host_sim/loop/vehicle_bus.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "hlad/can_codec.hpp"
 
 namespace hlad::sim {
@@ -12,6 +15,7 @@ void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::ve
   ObjectSignals<double> slots[kObjectSlots] = {};
   for (size_t i = 0; i < objects.size() && i < static_cast<size_t>(kObjectSlots); ++i) {
     const WorldObject& o = objects[i];
+    if (std::fabs(o.state.x - host.state.x) > kObjectSensorRange) continue;  // out of sight: an empty slot
     slots[i] = ObjectSignals<double>{true,       o.track_id, o.state.x,     o.state.y,
                                      o.state.vx, o.yaw_rate, o.geom.length, o.geom.width};
   }
@@ -80,11 +84,12 @@ bool ActuatorGateway::check(int slot, const hal::CanFrame& f, uint64_t now_us) {
   }
   if (!authentic(slot, f)) return false;        // before the counter: a forgery moves nothing
   const int counter = (f.data[6] >> 4) & 0x0F;  // COUNTER @52, 4 bit
-  if (seen_[slot] && counter != ((last_counter_[slot] + 1) & 0x0F)) {
+  const int advance = (counter - last_counter_[slot]) & 0x0F;
+  if (seen_[slot] && !timed_out_[slot] && (advance == 0 || advance > kMaxCounterAdvance)) {
+    // Not the continuation of the established sequence (a repeat, or a second sender): rejected,
+    // and the sequence is kept, so an intruder cannot take the stream over while the ECU sends.
+    // After the stream's timeout the next sound frame starts a new sequence.
     ++e2e_.counter_errors;
-    // Resynchronise on the new sequence (a lost frame must not lock the actuator out for good);
-    // the frame itself is rejected.
-    last_counter_[slot] = counter;
     return false;
   }
   seen_[slot] = true;
@@ -125,6 +130,7 @@ void ActuatorGateway::on_frame(const hal::CanFrame& f, uint64_t now_us) {
     cmd_.kappa = m.kappa_ego.to_double();
     cmd_.target_y = m.target_y.to_double();
     cmd_.fault_bits = m.fault_bits;
+    cmd_.hazard = m.hazard_req;
   }
 }
 
@@ -138,6 +144,28 @@ void ActuatorGateway::supervise(uint64_t now_us) {
       ++e2e_.timeouts;
       withdraw(s);
     }
+  }
+  // ECU_Status has no timeout of its own in the DBC: after five of its periods without an accepted
+  // frame (as the commands' timeouts) its next sound frame starts a new sequence.
+  if (seen_[2] && !timed_out_[2] && now_us - last_ok_us_[2] > 5U * can::EcuStatus::kPeriodMs * 1000U) {
+    timed_out_[2] = true;
+  }
+  const bool active[2] = {cmd_.steer_active, cmd_.accel_active};
+  const double req[2] = {cmd_.steer_req, cmd_.accel_req};
+  for (int s = 0; s < 2; ++s) {
+    if (active[s]) {
+      out_[s] = req[s];
+    } else {
+      if (was_active_[s]) {
+        ramp_from_[s] = out_[s];
+        ramp_start_us_[s] = now_us;
+      }
+      const double done = static_cast<double>(now_us - ramp_start_us_[s]) * 1e-6 / kFallbackRampS;
+      const double safe = s == 0 || !engaged_[s] ? 0.0 : kFallbackDecel;  // never engaged: nothing to stop
+      out_[s] = ramp_from_[s] + (safe - ramp_from_[s]) * std::min(1.0, std::max(0.0, done));
+    }
+    was_active_[s] = active[s];
+    engaged_[s] = engaged_[s] || active[s];
   }
 }
 

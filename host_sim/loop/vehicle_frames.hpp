@@ -80,6 +80,14 @@ class VehicleFrameBuilder {
   // The alive counters start again; the freshness value goes on (it never repeats).
   void reset() {
     for (uint8_t& c : counters_) c = 0U;
+    steer_available_ = true;
+    pt_available_ = true;
+  }
+  // What the actuators report in their status: false while they do not apply the ECU's requests
+  // (their fallback after a lost or ambiguous command stream).
+  void set_available(bool steer, bool powertrain) {
+    steer_available_ = steer;
+    pt_available_ = powertrain;
   }
 
   // The frames due in 10 ms cycle k (a frame of period P ms when k * 10 % P == 0) into out, which
@@ -95,8 +103,8 @@ class VehicleFrameBuilder {
     if (secoc_.sync_due()) out[n++] = freshness_sync();  // first: the full value before the frames
     if (due(cycle, can::VehEgoMotion::kPeriodMs)) out[n++] = seal(ego_motion(ego), 0);
     if (due(cycle, can::VehEgoPose::kPeriodMs)) out[n++] = seal(ego_pose(ego), 1);
-    out[n] = packed(steer_status(ego), 2);
-    out[n + 1] = packed(powertrain_status(ego), 3);
+    out[n] = packed(steer_status(ego, steer_available_), 2);
+    out[n + 1] = packed(powertrain_status(ego, pt_available_), 3);
     secoc_.protect2(&out[n], can::VehSteerStatus::kDataId, &out[n + 1], can::VehPowertrainStatus::kDataId);
     can::e2e_seal(out[n].id, out[n].data, out[n].dlc);
     can::e2e_seal(out[n + 1].id, out[n + 1].data, out[n + 1].dlc);
@@ -141,17 +149,17 @@ class VehicleFrameBuilder {
     return m;
   }
   template <typename Real>
-  static can::VehSteerStatus steer_status(const EgoSignals<Real>& e) {
+  static can::VehSteerStatus steer_status(const EgoSignals<Real>& e, bool available) {
     can::VehSteerStatus m{};
     m.steer_angle = frames_detail::to_q16(e.steer_angle);
-    m.steer_available = true;
+    m.steer_available = available;
     return m;
   }
   template <typename Real>
-  static can::VehPowertrainStatus powertrain_status(const EgoSignals<Real>& e) {
+  static can::VehPowertrainStatus powertrain_status(const EgoSignals<Real>& e, bool available) {
     can::VehPowertrainStatus m{};
     m.ax_meas = frames_detail::to_q16(e.ax);
-    m.pt_available = true;
+    m.pt_available = available;
     return m;
   }
   // The lane the host's CG is in.
@@ -223,6 +231,8 @@ class VehicleFrameBuilder {
   uint8_t counters_[14] = {};  // one COUNTER per message, in the order above, then the sync
   secoc::Cmac cmac_;
   secoc::Transmitter secoc_;
+  bool steer_available_ = true;
+  bool pt_available_ = true;
 };
 
 }  // namespace hlad::sim

@@ -140,7 +140,8 @@ static void test_write_changes_only_the_fitted_entries_and_the_note(void**) {
 }
 
 // The writer writes the shipped format: fitting every calibrated entry of both models to the
-// shipped values with the shipped command gives the shipped file byte for byte.
+// shipped values with the shipped command (as each section's note records it) gives the shipped
+// file byte for byte.
 static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
   std::string err;
   hlad::paramfile::File shipped;
@@ -156,21 +157,33 @@ static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
       calib::set_knob(&r.before.m, e.name, e.value + 1.0);  // every calibrated entry "moves"
       ++written;
     }
-    // The shipped command and date, as the file's note for this model records them.
-    const std::string text = slurp(HLAD_PARAMS_FILE);
-    const std::string key = "hlad-sim calibrate --model " + sec->name + " --seed ";
-    const size_t at = text.find(key);
-    assert_true(at != std::string::npos);
+    // The shipped command and date, read back from the section's calibration note.
     calib::Options o;
     o.model = sec->name;
-    unsigned seed = 0;
-    int evals = 0;
-    char date[16] = {0};
-    assert_int_equal(std::sscanf(text.c_str() + at + key.size(), "%u --max-evals %d --write  (on %10[0-9-])",
-                                 &seed, &evals, date),
-                     3);
-    o.seed = seed;
-    o.max_evals = evals;
+    const std::string text = slurp(HLAD_PARAMS_FILE);
+    const std::string head = "#   hlad-sim calibrate --model " + o.model + " ";
+    const size_t at = text.find(head);
+    assert_true(at != std::string::npos);
+    std::istringstream note(text.substr(at + head.size(), text.find('\n', at) - at - head.size()));
+    std::string word, date;
+    while (note >> word) {
+      if (word == "--seed") note >> o.seed;
+      if (word == "--max-evals") note >> o.max_evals;
+      if (word == "--bobyqa") o.bobyqa = true;
+      if (word == "--only") {
+        std::string list;
+        note >> list;
+        for (size_t a = 0, b; a <= list.size(); a = b + 1) {
+          b = std::min(list.find(',', a), list.size());
+          o.only.push_back(list.substr(a, b - a));
+        }
+      }
+      if (word == "(on") {
+        note >> date;
+        date = date.substr(0, date.find(')'));
+      }
+    }
+    assert_false(date.empty());
     assert_true(calib::write_fitted(path, r, o, date, &err));
   }
   std::printf("%d calibrated entries written back\n", written);

@@ -157,6 +157,23 @@ struct Commander {
     can::e2e_seal(f.id, f.data, f.dlc);
     return f;
   }
+  uint8_t accel_counter = 0;
+  // This cycle's acceleration command; call before steer(), which ends the cycle (both carry the
+  // cycle's freshness value).
+  hal::CanFrame accel(double a, bool active = true) {
+    can::EcuAccelCmd m{};
+    m.accel_req = Q16::from_double(a);
+    m.accel_req_active = active;
+    m.counter = accel_counter;
+    accel_counter = static_cast<uint8_t>((accel_counter + 1) & 15);
+    hal::CanFrame f;
+    f.id = m.kId;
+    f.dlc = 8;
+    can::pack(m, f.data);
+    tx.protect(&f, can::EcuAccelCmd::kDataId);
+    can::e2e_seal(f.id, f.data, f.dlc);
+    return f;
+  }
   // This cycle's steering command (the counter and the freshness advance).
   hal::CanFrame steer(double angle, bool active = true) {
     can::EcuSteeringCmd m{};
@@ -215,9 +232,11 @@ void test_actuators_reject_a_bad_checksum_and_keep_the_last_command(void** /*sta
   Commander ecu;
   ActuatorGateway g = gateway(ecu);
   g.on_frame(ecu.steer(0.05), 0);
+  g.supervise(0);
   hal::CanFrame bad = ecu.steer(0.3);
   bad.data[7] ^= 0x01;
   g.on_frame(bad, 10000);
+  g.supervise(10000);
   assert_int_equal(g.e2e().checksum_errors, 1);
   HLAD_ASSERT_NEAR(g.steer_target(), 0.05, 1e-4);
 }
@@ -241,11 +260,13 @@ void test_actuators_detect_a_spoofing_second_sender(void** /*state*/) {
       spoof = static_cast<uint8_t>((spoof + 1) & 15);
       ++injected;
     }
+    g.supervise(k * 10000u + 5000u);
+    HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 1e-9);  // the spoofed 0.4 rad never reaches the wheels
   }
   assert_int_equal(g.e2e().auth_failures, injected);
   assert_int_equal(g.e2e().accepted, 20);  // the ECU's commands kept being applied
   assert_int_equal(g.e2e().counter_errors, 0);
-  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 1e-9);  // the spoofed 0.4 rad never reached the wheels
+  assert_true(g.steer_following());
   std::printf("spoofing: %d frames injected, %u failed SecOC, %u ECU frames accepted\n", injected,
               g.e2e().auth_failures, g.e2e().accepted);
 }
@@ -267,6 +288,7 @@ void test_forged_and_replayed_frames_beside_the_ecus_are_never_applied(void** /*
     g.on_frame(recorded[static_cast<size_t>(k - 300)], t + 2000);
     g.supervise(t + 5000);
     assert_true(g.commands().steer_active);
+    assert_true(g.steer_following());
     HLAD_ASSERT_NEAR(g.steer_target(), 0.01, 1e-4);  // always the ECU's
   }
   assert_int_equal(g.e2e().auth_failures, 600);
@@ -275,40 +297,97 @@ void test_forged_and_replayed_frames_beside_the_ecus_are_never_applied(void** /*
   assert_int_equal(g.e2e().accepted, 600);
 }
 
+// The ECU silenced, forgeries in its place: after kAuthFailuresToFallback in a row the request is
+// withdrawn (before the 50 ms timeout) and faded out as after a timeout, and the status reports
+// that the commands are not applied; the ECU's next authentic frame (its COUNTER 1..4 ahead, the
+// frames lost meanwhile) continues the established sequence and restores it.
 void test_actuators_fall_back_after_unauthentic_frames_in_a_row(void** /*state*/) {
   Commander ecu;
   ActuatorGateway g = gateway(ecu);
   hal::CanFrame e = ecu.steer(0.1);
   g.on_frame(e, 0);
+  g.supervise(0);
   assert_true(g.commands().steer_active);
   for (int k = 1; k <= kAuthFailuresToFallback; ++k) {  // silenced ECU, forgeries in its place
     e = forged(e, 0.3, static_cast<uint32_t>(k));
     g.on_frame(e, static_cast<uint64_t>(k) * 10000u);
     g.supervise(static_cast<uint64_t>(k) * 10000u);
     assert_int_equal(g.commands().steer_active, k < kAuthFailuresToFallback);  // before the timeout
+    assert_int_equal(g.steer_following(), k < kAuthFailuresToFallback);
   }
-  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 0.0);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);  // the fade-out starts from the last applied value
   assert_int_equal(g.e2e().auth_fallbacks, 1);
   assert_int_equal(g.e2e().timeouts, 0);
-  for (int k = 0; k < kAuthFailuresToFallback; ++k) ecu.steer(0.0);  // the ECU's lost frames
-  g.on_frame(ecu.steer(0.1), 40000);  // authentic, but its COUNTER jumped: the E2E rule resyncs
-  assert_false(g.commands().steer_active);
-  g.on_frame(ecu.steer(0.1), 50000);  // the next authentic frame restores it, as after a timeout
+  const uint64_t t_fb = static_cast<uint64_t>(kAuthFailuresToFallback) * 10000u;
+  g.supervise(t_fb + static_cast<uint64_t>(kFallbackRampS * 1e6));  // the ramp done
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 1e-12);
+  for (int k = 0; k < 2; ++k) ecu.steer(0.0);  // the ECU's lost frames
+  const uint64_t t_back = t_fb + static_cast<uint64_t>(kFallbackRampS * 1e6) + 10000u;
+  g.on_frame(ecu.steer(0.1), t_back);  // authentic, COUNTER 3 ahead: continues the sequence
+  g.supervise(t_back);
   assert_true(g.commands().steer_active);
+  assert_true(g.steer_following());
   HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
 }
 
-void test_actuators_withdraw_a_command_after_its_timeout(void** /*state*/) {
+void test_actuators_accept_up_to_three_lost_frames_not_a_repeat(void** /*state*/) {
+  // Authentic frames (the ECU's key, fresh freshness values) with the COUNTER set by hand: the
+  // counter rule behind SecOC.
   Commander ecu;
   ActuatorGateway g = gateway(ecu);
+  ecu.counter = 3;
+  g.on_frame(ecu.steer(0.01), 0);
+  ecu.counter = 3;
+  g.on_frame(ecu.steer(0.02), 10000);  // a repeat: rejected
+  ecu.counter = 7;
+  g.on_frame(ecu.steer(0.03), 20000);  // three frames lost (advance 4): accepted
+  ecu.counter = 12;
+  g.on_frame(ecu.steer(0.04), 30000);  // advance 5: rejected, the sequence kept
+  ecu.counter = 8;
+  g.on_frame(ecu.steer(0.05), 40000);  // continues 7: accepted
+  g.supervise(40000);
+  assert_int_equal(g.e2e().auth_failures, 0);
+  assert_int_equal(g.e2e().counter_errors, 2);
+  assert_int_equal(g.e2e().accepted, 3);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.05, 1e-4);
+}
+
+// A lost stream: the request fades out over kFallbackRampS (steering to straight, a_x to the
+// brake system's fallback deceleration), the status reports that the commands are not applied,
+// and fresh frames restore the stream (a new sequence after the timeout).
+void test_actuators_withdraw_a_command_after_its_timeout_by_a_ramp(void** /*state*/) {
+  Commander ecu;
+  ActuatorGateway g = gateway(ecu);
+  g.on_frame(ecu.accel(1.0), 0);
   g.on_frame(ecu.steer(0.1), 0);
   g.supervise(50000);  // exactly the 50 ms timeout: still valid
   HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
-  g.supervise(60000);
-  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 0.0);
-  assert_int_equal(g.e2e().timeouts, 1);
-  g.on_frame(ecu.steer(0.1), 70000);  // fresh frames restore it
+  HLAD_ASSERT_NEAR(g.accel_target(), 1.0, 1e-3);
+  assert_true(g.steer_following() && g.accel_following());
+  g.supervise(60000);  // timed out: the ramp starts from the last applied value
+  assert_int_equal(g.e2e().timeouts, 2);
+  assert_false(g.steer_following() || g.accel_following());
   HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
+  g.supervise(60000 + static_cast<uint64_t>(0.5 * kFallbackRampS * 1e6));  // halfway
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.05, 1e-4);
+  HLAD_ASSERT_NEAR(g.accel_target(), 0.5 * (1.0 + kFallbackDecel), 1e-3);
+  g.supervise(60000 + static_cast<uint64_t>(2.0 * kFallbackRampS * 1e6));  // done, and held
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 1e-12);
+  HLAD_ASSERT_NEAR(g.accel_target(), kFallbackDecel, 1e-12);
+  for (int k = 0; k < 5; ++k) ecu.steer(0.0);  // the frames lost meanwhile: the COUNTER jumps
+  g.on_frame(ecu.steer(0.1), 3000000);         // fresh frames, a new sequence: restored
+  g.supervise(3000000);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.1, 1e-4);
+  assert_true(g.steer_following());
+}
+
+// Before the ECU has ever driven the car, nothing is faded to a braking fallback.
+void test_actuators_never_engaged_apply_nothing(void** /*state*/) {
+  ActuatorGateway g;
+  g.provision(secoc::testing::kTestKey);
+  for (uint64_t t = 0; t < 2000000; t += 10000) g.supervise(t);
+  HLAD_ASSERT_NEAR(g.steer_target(), 0.0, 0.0);
+  HLAD_ASSERT_NEAR(g.accel_target(), 0.0, 0.0);
 }
 
 }  // namespace
@@ -322,7 +401,9 @@ int main() {
       cmocka_unit_test(test_actuators_detect_a_spoofing_second_sender),
       cmocka_unit_test(test_forged_and_replayed_frames_beside_the_ecus_are_never_applied),
       cmocka_unit_test(test_actuators_fall_back_after_unauthentic_frames_in_a_row),
-      cmocka_unit_test(test_actuators_withdraw_a_command_after_its_timeout),
+      cmocka_unit_test(test_actuators_accept_up_to_three_lost_frames_not_a_repeat),
+      cmocka_unit_test(test_actuators_withdraw_a_command_after_its_timeout_by_a_ramp),
+      cmocka_unit_test(test_actuators_never_engaged_apply_nothing),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
