@@ -8,8 +8,10 @@
 //   all; a rear-end collision in the constant-speed set is listed with the host's deceleration
 //   and mode (the reason); the safe mode reached within the message timeout plus one cycle (the
 //   bus hog, which also silences ECU_Status: the actuators' fallback within the command timeout
-//   plus one cycle); spoofed commands detected by the actuators' E2E check and never applied;
-//   normal operation (active) again when the fault has ended.
+//   plus one cycle); attacks on the commands (spoof, forge, replay, silence+forge) detected by the
+//   actuators' SecOC check within one cycle and never applied: beside the ECU's frames the
+//   actuators keep applying the ECU's commands, in place of them they fall back within
+//   actuator_fallback_failures cycles; normal operation (active) again when the fault has ended.
 #pragma once
 
 #include <string>
@@ -44,6 +46,11 @@ struct FaultRow {
   bool resumed = false;               // active (mode 1, requests applied) at the end of the run
   uint32_t e2e_counter_errors = 0;    // at the actuator side, during the run
   bool spoof_applied = false;         // a spoofed request reached the actuators
+  uint32_t injected = 0;              // attack frames put on the bus
+  uint32_t auth_failures = 0;         // of them rejected by the actuators' SecOC check, during the run
+  double t_detect_s = -1.0;           // from the fault's start to the first rejected attack frame
+  bool kept_ecu_commands = false;     // attack beside the ECU's frames: never withdrawn meanwhile
+  double t_fallback_s = -1.0;         // attack in place of the ECU's frames: to the withdrawal
   bool pass = false;
   std::string outcome;
 };

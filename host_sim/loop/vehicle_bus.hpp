@@ -1,13 +1,15 @@
 // The plant's CAN side: the sensors that publish the DBC's vehicle frames at their cycle times
 // (with COUNTER and CHECKSUM, host_sim/loop/vehicle_frames.hpp), and the actuator side that takes
-// the ECU's commands only after their E2E check (checksum, counter +1 mod 16, timeout) and counts
-// every violation.
+// the ECU's commands only after their E2E check (checksum, counter +1 mod 16, timeout) and their
+// SecOC verification (firmware/secoc: MAC and freshness), and counts every violation.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "firmware/secoc/secoc.hpp"
 #include "hal/can.hpp"
+#include "hlad/params.hpp"
 #include "host_sim/loop/plant.hpp"
 #include "host_sim/loop/vehicle_frames.hpp"
 #include "host_sim/loop/world.hpp"
@@ -24,6 +26,8 @@ inline constexpr double kObjectSensorRange = 200.0;  // m
 // first kObjectSlots of them, within kObjectSensorRange; the other slots are sent empty).
 class SensorPublisher {
  public:
+  // The simulated actuators authenticate their status with this key (the simulator: the test key).
+  void provision(const secoc::Key& key) { frames_.provision(key, 0U); }
   void reset() { frames_.reset(); }
   void publish(uint32_t cycle, const Vehicle& host, const std::vector<WorldObject>& objects,
                std::vector<hal::CanFrame>* out);
@@ -57,14 +61,22 @@ struct E2ECounters {
   uint32_t length_errors = 0;    // DLC != 8: rejected
   uint32_t timeouts = 0;         // a command not received within its timeout: request withdrawn
   uint32_t accepted = 0;
+  uint32_t auth_failures = 0;   // a command that failed SecOC (MAC, freshness): rejected, never applied
+  uint32_t stale = 0;           // of which: outside the freshness window (replayed or old)
+  uint32_t auth_fallbacks = 0;  // actuator_fallback_failures in a row: request withdrawn
 };
 
+// The actuators fall back, as for a timeout, after this many unauthentic commands in a row.
+inline constexpr int kAuthFailuresToFallback = static_cast<int>(params::kSecoc.actuator_fallback_failures);
 // The largest COUNTER advance the actuators accept (AUTOSAR E2E's MaxDeltaCounter): up to three
 // lost frames, as the ECU's own receive check ([supervisor] max_counter_jump = 4).
 inline constexpr int kMaxCounterAdvance = 4;
 
 class ActuatorGateway {
  public:
+  // The key the commands are verified with (the simulator: the test key).
+  void provision(const secoc::Key& key);
+  // Back to start-up: unsynchronised, nothing held (the key stays).
   void reset();
   // One frame from the bus at time now_us; frames of other ids are ignored.
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
@@ -77,18 +89,27 @@ class ActuatorGateway {
   // ahead). Updated by supervise().
   double steer_target() const { return out_[0]; }
   double accel_target() const { return out_[1]; }
-  // The actuator applies the ECU's requests (its command stream is not lost): STEER_AVAILABLE /
-  // PT_AVAILABLE in its status, so the ECU sees when its commands are not applied.
-  bool steer_following() const { return !timed_out_[0]; }
-  bool accel_following() const { return !timed_out_[1]; }
+  // The actuator applies the ECU's requests (its command stream is not lost: no timeout, no
+  // fallback after unauthentic commands in a row): STEER_AVAILABLE / PT_AVAILABLE in its status,
+  // so the ECU sees when its commands are not applied.
+  bool steer_following() const { return following(0); }
+  bool accel_following() const { return following(1); }
   const CommandState& commands() const { return cmd_; }
   const E2ECounters& e2e() const { return e2e_; }
 
  private:
   // Index 0 steering, 1 accel, 2 status.
   bool check(int slot, const hal::CanFrame& f, uint64_t now_us);
+  bool authentic(int slot, const hal::CanFrame& f);
+  bool following(int slot) const {
+    return !timed_out_[slot] && auth_failures_in_row_[slot] < kAuthFailuresToFallback;
+  }
+  void withdraw(int slot);
   CommandState cmd_;
   E2ECounters e2e_;
+  secoc::Cmac cmac_;
+  secoc::Receiver secoc_;
+  int auth_failures_in_row_[2] = {0, 0};
   int last_counter_[3] = {-1, -1, -1};
   uint64_t last_ok_us_[3] = {0, 0, 0};
   bool seen_[3] = {false, false, false};
