@@ -11,7 +11,7 @@
 
 namespace hlad::sim {
 
-inline constexpr double kTtcLow = 1.5;  // s | the "seconds with TTC < 1.5 s"
+inline constexpr double kTtcLow = 1.5;  // s | the study's "seconds with TTC < 1.5 s" column
 inline constexpr double kLcMotionSpeed =
     0.1;  // m/s | lateral motion: |dY| per step over the step at least this (lane keeping drifts slower, a
           // lane change moves ~1 m/s)

@@ -24,7 +24,7 @@ using hlad::fuzzy::kRMax;
 using hlad::fuzzy::kVMax;
 
 constexpr int kFracBits = 14;  // Q14s storage (firmware/fixed/units.hpp)
-constexpr int kDenseV = 400;   // the dense check grid
+constexpr int kDenseV = 400;   // the dense check grid of the table test
 constexpr int kDenseR = 240;
 constexpr double kDefaultTol = 0.005;  // table accuracy target (docs/model.md, "Aggressiveness")
 
