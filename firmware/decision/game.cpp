@@ -319,7 +319,7 @@ void GameSolver::job_row(int r) {
         if (alpha == 0) {
           continue;
         }
-        if (c == col_steady_ && trigger_rule && ((gap_samples_[r] >> i) & 1U) != 0 &&
+        if (c == col_steady_ && trigger_rule && ((static_cast<uint32_t>(gap_samples_[r]) >> i) & 1U) != 0 &&
             !gap_safe(p_, host_[r].x[i], host_[r].v[i], nv_[c].x[i], nv_[c].v[i], half_l_sum)) {
           nv_gap_ok = false;
         }
