@@ -13,6 +13,8 @@ constexpr int64_t kQ24ToW48 = int64_t{1}
 // Fraction bits of the stimuli s = [e_N, theta_N, dtheta_F] (Eq. 16).
 constexpr int kFrac[kChannels] = {Meters::kFracBits, Radians::kFracBits, RadiansPerSecond::kFracBits};
 constexpr int64_t kSiNormMax = int64_t{8} << 24;  // |SI| in the normaliser, Q24 (file comment)
+constexpr Radians kThetaNMax =
+    Radians::from_raw(static_cast<int32_t>(int64_t{472} * (int64_t{1} << 24) / 100));  // 3pi/2 < 4.72
 
 // x * mantissa / 2^shift for a 32-bit raw x, into W48 (product < 2^60.3; a negative shift, at
 // least -8, multiplies: the result is |SI| <= 512 in W48, see params_in_range).
@@ -58,6 +60,7 @@ void LateralController::reset() {
   w_.w_th = p_.w_th0;
   lag_ = 0;
   dtheta_ = 0;
+  crab_ = 0;
   out_ = Radians::zero();
   have_prev_ = false;
   y_prev_ = Meters::zero();
@@ -106,7 +109,30 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
         clamp(mul<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
     const int64_t raw48 = static_cast<int64_t>(raw.raw()) * kQ24ToW48;
     dtheta_ += mul_shift(raw48 - dtheta_, p_.filter_gain.raw(), 30);  // ZOH low-pass
+    if (p_.course) {
+      // The lateral speed beside the yaw's: dY/dt - v_x phi at the step's middle (Eq. 13's form),
+      // in Q41 (v_x times twice the middle yaw, Q16 * Q24 / 2): no per-step rounding to filter.
+      const int64_t twice_mid = int64_t{2} * phi_prev_.raw() + fx::wrap_pi(phi - phi_prev_).raw();
+      const int64_t rate41 =
+          int64_t{mul<MetersPerSecond>(in.y - y_prev_, p_.inv_dt).raw()} * (int64_t{1} << 25);
+      const int64_t lim41 = int64_t{p_.crab_speed_max.raw()} * (int64_t{1} << 25);
+      const int64_t slip41 = wide::clamp(rate41 - int64_t{v.raw()} * twice_mid, -lim41, lim41);
+      crab_ += mul_shift(slip41 * (int64_t{1} << (kW48Frac - 41)) - crab_, p_.crab_gain.raw(), 30);
+    }
   }
+  // The near point along the direction of travel: Y_N - Y - tau_N (v_x phi + slip), the slip
+  // bounded to +-learn_crab_max v_x, in Q40 and rounded once (as e_N); the crab slip / v_x (small
+  // angles, as Eq. 13's v_x phi).
+  const int64_t slip_lim24 = int64_t{mul<MetersPerSecond>(v, p_.crab_max).raw()} * 256;  // Q24
+  const int64_t slip24 =
+      p_.course ? wide::clamp(fixed_detail::shift_right_round(crab_, kW48Frac - 24), -slip_lim24, slip_lim24)
+                : 0;
+  const int64_t ahead40 = int64_t{near_len.raw()} * phi.raw() +
+                          fixed_detail::shift_right_round(int64_t{p_.tau_N.raw()} * slip24, 8);
+  o->crab = Radians::from_wide_raw(fixed_detail::divide_round(slip24 * 65536, v.raw()));
+  o->e_n_course = clamp(dy - Meters::from_wide_raw(fixed_detail::shift_right_round(ahead40, 24)), -p_.e_n_max,
+                        p_.e_n_max);
+  o->theta_n_course = clamp(o->theta_n - o->crab, -kThetaNMax, kThetaNMax);
   // The gate counts the steps since Y_N last moved (a lane change, an abort, the first step).
   const bool moved = !have_prev_ || in.y_target != target_prev_;
   still_ = moved ? 0U : (still_ < p_.hold_cycles ? still_ + 1U : still_);
@@ -121,11 +147,14 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
 // The BELCM (Algorithm 1): ES (Eq. 17) against the old weights' amygdala and prefrontal outputs,
 // the learning step, then delta_f* = A - P with the new weights (Eq. 18), trimmed, range-guarded.
 Radians LateralController::brain(Outputs* o) {
-  // Stimuli s (raw, with their fraction bits) and SI = eta s in W48 (Eq. 16).
+  // The preview s (Eq. 13-15) of the initial law; the learned part's stimuli sl (the same, or
+  // along the direction of travel) and SI = eta sl in W48 (Eq. 16).
   const int32_t s[kChannels] = {o->e_n.raw(), o->theta_n.raw(), o->dtheta_f.raw()};
+  const int32_t sl[kChannels] = {p_.course ? o->e_n_course.raw() : s[0],
+                                 p_.course ? o->theta_n_course.raw() : s[1], s[2]};
   int64_t si[kChannels];
   for (int i = 0; i < kChannels; ++i) {
-    si[i] = scale32(s[i], p_.eta[i], p_.eta_shift[i]);
+    si[i] = scale32(sl[i], p_.eta[i], p_.eta_shift[i]);
   }
   const int64_t a_th =
       si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
@@ -137,23 +166,27 @@ Radians LateralController::brain(Outputs* o) {
   int64_t pfc = 0;
   int64_t es = mul_shift(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()), 24);
   for (int i = 0; i < kChannels; ++i) {
-    a_sum += mul_shift(w_.g_A[i], s[i], kFrac[i]);
-    pfc += mul_shift(w_.g_P[i], s[i], kFrac[i]);
-    es += mul_shift(p_.es_w[i], s[i], kFrac[i]);
+    a_sum += mul_shift(w_.g_A[i], sl[i], kFrac[i]);
+    pfc += mul_shift(w_.g_P[i], sl[i], kFrac[i]);
+    es += mul_shift(p_.es_w[i], sl[i], kFrac[i]);
   }
   const int64_t amyg = a_sum + mul_shift(w_.w_th, a_th28, 28);  // A with W_Ath
   o->es = w48_to_q16(es);
   o->learning = still_ >= p_.hold_cycles;
   if (o->learning) {
     const int64_t reward = es > amyg ? es - amyg : 0;  // Eq. 9
-    o->projected = learn(s, si, a_th28, reward, a_sum - pfc - es);
+    o->projected = learn(sl, si, a_th28, reward, a_sum - pfc - es);
   }
 
+  // delta_f* = the initial law on s plus the learned law on sl less the initial law on sl: with
+  // the initial weights (or sl = s) the last two cancel exactly.
   int64_t star = mul_shift(w_.w_th, a_th28, 28);
   int64_t base = 0;
   for (int i = 0; i < kChannels; ++i) {
-    star += mul_shift(w_.g_A[i] - w_.g_P[i], s[i], kFrac[i]);
-    base += mul_shift(p_.g_base[i], s[i], kFrac[i]);
+    const int64_t base_i = mul_shift(p_.g_base[i], s[i], kFrac[i]);
+    star +=
+        mul_shift(w_.g_A[i] - w_.g_P[i], sl[i], kFrac[i]) + base_i - mul_shift(p_.g_base[i], sl[i], kFrac[i]);
+    base += base_i;
   }
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
   const int64_t trim = wide::clamp(star - base, -p_.trim_max, p_.trim_max);

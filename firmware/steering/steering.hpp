@@ -18,7 +18,13 @@
 //     by 1 + |SI|^2 (normalised LMS), alpha = dt / learn_tau, learning only while Y_N has been still
 //     for learn_hold, the far point and W_Ath frozen, the law xi_i = g_Ai - g_Pi projected onto
 //     [1, learn_box] x its initial value, and the learned part of delta_f* (against the initial
-//     law) limited to +-learn_trim_max;
+//     law) limited to +-learn_trim_max; the learned part (and so SI, ES and Eq. 9, 12) sees the
+//     near point along the direction of travel: e_N and theta_N with the yaw plus the crab
+//     (atan of the lateral speed beside the yaw's, dY/dt - v_x phi, low-passed with
+//     learn_crab_tau, over v_x, clamped to +-learn_crab_max), so a crab under a side force is a
+//     visible error; the initial law keeps the yaw (Eq. 13-14), so learning off is that law
+//     exactly. The low-pass is linear on the raw difference (its range guard, learn_crab_speed_max,
+//     is far beyond sensor noise), so position noise is averaged, not clipped into a bias;
 //   0 Table IV as written: eta, varpi and alpha of the model, the W_* box of the parameter file.
 // - The lag 1/(1 + tau_d s) (Eq. 22) for a held input: y_k = y_{k-1} + (1 - a)(u_k - y_{k-1}),
 //   a = exp(-dt/tau_d) folded at compile time.
@@ -56,7 +62,11 @@
 // - The trim: base = sum g_base,i s_i (the initial law) in W48, delta_f* = base + clamp(A - P -
 //   base, +-trim_max): |A| + |P| + |base| < 2^14 (params_in_range) keeps A - P - base inside it;
 //   trim_max <= 2^14 rad, and rule 0 sets 2^14: no limit.
-// - The lag and the dtheta_F filter keep their state in W48 too, so their rounding (3.6e-15 per
+// - The course stimuli: Y_N - Y - tau_N v_x (phi + crab) clamped to +-e_n_max, theta_N - crab
+//   clamped to +-4.72 rad: the same ranges as e_N and theta_N, so every bound above holds for
+//   them. The slip filter's state is W48 m/s (|.| <= learn_crab_speed_max <= 1000); the crab is
+//   atan2 of it and v_x in Q32.
+// - The lag, the crab and the dtheta_F filters keep their state in W48 too, so their rounding (3.6e-15 per
 //   step) never accumulates to an output LSB.
 #pragma once
 
@@ -150,6 +160,7 @@ struct Params {
   int alpha_shift;       // from A_th(Q28) * E(e_frac) * mantissa to W48
   int e_frac;            // fraction bits of the learning errors in the products
   bool normalised;       // the errors divided by 1 + |SI|^2 (normalised LMS)
+  bool course;           // the learned part sees the near point along the direction of travel
   bool table_iv_ok;      // the model's varpi inside rule 0's proved ranges, whichever rule runs
   uint32_t hold_cycles;  // learn only when Y_N has not moved for this many steps
   // Initial weights and bounds, gains g = eta_i W in W48 (W_Ath as itself).
@@ -166,7 +177,10 @@ struct Params {
   Q24 tau_F;        // s
   Q30 lag_gain;     // 1 - exp(-dt/tau_d), Eq. 22 exact for the 10 ms hold
   Q30 filter_gain;  // 1 - exp(-dt/tau_dtheta_f)
-  Q16 inv_dt;       // 1/dt, 1/s
+  Q30 crab_gain;    // 1 - exp(-dt/learn_crab_tau)
+  MetersPerSecond crab_speed_max;
+  Radians crab_max;
+  Q16 inv_dt;  // 1/dt, 1/s
   // Range guards and output limits (firmware/params/hlad.params [steering]).
   Meters e_n_max;
   RadiansPerSecond dtheta_f_max;
@@ -243,6 +257,7 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   bound_a += detail::dmax(detail::dabs(th_lo), detail::dabs(th_hi)) * 8.0;  // |A_th| <= 8 (Q28)
   p.e_frac = detail::error_frac(bound_es + bound_a + bound_p);
   p.normalised = norm;
+  p.course = norm;
   // Rule 0 stays available, so its set is checked even when rule 1 runs (ES of rule 0 proved for
   // varpi_1 <= 100 rad/m, varpi_4 <= 5000).
   p.table_iv_ok = m.varpi_1 >= 0.0 && m.varpi_1 <= 100.0 && m.varpi_2 >= 0.0 && m.varpi_3 >= 0.0 &&
@@ -263,6 +278,9 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   p.tau_F = Q24::from_double(m.tau_F);
   p.lag_gain = Q30::from_double(1.0 - ct::exp(-dt / m.tau_d));
   p.filter_gain = Q30::from_double(1.0 - ct::exp(-dt / s.tau_dtheta_f));
+  p.crab_gain = Q30::from_double(s.learn_crab_tau > 0.0 ? 1.0 - ct::exp(-dt / s.learn_crab_tau) : 1.0);
+  p.crab_speed_max = MetersPerSecond::from_double(s.learn_crab_speed_max);
+  p.crab_max = Radians::from_double(s.learn_crab_max);
   p.inv_dt = Q16::from_double(1.0 / dt);
   p.e_n_max = Meters::from_double(s.e_n_max);
   p.dtheta_f_max = RadiansPerSecond::from_double(s.dtheta_f_max);
@@ -317,9 +335,11 @@ constexpr bool params_in_range(const Params& p) {
             p.delta_star_max.raw() <= (int64_t{3} << 23) && p.delta_f_max.raw() > 0 &&
             p.delta_step_max.raw() > 0 && p.tau_N.raw() > 0 && p.tau_F.raw() > 0 && p.v_min.raw() > 0 &&
             p.lag_gain.raw() > 0 && p.lag_gain.raw() <= (int64_t{1} << 30) && p.filter_gain.raw() > 0 &&
-            p.filter_gain.raw() <= (int64_t{1} << 30) && p.alpha_shift >= 0 && p.alpha_shift <= 95 &&
-            p.w_th_min <= p.w_th0 && p.w_th0 <= p.w_th_max && p.w_th_min >= -kLim && p.w_th_max <= kLim &&
-            p.e_frac >= 0 && p.e_frac <= 40 && p.trim_max >= 0 &&
+            p.filter_gain.raw() <= (int64_t{1} << 30) && p.crab_gain.raw() > 0 &&
+            p.crab_gain.raw() <= (int64_t{1} << 30) && p.crab_max.raw() >= 0 && p.crab_speed_max.raw() >= 0 &&
+            p.crab_speed_max.raw() <= (int64_t{1000} << 16) && p.crab_max.raw() <= (int64_t{1} << 23) &&
+            p.alpha_shift >= 0 && p.alpha_shift <= 95 && p.w_th_min <= p.w_th0 && p.w_th0 <= p.w_th_max &&
+            p.w_th_min >= -kLim && p.w_th_max <= kLim && p.e_frac >= 0 && p.e_frac <= 40 && p.trim_max >= 0 &&
             p.trim_max <= (int64_t{1} << (14 + kW48Frac));
   const bool thalamus_off = p.w_th_min == 0 && p.w_th_max == 0 && p.alpha_A.mantissa == 0;
   int64_t es = detail::product_bound_q32(p.es_w_lag, p.delta_star_max.raw(), 24);
@@ -376,6 +396,9 @@ struct Outputs {
   RadiansPerSecond dtheta_f;  // filtered derivative of theta_F (on measurement)
   Q16 es;                     // Eq. 17 (rounded to Q16)
   Radians trim;               // delta_f* minus the initial law (after the trim limit)
+  Radians crab;               // direction of travel minus yaw, filtered (0 unless the set uses it)
+  Meters e_n_course;          // e_N along the direction of travel (the learned part's stimulus)
+  Radians theta_n_course;     // theta_N along the direction of travel
   bool learning;              // Eq. 9 and 12 ran this step (Y_N still long enough)
   bool projected;             // a bound changed a weight this step
   bool limited;               // the magnitude or the rate limit acted this step
@@ -415,6 +438,7 @@ class LateralController {
   Weights w_{};
   int64_t lag_ = 0;     // W48 rad, unlimited lag output
   int64_t dtheta_ = 0;  // W48 rad/s, filter state
+  int64_t crab_ = 0;    // W48 m/s, filter state of dY/dt - v_x phi
   Radians out_{};       // last limited output (rate limiter state)
   bool have_prev_ = false;
   Meters y_prev_{};

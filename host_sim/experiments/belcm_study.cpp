@@ -397,7 +397,9 @@ std::string belcm_study_markdown(const std::vector<StudyRow>& rows) {
         "16.67 m/s limit would keep the car below 25 m/s. 12, 16.67 and 25 m/s.\n"
      << "- **Variants.** *off*: the shipped parameters with every learning rate at zero (the weights stay "
         "at their initial values: the fixed-gain two-point preview law); *on*: the shipped rule (`[steering] "
-        "learn_design = 1`); *Table IV*: Table IV's eta, varpi and alpha as written, with the W_* box of "
+        "learn_design = 1`: the learned part sees the near point along the direction of travel, the yaw plus "
+        "the crab estimated from dY/dt); *Table IV*: Table IV's eta, varpi and alpha as written, with the "
+        "W_* box of "
         "the parameter file (`learn_design = 0`).\n"
      << "- **Manoeuvres.** *keep*: " << kKeepTime
      << " s in the right lane (Y = -3 m), the disturbance acting from t = 0. *change*: the same for "
@@ -452,9 +454,10 @@ std::string belcm_study_markdown(const std::vector<StudyRow>& rows) {
     }
   }
   md << "\nGoal met in " << goal_met << " of " << goal_cases << " cases"
-     << ". *best a gain can do*: invisible / steady off, the ratio an infinitely stiff near-point law would "
-        "reach (any law of the paper's stimuli e_N, theta_N, dtheta_F has e_N -> 0 at best, and the "
-        "invisible part stays).\n\n";
+     << ". *best a gain can do*: invisible / steady off, the ratio an infinitely stiff near-point law of "
+        "the yaw-based stimuli e_N, theta_N, dtheta_F would reach (e_N -> 0 at best, and the invisible "
+        "part stays); the shipped rule's learned part sees e_N and theta_N along the direction of travel, "
+        "where the crab is visible, so it is not bound by that column.\n\n";
 
   // Stability and lane changes.
   double worst_proj = 0.0, worst_trim = 0.0, worst_over_new = 0.0;

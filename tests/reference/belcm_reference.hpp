@@ -8,7 +8,9 @@
 // learn_target-fold initial near-point law, the errors over 1 + |SI|^2, alpha = dt / learn_tau,
 // learning after Y_N has been still for learn_hold, the far point and W_Ath frozen, W_Ai - W_Pi
 // projected onto [1, learn_box] x its initial value through W_Pi, the learned part of delta_f*
-// limited to +-learn_trim_max).
+// limited to +-learn_trim_max, the learned part seeing e_N and theta_N along the direction of
+// travel: Y_N - Y - tau_N (v_x phi + slip), the slip the low-passed (learn_crab_tau) dY/dt - v_x phi
+// bounded to +-learn_crab_max v_x, theta_N less the crab slip / v_x).
 // It reproduces the firmware's documented choices (firmware/steering/steering.hpp):
 //   - derivative of theta_F "on measurement": the previous far-point angle is re-evaluated with the
 //     current Y_N, so a switch of Y_N gives no derivative kick; yaw differences are wrapped;
@@ -37,9 +39,13 @@ struct BelcmRefParams {
   Eigen::Vector3d alpha_P = Eigen::Vector3d::Zero();  // Eq. 12 per channel
   double alpha_th = 0.0;                              // Eq. 9 with A_th
   bool normalised = false;                            // errors over 1 + |SI|^2 (|SI_i| <= 8)
-  int hold_steps = 0;                                 // learn after Y_N still this many steps
-  Eigen::Vector3d xi_min, xi_max;                     // W_A - W_P in paper units (times eta: xi)
-  Eigen::Vector3d W_base;                             // the initial law's W_A (trim reference)
+  bool course = false;                                // the learned part on the direction of travel
+  double tau_crab = 1.0;
+  double crab_speed_max = 50.0;
+  double crab_max = 0.15;
+  int hold_steps = 0;              // learn after Y_N still this many steps
+  Eigen::Vector3d xi_min, xi_max;  // W_A - W_P in paper units (times eta: xi)
+  Eigen::Vector3d W_base;          // the initial law's W_A (trim reference)
   double trim_max = 1e9;
   double tau_N = 0.6;
   double tau_F = 2.0;
@@ -115,6 +121,10 @@ inline BelcmRefParams belcm_ref_params(const params::Model& m,
   p.xi_max = ratio_box.cwiseProduct(p.W_A0);
   p.W_base = p.W_A0;
   p.normalised = true;
+  p.course = true;
+  p.tau_crab = s.learn_crab_tau;
+  p.crab_speed_max = s.learn_crab_speed_max;
+  p.crab_max = s.learn_crab_max;
   p.hold_steps = static_cast<int>(std::lround(s.learn_hold / p.dt));
   p.trim_max = s.learn_trim_max;
   return p;
@@ -131,6 +141,7 @@ struct BelcmRefOutputs {
   double theta_f = 0.0;
   double dtheta_f = 0.0;
   double es = 0.0;
+  double crab = 0.0;
 };
 
 class BelcmReference {
@@ -144,6 +155,7 @@ class BelcmReference {
     lag_ = 0.0;
     out_ = 0.0;
     dtheta_ = 0.0;
+    slip_ = 0.0;
     have_prev_ = false;
     still_ = 0;
   }
@@ -169,6 +181,12 @@ class BelcmReference {
       const double raw = ((far_now - far_prev) - wrap(phi - phi_prev_)) / p_.dt;
       const double b = std::exp(-p_.dt / p_.tau_dtheta);
       dtheta_ = b * dtheta_ + (1.0 - b) * std::clamp(raw, -p_.dtheta_max, p_.dtheta_max);
+      if (p_.course) {
+        // Lateral speed over the step (dY/dt) beside the yaw's halfway through it, low-passed.
+        const double slip = (y - y_prev_) / p_.dt - v * (phi_prev_ + 0.5 * wrap(phi - phi_prev_));
+        const double c = std::exp(-p_.dt / p_.tau_crab);
+        slip_ = c * slip_ + (1.0 - c) * std::clamp(slip, -p_.crab_speed_max, p_.crab_speed_max);
+      }
     }
     still_ = (!have_prev_ || y_target != target_prev_) ? 0 : std::min(still_ + 1, p_.hold_steps);
     have_prev_ = true;
@@ -177,14 +195,21 @@ class BelcmReference {
     v_prev_ = v;
     target_prev_ = y_target;
     o.dtheta_f = dtheta_;
+    const double slip = p_.course ? std::clamp(slip_, -p_.crab_max * v, p_.crab_max * v) : 0.0;
+    const double crab = slip / v;  // small angles, as Eq. 13's v_x phi
+    o.crab = crab;
 
     const Eigen::Vector3d s(o.e_n, o.theta_n, o.dtheta_f);
-    const Eigen::Vector3d si = p_.eta.cwiseProduct(s);                         // Eq. 16
-    const double a_th = si.maxCoeff();                                         // Eq. 5
-    const double a_sum = W_A_.dot(si);                                         // sum A_i, Eq. 7-8
-    const double a = W_Ath_ * a_th + a_sum;                                    // A with W_Ath
-    const double pfc = W_P_.dot(si);                                           // P, Eq. 10-11
-    o.es = p_.varpi.dot(Eigen::Vector4d(o.e_n, o.theta_n, o.dtheta_f, lag_));  // Eq. 17
+    // The learned part's stimuli: the near point seen along the direction of travel.
+    const Eigen::Vector3d s_l(std::clamp(dy - p_.tau_N * (v * phi + slip), -p_.e_n_max, p_.e_n_max),
+                              o.theta_n - crab, o.dtheta_f);
+    const Eigen::Vector3d si = p_.eta.cwiseProduct(s_l);  // Eq. 16
+    const Eigen::Vector3d si_yaw = p_.eta.cwiseProduct(s);
+    const double a_th = si.maxCoeff();                                   // Eq. 5
+    const double a_sum = W_A_.dot(si);                                   // sum A_i, Eq. 7-8
+    const double a = W_Ath_ * a_th + a_sum;                              // A with W_Ath
+    const double pfc = W_P_.dot(si);                                     // P, Eq. 10-11
+    o.es = p_.varpi.dot(Eigen::Vector4d(s_l(0), s_l(1), s_l(2), lag_));  // Eq. 17
 
     o.learning = still_ >= p_.hold_steps;
     if (o.learning) {
@@ -200,8 +225,8 @@ class BelcmReference {
       W_Ath_ = std::clamp(W_Ath_, p_.W_Ath_min, p_.W_Ath_max);
     }
 
-    const double star = W_Ath_ * si.maxCoeff() + W_A_.dot(si) - W_P_.dot(si);  // Eq. 18
-    const double base = p_.W_base.dot(si);
+    const double base = p_.W_base.dot(si_yaw);  // the initial law on the yaw (Eq. 13-14)
+    const double star = W_Ath_ * si.maxCoeff() + (W_A_ - W_P_ - p_.W_base).dot(si) + base;  // Eq. 18
     o.trim = std::clamp(star - base, -p_.trim_max, p_.trim_max);
     o.delta_f_star = std::clamp(base + o.trim, -p_.delta_star_max, p_.delta_star_max);
     const double lag_a = std::exp(-p_.dt / p_.tau_d);  // Eq. 22, exact for a held input
@@ -226,6 +251,7 @@ class BelcmReference {
   double lag_ = 0.0;
   double out_ = 0.0;
   double dtheta_ = 0.0;
+  double slip_ = 0.0;  // m/s, the low-passed dY/dt - v_x phi
   bool have_prev_ = false;
   double y_prev_ = 0.0;
   double phi_prev_ = 0.0;

@@ -3,6 +3,8 @@
 // tyres) under random crosswind, bank, steering offset, steering-ratio error, mass, speed,
 // measurement noise and lane changes. At every step every weight lies in its box, the law xi in
 // its projection, W_Ath at 0, the trim within learn_trim_max, and the output within its limits.
+// And what the learned part sees along the direction of travel: under a road bank (a side force at
+// the CG, the car crabs) the steady lateral error falls to at most half of the frozen law's.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -103,9 +105,67 @@ static void test_normalised_rule_stays_bounded_over_a_randomised_disturbance_swe
   assert_true(learning_steps > steps / 4);  // the sweep does exercise the learning
 }
 
+// Lane keeping on the compliant-tyre plant under a road bank, 120 s, ideal sensors or with
+// measurement noise (sigma 2 cm on Y, 2 mrad on the yaw, at every step): the mean of Y - Y_lane
+// over the last 10 s and the steps in which a bound acted.
+namespace {
+struct BankKeep {
+  double steady;
+  int projected;
+};
+BankKeep keep_on_a_bank(const steering::Params& p, double v, double bank, double noise) {
+  steering::LateralController c(p);
+  Rng rng{0x2545F4914F6CDD1DULL};
+  sim::Vehicle car;
+  car.state = sim::VehicleState{v, 0.0, 0.0, -3.0};
+  car.disturbance.compliant_tyres = true;
+  car.disturbance.bank = bank;
+  BankKeep r{0.0, 0};
+  constexpr int kSteps = 12000;
+  for (int k = 0; k < kSteps; ++k) {
+    const steering::Outputs o =
+        c.step(steering::Inputs{Meters::from_double(car.state.y + noise * 0.02 * rng.gauss()),
+                                Radians::from_double(car.state.yaw + noise * 0.002 * rng.gauss()),
+                                MetersPerSecond::from_double(car.state.vx), Meters::from_double(-3.0)});
+    r.projected += o.projected ? 1 : 0;
+    if (k >= kSteps - 1000) r.steady += (car.state.y + 3.0) / 1000.0;
+    for (int j = 0; j < 10; ++j) car.step_with_actuators(o.delta_f.to_double(), 0.0, sim::kPlant.dt);
+  }
+  return r;
+}
+}  // namespace
+
+// A side force at the CG makes the car crab: its yaw points the near point at the lane centre while
+// it runs beside it, so no gain on the yaw-based e_N, theta_N halves this error (docs/belcm.md,
+// "best a gain can do"); the learned part on the direction of travel does, both sides, both
+// models, ideal and noisy sensors, without overcompensating and with no bound acting.
+static void test_learning_halves_the_steady_error_on_a_road_bank(void** /*state*/) {
+  for (int m = 0; m < 2; ++m) {
+    const steering::Params& p = m == 0 ? steering::kHlmA : steering::kHlmB;
+    for (double v : {12.0, 25.0}) {
+      for (int run = 0; run < 4; ++run) {
+        const double bank = (run & 1) != 0 ? -0.03 : 0.03;
+        const double noise = (run & 2) != 0 ? 1.0 : 0.0;
+        const BankKeep on = keep_on_a_bank(p, v, bank, noise);
+        const BankKeep off = keep_on_a_bank(steering::frozen(p), v, bank, noise);
+        std::printf(
+            "%s v=%4.1f bank %+.2f%s: steady Y - Y_lane learning %+.4f m, frozen %+.4f m (ratio %.2f), "
+            "bound acted in %d steps\n",
+            m == 0 ? "HLM-A" : "HLM-B", v, bank, noise > 0.0 ? " noisy" : "", on.steady, off.steady,
+            on.steady / off.steady, on.projected);
+        assert_true(std::fabs(off.steady) > 0.05);  // the bank does make a steady error
+        assert_true(on.steady * off.steady > 0.0);  // same side, no overcompensation
+        assert_true(std::fabs(on.steady) <= 0.5 * std::fabs(off.steady));
+        assert_true(on.projected == 0);
+      }
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_normalised_rule_stays_bounded_over_a_randomised_disturbance_sweep),
+      cmocka_unit_test(test_learning_halves_the_steady_error_on_a_road_bank),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
