@@ -19,12 +19,13 @@
 //     for learn_hold, the far point and W_Ath frozen, the law xi_i = g_Ai - g_Pi projected onto
 //     [1, learn_box] x its initial value, and the learned part of delta_f* (against the initial
 //     law) limited to +-learn_trim_max; the learned part (and so SI, ES and Eq. 9, 12) sees the
-//     near point along the direction of travel: e_N and theta_N with the yaw plus the crab
-//     (atan of the lateral speed beside the yaw's, dY/dt - v_x phi, low-passed with
-//     learn_crab_tau, over v_x, clamped to +-learn_crab_max), so a crab under a side force is a
-//     visible error; the initial law keeps the yaw (Eq. 13-14), so learning off is that law
-//     exactly. The low-pass is linear on the raw difference (its range guard, learn_crab_speed_max,
-//     is far beyond sensor noise), so position noise is averaged, not clipped into a bias;
+//     near point along the direction of travel: e_N' = Y_N - Y - tau_N (v_x phi + slip) and
+//     theta_N' = theta_N - slip / v_x, slip = dY/dt - v_x phi (the lateral speed beside the
+//     yaw's) low-passed with learn_crab_tau and bounded to +-learn_crab_max v_x, so a crab under a
+//     side force is a visible error; the initial law keeps the yaw (Eq. 13-14), so learning off is
+//     that law exactly: delta_f* = sum g0_i s_i + sum (xi_i - g0_i) s'_i. The low-pass is linear
+//     on the raw difference (its range guard, learn_crab_speed_max, is far beyond sensor noise),
+//     so position noise is averaged, not clipped into a bias;
 //   0 Table IV as written: eta, varpi and alpha of the model, the W_* box of the parameter file.
 // - The lag 1/(1 + tau_d s) (Eq. 22) for a held input: y_k = y_{k-1} + (1 - a)(u_k - y_{k-1}),
 //   a = exp(-dt/tau_d) folded at compile time.
@@ -62,12 +63,14 @@
 // - The trim: base = sum g_base,i s_i (the initial law) in W48, delta_f* = base + clamp(A - P -
 //   base, +-trim_max): |A| + |P| + |base| < 2^14 (params_in_range) keeps A - P - base inside it;
 //   trim_max <= 2^14 rad, and rule 0 sets 2^14: no limit.
-// - The course stimuli: Y_N - Y - tau_N v_x (phi + crab) clamped to +-e_n_max, theta_N - crab
-//   clamped to +-4.72 rad: the same ranges as e_N and theta_N, so every bound above holds for
-//   them. The slip filter's state is W48 m/s (|.| <= learn_crab_speed_max <= 1000); the crab is
-//   atan2 of it and v_x in Q32.
-// - The lag, the crab and the dtheta_F filters keep their state in W48 too, so their rounding (3.6e-15 per
-//   step) never accumulates to an output LSB.
+// - The course stimuli s': e_N' clamped to +-e_n_max, theta_N' to +-4.72 rad: the same ranges as
+//   e_N and theta_N, so every bound above holds for them; delta_f* = base(s) + A(s') - P(s') -
+//   base(s') stays below |A| + |P| + 2 |base| < 2^15 (W48's range). The raw slip is formed in Q41
+//   (Q16 dY/dt, v_x times twice the step's middle yaw, Q16 * Q24), clamped to
+//   +-learn_crab_speed_max <= 1000 m/s (2^51 in Q41), then widened to W48; e_N' is formed in Q40
+//   and rounded once, as e_N; slip / v_x is one 64-bit division (Q24).
+// - The lag, the slip and the dtheta_F filters keep their state in W48 too, so their rounding
+//   (3.6e-15 per step) never accumulates to an output LSB.
 #pragma once
 
 #include <cstdint>
