@@ -60,7 +60,7 @@ void LateralController::reset() {
   w_.w_th = p_.w_th0;
   lag_ = 0;
   dtheta_ = 0;
-  crab_ = 0;
+  slip_ = 0;
   out_ = Radians::zero();
   have_prev_ = false;
   y_prev_ = Meters::zero();
@@ -117,7 +117,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
           int64_t{mul<MetersPerSecond>(in.y - y_prev_, p_.inv_dt).raw()} * (int64_t{1} << 25);
       const int64_t lim41 = int64_t{p_.crab_speed_max.raw()} * (int64_t{1} << 25);
       const int64_t slip41 = wide::clamp(rate41 - int64_t{v.raw()} * twice_mid, -lim41, lim41);
-      crab_ += mul_shift(slip41 * (int64_t{1} << (kW48Frac - 41)) - crab_, p_.crab_gain.raw(), 30);
+      slip_ += mul_shift(slip41 * (int64_t{1} << (kW48Frac - 41)) - slip_, p_.crab_gain.raw(), 30);
     }
   }
   // The near point along the direction of travel: Y_N - Y - tau_N (v_x phi + slip), the slip
@@ -125,7 +125,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   // angles, as Eq. 13's v_x phi).
   const int64_t slip_lim24 = int64_t{mul<MetersPerSecond>(v, p_.crab_max).raw()} * 256;  // Q24
   const int64_t slip24 =
-      p_.course ? wide::clamp(fixed_detail::shift_right_round(crab_, kW48Frac - 24), -slip_lim24, slip_lim24)
+      p_.course ? wide::clamp(fixed_detail::shift_right_round(slip_, kW48Frac - 24), -slip_lim24, slip_lim24)
                 : 0;
   const int64_t ahead40 = int64_t{near_len.raw()} * phi.raw() +
                           fixed_detail::shift_right_round(int64_t{p_.tau_N.raw()} * slip24, 8);

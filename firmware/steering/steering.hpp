@@ -441,7 +441,7 @@ class LateralController {
   Weights w_{};
   int64_t lag_ = 0;     // W48 rad, unlimited lag output
   int64_t dtheta_ = 0;  // W48 rad/s, filter state
-  int64_t crab_ = 0;    // W48 m/s, filter state of dY/dt - v_x phi
+  int64_t slip_ = 0;    // W48 m/s, filter state of dY/dt - v_x phi
   Radians out_{};       // last limited output (rate limiter state)
   bool have_prev_ = false;
   Meters y_prev_{};
