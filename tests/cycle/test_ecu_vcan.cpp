@@ -40,6 +40,10 @@ uint64_t mono_us() {
   return static_cast<uint64_t>(ts.tv_sec) * 1000000U + static_cast<uint64_t>(ts.tv_nsec) / 1000U;
 }
 
+// The hlad-ecu a test started and has not reaped: the teardown kills it, so that a failed assertion
+// does not leave it answering the next test's frames.
+pid_t g_live_ecu = 0;
+
 // Starts hlad-ecu with args; its stderr goes to err_path.
 pid_t spawn(const std::vector<std::string>& args, const std::string& err_path) {
   const pid_t pid = fork();
@@ -53,18 +57,28 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& err_path) {
     execv(argv[0], argv.data());
     _exit(127);
   }
+  g_live_ecu = pid;
   return pid;
 }
 
 int wait_exit(pid_t pid, int timeout_ms) {
   for (int i = 0; i < timeout_ms / 10; ++i) {
     int st = 0;
-    if (waitpid(pid, &st, WNOHANG) == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    if (waitpid(pid, &st, WNOHANG) == pid) {
+      g_live_ecu = 0;
+      return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    }
     usleep(10000);
   }
   kill(pid, SIGKILL);
   waitpid(pid, nullptr, 0);
+  g_live_ecu = 0;
   return -1;
+}
+
+int kill_live_ecu(void**) {
+  if (g_live_ecu > 0) (void)wait_exit(g_live_ecu, 0);
+  return 0;
 }
 
 std::string slurp(const std::string& path) {
@@ -77,6 +91,30 @@ std::string slurp(const std::string& path) {
   fclose(f);
   unlink(path.c_str());  // read once
   return s;
+}
+
+// Starts hlad-ecu and waits until it says it has opened its socket and set its filters (its first
+// line on stderr) or exits: a fixed sleep is too short on a loaded single-vCPU guest.
+pid_t start_ecu(const std::vector<std::string>& args, const std::string& err_path) {
+  const pid_t pid = spawn(args, err_path);
+  const std::string banner = "hlad-ecu: " + args[1] + ", model";
+  for (int i = 0; i < 1000; ++i) {  // 10 s
+    std::string s;
+    if (FILE* f = fopen(err_path.c_str(), "r")) {
+      char buf[512];
+      size_t n = 0;
+      while ((n = fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
+      fclose(f);
+    }
+    if (s.find(banner) != std::string::npos) break;
+    siginfo_t info{};
+    if (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+        info.si_pid == pid) {
+      break;  // exited early (not reaped: wait_exit reports how)
+    }
+    usleep(10000);
+  }
+  return pid;
 }
 
 // A straight-driving vehicle at 12 m/s in the right lane, a neighbour in the left lane behind.
@@ -239,8 +277,7 @@ bool open_port(hal::SocketCanPort* p) {
 void test_ecu_vcan_lock_step_on_sim_sync(void**) {
   hal::SocketCanPort port;
   assert_true(open_port(&port));
-  const pid_t pid = spawn({"--can", kIface, "--sync"}, err_file("sync"));
-  usleep(300000);  // the ECU opens its socket
+  const pid_t pid = start_ecu({"--can", kIface, "--sync"}, err_file("sync"));
   Vehicle veh(port);
   EcuFrames ecu;
   std::vector<double> latency_us;
@@ -260,6 +297,7 @@ void test_ecu_vcan_lock_step_on_sim_sync(void**) {
       poll(&p, 1, 50);
     }
     latency_us.push_back(static_cast<double>(mono_us() - t0));
+    if (got != 3) printf("lock-step: cycle %d: %d of the 3 ECU frames within 2 s\n", k, got);
     assert_int_equal(got, 3);
   }
   kill(pid, SIGTERM);
@@ -280,8 +318,7 @@ void test_ecu_vcan_lock_step_on_sim_sync(void**) {
 void test_ecu_vcan_real_time_10ms(void**) {
   hal::SocketCanPort port;
   assert_true(open_port(&port));
-  const pid_t pid = spawn({"--can", kIface}, err_file("rt"));
-  usleep(200000);
+  const pid_t pid = start_ecu({"--can", kIface}, err_file("rt"));
   while (true) {  // drop what the ECU sent before the vehicle talks
     hal::CanFrame f;
     if (port.receive(&f) != hal::CanStatus::kOk) break;
@@ -344,8 +381,7 @@ int ecu_frames_within(hal::SocketCanPort& port, EcuFrames* ecu, int timeout_ms) 
 void test_ecu_vcan_malformed_sim_sync_runs_no_cycle(void**) {
   hal::SocketCanPort port;
   assert_true(open_port(&port));
-  const pid_t pid = spawn({"--can", kIface, "--sync"}, err_file("badsync"));
-  usleep(300000);
+  const pid_t pid = start_ecu({"--can", kIface, "--sync"}, err_file("badsync"));
   Vehicle veh(port);
   EcuFrames ecu;
   hal::CanFrame bad;
@@ -371,8 +407,7 @@ void test_ecu_vcan_malformed_sim_sync_runs_no_cycle(void**) {
 void test_ecu_vcan_cycle_buffer_keeps_256_frames(void**) {
   hal::SocketCanPort port;
   assert_true(open_port(&port));
-  const pid_t pid = spawn({"--can", kIface, "--sync"}, err_file("flood"));
-  usleep(300000);
+  const pid_t pid = start_ecu({"--can", kIface, "--sync"}, err_file("flood"));
   Vehicle veh(port);
   uint8_t d[8] = {};
   for (int i = 0; i < 300; ++i) {
@@ -397,8 +432,7 @@ void test_ecu_vcan_interface_down_exits_1(void**) {
   hal::SocketCanPort port;
   char e[200] = {};
   assert_true(port.open("vcan1", e, sizeof e) == hal::CanStatus::kOk);
-  const pid_t pid = spawn({"--can", "vcan1", "--sync"}, err_file("down"));
-  usleep(300000);
+  const pid_t pid = start_ecu({"--can", "vcan1", "--sync"}, err_file("down"));
   Vehicle veh(port);
   EcuFrames ecu;
   veh.sync(0);
@@ -436,12 +470,12 @@ int main(int argc, char** argv) {
   g_ecu_path = argc > 1 ? argv[1] : dir + "/hlad-ecu";
   signal(SIGPIPE, SIG_IGN);
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_ecu_vcan_lock_step_on_sim_sync),
-      cmocka_unit_test(test_ecu_vcan_real_time_10ms),
-      cmocka_unit_test(test_ecu_vcan_malformed_sim_sync_runs_no_cycle),
-      cmocka_unit_test(test_ecu_vcan_cycle_buffer_keeps_256_frames),
-      cmocka_unit_test(test_ecu_vcan_interface_down_exits_1),
-      cmocka_unit_test(test_ecu_vcan_missing_interface_exits_1_with_its_name),
+      cmocka_unit_test_teardown(test_ecu_vcan_lock_step_on_sim_sync, kill_live_ecu),
+      cmocka_unit_test_teardown(test_ecu_vcan_real_time_10ms, kill_live_ecu),
+      cmocka_unit_test_teardown(test_ecu_vcan_malformed_sim_sync_runs_no_cycle, kill_live_ecu),
+      cmocka_unit_test_teardown(test_ecu_vcan_cycle_buffer_keeps_256_frames, kill_live_ecu),
+      cmocka_unit_test_teardown(test_ecu_vcan_interface_down_exits_1, kill_live_ecu),
+      cmocka_unit_test_teardown(test_ecu_vcan_missing_interface_exits_1_with_its_name, kill_live_ecu),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
