@@ -302,8 +302,9 @@ bool Ecu::on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us) {
       return true;
     case can::VehFreshnessSync::kId: {
       can::VehFreshnessSync d{};
-      if (f.dlc == can::VehFreshnessSync::kLength && can::e2e_checksum_ok(f.id, f.data, f.dlc) &&
-          can::unpack(f.data, f.dlc, &d) == can::DecodeStatus::kOk) {
+      // unpack checks the length; every field spans its raw range, so that is all it refuses
+      if (can::unpack(f.data, f.dlc, &d) == can::DecodeStatus::kOk &&
+          can::e2e_checksum_ok(f.id, f.data, f.dlc)) {
         secoc_rx_.on_sync(uint64_t{d.freshness_lo} | (uint64_t{d.freshness_hi} << 24));
       }
       return true;
@@ -379,9 +380,9 @@ bool Ecu::actuators_ok() const {
 // for the controlled stop.
 sv::Mode Ecu::update_mode() {
   sv::ModeInputs mi{};
-  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && config_valid_ && key_valid_;
-  mi.degraded_class_ok =
-      monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && config_valid_ && key_valid_;
+  const bool configured = config_valid_ && key_valid_;  // without both nothing may move the car
+  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && configured;
+  mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && configured;
   const sv::Mode mode = modes_.step(mi);
   status_.controlled_stop = mrm_.step(mode);
   return mode;
@@ -456,7 +457,9 @@ void Ecu::estimate_kappa() {
 // (docs/model.md, "Minimal-risk manoeuvres"). The decision's own abort rule then checks that the
 // host can still stop behind the origin-lane leader.
 bool Ecu::abort_by_gap_rule() const {
+  // GCOVR_EXCL_BR_START: in a lane change the decision is its direction, never 0 (Decider::step)
   if (status_.lc_state != static_cast<uint8_t>(decision::LcState::kLaneChange) || status_.decision == 0) {
+    // GCOVR_EXCL_BR_STOP
     return false;
   }
   const vehicle::State& ego = ego_est_.state();
@@ -506,7 +509,9 @@ sv::Requests Ecu::drive(sv::Mode mode) {
   if (mode == sv::Mode::kActive) {
     v_hold_ = ego.v_x;
   }
+  // GCOVR_EXCL_BR_START: fault follows active or degraded, which need a seeded estimate
   if (driving(mode) || (mode == sv::Mode::kFault && ego_est_.seeded())) {
+    // GCOVR_EXCL_BR_STOP
     resume_manoeuvre(ego);
     const decision::Outputs dout = decider_.step(decision_inputs(mode));
     y_target = dout.y_target;

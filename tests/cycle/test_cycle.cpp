@@ -38,6 +38,7 @@ struct Script {
   bool forge_beside = false;        // a forged VEH_SteerStatus after each authentic one
   uint8_t v2_track = 2;             // slot 0's TRACK_ID in VEH_ObjMotion_0
   uint8_t v2_info_track = 2;        // and in VEH_ObjInfo_0
+  int v2_slot = 0;                  // the object slot V2 is reported in: 0, 2 or 3 (V3 is in slot 1)
 };
 
 // The test's vehicle: the ego (kinematic single-track in double, Eq. 1-4 written again here) and
@@ -154,11 +155,15 @@ class Rig {
       send(m.kId, d, true);
     }
     if (script.send_objects && k % 2 == 0) {
-      publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, script.v2_track, script.v2_info_track,
-                                                         v2_valid ? &v2 : nullptr);
+      const auto v2_in = [&](int slot) { return v2_valid && script.v2_slot == slot ? &v2 : nullptr; };
+      const auto track_in = [&](int slot, uint8_t id) { return script.v2_slot == slot ? id : uint8_t{0}; };
+      publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, track_in(0, script.v2_track),
+                                                         track_in(0, script.v2_info_track), v2_in(0));
       publish_slot<can::VehObjMotion1, can::VehObjInfo1>(1, 3, 3, v3_valid ? &v3 : nullptr);
-      publish_slot<can::VehObjMotion2, can::VehObjInfo2>(2, 0, 0, nullptr);
-      publish_slot<can::VehObjMotion3, can::VehObjInfo3>(3, 0, 0, nullptr);
+      publish_slot<can::VehObjMotion2, can::VehObjInfo2>(2, track_in(2, script.v2_track),
+                                                         track_in(2, script.v2_info_track), v2_in(2));
+      publish_slot<can::VehObjMotion3, can::VehObjInfo3>(3, track_in(3, script.v2_track),
+                                                         track_in(3, script.v2_info_track), v2_in(3));
     }
   }
 
@@ -722,6 +727,87 @@ void test_check_config_names_the_refusing_module(void**) {
               ecu::ConfigCheck::kSteering);  // > 100 rad/m
 }
 
+// A track the sensor moves to another slot is the same vehicle: the slot it left is cleared at
+// once instead of being coasted as a second, stale copy of it.
+void test_cycle_track_moved_to_another_slot_is_not_coasted(void**) {
+  Rig& r = *g_rig;
+  r.v3_valid = false;
+  r.v2.x = r.ego.x - 60.0;  // far behind in the left lane: no reason to change lanes
+  r.run(20);
+  assert_int_equal(r.ecu_.status().track_id[0], 2);
+  r.script.v2_slot = 2;  // the same track, now reported in slot 2
+  int coasting = 0;
+  for (int i = 0; i < 40; ++i) {
+    r.cycle();
+    coasting = std::max(coasting, static_cast<int>(r.ecu_.status().coasting));
+  }
+  printf("track 2 moved from slot 0 to slot 2: track ids %d/%d, at most %d track(s) coasted, mode %d\n",
+         r.ecu_.status().track_id[0], r.ecu_.status().track_id[2], coasting, r.status.mode);
+  assert_int_equal(r.ecu_.status().track_id[2], 2);
+  assert_int_equal(coasting, 0);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+}
+
+// Engaged (init -> active) off the lane centre, heading away from it: the ECU was restarted in a
+// lane change and takes the change over, in the direction the car is heading.
+void resumes_change(double y, double yaw, int8_t direction, double target_y) {
+  Rig& r = *g_rig;
+  r.ego.y = y;
+  r.ego.yaw = yaw;
+  r.v3.y = y > -1.0 ? 1.0 : -3.0;  // the leader it was leaving, in the origin lane
+  r.v2.y = y > -1.0 ? -3.0 : 1.0;  // the target lane's vehicle, far behind
+  r.v2.x = r.ego.x - 60.0;
+  r.script.send_objects = false;  // init: the objects missing
+  r.run(3);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeInit);
+  r.script.send_objects = true;
+  r.run(12);  // the objects' first frames, then the engagement
+  printf("engaged at Y %.2f m, yaw %.3f rad: mode %d, decision %d, lane-change state %d, target Y %.2f m\n",
+         y, yaw, r.status.mode, r.status.decision, r.status.lc_state, r.status.target_y.to_double());
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  assert_int_equal(r.status.lc_state, can::EcuStatus::kLcStateChanging);
+  assert_int_equal(r.status.decision, direction);
+  HLAD_ASSERT_NEAR(r.status.target_y.to_double(), target_y, 0.01);
+}
+void test_cycle_resumes_a_change_to_the_left_after_a_restart(void**) {
+  resumes_change(-2.3, 0.04, can::EcuStatus::kDecisionLeft, 1.0);
+}
+void test_cycle_resumes_a_change_to_the_right_after_a_restart(void**) {
+  resumes_change(0.3, -0.04, can::EcuStatus::kDecisionRight, -3.0);
+}
+
+// A change to the right (past a slow leader in the left lane) that loses the ego motion 0.5 s in
+// goes on in fault: the target lane has room by the safe-gap rule, so no abort is requested, and
+// the car brakes to a stop inside the right lane (the fault braking can stop it before the centre).
+void test_cycle_change_to_the_right_completes_in_fault(void**) {
+  Rig& r = *g_rig;
+  r.ego.y = 1.0;
+  r.v3.y = 1.0;  // slow leader ahead in the left lane
+  r.v2.y = -3.0;
+  r.v2.x = r.ego.x - 60.0;  // the right lane's vehicle far behind
+  int started = -1;
+  for (int i = 0; i < 600 && started < 0; ++i) {
+    r.cycle();
+    if (r.status.lc_state == can::EcuStatus::kLcStateChanging) started = i;
+  }
+  assert_true(started >= 0);
+  assert_int_equal(r.status.decision, can::EcuStatus::kDecisionRight);
+  r.run(50);  // half a second into the change
+  r.script.send_ego_motion = false;
+  bool aborted = false;
+  for (int i = 0; i < 600; ++i) {
+    r.cycle();
+    aborted = aborted || r.ecu_.status().abort_requested;
+  }
+  printf(
+      "change right started at cycle %d, ego motion lost 0.5 s in: mode %d, abort requested %d, after 6 s Y "
+      "%.2f m, v %.2f m/s\n",
+      started, r.status.mode, static_cast<int>(aborted), r.ego.y, r.ego.v);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeFault);
+  assert_false(aborted);
+  assert_true(std::fabs(r.ego.y + 3.0) < 2.0 - 0.9);  // the whole car inside the right lane (4 m wide)
+}
+
 }  // namespace
 
 int main() {
@@ -744,6 +830,10 @@ int main() {
       cmocka_unit_test_setup(test_cycle_without_a_key_stays_in_init, setup),
       cmocka_unit_test_setup(test_cycle_refused_parameter_set_stays_in_init, setup),
       cmocka_unit_test_setup(test_cycle_object_slot_needs_one_nonzero_track_id, setup),
+      cmocka_unit_test_setup(test_cycle_track_moved_to_another_slot_is_not_coasted, setup),
+      cmocka_unit_test_setup(test_cycle_resumes_a_change_to_the_left_after_a_restart, setup),
+      cmocka_unit_test_setup(test_cycle_resumes_a_change_to_the_right_after_a_restart, setup),
+      cmocka_unit_test_setup(test_cycle_change_to_the_right_completes_in_fault, setup),
       cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

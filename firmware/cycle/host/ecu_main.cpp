@@ -181,14 +181,18 @@ int run_lock_step(hlad::hal::SocketCanPort& port, const char* iface, Tally* t) {
   while (g_stop == 0) {
     const int r = poll(&pfd, 1, 100);  // wake up regularly to see SIGINT/SIGTERM
     if (r < 0) {
-      if (errno == EINTR)
-        continue;  // GCOVR_EXCL_BR_LINE: on one open socket poll fails only by EINTR or ENOMEM
+      // GCOVR_EXCL_BR_START: on one open socket poll fails only by EINTR or ENOMEM
+      if (errno == EINTR) continue;
+      // GCOVR_EXCL_BR_STOP
       // GCOVR_EXCL_START: ENOMEM (kernel out of memory for the poll table) cannot be provoked in a test
       (void)std::fprintf(stderr, "hlad-ecu: poll: %s\n", std::strerror(errno));
       return 1;
       // GCOVR_EXCL_STOP
     }
+    // GCOVR_EXCL_BR_START: the socket's buffer (212992 B by default, about 280 frames) never holds
+    // 512, and a signal between two frames of one drain cannot be timed by a test
     for (int i = 0; i < 512 && g_stop == 0; ++i) {  // bounded drain of the socket
+      // GCOVR_EXCL_BR_STOP
       hlad::hal::CanFrame f;
       const hlad::hal::CanStatus st = port.receive(&f);
       if (st == hlad::hal::CanStatus::kEmpty) break;
