@@ -1,4 +1,5 @@
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/cycle/secured_links.hpp"
 
 #include "hlad/can_codec.hpp"
 
@@ -15,8 +16,6 @@ static_assert(can::EcuSteeringCmd::kSecured && can::EcuAccelCmd::kSecured && can
                   can::VehPowertrainStatus::kSecured,
               "the commands and the actuator status are authenticated (firmware/secoc)");
 static_assert(kMaxSecuredRxPerCycle <= secoc::kMaxBatch, "one verification batch per cycle");
-static_assert(params::kSecoc.freshness_window >= 1.0 && params::kSecoc.freshness_window <= 255.0,
-              "the window must fit the 8-bit truncated freshness value");
 constexpr uint16_t kSyncPeriodCycles =
     static_cast<uint16_t>(ct::round_nonneg(params::kSecoc.sync_period / params::kControl.cycle_time));
 static_assert(kSyncPeriodCycles >= 1U && kSyncPeriodCycles * 10U == can::EcuFreshnessSync::kPeriodMs,
@@ -144,14 +143,7 @@ secoc::SlotCheck Ecu::provision(const secoc::KeySlot& slot) {
   }
   const secoc::Cmac* key = key_valid_ ? &cmac_ : nullptr;
   secoc_tx_.configure(secoc::TxParams{key, key_valid_ ? uint64_t{slot.epoch} << 32 : 0U, kSyncPeriodCycles});
-  secoc::RxParams rx{};
-  rx.cmac = key;
-  rx.channels[0] = secoc::Channel{can::VehSteerStatus::kId, can::VehSteerStatus::kDataId};
-  rx.channels[1] = secoc::Channel{can::VehPowertrainStatus::kId, can::VehPowertrainStatus::kDataId};
-  rx.channel_count = 2;
-  rx.window = static_cast<uint16_t>(params::kSecoc.freshness_window);
-  rx.known_freshness = 0U;  // the actuators' epoch 0 at provisioning
-  secoc_rx_.configure(rx);
+  secoc_rx_.configure(status_receiver(key));
   status_.key_valid = key_valid_;
   return check;
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/cycle/secured_links.hpp"
 #include "hlad/can_codec.hpp"
 
 namespace hlad::sim {
@@ -39,13 +40,7 @@ void ActuatorGateway::reset() {
     timed_out_[s] = false;
   }
   auth_failures_in_row_[0] = auth_failures_in_row_[1] = 0;
-  secoc::RxParams p{};
-  p.cmac = &cmac_;
-  p.channels[0] = secoc::Channel{can::EcuSteeringCmd::kId, can::EcuSteeringCmd::kDataId};
-  p.channels[1] = secoc::Channel{can::EcuAccelCmd::kId, can::EcuAccelCmd::kDataId};
-  p.channel_count = 2;
-  p.window = static_cast<uint16_t>(params::kSecoc.freshness_window);
-  secoc_.configure(p);
+  secoc_.configure(ecu::command_receiver(&cmac_));
 }
 
 void ActuatorGateway::withdraw(int slot) {

@@ -9,6 +9,7 @@
 #include <new>
 
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/cycle/secured_links.hpp"
 #include "firmware/secoc/secoc.hpp"
 #include "firmware/secoc/test_key.hpp"
 #include "hal/bxcan/bxcan.hpp"
@@ -52,13 +53,7 @@ class Rig {
     (void)ecu_.provision(secoc::testing::kTestSlot);  // the test key
     cmac_.configure(secoc::testing::kTestKey);        // the vehicle's side of SecOC: the same key
     veh_tx_.configure(secoc::TxParams{&cmac_, 0U, 10});
-    secoc::RxParams rp{};
-    rp.cmac = &cmac_;
-    rp.channels[0] = secoc::Channel{can::EcuSteeringCmd::kId, can::EcuSteeringCmd::kDataId};
-    rp.channels[1] = secoc::Channel{can::EcuAccelCmd::kId, can::EcuAccelCmd::kDataId};
-    rp.channel_count = 2;
-    rp.window = 128;
-    veh_rx_.configure(rp);
+    veh_rx_.configure(ecu::command_receiver(&cmac_));
   }
 
   // Frames the test sends as they are, bypassing the vehicle's sealing.

@@ -38,6 +38,7 @@
 #include <new>
 
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/cycle/secured_links.hpp"
 #include "firmware/secoc/secoc.hpp"
 #include "firmware/secoc/test_key.hpp"
 #include "hal/loopback/loopback.hpp"
@@ -84,13 +85,7 @@ class Harness {
     p_ = ecu::kConfigs[model]->supervisor;
     cmac_.configure(secoc::testing::kTestKey);
     veh_tx_.configure(secoc::TxParams{&cmac_, 0U, 10});
-    secoc::RxParams rp{};
-    rp.cmac = &cmac_;
-    rp.channels[0] = secoc::Channel{can::EcuSteeringCmd::kId, can::EcuSteeringCmd::kDataId};
-    rp.channels[1] = secoc::Channel{can::EcuAccelCmd::kId, can::EcuAccelCmd::kDataId};
-    rp.channel_count = 2;
-    rp.window = 128;
-    veh_rx_.configure(rp);
+    veh_rx_.configure(ecu::command_receiver(&cmac_));
   }
 
   void run(fuzz::Reader& r) {

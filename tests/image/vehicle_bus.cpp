@@ -1,5 +1,6 @@
 #include "tests/image/vehicle_bus.hpp"
 
+#include "firmware/cycle/secured_links.hpp"
 #include "firmware/secoc/test_key.hpp"
 #include "hlad/can_codec.hpp"
 #include "hlad/params.hpp"
@@ -23,13 +24,7 @@ sim::ObjectSignals<float> object(const Car& c, uint8_t track_id) {
 VehicleBus::VehicleBus(hal::CanPort* port) : port_(port) {
   frames_.provision(secoc::testing::kTestKey, 0U);
   cmac_.configure(secoc::testing::kTestKey);
-  secoc::RxParams p{};
-  p.cmac = &cmac_;
-  p.channels[0] = secoc::Channel{can::EcuSteeringCmd::kId, can::EcuSteeringCmd::kDataId};
-  p.channels[1] = secoc::Channel{can::EcuAccelCmd::kId, can::EcuAccelCmd::kDataId};
-  p.channel_count = 2;
-  p.window = static_cast<uint16_t>(params::kSecoc.freshness_window);
-  secoc_.configure(p);
+  secoc_.configure(ecu::command_receiver(&cmac_));
 }
 
 void VehicleBus::publish(uint32_t cycle, const Plant& plant) {

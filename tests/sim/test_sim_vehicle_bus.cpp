@@ -6,6 +6,7 @@
 #include <map>
 #include <vector>
 
+#include "firmware/cycle/secured_links.hpp"
 #include "firmware/secoc/test_key.hpp"
 #include "hlad/can_codec.hpp"
 #include "host_sim/loop/scripted_world.hpp"
@@ -42,13 +43,7 @@ void test_sensors_publish_each_frame_at_its_dbc_period(void** /*state*/) {
   secoc::Cmac cmac;
   cmac.configure(secoc::testing::kTestKey);
   secoc::Receiver ecu;  // the ECU's view of the status frames
-  secoc::RxParams rp{};
-  rp.cmac = &cmac;
-  rp.channels[0] = secoc::Channel{can::VehSteerStatus::kId, can::VehSteerStatus::kDataId};
-  rp.channels[1] = secoc::Channel{can::VehPowertrainStatus::kId, can::VehPowertrainStatus::kDataId};
-  rp.channel_count = 2;
-  rp.window = 128;
-  ecu.configure(rp);
+  ecu.configure(hlad::ecu::status_receiver(&cmac));
   int authentic = 0;
   std::map<uint32_t, int> count;
   std::map<uint32_t, int> last_counter;
