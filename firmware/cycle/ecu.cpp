@@ -1,4 +1,5 @@
 #include "firmware/cycle/ecu.hpp"
+#include "firmware/cycle/secured_links.hpp"
 
 #include "hlad/can_codec.hpp"
 
@@ -15,8 +16,6 @@ static_assert(can::EcuSteeringCmd::kSecured && can::EcuAccelCmd::kSecured && can
                   can::VehPowertrainStatus::kSecured,
               "the commands and the actuator status are authenticated (firmware/secoc)");
 static_assert(kMaxSecuredRxPerCycle <= secoc::kMaxBatch, "one verification batch per cycle");
-static_assert(params::kSecoc.freshness_window >= 1.0 && params::kSecoc.freshness_window <= 255.0,
-              "the window must fit the 8-bit truncated freshness value");
 constexpr uint16_t kSyncPeriodCycles =
     static_cast<uint16_t>(ct::round_nonneg(params::kSecoc.sync_period / params::kControl.cycle_time));
 static_assert(kSyncPeriodCycles >= 1U && kSyncPeriodCycles * 10U == can::EcuFreshnessSync::kPeriodMs,
@@ -144,14 +143,7 @@ secoc::SlotCheck Ecu::provision(const secoc::KeySlot& slot) {
   }
   const secoc::Cmac* key = key_valid_ ? &cmac_ : nullptr;
   secoc_tx_.configure(secoc::TxParams{key, key_valid_ ? uint64_t{slot.epoch} << 32 : 0U, kSyncPeriodCycles});
-  secoc::RxParams rx{};
-  rx.cmac = key;
-  rx.channels[0] = secoc::Channel{can::VehSteerStatus::kId, can::VehSteerStatus::kDataId};
-  rx.channels[1] = secoc::Channel{can::VehPowertrainStatus::kId, can::VehPowertrainStatus::kDataId};
-  rx.channel_count = 2;
-  rx.window = static_cast<uint16_t>(params::kSecoc.freshness_window);
-  rx.known_freshness = 0U;  // the actuators' epoch 0 at provisioning
-  secoc_rx_.configure(rx);
+  secoc_rx_.configure(status_receiver(key));
   status_.key_valid = key_valid_;
   return check;
 }
@@ -302,8 +294,9 @@ bool Ecu::on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us) {
       return true;
     case can::VehFreshnessSync::kId: {
       can::VehFreshnessSync d{};
-      if (f.dlc == can::VehFreshnessSync::kLength && can::e2e_checksum_ok(f.id, f.data, f.dlc) &&
-          can::unpack(f.data, f.dlc, &d) == can::DecodeStatus::kOk) {
+      // unpack checks the length; every field spans its raw range, so that is all it refuses
+      if (can::unpack(f.data, f.dlc, &d) == can::DecodeStatus::kOk &&
+          can::e2e_checksum_ok(f.id, f.data, f.dlc)) {
         secoc_rx_.on_sync(uint64_t{d.freshness_lo} | (uint64_t{d.freshness_hi} << 24));
       }
       return true;
@@ -379,9 +372,9 @@ bool Ecu::actuators_ok() const {
 // for the controlled stop.
 sv::Mode Ecu::update_mode() {
   sv::ModeInputs mi{};
-  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && config_valid_ && key_valid_;
-  mi.degraded_class_ok =
-      monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && config_valid_ && key_valid_;
+  const bool configured = config_valid_ && key_valid_;  // without both nothing may move the car
+  mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && configured;
+  mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && configured;
   const sv::Mode mode = modes_.step(mi);
   status_.controlled_stop = mrm_.step(mode);
   return mode;
@@ -456,7 +449,9 @@ void Ecu::estimate_kappa() {
 // (docs/model.md, "Minimal-risk manoeuvres"). The decision's own abort rule then checks that the
 // host can still stop behind the origin-lane leader.
 bool Ecu::abort_by_gap_rule() const {
+  // GCOVR_EXCL_BR_START: in a lane change the decision is its direction, never 0 (Decider::step)
   if (status_.lc_state != static_cast<uint8_t>(decision::LcState::kLaneChange) || status_.decision == 0) {
+    // GCOVR_EXCL_BR_STOP
     return false;
   }
   const vehicle::State& ego = ego_est_.state();
@@ -506,7 +501,9 @@ sv::Requests Ecu::drive(sv::Mode mode) {
   if (mode == sv::Mode::kActive) {
     v_hold_ = ego.v_x;
   }
+  // GCOVR_EXCL_BR_START: fault follows active or degraded, which need a seeded estimate
   if (driving(mode) || (mode == sv::Mode::kFault && ego_est_.seeded())) {
+    // GCOVR_EXCL_BR_STOP
     resume_manoeuvre(ego);
     const decision::Outputs dout = decider_.step(decision_inputs(mode));
     y_target = dout.y_target;
