@@ -13,7 +13,10 @@ build=${1:-build/coverage}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 t0=$(date +%s)
 mkdir -p "$build"
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DHLAD_COVERAGE=ON > "$build/configure.log" 2>&1 ||
+# -O0 with the coverage counters runs the closed-loop tests 50-200 times slower than Release
+# (test_faults: 4.8 s there, over 960 s here on a loaded 2-core machine): time-outs x 20.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DHLAD_COVERAGE=ON -DHLAD_TEST_TIMEOUT_SCALE=20 \
+  > "$build/configure.log" 2>&1 ||
   { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j "$jobs"
 t_build=$(date +%s)

@@ -467,10 +467,10 @@ bool Ecu::abort_by_gap_rule() const {
     }
     const Meters half_l = (config_.decision.default_length + t.length).div_int(2);
     const bool ok = decision::gap_safe(config_.decision, ego.x, ego.v_x, t.x, t.v_x, half_l);
-    if (abs(t.y - status_.y_target) < half_lane) {
-      target_ok = target_ok && ok;
-    } else if (abs(t.y - origin_y) < half_lane) {
-      origin_ok = origin_ok && ok;
+    if (!ok && abs(t.y - status_.y_target) < half_lane) {
+      target_ok = false;
+    } else if (!ok && abs(t.y - origin_y) < half_lane) {
+      origin_ok = false;
     }
   }
   return !target_ok && origin_ok;

@@ -40,6 +40,7 @@ struct Script {
   uint8_t v2_track = 2;             // slot 0's TRACK_ID in VEH_ObjMotion_0
   uint8_t v2_info_track = 2;        // and in VEH_ObjInfo_0
   int v2_slot = 0;                  // the object slot V2 is reported in: 0, 2 or 3 (V3 is in slot 1)
+  bool send_slot0 = true;           // slot 0's two frames at all (false: its track is lost, not ended)
 };
 
 // The test's vehicle: the ego (kinematic single-track in double, Eq. 1-4 written again here) and
@@ -152,8 +153,10 @@ class Rig {
     if (script.send_objects && k % 2 == 0) {
       const auto v2_in = [&](int slot) { return v2_valid && script.v2_slot == slot ? &v2 : nullptr; };
       const auto track_in = [&](int slot, uint8_t id) { return script.v2_slot == slot ? id : uint8_t{0}; };
-      publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, track_in(0, script.v2_track),
-                                                         track_in(0, script.v2_info_track), v2_in(0));
+      if (script.send_slot0) {
+        publish_slot<can::VehObjMotion0, can::VehObjInfo0>(0, track_in(0, script.v2_track),
+                                                           track_in(0, script.v2_info_track), v2_in(0));
+      }
       publish_slot<can::VehObjMotion1, can::VehObjInfo1>(1, 3, 3, v3_valid ? &v3 : nullptr);
       publish_slot<can::VehObjMotion2, can::VehObjInfo2>(2, track_in(2, script.v2_track),
                                                          track_in(2, script.v2_info_track), v2_in(2));
@@ -722,25 +725,30 @@ void test_check_config_names_the_refusing_module(void**) {
               ecu::ConfigCheck::kSteering);  // > 100 rad/m
 }
 
-// A track the sensor moves to another slot is the same vehicle: the slot it left is cleared at
-// once instead of being coasted as a second, stale copy of it.
+// A lost slot is coasted for track_coast (test_cycle_degrades_when_objects_are_lost); but when its
+// track is live in another slot (the sensor moved it) the lost slot is the same vehicle: it is
+// cleared at once instead of being coasted as a second, stale copy. Slot 0's frames stop (lost:
+// degraded) while track 2 goes on in slot 2.
 void test_cycle_track_moved_to_another_slot_is_not_coasted(void**) {
   Rig& r = *g_rig;
   r.v3_valid = false;
   r.v2.x = r.ego.x - 60.0;  // far behind in the left lane: no reason to change lanes
   r.run(20);
   assert_int_equal(r.ecu_.status().track_id[0], 2);
+  r.script.send_slot0 = false;
   r.script.v2_slot = 2;  // the same track, now reported in slot 2
   int coasting = 0;
   for (int i = 0; i < 40; ++i) {
     r.cycle();
     coasting = std::max(coasting, static_cast<int>(r.ecu_.status().coasting));
   }
-  printf("track 2 moved from slot 0 to slot 2: track ids %d/%d, at most %d track(s) coasted, mode %d\n",
-         r.ecu_.status().track_id[0], r.ecu_.status().track_id[2], coasting, r.status.mode);
+  printf(
+      "track 2 moved from lost slot 0 to slot 2: track id in slot 2 %d, at most %d track(s) coasted, mode "
+      "%d\n",
+      r.ecu_.status().track_id[2], coasting, r.status.mode);
   assert_int_equal(r.ecu_.status().track_id[2], 2);
   assert_int_equal(coasting, 0);
-  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);  // slot 0's frames lost
 }
 
 // Engaged (init -> active) off the lane centre, heading away from it: the ECU was restarted in a
@@ -769,6 +777,34 @@ void test_cycle_resumes_a_change_to_the_left_after_a_restart(void**) {
 }
 void test_cycle_resumes_a_change_to_the_right_after_a_restart(void**) {
   resumes_change(0.3, -0.04, can::EcuStatus::kDecisionRight, -3.0);
+}
+
+// Engaged off the lane centre but heading back to it (or along it): nothing to resume, the car
+// keeps the lane it is in; on an empty road no change starts.
+void keeps_lane_when_engaged(double y, double yaw, double lane_y) {
+  Rig& r = *g_rig;
+  r.ego.y = y;
+  r.ego.yaw = yaw;
+  r.v2_valid = false;
+  r.v3_valid = false;
+  r.script.send_objects = false;
+  r.run(3);
+  r.script.send_objects = true;
+  r.run(12);
+  printf("engaged at Y %.2f m, yaw %.3f rad: mode %d, lane-change state %d, target Y %.2f m\n", y, yaw,
+         r.status.mode, r.status.lc_state, r.status.target_y.to_double());
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  assert_int_equal(r.status.lc_state, can::EcuStatus::kLcStateKeep);
+  HLAD_ASSERT_NEAR(r.status.target_y.to_double(), lane_y, 0.01);
+}
+void test_cycle_engaged_heading_back_to_the_centre_resumes_nothing(void**) {
+  keeps_lane_when_engaged(-2.3, -0.04, -3.0);  // above the right lane's centre, heading down to it
+  setup(nullptr);
+  keeps_lane_when_engaged(0.3, 0.04, 1.0);  // below the left lane's centre, heading up to it
+  setup(nullptr);
+  keeps_lane_when_engaged(-2.3, 0.0, -3.0);  // off the centre, along the lane
+  setup(nullptr);
+  keeps_lane_when_engaged(0.3, 0.0, 1.0);
 }
 
 // A change to the right (past a slow leader in the left lane) that loses the ego motion 0.5 s in
@@ -828,6 +864,7 @@ int main() {
       cmocka_unit_test_setup(test_cycle_track_moved_to_another_slot_is_not_coasted, setup),
       cmocka_unit_test_setup(test_cycle_resumes_a_change_to_the_left_after_a_restart, setup),
       cmocka_unit_test_setup(test_cycle_resumes_a_change_to_the_right_after_a_restart, setup),
+      cmocka_unit_test_setup(test_cycle_engaged_heading_back_to_the_centre_resumes_nothing, setup),
       cmocka_unit_test_setup(test_cycle_change_to_the_right_completes_in_fault, setup),
       cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),
   };
