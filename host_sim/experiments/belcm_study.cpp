@@ -47,20 +47,30 @@ steering::Params controller_params(const params::Model& m, Variant v) {
 const char* manoeuvre_tag(Manoeuvre m) {
   return m == Manoeuvre::kKeep ? "keep" : "change";
 }
-const char* variant_tag(Variant v) {
-  switch (v) {
-    case Variant::kFrozen:
-      return "off";
-    case Variant::kLearning:
-      return "on";
-    case Variant::kTableIV:
-      return "tableiv";
-    case Variant::kNoGate:
-      return "nogate";
-    case Variant::kNoTrim:
-      return "notrim";
+
+// Each variant's tag (in file names and the CSV) and its name (in the tables), in enum order.
+struct VariantLabel {
+  Variant variant;
+  const char* tag;
+  const char* name;
+};
+constexpr VariantLabel kVariantLabels[] = {
+    {Variant::kFrozen, "off", "off"},
+    {Variant::kLearning, "on", "on"},
+    {Variant::kTableIV, "tableiv", "Table IV"},
+    {Variant::kNoGate, "nogate", "on, no gate"},
+    {Variant::kNoTrim, "notrim", "on, no trim limit"},
+};
+
+const VariantLabel& label_of(Variant v) {
+  for (const VariantLabel& l : kVariantLabels) {
+    if (l.variant == v) return l;
   }
-  return "?";
+  return kVariantLabels[0];  // unreachable: every enumerator has a row
+}
+
+const char* variant_tag(Variant v) {
+  return label_of(v).tag;
 }
 
 // The ablation runs: the gate and the trim removed one at a time, at 16.67 m/s.
@@ -265,19 +275,7 @@ std::vector<StudyDisturbance> study_disturbances() {
 }
 
 const char* variant_name(Variant v) {
-  switch (v) {
-    case Variant::kFrozen:
-      return "off";
-    case Variant::kLearning:
-      return "on";
-    case Variant::kTableIV:
-      return "Table IV";
-    case Variant::kNoGate:
-      return "on, no gate";
-    case Variant::kNoTrim:
-      return "on, no trim limit";
-  }
-  return "?";
+  return label_of(v).name;
 }
 
 std::vector<StudyRow> run_belcm_study(const StudyOptions& o) {
