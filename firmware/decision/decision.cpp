@@ -17,6 +17,9 @@
 namespace hlad::decision {
 namespace {
 
+constexpr Seconds kCycle = Seconds::from_double(0.01);  // the decision's call period
+constexpr uint16_t kElapsedMax = 300;                   // 3 s: past any pred_lat_delay
+
 VehicleObs to_obs(const Params& p, const vehicle::State& s, Q16 kappa) {
   return VehicleObs{true, s.x, s.y, s.v_x, s.yaw, kappa, p.default_length, p.default_width, 0};
 }
@@ -46,6 +49,7 @@ void Decider::reset() {
   target_lane_ = -1;
   cycle_ = 0;
   hold_left_ = 0;
+  lc_cycles_ = 0;
   a_x_ = MetersPerSecond2::zero();  // until the first solve completes (100 ms): no demand
   last_kind_ = SolutionKind::kNone;
 }
@@ -128,6 +132,7 @@ void Decider::run_game(const Inputs& in, const Scene& sc, int ref_lane, int8_t s
       lc_alpha_ = res.alpha;
       origin_lane_ = static_cast<int8_t>(lane_now);
       target_lane_ = static_cast<int8_t>(target);
+      lc_cycles_ = 0;
     }
   }
 }
@@ -145,6 +150,7 @@ Situation Decider::build_situation(const Inputs& in, const Scene& sc, int ref_la
   if (state_ == LcState::kLaneChange) {
     s.alpha_fixed = true;
     s.fixed_alpha = lc_alpha_;
+    s.lc_elapsed = kCycle.mul_int(lc_cycles_);
   } else {
     s.alpha_fixed = state_ == LcState::kAbort || !allow_change;
     s.fixed_alpha = 0;
@@ -174,6 +180,7 @@ void Decider::resume_change(int8_t alpha, int origin_lane) {
   lc_alpha_ = alpha;
   origin_lane_ = static_cast<int8_t>(origin_lane);
   target_lane_ = static_cast<int8_t>(target);
+  lc_cycles_ = kElapsedMax;  // the car is already on its way across: no start delay
 }
 
 Outputs Decider::step(const Inputs& in) {
@@ -187,6 +194,9 @@ Outputs Decider::step(const Inputs& in) {
 
   if (hold_left_ > 0) {
     --hold_left_;
+  }
+  if (state_ == LcState::kLaneChange && lc_cycles_ < kElapsedMax) {
+    ++lc_cycles_;
   }
   follow_change(in, sc, trigger);
   const bool allow_change = !in.lane_change_inhibited && !trigger && hold_left_ == 0;

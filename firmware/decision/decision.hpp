@@ -69,6 +69,7 @@ class Decider {
   int8_t target_lane_ = -1;
   int cycle_ = 0;
   uint32_t hold_left_ = 0;  // cycles until a new lane change may start (lc_hold_cycles after one)
+  uint16_t lc_cycles_ = 0;  // cycles since the change in progress started (saturating)
   MetersPerSecond2 a_x_ = MetersPerSecond2::zero();
   SolutionKind last_kind_ = SolutionKind::kNone;
 };

@@ -7,9 +7,11 @@
 //   yaw demand  psi_d = clamp(e_y / (v' * pred_t_lat), +-pred_yaw_max),  e_y = Y_target - Y
 //   steer       delta = clamp(L * (psi_d - psi) / (v' * pred_t_yaw), +-pred_delta_max)
 // with v' = max(v_x, pred_v_min) and L = b_f + b_r, so that d psi/dt ~ (psi_d - psi)/pred_t_yaw and
-// dY/dt ~ e_y / pred_t_lat: a 4 m change in about 4 s. The NV, the leader and the NV's leader keep
-// their lanes: the NV through the model with delta = 0 and its a_x, the other two at constant
-// speed along X (they are not players).
+// dY/dt ~ e_y / pred_t_lat: a 4 m change in about 4 s. In a lane-change row the target is the
+// host's own Y for the first pred_lat_delay of the change (less the time it has run, in whole
+// samples), for a path that leaves the lane late (docs/model.md, "Game"; shipped: 0, no delay).
+// The NV, the leader and the NV's leader keep their lanes: the NV through the model with delta = 0
+// and its a_x, the other two at constant speed along X (they are not players).
 //
 // Exclusions (docs/model.md, "Decision rules"): a strategy is out of the set if its prediction
 // leaves the road, fires the trigger (free-choice change rows only, see job_row), or puts the
@@ -81,6 +83,10 @@ void GameSolver::start(const Situation& s) {
   reason_ = free_choice_ && s.alpha_side != 0 && leader_holds_back(p_, sit_.host, sit_.leader);
   fires_now_ = nv_present_ && apf_risk(p_, sit_.host, sit_.neighbour) > p_.apf_y_sf;  // Eq. 25 now
   leader_met_below_ = false;
+  // The lateral start delay still to come, in whole 0.5 s samples (nearest).
+  const Seconds dt = fixed_cast<Seconds>(kSampleDt);
+  const Seconds delay_left = max(p_.pred_lat_delay - s.lc_elapsed, Seconds::zero());
+  lat_hold_ = static_cast<int>((delay_left + dt.div_int(2)).raw() / dt.raw());
   cols_ = nv_present_ ? kMaxCols : 1;
   col_steady_ = nv_present_ ? kAxSteady : 0;
   nv_follows_host_ = nv_present_ && s.host.x >= s.neighbour.x;  // the NV's leader is the HV if ahead
@@ -214,7 +220,7 @@ void GameSolver::job_host(int r) {
   }
   const VehicleObs& h = sit_.host;
   const MetersPerSecond2 ax = ax_of(r % kRowsPerAlpha);
-  const Meters y_target = sit_.y_lane - p_.lanes.lane_width.mul_int(alpha);  // alpha = -1: left, +Y
+  const Meters y_goal = sit_.y_lane - p_.lanes.lane_width.mul_int(alpha);  // alpha = -1: left, +Y
   const Meters half_w = width_of(p_, h).div_int(2);
   const Meters half_l = length_of(p_, h).div_int(2);
   // Overlap windows (half sums + margins) of the two leaders; the NV's leader counts only in the
@@ -240,7 +246,8 @@ void GameSolver::job_host(int r) {
   int64_t cost = 0;
   bool on_road = true;
   for (int i = 0; i < kHorizonSamples; ++i) {
-    for (int k = 0; k < kHostSubsteps; ++k) {  // steer held over the step
+    const Meters y_target = alpha != 0 && i < lat_hold_ ? h.y : y_goal;  // the lateral start delay
+    for (int k = 0; k < kHostSubsteps; ++k) {                            // steer held over the step
       st = model_.step(st, vehicle::Control{ax, predictor_steer(st, y_target)}, kHostSubDt);
     }
     host_[r].x[i] = st.x;

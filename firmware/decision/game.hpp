@@ -28,6 +28,9 @@ struct Situation {
   // progress (a_x only), an abort or an inhibited / triggered start (lane keeping only).
   bool alpha_fixed;
   int8_t fixed_alpha;
+  // How long the change in progress has run (0 in a free choice): the predictor's lateral start
+  // delay counts from the change's start (docs/model.md, "Game").
+  Seconds lc_elapsed;
 };
 
 enum class SolutionKind : uint8_t { kNone = 0, kNash = 1, kSecurity = 2 };
@@ -126,6 +129,7 @@ class GameSolver {
   // constant speed (docs/model.md, "Safe-gap rule").
   bool row_has_room(int r) const { return room_[r]; }
   bool cell_feasible(int r, int c) const { return feasible_[r][c]; }
+  Meters host_y(int r, int i) const { return host_[r].y[i]; }  // row r's predicted Y at sample i
   Cost host_cost(int r, int c) const { return hcost_[r][c]; }
   Cost nv_cost(int r, int c) const { return ncost_[r][c]; }
   int cols() const { return cols_; }
@@ -169,6 +173,7 @@ class GameSolver {
   bool reason_ = false;            // the origin-lane leader holds the host back (start)
   bool fires_now_ = false;         // Eq. 25 on the current positions (start)
   bool leader_met_below_ = false;  // a change row of lower a_x meets the origin-lane leader (job_host)
+  int lat_hold_ = 0;               // change rows: samples before the predictor steers across
   int cols_ = 1;
   int col_steady_ = 0;  // the NV's constant-speed column (a_x = 0), the safe-gap rule's
   Track leader_{}, nv_leader_{};

@@ -86,6 +86,7 @@ struct Params {
   Meters pred_e_lat_max;   // pred_v_lat_max * pred_t_lat: e_y beyond it asks no faster lateral motion
   Radians pred_delta_max;  // the predictor's steering bound: the ECU's absolute |delta_f| bound
   MetersPerSecond pred_v_min;
+  Seconds pred_lat_delay;  // the model's lateral start delay in the predictor's change rows
   Meters lc_done_tol;
   // Safety rules beyond the paper's cost (docs/model.md, "Decision rules"): the overlap
   // exclusion's margins (every vehicle of the scene) and the abort rule's stop check.
@@ -117,7 +118,8 @@ enum class ParamsCheck : uint8_t {
   kApfShape,     // apf_a not an integer in 1..4, apf_eps < 0.1 s, Y_sf or lambda0 not positive
   kCostWeights,  // vartheta or k_c negative, or eps_gap < 1 m^2
   kCostFormat,   // the worst horizon sum of a cost exceeds half the Cost range
-  kPredictor,    // pred_v_min < 1 m/s (its reciprocal must fit Q16 below 1), pred_v_lat_max not positive
+  kPredictor,    // pred_v_min < 1 m/s (its reciprocal must fit Q16 below 1), pred_v_lat_max not positive,
+                 // pred_lat_delay outside [0, 3] s
   kSafetyRules,  // a negative margin, abort_decel outside [0.5, 10], abort_t_react outside [0, 5]
   kGapRule,      // gap_t_react outside [0, 5], a gap deceleration outside [0.5, 10], a negative gap_min,
                  // lc_reason_dv outside [0, v_max], lc_reason_time or lc_hold_time outside [0, 60],
@@ -141,7 +143,7 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
   if (kHorizonSamples * ((w_lat > w_log ? w_lat : w_log) + w_e) > kCostBound) {
     return ParamsCheck::kCostFormat;
   }
-  if (d.pred_v_min < 1.0 || d.pred_v_lat_max <= 0.0) {
+  if (d.pred_v_min < 1.0 || d.pred_v_lat_max <= 0.0 || m.pred_lat_delay < 0.0 || m.pred_lat_delay > 3.0) {
     return ParamsCheck::kPredictor;
   }
   if (d.overlap_margin_x < 0.0 || d.overlap_margin_y < 0.0 || d.abort_decel < 0.5 || d.abort_decel > 10.0 ||
@@ -196,6 +198,7 @@ constexpr Params make_params(const params::Model& m) {
   p.pred_e_lat_max = Meters::from_double(d.pred_v_lat_max * d.pred_t_lat);
   p.pred_delta_max = Radians::from_double(params::kSupervisor.delta_max);
   p.pred_v_min = MetersPerSecond::from_double(d.pred_v_min);
+  p.pred_lat_delay = Seconds::from_double(m.pred_lat_delay);
   p.lc_done_tol = Meters::from_double(d.lc_done_tol);
   p.overlap_margin_x = Meters::from_double(d.overlap_margin_x);
   p.overlap_margin_y = Meters::from_double(d.overlap_margin_y);

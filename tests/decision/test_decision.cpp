@@ -75,6 +75,7 @@ rd::Situation rsit(const d::Situation& s) {
   r.alpha_side = s.alpha_side;
   r.alpha_fixed = s.alpha_fixed;
   r.fixed_alpha = s.fixed_alpha;
+  r.lc_elapsed = s.lc_elapsed.to_double();
   return r;
 }
 
@@ -208,6 +209,9 @@ static void game_sweep(uint32_t seed, int kStates, bool started) {
       s.host.yaw = Radians::from_double(0.1 * U(rng));
       s.alpha_fixed = true;
       s.fixed_alpha = -1;
+      // further across, longer into the change (0-3 s in 10 ms cycles): the lateral start delay
+      s.lc_elapsed =
+          decltype(s.lc_elapsed)::from_double(0.01 * std::round(75.0 * (s.host.y.to_double() + 3.0)));
     }
     g_solver.configure(p);
     const d::GameResult fr = g_solver.solve(s);
@@ -694,6 +698,40 @@ static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   assert_true(g_solver.row_has_room(13 + static_cast<int>(std::lround((r.hv_ax.to_double() + 4.0) * 2.0))));
 }
 
+// The predictor's lateral start delay (docs/model.md, "Game"): a lane-change row holds the host's
+// Y for pred_lat_delay (here the fitted 1 s = 2 samples and 0.5 s = 1; shipped: 0), counted from the
+// change's start, and then moves over at most pred_v_lat_max per second; the double reference
+// predicts the same path.
+static void test_predictor_lateral_start_delay(void**) {
+  for (const double delay : {1.0, 0.5, 0.0}) {
+    d::Params fp = kA;
+    fp.pred_lat_delay = decltype(fp.pred_lat_delay)::from_double(delay);
+    const d::Params* p = &fp;
+    rd::P rp{hlad::params::kHlmA};
+    rp.m.pred_lat_delay = delay;
+    const int hold = static_cast<int>(delay / 0.5);
+    const double step_max = rp.d.pred_v_lat_max * 0.5;
+    assert_int_equal(rd::lat_hold(rp, 0.0), hold);
+    assert_int_equal(rd::lat_hold(rp, delay), 0);
+    d::Situation s = situation(car(0, -3, 12), none(), none(), none());
+    s.alpha_fixed = true;
+    s.fixed_alpha = -1;
+    g_solver.configure(*p);
+    g_solver.solve(s);
+    const rd::Traj rt = rd::predict_host(rp, rcar(s.host), 0.0, 1.0, hold);
+    for (int i = 0; i < 6; ++i) {
+      const double y = g_solver.host_y(13 + 8, i).to_double();  // a_x = 0
+      if (i < hold) HLAD_ASSERT_NEAR(y, -3.0, 1e-3);
+      if (i >= hold) assert_true(y > -3.0 + 0.05);
+      if (i > 0) assert_true(y - g_solver.host_y(13 + 8, i - 1).to_double() <= step_max + 1e-3);
+      HLAD_ASSERT_NEAR(y, rt.y[i], 1e-3);
+    }
+    s.lc_elapsed = p->pred_lat_delay;  // the delay has run out: the host moves over from the first sample
+    g_solver.solve(s);
+    assert_true(g_solver.host_y(13 + 8, 0).to_double() > -3.0 + 0.05);
+  }
+}
+
 // Overlap exclusion extended to the leaders (docs/model.md, "Decision rules"): a lane-keeping strategy
 // predicted to run into the origin-lane leader is out of the set. Hand-derived: host (0,-3) 12 m/s, leader
 // (20,-3) 5 m/s; window |dx| < 4.5 + 2 = 6.5 m. a_x = +2: at t = 2 s host 28 m, leader 30 m ->
@@ -893,6 +931,7 @@ int main() {
       cmocka_unit_test(test_scene_roles_agree_with_double_reference),
       cmocka_unit_test(test_host_changes_lane_behind_a_faster_vehicle_that_passed),
       cmocka_unit_test(test_strategy_predicted_to_hit_the_leader_is_excluded),
+      cmocka_unit_test(test_predictor_lateral_start_delay),
       cmocka_unit_test(test_all_strategies_excluded_falls_back_to_strongest_braking),
       cmocka_unit_test(test_abort_stop_check_matches_hand_numbers),
       cmocka_unit_test(test_abort_taken_when_it_can_stop_else_change_completes),

@@ -221,7 +221,8 @@ Rules rules(const rd::P& p, const Scene& s, double sign) {
   for (int alpha = 0; alpha < 2; ++alpha) {
     bool met_below = false;
     for (int k = 0; k < rd::kAx; ++k) {
-      const rd::Traj h = rd::predict_host(p, host, rd::ax_of(k), kYRight + p.r.lane_width * alpha);
+      const rd::Traj h = rd::predict_host(p, host, rd::ax_of(k), kYRight + p.r.lane_width * alpha,
+                                          alpha != 0 ? rd::lat_hold(p, 0) : 0);
       bool road = true, meets = false, nv_ok = true;
       for (int i = 0; i < rd::kN; ++i) {
         const double reach = kWid / 2 + kLen / 2 * std::fabs(h.yaw[i]);
@@ -289,7 +290,8 @@ void check_cell(const rd::P& p, const Scene& s, const Outcome& o, const Rules& l
   }
   const double vmax = p.r.v_max;
   const rd::Car host = rcar(0, kYRight, std::clamp(s.vh, 0.0, vmax), s.kh);
-  const rd::Traj h = rd::predict_host(p, host, o.ax, kYRight + (o.alpha != 0 ? p.r.lane_width : 0.0));
+  const rd::Traj h = rd::predict_host(p, host, o.ax, kYRight + (o.alpha != 0 ? p.r.lane_width : 0.0),
+                                      o.alpha != 0 ? rd::lat_hold(p, 0) : 0);
   const rd::Traj lt = rd::constant_speed(rcar(leader_x(s), kYRight, s.lv, 0.5));
   const rd::Traj nt = rd::predict_straight(p, rcar(nv_x(s), kYLeft, s.vh + s.ndv, s.nk), o.nv_ax);
   bool hit = false;

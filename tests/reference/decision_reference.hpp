@@ -23,6 +23,7 @@ struct Situation {
   int alpha_side = 0;
   bool alpha_fixed = false;
   int fixed_alpha = 0;
+  double lc_elapsed = 0;  // how long the change in progress has run (s)
 };
 
 struct P {
@@ -78,17 +79,24 @@ struct Traj {
   double x[kN], y[kN], v[kN];
   double yaw[kN] = {};
 };
-// Host: one 0.5 s step per sample, steered to y_target by the documented cascade (steer held).
-inline Traj predict_host(const P& p, const Car& h, double a, double y_target) {
+// The lateral start delay of a change row still to come after `elapsed` s of the change, in whole
+// samples (nearest): the model's pred_lat_delay.
+inline int lat_hold(const P& p, double elapsed) {
+  return static_cast<int>(std::floor(std::max(p.m.pred_lat_delay - elapsed, 0.0) / 0.5 + 0.5));
+}
+// Host: one 0.5 s step per sample, steered to y_target by the documented cascade (steer held); for
+// the first `hold` samples towards its own starting Y (the lateral start delay).
+inline Traj predict_host(const P& p, const Car& h, double a, double y_target, int hold = 0) {
   Traj t{};
   St s{std::clamp(h.v, 0.0, p.r.v_max), h.yaw, h.x, h.y};
   const double L = p.veh.b_f + p.veh.b_r;
   for (int i = 0; i < kN; ++i) {
+    const double y_goal = i < hold ? h.y : y_target;
     for (int k = 0; k < 1; ++k) {
       const double ve = std::max(s.v, p.d.pred_v_min);
       // lateral speed bound pred_v_lat_max: e_y limited to pred_v_lat_max * pred_t_lat
       const double e_lat = p.d.pred_v_lat_max * p.d.pred_t_lat;
-      const double yd = std::clamp(std::clamp(y_target - s.y, -e_lat, e_lat) / (ve * p.d.pred_t_lat),
+      const double yd = std::clamp(std::clamp(y_goal - s.y, -e_lat, e_lat) / (ve * p.d.pred_t_lat),
                                    -p.d.pred_yaw_max, p.d.pred_yaw_max);
       const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw),
                                       -params::kSupervisor.delta_max, params::kSupervisor.delta_max);
@@ -272,7 +280,7 @@ inline Game solve(const P& p, const Situation& s) {
     // The host's yawed rectangle reaches (L/2)|psi| beyond its half width sideways (upper bound).
     auto reach = [&](int i) { return hw + s.host.length / 2 * std::fabs(ht.yaw[i]); };
     if (ok) {
-      ht = predict_host(p, s.host, a, s.y_lane - 4.0 * alpha);
+      ht = predict_host(p, s.host, a, s.y_lane - 4.0 * alpha, alpha != 0 ? lat_hold(p, s.lc_elapsed) : 0);
       for (int i = 0; i < kN; ++i)
         if (ht.y[i] - reach(i) < p.r.right_road_edge || ht.y[i] + reach(i) > p.r.left_road_edge) ok = false;
     }
