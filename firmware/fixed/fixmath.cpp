@@ -51,6 +51,47 @@ constexpr int64_t horner_q30(const int64_t (&c)[N], int64_t x) {
   return acc;
 }
 
+// The same Horner scheme in 32-bit words for |x| <= 1 (Q30): SMULL and an add-and-shift rounding
+// instead of 64 x 64 products and a rounding through the magnitude. Every accumulator Horner
+// multiplies is then at most sum_{i>=1} |c_i| (each product's rounding keeps it within |acc|), so
+// when that sum fits int32 (asserted per table) the 32-bit words give exactly the 64-bit results.
+// round(a * b / 2^30), ties away from zero: floor((p + 2^29 - [p < 0]) / 2^30), |p| <= 2^62.
+constexpr int32_t mul_q30_32(int32_t a, int32_t b) {
+  const int64_t p = static_cast<int64_t>(a) * b;
+  return static_cast<int32_t>((p + (int64_t{1} << 29) - (p < 0 ? 1 : 0)) >> 30);
+}
+
+template <size_t N>
+constexpr bool horner_fits32(const int64_t (&c)[N]) {
+  int64_t sum = 0;
+  for (size_t i = 0; i < N; ++i) {  // bounded: N steps
+    sum += c[i] < 0 ? -c[i] : c[i];
+  }
+  return sum <= INT32_MAX;
+}
+static_assert(horner_fits32(kSin) && horner_fits32(kCos), "the 32-bit Horner needs sum |c_i| within int32");
+
+template <size_t N>
+constexpr int32_t horner_q30_32(const int64_t (&c)[N], int32_t x) {
+  int32_t acc = static_cast<int32_t>(c[N - 1]);
+  for (size_t i = N - 1; i > 0; --i) {  // bounded: N - 1 steps
+    acc = static_cast<int32_t>(c[i - 1]) + mul_q30_32(acc, x);
+  }
+  return acc;
+}
+
+constexpr bool within_one(int64_t x_q30) {
+  return x_q30 >= -kOneQ30 && x_q30 <= kOneQ30;
+}
+
+// sin and cos for |r| <= 1 in 32-bit words (r^2 <= 1, the polynomials < 2: all within int32).
+constexpr int32_t sin_q30_32(int32_t r) {
+  return mul_q30_32(r, horner_q30_32(kSin, mul_q30_32(r, r)));
+}
+constexpr int32_t cos_q30_32(int32_t r) {
+  return horner_q30_32(kCos, mul_q30_32(r, r));
+}
+
 }  // namespace
 
 namespace kernel {
@@ -64,10 +105,16 @@ int64_t atan_unit_q30(int64_t t_q30) {
 }
 
 int64_t sin_small_q30(int64_t r_q30) {
+  if (within_one(r_q30)) {
+    return sin_q30_32(static_cast<int32_t>(r_q30));
+  }
   return mul_q30(r_q30, horner_q30(kSin, mul_q30(r_q30, r_q30)));
 }
 
 int64_t cos_small_q30(int64_t r_q30) {
+  if (within_one(r_q30)) {
+    return cos_q30_32(static_cast<int32_t>(r_q30));
+  }
   return horner_q30(kCos, mul_q30(r_q30, r_q30));
 }
 
@@ -147,9 +194,11 @@ void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
   // |a| < pi/4 (the usual yaw and steer angles): n = 0 without the 64-bit division.
   const bool small = 2 * magnitude(a_q52) < static_cast<uint64_t>(kHalfPiQ52);
   const int64_t n = small ? 0 : divide_round(a_q52, kHalfPiQ52);
-  const int64_t r_q30 = shift_right_round(a_q52 - n * kHalfPiQ52, 22);
-  const int64_t s = sin_small_q30(r_q30);
-  const int64_t c = cos_small_q30(r_q30);
+  // |r| <= pi/4: the 32-bit polynomials (below pi/4 r is the angle itself, angle_q24 * 2^6 exactly).
+  const int32_t r_q30 =
+      small ? angle_q24 * 64 : static_cast<int32_t>(shift_right_round(a_q52 - n * kHalfPiQ52, 22));
+  const int64_t s = sin_q30_32(r_q30);
+  const int64_t c = cos_q30_32(r_q30);
   const int64_t quadrant = ((n % 4) + 4) % 4;
   int64_t sin_v = s;
   int64_t cos_v = c;

@@ -25,8 +25,8 @@ Q24 tan_beta(Q30 rear_share, Radians delta_f) {
   return div<Q24>(mul<Q30>(rear_share, sc.sin), sc.cos);
 }
 
-Derivative derivative(const Params& p, const State& s, MetersPerSecond2 a_x, Q24 tb) {
-  const fx::SinCos sc = fx::sincos(s.yaw);
+// sc = sincos(s.yaw), passed in so that a step whose yaw does not move evaluates it once.
+Derivative derivative(const Params& p, const State& s, const fx::SinCos& sc, MetersPerSecond2 a_x, Q24 tb) {
   const Q24 along_x = fixed_cast<Q24>(sc.cos) - mul<Q24>(sc.sin, tb);
   const Q24 along_y = fixed_cast<Q24>(sc.sin) + mul<Q24>(sc.cos, tb);
   return Derivative{a_x, div<RadiansPerSecond>(mul<Q24>(s.v_x, tb), p.b_r),  // Eq. 2, row 2
@@ -46,11 +46,14 @@ RadiansPerSecond Model::yaw_rate(const State& s, const Control& u) const {
 
 State Model::step(const State& s, const Control& u, Period dt) const {
   const Q24 tb = tan_beta(rear_share_, u.delta_f);
-  const Derivative k1 = derivative(params_, s, u.a_x, tb);
+  const fx::SinCos sc1 = fx::sincos(s.yaw);
+  const Derivative k1 = derivative(params_, s, sc1, u.a_x, tb);
   State predicted{clamp_speed(params_, s.v_x + mul<MetersPerSecond>(k1.dv, dt)),
                   s.yaw + mul<Radians>(k1.dyaw, dt), s.x + mul<Meters>(k1.dx, dt),
                   s.y + mul<Meters>(k1.dy, dt)};
-  const Derivative k2 = derivative(params_, predicted, u.a_x, tb);
+  // Straight runs (delta_f = 0: the NV, the leaders) keep the yaw, so its sin and cos too.
+  const fx::SinCos sc2 = predicted.yaw == s.yaw ? sc1 : fx::sincos(predicted.yaw);
+  const Derivative k2 = derivative(params_, predicted, sc2, u.a_x, tb);
   const Period half_dt = dt.div_int(2);
   // The speed is integrated with the clamp, so the trapezoid of positions uses the clamped speeds.
   return State{predicted.v_x, s.yaw + mul<Radians>(k1.dyaw + k2.dyaw, half_dt),

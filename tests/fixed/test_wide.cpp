@@ -1,7 +1,10 @@
 // The wide-integer helpers: the 96-bit mul_shift against a 128-bit product, the half-up product
-// shift, the saturating sum and the clamp on hand-worked values.
+// shift, the saturating sum and the clamp on hand-worked values; the rounding shift of fixed.hpp
+// against a 128-bit oracle at its edges (the add-and-shift path and the one near INT64_MAX).
 #include <cstdint>
+#include <random>
 
+#include "firmware/fixed/fixed.hpp"
 #include "firmware/fixed/wide.hpp"
 #include "tests/cmocka_cxx.hpp"
 
@@ -44,6 +47,54 @@ static void test_mul_shift_matches_a_128_bit_product(void** /*state*/) {
     }
   }
 }
+// round(v / 2^s), ties away from zero, in 128-bit arithmetic.
+static int64_t shift_oracle(int64_t v, int s) {
+  if (s <= 0) return v;
+  if (s > 63) return 0;
+  const __int128 w = v;
+  const unsigned __int128 mag =
+      w < 0 ? static_cast<unsigned __int128>(-w) : static_cast<unsigned __int128>(w);
+  const unsigned __int128 r = (mag >> s) + ((mag >> (s - 1)) & 1U);
+  return static_cast<int64_t>(w < 0 ? -static_cast<__int128>(r) : static_cast<__int128>(r));
+}
+
+static void test_shift_right_round_matches_a_128_bit_oracle(void** /*state*/) {
+  std::mt19937_64 rng(20261218);
+  int checked = 0;
+  for (int s = -1; s <= 64; ++s) {
+    const int64_t half = s >= 1 && s <= 63 ? int64_t{1} << (s - 1) : 0;
+    // The edges: ties of either sign, INT64_MIN/MAX, and around the overflow of v + half.
+    const int64_t edges[] = {0,
+                             1,
+                             -1,
+                             half,
+                             -half,
+                             half - 1,
+                             -half + 1,
+                             3 * half,
+                             -3 * half,
+                             INT64_MAX,
+                             INT64_MIN,
+                             INT64_MIN + 1,
+                             INT64_MAX - half,
+                             INT64_MAX - half + 1,
+                             INT64_MAX - 1};
+    for (int64_t v : edges) {
+      assert_true(hlad::fixed_detail::shift_right_round(v, s) == shift_oracle(v, s));
+      ++checked;
+    }
+    for (int i = 0; i < 20000; ++i) {
+      const int64_t v = static_cast<int64_t>(rng()) >> (i % 64);
+      if (hlad::fixed_detail::shift_right_round(v, s) != shift_oracle(v, s)) {
+        print_error("shift_right_round(%lld, %d)\n", static_cast<long long>(v), s);
+        fail();
+      }
+      ++checked;
+    }
+  }
+  assert_true(checked > 1000000);
+}
+
 static void test_mul_round_up_rounds_half_towards_plus_infinity(void** /*state*/) {
   assert_int_equal(mul_round_up(7, 3, 2), 5);    // 21/4 = 5.25
   assert_int_equal(mul_round_up(-7, 3, 2), -5);  // -21/4 = -5.25
@@ -71,6 +122,7 @@ static void test_clamp_keeps_values_inside(void** /*state*/) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_mul_shift_matches_a_128_bit_product),
+      cmocka_unit_test(test_shift_right_round_matches_a_128_bit_oracle),
       cmocka_unit_test(test_mul_round_up_rounds_half_towards_plus_infinity),
       cmocka_unit_test(test_add_sat_saturates_at_both_ends),
       cmocka_unit_test(test_clamp_keeps_values_inside),
