@@ -52,9 +52,7 @@ Q16 kappa_lookup(MetersPerSecond v, RadiansPerSecond r) {
   const int64_t v_raw = v.raw() < 0 ? 0 : v.raw();      // negative speed -> standstill
   const Cell cv = cell((v_raw * kVScale) >> kVShift, kNv);
   const Cell cr = cell((static_cast<int64_t>(r_abs.raw()) * kRScale) >> kRShift, kNr);
-  const auto node = [](int i, int j) -> int64_t {
-    return tbl::kKappaQ14[static_cast<unsigned>(i)][static_cast<unsigned>(j)];
-  };
+  const auto node = [](int i, int j) -> int64_t { return tbl::node(i, j); };
   // Bilinear: along v in Q14 * Q16 = Q30, then along |r| to Q46, one rounding to Q16.
   const int64_t a0 = node(cv.index, cr.index) * kOneQ16 +
                      (node(cv.index + 1, cr.index) - node(cv.index, cr.index)) * cv.weight;

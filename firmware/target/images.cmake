@@ -8,15 +8,36 @@
 # worst-case stack analysis of `make size` (tools/stack_usage.py).
 set(HLAD_TARGET_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(HLAD_STACK_FLAGS -fstack-usage -fcallgraph-info=su)
+# Flash: the images are built for size (-Os after the Release flags), except the sources that
+# carry the cycle's instructions (tools/insn_profile.py: the game, the vehicle model, the fixed
+# kernels, the BELCM, SecOC's AES and CMAC), built for speed (-O3, a source option, comes last).
+# Measured in firmware/target/README.md, "Figures".
+set(HLAD_SIZE_FLAGS -Os)
+set(HLAD_SPEED_SOURCES
+    decision/game.cpp decision/equilibrium.cpp decision/apf.cpp decision/gap_rule.cpp
+    vehicle/vehicle_model.cpp fixed/fixmath.cpp fixed/wide.cpp steering/steering.cpp
+    secoc/aes128.cpp secoc/cmac.cpp secoc/secoc.cpp supervisor/supervisor.cpp
+    aggressiveness/aggressiveness.cpp)
+list(TRANSFORM HLAD_SPEED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
+set_source_files_properties(${HLAD_SPEED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
+                            PROPERTIES COMPILE_OPTIONS -O3)
+set_source_files_properties(${HLAD_GENERATED_DIR}/hlad/can_codec.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/can_dbc
+                            PROPERTIES COMPILE_OPTIONS -O3)
+# The test harness in the images (the plant, the float bench) keeps the speed build: its float
+# code and the bench's float side stay as they were measured.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/image/plant.cpp
+                            ${PROJECT_SOURCE_DIR}/tests/image/vehicle_bus.cpp
+                            ${PROJECT_SOURCE_DIR}/tests/bench/arm/float_kernels.cpp
+                            PROPERTIES COMPILE_OPTIONS -O3)
 
-# The firmware and HAL libraries are defined in other directories: add the stack-analysis flags
-# to each of their compiled targets (no edit of their CMake files needed).
+# The firmware and HAL libraries are defined in other directories: add the stack-analysis and
+# size flags to each of their compiled targets (no edit of their CMake files needed).
 foreach(dir ${PROJECT_SOURCE_DIR}/firmware ${PROJECT_SOURCE_DIR}/hal ${PROJECT_SOURCE_DIR}/can_dbc)
   get_property(dir_targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(t ${dir_targets})
     get_target_property(t_type ${t} TYPE)
     if(t_type STREQUAL "STATIC_LIBRARY" OR t_type STREQUAL "OBJECT_LIBRARY")
-      target_compile_options(${t} PRIVATE ${HLAD_STACK_FLAGS})
+      target_compile_options(${t} PRIVATE ${HLAD_STACK_FLAGS} ${HLAD_SIZE_FLAGS})
     endif()
   endforeach()
 endforeach()
@@ -28,7 +49,7 @@ function(hlad_image name)
                  ${HLAD_TARGET_DIR}/common/startup.cpp
                  ${HLAD_TARGET_DIR}/common/markers.cpp)
   hlad_core_target(${name})
-  target_compile_options(${name} PRIVATE ${HLAD_STACK_FLAGS})
+  target_compile_options(${name} PRIVATE ${HLAD_STACK_FLAGS} ${HLAD_SIZE_FLAGS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${HLAD_GENERATED_DIR})
   target_link_libraries(${name} PRIVATE ${I_LIBS})
   # -nostartfiles (toolchain) and no syscall stubs: any heap or stdio use fails the link on

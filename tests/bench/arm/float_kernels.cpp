@@ -43,9 +43,7 @@ float kappa_lookup(float v, float r) {
     ir = tbl::kRIntervals - 1;
     wr = 1.0f;
   }
-  const auto node = [](int i, int j) {
-    return static_cast<float>(tbl::kKappaQ14[static_cast<unsigned>(i)][static_cast<unsigned>(j)]);
-  };
+  const auto node = [](int i, int j) { return static_cast<float>(tbl::node(i, j)); };
   const float a0 = node(iv, ir) + (node(iv + 1, ir) - node(iv, ir)) * wv;
   const float a1 = node(iv, ir + 1) + (node(iv + 1, ir + 1) - node(iv, ir + 1)) * wv;
   return clampf((a0 + (a1 - a0) * wr) * (1.0f / 16384.0f), 0.0f, 1.0f);
