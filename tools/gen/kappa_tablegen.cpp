@@ -201,8 +201,9 @@ int write(const char* path, int nv, int nr, double tol) {
            "constexpr int16_t node(int i, int j) {\n"
            "  const int a = i < j ? i : j;\n"
            "  const int b = i < j ? j : i;\n"
-           "  return kKappaQ14Tri[static_cast<unsigned>(a * (2 * (kRIntervals + 1) - a + 1) / 2 + (b - "
-           "a))];\n"
+           "  const unsigned k = static_cast<unsigned>(a * (2 * (kRIntervals + 1) - a + 1) / 2 + (b - a));\n"
+           "  // k is in range for 0 <= i, j <= kRIntervals; the test keeps the read defined for any i, j.\n"
+           "  return k < sizeof kKappaQ14Tri / sizeof kKappaQ14Tri[0] ? kKappaQ14Tri[k] : int16_t{0};\n"
            "}\n";
   } else {
     out << "inline constexpr bool kSymmetric = false;\n\n";
