@@ -63,7 +63,9 @@ static void test_shift_right_round_matches_a_128_bit_oracle(void** /*state*/) {
   int checked = 0;
   for (int s = -1; s <= 64; ++s) {
     const int64_t half = s >= 1 && s <= 63 ? int64_t{1} << (s - 1) : 0;
-    // The edges: ties of either sign, INT64_MIN/MAX, and around the overflow of v + half.
+    const int64_t triple = s <= 62 ? 3 * half : half + half / 2;  // 1.5 steps, no overflow
+    // The edges: ties of either sign, INT64_MIN/MAX, and around INT64_MAX - half (s = 63: 3 * half
+    // would overflow, 1.5 half instead).
     const int64_t edges[] = {0,
                              1,
                              -1,
@@ -71,13 +73,13 @@ static void test_shift_right_round_matches_a_128_bit_oracle(void** /*state*/) {
                              -half,
                              half - 1,
                              -half + 1,
-                             3 * half,
-                             -3 * half,
+                             triple,
+                             -triple,
                              INT64_MAX,
                              INT64_MIN,
                              INT64_MIN + 1,
                              INT64_MAX - half,
-                             INT64_MAX - half + 1,
+                             half > 0 ? INT64_MAX - half + 1 : INT64_MAX,
                              INT64_MAX - 1};
     for (int64_t v : edges) {
       assert_true(hlad::fixed_detail::shift_right_round(v, s) == shift_oracle(v, s));
