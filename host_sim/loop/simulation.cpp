@@ -25,9 +25,18 @@ class ClosedLoop {
   ClosedLoop(const RunOptions& opt, EcuLink& link, World& world, RunResult* r)
       : opt_(opt), link_(link), world_(world), r_(*r) {
     host_.state = world.host_start();
+    sensors_.set_road(&road_);
     sensors_.provision(secoc::testing::kTestKey);  // the simulator's vehicle: the test key
     actuators_.provision(secoc::testing::kTestKey);
   }
+
+  // The run's road; false (and why in err) when its spec is unsound.
+  bool set_road(const RoadSpec& spec, std::string* err) {
+    *err = road_.configure(spec);
+    return err->empty();
+  }
+  // The host's lane now, in the road frame.
+  LaneView lane_view() const { return road_.view(host_.state.x, host_.state.y, host_.state.yaw); }
 
   bool open_log(std::string* err) {
     if (opt_.out_dir.empty() || !opt_.write_can_log) return true;
@@ -123,6 +132,7 @@ class ClosedLoop {
   World& world_;
   RunResult& r_;
   Vehicle host_;
+  Road road_;
   SensorPublisher sensors_;
   ActuatorGateway actuators_;
   CanLog log_;
@@ -166,12 +176,13 @@ RunResult run_scenario(const RunOptions& opt, EcuLink& link) {
     return r;
   }
   ClosedLoop loop(opt, link, world, &r);
-  if (!loop.open_log(&r.error)) {
+  if (!loop.set_road(opt.road != nullptr ? *opt.road : paper_road(), &r.error) || !loop.open_log(&r.error)) {
     link.stop();
     return r;
   }
   const int cycles = static_cast<int>(std::lround(opt.duration_s * 1e6 / kCycleUs));
   r.samples.reserve(static_cast<size_t>(cycles) + 1);
+  r.lane.reserve(static_cast<size_t>(cycles) + 1);
   Progress progress(opt.progress, run_name(opt.id));
   for (int k = 0; k <= cycles; ++k) {
     const uint64_t now_us = static_cast<uint64_t>(k) * kCycleUs;
@@ -179,6 +190,7 @@ RunResult run_scenario(const RunOptions& opt, EcuLink& link) {
     const Sample s = loop.sample(now_us);
     r.facts.mode_max = std::max(r.facts.mode_max, s.host_mode);
     r.samples.push_back(s);
+    r.lane.push_back(loop.lane_view());
     if (k == cycles) break;
     DriverCommand drv;
     if (opt.driver != nullptr) {

@@ -9,6 +9,7 @@
 #include "host_sim/loop/driver.hpp"
 #include "host_sim/loop/ecu_link.hpp"
 #include "host_sim/loop/metrics.hpp"
+#include "host_sim/loop/road.hpp"
 #include "host_sim/loop/run_files.hpp"
 #include "host_sim/loop/scenario.hpp"
 #include "host_sim/loop/world.hpp"
@@ -29,6 +30,8 @@ struct RunOptions {
   // actuators; the ECU keeps running) or V2 (kDrivenNeighbour: the world hands V2 over).
   Driver* driver = nullptr;
   int driven = kDrivenNeighbour;
+  // The road (host_sim/loop/road.hpp); nullptr: the paper's straight two-lane road.
+  const RoadSpec* road = nullptr;
   // Faults on the bus path (host_sim/loop/faults.hpp), or none.
   FaultInjector* faults = nullptr;
 };
@@ -37,7 +40,8 @@ struct RunResult {
   std::vector<Sample> samples;  // 100 Hz, t = 0 .. duration
   Metrics metrics;
   RunFacts facts;
-  std::string error;  // non-empty: the run failed
+  std::string error;           // non-empty: the run failed
+  std::vector<LaneView> lane;  // the host's lane per sample (road frame), beside samples
 };
 
 RunResult run_scenario(const RunOptions& opt, EcuLink& link);

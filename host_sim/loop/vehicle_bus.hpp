@@ -11,6 +11,7 @@
 #include "hal/can.hpp"
 #include "hlad/params.hpp"
 #include "host_sim/loop/plant.hpp"
+#include "host_sim/loop/road.hpp"
 #include "host_sim/loop/vehicle_frames.hpp"
 #include "host_sim/loop/world.hpp"
 
@@ -29,6 +30,8 @@ class SensorPublisher {
   // The simulated actuators authenticate their status with this key (the simulator: the test key).
   void provision(const secoc::Key& key) { frames_.provision(key, 0U); }
   void reset() { frames_.reset(); }
+  // The road the lane camera sees (nullptr: the paper's straight road from the parameters).
+  void set_road(const Road* road) { road_ = road; }
   void publish(uint32_t cycle, const Vehicle& host, const std::vector<WorldObject>& objects,
                std::vector<hal::CanFrame>* out);
   static hal::CanFrame sync_frame(uint32_t cycle, uint8_t mode_req) {
@@ -39,6 +42,7 @@ class SensorPublisher {
 
  private:
   VehicleFrameBuilder frames_;
+  const Road* road_ = nullptr;
 };
 
 // Actuator-side reception of ECU_SteeringCmd, ECU_AccelCmd and ECU_Status.

@@ -33,6 +33,15 @@ struct EgoSignals {
   Real ax;           // m/s^2, powertrain output
 };
 
+// The host's lane as the lane camera reports it (docs/model.md, "Road geometry").
+template <typename Real>
+struct LaneSignals {
+  Real lane_centre_y;  // m, ground-frame Y of the lane centre at the host's foot point
+  Real lane_width;     // m
+  uint8_t lane_index;  // 0 = rightmost
+  uint8_t lane_count;
+};
+
 // Another vehicle in an object slot; valid = false leaves the slot empty (all signals 0).
 template <typename Real>
 struct ObjectSignals {
@@ -95,6 +104,12 @@ class VehicleFrameBuilder {
   template <typename Real>
   int build(uint32_t cycle, const EgoSignals<Real>& ego, const ObjectSignals<Real> (&objects)[kObjectSlots],
             hal::CanFrame* out) {
+    return build(cycle, ego, straight_road_lane(ego), objects, out);
+  }
+  // The same with the lane from a road model (host_sim/loop/road.hpp).
+  template <typename Real>
+  int build(uint32_t cycle, const EgoSignals<Real>& ego, const LaneSignals<Real>& lane,
+            const ObjectSignals<Real> (&objects)[kObjectSlots], hal::CanFrame* out) {
     using frames_detail::due;
     static_assert(can::VehSteerStatus::kPeriodMs == kVehicleCycleMs &&
                       can::VehPowertrainStatus::kPeriodMs == kVehicleCycleMs,
@@ -110,7 +125,7 @@ class VehicleFrameBuilder {
     can::e2e_seal(out[n + 1].id, out[n + 1].data, out[n + 1].dlc);
     n += 2;
     secoc_.end_cycle();
-    if (due(cycle, can::VehLaneInfo::kPeriodMs)) out[n++] = seal(lane_info(ego), 4);
+    if (due(cycle, can::VehLaneInfo::kPeriodMs)) out[n++] = seal(lane_info(lane), 4);
     if (due(cycle, can::VehObjMotion0::kPeriodMs)) {
       n = object_slot<can::VehObjMotion0, can::VehObjInfo0>(objects[0], ego, 5, out, n);
       n = object_slot<can::VehObjMotion1, can::VehObjInfo1>(objects[1], ego, 7, out, n);
@@ -130,6 +145,19 @@ class VehicleFrameBuilder {
     f.dlc = can::SimSync::kLength;
     can::pack(s, f.data);
     return f;
+  }
+
+  // The lane the host's CG is in on the paper's straight two-lane road ([road] of the parameters).
+  template <typename Real>
+  static LaneSignals<Real> straight_road_lane(const EgoSignals<Real>& e) {
+    // Folded at compile time: no double at run time in a float build.
+    constexpr Real kLine = static_cast<Real>(params::kRoad.lane_line);
+    constexpr Real kLeft = static_cast<Real>(params::kRoad.left_lane_centre);
+    constexpr Real kRight = static_cast<Real>(params::kRoad.right_lane_centre);
+    constexpr Real kWidth = static_cast<Real>(params::kRoad.lane_width);
+    const bool left = e.y > kLine;
+    return LaneSignals<Real>{left ? kLeft : kRight, kWidth,
+                             left ? can::VehLaneInfo::kLaneIndexLeft : can::VehLaneInfo::kLaneIndexRight, 2U};
   }
 
  private:
@@ -162,20 +190,14 @@ class VehicleFrameBuilder {
     m.pt_available = available;
     return m;
   }
-  // The lane the host's CG is in.
+
   template <typename Real>
-  static can::VehLaneInfo lane_info(const EgoSignals<Real>& e) {
-    // Folded at compile time: no double at run time in a float build.
-    constexpr Real kLine = static_cast<Real>(params::kRoad.lane_line);
-    constexpr Real kLeft = static_cast<Real>(params::kRoad.left_lane_centre);
-    constexpr Real kRight = static_cast<Real>(params::kRoad.right_lane_centre);
-    constexpr Real kWidth = static_cast<Real>(params::kRoad.lane_width);
-    const bool left = e.y > kLine;
+  static can::VehLaneInfo lane_info(const LaneSignals<Real>& l) {
     can::VehLaneInfo m{};
-    m.lane_centre_y = frames_detail::to_q16(left ? kLeft : kRight);
-    m.lane_width = frames_detail::to_q16(kWidth);
-    m.lane_index = left ? can::VehLaneInfo::kLaneIndexLeft : can::VehLaneInfo::kLaneIndexRight;
-    m.lane_count = 2U;
+    m.lane_centre_y = frames_detail::to_q16(l.lane_centre_y);
+    m.lane_width = frames_detail::to_q16(l.lane_width);
+    m.lane_index = l.lane_index;
+    m.lane_count = l.lane_count;
     return m;
   }
   // Offsets object minus host in the ground frame (the CAN contract); an empty slot stays zero.
