@@ -10,7 +10,7 @@ namespace {
 
 static_assert(can::EcuSteeringCmd::kHasE2E && can::EcuAccelCmd::kHasE2E && can::EcuStatus::kHasE2E,
               "the ECU's frames carry COUNTER/CHECKSUM");
-static_assert(kMaxRxPerCycle >= 4 * (6 + 8 + 1 + 1), "RX bound: 4x the worst cycle's frames");
+static_assert(kMaxRxPerCycle >= 4 * (5 + 9 + 2), "RX bound: 4x the worst cycle's frames");
 static_assert(can::EcuSteeringCmd::kSecured && can::EcuAccelCmd::kSecured && can::VehSteerStatus::kSecured &&
                   can::VehPowertrainStatus::kSecured,
               "the commands and the actuator status are authenticated (firmware/secoc)");
@@ -103,14 +103,18 @@ bool driving(sv::Mode mode) {
 }  // namespace
 
 hal::CanStatus Ecu::install_filters(hal::CanPort& port) {
-  // SIM_Sync; ego motion + pose (0x110-0x111); lane info; actuator status and its freshness sync
-  // (0x130-0x132); objects (0x200-0x207).
+  // SIM_Sync; ego motion + pose (0x110-0x111); lane info + model (0x120-0x121); actuator status and its
+  // freshness sync (0x130-0x132); objects (0x200-0x207).
   static const hal::CanFilter kFilters[] = {
-      {can::SimSync::kId, hal::kCanStdIdMask},          {can::VehEgoMotion::kId, 0x7FEU},
-      {can::VehLaneInfo::kId, hal::kCanStdIdMask},      {can::VehSteerStatus::kId, 0x7FEU},
-      {can::VehFreshnessSync::kId, hal::kCanStdIdMask}, {can::VehObjMotion0::kId, 0x7F8U},
+      {can::SimSync::kId, hal::kCanStdIdMask},
+      {can::VehEgoMotion::kId, 0x7FEU},
+      {can::VehLaneInfo::kId, 0x7FEU},
+      {can::VehSteerStatus::kId, 0x7FEU},
+      {can::VehFreshnessSync::kId, hal::kCanStdIdMask},
+      {can::VehObjMotion0::kId, 0x7F8U},
   };
   static_assert(can::VehEgoPose::kId == (can::VehEgoMotion::kId | 1U), "0x110/0x111 share a filter");
+  static_assert(can::VehLaneModel::kId == (can::VehLaneInfo::kId | 1U), "0x120/0x121 share a filter");
   static_assert(can::VehPowertrainStatus::kId == (can::VehSteerStatus::kId | 1U),
                 "0x130/0x131 share a filter");
   static_assert(can::VehObjInfo3::kId == can::VehObjMotion0::kId + 7U, "objects share a filter");
@@ -219,6 +223,23 @@ void Ecu::verify_staged(uint64_t now_us) {
   staged_count_ = 0;
 }
 
+bool Ecu::lane_info_consistent(const can::VehLaneInfo& d) const {
+  if (d.lane_index >= d.lane_count) {
+    return false;  // a lane that does not exist
+  }
+  if (!in_.lane_seen || !monitor_.valid(sv::kLaneInfo) || d.lane_index == in_.lane_index) {
+    return true;  // nothing to compare with (start-up, after a loss): this frame is the reference
+  }
+  // A new lane: one lane over, its centre one lane width over in the same direction, and the CG
+  // near the line between the two lanes.
+  const int step = static_cast<int>(d.lane_index) - static_cast<int>(in_.lane_index);
+  const Meters moved = d.lane_centre_y - in_.lane_centre_y;
+  const Meters expected = step > 0 ? in_.lane_width : -in_.lane_width;
+  const Meters line = (d.lane_centre_y + in_.lane_centre_y).div_int(2);
+  const Meters band = Meters::from_double(sv::kLaneJumpBand);
+  return (step == 1 || step == -1) && abs(moved - expected) <= band && abs(in_.y - line) <= band;
+}
+
 bool Ecu::accept(sv::Msg m, const sv::FrameFacts& facts, bool decoded, uint64_t now_us) {
   if (monitor_.on_frame(m, facts, now_us) != sv::Verdict::kAccepted) {
     ++status_.rx_rejected;
@@ -290,9 +311,31 @@ bool Ecu::on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us) {
       facts.signal[1] = d.lane_width;
       facts.signal[2] = Q16::from_int(d.lane_index);
       facts.signal[3] = Q16::from_int(d.lane_count);
+      facts.signal[4] = d.speed_limit;
+      facts.consistent = lane_info_consistent(d);
       if (accept(sv::kLaneInfo, facts, ok, now_us)) {
         in_.lane_centre_y = d.lane_centre_y;
+        in_.lane_width = d.lane_width;
+        in_.lane_index = d.lane_index;
+        in_.lane_count = d.lane_count;
+        in_.speed_limit = d.speed_limit;
         in_.lane_seen = true;
+      }
+      return true;
+    }
+    case can::VehLaneModel::kId: {
+      can::VehLaneModel d{};
+      const bool ok = decode(f, &d, &facts);
+      facts.signal[0] = d.lane_offset;
+      facts.signal[1] = d.lane_heading;
+      facts.signal[2] = d.lane_curvature;
+      facts.signal[3] = Q16::from_int(d.lane_curv_rate);
+      if (accept(sv::kLaneModel, facts, ok, now_us)) {
+        in_.lane_offset = d.lane_offset;
+        in_.lane_heading = fixed_cast<Radians>(d.lane_heading);
+        in_.lane_curvature_per_km = d.lane_curvature;
+        in_.lane_curv_rate_per_km2 = d.lane_curv_rate;
+        in_.lane_model_seen = true;
       }
       return true;
     }
@@ -515,7 +558,7 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     // (held, not raised). A change in progress keeps the game's a_x: completing it in front of
     // the neighbour may need the speed.
     const bool hold = mode != sv::Mode::kActive && dout.lc_state == 0U;
-    const MetersPerSecond v_cap = hold ? min(config_.road.v_max, v_hold_) : config_.road.v_max;
+    const MetersPerSecond v_cap = hold ? min(speed_limit(), v_hold_) : speed_limit();
     nominal.a_x = min(dout.a_x, (v_cap - ego.v_x) * config_.road.governor_gain);
     status_.decision = dout.alpha;
     status_.lc_state = dout.lc_state;

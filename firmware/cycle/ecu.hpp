@@ -41,8 +41,9 @@
 
 namespace hlad::ecu {
 
-// Frames read per cycle at most: the DBC sends 14 frames to the ECU per 10 ms in the worst cycle
-// (6 at 10 ms + 8 object frames at 20 ms, lane info at 100 ms) plus SIM_Sync; 4x margin.
+// Frames read per cycle at most: the ECU receives 16 frames in the worst 10 ms cycle (5 at 10 ms
+// with SIM_Sync, 8 object frames and the lane model at 20 ms, lane info and the actuators'
+// freshness sync at 100 ms); 4x margin.
 inline constexpr int kMaxRxPerCycle = 64;
 // The control cycle, [control] cycle_time (10 ms: 100 Hz).
 inline constexpr uint64_t kCycleUs =
@@ -210,7 +211,17 @@ class Ecu {
     Meters x = Meters::zero();
     Meters y = Meters::zero();
     Meters lane_centre_y = Meters::zero();
+    Meters lane_width = Meters::zero();
+    uint8_t lane_index = 0;  // 0 = rightmost
+    uint8_t lane_count = 0;
+    MetersPerSecond speed_limit = MetersPerSecond::zero();
     bool lane_seen = false;
+    // The lane camera's clothoid at the ego (VEH_LaneModel): c0 m, c1 rad, c2 1/km, c3 1/km^2.
+    Meters lane_offset = Meters::zero();
+    Radians lane_heading = Radians::zero();
+    Q16 lane_curvature_per_km = Q16::zero();
+    int16_t lane_curv_rate_per_km2 = 0;
+    bool lane_model_seen = false;
     Radians steer_angle = Radians::zero();
     bool steer_available = false;
     bool steer_fault = false;
@@ -228,6 +239,10 @@ class Ecu {
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
   void on_sync(const hal::CanFrame& f);
   bool on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us);
+  // LANE_INDEX against LANE_COUNT and against the last accepted lane (docs/model.md, "Road geometry").
+  bool lane_info_consistent(const can::VehLaneInfo& d) const;
+  // The speed limit the governor holds: the bus's once the lane info has come, else [road] v_max.
+  MetersPerSecond speed_limit() const { return in_.lane_seen ? in_.speed_limit : config_.road.v_max; }
   // The actuator status frames (secured): held during receive, verified together afterwards.
   void stage_secured(const hal::CanFrame& f, uint64_t now_us);
   void verify_staged(uint64_t now_us);

@@ -57,7 +57,7 @@ Verdict RxMonitor::on_frame(Msg m, const FrameFacts& f, uint64_t now_us) {
       return Verdict::kCounterJump;
     }
   }
-  bool in_range = f.codec_in_range;
+  bool in_range = f.codec_in_range && f.consistent;
   if (!row.gated || f.occupied) {
     for (int i = 0; i < kMaxSignals; ++i) {  // bounded by the row's capacity
       if (i < row.signal_count && (f.signal[i] < row.range[i].lo || f.signal[i] > row.range[i].hi)) {
@@ -101,7 +101,7 @@ uint16_t RxMonitor::invalid_bits() const {
   uint16_t bits = 0;
   for (int m = 0; m < kMsgCount; ++m) {
     if (!state_[m].valid) {
-      bits = static_cast<uint16_t>(bits | (1U << m));
+      bits = static_cast<uint16_t>(bits | (1U << fault_bit(m)));
     }
   }
   return bits;

@@ -104,20 +104,25 @@ enum Msg : uint8_t {
   kObjInfo1,
   kObjInfo2,
   kObjInfo3,
+  kLaneModel,
   kMsgCount
 };
 inline constexpr int kObjectSlots = 4;
 
-// FAULT_BITS: bit m (m < kMsgCount) = message m invalid; then conditions.
+// FAULT_BITS: bit m = message m invalid, the lane model sharing the lane info's bit (both are the
+// lane camera's); then conditions.
 inline constexpr uint16_t kFaultActuator = 1U << 13;   // steering or powertrain not available/faulted
 inline constexpr uint16_t kFaultCanBus = 1U << 14;     // bus-off, or a command frame not sent
 inline constexpr uint16_t kFaultRxBacklog = 1U << 15;  // more frames pending than one cycle reads
-static_assert(kMsgCount <= 13, "message bits must not collide with the condition bits");
+constexpr int fault_bit(int m) {
+  return m == kLaneModel ? kLaneInfo : m;
+}
+static_assert(kLaneModel == 13 && kMsgCount == 14, "message bits must not collide with the condition bits");
 
 // Which mode the loss of a message leads to.
 enum class Loss : uint8_t { kDegraded, kFault };
 
-inline constexpr int kMaxSignals = 4;
+inline constexpr int kMaxSignals = 5;
 struct SignalRange {
   Q16 lo;  // physical units of the signal (m, m/s, rad, ...), inclusive
   Q16 hi;
@@ -144,7 +149,8 @@ constexpr SignalRange kUnused = r(0.0, 0.0);
 // DBC), the reaction to its loss and its plausibility ranges from here.
 template <typename M>
 constexpr MessageCheck row(Loss loss, bool gated, uint8_t signal_count, SignalRange r0,
-                           SignalRange r1 = kUnused, SignalRange r2 = kUnused, SignalRange r3 = kUnused) {
+                           SignalRange r1 = kUnused, SignalRange r2 = kUnused, SignalRange r3 = kUnused,
+                           SignalRange r4 = kUnused) {
   static_assert(M::kTimeoutMs > 0, "a supervised message has a timeout in the DBC");
   return MessageCheck{M::kId,
                       M::kLength,
@@ -154,7 +160,7 @@ constexpr MessageCheck row(Loss loss, bool gated, uint8_t signal_count, SignalRa
                       loss,
                       gated,
                       signal_count,
-                      {r0, r1, r2, r3}};
+                      {r0, r1, r2, r3, r4}};
 }
 template <typename M>
 constexpr MessageCheck obj_motion() {
@@ -186,13 +192,16 @@ inline constexpr MessageCheck kChecks[kMsgCount] = {
         Loss::kFault, false, 2, detail::r(-8000.0, 8000.0),  // POS_X: the map's extent (DBC range 8388 m)
         detail::r(params::kRoad.right_road_edge - 2.0 * params::kRoad.lane_width,
                   params::kRoad.left_road_edge + 2.0 * params::kRoad.lane_width)),  // POS_Y
-    // VEH_LaneInfo: the lane the ego is in; the degraded mode keeps its last valid centre.
+    // VEH_LaneInfo: the lane the ego is in; the degraded mode keeps its last valid centre. Beyond
+    // the rows: LANE_INDEX < LANE_COUNT, and an index that changes only across a lane line
+    // (kLaneJumpBand) by one lane (FrameFacts::consistent, docs/model.md "Road geometry").
     detail::row<can::VehLaneInfo>(
-        Loss::kDegraded, false, 4,
-        detail::r(params::kRoad.right_road_edge, params::kRoad.left_road_edge),  // centre
-        detail::r(2.5, 5.0),   // LANE_WIDTH: narrowest .. widest public-road lanes
-        detail::r(0.0, 1.0),   // LANE_INDEX: 0 right, 1 left (the two-lane road)
-        detail::r(1.0, 2.0)),  // LANE_COUNT: the two-lane road
+        Loss::kDegraded, false, 5,
+        detail::r(-5.0 * 8, 5.0 * 8),  // LANE_CENTRE_Y: eight of the widest lanes either side
+        detail::r(2.5, 5.0),           // LANE_WIDTH: narrowest .. widest public-road lanes
+        detail::r(0.0, 7.0),           // LANE_INDEX: up to eight lanes
+        detail::r(1.0, 8.0),           // LANE_COUNT: no lane, no lane change function; the DBC's eight
+        detail::r(2.0, 40.0)),         // SPEED_LIMIT: 7 km/h .. v_phys_max (144 km/h)
     // VEH_SteerStatus: the measured wheel angle (bumpless engagement) and availability.
     detail::row<can::VehSteerStatus>(
         Loss::kDegraded, false, 1,
@@ -200,15 +209,23 @@ inline constexpr MessageCheck kChecks[kMsgCount] = {
     // VEH_PowertrainStatus: the measured a_x (bumpless engagement) and availability.
     detail::row<can::VehPowertrainStatus>(Loss::kDegraded, false, 1,
                                           detail::r(-10.0, 10.0)),  // AX_MEAS: 1 g either way
-    detail::obj_motion<can::VehObjMotion0>(),
-    detail::obj_motion<can::VehObjMotion1>(),
-    detail::obj_motion<can::VehObjMotion2>(),
-    detail::obj_motion<can::VehObjMotion3>(),
-    detail::obj_info<can::VehObjInfo0>(),
-    detail::obj_info<can::VehObjInfo1>(),
-    detail::obj_info<can::VehObjInfo2>(),
-    detail::obj_info<can::VehObjInfo3>(),
+    detail::obj_motion<can::VehObjMotion0>(), detail::obj_motion<can::VehObjMotion1>(),
+    detail::obj_motion<can::VehObjMotion2>(), detail::obj_motion<can::VehObjMotion3>(),
+    detail::obj_info<can::VehObjInfo0>(), detail::obj_info<can::VehObjInfo1>(),
+    detail::obj_info<can::VehObjInfo2>(), detail::obj_info<can::VehObjInfo3>(),
+    // VEH_LaneModel: the lane's clothoid at the ego (c0..c3); its loss degrades like the lane info.
+    detail::row<can::VehLaneModel>(
+        Loss::kDegraded, false, 4,
+        detail::r(-2.6, 2.6),         // LANE_OFFSET: half the widest lane, the CG is inside it
+        detail::r(-0.4, 0.4),         // LANE_HEADING: 23 deg; a change back at 5 m/s reaches 0.2 rad
+        detail::r(-10.0, 10.0),       // LANE_CURVATURE (1/km): radius >= 100 m, a_lat 2.8 m/s^2 at 16.67 m/s
+        detail::r(-1000.0, 1000.0)),  // LANE_CURV_RATE (1/km^2): clothoid A >= 32 m (the DBC's range)
 };
+
+// The lane index may change between two lane-info frames only by one lane and only with the CG
+// this close to the line between the two lanes (100 ms at 1.5 m/s lateral is 0.15 m; a camera's
+// lane assignment flips at the line).
+inline constexpr double kLaneJumpBand = 0.5;  // m
 
 // What the cycle learnt from decoding one frame of message m.
 struct FrameFacts {
@@ -218,6 +235,7 @@ struct FrameFacts {
   bool codec_in_range = true;    // false when the codec reported a raw value outside the DBC range
   uint8_t counter = 0;           // COUNTER, 0..15
   bool occupied = true;          // object slots: VALID (motion) / TRACK_ID != 0 (info)
+  bool consistent = true;        // the signals agree with each other and with what came before
   Q16 signal[kMaxSignals] = {};  // physical values in the row's range order
 };
 

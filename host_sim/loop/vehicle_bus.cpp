@@ -23,8 +23,15 @@ void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::ve
   LaneSignals<double> lane = VehicleFrameBuilder::straight_road_lane(ego);
   if (road_ != nullptr) {
     const LaneView v = road_->view(host.state.x, host.state.y, host.state.yaw);
-    lane = LaneSignals<double>{v.lane_centre_y, v.lane_width, static_cast<uint8_t>(v.lane),
-                               static_cast<uint8_t>(v.lane_count)};
+    lane = LaneSignals<double>{v.lane_centre_y,
+                               v.lane_width,
+                               static_cast<uint8_t>(v.lane),
+                               static_cast<uint8_t>(v.lane_count),
+                               v.speed_limit,
+                               v.offset,
+                               v.heading,
+                               v.kappa,
+                               v.dkappa};
   }
   const int n = frames_.build(cycle, ego, lane, slots, frames);
   out->insert(out->end(), frames, frames + n);

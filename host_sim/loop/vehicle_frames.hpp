@@ -20,7 +20,7 @@ namespace hlad::sim {
 
 inline constexpr uint32_t kVehicleCycleMs = 10U;  // the 10 ms control cycle the frames are due in
 inline constexpr int kObjectSlots = 4;            // VEH_ObjMotion_0..3 / VEH_ObjInfo_0..3
-inline constexpr int kMaxVehicleFrames = 16;      // 5 ego frames + sync + 2 per object slot, with room
+inline constexpr int kMaxVehicleFrames = 16;      // 6 ego frames + 2 syncs + 2 per object slot
 
 // The host as its own sensors measure it (SI units, ISO 8855 ground frame).
 template <typename Real>
@@ -40,6 +40,11 @@ struct LaneSignals {
   Real lane_width;     // m
   uint8_t lane_index;  // 0 = rightmost
   uint8_t lane_count;
+  Real speed_limit;  // m/s
+  Real offset;       // m, the CG from the lane centre, left + (c0)
+  Real heading;      // rad, the yaw relative to the lane (c1)
+  Real kappa;        // 1/m, the lane centre's curvature (c2)
+  Real dkappa;       // 1/m^2, its rate along the lane (c3)
 };
 
 // Another vehicle in an object slot; valid = false leaves the slot empty (all signals 0).
@@ -126,6 +131,7 @@ class VehicleFrameBuilder {
     n += 2;
     secoc_.end_cycle();
     if (due(cycle, can::VehLaneInfo::kPeriodMs)) out[n++] = seal(lane_info(lane), 4);
+    if (due(cycle, can::VehLaneModel::kPeriodMs)) out[n++] = seal(lane_model(lane), 14);
     if (due(cycle, can::VehObjMotion0::kPeriodMs)) {
       n = object_slot<can::VehObjMotion0, can::VehObjInfo0>(objects[0], ego, 5, out, n);
       n = object_slot<can::VehObjMotion1, can::VehObjInfo1>(objects[1], ego, 7, out, n);
@@ -155,9 +161,12 @@ class VehicleFrameBuilder {
     constexpr Real kLeft = static_cast<Real>(params::kRoad.left_lane_centre);
     constexpr Real kRight = static_cast<Real>(params::kRoad.right_lane_centre);
     constexpr Real kWidth = static_cast<Real>(params::kRoad.lane_width);
+    constexpr Real kLimit = static_cast<Real>(params::kRoad.v_max);
     const bool left = e.y > kLine;
-    return LaneSignals<Real>{left ? kLeft : kRight, kWidth,
-                             left ? can::VehLaneInfo::kLaneIndexLeft : can::VehLaneInfo::kLaneIndexRight, 2U};
+    const Real centre = left ? kLeft : kRight;
+    return LaneSignals<Real>{centre, kWidth,       static_cast<uint8_t>(left ? 1U : 0U), 2U,
+                             kLimit, e.y - centre, frames_detail::wrap_pi(e.yaw),        Real(0),
+                             Real(0)};
   }
 
  private:
@@ -198,6 +207,19 @@ class VehicleFrameBuilder {
     m.lane_width = frames_detail::to_q16(l.lane_width);
     m.lane_index = l.lane_index;
     m.lane_count = l.lane_count;
+    m.speed_limit = frames_detail::to_q16(l.speed_limit);
+    return m;
+  }
+  // The camera-style clothoid, curvature in 1/km and its rate in 1/km^2 (the DBC's units).
+  template <typename Real>
+  static can::VehLaneModel lane_model(const LaneSignals<Real>& l) {
+    can::VehLaneModel m{};
+    m.lane_offset = frames_detail::to_q16(l.offset);
+    m.lane_heading = frames_detail::to_q16(l.heading);
+    m.lane_curvature = frames_detail::to_q16(l.kappa * Real(1000));
+    const Real rate = l.dkappa * Real(1000000);
+    const Real clamped = rate > Real(1023) ? Real(1023) : (rate < Real(-1024) ? Real(-1024) : rate);
+    m.lane_curv_rate = static_cast<int16_t>(clamped < Real(0) ? clamped - Real(0.5) : clamped + Real(0.5));
     return m;
   }
   // Offsets object minus host in the ground frame (the CAN contract); an empty slot stays zero.
@@ -250,7 +272,7 @@ class VehicleFrameBuilder {
 
   static constexpr uint16_t kSyncPeriodCycles =
       static_cast<uint16_t>(can::VehFreshnessSync::kPeriodMs / kVehicleCycleMs);
-  uint8_t counters_[14] = {};  // one COUNTER per message, in the order above, then the sync
+  uint8_t counters_[15] = {};  // one COUNTER per message, in the order above, the sync, the lane model
   secoc::Cmac cmac_;
   secoc::Transmitter secoc_;
   bool steer_available_ = true;

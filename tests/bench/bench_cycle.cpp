@@ -49,7 +49,12 @@ struct Feeder {
       li.lane_centre_y = Q16::from_double(-3.0);
       li.lane_width = Q16::from_double(4.0);
       li.lane_count = 2;
+      li.speed_limit = Q16::from_double(16.67);
       send(li, 4);
+    }
+    if (k % 2 == 0) {
+      can::VehLaneModel lm{};
+      send(lm, 14);
     }
     if (k % 2 == 0) {
       can::VehObjMotion0 m0{};

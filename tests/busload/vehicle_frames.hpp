@@ -20,7 +20,7 @@ inline constexpr int kBusFramesPerCycle = 40;
 // The identifiers the ECU consumes (its acceptance filters must pass exactly these).
 inline bool ecu_consumes(uint32_t id) {
   return id == can::SimSync::kId || id == can::VehEgoMotion::kId || id == can::VehEgoPose::kId ||
-         id == can::VehLaneInfo::kId || id == can::VehSteerStatus::kId ||
+         id == can::VehLaneInfo::kId || id == can::VehLaneModel::kId || id == can::VehSteerStatus::kId ||
          id == can::VehPowertrainStatus::kId || id == can::VehFreshnessSync::kId ||
          (id >= can::VehObjMotion0::kId && id <= can::VehObjInfo3::kId);
 }

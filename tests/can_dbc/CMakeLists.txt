@@ -47,7 +47,7 @@ set_tests_properties(test_dbcgen_rejects_a_missing_file PROPERTIES LABELS "unit;
 # The real DBC passes the checker, and the bus-load report prints.
 add_test(NAME test_dbcgen_reports_the_bus_load COMMAND hlad-dbcgen ${PROJECT_SOURCE_DIR}/can_dbc/hlad.dbc --report)
 set_tests_properties(test_dbcgen_reports_the_bus_load PROPERTIES LABELS "unit;can"
-                     PASS_REGULAR_EXPRESSION "bus load \\(worst-case stuffing\\): 166050 bit/s of 500000 = 33.21 %")
+                     PASS_REGULAR_EXPRESSION "bus load \\(worst-case stuffing\\): 172800 bit/s of 500000 = 34.56 %")
 # The DBC in a standard tool: Debian's canmatrix (python3-canmatrix, in the system interpreter).
 find_program(HLAD_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME test_dbc_loads_in_canmatrix

@@ -283,10 +283,11 @@ void test_unpack_reports_out_of_range_and_clamps(void**) {
   assert_int_equal(unpack(st, 8, &status), DecodeStatus::kOutOfRange);
   assert_int_equal(status.lc_state, 2);
 
-  uint8_t lane[8] = {0, 0, 0, 0x03, 0, 0, 0, 0};  // LANE_INDEX 3 > 1
+  uint8_t lane[8] = {0, 0, 0, 0x4F, 0, 0, 0, 0};  // LANE_INDEX 7 (in range), LANE_COUNT 9 > 8
   VehLaneInfo li;
   assert_int_equal(unpack(lane, 8, &li), DecodeStatus::kOutOfRange);
-  assert_int_equal(li.lane_index, 1);
+  assert_int_equal(li.lane_index, 7);
+  assert_int_equal(li.lane_count, 8);
 }
 
 void test_unpack_rejects_a_wrong_length_for_every_message(void**) {
@@ -370,11 +371,11 @@ void test_message_table_matches_the_can_contract(void**) {
     uint32_t period, timeout;
   };
   const Row rows[] = {{0x010, 10, 0},   {0x100, 10, 50},  {0x101, 10, 50},   {0x102, 100, 0},
-                      {0x110, 10, 50},  {0x111, 10, 50},  {0x120, 100, 500}, {0x130, 10, 50},
-                      {0x131, 10, 50},  {0x132, 100, 0},  {0x200, 20, 100},  {0x201, 20, 100},
-                      {0x202, 20, 100}, {0x203, 20, 100}, {0x204, 20, 100},  {0x205, 20, 100},
-                      {0x206, 20, 100}, {0x207, 20, 100}, {0x300, 10, 0}};
-  assert_int_equal(kMessageCount, 19);
+                      {0x110, 10, 50},  {0x111, 10, 50},  {0x120, 100, 500}, {0x121, 20, 100},
+                      {0x130, 10, 50},  {0x131, 10, 50},  {0x132, 100, 0},   {0x200, 20, 100},
+                      {0x201, 20, 100}, {0x202, 20, 100}, {0x203, 20, 100},  {0x204, 20, 100},
+                      {0x205, 20, 100}, {0x206, 20, 100}, {0x207, 20, 100},  {0x300, 10, 0}};
+  assert_int_equal(kMessageCount, 20);
   // Secured (SecOC profile 1): the two commands and the actuator status, data id = CAN id.
   for (int i = 0; i < kMessageCount; ++i) {
     const uint32_t id = kMessages[i].id;
@@ -398,8 +399,8 @@ void test_message_table_matches_the_can_contract(void**) {
 
 // Bus load at the DBC's cycle times, worst-case bit stuffing of a standard data frame:
 // 47 + 8*dlc + floor((34 + 8*dlc - 1)/4) bits. By hand: dlc 8 -> 135 bits; 8 messages at
-// 10 ms (800 frames/s), 8 at 20 ms (400/s), 3 at 100 ms (lane info and the two freshness syncs,
-// 30/s): 1230 frames/s * 135 = 166050 bit/s = 33.21 % of 500 kbit/s.
+// 10 ms (800 frames/s), 9 at 20 ms (the objects and the lane model, 450/s), 3 at 100 ms (lane info
+// and the two freshness syncs, 30/s): 1280 frames/s * 135 = 172800 bit/s = 34.56 % of 500 kbit/s.
 void test_bus_load_at_the_dbc_cycle_times(void**) {
   long bits_per_s = 0;
   for (const auto& m : kMessages) {
@@ -408,7 +409,7 @@ void test_bus_load_at_the_dbc_cycle_times(void**) {
   }
   std::printf("bus load: %ld bit/s of %u bit/s = %.2f %% (worst-case stuffing, %d messages)\n", bits_per_s,
               kBitrate, 100.0 * static_cast<double>(bits_per_s) / kBitrate, kMessageCount);
-  assert_int_equal(bits_per_s, 166050);
+  assert_int_equal(bits_per_s, 172800);
 }
 
 }  // namespace

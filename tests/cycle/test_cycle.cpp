@@ -149,7 +149,16 @@ class Rig {
       m.lane_width = Q16::from_double(4.0);
       m.lane_index = ego.y > -1.0 ? 1 : 0;
       m.lane_count = 2;
+      m.speed_limit = Q16::from_double(params::kRoad.v_max);
       m.counter = next(4);
+      can::pack(m, d);
+      send(m.kId, d, true);
+    }
+    if (script.send_lane && k % 2 == 0) {  // the straight road's clothoid: offset and heading only
+      can::VehLaneModel m{};
+      m.lane_offset = Q16::from_double(ego.y - (ego.y > -1.0 ? 1.0 : -3.0));
+      m.lane_heading = Q16::from_double(ego.yaw);
+      m.counter = next(14);
       can::pack(m, d);
       send(m.kId, d, true);
     }

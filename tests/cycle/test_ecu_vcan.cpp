@@ -147,9 +147,16 @@ class Vehicle {
       li.lane_centre_y = Q16::from_double(-3.0);
       li.lane_width = Q16::from_double(4.0);
       li.lane_count = 2;
+      li.speed_limit = Q16::from_double(16.67);
       li.counter = next(4);
       can::pack(li, d);
       send(li.kId, d, true);
+    }
+    if (k % 2 == 0) {
+      can::VehLaneModel lm{};  // in the right lane's centre, straight
+      lm.counter = next(14);
+      can::pack(lm, d);
+      send(lm.kId, d, true);
     }
     if (k % 2 == 0) {
       can::VehObjMotion0 m0{};

@@ -311,6 +311,48 @@ void test_fault_matrix_subset_every_kind_phase_and_set(void**) {
   check_rows(rows);
 }
 
+// Bad lane info (docs/model.md, "Road geometry"): no lanes, a lane that does not exist, a lane
+// too wide, a curvature beyond the function's roads, a lane index that jumps while the car stays
+// in its lane. Each is rejected by the check rows (5 in a row: degraded), the ECU never steers to
+// a lane that does not exist, and it is active again after the fault.
+void test_bad_lane_info_is_rejected_and_degrades(void**) {
+  const char* kSpecs[] = {
+      "range:VEH_LaneInfo@1+2,signal=LANE_COUNT,value=0",
+      "range:VEH_LaneInfo@1+2,signal=LANE_INDEX,value=2",  // index >= count on the two-lane road
+      "range:VEH_LaneInfo@1+2,signal=LANE_WIDTH,value=6",
+      "range:VEH_LaneModel@1+2,signal=LANE_CURVATURE,value=12",  // 1/km: an 83 m radius
+      "range:VEH_LaneInfo@1+2,signal=LANE_INDEX,value=1",  // the left lane claimed from the right lane's
+                                                           // centre
+  };
+  const double centres[] = {params::kRoad.right_lane_centre, params::kRoad.left_lane_centre};
+  for (const char* spec : kSpecs) {
+    FaultInjector inj({parse_ok(spec)});
+    RunOptions opt;
+    opt.id.set = ScenarioSet::kConstantSpeed;
+    opt.id.case_no = 5;
+    opt.id.model = "HLM-A";
+    opt.duration_s = 8.0;
+    opt.faults = &inj;
+    std::unique_ptr<EcuLink> link = make_embedded_link();
+    const RunResult r = run_scenario(opt, *link);
+    assert_true(r.error.empty());
+    int worst = 1, end_mode = -1;
+    for (const Sample& s : r.samples) {
+      if (s.t > 1.0 && s.t < 3.6) worst = std::max(worst, s.host_mode);
+      end_mode = s.host_mode;
+      if (s.kappa_valid) {  // every target the ECU names is a lane of the road
+        assert_true(std::fabs(s.host_target_y - centres[0]) < 0.01 ||
+                    std::fabs(s.host_target_y - centres[1]) < 0.01);
+      }
+    }
+    printf("%s: worst mode %d in the fault, %d at the end, min gap %.2f m\n", spec, worst, end_mode,
+           r.metrics.min_gap_m);
+    assert_int_equal(worst, 2);     // degraded, not fault: the lane is not the car's state
+    assert_int_equal(end_mode, 1);  // active again
+    assert_true(r.metrics.min_gap_m > 0.0);
+  }
+}
+
 // The 5 s examples that opened the work on the minimal-risk manoeuvres: each one a run that must
 // not end in a collision any more, with the behaviour the example asked for.
 struct Example {
@@ -370,6 +412,7 @@ int main() {
       cmocka_unit_test(test_classic_fault_matrix_no_collision_timely_safe_mode_spoof_detected_resumes),
       cmocka_unit_test(test_fault_matrix_subset_every_kind_phase_and_set),
       cmocka_unit_test(test_five_second_examples_end_without_collision),
+      cmocka_unit_test(test_bad_lane_info_is_rejected_and_degrades),
       cmocka_unit_test(test_case9_lane_change_completes_under_spoof_forge_and_replay),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -221,7 +221,13 @@ class Harness {
       li.lane_width = Q16::from_double(4.0);
       li.lane_index = left ? 1 : 0;
       li.lane_count = 2;
+      li.speed_limit = Q16::from_double(16.67);
       send(li, 4, mut, r);
+    }
+    if (k % 2 == 0) {
+      can::VehLaneModel lm{};
+      lm.lane_offset = Q16::from_double(plant_.y - (plant_.y > -1.0 ? 1.0 : -3.0));
+      send(lm, 14, mut, r);
     }
     if (k % 2 == 0) {
       const double t = k * 0.01;

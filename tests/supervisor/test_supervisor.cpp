@@ -54,6 +54,10 @@ void test_supervisor_check_table_matches_contract(void**) {
   assert_true(kChecks[kEgoPose].loss == Loss::kFault);
   assert_true(kChecks[kLaneInfo].loss == Loss::kDegraded);
   assert_true(kChecks[kObjInfo3].loss == Loss::kDegraded);
+  assert_int_equal(kChecks[kLaneModel].id, 0x121);
+  assert_int_equal(kChecks[kLaneModel].timeout_ms, 100);
+  assert_true(kChecks[kLaneModel].loss == Loss::kDegraded);
+  assert_int_equal(fault_bit(kLaneModel), kLaneInfo);  // one FAULT_BITS bit for the lane camera
   for (int m = 0; m < kMsgCount; ++m) {
     assert_true(kChecks[m].timeout_ms >= 2 * kChecks[m].period_ms);
   }
@@ -88,6 +92,7 @@ void test_supervisor_timeout_invalidates_message(void**) {
   li.signal[1] = Q16::from_double(4.0);
   li.signal[2] = Q16::from_int(0);
   li.signal[3] = Q16::from_int(2);
+  li.signal[4] = Q16::from_double(16.67);
   assert_true(mon.on_frame(kLaneInfo, li, 0) == Verdict::kAccepted);
   mon.update(499000);
   assert_true(mon.valid(kLaneInfo));
