@@ -627,6 +627,13 @@ Radians Ecu::steer(Meters y_target) {
   si.y_target =
       near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort) ||
                                     (fresh && status_.lc_state != 0U));
+  // The lane's curve from the lane camera while its model is valid (else the straight-road law):
+  // the curvature and the CG's distance to the inner edge (docs/model.md, "Road geometry").
+  if (monitor_.valid(sv::kLaneModel) && monitor_.valid(sv::kLaneInfo)) {
+    si.kappa_per_km = in_.lane_curvature_per_km;
+    const Meters half = in_.lane_width.div_int(2);
+    si.inner_edge = in_.lane_curvature_per_km > Q16::zero() ? half - in_.lane_offset : half + in_.lane_offset;
+  }
   return steering_.step(si).delta_f;
 }
 

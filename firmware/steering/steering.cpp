@@ -6,6 +6,30 @@
 namespace hlad::steering {
 namespace {
 
+// atan(len kappa) for a length (Q16 m) and a curvature (Q16 1/km): |len kappa| <= 0.1 here.
+Radians atan_len_kappa(Meters len, Q16 kappa_per_km) {
+  const int64_t lk_q32 = int64_t{len.raw()} * kappa_per_km.raw();  // Q32 m/km
+  return fx::atan(Q24::from_raw(static_cast<int32_t>((lk_q32 / 1000) >> 8)));
+}
+
+// The tangent point on the inner edge, seen from a CG at distance edge inside it on a curve of
+// radius R = 1 / |kappa| (Eq. 15): theta = arccos((R - edge) / R) = atan2(sqrt(e (2 - e)), 1 - e)
+// with e = edge |kappa|, towards the inside of the curve. kappa = 0 or edge <= 0: 0.
+Radians tangent_angle(Q16 kappa_per_km, Meters edge) {
+  if (kappa_per_km == Q16::zero() || edge <= Meters::zero()) {
+    return Radians::zero();
+  }
+  const int64_t k = kappa_per_km.raw() < 0 ? -int64_t{kappa_per_km.raw()} : int64_t{kappa_per_km.raw()};
+  const int64_t e_q30 = ((int64_t{edge.raw()} * k) >> 2) / 1000;  // Q16 x Q16 = Q32, 1/km -> 1/m
+  const int64_t one = int64_t{1} << 30;
+  if (e_q30 >= one) {
+    return kappa_per_km > Q16::zero() ? fx::kHalfPi : -fx::kHalfPi;  // beyond the centre: abeam
+  }
+  const uint32_t sin_q30 = fx::kernel::isqrt64(static_cast<uint64_t>(e_q30 * (2 * one - e_q30)));
+  const Radians t = Radians::from_raw(fx::kernel::atan2_raw_q24(int64_t{sin_q30}, one - e_q30));
+  return kappa_per_km > Q16::zero() ? t : -t;
+}
+
 using wide::mul_shift;
 
 constexpr int64_t kQ24ToW48 = int64_t{1}
@@ -63,6 +87,7 @@ void LateralController::reset() {
   y_prev_ = Meters::zero();
   phi_prev_ = Radians::zero();
   far_len_prev_ = Meters::zero();
+  tangent_prev_ = Radians::zero();
   target_prev_ = Meters::zero();
   still_ = 0;
 }
@@ -76,11 +101,14 @@ Outputs LateralController::step(const Inputs& in) {
   const int64_t star48 = static_cast<int64_t>(o.delta_f_star.raw()) * kQ24ToW48;
   lag_ += mul_shift(star48 - lag_, p_.lag_gain.raw(), 30);
   o.delta_lag = w48_to_q24(lag_);
+  // The curve's own steering, outside the brain: the kinematic angle of the lane's curvature,
+  // tan delta = L kappa (docs/model.md, "Road geometry"); zero on a straight road.
+  o.delta_curve = atan_len_kappa(p_.wheelbase, in.kappa_per_km);
 
   // Output limits: magnitude, then rate; the lag state is not touched (no wind-up).
-  const Radians magnitude_limited = clamp(o.delta_lag, -p_.delta_f_max, p_.delta_f_max);
+  const Radians magnitude_limited = clamp(o.delta_lag + o.delta_curve, -p_.delta_f_max, p_.delta_f_max);
   const Radians out = clamp(magnitude_limited, out_ - p_.delta_step_max, out_ + p_.delta_step_max);
-  o.limited = out != o.delta_lag;
+  o.limited = out != o.delta_lag + o.delta_curve;
   out_ = out;
   o.delta_f = out;
   return o;
@@ -89,18 +117,26 @@ Outputs LateralController::step(const Inputs& in) {
 // The two-point preview: e_N (Eq. 13), theta_N (Eq. 14), theta_F and its filtered derivative;
 // and how long Y_N has been still (the learning gate).
 void LateralController::preview(const Inputs& in, Outputs* o) {
-  const Radians phi = fx::wrap_pi(in.yaw);
+  // In the road frame (y, phi relative to the lane, Y_N on the lane's centre line): on a curve phi
+  // is the velocity's heading, the body's plus the slip the curve needs (tan beta = b_r kappa);
+  // the far point is the tangent point (Eq. 15). On a straight road both terms are zero.
+  const Radians phi = fx::wrap_pi(in.yaw) + atan_len_kappa(p_.b_r, in.kappa_per_km);
   const MetersPerSecond v = max(in.v_x, p_.v_min);
   const Meters dy = in.y_target - in.y;
-  const Meters near_len = mul<Meters>(p_.tau_N, v);                          // tau_N v_x
-  const Meters far_len = mul<Meters>(p_.tau_F, v);                           // tau_F v_x
+  const Meters near_len = mul<Meters>(p_.tau_N, v);  // tau_N v_x
+  const Meters far_len = mul<Meters>(p_.tau_F, v);   // tau_F v_x
+  // The far point: the tangent point when it lies within the far preview distance, else the
+  // centre line's point at it (seen at kappa L_F / 2 from the lane's tangent).
+  const Radians tangent_pt = tangent_angle(in.kappa_per_km, in.inner_edge);
+  const Radians centre_pt = atan_len_kappa(far_len.div_int(2), in.kappa_per_km);
+  const Radians tangent = abs(tangent_pt) < abs(centre_pt) ? tangent_pt : centre_pt;
   o->e_n = clamp(dy - mul<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
   o->theta_n = fx::atan2(dy, near_len) - phi;                                // Eq. 14
-  const Radians far_now = fx::atan2(dy, far_len);
-  o->theta_f = far_now - phi;  // the far point on the centre line
+  const Radians far_now = fx::atan2(dy, far_len) + tangent;
+  o->theta_f = far_now - phi;  // the far point: on the centre line ahead, or the tangent point
   if (have_prev_) {
     // On measurement: the previous far angle with today's Y_N (no kick at a Y_N switch).
-    const Radians far_prev = fx::atan2(in.y_target - y_prev_, far_len_prev_);
+    const Radians far_prev = fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev_;
     const Radians change = (far_now - far_prev) - fx::wrap_pi(phi - phi_prev_);
     const RadiansPerSecond raw =
         clamp(mul<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
@@ -114,6 +150,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   y_prev_ = in.y;
   phi_prev_ = phi;
   far_len_prev_ = far_len;
+  tangent_prev_ = tangent;
   target_prev_ = in.y_target;
   o->dtheta_f = w48_to_q24(dtheta_);
 }

@@ -174,6 +174,8 @@ struct Params {
   Radians delta_f_max;
   Radians delta_step_max;  // delta_f_rate_max * dt
   MetersPerSecond v_min;
+  Meters wheelbase;  // m, b_f + b_r: the curve's kinematic steering angle
+  Meters b_r;        // m, CG to rear axle: the body's slip on a curve
 };
 
 // The learning rule a set is made with ([steering] learn_design).
@@ -270,6 +272,8 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   p.delta_f_max = Radians::from_double(s.delta_f_max);
   p.delta_step_max = Radians::from_double(s.delta_f_rate_max * dt);
   p.v_min = MetersPerSecond::from_double(s.v_x_min_preview);
+  p.wheelbase = Meters::from_double(params::kVehicle.b_f + params::kVehicle.b_r);
+  p.b_r = Meters::from_double(params::kVehicle.b_r);
   return p;
 }
 
@@ -364,12 +368,18 @@ struct Inputs {
   Radians yaw;          // phi (any value; wrapped to +-pi inside)
   MetersPerSecond v_x;  // longitudinal speed
   Meters y_target;      // Y_N: the near point on the centre of the lane being followed
+  // The lane's curve (docs/model.md, "Road geometry"): y, yaw and Y_N are in the road frame; the
+  // curvature of the lane at the car (1/km, left +, |.| <= 16) and the distance from the CG to the
+  // lane's inner edge on that curve (the tangent point's edge). Zero: the straight road's law.
+  Q16 kappa_per_km = Q16::zero();
+  Meters inner_edge = Meters::zero();
 };
 
 struct Outputs {
   Radians delta_f;            // front wheel angle to the vehicle, limited (|.| <= delta_f_max, rate)
   Radians delta_f_star;       // Eq. 18 (trimmed, range-guarded), the brain's ideal angle
   Radians delta_lag;          // Eq. 22 before the limits
+  Radians delta_curve;        // the lane curvature's kinematic angle, added after the lag
   Meters e_n;                 // Eq. 13
   Radians theta_n;            // Eq. 14
   Radians theta_f;            // far-point angle (the far point on the lane centre)
@@ -420,6 +430,7 @@ class LateralController {
   Meters y_prev_{};
   Radians phi_prev_{};
   Meters far_len_prev_{};
+  Radians tangent_prev_{};  // the tangent point's angle to the lane at the previous step
   Meters target_prev_{};
   uint32_t still_ = 0;  // steps Y_N has not moved (saturates at hold_cycles)
 };

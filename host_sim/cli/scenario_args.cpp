@@ -12,7 +12,7 @@ constexpr double kMaxDuration = 3600.0;  // s, the longest run the simulator acc
 bool parse_flag(const char* flag, const std::string& v, ScenarioArgs* a, std::string* err) {
   if (std::strcmp(flag, "--scenario") == 0) {
     a->have_set = parse_set(v, &a->id.set);
-    if (!a->have_set) *err = "--scenario must be constant-speed or interaction (got '" + v + "')";
+    if (!a->have_set) *err = "--scenario must be constant-speed, interaction or curve (got '" + v + "')";
     return a->have_set;
   }
   if (std::strcmp(flag, "--case") == 0) {
@@ -35,6 +35,7 @@ bool parse_flag(const char* flag, const std::string& v, ScenarioArgs* a, std::st
       *err = "--duration must be in (0, 3600] s (got '" + v + "')";
       return false;
     }
+    a->have_duration = true;
     return true;
   }
   a->out_dir = v;  // --out

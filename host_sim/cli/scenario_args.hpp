@@ -14,6 +14,7 @@ struct ScenarioArgs {
   double duration_s = kRunDuration;
   std::string out_dir;
   bool have_set = false, have_case = false, have_model = false, have_competitor = false;
+  bool have_duration = false;  // else the scene's own (run_duration)
 };
 
 enum class Taken { kNo, kYes, kError };

@@ -185,6 +185,19 @@ RoadFrame Road::project(double x, double y) const {
   return f;
 }
 
+VehicleState Road::to_road(const VehicleState& g) const {
+  const RoadFrame f = project(g.x, g.y);
+  return VehicleState{g.vx, g.yaw - f.heading, f.s, f.d};
+}
+
+void Road::road_rates(const VehicleState& g, double dx, double dy, double r, double* dd, double* dyaw) const {
+  const RoadFrame f = project(g.x, g.y);
+  const double c = std::cos(f.heading), s = std::sin(f.heading);
+  *dd = -dx * s + dy * c;
+  const double ds = (dx * c + dy * s) / (1.0 - f.kappa * f.d);  // the foot point's speed
+  *dyaw = r - f.kappa * ds;
+}
+
 LaneView Road::view(double x, double y, double yaw) const {
   const RoadFrame f = project(x, y);
   LaneView v;
@@ -202,9 +215,7 @@ LaneView Road::view(double x, double y, double yaw) const {
   // The lane centre's curvature: the reference line's, seen at the lateral offset of the lane.
   v.kappa = f.kappa / (1.0 - f.kappa * centre);
   v.dkappa = f.dkappa;
-  double cx = 0.0, cy = 0.0;
-  to_ground(f.s, centre, &cx, &cy);
-  v.lane_centre_y = cy;
+  v.lane_centre = centre;
   return v;
 }
 

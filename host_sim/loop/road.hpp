@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hlad/params.hpp"
+#include "host_sim/loop/plant.hpp"
 
 namespace hlad::sim {
 
@@ -50,13 +51,13 @@ struct RoadFrame {
 struct LaneView {
   int lane = 0;
   int lane_count = 0;
-  double lane_width = 0.0;     // m
-  double offset = 0.0;         // m, the CG's lateral offset from the lane centre, left +  (c0)
-  double heading = 0.0;        // rad, the car's yaw relative to the lane, left +           (c1)
-  double kappa = 0.0;          // 1/m, the lane's curvature at the CG                        (c2)
-  double dkappa = 0.0;         // 1/m^2, its rate along the lane                             (c3)
-  double speed_limit = 0.0;    // m/s
-  double lane_centre_y = 0.0;  // m, ground-frame Y of the lane centre at the CG's foot point
+  double lane_width = 0.0;   // m
+  double offset = 0.0;       // m, the CG's lateral offset from the lane centre, left +  (c0)
+  double heading = 0.0;      // rad, the car's yaw relative to the lane, left +           (c1)
+  double kappa = 0.0;        // 1/m, the lane's curvature at the CG                        (c2)
+  double dkappa = 0.0;       // 1/m^2, its rate along the lane                             (c3)
+  double speed_limit = 0.0;  // m/s
+  double lane_centre = 0.0;  // m, the lane centre's offset from the reference line (the pose's frame)
 };
 
 class Road {
@@ -77,6 +78,10 @@ class Road {
   RoadFrame project(double x, double y) const;
   // The host's lane at CG (x, y) with yaw.
   LaneView view(double x, double y, double yaw) const;
+  // A ground-frame state in the road frame: x = s, y = d, yaw relative to the reference line; and
+  // a ground velocity (dx, dy) and yaw rate r as ds/dt-free rates: dd/dt and r - kappa ds/dt.
+  VehicleState to_road(const VehicleState& g) const;
+  void road_rates(const VehicleState& g, double dx, double dy, double r, double* dd, double* dyaw) const;
 
  private:
   struct Node {  // the reference line at the start of a segment

@@ -20,7 +20,23 @@ constexpr double kIaV2V[3] = {9.0, 10.5, 12.0};
 }  // namespace
 
 const char* set_name(ScenarioSet s) {
-  return s == ScenarioSet::kConstantSpeed ? "constant-speed" : "interaction";
+  return s == ScenarioSet::kConstantSpeed ? "constant-speed"
+         : s == ScenarioSet::kInteraction ? "interaction"
+                                          : "curve";
+}
+
+double run_duration(ScenarioSet s) {
+  return s == ScenarioSet::kCurve ? kCurveDuration : kRunDuration;
+}
+
+RoadSpec scenario_road(const ScenarioId& id) {
+  if (id.set != ScenarioSet::kCurve) return paper_road();
+  RoadSpec r = paper_road();
+  const double k = 1.0 / kCurveRadius;
+  r.segments = {RoadSegment{100.0, 0.0, 0.0}, RoadSegment{kCurveArcStart - 100.0, 0.0, k},
+                RoadSegment{1200.0, k, k}};
+  r.speed_limit = kCurveSpeeds[id.case_no == 2 ? 1 : 0];
+  return r;
 }
 
 bool parse_set(const std::string& text, ScenarioSet* out) {
@@ -32,11 +48,15 @@ bool parse_set(const std::string& text, ScenarioSet* out) {
     *out = ScenarioSet::kInteraction;
     return true;
   }
+  if (text == "curve") {
+    *out = ScenarioSet::kCurve;
+    return true;
+  }
   return false;
 }
 
 int case_count(ScenarioSet s) {
-  return s == ScenarioSet::kConstantSpeed ? 9 : 3;
+  return s == ScenarioSet::kConstantSpeed ? 9 : s == ScenarioSet::kInteraction ? 3 : 2;
 }
 
 std::string validate(const ScenarioId& id) {
@@ -46,7 +66,7 @@ std::string validate(const ScenarioId& id) {
   if (id.set == ScenarioSet::kInteraction && (id.competitor < 1 || id.competitor > 3)) {
     return "--competitor 1|2|3 is required for the interaction set";
   }
-  if (id.set == ScenarioSet::kConstantSpeed && id.competitor != 0) {
+  if (id.set != ScenarioSet::kInteraction && id.competitor != 0) {
     return "--competitor applies to the interaction set only";
   }
   bool known = false;
@@ -56,7 +76,9 @@ std::string validate(const ScenarioId& id) {
 }
 
 std::string run_name(const ScenarioId& id) {
-  std::string n = id.set == ScenarioSet::kConstantSpeed ? "cs" : "ia";
+  std::string n = id.set == ScenarioSet::kConstantSpeed ? "cs"
+                  : id.set == ScenarioSet::kInteraction ? "ia"
+                                                        : "curve";
   n += "_case" + std::to_string(id.case_no);
   if (id.set == ScenarioSet::kInteraction) n += "_c" + std::to_string(id.competitor);
   return n + "_" + id.model;
@@ -68,6 +90,17 @@ InitialConditions initial_conditions(const ScenarioId& id) {
   ic.host = VehicleState{kHostV, 0.0, kHostX, right};
   ic.v3 = VehicleState{kV3V, 0.0, kV3X, right};
   const int i = id.case_no - 1;
+  if (id.set == ScenarioSet::kCurve) {
+    // Road frame: the host at the road's start; the leader slow enough to be a reason to change
+    // (docs/model.md, "Decision rules") and placed so the change starts on the arc; V2 far behind.
+    // Case 1 starts on the arc (the change at 16.67 m/s inside the curve), case 2 on the straight
+    // (the entry at 25 m/s, then the change on the arc).
+    const double v = kCurveSpeeds[i == 1 ? 1 : 0];
+    ic.host = VehicleState{v, 0.0, i == 1 ? 0.0 : 200.0, right};
+    ic.v3 = i == 1 ? VehicleState{12.0, 0.0, 240.0, right} : VehicleState{8.0, 0.0, 320.0, right};
+    ic.v2 = VehicleState{v, 0.0, -400.0, left};
+    return ic;
+  }
   if (id.set == ScenarioSet::kConstantSpeed) {
     ic.v2 = VehicleState{kCsV2V[i % 3], 0.0, kCsV2X[i / 3], left};
   } else {

@@ -6,10 +6,14 @@
 #include <string>
 
 #include "host_sim/loop/plant.hpp"
+#include "host_sim/loop/road.hpp"
 
 namespace hlad::sim {
 
-enum class ScenarioSet { kConstantSpeed, kInteraction };
+// The paper's two sets, and the curved road (docs/model.md, "Road geometry"): case 1 at 16.67 m/s
+// from inside the curve, case 2 at 25 m/s from the straight before it, each behind a slow leader
+// in the right lane of a 250 m radius curve.
+enum class ScenarioSet { kConstantSpeed, kInteraction, kCurve };
 
 struct ScenarioId {
   ScenarioSet set = ScenarioSet::kConstantSpeed;
@@ -18,9 +22,9 @@ struct ScenarioId {
   std::string model = "HLM-A";
 };
 
-const char* set_name(ScenarioSet s);  // "constant-speed" | "interaction"
+const char* set_name(ScenarioSet s);  // "constant-speed" | "interaction" | "curve"
 bool parse_set(const std::string& text, ScenarioSet* out);
-int case_count(ScenarioSet s);  // 9 | 3
+int case_count(ScenarioSet s);  // 9 | 3 | 2
 // "" when valid, else what is wrong (names the field).
 std::string validate(const ScenarioId& id);
 // A short file-system-safe name: cs_case5_HLM-B, ia_case3_c1_HLM-A.
@@ -34,6 +38,17 @@ struct InitialConditions {
 InitialConditions initial_conditions(const ScenarioId& id);
 
 inline constexpr double kRunDuration = 15.0;  // s | "Scenarios" [choice]
+inline constexpr double kCurveDuration =
+    30.0;                            // s | choice: the curve entry, then a change on the arc and its settling
+double run_duration(ScenarioSet s);  // kRunDuration, or kCurveDuration for the curve
+
+// The curve scene's road: 100 m straight, a 60 m clothoid into a 250 m radius left arc of 1200 m,
+// two lanes as [road]; the speed limit the case's speed.
+inline constexpr double kCurveRadius = 250.0;             // m | issue: a 250 m radius curve
+inline constexpr double kCurveArcStart = 160.0;           // m along the road
+inline constexpr double kCurveSpeeds[2] = {16.67, 25.0};  // m/s | the paper's speed and 90 km/h
+// The scene's road: the paper's straight road for its sets (host_sim/loop/road.hpp).
+RoadSpec scenario_road(const ScenarioId& id);
 
 // IDM driver (Treiber) of a competitor (docs/model.md, "Scenarios" [choice]).
 enum class TriggerKind {

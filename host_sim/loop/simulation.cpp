@@ -31,9 +31,16 @@ class ClosedLoop {
   }
 
   // The run's road; false (and why in err) when its spec is unsound.
+  // The world's host start is in the road frame; the plant's state is in the ground frame.
   bool set_road(const RoadSpec& spec, std::string* err) {
     *err = road_.configure(spec);
-    return err->empty();
+    if (!err->empty()) return false;
+    const VehicleState start = world_.host_start();
+    double x = 0.0, y = 0.0, heading = 0.0, kappa = 0.0, dkappa = 0.0;
+    road_.pose_at(start.x, &x, &y, &heading, &kappa, &dkappa);
+    road_.to_ground(start.x, start.y, &x, &y);
+    host_.state = VehicleState{start.vx, start.yaw + heading, x, y};
+    return true;
   }
   // The host's lane now, in the road frame.
   LaneView lane_view() const { return road_.view(host_.state.x, host_.state.y, host_.state.yaw); }
@@ -76,7 +83,7 @@ class ClosedLoop {
     const std::vector<WorldObject>& objects = world_.objects();
     Sample s;
     s.t = seconds(now_us);
-    s.host = host_.state;
+    s.host = road_.to_road(host_.state);
     s.host_delta_f = host_.steer.angle();
     s.host_ax_cmd = actuators_.accel_target();
     s.host_kappa = c.kappa;
@@ -91,7 +98,7 @@ class ClosedLoop {
     if (objects.size() > 1) s.v3 = objects[1].state;
     s.host_ax = host_.powertrain.accel();
     s.host_delta_cmd = actuators_.steer_target();
-    s.host_yaw_rate = host_.yaw_rate();
+    s.host_yaw_rate = host_.yaw_rate();  // the body's (ground frame)
     s.host_lc_state = c.lc_state;
     s.host_target_y = c.target_y;
     s.host_hazard = c.hazard;
@@ -103,7 +110,7 @@ class ClosedLoop {
   void integrate(double t, const DriverCommand* host_cmd) {
     const int substeps = static_cast<int>(std::lround(kCycleUs * 1e-6 / kPlant.dt));
     for (int i = 0; i < substeps; ++i) {
-      const HostPose pose{host_.state, host_.lateral_speed(), host_.geom.length};
+      const HostPose pose = host_pose();
       if (host_cmd != nullptr) {
         host_.step_with_actuators(host_cmd->delta_cmd, host_cmd->ax_cmd, kPlant.dt);
       } else {
@@ -112,6 +119,17 @@ class ClosedLoop {
       world_.advance(t + i * kPlant.dt, kPlant.dt, pose);
     }
   }
+
+  // The host in the road frame, as the world's objects are.
+  HostPose host_pose() const {
+    const VehicleState d =
+        single_track_derivative(host_.state, 0.0, host_.delta_applied, host_.geom, host_.disturbance);
+    double dd = 0.0, dyaw = 0.0;
+    road_.road_rates(host_.state, d.x, d.y, d.yaw, &dd, &dyaw);
+    return HostPose{road_.to_road(host_.state), dd, host_.geom.length};
+  }
+  // The host in the ground frame (the plant's own state).
+  const VehicleState& host_ground() const { return host_.state; }
 
   void finish() {
     link_.stop();
@@ -176,13 +194,15 @@ RunResult run_scenario(const RunOptions& opt, EcuLink& link) {
     return r;
   }
   ClosedLoop loop(opt, link, world, &r);
-  if (!loop.set_road(opt.road != nullptr ? *opt.road : paper_road(), &r.error) || !loop.open_log(&r.error)) {
+  if (!loop.set_road(opt.road != nullptr ? *opt.road : scenario_road(opt.id), &r.error) ||
+      !loop.open_log(&r.error)) {
     link.stop();
     return r;
   }
   const int cycles = static_cast<int>(std::lround(opt.duration_s * 1e6 / kCycleUs));
   r.samples.reserve(static_cast<size_t>(cycles) + 1);
   r.lane.reserve(static_cast<size_t>(cycles) + 1);
+  r.ground.reserve(static_cast<size_t>(cycles) + 1);
   Progress progress(opt.progress, run_name(opt.id));
   for (int k = 0; k <= cycles; ++k) {
     const uint64_t now_us = static_cast<uint64_t>(k) * kCycleUs;
@@ -191,6 +211,7 @@ RunResult run_scenario(const RunOptions& opt, EcuLink& link) {
     r.facts.mode_max = std::max(r.facts.mode_max, s.host_mode);
     r.samples.push_back(s);
     r.lane.push_back(loop.lane_view());
+    r.ground.push_back(loop.host_ground());
     if (k == cycles) break;
     DriverCommand drv;
     if (opt.driver != nullptr) {

@@ -40,8 +40,10 @@ struct RunResult {
   std::vector<Sample> samples;  // 100 Hz, t = 0 .. duration
   Metrics metrics;
   RunFacts facts;
-  std::string error;           // non-empty: the run failed
-  std::vector<LaneView> lane;  // the host's lane per sample (road frame), beside samples
+  std::string error;  // non-empty: the run failed
+  // Beside samples (whose positions are in the road frame): the host's lane and its ground pose.
+  std::vector<LaneView> lane;
+  std::vector<VehicleState> ground;
 };
 
 RunResult run_scenario(const RunOptions& opt, EcuLink& link);

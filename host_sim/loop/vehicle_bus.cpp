@@ -10,12 +10,23 @@ namespace hlad::sim {
 
 void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::vector<WorldObject>& objects,
                               std::vector<hal::CanFrame>* out) {
-  const EgoSignals<double> ego{host.state.x,    host.state.y,       host.state.yaw,         host.state.vx,
-                               host.yaw_rate(), host.steer.angle(), host.powertrain.accel()};
+  EgoSignals<double> ego{host.state.x,    host.state.y,       host.state.yaw,         host.state.vx,
+                         host.yaw_rate(), host.steer.angle(), host.powertrain.accel()};
+  if (road_ != nullptr) {  // the pose in the road frame: distance along, offset, yaw to the road
+    const VehicleState r = road_->to_road(host.state);
+    const VehicleState d =
+        single_track_derivative(host.state, 0.0, host.delta_applied, host.geom, host.disturbance);
+    double dd = 0.0, dyaw = 0.0;
+    road_->road_rates(host.state, d.x, d.y, d.yaw, &dd, &dyaw);
+    ego.x = r.x;
+    ego.y = r.y;
+    ego.yaw = r.yaw;
+    ego.yaw_rate = dyaw;
+  }
   ObjectSignals<double> slots[kObjectSlots] = {};
   for (size_t i = 0; i < objects.size() && i < static_cast<size_t>(kObjectSlots); ++i) {
     const WorldObject& o = objects[i];
-    if (std::fabs(o.state.x - host.state.x) > kObjectSensorRange) continue;  // out of sight: an empty slot
+    if (std::fabs(o.state.x - ego.x) > kObjectSensorRange) continue;  // out of sight: an empty slot
     slots[i] = ObjectSignals<double>{true,       o.track_id, o.state.x,     o.state.y,
                                      o.state.vx, o.yaw_rate, o.geom.length, o.geom.width};
   }
@@ -23,7 +34,7 @@ void SensorPublisher::publish(uint32_t cycle, const Vehicle& host, const std::ve
   LaneSignals<double> lane = VehicleFrameBuilder::straight_road_lane(ego);
   if (road_ != nullptr) {
     const LaneView v = road_->view(host.state.x, host.state.y, host.state.yaw);
-    lane = LaneSignals<double>{v.lane_centre_y,
+    lane = LaneSignals<double>{v.lane_centre,
                                v.lane_width,
                                static_cast<uint8_t>(v.lane),
                                static_cast<uint8_t>(v.lane_count),

@@ -30,7 +30,9 @@ class SensorPublisher {
   // The simulated actuators authenticate their status with this key (the simulator: the test key).
   void provision(const secoc::Key& key) { frames_.provision(key, 0U); }
   void reset() { frames_.reset(); }
-  // The road the lane camera sees (nullptr: the paper's straight road from the parameters).
+  // The road the lane camera sees (nullptr: the paper's straight road from the parameters); with
+  // a road the ego pose goes out in its frame (POS_X the distance along the reference line, POS_Y
+  // the offset from it, YAW relative to it), as the world's objects are (host_sim/loop/world.hpp).
   void set_road(const Road* road) { road_ = road; }
   void publish(uint32_t cycle, const Vehicle& host, const std::vector<WorldObject>& objects,
                std::vector<hal::CanFrame>* out);

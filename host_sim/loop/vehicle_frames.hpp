@@ -36,7 +36,7 @@ struct EgoSignals {
 // The host's lane as the lane camera reports it (docs/model.md, "Road geometry").
 template <typename Real>
 struct LaneSignals {
-  Real lane_centre_y;  // m, ground-frame Y of the lane centre at the host's foot point
+  Real lane_centre_y;  // m, the lane centre's Y in the pose's frame (the road frame with a road model)
   Real lane_width;     // m
   uint8_t lane_index;  // 0 = rightmost
   uint8_t lane_count;

@@ -13,7 +13,9 @@
 
 namespace hlad::sim {
 
-// The host as the world sees it at the start of a plant step.
+// Positions in the world are in the road frame (host_sim/loop/road.hpp): x the distance along the
+// road's reference line, y the offset from it (left +), yaw relative to it; on the paper's straight
+// road that is the ground frame itself. The host as the world sees it at the start of a plant step.
 struct HostPose {
   VehicleState state;
   double lateral_speed = 0.0;  // m/s, dY/dt (Eq. 4)

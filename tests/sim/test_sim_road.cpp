@@ -31,7 +31,7 @@ void test_the_paper_road_is_the_ground_frame(void** /*state*/) {
       assert_true(f.kappa == 0.0 && f.heading == 0.0);
       const LaneView v = road.view(x, y, 0.02);
       assert_int_equal(v.lane, y > params::kRoad.lane_line ? 1 : 0);
-      assert_true(v.lane_centre_y ==
+      assert_true(v.lane_centre ==
                   (v.lane == 1 ? params::kRoad.left_lane_centre : params::kRoad.right_lane_centre));
       assert_int_equal(v.lane_count, 2);
       assert_true(v.speed_limit == params::kRoad.v_max);

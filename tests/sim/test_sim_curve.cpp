@@ -1,0 +1,86 @@
+// The curved road in closed loop (docs/model.md, "Road geometry"): lane keeping through the entry
+// of a 250 m radius curve at 25 m/s, and a lane change inside it at 16.67 and 25 m/s, both models.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "host_sim/loop/ecu_link.hpp"
+#include "host_sim/loop/simulation.hpp"
+#include "tests/cmocka_cxx.hpp"
+
+using namespace hlad;
+using namespace hlad::sim;
+
+namespace {
+
+constexpr double kKeepTol = 0.2;          // m | the acceptance bound after the entry transient
+constexpr double kEntryTransientS = 3.0;  // s after the arc's start: the transient's end
+constexpr double kSettleTol = 0.1;        // m from the target lane's centre at the end
+
+RunResult run_curve(int case_no, const char* model) {
+  RunOptions opt;
+  opt.id.set = ScenarioSet::kCurve;
+  opt.id.case_no = case_no;
+  opt.id.model = model;
+  opt.duration_s = run_duration(ScenarioSet::kCurve);
+  std::unique_ptr<EcuLink> link = make_embedded_link();
+  RunResult r = run_scenario(opt, *link);
+  assert_true(r.error.empty());
+  assert_int_equal(r.samples.size(), r.lane.size());
+  return r;
+}
+
+void check_curve_case(int case_no, const char* model) {
+  const RunResult r = run_curve(case_no, model);
+  const double v_case = kCurveSpeeds[case_no - 1];
+  double keep_max = 0.0, entry_max = 0.0, a_lat_max = 0.0, t_arc = -1.0, t_change = -1.0;
+  for (size_t i = 0; i < r.samples.size(); ++i) {
+    const Sample& s = r.samples[i];
+    const LaneView& l = r.lane[i];
+    a_lat_max = std::max(a_lat_max,
+                         std::fabs(s.host.vx * s.host_yaw_rate));  // the body's: the curve's share included
+    if (t_arc < 0.0 && s.host.x >= kCurveArcStart) t_arc = s.t;
+    if (t_change < 0.0 && s.host_decision != 0) t_change = s.t;
+    if (t_change >= 0.0 || l.lane != 0) continue;
+    if (t_arc >= 0.0 && s.t >= t_arc + kEntryTransientS) {
+      keep_max = std::max(keep_max, std::fabs(l.offset));
+    } else if (s.host.x >= 100.0) {
+      entry_max = std::max(entry_max, std::fabs(l.offset));
+    }
+  }
+  const LaneView& end = r.lane.back();
+  std::printf(
+      "curve case %d %s (%.2f m/s): entry peak %.3f m, keeping after it %.3f m, change at %.2f s "
+      "(s = %.1f m), end lane %d offset %.3f m, peak |a_lat| %.2f m/s^2, vx avg %.2f m/s\n",
+      case_no, model, v_case, entry_max, keep_max, t_change,
+      t_change >= 0 ? r.samples[static_cast<size_t>(t_change * 100 + 0.5)].host.x : -1.0, end.lane,
+      end.offset, a_lat_max, r.metrics.vx_avg_mps);
+  assert_true(keep_max <= kKeepTol);
+  assert_true(t_change >= 0.0);
+  assert_true(r.samples[static_cast<size_t>(t_change * 100 + 0.5)].host.x >
+              kCurveArcStart);  // inside the curve
+  assert_int_equal(end.lane, 1);
+  assert_true(std::fabs(end.offset) <= kSettleTol);
+  assert_true(a_lat_max <= params::kSupervisor.a_lat_max);
+  assert_true(r.metrics.min_gap_m > 0.0);
+}
+
+void test_curve_at_16_67_m_s_changes_inside_the_curve(void**) {
+  check_curve_case(1, "HLM-A");
+  check_curve_case(1, "HLM-B");
+}
+
+void test_curve_at_25_m_s_keeps_the_lane_and_changes_inside_the_curve(void**) {
+  check_curve_case(2, "HLM-A");
+  check_curve_case(2, "HLM-B");
+}
+
+}  // namespace
+
+int main() {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_curve_at_16_67_m_s_changes_inside_the_curve),
+      cmocka_unit_test(test_curve_at_25_m_s_keeps_the_lane_and_changes_inside_the_curve),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
