@@ -353,6 +353,38 @@ void test_bad_lane_info_is_rejected_and_degrades(void**) {
   }
 }
 
+// The speed limit comes from the bus (docs/model.md, "Road geometry"): a lower limit in VEH_LaneInfo
+// caps the target speed from the first frame that carries it (its 100 ms period), well within one
+// decision period, and the host slows towards it.
+void test_a_lower_speed_limit_on_the_bus_slows_the_host(void**) {
+  FaultInjector inj({parse_ok("range:VEH_LaneInfo@6+6,signal=SPEED_LIMIT,value=10")});
+  RunOptions opt;
+  opt.id.set = ScenarioSet::kConstantSpeed;
+  opt.id.case_no = 5;
+  opt.id.model = "HLM-A";
+  opt.duration_s = 12.0;
+  opt.faults = &inj;
+  std::unique_ptr<EcuLink> link = make_embedded_link();
+  const RunResult r = run_scenario(opt, *link);
+  assert_true(r.error.empty());
+  double t_react = -1.0, v_at_6 = 0.0, v_end = 0.0, ax_before = -10.0;
+  for (const Sample& s : r.samples) {
+    if (std::fabs(s.t - 6.0) < 0.005) v_at_6 = s.host.vx;
+    if (s.t > 5.5 && s.t < 6.0 - 1e-9) ax_before = std::max(ax_before, s.host_ax_cmd);
+    if (t_react < 0.0 && s.t >= 6.0 - 1e-9 && s.host_ax_cmd < -0.2) t_react = s.t - 6.0;
+    v_end = s.host.vx;
+  }
+  printf("speed limit 10 m/s on the bus at 6 s: v %.2f m/s then, a_x %.2f before, < -0.2 after %.2f s, v %.2f m/s "
+         "at 12 s\n",
+         v_at_6, ax_before, t_react, v_end);
+  assert_true(v_at_6 > 11.0);
+  assert_true(ax_before > -0.5);  // not braking before the limit came
+  // the next lane-info frame (0.1 s), the jerk limit's ramp to -0.2 (5 m/s^3: 0.05 s), one cycle
+  assert_true(t_react >= 0.0 && t_react <= 0.1 + 0.05 + 0.02);
+  assert_true(v_end < 10.5);
+  assert_true(r.metrics.min_gap_m > 0.0);
+}
+
 // The 5 s examples that opened the work on the minimal-risk manoeuvres: each one a run that must
 // not end in a collision any more, with the behaviour the example asked for.
 struct Example {
@@ -413,6 +445,7 @@ int main() {
       cmocka_unit_test(test_fault_matrix_subset_every_kind_phase_and_set),
       cmocka_unit_test(test_five_second_examples_end_without_collision),
       cmocka_unit_test(test_bad_lane_info_is_rejected_and_degrades),
+      cmocka_unit_test(test_a_lower_speed_limit_on_the_bus_slows_the_host),
       cmocka_unit_test(test_case9_lane_change_completes_under_spoof_forge_and_replay),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
