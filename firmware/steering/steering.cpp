@@ -6,7 +6,10 @@
 namespace hlad::steering {
 namespace {
 
-// atan(len kappa) for a length (Q16 m) and a curvature (Q16 1/km): |len kappa| <= 0.1 here.
+constexpr Q16 kKappaMaxPerKm = Q16::from_double(16.384);     // 1/km, the DBC's LANE_CURVATURE range
+constexpr Meters kInnerEdgeMax = Meters::from_double(10.0);  // m, two of the widest lanes
+
+// atan(len kappa) for a length (Q16 m, <= 46 m) and a curvature (Q16 1/km, <= 16.4): |.| <= 0.76.
 Radians atan_len_kappa(Meters len, Q16 kappa_per_km) {
   const int64_t lk_q32 = int64_t{len.raw()} * kappa_per_km.raw();  // Q32 m/km
   return fx::atan(Q24::from_raw(static_cast<int32_t>((lk_q32 / 1000) >> 8)));
@@ -92,7 +95,12 @@ void LateralController::reset() {
   still_ = 0;
 }
 
-Outputs LateralController::step(const Inputs& in) {
+Outputs LateralController::step(const Inputs& raw_in) {
+  // The curve inputs inside the ranges the fixed-point terms are proved for (the DBC's curvature,
+  // a CG at most a wide lane from the inner edge): out-of-range values act as the bound.
+  Inputs in = raw_in;
+  in.kappa_per_km = clamp(in.kappa_per_km, -kKappaMaxPerKm, kKappaMaxPerKm);
+  in.inner_edge = clamp(in.inner_edge, Meters::zero(), kInnerEdgeMax);
   Outputs o{};
   preview(in, &o);
   o.delta_f_star = brain(&o);

@@ -374,9 +374,11 @@ void test_a_lower_speed_limit_on_the_bus_slows_the_host(void**) {
     if (t_react < 0.0 && s.t >= 6.0 - 1e-9 && s.host_ax_cmd < -0.2) t_react = s.t - 6.0;
     v_end = s.host.vx;
   }
-  printf("speed limit 10 m/s on the bus at 6 s: v %.2f m/s then, a_x %.2f before, < -0.2 after %.2f s, v %.2f m/s "
-         "at 12 s\n",
-         v_at_6, ax_before, t_react, v_end);
+  printf(
+      "speed limit 10 m/s on the bus at 6 s: v %.2f m/s then, a_x %.2f before, < -0.2 after %.2f s, v %.2f "
+      "m/s "
+      "at 12 s\n",
+      v_at_6, ax_before, t_react, v_end);
   assert_true(v_at_6 > 11.0);
   assert_true(ax_before > -0.5);  // not braking before the limit came
   // the next lane-info frame (0.1 s), the jerk limit's ramp to -0.2 (5 m/s^3: 0.05 s), one cycle

@@ -353,6 +353,54 @@ static void test_learning_off_reproduces_the_fixed_gain_law_exactly(void** /*sta
   }
 }
 
+// On a curve (docs/model.md, "Road geometry"), hand-derived: the output adds atan(L kappa); phi is
+// the body's yaw plus atan(b_r kappa); theta_F is the tangent point, arccos((R - e) / R), when it
+// is nearer than tau_F v_x, else kappa tau_F v_x / 2; kappa = 0 is the straight-road law exactly;
+// an out-of-range curvature acts as the DBC's bound.
+static void test_the_curve_terms_match_their_geometry(void** /*state*/) {
+  const params::Model& pm = params::kHlmA;
+  const double L = params::kVehicle.b_f + params::kVehicle.b_r, b_r = params::kVehicle.b_r;
+  struct Case {
+    double kappa_per_km, edge, v;
+  };
+  // The first four see the centre line's point (the tangent point beyond tau_F v_x), the last two
+  // the tangent point (the CG near the inner edge).
+  const Case cases[] = {{4.0, 2.0, 25.0}, {-4.0, 1.5, 16.67}, {10.0, 0.3, 12.0},
+                        {1.0, 2.0, 30.0}, {4.0, 0.1, 25.0},   {-8.0, 0.05, 30.0}};
+  for (const Case& k : cases) {
+    LateralController c(steering::frozen(steering::kHlmA));
+    steering::Inputs in{Meters::from_double(-3.0), Radians::zero(), MetersPerSecond::from_double(k.v),
+                        Meters::from_double(-3.0)};
+    in.kappa_per_km = Q16::from_double(k.kappa_per_km);
+    in.inner_edge = Meters::from_double(k.edge);
+    const steering::Outputs o = c.step(in);
+    const double kappa = k.kappa_per_km / 1000.0, R = 1.0 / std::fabs(kappa);
+    const double tangent = std::acos((R - k.edge) / R), centre = std::fabs(kappa) * pm.tau_F * k.v / 2.0;
+    const double far = (kappa > 0 ? 1.0 : -1.0) * std::min(tangent, std::atan(centre));
+    const double phi = std::atan(b_r * kappa);
+    HLAD_ASSERT_NEAR(o.delta_curve.to_double(), std::atan(L * kappa), 2e-6);
+    HLAD_ASSERT_NEAR(o.theta_f.to_double(), far - phi, 2e-5);
+    HLAD_ASSERT_NEAR(o.theta_n.to_double(), -phi, 2e-6);  // on the centre line: only the slip
+  }
+  // kappa = 0: the same outputs as without the curve inputs.
+  LateralController a(steering::kHlmA), b(steering::kHlmA);
+  steering::Inputs plain{Meters::from_double(-3.0), Radians::from_double(0.01),
+                         MetersPerSecond::from_double(14.0), Meters::from_double(-2.0)};
+  steering::Inputs zero = plain;
+  zero.inner_edge = Meters::from_double(2.0);
+  for (int i = 0; i < 50; ++i) {
+    const steering::Outputs oa = a.step(plain), ob = b.step(zero);
+    assert_true(oa.delta_f == ob.delta_f && oa.theta_f == ob.theta_f && oa.dtheta_f == ob.dtheta_f);
+    assert_true(oa.delta_curve == Radians::zero());
+  }
+  // Far beyond the DBC's range: the bound's angle, no overflow.
+  LateralController big(steering::kHlmA);
+  steering::Inputs huge = plain;
+  huge.kappa_per_km = Q16::from_double(30000.0);
+  huge.inner_edge = Meters::from_double(1000.0);
+  HLAD_ASSERT_NEAR(big.step(huge).delta_curve.to_double(), std::atan(L * 16.384 / 1000.0), 2e-6);
+}
+
 // The lag is exact for a held input: a constant delta_f* gives delta*(1 - a^k) after k steps.
 static void test_lag_is_the_exact_zero_order_hold_discretisation(void** /*state*/) {
   const params::Model& pm = params::kHlmA;
@@ -666,6 +714,7 @@ int main(void) {
       cmocka_unit_test(test_lane_change_settles_within_iso_11270_for_both_models),
       cmocka_unit_test(test_every_corner_of_the_weight_bounds_is_a_safe_preview_law),
       cmocka_unit_test(test_table_iv_weights_stay_bounded_over_60_s_with_noisy_inputs),
+      cmocka_unit_test(test_the_curve_terms_match_their_geometry),
       cmocka_unit_test(test_learning_halves_the_steady_error_of_a_steering_offset),
       cmocka_unit_test(test_learning_waits_until_the_near_point_has_been_still),
   };
