@@ -9,6 +9,7 @@
 #include "host_sim/loop/driver.hpp"
 #include "host_sim/loop/ecu_link.hpp"
 #include "host_sim/loop/metrics.hpp"
+#include "host_sim/loop/road.hpp"
 #include "host_sim/loop/run_files.hpp"
 #include "host_sim/loop/scenario.hpp"
 #include "host_sim/loop/world.hpp"
@@ -29,6 +30,8 @@ struct RunOptions {
   // actuators; the ECU keeps running) or V2 (kDrivenNeighbour: the world hands V2 over).
   Driver* driver = nullptr;
   int driven = kDrivenNeighbour;
+  // The road (host_sim/loop/road.hpp); nullptr: the paper's straight two-lane road.
+  const RoadSpec* road = nullptr;
   // Faults on the bus path (host_sim/loop/faults.hpp), or none.
   FaultInjector* faults = nullptr;
 };
@@ -38,6 +41,9 @@ struct RunResult {
   Metrics metrics;
   RunFacts facts;
   std::string error;  // non-empty: the run failed
+  // Beside samples (whose positions are in the road frame): the host's lane and its ground pose.
+  std::vector<LaneView> lane;
+  std::vector<VehicleState> ground;
 };
 
 RunResult run_scenario(const RunOptions& opt, EcuLink& link);
