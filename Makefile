@@ -78,11 +78,11 @@ bench-arm: image $(INSNCOUNT)
 # results.md, which is what docs/results.md holds (the ctest test_report compares the two).
 run: build
 	$(BUILD)/bin/hlad-sim tables --out $(BUILD)/results
-	$(BUILD)/bin/hlad-sim plot --out $(BUILD)/results
-	$(BUILD)/bin/hlad-sim report --out $(BUILD)/results
 	@for c in 1 2; do for m in HLM-A HLM-B; do \
 	  $(BUILD)/bin/hlad-sim run --scenario curve --case $$c --model $$m \
 	    --out $(BUILD)/results/curve/curve_case$${c}_$$m || exit 1; done; done
+	$(BUILD)/bin/hlad-sim plot --out $(BUILD)/results
+	$(BUILD)/bin/hlad-sim report --out $(BUILD)/results
 
 # After a deliberate change of the parameters or the models: the checked-in results documents
 # (docs/results.md, and docs/belcm.md from belcm-study; the ctests test_report and test_belcm_study

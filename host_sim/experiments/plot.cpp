@@ -5,6 +5,8 @@
 //   fig13_interaction_HLM-A_xy.png   rows Competitor-1..3, columns case 1..3 (Fig. 13; 16 for B)
 //   fig14_interaction_HLM-A_vx.png   (Fig. 14; 17 for B)
 //   fig15_interaction_HLM-A_kappa.png (Fig. 15; 18 for B)
+//   curve_xy.png, curve_vx.png, curve_kappa.png  the curve scene's cases 1, 2 in the road frame
+//                                                (DIR/curve/curve_case<c>_<model>/, when run)
 #include "host_sim/experiments/plot.hpp"
 
 #include <sys/stat.h>
@@ -34,6 +36,8 @@ struct Quantity {
 constexpr Quantity kXY{"xy", "X / m", "Y / m", "2:3", "11:12"};
 constexpr Quantity kVx{"vx", "t / s", "v_x / (m/s)", "1:4", "1:13"};
 constexpr Quantity kKappa{"kappa", "t / s", "kappa", "1:8", nullptr};
+// The curve scene's trajectories are in the road frame: distance along the road, offset from it.
+constexpr Quantity kRoadXY{"xy", "s / m (along the road)", "d / m (from the reference line)", "2:3", "11:12"};
 
 bool exists(const std::string& p) {
   struct stat st;
@@ -155,6 +159,34 @@ void interaction_pages(const std::string& dir, std::vector<Page>* pages, int* fo
   }
 }
 
+// The curve scene (`hlad-sim run --scenario curve`, as `make run` writes it): one panel per case,
+// both models in each; no page when no curve run is there.
+void curve_pages(const std::string& dir, std::vector<Page>* pages) {
+  const Quantity q[3] = {kRoadXY, kVx, kKappa};
+  const char* names[3] = {"curve_xy", "curve_vx", "curve_kappa"};
+  const char* cases[2] = {"(a) Case 1: 16.67 m/s, from inside the 250 m arc",
+                          "(b) Case 2: 25 m/s, from the straight before it"};
+  int runs = 0;
+  for (int qi = 0; qi < 3; ++qi) {
+    Page pg{names[qi], std::string("Curve scene, road frame: ") + kTitles[qi], q[qi], {}, 1, 2};
+    for (int c = 1; c <= 2; ++c) {
+      Panel p;
+      p.title = cases[c - 1];
+      for (const auto* m : params::kModels) {
+        const std::string f =
+            dir + "/curve/curve_case" + std::to_string(c) + "_" + m->name + "/trajectory.csv";
+        if (exists(f)) {
+          p.runs.emplace_back(f, m->name);
+          ++runs;
+        }
+      }
+      pg.panels.push_back(p);
+    }
+    pages->push_back(pg);
+  }
+  if (runs == 0) pages->resize(pages->size() - 3);
+}
+
 }  // namespace
 
 int write_plots(const std::string& dir, std::string* err) {
@@ -171,6 +203,7 @@ int write_plots(const std::string& dir, std::string* err) {
     *err = dir + "/runs: no trajectories (run `hlad-sim tables --out " + dir + "` first)";
     return -1;
   }
+  curve_pages(dir, &pages);
   int written = 0;
   for (const Page& pg : pages) {
     const std::string gp = out + "/" + pg.name + ".gp", png = out + "/" + pg.name + ".png";
