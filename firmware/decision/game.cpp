@@ -223,18 +223,12 @@ void GameSolver::job_host(int r) {
   const Meters y_goal = sit_.y_lane - p_.lanes.lane_width.mul_int(alpha);  // alpha = -1: left, +Y
   const Meters half_w = width_of(p_, h).div_int(2);
   const Meters half_l = length_of(p_, h).div_int(2);
-  // Overlap windows (half sums + margins) of the two leaders; the NV's leader counts only in the
-  // lane-change rows (it is ahead of the host in the target lane, or ahead of the NV).
-  const auto window_x = [&](const VehicleObs& o) {
-    return (length_of(p_, h) + length_of(p_, o)).div_int(2) + p_.overlap_margin_x;
-  };
-  const auto window_y = [&](const VehicleObs& o) {
-    return (width_of(p_, h) + width_of(p_, o)).div_int(2) + p_.overlap_margin_y;
-  };
+  // The leaders' overlap windows; the NV's leader counts only in the lane-change rows (it is ahead
+  // of the host in the target lane, or ahead of the NV).
   const bool check_lead = sit_.leader.valid;
   const bool check_nv_lead = alpha != 0 && sit_.nv_leader.valid && sit_.alpha_side != 0;
-  const Meters lx = window_x(sit_.leader), ly = window_y(sit_.leader);
-  const Meters nx = window_x(sit_.nv_leader), ny = window_y(sit_.nv_leader);
+  const Meters lx = window_x(p_, h, sit_.leader), ly = window_y(p_, h, sit_.leader);
+  const Meters nx = window_x(p_, h, sit_.nv_leader), ny = window_y(p_, h, sit_.nv_leader);
   // The safe-gap rule's samples: the host's rectangle reaches past the lane line, or the last one.
   const bool gap_rule = alpha != 0 && free_choice_;
   const Meters line = sit_.y_lane - p_.lanes.lane_width.div_int(2).mul_int(alpha);

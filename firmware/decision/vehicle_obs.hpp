@@ -26,4 +26,12 @@ inline Meters width_of(const Params& p, const VehicleObs& o) {
   return o.width > Meters::zero() ? o.width : p.default_width;
 }
 
+// The overlap windows of two vehicles' rectangles: the half sums of their sizes plus the margins.
+inline Meters window_x(const Params& p, const VehicleObs& a, const VehicleObs& b) {
+  return (length_of(p, a) + length_of(p, b)).div_int(2) + p.overlap_margin_x;
+}
+inline Meters window_y(const Params& p, const VehicleObs& a, const VehicleObs& b) {
+  return (width_of(p, a) + width_of(p, b)).div_int(2) + p.overlap_margin_y;
+}
+
 }  // namespace hlad::decision

@@ -69,61 +69,65 @@ void unpack(Planes s, uint8_t* b0, uint8_t* b1) {
 // d^-1 is found the same way one level down. Between the basis changes, three layers: the linear
 // forms every product needs (t), the products and the GF(16) inversion (a..e), the two last
 // products and the way back to the polynomial basis with the affine matrix (p, q). Written by
-// tools/gen/aes_sbox.py, which derives the basis and checks the circuit on all 256 inputs.
-void sub_bytes(Planes s) {
-  // N = 2, nu = 10: 106 XOR + 36 AND
-  const uint32_t x0 = s[0], x1 = s[1], x2 = s[2], x3 = s[3], x4 = s[4], x5 = s[5], x6 = s[6], x7 = s[7];
-  const uint32_t t0 = x1 ^ x6;
-  const uint32_t t1 = x4 ^ x7;
-  const uint32_t t2 = x3 ^ t0;
-  const uint32_t t3 = x0 ^ x2;
-  const uint32_t t4 = x4 ^ x5;
-  const uint32_t t5 = x5 ^ x7;
-  const uint32_t t6 = x6 ^ t1;
-  const uint32_t t7 = x1 ^ t3;
-  const uint32_t t8 = x2 ^ t2;
-  const uint32_t t9 = x0 ^ x5;
-  const uint32_t t10 = x2 ^ x3;
-  const uint32_t t11 = x5 ^ t6;
-  const uint32_t t12 = x7 ^ t0;
-  const uint32_t t13 = x0 ^ t4;
-  const uint32_t t14 = x1 ^ t5;
-  const uint32_t t15 = x1 ^ t10;
-  const uint32_t t16 = x2 ^ x5;
-  const uint32_t t17 = x3 ^ x6;
-  const uint32_t t18 = x3 ^ t3;
-  const uint32_t t19 = x3 ^ t9;
-  const uint32_t t20 = x4 ^ t2;
-  const uint32_t t21 = x4 ^ t7;
-  const uint32_t t22 = x5 ^ t1;
-  const uint32_t t23 = x5 ^ t2;
-  const uint32_t t24 = x5 ^ t7;
-  const uint32_t t25 = x7 ^ t2;
-  const uint32_t t26 = x7 ^ t17;
-  const uint32_t t27 = t0 ^ t1;
-  const uint32_t t28 = t0 ^ t4;
-  const uint32_t t29 = t1 ^ t2;
-  const uint32_t t30 = t1 ^ t8;
-  const uint32_t t31 = t3 ^ t12;
-  const uint32_t t32 = t4 ^ t8;
-  const uint32_t t33 = t5 ^ t7;
-  const uint32_t t34 = t5 ^ t8;
-  const uint32_t t35 = t6 ^ t10;
-  const uint32_t t36 = t11 ^ t18;
-  // d = nu hi^2 + lo^2 + hi lo
-  const uint32_t a0 = t32 & t16;
-  const uint32_t a1 = t5 & t25;
-  const uint32_t a2 = t30 & t34;
-  const uint32_t a3 = t35 & t9;
-  const uint32_t a4 = t27 & x3;
-  const uint32_t a5 = t15 & t19;
-  const uint32_t a6 = t14 & t3;
-  const uint32_t a7 = t28 & t12;
-  const uint32_t a8 = t6 & t31;
-  const uint32_t d0 = t13 ^ a0 ^ a2 ^ a3 ^ a4;
-  const uint32_t d1 = t11 ^ a1 ^ a2 ^ a3 ^ a5;
-  const uint32_t d2 = t0 ^ a3 ^ a4 ^ a6 ^ a7;
-  const uint32_t d3 = t26 ^ a3 ^ a5 ^ a6 ^ a8;
+// tools/gen/aes_sbox.py, which derives the basis and checks the circuit on all 256 inputs,
+// and prints it as these four functions.
+
+// The linear forms t every product needs, from the input planes s.
+void sbox_forms(const uint32_t* s, uint32_t* t) {
+  t[0] = s[1] ^ s[6];
+  t[1] = s[4] ^ s[7];
+  t[2] = s[3] ^ t[0];
+  t[3] = s[0] ^ s[2];
+  t[4] = s[4] ^ s[5];
+  t[5] = s[5] ^ s[7];
+  t[6] = s[6] ^ t[1];
+  t[7] = s[1] ^ t[3];
+  t[8] = s[2] ^ t[2];
+  t[9] = s[0] ^ s[5];
+  t[10] = s[2] ^ s[3];
+  t[11] = s[5] ^ t[6];
+  t[12] = s[7] ^ t[0];
+  t[13] = s[0] ^ t[4];
+  t[14] = s[1] ^ t[5];
+  t[15] = s[1] ^ t[10];
+  t[16] = s[2] ^ s[5];
+  t[17] = s[3] ^ s[6];
+  t[18] = s[3] ^ t[3];
+  t[19] = s[3] ^ t[9];
+  t[20] = s[4] ^ t[2];
+  t[21] = s[4] ^ t[7];
+  t[22] = s[5] ^ t[1];
+  t[23] = s[5] ^ t[2];
+  t[24] = s[5] ^ t[7];
+  t[25] = s[7] ^ t[2];
+  t[26] = s[7] ^ t[17];
+  t[27] = t[0] ^ t[1];
+  t[28] = t[0] ^ t[4];
+  t[29] = t[1] ^ t[2];
+  t[30] = t[1] ^ t[8];
+  t[31] = t[3] ^ t[12];
+  t[32] = t[4] ^ t[8];
+  t[33] = t[5] ^ t[7];
+  t[34] = t[5] ^ t[8];
+  t[35] = t[6] ^ t[10];
+  t[36] = t[11] ^ t[18];
+}
+
+// e = d^-1 in GF(16), d = nu hi^2 + lo^2 + hi lo from the forms t and s.
+void sbox_inverse(const uint32_t* s, const uint32_t* t, uint32_t* e) {
+  const uint32_t a0 = t[32] & t[16];
+  const uint32_t a1 = t[5] & t[25];
+  const uint32_t a2 = t[30] & t[34];
+  const uint32_t a3 = t[35] & t[9];
+  const uint32_t a4 = t[27] & s[3];
+  const uint32_t a5 = t[15] & t[19];
+  const uint32_t a6 = t[14] & t[3];
+  const uint32_t a7 = t[28] & t[12];
+  const uint32_t a8 = t[6] & t[31];
+  const uint32_t d0 = t[13] ^ a0 ^ a2 ^ a3 ^ a4;
+  const uint32_t d1 = t[11] ^ a1 ^ a2 ^ a3 ^ a5;
+  const uint32_t d2 = t[0] ^ a3 ^ a4 ^ a6 ^ a7;
+  const uint32_t d3 = t[26] ^ a3 ^ a5 ^ a6 ^ a8;
   // e = d^-1 in GF(16)
   const uint32_t b0 = d2 & d0, b1 = d3 & d1, b2 = (d2 ^ d3) & (d0 ^ d1);
   const uint32_t f0 = d0 ^ d1 ^ d3 ^ b0 ^ b1;
@@ -132,27 +136,34 @@ void sub_bytes(Planes s) {
   const uint32_t u0 = d0 ^ d2, u1 = d1 ^ d3;
   const uint32_t c0 = u0 & g0, c1 = u1 & f1, c2 = (u0 ^ u1) & f0;
   const uint32_t c3 = d2 & g0, c4 = d3 & f1, c5 = (d2 ^ d3) & f0;
-  const uint32_t e0 = c0 ^ c1, e1 = c0 ^ c2, e2 = c3 ^ c4, e3 = c3 ^ c5;
-  const uint32_t e02 = e0 ^ e2, e13 = e1 ^ e3;
-  // the products (hi + lo) e and hi e
-  const uint32_t p0 = t20 & e2;
-  const uint32_t p1 = t23 & e3;
-  const uint32_t p2 = t4 & (e2 ^ e3);
-  const uint32_t p3 = t36 & e0;
-  const uint32_t p4 = t29 & e1;
-  const uint32_t p5 = t24 & (e0 ^ e1);
-  const uint32_t p6 = t33 & e02;
-  const uint32_t p7 = t22 & e13;
-  const uint32_t p8 = t21 & (e02 ^ e13);
-  const uint32_t p9 = t32 & e2;
-  const uint32_t p10 = t5 & e3;
-  const uint32_t p11 = t30 & (e2 ^ e3);
-  const uint32_t p12 = t35 & e0;
-  const uint32_t p13 = t27 & e1;
-  const uint32_t p14 = t15 & (e0 ^ e1);
-  const uint32_t p15 = t14 & e02;
-  const uint32_t p16 = t28 & e13;
-  const uint32_t p17 = t6 & (e02 ^ e13);
+  e[0] = c0 ^ c1;
+  e[1] = c0 ^ c2;
+  e[2] = c3 ^ c4;
+  e[3] = c3 ^ c5;
+}
+
+// The products (hi + lo) e and hi e, and the way back to the polynomial basis with the
+// affine matrix, into s.
+void sbox_products(const uint32_t* t, const uint32_t* e, uint32_t* s) {
+  const uint32_t e02 = e[0] ^ e[2], e13 = e[1] ^ e[3];
+  const uint32_t p0 = t[20] & e[2];
+  const uint32_t p1 = t[23] & e[3];
+  const uint32_t p2 = t[4] & (e[2] ^ e[3]);
+  const uint32_t p3 = t[36] & e[0];
+  const uint32_t p4 = t[29] & e[1];
+  const uint32_t p5 = t[24] & (e[0] ^ e[1]);
+  const uint32_t p6 = t[33] & e02;
+  const uint32_t p7 = t[22] & e13;
+  const uint32_t p8 = t[21] & (e02 ^ e13);
+  const uint32_t p9 = t[32] & e[2];
+  const uint32_t p10 = t[5] & e[3];
+  const uint32_t p11 = t[30] & (e[2] ^ e[3]);
+  const uint32_t p12 = t[35] & e[0];
+  const uint32_t p13 = t[27] & e[1];
+  const uint32_t p14 = t[15] & (e[0] ^ e[1]);
+  const uint32_t p15 = t[14] & e02;
+  const uint32_t p16 = t[28] & e13;
+  const uint32_t p17 = t[6] & (e02 ^ e13);
   // back to the polynomial basis, with the affine matrix
   const uint32_t q0 = p9 ^ p17;
   const uint32_t q1 = p0 ^ p3;
@@ -193,6 +204,16 @@ void sub_bytes(Planes s) {
   s[5] = q22;
   s[6] = q29;
   s[7] = q30;
+}
+
+// SubBytes on the eight planes: the three layers in turn.
+void sub_bytes(Planes s) {
+  // N = 2, nu = 10: 106 XOR + 36 AND
+  uint32_t t[37];
+  uint32_t e[4];
+  sbox_forms(s, t);
+  sbox_inverse(s, t, e);
+  sbox_products(t, e, s);
 }
 
 // ---- MixColumns on the state permuted by ShiftRows^-n ------------------------------------------

@@ -201,6 +201,32 @@ constexpr Design design_of(const params::Steering& s) {
   return s.learn_design >= 0.5 ? Design::kNormalised : Design::kTableIV;
 }
 
+// The preview times, the learning gate's hold and trim limit, the filters' gains and the limits.
+constexpr void set_preview_and_limits(const params::Model& m, const params::Steering& s, double dt,
+                                      Params* out) {
+  Params& p = *out;
+  const bool norm = design_of(s) == Design::kNormalised;
+  p.hold_cycles =
+      norm ? static_cast<uint32_t>(ct::round_nonneg(s.learn_hold > 0.0 ? s.learn_hold / dt : 0.0)) : 0U;
+  p.trim_max = detail::to_w48(norm ? s.learn_trim_max : kTrimNone);
+  p.tau_N = Q24::from_double(m.tau_N);
+  p.tau_F = Q24::from_double(m.tau_F);
+  p.lag_gain = Q30::from_double(1.0 - ct::exp(-dt / m.tau_d));
+  p.filter_gain = Q30::from_double(1.0 - ct::exp(-dt / s.tau_dtheta_f));
+  p.crab_gain = Q30::from_double(s.learn_crab_tau > 0.0 ? 1.0 - ct::exp(-dt / s.learn_crab_tau) : 1.0);
+  p.crab_speed_max = MetersPerSecond::from_double(s.learn_crab_speed_max);
+  p.crab_max = Radians::from_double(s.learn_crab_max);
+  p.inv_dt = Q16::from_double(1.0 / dt);
+  p.e_n_max = Meters::from_double(s.e_n_max);
+  p.dtheta_f_max = RadiansPerSecond::from_double(s.dtheta_f_max);
+  p.delta_star_max = Radians::from_double(s.delta_star_max);
+  p.delta_f_max = Radians::from_double(s.delta_f_max);
+  p.delta_step_max = Radians::from_double(s.delta_f_rate_max * dt);
+  p.v_min = MetersPerSecond::from_double(s.v_x_min_preview);
+  p.wheelbase = Meters::from_double(params::kVehicle.b_f + params::kVehicle.b_r);
+  p.b_r = Meters::from_double(params::kVehicle.b_r);
+}
+
 constexpr Params make_params(const params::Model& m, const params::Steering& s = params::kSteering,
                              double dt = params::kControl.cycle_time) {
   Params p{};
@@ -267,9 +293,6 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   // varpi_1 <= 100 rad/m, varpi_4 <= 5000).
   p.table_iv_ok = m.varpi_1 >= 0.0 && m.varpi_1 <= 100.0 && m.varpi_2 >= 0.0 && m.varpi_3 >= 0.0 &&
                   m.varpi_4 >= 0.0 && m.varpi_4 <= 5000.0;
-  p.hold_cycles =
-      norm ? static_cast<uint32_t>(ct::round_nonneg(s.learn_hold > 0.0 ? s.learn_hold / dt : 0.0)) : 0U;
-  p.trim_max = detail::to_w48(norm ? s.learn_trim_max : kTrimNone);
   for (int i = 0; i < kChannels; ++i) {
     p.rate_shift_A[i] = p.rate_A[i].mantissa == 0 ? 0 : frac[i] + p.e_frac + p.rate_A[i].shift - kW48Frac;
     p.rate_shift_P[i] = p.rate_P[i].mantissa == 0 ? 0 : frac[i] + p.e_frac + p.rate_P[i].shift - kW48Frac;
@@ -279,22 +302,7 @@ constexpr Params make_params(const params::Model& m, const params::Steering& s =
   p.w_th0 = detail::to_w48(norm ? 0.0 : m.W_Ath_0);
   p.w_th_min = detail::to_w48(th_lo);
   p.w_th_max = detail::to_w48(th_hi);
-  p.tau_N = Q24::from_double(m.tau_N);
-  p.tau_F = Q24::from_double(m.tau_F);
-  p.lag_gain = Q30::from_double(1.0 - ct::exp(-dt / m.tau_d));
-  p.filter_gain = Q30::from_double(1.0 - ct::exp(-dt / s.tau_dtheta_f));
-  p.crab_gain = Q30::from_double(s.learn_crab_tau > 0.0 ? 1.0 - ct::exp(-dt / s.learn_crab_tau) : 1.0);
-  p.crab_speed_max = MetersPerSecond::from_double(s.learn_crab_speed_max);
-  p.crab_max = Radians::from_double(s.learn_crab_max);
-  p.inv_dt = Q16::from_double(1.0 / dt);
-  p.e_n_max = Meters::from_double(s.e_n_max);
-  p.dtheta_f_max = RadiansPerSecond::from_double(s.dtheta_f_max);
-  p.delta_star_max = Radians::from_double(s.delta_star_max);
-  p.delta_f_max = Radians::from_double(s.delta_f_max);
-  p.delta_step_max = Radians::from_double(s.delta_f_rate_max * dt);
-  p.v_min = MetersPerSecond::from_double(s.v_x_min_preview);
-  p.wheelbase = Meters::from_double(params::kVehicle.b_f + params::kVehicle.b_r);
-  p.b_r = Meters::from_double(params::kVehicle.b_r);
+  set_preview_and_limits(m, s, dt, &p);
   return p;
 }
 

@@ -11,6 +11,7 @@ back to the polynomial basis, with the affine matrix). The linear layers are red
 greedy common-pair heuristic; the choice with the fewest XORs is printed. The circuit is checked
 on all 256 inputs against the S-box computed from its definition. Python 3 standard library.
 """
+import re
 import sys
 
 
@@ -240,6 +241,62 @@ def simulate(lines):
     return all(sum(((out[i] >> a) & 1) << i for i in range(8)) == SBOX[a] ^ 0x63 for a in range(256))
 
 
+def as_layers(lines, header):
+    """The flat statements as three functions (each a screenful) and sub_bytes calling them: the
+    linear forms t (top), the GF(16) inversion e of d (middle), the products and the way back to
+    the polynomial basis (bottom). Names become array elements: xK -> s[K], tK -> t[K], eK -> e[K]."""
+    def arrays(l):
+        l = re.sub(r"\bx(\d)\b", r"s[\1]", l)
+        l = re.sub(r"\bt(\d+)\b", r"t[\1]", l)
+        return l
+    top, mid, bot, part = [], [], [], None
+    for l in lines[1:]:  # the first line copies s into x0..x7
+        if part is None:
+            part = top
+        if l.strip() == "// d = nu hi^2 + lo^2 + hi lo":
+            part = mid
+        elif l.strip() == "// the products (hi + lo) e and hi e":
+            part = bot
+        part.append(l)
+    out = []
+    out.append("// The linear forms t every product needs, from the input planes s.")
+    out.append(f"void sbox_forms(const uint32_t* s, uint32_t* t) {{")
+    out += [arrays(l).replace("const uint32_t ", "") for l in top]
+    out.append("}")
+    out.append("")
+    out.append("// e = d^-1 in GF(16), d = nu hi^2 + lo^2 + hi lo from the forms t and s.")
+    out.append("void sbox_inverse(const uint32_t* s, const uint32_t* t, uint32_t* e) {")
+    pairs = []  # e02, e13: the bottom layer's
+    for l in mid[1:]:
+        l = arrays(l)
+        if l.strip().startswith("const uint32_t e02 = "):
+            pairs.append(l)
+            continue
+        if l.strip().startswith("const uint32_t e0 = "):  # the result, one element a line
+            out += ["  " + re.sub(r"^e(\d)", r"e[\1]", x.strip()) + ";"
+                    for x in l.strip()[len("const uint32_t "):].rstrip(";").split(", ")]
+            continue
+        out.append(l)
+    out.append("}")
+    out.append("")
+    out.append("// The products (hi + lo) e and hi e, and the way back to the polynomial basis with the")
+    out.append("// affine matrix, into s.")
+    out.append("void sbox_products(const uint32_t* t, const uint32_t* e, uint32_t* s) {")
+    for l in pairs + bot[1:]:
+        out.append(re.sub(r"\be(\d)\b", r"e[\1]", arrays(l)))
+    out.append("}")
+    out.append("")
+    out.append("void sub_bytes(Planes s) {")
+    out.append(header)
+    out.append("  uint32_t t[37];")
+    out.append("  uint32_t e[4];")
+    out.append("  sbox_forms(s, t);")
+    out.append("  sbox_inverse(s, t, e);")
+    out.append("  sbox_products(t, e, s);")
+    out.append("}")
+    return out
+
+
 def main():
     best = None
     for c in candidates():
@@ -250,8 +307,8 @@ def main():
     lines, xors, ands = emit(c)
     if not simulate(lines):
         sys.exit("aes_sbox.py: the circuit does not match the S-box")
-    print(f"  // N = {c['n']}, nu = {c['nu']}: {xors} XOR + {ands} AND")
-    print("\n".join(lines))
+    header = f"  // N = {c['n']}, nu = {c['nu']}: {xors} XOR + {ands} AND"
+    print("\n".join(as_layers(lines, header)))
 
 
 if __name__ == "__main__":
