@@ -242,7 +242,9 @@ class Ecu {
   // LANE_INDEX against LANE_COUNT and against the last accepted lane (docs/model.md, "Road geometry").
   bool lane_info_consistent(const can::VehLaneInfo& d) const;
   // The speed limit the governor holds: the bus's once the lane info has come, else [road] v_max.
+  // GCOVR_EXCL_BR_START: called only while driving, which needs the lane info valid (init -> active)
   MetersPerSecond speed_limit() const { return in_.lane_seen ? in_.speed_limit : config_.road.v_max; }
+  // GCOVR_EXCL_BR_STOP
   // The actuator status frames (secured): held during receive, verified together afterwards.
   void stage_secured(const hal::CanFrame& f, uint64_t now_us);
   void verify_staged(uint64_t now_us);

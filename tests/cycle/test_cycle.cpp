@@ -41,6 +41,8 @@ struct Script {
   uint8_t v2_info_track = 2;        // and in VEH_ObjInfo_0
   int v2_slot = 0;                  // the object slot V2 is reported in: 0, 2 or 3 (V3 is in slot 1)
   bool send_slot0 = true;           // slot 0's two frames at all (false: its track is lost, not ended)
+  uint8_t lane_count = 2;           // LANE_COUNT in VEH_LaneInfo
+  int lane_index_offset = 0;        // added to the true LANE_INDEX (a sensor's jump)
 };
 
 // The test's vehicle: the ego (kinematic single-track in double, Eq. 1-4 written again here) and
@@ -144,8 +146,8 @@ class Rig {
       can::VehLaneInfo m{};
       m.lane_centre_y = Q16::from_double(ego.y > -1.0 ? 1.0 : -3.0);
       m.lane_width = Q16::from_double(4.0);
-      m.lane_index = ego.y > -1.0 ? 1 : 0;
-      m.lane_count = 2;
+      m.lane_index = static_cast<uint8_t>((ego.y > -1.0 ? 1 : 0) + script.lane_index_offset);
+      m.lane_count = script.lane_count;
       m.speed_limit = Q16::from_double(params::kRoad.v_max);
       m.counter = next(4);
       can::pack(m, d);
@@ -788,6 +790,27 @@ void test_cycle_resumes_a_change_to_the_right_after_a_restart(void**) {
   resumes_change(0.3, -0.04, can::EcuStatus::kDecisionRight, -3.0);
 }
 
+// A lane index two lanes over (0 -> 2 of 3 lanes) without the car moving is no lane change: the
+// lane info is rejected frame by frame, invalidated after max_rejections, the ECU degraded; the
+// target lane stays the one the car is in.
+void test_cycle_lane_index_two_lanes_over_is_rejected(void**) {
+  Rig& r = *g_rig;
+  r.v2_valid = false;
+  r.v3_valid = false;
+  r.script.lane_count = 3;
+  r.run(20);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  const uint32_t before = r.ecu_.monitor().state(sv::kLaneInfo).stats.out_of_range;
+  r.script.lane_index_offset = 2;
+  r.run(80);  // eight lane-info frames
+  const sv::MessageStats& st = r.ecu_.monitor().state(sv::kLaneInfo).stats;
+  printf("lane index 0 -> 2 of 3 in place: %u frames rejected, mode %d, target Y %.2f m\n",
+         st.out_of_range - before, r.status.mode, r.status.target_y.to_double());
+  assert_true(st.out_of_range - before >= 5);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
+  HLAD_ASSERT_NEAR(r.status.target_y.to_double(), -3.0, 0.01);
+}
+
 // Engaged off the lane centre but heading back to it (or along it): nothing to resume, the car
 // keeps the lane it is in; on an empty road no change starts.
 void keeps_lane_when_engaged(double y, double yaw, double lane_y) {
@@ -874,6 +897,7 @@ int main() {
       cmocka_unit_test_setup(test_cycle_resumes_a_change_to_the_left_after_a_restart, setup),
       cmocka_unit_test_setup(test_cycle_resumes_a_change_to_the_right_after_a_restart, setup),
       cmocka_unit_test_setup(test_cycle_engaged_heading_back_to_the_centre_resumes_nothing, setup),
+      cmocka_unit_test_setup(test_cycle_lane_index_two_lanes_over_is_rejected, setup),
       cmocka_unit_test_setup(test_cycle_change_to_the_right_completes_in_fault, setup),
       cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),
   };
