@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/cycle/ecu.hpp"
 #include "hal/socketcan/socketcan.hpp"
 #include "hlad/can_codec.hpp"
 #include "tests/busload/vehicle_frames.hpp"
@@ -59,13 +60,6 @@ void next_tick(timespec* t) {
   clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, t, nullptr);
 }
 
-// The ECU's filters (firmware/cycle/ecu.cpp install_filters), spelled from the DBC ids.
-const hal::CanFilter kEcuFilters[] = {
-    {can::SimSync::kId, hal::kCanStdIdMask},          {can::VehEgoMotion::kId, 0x7FEU},
-    {can::VehLaneInfo::kId, hal::kCanStdIdMask},      {can::VehSteerStatus::kId, 0x7FEU},
-    {can::VehFreshnessSync::kId, hal::kCanStdIdMask}, {can::VehObjMotion0::kId, 0x7F8U},
-};
-
 void test_socketcan_queue_drops_are_counted_exactly(void**) {
   hal::SocketCanPort rx, tx;
   assert_true(open_port(&rx));
@@ -95,8 +89,8 @@ void test_socketcan_filters_pass_every_relevant_frame_under_a_flood(void**) {
   assert_true(open_port(&ecu));
   assert_true(open_port(&veh));
   assert_true(open_port(&flood));
-  assert_true(ecu.set_filters(kEcuFilters, 6) == hal::CanStatus::kOk);
-  const hal::CanFilter none[] = {{0x7FFU, 0x7FFU}};  // the senders read nothing
+  assert_true(ecu::Ecu::install_filters(ecu) == hal::CanStatus::kOk);  // the ECU's own filter set
+  const hal::CanFilter none[] = {{0x7FFU, 0x7FFU}};                    // the senders read nothing
   assert_true(veh.set_filters(none, 1) == hal::CanStatus::kOk);
   assert_true(flood.set_filters(none, 1) == hal::CanStatus::kOk);
   test::VehicleFrames vehicle;
