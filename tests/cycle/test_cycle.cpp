@@ -790,6 +790,40 @@ void test_cycle_resumes_a_change_to_the_right_after_a_restart(void**) {
   resumes_change(0.3, -0.04, can::EcuStatus::kDecisionRight, -3.0);
 }
 
+// More secured frames in one cycle than it verifies (kMaxSecuredRxPerCycle): the two authentic
+// status frames come first and are taken; eight frames without a valid MAC after them (four of
+// each status message, below max_rejections in a row), the last two beyond the capacity and
+// rejected unverified, are all rejected; the ECU stays active.
+void test_cycle_secured_frames_beyond_the_capacity_are_rejected(void**) {
+  Rig& r = *g_rig;
+  r.run(10);
+  const sv::MessageStats& steer = r.ecu_.monitor().state(sv::kSteerStatus).stats;
+  const sv::MessageStats& pt = r.ecu_.monitor().state(sv::kPowertrainStatus).stats;
+  const uint32_t steer_ok = steer.accepted, pt_ok = pt.accepted;
+  const uint32_t steer_bad = steer.not_authentic, pt_bad = pt.not_authentic;
+  const uint64_t t = static_cast<uint64_t>(r.k_) * 10000U;
+  r.bus_.set_time_us(t);
+  r.publish(r.k_);  // this cycle's authentic status frames first
+  for (int i = 0; i < 8; ++i) {
+    uint8_t d[8] = {};  // MAC and freshness fields zero: not authentic
+    r.send(i % 2 == 0 ? can::VehSteerStatus::kId : can::VehPowertrainStatus::kId, d, true);
+  }
+  r.sync(r.k_, 0);
+  r.ecu_.step(*r.ecu_port_, t);
+  r.collect();
+  ++r.k_;
+  printf(
+      "2 authentic + 8 forged status frames in one cycle (capacity %d): accepted %u/%u, rejected %u/%u, mode "
+      "%d\n",
+      ecu::kMaxSecuredRxPerCycle, steer.accepted - steer_ok, pt.accepted - pt_ok,
+      steer.not_authentic - steer_bad, pt.not_authentic - pt_bad, r.status.mode);
+  assert_int_equal(steer.accepted - steer_ok, 1);
+  assert_int_equal(pt.accepted - pt_ok, 1);
+  assert_int_equal(steer.not_authentic - steer_bad, 4);
+  assert_int_equal(pt.not_authentic - pt_bad, 4);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+}
+
 // A lane index two lanes over (0 -> 2 of 3 lanes) without the car moving is no lane change: the
 // lane info is rejected frame by frame, invalidated after max_rejections, the ECU degraded; the
 // target lane stays the one the car is in.
@@ -898,6 +932,7 @@ int main() {
       cmocka_unit_test_setup(test_cycle_resumes_a_change_to_the_right_after_a_restart, setup),
       cmocka_unit_test_setup(test_cycle_engaged_heading_back_to_the_centre_resumes_nothing, setup),
       cmocka_unit_test_setup(test_cycle_lane_index_two_lanes_over_is_rejected, setup),
+      cmocka_unit_test_setup(test_cycle_secured_frames_beyond_the_capacity_are_rejected, setup),
       cmocka_unit_test_setup(test_cycle_change_to_the_right_completes_in_fault, setup),
       cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),
   };
