@@ -24,6 +24,7 @@
 #include "hal/socketcan/socketcan.hpp"
 #include "hlad/can_codec.hpp"
 #include "tests/busload/vehicle_frames.hpp"
+#include "tests/text_file.hpp"
 
 using namespace hlad;
 
@@ -214,14 +215,7 @@ void test_hlad_ecu_keeps_its_cycle_under_a_full_rate_flood(void**) {
     kill(pid, SIGKILL);
     waitpid(pid, nullptr, 0);
   }
-  std::string err;
-  if (FILE* e = fopen(err_path.c_str(), "r")) {
-    char buf[1024];
-    size_t n = 0;
-    while ((n = fread(buf, 1, sizeof buf, e)) > 0) err.append(buf, n);
-    fclose(e);
-    unlink(err_path.c_str());
-  }
+  const std::string err = test::take_text(err_path);
   const double rate = (status_n + sync_n) / secs;  // one status or sync frame a cycle
   printf(
       "hlad-ecu under a flood of %u unrelated frames in %.2f s (%.0f frames/s): %d status, %d sync, %d "

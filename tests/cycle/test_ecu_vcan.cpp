@@ -22,6 +22,7 @@
 #include "firmware/secoc/test_key.hpp"
 #include "hal/socketcan/socketcan.hpp"
 #include "hlad/can_codec.hpp"
+#include "tests/text_file.hpp"
 
 using namespace hlad;
 
@@ -81,32 +82,13 @@ int kill_live_ecu(void**) {
   return 0;
 }
 
-std::string slurp(const std::string& path) {
-  std::string s;
-  FILE* f = fopen(path.c_str(), "r");
-  if (f == nullptr) return s;
-  char buf[512];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
-  fclose(f);
-  unlink(path.c_str());  // read once
-  return s;
-}
-
 // Starts hlad-ecu and waits until it says it has opened its socket and set its filters (its first
 // line on stderr) or exits: a fixed sleep is too short on a loaded single-vCPU guest.
 pid_t start_ecu(const std::vector<std::string>& args, const std::string& err_path) {
   const pid_t pid = spawn(args, err_path);
   const std::string banner = "hlad-ecu: " + args[1] + ", model";
   for (int i = 0; i < 1000; ++i) {  // 10 s
-    std::string s;
-    if (FILE* f = fopen(err_path.c_str(), "r")) {
-      char buf[512];
-      size_t n = 0;
-      while ((n = fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
-      fclose(f);
-    }
-    if (s.find(banner) != std::string::npos) break;
+    if (test::read_text(err_path).find(banner) != std::string::npos) break;
     siginfo_t info{};
     if (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
         info.si_pid == pid) {
@@ -315,7 +297,7 @@ void test_ecu_vcan_lock_step_on_sim_sync(void**) {
       "SIM_Sync -> 3rd ECU frame latency median %.0f us, max %.0f us; exit %d\n",
       kCycles, ecu.count[0], ecu.count[1], ecu.count[2], ecu.count[3], ecu.counter_errors,
       ecu.checksum_errors, ecu.status.mode, latency_us[latency_us.size() / 2], latency_us.back(), rc);
-  printf("hlad-ecu stderr: %s", slurp(err_file("sync")).c_str());
+  printf("hlad-ecu stderr: %s", test::take_text(err_file("sync")).c_str());
   assert_int_equal(ecu.counter_errors, 0);
   assert_int_equal(ecu.checksum_errors, 0);
   assert_int_equal(ecu.status.mode, can::EcuStatus::kModeActive);
@@ -358,7 +340,7 @@ void test_ecu_vcan_real_time_10ms(void**) {
       "checksum errors %d, mode %d; exit %d\n",
       secs, ecu.count[0], ecu.count[1], ecu.count[2], ecu.count[3], rate, ecu.counter_errors,
       ecu.checksum_errors, ecu.status.mode, rc);
-  printf("hlad-ecu stderr: %s", slurp(err_file("rt")).c_str());
+  printf("hlad-ecu stderr: %s", test::take_text(err_file("rt")).c_str());
   // 100 Hz nominal; never faster (absolute deadlines, no catch-up burst). Under qemu/tcg one vCPU
   // runs the vehicle and the ECU, so overruns (counted by hlad-ecu, printed above) lower the rate.
   assert_true(rate > 50.0 && rate < 102.0);
@@ -400,7 +382,7 @@ void test_ecu_vcan_malformed_sim_sync_runs_no_cycle(void**) {
   const int after_good = ecu_frames_within(port, &ecu, 1000);
   kill(pid, SIGTERM);
   const int rc = wait_exit(pid, 3000);
-  const std::string err = slurp(err_file("badsync"));
+  const std::string err = test::take_text(err_file("badsync"));
   printf("malformed SIM_Sync: %d ECU frames, then %d after a sound one; exit %d; %s", after_bad, after_good,
          rc, err.c_str());
   assert_int_equal(after_bad, 0);
@@ -426,7 +408,7 @@ void test_ecu_vcan_cycle_buffer_keeps_256_frames(void**) {
   const int got = ecu_frames_within(port, &ecu, 1000);
   kill(pid, SIGTERM);
   const int rc = wait_exit(pid, 3000);
-  const std::string err = slurp(err_file("flood"));
+  const std::string err = test::take_text(err_file("flood"));
   printf("cycle buffer: %d ECU frames; exit %d; %s", got, rc, err.c_str());
   assert_int_equal(got, 3);
   assert_true(err.find("rx_overflows 0 buffer_dropped 45;") != std::string::npos);
@@ -447,7 +429,7 @@ void test_ecu_vcan_interface_down_exits_1(void**) {
   const int down = system("ip link set vcan1 down");
   const int rc = wait_exit(pid, 3000);
   const int up = system("ip link set vcan1 up");
-  const std::string err = slurp(err_file("down"));
+  const std::string err = test::take_text(err_file("down"));
   printf("interface down: %d ECU frames before, ip link down %d / up %d, exit %d: %s", got, down, up, rc,
          err.c_str());
   assert_int_equal(got, 3);
@@ -460,7 +442,7 @@ void test_ecu_vcan_interface_down_exits_1(void**) {
 void test_ecu_vcan_missing_interface_exits_1_with_its_name(void**) {
   const pid_t pid = spawn({"--can", "vcan7"}, err_file("missing"));
   const int rc = wait_exit(pid, 3000);
-  const std::string err = slurp(err_file("missing"));
+  const std::string err = test::take_text(err_file("missing"));
   printf("missing interface: exit %d: %s", rc, err.c_str());
   assert_int_equal(rc, 1);
   assert_true(err.find("vcan7") != std::string::npos);
