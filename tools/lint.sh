@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# make lint: cppcheck, cppcheck's MISRA C:2012 addon and clang-tidy over firmware/ and hal/ (the
-# MISRA pass also over the generated codec) with the checked-in configuration (.clang-tidy,
+# make lint: one definition per class name over the whole tree (tools/odr_check.py), then
+# cppcheck, cppcheck's MISRA C:2012 addon and clang-tidy over firmware/ and hal/ (the MISRA pass
+# also over the generated codec) with the checked-in configuration (.clang-tidy,
 # tools/cppcheck-suppressions.txt, tools/misra-deviations.txt: every deviation with its reason).
 # Zero findings or a non-zero exit.
 set -euo pipefail
 build=${1:-build}
 cd "${HLAD_LINT_ROOT:-$(dirname "$0")/..}"
 [ -f "$build/compile_commands.json" ] || { echo "lint: $build/compile_commands.json missing (make build)"; exit 1; }
+python3 tools/odr_check.py firmware hal host_sim tests can_dbc
 mapfile -t sources < <(git ls-files 'firmware/*.cpp' 'hal/*.cpp' | grep -v '^firmware/target/')
 echo "lint: cppcheck on ${#sources[@]} files"
 cppcheck --quiet --error-exitcode=1 --inline-suppr --std=c++17 --language=c++ \

@@ -13,7 +13,7 @@
 namespace hlad::sim {
 
 int cmd_belcm_study(int argc, char** argv) {
-  StudyOptions o;
+  BelcmStudyOptions o;
   bool plots = true;
   for (int i = 1; i < argc; ++i) {
     std::string v, err;

@@ -83,7 +83,7 @@ int cmd_traffic(int argc, char** argv) {
   // An earlier run's summary must not outlive a failure of this one.
   std::remove((a.out_dir + "/summary.csv").c_str());
   ::signal(SIGPIPE, SIG_IGN);  // a SUMO server that goes away is an error, not a signal
-  StudyOptions s;
+  TrafficStudyOptions s;
   EpisodeOptions& e = s.episode;
   parse_driver(a.driver, &e.cell.driver);
   parse_lc_model(a.lc_model, &e.cell.lc_model);

@@ -278,7 +278,7 @@ const char* variant_name(Variant v) {
   return label_of(v).name;
 }
 
-std::vector<StudyRow> run_belcm_study(const StudyOptions& o) {
+std::vector<StudyRow> run_belcm_study(const BelcmStudyOptions& o) {
   static const std::vector<StudyDisturbance> dists = study_disturbances();
   std::vector<Job> jobs;
   for (const params::Model* m : params::kModels) {

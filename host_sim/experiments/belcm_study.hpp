@@ -48,14 +48,14 @@ struct StudyRow {
   double trim_limited = 0.0;           // share of the steps with the learned trim at learn_trim_max
 };
 
-struct StudyOptions {
+struct BelcmStudyOptions {
   std::string out;  // DIR: belcm_study.csv, belcm.md, traces/, plots/ ("" writes nothing)
   int threads = 2;
 };
 
 // Every model x speed x disturbance x manoeuvre x variant; the traces (10 Hz) and, with an out
 // directory, the files. Deterministic (no noise, no threads' order in the results).
-std::vector<StudyRow> run_belcm_study(const StudyOptions& o);
+std::vector<StudyRow> run_belcm_study(const BelcmStudyOptions& o);
 
 // The Markdown document (docs/belcm.md): how it was made, the goal table, every metric.
 std::string belcm_study_markdown(const std::vector<StudyRow>& rows);

@@ -155,7 +155,7 @@ int fail(const std::string& what) {
 }
 
 // In-process episodes, up to `jobs` child processes at a time.
-bool run_forked(const StudyOptions& o, StudyProgress* progress, std::map<int, Outcome>* outcomes) {
+bool run_forked(const TrafficStudyOptions& o, StudyProgress* progress, std::map<int, Outcome>* outcomes) {
   std::map<pid_t, std::pair<int, Clock::time_point>> running;
   int next = o.seed_from;
   bool failed = false;
@@ -225,7 +225,7 @@ std::string explain_in_process(EpisodeOptions eo) {
 }
 
 // Episodes one after the other through a SUMO server (each a fresh load of the same options).
-bool run_traci(const StudyOptions& o, StudyProgress* progress, std::map<int, Outcome>* outcomes) {
+bool run_traci(const TrafficStudyOptions& o, StudyProgress* progress, std::map<int, Outcome>* outcomes) {
   const std::string where = o.traci_host + ":" + std::to_string(o.traci_port);
   Outcome& first = (*outcomes)[o.seed_from];
   std::string err;
@@ -283,7 +283,7 @@ bool write_summary(const std::string& dir, const std::vector<std::string>& rows,
 
 }  // namespace
 
-int run_traffic_study(const StudyOptions& o) {
+int run_traffic_study(const TrafficStudyOptions& o) {
   if (!make_dirs(o.out_dir))
     return fail("--out " + o.out_dir + ": cannot create (" + std::strerror(errno) + ")");
   std::remove((o.out_dir + "/summary.csv").c_str());

@@ -12,7 +12,7 @@
 
 namespace hlad::sim {
 
-struct StudyOptions {
+struct TrafficStudyOptions {
   EpisodeOptions episode;  // everything but seed and out_dir
   int seed_from = 1, seed_to = 1;
   int jobs = 1;
@@ -24,7 +24,7 @@ struct StudyOptions {
 };
 
 // 0: every episode ran (the summary written); 1: one failed (message on stderr, no summary.csv).
-int run_traffic_study(const StudyOptions& o);
+int run_traffic_study(const TrafficStudyOptions& o);
 
 // Joins the shards' summaries (DIR/summary.csv, lane_changes.csv) into out: summary.csv,
 // lane_changes.csv, table.md (printed) and the plots. 0, or 1 with the message on stderr.

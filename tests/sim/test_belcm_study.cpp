@@ -25,7 +25,7 @@ std::string slurp(const std::string& p) {
 }
 
 int setup(void**) {
-  StudyOptions o;
+  BelcmStudyOptions o;
   o.threads = 2;
   g_rows = run_belcm_study(o);
   return g_rows.empty() ? -1 : 0;
