@@ -94,15 +94,24 @@ diff -r -x timing.csv -x plots "$TMP/a" "$TMP/b" > "$TMP/determinism.diff" && sa
 port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 sumo -c "$DATA/road.sumocfg" --remote-port "$port" > "$TMP/sumo-server.log" 2>&1 &
 server=$!
-for _ in $(seq 50); do
+# sumo's start-up takes seconds on a loaded machine: wait up to 60 s for it to listen.
+for _ in $(seq 600); do
   grep -q ":$(printf '%04X' "$port") .* 0A " /proc/net/tcp 2> /dev/null && break  # LISTEN, without connecting
+  kill -0 "$server" 2> /dev/null || break
   sleep 0.1
 done
 expect 0 "hlad HLM-A" -- "$SIM" traffic --model HLM-A "${SHORT[@]}" --seeds 1-1 --traci "127.0.0.1:$port" --no-plots --out "$TMP/t"
 for f in trajectory.csv metrics.json can.log episode.csv; do
   cmp -s "$TMP/a/1/$f" "$TMP/t/1/$f" && say "ok: TraCI = in-process: $f" || bad "TraCI and in-process differ in $f"
 done
+# A server still waiting for its client (a failed run) ignores SIGTERM inside accept(): SIGKILL
+# after 5 s, so a failure is reported instead of a hang.
 kill "$server" 2> /dev/null
+for _ in $(seq 50); do
+  kill -0 "$server" 2> /dev/null || break
+  sleep 0.1
+done
+kill -9 "$server" 2> /dev/null
 wait "$server" 2> /dev/null
 
 # Two shards through GNU parallel, merged: the one run's summary.
