@@ -219,6 +219,11 @@ bool Ecu::lane_info_consistent(const can::VehLaneInfo& d) const {
   if (d.lane_index >= d.lane_count) {
     return false;  // a lane that does not exist
   }
+  // The camera's lane is the one the decision's lanes put its centre in: the decision never
+  // targets a lane by an index the camera does not share.
+  if (road::lane_of(road::with_count(config_.road.lanes, d.lane_count), d.lane_centre_y) != d.lane_index) {
+    return false;
+  }
   if (!in_.lane_seen || !monitor_.valid(sv::kLaneInfo) || d.lane_index == in_.lane_index) {
     return true;  // nothing to compare with (start-up, after a loss): this frame is the reference
   }
@@ -498,7 +503,7 @@ bool Ecu::abort_by_gap_rule() const {
     return false;
   }
   const vehicle::State& ego = ego_est_.state();
-  const Meters width = config_.road.lanes.lane_width;
+  const Meters width = lanes().lane_width;
   const Meters half_lane = width.div_int(2);
   const Meters origin_y = status_.decision < 0 ? status_.y_target - width : status_.y_target + width;
   bool target_ok = true;
@@ -527,11 +532,12 @@ void Ecu::resume_manoeuvre(const vehicle::State& ego) {
   if (engaged_cycles_ != 0U) {
     return;
   }
-  const Meters centre = road::nearest_lane_centre(config_.road.lanes, ego.y);
+  const road::Lanes lanes_now = lanes();
+  const Meters centre = road::nearest_lane_centre(lanes_now, ego.y);
   const bool leaving = (ego.y > centre && ego.yaw > kResumeYaw) || (ego.y < centre && ego.yaw < -kResumeYaw);
   if (leaving) {
     decider_.resume_change(ego.yaw > Radians::zero() ? int8_t{-1} : int8_t{1},
-                           road::lane_of(config_.road.lanes, centre));
+                           road::lane_of(lanes_now, centre));
   }
 }
 
@@ -563,7 +569,7 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     status_.trigger = dout.trigger;
     nominal.delta_f = steer(y_target);
   } else {
-    y_target = road::nearest_lane_centre(config_.road.lanes, in_.y);
+    y_target = road::nearest_lane_centre(lanes(), in_.y);
     near_path_.settle_at(in_.y);  // re-engaging starts from where the car is (no stale transition)
     // Off its lane centre the car is in the middle of a manoeuvre (a reset during a lane change).
     const bool off_centre = abs(in_.y - y_target) > config_.decision.lc_done_tol;
@@ -601,6 +607,8 @@ const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
       ob.track_id = t.track_id;
     }
   }
+  di.lanes = lanes();
+  di.speed_limit = in_.lane_seen ? in_.speed_limit : MetersPerSecond::zero();
   di.lane_change_inhibited = mode != sv::Mode::kActive;
   status_.abort_requested = mode != sv::Mode::kActive && abort_by_gap_rule();
   di.abort_change = status_.abort_requested;

@@ -245,6 +245,11 @@ class Ecu {
   // GCOVR_EXCL_BR_START: called only while driving, which needs the lane info valid (init -> active)
   MetersPerSecond speed_limit() const { return in_.lane_seen ? in_.speed_limit : config_.road.v_max; }
   // GCOVR_EXCL_BR_STOP
+  // The configured lanes with the lane camera's count once the lane info has come (the road's edges
+  // from the count, docs/model.md, "Road geometry").
+  road::Lanes lanes() const {
+    return in_.lane_seen ? road::with_count(config_.road.lanes, in_.lane_count) : config_.road.lanes;
+  }
   // The actuator status frames (secured): held during receive, verified together afterwards.
   void stage_secured(const hal::CanFrame& f, uint64_t now_us);
   void verify_staged(uint64_t now_us);

@@ -37,6 +37,7 @@ VehicleObs pick(const VehicleObs (&objects)[kMaxObjects], int index) {
 
 void Decider::configure(const Params& p) {
   params_ = p;
+  configured_v_max_ = p.v_max;
   solver_.configure(p);
   reset();
 }
@@ -47,6 +48,9 @@ void Decider::reset() {
   lc_alpha_ = 0;
   origin_lane_ = -1;
   target_lane_ = -1;
+  solve_side_ = 0;
+  solve_free_ = false;
+  no_room_side_ = 0;
   cycle_ = 0;
   hold_left_ = 0;
   lc_cycles_ = 0;
@@ -70,15 +74,37 @@ int Decider::current_lane(const vehicle::State& ego, int ref_lane) const {
   return lane < 0 ? ref_lane : lane;
 }
 
-// The lane-change side: the one in progress, else the first that stays on the road (left first).
-int8_t Decider::change_side(int ref_lane) const {
+// The lane-change side: the one in progress, else choose_side's.
+SideChoice Decider::change_side(const Inputs& in, int ref_lane, const Scene& sc) const {
   if (state_ != LcState::kLaneKeeping) {
-    return lc_alpha_;
+    return SideChoice{lc_alpha_, false};
   }
-  if (ref_lane + 1 < params_.lanes.count) {
-    return -1;
+  return choose_side(params_, to_obs(params_, in.ego, in.ego_kappa), ref_lane, sc, in.objects, no_room_side_);
+}
+
+// The bus's speed limit, between solves: up to kSpeedLimitMax (the cost format's proven range);
+// none on the bus: [road] v_max.
+void Decider::take_speed_limit(MetersPerSecond limit) {
+  constexpr MetersPerSecond kMax = MetersPerSecond::from_double(kSpeedLimitMax);
+  const MetersPerSecond v = limit > MetersPerSecond::zero() ? min(limit, kMax) : configured_v_max_;
+  if (v == params_.v_max) {
+    return;
   }
-  return ref_lane - 1 >= 0 ? int8_t{1} : int8_t{0};
+  params_.v_max = v;
+  params_.vehicle.v_x_max = v;
+  solver_.set_speed_limit(v);
+}
+
+// The lane camera's count, between solves; a change whose target lane is gone goes back.
+void Decider::take_lanes(const road::Lanes& lanes) {
+  if (lanes.count < 1 || lanes.count > road::kMaxLanes || lanes.count == params_.lanes.count) {
+    return;
+  }
+  params_.lanes = lanes;
+  solver_.set_lanes(lanes);
+  if (state_ == LcState::kLaneChange && target_lane_ >= lanes.count && origin_lane_ < lanes.count) {
+    state_ = LcState::kAbort;
+  }
 }
 
 // Per-cycle transitions of a change in progress: abort, or completion of the change or the abort.
@@ -96,6 +122,7 @@ void Decider::follow_change(const Inputs& in, const Scene& sc, bool trigger) {
       state_ = LcState::kLaneKeeping;
       lc_alpha_ = 0;
       hold_left_ = params_.lc_hold_cycles;  // settle in the new lane before another change
+      no_room_side_ = 0;
     }
   } else if (state_ == LcState::kAbort) {
     if (abs(ego.y - lane_centre(params_, origin_lane_)) < params_.lc_done_tol) {
@@ -107,13 +134,14 @@ void Decider::follow_change(const Inputs& in, const Scene& sc, bool trigger) {
 
 // The sliced solve: start on cycle 0, one slice per cycle, apply after kCyclesPerSolve (a lane
 // change starts when the applied equilibrium changes lane and a change is allowed).
-void Decider::run_game(const Inputs& in, const Scene& sc, int ref_lane, int8_t side, bool allow_change) {
+void Decider::run_game(const Inputs& in, const Scene& sc, int ref_lane, SideChoice side, bool allow_change) {
   const vehicle::State& ego = in.ego;
   if (cycle_ == 0) {
     const int lane_now = state_ == LcState::kLaneKeeping ? current_lane(ego, ref_lane) : origin_lane_;
     const Scene sc_now = lane_now == ref_lane ? sc : interpret_scene(params_, ego, lane_now, in.objects);
-    solver_.start(build_situation(in, sc_now, lane_now, state_ == LcState::kLaneKeeping ? side : lc_alpha_,
-                                  allow_change));
+    solve_side_ = side.side;
+    solve_free_ = state_ == LcState::kLaneKeeping && allow_change;
+    solver_.start(build_situation(in, sc_now, lane_now, side, allow_change));
   }
   solver_.run_slice();
   ++cycle_;
@@ -124,6 +152,9 @@ void Decider::run_game(const Inputs& in, const Scene& sc, int ref_lane, int8_t s
   const GameResult& res = solver_.result();
   a_x_ = res.hv_ax;
   last_kind_ = res.kind;
+  if (solve_free_) {
+    no_room_side_ = res.reason && !res.room ? solve_side_ : int8_t{0};
+  }
   if (state_ == LcState::kLaneKeeping && res.alpha != 0 && allow_change) {
     const int lane_now = current_lane(ego, ref_lane);
     const int target = lane_now + (res.alpha < 0 ? 1 : -1);
@@ -137,16 +168,17 @@ void Decider::run_game(const Inputs& in, const Scene& sc, int ref_lane, int8_t s
   }
 }
 
-Situation Decider::build_situation(const Inputs& in, const Scene& sc, int ref_lane, int8_t side,
+Situation Decider::build_situation(const Inputs& in, const Scene& sc, int ref_lane, SideChoice side,
                                    bool allow_change) const {
   Situation s{};
   s.host = to_obs(params_, in.ego, in.ego_kappa);
   s.leader = pick(in.objects, sc.leader_index);
-  const SideScene& ss = side < 0 ? sc.left : sc.right;
-  s.neighbour = side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_index);
-  s.nv_leader = side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_leader_index);
+  const SideScene& ss = side.side < 0 ? sc.left : sc.right;
+  s.neighbour = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_index);
+  s.nv_leader = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_leader_index);
   s.y_lane = lane_centre(params_, ref_lane);
-  s.alpha_side = side;
+  s.alpha_side = side.side;
+  s.return_right = side.return_right && state_ == LcState::kLaneKeeping;
   if (state_ == LcState::kLaneChange) {
     s.alpha_fixed = true;
     s.fixed_alpha = lc_alpha_;
@@ -184,11 +216,15 @@ void Decider::resume_change(int8_t alpha, int origin_lane) {
 }
 
 Outputs Decider::step(const Inputs& in) {
+  if (cycle_ == 0) {
+    take_lanes(in.lanes);
+    take_speed_limit(in.speed_limit);
+  }
   const int ref_lane = reference_lane(in.ego);
   const Scene sc = interpret_scene(params_, in.ego, ref_lane, in.objects);
-  const int8_t side = change_side(ref_lane);
-  const SideScene& ss = side < 0 ? sc.left : sc.right;
-  const VehicleObs nv = side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_index);
+  const SideChoice side = change_side(in, ref_lane, sc);
+  const SideScene& ss = side.side < 0 ? sc.left : sc.right;
+  const VehicleObs nv = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_index);
   const Q16 risk = apf_risk(params_, to_obs(params_, in.ego, in.ego_kappa), nv);
   const bool trigger = nv.valid && risk > params_.apf_y_sf;  // Eq. 25
 
@@ -197,6 +233,9 @@ Outputs Decider::step(const Inputs& in) {
   }
   if (state_ == LcState::kLaneChange && lc_cycles_ < kElapsedMax) {
     ++lc_cycles_;
+  }
+  if (trigger && state_ == LcState::kLaneKeeping) {
+    no_room_side_ = side.side;  // the neighbour there leaves no room now: the other side next
   }
   follow_change(in, sc, trigger);
   const bool allow_change = !in.lane_change_inhibited && !trigger && hold_left_ == 0;

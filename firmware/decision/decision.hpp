@@ -12,6 +12,7 @@
 #include "firmware/decision/gap_rule.hpp"
 #include "firmware/decision/params.hpp"
 #include "firmware/decision/scene.hpp"
+#include "firmware/decision/side_choice.hpp"
 #include "firmware/decision/stop_check.hpp"
 #include "firmware/decision/vehicle_obs.hpp"
 #include "firmware/fixed/units.hpp"
@@ -25,6 +26,12 @@ struct Inputs {
   vehicle::State ego;
   Q16 ego_kappa;
   VehicleObs objects[kMaxObjects];
+  // The lanes as the lane camera counts them (road::with_count; count 0: the configured lanes),
+  // taken at the start of a solve.
+  road::Lanes lanes;
+  // The speed limit on the bus (zero: [road] v_max), up to kSpeedLimitMax; taken at the start of a
+  // solve for the efficiency cost (Eq. 36), the predictions' speed bound and the reason.
+  MetersPerSecond speed_limit;
   bool lane_change_inhibited;  // degraded mode: no new lane change starts
   bool abort_change;           // outside active: the safe-gap rule fails in the target lane
 };
@@ -54,19 +61,25 @@ class Decider {
  private:
   int reference_lane(const vehicle::State& ego) const;
   int current_lane(const vehicle::State& ego, int ref_lane) const;
-  int8_t change_side(int ref_lane) const;
+  SideChoice change_side(const Inputs& in, int ref_lane, const Scene& sc) const;
+  void take_lanes(const road::Lanes& lanes);
+  void take_speed_limit(MetersPerSecond limit);
   void follow_change(const Inputs& in, const Scene& sc, bool trigger);
-  void run_game(const Inputs& in, const Scene& sc, int ref_lane, int8_t side, bool allow_change);
-  Situation build_situation(const Inputs& in, const Scene& sc, int ref_lane, int8_t side,
+  void run_game(const Inputs& in, const Scene& sc, int ref_lane, SideChoice side, bool allow_change);
+  Situation build_situation(const Inputs& in, const Scene& sc, int ref_lane, SideChoice side,
                             bool allow_change) const;
   Meters target_y(const vehicle::State& ego, int ref_lane) const;
 
   Params params_{};
+  MetersPerSecond configured_v_max_ = MetersPerSecond::zero();  // [road] v_max, before the bus's
   GameSolver solver_{};
   LcState state_ = LcState::kLaneKeeping;
   int8_t lc_alpha_ = 0;
   int8_t origin_lane_ = -1;
   int8_t target_lane_ = -1;
+  int8_t solve_side_ = 0;    // the side of the solve in progress
+  bool solve_free_ = false;  // and whether it is a free choice
+  int8_t no_room_side_ = 0;  // the side whose last free-choice solve had a reason but no room
   int cycle_ = 0;
   uint32_t hold_left_ = 0;  // cycles until a new lane change may start (lc_hold_cycles after one)
   uint16_t lc_cycles_ = 0;  // cycles since the change in progress started (saturating)

@@ -80,7 +80,8 @@ void GameSolver::start(const Situation& s) {
   sit_.host.x = Meters::zero();
   nv_present_ = s.neighbour.valid && s.alpha_side != 0;
   free_choice_ = !s.alpha_fixed;
-  reason_ = free_choice_ && s.alpha_side != 0 && leader_holds_back(p_, sit_.host, sit_.leader);
+  reason_ =
+      free_choice_ && s.alpha_side != 0 && (s.return_right || leader_holds_back(p_, sit_.host, sit_.leader));
   fires_now_ = nv_present_ && apf_risk(p_, sit_.host, sit_.neighbour) > p_.apf_y_sf;  // Eq. 25 now
   leader_met_below_ = false;
   // The lateral start delay still to come, in whole 0.5 s samples (nearest).

@@ -22,8 +22,11 @@ struct Situation {
   VehicleObs nv_leader;  // the NV's own leader; without an NV, the target-lane leader
   Meters y_lane;         // centre of the reference lane (alpha is relative to it)
   // The lane-change direction the game considers: -1 (left) or +1 (right); 0 = none (only lane
-  // keeping). On a two-lane road at most one direction stays on the road.
+  // keeping); the side is chosen before the game (choose_side, scene.hpp).
   int8_t alpha_side;
+  // A keep-right return is due (alpha_side = +1): it is the lane-change reason in place of a
+  // leader that holds the host back (docs/model.md, "Decision rules").
+  bool return_right;
   // true: only the rows of fixed_alpha (0 or alpha_side) are in the host's set: a change in
   // progress (a_x only), an abort or an inhibited / triggered start (lane keeping only).
   bool alpha_fixed;
@@ -112,6 +115,14 @@ class GameSolver {
   }
 
   void configure(const Params& p);
+  // The road's lanes as the lane camera counts them (road::with_count); between solves.
+  void set_lanes(const road::Lanes& lanes) { p_.lanes = lanes; }
+  // The speed limit in force (within kSpeedLimitMax, where the cost format is proven); between solves.
+  void set_speed_limit(MetersPerSecond v_max) {
+    p_.v_max = v_max;
+    p_.vehicle.v_x_max = v_max;
+    model_.configure(p_.vehicle);
+  }
   // Captures the situation; no heavy work.
   void start(const Situation& s);
   // Runs the next bounded chunk; true when the solve is complete (then result() is valid).

@@ -4,6 +4,7 @@
 target_sources(hlad_firmware PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/apf.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/side_choice.cpp
   ${CMAKE_CURRENT_LIST_DIR}/stop_check.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gap_rule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/game.cpp

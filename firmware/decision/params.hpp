@@ -15,13 +15,18 @@
 
 namespace hlad::decision {
 
-// Cost format Q21.10 (range +-2.1e6, step 1e-3). Per horizon sample the largest realistic term is
-// (1-kappa)*k_slat*(omega_vlat*v_max^2 + omega_slat/eps_gap) + kappa*vartheta*k_e*v_max^2
-// = 80*(3*278 + 8) + 0.1*15*278 = 67.8e3 (HLM-A, speeds clamped to [0, v_max] by the prediction),
-// times 6 samples = 4.1e5: 5x inside the range, so no reachable state saturates (check_params
-// bounds it for the actual parameters). Q16 would saturate at 32768 in the same case.
+// Cost format Q21.10 (range +-2.1e6, step 1e-3). Per horizon sample the largest term is
+// (1-kappa)*k_slat*(omega_vlat*v_max^2 + omega_slat/eps_gap) + kappa*(vartheta*k_e*v_max^2 + k_c*16)
+// (speeds clamped to [0, v_max] by the prediction, |a_x| <= 4): at the highest speed limit the
+// decision takes, kSpeedLimitMax = 36 m/s, 80*(3*1296 + 8) + 0.31*8*1296 + 0.07*16 = 3.15e5 for
+// HLM-A, times 6 samples = 1.89e6. Every cost is a sum of non-negative terms, and the only sum the
+// game forms of a cost is cost + tie_tolerance (equilibrium.cpp), so a bound of 95 % of the range
+// leaves no reachable state saturating (check_params bounds it for the actual parameters; at the
+// paper's 16.67 m/s the same sum is 4.1e5). Q16 would saturate at 32768.
 using Cost = Fixed<int32_t, 10>;
-inline constexpr double kCostBound = 0.5 * (2147483647.0 / 1024.0);  // half the Cost range
+inline constexpr double kCostBound = 0.95 * (2147483647.0 / 1024.0);  // 95 % of the Cost range
+// The highest speed limit the decision takes from the bus (130 km/h); a higher one is driven as this.
+inline constexpr double kSpeedLimitMax = 36.0;  // m/s
 
 // ---- the strategy sets and the horizon (docs/model.md, "Game") ----
 inline constexpr int kAxCount = 13;        // a_x = -4 .. +2 in 0.5 steps
@@ -107,6 +112,9 @@ struct Params {
   Seconds lc_reason_headway;
   // Cycles after a completed lane change before a new one may start (lc_hold_time).
   uint32_t lc_hold_cycles;
+  // The keep-right return (docs/model.md, "Decision rules"): with a lane to the right and no leader
+  // there that would hold the host back, a return to it is a lane-change reason.
+  bool keep_right;
   // vehicle: the prediction model clamps speed to [0, v_max]
   vehicle::Params vehicle;
   Meters default_length, default_width;
@@ -117,13 +125,13 @@ enum class ParamsCheck : uint8_t {
   kOk = 0,
   kApfShape,     // apf_a not an integer in 1..4, apf_eps < 0.1 s, Y_sf or lambda0 not positive
   kCostWeights,  // vartheta or k_c negative, or eps_gap < 1 m^2
-  kCostFormat,   // the worst horizon sum of a cost exceeds half the Cost range
+  kCostFormat,   // the worst horizon sum of a cost at kSpeedLimitMax exceeds kCostBound
   kPredictor,    // pred_v_min < 1 m/s (its reciprocal must fit Q16 below 1), pred_v_lat_max not positive,
                  // pred_lat_delay outside [0, 3] s
   kSafetyRules,  // a negative margin, abort_decel outside [0.5, 10], abort_t_react outside [0, 5]
   kGapRule,      // gap_t_react outside [0, 5], a gap deceleration outside [0.5, 10], a negative gap_min,
                  // lc_reason_dv outside [0, v_max], lc_reason_time or lc_hold_time outside [0, 60],
-                 // lc_reason_headway outside [0, lc_reason_time)
+                 // lc_reason_headway outside [0, lc_reason_time), keep_right not 0 or 1
 };
 
 // The supported ranges, for the shipped sets at compile time (static_assert below) and for sets
@@ -137,9 +145,10 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
   if (m.vartheta < 0.0 || m.k_c < 0.0 || d.eps_gap < 1.0) {
     return ParamsCheck::kCostWeights;
   }
-  const double w_lat = m.k_slat * (m.omega_vlat * r.v_max * r.v_max + m.omega_slat / d.eps_gap);
-  const double w_log = m.k_slog * (m.omega_vlog * r.v_max * r.v_max + m.omega_slog / d.eps_gap);
-  const double w_e = m.vartheta * m.k_e * r.v_max * r.v_max + m.k_c * 16.0;
+  const double v = r.v_max > kSpeedLimitMax ? r.v_max : kSpeedLimitMax;  // every limit it may take
+  const double w_lat = m.k_slat * (m.omega_vlat * v * v + m.omega_slat / d.eps_gap);
+  const double w_log = m.k_slog * (m.omega_vlog * v * v + m.omega_slog / d.eps_gap);
+  const double w_e = m.vartheta * m.k_e * v * v + m.k_c * 16.0;
   if (kHorizonSamples * ((w_lat > w_log ? w_lat : w_log) + w_e) > kCostBound) {
     return ParamsCheck::kCostFormat;
   }
@@ -154,7 +163,7 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
       d.gap_front_decel < 0.5 || d.gap_front_decel > 10.0 || d.gap_min < 0.0 || d.lc_reason_dv < 0.0 ||
       d.lc_reason_dv > r.v_max || d.lc_reason_time < 0.0 || d.lc_reason_time > 60.0 ||
       d.lc_reason_headway < 0.0 || d.lc_reason_headway >= d.lc_reason_time || d.lc_hold_time < 0.0 ||
-      d.lc_hold_time > 60.0) {
+      d.lc_hold_time > 60.0 || (d.keep_right != 0.0 && d.keep_right != 1.0)) {
     return ParamsCheck::kGapRule;
   }
   return ParamsCheck::kOk;
@@ -213,6 +222,7 @@ constexpr Params make_params(const params::Model& m) {
   p.lc_reason_time = Seconds::from_double(d.lc_reason_time);
   p.lc_reason_headway = Seconds::from_double(d.lc_reason_headway);
   p.lc_hold_cycles = static_cast<uint32_t>(ct::round_nonneg(d.lc_hold_time / params::kControl.cycle_time));
+  p.keep_right = d.keep_right != 0.0;
   p.vehicle = vehicle::Params{Meters::from_double(v.b_f), Meters::from_double(v.b_r),
                               MetersPerSecond::from_double(r.v_max)};
   p.default_length = Meters::from_double(v.length);

@@ -37,6 +37,17 @@ constexpr Lanes make_lanes(const params::Road& r) {
 inline constexpr Lanes kLanes = make_lanes(params::kRoad);
 static_assert(kLanes.count >= 1, "the road must hold at least one lane between its edges");
 
+// The configured lanes with the lane camera's count (1..kMaxLanes, else unchanged): lane 0 and the
+// right edge stay, the left edge is half a lane beyond the leftmost centre (docs/model.md, "Road
+// geometry").
+constexpr Lanes with_count(const Lanes& l, int count) {
+  if (count < 1 || count > kMaxLanes) {
+    return l;
+  }
+  return Lanes{l.right_lane_centre, l.lane_width, l.right_edge, l.right_edge + l.lane_width.mul_int(count),
+               count};
+}
+
 inline Meters lane_centre(const Lanes& l, int lane) {
   return l.right_lane_centre + l.lane_width.mul_int(lane);
 }

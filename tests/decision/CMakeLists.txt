@@ -1,5 +1,6 @@
 hlad_add_test(test_decision SOURCES test_decision.cpp LIBS hlad_firmware)
 hlad_add_test(test_decision_properties SOURCES test_decision_properties.cpp LIBS hlad_firmware)
+hlad_add_test(test_decision_lanes SOURCES test_decision_lanes.cpp LIBS hlad_firmware)
 
 # hlad-sim decide: good and bad inputs (exit code and the message naming the flag).
 function(hlad_decide_cli_test name rc)

@@ -885,13 +885,16 @@ static void test_params_check_refuses_unsupported_sets(void**) {
   assert_true(model([](Model& m) { m.vartheta = -0.1; }) == d::ParamsCheck::kCostWeights);
   assert_true(model([](Model& m) { m.k_c = -0.1; }) == d::ParamsCheck::kCostWeights);
   assert_true(decision([](Decision& dp) { dp.eps_gap = 0.5; }) == d::ParamsCheck::kCostWeights);
+  // The cost format at the highest speed limit, 36 m/s (hand-derived): per sample k_slat (3 * 1296 +
+  // 8) + 0.15087890625 * 8 * 1296 + 0.013427734375 * 16 = 3896 k_slat + 1564.53, times 6 within
+  // 0.95 * 2^31 / 1024 = 1992294.4: k_slat <= 84.83.
   const auto hand_cost = [](Model& m, double k_slat) {
     m.vartheta = 0.15087890625;
     m.k_c = 0.013427734375;
     m.k_slat = k_slat;
   };
-  assert_true(model([&](Model& m) { hand_cost(m, 207.0); }) == d::ParamsCheck::kOk);
-  assert_true(model([&](Model& m) { hand_cost(m, 208.0); }) == d::ParamsCheck::kCostFormat);
+  assert_true(model([&](Model& m) { hand_cost(m, 84.0); }) == d::ParamsCheck::kOk);
+  assert_true(model([&](Model& m) { hand_cost(m, 85.0); }) == d::ParamsCheck::kCostFormat);
   assert_true(decision([](Decision& dp) { dp.pred_v_min = 0.5; }) == d::ParamsCheck::kPredictor);
   assert_true(decision([](Decision& dp) { dp.overlap_margin_x = -1.0; }) == d::ParamsCheck::kSafetyRules);
   assert_true(decision([](Decision& dp) { dp.abort_decel = 12.0; }) == d::ParamsCheck::kSafetyRules);

@@ -1,7 +1,8 @@
 // The lane-change decision over the situation space (docs/model.md, "Decision rules", "Safe-gap
 // rule"): four properties over dense grids of scenes, for each model, on the fixed-point firmware
 // (GameSolver on the situation interpret_scene makes) and on the double reference
-// (tests/reference/decision_reference.hpp, its own roles):
+// (tests/reference/decision_reference.hpp, its own roles), for changes to the left (the host in
+// the right lane) and their mirror image, changes to the right (the host in the left lane):
 //   1. free lane: the leader holds the host back and the target lane has room by the safe-gap
 //      rule -> a lane change; the leader so close that even the change braking at -4 meets it ->
 //      braking in lane;
@@ -43,6 +44,17 @@ constexpr double kLen = hlad::params::kVehicle.length;
 constexpr double kWid = hlad::params::kVehicle.width;
 constexpr double kYRight = hlad::params::kRoad.right_lane_centre;
 constexpr double kYLeft = hlad::params::kRoad.left_lane_centre;
+// The side under test: the host in the right lane changing left (the paper's scenes), or the
+// mirror image, the host in the left lane changing right (the two-lane road is symmetric about
+// its lane line, so every scene and rule carries over with Y mirrored).
+struct Side {
+  double host_y, target_y;
+  int alpha;
+  double dir() const { return target_y > host_y ? 1.0 : -1.0; }  // towards the target lane
+};
+constexpr Side kChangeLeft{kYRight, kYLeft, -1};
+constexpr Side kChangeRight{kYLeft, kYRight, 1};
+Side g_side = kChangeLeft;
 constexpr double kEpsD = 0.02;     // m: the oracle's band on distances
 constexpr double kEpsV = 0.01;     // m/s: on speeds
 constexpr double kEpsF = 0.01;     // relative: on the trigger threshold
@@ -152,20 +164,21 @@ d::GameSolver g_solver;
 // The firmware: the object list, interpret_scene's roles in the host's lane, a free choice.
 Outcome firmware(const d::Params& p, const Scene& s) {
   d::VehicleObs objects[d::kMaxObjects] = {};
-  if (s.leader) objects[0] = obs(leader_x(s), kYRight, s.lv, 0.5);
-  if (s.nv) objects[1] = obs(nv_x(s), kYLeft, s.vh + s.ndv, s.nk);
-  const d::VehicleObs host = obs(0, kYRight, s.vh, s.kh);
+  if (s.leader) objects[0] = obs(leader_x(s), g_side.host_y, s.lv, 0.5);
+  if (s.nv) objects[1] = obs(nv_x(s), g_side.target_y, s.vh + s.ndv, s.nk);
+  const d::VehicleObs host = obs(0, g_side.host_y, s.vh, s.kh);
   const hlad::vehicle::State ego{host.v_x, host.yaw, host.x, host.y};
   const int lane = d::lane_of(p, host.y);
   const d::Scene sc = d::interpret_scene(p, ego, lane, objects);
   d::Situation sit{};
   sit.host = host;
   sit.y_lane = d::lane_centre(p, lane);
-  sit.alpha_side = -1;
+  sit.alpha_side = static_cast<int8_t>(g_side.alpha);
   const auto pick = [&](int i) { return i >= 0 ? objects[i] : d::VehicleObs{}; };
+  const d::SideScene& side = g_side.alpha < 0 ? sc.left : sc.right;
   sit.leader = pick(sc.leader_index);
-  sit.neighbour = pick(sc.left.nv_index);
-  sit.nv_leader = pick(sc.left.nv_leader_index);
+  sit.neighbour = pick(side.nv_index);
+  sit.nv_leader = pick(side.nv_leader_index);
   g_solver.configure(p);
   const d::GameResult& r = g_solver.solve(sit);
   return Outcome{r.alpha, r.hv_ax.to_double(), r.nv_ax.to_double(), static_cast<int>(r.kind)};
@@ -176,14 +189,14 @@ Outcome reference(const rd::P& p, const Scene& s) {
   rd::Car cars[2];
   int n = 0;
   rd::Situation sit;
-  sit.host = rcar(0, kYRight, s.vh, s.kh);
-  if (s.leader) sit.leader = rcar(leader_x(s), kYRight, s.lv, 0.5);
-  if (s.nv) cars[n++] = rcar(nv_x(s), kYLeft, s.vh + s.ndv, s.nk);
-  const rd::Roles roles = rd::target_lane_roles(p, sit.host, cars, n, kYLeft);
+  sit.host = rcar(0, g_side.host_y, s.vh, s.kh);
+  if (s.leader) sit.leader = rcar(leader_x(s), g_side.host_y, s.lv, 0.5);
+  if (s.nv) cars[n++] = rcar(nv_x(s), g_side.target_y, s.vh + s.ndv, s.nk);
+  const rd::Roles roles = rd::target_lane_roles(p, sit.host, cars, n, g_side.target_y);
   if (roles.nv >= 0) sit.nv = cars[roles.nv];
   if (roles.nv_leader >= 0) sit.nv_leader = cars[roles.nv_leader];
-  sit.y_lane = kYRight;
-  sit.alpha_side = -1;
+  sit.y_lane = g_side.host_y;
+  sit.alpha_side = g_side.alpha;
   const rd::Game g = rd::solve(p, sit);
   return Outcome{g.res.alpha, g.res.hv_ax, g.res.nv_ax, g.res.kind};
 }
@@ -202,9 +215,9 @@ struct Rules {
 Rules rules(const rd::P& p, const Scene& s, double sign) {
   Rules o;
   const double vmax = p.r.v_max;
-  const rd::Car host = rcar(0, kYRight, std::clamp(s.vh, 0.0, vmax), s.kh);
-  const rd::Car lead = rcar(leader_x(s), kYRight, s.lv, 0.5);
-  const rd::Car nv = rcar(nv_x(s), kYLeft, s.vh + s.ndv, s.nk);
+  const rd::Car host = rcar(0, g_side.host_y, std::clamp(s.vh, 0.0, vmax), s.kh);
+  const rd::Car lead = rcar(leader_x(s), g_side.host_y, s.lv, 0.5);
+  const rd::Car nv = rcar(nv_x(s), g_side.target_y, s.vh + s.ndv, s.nk);
   if (s.leader) {  // the reason: v_L <= v_max - dv_min, bumper gap <= (v_max - v_L) T + v_L H
     const double deficit = vmax - lead.v;
     const double range = deficit * p.d.lc_reason_time + lead.v * p.d.lc_reason_headway;
@@ -216,13 +229,14 @@ Rules rules(const rd::P& p, const Scene& s, double sign) {
   const bool fires_now = s.nv && fires(host.x - nv.x, host.y - nv.y, rd::ttc(p, host.x, host.v, nv.x, nv.v));
   const rd::Traj lt = rd::constant_speed(lead);
   const rd::Traj nt = rd::predict_straight(p, nv, 0.0);  // the NV holding its speed
-  const double line = kYRight + p.r.lane_width / 2;
+  const double line = (g_side.host_y + g_side.target_y) / 2;
   const double wx = kLen + p.d.overlap_margin_x, wy = kWid + p.d.overlap_margin_y;
   for (int alpha = 0; alpha < 2; ++alpha) {
     bool met_below = false;
     for (int k = 0; k < rd::kAx; ++k) {
-      const rd::Traj h = rd::predict_host(p, host, rd::ax_of(k), kYRight + p.r.lane_width * alpha,
-                                          alpha != 0 ? rd::lat_hold(p, 0) : 0);
+      const rd::Traj h =
+          rd::predict_host(p, host, rd::ax_of(k), g_side.host_y + (g_side.target_y - g_side.host_y) * alpha,
+                           alpha != 0 ? rd::lat_hold(p, 0) : 0);
       bool road = true, meets = false, nv_ok = true;
       for (int i = 0; i < rd::kN; ++i) {
         const double reach = kWid / 2 + kLen / 2 * std::fabs(h.yaw[i]);
@@ -237,7 +251,8 @@ Rules rules(const rd::P& p, const Scene& s, double sign) {
         nv_ok = nv_ok && !overlaps(nt);
         nv_ok =
             nv_ok && !fires(h.x[i] - nt.x[i], h.y[i] - nt.y[i], rd::ttc(p, h.x[i], h.v[i], nt.x[i], nt.v[i]));
-        if (h.y[i] + reach > line - sign * kEpsD || i == rd::kN - 1) {  // in the target lane, or the end
+        if (g_side.dir() * (h.y[i] - line) + reach > -sign * kEpsD ||
+            i == rd::kN - 1) {  // in the target lane, or the end
           const double bumper = h.x[i] - nt.x[i] - kLen;
           nv_ok = nv_ok && bumper - rd::safe_gap(p, nt.v[i], h.v[i]) >= sign * kEpsD;
         }
@@ -289,11 +304,11 @@ void check_cell(const rd::P& p, const Scene& s, const Outcome& o, const Rules& l
     return;
   }
   const double vmax = p.r.v_max;
-  const rd::Car host = rcar(0, kYRight, std::clamp(s.vh, 0.0, vmax), s.kh);
-  const rd::Traj h = rd::predict_host(p, host, o.ax, kYRight + (o.alpha != 0 ? p.r.lane_width : 0.0),
+  const rd::Car host = rcar(0, g_side.host_y, std::clamp(s.vh, 0.0, vmax), s.kh);
+  const rd::Traj h = rd::predict_host(p, host, o.ax, o.alpha != 0 ? g_side.target_y : g_side.host_y,
                                       o.alpha != 0 ? rd::lat_hold(p, 0) : 0);
-  const rd::Traj lt = rd::constant_speed(rcar(leader_x(s), kYRight, s.lv, 0.5));
-  const rd::Traj nt = rd::predict_straight(p, rcar(nv_x(s), kYLeft, s.vh + s.ndv, s.nk), o.nv_ax);
+  const rd::Traj lt = rd::constant_speed(rcar(leader_x(s), g_side.host_y, s.lv, 0.5));
+  const rd::Traj nt = rd::predict_straight(p, rcar(nv_x(s), g_side.target_y, s.vh + s.ndv, s.nk), o.nv_ax);
   bool hit = false;
   for (int i = 0; i < rd::kN; ++i) {
     const double reach = kWid / 2 + kLen / 2 * std::fabs(h.yaw[i]);
@@ -352,7 +367,7 @@ Counts check_model(const rd::P& rp, const char* label, Decide& decide) {
         // Property 1.
         if (strict[k].reason && strict[k].room) {
           ++c.p1_change;
-          if (out[k].alpha != -1 || out[k].kind == 0) {
+          if (out[k].alpha != g_side.alpha || out[k].kind == 0) {
             ++c.p1_bad;
             report(&c, "1 (room and a reason, no lane change)", describe(s));
           }
@@ -460,10 +475,13 @@ void print_grid() {
   }
 }
 
-void check_all(const hlad::params::Model& m, bool on_firmware) {
+void check_all(const hlad::params::Model& m, bool on_firmware, const Side& side = kChangeLeft) {
+  g_side = side;
   const rd::P rp{m};
   const d::Params fp = d::make_params(m);
-  std::printf("%s, %s; the grid:\n", m.name, on_firmware ? "fixed-point firmware" : "double reference");
+  std::printf("%s, %s, %s; the grid:\n", m.name, on_firmware ? "fixed-point firmware" : "double reference",
+              side.alpha < 0 ? "host in the right lane, changes left"
+                             : "mirrored: host in the left lane, changes right");
   print_grid();
   auto fw = [&](const Scene& s) { return firmware(fp, s); };
   auto ref = [&](const Scene& s) { return reference(rp, s); };
@@ -492,6 +510,19 @@ static void test_properties_hlm_a_reference(void**) {
 static void test_properties_hlm_b_reference(void**) {
   check_all(hlad::params::kHlmB, false);
 }
+// The mirrored scenes: changes to the right.
+static void test_properties_right_hlm_a_firmware(void**) {
+  check_all(hlad::params::kHlmA, true, kChangeRight);
+}
+static void test_properties_right_hlm_b_firmware(void**) {
+  check_all(hlad::params::kHlmB, true, kChangeRight);
+}
+static void test_properties_right_hlm_a_reference(void**) {
+  check_all(hlad::params::kHlmA, false, kChangeRight);
+}
+static void test_properties_right_hlm_b_reference(void**) {
+  check_all(hlad::params::kHlmB, false, kChangeRight);
+}
 
 int main() {
   const struct CMUnitTest tests[] = {
@@ -499,6 +530,10 @@ int main() {
       cmocka_unit_test(test_properties_hlm_b_firmware),
       cmocka_unit_test(test_properties_hlm_a_reference),
       cmocka_unit_test(test_properties_hlm_b_reference),
+      cmocka_unit_test(test_properties_right_hlm_a_firmware),
+      cmocka_unit_test(test_properties_right_hlm_b_firmware),
+      cmocka_unit_test(test_properties_right_hlm_a_reference),
+      cmocka_unit_test(test_properties_right_hlm_b_reference),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

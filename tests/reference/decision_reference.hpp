@@ -21,6 +21,7 @@ struct Situation {
   Car host, leader, nv, nv_leader;
   double y_lane = -3.0;
   int alpha_side = 0;
+  bool return_right = false;  // a keep-right return is the reason (alpha_side = +1)
   bool alpha_fixed = false;
   int fixed_alpha = 0;
   double lc_elapsed = 0;  // how long the change in progress has run (s)
@@ -227,6 +228,40 @@ inline Roles target_lane_roles(const P& p, const Car& host, const Car* cars, int
   return r;
 }
 
+// ---- the lane-change side on N lanes (docs/model.md, "Decision rules") ----
+// lanes: the road's lane count; lane: the host's (0 = rightmost); left_first / right_first: the
+// first car ahead in that lane as the roles name it (the NV's leader, or the LV without an NV),
+// nullptr: none; no_room_side: the side whose last solve had a reason but no room (0: none).
+// Returns the side (-1 left, +1 right, 0 none) and whether the keep-right return is the reason.
+// keep_right: pass on the left only, and return to the right lane when its first car ahead would
+// not hold the host back; without it: pass on either side where the lane gains, the left first.
+struct Side {
+  int side = 0;
+  bool return_right = false;
+};
+inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const Car& leader,
+                        const Car* left_first, const Car* right_first, int no_room_side) {
+  const bool has_left = lane >= 0 && lane + 1 < lanes, has_right = lane >= 1 && lane < lanes;
+  if (!has_left && !has_right) return Side{};
+  // the speed a lane offers: its first car's when that car would hold the host back, else v_max
+  const auto offer = [&](const Car* first) {
+    return first && leader_holds_back(p, host, *first) ? std::max(first->v, 0.0) : p.r.v_max;
+  };
+  const int first_side = has_left ? -1 : 1;
+  if (leader_holds_back(p, host, leader)) {
+    const double v_lead = std::max(leader.v, 0.0);
+    const bool gain_l = has_left && offer(left_first) - v_lead >= p.d.lc_reason_dv;
+    const bool gain_r = p.d.keep_right == 0.0 && has_right && offer(right_first) - v_lead >= p.d.lc_reason_dv;
+    if (gain_l && gain_r) return Side{no_room_side == -1 ? 1 : -1, false};
+    if (gain_l) return Side{-1, false};
+    if (gain_r) return Side{1, false};
+    return Side{first_side, false};
+  }
+  const bool right_free = !(right_first && leader_holds_back(p, host, *right_first));
+  if (p.d.keep_right != 0.0 && has_right && right_free) return Side{1, true};
+  return Side{first_side, false};
+}
+
 struct Result {
   int alpha = 0;
   double hv_ax = 0, nv_ax = 0;
@@ -265,7 +300,7 @@ inline Game solve(const P& p, const Situation& s) {
   Car hnow = s.host;
   hnow.v = std::clamp(hnow.v, 0.0, p.r.v_max);
   const bool free = !s.alpha_fixed;
-  const bool reason = free && s.alpha_side != 0 && leader_holds_back(p, hnow, s.leader);
+  const bool reason = free && s.alpha_side != 0 && (s.return_right || leader_holds_back(p, hnow, s.leader));
   g.fires_now =
       nvp && fires(p, s.nv, s.host.x - s.nv.x, s.host.y - s.nv.y, ttc(p, s.host.x, hnow.v, s.nv.x, s.nv.v));
   // The safe-gap rule's NV holds its speed.

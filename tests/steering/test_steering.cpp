@@ -363,10 +363,10 @@ static void test_the_curve_terms_match_their_geometry(void** /*state*/) {
   struct Case {
     double kappa_per_km, edge, v;
   };
-  // The first four see the centre line's point (the tangent point beyond tau_F v_x), the last two
-  // the tangent point (the CG near the inner edge).
-  const Case cases[] = {{4.0, 2.0, 25.0}, {-4.0, 1.5, 16.67}, {10.0, 0.3, 12.0},
-                        {1.0, 2.0, 30.0}, {4.0, 0.1, 25.0},   {-8.0, 0.05, 30.0}};
+  // The first five see the centre line's point (the tangent point beyond tau_F v_x), the last three
+  // the tangent point (the CG near the inner edge); up to the highest speed limit, 36 m/s.
+  const Case cases[] = {{4.0, 2.0, 25.0},  {-4.0, 1.5, 16.67}, {10.0, 0.3, 12.0},  {1.0, 2.0, 30.0},
+                        {-2.0, 1.8, 36.0}, {4.0, 0.1, 25.0},   {-8.0, 0.05, 30.0}, {2.0, 0.05, 36.0}};
   for (const Case& k : cases) {
     LateralController c(steering::frozen(steering::kHlmA));
     steering::Inputs in{Meters::from_double(-3.0), Radians::zero(), MetersPerSecond::from_double(k.v),

@@ -1,0 +1,49 @@
+#include "firmware/decision/side_choice.hpp"
+
+namespace hlad::decision {
+namespace {
+
+VehicleObs pick_obs(const VehicleObs (&objects)[kMaxObjects], int index) {
+  VehicleObs none{};
+  none.valid = false;
+  return index >= 0 && index < kMaxObjects ? objects[index] : none;
+}
+
+// The speed a lane offers the host: that of the lane's first vehicle ahead (the NV's leader, or
+// the target-lane leader without an NV) when it holds the host back, else v_max.
+MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader) {
+  return leader_holds_back(p, host, lane_leader) ? max(lane_leader.v_x, MetersPerSecond::zero()) : p.v_max;
+}
+
+}  // namespace
+
+SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, const Scene& sc,
+                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side) {
+  const bool left = ref_lane >= 0 && ref_lane + 1 < p.lanes.count;
+  const bool right = ref_lane >= 1 && ref_lane < p.lanes.count;
+  if (!left && !right) {
+    return SideChoice{0, false};
+  }
+  const int8_t first = left ? int8_t{-1} : int8_t{1};
+  const VehicleObs leader = pick_obs(objects, sc.leader_index);
+  const VehicleObs left_lead = pick_obs(objects, sc.left.nv_leader_index);
+  const VehicleObs right_lead = pick_obs(objects, sc.right.nv_leader_index);
+  if (leader_holds_back(p, host, leader)) {
+    // A gain of lc_reason_dv, as the reason asks of the leader (a smaller one does not pay).
+    const MetersPerSecond v_lead = max(leader.v_x, MetersPerSecond::zero());
+    const bool gain_left = left && lane_offer(p, host, left_lead) - v_lead >= p.lc_reason_dv;
+    // keep_right: no pass on the right (the rule of right-hand traffic that asks to keep right)
+    const bool gain_right =
+        !p.keep_right && right && lane_offer(p, host, right_lead) - v_lead >= p.lc_reason_dv;
+    if (gain_left && !(gain_right && no_room_side < 0)) {
+      return SideChoice{-1, false};
+    }
+    return SideChoice{gain_right ? int8_t{1} : first, false};
+  }
+  if (p.keep_right && right && !leader_holds_back(p, host, right_lead)) {
+    return SideChoice{1, true};
+  }
+  return SideChoice{first, false};
+}
+
+}  // namespace hlad::decision
