@@ -117,6 +117,12 @@ void print_result(const calib::Options& o, const calib::Result& r) {
   for (const auto& k : calib::knobs()) {
     std::printf("%-10s %12.6g %12.6g   [%g, %g] %s\n", k.name, calib::get_knob(r.before.m, k.name),
                 calib::get_knob(r.after.m, k.name), k.lo, k.hi, k.why);
+  }  // The two-point model's order, a constraint of the fit (the file's set may break it).
+  for (const auto* m : {&r.before.m, &r.after.m}) {
+    std::printf("preview order %s: tau_F %.4g s %s tau_N %.4g s + %.1f s\n",
+                m == &r.before.m ? "before" : "after", m->tau_F,
+                calib::preview_order_holds(*m) ? ">=" : "BELOW (constraint broken)", m->tau_N,
+                calib::kFarPointLead);
   }
 }
 

@@ -408,6 +408,13 @@ ErrorSummary evaluate(const ModelSet& s, int jobs) {
     e.objective = kPenaltyAnchor * 2;
     return e;
   }
+  if (!preview_order_holds(s.m)) {
+    // No runs: a far point nearer than the near point inverts the two-point model; the penalty
+    // grows with the inversion so that the search is led back into the feasible set.
+    ErrorSummary e;
+    e.objective = kPenaltyAnchor * 2 + (s.m.tau_N + kFarPointLead - s.m.tau_F);
+    return e;
+  }
   const int bad = anchor_violations(cfg);
   if (bad > 0) {
     ErrorSummary e;
@@ -441,6 +448,10 @@ double objective(unsigned n, const double* u, double* grad, void* data) {
 }
 
 }  // namespace
+
+bool preview_order_holds(const params::Model& m) {
+  return m.tau_F >= m.tau_N + kFarPointLead - 1e-9;
+}
 
 namespace {
 

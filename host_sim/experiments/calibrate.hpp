@@ -115,6 +115,11 @@ std::vector<CaseResult> run_interaction_set(const ModelSet& s, int jobs);
 // fires for kappa >= 0.6, HLM-B not up to 0.7). Returns the number of violated points.
 int anchor_violations(const ecu::Config& c);
 
+// The two-point model's order (docs/model.md, "Calibration"): the far point at least
+// kFarPointLead further ahead in time than the near point, tau_F >= tau_N + kFarPointLead.
+inline constexpr double kFarPointLead = 0.1;  // s | choice: 1.7 m apart at 16.67 m/s, a third of a car
+bool preview_order_holds(const params::Model& m);
+
 // ---- the error against Table V ----
 struct CellError {
   int competitor = 0, case_no = 0;

@@ -57,6 +57,33 @@ static void test_gain_knob_moves_the_weight_and_its_box_together(void**) {
   HLAD_ASSERT_NEAR(s.m.eta_1, hlad::params::kHlmA.eta_1, 0.0);  // Table IV stays
 }
 
+// The two-point model's order is a constraint of the fit: tau_F >= tau_N + 0.1 s. A start set that
+// inverts it is penalised without a run (the penalty grows with the inversion), and the shipped
+// sets are reported as they are.
+static void test_the_far_point_must_lead_the_near_point(void**) {
+  hlad::params::Model m = hlad::params::kHlmA;
+  m.tau_N = 1.0;
+  m.tau_F = 1.1;
+  assert_true(calib::preview_order_holds(m));
+  m.tau_F = 1.09;
+  assert_false(calib::preview_order_holds(m));
+  for (const auto* shipped : hlad::params::kModels) {
+    std::printf("%s: tau_N %.3f s, tau_F %.3f s: preview order %s\n", shipped->name, shipped->tau_N,
+                shipped->tau_F, calib::preview_order_holds(*shipped) ? "holds" : "broken");
+  }
+  calib::Options o;
+  o.model = "HLM-B";
+  o.max_evals = 0;
+  o.progress = false;
+  o.start = {{"tau_N", 1.4}, {"tau_F", 1.0}};
+  const calib::Result r = calib::calibrate(o);
+  assert_string_equal(r.error.c_str(), "");
+  assert_true(r.error_before.cells.empty());  // not run
+  HLAD_ASSERT_NEAR(r.error_before.objective, 20.0 + 0.5, 1e-9);
+  o.start = {{"tau_N", 1.4}, {"tau_F", 1.3}};
+  HLAD_ASSERT_NEAR(calib::calibrate(o).error_before.objective, 20.0 + 0.2, 1e-9);
+}
+
 static calib::Result short_fit() {
   calib::Options o;
   o.model = "HLM-B";
@@ -208,6 +235,7 @@ int main() {
       cmocka_unit_test(test_table_v_is_the_papers),
       cmocka_unit_test(test_shipped_sets_meet_spec4_anchors_and_a_short_field_does_not),
       cmocka_unit_test(test_gain_knob_moves_the_weight_and_its_box_together),
+      cmocka_unit_test(test_the_far_point_must_lead_the_near_point),
       cmocka_unit_test(test_calibration_is_deterministic_for_a_seed),
       cmocka_unit_test(test_write_changes_only_the_fitted_entries_and_the_note),
       cmocka_unit_test(test_writing_the_shipped_values_gives_the_shipped_file),
