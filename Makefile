@@ -81,6 +81,9 @@ run: build
 	@for c in 1 2; do for m in HLM-A HLM-B; do \
 	  $(BUILD)/bin/hlad-sim run --scenario curve --case $$c --model $$m \
 	    --out $(BUILD)/results/curve/curve_case$${c}_$$m || exit 1; done; done
+	@for s in three-lane highway; do for m in HLM-A HLM-B; do \
+	  $(BUILD)/bin/hlad-sim run --scenario $$s --case 1 --model $$m \
+	    --out $(BUILD)/results/lanes/$${s}_case1_$$m || exit 1; done; done
 	$(BUILD)/bin/hlad-sim plot --out $(BUILD)/results
 	$(BUILD)/bin/hlad-sim report --out $(BUILD)/results
 

@@ -1,4 +1,4 @@
-// hlad-sim run --scenario constant-speed|interaction --case N --model HLM-A|HLM-B
+// hlad-sim run --scenario constant-speed|interaction|curve|three-lane|highway --case N --model HLM-A|HLM-B
 //              [--competitor 1|2|3] [--can IFACE [--realtime] [--ecu PATH]] [--duration S] --out DIR
 #include <unistd.h>
 
@@ -18,7 +18,7 @@ namespace {
 
 void usage(FILE* f) {
   std::fprintf(f,
-               "usage: hlad-sim run --scenario constant-speed|interaction --case N\n"
+               "usage: hlad-sim run --scenario constant-speed|interaction|curve|three-lane|highway --case N\n"
                "                    --model HLM-A|HLM-B [--competitor 1|2|3] --out DIR\n"
                "                    [--can IFACE [--realtime] [--ecu PATH]] [--duration S]\n"
                "  one closed-loop run; writes DIR/trajectory.csv (100 Hz), DIR/metrics.json,\n"
@@ -74,8 +74,12 @@ int cmd_run(int argc, char** argv) {
   }
   std::unique_ptr<EcuLink> link =
       can_iface.empty()
-          ? make_embedded_link()
+          ? make_scene_link(args.id.set, args.id.model)
           : make_hil_link(can_iface, ecu_path.empty() ? default_ecu_path() : ecu_path, realtime);
+  if (link == nullptr) {
+    std::fprintf(stderr, "hlad-sim run: --model %s: no such parameter set\n", args.id.model.c_str());
+    return cli::kUsage;
+  }
   opt.progress = ::isatty(2) != 0 || !can_iface.empty();
   FaultInjector injector(faults);
   if (!faults.empty()) opt.faults = &injector;

@@ -12,7 +12,8 @@ constexpr double kMaxDuration = 3600.0;  // s, the longest run the simulator acc
 bool parse_flag(const char* flag, const std::string& v, ScenarioArgs* a, std::string* err) {
   if (std::strcmp(flag, "--scenario") == 0) {
     a->have_set = parse_set(v, &a->id.set);
-    if (!a->have_set) *err = "--scenario must be constant-speed, interaction or curve (got '" + v + "')";
+    if (!a->have_set)
+      *err = "--scenario must be constant-speed, interaction, curve, three-lane or highway (got '" + v + "')";
     return a->have_set;
   }
   if (std::strcmp(flag, "--case") == 0) {

@@ -7,6 +7,8 @@
 //   fig15_interaction_HLM-A_kappa.png (Fig. 15; 18 for B)
 //   curve_xy.png, curve_vx.png, curve_kappa.png  the curve scene's cases 1, 2 in the road frame
 //                                                (DIR/curve/curve_case<c>_<model>/, when run)
+//   lanes_xy.png, lanes_vx.png, lanes_kappa.png  the three-lane and highway scenes
+//                                                (DIR/lanes/<scene>_case1_<model>/, when run)
 #include "host_sim/experiments/plot.hpp"
 
 #include <sys/stat.h>
@@ -187,6 +189,34 @@ void curve_pages(const std::string& dir, std::vector<Page>* pages) {
   if (runs == 0) pages->resize(pages->size() - 3);
 }
 
+// The three-lane scenes (`hlad-sim run --scenario three-lane|highway`, as `make run` writes them
+// to DIR/lanes/<scene>_case1_<model>/): one panel per scene, both models in each.
+void lanes_pages(const std::string& dir, std::vector<Page>* pages) {
+  const Quantity q[3] = {kXY, kVx, kKappa};
+  const char* names[3] = {"lanes_xy", "lanes_vx", "lanes_kappa"};
+  const ScenarioSet sets[2] = {ScenarioSet::kThreeLane, ScenarioSet::kHighway};
+  const char* titles[2] = {"(a) three-lane: 16.67 m/s, a slow leader, keep-right",
+                           "(b) highway: 30 m/s, a truck ahead, a faster car behind on the left"};
+  int runs = 0;
+  for (int qi = 0; qi < 3; ++qi) {
+    Page pg{names[qi], std::string("Three lanes: ") + kTitles[qi], q[qi], {}, 1, 2};
+    for (int k = 0; k < 2; ++k) {
+      Panel p;
+      p.title = titles[k];
+      for (const auto* m : params::kModels) {
+        const std::string f = dir + "/lanes/" + set_name(sets[k]) + "_case1_" + m->name + "/trajectory.csv";
+        if (exists(f)) {
+          p.runs.emplace_back(f, m->name);
+          ++runs;
+        }
+      }
+      pg.panels.push_back(p);
+    }
+    pages->push_back(pg);
+  }
+  if (runs == 0) pages->resize(pages->size() - 3);
+}
+
 }  // namespace
 
 int write_plots(const std::string& dir, std::string* err) {
@@ -204,6 +234,7 @@ int write_plots(const std::string& dir, std::string* err) {
     return -1;
   }
   curve_pages(dir, &pages);
+  lanes_pages(dir, &pages);
   int written = 0;
   for (const Page& pg : pages) {
     const std::string gp = out + "/" + pg.name + ".gp", png = out + "/" + pg.name + ".png";

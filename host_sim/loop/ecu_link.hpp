@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hal/can.hpp"
+#include "host_sim/loop/scenario.hpp"
 
 namespace hlad::sim {
 
@@ -29,6 +30,9 @@ class EcuLink {
 
 // The embedded default: hlad::ecu::Ecu on an in-process loopback bus.
 std::unique_ptr<EcuLink> make_embedded_link();
+// The same for one scene: the model's shipped set, with keep_right on where the scene drives the
+// keep-right rule (keeps_right, scenario.hpp); nullptr for a model that does not exist.
+std::unique_ptr<EcuLink> make_scene_link(ScenarioSet set, const std::string& model);
 // HIL: spawn `ecu_path --can iface [--sync] --model M` and talk to it over SocketCAN.
 std::unique_ptr<EcuLink> make_hil_link(const std::string& iface, const std::string& ecu_path, bool realtime);
 

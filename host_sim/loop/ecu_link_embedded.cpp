@@ -53,4 +53,16 @@ std::unique_ptr<EcuLink> make_embedded_link() {
   return std::make_unique<EmbeddedLink>();
 }
 
+std::unique_ptr<EcuLink> make_scene_link(ScenarioSet set, const std::string& model) {
+  if (!keeps_right(set)) return make_embedded_link();
+  for (int i = 0; i < params::kModelCount; ++i) {
+    if (model == params::kModels[i]->name) {
+      ecu::Config c = *ecu::kConfigs[i];
+      c.decision.keep_right = true;
+      return std::make_unique<EmbeddedLink>(c);
+    }
+  }
+  return nullptr;
+}
+
 }  // namespace hlad::sim

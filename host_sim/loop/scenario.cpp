@@ -20,16 +20,45 @@ constexpr double kIaV2V[3] = {9.0, 10.5, 12.0};
 }  // namespace
 
 const char* set_name(ScenarioSet s) {
-  return s == ScenarioSet::kConstantSpeed ? "constant-speed"
-         : s == ScenarioSet::kInteraction ? "interaction"
-                                          : "curve";
+  switch (s) {
+    case ScenarioSet::kConstantSpeed:
+      return "constant-speed";
+    case ScenarioSet::kInteraction:
+      return "interaction";
+    case ScenarioSet::kCurve:
+      return "curve";
+    case ScenarioSet::kThreeLane:
+      return "three-lane";
+    case ScenarioSet::kHighway:
+      break;
+  }
+  return "highway";
 }
 
 double run_duration(ScenarioSet s) {
-  return s == ScenarioSet::kCurve ? kCurveDuration : kRunDuration;
+  switch (s) {
+    case ScenarioSet::kCurve:
+      return kCurveDuration;
+    case ScenarioSet::kThreeLane:
+      return kThreeLaneDuration;
+    case ScenarioSet::kHighway:
+      return kHighwayDuration;
+    default:
+      return kRunDuration;
+  }
+}
+
+bool keeps_right(ScenarioSet s) {
+  return s == ScenarioSet::kThreeLane || s == ScenarioSet::kHighway;
 }
 
 RoadSpec scenario_road(const ScenarioId& id) {
+  if (keeps_right(id.set)) {  // straight, three lanes
+    RoadSpec r = paper_road();
+    r.lane_count = kThreeLanes;
+    r.speed_limit = id.set == ScenarioSet::kHighway ? kHighwaySpeed : params::kRoad.v_max;
+    return r;
+  }
   if (id.set != ScenarioSet::kCurve) return paper_road();
   RoadSpec r = paper_road();
   const double k = 1.0 / kCurveRadius;
@@ -52,11 +81,22 @@ bool parse_set(const std::string& text, ScenarioSet* out) {
     *out = ScenarioSet::kCurve;
     return true;
   }
+  if (text == "three-lane") {
+    *out = ScenarioSet::kThreeLane;
+    return true;
+  }
+  if (text == "highway") {
+    *out = ScenarioSet::kHighway;
+    return true;
+  }
   return false;
 }
 
 int case_count(ScenarioSet s) {
-  return s == ScenarioSet::kConstantSpeed ? 9 : s == ScenarioSet::kInteraction ? 3 : 2;
+  return s == ScenarioSet::kConstantSpeed ? 9
+         : s == ScenarioSet::kInteraction ? 3
+         : s == ScenarioSet::kCurve       ? 2
+                                          : 1;
 }
 
 std::string validate(const ScenarioId& id) {
@@ -78,7 +118,7 @@ std::string validate(const ScenarioId& id) {
 std::string run_name(const ScenarioId& id) {
   std::string n = id.set == ScenarioSet::kConstantSpeed ? "cs"
                   : id.set == ScenarioSet::kInteraction ? "ia"
-                                                        : "curve";
+                                                        : set_name(id.set);
   n += "_case" + std::to_string(id.case_no);
   if (id.set == ScenarioSet::kInteraction) n += "_c" + std::to_string(id.competitor);
   return n + "_" + id.model;
@@ -90,6 +130,23 @@ InitialConditions initial_conditions(const ScenarioId& id) {
   ic.host = VehicleState{kHostV, 0.0, kHostX, right};
   ic.v3 = VehicleState{kV3V, 0.0, kV3X, right};
   const int i = id.case_no - 1;
+  const double lane1 = right + params::kRoad.lane_width, lane2 = right + 2.0 * params::kRoad.lane_width;
+  if (id.set == ScenarioSet::kThreeLane) {
+    // The host in the right lane at the speed limit, a slow leader 55.5 m ahead (bumper gap) holds
+    // it back; the middle lane free; a car in the left lane behind, slower than the host.
+    ic.host = VehicleState{params::kRoad.v_max, 0.0, 0.0, right};
+    ic.v3 = VehicleState{10.0, 0.0, 60.0, right};
+    ic.v2 = VehicleState{14.0, 0.0, -20.0, lane2};
+    return ic;
+  }
+  if (id.set == ScenarioSet::kHighway) {
+    // The host in the right lane at 30 m/s, a truck 100 m ahead at 22 m/s; in the middle lane a
+    // faster car 30 m behind at 34 m/s: the host waits for it to pass before it changes left.
+    ic.host = VehicleState{kHighwaySpeed, 0.0, 0.0, right};
+    ic.v3 = VehicleState{kHighwayTruckV, 0.0, 100.0, right};
+    ic.v2 = VehicleState{kHighwayFastV, 0.0, -30.0, lane1};
+    return ic;
+  }
   if (id.set == ScenarioSet::kCurve) {
     // Road frame: the host at the road's start; the leader slow enough to be a reason to change
     // (docs/model.md, "Decision rules") and placed so the change starts on the arc; V2 far behind.

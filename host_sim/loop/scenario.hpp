@@ -10,10 +10,12 @@
 
 namespace hlad::sim {
 
-// The paper's two sets, and the curved road (docs/model.md, "Road geometry"): case 1 at 16.67 m/s
-// from inside the curve, case 2 at 25 m/s from the straight before it, each behind a slow leader
-// in the right lane of a 250 m radius curve.
-enum class ScenarioSet { kConstantSpeed, kInteraction, kCurve };
+// The paper's two sets, and the real roads (docs/model.md, "Road geometry"): the curve (case 1 at
+// 16.67 m/s from inside the curve, case 2 at 25 m/s from the straight before it, each behind a
+// slow leader in the right lane of a 250 m radius curve), three lanes (a change left past a slow
+// leader at 16.67 m/s, then back right) and the highway (three lanes at 30 m/s, a slow truck ahead
+// in the right lane, a faster car behind in the lane to its left).
+enum class ScenarioSet { kConstantSpeed, kInteraction, kCurve, kThreeLane, kHighway };
 
 struct ScenarioId {
   ScenarioSet set = ScenarioSet::kConstantSpeed;
@@ -22,9 +24,9 @@ struct ScenarioId {
   std::string model = "HLM-A";
 };
 
-const char* set_name(ScenarioSet s);  // "constant-speed" | "interaction" | "curve"
+const char* set_name(ScenarioSet s);  // "constant-speed" | "interaction" | "curve" | "three-lane" | "highway"
 bool parse_set(const std::string& text, ScenarioSet* out);
-int case_count(ScenarioSet s);  // 9 | 3 | 2
+int case_count(ScenarioSet s);  // 9 | 3 | 2 | 1 | 1
 // "" when valid, else what is wrong (names the field).
 std::string validate(const ScenarioId& id);
 // A short file-system-safe name: cs_case5_HLM-B, ia_case3_c1_HLM-A.
@@ -39,8 +41,20 @@ InitialConditions initial_conditions(const ScenarioId& id);
 
 inline constexpr double kRunDuration = 15.0;  // s | "Scenarios" [choice]
 inline constexpr double kCurveDuration =
-    30.0;                            // s | choice: the curve entry, then a change on the arc and its settling
-double run_duration(ScenarioSet s);  // kRunDuration, or kCurveDuration for the curve
+    30.0;  // s | choice: the curve entry, then a change on the arc and its settling
+inline constexpr double kThreeLaneDuration = 30.0;  // s | choice: the change left, the pass, the return
+inline constexpr double kHighwayDuration = 40.0;    // s | choice: the faster car passes, then the host
+double run_duration(ScenarioSet s);                 // kRunDuration, or the scene's own above
+
+// Three lanes of [road]'s width (the real-road scenes): lane k's centre at right_lane_centre + k w.
+inline constexpr int kThreeLanes = 3;
+inline constexpr double kHighwaySpeed = 30.0;   // m/s | issue: three lanes at 30 m/s
+inline constexpr double kHighwayTruckV = 22.0;  // m/s | choice: 80 km/h, a lorry's limit
+inline constexpr double kHighwayFastV = 34.0;   // m/s | choice: 122 km/h, faster than the host
+inline constexpr double kTruckLength = 12.0;    // m | choice: a rigid lorry
+// The real-road scenes with three lanes drive the keep-right rule ([decision] keep_right = 1):
+// their ECU is the model's set with it on (the loopback ECU; a HIL ECU runs the file's set).
+bool keeps_right(ScenarioSet s);
 
 // The curve scene's road: 100 m straight, a 60 m clothoid into a 250 m radius left arc of 1200 m,
 // two lanes as [road]; the speed limit the case's speed.

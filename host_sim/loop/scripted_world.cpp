@@ -23,6 +23,7 @@ ScriptedWorld::ScriptedWorld(const ScenarioId& id)
   host_start_ = ic.host;
   v2_.state = ic.v2;
   v3_.state = ic.v3;
+  if (id.set == ScenarioSet::kHighway) v3_.geom.length = kTruckLength;
   refresh_objects();
 }
 

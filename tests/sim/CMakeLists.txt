@@ -4,6 +4,7 @@ hlad_add_test(test_sim_metrics SOURCES test_sim_metrics.cpp LIBS hlad_sim_loop L
 hlad_add_test(test_sim_vehicle_bus SOURCES test_sim_vehicle_bus.cpp LIBS hlad_sim_loop LABELS sim)
 hlad_add_test(test_sim_road SOURCES test_sim_road.cpp LIBS hlad_sim_loop LABELS sim)
 hlad_add_test(test_sim_curve SOURCES test_sim_curve.cpp LIBS hlad_sim_loop LABELS sim)
+hlad_add_test(test_sim_lanes SOURCES test_sim_lanes.cpp LIBS hlad_sim_loop LABELS sim)
 hlad_add_test(test_sim_closed_loop SOURCES test_sim_closed_loop.cpp LIBS hlad_sim_experiments LABELS sim
               TIMEOUT 240)
 target_compile_definitions(test_sim_closed_loop PRIVATE
