@@ -151,10 +151,12 @@ InitialConditions initial_conditions(const ScenarioId& id) {
     // Road frame: the host at the road's start; the leader slow enough to be a reason to change
     // (docs/model.md, "Decision rules") and placed so the change starts on the arc; V2 far behind.
     // Case 1 starts on the arc (the change at 16.67 m/s inside the curve), case 2 on the straight
-    // (the entry at 25 m/s, then the change on the arc).
+    // (the entry at 25 m/s, lane keeping on the arc, then the change): its leader holds the host
+    // back from (25 - 12) 8 + 12 * 4 = 152 m of bumper gap at the case's limit, reached about 4 s
+    // after the host is 3 s into the arc.
     const double v = kCurveSpeeds[i == 1 ? 1 : 0];
     ic.host = VehicleState{v, 0.0, i == 1 ? 0.0 : 200.0, right};
-    ic.v3 = i == 1 ? VehicleState{12.0, 0.0, 240.0, right} : VehicleState{8.0, 0.0, 320.0, right};
+    ic.v3 = i == 1 ? VehicleState{12.0, 0.0, 330.0, right} : VehicleState{8.0, 0.0, 320.0, right};
     ic.v2 = VehicleState{v, 0.0, -400.0, left};
     return ic;
   }

@@ -34,6 +34,7 @@ void check_curve_case(int case_no, const char* model) {
   const RunResult r = run_curve(case_no, model);
   const double v_case = kCurveSpeeds[case_no - 1];
   double keep_max = 0.0, entry_max = 0.0, a_lat_max = 0.0, t_arc = -1.0, t_change = -1.0;
+  int keep_samples = 0;  // lane keeping on the arc after the entry transient
   for (size_t i = 0; i < r.samples.size(); ++i) {
     const Sample& s = r.samples[i];
     const LaneView& l = r.lane[i];
@@ -44,18 +45,21 @@ void check_curve_case(int case_no, const char* model) {
     if (t_change >= 0.0 || l.lane != 0) continue;
     if (t_arc >= 0.0 && s.t >= t_arc + kEntryTransientS) {
       keep_max = std::max(keep_max, std::fabs(l.offset));
+      ++keep_samples;
     } else if (s.host.x >= 100.0) {
       entry_max = std::max(entry_max, std::fabs(l.offset));
     }
   }
   const LaneView& end = r.lane.back();
   std::printf(
-      "curve case %d %s (%.2f m/s): entry peak %.3f m, keeping after it %.3f m, change at %.2f s "
+      "curve case %d %s (%.2f m/s): entry peak %.3f m, keeping after it %.3f m (%.2f s), change at %.2f s "
       "(s = %.1f m), end lane %d offset %.3f m, peak |a_lat| %.2f m/s^2, vx avg %.2f m/s\n",
-      case_no, model, v_case, entry_max, keep_max, t_change,
+      case_no, model, v_case, entry_max, keep_max, keep_samples / 100.0, t_change,
       t_change >= 0 ? r.samples[static_cast<size_t>(t_change * 100 + 0.5)].host.x : -1.0, end.lane,
       end.offset, a_lat_max, r.metrics.vx_avg_mps);
   assert_true(keep_max <= kKeepTol);
+  // Case 2 enters the arc in lane keeping: the bound is measured over at least 2 s of it.
+  if (case_no == 2) assert_true(keep_samples >= 200);
   assert_true(t_change >= 0.0);
   assert_true(r.samples[static_cast<size_t>(t_change * 100 + 0.5)].host.x >
               kCurveArcStart);  // inside the curve
