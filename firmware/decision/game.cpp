@@ -19,9 +19,10 @@
 // row) and, for alpha != 0, the target-lane leader's (the NV's leader; with no NV, the nearest
 // target-lane vehicle entirely ahead of the host, which interpret_scene puts in the same slot),
 // each enlarged by overlap_margin_x/_y (yaw neglected; the margin covers it). The leaders are
-// predicted at constant speed, as in the cost. The 0.5 s samples cannot step over a leader: the
-// overlap window along X is L_h/2 + L_l/2 + 2 m_x = 13 m wide, a v_max closing covers 8.3 m per
-// sample.
+// predicted at constant speed, as in the cost. The overlap window along X is L_h/2 + L_l/2 + 2 m_x
+// = 13 m wide: a closing of 8.3 m per 0.5 s sample (16.67 m/s) cannot step over a vehicle, one of
+// 18 m (36 m/s against a stopped car) can, so a sign change of the X distance between two samples
+// that are both outside the window counts as an overlap too (stepped_over).
 // The safe-gap rule (docs/model.md, "Safe-gap rule"; free choice only): a lane-change row has room
 // when, with the NV holding its speed (column kAxSteady) and the target-lane leader at constant
 // speed, the host keeps the safe gap (gap_rule.hpp) to both at every sample where its rectangle
@@ -51,6 +52,15 @@ int64_t w_q16(Q16 w, int32_t x_q16) {
 }
 int64_t w_q24(Q16 w, uint32_t x_q24) {
   return wide::mul_round_up(w.raw(), static_cast<int64_t>(x_q24), 30);
+}
+
+// Two rectangles met between two samples though neither sample overlaps: the signed distance
+// along X changed sign while it was a window or more at both (a closing of two windows per 0.5 s
+// sample, above 26 m/s for 13 m: the bus's limits up to 36 m/s reach it against a stopped car).
+bool stepped_over(int32_t dx_before, int32_t dx_now, uint32_t window) {
+  const uint32_t a = dx_before < 0 ? static_cast<uint32_t>(-dx_before) : static_cast<uint32_t>(dx_before);
+  const uint32_t b = dx_now < 0 ? static_cast<uint32_t>(-dx_now) : static_cast<uint32_t>(dx_now);
+  return (dx_before < 0) != (dx_now < 0) && a >= window && b >= window;
 }
 
 Q16 clamp01(Q16 k) {
@@ -238,6 +248,7 @@ void GameSolver::job_host(int r) {
   bool clear = true;
   bool meets_leader = false;
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
+  Meters lead_dx = sit_.leader.x - h.x, nlead_dx = sit_.nv_leader.x - h.x;  // along X at the last sample
   int64_t cost = 0;
   bool on_road = true;
   for (int i = 0; i < kHorizonSamples; ++i) {
@@ -253,12 +264,20 @@ void GameSolver::job_host(int r) {
     host_ext_[r][i] = ext;
     const Meters reach = half_w + ext;
     on_road = on_road && st.y - reach >= p_.lanes.right_edge && st.y + reach <= p_.lanes.left_edge;
-    // The leaders' rectangles (host-relative X, constant speed): an overlap excludes the row.
-    if (check_lead && abs(leader_.x[i] - st.x) < lx && abs(leader_.y[i] - st.y) < ly + ext) {
+    // The leaders' rectangles (host-relative X, constant speed): an overlap, at the sample or
+    // stepped over since the last one, excludes the row.
+    const Meters ldx = leader_.x[i] - st.x, ndx = nv_leader_.x[i] - st.x;
+    const bool l_over =
+        abs(ldx) < lx || stepped_over(lead_dx.raw(), ldx.raw(), static_cast<uint32_t>(lx.raw()));
+    const bool n_over =
+        abs(ndx) < nx || stepped_over(nlead_dx.raw(), ndx.raw(), static_cast<uint32_t>(nx.raw()));
+    lead_dx = ldx;
+    nlead_dx = ndx;
+    if (check_lead && l_over && abs(leader_.y[i] - st.y) < ly + ext) {
       clear = false;
       meets_leader = true;
     }
-    if (check_nv_lead && abs(nv_leader_.x[i] - st.x) < nx && abs(nv_leader_.y[i] - st.y) < ny + ext) {
+    if (check_nv_lead && n_over && abs(nv_leader_.y[i] - st.y) < ny + ext) {
       clear = false;
     }
     const bool in_target = alpha < 0 ? st.y + reach > line : st.y - reach < line;
@@ -309,13 +328,16 @@ void GameSolver::job_row(int r) {
     if (ok && nv_present_) {
       const bool follows = alpha != 0 && nv_follows_host_;
       nc = nv_base_cost_[c] + (follows ? 0 : nv_lead_cost_[c]);
+      int32_t dx_before = (n.x - h.x).raw();  // along X at the last sample (at the start: now)
       for (int i = 0; i < kHorizonSamples; ++i) {
         // Raw Q16 arithmetic: host-relative X within +-8192 m + 3 s * 40 m/s, so no overflow.
         const int32_t dx = nv_[c].x[i].raw() - host_[r].x[i].raw();
         const int32_t dy = nv_[c].y[i].raw() - host_[r].y[i].raw();
         const uint32_t adx = dx < 0 ? static_cast<uint32_t>(-dx) : static_cast<uint32_t>(dx);
         const uint32_t ady = dy < 0 ? static_cast<uint32_t>(-dy) : static_cast<uint32_t>(dy);
-        if (adx < half_l && ady < half_w + static_cast<uint32_t>(host_ext_[r][i].raw())) {
+        const bool x_over = adx < half_l || stepped_over(dx_before, dx, half_l);
+        dx_before = dx;
+        if (x_over && ady < half_w + static_cast<uint32_t>(host_ext_[r][i].raw())) {
           ok = false;  // predicted overlap of the two rectangles (+ margins, the host's yaw)
         }
         if (alpha == 0) {

@@ -166,6 +166,42 @@ static void test_a_lane_gone_under_a_change_aborts_it(void**) {
   HLAD_ASSERT_NEAR(o.y_target.to_double(), centre(1), 1e-9);
 }
 
+// At 36 m/s a closing of 18 m per 0.5 s sample steps over the 13 m overlap window: a stopped car
+// 25 m ahead (centres) lies between two samples of every lane-keeping row (hand-derived: at +2
+// m/s^2 the host is at 18.25 / 37 m after 0.5 / 1 s, dx +6.75 / -12 m; at -4 m/s^2 17.5 / 34 m, dx
+// +7.5 / -9 m; the window 6.5 m). Every row meets it: nothing feasible, the strongest braking,
+// in the firmware and in the double reference.
+static void test_a_stopped_car_is_not_stepped_over_at_36_m_s(void**) {
+  for (const d::Params* p : {&kA, &kB}) {
+    d::GameSolver g;
+    g.configure(*p);
+    g.set_speed_limit(MetersPerSecond::from_double(36.0));
+    d::Situation s{};
+    s.host = car(0, centre(0), 36);
+    s.leader = car(25, centre(0), 0);
+    s.y_lane = Meters::from_double(centre(0));
+    s.alpha_side = 0;
+    const d::GameResult& r = g.solve(s);
+    assert_int_equal(static_cast<int>(r.kind), static_cast<int>(d::SolutionKind::kNone));
+    HLAD_ASSERT_NEAR(r.hv_ax.to_double(), -4.0, 1e-9);
+
+    rd::P rp{p == &kA ? hlad::params::kHlmA : hlad::params::kHlmB};
+    rp.r.v_max = 36.0;
+    rd::Situation rs;
+    rs.host.valid = true;
+    rs.host.y = centre(0);
+    rs.host.v = 36;
+    rs.host.kappa = 0.5;
+    rs.leader = rs.host;
+    rs.leader.x = 25;
+    rs.leader.v = 0;
+    rs.y_lane = centre(0);
+    const rd::Game rg = rd::solve(rp, rs);
+    assert_int_equal(rg.res.kind, 0);
+    for (int k = 0; k < rd::kAx; ++k) assert_true(rg.meets_leader[k]);
+  }
+}
+
 // ---- the keep-right return ----
 
 // In the leftmost of three lanes with nothing ahead: with keep_right the host returns right when
@@ -306,6 +342,7 @@ int main() {
       cmocka_unit_test(test_the_lane_count_sets_the_road_edges),
       cmocka_unit_test(test_game_never_chooses_an_off_road_change),
       cmocka_unit_test(test_a_lane_gone_under_a_change_aborts_it),
+      cmocka_unit_test(test_a_stopped_car_is_not_stepped_over_at_36_m_s),
       cmocka_unit_test(test_keep_right_returns_when_the_right_lane_has_room),
       cmocka_unit_test(test_keep_right_waits_for_room_and_a_lane_that_does_not_hold_back),
       cmocka_unit_test(test_choose_side_agrees_with_the_reference),

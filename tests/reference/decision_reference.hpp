@@ -322,8 +322,13 @@ inline Game solve(const P& p, const Situation& s) {
     // Overlap of the host's rectangle (at sample i, with its yaw) with another's, each enlarged by
     // the documented margins (the overlap exclusion extended to the leaders: origin-lane leader
     // always, the target-lane leader = the NV's leader in lane-change rows).
-    auto overlap = [&](const Car& o, double ox, double oy, int i) {
-      return std::fabs(ox - ht.x[i]) < (s.host.length + o.length) / 2 + p.d.overlap_margin_x &&
+    // ox_before: the other's X at the previous sample (its X now before the first): a sign change
+    // of the X distance between two samples both outside the window is an overlap too.
+    auto overlap = [&](const Car& o, double ox_before, double ox, double oy, int i) {
+      const double wx = (s.host.length + o.length) / 2 + p.d.overlap_margin_x;
+      const double before = ox_before - (i > 0 ? ht.x[i - 1] : s.host.x), now = ox - ht.x[i];
+      const bool passed = (before < 0) != (now < 0) && std::fabs(before) >= wx && std::fabs(now) >= wx;
+      return (std::fabs(now) < wx || passed) &&
              std::fabs(oy - ht.y[i]) < reach(i) + o.width / 2 + p.d.overlap_margin_y;
     };
     // The safe-gap rule's samples: where the host's rectangle reaches past the lane line into the
@@ -334,8 +339,11 @@ inline Game solve(const P& p, const Situation& s) {
     bool meets_leader = false;
     if (ok)
       for (int i = 0; i < kN; ++i) {
-        if (s.leader.valid && overlap(s.leader, lead.x[i], lead.y[i], i)) meets_leader = true;
-        if (alpha != 0 && s.nv_leader.valid && overlap(s.nv_leader, nlead.x[i], nlead.y[i], i)) ok = false;
+        if (s.leader.valid && overlap(s.leader, i > 0 ? lead.x[i - 1] : s.leader.x, lead.x[i], lead.y[i], i))
+          meets_leader = true;
+        if (alpha != 0 && s.nv_leader.valid &&
+            overlap(s.nv_leader, i > 0 ? nlead.x[i - 1] : s.nv_leader.x, nlead.x[i], nlead.y[i], i))
+          ok = false;
         const bool reaches = alpha < 0 ? ht.y[i] + reach(i) > line : ht.y[i] - reach(i) < line;
         checked[i] = gap_rule && (reaches || i == kN - 1);
         if (checked[i] && s.nv_leader.valid &&
@@ -358,7 +366,7 @@ inline Game solve(const P& p, const Situation& s) {
       if (ok && nvp) {
         for (int i = 0; i < kN; ++i) {
           const double dx = nvt[c].x[i] - ht.x[i], dy = nvt[c].y[i] - ht.y[i];
-          if (overlap(s.nv, nvt[c].x[i], nvt[c].y[i], i)) f = false;
+          if (overlap(s.nv, i > 0 ? nvt[c].x[i - 1] : s.nv.x, nvt[c].x[i], nvt[c].y[i], i)) f = false;
           if (alpha != 0 && trigger_rule &&
               fires(p, s.nv, -dx, -dy, ttc(p, ht.x[i], ht.v[i], nvt[c].x[i], nvt[c].v[i])))
             f = false;
