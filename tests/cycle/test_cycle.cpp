@@ -845,6 +845,28 @@ void test_cycle_lane_index_two_lanes_over_is_rejected(void**) {
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), -3.0, 0.01);
 }
 
+// A lane index that is not the lane its own centre lies in (index 1 of 3 with the centre of lane
+// 0, Y = -3) is rejected from the first frame (there is no earlier frame to compare with): the
+// decision's lanes and the camera's never disagree about which lane is which. Sound frames after
+// it are taken and the ECU drives.
+void test_cycle_lane_index_not_the_lane_of_its_centre_is_rejected(void**) {
+  Rig& r = *g_rig;
+  r.v2_valid = false;
+  r.v3_valid = false;
+  r.script.lane_count = 3;
+  r.script.lane_index_offset = 1;
+  r.run(80);
+  const sv::MessageStats& st = r.ecu_.monitor().state(sv::kLaneInfo).stats;
+  printf("lane index 1 of 3 with lane 0's centre: %u frames rejected, mode %d\n", st.out_of_range,
+         r.status.mode);
+  assert_true(st.out_of_range >= 5);
+  assert_true(r.status.mode != can::EcuStatus::kModeActive);
+  r.script.lane_index_offset = 0;
+  r.run(300);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  HLAD_ASSERT_NEAR(r.status.target_y.to_double(), -3.0, 0.01);
+}
+
 // Engaged off the lane centre but heading back to it (or along it): nothing to resume, the car
 // keeps the lane it is in; on an empty road no change starts.
 void keeps_lane_when_engaged(double y, double yaw, double lane_y) {
@@ -932,6 +954,7 @@ int main() {
       cmocka_unit_test_setup(test_cycle_resumes_a_change_to_the_right_after_a_restart, setup),
       cmocka_unit_test_setup(test_cycle_engaged_heading_back_to_the_centre_resumes_nothing, setup),
       cmocka_unit_test_setup(test_cycle_lane_index_two_lanes_over_is_rejected, setup),
+      cmocka_unit_test_setup(test_cycle_lane_index_not_the_lane_of_its_centre_is_rejected, setup),
       cmocka_unit_test_setup(test_cycle_secured_frames_beyond_the_capacity_are_rejected, setup),
       cmocka_unit_test_setup(test_cycle_change_to_the_right_completes_in_fault, setup),
       cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),
