@@ -202,6 +202,27 @@ static void test_a_stopped_car_is_not_stepped_over_at_36_m_s(void**) {
   }
 }
 
+// The bus's speed limit is the decision's from the next solve's start: the host at 25 m/s on a free
+// road accelerates under a 30 m/s limit (the efficiency term, Eq. 36, pulls to it) and stops
+// accelerating under 20 m/s within two decision periods of the change (the solve in flight, then
+// one with the new limit).
+static void test_the_speed_limit_on_the_bus_is_the_decisions(void**) {
+  for (const d::Params* p : {&kA, &kB}) {
+    Drive dr(*p, 2);
+    dr.host(0, centre(0), 25);
+    dr.cars({});
+    dr.in.speed_limit = MetersPerSecond::from_double(30.0);
+    d::Outputs o = dr.run(25);
+    assert_true(o.a_x > hlad::MetersPerSecond2::zero());
+    dr.in.speed_limit = MetersPerSecond::from_double(20.0);
+    int cycles = 0;
+    for (; cycles < 2 * d::kCyclesPerSolve && o.a_x > hlad::MetersPerSecond2::zero(); ++cycles) o = dr.run(1);
+    std::printf("limit 30 -> 20 m/s at 25 m/s: a_x %.1f m/s^2 after %d cycles\n", o.a_x.to_double(), cycles);
+    assert_true(o.a_x <= hlad::MetersPerSecond2::zero());
+    assert_true(cycles <= 2 * d::kCyclesPerSolve);
+  }
+}
+
 // ---- the keep-right return ----
 
 // In the leftmost of three lanes with nothing ahead: with keep_right the host returns right when
@@ -343,6 +364,7 @@ int main() {
       cmocka_unit_test(test_game_never_chooses_an_off_road_change),
       cmocka_unit_test(test_a_lane_gone_under_a_change_aborts_it),
       cmocka_unit_test(test_a_stopped_car_is_not_stepped_over_at_36_m_s),
+      cmocka_unit_test(test_the_speed_limit_on_the_bus_is_the_decisions),
       cmocka_unit_test(test_keep_right_returns_when_the_right_lane_has_room),
       cmocka_unit_test(test_keep_right_waits_for_room_and_a_lane_that_does_not_hold_back),
       cmocka_unit_test(test_choose_side_agrees_with_the_reference),
