@@ -190,8 +190,9 @@ inline constexpr MessageCheck kChecks[kMsgCount] = {
     // VEH_EgoPose: the lateral position the steering closes its loop on.
     detail::row<can::VehEgoPose>(
         Loss::kFault, false, 2, detail::r(-8000.0, 8000.0),  // POS_X: the map's extent (DBC range 8388 m)
+        // POS_Y: two lanes beyond the road's edges, the left one of the DBC's eight lanes (LANE_COUNT)
         detail::r(params::kRoad.right_road_edge - 2.0 * params::kRoad.lane_width,
-                  params::kRoad.left_road_edge + 2.0 * params::kRoad.lane_width)),  // POS_Y
+                  params::kRoad.right_road_edge + (8.0 + 2.0) * params::kRoad.lane_width)),
     // VEH_LaneInfo: the lane the ego is in; the degraded mode keeps its last valid centre. Beyond
     // the rows: LANE_INDEX < LANE_COUNT, and an index that changes only across a lane line
     // (kLaneJumpBand) by one lane (FrameFacts::consistent, docs/model.md "Road geometry").
