@@ -127,6 +127,7 @@ void Ecu::configure(const Config& c) {
   limiter_.configure(c.supervisor);
   ego_kappa_.configure(c.aggressiveness);
   tracks_.configure(c.aggressiveness);
+  lateral_.configure(LateralSpeedParams{});
   decider_.configure(c.decision);
   // A parameter set the steering refuses keeps the ECU in init (no request ever active).
   config_valid_ = steering_.configure(c.steering) == steering::Status::kOk;
@@ -158,6 +159,7 @@ void Ecu::reset() {
   limiter_.reset();
   ego_kappa_.reset();
   tracks_.reset();
+  lateral_.reset();
   decider_.reset();
   steering_.reset();
   near_path_.reset();
@@ -387,6 +389,7 @@ bool Ecu::on_object_frame(const hal::CanFrame& f, uint64_t now_us) {
       motion ? decode_obj_motion<Motion>(f, &slot, &facts) : decode_obj_info<Info>(f, &slot, &facts);
   const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + K);
   if (accept(m, facts, ok, now_us)) {
+    slot.motion_seq = static_cast<uint8_t>(slot.motion_seq + (motion ? 1U : 0U));
     in_.obj[K] = slot;
   }
   return true;
@@ -400,7 +403,7 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
   monitor_.update(now_us);
   const sv::Mode mode = update_mode();
   estimate_ego();
-  estimate_kappa();
+  estimate_kappa(now_us);
   const sv::Requests nominal = drive(mode);
   limit_outputs(mode, nominal);
   report(port, mode, now_us);
@@ -441,7 +444,7 @@ void Ecu::estimate_ego() {
 
 // kappa of the ego and of every occupied, consistent object slot; the object list the decision
 // sees: the measured slots, and the lost ones coasted for track_coast.
-void Ecu::estimate_kappa() {
+void Ecu::estimate_kappa(uint64_t now_us) {
   if (monitor_.valid(sv::kEgoMotion)) {
     status_.kappa_ego = ego_kappa_.step(in_.v_x, in_.yaw_rate);
   }
@@ -463,11 +466,14 @@ void Ecu::estimate_kappa() {
       t.width = o.width;
       t.kappa = status_.kappa_track[k];
       t.track_id = o.motion_track;
+      t.v_y = lateral_.step(k, LateralSpeedInput{o.motion_track, o.motion_seq, t.y}, now_us);
       coast_.live(k, t);
     } else if (sound) {
+      (void)lateral_.step(k, LateralSpeedInput{0, 0, Meters::zero()}, now_us);
       coast_.clear(k);  // an empty slot by sound frames: the object has left
     } else {
-      coast_.lost(k);
+      (void)lateral_.step(k, LateralSpeedInput{0, 0, Meters::zero()}, now_us);
+      coast_.lost(k);  // coasted at its last Y: its lateral speed is not known any more
     }
   }
   tracks_.end_cycle();
@@ -595,6 +601,7 @@ const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
       ob.y = t.y;
       ob.v_x = t.v_x;
       ob.yaw = Radians::zero();  // the object list carries no heading: along the road
+      ob.v_y = t.live ? t.v_y : MetersPerSecond::zero();  // a coasted track keeps its Y
       ob.kappa = t.kappa;
       ob.length = t.length;
       ob.width = t.width;

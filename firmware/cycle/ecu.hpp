@@ -25,6 +25,7 @@
 #include <cstdint>
 
 #include "firmware/aggressiveness/aggressiveness.hpp"
+#include "firmware/cycle/lateral_speed.hpp"
 #include "firmware/decision/decision.hpp"
 #include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/units.hpp"
@@ -203,6 +204,7 @@ class Ecu {
     Meters length = Meters::zero();
     Meters width = Meters::zero();
     uint8_t info_track = 0;
+    uint8_t motion_seq = 0;  // counts the accepted motion frames (a new DY for the lateral speed)
   };
   struct Latest {
     MetersPerSecond v_x = MetersPerSecond::zero();
@@ -256,7 +258,7 @@ class Ecu {
   // The cycle's phases after receiving, in order.
   supervisor::Mode update_mode();
   void estimate_ego();
-  void estimate_kappa();
+  void estimate_kappa(uint64_t now_us);
   bool abort_by_gap_rule() const;
   void resume_manoeuvre(const vehicle::State& ego);
   supervisor::Requests drive(supervisor::Mode mode);
@@ -274,6 +276,7 @@ class Ecu {
   supervisor::OutputLimiter limiter_;
   aggressiveness::Estimator ego_kappa_;
   aggressiveness::TrackBank tracks_;
+  LateralSpeedBank lateral_;  // the tracks' lateral speed from their DY history
   decision::Decider decider_;
   decision::Inputs decision_in_{};
   steering::LateralController steering_;

@@ -21,7 +21,8 @@ constexpr Seconds kCycle = Seconds::from_double(0.01);  // the decision's call p
 constexpr uint16_t kElapsedMax = 300;                   // 3 s: past any pred_lat_delay
 
 VehicleObs to_obs(const Params& p, const vehicle::State& s, Q16 kappa) {
-  return VehicleObs{true, s.x, s.y, s.v_x, s.yaw, kappa, p.default_length, p.default_width, 0};
+  return VehicleObs{
+      true, s.x, s.y, s.v_x, s.yaw, kappa, p.default_length, p.default_width, 0, MetersPerSecond::zero()};
 }
 
 VehicleObs pick(const VehicleObs (&objects)[kMaxObjects], int index) {

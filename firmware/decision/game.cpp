@@ -10,8 +10,9 @@
 // dY/dt ~ e_y / pred_t_lat: a 4 m change in about 4 s. In a lane-change row the target is the
 // host's own Y for the first pred_lat_delay of the change (less the time it has run, in whole
 // samples), for a path that leaves the lane late (docs/model.md, "Game"; shipped: 0, no delay).
-// The NV, the leader and the NV's leader keep their lanes: the NV through the model with delta = 0
-// and its a_x, the other two at constant speed along X (they are not players).
+// The NV through the model with delta = 0 and its a_x, the leader and the NV's leader at constant
+// speed along X (they are not players); the three move sideways at their tracks' lateral speed
+// until the next lane centre (predicted_y, docs/model.md, "Lateral speed of the tracks").
 //
 // Exclusions (docs/model.md, "Decision rules"): a strategy is out of the set if its prediction
 // leaves the road, fires the trigger (free-choice change rows only, see job_row), or puts the
@@ -104,15 +105,16 @@ void GameSolver::start(const Situation& s) {
     cut_hi_ = (p_.apf_log_cut + shape_.kappa + kApfLogMargin).raw();
     cut_lo_ = (p_.apf_log_sure + shape_.kappa - kApfLogMargin).raw();
   }
-  // Leader and the NV's leader: constant speed along X.
+  // Leader and the NV's leader: constant speed along X, their Y at their lateral speed.
   for (int i = 0; i < kHorizonSamples; ++i) {
     const Seconds t = fixed_cast<Seconds>(kSampleDt.mul_int(i + 1));
     leader_.x[i] = sit_.leader.x + s.leader.v_x * t;
-    leader_.y[i] = s.leader.y;
+    leader_.y[i] = predicted_y(p_, s.leader, t);  // at its lateral speed to the next lane centre
     leader_.v[i] = s.leader.v_x;
     nv_leader_.x[i] = sit_.nv_leader.x + s.nv_leader.v_x * t;
-    nv_leader_.y[i] = s.nv_leader.y;
+    nv_leader_.y[i] = predicted_y(p_, s.nv_leader, t);
     nv_leader_.v[i] = s.nv_leader.v_x;
+    nv_y_[i] = predicted_y(p_, s.neighbour, t);
   }
   next_job_ = 0;
   slices_ = 0;
@@ -178,7 +180,7 @@ void GameSolver::job_nv(int c) {
   for (int i = 0; i < kHorizonSamples; ++i) {
     st = model_.step(st, vehicle::Control{ax, Radians::zero()}, kSampleDt);
     nv_[c].x[i] = st.x;
-    nv_[c].y[i] = st.y;
+    nv_[c].y[i] = st.y + (nv_y_[i] - n.y);  // its lateral motion on top of the model's (yaw held)
     nv_[c].v[i] = st.v_x;
     base += w_q16(wn_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
     if (sit_.nv_leader.valid) {  // Eq. 28-31 with the NV's own leader

@@ -177,6 +177,7 @@ class GameSolver {
   int cols_ = 1;
   int col_steady_ = 0;  // the NV's constant-speed column (a_x = 0), the safe-gap rule's
   Track leader_{}, nv_leader_{};
+  Meters nv_y_[kHorizonSamples]{};  // the NV's predicted Y from its lateral speed (start)
   Track host_[kMaxRows]{};
   Track nv_[kMaxCols]{};
   int64_t nv_base_cost_[kMaxCols]{};   // Q10, NV efficiency + comfort (column only)

@@ -12,11 +12,15 @@ namespace hlad::decision {
 namespace {
 
 // The nearest vehicle ahead of the host in the reference lane, -1: none.
+bool in_lane(uint16_t lanes, int lane) {
+  return lane >= 0 && lane < 16 && ((static_cast<uint32_t>(lanes) >> static_cast<uint32_t>(lane)) & 1U) != 0U;
+}
+
 int8_t find_leader(const vehicle::State& ego, int ref_lane, const VehicleObs (&objects)[kMaxObjects],
-                   const int (&lanes)[kMaxObjects]) {
+                   const uint16_t (&lanes)[kMaxObjects]) {
   int8_t leader = -1;
   for (int i = 0; i < kMaxObjects; ++i) {  // bounded
-    if (lanes[i] == ref_lane && ref_lane >= 0 && objects[i].x > ego.x &&
+    if (in_lane(lanes[i], ref_lane) && objects[i].x > ego.x &&
         (leader < 0 || objects[i].x < objects[leader].x)) {
       leader = static_cast<int8_t>(i);
     }
@@ -26,12 +30,12 @@ int8_t find_leader(const vehicle::State& ego, int ref_lane, const VehicleObs (&o
 
 // The NV and its leader in `lane` (the target lane of one side).
 SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
-                    const VehicleObs (&objects)[kMaxObjects], const int (&lanes)[kMaxObjects]) {
+                    const VehicleObs (&objects)[kMaxObjects], const uint16_t (&lanes)[kMaxObjects]) {
   SideScene ss{-1, -1};
   const Meters host_front = ego.x + p.default_length.div_int(2);
   int8_t lv_index = -1;                    // the target-lane leader: the nearest vehicle entirely ahead
   for (int i = 0; i < kMaxObjects; ++i) {  // bounded
-    if (lanes[i] != lane) {
+    if (!in_lane(lanes[i], lane)) {
       continue;
     }
     if (objects[i].x - length_of(p, objects[i]).div_int(2) >= host_front) {
@@ -50,7 +54,7 @@ SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
   }
   const Meters x_nv = objects[ss.nv_index].x;
   for (int i = 0; i < kMaxObjects; ++i) {  // the NV's leader (the target-lane leader or nearer)
-    if (lanes[i] == lane && i != ss.nv_index && objects[i].x > x_nv &&
+    if (in_lane(lanes[i], lane) && i != ss.nv_index && objects[i].x > x_nv &&
         (ss.nv_leader_index < 0 || objects[i].x < objects[ss.nv_leader_index].x)) {
       ss.nv_leader_index = static_cast<int8_t>(i);
     }
@@ -60,12 +64,51 @@ SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
 
 }  // namespace
 
+Meters predicted_y(const Params& p, const VehicleObs& o, Seconds t) {
+  const int lane = lane_of(p, o.y);
+  if (lane < 0 || o.v_y == MetersPerSecond::zero()) {
+    return o.y;
+  }
+  const Meters centre = lane_centre(p, lane);
+  Meters end = o.y;  // the next lane centre in the direction of motion
+  if (o.v_y > MetersPerSecond::zero()) {
+    end = centre > o.y ? centre : (lane + 1 < p.lanes.count ? lane_centre(p, lane + 1) : o.y);
+  } else {
+    end = centre < o.y ? centre : (lane > 0 ? lane_centre(p, lane - 1) : o.y);
+  }
+  const Meters moved = o.y + o.v_y * t;
+  return o.v_y > MetersPerSecond::zero() ? min(moved, end) : max(moved, end);
+}
+
+uint16_t lanes_of(const Params& p, const VehicleObs& o) {
+  if (!o.valid) {
+    return 0;
+  }
+  const int centre_lane = lane_of(p, o.y);
+  if (centre_lane < 0) {
+    return 0;
+  }
+  const Meters y_end = predicted_y(p, o, fixed_cast<Seconds>(kSampleDt.mul_int(kHorizonSamples)));
+  const Meters half_w = width_of(p, o).div_int(2);
+  const Meters lo = min(o.y, y_end) - half_w;
+  const Meters hi = max(o.y, y_end) + half_w;
+  uint16_t lanes = static_cast<uint16_t>(1U << static_cast<uint32_t>(centre_lane));
+  const Meters half_lane = p.lanes.lane_width.div_int(2);
+  for (int l = 0; l < p.lanes.count && l < 16; ++l) {  // bounded: the road's lanes
+    const Meters c = lane_centre(p, l);
+    if (hi > c - half_lane && lo < c + half_lane) {  // the footprint reaches past the lane's line
+      lanes = static_cast<uint16_t>(lanes | (1U << static_cast<uint32_t>(l)));
+    }
+  }
+  return lanes;
+}
+
 Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
                       const VehicleObs (&objects)[kMaxObjects]) {
   Scene sc{static_cast<int8_t>(ref_lane), -1, {-1, -1}, {-1, -1}};
-  int lanes[kMaxObjects];
+  uint16_t lanes[kMaxObjects];
   for (int i = 0; i < kMaxObjects; ++i) {
-    lanes[i] = objects[i].valid ? lane_of(p, objects[i].y) : -1;
+    lanes[i] = lanes_of(p, objects[i]);
   }
   sc.leader_index = find_leader(ego, ref_lane, objects, lanes);
   for (int side = 0; side < 2; ++side) {  // 0: left (+Y, lane + 1), 1: right

@@ -34,6 +34,16 @@ inline Meters lane_centre(const Params& p, int lane) {
   return road::lane_centre(p.lanes, lane);
 }
 
+// Where a vehicle's centre is t after now (docs/model.md, "Lateral speed of the tracks"): it
+// moves at its lateral speed until the next lane centre in that direction, where a lane change
+// ends; off the lanes, or beyond the outermost centre, it keeps its Y.
+Meters predicted_y(const Params& p, const VehicleObs& o, Seconds t);
+
+// The lanes a vehicle counts in (bit l: lane l): the lane of its centre, and every lane its
+// footprint covers now or will cover within the prediction horizon (a car changing lanes, or one
+// straddling the line, is in both lanes). Empty when the vehicle is invalid or off the lanes.
+uint16_t lanes_of(const Params& p, const VehicleObs& o);
+
 Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
                       const VehicleObs (&objects)[kMaxObjects]);
 

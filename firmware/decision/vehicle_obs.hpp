@@ -16,6 +16,9 @@ struct VehicleObs {
   Q16 kappa;  // estimated aggressiveness, [0, 1]
   Meters length, width;
   uint8_t track_id;
+  // Lateral speed in the road frame (+Y left; 0: keeps its Y): where its footprint is going
+  // (docs/model.md, "Lateral speed of the tracks").
+  MetersPerSecond v_y;
 };
 
 // The footprint of o; a size not reported (<= 0) is the parameter file's vehicle size.

@@ -66,7 +66,8 @@ struct CoastedTrack {
   Meters width = Meters::zero();
   Q16 kappa = Q16::zero();
   uint8_t track_id = 0;
-  uint16_t age = 0;  // cycles since the last measurement
+  MetersPerSecond v_y = MetersPerSecond::zero();  // lateral speed (road frame) while live
+  uint16_t age = 0;                               // cycles since the last measurement
 };
 
 class TrackCoast {

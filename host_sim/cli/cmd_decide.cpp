@@ -79,7 +79,8 @@ dec::VehicleObs obs(const double v[3], double kappa) {
                          Q16::from_double(kappa),
                          Meters::from_double(params::kVehicle.length),
                          Meters::from_double(params::kVehicle.width),
-                         0};
+                         0,
+                         MetersPerSecond::zero()};
 }
 
 const char* kind_name(dec::SolutionKind k) {

@@ -40,7 +40,8 @@ dec::VehicleObs car(double x, double y, double v, double kappa) {
                          Q16::from_double(kappa),
                          Meters::from_double(params::kVehicle.length),
                          Meters::from_double(params::kVehicle.width),
-                         0};
+                         0,
+                         MetersPerSecond::zero()};
 }
 
 dec::GameSolver g_solver;  // large: static storage, as in the firmware

@@ -1,4 +1,5 @@
 hlad_add_test(test_cycle SOURCES test_cycle.cpp LIBS hlad_firmware hlad_hal_loopback hlad_hal_bxcan)
+hlad_add_test(test_lateral_speed SOURCES test_lateral_speed.cpp LIBS hlad_firmware)
 # hlad-ecu's command-line error paths: usage + exit 2 for wrong flags, exit 1 + the HAL's message
 # for an interface that cannot be opened (no such interface, or a kernel without CAN).
 add_test(NAME hlad_ecu_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ecu_cli_test.sh $<TARGET_FILE:hlad-ecu>)

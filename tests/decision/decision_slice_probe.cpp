@@ -21,7 +21,8 @@ d::VehicleObs car(double x, double y, double v, double k) {
                        hlad::Q16::from_double(k),
                        hlad::Meters::from_double(4.5),
                        hlad::Meters::from_double(1.8),
-                       1};
+                       1,
+                       hlad::MetersPerSecond::zero()};
 }
 }  // namespace
 

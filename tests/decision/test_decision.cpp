@@ -33,7 +33,8 @@ d::VehicleObs car(double x, double y, double v, double kappa = 0.5, bool valid =
                        Q16::from_double(kappa),
                        Meters::from_double(4.5),
                        Meters::from_double(1.8),
-                       1};
+                       1,
+                       MetersPerSecond::zero()};
 }
 d::VehicleObs none() {
   return car(0, 0, 0, 0, false);
@@ -63,6 +64,7 @@ rd::Car rcar(const d::VehicleObs& o) {
   c.kappa = o.kappa.to_double();
   c.length = o.length.to_double();
   c.width = o.width.to_double();
+  c.vy = o.v_y.to_double();
   return c;
 }
 rd::Situation rsit(const d::Situation& s) {
@@ -187,7 +189,9 @@ static void test_cost_matches_hand_computed_values(void**) {
 // Fixed game vs double game over random states.
 // started: every state is a lane change in progress (alpha fixed to -1, host anywhere between the
 // lane centres), where the trigger does not exclude cells and the leaders' overlap rule does.
-static void game_sweep(uint32_t seed, int kStates, bool started) {
+// lateral: every other vehicle moves sideways at a random lateral speed (a lane change under way,
+// |v_y| <= 1.5 m/s, docs/model.md, "Lateral speed of the tracks") in half of the states.
+static void game_sweep(uint32_t seed, int kStates, bool started, bool lateral = false) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   int agree = 0, total = 0, explained = 0;
@@ -204,6 +208,13 @@ static void game_sweep(uint32_t seed, int kStates, bool started) {
     const d::VehicleObs nvl =
         (nv.valid && U(rng) < 0.5) ? car(nv.x.to_double() + 10 + 40 * U(rng), 1, 16 * U(rng)) : none();
     d::Situation s = situation(host, leader, nv, nvl);
+    if (lateral && U(rng) < 0.5) {
+      for (d::VehicleObs* o : {&s.leader, &s.neighbour, &s.nv_leader}) {
+        o->v_y = MetersPerSecond::from_double(std::round(3.0 * (U(rng) - 0.5) * 64.0) / 64.0);
+        if (o == &s.leader) o->y = Meters::from_double(-3 + 1.5 * U(rng));  // leaving or drifting
+        if (o != &s.leader) o->y = Meters::from_double(1 - 1.5 * U(rng));   // moving towards the host
+      }
+    }
     if (started) {
       s.host.y = Meters::from_double(-3 + 4 * U(rng));
       s.host.yaw = Radians::from_double(0.1 * U(rng));
@@ -272,8 +283,9 @@ static void game_sweep(uint32_t seed, int kStates, bool started) {
               d::Cost::max().to_double());
   assert_true(max_cost < 0.5 * d::Cost::max().to_double());
   std::printf(
-      "fixed vs double game%s: %d/%d agree (%.2f %%), %d of %d disagreements explained by near-ties\n",
-      started ? " (lane change in progress)" : "", agree, total, rate, explained, total - agree);
+      "fixed vs double game%s%s: %d/%d agree (%.2f %%), %d of %d disagreements explained by near-ties\n",
+      started ? " (lane change in progress)" : "", lateral ? " (other vehicles moving sideways)" : "", agree,
+      total, rate, explained, total - agree);
   assert_true(total >= 500);
   assert_true(rate >= 99.0);
   assert_int_equal(explained, total - agree);
@@ -284,6 +296,10 @@ static void test_fixed_game_agrees_with_double_game(void**) {
 }
 static void test_fixed_game_agrees_with_double_game_in_a_started_change(void**) {
   game_sweep(20261215, 500, true);
+}
+static void test_fixed_game_agrees_with_double_game_with_lateral_speeds(void**) {
+  game_sweep(20261218, 2000, false, true);
+  game_sweep(20261219, 500, true, true);
 }
 
 // Slow leader close ahead, neighbour far behind -> change lane (both models), 30 m and 25 m ahead
@@ -628,6 +644,39 @@ static void test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead(void**
 }
 
 // The same rule in the double reference (rd::target_lane_roles) over random scenes.
+// A vehicle counts where its footprint is going (docs/model.md, "Lateral speed of the tracks"):
+// the right-lane car 15 m ahead (Y = -3, 1.8 m wide) moving left at 1 m/s reaches past the line
+// (Y = -1) within the 3 s horizon (its left side at -2.1 + 3 = 0.9 > -1, it stops at the left
+// centre): it is the host's leader and the left lane's leader too; at 0.2 m/s (left side at -1.5)
+// it stays in its lane; a left-lane car moving right into the host's lane becomes its leader.
+static void test_scene_places_a_vehicle_by_where_its_footprint_is_going(void**) {
+  d::VehicleObs cut = car(15, -3, 12);
+  d::Scene sc = scene_of({cut});
+  assert_int_equal(sc.leader_index, 0);
+  assert_int_equal(sc.left.nv_leader_index, -1);
+  cut.v_y = MetersPerSecond::from_double(1.0);
+  sc = scene_of({cut});
+  assert_int_equal(sc.leader_index, 0);
+  assert_int_equal(sc.left.nv_leader_index, 0);
+  assert_true(std::fabs(d::predicted_y(kA, cut, hlad::Seconds::from_double(1.5)).to_double() - (-1.5)) <
+              1e-3);
+  assert_true(std::fabs(d::predicted_y(kA, cut, hlad::Seconds::from_double(9.0)).to_double() - 1.0) < 1e-3);
+  cut.v_y = MetersPerSecond::from_double(0.2);
+  sc = scene_of({cut});
+  assert_int_equal(sc.left.nv_leader_index, -1);
+  d::VehicleObs in = car(20, 1, 12);
+  sc = scene_of({in});
+  assert_int_equal(sc.leader_index, -1);
+  in.v_y = MetersPerSecond::from_double(-1.0);
+  sc = scene_of({in});
+  assert_int_equal(sc.leader_index, 0);
+  // straddling the line without lateral speed (a sublane car at Y = -1.1 covers 0.8 m of the left
+  // lane): in both lanes
+  sc = scene_of({car(15, -1.1, 12)});
+  assert_int_equal(sc.leader_index, 0);
+  assert_int_equal(sc.left.nv_leader_index, 0);
+}
+
 static void test_scene_roles_agree_with_double_reference(void**) {
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> ux(-60, 60), ul(3.5, 13.0), uoff(-1.2, 1.2);
@@ -641,6 +690,9 @@ static void test_scene_roles_agree_with_double_reference(void**) {
     for (int i = 0; i < n; ++i) {
       d::VehicleObs o = car(ux(rng), (ulane(rng) ? 1.0 : -3.0) + uoff(rng), 10);
       o.length = Meters::from_double(ul(rng));
+      if (k % 2 == 1) {  // half the scenes: lane changes under way (a footprint entering a lane)
+        o.v_y = MetersPerSecond::from_double(std::round(uoff(rng) * 64.0) / 64.0);
+      }
       g_objs[i] = o;
       rc[i] = rcar(o);
     }
@@ -916,6 +968,7 @@ int main() {
       cmocka_unit_test(test_cost_matches_hand_computed_values),
       cmocka_unit_test(test_fixed_game_agrees_with_double_game),
       cmocka_unit_test(test_fixed_game_agrees_with_double_game_in_a_started_change),
+      cmocka_unit_test(test_fixed_game_agrees_with_double_game_with_lateral_speeds),
       cmocka_unit_test(test_game_changes_lane_behind_slow_leader_with_free_target_lane),
       cmocka_unit_test(test_safe_gap_matches_hand_numbers_and_reference),
       cmocka_unit_test(test_lane_change_reason_matches_hand_numbers_and_reference),
@@ -928,6 +981,7 @@ int main() {
       cmocka_unit_test(test_state_machine_start_keep_abort_complete),
       cmocka_unit_test(test_no_new_change_within_the_hold_time_after_one_completes),
       cmocka_unit_test(test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead),
+      cmocka_unit_test(test_scene_places_a_vehicle_by_where_its_footprint_is_going),
       cmocka_unit_test(test_scene_roles_agree_with_double_reference),
       cmocka_unit_test(test_host_changes_lane_behind_a_faster_vehicle_that_passed),
       cmocka_unit_test(test_strategy_predicted_to_hit_the_leader_is_excluded),

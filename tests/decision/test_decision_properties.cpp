@@ -127,7 +127,8 @@ d::VehicleObs obs(double x, double y, double v, double k) {
                        Q16::from_double(k),
                        Meters::from_double(kLen),
                        Meters::from_double(kWid),
-                       0};
+                       0,
+                       MetersPerSecond::zero()};
 }
 rd::Car rcar(double x, double y, double v, double k) {
   rd::Car c;
@@ -214,7 +215,7 @@ Rules rules(const rd::P& p, const Scene& s, double sign) {
     return rd::field(p, nv, dx, dy, t) > p.m.apf_y_sf * (1.0 - sign * kEpsF);
   };
   const bool fires_now = s.nv && fires(host.x - nv.x, host.y - nv.y, rd::ttc(p, host.x, host.v, nv.x, nv.v));
-  const rd::Traj lt = rd::constant_speed(lead);
+  const rd::Traj lt = rd::constant_speed(p, lead);
   const rd::Traj nt = rd::predict_straight(p, nv, 0.0);  // the NV holding its speed
   const double line = kYRight + p.r.lane_width / 2;
   const double wx = kLen + p.d.overlap_margin_x, wy = kWid + p.d.overlap_margin_y;
@@ -292,7 +293,7 @@ void check_cell(const rd::P& p, const Scene& s, const Outcome& o, const Rules& l
   const rd::Car host = rcar(0, kYRight, std::clamp(s.vh, 0.0, vmax), s.kh);
   const rd::Traj h = rd::predict_host(p, host, o.ax, kYRight + (o.alpha != 0 ? p.r.lane_width : 0.0),
                                       o.alpha != 0 ? rd::lat_hold(p, 0) : 0);
-  const rd::Traj lt = rd::constant_speed(rcar(leader_x(s), kYRight, s.lv, 0.5));
+  const rd::Traj lt = rd::constant_speed(p, rcar(leader_x(s), kYRight, s.lv, 0.5));
   const rd::Traj nt = rd::predict_straight(p, rcar(nv_x(s), kYLeft, s.vh + s.ndv, s.nk), o.nv_ax);
   bool hit = false;
   for (int i = 0; i < rd::kN; ++i) {

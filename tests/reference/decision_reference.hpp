@@ -15,6 +15,7 @@ namespace hlad::ref::decision {
 struct Car {
   bool valid = false;
   double x = 0, y = 0, v = 0, yaw = 0, kappa = 0, length = 4.5, width = 1.8;
+  double vy = 0;  // lateral speed (+Y left)
 };
 
 struct Situation {
@@ -109,22 +110,58 @@ inline Traj predict_host(const P& p, const Car& h, double a, double y_target, in
   }
   return t;
 }
+// ---- the other vehicles' lateral motion (docs/model.md, "Lateral speed of the tracks") ----
+// A car moves sideways at vy until it reaches the nearest lane centre beyond its Y in that
+// direction (where a lane change ends); with none on the road, or off the lanes, it keeps its Y.
+inline int lane_count(const P& p) {
+  return static_cast<int>(std::floor((p.r.left_road_edge - p.r.right_road_edge) / p.r.lane_width + 1e-6));
+}
+inline bool on_lanes(const P& p, double y) {
+  const double lo = p.r.right_lane_centre - p.r.lane_width / 2;
+  return y >= lo && y < lo + lane_count(p) * p.r.lane_width;
+}
+inline double pred_y(const P& p, const Car& c, double t) {
+  if (c.vy == 0 || !on_lanes(p, c.y)) return c.y;
+  double end = c.y;
+  bool found = false;
+  for (int k = 0; k < lane_count(p); ++k) {
+    const double ck = p.r.right_lane_centre + k * p.r.lane_width;
+    const bool beyond = c.vy > 0 ? ck > c.y : ck < c.y;
+    if (beyond && (!found || std::fabs(ck - c.y) < std::fabs(end - c.y))) {
+      end = ck;
+      found = true;
+    }
+  }
+  const double moved = c.y + c.vy * t;
+  return c.vy > 0 ? std::min(moved, end) : std::max(moved, end);
+}
+// Whether a car counts in the lane of centre lane_y: its centre is in the lane, or its footprint
+// covers part of the lane now or within the 3 s horizon.
+inline bool counts_in_lane(const P& p, const Car& c, double lane_y) {
+  if (!c.valid || !on_lanes(p, c.y)) return false;
+  const double half = p.r.lane_width / 2;
+  if (c.y >= lane_y - half && c.y < lane_y + half) return true;
+  const double y_end = pred_y(p, c, 3.0);
+  const double lo = std::min(c.y, y_end) - c.width / 2, hi = std::max(c.y, y_end) + c.width / 2;
+  return hi > lane_y - half && lo < lane_y + half;
+}
+
 inline Traj predict_straight(const P& p, const Car& c, double a) {
   Traj t{};
   St s{std::clamp(c.v, 0.0, p.r.v_max), c.yaw, c.x, c.y};
   for (int i = 0; i < kN; ++i) {
     s = heun(p, s, a, 0.0, 0.5);
     t.x[i] = s.x;
-    t.y[i] = s.y;
+    t.y[i] = s.y + pred_y(p, c, 0.5 * (i + 1)) - c.y;
     t.v[i] = s.v;
   }
   return t;
 }
-inline Traj constant_speed(const Car& c) {
+inline Traj constant_speed(const P& p, const Car& c) {
   Traj t{};
   for (int i = 0; i < kN; ++i) {
     t.x[i] = c.x + c.v * 0.5 * (i + 1);
-    t.y[i] = c.y;
+    t.y[i] = pred_y(p, c, 0.5 * (i + 1));
     t.v[i] = c.v;
   }
   return t;
@@ -195,7 +232,7 @@ inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
 }
 
 // ---- roles in the target lane (paper Sec. II) ----
-// Of the cars in the target lane (centre lane_y, |y - lane_y| < lane_width / 2): a car whose rear
+// Of the cars that count in the target lane (centre lane_y, counts_in_lane): a car whose rear
 // bumper (x - L/2) is at or ahead of the host's front bumper (x_h + L_h/2) is entirely ahead: it is
 // the host's leader after the change (LV), not the conflict vehicle. The NV is the car nearest to
 // the host along X (|x - x_h|) among the others (behind or alongside). nv_leader: the NV's own
@@ -209,7 +246,7 @@ inline Roles target_lane_roles(const P& p, const Car& host, const Car* cars, int
   const double front = host.x + host.length / 2;
   int lv = -1;
   for (int i = 0; i < n; ++i) {
-    if (!cars[i].valid || std::fabs(cars[i].y - lane_y) >= p.r.lane_width / 2) continue;
+    if (!counts_in_lane(p, cars[i], lane_y)) continue;
     if (cars[i].x - cars[i].length / 2 >= front) {
       if (lv < 0 || cars[i].x < cars[lv].x) lv = i;
     } else if (r.nv < 0 || std::fabs(cars[i].x - host.x) < std::fabs(cars[r.nv].x - host.x)) {
@@ -221,7 +258,7 @@ inline Roles target_lane_roles(const P& p, const Car& host, const Car* cars, int
     return r;
   }
   for (int i = 0; i < n; ++i) {
-    if (!cars[i].valid || i == r.nv || std::fabs(cars[i].y - lane_y) >= p.r.lane_width / 2) continue;
+    if (i == r.nv || !counts_in_lane(p, cars[i], lane_y)) continue;
     if (cars[i].x > cars[r.nv].x && (r.nv_leader < 0 || cars[i].x < cars[r.nv_leader].x)) r.nv_leader = i;
   }
   return r;
@@ -260,7 +297,7 @@ inline Game solve(const P& p, const Situation& s) {
   const bool nvp = s.nv.valid && s.alpha_side != 0;
   g.cols = nvp ? kAx : 1;
   const double hw = s.host.width / 2;
-  Traj lead = constant_speed(s.leader), nlead = constant_speed(s.nv_leader);
+  Traj lead = constant_speed(p, s.leader), nlead = constant_speed(p, s.nv_leader);
   Traj nvt[kAx];
   Car hnow = s.host;
   hnow.v = std::clamp(hnow.v, 0.0, p.r.v_max);

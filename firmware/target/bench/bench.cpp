@@ -37,7 +37,8 @@ constexpr decision::VehicleObs obs(double x, double y, double v, double kappa) {
                               Q16::from_double(kappa),
                               Meters::from_double(4.5),
                               Meters::from_double(1.8),
-                              0};
+                              0,
+                              MetersPerSecond::zero()};
 }
 constexpr decision::Situation make_situation() {
   decision::Situation sit{};
