@@ -89,14 +89,15 @@ uint16_t lanes_of(const Params& p, const VehicleObs& o) {
     return 0;
   }
   const Meters y_end = predicted_y(p, o, fixed_cast<Seconds>(kSampleDt.mul_int(kHorizonSamples)));
-  const Meters half_w = width_of(p, o).div_int(2);
-  const Meters lo = min(o.y, y_end) - half_w;
-  const Meters hi = max(o.y, y_end) + half_w;
+  // The game's overlap window with a car of the default size at a lane's centre: closer than
+  // this, the vehicle's footprint conflicts with a car driving in that lane.
+  const Meters reach = (width_of(p, o) + p.default_width).div_int(2) + p.overlap_margin_y;
+  const Meters lo = min(o.y, y_end) - reach;
+  const Meters hi = max(o.y, y_end) + reach;
   uint16_t lanes = static_cast<uint16_t>(1U << static_cast<uint32_t>(centre_lane));
-  const Meters half_lane = p.lanes.lane_width.div_int(2);
   for (int l = 0; l < p.lanes.count && l < 16; ++l) {  // bounded: the road's lanes
     const Meters c = lane_centre(p, l);
-    if (hi > c - half_lane && lo < c + half_lane) {  // the footprint reaches past the lane's line
+    if (c > lo && c < hi) {
       lanes = static_cast<uint16_t>(lanes | (1U << static_cast<uint32_t>(l)));
     }
   }

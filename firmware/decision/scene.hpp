@@ -39,9 +39,10 @@ inline Meters lane_centre(const Params& p, int lane) {
 // ends; off the lanes, or beyond the outermost centre, it keeps its Y.
 Meters predicted_y(const Params& p, const VehicleObs& o, Seconds t);
 
-// The lanes a vehicle counts in (bit l: lane l): the lane of its centre, and every lane its
-// footprint covers now or will cover within the prediction horizon (a car changing lanes, or one
-// straddling the line, is in both lanes). Empty when the vehicle is invalid or off the lanes.
+// The lanes a vehicle counts in (bit l: lane l): the lane of its centre, and every lane where its
+// footprint, now or on its way within the prediction horizon, would overlap a car of the default
+// size at the lane's centre (the game's overlap window): a car changing lanes is in both lanes.
+// Empty when the vehicle is invalid or off the lanes.
 uint16_t lanes_of(const Params& p, const VehicleObs& o);
 
 Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,

@@ -645,10 +645,11 @@ static void test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead(void**
 
 // The same rule in the double reference (rd::target_lane_roles) over random scenes.
 // A vehicle counts where its footprint is going (docs/model.md, "Lateral speed of the tracks"):
-// the right-lane car 15 m ahead (Y = -3, 1.8 m wide) moving left at 1 m/s reaches past the line
-// (Y = -1) within the 3 s horizon (its left side at -2.1 + 3 = 0.9 > -1, it stops at the left
-// centre): it is the host's leader and the left lane's leader too; at 0.2 m/s (left side at -1.5)
-// it stays in its lane; a left-lane car moving right into the host's lane becomes its leader.
+// in a lane when, now or within the 3 s horizon, it comes within the overlap window (1.8 / 2 +
+// 1.8 / 2 + 0.3 = 2.1 m) of the lane's centre. The right-lane car 15 m ahead (Y = -3) moving left
+// at 1 m/s reaches Y = 0 in 3 s, 1 m from the left centre: the host's leader and the left lane's
+// leader too; at 0.2 m/s (Y = -2.4, 3.4 m from it) it stays in its lane; a left-lane car moving
+// right into the host's lane becomes its leader.
 static void test_scene_places_a_vehicle_by_where_its_footprint_is_going(void**) {
   d::VehicleObs cut = car(15, -3, 12);
   d::Scene sc = scene_of({cut});
@@ -670,11 +671,15 @@ static void test_scene_places_a_vehicle_by_where_its_footprint_is_going(void**) 
   in.v_y = MetersPerSecond::from_double(-1.0);
   sc = scene_of({in});
   assert_int_equal(sc.leader_index, 0);
-  // straddling the line without lateral speed (a sublane car at Y = -1.1 covers 0.8 m of the left
-  // lane): in both lanes
-  sc = scene_of({car(15, -1.1, 12)});
+  // straddling the line without lateral speed: at Y = -1.05, 2.05 m from the left centre, in both
+  // lanes; at Y = -0.65 (a sublane car 2.35 m from the host's lane centre: it covers 0.35 m of the
+  // host's lane but misses a car at its centre) only in the left lane, so it does not hide the
+  // host's real leader 6.8 m ahead (SUMO SL2015, HLM-B dense seed 7 before this rule: a rear-end)
+  sc = scene_of({car(15, -1.05, 12)});
   assert_int_equal(sc.leader_index, 0);
   assert_int_equal(sc.left.nv_leader_index, 0);
+  sc = scene_of({car(0.7, -0.65, 14.9), car(6.8, -3, 12.8)});
+  assert_int_equal(sc.leader_index, 1);
 }
 
 static void test_scene_roles_agree_with_double_reference(void**) {

@@ -135,15 +135,16 @@ inline double pred_y(const P& p, const Car& c, double t) {
   const double moved = c.y + c.vy * t;
   return c.vy > 0 ? std::min(moved, end) : std::max(moved, end);
 }
-// Whether a car counts in the lane of centre lane_y: its centre is in the lane, or its footprint
-// covers part of the lane now or within the 3 s horizon.
+// Whether a car counts in the lane of centre lane_y: its centre is in the lane, or somewhere
+// between now and the 3 s horizon it would overlap (with the overlap margin) a car of the
+// vehicle's size at the lane's centre.
 inline bool counts_in_lane(const P& p, const Car& c, double lane_y) {
   if (!c.valid || !on_lanes(p, c.y)) return false;
   const double half = p.r.lane_width / 2;
   if (c.y >= lane_y - half && c.y < lane_y + half) return true;
   const double y_end = pred_y(p, c, 3.0);
-  const double lo = std::min(c.y, y_end) - c.width / 2, hi = std::max(c.y, y_end) + c.width / 2;
-  return hi > lane_y - half && lo < lane_y + half;
+  const double window = (c.width + p.veh.width) / 2 + p.d.overlap_margin_y;
+  return std::min(c.y, y_end) - window < lane_y && std::max(c.y, y_end) + window > lane_y;
 }
 
 inline Traj predict_straight(const P& p, const Car& c, double a) {
