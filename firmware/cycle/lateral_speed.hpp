@@ -1,5 +1,5 @@
 // The lateral speed of each object slot's track in the road frame, from its DY history
-// (docs/model.md, "Collision risk and trigger", "Lateral speed of the tracks"): the object list
+// (docs/model.md, "Lateral speed of the tracks"): the object list
 // carries DX, DY and VX but no heading, so a vehicle changing lanes shows only in how its Y moves.
 // Y = the host's Y + DY at each new motion frame; the speed is a first-order low-pass of the
 // difference quotient, bounded; a new track, a stale slot or a jump restarts it at 0.
@@ -14,8 +14,8 @@ namespace hlad::ecu {
 
 struct LateralSpeedParams {
   // Low-pass time constant: a lane change's lateral speed (1-1.5 m/s) builds over about 1 s, so
-  // 0.2 s follows it within a fifth of its rise and averages the quotient of DY quantised at 0.01 m over 20
-  // ms frames (0.5 m/s a step).
+  // 0.2 s follows it within a fifth of its rise and averages the quotient of DY quantised at
+  // 0.01 m over 20 ms frames (0.5 m/s a step).
   Seconds tau = Seconds::from_double(0.2);
   // A difference quotient beyond this is a jump (a re-associated track), not motion: no car moves
   // sideways faster in traffic (SUMO's SL2015 maximum 1 m/s, a hard swerve about 2 m/s).
