@@ -37,7 +37,8 @@ d::VehicleObs car(double x, double y, double v, double kappa = 0.5) {
                        Q16::from_double(kappa),
                        Meters::from_double(4.5),
                        Meters::from_double(1.8),
-                       1};
+                       1,
+                       MetersPerSecond::zero()};
 }
 
 d::Params keep_right(d::Params p) {
@@ -290,6 +291,7 @@ static void test_choose_side_agrees_with_the_reference(void**) {
     rp.d.keep_right = kr;
     for (int lanes = 1; lanes <= 4; ++lanes) {
       p.lanes = hlad::road::with_count(kA.lanes, lanes);
+      rp.r.left_road_edge = rp.r.right_road_edge + lanes * rp.r.lane_width;  // the same road for both
       for (int lane = 0; lane < lanes; ++lane) {
         for (double vl : speeds) {
           for (double gl : gaps) {
