@@ -55,10 +55,16 @@ constexpr int64_t horner_q30(const int64_t (&c)[N], int64_t x) {
 // instead of 64 x 64 products and a rounding through the magnitude. Every accumulator Horner
 // multiplies is then at most sum_{i>=1} |c_i| (each product's rounding keeps it within |acc|), so
 // when that sum fits int32 (asserted per table) the 32-bit words give exactly the 64-bit results.
-// round(a * b / 2^30), ties away from zero: floor((p + 2^29 - [p < 0]) / 2^30), |p| <= 2^62.
-constexpr int32_t mul_q30_32(int32_t a, int32_t b) {
-  const int64_t p = static_cast<int64_t>(a) * b;
-  return static_cast<int32_t>((p + (int64_t{1} << 29) - (p < 0 ? 1 : 0)) >> 30);
+// round(a * b / 2^30), ties away from zero: floor((p + 2^29 - [p < 0]) / 2^30), |p| <= 2^62,
+// as one multiply-accumulate (SMLAL) onto the rounding term; the term takes the signs' [a b < 0],
+// which differs from [p < 0] only for p = 0, where both give 0.
+// The empty asm keeps the result a 32-bit word: where GCC knows it fits, it drops the truncation
+// and multiplies the 64-bit value in the next step (three multiplies instead of one SMULL).
+inline int32_t mul_q30_32(int32_t a, int32_t b) {
+  const int64_t acc = ((int64_t{1} << 29) + ((a ^ b) < 0 ? -1 : 0)) + static_cast<int64_t>(a) * b;
+  int32_t r = static_cast<int32_t>(acc >> 30);
+  __asm__("" : "+r"(r));
+  return r;
 }
 
 template <size_t N>
@@ -69,10 +75,11 @@ constexpr bool horner_fits32(const int64_t (&c)[N]) {
   }
   return sum <= INT32_MAX;
 }
-static_assert(horner_fits32(kSin) && horner_fits32(kCos), "the 32-bit Horner needs sum |c_i| within int32");
+static_assert(horner_fits32(kSin) && horner_fits32(kCos) && horner_fits32(kAtan),
+              "the 32-bit Horner needs sum |c_i| within int32");
 
 template <size_t N>
-constexpr int32_t horner_q30_32(const int64_t (&c)[N], int32_t x) {
+int32_t horner_q30_32(const int64_t (&c)[N], int32_t x) {
   int32_t acc = static_cast<int32_t>(c[N - 1]);
   for (size_t i = N - 1; i > 0; --i) {  // bounded: N - 1 steps
     acc = static_cast<int32_t>(c[i - 1]) + mul_q30_32(acc, x);
@@ -85,10 +92,10 @@ constexpr bool within_one(int64_t x_q30) {
 }
 
 // sin and cos for |r| <= 1 in 32-bit words (r^2 <= 1, the polynomials < 2: all within int32).
-constexpr int32_t sin_q30_32(int32_t r) {
+int32_t sin_q30_32(int32_t r) {
   return mul_q30_32(r, horner_q30_32(kSin, mul_q30_32(r, r)));
 }
-constexpr int32_t cos_q30_32(int32_t r) {
+int32_t cos_q30_32(int32_t r) {
   return horner_q30_32(kCos, mul_q30_32(r, r));
 }
 
@@ -96,11 +103,53 @@ constexpr int32_t cos_q30_32(int32_t r) {
 
 namespace kernel {
 
+// round(num * 2^30 / den), ties up, for 0 <= num <= den and 0 < den < 2^32 (the quotient is at
+// most 2^30): divide_round's result for these operands, in 32-bit words on the M4's UDIV instead of
+// libgcc's 64-bit division. Long division in base 2^16 (Knuth's algorithm D) with the divisor
+// shifted until its top bit is set: each quotient digit's estimate from the divisor's upper half
+// is then at most 2 too big, and testing it against both halves makes it exact.
+uint32_t div_unit_q30(uint32_t num, uint32_t den) {
+  const int s = __builtin_clz(den);  // den > 0
+  const uint32_t d = den << s;
+  const uint32_t n = num << s;  // <= d: fits
+  const uint32_t dh = d >> 16;  // >= 2^15
+  const uint32_t dl = d & 0xFFFFU;
+  // The dividend n * 2^30 = u1 * 2^32 + u0 with u1 < d: a quotient below 2^32, two digits.
+  const uint32_t u1 = n >> 2;
+  const uint32_t u0h = (n << 30) >> 16;  // u0's digits: u0h, then 0
+  uint32_t q1 = u1 / dh;
+  uint32_t rhat = u1 - q1 * dh;
+  for (int i = 0; i < 2 && (q1 > 0xFFFFU || q1 * dl > ((rhat << 16) | u0h)); ++i) {  // at most 2
+    --q1;
+    rhat += dh;
+    if (rhat > 0xFFFFU) {
+      break;
+    }
+  }
+  const uint32_t r1 = ((u1 << 16) | u0h) - q1 * d;  // the true remainder is < d: exact mod 2^32
+  uint32_t q0 = r1 / dh;
+  rhat = r1 - q0 * dh;
+  for (int i = 0; i < 2 && (q0 > 0xFFFFU || q0 * dl > (rhat << 16)); ++i) {  // at most 2
+    --q0;
+    rhat += dh;
+    if (rhat > 0xFFFFU) {
+      break;
+    }
+  }
+  const uint32_t r = (r1 << 16) - q0 * d;  // remainder of n * 2^30, 2^s times the true one
+  const uint32_t q = (q1 << 16) + q0;
+  return q + (r >= d - r ? 1U : 0U);  // r >= d/2 without overflow: ties up, as divide_round
+}
+
 int64_t exp_neg_q30(int64_t r_q30) {
   return horner_q30(kExpNeg, r_q30);
 }
 
 int64_t atan_unit_q30(int64_t t_q30) {
+  if (within_one(t_q30)) {  // t^2 <= 1 and |t| * sum |c_i| < 2^31: the 32-bit Horner, bit for bit
+    const int32_t t = static_cast<int32_t>(t_q30);
+    return mul_q30_32(t, horner_q30_32(kAtan, mul_q30_32(t, t)));
+  }
   return mul_q30(t_q30, horner_q30(kAtan, mul_q30(t_q30, t_q30)));
 }
 
@@ -174,7 +223,7 @@ int32_t atan2_raw_q24(int64_t y, int64_t x) {
     num >>= 1;
     den >>= 1;
   }
-  const int64_t t_q30 = divide_round(static_cast<int64_t>(num << 30), static_cast<int64_t>(den));
+  const int64_t t_q30 = div_unit_q30(static_cast<uint32_t>(num), static_cast<uint32_t>(den));  // num <= den
   int64_t angle = atan_unit_q30(t_q30);
   if (steep) {
     angle = kHalfPiQ30 - angle;

@@ -26,6 +26,8 @@ int64_t atan_unit_q30(int64_t t_q30);
 // sin(r) and cos(r) for |r| <= pi/4, Q30 in and out (A&S 4.3.97 / 4.3.99, |error| <= 2e-9).
 int64_t sin_small_q30(int64_t r_q30);
 int64_t cos_small_q30(int64_t r_q30);
+// round(num * 2^30 / den), ties up, for 0 <= num <= den, den > 0 (atan2's t), in 32-bit words.
+uint32_t div_unit_q30(uint32_t num, uint32_t den);
 // Rounded integer square root of a 64-bit value (64 bounded iterations).
 uint32_t isqrt64(uint64_t v);
 // e^x with x in Q30 (int64), result scaled to 2^out_frac_bits and saturated to int32.

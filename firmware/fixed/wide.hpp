@@ -31,4 +31,17 @@ constexpr int64_t clamp(int64_t v, int64_t lo, int64_t hi) {
 // The 96-bit product is built from 32-bit halves.
 int64_t mul_shift(int64_t a, int32_t b, int s);
 
+// mul_shift for s in [1, 32] where the caller has proved |a * b / 2^s| < 2^62 (no saturation): the
+// same result from two 32 x 32 -> 64 products instead of the general 96-bit path. With a = hi 2^32
+// + lo (hi signed, lo unsigned), a b / 2^s = hi b 2^(32-s) + lo b / 2^s: only the second term has
+// bits to drop; rounded half up, then a tie of a negative product one lower (ties away from zero).
+constexpr int64_t mul_shift_le32(int64_t a, int32_t b, int s) {
+  const int64_t high = static_cast<int64_t>(static_cast<int32_t>(a >> 32)) * b;
+  const int64_t low = static_cast<int64_t>(static_cast<uint32_t>(a & 0xFFFFFFFF)) * b;  // |.| < 2^63
+  const int64_t half = int64_t{1} << (s - 1);
+  const bool tie = (static_cast<uint64_t>(low) & ((uint64_t{1} << s) - 1U)) == static_cast<uint64_t>(half);
+  const bool negative = (a < 0) != (b < 0);  // a tie has a, b != 0
+  return high * (int64_t{1} << (32 - s)) + ((low + half) >> s) - (tie && negative ? 1 : 0);
+}
+
 }  // namespace hlad::wide

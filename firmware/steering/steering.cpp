@@ -11,6 +11,9 @@ constexpr Meters kInnerEdgeMax = Meters::from_double(10.0);  // m, two of the wi
 
 // atan(len kappa) for a length (Q16 m, <= 46 m) and a curvature (Q16 1/km, <= 16.4): |.| <= 0.76.
 Radians atan_len_kappa(Meters len, Q16 kappa_per_km) {
+  if (kappa_per_km == Q16::zero()) {
+    return Radians::zero();  // atan(0), exactly what the division and atan below give
+  }
   const int64_t lk_q32 = int64_t{len.raw()} * kappa_per_km.raw();  // Q32 m/km
   return fx::atan(Q24::from_raw(static_cast<int32_t>((lk_q32 / 1000) >> 8)));
 }
@@ -34,11 +37,22 @@ Radians tangent_angle(Q16 kappa_per_km, Meters edge) {
 }
 
 using wide::mul_shift;
+// The filters' and the brain's products: every one is below 2^62 in W48 (the file comment's
+// bounds: states within their clamps times gains <= 1, the sums of A, P, the base law and ES below
+// 2^14 rad), so the 32 x 32 -> 64 form gives mul_shift's result.
+using wide::mul_shift_le32;
 
 constexpr int64_t kQ24ToW48 = int64_t{1}
                               << (kW48Frac - 24);  // exact widening (multiply: no shift of negatives)
 // Fraction bits of the stimuli s = [e_N, theta_N, dtheta_F] (Eq. 16).
 constexpr int kFrac[kChannels] = {Meters::kFracBits, Radians::kFracBits, RadiansPerSecond::kFracBits};
+static_assert(kFrac[1] == kFrac[2], "gain_times: the channels after the first share a format");
+
+// g * s / 2^frac_i for a gain g and channel i's raw stimulus s, product below 2^62 (the file
+// comment's bounds), with the channel's shift a constant.
+int64_t gain_times(int64_t g, int32_t s, int i) {
+  return i == 0 ? mul_shift_le32(g, s, kFrac[0]) : mul_shift_le32(g, s, kFrac[1]);
+}
 constexpr int64_t kSiNormMax = int64_t{8} << 24;  // |SI| in the normaliser, Q24 (file comment)
 constexpr Radians kThetaNMax =
     Radians::from_raw(static_cast<int32_t>(int64_t{472} * (int64_t{1} << 24) / 100));  // 3pi/2 < 4.72
@@ -94,6 +108,7 @@ void LateralController::reset() {
   phi_prev_ = Radians::zero();
   far_len_prev_ = Meters::zero();
   tangent_prev_ = Radians::zero();
+  far_now_prev_ = Radians::zero();
   target_prev_ = Meters::zero();
   still_ = 0;
 }
@@ -110,7 +125,7 @@ Outputs LateralController::step(const Inputs& raw_in) {
 
   // Neuromuscular lag (Eq. 22), exact for the held input.
   const int64_t star48 = static_cast<int64_t>(o.delta_f_star.raw()) * kQ24ToW48;
-  lag_ += mul_shift(star48 - lag_, p_.lag_gain.raw(), 30);
+  lag_ += mul_shift_le32(star48 - lag_, p_.lag_gain.raw(), 30);
   o.delta_lag = w48_to_q24(lag_);
   // The curve's own steering, outside the brain: the kinematic angle of the lane's curvature,
   // tan delta = L kappa (docs/model.md, "Road geometry"); zero on a straight road.
@@ -147,12 +162,15 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   o->theta_f = far_now - phi;  // the far point: on the centre line ahead, or the tangent point
   if (have_prev_) {
     // On measurement: the previous far angle with today's Y_N (no kick at a Y_N switch).
-    const Radians far_prev = fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev_;
+    // With Y_N unchanged that is the previous step's far angle itself (the same atan2).
+    const Radians far_prev = in.y_target == target_prev_
+                                 ? far_now_prev_
+                                 : fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev_;
     const Radians change = (far_now - far_prev) - fx::wrap_pi(phi - phi_prev_);
     const RadiansPerSecond raw =
         clamp(mul<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
     const int64_t raw48 = static_cast<int64_t>(raw.raw()) * kQ24ToW48;
-    dtheta_ += mul_shift(raw48 - dtheta_, p_.filter_gain.raw(), 30);  // ZOH low-pass
+    dtheta_ += mul_shift_le32(raw48 - dtheta_, p_.filter_gain.raw(), 30);  // ZOH low-pass
     if (p_.course) {
       // The lateral speed beside the yaw's: dY/dt - v_x phi at the step's middle (Eq. 13's form),
       // in Q41 (v_x times twice the middle yaw, Q16 * Q24 / 2): no per-step rounding to filter.
@@ -161,7 +179,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
           int64_t{mul<MetersPerSecond>(in.y - y_prev_, p_.inv_dt).raw()} * (int64_t{1} << 25);
       const int64_t lim41 = int64_t{p_.crab_speed_max.raw()} * (int64_t{1} << 25);
       const int64_t slip41 = wide::clamp(rate41 - int64_t{v.raw()} * twice_mid, -lim41, lim41);
-      slip_ += mul_shift(slip41 * (int64_t{1} << (kW48Frac - 41)) - slip_, p_.crab_gain.raw(), 30);
+      slip_ += mul_shift_le32(slip41 * (int64_t{1} << (kW48Frac - 41)) - slip_, p_.crab_gain.raw(), 30);
     }
   }
   // The near point along the direction of travel: Y_N - Y - tau_N (v_x phi + slip), the slip
@@ -185,6 +203,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   phi_prev_ = phi;
   far_len_prev_ = far_len;
   tangent_prev_ = tangent;
+  far_now_prev_ = far_now;
   target_prev_ = in.y_target;
   o->dtheta_f = w48_to_q24(dtheta_);
 }
@@ -209,13 +228,13 @@ Radians LateralController::brain(Outputs* o) {
   // previous, unlimited lag output, all in W48.
   int64_t a_sum = 0;
   int64_t pfc = 0;
-  int64_t es = mul_shift(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()), 24);
+  int64_t es = mul_shift_le32(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()), 24);
   for (int i = 0; i < kChannels; ++i) {
-    a_sum += mul_shift(w_.g_A[i], sl[i], kFrac[i]);
-    pfc += mul_shift(w_.g_P[i], sl[i], kFrac[i]);
-    es += mul_shift(p_.es_w[i], sl[i], kFrac[i]);
+    a_sum += gain_times(w_.g_A[i], sl[i], i);
+    pfc += gain_times(w_.g_P[i], sl[i], i);
+    es += gain_times(p_.es_w[i], sl[i], i);
   }
-  const int64_t amyg = a_sum + mul_shift(w_.w_th, a_th28, 28);  // A with W_Ath
+  const int64_t amyg = a_sum + mul_shift_le32(w_.w_th, a_th28, 28);  // A with W_Ath
   o->es = w48_to_q16(es);
   o->learning = still_ >= p_.hold_cycles;
   if (o->learning) {
@@ -225,12 +244,11 @@ Radians LateralController::brain(Outputs* o) {
 
   // delta_f* = the initial law on s plus the learned law on sl less the initial law on sl: with
   // the initial weights (or sl = s) the last two cancel exactly.
-  int64_t star = mul_shift(w_.w_th, a_th28, 28);
+  int64_t star = mul_shift_le32(w_.w_th, a_th28, 28);
   int64_t base = 0;
   for (int i = 0; i < kChannels; ++i) {
-    const int64_t base_i = mul_shift(p_.g_base[i], s[i], kFrac[i]);
-    star +=
-        mul_shift(w_.g_A[i] - w_.g_P[i], sl[i], kFrac[i]) + base_i - mul_shift(p_.g_base[i], sl[i], kFrac[i]);
+    const int64_t base_i = gain_times(p_.g_base[i], s[i], i);
+    star += gain_times(w_.g_A[i] - w_.g_P[i], sl[i], i) + base_i - gain_times(p_.g_base[i], sl[i], i);
     base += base_i;
   }
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").

@@ -466,6 +466,7 @@ class LateralController {
   Radians phi_prev_{};
   Meters far_len_prev_{};
   Radians tangent_prev_{};  // the tangent point's angle to the lane at the previous step
+  Radians far_now_prev_{};  // the far angle of the previous step (with its Y_N)
   Meters target_prev_{};
   uint32_t still_ = 0;  // steps Y_N has not moved (saturates at hold_cycles)
 };

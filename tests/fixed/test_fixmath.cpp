@@ -2,6 +2,7 @@
 // std:: in double (the oracle), and the defined values at and beyond the range ends.
 // Each test prints the worst error it measured.
 #include <cmath>
+#include <random>
 
 #include "firmware/fixed/fixmath.hpp"
 #include "tests/cmocka_cxx.hpp"
@@ -186,6 +187,46 @@ static void test_wrap_pi(void** /*state*/) {
   assert_true(e.error <= 1e-7);
 }
 
+// atan2's t = num / den in 32-bit words against the 64-bit division it replaces (ties up): the
+// edges of the long division (den a power of two, 2^32 - 1, num = den, num = 0, exact halves)
+// and random operands of every width.
+static void test_div_unit_q30_matches_the_64_bit_division(void** /*state*/) {
+  const auto expect = [](uint32_t num, uint32_t den) {
+    const uint64_t n = uint64_t{num} << 30;
+    const uint64_t q = n / den, r = n % den;
+    return q + (r >= den - r ? 1U : 0U);
+  };
+  long bad = 0;
+  const auto check = [&](uint32_t num, uint32_t den) {
+    const uint32_t got = fx::kernel::div_unit_q30(num, den);
+    if (got != expect(num, den)) {
+      if (bad++ < 5) print_error("div_unit_q30(%u, %u) = %u\n", num, den, got);
+    }
+  };
+  const uint32_t edges[] = {1U,          2U,          3U,          7U,          0xFFFFU,
+                            0x10000U,    0x10001U,    0x7FFFFFFFU, 0x80000000U, 0x80000001U,
+                            0xFFFFFFFEU, 0xFFFFFFFFU, 0x00018000U, 12345678U};
+  for (uint32_t den : edges) {
+    for (uint32_t num : {0U, 1U, den / 3, den / 2, (den + 1) / 2, den - 1, den}) {
+      check(num, den);
+    }
+  }
+  for (uint32_t den = 1; den < 600; ++den) {
+    for (uint32_t num = 0; num <= den; ++num) {
+      check(num, den);
+    }
+  }
+  std::mt19937_64 rng(18);
+  for (int i = 0; i < 2000000; ++i) {
+    const int bits = 1 + static_cast<int>(rng() % 32);
+    const uint32_t den = static_cast<uint32_t>(rng() >> (64 - bits)) | 1U;
+    const uint32_t num = static_cast<uint32_t>(rng() % (uint64_t{den} + 1));
+    check(num, den);
+    check(den - num, den);
+  }
+  assert_int_equal(bad, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_exp_matches_std_over_its_range),
@@ -194,6 +235,7 @@ int main(void) {
       cmocka_unit_test(test_sqrt_matches_std_and_rounds),
       cmocka_unit_test(test_hypot_has_no_overflow_of_the_squares),
       cmocka_unit_test(test_atan_and_atan2_match_std),
+      cmocka_unit_test(test_div_unit_q30_matches_the_64_bit_division),
       cmocka_unit_test(test_sin_cos_match_std_over_many_turns),
       cmocka_unit_test(test_tan_matches_std_and_saturates_at_the_pole),
       cmocka_unit_test(test_acos_matches_std_and_clamps),

@@ -121,9 +121,44 @@ static void test_clamp_keeps_values_inside(void** /*state*/) {
   assert_int_equal(clamp(1, -2, 4), 1);
 }
 
+// The 32 x 32 -> 64 form against the same 128-bit oracle wherever its precondition holds
+// (s in [1, 32], |a b / 2^s| < 2^62): random operands of every width, and exact ties of both signs.
+static void test_mul_shift_le32_matches_a_128_bit_product(void** /*state*/) {
+  std::mt19937_64 rng(62);
+  long checked = 0, ties = 0, bad = 0;
+  for (int i = 0; i < 3000000; ++i) {
+    const int s = 1 + static_cast<int>(rng() % 32);
+    int64_t a = static_cast<int64_t>(rng()) >> (rng() % 64);
+    int32_t b = static_cast<int32_t>(static_cast<int64_t>(rng()) >> (32 + rng() % 32));
+    if (i % 3 == 0) {  // a tie: a = k 2^s + 2^(s-1), b = +-1 or a power of two
+      a = ((a >> s) * (int64_t{1} << s)) + (int64_t{1} << (s - 1));
+      b = (i % 2 == 0 ? 1 : -1);
+    }
+    const __int128 p = static_cast<__int128>(a) * b;
+    const unsigned __int128 mag =
+        p < 0 ? static_cast<unsigned __int128>(-p) : static_cast<unsigned __int128>(p);
+    const unsigned __int128 r = (mag >> s) + ((mag >> (s - 1)) & 1U);
+    if (r >= (static_cast<unsigned __int128>(1) << 62)) {
+      continue;
+    }
+    ++checked;
+    ties += (mag & ((static_cast<unsigned __int128>(1) << s) - 1U)) ==
+            (static_cast<unsigned __int128>(1) << (s - 1));
+    const int64_t expect = p < 0 ? -static_cast<int64_t>(r) : static_cast<int64_t>(r);
+    const int64_t got = hlad::wide::mul_shift_le32(a, b, s);
+    if (got != expect && bad++ < 5) {
+      print_error("mul_shift_le32(%lld, %d, %d) = %lld, expected %lld\n", static_cast<long long>(a), b, s,
+                  static_cast<long long>(got), static_cast<long long>(expect));
+    }
+  }
+  assert_true(checked > 2000000 && ties > 500000);
+  assert_int_equal(bad, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_mul_shift_matches_a_128_bit_product),
+      cmocka_unit_test(test_mul_shift_le32_matches_a_128_bit_product),
       cmocka_unit_test(test_shift_right_round_matches_a_128_bit_oracle),
       cmocka_unit_test(test_mul_round_up_rounds_half_towards_plus_infinity),
       cmocka_unit_test(test_add_sat_saturates_at_both_ends),
