@@ -146,11 +146,9 @@ int64_t exp_neg_q30(int64_t r_q30) {
 }
 
 int64_t atan_unit_q30(int64_t t_q30) {
-  if (within_one(t_q30)) {  // t^2 <= 1 and |t| * sum |c_i| < 2^31: the 32-bit Horner, bit for bit
-    const int32_t t = static_cast<int32_t>(t_q30);
-    return mul_q30_32(t, horner_q30_32(kAtan, mul_q30_32(t, t)));
-  }
-  return mul_q30(t_q30, horner_q30(kAtan, mul_q30(t_q30, t_q30)));
+  // Its domain [0, 1] (atan2's t), clamped: t^2 <= 1 and |t| * sum |c_i| < 2^31, the 32-bit Horner.
+  const int32_t t = static_cast<int32_t>(t_q30 < 0 ? 0 : (t_q30 > kOneQ30 ? kOneQ30 : t_q30));
+  return mul_q30_32(t, horner_q30_32(kAtan, mul_q30_32(t, t)));
 }
 
 int64_t sin_small_q30(int64_t r_q30) {

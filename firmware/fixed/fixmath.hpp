@@ -21,7 +21,7 @@ namespace hlad::fx {
 namespace kernel {
 // e^-r for r in [0, ln 2], Q30 in and out (A&S 4.2.45, |error| <= 2e-10).
 int64_t exp_neg_q30(int64_t r_q30);
-// atan(t) for t in [0, 1], Q30 in and out (A&S 4.4.49, |error| <= 2e-8).
+// atan(t) for t in [0, 1] (clamped to it), Q30 in and out (A&S 4.4.49, |error| <= 2e-8).
 int64_t atan_unit_q30(int64_t t_q30);
 // sin(r) and cos(r) for |r| <= pi/4, Q30 in and out (A&S 4.3.97 / 4.3.99, |error| <= 2e-9).
 int64_t sin_small_q30(int64_t r_q30);

@@ -37,7 +37,7 @@ int64_t mul_shift(int64_t a, int32_t b, int s);
 // bits to drop; rounded half up, then a tie of a negative product one lower (ties away from zero).
 constexpr int64_t mul_shift_le32(int64_t a, int32_t b, int s) {
   const int64_t high = static_cast<int64_t>(static_cast<int32_t>(a >> 32)) * b;
-  const int64_t low = static_cast<int64_t>(static_cast<uint32_t>(a & 0xFFFFFFFF)) * b;  // |.| < 2^63
+  const int64_t low = static_cast<int64_t>(static_cast<uint32_t>(a & 0xFFFFFFFFU)) * b;  // |.| < 2^63
   const int64_t half = int64_t{1} << (s - 1);
   const bool tie = (static_cast<uint64_t>(low) & ((uint64_t{1} << s) - 1U)) == static_cast<uint64_t>(half);
   const bool negative = (a < 0) != (b < 0);  // a tie has a, b != 0

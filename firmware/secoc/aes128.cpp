@@ -334,14 +334,12 @@ void Aes128::reset() {
 void Aes128::rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) const {
   pack(in0.b, in1.b, s);
   add_round_key(s, rk_[0]);
-  round<1>(s, rk_[1]);
-  round<2>(s, rk_[2]);
-  round<3>(s, rk_[3]);
-  round<0>(s, rk_[4]);
-  round<1>(s, rk_[5]);
-  round<2>(s, rk_[6]);
-  round<3>(s, rk_[7]);
-  round<0>(s, rk_[8]);
+  for (int j = 1; j < 9; j += 4) {  // rounds 1..8: the four variants twice, one copy in flash
+    round<1>(s, rk_[j]);
+    round<2>(s, rk_[j + 1]);
+    round<3>(s, rk_[j + 2]);
+    round<0>(s, rk_[j + 3]);
+  }
   round<1>(s, rk_[9]);
   sub_bytes(s);
   add_round_key(s, rk_[10]);

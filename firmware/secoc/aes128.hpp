@@ -24,15 +24,16 @@ struct Key {
 
 class Aes128 {
  public:
-  // Expands the key (once, at start: about 3,000 instructions on the Cortex-M4).
-  void configure(const Key& key);
+  // Expands the key (once, at start; `make bench-arm` counts it with CMAC's subkeys). Cold: built
+  // for size, like the whole-block calls the frame path does not use.
+  [[gnu::cold]] void configure(const Key& key);
   // Encrypts two blocks with the key at the cost of one (in and out may alias).
-  void encrypt2(const Block& in0, const Block& in1, Block* out0, Block* out1) const;
-  void encrypt(const Block& in, Block* out) const;
+  [[gnu::cold]] void encrypt2(const Block& in0, const Block& in1, Block* out0, Block* out1) const;
+  [[gnu::cold]] void encrypt(const Block& in, Block* out) const;
   // The first 3 bytes of each of the two outputs, big-endian (a truncated MAC's 24 bits).
   void encrypt2_first3(const Block& in0, const Block& in1, uint32_t* head0, uint32_t* head1) const;
   // Forgets the key (the round keys are overwritten).
-  void reset();
+  [[gnu::cold]] void reset();
 
   static constexpr int kRounds = 10;
   static constexpr int kPlanes = 8;

@@ -12,10 +12,10 @@ namespace hlad::secoc {
 
 class Cmac {
  public:
-  // The key schedule and the subkeys K1, K2 (SP 800-38B 6.1), once at start.
-  void configure(const Key& key);
+  // The key schedule and the subkeys K1, K2 (SP 800-38B 6.1), once at start (cold: for size).
+  [[gnu::cold]] void configure(const Key& key);
   // Forgets the key.
-  void reset();
+  [[gnu::cold]] void reset();
   // The 128-bit tag of msg[0 .. len) (SP 800-38B 6.2), any length.
   void tag(const uint8_t* msg, size_t len, Block* out) const;
   // The tags of two messages of at most one block each, in one AES call (the per-frame path).

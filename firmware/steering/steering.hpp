@@ -337,7 +337,7 @@ constexpr int64_t abs_max(int64_t a, int64_t b) {
 }  // namespace detail
 
 // The ranges the file comment's proof assumes (integer-only: configure() runs it on the ECU).
-constexpr bool params_in_range(const Params& p) {
+[[gnu::cold]] constexpr bool params_in_range(const Params& p) {
   constexpr int64_t kLim = int64_t{16} << kW48Frac;                        // kGainLimit
   constexpr int64_t kSiMax = int64_t{79} * (int64_t{1} << kW48Frac) / 10;  // 7.9: Q28 holds A_th
   constexpr int64_t kSiWide = int64_t{512} << kW48Frac;                    // SI in W48 and scale32
@@ -440,8 +440,8 @@ class LateralController {
   explicit LateralController(const Params& p) { configure(p); }
 
   // Takes p and resets; a Params outside params_in_range() is refused (the old one stays).
-  Status configure(const Params& p);
-  void reset();
+  [[gnu::cold]] Status configure(const Params& p);
+  [[gnu::cold]] void reset();
   // One 10 ms step (the cycle_time the Params were made for).
   Outputs step(const Inputs& in);
 

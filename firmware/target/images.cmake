@@ -9,20 +9,26 @@
 set(HLAD_TARGET_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(HLAD_STACK_FLAGS -fstack-usage -fcallgraph-info=su)
 # Flash: the images are built for size (-Os after the Release flags), except the sources that
-# carry the cycle's instructions (tools/insn_profile.py: the game, the vehicle model, the fixed
-# kernels, the BELCM, SecOC's AES and CMAC), built for speed (-O3, a source option, comes last).
-# Measured in firmware/target/README.md, "Figures".
+# carry the cycle's instructions (tools/insn_profile.py), built for speed as a source option (it
+# comes last): -O3 where it pays in the worst cycle (the game's predictions, the vehicle model, the
+# fixed kernels, SecOC's AES and CMAC, the generated codec), -O2 where -O3 only adds flash (the
+# BELCM, the equilibrium search, the APF, the gap rule). Measured per source in
+# firmware/target/README.md, "Build for size, hot sources for speed".
 set(HLAD_SIZE_FLAGS -Os)
 set(HLAD_SPEED_SOURCES
-    decision/game.cpp decision/equilibrium.cpp decision/apf.cpp decision/gap_rule.cpp
-    vehicle/vehicle_model.cpp fixed/fixmath.cpp fixed/wide.cpp steering/steering.cpp
-    secoc/aes128.cpp secoc/cmac.cpp secoc/secoc.cpp supervisor/supervisor.cpp
-    aggressiveness/aggressiveness.cpp)
+    decision/game.cpp vehicle/vehicle_model.cpp fixed/fixmath.cpp fixed/wide.cpp secoc/aes128.cpp
+    secoc/cmac.cpp)
 list(TRANSFORM HLAD_SPEED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
 set_source_files_properties(${HLAD_SPEED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
                             PROPERTIES COMPILE_OPTIONS -O3)
 set_source_files_properties(${HLAD_GENERATED_DIR}/hlad/can_codec.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/can_dbc
                             PROPERTIES COMPILE_OPTIONS -O3)
+set(HLAD_BALANCED_SOURCES
+    steering/steering.cpp decision/equilibrium.cpp decision/apf.cpp decision/gap_rule.cpp
+    aggressiveness/aggressiveness.cpp)
+list(TRANSFORM HLAD_BALANCED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
+set_source_files_properties(${HLAD_BALANCED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
+                            PROPERTIES COMPILE_OPTIONS -O2)
 # The test harness in the images (the plant, the float bench) keeps the speed build: its float
 # code and the bench's float side stay as they were measured.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/image/plant.cpp
