@@ -109,10 +109,13 @@ namespace kernel {
 // shifted until its top bit is set: each quotient digit's estimate from the divisor's upper half
 // is then at most 2 too big, and testing it against both halves makes it exact.
 uint32_t div_unit_q30(uint32_t num, uint32_t den) {
-  const int s = __builtin_clz(den);  // den > 0
+  if (den == 0U) {
+    return num == 0U ? 0U : (1U << 30);  // outside the domain: the ratio's bound, 1
+  }
+  const int s = __builtin_clz(den);
   const uint32_t d = den << s;
   const uint32_t n = num << s;  // <= d: fits
-  const uint32_t dh = d >> 16;  // >= 2^15
+  const uint32_t dh = d >> 16;  // >= 2^15 (d's top bit is set)
   const uint32_t dl = d & 0xFFFFU;
   // The dividend n * 2^30 = u1 * 2^32 + u0 with u1 < d: a quotient below 2^32, two digits.
   const uint32_t u1 = n >> 2;

@@ -11,20 +11,25 @@ set(HLAD_STACK_FLAGS -fstack-usage -fcallgraph-info=su)
 # Flash: the images are built for size (-Os after the Release flags), except the sources that
 # carry the cycle's instructions (tools/insn_profile.py), built for speed as a source option (it
 # comes last): -O3 where it pays in the worst cycle (the game's predictions, the vehicle model, the
-# fixed kernels, SecOC's AES and CMAC, the generated codec), -O2 where -O3 only adds flash (the
-# BELCM, the equilibrium search, the APF, the gap rule). Measured per source in
-# firmware/target/README.md, "Build for size, hot sources for speed".
+# fixed kernels, SecOC's AES and CMAC, the generated codec; the game with a lower inline limit:
+# GCC's -O3 inlining there costs 3.3 KB and buys 700 instructions a solve), -O2 where -O3 only adds
+# flash (the BELCM, with the lower inline limit too, the equilibrium search, the APF, the gap
+# rule, the kappa lookup). Measured per source in firmware/target/README.md, "Build for size, hot
+# sources for speed".
 set(HLAD_SIZE_FLAGS -Os)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/decision/game.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
+                            PROPERTIES COMPILE_OPTIONS "-O3;-finline-limit=15")
 set(HLAD_SPEED_SOURCES
-    decision/game.cpp vehicle/vehicle_model.cpp fixed/fixmath.cpp fixed/wide.cpp secoc/aes128.cpp
-    secoc/cmac.cpp)
+    vehicle/vehicle_model.cpp fixed/fixmath.cpp fixed/wide.cpp secoc/aes128.cpp secoc/cmac.cpp)
 list(TRANSFORM HLAD_SPEED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
 set_source_files_properties(${HLAD_SPEED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
                             PROPERTIES COMPILE_OPTIONS -O3)
 set_source_files_properties(${HLAD_GENERATED_DIR}/hlad/can_codec.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/can_dbc
                             PROPERTIES COMPILE_OPTIONS -O3)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/steering/steering.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
+                            PROPERTIES COMPILE_OPTIONS "-O2;-finline-limit=15")
 set(HLAD_BALANCED_SOURCES
-    steering/steering.cpp decision/equilibrium.cpp decision/apf.cpp decision/gap_rule.cpp
+    decision/equilibrium.cpp decision/apf.cpp decision/gap_rule.cpp
     aggressiveness/aggressiveness.cpp)
 list(TRANSFORM HLAD_BALANCED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
 set_source_files_properties(${HLAD_BALANCED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
