@@ -38,13 +38,21 @@ def marker_addresses(nm, elf):
 
 
 def print_bench(passes, log):
+    """Prints the kernels; the game's jobs summed up by kind. False when a job outran its weight."""
     names = re.findall(r"^bench_kernel\[(\d+)\] (.+)$", log, re.M)
     bench = passes.get("bench", [])
+    ok = True
+    jobs = {}  # kind -> (weight, largest count, runs)
     if bench:
         print("bench-arm: instructions per call (fixed point vs single-precision float, M4F):")
         slices = 0
         for i, n in enumerate(bench):
             label = names[i][1] if i < len(names) else f"kernel {i}"
+            job = re.match(r"game job (.+) \(weight (\d+)\)$", label)
+            if job:
+                w, top, runs = jobs.get(job.group(1), (int(job.group(2)), 0, 0))
+                jobs[job.group(1)] = (w, max(top, n), runs + 1)
+                continue
             print(f"  {label:<48} {n:>9}")
             if label.startswith("game slice"):
                 slices += n
@@ -52,6 +60,14 @@ def print_bench(passes, log):
                 print(f"  {'  CMAC per frame (two frames per AES call)':<48} {n // 2:>9}")
         if slices:
             print(f"  {'sum of the slices':<48} {slices:>9}")
+    if jobs:
+        print("bench-arm: the game's jobs one by one (4 situations), largest count against the weight:")
+        for kind, (w, top, runs) in jobs.items():
+            over = top > w
+            ok = ok and not over
+            print(f"  {'job ' + kind:<24} {runs:>4} runs, largest {top:>7}, weight {w:>7} "
+                  f"({100.0 * top / w:5.1f} %){'  FAIL over its weight' if over else ''}")
+    return ok
 
 
 def run_image(args, elf):
@@ -188,7 +204,7 @@ def main():
         sol = passes.get("solve", [])
         if sol:
             print(f"image-test: one full game solve (fixed point, all slices): {sol[0]} instructions")
-        print_bench(passes, log)
+        ok = print_bench(passes, log) and ok
     if args.bench_only:
         return 0
     print("image-test: PASS" if ok else "image-test: FAIL")

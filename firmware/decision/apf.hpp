@@ -35,16 +35,15 @@ inline constexpr Q16 kApfQMax = Q16::from_double(16.0);  // q beyond: exp(-q^a) 
 // band [apf_log_sure + kappa, apf_log_cut + kappa) of q^a; this margin keeps the fast paths exact.
 inline constexpr Q16 kApfLogMargin = Q16::from_raw(256);  // 0.004
 
-// q^a for 0 <= q <= kApfQMax (Q16) and a in 1..4: 32x32->64 products, half-up rounding.
+// q^a for 0 <= q <= kApfQMax (Q16) and a in 1..4: half-up rounding; the power is kept in int32
+// (clamped below 2^31), so each product is one SMULL (<= 2^31 * 2^20).
 inline Q16 apf_power(Q16 q, int a) {
-  int64_t r = q.raw();
+  int32_t r = q.raw();
   for (int i = 1; i < a && i < 4; ++i) {  // bounded: a <= 4
-    r = wide::mul_round_up(r, q.raw(), 16);
-    if (r > 0x7FFFFFFF) {
-      r = 0x7FFFFFFF;
-    }
+    const int64_t p = (static_cast<int64_t>(r) * q.raw() + (int64_t{1} << 15)) >> 16;
+    r = p > 0x7FFFFFFF ? 0x7FFFFFFF : static_cast<int32_t>(p);
   }
-  return Q16::from_raw(static_cast<int32_t>(r));
+  return Q16::from_raw(r);
 }
 
 // q of Eq. 23 from the Q8 squares of the offsets.

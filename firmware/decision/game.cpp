@@ -46,11 +46,12 @@ int32_t sq_q16(Q16 a) {
 }
 
 // w * x for w, x >= 0 (weights and squares): Q16 * Q16 -> Q10 and Q16 * Q24 -> Q10, half up.
+// Both factors are int32 (x_q24 <= 2^24, inv_gap_q24), so the product is one SMULL.
 int64_t w_q16(Q16 w, int32_t x_q16) {
-  return wide::mul_round_up(w.raw(), x_q16, 22);
+  return (static_cast<int64_t>(w.raw()) * x_q16 + (int64_t{1} << 21)) >> 22;
 }
 int64_t w_q24(Q16 w, uint32_t x_q24) {
-  return wide::mul_round_up(w.raw(), static_cast<int64_t>(x_q24), 30);
+  return (static_cast<int64_t>(w.raw()) * static_cast<int32_t>(x_q24) + (int64_t{1} << 29)) >> 30;
 }
 
 Q16 clamp01(Q16 k) {
@@ -140,22 +141,34 @@ bool GameSolver::run_slice() {
       break;
     }
     used += job_weight(j);
-    if (j < kJobsNv) {
-      job_nv(j);
-    } else if (j < kJobCount - 1) {
-      const int k = j - kJobsNv;  // groups of 4: keep host, keep row, change host, change row
-      const int r = k / 4 + (k % 4 >= 2 ? kRowsPerAlpha : 0);
-      if (k % 2 == 0) {
-        job_host(r);
-      } else {
-        job_row(r);
-      }
-    } else {
-      job_search();
-    }
+    run_job_at(j);
     ++next_job_;
   }
   return next_job_ >= kJobCount;
+}
+
+bool GameSolver::run_job() {
+  if (next_job_ < kJobCount) {
+    run_job_at(next_job_);
+    ++next_job_;
+  }
+  return next_job_ >= kJobCount;
+}
+
+void GameSolver::run_job_at(int j) {
+  if (j < kJobsNv) {
+    job_nv(j);
+  } else if (j < kJobCount - 1) {
+    const int k = j - kJobsNv;  // groups of 4: keep host, keep row, change host, change row
+    const int r = k / 4 + (k % 4 >= 2 ? kRowsPerAlpha : 0);
+    if (k % 2 == 0) {
+      job_host(r);
+    } else {
+      job_row(r);
+    }
+  } else {
+    job_search();
+  }
 }
 
 const GameResult& GameSolver::solve(const Situation& s) {
@@ -175,8 +188,9 @@ void GameSolver::job_nv(int c) {
   const MetersPerSecond2 ax = ax_of(c);
   int64_t base = 0;
   int64_t lead = 0;
+  const fx::SinCos sc = fx::sincos(st.yaw);  // delta = 0: the NV's yaw does not move (Eq. 2-3)
   for (int i = 0; i < kHorizonSamples; ++i) {
-    st = model_.step(st, vehicle::Control{ax, Radians::zero()}, kSampleDt);
+    st = model_.step(st, vehicle::Control{ax, Radians::zero()}, kSampleDt, sc);
     nv_[c].x[i] = st.x;
     nv_[c].y[i] = st.y;
     nv_[c].v[i] = st.v_x;
@@ -237,12 +251,18 @@ void GameSolver::job_host(int r) {
   bool clear = true;
   bool meets_leader = false;
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
+  Radians sc_yaw = st.yaw;
+  fx::SinCos sc = fx::sincos(st.yaw);
   int64_t cost = 0;
   bool on_road = true;
   for (int i = 0; i < kHorizonSamples; ++i) {
     const Meters y_target = alpha != 0 && i < lat_hold_ ? h.y : y_goal;  // the lateral start delay
     for (int k = 0; k < kHostSubsteps; ++k) {                            // steer held over the step
-      st = model_.step(st, vehicle::Control{ax, predictor_steer(st, y_target)}, kHostSubDt);
+      if (st.yaw != sc_yaw) {  // sin and cos of the yaw again only when it moved
+        sc_yaw = st.yaw;
+        sc = fx::sincos(st.yaw);
+      }
+      st = model_.step(st, vehicle::Control{ax, predictor_steer(st, y_target)}, kHostSubDt, sc);
     }
     host_[r].x[i] = st.x;
     host_[r].y[i] = st.y;
@@ -288,7 +308,9 @@ void GameSolver::job_host(int r) {
   host_row_cost_[r] = cost;
 }
 
-// Bimatrix row r: the pair terms, the NV's cost, and the exclusions (overlap, trigger).
+// Bimatrix row r: the pair terms, the NV's cost, and the exclusions (overlap, trigger). A cell's
+// loop ends at its first exclusion: an excluded cell's costs are not evaluated (0), nothing reads
+// them (the equilibrium, the security strategy and the safe-gap rule use feasible cells only).
 void GameSolver::job_row(int r) {
   const int8_t alpha = row_alpha(r);
   const VehicleObs& h = sit_.host;
@@ -300,58 +322,66 @@ void GameSolver::job_row(int r) {
   // A started change (alpha fixed != 0) is not re-decided by the trigger or the safe-gap rule here:
   // the state machine alone aborts it (decision.cpp); its rows choose a_x under the overlap rule.
   const bool trigger_rule = free_choice_;
+  const bool follows = alpha != 0 && nv_follows_host_;
+  const Track& hr = host_[r];
+  // The overlap window across per sample: the margins and the host's yaw (host_ext_).
+  uint32_t half_w_at[kHorizonSamples];
+  for (int i = 0; i < kHorizonSamples; ++i) {
+    half_w_at[i] = half_w + static_cast<uint32_t>(host_ext_[r][i].raw());
+  }
+  const uint32_t gap_samples = trigger_rule ? gap_samples_[r] : 0U;
+  const Weights wh = wh_;
+  const Weights wn = wn_;
   bool nv_gap_ok = true;  // the safe-gap rule against the NV holding its speed
   for (int c = 0; c < cols_; ++c) {
     bool ok = row_ok_[r];
     int64_t hc = host_row_cost_[r];
-    int64_t nc = 0;
-    if (ok && nv_present_) {
-      const bool follows = alpha != 0 && nv_follows_host_;
-      nc = nv_base_cost_[c] + (follows ? 0 : nv_lead_cost_[c]);
-      for (int i = 0; i < kHorizonSamples; ++i) {
-        // Raw Q16 arithmetic: host-relative X within +-8192 m + 3 s * 40 m/s, so no overflow.
-        const int32_t dx = nv_[c].x[i].raw() - host_[r].x[i].raw();
-        const int32_t dy = nv_[c].y[i].raw() - host_[r].y[i].raw();
-        const uint32_t adx = dx < 0 ? static_cast<uint32_t>(-dx) : static_cast<uint32_t>(dx);
-        const uint32_t ady = dy < 0 ? static_cast<uint32_t>(-dy) : static_cast<uint32_t>(dy);
-        if (adx < half_l && ady < half_w + static_cast<uint32_t>(host_ext_[r][i].raw())) {
-          ok = false;  // predicted overlap of the two rectangles (+ margins, the host's yaw)
-        }
-        if (alpha == 0) {
-          continue;
-        }
-        if (c == col_steady_ && trigger_rule && ((static_cast<uint32_t>(gap_samples_[r]) >> i) & 1U) != 0 &&
-            !gap_safe(p_, host_[r].x[i], host_[r].v[i], nv_[c].x[i], nv_[c].v[i], half_l_sum)) {
-          nv_gap_ok = false;
-        }
-        const int32_t dv = host_[r].v[i].raw() - nv_[c].v[i].raw();  // Eq. 33 (and Eq. 29 for the NV)
-        const int32_t dv2 = dv < 0 ? sq_q16(Q16::from_raw(dv)) : 0;  // zeta, Eq. 35 / 31
-        const uint32_t dx2 = sq_q8(q8_of(adx));
-        const uint32_t dy2 = sq_q8(q8_of(ady));
-        const uint32_t inv = inv_gap_q24(dx2, dy2, eps_q8_);  // Eq. 34 in Eq. 32, Q24
-        hc += w_q16(wh_.vlat, dv2) + w_q24(wh_.slat, inv);    // alpha^2 k_slat Gamma_slat
-        if (follows) {  // the NV's leader is the HV: Gamma_slog of the NV on the same pair
-          nc += w_q16(wn_.vlog, dv2) + w_q24(wn_.slog, inv);
-        }
-        if (!ok || !trigger_rule) {
-          continue;
-        }
-        // Eq. 25 along the prediction: certain outside the band [cut_lo, cut_hi) of q^a.
-        const int32_t qa = apf_power(apf_q_sq(shape_, dx2, dy2), p_.apf_a).raw();
-        bool fires = qa < cut_lo_;
-        if (!fires && qa < cut_hi_) {
-          const int32_t closing = dx <= 0 ? -dv : dv;  // the NV behind closes when it is faster
-          fires = apf_fires_band(p_, shape_, Q16::from_raw(qa), Meters::from_raw(static_cast<int32_t>(adx)),
-                                 MetersPerSecond::from_raw(closing));
-        }
-        if (fires) {
-          ok = false;
-        }
+    int64_t nc = nv_present_ ? nv_base_cost_[c] + (follows ? 0 : nv_lead_cost_[c]) : 0;
+    const Track& nvt = nv_[c];
+    const uint32_t gap_here = c == col_steady_ ? gap_samples : 0U;
+    for (int i = 0; ok && nv_present_ && i < kHorizonSamples; ++i) {
+      // Raw Q16 arithmetic: host-relative X within +-8192 m + 3 s * 40 m/s, so no overflow.
+      const int32_t dx = nvt.x[i].raw() - hr.x[i].raw();
+      const int32_t dy = nvt.y[i].raw() - hr.y[i].raw();
+      const uint32_t adx = dx < 0 ? static_cast<uint32_t>(-dx) : static_cast<uint32_t>(dx);
+      const uint32_t ady = dy < 0 ? static_cast<uint32_t>(-dy) : static_cast<uint32_t>(dy);
+      if (adx < half_l && ady < half_w_at[i]) {
+        ok = false;  // predicted overlap of the two rectangles (+ margins, the host's yaw)
+        break;
+      }
+      if (alpha == 0) {
+        continue;
+      }
+      if (((gap_here >> i) & 1U) != 0 && !gap_safe(p_, hr.x[i], hr.v[i], nvt.x[i], nvt.v[i], half_l_sum)) {
+        nv_gap_ok = false;
+      }
+      const int32_t dv = hr.v[i].raw() - nvt.v[i].raw();           // Eq. 33 (and Eq. 29 for the NV)
+      const int32_t dv2 = dv < 0 ? sq_q16(Q16::from_raw(dv)) : 0;  // zeta, Eq. 35 / 31
+      const uint32_t dx2 = sq_q8(q8_of(adx));
+      const uint32_t dy2 = sq_q8(q8_of(ady));
+      const uint32_t inv = inv_gap_q24(dx2, dy2, eps_q8_);  // Eq. 34 in Eq. 32, Q24
+      hc += w_q16(wh.vlat, dv2) + w_q24(wh.slat, inv);      // alpha^2 k_slat Gamma_slat
+      if (follows) {  // the NV's leader is the HV: Gamma_slog of the NV on the same pair
+        nc += w_q16(wn.vlog, dv2) + w_q24(wn.slog, inv);
+      }
+      if (!trigger_rule) {
+        continue;
+      }
+      // Eq. 25 along the prediction: certain outside the band [cut_lo, cut_hi) of q^a.
+      const int32_t qa = apf_power(apf_q_sq(shape_, dx2, dy2), p_.apf_a).raw();
+      bool fires = qa < cut_lo_;
+      if (!fires && qa < cut_hi_) {
+        const int32_t closing = dx <= 0 ? -dv : dv;  // the NV behind closes when it is faster
+        fires = apf_fires_band(p_, shape_, Q16::from_raw(qa), Meters::from_raw(static_cast<int32_t>(adx)),
+                               MetersPerSecond::from_raw(closing));
+      }
+      if (fires) {
+        ok = false;
       }
     }
     feasible_[r][c] = ok;
-    hcost_[r][c] = Cost::from_wide_raw(hc);
-    ncost_[r][c] = Cost::from_wide_raw(nc);
+    hcost_[r][c] = ok ? Cost::from_wide_raw(hc) : Cost::zero();
+    ncost_[r][c] = ok ? Cost::from_wide_raw(nc) : Cost::zero();
   }
   // The safe-gap rule: a free-choice lane-change row without room is out of the set.
   room_[r] = alpha != 0 && trigger_rule && row_ok_[r] && feasible_[r][col_steady_] && nv_gap_ok;

@@ -116,6 +116,9 @@ class GameSolver {
   void start(const Situation& s);
   // Runs the next bounded chunk; true when the solve is complete (then result() is valid).
   bool run_slice();
+  // Runs the next job alone; true when the solve is complete (the bench's per-job counts).
+  bool run_job();
+  int next_job() const { return next_job_; }
   bool done() const { return next_job_ == kJobCount; }
   bool started() const { return started_; }
   const GameResult& result() const { return result_; }
@@ -148,6 +151,7 @@ class GameSolver {
     int r;
     int c;
   };
+  void run_job_at(int j);
   // Cost evaluation (game.cpp).
   void job_nv(int c);
   void job_host(int r);

@@ -44,9 +44,8 @@ RadiansPerSecond Model::yaw_rate(const State& s, const Control& u) const {
   return div<RadiansPerSecond>(mul<Q24>(s.v_x, tan_beta(rear_share_, u.delta_f)), params_.b_r);
 }
 
-State Model::step(const State& s, const Control& u, Period dt) const {
+State Model::step(const State& s, const Control& u, Period dt, const fx::SinCos& sc1) const {
   const Q24 tb = tan_beta(rear_share_, u.delta_f);
-  const fx::SinCos sc1 = fx::sincos(s.yaw);
   const Derivative k1 = derivative(params_, s, sc1, u.a_x, tb);
   State predicted{clamp_speed(params_, s.v_x + mul<MetersPerSecond>(k1.dv, dt)),
                   s.yaw + mul<Radians>(k1.dyaw, dt), s.x + mul<Meters>(k1.dx, dt),

@@ -3,6 +3,7 @@
 // control held over the step, and a multi-step prediction for the decision's game.
 #pragma once
 
+#include "firmware/fixed/fixmath.hpp"
 #include "firmware/fixed/units.hpp"
 #include "hlad/params.hpp"
 
@@ -52,7 +53,10 @@ class Model {
   const Params& params() const { return params_; }
 
   // One step of length dt with u held (Heun). The speed stays in [0, v_x_max].
-  State step(const State& s, const Control& u, Period dt) const;
+  State step(const State& s, const Control& u, Period dt) const { return step(s, u, dt, fx::sincos(s.yaw)); }
+  // The same step with sin and cos of s.yaw given: a caller whose yaw did not move over the previous
+  // step (a straight run) evaluates them once.
+  State step(const State& s, const Control& u, Period dt, const fx::SinCos& sc_yaw) const;
 
   // Yaw rate r = v_x tan(beta) / b_r (Eq. 2) at state s under control u.
   RadiansPerSecond yaw_rate(const State& s, const Control& u) const;

@@ -56,3 +56,8 @@ hlad_decide_cli_test(test_decide_cli_sweep_writes_a_map 0
 add_executable(decision_slice_probe decision_slice_probe.cpp)
 target_link_libraries(decision_slice_probe PRIVATE hlad_firmware)
 hlad_host_target(decision_slice_probe)
+
+# Not a test: the game's solution and bimatrix hashes over the sweeps (a check for solver rewrites).
+add_executable(game_hash_probe game_hash_probe.cpp)
+target_link_libraries(game_hash_probe PRIVATE hlad_firmware)
+hlad_host_target(game_hash_probe)

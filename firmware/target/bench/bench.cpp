@@ -186,6 +186,53 @@ void bench_game(Results& r) {
   g_sinkf = r.game_f.hv_ax;
 }
 
+// Every job of one solve on its own (GameSolver::run_job), in situations that load different jobs:
+// the bench's, the NV 10 m behind and closing (the trigger's exp band), the NV alongside with its
+// own leader, and a started change half-way across (steered rows, alpha fixed). The lines carry
+// the job's weight; tools/image_test.py checks each count against it.
+const char* job_kind(int j) {
+  using G = decision::GameSolver;
+  if (j < G::kJobsNv) {
+    return "nv trajectory";
+  }
+  if (j == G::kJobCount - 1) {
+    return "search";
+  }
+  const int k = (j - G::kJobsNv) % 4;  // keep host, keep row, change host, change row
+  return k == 0 ? "keep host" : (k == 1 ? "keep row" : (k == 2 ? "change host" : "change row"));
+}
+
+void bench_game_jobs(const decision::Situation& base) {
+  decision::Situation sits[4] = {base, base, base, base};
+  sits[1].neighbour = obs(-110.0, 1.0, 13.0, 0.6);
+  sits[2].neighbour = obs(-100.5, 1.0, 12.0, 0.6);
+  sits[2].nv_leader = obs(-80.0, 1.0, 9.0, 0.4);
+  sits[3].host.y = Meters::from_double(-1.2);
+  sits[3].host.yaw = Radians::from_double(0.06);
+  sits[3].neighbour = obs(-112.0, 1.0, 11.0, 0.5);
+  sits[3].alpha_fixed = true;
+  sits[3].fixed_alpha = -1;
+  sits[3].lc_elapsed = Seconds::from_double(1.3);
+  for (const decision::Situation& sit : sits) {
+    g_game.start(sit);
+    for (int j = 0; j < decision::GameSolver::kJobCount; ++j) {
+      Line line;
+      line.str("bench_kernel[")
+          .i32(g_index++)
+          .str("] game job ")
+          .str(job_kind(j))
+          .str(" (weight ")
+          .i32(decision::GameSolver::job_weight(j) * 100)
+          .str(")")
+          .flush();
+      hlad_bench_begin();
+      const bool done = g_game.run_job();
+      hlad_bench_end();
+      g_sink = done ? 1 : 0;
+    }
+  }
+}
+
 secoc::Cmac g_cmac;
 secoc::Transmitter g_tx;
 secoc::Receiver g_rx;
@@ -271,6 +318,7 @@ bool run() {
   bench_kappa(r);
   bench_belcm(r);
   bench_game(r);
+  bench_game_jobs(kSituation);
   bench_secoc();
   print_results(r);
   Line line;
