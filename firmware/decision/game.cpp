@@ -14,7 +14,7 @@
 // and its a_x, the other two at constant speed along X (they are not players).
 //
 // Exclusions (docs/model.md, "Decision rules"): a strategy is out of the set if its prediction
-// leaves the road, fires the trigger (free-choice change rows only, see job_row), or puts the
+// leaves the road, fires the trigger (free-choice change rows only, see job_cells), or puts the
 // host's rectangle over another vehicle's: the NV's (per cell), the origin-lane leader's (every
 // row) and, for alpha != 0, the target-lane leader's (the NV's leader; with no NV, the nearest
 // target-lane vehicle entirely ahead of the host, which interpret_scene puts in the same slot),
@@ -115,6 +115,9 @@ void GameSolver::start(const Situation& s) {
     nv_leader_.y[i] = s.nv_leader.y;
     nv_leader_.v[i] = s.nv_leader.v_x;
   }
+  exhaustive_ = false;
+  prune_ = free_choice_ && s.alpha_side != 0;
+  any_room_ = false;
   next_job_ = 0;
   slices_ = 0;
   started_ = true;
@@ -135,12 +138,13 @@ bool GameSolver::run_slice() {
   }
   ++slices_;
   int used = 0;
-  for (int n = 0; n < kMaxJobsPerSlice && next_job_ < kJobCount; ++n) {  // bounded
+  for (int n = 0; n < kJobCount && next_job_ < kJobCount; ++n) {  // bounded
     const int j = next_job_;
-    if (n > 0 && used + job_weight(j) > kSliceBudget) {
+    const int w = job_weight_now(j);
+    if (n > 0 && used + w > kSliceBudget) {
       break;
     }
-    used += job_weight(j);
+    used += w;
     run_job_at(j);
     ++next_job_;
   }
@@ -155,24 +159,84 @@ bool GameSolver::run_job() {
   return next_job_ >= kJobCount;
 }
 
+// Whether job j does its work (else it clears its row): rows out of the set, and in a pruned solve
+// the rows the lane-change rule does not play, are skipped. Stage 3 and 4 come after every steady
+// cell, so any_room_ is final there.
+bool GameSolver::job_runs(int j) const {
+  const Job k = job_kind(j);
+  if (k == Job::kNv || k == Job::kSearch) {
+    return true;
+  }
+  const int r = job_index(j);
+  const int8_t alpha = row_alpha(r);
+  if ((r >= kRowsPerAlpha && sit_.alpha_side == 0) || (sit_.alpha_fixed && sit_.fixed_alpha != alpha)) {
+    return false;  // not in the host's set
+  }
+  if (k == Job::kChangeRest && free_choice_ && !room_[r]) {
+    return false;  // a change row without room: out, its cells cleared with the steady cell
+  }
+  if (!prune_ || exhaustive_) {
+    return true;
+  }
+  const bool change = reason_ && any_room_ && !fires_now_;  // the lane-change rule (job_search)
+  return k == Job::kChangeRest ? change : (k == Job::kKeepHost || k == Job::kKeepRow ? !change : true);
+}
+
 void GameSolver::run_job_at(int j) {
-  if (j < kJobsNv) {
-    job_nv(j);
-  } else if (j < kJobCount - 1) {
-    const int k = j - kJobsNv;  // groups of 4: keep host, keep row, change host, change row
-    const int r = k / 4 + (k % 4 >= 2 ? kRowsPerAlpha : 0);
-    if (k % 2 == 0) {
-      job_host(r);
+  const Job k = job_kind(j);
+  const int i = job_index(j);
+  if (!job_runs(j)) {
+    if (k == Job::kChangeHost || k == Job::kKeepHost) {
+      row_ok_[i] = false;
+      room_[i] = false;
     } else {
-      job_row(r);
+      clear_row(i, k == Job::kChangeRest ? col_steady_ : -1);  // the cells jobs clear the row
     }
-  } else {
-    job_search();
+    return;
+  }
+  switch (k) {
+    case Job::kNv:
+      job_nv(i);
+      break;
+    case Job::kChangeHost:
+    case Job::kKeepHost:
+      job_host(i);
+      break;
+    case Job::kChangeSteady:
+      job_cells(i, true);
+      any_room_ = any_room_ || room_[i];
+      break;
+    case Job::kKeepRow:
+    case Job::kChangeRest:
+      job_cells(i, false);
+      break;
+    case Job::kSearch:
+      job_search();
+      break;
+  }
+}
+
+// Row r's cells out (not feasible, costs 0), but column c_skip (-1: none).
+void GameSolver::clear_row(int r, int c_skip) {
+  for (int c = 0; c < kMaxCols; ++c) {
+    if (c != c_skip) {
+      feasible_[r][c] = false;
+      hcost_[r][c] = Cost::zero();
+      ncost_[r][c] = Cost::zero();
+    }
   }
 }
 
 const GameResult& GameSolver::solve(const Situation& s) {
   start(s);
+  for (int i = 0; i < kJobCount && !run_slice(); ++i) {  // bounded: one job at least per slice
+  }
+  return result_;
+}
+
+const GameResult& GameSolver::solve_exhaustive(const Situation& s) {
+  start(s);
+  exhaustive_ = true;
   for (int i = 0; i < kJobCount && !run_slice(); ++i) {  // bounded: one job at least per slice
   }
   return result_;
@@ -225,6 +289,7 @@ Radians GameSolver::predictor_steer(const vehicle::State& st, Meters y_target) c
 
 // Host trajectory of row r and its row-only costs.
 void GameSolver::job_host(int r) {
+  room_[r] = false;  // a change row's steady cell decides it
   const int8_t alpha = row_alpha(r);
   const bool in_set =
       (r < kRowsPerAlpha || sit_.alpha_side != 0) && (!sit_.alpha_fixed || sit_.fixed_alpha == alpha);
@@ -311,7 +376,9 @@ void GameSolver::job_host(int r) {
 // Bimatrix row r: the pair terms, the NV's cost, and the exclusions (overlap, trigger). A cell's
 // loop ends at its first exclusion: an excluded cell's costs are not evaluated (0), nothing reads
 // them (the equilibrium, the security strategy and the safe-gap rule use feasible cells only).
-void GameSolver::job_row(int r) {
+// steady_only: a change row's steady cell and its room (a change row without room is out: its
+// cells are cleared); else the other cells (a lane-keeping row: all).
+void GameSolver::job_cells(int r, bool steady_only) {
   const int8_t alpha = row_alpha(r);
   const VehicleObs& h = sit_.host;
   const VehicleObs& n = sit_.neighbour;
@@ -334,6 +401,9 @@ void GameSolver::job_row(int r) {
   const Weights wn = wn_;
   bool nv_gap_ok = true;  // the safe-gap rule against the NV holding its speed
   for (int c = 0; c < cols_; ++c) {
+    if (steady_only ? c != col_steady_ : (alpha != 0 && c == col_steady_)) {
+      continue;
+    }
     bool ok = row_ok_[r];
     int64_t hc = host_row_cost_[r];
     int64_t nc = nv_present_ ? nv_base_cost_[c] + (follows ? 0 : nv_lead_cost_[c]) : 0;
@@ -383,12 +453,13 @@ void GameSolver::job_row(int r) {
     hcost_[r][c] = ok ? Cost::from_wide_raw(hc) : Cost::zero();
     ncost_[r][c] = ok ? Cost::from_wide_raw(nc) : Cost::zero();
   }
+  if (!steady_only) {
+    return;
+  }
   // The safe-gap rule: a free-choice lane-change row without room is out of the set.
   room_[r] = alpha != 0 && trigger_rule && row_ok_[r] && feasible_[r][col_steady_] && nv_gap_ok;
   if (alpha != 0 && trigger_rule && !room_[r]) {
-    for (int c = 0; c < cols_; ++c) {
-      feasible_[r][c] = false;
-    }
+    clear_row(r, -1);
   }
 }
 

@@ -56,59 +56,128 @@ struct GameResult {
 // over that alpha's rows: the host's a_x and the NV's reply (docs/model.md, "Decision rules").
 class GameSolver {
  public:
-  // Work items of one solve, in order: one NV trajectory (+ its own-leader cost) per column, then
-  // for each a_x the lane-keeping row and the lane-change row, each its host trajectory at once
-  // followed by its bimatrix row (a row needs only its own host trajectory and the NV's; the
-  // lane-change rows keep their order of a_x), the equilibrium search last. The interleaving
-  // spreads the heavy lane-change rows evenly over the slices.
-  static constexpr int kJobsNv = kMaxCols;
-  static constexpr int kJobsHost = kMaxRows;
-  static constexpr int kJobsRows = kMaxRows;
-  static constexpr int kJobCount = kJobsNv + kJobsHost + kJobsRows + 1;
+  // Work items of one solve, in order (a row needs only its own host trajectory and the NV's):
+  //   1. one NV trajectory (+ its own-leader cost) per column;
+  //   2. per a_x (ascending: the no-swerve rule reads the lower rows), the lane-change row's host
+  //      trajectory, then its steady cell (the NV at constant speed: feasibility and the safe-gap
+  //      rule, so the row's room is known);
+  //   3. per a_x, the lane-keeping row's host trajectory, its bimatrix row, and the lane-change
+  //      row's other cells (interleaved: one of the two is played, the slices stay even);
+  //   4. the equilibrium search.
+  // In a free choice with a side, the lane-change rule is known after 2 (a change exactly when the
+  // leader holds the host back and some change row has room, the trigger quiet now), and the game
+  // is played over that alpha's rows only: in 3 the lane-keeping jobs are skipped for a change, the
+  // change rows' other cells otherwise. The equilibrium and the security strategy read the played
+  // rows only, so the result is the exhaustive search's (solve_exhaustive evaluates every row;
+  // tests/decision compares the two over the sweeps).
+  enum class Job : uint8_t { kNv, kChangeHost, kChangeSteady, kKeepHost, kKeepRow, kChangeRest, kSearch };
+  static constexpr int kJobsStage2 = kMaxCols, kJobsStage3 = kJobsStage2 + 2 * kRowsPerAlpha;
+  static constexpr int kJobsSearch = kJobsStage3 + 3 * kRowsPerAlpha;
+  static constexpr int kJobCount = kJobsSearch + 1;
+  static constexpr Job job_kind(int j) {
+    if (j < kJobsStage2) {
+      return Job::kNv;
+    }
+    if (j < kJobsStage3) {
+      return (j - kJobsStage2) % 2 == 0 ? Job::kChangeHost : Job::kChangeSteady;
+    }
+    if (j < kJobsSearch) {
+      const int k = (j - kJobsStage3) % 3;
+      return k == 0 ? Job::kKeepHost : (k == 1 ? Job::kKeepRow : Job::kChangeRest);
+    }
+    return Job::kSearch;
+  }
+  // The job's row (its column for an NV trajectory; 0 for the search).
+  static constexpr int job_index(int j) {
+    if (j < kJobsStage2) {
+      return j;
+    }
+    if (j < kJobsStage3) {
+      return kRowsPerAlpha + (j - kJobsStage2) / 2;
+    }
+    if (j < kJobsSearch) {
+      const int k = j - kJobsStage3;
+      return k / 3 + (k % 3 == 2 ? kRowsPerAlpha : 0);
+    }
+    return 0;
+  }
   // Worst-case weight of each job in units of 100 Cortex-M4 instructions, measured under QEMU with
-  // tools/insncount (`make bench-arm`, one job per slice) and tools/insn_profile.py, with margin: an
-  // NV trajectory (6 model steps at delta = 0 + its costs) 5.3k, a host trajectory (6 model steps
-  // + the steering law + the leaders' overlap and safe-gap tests) 7.5k unsteered and 11.5-11.8k
-  // steered, for either alpha (a lane-keeping row steers back when the host is off its lane
-  // centre), a lane-keeping bimatrix row (13 x 6 overlap tests + cost assembly) 3.0k, a
-  // lane-change row (13 x 6 pair terms + trigger tests, the bench's case has the trigger's exp
-  // band) 14.2-17.0k, up to 17.6k seen in the ECU run, the search 9.5k (15.7k per solve in the ECU
-  // run's profile).
+  // tools/insncount (`make bench-arm` runs every job alone in five situations and checks each count
+  // against its weight) and tools/insn_profile.py, with margin (largest seen in brackets): an NV
+  // trajectory, 6 model steps at delta = 0 + its costs (4.1k); a host trajectory, 6 model steps +
+  // the steering law + the leaders' overlap and safe-gap tests, steered for either alpha (a
+  // lane-keeping row steers back when the host is off its lane centre; 11.2k); a change row's
+  // steady cell (2.8k); a lane-keeping bimatrix row, 13 x 6 overlap tests + cost assembly (3.6k); a
+  // lane-change row's other cells, 12 x 6 pair terms + trigger tests with the trigger's exp band
+  // (12.4k here, a whole row up to 17.6k seen in the ECU run); the search, the Nash equilibrium's
+  // three passes over the played cells (16.0k) and the security strategy's two more when there is
+  // no equilibrium (never reached in 422,500 random states; counted at the Nash passes' cost); a
+  // skipped job (a row out of the set, or not played) clears its row (0.24k).
   // Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
-  static constexpr int kWeightNv = 65;
-  static constexpr int kWeightHost = 120;
-  static constexpr int kWeightRowKeep = 38;
-  static constexpr int kWeightRowChange = 176;
-  static constexpr int kWeightSearch = 160;
-  static constexpr int kSliceBudget = 750;
-  static constexpr int kMaxJobsPerSlice = 40;
-  static constexpr int job_weight(int j) {
-    if (j < kJobsNv) {
-      return kWeightNv;
+  static constexpr int kWeightNv = 46;
+  static constexpr int kWeightHost = 125;
+  static constexpr int kWeightSteady = 32;
+  static constexpr int kWeightRowKeep = 40;
+  static constexpr int kWeightRowRest = 165;
+  static constexpr int kWeightSearch = 300;
+  static constexpr int kWeightSkipped = 3;
+  static constexpr int kSliceBudget = 600;
+  static constexpr int job_weight(Job k) {
+    switch (k) {
+      case Job::kNv:
+        return kWeightNv;
+      case Job::kChangeHost:
+      case Job::kKeepHost:
+        return kWeightHost;
+      case Job::kChangeSteady:
+        return kWeightSteady;
+      case Job::kKeepRow:
+        return kWeightRowKeep;
+      case Job::kChangeRest:
+        return kWeightRowRest;
+      case Job::kSearch:
+        break;
     }
-    if (j == kJobCount - 1) {
-      return kWeightSearch;
-    }
-    const int k = j - kJobsNv;  // in groups of 4: keep host, keep row, change host, change row
-    const bool change = k % 4 >= 2;
-    return k % 2 == 0 ? kWeightHost : (change ? kWeightRowChange : kWeightRowKeep);
+    return kWeightSearch;
+  }
+  static constexpr int job_weight(int j) { return job_weight(job_kind(j)); }
+  // The weight of job j when the groups flagged in skip (bit 0: the change rows' trajectories and
+  // steady cells, bit 1: the lane-keeping rows, bit 2: the change rows' other cells) are skipped.
+  static constexpr int job_weight(int j, int skip) {
+    const Job k = job_kind(j);
+    const bool skipped = ((skip & 1) != 0 && (k == Job::kChangeHost || k == Job::kChangeSteady)) ||
+                         ((skip & 2) != 0 && (k == Job::kKeepHost || k == Job::kKeepRow)) ||
+                         ((skip & 4) != 0 && k == Job::kChangeRest);
+    return skipped ? kWeightSkipped : job_weight(k);
   }
   // Slices the greedy schedule of run_slice needs (a slice runs jobs while their weights fit
-  // kSliceBudget, at least one).
+  // kSliceBudget, at least one), the most over the patterns of skipped groups a sliced solve can
+  // have: it skips the lane-keeping rows or the change rows' other cells (not played, or out of
+  // the set: a change in progress has no lane-keeping row, lane keeping only no change row).
   static constexpr int slices_needed() {
-    int slices = 0;
-    int j = 0;
-    while (j < kJobCount && slices < 1000) {  // bounded
-      int used = 0;
-      ++slices;
-      int n = 0;
-      do {
-        used += job_weight(j);
-        ++j;
-        ++n;
-      } while (j < kJobCount && n < kMaxJobsPerSlice && used + job_weight(j) <= kSliceBudget);
+    int most = 0;
+    for (int skip = 2; skip < 8; ++skip) {  // skip & 6 != 0
+      int slices = 0;
+      int j = 0;
+      while (j < kJobCount && slices < 1000) {  // bounded
+        int used = 0;
+        ++slices;
+        do {
+          used += job_weight(j, skip);
+          ++j;
+        } while (j < kJobCount && used + job_weight(j, skip) <= kSliceBudget);
+      }
+      most = slices > most ? slices : most;
     }
-    return slices;
+    return most;
+  }
+  // The most instructions one slice can charge (units of 100): kSliceBudget, or one job above it.
+  static constexpr int slice_bound() {
+    int most = kSliceBudget;
+    for (int j = 0; j < kJobCount; ++j) {
+      most = job_weight(j) > most ? job_weight(j) : most;
+    }
+    return most;
   }
 
   void configure(const Params& p);
@@ -119,14 +188,21 @@ class GameSolver {
   // Runs the next job alone; true when the solve is complete (the bench's per-job counts).
   bool run_job();
   int next_job() const { return next_job_; }
+  // What job j charges in this solve: its weight, or kWeightSkipped when it is skipped (final for
+  // stage 3 and 4 once the steady cells are done).
+  int job_weight_now(int j) const { return job_runs(j) ? job_weight(j) : kWeightSkipped; }
   bool done() const { return next_job_ == kJobCount; }
   bool started() const { return started_; }
   const GameResult& result() const { return result_; }
   // Whole solve at once (host tools, tests): start + run_slice until done (bounded).
   const GameResult& solve(const Situation& s);
+  // The same with every row evaluated, played or not (tests and inspection of the whole bimatrix):
+  // the same result as solve().
+  const GameResult& solve_exhaustive(const Situation& s);
   int slices_used() const { return slices_; }
 
-  // Inspection (tests, hlad-sim).
+  // Inspection (tests, hlad-sim). After solve(), the rows the lane-change rule does not play are not
+  // evaluated (out of the set, no feasible cell); after solve_exhaustive() every row is.
   bool row_in_set(int r) const { return row_ok_[r]; }
   // A lane-change row of a free choice that passes the safe-gap rule and the trigger with the NV at
   // constant speed (docs/model.md, "Safe-gap rule").
@@ -151,11 +227,13 @@ class GameSolver {
     int r;
     int c;
   };
+  bool job_runs(int j) const;
   void run_job_at(int j);
+  void clear_row(int r, int c_skip);
   // Cost evaluation (game.cpp).
   void job_nv(int c);
   void job_host(int r);
-  void job_row(int r);
+  void job_cells(int r, bool steady_only);
   Radians predictor_steer(const vehicle::State& st, Meters y_target) const;
   // The solution (equilibrium.cpp): the Nash equilibrium, else the security strategy, else braking.
   void job_search();
@@ -176,6 +254,9 @@ class GameSolver {
   bool free_choice_ = false;       // alpha not fixed: the lane-change rule and the safe-gap rule apply
   bool reason_ = false;            // the origin-lane leader holds the host back (start)
   bool fires_now_ = false;         // Eq. 25 on the current positions (start)
+  bool exhaustive_ = false;        // every row evaluated (solve_exhaustive)
+  bool prune_ = false;             // free choice with a side: only the played rows are evaluated
+  bool any_room_ = false;          // some change row has room (after the steady cells)
   bool leader_met_below_ = false;  // a change row of lower a_x meets the origin-lane leader (job_host)
   int lat_hold_ = 0;               // change rows: samples before the predictor steers across
   int cols_ = 1;

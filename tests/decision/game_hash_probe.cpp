@@ -2,7 +2,8 @@
 // the feasible cells' costs) over the random states of test_decision's sweeps (2000 free choices, 500 started
 // changes, same generators and seeds) and 20,000 wider states (either side, yaw, NV's leader,
 // lateral offsets). A change to the solve's arithmetic or its pruning must leave the solution
-// hashes as they are; a change that still computes every cell leaves the bimatrix hashes too.
+// hashes (solve) as they are, and the bimatrix hashes (solve_exhaustive) unless it changes what an
+// excluded cell holds.
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -64,20 +65,25 @@ struct Hashes {
   int nash = 0, security = 0, none = 0;
 };
 
+void add_result(Fnv* f, const d::GameResult& r) {
+  f->add(r.alpha);
+  f->add(r.hv_ax.raw());
+  f->add(r.nv_ax.raw());
+  f->add(static_cast<int>(r.kind));
+  f->add(r.hv_cost.raw());
+  f->add(r.nv_cost.raw());
+  f->add(r.reason);
+  f->add(r.room);
+}
+
+// The solution of the solve the ECU runs (solve: only the played rows); the bimatrix of the
+// exhaustive one (every row evaluated).
 void solve_and_hash(const d::Params& p, const d::Situation& s, Hashes* out) {
   g_solver.configure(p);
-  const d::GameResult& r = g_solver.solve(s);
-  for (Fnv* f : {&out->result, &out->matrix}) {
-    f->add(r.alpha);
-    f->add(r.hv_ax.raw());
-    f->add(r.nv_ax.raw());
-    f->add(static_cast<int>(r.kind));
-    f->add(r.hv_cost.raw());
-    f->add(r.nv_cost.raw());
-    f->add(r.reason);
-    f->add(r.room);
-  }
+  const d::GameResult r = g_solver.solve(s);
+  add_result(&out->result, r);
   out->result.add(r.nash_count);
+  add_result(&out->matrix, g_solver.solve_exhaustive(s));
   out->nash += r.kind == d::SolutionKind::kNash;
   out->security += r.kind == d::SolutionKind::kSecurity;
   out->none += r.kind == d::SolutionKind::kNone;

@@ -162,7 +162,7 @@ static void test_cost_matches_hand_computed_values(void**) {
   {
     const d::Situation s = situation(car(0, -3, 10), car(30, -3, 5), none(), none());
     g_solver.configure(kHand);
-    g_solver.solve(s);
+    g_solver.solve_exhaustive(s);  // the lane-keeping row is evaluated though a change is played
     HLAD_ASSERT_NEAR(g_solver.host_cost(8, 0).to_double(), 2357.3759, 0.01);
   }
   // 2) Lane change already at the target centre (host (0,+1) 10 m/s, y_lane -3, alpha -1 fixed),
@@ -190,7 +190,7 @@ static void test_cost_matches_hand_computed_values(void**) {
 static void game_sweep(uint32_t seed, int kStates, bool started) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  int agree = 0, total = 0, explained = 0;
+  int agree = 0, total = 0, explained = 0, same_as_exhaustive = 0;
   double max_cost = 0;  // the largest feasible cost seen: the Q21.10 format's headroom
   for (int n = 0; n < kStates; ++n) {
     const bool model_a = (n % 2) == 0;
@@ -215,6 +215,11 @@ static void game_sweep(uint32_t seed, int kStates, bool started) {
     }
     g_solver.configure(p);
     const d::GameResult fr = g_solver.solve(s);
+    // The solve the ECU runs evaluates the played rows only: exactly the exhaustive search's result.
+    const d::GameResult ex = g_solver.solve_exhaustive(s);
+    same_as_exhaustive += fr.alpha == ex.alpha && fr.hv_ax == ex.hv_ax && fr.nv_ax == ex.nv_ax &&
+                          fr.kind == ex.kind && fr.hv_cost == ex.hv_cost && fr.nv_cost == ex.nv_cost &&
+                          fr.nash_count == ex.nash_count && fr.reason == ex.reason && fr.room == ex.room;
     const rd::Game rg = rd::solve(rp, rsit(s));
     ++total;
     for (int r = 0; r < 26; ++r)
@@ -277,6 +282,8 @@ static void game_sweep(uint32_t seed, int kStates, bool started) {
   assert_true(total >= 500);
   assert_true(rate >= 99.0);
   assert_int_equal(explained, total - agree);
+  std::printf("pruned solve = exhaustive solve: %d of %d states\n", same_as_exhaustive, total);
+  assert_int_equal(same_as_exhaustive, total);
 }
 
 static void test_fixed_game_agrees_with_double_game(void**) {
@@ -786,6 +793,7 @@ static void test_all_strategies_excluded_falls_back_to_strongest_braking(void**)
     g_solver.configure(*p);
     const d::GameResult r = g_solver.solve(s);
     const rd::Game rg = rd::solve(rd::P{p == &kA ? hlad::params::kHlmA : hlad::params::kHlmB}, rsit(s));
+    g_solver.solve_exhaustive(s);  // every row's cells, played or not
     for (int rr = 0; rr < 26; ++rr)
       for (int c = 0; c < 13; ++c) assert_false(g_solver.cell_feasible(rr, c));
     assert_int_equal(r.alpha, 0);

@@ -187,32 +187,49 @@ void bench_game(Results& r) {
 }
 
 // Every job of one solve on its own (GameSolver::run_job), in situations that load different jobs:
-// the bench's, the NV 10 m behind and closing (the trigger's exp band), the NV alongside with its
-// own leader, and a started change half-way across (steered rows, alpha fixed). The lines carry
-// the job's weight; tools/image_test.py checks each count against it.
-const char* job_kind(int j) {
+// the bench's (a change), the NV 10 m behind and closing (the trigger's exp band), the NV
+// alongside with its own leader and the host off its lane centre (steered lane-keeping rows), a
+// started change half-way across (steered rows, alpha fixed), and no leader (lane keeping played,
+// the change rows' room still evaluated). The lines carry the job's weight in this solve;
+// tools/image_test.py checks each count against it.
+const char* job_name(const decision::GameSolver& g, int j) {
   using G = decision::GameSolver;
-  if (j < G::kJobsNv) {
-    return "nv trajectory";
+  if (g.job_weight_now(j) == G::kWeightSkipped) {
+    return "skipped";
   }
-  if (j == G::kJobCount - 1) {
-    return "search";
+  switch (G::job_kind(j)) {
+    case G::Job::kNv:
+      return "nv trajectory";
+    case G::Job::kChangeHost:
+      return "change host";
+    case G::Job::kChangeSteady:
+      return "change steady cell";
+    case G::Job::kKeepHost:
+      return "keep host";
+    case G::Job::kKeepRow:
+      return "keep row";
+    case G::Job::kChangeRest:
+      return "change row rest";
+    case G::Job::kSearch:
+      break;
   }
-  const int k = (j - G::kJobsNv) % 4;  // keep host, keep row, change host, change row
-  return k == 0 ? "keep host" : (k == 1 ? "keep row" : (k == 2 ? "change host" : "change row"));
+  return "search";
 }
 
 void bench_game_jobs(const decision::Situation& base) {
-  decision::Situation sits[4] = {base, base, base, base};
+  decision::Situation sits[5] = {base, base, base, base, base};
   sits[1].neighbour = obs(-110.0, 1.0, 13.0, 0.6);
   sits[2].neighbour = obs(-100.5, 1.0, 12.0, 0.6);
   sits[2].nv_leader = obs(-80.0, 1.0, 9.0, 0.4);
+  sits[2].host.y = Meters::from_double(-2.6);
+  sits[2].host.yaw = Radians::from_double(0.03);
   sits[3].host.y = Meters::from_double(-1.2);
   sits[3].host.yaw = Radians::from_double(0.06);
   sits[3].neighbour = obs(-112.0, 1.0, 11.0, 0.5);
   sits[3].alpha_fixed = true;
   sits[3].fixed_alpha = -1;
   sits[3].lc_elapsed = Seconds::from_double(1.3);
+  sits[4].leader.valid = false;
   for (const decision::Situation& sit : sits) {
     g_game.start(sit);
     for (int j = 0; j < decision::GameSolver::kJobCount; ++j) {
@@ -220,9 +237,9 @@ void bench_game_jobs(const decision::Situation& base) {
       line.str("bench_kernel[")
           .i32(g_index++)
           .str("] game job ")
-          .str(job_kind(j))
+          .str(job_name(g_game, j))
           .str(" (weight ")
-          .i32(decision::GameSolver::job_weight(j) * 100)
+          .i32(g_game.job_weight_now(j) * 100)
           .str(")")
           .flush();
       hlad_bench_begin();
@@ -319,6 +336,22 @@ bool run() {
   bench_belcm(r);
   bench_game(r);
   bench_game_jobs(kSituation);
+  {
+    // The bound by construction: a slice runs jobs while their weights fit the budget (one job
+    // at least, none above it), and every job's count is checked against its weight.
+    using G = decision::GameSolver;
+    Line line;
+    line.str("bench: game slice bound ")
+        .i32(G::slice_bound() * 100)
+        .str(" instructions (")
+        .i32(G::kJobCount)
+        .str(" jobs, at most ")
+        .i32(G::slices_needed())
+        .str(" slices of ")
+        .i32(decision::kCyclesPerSolve)
+        .str(")")
+        .flush();
+  }
   bench_secoc();
   print_results(r);
   Line line;
