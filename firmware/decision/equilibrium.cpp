@@ -49,15 +49,16 @@ GameSolver::Cell GameSolver::nash_equilibrium(int r_lo, int r_hi, int* count) co
       }
     }
   }
-  const auto is_nash = [&](int r, int c) {
-    return feasible_[r][c] && hcost_[r][c] <= col_min[c] + p_.tie_tolerance &&
-           ncost_[r][c] <= row_min[r] + p_.tie_tolerance;
-  };
+  // The equilibria once, as a column mask per row; then the selection over them.
+  static_assert(kMaxCols <= 16, "a row's equilibria fit 16 bits");
+  uint16_t nash_cols[kMaxRows]{};
   Cost lowest = Cost::max();
   *count = 0;
   for (int r = r_lo; r < r_hi; ++r) {
     for (int c = 0; c < cols_; ++c) {
-      if (is_nash(r, c)) {
+      if (feasible_[r][c] && hcost_[r][c] <= col_min[c] + p_.tie_tolerance &&
+          ncost_[r][c] <= row_min[r] + p_.tie_tolerance) {
+        nash_cols[r] = static_cast<uint16_t>(nash_cols[r] | (1U << c));
         ++*count;
         lowest = min(lowest, hcost_[r][c]);
       }
@@ -65,8 +66,8 @@ GameSolver::Cell GameSolver::nash_equilibrium(int r_lo, int r_hi, int* count) co
   }
   Cell best{-1, -1};
   for (int r = r_lo; r < r_hi; ++r) {
-    for (int c = 0; c < cols_; ++c) {
-      if (!is_nash(r, c) || hcost_[r][c] > lowest + p_.tie_tolerance) {
+    for (int c = 0; c < cols_ && nash_cols[r] != 0; ++c) {
+      if (((nash_cols[r] >> c) & 1U) == 0 || hcost_[r][c] > lowest + p_.tie_tolerance) {
         continue;
       }
       if (best.r < 0 ||

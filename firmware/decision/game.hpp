@@ -102,26 +102,27 @@ class GameSolver {
     return 0;
   }
   // Worst-case weight of each job in units of 100 Cortex-M4 instructions, measured under QEMU with
-  // tools/insncount (`make bench-arm` runs every job alone in five situations and checks each count
-  // against its weight) and tools/insn_profile.py, with margin (largest seen in brackets): an NV
-  // trajectory, 6 model steps at delta = 0 + its costs (4.1k); a host trajectory, 6 model steps +
-  // the steering law + the leaders' overlap and safe-gap tests, steered for either alpha (a
-  // lane-keeping row steers back when the host is off its lane centre; 11.2k); a change row's
-  // steady cell (2.8k); a lane-keeping bimatrix row, 13 x 6 overlap tests + cost assembly (3.6k); a
-  // lane-change row's other cells, 12 x 6 pair terms + trigger tests with the trigger's exp band
-  // (12.4k here, a whole row up to 17.6k seen in the ECU run); the search, the Nash equilibrium's
-  // three passes over the played cells (16.0k) and the security strategy's two more when there is
-  // no equilibrium (never reached in 422,500 random states; counted at the Nash passes' cost); a
-  // skipped job (a row out of the set, or not played) clears its row (0.24k).
+  // tools/insncount (`make bench-arm` runs every job alone in five situations with both models'
+  // parameter sets and checks each count against its weight) and tools/insn_profile.py, with
+  // margin (largest seen in brackets): an NV trajectory, 6 model steps at delta = 0 + its costs
+  // (3.5k); a host trajectory, 6 model steps + the steering law + the leaders' overlap and
+  // safe-gap tests, steered for either alpha (a lane-keeping row steers back when the host is off
+  // its lane centre; 11.3k); a change row's steady cell (4.5k, HLM-B: the field's exponent 4 and
+  // the exp band); a lane-keeping bimatrix row, 13 x 6 overlap tests + cost assembly (3.6k); a
+  // lane-change row's other cells, 12 x 6 pair terms + trigger tests (13.5k here, a whole row up to
+  // 17.6k seen in the ECU run); the search: the Nash equilibrium's two passes over the played
+  // cells and the selection (10.0k), with every cell an equilibrium at most 169 more selections,
+  // or the security strategy's two passes when there is none (never reached in 422,500 random
+  // states); a skipped job (a row out of the set, or not played) clears its row (0.24k).
   // Host proxy: tools/decision_callgrind.sh (x86-64, about 0.7x).
-  static constexpr int kWeightNv = 46;
+  static constexpr int kWeightNv = 40;
   static constexpr int kWeightHost = 125;
-  static constexpr int kWeightSteady = 32;
+  static constexpr int kWeightSteady = 50;
   static constexpr int kWeightRowKeep = 40;
   static constexpr int kWeightRowRest = 165;
-  static constexpr int kWeightSearch = 300;
+  static constexpr int kWeightSearch = 200;
   static constexpr int kWeightSkipped = 3;
-  static constexpr int kSliceBudget = 600;
+  static constexpr int kSliceBudget = 540;
   static constexpr int job_weight(Job k) {
     switch (k) {
       case Job::kNv:

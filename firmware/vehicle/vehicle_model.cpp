@@ -27,6 +27,10 @@ Q24 tan_beta(Q30 rear_share, Radians delta_f) {
 
 // sc = sincos(s.yaw), passed in so that a step whose yaw does not move evaluates it once.
 Derivative derivative(const Params& p, const State& s, const fx::SinCos& sc, MetersPerSecond2 a_x, Q24 tb) {
+  if (tb == Q24::zero()) {  // a straight run: the terms in tan(beta) are exactly 0
+    return Derivative{a_x, RadiansPerSecond::zero(), mul<MetersPerSecond>(s.v_x, fixed_cast<Q24>(sc.cos)),
+                      mul<MetersPerSecond>(s.v_x, fixed_cast<Q24>(sc.sin))};
+  }
   const Q24 along_x = fixed_cast<Q24>(sc.cos) - mul<Q24>(sc.sin, tb);
   const Q24 along_y = fixed_cast<Q24>(sc.sin) + mul<Q24>(sc.cos, tb);
   return Derivative{a_x, div<RadiansPerSecond>(mul<Q24>(s.v_x, tb), p.b_r),  // Eq. 2, row 2

@@ -52,6 +52,7 @@ constexpr decision::Situation make_situation() {
 }
 constexpr decision::Situation kSituation = make_situation();
 constexpr decision::Params kDecisionA = decision::make_params(params::kHlmA);
+constexpr decision::Params kDecisionB = decision::make_params(params::kHlmB);
 constexpr bench_float::BelcmParams kBelcmA = bench_float::make_belcm_params(steering::kHlmA);
 // The same set with the learning gate open from the first step: the step that learns (normalised
 // LMS, its division, the projections), the cycle's worst BELCM step.
@@ -190,7 +191,8 @@ void bench_game(Results& r) {
 // the bench's (a change), the NV 10 m behind and closing (the trigger's exp band), the NV
 // alongside with its own leader and the host off its lane centre (steered lane-keeping rows), a
 // started change half-way across (steered rows, alpha fixed), and no leader (lane keeping played,
-// the change rows' room still evaluated). The lines carry the job's weight in this solve;
+// the change rows' room still evaluated), with HLM-A's and HLM-B's parameter sets (HLM-B: the
+// field's exponent 4). The lines carry the job's weight in this solve;
 // tools/image_test.py checks each count against it.
 const char* job_name(const decision::GameSolver& g, int j) {
   using G = decision::GameSolver;
@@ -230,7 +232,9 @@ void bench_game_jobs(const decision::Situation& base) {
   sits[3].fixed_alpha = -1;
   sits[3].lc_elapsed = Seconds::from_double(1.3);
   sits[4].leader.valid = false;
-  for (const decision::Situation& sit : sits) {
+  for (int k = 0; k < 10; ++k) {  // both models' parameter sets
+    const decision::Situation& sit = sits[k % 5];
+    g_game.configure(k < 5 ? kDecisionA : kDecisionB);
     g_game.start(sit);
     for (int j = 0; j < decision::GameSolver::kJobCount; ++j) {
       Line line;
