@@ -53,6 +53,7 @@ constexpr decision::Situation make_situation() {
 }
 constexpr decision::Situation kSituation = make_situation();
 constexpr decision::Params kDecisionA = decision::make_params(params::kHlmA);
+constexpr decision::Params kDecisionB = decision::make_params(params::kHlmB);
 constexpr bench_float::BelcmParams kBelcmA = bench_float::make_belcm_params(steering::kHlmA);
 // The same set with the learning gate open from the first step: the step that learns (normalised
 // LMS, its division, the projections), the cycle's worst BELCM step.
@@ -187,6 +188,73 @@ void bench_game(Results& r) {
   g_sinkf = r.game_f.hv_ax;
 }
 
+// Every job of one solve on its own (GameSolver::run_job), in situations that load different jobs:
+// the bench's (a change), the NV 10 m behind and closing (the trigger's exp band), the NV
+// alongside with its own leader and the host off its lane centre (steered lane-keeping rows), a
+// started change half-way across (steered rows, alpha fixed), and no leader (lane keeping played,
+// the change rows' room still evaluated), with HLM-A's and HLM-B's parameter sets (HLM-B: the
+// field's exponent 4). The lines carry the job's weight in this solve;
+// tools/image_test.py checks each count against it.
+const char* job_name(const decision::GameSolver& g, int j) {
+  using G = decision::GameSolver;
+  if (g.job_weight_now(j) == G::kWeightSkipped) {
+    return "skipped";
+  }
+  switch (G::job_kind(j)) {
+    case G::Job::kNv:
+      return "nv trajectory";
+    case G::Job::kChangeHost:
+      return "change host";
+    case G::Job::kChangeSteady:
+      return "change steady cell";
+    case G::Job::kKeepHost:
+      return "keep host";
+    case G::Job::kKeepRow:
+      return "keep row";
+    case G::Job::kChangeRest:
+      return "change row rest";
+    case G::Job::kSearch:
+      break;
+  }
+  return "search";
+}
+
+void bench_game_jobs(const decision::Situation& base) {
+  decision::Situation sits[5] = {base, base, base, base, base};
+  sits[1].neighbour = obs(-110.0, 1.0, 13.0, 0.6);
+  sits[2].neighbour = obs(-100.5, 1.0, 12.0, 0.6);
+  sits[2].nv_leader = obs(-80.0, 1.0, 9.0, 0.4);
+  sits[2].host.y = Meters::from_double(-2.6);
+  sits[2].host.yaw = Radians::from_double(0.03);
+  sits[3].host.y = Meters::from_double(-1.2);
+  sits[3].host.yaw = Radians::from_double(0.06);
+  sits[3].neighbour = obs(-112.0, 1.0, 11.0, 0.5);
+  sits[3].alpha_fixed = true;
+  sits[3].fixed_alpha = -1;
+  sits[3].lc_elapsed = Seconds::from_double(1.3);
+  sits[4].leader.valid = false;
+  for (int k = 0; k < 10; ++k) {  // both models' parameter sets
+    const decision::Situation& sit = sits[k % 5];
+    g_game.configure(k < 5 ? kDecisionA : kDecisionB);
+    g_game.start(sit);
+    for (int j = 0; j < decision::GameSolver::kJobCount; ++j) {
+      Line line;
+      line.str("bench_kernel[")
+          .i32(g_index++)
+          .str("] game job ")
+          .str(job_name(g_game, j))
+          .str(" (weight ")
+          .i32(g_game.job_weight_now(j) * 100)
+          .str(")")
+          .flush();
+      hlad_bench_begin();
+      const bool done = g_game.run_job();
+      hlad_bench_end();
+      g_sink = done ? 1 : 0;
+    }
+  }
+}
+
 secoc::Cmac g_cmac;
 secoc::Transmitter g_tx;
 secoc::Receiver g_rx;
@@ -272,6 +340,23 @@ bool run() {
   bench_kappa(r);
   bench_belcm(r);
   bench_game(r);
+  bench_game_jobs(kSituation);
+  {
+    // The bound by construction: a slice runs jobs while their weights fit the budget (one job
+    // at least, none above it), and every job's count is checked against its weight.
+    using G = decision::GameSolver;
+    Line line;
+    line.str("bench: game slice bound ")
+        .i32(G::slice_bound() * 100)
+        .str(" instructions (")
+        .i32(G::kJobCount)
+        .str(" jobs, at most ")
+        .i32(G::slices_needed())
+        .str(" slices of ")
+        .i32(decision::kCyclesPerSolve)
+        .str(")")
+        .flush();
+  }
   bench_secoc();
   print_results(r);
   Line line;
