@@ -65,6 +65,25 @@ bool stepped_over(int32_t dx_before, int32_t dx_now, uint32_t window) {
   return (dx_before < 0) != (dx_now < 0) && a >= window && b >= window;
 }
 
+// Along X against one vehicle over the samples: met at a sample (inside the window), or stepped
+// over since the previous one.
+class PassCheck {
+ public:
+  PassCheck(Meters dx_start, Meters window)
+      : dx_before_(dx_start.raw()), window_(static_cast<uint32_t>(window.raw())) {}
+  bool met(Meters dx) {
+    const int32_t d = dx.raw();
+    const uint32_t a = d < 0 ? static_cast<uint32_t>(-d) : static_cast<uint32_t>(d);
+    const bool m = a < window_ || stepped_over(dx_before_, d, window_);
+    dx_before_ = d;
+    return m;
+  }
+
+ private:
+  int32_t dx_before_;
+  uint32_t window_;
+};
+
 Q16 clamp01(Q16 k) {
   return clamp(k, Q16::zero(), Q16::one());
 }
@@ -300,6 +319,20 @@ Radians GameSolver::predictor_steer(const vehicle::State& st, Meters y_target) c
   return clamp(Radians::from_wide_raw(dl), -p_.pred_delta_max, p_.pred_delta_max);
 }
 
+// The host's row-only cost at sample i of its trajectory.
+int64_t GameSolver::host_sample_cost(int8_t alpha, MetersPerSecond2 ax, const vehicle::State& st,
+                                     int i) const {
+  int64_t cost = w_q16(wh_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
+  if (alpha == 0 && sit_.leader.valid) {               // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
+    const MetersPerSecond dv = leader_.v[i] - st.v_x;  // Eq. 29
+    if (dv < MetersPerSecond::zero()) {                // zeta_vlog, Eq. 31
+      cost += w_q16(wh_.vlog, sq_q16(dv));
+    }
+    cost += w_q24(wh_.slog, inv_gap_q24(leader_.x[i] - st.x, leader_.y[i] - st.y, eps_q8_));
+  }
+  return cost;
+}
+
 // Host trajectory of row r and its row-only costs.
 void GameSolver::job_host(int r) {
   room_[r] = false;  // a change row's steady cell decides it
@@ -326,10 +359,9 @@ void GameSolver::job_host(int r) {
   const Meters line = sit_.y_lane - p_.lanes.lane_width.div_int(2).mul_int(alpha);
   const Meters nv_lead_half_l = nx - p_.overlap_margin_x;
   uint8_t gap_samples = 0;
-  bool clear = true;
-  bool meets_leader = false;
+  bool clear = true, meets_leader = false;
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
-  Meters lead_dx = sit_.leader.x - h.x, nlead_dx = sit_.nv_leader.x - h.x;  // along X at the last sample
+  PassCheck lead_pass(sit_.leader.x - h.x, lx), nv_lead_pass(sit_.nv_leader.x - h.x, nx);
   Radians sc_yaw = st.yaw;
   fx::SinCos sc = fx::sincos(st.yaw);
   int64_t cost = 0;
@@ -353,13 +385,8 @@ void GameSolver::job_host(int r) {
     on_road = on_road && st.y - reach >= p_.lanes.right_edge && st.y + reach <= p_.lanes.left_edge;
     // The leaders' rectangles (host-relative X, constant speed): an overlap, at the sample or
     // stepped over since the last one, excludes the row.
-    const Meters ldx = leader_.x[i] - st.x, ndx = nv_leader_.x[i] - st.x;
-    const bool l_over =
-        abs(ldx) < lx || stepped_over(lead_dx.raw(), ldx.raw(), static_cast<uint32_t>(lx.raw()));
-    const bool n_over =
-        abs(ndx) < nx || stepped_over(nlead_dx.raw(), ndx.raw(), static_cast<uint32_t>(nx.raw()));
-    lead_dx = ldx;
-    nlead_dx = ndx;
+    const bool l_over = lead_pass.met(leader_.x[i] - st.x);
+    const bool n_over = nv_lead_pass.met(nv_leader_.x[i] - st.x);
     if (check_lead && l_over && abs(leader_.y[i] - st.y) < ly + ext) {
       clear = false;
       meets_leader = true;
@@ -374,14 +401,7 @@ void GameSolver::job_host(int r) {
         clear = false;  // the target-lane leader ahead: the host is the rear vehicle
       }
     }
-    cost += w_q16(wh_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
-    if (alpha == 0 && sit_.leader.valid) {               // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
-      const MetersPerSecond dv = leader_.v[i] - st.v_x;  // Eq. 29
-      if (dv < MetersPerSecond::zero()) {                // zeta_vlog, Eq. 31
-        cost += w_q16(wh_.vlog, sq_q16(dv));
-      }
-      cost += w_q24(wh_.slog, inv_gap_q24(leader_.x[i] - st.x, leader_.y[i] - st.y, eps_q8_));
-    }
+    cost += host_sample_cost(alpha, ax, st, i);
   }
   // No swerve past the leader (free choice): a change row faster than one that meets the origin-lane
   // leader passes it only by moving over sooner, which is the predictor's lateral speed growing with
@@ -393,6 +413,19 @@ void GameSolver::job_host(int r) {
   row_ok_[r] = on_road && clear;  // strategies that leave the road or hit a leader are excluded
   gap_samples_[r] = gap_samples;
   host_row_cost_[r] = cost;
+}
+
+// Eq. 25 along the prediction at one sample (dx, dv raw Q16, the NV minus the host; dx2, dy2 the
+// squared distances in Q8): certain outside the band [cut_lo, cut_hi) of q^a.
+bool GameSolver::trigger_fires(uint32_t dx2, uint32_t dy2, int32_t dx, int32_t dv) const {
+  const int32_t qa = apf_power(apf_q_sq(shape_, dx2, dy2), p_.apf_a).raw();
+  if (qa < cut_lo_ || qa >= cut_hi_) {
+    return qa < cut_lo_;
+  }
+  const uint32_t adx = dx < 0 ? static_cast<uint32_t>(-dx) : static_cast<uint32_t>(dx);
+  const int32_t closing = dx <= 0 ? -dv : dv;  // the NV behind closes when it is faster
+  return apf_fires_band(p_, shape_, Q16::from_raw(qa), Meters::from_raw(static_cast<int32_t>(adx)),
+                        MetersPerSecond::from_raw(closing));
 }
 
 // Bimatrix row r: the pair terms, the NV's cost, and the exclusions (overlap, trigger). A cell's
@@ -462,15 +495,7 @@ void GameSolver::job_cells(int r, bool steady_only) {
       if (!trigger_rule) {
         continue;
       }
-      // Eq. 25 along the prediction: certain outside the band [cut_lo, cut_hi) of q^a.
-      const int32_t qa = apf_power(apf_q_sq(shape_, dx2, dy2), p_.apf_a).raw();
-      bool fires = qa < cut_lo_;
-      if (!fires && qa < cut_hi_) {
-        const int32_t closing = dx <= 0 ? -dv : dv;  // the NV behind closes when it is faster
-        fires = apf_fires_band(p_, shape_, Q16::from_raw(qa), Meters::from_raw(static_cast<int32_t>(adx)),
-                               MetersPerSecond::from_raw(closing));
-      }
-      if (fires) {
+      if (trigger_fires(dx2, dy2, dx, dv)) {
         ok = false;
       }
     }
