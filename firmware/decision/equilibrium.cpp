@@ -67,7 +67,8 @@ GameSolver::Cell GameSolver::nash_equilibrium(int r_lo, int r_hi, int* count) co
   Cell best{-1, -1};
   for (int r = r_lo; r < r_hi; ++r) {
     for (int c = 0; c < cols_ && nash_cols[r] != 0; ++c) {
-      if (((nash_cols[r] >> c) & 1U) == 0 || hcost_[r][c] > lowest + p_.tie_tolerance) {
+      if (((static_cast<uint32_t>(nash_cols[r]) >> static_cast<uint32_t>(c)) & 1U) == 0U ||
+          hcost_[r][c] > lowest + p_.tie_tolerance) {
         continue;
       }
       if (best.r < 0 ||
