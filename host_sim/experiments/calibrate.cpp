@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <random>
 
 #include <nlopt.h>
@@ -458,9 +459,15 @@ namespace {
 // The start set (the file's, with o.start applied) and the knobs to fit; "" or what is wrong.
 std::string prepare(const Options& o, ModelSet* start, std::vector<Knob>* ks) {
   if (!shipped_model(o.model, start)) return "--model " + o.model + ": no such parameter set";
+  const params::Model file = start->m;
   for (const auto& kv : o.start) {
     if (std::isnan(get_knob(start->m, kv.first))) return "--set " + kv.first + ": no such knob or parameter";
     set_knob(&start->m, kv.first, kv.second);
+  }
+  for (const auto& f : kFields) {  // the weights and boxes a --set gain moved, rounded as a fit's are
+    if (std::string(f.name).rfind("W_", 0) == 0 && start->m.*(f.member) != file.*(f.member)) {
+      start->m.*(f.member) = round_sig(start->m.*(f.member));
+    }
   }
   for (const auto& name : o.only) {
     bool known = false;
@@ -596,10 +603,14 @@ bool write_fitted(const std::string& path, const Result& r, const Options& o, co
   paramfile::File f;
   if (!paramfile::load(path, &f, err)) return false;
   bool changed = false;
-  // Every field the knobs touch (the gains move W_A*_0 and the weight bounds).
+  // Every field the knobs touch (the gains move W_A*_0 and the weight bounds), and every field a
+  // --set start moved away from the file (so `--set ... --max-evals 0 --write` writes that start).
   for (const auto& fd : kFields) {
     const double after = r.after.m.*(fd.member);
-    if (r.before.m.*(fd.member) == after) continue;
+    const std::optional<double> in_file = f.value(r.after.name, fd.name);
+    if (r.before.m.*(fd.member) == after && in_file &&
+        paramfile::format_value(*in_file) == paramfile::format_value(after))
+      continue;
     if (!paramfile::set_value(&f, r.after.name, fd.name, after, kCalibratedSource, err)) return false;
     changed = true;
   }

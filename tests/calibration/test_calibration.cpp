@@ -197,6 +197,13 @@ static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
       if (word == "--seed") note >> o.seed;
       if (word == "--max-evals") note >> o.max_evals;
       if (word == "--bobyqa") o.bobyqa = true;
+      if (word == "--set") {  // NAME=VALUE: the start the fit ran from
+        std::string kv;
+        note >> kv;
+        const size_t eq = kv.find('=');
+        assert_true(eq != std::string::npos);
+        o.start.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
+      }
       if (word == "--only") {
         std::string list;
         note >> list;
