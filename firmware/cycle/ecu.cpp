@@ -427,7 +427,10 @@ sv::Mode Ecu::update_mode() {
   mi.fault_class_ok = monitor_.class_ok(sv::Loss::kFault) && configured;
   mi.degraded_class_ok = monitor_.class_ok(sv::Loss::kDegraded) && actuators_ok() && configured;
   const sv::Mode mode = modes_.step(mi);
-  status_.controlled_stop = mrm_.step(mode);
+  // A steering actuator that reports it does not apply the requests leaves the lateral path out of
+  // the ECU's hands: the stop starts at once (docs/model.md, "Minimal-risk manoeuvres").
+  const bool steering_lost = monitor_.valid(sv::kSteerStatus) && (!in_.steer_available || in_.steer_fault);
+  status_.controlled_stop = mrm_.step(mode) || (mode != sv::Mode::kInit && steering_lost);
   return mode;
 }
 

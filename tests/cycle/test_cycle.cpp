@@ -552,6 +552,25 @@ void test_cycle_actuator_unavailable_degrades(void**) {
   assert_true((r.status.fault_bits & sv::kFaultActuator) != 0U);
 }
 
+// A steering actuator that does not apply the requests leaves the lateral path to the car: the
+// controlled stop starts at once, not after degraded_stop_after, and ends when it is back.
+void test_cycle_steering_unavailable_starts_the_stop_at_once(void**) {
+  Rig& r = *g_rig;
+  r.run(5);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  assert_false(r.ecu_.status().controlled_stop);
+  r.script.steer_available = false;
+  r.cycle();
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeDegraded);
+  assert_true(r.ecu_.status().controlled_stop);
+  r.run(100);  // 1 s: the jerk-limited ramp has reached the stop's deceleration
+  assert_true(r.ecu_.status().controlled_stop);
+  assert_true(r.ecu_.status().a_cmd.to_double() <= params::kSupervisor.a_degraded + 1e-3);
+  r.script.steer_available = true;
+  r.cycle();
+  assert_false(r.ecu_.status().controlled_stop);  // 1 s of the 10 s timer: no stop due
+}
+
 void test_cycle_sync_reset_returns_to_init(void**) {
   Rig& r = *g_rig;
   r.run(20);
@@ -941,6 +960,7 @@ int main() {
       cmocka_unit_test_setup(test_cycle_degraded_starts_no_new_lane_change, setup),
       cmocka_unit_test_setup(test_cycle_bad_checksums_and_frozen_counters_lead_to_fault, setup),
       cmocka_unit_test_setup(test_cycle_actuator_unavailable_degrades, setup),
+      cmocka_unit_test_setup(test_cycle_steering_unavailable_starts_the_stop_at_once, setup),
       cmocka_unit_test_setup(test_cycle_sync_reset_returns_to_init, setup),
       cmocka_unit_test_setup(test_make_config_at_run_time_equals_compile_time, setup),
       cmocka_unit_test_setup(test_check_config_names_the_refusing_module, setup),
