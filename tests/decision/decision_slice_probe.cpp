@@ -6,24 +6,15 @@
 #include <cstdlib>
 
 #include "firmware/decision/decision.hpp"
+#include "tests/decision/scene_builders.hpp"
 
 namespace d = hlad::decision;
 
 namespace {
+
+using hlad::decision::test::car;
 d::GameSolver g_solver;
 
-d::VehicleObs car(double x, double y, double v, double k) {
-  return d::VehicleObs{true,
-                       hlad::Meters::from_double(x),
-                       hlad::Meters::from_double(y),
-                       hlad::MetersPerSecond::from_double(v),
-                       hlad::Radians::zero(),
-                       hlad::Q16::from_double(k),
-                       hlad::Meters::from_double(4.5),
-                       hlad::Meters::from_double(1.8),
-                       1,
-                       hlad::MetersPerSecond::zero()};
-}
 }  // namespace
 
 extern "C" __attribute__((noinline)) int measured_slice() {

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "firmware/decision/decision.hpp"
+#include "tests/decision/scene_builders.hpp"
 #include "tests/reference/decision_reference.hpp"
 
 namespace d = hlad::decision;
@@ -21,38 +22,12 @@ using hlad::Radians;
 
 namespace {
 
+using hlad::decision::test::car;
+using hlad::decision::test::none;
+using hlad::decision::test::situation;
+
 const d::Params kA = d::make_params(hlad::params::kHlmA);
 const d::Params kB = d::make_params(hlad::params::kHlmB);
-
-d::VehicleObs car(double x, double y, double v, double kappa = 0.5, bool valid = true) {
-  return d::VehicleObs{valid,
-                       Meters::from_double(x),
-                       Meters::from_double(y),
-                       MetersPerSecond::from_double(v),
-                       Radians::zero(),
-                       Q16::from_double(kappa),
-                       Meters::from_double(4.5),
-                       Meters::from_double(1.8),
-                       1,
-                       MetersPerSecond::zero()};
-}
-d::VehicleObs none() {
-  return car(0, 0, 0, 0, false);
-}
-
-// Host in the right lane (alpha_side = -1: left), free choice of alpha.
-d::Situation situation(d::VehicleObs host, d::VehicleObs leader, d::VehicleObs nv, d::VehicleObs nvl) {
-  d::Situation s{};
-  s.host = host;
-  s.leader = leader;
-  s.neighbour = nv;
-  s.nv_leader = nvl;
-  s.y_lane = Meters::from_double(-3.0);
-  s.alpha_side = -1;
-  s.alpha_fixed = false;
-  s.fixed_alpha = 0;
-  return s;
-}
 
 rd::Car rcar(const d::VehicleObs& o) {
   rd::Car c;

@@ -10,6 +10,7 @@
 #include <initializer_list>
 
 #include "firmware/decision/decision.hpp"
+#include "tests/decision/scene_builders.hpp"
 #include "tests/reference/decision_reference.hpp"
 
 namespace d = hlad::decision;
@@ -21,24 +22,13 @@ using hlad::Radians;
 
 namespace {
 
+using hlad::decision::test::car;
+
 const d::Params kA = d::make_params(hlad::params::kHlmA);
 const d::Params kB = d::make_params(hlad::params::kHlmB);
 
 double centre(int lane) {
   return hlad::params::kRoad.right_lane_centre + lane * hlad::params::kRoad.lane_width;
-}
-
-d::VehicleObs car(double x, double y, double v, double kappa = 0.5) {
-  return d::VehicleObs{true,
-                       Meters::from_double(x),
-                       Meters::from_double(y),
-                       MetersPerSecond::from_double(v),
-                       Radians::zero(),
-                       Q16::from_double(kappa),
-                       Meters::from_double(4.5),
-                       Meters::from_double(1.8),
-                       1,
-                       MetersPerSecond::zero()};
 }
 
 d::Params keep_right(d::Params p) {
