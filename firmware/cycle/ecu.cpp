@@ -477,10 +477,10 @@ void Ecu::estimate_kappa(uint64_t now_us) {
       t.v_y = lateral_.step(k, LateralSpeedInput{o.motion_track, o.motion_seq, t.y}, now_us);
       coast_.live(k, t);
     } else if (sound) {
-      (void)lateral_.step(k, LateralSpeedInput{0, 0, Meters::zero()}, now_us);
+      lateral_.clear(k);
       coast_.clear(k);  // an empty slot by sound frames: the object has left
     } else {
-      (void)lateral_.step(k, LateralSpeedInput{0, 0, Meters::zero()}, now_us);
+      lateral_.clear(k);
       coast_.lost(k);  // coasted at its last Y: its lateral speed is not known any more
     }
   }

@@ -17,13 +17,19 @@ void LateralSpeedBank::restart(Slot& s, const LateralSpeedInput& in, uint64_t no
   s.t_us = now_us;
 }
 
+void LateralSpeedBank::clear(int k) {
+  if (k >= 0 && k < kSlots) {
+    slots_[k] = Slot{};
+  }
+}
+
 MetersPerSecond LateralSpeedBank::step(int k, const LateralSpeedInput& in, uint64_t now_us) {
   if (k < 0 || k >= kSlots) {
     return MetersPerSecond::zero();
   }
   Slot& s = slots_[k];
   if (in.track_id == 0U) {
-    s = Slot{};
+    clear(k);
     return MetersPerSecond::zero();
   }
   if (in.track_id != s.track_id) {

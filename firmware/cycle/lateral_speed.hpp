@@ -42,6 +42,8 @@ class LateralSpeedBank {
   // One cycle for slot k at time now_us: the track's lateral speed (0 until settled, for a stale
   // or jumping track, and within the deadband).
   MetersPerSecond step(int k, const LateralSpeedInput& in, uint64_t now_us);
+  // Slot k holds no usable track: its history ends (the next track starts from 0).
+  void clear(int k);
 
  private:
   struct Slot {
