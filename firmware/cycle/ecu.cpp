@@ -169,6 +169,7 @@ void Ecu::reset() {
   v_hold_ = MetersPerSecond::zero();
   engaged_cycles_ = UINT16_MAX;  // power-up: the first engagement starts on a lane centre
   in_ = Latest{};
+  in_.lanes = config_.road.lanes;
   status_ = Status{};
   status_.key_valid = key_valid_;
   decision_in_ = decision::Inputs{};  // every object entry invalid
@@ -316,7 +317,7 @@ bool Ecu::on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us) {
         in_.lane_centre_y = d.lane_centre_y;
         in_.lane_width = d.lane_width;
         in_.lane_index = d.lane_index;
-        in_.lane_count = d.lane_count;
+        in_.lanes = road::with_count(config_.road.lanes, d.lane_count);  // the edges from the count
         in_.speed_limit = d.speed_limit;
         in_.lane_seen = true;
       }
@@ -416,7 +417,7 @@ void Ecu::step(hal::CanPort& port, uint64_t now_us) {
 }
 
 bool Ecu::actuators_ok() const {
-  return in_.steer_available && !in_.steer_fault && in_.pt_available && !in_.pt_fault;
+  return steering_applied() && in_.pt_available && !in_.pt_fault;
 }
 
 // The mode machine on this cycle's validity (only reset() enters init); the time outside active
@@ -429,7 +430,7 @@ sv::Mode Ecu::update_mode() {
   const sv::Mode mode = modes_.step(mi);
   // A steering actuator that reports it does not apply the requests leaves the lateral path out of
   // the ECU's hands: the stop starts at once (docs/model.md, "Minimal-risk manoeuvres").
-  const bool steering_lost = monitor_.valid(sv::kSteerStatus) && (!in_.steer_available || in_.steer_fault);
+  const bool steering_lost = monitor_.valid(sv::kSteerStatus) && !steering_applied();
   status_.controlled_stop = mrm_.step(mode) || (mode != sv::Mode::kInit && steering_lost);
   return mode;
 }
@@ -512,7 +513,7 @@ bool Ecu::abort_by_gap_rule() const {
     return false;
   }
   const vehicle::State& ego = ego_est_.state();
-  const Meters width = lanes().lane_width;
+  const Meters width = in_.lanes.lane_width;
   const Meters half_lane = width.div_int(2);
   const Meters origin_y = status_.decision < 0 ? status_.y_target - width : status_.y_target + width;
   bool target_ok = true;
@@ -541,7 +542,7 @@ void Ecu::resume_manoeuvre(const vehicle::State& ego) {
   if (engaged_cycles_ != 0U) {
     return;
   }
-  const road::Lanes lanes_now = lanes();
+  const road::Lanes& lanes_now = in_.lanes;
   const Meters centre = road::nearest_lane_centre(lanes_now, ego.y);
   const bool leaving = (ego.y > centre && ego.yaw > kResumeYaw) || (ego.y < centre && ego.yaw < -kResumeYaw);
   if (leaving) {
@@ -578,7 +579,7 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     status_.trigger = dout.trigger;
     nominal.delta_f = steer(y_target);
   } else {
-    y_target = road::nearest_lane_centre(lanes(), in_.y);
+    y_target = road::nearest_lane_centre(in_.lanes, in_.y);
     near_path_.settle_at(in_.y);  // re-engaging starts from where the car is (no stale transition)
     // Off its lane centre the car is in the middle of a manoeuvre (a reset during a lane change).
     const bool off_centre = abs(in_.y - y_target) > config_.decision.lc_done_tol;
@@ -610,14 +611,14 @@ const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
       ob.y = t.y;
       ob.v_x = t.v_x;
       ob.yaw = Radians::zero();  // the object list carries no heading: along the road
-      ob.v_y = t.live ? t.v_y : MetersPerSecond::zero();  // a coasted track keeps its Y
+      ob.v_y = t.v_y;
       ob.kappa = t.kappa;
       ob.length = t.length;
       ob.width = t.width;
       ob.track_id = t.track_id;
     }
   }
-  di.lanes = lanes();
+  di.lanes = in_.lanes;
   di.speed_limit = in_.lane_seen ? in_.speed_limit : MetersPerSecond::zero();
   di.lane_change_inhibited = mode != sv::Mode::kActive;
   status_.abort_requested = mode != sv::Mode::kActive && abort_by_gap_rule();

@@ -215,7 +215,7 @@ class Ecu {
     Meters lane_centre_y = Meters::zero();
     Meters lane_width = Meters::zero();
     uint8_t lane_index = 0;  // 0 = rightmost
-    uint8_t lane_count = 0;
+    road::Lanes lanes{};     // the configured lanes, with the lane camera's count once it has come
     MetersPerSecond speed_limit = MetersPerSecond::zero();
     bool lane_seen = false;
     // The lane camera's clothoid at the ego (VEH_LaneModel): c0 m, c1 rad, c2 1/km, c3 1/km^2.
@@ -247,11 +247,6 @@ class Ecu {
   // GCOVR_EXCL_BR_START: called only while driving, which needs the lane info valid (init -> active)
   MetersPerSecond speed_limit() const { return in_.lane_seen ? in_.speed_limit : config_.road.v_max; }
   // GCOVR_EXCL_BR_STOP
-  // The configured lanes with the lane camera's count once the lane info has come (the road's edges
-  // from the count, docs/model.md, "Road geometry").
-  road::Lanes lanes() const {
-    return in_.lane_seen ? road::with_count(config_.road.lanes, in_.lane_count) : config_.road.lanes;
-  }
   // The actuator status frames (secured): held during receive, verified together afterwards.
   void stage_secured(const hal::CanFrame& f, uint64_t now_us);
   void verify_staged(uint64_t now_us);
@@ -273,6 +268,8 @@ class Ecu {
   void report(const hal::CanPort& port, supervisor::Mode mode, uint64_t now_us);
   void send_all(hal::CanPort& port);
   bool send_freshness_sync(hal::CanPort& port);
+  // The steering actuator applies the requests: available and without a fault.
+  bool steering_applied() const { return in_.steer_available && !in_.steer_fault; }
   bool actuators_ok() const;
 
   Config config_ = kConfigHlmA;

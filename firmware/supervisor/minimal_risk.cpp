@@ -55,6 +55,7 @@ void TrackCoast::lost(int k) {
   }
   ++t.age;
   t.x = t.x + mul<Meters>(t.v_x, dt_);  // along its lane at its last speed
+  t.v_y = MetersPerSecond::zero();      // at its last Y: its lateral speed is not known any more
 }
 
 void TrackCoast::clear(int k) {
