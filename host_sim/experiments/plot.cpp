@@ -161,22 +161,25 @@ void interaction_pages(const std::string& dir, std::vector<Page>* pages, int* fo
   }
 }
 
-// The curve scene (`hlad-sim run --scenario curve`, as `make run` writes it): one panel per case,
-// both models in each; no page when no curve run is there.
-void curve_pages(const std::string& dir, std::vector<Page>* pages) {
-  const Quantity q[3] = {kRoadXY, kVx, kKappa};
-  const char* names[3] = {"curve_xy", "curve_vx", "curve_kappa"};
-  const char* cases[2] = {"(a) Case 1: 16.67 m/s, from inside the 250 m arc",
-                          "(b) Case 2: 25 m/s, from the straight before it"};
+// A scene pair that `make run` writes (two panels, both models in each): one page per quantity;
+// a case's runs are DIR/<run_prefix><model>/trajectory.csv. No page when no run is there.
+struct SceneCase {
+  const char* title;
+  std::string run_prefix;
+};
+
+void scene_pages(const std::string& dir, const std::string& tag, const std::string& heading,
+                 const Quantity& xy, const SceneCase (&cases)[2], std::vector<Page>* pages) {
+  const Quantity q[3] = {xy, kVx, kKappa};
+  const char* tags[3] = {"_xy", "_vx", "_kappa"};
   int runs = 0;
   for (int qi = 0; qi < 3; ++qi) {
-    Page pg{names[qi], std::string("Curve scene, road frame: ") + kTitles[qi], q[qi], {}, 1, 2};
-    for (int c = 1; c <= 2; ++c) {
+    Page pg{tag + tags[qi], heading + kTitles[qi], q[qi], {}, 1, 2};
+    for (const SceneCase& c : cases) {
       Panel p;
-      p.title = cases[c - 1];
+      p.title = c.title;
       for (const auto* m : params::kModels) {
-        const std::string f =
-            dir + "/curve/curve_case" + std::to_string(c) + "_" + m->name + "/trajectory.csv";
+        const std::string f = dir + "/" + c.run_prefix + m->name + "/trajectory.csv";
         if (exists(f)) {
           p.runs.emplace_back(f, m->name);
           ++runs;
@@ -189,32 +192,17 @@ void curve_pages(const std::string& dir, std::vector<Page>* pages) {
   if (runs == 0) pages->resize(pages->size() - 3);
 }
 
-// The three-lane scenes (`hlad-sim run --scenario three-lane|highway`, as `make run` writes them
-// to DIR/lanes/<scene>_case1_<model>/): one panel per scene, both models in each.
-void lanes_pages(const std::string& dir, std::vector<Page>* pages) {
-  const Quantity q[3] = {kXY, kVx, kKappa};
-  const char* names[3] = {"lanes_xy", "lanes_vx", "lanes_kappa"};
-  const ScenarioSet sets[2] = {ScenarioSet::kThreeLane, ScenarioSet::kHighway};
-  const char* titles[2] = {"(a) three-lane: 16.67 m/s, a slow leader, keep-right",
-                           "(b) highway: 30 m/s, a truck ahead, a faster car behind on the left"};
-  int runs = 0;
-  for (int qi = 0; qi < 3; ++qi) {
-    Page pg{names[qi], std::string("Three lanes: ") + kTitles[qi], q[qi], {}, 1, 2};
-    for (int k = 0; k < 2; ++k) {
-      Panel p;
-      p.title = titles[k];
-      for (const auto* m : params::kModels) {
-        const std::string f = dir + "/lanes/" + set_name(sets[k]) + "_case1_" + m->name + "/trajectory.csv";
-        if (exists(f)) {
-          p.runs.emplace_back(f, m->name);
-          ++runs;
-        }
-      }
-      pg.panels.push_back(p);
-    }
-    pages->push_back(pg);
-  }
-  if (runs == 0) pages->resize(pages->size() - 3);
+// The curve scene (`hlad-sim run --scenario curve`) in the road frame, and the three-lane scenes
+// (`--scenario three-lane|highway`, written to DIR/lanes/<scene>_case1_<model>/).
+void road_scene_pages(const std::string& dir, std::vector<Page>* pages) {
+  const SceneCase curve[2] = {{"(a) Case 1: 16.67 m/s, from inside the 250 m arc", "curve/curve_case1_"},
+                              {"(b) Case 2: 25 m/s, from the straight before it", "curve/curve_case2_"}};
+  scene_pages(dir, "curve", "Curve scene, road frame: ", kRoadXY, curve, pages);
+  const SceneCase lanes[2] = {{"(a) three-lane: 16.67 m/s, a slow leader, keep-right",
+                               "lanes/" + std::string(set_name(ScenarioSet::kThreeLane)) + "_case1_"},
+                              {"(b) highway: 30 m/s, a truck ahead, a faster car behind on the left",
+                               "lanes/" + std::string(set_name(ScenarioSet::kHighway)) + "_case1_"}};
+  scene_pages(dir, "lanes", "Three lanes: ", kXY, lanes, pages);
 }
 
 }  // namespace
@@ -233,8 +221,7 @@ int write_plots(const std::string& dir, std::string* err) {
     *err = dir + "/runs: no trajectories (run `hlad-sim tables --out " + dir + "` first)";
     return -1;
   }
-  curve_pages(dir, &pages);
-  lanes_pages(dir, &pages);
+  road_scene_pages(dir, &pages);
   int written = 0;
   for (const Page& pg : pages) {
     const std::string gp = out + "/" + pg.name + ".gp", png = out + "/" + pg.name + ".png";
