@@ -619,7 +619,9 @@ const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
     }
   }
   di.lanes = in_.lanes;
+  // GCOVR_EXCL_BR_START: the decision runs only after driving, which needs the lane info (init -> active)
   di.speed_limit = in_.lane_seen ? in_.speed_limit : MetersPerSecond::zero();
+  // GCOVR_EXCL_BR_STOP
   di.lane_change_inhibited = mode != sv::Mode::kActive;
   status_.abort_requested = mode != sv::Mode::kActive && abort_by_gap_rule();
   di.abort_change = status_.abort_requested;

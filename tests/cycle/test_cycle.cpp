@@ -43,6 +43,7 @@ struct Script {
   bool send_slot0 = true;           // slot 0's two frames at all (false: its track is lost, not ended)
   uint8_t lane_count = 2;           // LANE_COUNT in VEH_LaneInfo
   int lane_index_offset = 0;        // added to the true LANE_INDEX (a sensor's jump)
+  double lane_centre_shift = 0.0;   // m, added to the true LANE_CENTRE_Y
 };
 
 // The test's vehicle: the ego (kinematic single-track in double, Eq. 1-4 written again here) and
@@ -144,7 +145,7 @@ class Rig {
     }
     if (script.send_lane && k % 10 == 0) {
       can::VehLaneInfo m{};
-      m.lane_centre_y = Q16::from_double(ego.y > -1.0 ? 1.0 : -3.0);
+      m.lane_centre_y = Q16::from_double((ego.y > -1.0 ? 1.0 : -3.0) + script.lane_centre_shift);
       m.lane_width = Q16::from_double(4.0);
       m.lane_index = static_cast<uint8_t>((ego.y > -1.0 ? 1 : 0) + script.lane_index_offset);
       m.lane_count = script.lane_count;
@@ -886,6 +887,41 @@ void test_cycle_lane_index_not_the_lane_of_its_centre_is_rejected(void**) {
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), -3.0, 0.01);
 }
 
+// A new lane index whose centre is its own lane's but which is no one-lane move from the last
+// accepted frame while the car stays in lane 0 of 3 (two lanes over: index 2 at Y = 5; one lane
+// over with its centre 2.1 m instead of a lane width away: index 1 at Y = -0.9): rejected until
+// the lane info is invalid (max_rejections in a row), the ECU degraded, the target lane the car's.
+void lane_jump_with_its_own_centre_is_rejected(int index_offset, double centre_shift) {
+  Rig& r = *g_rig;
+  r.v2_valid = false;
+  r.v3_valid = false;
+  r.script.lane_count = 3;
+  r.run(20);
+  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
+  const uint32_t before = r.ecu_.monitor().state(sv::kLaneInfo).stats.out_of_range;
+  r.script.lane_index_offset = index_offset;
+  r.script.lane_centre_shift = centre_shift;
+  bool degraded = false;
+  for (int k = 0; k < 60; ++k) {  // six lane-info frames
+    r.run(1);
+    degraded = degraded || r.status.mode == can::EcuStatus::kModeDegraded;
+    HLAD_ASSERT_NEAR(r.status.target_y.to_double(), -3.0, 0.01);
+  }
+  const uint32_t rejected = r.ecu_.monitor().state(sv::kLaneInfo).stats.out_of_range - before;
+  printf("lane index 0 -> %d of 3, centre %+.1f m: %u frames rejected, degraded %d\n", index_offset,
+         centre_shift, rejected, degraded ? 1 : 0);
+  assert_int_equal(rejected, 5);
+  assert_true(degraded);
+}
+
+void test_cycle_lane_index_two_lanes_over_with_its_centre_is_rejected(void**) {
+  lane_jump_with_its_own_centre_is_rejected(2, 8.0);
+}
+
+void test_cycle_lane_index_one_over_without_a_lane_width_is_rejected(void**) {
+  lane_jump_with_its_own_centre_is_rejected(1, 2.1);
+}
+
 // Engaged off the lane centre but heading back to it (or along it): nothing to resume, the car
 // keeps the lane it is in; on an empty road no change starts.
 void keeps_lane_when_engaged(double y, double yaw, double lane_y) {
@@ -975,6 +1011,8 @@ int main() {
       cmocka_unit_test_setup(test_cycle_engaged_heading_back_to_the_centre_resumes_nothing, setup),
       cmocka_unit_test_setup(test_cycle_lane_index_two_lanes_over_is_rejected, setup),
       cmocka_unit_test_setup(test_cycle_lane_index_not_the_lane_of_its_centre_is_rejected, setup),
+      cmocka_unit_test_setup(test_cycle_lane_index_two_lanes_over_with_its_centre_is_rejected, setup),
+      cmocka_unit_test_setup(test_cycle_lane_index_one_over_without_a_lane_width_is_rejected, setup),
       cmocka_unit_test_setup(test_cycle_secured_frames_beyond_the_capacity_are_rejected, setup),
       cmocka_unit_test_setup(test_cycle_change_to_the_right_completes_in_fault, setup),
       cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),

@@ -77,6 +77,30 @@ static void test_new_track_stale_slot_and_jump_restart_at_zero(void**) {
               MetersPerSecond::zero());
 }
 
+// A new frame stamped no later than the last one (a clock that stood still or went back) gives no
+// quotient: the slot restarts at 0 and the next frame in time measures again.
+static void test_a_clock_that_does_not_advance_restarts_at_zero(void**) {
+  for (const uint64_t late_us : {1000000U, 990000U}) {
+    LateralSpeedBank b;
+    b.configure(LateralSpeedParams{});
+    assert_true(drive(b, 1, 6, -3.0, 1.0, 1.0) > 0.9);  // the last frame at 1.0 s
+    assert_true(b.step(1, LateralSpeedInput{6, 52, Meters::from_double(-1.98)}, late_us) ==
+                MetersPerSecond::zero());
+    assert_true(b.step(1, LateralSpeedInput{6, 52, Meters::from_double(-1.98)}, 1010000U) ==
+                MetersPerSecond::zero());  // held: the restart's frame is the reference
+  }
+}
+
+// clear() of a slot outside the bank changes nothing: the bank's slots keep their estimates.
+static void test_clear_outside_the_bank_keeps_every_slot(void**) {
+  LateralSpeedBank b;
+  b.configure(LateralSpeedParams{});
+  const double v = drive(b, 0, 4, -3.0, 1.0, 1.0);
+  b.clear(-1);
+  b.clear(LateralSpeedBank::kSlots);
+  assert_true(b.step(0, LateralSpeedInput{4, 51, Meters::from_double(-2.0)}, 1010000U).to_double() == v);
+}
+
 static void test_held_frames_do_not_count_as_motion(void**) {
   // Between frames the slot holds the last frame (same sequence): the estimate holds, whatever
   // the held Y (the host's own motion moves Y = host Y + DY between frames).
@@ -97,6 +121,8 @@ int main() {
       cmocka_unit_test(test_lane_keeping_and_noise_give_zero),
       cmocka_unit_test(test_new_track_stale_slot_and_jump_restart_at_zero),
       cmocka_unit_test(test_held_frames_do_not_count_as_motion),
+      cmocka_unit_test(test_a_clock_that_does_not_advance_restarts_at_zero),
+      cmocka_unit_test(test_clear_outside_the_bank_keeps_every_slot),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
