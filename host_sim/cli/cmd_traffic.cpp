@@ -23,7 +23,7 @@ void usage(FILE* f) {
       f,
       "usage: hlad-sim traffic --model HLM-A|HLM-B --driver hlad|lc2013|sl2015 --density light|medium|dense\n"
       "                        [--demand FILE.rou.xml] [--lc-model lc2013|sl2015] [--seeds A-B]\n"
-      "                        [--duration S] [--jobs N] [--traci HOST:PORT] --out DIR\n"
+      "                        [--duration S] [--jobs N] [--traci HOST:PORT] [--road NAME] --out DIR\n"
       "       hlad-sim traffic --merge DIR... --out DIR\n"
       "  One host among SUMO's traffic on the paper's road (two lanes of 4 m, 16.67 m/s), one episode\n"
       "  per seed: warm-up, the host inserted at x = %.0f m in the right lane, --duration S (default 120,\n"
@@ -39,10 +39,13 @@ void usage(FILE* f) {
       "  --can IFACE [--realtime] [--ecu PATH]: HIL, hlad-ecu as a separate process (as in hlad-sim run).\n"
       "  --fault SPEC (repeatable): on the bus path as in hlad-sim run (times from the host's entry).\n"
       "  --warmup S: SUMO time before the host enters (default: the road's for the duration).\n"
-      "  --net FILE.net.xml: another build of the default road (default: the build's).\n"
+      "  --road straight|curve|motorway3: the road (default straight, the paper's); curve: two lanes at\n"
+      "  16.67 m/s, a left and a right 250 m radius arc; motorway3: three lanes at 33 m/s, trucks kept\n"
+      "  right, the ECU with the keep-right rule (docs/traffic.md, \"Roads\").\n"
+      "  --net FILE.net.xml: another build of the road (default: the build's net of --road).\n"
       "  --no-plots: DIR/table.md without DIR/plots/ (gnuplot).\n"
       "  --merge DIR...: join shards (each a --seeds range run anywhere) into DIR.\n",
-      road::kHostInsertX, road::max_duration());
+      road::kHostInsertX, road::max_duration(road::default_road()));
 }
 
 std::string exe_dir() {
@@ -71,7 +74,7 @@ bool absolute(const std::string& flag, const std::string& path, std::string* out
 int cmd_traffic(int argc, char** argv) {
   TrafficArgs a;
   std::string why;
-  if (parse_traffic_args(argc, argv, road::max_duration(), &a, &why) != 0) {
+  if (parse_traffic_args(argc, argv, road::max_duration(road::default_road()), &a, &why) != 0) {
     std::fprintf(stderr, "hlad-sim traffic: %s\n", why.c_str());
     return cli::kUsage;
   }
@@ -89,15 +92,18 @@ int cmd_traffic(int argc, char** argv) {
   parse_lc_model(a.lc_model, &e.cell.lc_model);
   e.cell.model = e.cell.driver == TrafficDriver::kHlad ? a.model : "";
   e.duration_s = a.duration_s;
-  e.warmup_s = a.warmup_s >= 0.0 ? a.warmup_s : road::warmup_for(a.duration_s);
-  const std::string data = HLAD_TRAFFIC_DATA;  // the build's net and the demand sources
-  if (!absolute("--net", a.net.empty() ? data + "/road.net.xml" : a.net, &e.net) ||
-      !absolute("host", std::string(HLAD_TRAFFIC_DEMAND) + "/host.add.xml", &e.host_add)) {
+  e.road = road::find_road(a.road);
+  e.warmup_s = a.warmup_s >= 0.0 ? a.warmup_s : road::warmup_for(*e.road, a.duration_s);
+  const std::string data = HLAD_TRAFFIC_DATA;  // the build's nets and the demand sources
+  if (!absolute("--net", a.net.empty() ? data + "/" + e.road->net : a.net, &e.net) ||
+      !absolute("host", std::string(HLAD_TRAFFIC_DEMAND) + "/" + e.road->host_add, &e.host_add)) {
     return 1;
   }
   if (a.demand.empty()) {
     e.cell.density = a.density;
-    if (!absolute("--density", std::string(HLAD_TRAFFIC_DEMAND) + "/" + a.density + ".rou.xml", &e.routes) ||
+    if (!absolute("--density",
+                  std::string(HLAD_TRAFFIC_DEMAND) + "/" + e.road->demand + a.density + ".rou.xml",
+                  &e.routes) ||
         !absolute("traffic", std::string(HLAD_TRAFFIC_DEMAND) + "/traffic.add.xml", &e.traffic_add)) {
       return 1;
     }

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "host_sim/cli/args.hpp"
+#include "host_sim/sumo/road.hpp"
 
 namespace hlad::sim {
 namespace {
@@ -83,6 +84,9 @@ bool take_valued(const char* f, const std::string& v, double max_duration, Traff
     if (parse_fault_spec(v, &spec, err)) a->faults.push_back(spec);
   } else if (std::strcmp(f, "--net") == 0) {
     a->net = v;
+  } else if (std::strcmp(f, "--road") == 0) {
+    a->road = v;
+    if (road::find_road(v) == nullptr) *err = "--road must be straight, curve or motorway3 (got '" + v + "')";
   } else {
     a->out_dir = v;  // --out
   }
@@ -113,6 +117,13 @@ std::string check(const TrafficArgs& a) {
   for (const FaultSpec& f : a.faults) {
     if (f.start_s >= a.duration_s) return "--fault '" + f.text + "': starts after the end of the episode";
   }
+  const road::TrafficRoad& r = *road::find_road(a.road);
+  if (a.duration_s > road::max_duration(r)) {
+    char b[128];
+    std::snprintf(b, sizeof b, "--duration must be at most %.0f s on --road %s (the road's length)",
+                  road::max_duration(r), r.name);
+    return b;
+  }
   return "";
 }
 
@@ -120,9 +131,9 @@ std::string check(const TrafficArgs& a) {
 
 int parse_traffic_args(int argc, const char* const* argv, double max_duration, TrafficArgs* args,
                        std::string* err) {
-  static const char* const kValued[] = {"--model", "--driver",   "--density", "--lc-model", "--demand",
-                                        "--seeds", "--duration", "--warmup",  "--jobs",     "--traci",
-                                        "--can",   "--ecu",      "--fault",   "--net",      "--out"};
+  static const char* const kValued[] = {
+      "--model", "--driver", "--density", "--lc-model", "--demand", "--seeds", "--duration", "--warmup",
+      "--jobs",  "--traci",  "--can",     "--ecu",      "--fault",  "--net",   "--road",     "--out"};
   TrafficArgs a;
   err->clear();
   for (int i = 1; i < argc; ++i) {

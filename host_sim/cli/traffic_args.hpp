@@ -2,7 +2,7 @@
 //   --model HLM-A|HLM-B --driver hlad|lc2013|sl2015 --density light|medium|dense
 //   [--demand FILE.rou.xml] [--lc-model lc2013|sl2015] [--seeds A-B] [--duration S] [--jobs N]
 //   [--traci HOST:PORT] [--can IFACE [--realtime] [--ecu PATH]] [--fault SPEC]... [--warmup S]
-//   [--net FILE.net.xml] [--no-plots] --out DIR
+//   [--road straight|curve|motorway3] [--net FILE.net.xml] [--no-plots] --out DIR
 //   --merge DIR... [--no-plots] --out DIR
 #pragma once
 
@@ -31,12 +31,14 @@ struct TrafficArgs {
   bool realtime = false;
   bool plots = true;  // --no-plots: the table only
   std::vector<FaultSpec> faults;
-  std::string net;  // "" the build's default road
+  std::string road = "straight";  // --road: one of host_sim/sumo/road.hpp's kRoads
+  std::string net;                // "" the build's net of the road
   std::string out_dir;
 };
 
 // argv[0] is "traffic". 0: parsed (args->help: print the usage); 2 (cli::kUsage): *err names the
-// flag and the value. max_duration: the longest episode the road holds.
+// flag and the value. max_duration: the longest episode the default road holds (another --road
+// checks its own).
 int parse_traffic_args(int argc, const char* const* argv, double max_duration, TrafficArgs* args,
                        std::string* err);
 

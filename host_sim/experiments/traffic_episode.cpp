@@ -122,7 +122,7 @@ constexpr const char* kTrajectoryHead =
     "f,"
     "host_target_y";
 
-bool write_trajectory(const std::string& path, const std::vector<TrajectoryRow>& rows) {
+bool write_trajectory(const std::string& path, const std::vector<TrajectoryRow>& rows, int lanes) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;
   std::fputs(kTrajectoryHead, f);
@@ -133,7 +133,7 @@ bool write_trajectory(const std::string& path, const std::vector<TrajectoryRow>&
   std::fputc('\n', f);
   for (const TrajectoryRow& r : rows) {
     std::fprintf(f, "%.2f,%.4f,%.4f,%.4f,%.6f,%d", r.t, r.host.x, r.host.y, r.host.vx, r.host.yaw,
-                 road::lane_of(r.host.y));
+                 road::lane_of(r.host.y, lanes));
     if (r.ecu != nullptr) {
       std::fprintf(f, ",%d,%d,%d,%.4f,%.6f,%.3f", r.ecu->host_mode, r.ecu->host_decision,
                    r.ecu->host_lc_state, r.ecu->host_ax_cmd, r.ecu->host_delta_f, r.ecu->host_target_y);
@@ -164,6 +164,7 @@ std::string metrics_text(const EpisodeOptions& o, const EpisodeResult& r, const 
     << ",\n";
   j << "  \"density\": \"" << o.cell.density << "\",\n";
   j << "  \"lc_model\": \"" << lc_model_name(o.cell.lc_model) << "\",\n";
+  j << "  \"road\": \"" << o.road->name << "\",\n";
   j << "  \"duration_s\": " << num(m.duration_s, 2) << ",\n";
   j << "  \"warmup_s\": " << num(o.warmup_s, 1) << ",\n";
   j << "  \"host_entered_at_sumo_s\": " << num(t0, 1) << ",\n";
@@ -288,7 +289,7 @@ bool finish_files(const EpisodeOptions& o, const std::vector<TrajectoryRow>& row
   r->lane_change_rows = lane_change_rows(o, r->metrics);
   if (o.out_dir.empty()) return true;
   const std::string traj = o.out_dir + "/trajectory.csv", mj = o.out_dir + "/metrics.json";
-  if (!make_dirs(o.out_dir) || !write_trajectory(traj, rows)) {
+  if (!make_dirs(o.out_dir) || !write_trajectory(traj, rows, o.road->lanes)) {
     r->error = traj + ": cannot write (" + std::strerror(errno) + ")";
     return false;
   }
@@ -306,10 +307,15 @@ void run_hlad(const EpisodeOptions& o, SumoTraffic& traffic, double t0, EpisodeR
   ro.duration_s = o.duration_s;
   ro.out_dir = o.out_dir;
   ro.world = &world;
+  // The default road is the paper's (nullptr); the others are given with their lanes and limit.
+  const RoadSpec road_spec = road::spec(*o.road);
+  if (o.road != &road::default_road()) ro.road = &road_spec;
   FaultInjector injector(o.faults);
   if (!o.faults.empty()) ro.faults = &injector;
-  std::unique_ptr<EcuLink> link =
-      o.can_iface.empty() ? make_embedded_link() : make_hil_link(o.can_iface, o.ecu_path, o.realtime);
+  // On more than two lanes the ECU drives the keep-right rule, as the three-lane scenes do.
+  std::unique_ptr<EcuLink> link = !o.can_iface.empty() ? make_hil_link(o.can_iface, o.ecu_path, o.realtime)
+                                  : o.road->keep_right ? make_scene_link(ScenarioSet::kHighway, o.cell.model)
+                                                       : make_embedded_link();
   const RunResult r = run_scenario(ro, *link);
   if (!r.error.empty() || !world.error().empty()) {
     out->error = !world.error().empty() ? world.error() : r.error;
@@ -347,7 +353,7 @@ SlotSample slots_at(const SumoTraffic& traffic, double lateral_speed) {
   const VehicleState& h = traffic.host().state;
   SlotSample s;
   s.t = traffic.t();
-  for (int k : order_objects(h.x, h.y, lateral_speed, where, road::kSensorRange)) {
+  for (int k : order_objects(h.x, h.y, lateral_speed, where, road::kSensorRange, traffic.road().lanes)) {
     if (s.count == kObjectSlots) break;
     const TrackedVehicle& o = others[static_cast<size_t>(k)];
     WorldObject& w = s.object[s.count];
@@ -396,6 +402,7 @@ EpisodeResult run_episode(SumoApi& api, const EpisodeOptions& o) {
   setup.step_s = kSumoStep;
   setup.warmup_s = o.warmup_s;
   setup.hlad_drives = o.cell.driver == TrafficDriver::kHlad;
+  setup.road = o.road;
   if (!traffic.start(setup, &out.error)) return out;
   const double entered = api.time();  // SUMO's time when the host entered
   if (setup.hlad_drives) {

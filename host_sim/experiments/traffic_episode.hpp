@@ -9,6 +9,7 @@
 
 #include "host_sim/experiments/traffic_metrics.hpp"
 #include "host_sim/loop/faults.hpp"
+#include "host_sim/sumo/road.hpp"
 #include "host_sim/sumo/sumo_api.hpp"
 
 namespace hlad::sim {
@@ -43,12 +44,13 @@ struct EpisodeOptions {
   TrafficCell cell;
   int seed = 1;
   double duration_s = kTrafficDuration;
-  double warmup_s = 0.0;    // SUMO time before the host enters
-  std::string net;          // the road's .net.xml
-  std::string host_add;     // demand/host.add.xml
-  std::string traffic_add;  // demand/traffic.add.xml; "" with a user's demand
-  std::string routes;       // the density's .rou.xml or the user's demand
-  std::string out_dir;      // DIR/<seed>; "" writes nothing
+  double warmup_s = 0.0;                                  // SUMO time before the host enters
+  const road::TrafficRoad* road = &road::default_road();  // --road (host_sim/sumo/road.hpp)
+  std::string net;                                        // the road's .net.xml
+  std::string host_add;                                   // demand/host.add.xml
+  std::string traffic_add;                                // demand/traffic.add.xml; "" with a user's demand
+  std::string routes;                                     // the density's .rou.xml or the user's demand
+  std::string out_dir;                                    // DIR/<seed>; "" writes nothing
   // hlad's ECU: embedded default, or HIL over SocketCAN (as `hlad-sim run --can`).
   std::string can_iface, ecu_path;
   bool realtime = false;

@@ -121,15 +121,14 @@ int count_aborts(const TrafficTrace& tr, const Lateral& lat) {
 }
 
 // Behind a slower leader below 80 % of the limit while an adjacent lane had room.
-bool stuck(const TrafficStep& s) {
+bool stuck(const TrafficStep& s, int lanes, double v_lim) {
   const TrafficVehicle& h = s.host;
-  const double v_lim = params::kRoad.v_max;
   if (h.state.vx >= kStuckSpeedShare * v_lim) return false;
   const TrafficVehicle* lead = nearest(s, h.lane, true);
   if (lead == nullptr || lead->state.vx >= kStuckSpeedShare * v_lim) return false;
   if (bumper_gap(h, *lead) > kStuckHeadway * h.state.vx + kStuckGap0) return false;
   for (int lane : {h.lane + 1, h.lane - 1}) {
-    if (lane < 0 || lane >= road::lane_count()) continue;
+    if (lane < 0 || lane >= lanes) continue;
     const TrafficVehicle* a_lead = nearest(s, lane, true);
     const TrafficVehicle* a_lag = nearest(s, lane, false);
     const bool lead_room =
@@ -191,7 +190,7 @@ TrafficMetrics traffic_metrics(const TrafficTrace& tr) {
       }
       if (*ttc_step < kTtcLow && k > 0) m.ttc_below_s += tr.step_s;
     }
-    if (k > 0 && stuck(s)) m.stuck_s += tr.step_s;
+    if (k > 0 && stuck(s, tr.lanes, tr.speed_limit)) m.stuck_s += tr.step_s;
     m.peak_ay_mps2 = std::max(m.peak_ay_mps2, std::fabs(lat.ay[k]));
     m.peak_jerk_mps3 = std::max(m.peak_jerk_mps3, std::fabs(lat.jerk[k]));
   }

@@ -22,20 +22,25 @@ target_link_libraries(hlad_sumo_inproc PRIVATE SUMO::libsumocpp)
 target_link_libraries(hlad_sumo_traci PRIVATE SUMO::libtracicpp)
 add_dependencies(hlad_sim_sumo hlad_sumo_inproc hlad_sumo_traci)
 
-# The default road's network, built from its checked-in sources (never checked in itself), and a
-# SUMO configuration to watch it: sumo-gui --remote-port 8813 -c build/sumo/road.sumocfg.
+# The study's roads' networks (host_sim/sumo/road.hpp: the default road, the curve, the
+# three-lane motorway), each built from its checked-in sources (never checked in itself), and a
+# SUMO configuration to watch the default road: sumo-gui --remote-port 8813 -c build/sumo/road.sumocfg.
 set(HLAD_TRAFFIC_DATA ${CMAKE_BINARY_DIR}/sumo CACHE INTERNAL "")
 set(HLAD_TRAFFIC_DEMAND ${CMAKE_CURRENT_SOURCE_DIR}/demand CACHE INTERNAL "")
-add_custom_command(
-  OUTPUT ${HLAD_TRAFFIC_DATA}/road.net.xml
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${HLAD_TRAFFIC_DATA}
-  COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${HLAD_SUMO_HOME} ${HLAD_NETCONVERT}
-          --node-files ${CMAKE_CURRENT_SOURCE_DIR}/road/road.nod.xml
-          --edge-files ${CMAKE_CURRENT_SOURCE_DIR}/road/road.edg.xml
-          --offset.disable-normalization true --no-turnarounds true --output.street-names false
-          -o ${HLAD_TRAFFIC_DATA}/road.net.xml --no-warnings true
-  DEPENDS road/road.nod.xml road/road.edg.xml
-  COMMENT "netconvert: the default traffic road")
+set(hlad_traffic_nets)
+foreach(net road curve motorway3)
+  add_custom_command(
+    OUTPUT ${HLAD_TRAFFIC_DATA}/${net}.net.xml
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${HLAD_TRAFFIC_DATA}
+    COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${HLAD_SUMO_HOME} ${HLAD_NETCONVERT}
+            --node-files ${CMAKE_CURRENT_SOURCE_DIR}/road/${net}.nod.xml
+            --edge-files ${CMAKE_CURRENT_SOURCE_DIR}/road/${net}.edg.xml
+            --offset.disable-normalization true --no-turnarounds true --output.street-names false
+            -o ${HLAD_TRAFFIC_DATA}/${net}.net.xml --no-warnings true
+    DEPENDS road/${net}.nod.xml road/${net}.edg.xml
+    COMMENT "netconvert: the traffic road ${net}")
+  list(APPEND hlad_traffic_nets ${HLAD_TRAFFIC_DATA}/${net}.net.xml)
+endforeach()
 configure_file(road/road.sumocfg.in ${HLAD_TRAFFIC_DATA}/road.sumocfg @ONLY)
-add_custom_target(hlad_traffic_net ALL DEPENDS ${HLAD_TRAFFIC_DATA}/road.net.xml)
+add_custom_target(hlad_traffic_net ALL DEPENDS ${hlad_traffic_nets})
 add_dependencies(hlad_sim_sumo hlad_traffic_net)

@@ -11,11 +11,11 @@ namespace {
 
 // The nearest vehicle ahead (centre ahead of the host's) or behind in a lane, -1 when none.
 int nearest_in_lane(double host_x, const std::vector<SlotCandidate>& others, const std::vector<int>& in_range,
-                    int lane, bool ahead) {
+                    int lane, int lanes, bool ahead) {
   int best = -1;
   double best_dx = 0.0;
   for (int i : in_range) {
-    if (road::lane_of(others[static_cast<size_t>(i)].y) != lane) continue;
+    if (road::lane_of(others[static_cast<size_t>(i)].y, lanes) != lane) continue;
     const double dx = others[static_cast<size_t>(i)].x - host_x;
     if (ahead != (dx > 0.0)) continue;
     if (best < 0 || std::fabs(dx) < std::fabs(best_dx)) best = i, best_dx = dx;
@@ -23,8 +23,7 @@ int nearest_in_lane(double host_x, const std::vector<SlotCandidate>& others, con
   return best;
 }
 
-std::vector<int> target_lanes(int origin, double lateral_speed) {
-  const int n = road::lane_count();
+std::vector<int> target_lanes(int origin, double lateral_speed, int n) {
   const int left = origin + 1, right = origin - 1;
   if (lateral_speed > kLateralMotion && left < n) return {left};
   if (lateral_speed < -kLateralMotion && right >= 0) return {right};
@@ -37,17 +36,23 @@ std::vector<int> target_lanes(int origin, double lateral_speed) {
 }  // namespace
 
 std::vector<int> order_objects(double host_x, double host_y, double host_lateral_speed,
-                               const std::vector<SlotCandidate>& others, double range) {
+                               const std::vector<SlotCandidate>& others, double range, int lanes) {
   std::vector<int> in_range;
   for (size_t i = 0; i < others.size(); ++i) {
     if (std::fabs(others[i].x - host_x) <= range) in_range.push_back(static_cast<int>(i));
   }
-  const int origin = road::lane_of(host_y);
-  std::vector<int> roles = {nearest_in_lane(host_x, others, in_range, origin, true)};
-  for (int lane : target_lanes(origin, host_lateral_speed)) {
-    roles.push_back(nearest_in_lane(host_x, others, in_range, lane, true));
-    roles.push_back(nearest_in_lane(host_x, others, in_range, lane, false));
+  const int origin = road::lane_of(host_y, lanes);
+  std::vector<int> roles = {nearest_in_lane(host_x, others, in_range, origin, lanes, true)};
+  std::vector<int> side;
+  for (int lane : target_lanes(origin, host_lateral_speed, lanes)) {
+    side.push_back(nearest_in_lane(host_x, others, in_range, lane, lanes, true));
+    side.push_back(nearest_in_lane(host_x, others, in_range, lane, lanes, false));
   }
+  if (side.size() > 2) {  // both sides: the nearest first, so that the slots hold the closest of them
+    auto along = [&](int i) { return i < 0 ? 1e9 : std::fabs(others[static_cast<size_t>(i)].x - host_x); };
+    std::stable_sort(side.begin(), side.end(), [&](int a, int b) { return along(a) < along(b); });
+  }
+  roles.insert(roles.end(), side.begin(), side.end());
   std::vector<int> order;
   for (int r : roles) {
     if (r >= 0 && std::find(order.begin(), order.end(), r) == order.end()) order.push_back(r);

@@ -2,7 +2,10 @@
 // slots"): the origin-lane leader, then per target lane (left first) its leader and its
 // follower, then the nearest others. The origin lane is the lane of the host's centre; the
 // target lane is the adjacent lane the host moves towards (lateral speed above
-// kLateralMotion), else every adjacent lane. Only vehicles within the sensor range count.
+// kLateralMotion), else every adjacent lane: with two of them (a middle lane) their leaders and
+// followers by distance, so that the three slots after the origin's leader hold the nearest
+// neighbours on both sides. Only vehicles within the sensor range count; positions in the road
+// frame.
 #pragma once
 
 #include <vector>
@@ -18,7 +21,8 @@ struct SlotCandidate {
 
 // Indices into `others` of every vehicle within `range` (|dx|) of the host, in slot order: the
 // roles first (each vehicle once), then the rest by distance (ties by index). Deterministic.
+// lanes: the road's lane count.
 std::vector<int> order_objects(double host_x, double host_y, double host_lateral_speed,
-                               const std::vector<SlotCandidate>& others, double range);
+                               const std::vector<SlotCandidate>& others, double range, int lanes);
 
 }  // namespace hlad::sim

@@ -12,6 +12,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRoadTolerance = 0.01;  // m: the net's lanes lie where the ECU's road has them
+// m: a curved lane's polyline between its points lies inside the arc by at most
+// chord^2 / (8 R) = 5^2 / (8 x 249) = 1.3 cm (road/curve.edg.xml: a point every 5 m)
+constexpr double kShapeTolerance = 0.03;
 
 std::string num(double v) {
   char b[32];
@@ -44,6 +47,15 @@ std::string SumoTraffic::error() const {
 bool SumoTraffic::start(const TrafficSetup& setup, std::string* err) {
   setup_ = setup;
   trace_.step_s = setup.step_s;
+  trace_.lanes = setup.road->lanes;
+  trace_.speed_limit = setup.road->speed_limit;
+  if (setup.road->curved) {
+    const std::string why = frame_.configure(road::spec(*setup.road));
+    if (!why.empty()) {
+      *err = std::string("the ") + setup.road->name + " road: " + why;
+      return false;
+    }
+  }
   api_.load(setup.sumo_args);
   if (api_.ok() && !check_road(err)) return false;
   while (api_.ok() && api_.time() < setup.warmup_s - 0.5 * setup.step_s) api_.step();
@@ -56,35 +68,85 @@ bool SumoTraffic::start(const TrafficSetup& setup, std::string* err) {
 }
 
 bool SumoTraffic::check_road(std::string* err) {
-  const int n = api_.lane_count(road::kEdge);
-  if (!api_.ok()) {
-    *err = "the network's edge '" + std::string(road::kEdge) + "': " + api_.error();
-    return false;
-  }
+  const road::TrafficRoad& r = *setup_.road;
+  const std::string name = &r == &road::default_road() ? "default" : r.name;
   std::string why;
-  if (n != road::lane_count())
-    why = std::to_string(n) + " lanes, the ECU's road has " + std::to_string(road::lane_count());
-  for (int k = 0; why.empty() && k < n; ++k) {
-    const std::string lane = std::string(road::kEdge) + "_" + std::to_string(k);
-    const double w = api_.lane_width(lane);
-    const std::vector<double> xy = api_.lane_shape(lane);
-    const double c = road::lane_centre(k);
-    if (std::fabs(w - params::kRoad.lane_width) > kRoadTolerance) {
-      why = lane + " is " + num(w) + " m wide, not " + num(params::kRoad.lane_width) + " m";
-    } else if (xy.size() != 4 || std::fabs(xy[1] - c) > kRoadTolerance ||
-               std::fabs(xy[3] - c) > kRoadTolerance || std::fabs(xy[0] - road::kStartX) > kRoadTolerance ||
-               std::fabs(xy[2] - road::kEndX) > kRoadTolerance) {
-      why = lane + " is not the straight line y = " + num(c) + " from x = " + num(road::kStartX) + " to " +
-            num(road::kEndX);
+  std::vector<std::vector<double>> shapes(static_cast<size_t>(r.lanes));  // lane k over every edge
+  for (const std::string& edge : road::edges_of(r)) {
+    const int n = api_.lane_count(edge);
+    if (!api_.ok()) {
+      *err = "not the " + name + " road (no edge '" + edge + "': " + api_.error() + ")";
+      return false;
+    }
+    if (n != r.lanes) {
+      why = (edge == road::kEdge ? "" : edge + ": ") + std::to_string(n) + " lanes, the ECU's road has " +
+            std::to_string(r.lanes);
+    }
+    for (int k = 0; why.empty() && k < n; ++k) {
+      const std::string lane = edge + "_" + std::to_string(k);
+      const double w = api_.lane_width(lane);
+      const std::vector<double> xy = api_.lane_shape(lane);
+      if (std::fabs(w - params::kRoad.lane_width) > kRoadTolerance) {
+        why = lane + " is " + num(w) + " m wide, not " + num(params::kRoad.lane_width) + " m";
+      }
+      std::vector<double>& all = shapes[static_cast<size_t>(k)];
+      all.insert(all.end(), xy.begin(), xy.end());
+    }
+    if (!why.empty()) break;
+  }
+  for (int k = 0; why.empty() && k < r.lanes; ++k) check_shape(k, shapes[static_cast<size_t>(k)], &why);
+  if (!why.empty()) *err = "not the " + name + " road (" + why + ")";
+  return why.empty() && api_.ok();
+}
+
+// A straight road: lane k is the straight line y = its centre from start_x to end_x. A curved
+// one: every point of lane k's shapes lies on lane k's centre of the road's reference line, the
+// first at start_x and the last at end_x along it.
+bool SumoTraffic::check_shape(int k, const std::vector<double>& xy, std::string* why) const {
+  const road::TrafficRoad& r = *setup_.road;
+  const std::string lane = std::string(road::kEdge) + "_" + std::to_string(k);
+  const double c = road::lane_centre(k);
+  if (!r.curved) {
+    if (xy.size() != 4 || std::fabs(xy[1] - c) > kRoadTolerance || std::fabs(xy[3] - c) > kRoadTolerance ||
+        std::fabs(xy[0] - r.start_x) > kRoadTolerance || std::fabs(xy[2] - r.end_x) > kRoadTolerance) {
+      *why = lane + " is not the straight line y = " + num(c) + " from x = " + num(r.start_x) + " to " +
+             num(r.end_x);
+    }
+    return why->empty();
+  }
+  const size_t points = xy.size() / 2;
+  for (size_t i = 0; why->empty() && i < points; ++i) {
+    const RoadFrame f = frame_.project(xy[2 * i], xy[2 * i + 1]);
+    const bool ends_ok = (i > 0 || std::fabs(f.s - r.start_x) <= kShapeTolerance) &&
+                         (i + 1 < points || std::fabs(f.s - r.end_x) <= kShapeTolerance);
+    if (std::fabs(f.d - c) > kShapeTolerance || !ends_ok) {
+      *why = "lane " + std::to_string(k) + " point " + std::to_string(i) + " (" + num(xy[2 * i]) + ", " +
+             num(xy[2 * i + 1]) + ") lies at " + num(f.s) + " m along, " + num(f.d) + " m across the " +
+             r.name + " road, not on its lane centre " + num(c) + " m from " + num(r.start_x) + " to " +
+             num(r.end_x) + " m";
     }
   }
-  if (!why.empty()) *err = "not the default road (" + why + ")";
-  return why.empty() && api_.ok();
+  if (why->empty() && points < 2) *why = "lane " + std::to_string(k) + " has no shape";
+  return why->empty();
+}
+
+VehicleState SumoTraffic::to_road(const VehicleState& g) const {
+  return setup_.road->curved ? frame_.to_road(g) : g;
+}
+
+VehicleState SumoTraffic::to_ground(const VehicleState& r) const {
+  if (!setup_.road->curved) return r;
+  VehicleState g = r;
+  double x = 0.0, y = 0.0, heading = 0.0, kappa = 0.0, dkappa = 0.0;
+  frame_.pose_at(r.x, &x, &y, &heading, &kappa, &dkappa);
+  frame_.to_ground(r.x, r.y, &g.x, &g.y);
+  g.yaw = r.yaw + heading;
+  return g;
 }
 
 bool SumoTraffic::insert_host(std::string* err) {
   api_.add_vehicle(road::kHostId, road::kRoute, road::kHostType, std::to_string(road::kHostInsertLane),
-                   num(road::kHostInsertX - road::kStartX), "max");
+                   num(road::kHostInsertX - setup_.road->start_x), "max");
   const double deadline = api_.time() + setup_.insert_timeout_s;
   bool in = false;
   while (api_.ok() && !in && api_.time() < deadline) {
@@ -107,9 +169,9 @@ bool SumoTraffic::insert_host(std::string* err) {
   if (setup_.hlad_drives) api_.release_control(road::kHostId);
   api_.watch_around(road::kHostId, road::kWatchRange);
   const SumoVehicle h = api_.vehicle(road::kHostId);
-  host_.state = centre_of(h.x, h.y, h.angle_deg, h.speed, host_.length);
+  host_.state = to_road(centre_of(h.x, h.y, h.angle_deg, h.speed, host_.length));
   host_.accel = h.accel;
-  host_.lane = road::lane_of(host_.state.y);
+  host_.lane = road::lane_of(host_.state.y, setup_.road->lanes);
   read_step();
   return api_.ok();
 }
@@ -118,7 +180,7 @@ bool SumoTraffic::step(const VehicleState* host) {
   if (!api_.ok()) return false;
   if (setup_.hlad_drives && host != nullptr) {
     double x = 0.0, y = 0.0, angle = 0.0;
-    front_of(*host, host_.length, &x, &y, &angle);
+    front_of(to_ground(*host), host_.length, &x, &y, &angle);
     api_.move(road::kHostId, x, y, angle, host->vx);
   }
   api_.step();
@@ -129,10 +191,10 @@ bool SumoTraffic::step(const VehicleState* host) {
     host_.state = *host;
   } else {
     const SumoVehicle h = api_.vehicle(road::kHostId);
-    host_.state = centre_of(h.x, h.y, h.angle_deg, h.speed, host_.length);
+    host_.state = to_road(centre_of(h.x, h.y, h.angle_deg, h.speed, host_.length));
     host_.accel = h.accel;
   }
-  host_.lane = road::lane_of(host_.state.y);
+  host_.lane = road::lane_of(host_.state.y, setup_.road->lanes);
   if (!api_.present(road::kHostId)) fail_ = "the host left the road at t = " + num(t_) + " s";
   read_step();
   return api_.ok() && fail_.empty();
@@ -150,9 +212,9 @@ TrafficVehicle SumoTraffic::from_sumo(const SumoVehicle& s) {
   v.id = s.id;
   v.length = it->second.length;
   v.width = it->second.width;
-  v.state = centre_of(s.x, s.y, s.angle_deg, s.speed, v.length);
+  v.state = to_road(centre_of(s.x, s.y, s.angle_deg, s.speed, v.length));
   v.accel = s.accel;
-  v.lane = road::lane_of(v.state.y);
+  v.lane = road::lane_of(v.state.y, setup_.road->lanes);
   return v;
 }
 

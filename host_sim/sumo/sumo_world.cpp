@@ -62,7 +62,8 @@ void SumoWorld::place() const {
     w.ax = o.v.accel;
     where_[k] = SlotCandidate{w.state.x, w.state.y};
   }
-  order_ = order_objects(host_.x, host_.y, host_lateral_speed_, where_, road::kSensorRange);
+  order_ =
+      order_objects(host_.x, host_.y, host_lateral_speed_, where_, road::kSensorRange, traffic_.road().lanes);
   objects_.clear();
   for (int k : order_) objects_.push_back(moved_[static_cast<size_t>(k)]);
   placed_ = true;

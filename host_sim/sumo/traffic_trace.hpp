@@ -1,12 +1,14 @@
 // What one traffic episode records for its metrics (docs/traffic.md, "Metrics"): the host and
-// every vehicle within the watch range at each SUMO step, in the ECU's frame (centres, yaw
-// counter-clockwise from X), whoever drives the host. The same record for hlad's host and for
-// SUMO's own drivers, so that one metric code measures both.
+// every vehicle within the watch range at each SUMO step, in the ECU's road frame (centres,
+// distance along and offset across the road, yaw counter-clockwise from the road's direction), whoever drives
+// the host. The same record for hlad's host and for SUMO's own drivers, so that one metric code measures
+// both.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "hlad/params.hpp"
 #include "host_sim/loop/plant.hpp"
 
 namespace hlad::sim {
@@ -30,7 +32,9 @@ struct TrafficStep {
 };
 
 struct TrafficTrace {
-  double step_s = 0.1;  // the SUMO step
+  double step_s = 0.1;                       // the SUMO step
+  int lanes = 2;                             // the road's lane count (host_sim/sumo/road.hpp)
+  double speed_limit = params::kRoad.v_max;  // m/s, the road's
   std::vector<TrafficStep> steps;
 };
 

@@ -11,3 +11,9 @@ add_dependencies(test_traffic_sumo hlad_sumo_inproc hlad_traffic_net)
 add_test(NAME test_traffic_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_traffic_cli.sh
          $<TARGET_FILE:hlad-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp ${HLAD_TRAFFIC_DATA})
 set_tests_properties(test_traffic_cli PROPERTIES LABELS "traffic;cli" TIMEOUT 300)
+# The curve and the three-lane motorway with hlad's ECU: no collision, on the road, lane changes
+# (both ways on three lanes), and the refusals of an unknown road or a net that is not it.
+add_test(NAME test_traffic_roads COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_traffic_roads.sh
+         $<TARGET_FILE:hlad-sim> ${CMAKE_CURRENT_BINARY_DIR}/roads_tmp ${HLAD_TRAFFIC_DATA}
+         ${PROJECT_SOURCE_DIR}/host_sim/sumo/road)
+set_tests_properties(test_traffic_roads PROPERTIES LABELS "traffic;cli" TIMEOUT 600)

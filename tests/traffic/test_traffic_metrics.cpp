@@ -162,17 +162,17 @@ void test_slot_order_by_role_then_distance(void** /*state*/) {
       {25.0, 1.0},    // 4: left-lane leader
       {60.0, 1.0},    // 5: left lane, further ahead
   };
-  const std::vector<int> order = order_objects(0.0, -3.0, 0.0, others, 150.0);
+  const std::vector<int> order = order_objects(0.0, -3.0, 0.0, others, 150.0, 2);
   const std::vector<int> want = {1, 4, 3, 0, 5};
   assert_int_equal(order.size(), want.size());
   for (size_t i = 0; i < want.size(); ++i) assert_int_equal(order[i], want[i]);
   // In the left lane moving right (the target is the right lane): the left-lane leader first,
   // then the right lane's leader and follower.
-  const std::vector<int> moving = order_objects(0.0, 0.8, -0.5, others, 150.0);
+  const std::vector<int> moving = order_objects(0.0, 0.8, -0.5, others, 150.0, 2);
   const std::vector<int> want_moving = {4, 1, 0, 3, 5};
   for (size_t i = 0; i < want_moving.size(); ++i) assert_int_equal(moving[i], want_moving[i]);
   // Nobody ahead in the own lane: the roles that exist, in order.
-  const std::vector<int> no_leader = order_objects(0.0, -3.0, 0.0, {{-8.0, -3.0}, {25.0, 1.0}}, 150.0);
+  const std::vector<int> no_leader = order_objects(0.0, -3.0, 0.0, {{-8.0, -3.0}, {25.0, 1.0}}, 150.0, 2);
   assert_int_equal(no_leader[0], 1);
   assert_int_equal(no_leader[1], 0);
 }
