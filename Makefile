@@ -15,6 +15,7 @@ help:
 	@echo "make test   every test (host, ASan+UBSan, ECU image, vcan HIL)"
 	@echo "make results  make run, then docs/results.md refreshed from build/results/results.md"
 	@echo "make traffic  hlad in SUMO's mixed traffic beside SUMO's own drivers (build/traffic/)"
+	@echo "make traffic-roads  the same on the curve and the three-lane motorway (build/traffic-ROAD/)"
 	@echo "make decision-maps  the decision map's heat maps (both models) into docs/img/"
 	@echo "make belcm-study  what the BELCM learns (docs/belcm.md, figures in build/belcm/plots)"
 	@echo "make deps | build | image | image-test | size | bench | bench-arm | lint | format | coverage | clean"
@@ -170,10 +171,15 @@ fuzz-short: fuzz-build
 # Mixed traffic in SUMO (docs/traffic.md): hlad's two models beside SUMO's LC2013 and SL2015
 # drivers, three densities, 20 seeds a cell, into $(BUILD)/traffic/ (tools/traffic.sh): the table
 # printed, summary.csv, lane_changes.csv, plots/; each cell's line gives the episodes' speed.
-# traffic-full adds hlad in SL2015 (sublane) traffic.
-.PHONY: traffic traffic-full
+# traffic-full adds hlad in SL2015 (sublane) traffic; traffic-roads runs the default study's cells
+# on the curve and the three-lane motorway ($(BUILD)/traffic-curve/, traffic-motorway3/).
+.PHONY: traffic traffic-full traffic-roads
 traffic: build
 	tools/traffic.sh $(BUILD) 1-20 $(JOBS)
+
+traffic-roads: build
+	ROAD=curve tools/traffic.sh $(BUILD) 1-20 $(JOBS)
+	ROAD=motorway3 tools/traffic.sh $(BUILD) 1-20 $(JOBS)
 
 traffic-full: build
 	tools/traffic.sh $(BUILD) 1-20 $(JOBS) full

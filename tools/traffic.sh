@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# make traffic: the default traffic study (docs/traffic.md, "The default study") into BUILD/traffic/.
+# make traffic: the default traffic study (docs/traffic.md, "The default study") into BUILD/traffic/;
+# make traffic-roads: the same on the curve and the motorway (ROAD=curve|motorway3, "Roads") into
+# BUILD/traffic-ROAD/.
 #
-#   tools/traffic.sh BUILD_DIR [SEEDS] [JOBS] [full]     (defaults: build, 1-20, nproc)
+#   [ROAD=NAME] tools/traffic.sh BUILD_DIR [SEEDS] [JOBS] [full]     (defaults: build, 1-20, nproc)
 #
 # Cells: per density light/medium/dense, hlad HLM-A and HLM-B and SUMO's LC2013 driver in LC2013
 # traffic, SUMO's SL2015 driver in SL2015 (sublane) traffic; with `full` also hlad HLM-A and
@@ -13,8 +15,10 @@ BUILD=$(cd "${1:-build}" && pwd)
 SEEDS=${2:-1-20}
 JOBS=${3:-$(nproc 2>/dev/null || echo 2)}
 FULL=${4:-}
+ROAD=${ROAD:-straight}
 SIM=$BUILD/bin/hlad-sim
 OUT=$BUILD/traffic
+[ "$ROAD" = straight ] || OUT=$BUILD/traffic-$ROAD
 [ -x "$SIM" ] || { echo "traffic: $SIM missing (make build)" >&2; exit 1; }
 rm -rf "$OUT"
 mkdir -p "$OUT/cells"
@@ -23,7 +27,7 @@ dirs=()
 run_cell() {  # NAME ARGS...
   local name=$1
   shift
-  "$SIM" traffic "$@" --seeds "$SEEDS" --jobs "$JOBS" --out "$OUT/cells/$name" > "$OUT/cells/$name.txt" 2> "$OUT/cells/$name.err" || {
+  "$SIM" traffic "$@" --road "$ROAD" --seeds "$SEEDS" --jobs "$JOBS" --out "$OUT/cells/$name" > "$OUT/cells/$name.txt" 2> "$OUT/cells/$name.err" || {
     echo "traffic: FAILED: hlad-sim traffic $* --seeds $SEEDS" >&2
     cat "$OUT/cells/$name.err" >&2
     exit 1
@@ -43,4 +47,4 @@ for density in light medium dense; do
 done
 "$SIM" traffic --merge "${dirs[@]}" --out "$OUT"
 wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN{printf "%.0f", b - a}')
-echo "traffic: the default study in ${wall} s wall on $JOBS jobs; table $OUT/table.md, plots $OUT/plots/"
+echo "traffic: the $ROAD road's study in ${wall} s wall on $JOBS jobs; table $OUT/table.md, plots $OUT/plots/"

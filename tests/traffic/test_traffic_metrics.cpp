@@ -177,6 +177,31 @@ void test_slot_order_by_role_then_distance(void** /*state*/) {
   assert_int_equal(no_leader[1], 0);
 }
 
+// Three lanes, the host keeping the middle lane (Y = +1): its leader, then the two side lanes'
+// leaders and followers nearest first (the farthest of the four is left to the rest); moving
+// left, the left lane's leader and follower; in the right lane the left lane only, as on two.
+void test_slot_order_on_three_lanes(void** /*state*/) {
+  const std::vector<SlotCandidate> others = {
+      {30.0, 1.0},   // 0: own-lane leader
+      {-12.0, 5.0},  // 1: left-lane follower, 12 m
+      {50.0, 5.0},   // 2: left-lane leader, 50 m
+      {20.0, -3.0},  // 3: right-lane leader, 20 m
+      {-6.0, -3.0},  // 4: right-lane follower, 6 m
+      {-40.0, 1.0},  // 5: own-lane follower
+  };
+  const std::vector<int> keeping = order_objects(0.0, 1.0, 0.0, others, 150.0, 3);
+  const std::vector<int> want_keeping = {0, 4, 1, 3, 2, 5};
+  assert_int_equal(keeping.size(), want_keeping.size());
+  for (size_t i = 0; i < want_keeping.size(); ++i) assert_int_equal(keeping[i], want_keeping[i]);
+  const std::vector<int> left = order_objects(0.0, 1.0, 0.5, others, 150.0, 3);
+  const std::vector<int> want_left = {0, 2, 1, 4, 3, 5};
+  for (size_t i = 0; i < want_left.size(); ++i) assert_int_equal(left[i], want_left[i]);
+  const std::vector<int> right_lane = order_objects(0.0, -3.0, 0.0, others, 150.0, 3);
+  assert_int_equal(right_lane[0], 3);
+  assert_int_equal(right_lane[1], 0);
+  assert_int_equal(right_lane[2], 5);
+}
+
 // Type 7: h = (n - 1) p; {1..5}: p5 1.2, p50 3, p95 4.8.
 void test_percentile_by_hand(void** /*state*/) {
   const std::vector<double> v = {5.0, 1.0, 4.0, 2.0, 3.0};
@@ -200,6 +225,7 @@ int main() {
       cmocka_unit_test(test_collisions_counted_once_per_contact),
       cmocka_unit_test(test_stuck_behind_a_slow_leader),
       cmocka_unit_test(test_slot_order_by_role_then_distance),
+      cmocka_unit_test(test_slot_order_on_three_lanes),
       cmocka_unit_test(test_percentile_by_hand),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
