@@ -184,6 +184,7 @@ Situation Decider::build_situation(const Inputs& in, const Scene& sc, int ref_la
     s.alpha_fixed = true;
     s.fixed_alpha = lc_alpha_;
     s.lc_elapsed = kCycle.mul_int(lc_cycles_);
+    s.leader_may_change = leader_may_change(params_, ref_lane, s.leader, in.objects);
   } else {
     s.alpha_fixed = state_ == LcState::kAbort || !allow_change;
     s.fixed_alpha = 0;

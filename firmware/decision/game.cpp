@@ -30,11 +30,16 @@
 // reaches into the target lane and at the horizon's end, and that cell is feasible (no overlap,
 // the trigger quiet). A row without room is excluded; the lane-change rule (job_search) changes
 // lanes only when some row has room.
+// The pass bound (docs/model.md, "Decision rules"; a change in progress, its rows of a_x > 0, a
+// leader that is itself held back): a row is out when, at a sample where the host is behind the
+// origin-lane leader and its yawed rectangle within pass_clearance of the leader's sideways, the
+// host could no longer stop behind it (stop_check): that leader may start its own change into it.
 #include "firmware/decision/game.hpp"
 
 #include "firmware/decision/gap_math.hpp"
 #include "firmware/decision/gap_rule.hpp"
 #include "firmware/decision/scene.hpp"
+#include "firmware/decision/stop_check.hpp"
 #include "firmware/fixed/wide.hpp"
 
 namespace hlad::decision {
@@ -111,8 +116,13 @@ void GameSolver::start(const Situation& s) {
   sit_.host.x = Meters::zero();
   nv_present_ = s.neighbour.valid && s.alpha_side != 0;
   free_choice_ = !s.alpha_fixed;
-  reason_ =
-      free_choice_ && s.alpha_side != 0 && (s.return_right || leader_holds_back(p_, sit_.host, sit_.leader));
+  // The reason: the leader holds the host back and the target lane gains lc_reason_dv on it (its first
+  // vehicle ahead, the NV's leader, is not as slow), or the keep-right return.
+  const MetersPerSecond v_lead = max(sit_.leader.v_x, MetersPerSecond::zero());
+  const bool gains = lane_offer(p_, sit_.host, sit_.nv_leader) - v_lead >= p_.lc_reason_dv;
+  reason_ = free_choice_ && s.alpha_side != 0 &&
+            (s.return_right || (leader_holds_back(p_, sit_.host, sit_.leader) && gains));
+  leader_counts_ = leader_in_range(p_, sit_.host, sit_.leader);
   fires_now_ = nv_present_ && apf_risk(p_, sit_.host, sit_.neighbour) > p_.apf_y_sf;  // Eq. 25 now
   leader_met_below_ = false;
   // The lateral start delay still to come, in whole 0.5 s samples (nearest).
@@ -323,7 +333,7 @@ Radians GameSolver::predictor_steer(const vehicle::State& st, Meters y_target) c
 int64_t GameSolver::host_sample_cost(int8_t alpha, MetersPerSecond2 ax, const vehicle::State& st,
                                      int i) const {
   int64_t cost = w_q16(wh_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
-  if (alpha == 0 && sit_.leader.valid) {               // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
+  if (alpha == 0 && leader_counts_) {                  // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
     const MetersPerSecond dv = leader_.v[i] - st.v_x;  // Eq. 29
     if (dv < MetersPerSecond::zero()) {                // zeta_vlog, Eq. 31
       cost += w_q16(wh_.vlog, sq_q16(dv));
@@ -358,6 +368,10 @@ void GameSolver::job_host(int r) {
   const bool gap_rule = alpha != 0 && free_choice_;
   const Meters line = sit_.y_lane - p_.lanes.lane_width.div_int(2).mul_int(alpha);
   const Meters nv_lead_half_l = nx - p_.overlap_margin_x;
+  // The pass bound's scope: an accelerating row of a change in progress past a leader that may
+  // change lanes itself.
+  const bool pass_bound =
+      alpha != 0 && sit_.alpha_fixed && sit_.leader_may_change && check_lead && ax > MetersPerSecond2::zero();
   uint8_t gap_samples = 0;
   bool clear = true, meets_leader = false;
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
@@ -394,6 +408,9 @@ void GameSolver::job_host(int r) {
     if (check_nv_lead && n_over && abs(nv_leader_.y[i] - st.y) < ny + ext) {
       clear = false;
     }
+    if (pass_bound && !pass_bound_holds(i, st, ext)) {
+      clear = false;  // a leader that moves over now could no longer be avoided
+    }
     const bool in_target = alpha < 0 ? st.y + reach > line : st.y - reach < line;
     if (gap_rule && (in_target || i == kHorizonSamples - 1)) {
       gap_samples = static_cast<uint8_t>(gap_samples | (1U << i));
@@ -413,6 +430,16 @@ void GameSolver::job_host(int r) {
   row_ok_[r] = on_road && clear;  // strategies that leave the road or hit a leader are excluded
   gap_samples_[r] = gap_samples;
   host_row_cost_[r] = cost;
+}
+
+// The pass bound at sample i: behind the leader and within pass_clearance of its rectangle
+// sideways (ext: the host's yawed extra half width), the host can still stop behind it.
+bool GameSolver::pass_bound_holds(int i, const vehicle::State& st, Meters ext) const {
+  const VehicleObs& h = sit_.host;
+  const Meters gap = leader_.x[i] - st.x - (length_of(p_, h) + length_of(p_, sit_.leader)).div_int(2);
+  const Meters reach = (width_of(p_, h) + width_of(p_, sit_.leader)).div_int(2) + ext + p_.pass_clearance;
+  return gap < Meters::zero() || abs(leader_.y[i] - st.y) >= reach ||
+         stop_check(p_, gap, st.v_x - leader_.v[i]);
 }
 
 // Eq. 25 along the prediction at one sample (dx, dv raw Q16, the NV minus the host; dx2, dy2 the

@@ -34,6 +34,9 @@ struct Situation {
   // How long the change in progress has run (0 in a free choice): the predictor's lateral start
   // delay counts from the change's start (docs/model.md, "Game").
   Seconds lc_elapsed;
+  // The leader is itself held back by the next vehicle ahead in its lane (leader_may_change,
+  // scene.hpp): it may change lanes too, so the pass bound applies to a change in progress.
+  bool leader_may_change;
 };
 
 enum class SolutionKind : uint8_t { kNone = 0, kNash = 1, kSecurity = 2 };
@@ -247,6 +250,7 @@ class GameSolver {
   void job_host(int r);
   void job_cells(int r, bool steady_only);
   Radians predictor_steer(const vehicle::State& st, Meters y_target) const;
+  bool pass_bound_holds(int i, const vehicle::State& st, Meters ext) const;
   int64_t host_sample_cost(int8_t alpha, MetersPerSecond2 ax, const vehicle::State& st, int i) const;
   bool trigger_fires(uint32_t dx2, uint32_t dy2, int32_t dx, int32_t dv) const;
   // The solution (equilibrium.cpp): the Nash equilibrium, else the security strategy, else braking.
@@ -267,6 +271,7 @@ class GameSolver {
   bool nv_follows_host_ = false;   // the NV's leader is the HV in lane-change rows
   bool free_choice_ = false;       // alpha not fixed: the lane-change rule and the safe-gap rule apply
   bool reason_ = false;            // the origin-lane leader holds the host back (start)
+  bool leader_counts_ = false;     // the leader is within its range: it enters the host's cost (start)
   bool fires_now_ = false;         // Eq. 25 on the current positions (start)
   bool exhaustive_ = false;        // every row evaluated (solve_exhaustive)
   bool prune_ = false;             // free choice with a side: only the played rows are evaluated

@@ -99,6 +99,9 @@ struct Params {
   MetersPerSecond2 abort_decel;  // > 0, braking assumed for an abort
   Seconds abort_t_react;         // dead time before that braking acts
   Meters abort_margin;           // bumper gap left after the stop
+  // The pass bound of a change in progress: within this lateral clearance of the origin-lane
+  // leader, and behind it, the host keeps the stop check's gap to it.
+  Meters pass_clearance;
   // The safe-gap rule (docs/model.md, "Safe-gap rule"): the rear vehicle's reaction and braking,
   // the front vehicle's braking, the gap that always remains; 1/(2b) folded for a division-free test.
   Seconds gap_t_react;
@@ -128,7 +131,8 @@ enum class ParamsCheck : uint8_t {
   kCostFormat,   // the worst horizon sum of a cost at kSpeedLimitMax exceeds kCostBound
   kPredictor,    // pred_v_min < 1 m/s (its reciprocal must fit Q16 below 1), pred_v_lat_max not positive,
                  // pred_lat_delay outside [0, 3] s
-  kSafetyRules,  // a negative margin, abort_decel outside [0.5, 10], abort_t_react outside [0, 5]
+  kSafetyRules,  // a negative margin or pass_clearance, abort_decel outside [0.5, 10], abort_t_react
+                 // outside [0, 5]
   kGapRule,      // gap_t_react outside [0, 5], a gap deceleration outside [0.5, 10], a negative gap_min,
                  // lc_reason_dv outside [0, v_max], lc_reason_time or lc_hold_time outside [0, 60],
                  // lc_reason_headway outside [0, lc_reason_time), keep_right not 0 or 1
@@ -156,7 +160,7 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
     return ParamsCheck::kPredictor;
   }
   if (d.overlap_margin_x < 0.0 || d.overlap_margin_y < 0.0 || d.abort_decel < 0.5 || d.abort_decel > 10.0 ||
-      d.abort_t_react < 0.0 || d.abort_t_react > 5.0 || d.abort_margin < 0.0) {
+      d.abort_t_react < 0.0 || d.abort_t_react > 5.0 || d.abort_margin < 0.0 || d.pass_clearance < 0.0) {
     return ParamsCheck::kSafetyRules;
   }
   if (d.gap_t_react < 0.0 || d.gap_t_react > 5.0 || d.gap_rear_decel < 0.5 || d.gap_rear_decel > 10.0 ||
@@ -214,6 +218,7 @@ constexpr Params make_params(const params::Model& m) {
   p.abort_decel = MetersPerSecond2::from_double(d.abort_decel);
   p.abort_t_react = Seconds::from_double(d.abort_t_react);
   p.abort_margin = Meters::from_double(d.abort_margin);
+  p.pass_clearance = Meters::from_double(d.pass_clearance);
   p.gap_t_react = Seconds::from_double(d.gap_t_react);
   p.gap_inv_2b_rear = Q16::from_double(0.5 / d.gap_rear_decel);
   p.gap_inv_2b_front = Q16::from_double(0.5 / d.gap_front_decel);

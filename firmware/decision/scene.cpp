@@ -121,7 +121,7 @@ Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
   return sc;
 }
 
-bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs& leader) {
+bool leader_in_range(const Params& p, const VehicleObs& host, const VehicleObs& leader) {
   if (!leader.valid) {
     return false;
   }
@@ -129,7 +129,31 @@ bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs
   const MetersPerSecond deficit = p.v_max - v_leader;
   const Meters gap = leader.x - host.x - (length_of(p, host) + length_of(p, leader)).div_int(2);
   // what the host at v_max closes in lc_reason_time, or the gap at which it follows the leader
-  return deficit >= p.lc_reason_dv && gap <= deficit * p.lc_reason_time + v_leader * p.lc_reason_headway;
+  return gap <= deficit * p.lc_reason_time + v_leader * p.lc_reason_headway;
+}
+
+bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs& leader) {
+  return leader_in_range(p, host, leader) &&
+         p.v_max - max(leader.v_x, MetersPerSecond::zero()) >= p.lc_reason_dv;
+}
+
+bool leader_may_change(const Params& p, int lane, const VehicleObs& leader,
+                       const VehicleObs (&objects)[kMaxObjects]) {
+  if (!leader.valid) {
+    return false;
+  }
+  int ahead = -1;
+  for (int i = 0; i < kMaxObjects; ++i) {
+    const VehicleObs& o = objects[i];
+    if (o.valid && o.x > leader.x && lane_of(p, o.y) == lane && (ahead < 0 || o.x < objects[ahead].x)) {
+      ahead = i;
+    }
+  }
+  return ahead >= 0 && leader_holds_back(p, leader, objects[ahead]);
+}
+
+MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader) {
+  return leader_holds_back(p, host, lane_leader) ? max(lane_leader.v_x, MetersPerSecond::zero()) : p.v_max;
 }
 
 }  // namespace hlad::decision

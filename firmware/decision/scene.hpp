@@ -53,5 +53,15 @@ Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
 // v_max would close in lc_reason_time plus a following time gap at the leader's speed,
 // (v_max - v_leader) * lc_reason_time + v_leader * lc_reason_headway. No leader: no reason.
 bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs& leader);
+// The leader's range alone (that bumper gap, whatever the leader's speed): beyond it the leader does
+// not yet enter the host's cost (docs/model.md, "Decision rules", "The leader's range").
+bool leader_in_range(const Params& p, const VehicleObs& host, const VehicleObs& leader);
+// Whether the host's leader may start a change of its own: the nearest vehicle ahead of it whose
+// centre is in lane `lane` holds it back by the same rule (leader_holds_back from its place).
+bool leader_may_change(const Params& p, int lane, const VehicleObs& leader,
+                       const VehicleObs (&objects)[kMaxObjects]);
+// The speed a lane offers the host: that of the lane's first vehicle ahead (the NV's leader, or the
+// target-lane leader without an NV) when it holds the host back, else v_max.
+MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader);
 
 }  // namespace hlad::decision

@@ -9,12 +9,6 @@ VehicleObs pick_obs(const VehicleObs (&objects)[kMaxObjects], int index) {
   return index >= 0 && index < kMaxObjects ? objects[index] : none;
 }
 
-// The speed a lane offers the host: that of the lane's first vehicle ahead (the NV's leader, or
-// the target-lane leader without an NV) when it holds the host back, else v_max.
-MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader) {
-  return leader_holds_back(p, host, lane_leader) ? max(lane_leader.v_x, MetersPerSecond::zero()) : p.v_max;
-}
-
 }  // namespace
 
 SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, const Scene& sc,

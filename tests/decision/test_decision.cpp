@@ -53,6 +53,7 @@ rd::Situation rsit(const d::Situation& s) {
   r.alpha_fixed = s.alpha_fixed;
   r.fixed_alpha = s.fixed_alpha;
   r.lc_elapsed = s.lc_elapsed.to_double();
+  r.leader_may_change = s.leader_may_change;
   return r;
 }
 
@@ -198,6 +199,7 @@ static void game_sweep(uint32_t seed, int kStates, bool started, bool lateral = 
       // further across, longer into the change (0-3 s in 10 ms cycles): the lateral start delay
       s.lc_elapsed =
           decltype(s.lc_elapsed)::from_double(0.01 * std::round(75.0 * (s.host.y.to_double() + 3.0)));
+      s.leader_may_change = (n / 2) % 2 == 0;  // half the states: the pass bound applies (both models)
     }
     g_solver.configure(p);
     const d::GameResult fr = g_solver.solve(s);
@@ -727,14 +729,25 @@ static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   // rear vehicle. Row +2, about where the host reaches into the target lane (t = 1 s): host at 11 m
   // and 12 m/s, V2 at 18.5 m, bumper gap 3 m < 12 * 1.0 + 144/8 - 64/8 = 22 m: no room. Row -3
   // falls back first: t = 1 s 8.5 m at 7 m/s, gap 5.5 m >= 7 + 49/8 - 8 = 5.1 m; later the host is
-  // slower still: room. The change goes in behind V2, braking.
+  // slower still: room. But V2 is as slow as the leader: the target lane gains nothing on it, so
+  // there is no reason ("Decision rules", the reason) and the host keeps its lane. V2 at 10 m/s (a
+  // gain of 2 m/s, 6 m ahead): room behind it for the braking rows, and the change goes in there.
   d::Situation s = situation(car(0, -3, 10), car(25, -3, 8), none(), car(10.5, 1, 8));
   const d::GameResult& r = g_solver.solve(s);
-  print_message("V2 6 m ahead at 8 m/s: alpha %d a_x %.1f room %d\n", r.alpha, r.hv_ax.to_double(), r.room);
+  print_message("V2 6 m ahead at 8 m/s: alpha %d a_x %.1f reason %d room %d\n", r.alpha, r.hv_ax.to_double(),
+                r.reason, r.room);
   assert_false(g_solver.row_has_room(13 + 12));
   assert_true(g_solver.row_has_room(13 + 2));
-  assert_int_equal(r.alpha, -1);
-  assert_true(g_solver.row_has_room(13 + static_cast<int>(std::lround((r.hv_ax.to_double() + 4.0) * 2.0))));
+  assert_false(r.reason);
+  assert_int_equal(r.alpha, 0);
+  s.nv_leader = car(10.5, 1, 10);
+  const d::GameResult& r2 = g_solver.solve(s);
+  print_message("V2 6 m ahead at 10 m/s: alpha %d a_x %.1f reason %d room %d\n", r2.alpha,
+                r2.hv_ax.to_double(), r2.reason, r2.room);
+  assert_true(r2.reason);
+  assert_false(g_solver.row_has_room(13 + 12));
+  assert_int_equal(r2.alpha, -1);
+  assert_true(g_solver.row_has_room(13 + static_cast<int>(std::lround((r2.hv_ax.to_double() + 4.0) * 2.0))));
 }
 
 // The predictor's lateral start delay (docs/model.md, "Game"): a lane-change row holds the host's
@@ -769,6 +782,33 @@ static void test_predictor_lateral_start_delay(void**) {
     g_solver.solve(s);
     assert_true(g_solver.host_y(13 + 8, 0).to_double() > -3.0 + 0.05);
   }
+}
+
+// The pass bound (docs/model.md, "Decision rules"): a change in progress past a leader that is
+// itself held back keeps the host able to stop behind it while within pass_clearance of it
+// sideways. Hand-derived (SUMO traffic, docs/traffic.md): host (0,-3) 12.4 m/s 0.1 s into a change
+// to the left, leader (14.5,-3) 11.8 m/s (bumper gap 10 m). a_x = +2: at 1.5 s the host is at
+// 20.85 m, 15.4 m/s, its centre about 2 m over (clearance below 1 m with its yaw); the leader at
+// 32.2 m: bumper gap 6.85 m < 3.6 + 3.6^2/8 + 2 = 7.2 m -> out. a_x = 0: closing 0.6 m/s, gap
+// >= 8.2 m > 2.65 m -> in. Without the flag (a leader with nobody ahead, as V3) +2 stays in.
+static void test_pass_bound_limits_the_acceleration_past_a_held_back_leader(void**) {
+  d::Situation s = situation(car(0, -3, 12.4), car(14.5, -3, 11.8), none(), none());
+  s.alpha_fixed = true;
+  s.fixed_alpha = -1;
+  s.lc_elapsed = decltype(s.lc_elapsed)::from_double(0.1);
+  const rd::P rp{hlad::params::kHlmA};
+  g_solver.configure(kA);
+  s.leader_may_change = false;
+  g_solver.solve(s);
+  assert_true(g_solver.row_in_set(13 + 12));
+  s.leader_may_change = true;
+  const d::GameResult r = g_solver.solve(s);
+  assert_false(g_solver.row_in_set(13 + 12));  // a_x = +2
+  assert_true(g_solver.row_in_set(13 + 8));    // a_x = 0
+  assert_true(g_solver.row_in_set(13 + 0));    // braking is never limited by it
+  const rd::Game rg = rd::solve(rp, rsit(s));
+  for (int k = 13; k < 26; ++k) assert_int_equal(g_solver.row_in_set(k), rg.row_ok[k]);
+  assert_true(r.hv_ax.to_double() < 2.0);
 }
 
 // Overlap exclusion extended to the leaders (docs/model.md, "Decision rules"): a lane-keeping strategy
@@ -979,6 +1019,7 @@ int main() {
       cmocka_unit_test(test_predictor_lateral_start_delay),
       cmocka_unit_test(test_all_strategies_excluded_falls_back_to_strongest_braking),
       cmocka_unit_test(test_abort_stop_check_matches_hand_numbers),
+      cmocka_unit_test(test_pass_bound_limits_the_acceleration_past_a_held_back_leader),
       cmocka_unit_test(test_abort_taken_when_it_can_stop_else_change_completes),
       cmocka_unit_test(test_params_check_refuses_unsupported_sets),
   };

@@ -25,7 +25,8 @@ struct Situation {
   bool return_right = false;  // a keep-right return is the reason (alpha_side = +1)
   bool alpha_fixed = false;
   int fixed_alpha = 0;
-  double lc_elapsed = 0;  // how long the change in progress has run (s)
+  double lc_elapsed = 0;           // how long the change in progress has run (s)
+  bool leader_may_change = false;  // the leader is held back by its own leader (the pass bound)
 };
 
 struct P {
@@ -198,12 +199,13 @@ inline double cost(const P& p, double kappa, int alpha, double a, const Traj& se
 
 // The abort rule's stop check: the bumper gap to the origin-lane leader exceeds
 // v_c * t_react + v_c^2 / (2 b) + margin (v_c the closing speed; not closing: any positive gap).
-inline bool can_stop_behind(const P& p, const Car& host, const Car& leader) {
-  if (!leader.valid) return true;
-  const double vc = host.v - leader.v;
-  const double gap = leader.x - host.x - (host.length + leader.length) / 2;
+inline bool stop_check(const P& p, double gap, double vc) {
   if (vc <= 0) return gap > 0;
   return gap > vc * p.d.abort_t_react + vc * vc / (2 * p.d.abort_decel) + p.d.abort_margin;
+}
+inline bool can_stop_behind(const P& p, const Car& host, const Car& leader) {
+  if (!leader.valid) return true;
+  return stop_check(p, leader.x - host.x - (host.length + leader.length) / 2, host.v - leader.v);
 }
 
 // ---- the safe-gap rule (docs/model.md, "Safe-gap rule") ----
@@ -225,12 +227,18 @@ inline bool gap_safe(const P& p, double xa, double va, double la, double xb, dou
 // ---- the lane-change reason (docs/model.md, "Decision rules") ----
 // A leader at v_max - lc_reason_dv or slower whose bumper gap the host at v_max would close within
 // lc_reason_time, or that the host follows within lc_reason_headway at the leader's speed.
-inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
+inline bool leader_in_range(const P& p, const Car& host, const Car& leader) {
   if (!leader.valid) return false;
   const double v = std::max(leader.v, 0.0);
   const double range = (p.r.v_max - v) * p.d.lc_reason_time + v * p.d.lc_reason_headway;
-  const double bumper = leader.x - host.x - (host.length + leader.length) / 2;
-  return p.r.v_max - v >= p.d.lc_reason_dv && bumper <= range;
+  return leader.x - host.x - (host.length + leader.length) / 2 <= range;
+}
+inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
+  return leader_in_range(p, host, leader) && p.r.v_max - std::max(leader.v, 0.0) >= p.d.lc_reason_dv;
+}
+// The speed a lane offers: its first car's when that car would hold the host back, else v_max.
+inline double lane_offer(const P& p, const Car& host, const Car& first) {
+  return leader_holds_back(p, host, first) ? std::max(first.v, 0.0) : p.r.v_max;
 }
 
 // ---- roles in the target lane (paper Sec. II) ----
@@ -338,7 +346,13 @@ inline Game solve(const P& p, const Situation& s) {
   Car hnow = s.host;
   hnow.v = std::clamp(hnow.v, 0.0, p.r.v_max);
   const bool free = !s.alpha_fixed;
-  const bool reason = free && s.alpha_side != 0 && (s.return_right || leader_holds_back(p, hnow, s.leader));
+  // The reason: the leader holds the host back and the target lane (its first car ahead, the NV's
+  // leader) gains lc_reason_dv on it; or the keep-right return.
+  const bool gains = lane_offer(p, hnow, s.nv_leader) - std::max(s.leader.v, 0.0) >= p.d.lc_reason_dv;
+  const bool reason =
+      free && s.alpha_side != 0 && (s.return_right || (leader_holds_back(p, hnow, s.leader) && gains));
+  // The leader enters the host's cost within its range only.
+  const bool leader_counts = leader_in_range(p, hnow, s.leader);
   g.fires_now =
       nvp && fires(p, s.nv, s.host.x - s.nv.x, s.host.y - s.nv.y, ttc(p, s.host.x, hnow.v, s.nv.x, s.nv.v));
   // The safe-gap rule's NV holds its speed.
@@ -375,10 +389,19 @@ inline Game solve(const P& p, const Situation& s) {
     const double line = s.y_lane - 2.0 * alpha;
     bool checked[kN] = {};
     bool meets_leader = false;
+    // The pass bound (the accelerating rows of a change in progress past a leader held back by its
+    // own): behind that leader and within pass_clearance of its rectangle sideways, the host must
+    // still be able to stop behind it.
+    const bool pass_bound = alpha != 0 && s.alpha_fixed && s.leader_may_change && s.leader.valid && a > 0;
     if (ok)
       for (int i = 0; i < kN; ++i) {
         if (s.leader.valid && overlap(s.leader, i > 0 ? lead.x[i - 1] : s.leader.x, lead.x[i], lead.y[i], i))
           meets_leader = true;
+        const double bumper = lead.x[i] - ht.x[i] - (s.host.length + s.leader.length) / 2;
+        if (pass_bound && bumper >= 0 &&
+            std::fabs(lead.y[i] - ht.y[i]) < reach(i) + s.leader.width / 2 + p.d.pass_clearance &&
+            !stop_check(p, bumper, ht.v[i] - lead.v[i]))
+          ok = false;
         if (alpha != 0 && s.nv_leader.valid &&
             overlap(s.nv_leader, i > 0 ? nlead.x[i - 1] : s.nv_leader.x, nlead.x[i], nlead.y[i], i))
           ok = false;
@@ -421,7 +444,7 @@ inline Game solve(const P& p, const Situation& s) {
         g.room[r] = f && gap_ok;
       }
       P ph = p;
-      g.H[r][c] = cost(ph, s.host.kappa, alpha, a, ht, s.leader.valid ? &lead : nullptr,
+      g.H[r][c] = cost(ph, s.host.kappa, alpha, a, ht, leader_counts ? &lead : nullptr,
                        (nvp && alpha != 0) ? &nvt[c] : nullptr);
       if (nvp) {
         const bool follows = alpha != 0 && s.host.x >= s.nv.x;
