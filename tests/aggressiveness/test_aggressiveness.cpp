@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "firmware/aggressiveness/aggressiveness.hpp"
+#include "hlad/kappa_table.hpp"
 #include "tests/cmocka_cxx.hpp"
 #include "tools/gen/fuzzy_mamdani.hpp"
 
@@ -68,6 +69,29 @@ static void test_table_matches_exact_inference_within_0_005_on_dense_grid(void**
   std::printf("table vs exact on %d x %d: worst %.5f at v=%.3f |r|=%.4f, mean %.6f\n", kDenseV, kDenseR,
               worst, wv, wr, sum / (kDenseV * kDenseR));
   assert_true(worst <= kTableTol);
+}
+
+static void test_every_node_reads_the_exact_inference_in_q14(void** /*state*/) {
+  // The stored form (indices into the distinct values) read back node by node: each is the exact
+  // inference at the node rounded to Q14, so the lookup interpolates the same values for every
+  // input as a plain table of them would. Beyond the triangle the read is defined (0).
+  namespace tbl = agg::table;
+  int wrong = 0;
+  for (int i = 0; i <= tbl::kVIntervals; ++i) {
+    for (int j = 0; j <= tbl::kRIntervals; ++j) {
+      const double k =
+          fz::kappa_inference(tbl::kVMax * i / tbl::kVIntervals, tbl::kRMax * j / tbl::kRIntervals);
+      wrong += tbl::node(i, j) == std::lround(k * (1 << tbl::kFracBits)) ? 0 : 1;
+    }
+  }
+  std::printf("nodes read back: %d of %d differ from the exact inference in Q14; table %u B\n", wrong,
+              (tbl::kVIntervals + 1) * (tbl::kRIntervals + 1), tbl::kFlashBytes);
+  assert_int_equal(wrong, 0);
+  for (int o : {-1, tbl::kVIntervals + 1, 1000}) {
+    assert_int_equal(tbl::node(o, o), 0);
+  }
+  assert_int_equal(tbl::node(-1, 0), 0);
+  assert_int_equal(tbl::node(0, -1), 0);
 }
 
 static void test_table_matches_exact_inference_at_cell_centres(void** /*state*/) {
@@ -323,6 +347,7 @@ static void test_track_bank_full_returns_unfiltered_kappa_and_keeps_known_tracks
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_table_matches_exact_inference_within_0_005_on_dense_grid),
+      cmocka_unit_test(test_every_node_reads_the_exact_inference_in_q14),
       cmocka_unit_test(test_table_matches_exact_inference_at_cell_centres),
       cmocka_unit_test(test_table_is_exact_on_the_rule_peaks),
       cmocka_unit_test(test_override_gives_exactly_one_at_or_beyond_the_maxima),
