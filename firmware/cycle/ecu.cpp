@@ -32,24 +32,48 @@ static_assert(sv::kChecks[sv::kEgoMotion].loss == sv::Loss::kFault &&
 
 // Length, E2E and counter facts of one frame (the message's signals are added by the caller).
 template <typename M>
-bool decode(const hal::CanFrame& f, M* out, sv::FrameFacts* facts) {
+bool decode(const hal::CanFrame& f, M* out, sv::FrameFacts* facts, uint32_t id = M::kId) {
   facts->dlc = f.dlc;
   if (f.dlc != M::kLength) {
     return false;
   }
   const can::DecodeStatus st = can::unpack(f.data, f.dlc, out);
-  facts->checksum_ok = can::e2e_checksum_ok(M::kId, f.data, f.dlc);
+  facts->checksum_ok = can::e2e_checksum_ok(id, f.data, f.dlc);
   facts->codec_in_range = st == can::DecodeStatus::kOk;
   facts->counter = out->counter;
   return st != can::DecodeStatus::kBadLength;
 }
 
-// An object slot's motion (M: VEH_ObjMotion_k) or info (VEH_ObjInfo_k) frame into a staged copy
-// of the slot: the caller keeps it only when the frame is accepted.
-template <typename M>
+// The object slots' frames: VEH_ObjMotion_k and VEH_ObjInfo_k have one signal layout for every
+// slot k and differ only in their ids (the DBC; test_can_codec decodes every slot's frames alike),
+// so slot 0's decoders serve all four slots, with the frame's own id in the E2E check.
+using ObjMotion = can::VehObjMotion0;
+using ObjInfo = can::VehObjInfo0;
+constexpr uint32_t kObjMotionIds[] = {can::VehObjMotion0::kId, can::VehObjMotion1::kId,
+                                      can::VehObjMotion2::kId, can::VehObjMotion3::kId};
+constexpr uint32_t kObjInfoIds[] = {can::VehObjInfo0::kId, can::VehObjInfo1::kId, can::VehObjInfo2::kId,
+                                    can::VehObjInfo3::kId};
+static_assert(sizeof kObjMotionIds / sizeof kObjMotionIds[0] == sv::kObjectSlots &&
+                  sizeof kObjInfoIds / sizeof kObjInfoIds[0] == sv::kObjectSlots,
+              "one motion and one info frame per object slot");
+template <typename A, typename B>
+constexpr bool same_frame_shape() {
+  return sizeof(A) == sizeof(B) && A::kLength == B::kLength && A::kHasE2E == B::kHasE2E &&
+         A::kSecured == B::kSecured && A::kTimeoutMs == B::kTimeoutMs;
+}
+static_assert(same_frame_shape<ObjMotion, can::VehObjMotion1>() &&
+                  same_frame_shape<ObjMotion, can::VehObjMotion2>() &&
+                  same_frame_shape<ObjMotion, can::VehObjMotion3>() &&
+                  same_frame_shape<ObjInfo, can::VehObjInfo1>() &&
+                  same_frame_shape<ObjInfo, can::VehObjInfo2>() &&
+                  same_frame_shape<ObjInfo, can::VehObjInfo3>(),
+              "the object slots' frames share slot 0's shape");
+
+// An object slot's motion or info frame into a staged copy of the slot: the caller keeps it only
+// when the frame is accepted.
 bool decode_obj_motion(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFacts* facts) {
-  M m{};
-  const bool ok = decode(f, &m, facts);
+  ObjMotion m{};
+  const bool ok = decode(f, &m, facts, f.id);
   facts->occupied = m.valid;
   facts->signal[0] = m.dx;
   facts->signal[1] = m.dy;
@@ -62,10 +86,9 @@ bool decode_obj_motion(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameF
   return ok;
 }
 
-template <typename M>
 bool decode_obj_info(const hal::CanFrame& f, Ecu::ObjectSlot* slot, sv::FrameFacts* facts) {
-  M m{};
-  const bool ok = decode(f, &m, facts);
+  ObjInfo m{};
+  const bool ok = decode(f, &m, facts, f.id);
   facts->occupied = m.track_id != 0U;
   facts->signal[0] = m.yaw_rate;
   facts->signal[1] = m.length;
@@ -252,13 +275,8 @@ void Ecu::on_frame(const hal::CanFrame& f, uint64_t now_us) {
     on_sync(f);
     return;
   }
-  // The object list, one row per slot k: VEH_ObjMotion_k and VEH_ObjInfo_k.
-  static_assert(sv::kObjectSlots == 4, "one row per object slot below");
-  const bool known = on_vehicle_frame(f, now_us) ||
-                     on_object_frame<0, can::VehObjMotion0, can::VehObjInfo0>(f, now_us) ||
-                     on_object_frame<1, can::VehObjMotion1, can::VehObjInfo1>(f, now_us) ||
-                     on_object_frame<2, can::VehObjMotion2, can::VehObjInfo2>(f, now_us) ||
-                     on_object_frame<3, can::VehObjMotion3, can::VehObjInfo3>(f, now_us);
+  // The object list: VEH_ObjMotion_k and VEH_ObjInfo_k for each slot k.
+  const bool known = on_vehicle_frame(f, now_us) || on_object_frame(f, now_us);
   if (!known) {
     ++status_.rx_unknown;  // not ours (the filters normally keep these out)
   }
@@ -381,23 +399,24 @@ void Ecu::on_secured_frame(const hal::CanFrame& f, bool authentic, uint64_t now_
   }
 }
 
-// Object slot K's frames (Motion: VEH_ObjMotion_K, Info: VEH_ObjInfo_K); false when f is neither.
-template <int K, typename Motion, typename Info>
+// Object slot k's frames (VEH_ObjMotion_k, VEH_ObjInfo_k); false when f is none of them.
 bool Ecu::on_object_frame(const hal::CanFrame& f, uint64_t now_us) {
-  const bool motion = f.id == Motion::kId;
-  if (!motion && f.id != Info::kId) {
-    return false;
+  for (int k = 0; k < sv::kObjectSlots; ++k) {
+    const bool motion = f.id == kObjMotionIds[k];
+    if (!motion && f.id != kObjInfoIds[k]) {
+      continue;
+    }
+    sv::FrameFacts facts;
+    ObjectSlot slot = in_.obj[k];
+    const bool ok = motion ? decode_obj_motion(f, &slot, &facts) : decode_obj_info(f, &slot, &facts);
+    const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + k);
+    if (accept(m, facts, ok, now_us)) {
+      slot.motion_seq = static_cast<uint8_t>(slot.motion_seq + (motion ? 1U : 0U));
+      in_.obj[k] = slot;
+    }
+    return true;
   }
-  sv::FrameFacts facts;
-  ObjectSlot slot = in_.obj[K];
-  const bool ok =
-      motion ? decode_obj_motion<Motion>(f, &slot, &facts) : decode_obj_info<Info>(f, &slot, &facts);
-  const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + K);
-  if (accept(m, facts, ok, now_us)) {
-    slot.motion_seq = static_cast<uint8_t>(slot.motion_seq + (motion ? 1U : 0U));
-    in_.obj[K] = slot;
-  }
-  return true;
+  return false;
 }
 
 // ---- the cycle --------------------------------------------------------------------------------

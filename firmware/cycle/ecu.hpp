@@ -256,7 +256,6 @@ class Ecu {
   void stage_secured(const hal::CanFrame& f, uint64_t now_us);
   void verify_staged(uint64_t now_us);
   void on_secured_frame(const hal::CanFrame& f, bool authentic, uint64_t now_us);
-  template <int K, typename Motion, typename Info>
   bool on_object_frame(const hal::CanFrame& f, uint64_t now_us);
   // The supervisor's verdict on one frame; true when it was accepted and decoded.
   bool accept(supervisor::Msg m, const supervisor::FrameFacts& facts, bool decoded, uint64_t now_us);

@@ -414,6 +414,53 @@ void test_bus_load_at_the_dbc_cycle_times(void**) {
 
 }  // namespace
 
+// --- the object slots ---------------------------------------------------------------------
+
+// The ECU decodes every object slot's frames with slot 0's decoders (firmware/cycle/ecu.cpp): the
+// four VEH_ObjMotion_k (VEH_ObjInfo_k) must decode any payload to the same signals and status.
+template <typename M>
+bool same_motion(const uint8_t (&d)[8], uint8_t dlc, const VehObjMotion0& ref, DecodeStatus ref_st) {
+  M m{};
+  const DecodeStatus st = unpack(d, dlc, &m);
+  return st == ref_st && m.dx == ref.dx && m.dy == ref.dy && m.vx == ref.vx && m.track_id == ref.track_id &&
+         m.valid == ref.valid && m.counter == ref.counter && m.checksum == ref.checksum;
+}
+template <typename M>
+bool same_info(const uint8_t (&d)[8], uint8_t dlc, const VehObjInfo0& ref, DecodeStatus ref_st) {
+  M m{};
+  const DecodeStatus st = unpack(d, dlc, &m);
+  return st == ref_st && m.yaw_rate == ref.yaw_rate && m.length == ref.length && m.width == ref.width &&
+         m.track_id == ref.track_id && m.counter == ref.counter && m.checksum == ref.checksum;
+}
+
+static void test_object_slots_decode_alike(void** /*state*/) {
+  uint32_t x = 12345U;  // LCG payloads, plus all-zero and all-ones frames and every length
+  int differ = 0;
+  for (int n = 0; n < 20000; ++n) {
+    uint8_t d[8];
+    for (auto& b : d) {
+      x = x * 1664525U + 1013904223U;
+      b = n == 0 ? 0x00U : (n == 1 ? 0xFFU : static_cast<uint8_t>(x >> 24));
+    }
+    const uint8_t dlc = static_cast<uint8_t>(n < 9 ? n : 8);
+    VehObjMotion0 m0{};
+    const DecodeStatus sm = unpack(d, dlc, &m0);
+    differ += same_motion<VehObjMotion1>(d, dlc, m0, sm) && same_motion<VehObjMotion2>(d, dlc, m0, sm) &&
+                      same_motion<VehObjMotion3>(d, dlc, m0, sm)
+                  ? 0
+                  : 1;
+    VehObjInfo0 i0{};
+    const DecodeStatus si = unpack(d, dlc, &i0);
+    differ += same_info<VehObjInfo1>(d, dlc, i0, si) && same_info<VehObjInfo2>(d, dlc, i0, si) &&
+                      same_info<VehObjInfo3>(d, dlc, i0, si)
+                  ? 0
+                  : 1;
+  }
+  assert_int_equal(differ, 0);
+  static_assert(VehObjMotion1::kId != VehObjMotion0::kId && VehObjInfo3::kId != VehObjInfo0::kId,
+                "the slots differ in their ids");
+}
+
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_crc8_matches_the_published_check_value_of_123456789),
@@ -432,6 +479,7 @@ int main() {
       cmocka_unit_test(test_every_signal_round_trips_at_min_max_and_random_values),
       cmocka_unit_test(test_message_table_matches_the_can_contract),
       cmocka_unit_test(test_bus_load_at_the_dbc_cycle_times),
+      cmocka_unit_test(test_object_slots_decode_alike),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
