@@ -44,6 +44,12 @@ constexpr Cell cell(int64_t pos, int intervals) {
   return Cell{static_cast<int>(i), pos & (kOneQ16 - 1)};
 }
 
+// One node of the table, out of line: its decoding (firmware/aggressiveness/README.md) inlined at
+// the four corners would cost 0.5 KB of flash for about 30 instructions a lookup.
+[[gnu::noinline]] int64_t node(int i, int j) {
+  return tbl::node(i, j);
+}
+
 }  // namespace
 
 Q16 kappa_lookup(MetersPerSecond v, RadiansPerSecond r) {
@@ -52,7 +58,6 @@ Q16 kappa_lookup(MetersPerSecond v, RadiansPerSecond r) {
   const int64_t v_raw = v.raw() < 0 ? 0 : v.raw();      // negative speed -> standstill
   const Cell cv = cell((v_raw * kVScale) >> kVShift, kNv);
   const Cell cr = cell((static_cast<int64_t>(r_abs.raw()) * kRScale) >> kRShift, kNr);
-  const auto node = [](int i, int j) -> int64_t { return tbl::node(i, j); };
   // Bilinear: along v in Q14 * Q16 = Q30, then along |r| to Q46, one rounding to Q16.
   const int64_t a0 = node(cv.index, cr.index) * kOneQ16 +
                      (node(cv.index + 1, cr.index) - node(cv.index, cr.index)) * cv.weight;

@@ -72,9 +72,10 @@ static void test_table_matches_exact_inference_within_0_005_on_dense_grid(void**
 }
 
 static void test_every_node_reads_the_exact_inference_in_q14(void** /*state*/) {
-  // The stored form (indices into the distinct values) read back node by node: each is the exact
-  // inference at the node rounded to Q14, so the lookup interpolates the same values for every
-  // input as a plain table of them would. Beyond the triangle the read is defined (0).
+  // The stored form (blocks alike up to symmetries stored once, indices into their values) read
+  // back node by node: each is the exact inference at the node rounded to Q14, so the lookup
+  // interpolates the same values for every input as a plain table of them would. Outside the grid
+  // the read is 0.
   namespace tbl = agg::table;
   int wrong = 0;
   for (int i = 0; i <= tbl::kVIntervals; ++i) {
@@ -89,9 +90,9 @@ static void test_every_node_reads_the_exact_inference_in_q14(void** /*state*/) {
   assert_int_equal(wrong, 0);
   for (int o : {-1, tbl::kVIntervals + 1, 1000}) {
     assert_int_equal(tbl::node(o, o), 0);
+    assert_int_equal(tbl::node(o, 0), 0);
+    assert_int_equal(tbl::node(0, o), 0);
   }
-  assert_int_equal(tbl::node(-1, 0), 0);
-  assert_int_equal(tbl::node(0, -1), 0);
 }
 
 static void test_table_matches_exact_inference_at_cell_centres(void** /*state*/) {

@@ -1,9 +1,10 @@
 // hlad-kappagen: builds the firmware's aggressiveness table (docs/model.md, "Aggressiveness") from the exact
 // Mamdani inference (tools/gen/fuzzy_mamdani.hpp) and checks it before writing it.
 //   hlad-kappagen OUT.hpp --nv NV --nr NR [--tol 0.005]
-//       kappa on a uniform (NV+1) x (NR+1) node grid over [0, 20] m/s x [0, 0.24] rad/s, as Q14
-//       int16 (const data, flash). Fails (exit 1, nothing written) if the worst bilinear error
-//       against the exact inference on the dense 400 x 240 grid exceeds --tol.
+//       kappa on a uniform (NV+1) x (NR+1) node grid over [0, 20] m/s x [0, 0.24] rad/s, Q14
+//       values (const data, flash) in the block form below where the grid allows it, else as
+//       int16 (the triangle when symmetric). Fails (exit 1, nothing written) if the worst bilinear
+//       error against the exact inference on the dense 400 x 240 grid exceeds --tol.
 //   hlad-kappagen --search [--tol 0.005]
 //       the measurement that chose NV and NR: for node counts that are multiples of 4 (so nodes
 //       fall on the membership functions' breakpoints 5 m/s and 0.06 rad/s), the worst error, and
@@ -138,6 +139,149 @@ int search(double tol) {
   return 0;
 }
 
+// The block form. The membership functions' peaks fall on every kBlockParts-th part of each
+// axis, so the grid splits into kBlockParts x kBlockParts blocks of (n/kBlockParts + 1)^2 nodes
+// (neighbours share their edge nodes), each between four rule peaks. Several blocks are the same
+// up to a swap of the axes and flips (the rule base's symmetries): one block of each class is
+// stored, as its triangle when it is itself symmetric, each node a few-bit index into that
+// class's own sorted values. A block's form maps its (a, b) to its class's stored block: swap,
+// then a -> kBlock - a, then b -> kBlock - b; the triangle keeps a <= b.
+constexpr int kBlockParts = 4;
+constexpr unsigned kSwap = 1U, kFlipA = 2U, kFlipB = 4U, kTriangle = 8U;
+
+struct BlockCode {
+  int block = 0;  // intervals per block
+  struct Form {
+    int bit_offset, value_offset, bits;
+    unsigned form;
+  };
+  std::vector<Form> forms;  // kBlockParts^2, row-major by v's block
+  std::vector<int> values;  // every class's sorted values, one after the other
+  std::vector<uint8_t> bytes;
+  int classes = 0;
+
+  int read(int i, int j) const {  // exactly what the generated node() does
+    const int bi = std::min(i / block, kBlockParts - 1), bj = std::min(j / block, kBlockParts - 1);
+    const Form& f = forms[static_cast<size_t>(bi * kBlockParts + bj)];
+    int a = i - bi * block, b = j - bj * block;
+    if (f.form & kSwap) std::swap(a, b);
+    if (f.form & kFlipA) a = block - a;
+    if (f.form & kFlipB) b = block - b;
+    if ((f.form & kTriangle) && a > b) std::swap(a, b);
+    const int idx = (f.form & kTriangle) ? a * (2 * (block + 1) - a + 1) / 2 + (b - a) : a * (block + 1) + b;
+    const int at = f.bit_offset + idx * f.bits;
+    const unsigned w =
+        bytes[static_cast<size_t>(at >> 3)] | (unsigned{bytes[static_cast<size_t>((at >> 3) + 1)]} << 8);
+    return values[static_cast<size_t>(f.value_offset +
+                                      static_cast<int>((w >> (at & 7)) & ((1U << f.bits) - 1U)))];
+  }
+};
+
+// The block form of t, or false when t has not the shape for it (square grid, parts that divide
+// it, at most 9 bits an index so that two bytes hold one) or a node would not read back.
+bool block_code(const Table& t, BlockCode* out) {
+  if (t.nv != t.nr || t.nv % kBlockParts != 0) return false;
+  BlockCode c;
+  c.block = t.nv / kBlockParts;
+  const int n = c.block;
+  const auto at = [&](int bi, int bj, int a, int b) { return t.at(bi * n + a, bj * n + b); };
+  struct Class {
+    int bi, bj;  // the stored block
+    bool triangle;
+  };
+  std::vector<Class> classes;
+  std::vector<int> class_of;
+  for (int bi = 0; bi < kBlockParts; ++bi) {
+    for (int bj = 0; bj < kBlockParts; ++bj) {
+      BlockCode::Form f{0, 0, 0, 0U};
+      int found = -1;
+      for (size_t k = 0; k < classes.size() && found < 0; ++k) {
+        for (unsigned form = 0; form < 8U && found < 0; ++form) {
+          bool same = true;
+          for (int a = 0; a <= n && same; ++a) {
+            for (int b = 0; b <= n && same; ++b) {
+              int ca = a, cb = b;
+              if (form & kSwap) std::swap(ca, cb);
+              if (form & kFlipA) ca = n - ca;
+              if (form & kFlipB) cb = n - cb;
+              same = at(bi, bj, a, b) == at(classes[k].bi, classes[k].bj, ca, cb);
+            }
+          }
+          if (same) {
+            found = static_cast<int>(k);
+            f.form = form | (classes[k].triangle ? kTriangle : 0U);
+          }
+        }
+      }
+      if (found < 0) {
+        bool sym = true;
+        for (int a = 0; a <= n && sym; ++a) {
+          for (int b = 0; b < a && sym; ++b) sym = at(bi, bj, a, b) == at(bi, bj, b, a);
+        }
+        classes.push_back(Class{bi, bj, sym});
+        found = static_cast<int>(classes.size()) - 1;
+        f.form = sym ? kTriangle : 0U;
+      }
+      class_of.push_back(found);
+      c.forms.push_back(f);
+    }
+  }
+  // Each class's values and indices.
+  std::vector<BlockCode::Form> class_form;
+  std::vector<std::pair<int, int>> bits_at;  // (bit position, index) to write
+  int bit = 0;
+  for (const Class& k : classes) {
+    std::vector<int> stored;
+    for (int a = 0; a <= n; ++a) {
+      for (int b = k.triangle ? a : 0; b <= n; ++b) stored.push_back(at(k.bi, k.bj, a, b));
+    }
+    std::vector<int> v(stored);
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    int bits = 1;
+    while ((1 << bits) < static_cast<int>(v.size())) ++bits;
+    if (bits > 9) return false;
+    class_form.push_back(BlockCode::Form{bit, static_cast<int>(c.values.size()), bits, 0U});
+    for (int s : stored) {
+      const int idx = static_cast<int>(std::lower_bound(v.begin(), v.end(), s) - v.begin());
+      bits_at.emplace_back(bit, idx);
+      bit += bits;
+    }
+    c.values.insert(c.values.end(), v.begin(), v.end());
+  }
+  if (bit >= (1 << 16) || c.values.size() >= (1U << 16)) return false;  // the uint16 offsets
+  c.bytes.assign(static_cast<size_t>((bit + 7) / 8 + 1), 0);            // + the read window's pad byte
+  for (size_t k = 0; k < bits_at.size(); ++k) {
+    const int width =
+        k + 1 < bits_at.size() ? bits_at[k + 1].first - bits_at[k].first : bit - bits_at[k].first;
+    for (int b = 0; b < width; ++b) {
+      if ((bits_at[k].second >> b) & 1) {
+        const int p = bits_at[k].first + b;
+        c.bytes[static_cast<size_t>(p >> 3)] |= static_cast<uint8_t>(1U << (p & 7));
+      }
+    }
+  }
+  for (size_t b = 0; b < c.forms.size(); ++b) {
+    const BlockCode::Form& k = class_form[static_cast<size_t>(class_of[b])];
+    c.forms[b].bit_offset = k.bit_offset;
+    c.forms[b].value_offset = k.value_offset;
+    c.forms[b].bits = k.bits;
+  }
+  c.classes = static_cast<int>(classes.size());
+  // Every node of the grid read back the way node() reads it.
+  for (int i = 0; i <= t.nv; ++i) {
+    for (int j = 0; j <= t.nr; ++j) {
+      if (c.read(i, j) != t.at(i, j)) {
+        std::fprintf(stderr, "hlad-kappagen: block form reads node (%d, %d) as %d, not %d\n", i, j,
+                     c.read(i, j), t.at(i, j));
+        return false;
+      }
+    }
+  }
+  *out = c;
+  return true;
+}
+
 int write(const char* path, int nv, int nr, double tol) {
   const Table t = build(nv, nr);
   const Dense d = dense_exact();
@@ -158,46 +302,11 @@ int write(const char* path, int nv, int nr, double tol) {
     }
   }
   const int nodes = symmetric ? (nv + 1) * (nv + 2) / 2 : (nv + 1) * (nr + 1);
-  // The stored nodes in order (the triangle row by row, or every node).
-  std::vector<int> stored;
-  for (int i = 0; i <= nv; ++i) {
-    for (int j = symmetric ? i : 0; j <= nr; ++j) stored.push_back(t.at(i, j));
-  }
-  // The triangle holds few distinct values (the centroid of a handful of clipped output sets):
-  // each node is a kIndexBits-bit index into their sorted list, read through a 16-bit window.
-  std::vector<int> values(stored);
-  std::sort(values.begin(), values.end());
-  values.erase(std::unique(values.begin(), values.end()), values.end());
-  int bits = 1;
-  while ((1 << bits) < static_cast<int>(values.size())) ++bits;
-  const bool packed = symmetric && bits <= 9;  // (bit & 7) + bits <= 16: two bytes hold an index
-  std::vector<uint8_t> index_bytes(static_cast<size_t>((nodes * bits + 7) / 8 + 1), 0);  // + the window's pad
-  if (packed) {
-    for (int k = 0; k < nodes; ++k) {
-      const int idx = static_cast<int>(
-          std::lower_bound(values.begin(), values.end(), stored[static_cast<size_t>(k)]) - values.begin());
-      for (int b = 0; b < bits; ++b) {
-        if ((idx >> b) & 1) {
-          const int at = k * bits + b;
-          index_bytes[static_cast<size_t>(at >> 3)] |= static_cast<uint8_t>(1U << (at & 7));
-        }
-      }
-    }
-    // The packed form read back the way node() reads it gives every stored node exactly.
-    for (int k = 0; k < nodes; ++k) {
-      const int at = k * bits;
-      const unsigned w = index_bytes[static_cast<size_t>(at >> 3)] |
-                         (static_cast<unsigned>(index_bytes[static_cast<size_t>((at >> 3) + 1)]) << 8);
-      const int idx = static_cast<int>((w >> (at & 7)) & ((1U << bits) - 1U));
-      if (values[static_cast<size_t>(idx)] != stored[static_cast<size_t>(k)]) {
-        std::fprintf(stderr, "hlad-kappagen: packed node %d reads %d, not %d\n", k,
-                     values[static_cast<size_t>(idx)], stored[static_cast<size_t>(k)]);
-        return 1;
-      }
-    }
-  }
-  const int flash_bytes =
-      packed ? static_cast<int>(values.size()) * 2 + static_cast<int>(index_bytes.size()) : nodes * 2;
+  BlockCode code;
+  const bool packed = block_code(t, &code);
+  const int flash_bytes = packed ? static_cast<int>(code.values.size()) * 2 +
+                                       static_cast<int>(code.bytes.size()) + kBlockParts * kBlockParts * 6
+                                 : nodes * 2;
   std::ofstream out(path);
   if (!out) {
     std::fprintf(stderr, "%s: cannot write\n", path);
@@ -224,40 +333,63 @@ int write(const char* path, int nv, int nr, double tol) {
                 kDenseV, kDenseR, err, flash_bytes);
   out << line;
   if (packed) {
-    out << "// Symmetric: node(i, j) = node(j, i) was checked on every node; row i of the triangle\n"
-           "// holds j = i .. kRIntervals and starts at i * (2 * (kRIntervals + 1) - i + 1) / 2.\n"
-           "// Triangle node k is the kIndexBits-bit index at bit k * kIndexBits (least significant\n"
-           "// bit first) into kKappaQ14Values; the generator read every node back before writing.\n"
+    out << "// Block form: the grid's kBlockParts x kBlockParts blocks of kBlock + 1 nodes a side (edges\n"
+           "// shared) between the rule peaks; the blocks alike up to a swap of the axes and flips share\n"
+           "// one stored block. A block's form maps its node (a, b) to the stored one (swap, then\n"
+           "// a -> kBlock - a, then b -> kBlock - b; kTriangle: a <= b, the stored block is symmetric),\n"
+           "// whose index (bits wide, at bit_offset, least significant bit first) selects one of the\n"
+           "// class's sorted values from value_offset. The generator read every node back before writing.\n"
            "inline constexpr bool kSymmetric = true;\n";
     std::snprintf(line, sizeof line,
-                  "inline constexpr int kNodes = %d;\ninline constexpr int kIndexBits = %d;\n\n", nodes,
-                  bits);
+                  "inline constexpr int kBlockParts = %d;\ninline constexpr int kBlock = %d;  // intervals\n"
+                  "inline constexpr int kBlockClasses = %d;\n"
+                  "inline constexpr unsigned kSwap = %uU, kFlipA = %uU, kFlipB = %uU, kTriangle = %uU;\n\n",
+                  kBlockParts, code.block, code.classes, kSwap, kFlipA, kFlipB, kTriangle);
     out << line;
+    out << "struct BlockForm {\n  uint16_t bit_offset;\n  uint16_t value_offset;\n  uint8_t bits;\n  uint8_t "
+           "form;\n};\n\n";
+    std::snprintf(line, sizeof line, "inline constexpr BlockForm kBlockForms[%d] = {\n",
+                  kBlockParts * kBlockParts);
+    out << line;
+    for (const auto& f : code.forms) {
+      std::snprintf(line, sizeof line, "    {%d, %d, %d, %u},\n", f.bit_offset, f.value_offset, f.bits,
+                    f.form);
+      out << line;
+    }
+    out << "};\n\n";
     std::snprintf(line, sizeof line, "inline constexpr int16_t kKappaQ14Values[%d] = {",
-                  static_cast<int>(values.size()));
+                  static_cast<int>(code.values.size()));
     out << line;
-    for (size_t k = 0; k < values.size(); ++k) {
-      std::snprintf(line, sizeof line, "%s%d,", k % 16 == 0 ? "\n    " : " ", values[k]);
+    for (size_t k = 0; k < code.values.size(); ++k) {
+      std::snprintf(line, sizeof line, "%s%d,", k % 16 == 0 ? "\n    " : " ", code.values[k]);
       out << line;
     }
     std::snprintf(line, sizeof line, "\n};\n\ninline constexpr uint8_t kKappaIndex[%d] = {",
-                  static_cast<int>(index_bytes.size()));
+                  static_cast<int>(code.bytes.size()));
     out << line;
-    for (size_t k = 0; k < index_bytes.size(); ++k) {
-      std::snprintf(line, sizeof line, "%s%d,", k % 24 == 0 ? "\n    " : " ", index_bytes[k]);
+    for (size_t k = 0; k < code.bytes.size(); ++k) {
+      std::snprintf(line, sizeof line, "%s%d,", k % 24 == 0 ? "\n    " : " ", code.bytes[k]);
       out << line;
     }
     out << "\n};\n\n"
+           "// Node (i, j) for 0 <= i <= kVIntervals, 0 <= j <= kRIntervals; 0 outside the grid.\n"
            "constexpr int16_t node(int i, int j) {\n"
-           "  const int a = i < j ? i : j;\n"
-           "  const int b = i < j ? j : i;\n"
-           "  const unsigned k = static_cast<unsigned>(a * (2 * (kRIntervals + 1) - a + 1) / 2 + (b - a));\n"
-           "  // k is in range for 0 <= i, j <= kRIntervals; the test keeps the read defined for any i, j.\n"
-           "  if (k >= static_cast<unsigned>(kNodes)) return 0;\n"
-           "  const unsigned at = k * static_cast<unsigned>(kIndexBits);\n"
+           "  if (i < 0 || j < 0 || i > kVIntervals || j > kRIntervals) return 0;\n"
+           "  const int bi = i / kBlock < kBlockParts ? i / kBlock : kBlockParts - 1;\n"
+           "  const int bj = j / kBlock < kBlockParts ? j / kBlock : kBlockParts - 1;\n"
+           "  const BlockForm& f = kBlockForms[bi * kBlockParts + bj];\n"
+           "  int a = i - bi * kBlock;\n"
+           "  int b = j - bj * kBlock;\n"
+           "  if (f.form & kSwap) {\n    const int x = a;\n    a = b;\n    b = x;\n  }\n"
+           "  if (f.form & kFlipA) a = kBlock - a;\n"
+           "  if (f.form & kFlipB) b = kBlock - b;\n"
+           "  if ((f.form & kTriangle) && a > b) {\n    const int x = a;\n    a = b;\n    b = x;\n  }\n"
+           "  const int idx = (f.form & kTriangle) ? a * (2 * (kBlock + 1) - a + 1) / 2 + (b - a) : a * "
+           "(kBlock + 1) + b;\n"
+           "  const unsigned at = f.bit_offset + static_cast<unsigned>(idx) * f.bits;\n"
            "  const unsigned window = kKappaIndex[at >> 3] | (static_cast<unsigned>(kKappaIndex[(at >> 3) + "
            "1]) << 8);\n"
-           "  return kKappaQ14Values[(window >> (at & 7U)) & ((1U << kIndexBits) - 1U)];\n"
+           "  return kKappaQ14Values[f.value_offset + ((window >> (at & 7U)) & ((1U << f.bits) - 1U))];\n"
            "}\n";
   } else if (symmetric) {
     out << "// Symmetric: node(i, j) = node(j, i) was checked on every node; row i of the triangle\n"
@@ -301,7 +433,7 @@ int write(const char* path, int nv, int nr, double tol) {
   }
   out << "\n}  // namespace hlad::aggressiveness::table\n";
   std::printf("hlad-kappagen: %d x %d nodes, %s, %d bytes, worst error %.5f (tol %.4g)\n", nv + 1, nr + 1,
-              packed ? "symmetric (triangle of indices into its distinct values)"
+              packed ? "blocks alike up to symmetries stored once, indices into their values"
                      : (symmetric ? "symmetric (triangle stored)" : "full"),
               flash_bytes, err, tol);
   return out ? 0 : 1;
