@@ -154,7 +154,9 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   // The far point: the tangent point when it lies within the far preview distance, else the
   // centre line's point at it (seen at kappa L_F / 2 from the lane's tangent).
   const Radians tangent_pt = tangent_angle(in.kappa_per_km, in.inner_edge);
-  const Radians centre_pt = atan_len_kappa(far_len.div_int(2), in.kappa_per_km);
+  const Radians centre_pt = in.kappa_per_km == Q16::zero()
+                                ? Radians::zero()  // atan(0), without L_F / 2
+                                : atan_len_kappa(far_len.div_int(2), in.kappa_per_km);
   const Radians tangent = abs(tangent_pt) < abs(centre_pt) ? tangent_pt : centre_pt;
   o->e_n = clamp(dy - mul<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
   o->theta_n = fx::atan2(dy, near_len) - phi;                                // Eq. 14
@@ -166,7 +168,8 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
     const Radians far_prev = in.y_target == target_prev_
                                  ? far_now_prev_
                                  : fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev_;
-    const Radians change = (far_now - far_prev) - fx::wrap_pi(phi - phi_prev_);
+    const Radians turn = fx::wrap_pi(phi - phi_prev_);  // the heading's change over the step
+    const Radians change = (far_now - far_prev) - turn;
     const RadiansPerSecond raw =
         clamp(mul<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
     const int64_t raw48 = static_cast<int64_t>(raw.raw()) * kQ24ToW48;
@@ -174,7 +177,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
     if (p_.course) {
       // The lateral speed beside the yaw's: dY/dt - v_x phi at the step's middle (Eq. 13's form),
       // in Q41 (v_x times twice the middle yaw, Q16 * Q24 / 2): no per-step rounding to filter.
-      const int64_t twice_mid = int64_t{2} * phi_prev_.raw() + fx::wrap_pi(phi - phi_prev_).raw();
+      const int64_t twice_mid = int64_t{2} * phi_prev_.raw() + turn.raw();
       const int64_t rate41 =
           int64_t{mul<MetersPerSecond>(in.y - y_prev_, p_.inv_dt).raw()} * (int64_t{1} << 25);
       const int64_t lim41 = int64_t{p_.crab_speed_max.raw()} * (int64_t{1} << 25);
@@ -248,7 +251,8 @@ Radians LateralController::brain(Outputs* o) {
   int64_t base = 0;
   for (int i = 0; i < kChannels; ++i) {
     const int64_t base_i = gain_times(p_.g_base[i], s[i], i);
-    star += gain_times(w_.g_A[i] - w_.g_P[i], sl[i], i) + base_i - gain_times(p_.g_base[i], sl[i], i);
+    const int64_t base_sl = sl[i] == s[i] ? base_i : gain_times(p_.g_base[i], sl[i], i);
+    star += gain_times(w_.g_A[i] - w_.g_P[i], sl[i], i) + base_i - base_sl;
     base += base_i;
   }
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
