@@ -39,8 +39,18 @@ Radians tangent_angle(Q16 kappa_per_km, Meters edge) {
 using wide::mul_shift;
 // The filters' and the brain's products: every one is below 2^62 in W48 (the file comment's
 // bounds: states within their clamps times gains <= 1, the sums of A, P, the base law and ES below
-// 2^14 rad), so the 32 x 32 -> 64 form gives mul_shift's result.
-using wide::mul_shift_le32;
+// 2^14 rad), so the 32 x 32 -> 64 form gives mul_shift's result. Each shift here is a constant:
+// one copy per shift with mul_shift_le32 inlined (flatten), whose shifts and masks then fold,
+// instead of one out-of-line copy shifting by a register.
+template <int S>
+[[gnu::flatten]] int64_t mul_shift_le32(int64_t a, int32_t b) {
+  return wide::mul_shift_le32(a, b, S);
+}
+// shift_right_round by a constant, the same way.
+template <int S>
+[[gnu::flatten]] int64_t shift_round(int64_t v) {
+  return fixed_detail::shift_right_round(v, S);
+}
 
 constexpr int64_t kQ24ToW48 = int64_t{1}
                               << (kW48Frac - 24);  // exact widening (multiply: no shift of negatives)
@@ -51,7 +61,7 @@ static_assert(kFrac[1] == kFrac[2], "gain_times: the channels after the first sh
 // g * s / 2^frac_i for a gain g and channel i's raw stimulus s, product below 2^62 (the file
 // comment's bounds), with the channel's shift a constant.
 int64_t gain_times(int64_t g, int32_t s, int i) {
-  return i == 0 ? mul_shift_le32(g, s, kFrac[0]) : mul_shift_le32(g, s, kFrac[1]);
+  return i == 0 ? mul_shift_le32<kFrac[0]>(g, s) : mul_shift_le32<kFrac[1]>(g, s);
 }
 constexpr int64_t kSiNormMax = int64_t{8} << 24;  // |SI| in the normaliser, Q24 (file comment)
 constexpr Radians kThetaNMax =
@@ -66,13 +76,13 @@ int64_t scale32(int32_t x, const Scaled& c, int shift) {
 
 // W48 -> Q16 / Q24 / Q28, rounded and saturated.
 Q16 w48_to_q16(int64_t v) {
-  return Q16::from_wide_raw(fixed_detail::shift_right_round(v, kW48Frac - 16));
+  return Q16::from_wide_raw(shift_round<kW48Frac - 16>(v));
 }
 Q24 w48_to_q24(int64_t v) {
-  return Q24::from_wide_raw(fixed_detail::shift_right_round(v, kW48Frac - 24));
+  return Q24::from_wide_raw(shift_round<kW48Frac - 24>(v));
 }
 int32_t w48_to_q28(int64_t v) {
-  return fixed_detail::saturate<int32_t>(fixed_detail::shift_right_round(v, kW48Frac - 28));
+  return fixed_detail::saturate<int32_t>(shift_round<kW48Frac - 28>(v));
 }
 
 // v projected onto [lo, hi]; *moved is set when that changed it.
@@ -125,7 +135,7 @@ Outputs LateralController::step(const Inputs& raw_in) {
 
   // Neuromuscular lag (Eq. 22), exact for the held input.
   const int64_t star48 = static_cast<int64_t>(o.delta_f_star.raw()) * kQ24ToW48;
-  lag_ += mul_shift_le32(star48 - lag_, p_.lag_gain.raw(), 30);
+  lag_ += mul_shift_le32<30>(star48 - lag_, p_.lag_gain.raw());
   o.delta_lag = w48_to_q24(lag_);
   // The curve's own steering, outside the brain: the kinematic angle of the lane's curvature,
   // tan delta = L kappa (docs/model.md, "Road geometry"); zero on a straight road.
@@ -173,7 +183,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
     const RadiansPerSecond raw =
         clamp(mul<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
     const int64_t raw48 = static_cast<int64_t>(raw.raw()) * kQ24ToW48;
-    dtheta_ += mul_shift_le32(raw48 - dtheta_, p_.filter_gain.raw(), 30);  // ZOH low-pass
+    dtheta_ += mul_shift_le32<30>(raw48 - dtheta_, p_.filter_gain.raw());  // ZOH low-pass
     if (p_.course) {
       // The lateral speed beside the yaw's: dY/dt - v_x phi at the step's middle (Eq. 13's form),
       // in Q41 (v_x times twice the middle yaw, Q16 * Q24 / 2): no per-step rounding to filter.
@@ -182,7 +192,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
           int64_t{mul<MetersPerSecond>(in.y - y_prev_, p_.inv_dt).raw()} * (int64_t{1} << 25);
       const int64_t lim41 = int64_t{p_.crab_speed_max.raw()} * (int64_t{1} << 25);
       const int64_t slip41 = wide::clamp(rate41 - int64_t{v.raw()} * twice_mid, -lim41, lim41);
-      slip_ += mul_shift_le32(slip41 * (int64_t{1} << (kW48Frac - 41)) - slip_, p_.crab_gain.raw(), 30);
+      slip_ += mul_shift_le32<30>(slip41 * (int64_t{1} << (kW48Frac - 41)) - slip_, p_.crab_gain.raw());
     }
   }
   // The near point along the direction of travel: Y_N - Y - tau_N (v_x phi + slip), the slip
@@ -190,13 +200,11 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   // angles, as Eq. 13's v_x phi).
   const int64_t slip_lim24 = int64_t{mul<MetersPerSecond>(v, p_.crab_max).raw()} * 256;  // Q24
   const int64_t slip24 =
-      p_.course ? wide::clamp(fixed_detail::shift_right_round(slip_, kW48Frac - 24), -slip_lim24, slip_lim24)
-                : 0;
-  const int64_t ahead40 = int64_t{near_len.raw()} * phi.raw() +
-                          fixed_detail::shift_right_round(int64_t{p_.tau_N.raw()} * slip24, 8);
+      p_.course ? wide::clamp(shift_round<kW48Frac - 24>(slip_), -slip_lim24, slip_lim24) : 0;
+  const int64_t ahead40 =
+      int64_t{near_len.raw()} * phi.raw() + shift_round<8>(int64_t{p_.tau_N.raw()} * slip24);
   o->crab = Radians::from_wide_raw(fixed_detail::divide_round(slip24 * 65536, v.raw()));
-  o->e_n_course = clamp(dy - Meters::from_wide_raw(fixed_detail::shift_right_round(ahead40, 24)), -p_.e_n_max,
-                        p_.e_n_max);
+  o->e_n_course = clamp(dy - Meters::from_wide_raw(shift_round<24>(ahead40)), -p_.e_n_max, p_.e_n_max);
   o->theta_n_course = clamp(o->theta_n - o->crab, -kThetaNMax, kThetaNMax);
   // The gate counts the steps since Y_N last moved (a lane change, an abort, the first step).
   const bool moved = !have_prev_ || in.y_target != target_prev_;
@@ -231,13 +239,13 @@ Radians LateralController::brain(Outputs* o) {
   // previous, unlimited lag output, all in W48.
   int64_t a_sum = 0;
   int64_t pfc = 0;
-  int64_t es = mul_shift_le32(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()), 24);
+  int64_t es = mul_shift_le32<24>(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
   for (int i = 0; i < kChannels; ++i) {
     a_sum += gain_times(w_.g_A[i], sl[i], i);
     pfc += gain_times(w_.g_P[i], sl[i], i);
     es += gain_times(p_.es_w[i], sl[i], i);
   }
-  const int64_t amyg = a_sum + mul_shift_le32(w_.w_th, a_th28, 28);  // A with W_Ath
+  const int64_t amyg = a_sum + mul_shift_le32<28>(w_.w_th, a_th28);  // A with W_Ath
   o->es = w48_to_q16(es);
   o->learning = still_ >= p_.hold_cycles;
   if (o->learning) {
@@ -247,7 +255,7 @@ Radians LateralController::brain(Outputs* o) {
 
   // delta_f* = the initial law on s plus the learned law on sl less the initial law on sl: with
   // the initial weights (or sl = s) the last two cancel exactly.
-  int64_t star = mul_shift_le32(w_.w_th, a_th28, 28);
+  int64_t star = mul_shift_le32<28>(w_.w_th, a_th28);
   int64_t base = 0;
   for (int i = 0; i < kChannels; ++i) {
     const int64_t base_i = gain_times(p_.g_base[i], s[i], i);
