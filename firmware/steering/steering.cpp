@@ -56,12 +56,19 @@ constexpr int64_t kQ24ToW48 = int64_t{1}
                               << (kW48Frac - 24);  // exact widening (multiply: no shift of negatives)
 // Fraction bits of the stimuli s = [e_N, theta_N, dtheta_F] (Eq. 16).
 constexpr int kFrac[kChannels] = {Meters::kFracBits, Radians::kFracBits, RadiansPerSecond::kFracBits};
-static_assert(kFrac[1] == kFrac[2], "gain_times: the channels after the first share a format");
+// The products take every stimulus in Q24: e_N (Q16, |.| <= e_n_max <= 32 m, params_in_range)
+// times 2^8 is exact and below 2^29, and g s / 2^16 = g (2^8 s) / 2^24 is the same rational, so
+// mul_shift_le32 rounds it the same way (its 32-bit halves scale by 2^8 and its tie test with them).
+constexpr int kStimFrac = 24;
+static_assert(kFrac[0] + 8 == kStimFrac && kFrac[1] == kStimFrac && kFrac[2] == kStimFrac,
+              "stimuli in Q24: e_N widened by 2^8, the angles as they are");
+int32_t stim24(int32_t s, int i) {
+  return i == 0 ? s * 256 : s;
+}
 
-// g * s / 2^frac_i for a gain g and channel i's raw stimulus s, product below 2^62 (the file
-// comment's bounds), with the channel's shift a constant.
-int64_t gain_times(int64_t g, int32_t s, int i) {
-  return i == 0 ? mul_shift_le32<kFrac[0]>(g, s) : mul_shift_le32<kFrac[1]>(g, s);
+// g * s / 2^24 for a gain g and a Q24 stimulus s, product below 2^62 (the file comment's bounds).
+int64_t gain_times(int64_t g, int32_t s24) {
+  return mul_shift_le32<kStimFrac>(g, s24);
 }
 constexpr int64_t kSiNormMax = int64_t{8} << 24;  // |SI| in the normaliser, Q24 (file comment)
 constexpr Radians kThetaNMax =
@@ -228,8 +235,12 @@ Radians LateralController::brain(Outputs* o) {
   const int32_t sl[kChannels] = {p_.course ? o->e_n_course.raw() : s[0],
                                  p_.course ? o->theta_n_course.raw() : s[1], s[2]};
   int64_t si[kChannels];
+  int32_t s24[kChannels];
+  int32_t sl24[kChannels];
   for (int i = 0; i < kChannels; ++i) {
     si[i] = scale32(sl[i], p_.eta[i], p_.eta_shift[i]);
+    s24[i] = stim24(s[i], i);
+    sl24[i] = stim24(sl[i], i);
   }
   const int64_t a_th =
       si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
@@ -241,9 +252,9 @@ Radians LateralController::brain(Outputs* o) {
   int64_t pfc = 0;
   int64_t es = mul_shift_le32<24>(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
   for (int i = 0; i < kChannels; ++i) {
-    a_sum += gain_times(w_.g_A[i], sl[i], i);
-    pfc += gain_times(w_.g_P[i], sl[i], i);
-    es += gain_times(p_.es_w[i], sl[i], i);
+    a_sum += gain_times(w_.g_A[i], sl24[i]);
+    pfc += gain_times(w_.g_P[i], sl24[i]);
+    es += gain_times(p_.es_w[i], sl24[i]);
   }
   const int64_t amyg = a_sum + mul_shift_le32<28>(w_.w_th, a_th28);  // A with W_Ath
   o->es = w48_to_q16(es);
@@ -258,9 +269,9 @@ Radians LateralController::brain(Outputs* o) {
   int64_t star = mul_shift_le32<28>(w_.w_th, a_th28);
   int64_t base = 0;
   for (int i = 0; i < kChannels; ++i) {
-    const int64_t base_i = gain_times(p_.g_base[i], s[i], i);
-    const int64_t base_sl = sl[i] == s[i] ? base_i : gain_times(p_.g_base[i], sl[i], i);
-    star += gain_times(w_.g_A[i] - w_.g_P[i], sl[i], i) + base_i - base_sl;
+    const int64_t base_i = gain_times(p_.g_base[i], s24[i]);
+    const int64_t base_sl = sl24[i] == s24[i] ? base_i : gain_times(p_.g_base[i], sl24[i]);
+    star += gain_times(w_.g_A[i] - w_.g_P[i], sl24[i]) + base_i - base_sl;
     base += base_i;
   }
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
