@@ -283,8 +283,8 @@ class Ecu {
   LateralSpeedBank lateral_;  // the tracks' lateral speed from their DY history
   decision::Decider decider_;
   decision::Inputs decision_in_{};
-  steering::LateralController steering_;
-  steering::LanePath near_path_;  // Y_N between lane centres at a lane change
+  steering::LateralController steering_{config_.steering};  // config_ is initialised above
+  steering::LanePath near_path_;                            // Y_N between lane centres at a lane change
   supervisor::EgoEstimate ego_est_;
   supervisor::TrackCoast coast_;
   supervisor::MrmTimer mrm_;
