@@ -44,10 +44,10 @@ constexpr Cell cell(int64_t pos, int intervals) {
   return Cell{static_cast<int>(i), pos & (kOneQ16 - 1)};
 }
 
-// One node of the table, out of line: its decoding (firmware/aggressiveness/README.md) inlined at
-// the four corners would cost 0.5 KB of flash for about 30 instructions a lookup.
-[[gnu::noinline]] int64_t node(int i, int j) {
-  return tbl::node(i, j);
+// The cell's four nodes, out of line: the table's decoding (firmware/aggressiveness/README.md)
+// once per lookup, its block found once for the four corners.
+[[gnu::noinline]] void corners(int i, int j, int16_t (&q)[4]) {
+  tbl::cell(i, j, q);
 }
 
 }  // namespace
@@ -58,11 +58,11 @@ Q16 kappa_lookup(MetersPerSecond v, RadiansPerSecond r) {
   const int64_t v_raw = v.raw() < 0 ? 0 : v.raw();      // negative speed -> standstill
   const Cell cv = cell((v_raw * kVScale) >> kVShift, kNv);
   const Cell cr = cell((static_cast<int64_t>(r_abs.raw()) * kRScale) >> kRShift, kNr);
+  int16_t q[4];  // (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)
+  corners(cv.index, cr.index, q);
   // Bilinear: along v in Q14 * Q16 = Q30, then along |r| to Q46, one rounding to Q16.
-  const int64_t a0 = node(cv.index, cr.index) * kOneQ16 +
-                     (node(cv.index + 1, cr.index) - node(cv.index, cr.index)) * cv.weight;
-  const int64_t a1 = node(cv.index, cr.index + 1) * kOneQ16 +
-                     (node(cv.index + 1, cr.index + 1) - node(cv.index, cr.index + 1)) * cv.weight;
+  const int64_t a0 = int64_t{q[0]} * kOneQ16 + (int64_t{q[1]} - q[0]) * cv.weight;
+  const int64_t a1 = int64_t{q[2]} * kOneQ16 + (int64_t{q[3]} - q[2]) * cv.weight;
   const int64_t q46 = a0 * kOneQ16 + (a1 - a0) * cr.weight;
   const Q16 k = Q16::from_wide_raw(fixed_detail::shift_right_round(q46, 30));
   return clamp(k, Q16::zero(), Q16::one());

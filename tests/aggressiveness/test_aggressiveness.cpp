@@ -88,6 +88,23 @@ static void test_every_node_reads_the_exact_inference_in_q14(void** /*state*/) {
   std::printf("nodes read back: %d of %d differ from the exact inference in Q14; table %u B\n", wrong,
               (tbl::kVIntervals + 1) * (tbl::kRIntervals + 1), tbl::kFlashBytes);
   assert_int_equal(wrong, 0);
+  // cell(), which the lookup reads, gives each cell's four corners as node() does.
+  for (int i = 0; i < tbl::kVIntervals; ++i) {
+    for (int j = 0; j < tbl::kRIntervals; ++j) {
+      int16_t q[4];
+      tbl::cell(i, j, q);
+      wrong += q[0] == tbl::node(i, j) && q[1] == tbl::node(i + 1, j) && q[2] == tbl::node(i, j + 1) &&
+                       q[3] == tbl::node(i + 1, j + 1)
+                   ? 0
+                   : 1;
+    }
+  }
+  assert_int_equal(wrong, 0);
+  for (int o : {-1, tbl::kVIntervals, 1000}) {
+    int16_t q[4] = {1, 1, 1, 1};
+    tbl::cell(o, 0, q);
+    assert_true(q[0] == 0 && q[1] == 0 && q[2] == 0 && q[3] == 0);
+  }
   for (int o : {-1, tbl::kVIntervals + 1, 1000}) {
     assert_int_equal(tbl::node(o, o), 0);
     assert_int_equal(tbl::node(o, 0), 0);

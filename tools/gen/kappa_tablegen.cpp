@@ -139,6 +139,15 @@ int search(double tol) {
   return 0;
 }
 
+// cell() for the plain forms: the four corners read one by one.
+constexpr const char* kPlainCell =
+    "\n// Cell (i, j)'s corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1) (zeros outside).\n"
+    "constexpr void cell(int i, int j, int16_t (&q)[4]) {\n"
+    "  const bool in = i >= 0 && j >= 0 && i < kVIntervals && j < kRIntervals;\n"
+    "  q[0] = in ? node(i, j) : int16_t{0};\n  q[1] = in ? node(i + 1, j) : int16_t{0};\n"
+    "  q[2] = in ? node(i, j + 1) : int16_t{0};\n  q[3] = in ? node(i + 1, j + 1) : int16_t{0};\n"
+    "}\n";
+
 // The block form. The membership functions' peaks fall on every kBlockParts-th part of each
 // axis, so the grid splits into kBlockParts x kBlockParts blocks of (n/kBlockParts + 1)^2 nodes
 // (neighbours share their edge nodes), each between four rule peaks. Several blocks are the same
@@ -372,14 +381,8 @@ int write(const char* path, int nv, int nr, double tol) {
       out << line;
     }
     out << "\n};\n\n"
-           "// Node (i, j) for 0 <= i <= kVIntervals, 0 <= j <= kRIntervals; 0 outside the grid.\n"
-           "constexpr int16_t node(int i, int j) {\n"
-           "  if (i < 0 || j < 0 || i > kVIntervals || j > kRIntervals) return 0;\n"
-           "  const int bi = i / kBlock < kBlockParts ? i / kBlock : kBlockParts - 1;\n"
-           "  const int bj = j / kBlock < kBlockParts ? j / kBlock : kBlockParts - 1;\n"
-           "  const BlockForm& f = kBlockForms[bi * kBlockParts + bj];\n"
-           "  int a = i - bi * kBlock;\n"
-           "  int b = j - bj * kBlock;\n"
+           "// Node (a, b) of block form f's block (0 <= a, b <= kBlock), read from its class's block.\n"
+           "constexpr int16_t read(const BlockForm& f, int a, int b) {\n"
            "  if (f.form & kSwap) {\n    const int x = a;\n    a = b;\n    b = x;\n  }\n"
            "  if (f.form & kFlipA) a = kBlock - a;\n"
            "  if (f.form & kFlipB) b = kBlock - b;\n"
@@ -390,6 +393,30 @@ int write(const char* path, int nv, int nr, double tol) {
            "  const unsigned window = kKappaIndex[at >> 3] | (static_cast<unsigned>(kKappaIndex[(at >> 3) + "
            "1]) << 8);\n"
            "  return kKappaQ14Values[f.value_offset + ((window >> (at & 7U)) & ((1U << f.bits) - 1U))];\n"
+           "}\n\n"
+           "constexpr int block_of(int i) {\n"
+           "  return i / kBlock < kBlockParts ? i / kBlock : kBlockParts - 1;\n"
+           "}\n\n"
+           "// Node (i, j) for 0 <= i <= kVIntervals, 0 <= j <= kRIntervals; 0 outside the grid.\n"
+           "constexpr int16_t node(int i, int j) {\n"
+           "  if (i < 0 || j < 0 || i > kVIntervals || j > kRIntervals) return 0;\n"
+           "  const int bi = block_of(i);\n"
+           "  const int bj = block_of(j);\n"
+           "  return read(kBlockForms[bi * kBlockParts + bj], i - bi * kBlock, j - bj * kBlock);\n"
+           "}\n\n"
+           "// Cell (i, j)'s corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1) for 0 <= i < "
+           "kVIntervals,\n"
+           "// 0 <= j < kRIntervals (zeros outside): a cell lies in one block, whose form is found once.\n"
+           "constexpr void cell(int i, int j, int16_t (&q)[4]) {\n"
+           "  if (i < 0 || j < 0 || i >= kVIntervals || j >= kRIntervals) {\n"
+           "    q[0] = q[1] = q[2] = q[3] = 0;\n    return;\n  }\n"
+           "  const int bi = block_of(i);\n"
+           "  const int bj = block_of(j);\n"
+           "  const BlockForm& f = kBlockForms[bi * kBlockParts + bj];\n"
+           "  const int a = i - bi * kBlock;\n"
+           "  const int b = j - bj * kBlock;\n"
+           "  q[0] = read(f, a, b);\n  q[1] = read(f, a + 1, b);\n  q[2] = read(f, a, b + 1);\n"
+           "  q[3] = read(f, a + 1, b + 1);\n"
            "}\n";
   } else if (symmetric) {
     out << "// Symmetric: node(i, j) = node(j, i) was checked on every node; row i of the triangle\n"
@@ -413,7 +440,8 @@ int write(const char* path, int nv, int nr, double tol) {
            "  const unsigned k = static_cast<unsigned>(a * (2 * (kRIntervals + 1) - a + 1) / 2 + (b - a));\n"
            "  // k is in range for 0 <= i, j <= kRIntervals; the test keeps the read defined for any i, j.\n"
            "  return k < sizeof kKappaQ14Tri / sizeof kKappaQ14Tri[0] ? kKappaQ14Tri[k] : int16_t{0};\n"
-           "}\n";
+           "}\n"
+        << kPlainCell;
   } else {
     out << "inline constexpr bool kSymmetric = false;\n\n";
     out << "inline constexpr int16_t kKappaQ14[kVIntervals + 1][kRIntervals + 1] = {\n";
@@ -429,7 +457,8 @@ int write(const char* path, int nv, int nr, double tol) {
     out << "};\n\n"
            "constexpr int16_t node(int i, int j) {\n"
            "  return kKappaQ14[static_cast<unsigned>(i)][static_cast<unsigned>(j)];\n"
-           "}\n";
+           "}\n"
+        << kPlainCell;
   }
   out << "\n}  // namespace hlad::aggressiveness::table\n";
   std::printf("hlad-kappagen: %d x %d nodes, %s, %d bytes, worst error %.5f (tol %.4g)\n", nv + 1, nr + 1,
