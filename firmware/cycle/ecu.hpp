@@ -251,7 +251,6 @@ class Ecu {
   void stage_secured(const hal::CanFrame& f, uint64_t now_us);
   void verify_staged(uint64_t now_us);
   void on_secured_frame(const hal::CanFrame& f, bool authentic, uint64_t now_us);
-  template <int K, typename Motion, typename Info>
   bool on_object_frame(const hal::CanFrame& f, uint64_t now_us);
   // The supervisor's verdict on one frame; true when it was accepted and decoded.
   bool accept(supervisor::Msg m, const supervisor::FrameFacts& facts, bool decoded, uint64_t now_us);
@@ -281,8 +280,8 @@ class Ecu {
   LateralSpeedBank lateral_;  // the tracks' lateral speed from their DY history
   decision::Decider decider_;
   decision::Inputs decision_in_{};
-  steering::LateralController steering_;
-  steering::LanePath near_path_;  // Y_N between lane centres at a lane change
+  steering::LateralController steering_{config_.steering};  // config_ is initialised above
+  steering::LanePath near_path_;                            // Y_N between lane centres at a lane change
   supervisor::EgoEstimate ego_est_;
   supervisor::TrackCoast coast_;
   supervisor::MrmTimer mrm_;
