@@ -1,7 +1,7 @@
 // hlad-sim calibrate --model HLM-A|HLM-B [--write] [--seed N] [--max-evals N] [--bobyqa]
-//   [--jobs N] [--params FILE]: fits the parameters the paper does not give to its Table V
-//   (host_sim/calibrate.hpp), prints the fitted values and the error before and after; --write
-//   puts them into the parameter file (then rebuild: the firmware's sets are folded from it).
+//   [--jobs N] [--params FILE] [--partner-set NAME=VALUE] [--no-properties]: fits the parameters the paper
+//   does not give to its Table V (host_sim/calibrate.hpp), prints the fitted values and the error before and
+//   after; --write puts them into the parameter file (then rebuild: the firmware's sets are folded from it).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -38,6 +38,7 @@ void usage() {
   std::printf(
       "usage: hlad-sim calibrate --model HLM-A|HLM-B [--write] [--seed N] [--max-evals N]\n"
       "                          [--bobyqa] [--jobs N] [--params FILE] [--set NAME=VALUE]... [--only K,...]\n"
+      "                          [--partner-set NAME=VALUE]... [--no-properties]\n"
       "  fits tau_N, tau_F, tau_d, the initial BELCM gains, vartheta, k_c, the APF constants\n"
       "  (b_x, b_y, Y_sf; the trigger's anchors enforced per candidate), the near point's lane-change\n"
       "  path time lc_path_time and the kappa filter tau_kappa to the paper's Table V\n"
@@ -46,7 +47,11 @@ void usage() {
       "  --write: the fitted values go into FILE (default: the source tree's hlad.params).\n"
       "  --set NAME=VALUE: start from VALUE (a knob, e.g. k_c or g_1, or a [model] field);\n"
       "  --max-evals 0 only evaluates the start and prints its error cell by cell;\n"
-      "  --only K1,K2,...: fit these knobs only (the others keep their start values).\n");
+      "  --only K1,K2,...: fit these knobs only (the others keep their start values).\n"
+      "  The objective also holds the properties the tests check of the pair (the model and the\n"
+      "  other one: HLM-B faster than HLM-A, overshoot, lateral acceleration, box corners, fixed\n"
+      "  against double; 9 constant-speed runs and the highway scene more) to their bounds with a\n"
+      "  margin; --partner-set NAME=VALUE changes the other model's set, --no-properties drops them.\n");
 }
 
 struct CalibrateArgs {
@@ -70,14 +75,14 @@ bool take_valued(const std::string& a, const std::string& v, CalibrateArgs* c, s
     return cli::number_flag("--jobs", v, 1, 64, &o.jobs, err);
   } else if (a == "--params") {
     c->path = v;
-  } else if (a == "--set") {
+  } else if (a == "--set" || a == "--partner-set") {
     const size_t eq = v.find('=');
     double x = 0.0;
     if (eq == std::string::npos || eq == 0 || !cli::parse_double(v.substr(eq + 1), &x)) {
-      *err = "--set needs NAME=VALUE (got '" + v + "')";
+      *err = a + " needs NAME=VALUE (got '" + v + "')";
       return false;
     }
-    o.start.emplace_back(v.substr(0, eq), x);
+    (a == "--set" ? o.start : o.partner_start).emplace_back(v.substr(0, eq), x);
   } else {  // --only K1,K2,...
     size_t b = 0;
     while (b <= v.size()) {
@@ -91,14 +96,15 @@ bool take_valued(const std::string& a, const std::string& v, CalibrateArgs* c, s
 
 bool take_flag(int argc, char** argv, int* i, CalibrateArgs* c, std::string* err) {
   const std::string a = argv[*i];
-  if (a == "--write" || a == "--bobyqa" || a == "--quiet") {
+  if (a == "--write" || a == "--bobyqa" || a == "--quiet" || a == "--no-properties") {
     c->write = c->write || a == "--write";
+    c->o.properties = c->o.properties && a != "--no-properties";
     c->o.bobyqa = c->o.bobyqa || a == "--bobyqa";
     c->o.progress = c->o.progress && a != "--quiet";
     return true;
   }
   static const char* const kValued[] = {"--model",  "--seed", "--max-evals", "--jobs",
-                                        "--params", "--set",  "--only"};
+                                        "--params", "--set",  "--only",      "--partner-set"};
   bool valued = false;
   for (const char* k : kValued) valued = valued || a == k;
   if (!valued) {
@@ -165,6 +171,13 @@ int cmd_calibrate(int argc, char** argv) {
   if (c.o.max_evals == 0) print_cells(c.o, r);
   print_error("before", r.error_before);
   print_error("after", r.error_after);
+  if (c.o.properties) {
+    // Every property of the start, and of the result those beyond the fit's bound.
+    std::printf("properties of the pair before (%s with the other model's set):\n%s", c.o.model.c_str(),
+                calib::format_check(r.error_before.properties, c.o.max_evals > 0).c_str());
+    std::printf("properties of the pair after:\n%s",
+                calib::format_check(r.error_after.properties, false).c_str());
+  }
   if (!c.write) return 0;
   if (!calib::write_fitted(c.path, r, c.o, utc_date(), &err)) {
     std::fprintf(stderr, "hlad-sim calibrate: %s\n", err.c_str());

@@ -369,6 +369,7 @@ struct Context {
   std::vector<Knob> active;  // the knobs being fitted
   const Options* opt;
   ModelSet base;
+  const ModelFigures* partner = nullptr;
   int evals = 0;
   double best = 1e300;
   ErrorSummary best_summary;
@@ -402,7 +403,8 @@ ModelSet apply(const ModelSet& base, const double* u, const std::vector<Knob>& k
   return s;
 }
 
-ErrorSummary evaluate(const ModelSet& s, int jobs) {
+// partner: the other model's figures (nullptr: Table V alone).
+ErrorSummary evaluate(const ModelSet& s, int jobs, const ModelFigures* partner) {
   ecu::Config cfg{};
   if (!config_of(s, &cfg).empty()) {
     ErrorSummary e;
@@ -422,14 +424,22 @@ ErrorSummary evaluate(const ModelSet& s, int jobs) {
     e.objective = kPenaltyAnchor + bad;  // no runs: the candidate breaks the trigger's anchors
     return e;
   }
-  return table_v_error(s.name, run_interaction_set(s, jobs));
+  ErrorSummary e = table_v_error(s.name, run_interaction_set(s, jobs));
+  if (partner != nullptr) {
+    // What the tests check of the pair, with margins: a violation costs as a yielding mismatch
+    // in a quarter of a cell and more with its depth (calib_properties.cpp).
+    const ModelFigures mine = measure_model(s.m, true, jobs);
+    e.properties = s.name == "HLM-B" ? check_pair(*partner, mine) : check_pair(mine, *partner);
+    e.objective += e.properties.penalty;
+  }
+  return e;
 }
 
 double objective(unsigned n, const double* u, double* grad, void* data) {
   (void)grad;  // derivative-free
   auto* c = static_cast<Context*>(data);
   const ModelSet s = apply(c->base, u, c->active);
-  const ErrorSummary e = evaluate(s, c->opt->jobs);
+  const ErrorSummary e = evaluate(s, c->opt->jobs, c->partner);
   ++c->evals;
   if (e.objective < c->best) {
     c->best = e.objective;
@@ -441,9 +451,10 @@ double objective(unsigned n, const double* u, double* grad, void* data) {
     const ErrorSummary& b = c->best_summary;
     std::fprintf(stderr,
                  "calibrate %s: eval %d/%d  J %.4f  best %.4f (TTL %.1f%% LCT %.1f%% vx %.1f%% kappa "
-                 "%.1f%% yield-mismatch %d)  %.0f s\n",
+                 "%.1f%% yield-mismatch %d, properties beyond the fit's bound %d, the test's %d)  %.0f s\n",
                  c->opt->model.c_str(), c->evals, c->opt->max_evals, e.objective, c->best, 100 * b.mean_ttl,
-                 100 * b.mean_lct, 100 * b.mean_vx_avg, 100 * b.mean_kappa, b.yield_mismatches, t);
+                 100 * b.mean_lct, 100 * b.mean_vx_avg, 100 * b.mean_kappa, b.yield_mismatches,
+                 b.properties.fit_violations, b.properties.test_violations, t);
   }
   return e.objective;
 }
@@ -458,17 +469,8 @@ namespace {
 
 // The start set (the file's, with o.start applied) and the knobs to fit; "" or what is wrong.
 std::string prepare(const Options& o, ModelSet* start, std::vector<Knob>* ks) {
-  if (!shipped_model(o.model, start)) return "--model " + o.model + ": no such parameter set";
-  const params::Model file = start->m;
-  for (const auto& kv : o.start) {
-    if (std::isnan(get_knob(start->m, kv.first))) return "--set " + kv.first + ": no such knob or parameter";
-    set_knob(&start->m, kv.first, kv.second);
-  }
-  for (const auto& f : kFields) {  // the weights and boxes a --set gain moved, rounded as a fit's are
-    if (std::string(f.name).rfind("W_", 0) == 0 && start->m.*(f.member) != file.*(f.member)) {
-      start->m.*(f.member) = round_sig(start->m.*(f.member));
-    }
-  }
+  const std::string why = start_set(o.model, o.start, start);
+  if (!why.empty()) return why;
   for (const auto& name : o.only) {
     bool known = false;
     for (const auto& k : knobs()) known = known || name == k.name;
@@ -546,13 +548,41 @@ std::string status_text(nlopt_result res) {
 
 }  // namespace
 
+std::string start_set(const std::string& model, const std::vector<std::pair<std::string, double>>& start,
+                      ModelSet* out) {
+  if (!shipped_model(model, out)) return "--model " + model + ": no such parameter set";
+  const params::Model file = out->m;
+  for (const auto& kv : start) {
+    if (std::isnan(get_knob(out->m, kv.first))) return "--set " + kv.first + ": no such knob or parameter";
+    set_knob(&out->m, kv.first, kv.second);
+  }
+  for (const auto& f : kFields) {  // the weights and boxes a --set gain moved, rounded as a fit's are
+    if (std::string(f.name).rfind("W_", 0) == 0 && out->m.*(f.member) != file.*(f.member)) {
+      out->m.*(f.member) = round_sig(out->m.*(f.member));
+    }
+  }
+  return "";
+}
+
+std::string partner_of(const std::string& model) {
+  return model == "HLM-A" ? "HLM-B" : "HLM-A";
+}
+
 Result calibrate(const Options& o) {
   Result r;
   std::vector<Knob> ks;
   r.error = prepare(o, &r.before, &ks);
   if (!r.error.empty()) return r;
+  ModelFigures partner;
+  if (o.properties) {
+    ModelSet other;
+    r.error = start_set(partner_of(o.model), o.partner_start, &other);
+    if (!r.error.empty()) return r;
+    partner = measure_model(other.m, true, o.jobs);
+  }
+  const ModelFigures* pp = o.properties ? &partner : nullptr;
   const auto t0 = std::chrono::steady_clock::now();
-  r.error_before = evaluate(r.before, o.jobs);
+  r.error_before = evaluate(r.before, o.jobs, pp);
   std::vector<double> u(ks.size());
   for (size_t i = 0; i < ks.size(); ++i) u[i] = to_unit(ks[i], get_knob(r.before.m, ks[i].name));
   nlopt_srand(o.seed);
@@ -560,6 +590,7 @@ Result calibrate(const Options& o) {
   c.active = ks;
   c.opt = &o;
   c.base = r.before;
+  c.partner = pp;
   c.t0 = t0;
   probe(o, &u, &c);
   r.nlopt_status = status_text(local_search(o, &u, &c));
@@ -589,6 +620,9 @@ std::vector<std::string> calibration_note(const Options& o, const std::string& d
                         " --max-evals " + std::to_string(o.max_evals);
   if (o.bobyqa) command += " --bobyqa";
   for (const auto& kv : o.start) command += " --set " + kv.first + "=" + paramfile::format_value(kv.second);
+  for (const auto& kv : o.partner_start)
+    command += " --partner-set " + kv.first + "=" + paramfile::format_value(kv.second);
+  if (!o.properties) command += " --no-properties";
   for (size_t i = 0; i < o.only.size(); ++i) command += (i == 0 ? " --only " : ",") + o.only[i];
   return {
       "# Calibration: the entries with the source \"calibrated\" were fitted to the paper's Table V by",

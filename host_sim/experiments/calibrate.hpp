@@ -20,6 +20,7 @@
 
 #include "firmware/cycle/ecu.hpp"
 #include "hlad/params.hpp"
+#include "host_sim/experiments/calib_properties.hpp"
 #include "host_sim/experiments/tables.hpp"
 #include "host_sim/loop/simulation.hpp"
 
@@ -136,6 +137,9 @@ struct ErrorSummary {
   int yield_mismatches = 0;
   int collisions = 0;
   double objective = 0;  // what the optimiser minimises (see calibrate.cpp)
+  // The properties of the pair the candidate makes with the other model (calib_properties.hpp);
+  // their penalty is part of the objective. Empty when not checked.
+  PairCheck properties;
 };
 ErrorSummary table_v_error(const std::string& model, const std::vector<CaseResult>& runs);
 
@@ -161,6 +165,10 @@ struct Options {
   std::vector<std::pair<std::string, double>> start;
   // Fit only these knobs (empty: all of knobs()); the others stay at their start values.
   std::vector<std::string> only;
+  // The properties the tests check of the pair (calib_properties.hpp) in the objective.
+  bool properties = true;
+  // The other model's set (the pair's partner): the file's with these values.
+  std::vector<std::pair<std::string, double>> partner_start;
 };
 struct Result {
   ModelSet before, after;
@@ -171,6 +179,13 @@ struct Result {
   std::string error;  // non-empty: failed
 };
 Result calibrate(const Options& o);
+
+// The set of `model` from the file with `start` applied (knob names or [model] fields; the weights
+// a gain moved rounded as a fit's are); "" or what is wrong.
+std::string start_set(const std::string& model, const std::vector<std::pair<std::string, double>>& start,
+                      ModelSet* out);
+// The other model of the pair ("HLM-B" for "HLM-A" and the reverse).
+std::string partner_of(const std::string& model);
 
 // The [model] section's calibration note: how its "calibrated" entries were fitted (the command
 // with o's model, seed, budget and options, and the date).

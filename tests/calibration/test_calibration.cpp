@@ -197,13 +197,15 @@ static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
       if (word == "--seed") note >> o.seed;
       if (word == "--max-evals") note >> o.max_evals;
       if (word == "--bobyqa") o.bobyqa = true;
-      if (word == "--set") {  // NAME=VALUE: the start the fit ran from
+      if (word == "--set" || word == "--partner-set") {  // NAME=VALUE: the start (of the pair's other set)
         std::string kv;
         note >> kv;
         const size_t eq = kv.find('=');
         assert_true(eq != std::string::npos);
-        o.start.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
+        (word == "--set" ? o.start : o.partner_start)
+            .emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
       }
+      if (word == "--no-properties") o.properties = false;
       if (word == "--only") {
         std::string list;
         note >> list;
