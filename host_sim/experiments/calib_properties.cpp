@@ -233,6 +233,26 @@ double peak_a_lat(const RunResult& r) {
   return a;
 }
 
+// The curve scene's figures as its test takes them: lane keeping in lane 0 from 3 s after the
+// arc's start until the change starts.
+constexpr double kCurveEntryTransientS = 3.0;
+void curve_figures(const RunResult& r, int c, ModelFigures* f) {
+  double t_arc = -1.0;
+  bool changed = false;
+  for (size_t i = 0; i < r.samples.size(); ++i) {
+    const Sample& x = r.samples[i];
+    f->curve_a_lat[c] = std::max(f->curve_a_lat[c], std::fabs(x.host.vx * x.host_yaw_rate));
+    if (t_arc < 0.0 && x.host.x >= kCurveArcStart) t_arc = x.t;
+    changed = changed || x.host_decision != 0;
+    if (changed || r.lane[i].lane != 0) continue;
+    if (t_arc >= 0.0 && x.t >= t_arc + kCurveEntryTransientS) {
+      f->curve_keep[c] = std::max(f->curve_keep[c], std::fabs(r.lane[i].offset));
+    }
+  }
+  f->curve_end[c] = r.lane.back().lane == 1 ? std::fabs(r.lane.back().offset) : 99.0;
+  f->curve_min_gap = std::min(f->curve_min_gap, r.metrics.min_gap_m);
+}
+
 void measure_runs(const params::Model& m, int jobs, ModelFigures* f) {
   ModelSet s;
   s.name = m.name;
@@ -276,6 +296,21 @@ void measure_runs(const params::Model& m, int jobs, ModelFigures* f) {
   }
   f->highway_a_lat = peak_a_lat(r);
   f->highway_min_gap = r.metrics.min_gap_m;
+  for (int c = 0; c < 2; ++c) {
+    RunOptions co;
+    co.id.set = ScenarioSet::kCurve;
+    co.id.case_no = c + 1;
+    co.id.model = s.name;
+    co.duration_s = run_duration(ScenarioSet::kCurve);
+    EmbeddedLink curve_link(cfg);
+    const RunResult cr = run_scenario(co, curve_link);
+    if (!cr.error.empty() || cr.lane.size() != cr.samples.size() || cr.lane.empty()) {
+      f->ok = false;
+      f->error = cr.error;
+      return;
+    }
+    curve_figures(cr, c, f);
+  }
   f->runs = true;
 }
 
@@ -378,6 +413,14 @@ PairCheck check_pair(const ModelFigures& a, const ModelFigures& b) {
         add(&c, f->name + " highway peak a_lat, m/s^2", f->highway_a_lat, params::kSupervisor.a_lat_max, 0.1,
             true);
         add(&c, f->name + " highway min gap, m", f->highway_min_gap, 0.0, 0.1, false);
+        for (int k = 0; k < 2; ++k) {
+          const std::string at = f->name + " curve at " + (k == 0 ? "16.67" : "25") + " m/s: ";
+          add(&c, at + "lane keeping after the entry, m", f->curve_keep[k], 0.2, 0.03, true);
+          add(&c, at + "end offset in the target lane, m", f->curve_end[k], 0.1, 0.03, true);
+          // The curve's own 2.5 m/s^2 at 25 m/s leaves no margin: the supervisor's bound itself.
+          add(&c, at + "peak a_lat, m/s^2", f->curve_a_lat[k], params::kSupervisor.a_lat_max, 0.0, true);
+        }
+        add(&c, f->name + " curve min gap, m", f->curve_min_gap, 0.0, 0.1, false);
       }
     }
   }

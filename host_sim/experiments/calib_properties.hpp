@@ -5,7 +5,7 @@
 //
 //   - measure_model: one set's figures (the steering's closed-loop lane change through its lane
 //     path, at 30 m/s, the weight-box corners, the fixed step against the double reference, the
-//     halving of a steering offset; the constant-speed runs and the highway scene).
+//     halving of a steering offset; the constant-speed runs, the highway and the curve scenes).
 //   - check_pair: the properties of HLM-A's and HLM-B's figures together (HLM-B faster than HLM-A
 //     included), each with its test bound and the fit's bound.
 #pragma once
@@ -51,6 +51,10 @@ struct ModelFigures {
   double cs_vx[9] = {};
   double cs_min_gap = 1e9;
   double highway_a_lat = 0.0, highway_min_gap = 1e9;
+  // The curve scene at 16.67 and 25 m/s: the largest lane-keeping offset on the arc after the
+  // entry transient (before the change), the end's offset from the target lane's centre (99 m:
+  // not in lane 1), the peak lateral acceleration, the smallest gap.
+  double curve_keep[2] = {0, 0}, curve_end[2] = {0, 0}, curve_a_lat[2] = {0, 0}, curve_min_gap = 1e9;
 };
 
 // Measures one set. `runs`: also the 9 constant-speed runs and the highway scene (on `jobs`
