@@ -130,8 +130,10 @@ void GameSolver::start(const Situation& s) {
                    ks * p_.k_slat * p_.omega_vlat, ks * p_.k_slat * p_.omega_slat, k * p_.vartheta * p_.k_e};
   };
   wh_ = weights(kh);
-  wn_ = weights(kn);  // the NV's cost uses the host's parameter set with its own kappa
+  wn_ = weights(kn);                     // the NV's cost uses the host's parameter set with its own kappa
+  host_sc_ = fx::sincos(sit_.host.yaw);  // every row starts from it
   if (nv_present_) {
+    nv_sc_ = fx::sincos(s.neighbour.yaw);  // every column's straight run keeps it
     shape_ = apf_shape(p_, s.neighbour);
     cut_hi_ = (p_.apf_log_cut + shape_.kappa + kApfLogMargin).raw();
     cut_lo_ = (p_.apf_log_sure + shape_.kappa - kApfLogMargin).raw();
@@ -150,6 +152,13 @@ void GameSolver::start(const Situation& s) {
   exhaustive_ = false;
   prune_ = free_choice_ && s.alpha_side != 0;
   any_room_ = false;
+  pruning_ = false;
+  rest_count_ = 0;
+  for (int c = 0; c < kMaxCols; ++c) {
+    col_ub_[c] = Cost::max();
+  }
+  sec_ub_ = Cost::max();
+  prune_above_ = Cost::max();
   next_job_ = 0;
   slices_ = 0;
   started_ = true;
@@ -199,13 +208,16 @@ bool GameSolver::job_runs(int j) const {
   if (k == Job::kNv || k == Job::kSearch) {
     return true;
   }
-  const int r = job_index(j);
+  const int r = job_row(j);
   const int8_t alpha = row_alpha(r);
   if ((r >= kRowsPerAlpha && sit_.alpha_side == 0) || (sit_.alpha_fixed && sit_.fixed_alpha != alpha)) {
     return false;  // not in the host's set
   }
   if (k == Job::kChangeRest && free_choice_ && !room_[r]) {
     return false;  // a change row without room: out, its cells cleared with the steady cell
+  }
+  if (k == Job::kChangeRest && rest_pruned(r)) {
+    return false;  // no equilibrium and no security strategy in the row's other cells
   }
   if (!prune_ || exhaustive_) {
     return true;
@@ -214,9 +226,20 @@ bool GameSolver::job_runs(int j) const {
   return k == Job::kChangeRest ? change : (k == Job::kKeepHost || k == Job::kKeepRow ? !change : true);
 }
 
+// The row of job j: the kChangeRest jobs take the change rows in the order of insert_rest_row.
+int GameSolver::job_row(int j) const {
+  return job_kind(j) == Job::kChangeRest ? rest_order_[(j - kJobsStage3) / 3] : job_index(j);
+}
+
 void GameSolver::run_job_at(int j) {
+  if (j == kJobsStage3) {
+    start_pruning();  // every steady cell is done
+  }
   const Job k = job_kind(j);
-  const int i = job_index(j);
+  const int i = job_row(j);
+  if (k == Job::kChangeSteady && !job_runs(j)) {
+    rest_order_[rest_count_++] = static_cast<int8_t>(i);  // out of the set: any place
+  }
   if (!job_runs(j)) {
     if (k == Job::kChangeHost || k == Job::kKeepHost) {
       row_ok_[i] = false;
@@ -237,15 +260,89 @@ void GameSolver::run_job_at(int j) {
     case Job::kChangeSteady:
       job_cells(i, true);
       any_room_ = any_room_ || room_[i];
+      insert_rest_row(i);
       break;
     case Job::kKeepRow:
+      job_cells(i, false);
+      break;
     case Job::kChangeRest:
       job_cells(i, false);
+      note_row_bounds(i);
       break;
     case Job::kSearch:
       job_search();
       break;
   }
+}
+
+// Pruning (docs/model.md, "Game"). When the change rows are the played ones (a free choice that
+// changes lanes, or a change in progress), every host cost of row r is at least its row-only cost
+// host_row_cost_[r] (the pair terms are sums of non-negative weights times squares and inverse
+// gaps). So once that bound B_r is above col_ub_[c] + tie_tolerance for every column c, where
+// col_ub_[c] is the lowest feasible host cost of column c over the rows evaluated so far, no cell of
+// row r is a Nash equilibrium (Eq. 37: the host gains more than the tolerance in its column), and
+// no cell of it lowers a column's minimum, so the other rows' equilibria stay as they are; the NV's
+// best replies are per row. If the bound is also above sec_ub_ + tie_tolerance (the lowest worst
+// host cost of an evaluated row whose cells are all feasible), the security strategy's first pass
+// has that row, and row r's worst cost is above it by more than the tolerance: row r is not the
+// security strategy either. Its other cells are then not evaluated (cleared, as an excluded cell):
+// the result, the count of equilibria included, is the exhaustive search's. The rows run in order
+// of B_r, so the pruned ones are the last; the steady cells (stage 2) give col_ub_ its first value.
+
+// Row r into the order of the kChangeRest jobs by its bound (after its steady cell; stable).
+void GameSolver::insert_rest_row(int r) {
+  int m = rest_count_++;
+  for (; m > 0 && host_row_cost_[rest_order_[m - 1]] > host_row_cost_[r]; --m) {  // bounded by 13
+    rest_order_[m] = rest_order_[m - 1];
+  }
+  rest_order_[m] = static_cast<int8_t>(r);
+  if (feasible_[r][col_steady_]) {
+    col_ub_[col_steady_] = min(col_ub_[col_steady_], hcost_[r][col_steady_]);
+  }
+}
+
+// Whether the change rows are played and pruned (at the first job of stage 3; O(1): the job may be a
+// skipped one). Until a row's other cells are evaluated prune_above_ stays Cost::max().
+void GameSolver::start_pruning() {
+  const bool change_played =
+      sit_.alpha_fixed ? sit_.fixed_alpha != 0 : (prune_ && reason_ && any_room_ && !fires_now_);
+  const bool weights_non_negative = wh_.vlat >= Q16::zero() && wh_.slat >= Q16::zero();
+  pruning_ = !exhaustive_ && nv_present_ && sit_.alpha_side != 0 && change_played && weights_non_negative &&
+             rest_count_ == kRowsPerAlpha;
+}
+
+// O(1) (a skipped job charges kWeightSkipped): prune_above_ is the largest of the bounds plus tol.
+bool GameSolver::rest_pruned(int r) const {
+  return pruning_ && Cost::from_wide_raw(host_row_cost_[r]) > prune_above_;
+}
+
+void GameSolver::update_prune_above() {
+  Cost most = sec_ub_;
+  for (int c = 0; c < cols_; ++c) {
+    most = max(most, col_ub_[c]);
+  }
+  prune_above_ = most + p_.tie_tolerance;  // saturated: Cost::max() prunes nothing
+}
+
+// The bounds after change row r's cells are evaluated.
+void GameSolver::note_row_bounds(int r) {
+  if (!pruning_) {
+    return;
+  }
+  Cost worst = Cost::min();
+  bool all = row_ok_[r];
+  for (int c = 0; c < cols_; ++c) {
+    if (feasible_[r][c]) {
+      col_ub_[c] = min(col_ub_[c], hcost_[r][c]);
+      worst = max(worst, hcost_[r][c]);
+    } else {
+      all = false;
+    }
+  }
+  if (all) {
+    sec_ub_ = min(sec_ub_, worst);
+  }
+  update_prune_above();
 }
 
 // Row r's cells out (not feasible, costs 0), but column c_skip (-1: none).
@@ -284,7 +381,7 @@ void GameSolver::job_nv(int c) {
   const MetersPerSecond2 ax = ax_of(c);
   int64_t base = 0;
   int64_t lead = 0;
-  const fx::SinCos sc = fx::sincos(st.yaw);  // delta = 0: the NV's yaw does not move (Eq. 2-3)
+  const fx::SinCos sc = nv_sc_;  // delta = 0: the NV's yaw does not move (Eq. 2-3)
   for (int i = 0; i < kHorizonSamples; ++i) {
     st = model_.step(st, vehicle::Control{ax, Radians::zero()}, kSampleDt, sc);
     nv_[c].x[i] = st.x;
@@ -363,7 +460,7 @@ void GameSolver::job_host(int r) {
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
   PassCheck lead_pass(sit_.leader.x - h.x, lx), nv_lead_pass(sit_.nv_leader.x - h.x, nx);
   Radians sc_yaw = st.yaw;
-  fx::SinCos sc = fx::sincos(st.yaw);
+  fx::SinCos sc = host_sc_;
   int64_t cost = 0;
   bool on_road = true;
   for (int i = 0; i < kHorizonSamples; ++i) {

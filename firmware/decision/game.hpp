@@ -240,7 +240,13 @@ class GameSolver {
     int c;
   };
   bool job_runs(int j) const;
+  int job_row(int j) const;
   void run_job_at(int j);
+  void insert_rest_row(int r);
+  void start_pruning();
+  bool rest_pruned(int r) const;
+  void note_row_bounds(int r);
+  void update_prune_above();
   void clear_row(int r, int c_skip);
   // Cost evaluation (game.cpp).
   void job_nv(int c);
@@ -273,10 +279,21 @@ class GameSolver {
   bool any_room_ = false;          // some change row has room (after the steady cells)
   bool leader_met_below_ = false;  // a change row of lower a_x meets the origin-lane leader (job_host)
   int lat_hold_ = 0;               // change rows: samples before the predictor steers across
+  // Pruning of the played change rows' other cells (insert_rest_row, rest_pruned): their jobs run in
+  // order of the row-only cost, a lower bound of every host cost in the row; a row whose bound is
+  // above every column's lowest host cost so far and the security strategy's bound cannot hold an
+  // equilibrium nor change the solution.
+  bool pruning_ = false;
+  int8_t rest_order_[kRowsPerAlpha]{};  // the change row of each kChangeRest job
+  int rest_count_ = 0;                  // change rows ordered so far (stage 2)
+  Cost col_ub_[kMaxCols]{};             // lowest feasible host cost per column so far
+  Cost sec_ub_ = Cost::max();           // lowest worst host cost of a fully feasible row so far
+  Cost prune_above_ = Cost::max();      // max(sec_ub_, col_ub_[c]) + tie_tolerance
   int cols_ = 1;
   int col_steady_ = 0;  // the NV's constant-speed column (a_x = 0), the safe-gap rule's
   Track leader_{}, nv_leader_{};
   Meters nv_y_[kHorizonSamples]{};  // the NV's predicted Y from its lateral speed (start)
+  fx::SinCos host_sc_{}, nv_sc_{};  // sin and cos of the host's and the NV's yaw (start)
   Track host_[kMaxRows]{};
   Track nv_[kMaxCols]{};
   int64_t nv_base_cost_[kMaxCols]{};   // Q10, NV efficiency + comfort (column only)
