@@ -132,6 +132,8 @@ void GameSolver::start(const Situation& s) {
   wh_ = weights(kh);
   wn_ = weights(kn);                     // the NV's cost uses the host's parameter set with its own kappa
   host_sc_ = fx::sincos(sit_.host.yaw);  // every row starts from it
+  first_ok_[0] = false;
+  first_ok_[1] = false;
   if (nv_present_) {
     nv_sc_ = fx::sincos(s.neighbour.yaw);  // every column's straight run keeps it
     shape_ = apf_shape(p_, s.neighbour);
@@ -181,12 +183,13 @@ bool GameSolver::run_slice() {
   int used = 0;
   for (int n = 0; n < kJobCount && next_job_ < kJobCount; ++n) {  // bounded
     const int j = next_job_;
-    const int w = job_weight_now(j);
+    const bool runs = job_runs(j);
+    const int w = runs ? job_weight(j) : kWeightSkipped;
     if (n > 0 && used + w > kSliceBudget) {
       break;
     }
     used += w;
-    run_job_at(j);
+    run_job_at(j, runs);
     ++next_job_;
   }
   return next_job_ >= kJobCount;
@@ -194,7 +197,7 @@ bool GameSolver::run_slice() {
 
 bool GameSolver::run_job() {
   if (next_job_ < kJobCount) {
-    run_job_at(next_job_);
+    run_job_at(next_job_, job_runs(next_job_));
     ++next_job_;
   }
   return next_job_ >= kJobCount;
@@ -231,16 +234,17 @@ int GameSolver::job_row(int j) const {
   return job_kind(j) == Job::kChangeRest ? rest_order_[(j - kJobsStage3) / 3] : job_index(j);
 }
 
-void GameSolver::run_job_at(int j) {
+// runs = job_runs(j), evaluated by the caller before the job (for its weight).
+void GameSolver::run_job_at(int j, bool runs) {
   if (j == kJobsStage3) {
     start_pruning();  // every steady cell is done
   }
   const Job k = job_kind(j);
   const int i = job_row(j);
-  if (k == Job::kChangeSteady && !job_runs(j)) {
+  if (k == Job::kChangeSteady && !runs) {
     rest_order_[rest_count_++] = static_cast<int8_t>(i);  // out of the set: any place
   }
-  if (!job_runs(j)) {
+  if (!runs) {
     if (k == Job::kChangeHost || k == Job::kKeepHost) {
       row_ok_[i] = false;
       room_[i] = false;
@@ -461,6 +465,8 @@ void GameSolver::job_host(int r) {
   PassCheck lead_pass(sit_.leader.x - h.x, lx), nv_lead_pass(sit_.nv_leader.x - h.x, nx);
   Radians sc_yaw = st.yaw;
   fx::SinCos sc = host_sc_;
+  const int group = alpha != 0 ? 1 : 0;
+  vehicle::StepStart part{};
   int64_t cost = 0;
   bool on_road = true;
   for (int i = 0; i < kHorizonSamples; ++i) {
@@ -470,7 +476,17 @@ void GameSolver::job_host(int r) {
         sc_yaw = st.yaw;
         sc = fx::sincos(st.yaw);
       }
-      st = model_.step(st, vehicle::Control{ax, predictor_steer(st, y_target)}, kHostSubDt, sc);
+      // The first step of every row of an alpha starts from the same state towards the same target:
+      // its steer and the part of the step without a_x are the same, evaluated once per solve.
+      const bool first = i == 0 && k == 0;
+      if (!first || !first_ok_[group]) {
+        part = model_.start(st, predictor_steer(st, y_target), kHostSubDt, sc);
+      }
+      if (first && !first_ok_[group]) {
+        first_[group] = part;
+        first_ok_[group] = true;
+      }
+      st = model_.finish(st, first ? first_[group] : part, ax, kHostSubDt);
     }
     host_[r].x[i] = st.x;
     host_[r].y[i] = st.y;

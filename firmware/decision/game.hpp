@@ -241,7 +241,7 @@ class GameSolver {
   };
   bool job_runs(int j) const;
   int job_row(int j) const;
-  void run_job_at(int j);
+  void run_job_at(int j, bool runs);
   void insert_rest_row(int r);
   void start_pruning();
   bool rest_pruned(int r) const;
@@ -294,6 +294,8 @@ class GameSolver {
   Track leader_{}, nv_leader_{};
   Meters nv_y_[kHorizonSamples]{};  // the NV's predicted Y from its lateral speed (start)
   fx::SinCos host_sc_{}, nv_sc_{};  // sin and cos of the host's and the NV's yaw (start)
+  vehicle::StepStart first_[2]{};   // per alpha group (0, alpha_side): the rows' shared first step
+  bool first_ok_[2]{};
   Track host_[kMaxRows]{};
   Track nv_[kMaxCols]{};
   int64_t nv_base_cost_[kMaxCols]{};   // Q10, NV efficiency + comfort (column only)

@@ -5,13 +5,6 @@
 namespace hlad::vehicle {
 namespace {
 
-struct Derivative {
-  MetersPerSecond2 dv;
-  RadiansPerSecond dyaw;
-  MetersPerSecond dx;
-  MetersPerSecond dy;
-};
-
 // tan(beta) = b_r / (b_f + b_r) * tan(delta_f)  (Eq. 3); beta itself is never needed because
 // cos(phi + beta) / cos(beta) = cos(phi) - sin(phi) tan(beta) and
 // sin(phi + beta) / cos(beta) = sin(phi) + cos(phi) tan(beta)  (Eq. 2 and 4, rewritten).
@@ -25,17 +18,19 @@ Q24 tan_beta(Q30 rear_share, Radians delta_f) {
   return div<Q24>(mul<Q30>(rear_share, sc.sin), sc.cos);
 }
 
-// sc = sincos(s.yaw), passed in so that a step whose yaw does not move evaluates it once.
-Derivative derivative(const Params& p, const State& s, const fx::SinCos& sc, MetersPerSecond2 a_x, Q24 tb) {
+// The rates at speed v_x and yaw sin/cos sc (Eq. 2; d v_x / dt = a_x). Inlined into both halves of
+// the step: a call would pass the state through memory.
+[[gnu::always_inline]] inline Rates rates(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc,
+                                          Q24 tb) {
   if (tb == Q24::zero()) {  // a straight run: the terms in tan(beta) are exactly 0
-    return Derivative{a_x, RadiansPerSecond::zero(), mul<MetersPerSecond>(s.v_x, fixed_cast<Q24>(sc.cos)),
-                      mul<MetersPerSecond>(s.v_x, fixed_cast<Q24>(sc.sin))};
+    return Rates{RadiansPerSecond::zero(), mul<MetersPerSecond>(v_x, fixed_cast<Q24>(sc.cos)),
+                 mul<MetersPerSecond>(v_x, fixed_cast<Q24>(sc.sin))};
   }
   const Q24 along_x = fixed_cast<Q24>(sc.cos) - mul<Q24>(sc.sin, tb);
   const Q24 along_y = fixed_cast<Q24>(sc.sin) + mul<Q24>(sc.cos, tb);
-  return Derivative{a_x, div<RadiansPerSecond>(mul<Q24>(s.v_x, tb), p.b_r),  // Eq. 2, row 2
-                    mul<MetersPerSecond>(s.v_x, along_x),                    // Eq. 2, row 3
-                    mul<MetersPerSecond>(s.v_x, along_y)};                   // Eq. 2, row 4
+  return Rates{div<RadiansPerSecond>(mul<Q24>(v_x, tb), p.b_r),  // Eq. 2, row 2
+               mul<MetersPerSecond>(v_x, along_x),               // Eq. 2, row 3
+               mul<MetersPerSecond>(v_x, along_y)};              // Eq. 2, row 4
 }
 
 MetersPerSecond clamp_speed(const Params& p, MetersPerSecond v) {
@@ -48,19 +43,23 @@ RadiansPerSecond Model::yaw_rate(const State& s, const Control& u) const {
   return div<RadiansPerSecond>(mul<Q24>(s.v_x, tan_beta(rear_share_, u.delta_f)), params_.b_r);
 }
 
-State Model::step(const State& s, const Control& u, Period dt, const fx::SinCos& sc1) const {
-  const Q24 tb = tan_beta(rear_share_, u.delta_f);
-  const Derivative k1 = derivative(params_, s, sc1, u.a_x, tb);
-  State predicted{clamp_speed(params_, s.v_x + mul<MetersPerSecond>(k1.dv, dt)),
-                  s.yaw + mul<Radians>(k1.dyaw, dt), s.x + mul<Meters>(k1.dx, dt),
-                  s.y + mul<Meters>(k1.dy, dt)};
+// Heun: the predictor's speed and yaw (its positions do not enter the second rates), then the
+// trapezoid of the two rates.
+StepStart Model::start(const State& s, Radians delta_f, Period dt, const fx::SinCos& sc1) const {
+  const Q24 tb = tan_beta(rear_share_, delta_f);
+  const Rates k1 = rates(params_, s.v_x, sc1, tb);
+  const Radians yaw_pred = s.yaw + mul<Radians>(k1.dyaw, dt);
   // Straight runs (delta_f = 0: the NV, the leaders) keep the yaw, so its sin and cos too.
-  const fx::SinCos sc2 = predicted.yaw == s.yaw ? sc1 : fx::sincos(predicted.yaw);
-  const Derivative k2 = derivative(params_, predicted, sc2, u.a_x, tb);
+  return StepStart{tb, k1, yaw_pred, yaw_pred == s.yaw ? sc1 : fx::sincos(yaw_pred)};
+}
+
+State Model::finish(const State& s, const StepStart& st, MetersPerSecond2 a_x, Period dt) const {
+  const MetersPerSecond v_pred = clamp_speed(params_, s.v_x + mul<MetersPerSecond>(a_x, dt));
+  const Rates k2 = rates(params_, v_pred, st.sc_pred, st.tan_beta);
   const Period half_dt = dt.div_int(2);
   // The speed is integrated with the clamp, so the trapezoid of positions uses the clamped speeds.
-  return State{predicted.v_x, s.yaw + mul<Radians>(k1.dyaw + k2.dyaw, half_dt),
-               s.x + mul<Meters>(k1.dx + k2.dx, half_dt), s.y + mul<Meters>(k1.dy + k2.dy, half_dt)};
+  return State{v_pred, s.yaw + mul<Radians>(st.k1.dyaw + k2.dyaw, half_dt),
+               s.x + mul<Meters>(st.k1.dx + k2.dx, half_dt), s.y + mul<Meters>(st.k1.dy + k2.dy, half_dt)};
 }
 
 int Model::predict(const State& s, const Control& u, Period dt, int steps, State* out) const {

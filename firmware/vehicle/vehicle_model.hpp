@@ -34,6 +34,23 @@ struct Control {
   Radians delta_f;       // front wheel angle, |delta_f| < pi/2 (the supervisor limits it to 0.5)
 };
 
+// The rates of Eq. 2 that depend on the speed, the yaw and tan(beta) (d v_x / dt = a_x apart).
+struct Rates {
+  RadiansPerSecond dyaw;
+  MetersPerSecond dx;
+  MetersPerSecond dy;
+};
+
+// The part of a Heun step that does not depend on a_x (tan(beta), the first rates, the
+// predictor's yaw and its sin/cos): steps from the same state with the same steer angle and
+// different a_x (the game's rows at their first step) share it.
+struct StepStart {
+  Q24 tan_beta;
+  Rates k1;
+  Radians yaw_pred;
+  fx::SinCos sc_pred;
+};
+
 // Upper bound of predict()'s horizon, in steps: storage is the caller's, sized by this.
 inline constexpr int kMaxPredictionSteps = 64;
 
@@ -56,7 +73,12 @@ class Model {
   State step(const State& s, const Control& u, Period dt) const { return step(s, u, dt, fx::sincos(s.yaw)); }
   // The same step with sin and cos of s.yaw given: a caller whose yaw did not move over the previous
   // step (a straight run) evaluates them once.
-  State step(const State& s, const Control& u, Period dt, const fx::SinCos& sc_yaw) const;
+  State step(const State& s, const Control& u, Period dt, const fx::SinCos& sc_yaw) const {
+    return finish(s, start(s, u.delta_f, dt, sc_yaw), u.a_x, dt);
+  }
+  // The step in two parts: start() without a_x, finish() with it; step() is finish(start()).
+  StepStart start(const State& s, Radians delta_f, Period dt, const fx::SinCos& sc_yaw) const;
+  State finish(const State& s, const StepStart& st, MetersPerSecond2 a_x, Period dt) const;
 
   // Yaw rate r = v_x tan(beta) / b_r (Eq. 2) at state s under control u.
   RadiansPerSecond yaw_rate(const State& s, const Control& u) const;
