@@ -385,14 +385,15 @@ void GameSolver::job_nv(int c) {
   const MetersPerSecond2 ax = ax_of(c);
   int64_t base = 0;
   int64_t lead = 0;
-  const fx::SinCos sc = nv_sc_;  // delta = 0: the NV's yaw does not move (Eq. 2-3)
+  const fx::SinCos sc = nv_sc_;                       // delta = 0: the NV's yaw does not move (Eq. 2-3)
+  const int64_t comfort = w_q16(p_.k_c, sq_q16(ax));  // a_x is held: the same at every sample
   for (int i = 0; i < kHorizonSamples; ++i) {
     st = model_.step(st, vehicle::Control{ax, Radians::zero()}, kSampleDt, sc);
     nv_[c].x[i] = st.x;
     nv_[c].y[i] = st.y + (nv_y_[i] - n.y);  // its lateral motion on top of the model's (yaw held)
     nv_[c].v[i] = st.v_x;
-    base += w_q16(wn_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
-    if (sit_.nv_leader.valid) {  // Eq. 28-31 with the NV's own leader
+    base += w_q16(wn_.e, sq_q16(st.v_x - p_.v_max)) + comfort;  // Eq. 36 + comfort
+    if (sit_.nv_leader.valid) {                                 // Eq. 28-31 with the NV's own leader
       const MetersPerSecond dv = nv_leader_.v[i] - st.v_x;
       if (dv < MetersPerSecond::zero()) {
         lead += w_q16(wn_.vlog, sq_q16(dv));
@@ -421,9 +422,9 @@ Radians GameSolver::predictor_steer(const vehicle::State& st, Meters y_target) c
 }
 
 // The host's row-only cost at sample i of its trajectory.
-int64_t GameSolver::host_sample_cost(int8_t alpha, MetersPerSecond2 ax, const vehicle::State& st,
-                                     int i) const {
-  int64_t cost = w_q16(wh_.e, sq_q16(st.v_x - p_.v_max)) + w_q16(p_.k_c, sq_q16(ax));  // Eq. 36 + comfort
+// comfort: the comfort term of the row's a_x (held over the horizon).
+int64_t GameSolver::host_sample_cost(int8_t alpha, int64_t comfort, const vehicle::State& st, int i) const {
+  int64_t cost = w_q16(wh_.e, sq_q16(st.v_x - p_.v_max)) + comfort;  // Eq. 36 + comfort
   if (alpha == 0 && sit_.leader.valid) {               // (1 - alpha^2) k_slog Gamma_slog, Eq. 27-31
     const MetersPerSecond dv = leader_.v[i] - st.v_x;  // Eq. 29
     if (dv < MetersPerSecond::zero()) {                // zeta_vlog, Eq. 31
@@ -468,6 +469,7 @@ void GameSolver::job_host(int r) {
   const int group = alpha != 0 ? 1 : 0;
   vehicle::StepStart part{};
   int64_t cost = 0;
+  const int64_t comfort = w_q16(p_.k_c, sq_q16(ax));
   bool on_road = true;
   for (int i = 0; i < kHorizonSamples; ++i) {
     const Meters y_target = alpha != 0 && i < lat_hold_ ? h.y : y_goal;  // the lateral start delay
@@ -514,7 +516,7 @@ void GameSolver::job_host(int r) {
         clear = false;  // the target-lane leader ahead: the host is the rear vehicle
       }
     }
-    cost += host_sample_cost(alpha, ax, st, i);
+    cost += host_sample_cost(alpha, comfort, st, i);
   }
   // No swerve past the leader (free choice): a change row faster than one that meets the origin-lane
   // leader passes it only by moving over sooner, which is the predictor's lateral speed growing with

@@ -48,6 +48,9 @@ RadiansPerSecond Model::yaw_rate(const State& s, const Control& u) const {
 StepStart Model::start(const State& s, Radians delta_f, Period dt, const fx::SinCos& sc1) const {
   const Q24 tb = tan_beta(rear_share_, delta_f);
   const Rates k1 = rates(params_, s.v_x, sc1, tb);
+  if (tb == Q24::zero()) {  // a straight run: k1.dyaw = 0, the yaw and its sin and cos stay
+    return StepStart{tb, k1, s.yaw, sc1};
+  }
   const Radians yaw_pred = s.yaw + mul<Radians>(k1.dyaw, dt);
   // Straight runs (delta_f = 0: the NV, the leaders) keep the yaw, so its sin and cos too.
   return StepStart{tb, k1, yaw_pred, yaw_pred == s.yaw ? sc1 : fx::sincos(yaw_pred)};
@@ -57,6 +60,10 @@ State Model::finish(const State& s, const StepStart& st, MetersPerSecond2 a_x, P
   const MetersPerSecond v_pred = clamp_speed(params_, s.v_x + mul<MetersPerSecond>(a_x, dt));
   const Rates k2 = rates(params_, v_pred, st.sc_pred, st.tan_beta);
   const Period half_dt = dt.div_int(2);
+  if (st.tan_beta == Q24::zero()) {  // a straight run: both yaw rates are 0
+    return State{v_pred, s.yaw, s.x + mul<Meters>(st.k1.dx + k2.dx, half_dt),
+                 s.y + mul<Meters>(st.k1.dy + k2.dy, half_dt)};
+  }
   // The speed is integrated with the clamp, so the trapezoid of positions uses the clamped speeds.
   return State{v_pred, s.yaw + mul<Radians>(st.k1.dyaw + k2.dyaw, half_dt),
                s.x + mul<Meters>(st.k1.dx + k2.dx, half_dt), s.y + mul<Meters>(st.k1.dy + k2.dy, half_dt)};
