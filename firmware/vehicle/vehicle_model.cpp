@@ -18,10 +18,9 @@ Q24 tan_beta(Q30 rear_share, Radians delta_f) {
   return div<Q24>(mul<Q30>(rear_share, sc.sin), sc.cos);
 }
 
-// The rates at speed v_x and yaw sin/cos sc (Eq. 2; d v_x / dt = a_x). Inlined into both halves of
-// the step: a call would pass the state through memory.
-[[gnu::always_inline]] inline Rates rates(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc,
-                                          Q24 tb) {
+// The rates at speed v_x and yaw sin/cos sc (Eq. 2; d v_x / dt = a_x). Not forced inline: twice
+// inlined it saves 1.9k instructions per solve for 1.9 KB of flash.
+inline Rates rates(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc, Q24 tb) {
   if (tb == Q24::zero()) {  // a straight run: the terms in tan(beta) are exactly 0
     return Rates{RadiansPerSecond::zero(), mul<MetersPerSecond>(v_x, fixed_cast<Q24>(sc.cos)),
                  mul<MetersPerSecond>(v_x, fixed_cast<Q24>(sc.sin))};
