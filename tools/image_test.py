@@ -61,7 +61,7 @@ def print_bench(passes, log):
         if slices:
             print(f"  {'sum of the slices':<48} {slices:>9}")
     if jobs:
-        print("bench-arm: the game's jobs one by one (5 situations x 2 models), largest count against the weight:")
+        print("bench-arm: the game's jobs one by one (5 situations x 2 models, pruned and exhaustive), largest count against the weight:")
         for kind, (w, top, runs) in jobs.items():
             over = top > w
             ok = ok and not over

@@ -368,8 +368,7 @@ const GameResult& GameSolver::solve(const Situation& s) {
 }
 
 const GameResult& GameSolver::solve_exhaustive(const Situation& s) {
-  start(s);
-  exhaustive_ = true;
+  start_exhaustive(s);
   for (int i = 0; i < kJobCount && !run_slice(); ++i) {  // bounded: one job at least per slice
   }
   return result_;

@@ -195,6 +195,12 @@ class GameSolver {
   }
   // Captures the situation; no heavy work.
   void start(const Situation& s);
+  // The same for a solve that evaluates every row, played or not (solve_exhaustive; the bench's
+  // jobs one by one).
+  void start_exhaustive(const Situation& s) {
+    start(s);
+    exhaustive_ = true;
+  }
   // Runs the next bounded chunk; true when the solve is complete (then result() is valid).
   bool run_slice();
   // Runs the next job alone; true when the solve is complete (the bench's per-job counts).

@@ -193,8 +193,9 @@ void bench_game(Results& r) {
 // alongside with its own leader and the host off its lane centre (steered lane-keeping rows), a
 // started change half-way across (steered rows, alpha fixed), and no leader (lane keeping played,
 // the change rows' room still evaluated), with HLM-A's and HLM-B's parameter sets (HLM-B: the
-// field's exponent 4). The lines carry the job's weight in this solve;
-// tools/image_test.py checks each count against it.
+// field's exponent 4), each solved as the ECU does (pruned) and with every row evaluated (the
+// pruning skips most change rows' other cells, so the exhaustive solves load every job kind). The
+// lines carry the job's weight in this solve; tools/image_test.py checks each count against it.
 const char* job_name(const decision::GameSolver& g, int j) {
   using G = decision::GameSolver;
   if (g.job_weight_now(j) == G::kWeightSkipped) {
@@ -233,10 +234,14 @@ void bench_game_jobs(const decision::Situation& base) {
   sits[3].fixed_alpha = -1;
   sits[3].lc_elapsed = Seconds::from_double(1.3);
   sits[4].leader.valid = false;
-  for (int k = 0; k < 10; ++k) {  // both models' parameter sets
+  for (int k = 0; k < 20; ++k) {  // both models' parameter sets, pruned and exhaustive
     const decision::Situation& sit = sits[k % 5];
-    g_game.configure(k < 5 ? kDecisionA : kDecisionB);
-    g_game.start(sit);
+    g_game.configure(k % 10 < 5 ? kDecisionA : kDecisionB);
+    if (k < 10) {
+      g_game.start(sit);
+    } else {
+      g_game.start_exhaustive(sit);
+    }
     for (int j = 0; j < decision::GameSolver::kJobCount; ++j) {
       Line line;
       line.str("bench_kernel[")
