@@ -241,7 +241,7 @@ void GameSolver::run_job_at(int j, bool runs) {
   }
   const Job k = job_kind(j);
   const int i = job_row(j);
-  if (k == Job::kChangeSteady && !runs) {
+  if (k == Job::kChangeSteady && !runs && rest_count_ < kRowsPerAlpha) {
     rest_order_[rest_count_++] = static_cast<int8_t>(i);  // out of the set: any place
   }
   if (!runs) {
@@ -295,6 +295,9 @@ void GameSolver::run_job_at(int j, bool runs) {
 
 // Row r into the order of the kChangeRest jobs by its bound (after its steady cell; stable).
 void GameSolver::insert_rest_row(int r) {
+  if (rest_count_ >= kRowsPerAlpha) {
+    return;  // one per change row and solve (start resets the count)
+  }
   int m = rest_count_++;
   for (; m > 0 && host_row_cost_[rest_order_[m - 1]] > host_row_cost_[r]; --m) {  // bounded by 13
     rest_order_[m] = rest_order_[m - 1];
