@@ -198,6 +198,12 @@ class GameSolver {
   }
   // Captures the situation; no heavy work.
   void start(const Situation& s);
+  // The same for a solve that evaluates every row, played or not (solve_exhaustive; the bench's
+  // jobs one by one).
+  void start_exhaustive(const Situation& s) {
+    start(s);
+    exhaustive_ = true;
+  }
   // Runs the next bounded chunk; true when the solve is complete (then result() is valid).
   bool run_slice();
   // Runs the next job alone; true when the solve is complete (the bench's per-job counts).
@@ -243,7 +249,13 @@ class GameSolver {
     int c;
   };
   bool job_runs(int j) const;
-  void run_job_at(int j);
+  int job_row(int j) const;
+  void run_job_at(int j, bool runs);
+  void insert_rest_row(int r);
+  void start_pruning();
+  bool rest_pruned(int r) const;
+  void note_row_bounds(int r);
+  void update_prune_above();
   void clear_row(int r, int c_skip);
   // Cost evaluation (game.cpp).
   void job_nv(int c);
@@ -251,7 +263,7 @@ class GameSolver {
   void job_cells(int r, bool steady_only);
   Radians predictor_steer(const vehicle::State& st, Meters y_target) const;
   bool pass_bound_holds(int i, const vehicle::State& st, Meters ext) const;
-  int64_t host_sample_cost(int8_t alpha, MetersPerSecond2 ax, const vehicle::State& st, int i) const;
+  int64_t host_sample_cost(int8_t alpha, int64_t comfort, const vehicle::State& st, int i) const;
   bool trigger_fires(uint32_t dx2, uint32_t dy2, int32_t dx, int32_t dv) const;
   // The solution (equilibrium.cpp): the Nash equilibrium, else the security strategy, else braking.
   void job_search();
@@ -278,10 +290,23 @@ class GameSolver {
   bool any_room_ = false;          // some change row has room (after the steady cells)
   bool leader_met_below_ = false;  // a change row of lower a_x meets the origin-lane leader (job_host)
   int lat_hold_ = 0;               // change rows: samples before the predictor steers across
+  // Pruning of the played change rows' other cells (insert_rest_row, rest_pruned): their jobs run in
+  // order of the row-only cost, a lower bound of every host cost in the row; a row whose bound is
+  // above every column's lowest host cost so far and the security strategy's bound cannot hold an
+  // equilibrium nor change the solution.
+  bool pruning_ = false;
+  int8_t rest_order_[kRowsPerAlpha]{};  // the change row of each kChangeRest job
+  int rest_count_ = 0;                  // change rows ordered so far (stage 2)
+  Cost col_ub_[kMaxCols]{};             // lowest feasible host cost per column so far
+  Cost sec_ub_ = Cost::max();           // lowest worst host cost of a fully feasible row so far
+  Cost prune_above_ = Cost::max();      // max(sec_ub_, col_ub_[c]) + tie_tolerance
   int cols_ = 1;
   int col_steady_ = 0;  // the NV's constant-speed column (a_x = 0), the safe-gap rule's
   Track leader_{}, nv_leader_{};
   Meters nv_y_[kHorizonSamples]{};  // the NV's predicted Y from its lateral speed (start)
+  fx::SinCos host_sc_{}, nv_sc_{};  // sin and cos of the host's and the NV's yaw (start)
+  vehicle::StepStart first_[2]{};   // per alpha group (0, alpha_side): the rows' shared first step
+  bool first_ok_[2]{};
   Track host_[kMaxRows]{};
   Track nv_[kMaxCols]{};
   int64_t nv_base_cost_[kMaxCols]{};   // Q10, NV efficiency + comfort (column only)
