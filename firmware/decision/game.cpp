@@ -161,16 +161,7 @@ void GameSolver::start(const Situation& s) {
     nv_leader_.v[i] = s.nv_leader.v_x;
     nv_y_[i] = predicted_y(p_, s.neighbour, t);
   }
-  exhaustive_ = false;
-  prune_ = free_choice_ && s.alpha_side != 0;
-  any_room_ = false;
-  pruning_ = false;
-  rest_count_ = 0;
-  for (int c = 0; c < kMaxCols; ++c) {
-    col_ub_[c] = Cost::max();
-  }
-  sec_ub_ = Cost::max();
-  prune_above_ = Cost::max();
+  reset_pruning(free_choice_ && s.alpha_side != 0);
   next_job_ = 0;
   slices_ = 0;
   started_ = true;
@@ -183,6 +174,20 @@ void GameSolver::start(const Situation& s) {
                        0,
                        false,
                        false};
+}
+
+// The change rows' pruning (a free choice with a side) starts with no bound known.
+void GameSolver::reset_pruning(bool prune) {
+  exhaustive_ = false;
+  prune_ = prune;
+  any_room_ = false;
+  pruning_ = false;
+  rest_count_ = 0;
+  for (int c = 0; c < kMaxCols; ++c) {
+    col_ub_[c] = Cost::max();
+  }
+  sec_ub_ = Cost::max();
+  prune_above_ = Cost::max();
 }
 
 bool GameSolver::run_slice() {
@@ -447,7 +452,7 @@ int64_t GameSolver::host_sample_cost(int8_t alpha, int64_t comfort, const vehicl
   return cost;
 }
 
-// Host trajectory of row r and its row-only costs.
+// Host trajectory of row r, its row-only costs and its exclusions.
 void GameSolver::job_host(int r) {
   room_[r] = false;  // a change row's steady cell decides it
   const int8_t alpha = row_alpha(r);
@@ -457,36 +462,24 @@ void GameSolver::job_host(int r) {
   if (!in_set) {
     return;
   }
-  const VehicleObs& h = sit_.host;
   const MetersPerSecond2 ax = ax_of(r % kRowsPerAlpha);
+  host_trajectory(r, alpha, ax);
+  row_ok_[r] = host_row_clear(r, alpha, ax);  // strategies that leave the road or hit a leader are out
+}
+
+// Row r's predicted samples (position, speed, the yawed rectangle's extra half width) and its
+// row-only cost.
+void GameSolver::host_trajectory(int r, int8_t alpha, MetersPerSecond2 ax) {
+  const VehicleObs& h = sit_.host;
   const Meters y_goal = sit_.y_lane - p_.lanes.lane_width.mul_int(alpha);  // alpha = -1: left, +Y
-  const Meters half_w = width_of(p_, h).div_int(2);
   const Meters half_l = length_of(p_, h).div_int(2);
-  // The leaders' overlap windows; the NV's leader counts only in the lane-change rows (it is ahead
-  // of the host in the target lane, or ahead of the NV).
-  const bool check_lead = sit_.leader.valid;
-  const bool check_nv_lead = alpha != 0 && sit_.nv_leader.valid && sit_.alpha_side != 0;
-  const Meters lx = window_x(p_, h, sit_.leader), ly = window_y(p_, h, sit_.leader);
-  const Meters nx = window_x(p_, h, sit_.nv_leader), ny = window_y(p_, h, sit_.nv_leader);
-  // The safe-gap rule's samples: the host's rectangle reaches past the lane line, or the last one.
-  const bool gap_rule = alpha != 0 && free_choice_;
-  const Meters line = sit_.y_lane - p_.lanes.lane_width.div_int(2).mul_int(alpha);
-  const Meters nv_lead_half_l = nx - p_.overlap_margin_x;
-  // The pass bound's scope: an accelerating row of a change in progress past a leader that may
-  // change lanes itself.
-  const bool pass_bound =
-      alpha != 0 && sit_.alpha_fixed && sit_.leader_may_change && check_lead && ax > MetersPerSecond2::zero();
-  uint8_t gap_samples = 0;
-  bool clear = true, meets_leader = false;
   vehicle::State st{h.v_x, h.yaw, h.x, h.y};
-  PassCheck lead_pass(sit_.leader.x - h.x, lx), nv_lead_pass(sit_.nv_leader.x - h.x, nx);
   Radians sc_yaw = st.yaw;
   fx::SinCos sc = host_sc_;
   const int group = alpha != 0 ? 1 : 0;
   vehicle::StepStart part{};
   int64_t cost = 0;
   const int64_t comfort = w_q16(p_.k_c, sq_q16(ax));
-  bool on_road = true;
   for (int i = 0; i < kHorizonSamples; ++i) {
     const Meters y_target = alpha != 0 && i < lat_hold_ ? h.y : y_goal;  // the lateral start delay
     for (int k = 0; k < kHostSubsteps; ++k) {                            // steer held over the step
@@ -510,32 +503,60 @@ void GameSolver::job_host(int r) {
     host_[r].y[i] = st.y;
     host_[r].v[i] = st.v_x;
     // The host's yawed rectangle reaches (L/2)|psi| further sideways (|sin psi| <= |psi|).
-    const Meters ext = mul<Meters>(half_l, abs(st.yaw));
-    host_ext_[r][i] = ext;
+    host_ext_[r][i] = mul<Meters>(half_l, abs(st.yaw));
+    cost += host_sample_cost(alpha, comfort, st, i);
+  }
+  host_row_cost_[r] = cost;
+}
+
+// Row r's exclusions along its samples: off the road, into a leader (at a sample or stepped over
+// since the last one), the pass bound, the target-lane leader's safe gap; and the samples the
+// safe-gap rule checks.
+bool GameSolver::host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax) {
+  const VehicleObs& h = sit_.host;
+  const Track& hr = host_[r];
+  const Meters half_w = width_of(p_, h).div_int(2);
+  // The leaders' overlap windows; the NV's leader counts only in the lane-change rows (it is ahead
+  // of the host in the target lane, or ahead of the NV).
+  const bool check_lead = sit_.leader.valid;
+  const bool check_nv_lead = alpha != 0 && sit_.nv_leader.valid && sit_.alpha_side != 0;
+  const Meters lx = window_x(p_, h, sit_.leader), ly = window_y(p_, h, sit_.leader);
+  const Meters nx = window_x(p_, h, sit_.nv_leader), ny = window_y(p_, h, sit_.nv_leader);
+  // The safe-gap rule's samples: the host's rectangle reaches past the lane line, or the last one.
+  const bool gap_rule = alpha != 0 && free_choice_;
+  const Meters line = sit_.y_lane - p_.lanes.lane_width.div_int(2).mul_int(alpha);
+  const Meters nv_lead_half_l = nx - p_.overlap_margin_x;
+  // The pass bound's scope: an accelerating row of a change in progress past a leader that may
+  // change lanes itself.
+  const bool pass_bound =
+      alpha != 0 && sit_.alpha_fixed && sit_.leader_may_change && check_lead && ax > MetersPerSecond2::zero();
+  uint8_t gap_samples = 0;
+  bool clear = true, meets_leader = false, on_road = true;
+  PassCheck lead_pass(sit_.leader.x - h.x, lx), nv_lead_pass(sit_.nv_leader.x - h.x, nx);
+  for (int i = 0; i < kHorizonSamples; ++i) {
+    const Meters ext = host_ext_[r][i];
     const Meters reach = half_w + ext;
-    on_road = on_road && st.y - reach >= p_.lanes.right_edge && st.y + reach <= p_.lanes.left_edge;
-    // The leaders' rectangles (host-relative X, constant speed): an overlap, at the sample or
-    // stepped over since the last one, excludes the row.
-    const bool l_over = lead_pass.met(leader_.x[i] - st.x);
-    const bool n_over = nv_lead_pass.met(nv_leader_.x[i] - st.x);
-    if (check_lead && l_over && abs(leader_.y[i] - st.y) < ly + ext) {
+    on_road = on_road && hr.y[i] - reach >= p_.lanes.right_edge && hr.y[i] + reach <= p_.lanes.left_edge;
+    const bool l_over = lead_pass.met(leader_.x[i] - hr.x[i]);
+    const bool n_over = nv_lead_pass.met(nv_leader_.x[i] - hr.x[i]);
+    if (check_lead && l_over && abs(leader_.y[i] - hr.y[i]) < ly + ext) {
       clear = false;
       meets_leader = true;
     }
-    if (check_nv_lead && n_over && abs(nv_leader_.y[i] - st.y) < ny + ext) {
+    if (check_nv_lead && n_over && abs(nv_leader_.y[i] - hr.y[i]) < ny + ext) {
       clear = false;
     }
-    if (pass_bound && !pass_bound_holds(i, st, ext)) {
+    if (pass_bound && !pass_bound_holds(r, i)) {
       clear = false;  // a leader that moves over now could no longer be avoided
     }
-    const bool in_target = alpha < 0 ? st.y + reach > line : st.y - reach < line;
+    const bool in_target = alpha < 0 ? hr.y[i] + reach > line : hr.y[i] - reach < line;
     if (gap_rule && (in_target || i == kHorizonSamples - 1)) {
       gap_samples = static_cast<uint8_t>(gap_samples | (1U << i));
-      if (check_nv_lead && !gap_safe(p_, st.x, st.v_x, nv_leader_.x[i], nv_leader_.v[i], nv_lead_half_l)) {
+      if (check_nv_lead &&
+          !gap_safe(p_, hr.x[i], hr.v[i], nv_leader_.x[i], nv_leader_.v[i], nv_lead_half_l)) {
         clear = false;  // the target-lane leader ahead: the host is the rear vehicle
       }
     }
-    cost += host_sample_cost(alpha, comfort, st, i);
   }
   // No swerve past the leader (free choice): a change row faster than one that meets the origin-lane
   // leader passes it only by moving over sooner, which is the predictor's lateral speed growing with
@@ -544,19 +565,20 @@ void GameSolver::job_host(int r) {
     clear = clear && !leader_met_below_;
     leader_met_below_ = leader_met_below_ || meets_leader;
   }
-  row_ok_[r] = on_road && clear;  // strategies that leave the road or hit a leader are excluded
   gap_samples_[r] = gap_samples;
-  host_row_cost_[r] = cost;
+  return on_road && clear;
 }
 
-// The pass bound at sample i: behind the leader and within pass_clearance of its rectangle
-// sideways (ext: the host's yawed extra half width), the host can still stop behind it.
-bool GameSolver::pass_bound_holds(int i, const vehicle::State& st, Meters ext) const {
+// The pass bound at row r's sample i: behind the leader and within pass_clearance of its rectangle
+// sideways (with the host's yawed extra half width), the host can still stop behind it.
+bool GameSolver::pass_bound_holds(int r, int i) const {
   const VehicleObs& h = sit_.host;
-  const Meters gap = leader_.x[i] - st.x - (length_of(p_, h) + length_of(p_, sit_.leader)).div_int(2);
-  const Meters reach = (width_of(p_, h) + width_of(p_, sit_.leader)).div_int(2) + ext + p_.pass_clearance;
-  return gap < Meters::zero() || abs(leader_.y[i] - st.y) >= reach ||
-         stop_check(p_, gap, st.v_x - leader_.v[i]);
+  const Track& hr = host_[r];
+  const Meters gap = leader_.x[i] - hr.x[i] - (length_of(p_, h) + length_of(p_, sit_.leader)).div_int(2);
+  const Meters reach =
+      (width_of(p_, h) + width_of(p_, sit_.leader)).div_int(2) + host_ext_[r][i] + p_.pass_clearance;
+  return gap < Meters::zero() || abs(leader_.y[i] - hr.y[i]) >= reach ||
+         stop_check(p_, gap, hr.v[i] - leader_.v[i]);
 }
 
 // Eq. 25 along the prediction at one sample (dx, dv raw Q16, the NV minus the host; dx2, dy2 the

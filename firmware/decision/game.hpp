@@ -262,7 +262,10 @@ class GameSolver {
   void job_host(int r);
   void job_cells(int r, bool steady_only);
   Radians predictor_steer(const vehicle::State& st, Meters y_target) const;
-  bool pass_bound_holds(int i, const vehicle::State& st, Meters ext) const;
+  void reset_pruning(bool prune);
+  void host_trajectory(int r, int8_t alpha, MetersPerSecond2 ax);
+  bool host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax);
+  bool pass_bound_holds(int r, int i) const;
   int64_t host_sample_cost(int8_t alpha, int64_t comfort, const vehicle::State& st, int i) const;
   bool trigger_fires(uint32_t dx2, uint32_t dy2, int32_t dx, int32_t dv) const;
   // The solution (equilibrium.cpp): the Nash equilibrium, else the security strategy, else braking.
