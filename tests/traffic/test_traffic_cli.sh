@@ -11,20 +11,8 @@ SIM=$1 TMP=$2 DATA=$3
 rm -rf "$TMP" && mkdir -p "$TMP"
 export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
 SHORT=(--duration 10 --warmup 20 --density light)
-fail=0
-say() { echo "$*"; }
-bad() { echo "FAIL: $*"; fail=1; }
-expect() {  # expect RC PATTERN -- CMD...
-  local rc=$1 pat=$2
-  shift 3
-  out=$("$@" 2>&1)
-  got=$?
-  if [ "$got" != "$rc" ] || ! grep -qF -- "$pat" <<< "$out"; then
-    bad "$* -> rc $got (want $rc), output: $out"
-  else
-    say "ok: rc $got, '$pat'"
-  fi
-}
+# shellcheck source=tests/traffic/expect.sh
+. "$(dirname "$0")/expect.sh"
 no_summary() {  # no_summary DIR: a failed run leaves no summary.csv that looks complete
   [ ! -e "$1/summary.csv" ] && say "ok: no $1/summary.csv" || bad "$1/summary.csv exists after a failure"
 }

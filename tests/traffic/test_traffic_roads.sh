@@ -10,20 +10,8 @@ set -u
 SIM=$1 TMP=$2 DATA=$3 SRC=$4
 rm -rf "$TMP" && mkdir -p "$TMP"
 export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
-fail=0
-say() { echo "$*"; }
-bad() { echo "FAIL: $*"; fail=1; }
-expect() {  # expect RC PATTERN -- CMD...
-  local rc=$1 pat=$2
-  shift 3
-  out=$("$@" 2>&1)
-  got=$?
-  if [ "$got" != "$rc" ] || ! grep -qF -- "$pat" <<< "$out"; then
-    bad "$* -> rc $got (want $rc), output: $out"
-  else
-    say "ok: rc $got, '$pat'"
-  fi
-}
+# shellcheck source=tests/traffic/expect.sh
+. "$(dirname "$0")/expect.sh"
 
 # Refusals: no summary, one message.
 expect 2 "--road must be straight, curve or motorway3 (got 'autobahn')" -- "$SIM" traffic --model HLM-A --density light --road autobahn --out "$TMP/u"
