@@ -844,17 +844,22 @@ void test_cycle_secured_frames_beyond_the_capacity_are_rejected(void**) {
   assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
 }
 
-// A lane index two lanes over (0 -> 2 of 3 lanes) without the car moving is no lane change: the
-// lane info is rejected frame by frame, invalidated after max_rejections, the ECU degraded; the
-// target lane stays the one the car is in.
-void test_cycle_lane_index_two_lanes_over_is_rejected(void**) {
-  Rig& r = *g_rig;
+// An empty road of three lanes, the car active in lane 0; returns the lane info's rejections so far.
+uint32_t active_on_three_empty_lanes(Rig& r) {
   r.v2_valid = false;
   r.v3_valid = false;
   r.script.lane_count = 3;
   r.run(20);
   assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
-  const uint32_t before = r.ecu_.monitor().state(sv::kLaneInfo).stats.out_of_range;
+  return r.ecu_.monitor().state(sv::kLaneInfo).stats.out_of_range;
+}
+
+// A lane index two lanes over (0 -> 2 of 3 lanes) without the car moving is no lane change: the
+// lane info is rejected frame by frame, invalidated after max_rejections, the ECU degraded; the
+// target lane stays the one the car is in.
+void test_cycle_lane_index_two_lanes_over_is_rejected(void**) {
+  Rig& r = *g_rig;
+  const uint32_t before = active_on_three_empty_lanes(r);
   r.script.lane_index_offset = 2;
   r.run(80);  // eight lane-info frames
   const sv::MessageStats& st = r.ecu_.monitor().state(sv::kLaneInfo).stats;
@@ -893,12 +898,7 @@ void test_cycle_lane_index_not_the_lane_of_its_centre_is_rejected(void**) {
 // the lane info is invalid (max_rejections in a row), the ECU degraded, the target lane the car's.
 void lane_jump_with_its_own_centre_is_rejected(int index_offset, double centre_shift) {
   Rig& r = *g_rig;
-  r.v2_valid = false;
-  r.v3_valid = false;
-  r.script.lane_count = 3;
-  r.run(20);
-  assert_int_equal(r.status.mode, can::EcuStatus::kModeActive);
-  const uint32_t before = r.ecu_.monitor().state(sv::kLaneInfo).stats.out_of_range;
+  const uint32_t before = active_on_three_empty_lanes(r);
   r.script.lane_index_offset = index_offset;
   r.script.lane_centre_shift = centre_shift;
   bool degraded = false;
