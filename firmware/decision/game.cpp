@@ -231,6 +231,9 @@ bool GameSolver::job_runs(int j) const {
   if ((r >= kRowsPerAlpha && sit_.alpha_side == 0) || (sit_.alpha_fixed && sit_.fixed_alpha != alpha)) {
     return false;  // not in the host's set
   }
+  if ((k == Job::kChangeHost || k == Job::kChangeSteady) && room_settled()) {
+    return false;  // the lane-change rule and the reported room no longer depend on this row
+  }
   if (k == Job::kChangeRest && free_choice_ && !room_[r]) {
     return false;  // a change row without room: out, its cells cleared with the steady cell
   }
@@ -242,6 +245,15 @@ bool GameSolver::job_runs(int j) const {
   }
   const bool change = reason_ && any_room_ && !fires_now_;  // the lane-change rule (job_search)
   return k == Job::kChangeRest ? change : (k == Job::kKeepHost || k == Job::kKeepRow ? !change : true);
+}
+
+// In a pruned free choice the change rows serve the lane-change rule and the reported room
+// (job_search: room = some change row has room and the trigger is quiet now; a change = the reason
+// and room). The trigger firing now settles both (no room, no change); without the reason the rule
+// keeps the lane whatever the room, and once one row has room the room is true: the remaining
+// change rows' trajectories and steady cells change nothing that is read (docs/model.md, "Game").
+bool GameSolver::room_settled() const {
+  return prune_ && !exhaustive_ && (fires_now_ || (!reason_ && any_room_));
 }
 
 // The row of job j: the kChangeRest jobs take the change rows in the order of insert_rest_row.

@@ -249,6 +249,7 @@ class GameSolver {
     int c;
   };
   bool job_runs(int j) const;
+  bool room_settled() const;
   int job_row(int j) const;
   void run_job_at(int j, bool runs);
   void insert_rest_row(int r);

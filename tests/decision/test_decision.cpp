@@ -733,13 +733,16 @@ static void test_host_changes_lane_behind_a_faster_vehicle_that_passed(void**) {
   // there is no reason ("Decision rules", the reason) and the host keeps its lane. V2 at 10 m/s (a
   // gain of 2 m/s, 6 m ahead): room behind it for the braking rows, and the change goes in there.
   d::Situation s = situation(car(0, -3, 10), car(25, -3, 8), none(), car(10.5, 1, 8));
-  const d::GameResult& r = g_solver.solve(s);
+  const d::GameResult r = g_solver.solve(s);
   print_message("V2 6 m ahead at 8 m/s: alpha %d a_x %.1f reason %d room %d\n", r.alpha, r.hv_ax.to_double(),
                 r.reason, r.room);
-  assert_false(g_solver.row_has_room(13 + 12));
-  assert_true(g_solver.row_has_room(13 + 2));
   assert_false(r.reason);
   assert_int_equal(r.alpha, 0);
+  // Without the reason the pruned solve stops at the first change row with room: every row's room
+  // from the solve that evaluates them all (the same result).
+  assert_int_equal(g_solver.solve_exhaustive(s).alpha, r.alpha);
+  assert_false(g_solver.row_has_room(13 + 12));
+  assert_true(g_solver.row_has_room(13 + 2));
   s.nv_leader = car(10.5, 1, 10);
   const d::GameResult& r2 = g_solver.solve(s);
   print_message("V2 6 m ahead at 10 m/s: alpha %d a_x %.1f reason %d room %d\n", r2.alpha,
