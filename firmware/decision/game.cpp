@@ -414,10 +414,12 @@ void GameSolver::job_nv(int c) {
   const MetersPerSecond2 ax = ax_of(c);
   int64_t base = 0;
   int64_t lead = 0;
-  const fx::SinCos sc = nv_sc_;                       // delta = 0: the NV's yaw does not move (Eq. 2-3)
   const int64_t comfort = w_q16(p_.k_c, sq_q16(ax));  // a_x is held: the same at every sample
+  vehicle::State run[kHorizonSamples];
+  model_.predict_straight(st, ax, kSampleDt, nv_sc_, kHorizonSamples,
+                          run);  // delta = 0: the yaw stays (Eq. 2-3)
   for (int i = 0; i < kHorizonSamples; ++i) {
-    st = model_.step(st, vehicle::Control{ax, Radians::zero()}, kSampleDt, sc);
+    st = run[i];
     nv_[c].x[i] = st.x;
     nv_[c].y[i] = st.y + (nv_y_[i] - n.y);  // its lateral motion on top of the model's (yaw held)
     nv_[c].v[i] = st.v_x;

@@ -78,4 +78,41 @@ int Model::predict(const State& s, const Control& u, Period dt, int steps, State
   return n;
 }
 
+namespace {
+
+// One axis of a straight run's Heun step: the second rate at the predictor's speed and the
+// trapezoid (out of line: the run's two axes share the code).
+[[gnu::noinline]] MetersPerSecond speed_along(MetersPerSecond v, Q24 direction) {
+  return mul<MetersPerSecond>(v, direction);  // Eq. 2 at tan(beta) = 0
+}
+
+[[gnu::noinline]] Meters straight_axis(Meters p, MetersPerSecond* rate, MetersPerSecond v_pred, Q24 direction,
+                                       Period half_dt) {
+  const MetersPerSecond k2 = speed_along(v_pred, direction);
+  const Meters next = p + mul<Meters>(*rate + k2, half_dt);
+  *rate = k2;
+  return next;
+}
+
+}  // namespace
+
+int Model::predict_straight(const State& s, MetersPerSecond2 a_x, Period dt, const fx::SinCos& sc_yaw,
+                            int steps, State* out) const {
+  const int n = steps < 0 ? 0 : (steps > kMaxPredictionSteps ? kMaxPredictionSteps : steps);
+  const Q24 cos_yaw = fixed_cast<Q24>(sc_yaw.cos);
+  const Q24 sin_yaw = fixed_cast<Q24>(sc_yaw.sin);
+  const MetersPerSecond dv = mul<MetersPerSecond>(a_x, dt);  // the predictor's speed change (Heun)
+  const Period half_dt = dt.div_int(2);
+  State current = s;
+  MetersPerSecond dx = speed_along(current.v_x, cos_yaw);
+  MetersPerSecond dy = speed_along(current.v_x, sin_yaw);
+  for (int i = 0; i < n; ++i) {  // bounded by kMaxPredictionSteps
+    const MetersPerSecond v_pred = clamp_speed(params_, current.v_x + dv);
+    current = State{v_pred, current.yaw, straight_axis(current.x, &dx, v_pred, cos_yaw, half_dt),
+                    straight_axis(current.y, &dy, v_pred, sin_yaw, half_dt)};
+    out[i] = current;
+  }
+  return n;
+}
+
 }  // namespace hlad::vehicle

@@ -86,6 +86,10 @@ class Model {
   // steps (clamped to [0, kMaxPredictionSteps]) steps of dt from s with u held; writes the state
   // after each step into out[0..n-1] and returns n.
   int predict(const State& s, const Control& u, Period dt, int steps, State* out) const;
+  // The same at delta_f = 0 and a_x held, sin and cos of s.yaw given: step() bit for bit, each
+  // step's first rates being the previous step's second ones (a straight run keeps its yaw).
+  int predict_straight(const State& s, MetersPerSecond2 a_x, Period dt, const fx::SinCos& sc_yaw, int steps,
+                       State* out) const;
 
  private:
   Params params_ = kDefaultParams;

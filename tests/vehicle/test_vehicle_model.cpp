@@ -100,12 +100,57 @@ static void test_predict_equals_repeated_steps_and_is_bounded(void** /*state*/) 
   assert_int_equal(model.predict(s, u, Period::from_double(0.5), -3, out), 0);
 }
 
+// The straight run is step() at delta_f = 0 bit for bit: speeds from standstill to the clamp, braking
+// to zero and accelerating into v_max, yaws in all four quadrants, the game's 0.5 s and the cycle's
+// 10 ms steps, and its step count bounded like predict's.
+static void test_predict_straight_equals_repeated_straight_steps(void** /*state*/) {
+  const vehicle::Model model;
+  const double speeds[] = {
+      0.0, 0.3, 8.0, 13.7, params::kVehicle.v_phys_max - 0.2, params::kVehicle.v_phys_max};
+  const double accels[] = {-4.0, -0.5, 0.0, 0.25, 2.0};
+  const double yaws[] = {0.0, 0.031, -0.2, 1.9, -2.7, 3.1};
+  const double dts[] = {0.5, 0.01};
+  int compared = 0;
+  for (const double v : speeds) {
+    for (const double a : accels) {
+      for (const double yaw : yaws) {
+        for (const double dt_s : dts) {
+          const vehicle::State s{MetersPerSecond::from_double(v), Radians::from_double(yaw),
+                                 Meters::from_double(-101.3), Meters::from_double(2.4)};
+          const Period dt = Period::from_double(dt_s);
+          const fx::SinCos sc = fx::sincos(s.yaw);
+          const vehicle::Control u{MetersPerSecond2::from_double(a), Radians::zero()};
+          vehicle::State out[vehicle::kMaxPredictionSteps];
+          assert_int_equal(model.predict_straight(s, u.a_x, dt, sc, 12, out), 12);
+          vehicle::State manual = s;
+          for (int i = 0; i < 12; ++i) {
+            manual = model.step(manual, u, dt, sc);
+            assert_true(out[i].x == manual.x && out[i].y == manual.y && out[i].v_x == manual.v_x &&
+                        out[i].yaw == manual.yaw);
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  print_message("straight run = repeated steps: %d states\n", compared);
+  vehicle::State out[vehicle::kMaxPredictionSteps];
+  const vehicle::State s{MetersPerSecond::from_double(10.0), Radians::zero(), Meters::zero(), Meters::zero()};
+  const fx::SinCos sc = fx::sincos(s.yaw);
+  assert_int_equal(
+      model.predict_straight(s, MetersPerSecond2::zero(), Period::from_double(0.5), sc, 1000, out),
+      vehicle::kMaxPredictionSteps);
+  assert_int_equal(model.predict_straight(s, MetersPerSecond2::zero(), Period::from_double(0.5), sc, -3, out),
+                   0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_fixed_heun_tracks_double_heun_within_5cm_over_15s),
       cmocka_unit_test(test_speed_is_clamped_to_zero_and_to_the_physical_maximum),
       cmocka_unit_test(test_yaw_rate_matches_eq2_and_steady_turn_radius),
       cmocka_unit_test(test_predict_equals_repeated_steps_and_is_bounded),
+      cmocka_unit_test(test_predict_straight_equals_repeated_straight_steps),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
