@@ -110,8 +110,9 @@ class GameSolver {
   // Worst-case weight of each job in units of 100 Cortex-M4 instructions, measured under QEMU with
   // tools/insncount (`make bench-arm` runs every job alone in five situations with both models'
   // parameter sets and checks each count against its weight) and tools/insn_profile.py, with
-  // margin (largest seen in brackets): an NV trajectory, 6 model steps at delta = 0 + its costs
-  // (3.5k); a host trajectory, 6 model steps + the steering law + the leaders' overlap and
+  // margin (largest seen in brackets): an NV trajectory, a straight run of 6 steps + its costs
+  // (2.3k; 4.0k keeps the 13 of them alone in the first slice, which shares its cycle with start());
+  // a host trajectory, 6 model steps + the steering law + the leaders' overlap and
   // safe-gap tests, steered for either alpha (a lane-keeping row steers back when the host is off
   // its lane centre; 11.3k); a change row's steady cell (4.5k, HLM-B: the field's exponent 4 and
   // the exp band); a lane-keeping bimatrix row, 13 x 6 overlap tests + cost assembly (3.6k); a
