@@ -12,13 +12,15 @@ set(HLAD_STACK_FLAGS -fstack-usage -fcallgraph-info=su)
 # carry the cycle's instructions (tools/insn_profile.py), built for speed as a source option (it
 # comes last): -O3 where it pays in the worst cycle (the game's predictions, the vehicle model, the
 # fixed kernels, SecOC's AES and CMAC, the generated codec; the game with a lower inline limit:
-# GCC's -O3 inlining there costs 3.3 KB and buys 700 instructions a solve), -O2 where -O3 only adds
-# flash (the BELCM, with the lower inline limit too, the equilibrium search, the APF, the gap
-# rule, the kappa lookup). Measured per source in firmware/target/README.md, "Build for size, hot
-# sources for speed".
+# GCC's -O3 inlining there costs 3.3 KB and buys 700 instructions a solve; and no complete unroll
+# of a loop of more than 8 turns: the 13-column loops of the job dispatch unrolled cost 2.7 KB and
+# buy nothing, the 6-sample loops stay unrolled), -O2 where -O3 only adds flash (the BELCM, with
+# the lower inline limit too, the APF, the gap rule, the kappa lookup). The equilibrium search runs
+# once per solve within its job's weight: -Os. Measured per source in firmware/target/README.md,
+# "Build for size, hot sources for speed".
 set(HLAD_SIZE_FLAGS -Os)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/decision/game.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
-                            PROPERTIES COMPILE_OPTIONS "-O3;-finline-limit=15")
+                            PROPERTIES COMPILE_OPTIONS "-O3;-finline-limit=15;--param=max-completely-peel-times=8")
 set(HLAD_SPEED_SOURCES
     vehicle/vehicle_model.cpp fixed/fixmath.cpp fixed/wide.cpp secoc/aes128.cpp secoc/cmac.cpp)
 list(TRANSFORM HLAD_SPEED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
@@ -29,7 +31,7 @@ set_source_files_properties(${HLAD_GENERATED_DIR}/hlad/can_codec.cpp DIRECTORY $
 set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/steering/steering.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
                             PROPERTIES COMPILE_OPTIONS "-O2;-finline-limit=15")
 set(HLAD_BALANCED_SOURCES
-    decision/equilibrium.cpp decision/apf.cpp decision/gap_rule.cpp
+    decision/apf.cpp decision/gap_rule.cpp
     aggressiveness/aggressiveness.cpp)
 list(TRANSFORM HLAD_BALANCED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
 set_source_files_properties(${HLAD_BALANCED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
