@@ -18,7 +18,8 @@ struct ApfShape {
   Q16 lam_num;            // lambda0 * e^kappa, s^2
   Q16 kappa;
 };
-ApfShape apf_shape(const Params& p, const VehicleObs& nv);
+// Once per solve (GameSolver::start): built for size.
+[[gnu::cold]] ApfShape apf_shape(const Params& p, const VehicleObs& nv);
 // TTC: longitudinal centre gap / closing speed when closing, else capped at ttc_max.
 Seconds apf_ttc(const Params& p, Meters x_host, MetersPerSecond v_host, Meters x_nv, MetersPerSecond v_nv);
 // The field of the NV at the host's position (Eq. 23), Q16.

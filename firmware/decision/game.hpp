@@ -187,7 +187,8 @@ class GameSolver {
     return most;
   }
 
-  void configure(const Params& p);
+  // Set-up: built for size.
+  [[gnu::cold]] void configure(const Params& p);
   // The road's lanes as the lane camera counts them (road::with_count); between solves.
   void set_lanes(const road::Lanes& lanes) { p_.lanes = lanes; }
   // The speed limit in force (within kSpeedLimitMax, where the cost format is proven); between solves.
@@ -265,7 +266,8 @@ class GameSolver {
   void reset_pruning(bool prune);
   void host_trajectory(int r, int8_t alpha, MetersPerSecond2 ax);
   bool host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax);
-  bool pass_bound_holds(int r, int i) const;
+  // Only a change in progress past a leader that may change lanes: built for size.
+  [[gnu::cold]] bool pass_bound_holds(int r, int i) const;
   int64_t host_sample_cost(int8_t alpha, int64_t comfort, const vehicle::State& st, int i) const;
   bool trigger_fires(uint32_t dx2, uint32_t dy2, int32_t dx, int32_t dv) const;
   // The solution (equilibrium.cpp): the Nash equilibrium, else the security strategy, else braking.

@@ -45,6 +45,9 @@ constexpr int64_t kCos[] = {q30(1.0),           q30(-0.4999999963), q30(0.041666
 template <size_t N>
 constexpr int64_t horner_q30(const int64_t (&c)[N], int64_t x) {
   int64_t acc = c[N - 1];
+  // Not unrolled: the 64-bit Horner (exp's e^-r, the sin/cos fallback beyond |r| = 1) runs a few
+  // times per solve; -O3's complete unroll of it costs 0.5 kB of flash for some 30 instructions.
+#pragma GCC unroll 1
   for (size_t i = N - 1; i > 0; --i) {  // bounded: N - 1 steps
     acc = c[i - 1] + mul_q30(acc, x);
   }

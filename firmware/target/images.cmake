@@ -14,10 +14,11 @@ set(HLAD_STACK_FLAGS -fstack-usage -fcallgraph-info=su)
 # fixed kernels, SecOC's AES and CMAC, the generated codec; the game with a lower inline limit:
 # GCC's -O3 inlining there costs 3.3 KB and buys 700 instructions a solve; and no complete unroll
 # of a loop of more than 8 turns: the 13-column loops of the job dispatch unrolled cost 2.7 KB and
-# buy nothing, the 6-sample loops stay unrolled), -O2 where -O3 only adds flash (the BELCM, with
-# the lower inline limit too, the APF, the gap rule, the kappa lookup). The equilibrium search runs
-# once per solve within its job's weight: -Os. Measured per source in firmware/target/README.md,
-# "Build for size, hot sources for speed".
+# buy nothing, the 6-sample loops stay unrolled), -O2 where -O3 only adds flash (the gap rule, the
+# kappa lookup). The BELCM (steering.cpp: -O2 costs 2.2 KB for about 470 instructions a step), the
+# APF (0.7 KB for about 200 in the worst cycle) and the equilibrium search (once per solve, inside
+# its job's weight) are built for size. Measured per source in firmware/target/README.md, "Build
+# for size, hot sources for speed".
 set(HLAD_SIZE_FLAGS -Os)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/decision/game.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
                             PROPERTIES COMPILE_OPTIONS "-O3;-finline-limit=15;--param=max-completely-peel-times=8")
@@ -28,11 +29,7 @@ set_source_files_properties(${HLAD_SPEED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR
                             PROPERTIES COMPILE_OPTIONS -O3)
 set_source_files_properties(${HLAD_GENERATED_DIR}/hlad/can_codec.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/can_dbc
                             PROPERTIES COMPILE_OPTIONS -O3)
-set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/steering/steering.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
-                            PROPERTIES COMPILE_OPTIONS "-O2;-finline-limit=15")
-set(HLAD_BALANCED_SOURCES
-    decision/apf.cpp decision/gap_rule.cpp
-    aggressiveness/aggressiveness.cpp)
+set(HLAD_BALANCED_SOURCES decision/gap_rule.cpp aggressiveness/aggressiveness.cpp)
 list(TRANSFORM HLAD_BALANCED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
 set_source_files_properties(${HLAD_BALANCED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
                             PROPERTIES COMPILE_OPTIONS -O2)
