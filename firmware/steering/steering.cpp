@@ -37,9 +37,9 @@ Radians tangent_angle(Q16 kappa_per_km, Meters edge) {
 }
 
 using wide::mul_shift;
-// The filters' and the brain's products: every one is below 2^62 in W48 (the file comment's
-// bounds: states within their clamps times gains <= 1, the sums of A, P, the base law and ES below
-// 2^14 rad), so the 32 x 32 -> 64 form gives mul_shift's result. Each shift here is a constant:
+// The filters' products and W_Ath A_th: every one is below 2^62 in W48 (the file comment's bounds:
+// states within their clamps times gains <= 1, W_Ath A_th below 2^14 rad), so the 32 x 32 -> 64
+// form gives mul_shift's result. Each shift here is a constant:
 // one copy per shift with mul_shift_le32 inlined (flatten), whose shifts and masks then fold,
 // instead of one out-of-line copy shifting by a register.
 template <int S>
@@ -57,8 +57,7 @@ constexpr int64_t kQ24ToW48 = int64_t{1}
 // Fraction bits of the stimuli s = [e_N, theta_N, dtheta_F] (Eq. 16).
 constexpr int kFrac[kChannels] = {Meters::kFracBits, Radians::kFracBits, RadiansPerSecond::kFracBits};
 // The products take every stimulus in Q24: e_N (Q16, |.| <= e_n_max <= 32 m, params_in_range)
-// times 2^8 is exact and below 2^29, and g s / 2^16 = g (2^8 s) / 2^24 is the same rational, so
-// mul_shift_le32 rounds it the same way (its 32-bit halves scale by 2^8 and its tie test with them).
+// times 2^8 is exact and below 2^29, and g s / 2^16 = g (2^8 s) / 2^24 is the same rational.
 constexpr int kStimFrac = 24;
 static_assert(kFrac[0] + 8 == kStimFrac && kFrac[1] == kStimFrac && kFrac[2] == kStimFrac,
               "stimuli in Q24: e_N widened by 2^8, the angles as they are");
@@ -66,10 +65,10 @@ int32_t stim24(int32_t s, int i) {
   return i == 0 ? s * 256 : s;
 }
 
-// g * s / 2^24 for a gain g and a Q24 stimulus s, product below 2^62 (the file comment's bounds).
-int64_t gain_times(int64_t g, int32_t s24) {
-  return mul_shift_le32<kStimFrac>(g, s24);
-}
+// The brain's sums of W48 gains times Q24 stimuli (|g| < 2^62 in W48, |s| < 2^30, at most four
+// terms, every sum below 2^62: the file comment's bounds), each rounded once.
+using Dot24 = wide::Dot<24>;
+
 constexpr int64_t kSiNormMax = int64_t{8} << 24;  // |SI| in the normaliser, Q24 (file comment)
 constexpr Radians kThetaNMax =
     Radians::from_raw(static_cast<int32_t>(int64_t{472} * (int64_t{1} << 24) / 100));  // 3pi/2 < 4.72
@@ -247,16 +246,19 @@ Radians LateralController::brain(Outputs* o) {
   const int32_t a_th28 = w48_to_q28(a_th);
 
   // Amygdala and prefrontal outputs of the old weights (Eq. 7-8, 10-11), ES (Eq. 17) with the
-  // previous, unlimited lag output, all in W48.
-  int64_t a_sum = 0;
-  int64_t pfc = 0;
-  int64_t es = mul_shift_le32<24>(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
+  // previous, unlimited lag output, all in W48, each sum rounded once.
+  Dot24 a_dot, p_dot, es_dot;
+  es_dot.add(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
   for (int i = 0; i < kChannels; ++i) {
-    a_sum += gain_times(w_.g_A[i], sl24[i]);
-    pfc += gain_times(w_.g_P[i], sl24[i]);
-    es += gain_times(p_.es_w[i], sl24[i]);
+    a_dot.add(w_.g_A[i], sl24[i]);
+    p_dot.add(w_.g_P[i], sl24[i]);
+    es_dot.add(p_.es_w[i], sl24[i]);
   }
-  const int64_t amyg = a_sum + mul_shift_le32<28>(w_.w_th, a_th28);  // A with W_Ath
+  const int64_t a_sum = a_dot.result();
+  const int64_t pfc = p_dot.result();
+  const int64_t es = es_dot.result();
+  const int64_t thalamus = mul_shift_le32<28>(w_.w_th, a_th28);  // W_Ath A_th
+  const int64_t amyg = a_sum + thalamus;                         // A with W_Ath
   o->es = w48_to_q16(es);
   o->learning = still_ >= p_.hold_cycles;
   if (o->learning) {
@@ -264,18 +266,18 @@ Radians LateralController::brain(Outputs* o) {
     o->projected = learn(sl, si, a_th28, reward, a_sum - pfc - es);
   }
 
-  // delta_f* = the initial law on s plus the learned law on sl less the initial law on sl: with
-  // the initial weights (or sl = s) the last two cancel exactly.
-  int64_t star = mul_shift_le32<28>(w_.w_th, a_th28);
-  int64_t base = 0;
+  // delta_f* = the initial law on s plus the learned law on sl less the initial law on sl (Eq. 18,
+  // with the new weights): base + W_Ath A_th + sum (g_A - g_P - g_base) sl. With the initial weights
+  // of the normalised rule (g_A = g_base, g_P = 0, W_Ath = 0) the learned part is exactly 0.
+  Dot24 base_dot, learned_dot;
   for (int i = 0; i < kChannels; ++i) {
-    const int64_t base_i = gain_times(p_.g_base[i], s24[i]);
-    const int64_t base_sl = sl24[i] == s24[i] ? base_i : gain_times(p_.g_base[i], sl24[i]);
-    star += gain_times(w_.g_A[i] - w_.g_P[i], sl24[i]) + base_i - base_sl;
-    base += base_i;
+    base_dot.add(p_.g_base[i], s24[i]);
+    learned_dot.add(w_.g_A[i] - w_.g_P[i] - p_.g_base[i], sl24[i]);
   }
+  const int64_t base = base_dot.result();
+  const int64_t learned = mul_shift_le32<28>(w_.w_th, a_th28) + learned_dot.result();
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
-  const int64_t trim = wide::clamp(star - base, -p_.trim_max, p_.trim_max);
+  const int64_t trim = wide::clamp(learned, -p_.trim_max, p_.trim_max);
   o->trim = w48_to_q24(trim);
   return clamp(w48_to_q24(base + trim), -p_.delta_star_max, p_.delta_star_max);
 }

@@ -49,7 +49,10 @@
 //   set whose |SI| can pass 7.9 must have W_Ath and its rate at 0 (its thalamus path is off).
 // - A, P, the initial law and ES in W48: |A| + |P| + |base| < 2^14 and |ES| < 2^14 from sum
 //   |g_i| |s_i|max (|varpi_i| |s_i|max, varpi_4 delta_star_max), params_in_range's upper bounds in
-//   Q32 integers.
+//   Q32 integers. Each of A, P, ES, the initial law and the learned part sum_i (g_Ai - g_Pi -
+//   g_base,i) s'_i is one exact sum of W48 x Q24 products (wide::Dot<24>: every weight below 2^62,
+//   |g_A - g_P - g_base| <= 48, every stimulus below 2^30 in Q24, e_N widened by 2^8), rounded
+//   once to W48: two SMLALs a product, no 96-bit product in the step.
 // - Learning in gain form: dg_Ai = eta_i dW_Ai = (alpha_A eta_i^2) s_i max(0, ES - A) n with
 //   n = 1/(1 + |SI|^2) (rule 1; 1 for rule 0). n: |SI_i| clamped to 8 and squared in Q24^2 = W48
 //   (sum < 3 * 2^54), 1 + sum >> 18 in Q30 (>= 2^30), n = 2^60 / that in Q30 (<= 2^30). The error
@@ -353,8 +356,9 @@ constexpr int64_t abs_max(int64_t a, int64_t b) {
             p.filter_gain.raw() <= (int64_t{1} << 30) && p.crab_gain.raw() > 0 &&
             p.crab_gain.raw() <= (int64_t{1} << 30) && p.crab_max.raw() >= 0 && p.crab_speed_max.raw() >= 0 &&
             p.crab_speed_max.raw() <= (int64_t{1000} << 16) && p.crab_max.raw() <= (int64_t{1} << 23) &&
-            p.alpha_shift >= 0 && p.alpha_shift <= 95 && p.w_th_min <= p.w_th0 && p.w_th0 <= p.w_th_max &&
-            p.w_th_min >= -kLim && p.w_th_max <= kLim && p.e_frac >= 0 && p.e_frac <= 40 && p.trim_max >= 0 &&
+            p.es_w_lag > -(int64_t{1} << 62) && p.es_w_lag < (int64_t{1} << 62) && p.alpha_shift >= 0 &&
+            p.alpha_shift <= 95 && p.w_th_min <= p.w_th0 && p.w_th0 <= p.w_th_max && p.w_th_min >= -kLim &&
+            p.w_th_max <= kLim && p.e_frac >= 0 && p.e_frac <= 40 && p.trim_max >= 0 &&
             p.trim_max <= (int64_t{1} << (14 + kW48Frac));
   const bool thalamus_off = p.w_th_min == 0 && p.w_th_max == 0 && p.alpha_A.mantissa == 0;
   int64_t es = detail::product_bound_q32(p.es_w_lag, p.delta_star_max.raw(), 24);
@@ -375,8 +379,8 @@ constexpr int64_t abs_max(int64_t a, int64_t b) {
          p.g_P0[i] <= p.g_P_max[i] && p.g_A_min[i] >= -kLim && p.g_A_max[i] <= kLim &&
          p.g_P_min[i] >= -kLim && p.g_P_max[i] <= kLim && p.xi_min[i] <= p.g_A0[i] - p.g_P0[i] &&
          p.g_A0[i] - p.g_P0[i] <= p.xi_max[i] && p.xi_min[i] >= -2 * kLim && p.xi_max[i] <= 2 * kLim &&
-         p.g_base[i] >= -kLim && p.g_base[i] <= kLim && p.es_w[i] >= -(int64_t{1} << 62) &&
-         p.es_w[i] <= (int64_t{1} << 62);
+         p.g_base[i] >= -kLim && p.g_base[i] <= kLim && p.es_w[i] > -(int64_t{1} << 62) &&
+         p.es_w[i] < (int64_t{1} << 62);
     es += detail::product_bound_q32(p.es_w[i], s_max[i], frac[i]);
     a += detail::product_bound_q32(detail::abs_max(p.g_A_min[i], p.g_A_max[i]), s_max[i], frac[i]);
     pf += detail::product_bound_q32(detail::abs_max(p.g_P_min[i], p.g_P_max[i]), s_max[i], frac[i]);

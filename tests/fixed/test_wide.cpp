@@ -1,6 +1,7 @@
-// The wide-integer helpers: the 96-bit mul_shift against a 128-bit product, the half-up product
-// shift, the saturating sum and the clamp on hand-worked values; the rounding shift of fixed.hpp
-// against a 128-bit oracle at its edges (the add-and-shift path and the one near INT64_MAX).
+// The wide-integer helpers: the 96-bit mul_shift against a 128-bit product, Dot's sums against a
+// 128-bit sum, the half-up product shift, the saturating sum and the clamp on hand-worked values;
+// the rounding shift of fixed.hpp against a 128-bit oracle at its edges (the add-and-shift path and
+// the one near INT64_MAX).
 #include <cstdint>
 #include <random>
 
@@ -155,10 +156,58 @@ static void test_mul_shift_le32_matches_a_128_bit_product(void** /*state*/) {
   assert_int_equal(bad, 0);
 }
 
+// Dot<24>: sums of one to four W48 x Q24 terms against a 128-bit sum rounded once, over the whole
+// precondition (|w| < 2^62, |s| < 2^30, |sum / 2^24| < 2^62): random operands of every width, the
+// range ends, and exact ties of both signs.
+static void test_dot_matches_a_128_bit_sum(void** /*state*/) {
+  std::mt19937_64 rng(24);
+  constexpr int64_t kWMax = (int64_t{1} << 62) - 1;
+  constexpr int32_t kSMax = (1 << 30) - 1;
+  long checked = 0, ties = 0, bad = 0;
+  for (int i = 0; i < 2000000; ++i) {
+    const int n = 1 + static_cast<int>(rng() % 4);
+    hlad::wide::Dot<24> d;
+    __int128 sum = 0;
+    for (int k = 0; k < n; ++k) {
+      int64_t w = static_cast<int64_t>(rng()) >> (2 + rng() % 62);
+      int32_t s = static_cast<int32_t>(static_cast<int64_t>(rng()) >> (34 + rng() % 30));
+      if (i % 7 == 0) {  // the range ends: the largest weight, or the largest stimulus
+        w = (rng() & 1U) != 0 ? kWMax : -kWMax;
+        s = static_cast<int32_t>(static_cast<int64_t>(rng()) >> 40);
+      } else if (i % 11 == 0) {
+        s = (rng() & 1U) != 0 ? kSMax : -kSMax;
+      }
+      if (i % 5 == 0 && k == 0) {  // a tie: one term of 2^23 (mod 2^24) times +-1
+        w = ((w >> 24) * (int64_t{1} << 24)) + (int64_t{1} << 23);
+        s = (rng() & 1U) != 0 ? 1 : -1;
+      }
+      d.add(w, s);
+      sum += static_cast<__int128>(w) * s;
+    }
+    const unsigned __int128 mag =
+        sum < 0 ? static_cast<unsigned __int128>(-sum) : static_cast<unsigned __int128>(sum);
+    const unsigned __int128 r = (mag >> 24) + ((mag >> 23) & 1U);
+    if (r >= (static_cast<unsigned __int128>(1) << 62)) {
+      continue;
+    }
+    ++checked;
+    ties += (mag & 0xFFFFFFU) == 0x800000U;
+    const int64_t expect = sum < 0 ? -static_cast<int64_t>(r) : static_cast<int64_t>(r);
+    const int64_t got = d.result();
+    if (got != expect && bad++ < 5) {
+      print_error("Dot<24> of %d terms = %lld, expected %lld\n", n, static_cast<long long>(got),
+                  static_cast<long long>(expect));
+    }
+  }
+  assert_true(checked > 1000000 && ties > 50000);
+  assert_int_equal(bad, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_mul_shift_matches_a_128_bit_product),
       cmocka_unit_test(test_mul_shift_le32_matches_a_128_bit_product),
+      cmocka_unit_test(test_dot_matches_a_128_bit_sum),
       cmocka_unit_test(test_shift_right_round_matches_a_128_bit_oracle),
       cmocka_unit_test(test_mul_round_up_rounds_half_towards_plus_infinity),
       cmocka_unit_test(test_add_sat_saturates_at_both_ends),
