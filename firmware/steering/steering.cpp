@@ -245,24 +245,26 @@ Radians LateralController::brain(Outputs* o) {
       si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
   const int32_t a_th28 = w48_to_q28(a_th);
 
-  // Amygdala and prefrontal outputs of the old weights (Eq. 7-8, 10-11), ES (Eq. 17) with the
-  // previous, unlimited lag output, all in W48, each sum rounded once.
-  Dot24 a_dot, p_dot, es_dot;
+  // ES (Eq. 17) with the previous, unlimited lag output; while learning, the amygdala and
+  // prefrontal outputs of the old weights (Eq. 7-8, 10-11): all in W48, each sum rounded once.
+  Dot24 es_dot;
   es_dot.add(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
   for (int i = 0; i < kChannels; ++i) {
-    a_dot.add(w_.g_A[i], sl24[i]);
-    p_dot.add(w_.g_P[i], sl24[i]);
     es_dot.add(p_.es_w[i], sl24[i]);
   }
-  const int64_t a_sum = a_dot.result();
-  const int64_t pfc = p_dot.result();
   const int64_t es = es_dot.result();
-  const int64_t thalamus = mul_shift_le32<28>(w_.w_th, a_th28);  // W_Ath A_th
-  const int64_t amyg = a_sum + thalamus;                         // A with W_Ath
   o->es = w48_to_q16(es);
   o->learning = still_ >= p_.hold_cycles;
   if (o->learning) {
-    const int64_t reward = es > amyg ? es - amyg : 0;  // Eq. 9
+    Dot24 a_dot, p_dot;
+    for (int i = 0; i < kChannels; ++i) {
+      a_dot.add(w_.g_A[i], sl24[i]);
+      p_dot.add(w_.g_P[i], sl24[i]);
+    }
+    const int64_t a_sum = a_dot.result();
+    const int64_t pfc = p_dot.result();
+    const int64_t amyg = a_sum + mul_shift_le32<28>(w_.w_th, a_th28);  // A with W_Ath
+    const int64_t reward = es > amyg ? es - amyg : 0;                  // Eq. 9
     o->projected = learn(sl, si, a_th28, reward, a_sum - pfc - es);
   }
 
@@ -282,18 +284,15 @@ Radians LateralController::brain(Outputs* o) {
   return clamp(w48_to_q24(base + trim), -p_.delta_star_max, p_.delta_star_max);
 }
 
-// e / (1 + |SI|^2) for the normalised rule (|SI_i| clamped to 8; the file comment's formats).
-int64_t LateralController::normalise(const int64_t (&si)[kChannels], int64_t e) const {
-  if (!p_.normalised) {
-    return e;
-  }
+// 1 / (1 + |SI|^2) in Q30 for the normalised rule (|SI_i| clamped to 8; the file comment's
+// formats), once per learning step for both errors.
+int32_t LateralController::normaliser_q30(const int64_t (&si)[kChannels]) const {
   int64_t n2 = int64_t{1} << kW48Frac;  // 1 in Q24^2 = W48
   for (int i = 0; i < kChannels; ++i) {
     const int64_t q = wide::clamp(w48_to_q24(si[i]).raw(), -kSiNormMax, kSiNormMax);
     n2 += q * q;
   }
-  const int64_t inv30 = fixed_detail::divide_round(int64_t{1} << 60, n2 >> 18);  // Q30, <= 2^30
-  return mul_shift(e, static_cast<int32_t>(inv30), 30);
+  return static_cast<int32_t>(fixed_detail::divide_round(int64_t{1} << 60, n2 >> 18));  // <= 2^30
 }
 
 // Learning (Eq. 9 and 12) in gain form, then the bounds: reward = max(0, ES - A) drives the
@@ -302,8 +301,11 @@ int64_t LateralController::normalise(const int64_t (&si)[kChannels], int64_t e) 
 bool LateralController::learn(const int32_t (&s)[kChannels], const int64_t (&si)[kChannels], int32_t a_th28,
                               int64_t reward, int64_t correction) {
   const int shift = kW48Frac - p_.e_frac;
-  const int64_t r = fixed_detail::shift_right_round(normalise(si, reward), shift);  // |.| < 2^31
-  const int64_t c = fixed_detail::shift_right_round(normalise(si, correction), shift);
+  // The errors divided by 1 + |SI|^2 (the normalised rule), then in e_frac bits: |.| < 2^31.
+  const int32_t n = p_.normalised ? normaliser_q30(si) : 0;
+  const int64_t r = fixed_detail::shift_right_round(p_.normalised ? mul_shift(reward, n, 30) : reward, shift);
+  const int64_t c =
+      fixed_detail::shift_right_round(p_.normalised ? mul_shift(correction, n, 30) : correction, shift);
   bool moved = false;
   for (int i = 0; i < kChannels; ++i) {
     const int64_t sr = static_cast<int64_t>(s[i]) * r;  // < 2^60.3, exact

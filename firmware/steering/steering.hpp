@@ -457,7 +457,7 @@ class LateralController {
   Radians brain(Outputs* o);
   bool learn(const int32_t (&s)[kChannels], const int64_t (&si)[kChannels], int32_t a_th28, int64_t reward,
              int64_t correction);
-  int64_t normalise(const int64_t (&si)[kChannels], int64_t e) const;
+  int32_t normaliser_q30(const int64_t (&si)[kChannels]) const;
 
   Params p_{};
   Weights w_{};
