@@ -54,8 +54,9 @@ struct StepStart {
 // Upper bound of predict()'s horizon, in steps: storage is the caller's, sized by this.
 inline constexpr int kMaxPredictionSteps = 64;
 
-// b_r / (b_f + b_r), the rear share of the wheelbase in tan(beta) (Eq. 3).
-constexpr Q30 rear_share_of(const Params& p) {
+// b_r / (b_f + b_r), the rear share of the wheelbase in tan(beta) (Eq. 3); per configuration: built
+// for size.
+[[gnu::cold]] constexpr Q30 rear_share_of(const Params& p) {
   return div<Q30>(p.b_r, p.b_f + p.b_r);
 }
 
