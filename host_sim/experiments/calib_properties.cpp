@@ -14,6 +14,8 @@
 #include "host_sim/experiments/tables.hpp"
 #include "host_sim/loop/ecu_link_embedded.hpp"
 #include "host_sim/loop/simulation.hpp"
+#include "host_sim/loop/world.hpp"
+#include "host_sim/sumo/road.hpp"
 #include "tests/reference/belcm_reference.hpp"
 
 namespace hlad::sim::calib {
@@ -253,6 +255,51 @@ void curve_figures(const RunResult& r, int c, ModelFigures* f) {
   f->curve_min_gap = std::min(f->curve_min_gap, r.metrics.min_gap_m);
 }
 
+// No other road user: the host alone on the road, from `start`.
+class EmptyWorld final : public World {
+ public:
+  explicit EmptyWorld(const VehicleState& start) : start_(start) {}
+  VehicleState host_start() const override { return start_; }
+  void advance(double, double, const HostPose&) override {}
+  const std::vector<WorldObject>& objects() const override { return none_; }
+  bool take_over(uint8_t, const DriverCommand&) override { return false; }
+
+ private:
+  VehicleState start_;
+  std::vector<WorldObject> none_;
+};
+
+// The SUMO study's curved road (a left and a right arc, each between two clothoids) driven in its
+// right lane at its limit without traffic, through the second curve's exit: the lane keeping as
+// test_traffic_roads takes it (the ECU active, no lane change for 3 s, the entries counted).
+constexpr double kRoadKeepSettleS = 3.0;
+void road_figures(const ecu::Config& cfg, const std::string& model, ModelFigures* f) {
+  const road::TrafficRoad* curve = road::find_road("curve");
+  const RoadSpec spec = road::spec(*curve);
+  EmptyWorld world(VehicleState{curve->speed_limit, 0.0, 0.0, road::lane_centre(0)});
+  RunOptions opt;
+  opt.id.set = ScenarioSet::kCurve;
+  opt.id.case_no = 1;
+  opt.id.model = model;
+  opt.world = &world;
+  opt.road = &spec;
+  opt.duration_s = (100.0 + 4.0 * road::kCurveClothoid + 2.0 * road::kCurveArc + 200.0) / curve->speed_limit;
+  EmbeddedLink link(cfg);
+  const RunResult r = run_scenario(opt, link);
+  if (!r.error.empty() || r.lane.size() != r.samples.size()) {
+    f->ok = false;
+    f->error = r.error.empty() ? "the curved road's run has no lane view" : r.error;
+    return;
+  }
+  double since = 0.0;
+  for (size_t i = 0; i < r.samples.size(); ++i) {
+    const Sample& x = r.samples[i];
+    if (x.host_mode != 1 || x.host_lc_state != 0) since = x.t;
+    const double e = std::fabs(x.host.y - road::lane_centre(r.lane[i].lane));
+    if (x.t - since >= kRoadKeepSettleS) f->road_keep = std::max(f->road_keep, e);
+  }
+}
+
 void measure_runs(const params::Model& m, int jobs, ModelFigures* f) {
   ModelSet s;
   s.name = m.name;
@@ -311,6 +358,8 @@ void measure_runs(const params::Model& m, int jobs, ModelFigures* f) {
     }
     curve_figures(cr, c, f);
   }
+  road_figures(cfg, s.name, f);
+  if (!f->ok) return;
   f->runs = true;
 }
 
@@ -421,6 +470,9 @@ PairCheck check_pair(const ModelFigures& a, const ModelFigures& b) {
           add(&c, at + "peak a_lat, m/s^2", f->curve_a_lat[k], params::kSupervisor.a_lat_max, 0.0, true);
         }
         add(&c, f->name + " curve min gap, m", f->curve_min_gap, 0.0, 0.1, false);
+        // The SUMO test's bound with the curve scene's margin (traffic moves the speed a little).
+        add(&c, f->name + " curved road at 16.67 m/s: lane keeping, entries counted, m", f->road_keep, 0.2,
+            0.03, true);
       }
     }
   }

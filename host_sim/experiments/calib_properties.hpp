@@ -55,6 +55,9 @@ struct ModelFigures {
   // entry transient (before the change), the end's offset from the target lane's centre (99 m:
   // not in lane 1), the peak lateral acceleration, the smallest gap.
   double curve_keep[2] = {0, 0}, curve_end[2] = {0, 0}, curve_a_lat[2] = {0, 0}, curve_min_gap = 1e9;
+  // The SUMO study's curved road driven alone at its 16.67 m/s: the largest lane-keeping offset
+  // with the curves' entries and exits counted, as test_traffic_roads counts it.
+  double road_keep = 0.0;
 };
 
 // Measures one set. `runs`: also the 9 constant-speed runs and the highway scene (on `jobs`
