@@ -668,6 +668,7 @@ Radians Ecu::steer(Meters y_target) {
   // the curvature and the CG's distance to the inner edge (docs/model.md, "Road geometry").
   if (monitor_.valid(sv::kLaneModel) && monitor_.valid(sv::kLaneInfo)) {
     si.kappa_per_km = in_.lane_curvature_per_km;
+    si.kappa_rate_per_km2 = in_.lane_curv_rate_per_km2;
     const Meters half = in_.lane_width.div_int(2);
     si.inner_edge = in_.lane_curvature_per_km > Q16::zero() ? half - in_.lane_offset : half + in_.lane_offset;
   }

@@ -8,6 +8,7 @@ namespace {
 
 constexpr Q16 kKappaMaxPerKm = Q16::from_double(16.384);     // 1/km, the DBC's LANE_CURVATURE range
 constexpr Meters kInnerEdgeMax = Meters::from_double(10.0);  // m, two of the widest lanes
+constexpr int16_t kKappaRateMax = 1024;                      // 1/km^2, the DBC's LANE_CURV_RATE range
 
 // atan(len kappa) for a length (Q16 m, <= 46 m) and a curvature (Q16 1/km, <= 16.4): |.| <= 0.76.
 Radians atan_len_kappa(Meters len, Q16 kappa_per_km) {
@@ -16,6 +17,16 @@ Radians atan_len_kappa(Meters len, Q16 kappa_per_km) {
   }
   const int64_t lk_q32 = int64_t{len.raw()} * kappa_per_km.raw();  // Q32 m/km
   return fx::atan(Q24::from_raw(static_cast<int32_t>((lk_q32 / 1000) >> 8)));
+}
+
+// The curvature that places the centre line's point len ahead on the lane's clothoid, kappa + c3 len
+// / 3 (1/km, Q16), within the DBC's curvature range: that point lies kappa len^2 / 2 + c3 len^3 / 6
+// off the lane's tangent, so it is seen at atan((kappa + c3 len / 3) len / 2) from it.
+Q16 clothoid_kappa(Q16 kappa_per_km, int16_t rate_per_km2, Meters len) {
+  const int64_t rate_q16 = (int64_t{rate_per_km2} * len.raw()) / 1000;  // c3 len in Q16 1/km
+  const int64_t k = int64_t{kappa_per_km.raw()} + rate_q16 / 3;
+  return Q16::from_raw(
+      static_cast<int32_t>(wide::clamp(k, -int64_t{kKappaMaxPerKm.raw()}, int64_t{kKappaMaxPerKm.raw()})));
 }
 
 // The tangent point on the inner edge, seen from a CG at distance edge inside it on a curve of
@@ -127,6 +138,9 @@ void LateralController::reset() {
   tangent_prev_ = Radians::zero();
   far_now_prev_ = Radians::zero();
   target_prev_ = Meters::zero();
+  edge_prev_ = Meters::zero();
+  kappa_prev_ = Q16::zero();
+  kappa_rate_prev_ = 0;
   still_ = 0;
 }
 
@@ -136,6 +150,9 @@ Outputs LateralController::step(const Inputs& raw_in) {
   Inputs in = raw_in;
   in.kappa_per_km = clamp(in.kappa_per_km, -kKappaMaxPerKm, kKappaMaxPerKm);
   in.inner_edge = clamp(in.inner_edge, Meters::zero(), kInnerEdgeMax);
+  in.kappa_rate_per_km2 = in.kappa_rate_per_km2 < -kKappaRateMax  ? static_cast<int16_t>(-kKappaRateMax)
+                          : in.kappa_rate_per_km2 > kKappaRateMax ? kKappaRateMax
+                                                                  : in.kappa_rate_per_km2;
   Outputs o{};
   preview(in, &o);
   o.delta_f_star = brain(&o);
@@ -168,23 +185,20 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   const Meters dy = in.y_target - in.y;
   const Meters near_len = mul<Meters>(p_.tau_N, v);  // tau_N v_x
   const Meters far_len = mul<Meters>(p_.tau_F, v);   // tau_F v_x
-  // The far point: the tangent point when it lies within the far preview distance, else the
-  // centre line's point at it (seen at kappa L_F / 2 from the lane's tangent).
-  const Radians tangent_pt = tangent_angle(in.kappa_per_km, in.inner_edge);
-  const Radians centre_pt = in.kappa_per_km == Q16::zero()
-                                ? Radians::zero()  // atan(0), without L_F / 2
-                                : atan_len_kappa(far_len.div_int(2), in.kappa_per_km);
-  const Radians tangent = abs(tangent_pt) < abs(centre_pt) ? tangent_pt : centre_pt;
+  const Radians tangent = far_curve(in, in.inner_edge, far_len);
   o->e_n = clamp(dy - mul<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
   o->theta_n = fx::atan2(dy, near_len) - phi;                                // Eq. 14
   const Radians far_now = fx::atan2(dy, far_len) + tangent;
   o->theta_f = far_now - phi;  // the far point: on the centre line ahead, or the tangent point
   if (have_prev_) {
-    // On measurement: the previous far angle with today's Y_N (no kick at a Y_N switch).
-    // With Y_N unchanged that is the previous step's far angle itself (the same atan2).
-    const Radians far_prev = in.y_target == target_prev_
+    // On measurement: the previous far angle with today's Y_N and today's lane curve, so neither a
+    // Y_N switch nor the lane's own bending (which the curve's feed-forward steers) is seen as a
+    // motion of the far point; with both unchanged that is the previous step's far angle itself.
+    const bool same_curve = in.kappa_per_km == kappa_prev_ && in.kappa_rate_per_km2 == kappa_rate_prev_;
+    const Radians tangent_prev = same_curve ? tangent_prev_ : far_curve(in, edge_prev_, far_len_prev_);
+    const Radians far_prev = in.y_target == target_prev_ && same_curve
                                  ? far_now_prev_
-                                 : fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev_;
+                                 : fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev;
     const Radians turn = fx::wrap_pi(phi - phi_prev_);  // the heading's change over the step
     const Radians change = (far_now - far_prev) - turn;
     const RadiansPerSecond raw =
@@ -223,7 +237,25 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   tangent_prev_ = tangent;
   far_now_prev_ = far_now;
   target_prev_ = in.y_target;
+  edge_prev_ = in.inner_edge;
+  kappa_prev_ = in.kappa_per_km;
+  kappa_rate_prev_ = in.kappa_rate_per_km2;
   o->dtheta_f = w48_to_q24(dtheta_);
+}
+
+// The far point's angle to the lane's tangent on the lane's curve of `in`, seen from a CG `edge`
+// inside the inner edge with the far preview distance far_len: the tangent point (Eq. 15) when it
+// lies within far_len, else the centre line's point at far_len on the lane's clothoid (seen at
+// (kappa + c3 L_F / 3) L_F / 2 from the lane's tangent). Zero on a straight road.
+Radians LateralController::far_curve(const Inputs& in, Meters edge, Meters far_len) const {
+  const Radians tangent_pt = tangent_angle(in.kappa_per_km, edge);
+  const Q16 far_kappa = clothoid_kappa(in.kappa_per_km, in.kappa_rate_per_km2, far_len);
+  const Radians centre_pt = far_kappa == Q16::zero() ? Radians::zero()  // atan(0), without L_F / 2
+                                                     : atan_len_kappa(far_len.div_int(2), far_kappa);
+  if (in.kappa_per_km == Q16::zero()) {
+    return centre_pt;  // a straight lane at the car has no tangent point (a clothoid may start here)
+  }
+  return abs(tangent_pt) < abs(centre_pt) ? tangent_pt : centre_pt;
 }
 
 // The BELCM (Algorithm 1): ES (Eq. 17) against the old weights' amygdala and prefrontal outputs,

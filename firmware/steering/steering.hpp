@@ -401,9 +401,12 @@ struct Inputs {
   Meters y_target;      // Y_N: the near point on the centre of the lane being followed
   // The lane's curve (docs/model.md, "Road geometry"): y, yaw and Y_N are in the road frame; the
   // curvature of the lane at the car (1/km, left +, |.| <= 16) and the distance from the CG to the
-  // lane's inner edge on that curve (the tangent point's edge). Zero: the straight road's law.
+  // lane's inner edge on that curve (the tangent point's edge); the curvature's rate along the
+  // lane (1/km^2, the clothoid's c3, |.| <= 1024), which places the far point on the clothoid.
+  // Zero: the straight road's law.
   Q16 kappa_per_km = Q16::zero();
   Meters inner_edge = Meters::zero();
+  int16_t kappa_rate_per_km2 = 0;
 };
 
 struct Outputs {
@@ -450,6 +453,7 @@ class LateralController {
 
  private:
   void preview(const Inputs& in, Outputs* o);
+  Radians far_curve(const Inputs& in, Meters edge, Meters far_len) const;
   Radians brain(Outputs* o);
   bool learn(const int32_t (&s)[kChannels], const int64_t (&si)[kChannels], int32_t a_th28, int64_t reward,
              int64_t correction);
@@ -468,6 +472,9 @@ class LateralController {
   Radians tangent_prev_{};  // the tangent point's angle to the lane at the previous step
   Radians far_now_prev_{};  // the far angle of the previous step (with its Y_N)
   Meters target_prev_{};
+  Meters edge_prev_{};  // the previous step's inner edge
+  Q16 kappa_prev_{};    // the lane's curve the previous step's far angle was taken on
+  int16_t kappa_rate_prev_ = 0;
   uint32_t still_ = 0;  // steps Y_N has not moved (saturates at hold_cycles)
 };
 

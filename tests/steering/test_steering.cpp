@@ -355,28 +355,36 @@ static void test_learning_off_reproduces_the_fixed_gain_law_exactly(void** /*sta
 
 // On a curve (docs/model.md, "Road geometry"), hand-derived: the output adds atan(L kappa); phi is
 // the body's yaw plus atan(b_r kappa); theta_F is the tangent point, arccos((R - e) / R), when it
-// is nearer than tau_F v_x, else kappa tau_F v_x / 2; kappa = 0 is the straight-road law exactly;
-// an out-of-range curvature acts as the DBC's bound.
+// is nearer than the centre line's point at L_F = tau_F v_x on the lane's clothoid (curvature
+// kappa + c3 s: kappa L_F^2 / 2 + c3 L_F^3 / 6 off the lane's tangent, seen at that over L_F),
+// else that point; kappa = 0 is the straight-road law exactly; an out-of-range curvature acts as
+// the DBC's bound.
 static void test_the_curve_terms_match_their_geometry(void** /*state*/) {
   const params::Model& pm = params::kHlmA;
   const double L = params::kVehicle.b_f + params::kVehicle.b_r, b_r = params::kVehicle.b_r;
   struct Case {
-    double kappa_per_km, edge, v;
+    double kappa_per_km, edge, v, rate_per_km2;
   };
-  // The first five see the centre line's point (the tangent point beyond tau_F v_x), the last three
-  // the tangent point (the CG near the inner edge); up to the highest speed limit, 36 m/s.
-  const Case cases[] = {{4.0, 2.0, 25.0},  {-4.0, 1.5, 16.67}, {10.0, 0.3, 12.0},  {1.0, 2.0, 30.0},
-                        {-2.0, 1.8, 36.0}, {4.0, 0.1, 25.0},   {-8.0, 0.05, 30.0}, {2.0, 0.05, 36.0}};
+  // The first five see the centre line's point (the tangent point beyond tau_F v_x), the next three
+  // the tangent point (the CG near the inner edge); up to the highest speed limit, 36 m/s; the last
+  // four are on clothoids (a 60 m one into a 250 m radius: 67 1/km^2), one where it starts.
+  const Case cases[] = {{4.0, 2.0, 25.0, 0},    {-4.0, 1.5, 16.67, 0}, {10.0, 0.3, 12.0, 0},
+                        {1.0, 2.0, 30.0, 0},    {-2.0, 1.8, 36.0, 0},  {4.0, 0.1, 25.0, 0},
+                        {-8.0, 0.05, 30.0, 0},  {2.0, 0.05, 36.0, 0},  {2.0, 2.0, 16.67, 67},
+                        {-3.0, 1.5, 25.0, -67}, {0.0, 2.0, 25.0, 67},  {4.0, 2.0, 30.0, -200}};
   for (const Case& k : cases) {
     LateralController c(steering::frozen(steering::kHlmA));
     steering::Inputs in{Meters::from_double(-3.0), Radians::zero(), MetersPerSecond::from_double(k.v),
                         Meters::from_double(-3.0)};
     in.kappa_per_km = Q16::from_double(k.kappa_per_km);
     in.inner_edge = Meters::from_double(k.edge);
+    in.kappa_rate_per_km2 = static_cast<int16_t>(k.rate_per_km2);
     const steering::Outputs o = c.step(in);
-    const double kappa = k.kappa_per_km / 1000.0, R = 1.0 / std::fabs(kappa);
-    const double tangent = std::acos((R - k.edge) / R), centre = std::fabs(kappa) * pm.tau_F * k.v / 2.0;
-    const double far = (kappa > 0 ? 1.0 : -1.0) * std::min(tangent, std::atan(centre));
+    const double kappa = k.kappa_per_km / 1000.0, R = 1.0 / std::fabs(kappa), L_F = pm.tau_F * k.v;
+    const double offset = kappa * L_F * L_F / 2.0 + k.rate_per_km2 / 1e6 * L_F * L_F * L_F / 6.0;
+    const double centre = std::atan(offset / L_F);
+    const double tangent = kappa == 0.0 ? 99.0 : std::acos((R - k.edge) / R);
+    const double far = std::fabs(centre) < tangent ? centre : (kappa > 0 ? 1.0 : -1.0) * tangent;
     const double phi = std::atan(b_r * kappa);
     HLAD_ASSERT_NEAR(o.delta_curve.to_double(), std::atan(L * kappa), 2e-6);
     HLAD_ASSERT_NEAR(o.theta_f.to_double(), far - phi, 2e-5);
@@ -399,6 +407,33 @@ static void test_the_curve_terms_match_their_geometry(void** /*state*/) {
   huge.kappa_per_km = Q16::from_double(30000.0);
   huge.inner_edge = Meters::from_double(1000.0);
   HLAD_ASSERT_NEAR(big.step(huge).delta_curve.to_double(), std::atan(L * 16.384 / 1000.0), 2e-6);
+}
+
+// On a clothoid the lane bends under a car that follows it (docs/model.md, "Road geometry"): the
+// far point's rate is the car's motion relative to the lane, so the lane's own bending, which the
+// curve's feed-forward steers, gives no dtheta_F (the far point's curve term would give c3 v L_F / 2,
+// 0.010 rad/s here), and a lateral drift gives what it gives on a straight road.
+static void test_the_lane_bending_is_not_a_far_point_motion(void** /*state*/) {
+  const double b_r = params::kVehicle.b_r, v = 16.67, rate = 67.0;  // a 60 m clothoid into R 250 m
+  for (double drift : {0.0, 0.3}) {                                 // m/s to the left
+    LateralController bent(steering::frozen(steering::kHlmA)), straight(steering::frozen(steering::kHlmA));
+    double worst = 0.0;
+    for (int k = 0; k < 300; ++k) {
+      const double t = k * params::kControl.cycle_time, kappa_per_km = rate * v * t / 1000.0;
+      steering::Inputs in{Meters::from_double(-3.0 + drift * t), Radians::zero(),
+                          MetersPerSecond::from_double(v), Meters::from_double(-3.0)};
+      const steering::Outputs os = straight.step(in);
+      in.yaw = Radians::from_double(-std::atan(b_r * kappa_per_km / 1000.0));  // the velocity along the lane
+      in.kappa_per_km = Q16::from_double(kappa_per_km);
+      in.inner_edge = Meters::from_double(2.0 - drift * t);
+      in.kappa_rate_per_km2 = static_cast<int16_t>(rate);
+      const steering::Outputs ob = bent.step(in);
+      worst = std::fmax(worst, std::fabs(ob.dtheta_f.to_double() - os.dtheta_f.to_double()));
+    }
+    std::printf("drift %.1f m/s: worst |dtheta_F(clothoid) - dtheta_F(straight)| = %.2e rad/s\n", drift,
+                worst);
+    assert_true(worst < 1e-4);
+  }
 }
 
 // The lag is exact for a held input: a constant delta_f* gives delta*(1 - a^k) after k steps.
@@ -715,6 +750,7 @@ int main(void) {
       cmocka_unit_test(test_every_corner_of_the_weight_bounds_is_a_safe_preview_law),
       cmocka_unit_test(test_table_iv_weights_stay_bounded_over_60_s_with_noisy_inputs),
       cmocka_unit_test(test_the_curve_terms_match_their_geometry),
+      cmocka_unit_test(test_the_lane_bending_is_not_a_far_point_motion),
       cmocka_unit_test(test_learning_halves_the_steady_error_of_a_steering_offset),
       cmocka_unit_test(test_learning_waits_until_the_near_point_has_been_still),
   };
