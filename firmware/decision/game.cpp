@@ -30,10 +30,10 @@
 // reaches into the target lane and at the horizon's end, and that cell is feasible (no overlap,
 // the trigger quiet). A row without room is excluded; the lane-change rule (job_search) changes
 // lanes only when some row has room.
-// The pass bound (docs/model.md, "Decision rules"; a change in progress, its rows of a_x > 0, a
-// leader that is itself held back): a row is out when, at a sample where the host is behind the
-// origin-lane leader and its yawed rectangle within pass_clearance of the leader's sideways, the
-// host could no longer stop behind it (stop_check): that leader may start its own change into it.
+// The pass bound (docs/model.md, "Decision rules"; a change in progress, its rows of a_x above
+// -pass_decel, a leader that is itself held back): a row is out when, at a sample where the host is behind
+// the origin-lane leader and its yawed rectangle within pass_clearance of the leader's sideways, the host
+// could no longer stop behind it (stop_check): that leader may start its own change into it.
 #include "firmware/decision/game.hpp"
 
 #include "firmware/decision/gap_math.hpp"
@@ -526,10 +526,10 @@ bool GameSolver::host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax) {
   const bool gap_rule = alpha != 0 && free_choice_;
   const Meters line = sit_.y_lane - p_.lanes.lane_width.div_int(2).mul_int(alpha);
   const Meters nv_lead_half_l = nx - p_.overlap_margin_x;
-  // The pass bound's scope: an accelerating row of a change in progress past a leader that may
+  // The pass bound's scope: a row above -pass_decel of a change in progress past a leader that may
   // change lanes itself.
   const bool pass_bound =
-      alpha != 0 && sit_.alpha_fixed && sit_.leader_may_change && check_lead && ax > MetersPerSecond2::zero();
+      alpha != 0 && sit_.alpha_fixed && sit_.leader_may_change && check_lead && ax > -p_.pass_decel;
   uint8_t gap_samples = 0;
   bool clear = true, meets_leader = false, on_road = true;
   PassCheck lead_pass(sit_.leader.x - h.x, lx), nv_lead_pass(sit_.nv_leader.x - h.x, nx);

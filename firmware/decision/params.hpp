@@ -100,8 +100,10 @@ struct Params {
   Seconds abort_t_react;         // dead time before that braking acts
   Meters abort_margin;           // bumper gap left after the stop
   // The pass bound of a change in progress: within this lateral clearance of the origin-lane
-  // leader, and behind it, the host keeps the stop check's gap to it.
+  // leader, and behind it, the host keeps the stop check's gap to it; rows braking at pass_decel or
+  // harder are not bounded.
   Meters pass_clearance;
+  MetersPerSecond2 pass_decel;
   // The safe-gap rule (docs/model.md, "Safe-gap rule"): the rear vehicle's reaction and braking,
   // the front vehicle's braking, the gap that always remains; 1/(2b) folded for a division-free test.
   Seconds gap_t_react;
@@ -160,7 +162,8 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
     return ParamsCheck::kPredictor;
   }
   if (d.overlap_margin_x < 0.0 || d.overlap_margin_y < 0.0 || d.abort_decel < 0.5 || d.abort_decel > 10.0 ||
-      d.abort_t_react < 0.0 || d.abort_t_react > 5.0 || d.abort_margin < 0.0 || d.pass_clearance < 0.0) {
+      d.abort_t_react < 0.0 || d.abort_t_react > 5.0 || d.abort_margin < 0.0 || d.pass_clearance < 0.0 ||
+      d.pass_decel < 0.0 || d.pass_decel > d.abort_decel) {
     return ParamsCheck::kSafetyRules;
   }
   if (d.gap_t_react < 0.0 || d.gap_t_react > 5.0 || d.gap_rear_decel < 0.5 || d.gap_rear_decel > 10.0 ||
@@ -219,6 +222,7 @@ constexpr Params make_params(const params::Model& m) {
   p.abort_t_react = Seconds::from_double(d.abort_t_react);
   p.abort_margin = Meters::from_double(d.abort_margin);
   p.pass_clearance = Meters::from_double(d.pass_clearance);
+  p.pass_decel = MetersPerSecond2::from_double(d.pass_decel);
   p.gap_t_react = Seconds::from_double(d.gap_t_react);
   p.gap_inv_2b_rear = Q16::from_double(0.5 / d.gap_rear_decel);
   p.gap_inv_2b_front = Q16::from_double(0.5 / d.gap_front_decel);

@@ -41,10 +41,20 @@ std::vector<int> order_objects(double host_x, double host_y, double host_lateral
   for (size_t i = 0; i < others.size(); ++i) {
     if (std::fabs(others[i].x - host_x) <= range) in_range.push_back(static_cast<int>(i));
   }
-  const int origin = road::lane_of(host_y, lanes);
+  int origin = road::lane_of(host_y, lanes);
+  std::vector<int> targets = target_lanes(origin, host_lateral_speed, lanes);
+  // Moving sideways towards the centre of the lane its centre is in: a lane change past the line,
+  // from the lane on the other side (the origin of the change) into this one (its target).
+  const double to_centre = road::lane_centre(origin) - host_y;
+  const int from = origin + (host_lateral_speed > 0.0 ? -1 : 1);
+  if (std::fabs(host_lateral_speed) > kLateralMotion && to_centre * host_lateral_speed > 0.0 && from >= 0 &&
+      from < lanes) {
+    targets = {origin};
+    origin = from;
+  }
   std::vector<int> roles = {nearest_in_lane(host_x, others, in_range, origin, lanes, true)};
   std::vector<int> side;
-  for (int lane : target_lanes(origin, host_lateral_speed, lanes)) {
+  for (int lane : targets) {
     side.push_back(nearest_in_lane(host_x, others, in_range, lane, lanes, true));
     side.push_back(nearest_in_lane(host_x, others, in_range, lane, lanes, false));
   }
@@ -53,6 +63,12 @@ std::vector<int> order_objects(double host_x, double host_y, double host_lateral
     std::stable_sort(side.begin(), side.end(), [&](int a, int b) { return along(a) < along(b); });
   }
   roles.insert(roles.end(), side.begin(), side.end());
+  // The origin-lane leader's own leader: whether it holds the leader back decides whether the
+  // leader may change lanes itself (the pass bound, docs/model.md "Decision rules").
+  if (roles[0] >= 0) {
+    roles.push_back(
+        nearest_in_lane(others[static_cast<size_t>(roles[0])].x, others, in_range, origin, lanes, true));
+  }
   std::vector<int> order;
   for (int r : roles) {
     if (r >= 0 && std::find(order.begin(), order.end(), r) == order.end()) order.push_back(r);

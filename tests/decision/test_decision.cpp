@@ -811,6 +811,35 @@ static void test_pass_bound_limits_the_acceleration_past_a_held_back_leader(void
   assert_true(r.hv_ax.to_double() < 2.0);
 }
 
+// The pass bound holds the host back, not only its acceleration: rows above -pass_decel are bounded.
+// Hand-derived (SUMO motorway, docs/traffic.md "Roads"): host (0,-3) at 33 m/s 0.1 s into a change
+// to the left, a held-back leader (43,-3) at 22 m/s (bumper gap 38.5 m). a_x = 0: at 1 s the host is
+// at 33 m, the leader at 65 m: bumper gap 27.5 m < 11 + 11^2/8 + 2 = 28.1 m while the host is still
+// within pass_clearance of it -> out; a_x = -2 and -4 (braking at pass_decel or harder) stay in.
+// With pass_decel = 0 (the accelerating rows only) a_x = 0 is in. Firmware and reference agree.
+static void test_pass_bound_holds_the_host_back_past_a_held_back_leader(void**) {
+  d::Situation s = situation(car(0, -3, 33), car(43, -3, 22), none(), none());
+  s.alpha_fixed = true;
+  s.fixed_alpha = -1;
+  s.lc_elapsed = decltype(s.lc_elapsed)::from_double(0.1);
+  s.leader_may_change = true;
+  for (const double pass_decel : {2.0, 0.0}) {
+    d::Params p = kA;
+    p.pass_decel = hlad::MetersPerSecond2::from_double(pass_decel);
+    rd::P rp{hlad::params::kHlmA};
+    rp.d.pass_decel = pass_decel;
+    g_solver.configure(p);
+    g_solver.set_speed_limit(hlad::MetersPerSecond::from_double(33.0));
+    rp.r.v_max = 33.0;
+    g_solver.solve(s);
+    assert_int_equal(g_solver.row_in_set(13 + 8), pass_decel == 0.0);  // a_x = 0
+    assert_true(g_solver.row_in_set(13 + 4));                          // a_x = -2
+    assert_true(g_solver.row_in_set(13 + 0));                          // a_x = -4
+    const rd::Game rg = rd::solve(rp, rsit(s));
+    for (int k = 13; k < 26; ++k) assert_int_equal(g_solver.row_in_set(k), rg.row_ok[k]);
+  }
+}
+
 // Overlap exclusion extended to the leaders (docs/model.md, "Decision rules"): a lane-keeping strategy
 // predicted to run into the origin-lane leader is out of the set. Hand-derived: host (0,-3) 12 m/s, leader
 // (20,-3) 5 m/s; window |dx| < 4.5 + 2 = 6.5 m. a_x = +2: at t = 2 s host 28 m, leader 30 m ->
@@ -1020,6 +1049,7 @@ int main() {
       cmocka_unit_test(test_all_strategies_excluded_falls_back_to_strongest_braking),
       cmocka_unit_test(test_abort_stop_check_matches_hand_numbers),
       cmocka_unit_test(test_pass_bound_limits_the_acceleration_past_a_held_back_leader),
+      cmocka_unit_test(test_pass_bound_holds_the_host_back_past_a_held_back_leader),
       cmocka_unit_test(test_abort_taken_when_it_can_stop_else_change_completes),
       cmocka_unit_test(test_params_check_refuses_unsupported_sets),
   };

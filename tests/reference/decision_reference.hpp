@@ -389,10 +389,11 @@ inline Game solve(const P& p, const Situation& s) {
     const double line = s.y_lane - 2.0 * alpha;
     bool checked[kN] = {};
     bool meets_leader = false;
-    // The pass bound (the accelerating rows of a change in progress past a leader held back by its
-    // own): behind that leader and within pass_clearance of its rectangle sideways, the host must
+    // The pass bound (the rows above -pass_decel of a change in progress past a leader held back by
+    // its own): behind that leader and within pass_clearance of its rectangle sideways, the host must
     // still be able to stop behind it.
-    const bool pass_bound = alpha != 0 && s.alpha_fixed && s.leader_may_change && s.leader.valid && a > 0;
+    const bool pass_bound =
+        alpha != 0 && s.alpha_fixed && s.leader_may_change && s.leader.valid && a > -p.d.pass_decel;
     if (ok)
       for (int i = 0; i < kN; ++i) {
         if (s.leader.valid && overlap(s.leader, i > 0 ? lead.x[i - 1] : s.leader.x, lead.x[i], lead.y[i], i))

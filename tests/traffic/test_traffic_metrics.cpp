@@ -167,9 +167,10 @@ void test_slot_order_by_role_then_distance(void** /*state*/) {
   assert_int_equal(order.size(), want.size());
   for (size_t i = 0; i < want.size(); ++i) assert_int_equal(order[i], want[i]);
   // In the left lane moving right (the target is the right lane): the left-lane leader first,
-  // then the right lane's leader and follower.
+  // then the right lane's leader and follower, then the left-lane leader's own leader (5, ahead
+  // of the 30 m follower 3).
   const std::vector<int> moving = order_objects(0.0, 0.8, -0.5, others, 150.0, 2);
-  const std::vector<int> want_moving = {4, 1, 0, 3, 5};
+  const std::vector<int> want_moving = {4, 1, 0, 5, 3};
   for (size_t i = 0; i < want_moving.size(); ++i) assert_int_equal(moving[i], want_moving[i]);
   // Nobody ahead in the own lane: the roles that exist, in order.
   const std::vector<int> no_leader = order_objects(0.0, -3.0, 0.0, {{-8.0, -3.0}, {25.0, 1.0}}, 150.0, 2);
@@ -202,6 +203,35 @@ void test_slot_order_on_three_lanes(void** /*state*/) {
   assert_int_equal(right_lane[2], 5);
 }
 
+// The origin-lane leader's own leader follows the target lane's roles (ahead of a nearer other);
+// past the line, moving towards its new lane's centre, the host keeps the change's lanes: the
+// lane it comes from is the origin (the car it passes there keeps the first slot), its own the
+// target, as before the line; past its new centre the next lane is the target again.
+void test_slot_order_keeps_the_change_lanes_past_the_line(void** /*state*/) {
+  const std::vector<SlotCandidate> others = {
+      {20.0, -3.0},  // 0: lane 0, ahead: the car being passed
+      {30.0, 1.0},   // 1: lane 1 leader
+      {-10.0, 1.0},  // 2: lane 1 follower
+      {50.0, -3.0},  // 3: lane 0, ahead of 0: its leader
+      {15.0, 5.0},   // 4: lane 2, ahead
+      {-5.0, 5.0},   // 5: lane 2, behind
+  };
+  const std::vector<int> want = {0, 1, 2, 3, 5, 4};
+  for (const double y : {-1.5, -0.5}) {  // before and past the line at Y = -1, moving left
+    const std::vector<int> order = order_objects(0.0, y, 1.0, others, 150.0, 3);
+    assert_int_equal(order.size(), want.size());
+    for (size_t i = 0; i < want.size(); ++i) assert_int_equal(order[i], want[i]);
+  }
+  const std::vector<int> beyond = order_objects(0.0, 1.3, 1.0, others, 150.0, 3);  // past lane 1's centre
+  const std::vector<int> want_beyond = {1, 4, 5, 2, 0, 3};
+  for (size_t i = 0; i < want_beyond.size(); ++i) assert_int_equal(beyond[i], want_beyond[i]);
+  // Two lanes, keeping lane 0: the leader's leader 50 m ahead before the 8 m follower behind.
+  const std::vector<int> two =
+      order_objects(0.0, -3.0, 0.0, {{-8.0, -3.0}, {20.0, -3.0}, {50.0, -3.0}}, 150.0, 2);
+  const std::vector<int> want_two = {1, 2, 0};
+  for (size_t i = 0; i < want_two.size(); ++i) assert_int_equal(two[i], want_two[i]);
+}
+
 // Type 7: h = (n - 1) p; {1..5}: p5 1.2, p50 3, p95 4.8.
 void test_percentile_by_hand(void** /*state*/) {
   const std::vector<double> v = {5.0, 1.0, 4.0, 2.0, 3.0};
@@ -226,6 +256,7 @@ int main() {
       cmocka_unit_test(test_stuck_behind_a_slow_leader),
       cmocka_unit_test(test_slot_order_by_role_then_distance),
       cmocka_unit_test(test_slot_order_on_three_lanes),
+      cmocka_unit_test(test_slot_order_keeps_the_change_lanes_past_the_line),
       cmocka_unit_test(test_percentile_by_hand),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
