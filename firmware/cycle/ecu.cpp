@@ -247,7 +247,8 @@ bool Ecu::lane_info_consistent(const can::VehLaneInfo& d) const {
   }
   // The camera's lane is the one the decision's lanes put its centre in: the decision never
   // targets a lane by an index the camera does not share.
-  if (road::lane_of(road::with_count(config_.road.lanes, d.lane_count), d.lane_centre_y) != d.lane_index) {
+  if (road::lane_of(road::from_camera(config_.road.lanes, d.lane_count, d.lane_width), d.lane_centre_y) !=
+      d.lane_index) {
     return false;
   }
   if (!in_.lane_seen || !monitor_.valid(sv::kLaneInfo) || d.lane_index == in_.lane_index) {
@@ -335,7 +336,7 @@ bool Ecu::on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us) {
         in_.lane_centre_y = d.lane_centre_y;
         in_.lane_width = d.lane_width;
         in_.lane_index = d.lane_index;
-        in_.lanes = road::with_count(config_.road.lanes, d.lane_count);  // the edges from the count
+        in_.lanes = road::from_camera(config_.road.lanes, d.lane_count, d.lane_width);  // the bus's lanes
         in_.speed_limit = d.speed_limit;
         in_.lane_seen = true;
       }

@@ -96,9 +96,9 @@ void Decider::take_speed_limit(MetersPerSecond limit) {
   solver_.set_speed_limit(v);
 }
 
-// The lane camera's count, between solves; a change whose target lane is gone goes back.
+// The lane camera's count and width, between solves; a change whose target lane is gone goes back.
 void Decider::take_lanes(const road::Lanes& lanes) {
-  if (lanes.count < 1 || lanes.count > road::kMaxLanes || lanes.count == params_.lanes.count) {
+  if (lanes.count < 1 || lanes.count > road::kMaxLanes || road::same_lanes(lanes, params_.lanes)) {
     return;
   }
   params_.lanes = lanes;

@@ -26,8 +26,8 @@ struct Inputs {
   vehicle::State ego;
   Q16 ego_kappa;
   VehicleObs objects[kMaxObjects];
-  // The lanes as the lane camera counts them (road::with_count; count 0: the configured lanes),
-  // taken at the start of a solve.
+  // The lanes as the lane camera counts and measures them (road::from_camera; count 0: the
+  // configured lanes), taken at the start of a solve.
   road::Lanes lanes;
   // The speed limit on the bus (zero: [road] v_max), up to kSpeedLimitMax; taken at the start of a
   // solve for the efficiency cost (Eq. 36), the predictions' speed bound and the reason.

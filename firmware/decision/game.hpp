@@ -188,7 +188,7 @@ class GameSolver {
   }
 
   void configure(const Params& p);
-  // The road's lanes as the lane camera counts them (road::with_count); between solves.
+  // The road's lanes as the lane camera counts and measures them (road::from_camera); between solves.
   void set_lanes(const road::Lanes& lanes) { p_.lanes = lanes; }
   // The speed limit in force (within kSpeedLimitMax, where the cost format is proven); between solves.
   void set_speed_limit(MetersPerSecond v_max) {

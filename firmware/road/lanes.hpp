@@ -48,6 +48,30 @@ constexpr Lanes with_count(const Lanes& l, int count) {
                count};
 }
 
+// The lane widths the lane camera may report: the narrowest and widest public-road lanes.
+inline constexpr double kLaneWidthMin = 2.5;  // m
+inline constexpr double kLaneWidthMax = 5.0;  // m
+
+// The configured lanes with the lane camera's count and width (count 1..kMaxLanes, else the
+// configured lanes; a width outside [kLaneWidthMin, kLaneWidthMax], the configured width): lane 0's
+// centre stays (the road frame's anchor), the edges are half a lane beyond the outer centres
+// (docs/model.md, "Road geometry").
+constexpr Lanes from_camera(const Lanes& l, int count, Meters width) {
+  if (count < 1 || count > kMaxLanes) {
+    return l;
+  }
+  const bool width_ok =
+      width >= Meters::from_double(kLaneWidthMin) && width <= Meters::from_double(kLaneWidthMax);
+  const Meters w = width_ok ? width : l.lane_width;
+  const Meters right_edge = l.right_lane_centre - w.div_int(2);
+  return Lanes{l.right_lane_centre, w, right_edge, right_edge + w.mul_int(count), count};
+}
+
+// The same lanes (count, width and lane 0's centre; the edges follow from them).
+constexpr bool same_lanes(const Lanes& a, const Lanes& b) {
+  return a.count == b.count && a.lane_width == b.lane_width && a.right_lane_centre == b.right_lane_centre;
+}
+
 inline Meters lane_centre(const Lanes& l, int lane) {
   return l.right_lane_centre + l.lane_width.mul_int(lane);
 }

@@ -16,6 +16,7 @@
 #include "firmware/fixed/compile_time.hpp"
 #include "firmware/fixed/fixmath.hpp"
 #include "firmware/fixed/units.hpp"
+#include "firmware/road/lanes.hpp"
 #include "hlad/can_codec.hpp"
 #include "hlad/params.hpp"
 
@@ -167,7 +168,7 @@ constexpr MessageCheck obj_motion() {
   return row<M>(Loss::kDegraded,      // a lost neighbour list stops new lane changes, not the car
                 true,                 // slots with VALID = 0 carry no object: nothing to range-check
                 3, r(-200.0, 200.0),  // DX: the object sensor's useful range, 200 m
-                r(-20.0, 20.0),       // DY: five lanes either side
+                r(-40.0, 40.0),       // DY: the DBC's eight lanes, seven of the widest either side
                 r(0.0, 40.0));        // VX: no reversing traffic; v_phys_max
 }
 template <typename M>
@@ -199,10 +200,10 @@ inline constexpr MessageCheck kChecks[kMsgCount] = {
     detail::row<can::VehLaneInfo>(
         Loss::kDegraded, false, 5,
         detail::r(-5.0 * 8, 5.0 * 8),  // LANE_CENTRE_Y: eight of the widest lanes either side
-        detail::r(2.5, 5.0),           // LANE_WIDTH: narrowest .. widest public-road lanes
-        detail::r(0.0, 7.0),           // LANE_INDEX: up to eight lanes
-        detail::r(1.0, 8.0),           // LANE_COUNT: no lane, no lane change function; the DBC's eight
-        detail::r(2.0, 40.0)),         // SPEED_LIMIT: 7 km/h .. v_phys_max (144 km/h)
+        detail::r(road::kLaneWidthMin, road::kLaneWidthMax),  // LANE_WIDTH: the decision's range
+        detail::r(0.0, 7.0),                                  // LANE_INDEX: up to eight lanes
+        detail::r(1.0, 8.0),    // LANE_COUNT: no lane, no lane change function; the DBC's eight
+        detail::r(2.0, 40.0)),  // SPEED_LIMIT: 7 km/h .. v_phys_max (144 km/h)
     // VEH_SteerStatus: the measured wheel angle (bumpless engagement) and availability.
     detail::row<can::VehSteerStatus>(
         Loss::kDegraded, false, 1,

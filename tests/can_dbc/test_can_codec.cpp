@@ -132,12 +132,13 @@ void test_ego_motion_frame_matches_the_hand_packed_layout(void**) {
   assert_int_equal(back.counter, 3);
 }
 
-// VEH_ObjMotion_1 0x202: DX 0|16@1- (0.01) -12.34 = -1234 = 0xFB2E; DY 16|12@1- (0.01) -3.5 =
-// -350 = 0xEA2 (12 bit) -> byte 2 = 0xA2, byte 3 low nibble 0xE; VX 28|12@1+ (0.01) 22.22 =
-// 2222 = 0x8AE -> byte 3 high nibble 0xE, byte 4 = 0x8A; TRACK_ID 40|6 = 42 = 0x2A and VALID
-// 46|1 -> byte 5 = 0x6A; COUNTER 15 -> byte 6 = 0xF0.
+// VEH_ObjMotion_1 0x202: DX 0|16@1- (0.01) -12.34 = -1234 = 0xFB2E; DY 16|13@1- (0.01) -3.5 =
+// -350 = 0x1EA2 (13 bit) -> byte 2 = 0xA2, byte 3 bits 0..4 = 0x1E; VX 29|12@1+ (0.01) 22.22 =
+// 2222 = 0x8AE = 0b1000_1010_1110: its low 3 bits 110 -> byte 3 bits 5..7 (byte 3 = 0xDE), the
+// next 8 (0x15) -> byte 4, the top bit -> byte 5 bit 0; TRACK_ID 41|6 = 42 -> byte 5 bits 1..6
+// (0x54) and VALID 47|1 -> bit 7: byte 5 = 0xD5; COUNTER 15 -> byte 6 = 0xF0.
 void test_object_motion_frame_matches_the_hand_packed_layout(void**) {
-  uint8_t want[8] = {0x2E, 0xFB, 0xA2, 0xEE, 0x8A, 0x6A, 0xF0, 0x00};
+  uint8_t want[8] = {0x2E, 0xFB, 0xA2, 0xDE, 0x15, 0xD5, 0xF0, 0x00};
   want[7] = e2e_oracle(0x202, want, 8);
   VehObjMotion1 m;
   m.dx = q(-12.34);
@@ -180,10 +181,10 @@ void test_sim_sync_motorola_cycle_is_big_endian_in_bytes_0_to_3(void**) {
 
 // ECU_Status 0x300: MODE 0|3 = 2 (010), DECISION 3|2@1- = -1 (11), LC_STATE 5|2 = 1 (01) ->
 // byte 0 = 0b0_01_11_010 = 0x3A; KAPPA_EGO 8|8 (1/250) 0.5 = 125 = 0x7D; FAULT_BITS 16|16 =
-// 0x0102 -> 02 01; CYCLE_LOAD 32|8 = 37 = 0x25; TARGET_Y 40|12@1- (0.01) 3.75 = 375 = 0x177 ->
-// byte 5 = 0x77, byte 6 low nibble 1; COUNTER 6 -> byte 6 = 0x61.
+// 0x0102 -> 02 01; CYCLE_LOAD 32|8 = 37 = 0x25; TARGET_Y 40|12@1- (0.02) 3.76 = 188 = 0x0BC ->
+// byte 5 = 0xBC, byte 6 low nibble 0; COUNTER 6 -> byte 6 = 0x60.
 void test_ecu_status_frame_matches_the_hand_packed_layout(void**) {
-  uint8_t want[8] = {0x3A, 0x7D, 0x02, 0x01, 0x25, 0x77, 0x61, 0x00};
+  uint8_t want[8] = {0x3A, 0x7D, 0x02, 0x01, 0x25, 0xBC, 0x60, 0x00};
   want[7] = e2e_oracle(0x300, want, 8);
   EcuStatus m;
   m.mode = EcuStatus::kModeDegraded;
@@ -192,7 +193,7 @@ void test_ecu_status_frame_matches_the_hand_packed_layout(void**) {
   m.kappa_ego = q(0.5);
   m.fault_bits = 0x0102;
   m.cycle_load = 37;
-  m.target_y = q(3.75);
+  m.target_y = q(3.76);
   m.counter = 6;
   uint8_t data[8];
   pack(m, data);

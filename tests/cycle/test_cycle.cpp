@@ -44,6 +44,10 @@ struct Script {
   uint8_t lane_count = 2;           // LANE_COUNT in VEH_LaneInfo
   int lane_index_offset = 0;        // added to the true LANE_INDEX (a sensor's jump)
   double lane_centre_shift = 0.0;   // m, added to the true LANE_CENTRE_Y
+  double lane_width = 4.0;          // m, LANE_WIDTH: lane 1's centre at -3 + lane_width
+  // The true lane of a lateral position (0 right of the line between the two lanes, else 1).
+  int lane_of(double y) const { return y > -3.0 + lane_width / 2 ? 1 : 0; }
+  double centre_of(double y) const { return -3.0 + lane_width * lane_of(y); }
 };
 
 // The test's vehicle: the ego (kinematic single-track in double, Eq. 1-4 written again here) and
@@ -145,9 +149,9 @@ class Rig {
     }
     if (script.send_lane && k % 10 == 0) {
       can::VehLaneInfo m{};
-      m.lane_centre_y = Q16::from_double((ego.y > -1.0 ? 1.0 : -3.0) + script.lane_centre_shift);
-      m.lane_width = Q16::from_double(4.0);
-      m.lane_index = static_cast<uint8_t>((ego.y > -1.0 ? 1 : 0) + script.lane_index_offset);
+      m.lane_centre_y = Q16::from_double(script.centre_of(ego.y) + script.lane_centre_shift);
+      m.lane_width = Q16::from_double(script.lane_width);
+      m.lane_index = static_cast<uint8_t>(script.lane_of(ego.y) + script.lane_index_offset);
       m.lane_count = script.lane_count;
       m.speed_limit = Q16::from_double(params::kRoad.v_max);
       m.counter = next(4);
@@ -156,7 +160,7 @@ class Rig {
     }
     if (script.send_lane && k % 2 == 0) {  // the straight road's clothoid: offset and heading only
       can::VehLaneModel m{};
-      m.lane_offset = Q16::from_double(ego.y - (ego.y > -1.0 ? 1.0 : -3.0));
+      m.lane_offset = Q16::from_double(ego.y - script.centre_of(ego.y));
       m.lane_heading = Q16::from_double(ego.yaw);
       m.counter = next(14);
       can::pack(m, d);
@@ -385,6 +389,28 @@ void test_cycle_steers_towards_target_lane_when_lane_change_decided(void**) {
   HLAD_ASSERT_NEAR(r.status.target_y.to_double(), 1.0, 0.01);  // the left lane's centre
   assert_true(max_delta > 0.0);                                // steering to the left (+Y)
   assert_true(r.ego.y > -1.0);                                 // and it crossed the lane line
+}
+
+// The lanes are the bus's: with 3.0 and 3.75 m lanes on LANE_WIDTH (lane 1's centre at 0 and
+// 0.75 m) the change to the left targets that centre, not [road]'s 1 m, and completes there.
+void lane_change_follows_the_bus_width(double width) {
+  Rig& r = *g_rig;
+  r.script.lane_width = width;
+  const double target = -3.0 + width;
+  r.v2.y = target;  // the left lane's car on that lane's centre
+  for (int i = 0; i < 1200 && (r.status.lc_state != 0 || r.ego.y < -3.0 + width / 2); ++i) r.cycle();
+  r.run(300);  // settled in the new lane
+  printf("lanes of %.2f m: target Y %.3f m, ego Y %.3f m, lane-change state %u\n", width,
+         r.status.target_y.to_double(), r.ego.y, static_cast<unsigned>(r.status.lc_state));
+  HLAD_ASSERT_NEAR(r.status.target_y.to_double(), target, 0.01);  // half TARGET_Y's 0.02 m step
+  assert_int_equal(r.status.lc_state, 0);
+  HLAD_ASSERT_NEAR(r.ego.y, target, 0.2);  // lc_done_tol
+}
+void test_cycle_lane_change_targets_the_bus_lane_width_3_m(void**) {
+  lane_change_follows_the_bus_width(3.0);
+}
+void test_cycle_lane_change_targets_the_bus_lane_width_3_75_m(void**) {
+  lane_change_follows_the_bus_width(3.75);
 }
 
 // Fault: the car, not the wheels, is kept straight in its lane on the best estimate left (here
@@ -1015,6 +1041,8 @@ int main() {
       cmocka_unit_test_setup(test_cycle_lane_index_one_over_without_a_lane_width_is_rejected, setup),
       cmocka_unit_test_setup(test_cycle_secured_frames_beyond_the_capacity_are_rejected, setup),
       cmocka_unit_test_setup(test_cycle_change_to_the_right_completes_in_fault, setup),
+      cmocka_unit_test_setup(test_cycle_lane_change_targets_the_bus_lane_width_3_m, setup),
+      cmocka_unit_test_setup(test_cycle_lane_change_targets_the_bus_lane_width_3_75_m, setup),
       cmocka_unit_test(test_cycle_unsent_frames_set_the_can_bus_bit),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

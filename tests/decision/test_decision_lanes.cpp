@@ -143,6 +143,93 @@ static void test_game_never_chooses_an_off_road_change(void**) {
   }
 }
 
+// The lanes of the bus's width (road::from_camera; lane 0's centre stays at -3): with 3.0 and 3.75 m
+// lanes the pass from the middle of three targets -3 + 2 w, and from the leftmost lane (-3 + 2 w)
+// it goes right to -3 + w: the left lane of [road]'s 4 m geometry would still be on the road there
+// (its left edge at 7 m), the bus's left edge (-3 + 2.5 w) is not. The game's rows in the leftmost
+// lane asked to play the left side equal the double reference's on the same lanes: all off the road.
+static void test_the_lanes_follow_the_bus_width(void**) {
+  for (const d::Params* p : {&kA, &kB}) {
+    for (const double w : {3.0, 3.75}) {
+      const hlad::road::Lanes lanes = hlad::road::from_camera(p->lanes, 3, Meters::from_double(w));
+      const auto at = [&](int lane) { return -3.0 + lane * w; };
+      Drive dr(*p, 3);
+      dr.in.lanes = lanes;
+      dr.host(-100, at(1), 12);
+      dr.cars({car(-75, at(1), 5)});
+      d::Outputs o = dr.run(10);
+      assert_int_equal(o.lc_state, 1);
+      assert_int_equal(o.alpha, -1);
+      HLAD_ASSERT_NEAR(o.y_target.to_double(), at(2), 1e-9);
+
+      Drive left(*p, 3);
+      left.in.lanes = lanes;
+      left.host(-100, at(2), 12);
+      left.cars({car(-75, at(2), 5)});
+      o = left.run(10);
+      assert_int_equal(o.lc_state, 1);
+      assert_int_equal(o.alpha, 1);
+      HLAD_ASSERT_NEAR(o.y_target.to_double(), at(1), 1e-9);
+
+      d::GameSolver g;
+      g.configure(*p);
+      g.set_lanes(lanes);
+      d::Situation s{};
+      s.host = car(0, at(2), 12);
+      s.leader = car(25, at(2), 5);
+      s.y_lane = Meters::from_double(at(2));
+      s.alpha_side = -1;
+      const d::GameResult& r = g.solve(s);
+      assert_int_equal(r.alpha, 0);
+      rd::P rp{p == &kA ? hlad::params::kHlmA : hlad::params::kHlmB};
+      rp.r.lane_width = w;
+      rp.r.right_road_edge = -3.0 - w / 2;
+      rp.r.left_road_edge = rp.r.right_road_edge + 3 * w;
+      rd::Situation rs{};
+      rs.host = rd::Car{true, 0, at(2), 12, 0, 0.5, 4.5, 1.8};
+      rs.leader = rd::Car{true, 25, at(2), 5, 0, 0.5, 4.5, 1.8};
+      rs.y_lane = at(2);
+      rs.alpha_side = -1;
+      const rd::Game rg = rd::solve(rp, rs);
+      for (int k = 0; k < 2 * d::kRowsPerAlpha; ++k) assert_int_equal(g.row_in_set(k), rg.row_ok[k]);
+      for (int k = d::kRowsPerAlpha; k < 2 * d::kRowsPerAlpha; ++k) assert_false(rg.row_ok[k]);
+    }
+  }
+}
+
+// Eight lanes (the DBC's LANE_COUNT): in the leftmost lane (index 7) no change to the left is ever
+// chosen, in the rightmost (index 0) none to the right, whatever the leader's gap and speed; in
+// between both sides are open (lane 3: a slow leader, the left lane free -> left).
+static void test_eight_lanes_no_change_beyond_the_outer_lanes(void**) {
+  for (const d::Params* p : {&kA, &kB}) {
+    int changes[2] = {0, 0};
+    for (const int lane : {0, 7}) {
+      for (const double gap : {12.0, 20.0, 30.0, 45.0, 70.0}) {
+        for (const double v_lead : {0.0, 4.0, 8.0, 11.0}) {
+          Drive dr(*p, 8);
+          dr.host(-100, centre(lane), 12);
+          dr.cars({car(-100 + gap + 4.5, centre(lane), v_lead)});
+          for (int i = 0; i < 3 * d::kCyclesPerSolve; ++i) {
+            const d::Outputs o = dr.run(1);
+            if (lane == 7) assert_true(o.alpha != -1);
+            if (lane == 0) assert_true(o.alpha != 1);
+            if (o.alpha != 0) ++changes[lane == 7 ? 1 : 0];
+            assert_true(o.y_target.to_double() >= centre(0) - 1e-9 &&
+                        o.y_target.to_double() <= centre(7) + 1e-9);
+          }
+        }
+      }
+    }
+    assert_true(changes[0] > 0 && changes[1] > 0);  // both outer lanes do change, inwards
+    Drive mid(*p, 8);
+    mid.host(-100, centre(3), 12);
+    mid.cars({car(-75, centre(3), 5)});
+    const d::Outputs o = mid.run(10);
+    assert_int_equal(o.alpha, -1);
+    HLAD_ASSERT_NEAR(o.y_target.to_double(), centre(4), 1e-9);
+  }
+}
+
 // A lane count that drops under a change to the lane that disappears: the change goes back.
 static void test_a_lane_gone_under_a_change_aborts_it(void**) {
   Drive dr(kA, 3);
@@ -354,6 +441,8 @@ int main() {
       cmocka_unit_test(test_no_room_on_the_left_tries_the_right),
       cmocka_unit_test(test_the_lane_count_sets_the_road_edges),
       cmocka_unit_test(test_game_never_chooses_an_off_road_change),
+      cmocka_unit_test(test_the_lanes_follow_the_bus_width),
+      cmocka_unit_test(test_eight_lanes_no_change_beyond_the_outer_lanes),
       cmocka_unit_test(test_a_lane_gone_under_a_change_aborts_it),
       cmocka_unit_test(test_a_stopped_car_is_not_stepped_over_at_36_m_s),
       cmocka_unit_test(test_the_speed_limit_on_the_bus_is_the_decisions),

@@ -367,7 +367,8 @@ inline Game solve(const P& p, const Situation& s) {
     // The host's yawed rectangle reaches (L/2)|psi| beyond its half width sideways (upper bound).
     auto reach = [&](int i) { return hw + s.host.length / 2 * std::fabs(ht.yaw[i]); };
     if (ok) {
-      ht = predict_host(p, s.host, a, s.y_lane - 4.0 * alpha, alpha != 0 ? lat_hold(p, s.lc_elapsed) : 0);
+      ht = predict_host(p, s.host, a, s.y_lane - p.r.lane_width * alpha,
+                        alpha != 0 ? lat_hold(p, s.lc_elapsed) : 0);
       for (int i = 0; i < kN; ++i)
         if (ht.y[i] - reach(i) < p.r.right_road_edge || ht.y[i] + reach(i) > p.r.left_road_edge) ok = false;
     }
@@ -386,7 +387,7 @@ inline Game solve(const P& p, const Situation& s) {
     // The safe-gap rule's samples: where the host's rectangle reaches past the lane line into the
     // target lane, and the last one (free-choice lane-change rows).
     const bool gap_rule = alpha != 0 && free;
-    const double line = s.y_lane - 2.0 * alpha;
+    const double line = s.y_lane - p.r.lane_width / 2 * alpha;
     bool checked[kN] = {};
     bool meets_leader = false;
     // The pass bound (the rows above -pass_decel of a change in progress past a leader held back by
