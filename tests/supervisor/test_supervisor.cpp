@@ -188,6 +188,28 @@ void test_supervisor_empty_object_slot_is_not_range_checked(void**) {
   assert_true(mon.on_frame(kObjInfo0, f, 40000) == Verdict::kAccepted);
 }
 
+// An object seven lanes over on eight lanes is plausible (DY within +-40 m: 7 x 5 m lanes plus a
+// car off its lane centre), one beyond the widest road is not.
+void test_supervisor_object_dy_spans_eight_lanes(void**) {
+  RxMonitor mon;
+  mon.reset();
+  FrameFacts f;
+  f.dlc = 8;
+  f.checksum_ok = true;
+  f.occupied = true;
+  f.signal[0] = Q16::from_double(30.0);  // DX
+  f.signal[2] = Q16::from_double(25.0);  // VX
+  const double dys[] = {28.0, -37.5, 40.0, 40.5, -41.0};
+  const bool ok[] = {true, true, true, false, false};
+  for (int i = 0; i < 5; ++i) {
+    f.counter = static_cast<uint8_t>(i + 1);
+    f.signal[1] = Q16::from_double(dys[i]);
+    const Verdict v = mon.on_frame(kObjMotion0, f, static_cast<uint64_t>(i) * 20000U);
+    assert_true((v == Verdict::kAccepted) == ok[i]);
+    assert_true(ok[i] || v == Verdict::kOutOfRange);
+  }
+}
+
 void test_supervisor_five_rejections_in_a_row_invalidate(void**) {
   RxMonitor mon;
   mon.reset();
@@ -613,6 +635,7 @@ int main() {
       cmocka_unit_test(test_supervisor_counter_jump_beyond_max_rejected),
       cmocka_unit_test(test_supervisor_out_of_range_rejected),
       cmocka_unit_test(test_supervisor_empty_object_slot_is_not_range_checked),
+      cmocka_unit_test(test_supervisor_object_dy_spans_eight_lanes),
       cmocka_unit_test(test_supervisor_five_rejections_in_a_row_invalidate),
       cmocka_unit_test(test_supervisor_rejection_count_saturates),
       cmocka_unit_test(test_supervisor_interleaved_good_frames_reset_the_rejection_run),
