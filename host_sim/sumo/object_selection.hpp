@@ -1,7 +1,7 @@
 // Which vehicles fill the DBC's four object slots, and in which order (docs/traffic.md, "Object
 // slots"): the origin-lane leader, then per target lane (left first) its leader and its
-// follower, then the origin-lane leader's own leader, then the nearest others. The origin lane is the lane of the host's centre; the
-// target lane is the adjacent lane the host moves towards (lateral speed above
+// follower, then the origin-lane leader's own leader, then the nearest others. The origin lane is the lane of
+// the host's centre; the target lane is the adjacent lane the host moves towards (lateral speed above
 // kLateralMotion; once its centre is past the line, moving towards the centre of its lane, the
 // change's lanes: the lane it comes from is the origin, its own the target), else every adjacent
 // lane: with two of them (a middle lane) their leaders and
