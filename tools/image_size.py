@@ -7,7 +7,9 @@
 Flash = every allocated section loaded from flash (vectors, code and constants, unwind index,
 the .data initialisers); static RAM = .data + .bss (the 4 KiB .stack reservation is the stack
 budget, reported apart). Limits (firmware/target/README.md): flash <= 128 KiB, static RAM <= 32 KiB, worst-case
-stack <= 4 KiB (tools/stack_usage.py). Python 3 standard library.
+stack <= 4 KiB (tools/stack_usage.py). The production image's flash goal (64 KiB) is printed with
+its distance; it becomes the limit once the image meets it with room to spare. Python 3 standard
+library.
 """
 import argparse
 import os
@@ -15,6 +17,7 @@ import subprocess
 import sys
 
 FLASH_LIMIT = 128 * 1024
+FLASH_GOAL_BY_IMAGE = {"hlad-ecu.elf": 64 * 1024}  # the production image; the qemu one has its plant
 RAM_LIMIT = 32 * 1024
 STACK_LIMIT = 4 * 1024
 FLASH_SECTIONS = (".isr_vector", ".text", ".ARM.exidx", ".data", ".hlad_key_slot")
@@ -61,6 +64,10 @@ def main():
         f_ok, r_ok = flash <= FLASH_LIMIT, ram <= RAM_LIMIT
         print(f"  flash {flash} B ({flash / 1024:.1f} KiB) of {FLASH_LIMIT // 1024} KiB: "
               f"{'ok' if f_ok else 'FAIL'}")
+        goal = FLASH_GOAL_BY_IMAGE.get(name)
+        if goal is not None:
+            print(f"  flash goal {goal // 1024} KiB: " +
+                  (f"{goal - flash} B left" if flash <= goal else f"{flash - goal} B over"))
         print(f"  static RAM {ram} B ({ram / 1024:.1f} KiB) of {RAM_LIMIT // 1024} KiB: "
               f"{'ok' if r_ok else 'FAIL'}; stack reservation {stack_res} B")
         st = subprocess.run([sys.executable, os.path.join(here, "stack_usage.py"), "--elf", elf,
