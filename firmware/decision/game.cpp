@@ -10,6 +10,9 @@
 // dY/dt ~ e_y / pred_t_lat: a 4 m change in about 4 s. In a lane-change row the target is the
 // host's own Y for the first pred_lat_delay of the change (less the time it has run, in whole
 // samples), for a path that leaves the lane late (docs/model.md, "Game"; shipped: 0, no delay).
+// A lane-keeping row of a_x > 0 with the leader in its cost accelerates up to the speed it follows
+// the leader at (the leader's, no more than keeps the safe gap behind it now, gap_rule.hpp
+// safe_speed, no less than its own) and holds it.
 // The NV through the model with delta = 0 and its a_x, the leader and the NV's leader at constant
 // speed along X (they are not players); the three move sideways at their tracks' lateral speed
 // until the next lane centre (predicted_y, docs/model.md, "Lateral speed of the tracks").
@@ -123,6 +126,11 @@ void GameSolver::start(const Situation& s) {
   reason_ = free_choice_ && s.alpha_side != 0 &&
             (s.return_right || (leader_holds_back(p_, sit_.host, sit_.leader) && gains));
   leader_counts_ = leader_in_range(p_, sit_.host, sit_.leader);
+  // The speed lane keeping heads for behind a leader in the cost: the leader's, no more than keeps the
+  // host's safe gap behind it now, no less than the host's own (docs/model.md, "Game").
+  const Meters bumper = sit_.leader.x - (length_of(p_, sit_.host) + length_of(p_, sit_.leader)).div_int(2);
+  const MetersPerSecond v_safe = min(sit_.leader.v_x, safe_speed(p_, bumper, sit_.leader.v_x));
+  v_follow_ = leader_counts_ ? min(max(sit_.host.v_x, v_safe), p_.v_max) : p_.v_max;
   fires_now_ = nv_present_ && apf_risk(p_, sit_.host, sit_.neighbour) > p_.apf_y_sf;  // Eq. 25 now
   leader_met_below_ = false;
   // The lateral start delay still to come, in whole 0.5 s samples (nearest).
@@ -480,6 +488,10 @@ void GameSolver::host_trajectory(int r, int8_t alpha, MetersPerSecond2 ax) {
   vehicle::StepStart part{};
   int64_t cost = 0;
   const int64_t comfort = w_q16(p_.k_c, sq_q16(ax));
+  // A lane-keeping row that accelerates heads for the speed it follows the leader at (start) and no
+  // further, as the speed governor holds v_max (docs/model.md, "Game").
+  const bool capped = alpha == 0 && v_follow_ < p_.v_max && ax > MetersPerSecond2::zero();
+  const MetersPerSecond v_cap = v_follow_;
   for (int i = 0; i < kHorizonSamples; ++i) {
     const Meters y_target = alpha != 0 && i < lat_hold_ ? h.y : y_goal;  // the lateral start delay
     for (int k = 0; k < kHostSubsteps; ++k) {                            // steer held over the step
@@ -497,7 +509,9 @@ void GameSolver::host_trajectory(int r, int8_t alpha, MetersPerSecond2 ax) {
         first_[group] = part;
         first_ok_[group] = true;
       }
-      st = model_.finish(st, first ? first_[group] : part, ax, kHostSubDt);
+      // a_x up to the cap within the step, (v_cap - v) / kHostSubDt: the model's v_x_max clamp alike
+      const MetersPerSecond2 ax_step = capped ? min(ax, (v_cap - st.v_x).mul_int(2 * kHostSubsteps)) : ax;
+      st = model_.finish(st, first ? first_[group] : part, ax_step, kHostSubDt);
     }
     host_[r].x[i] = st.x;
     host_[r].y[i] = st.y;

@@ -287,6 +287,7 @@ class GameSolver {
   bool free_choice_ = false;       // alpha not fixed: the lane-change rule and the safe-gap rule apply
   bool reason_ = false;            // the origin-lane leader holds the host back (start)
   bool leader_counts_ = false;     // the leader is within its range: it enters the host's cost (start)
+  MetersPerSecond v_follow_{};     // the speed lane-keeping rows of a_x > 0 head for (start; v_max: none)
   bool fires_now_ = false;         // Eq. 25 on the current positions (start)
   bool exhaustive_ = false;        // every row evaluated (solve_exhaustive)
   bool prune_ = false;             // free choice with a side: only the played rows are evaluated

@@ -345,6 +345,54 @@ static void test_safe_gap_matches_hand_numbers_and_reference(void**) {
   assert_true(agree >= n - n / 500);  // only where the gap falls within the rounding of the need
 }
 
+// The speed a lane-keeping row heads for behind its leader (docs/model.md, "Game", "Safe-gap rule"):
+// safe_speed solves v t + v^2/8 = gap - 2 + v_f^2/8 (t_react 1 s, both decelerations 4, gap_min 2).
+// Hand numbers: gap 12 behind 10 m/s: v + v^2/8 = 22.5, v = 10; gap 2 behind 16 m/s: v + v^2/8 = 32,
+// v = 4 (sqrt(17) - 1) = 12.49; gap 1.5 behind a stopped car: none (0).
+static void test_safe_speed_matches_hand_numbers_and_reference(void**) {
+  const auto ss = [](double gap, double vf) {
+    return d::safe_speed(kA, Meters::from_double(gap), MetersPerSecond::from_double(vf)).to_double();
+  };
+  HLAD_ASSERT_NEAR(ss(12, 10), 10.0, 1e-3);
+  HLAD_ASSERT_NEAR(ss(2, 16), 4.0 * (std::sqrt(17.0) - 1.0), 1e-3);
+  HLAD_ASSERT_NEAR(ss(1.5, 0), 0.0, 1e-9);
+  HLAD_ASSERT_NEAR(ss(2, -3), 0.0, 1e-9);  // a negative speed counts as standing
+  const rd::P rp{hlad::params::kHlmA};
+  double worst = 0;
+  for (double vf = 0; vf <= 16.7; vf += 0.7) {
+    for (double gap = 0; gap <= 150; gap += 1.3) {
+      worst = std::max(worst, std::fabs(ss(gap, vf) - rd::safe_speed(rp, gap, vf)));
+    }
+  }
+  std::printf("safe speed fixed vs double: worst %.2e m/s\n", worst);
+  assert_true(worst < 2e-3);
+}
+
+// A lane-keeping row that accelerates heads for the leader's speed (docs/model.md, "Game"). Hand
+// case (SUMO medium traffic, docs/traffic.md): the host at 14.4 m/s 45.5 m (bumper) behind a leader
+// at 14.85 m/s, no lane-change side. Held over 3 s, +0.5 m/s^2 would end at 15.9 m/s, 1.05 above the
+// leader, and Eq. 31 charged it: a_x = 0 won. Stopping at 14.85 m/s (safe speed 20.2 m/s) it gains on
+// v_max at every sample: the host accelerates. Inside the safe gap it does not: the same host 8 m
+// behind a leader at 12.5 m/s (safe speed 10.85 m/s, below its own 12) keeps a_x <= 0.
+static void test_lane_keeping_heads_for_the_leaders_speed(void**) {
+  const auto keep = [](double vh, double xl, double vl) {
+    d::Situation s = situation(car(0, -3, vh), car(xl, -3, vl), none(), none());
+    s.alpha_side = 0;  // lane keeping only
+    return s;
+  };
+  for (const d::Params* p : {&kA, &kB}) {
+    const rd::P rp{p == &kA ? hlad::params::kHlmA : hlad::params::kHlmB};
+    g_solver.configure(*p);
+    const d::GameResult far = g_solver.solve(keep(14.4, 50, 14.85));
+    assert_int_equal(far.alpha, 0);
+    assert_true(far.hv_ax.to_double() > 0.0);
+    assert_true(rd::solve(rp, rsit(keep(14.4, 50, 14.85))).res.hv_ax > 0.0);  // the double reference too
+    const d::GameResult near = g_solver.solve(keep(12, 12.5, 12.5));
+    assert_true(near.hv_ax.to_double() <= 0.0);
+    assert_true(rd::solve(rp, rsit(keep(12, 12.5, 12.5))).res.hv_ax <= 0.0);
+  }
+}
+
 // The lane-change reason (docs/model.md, "Decision rules"; lc_reason_dv 1 m/s, lc_reason_time 8 s,
 // lc_reason_headway 4 s, v_max 16.67): a leader at 5 m/s matters up to (16.67 - 5) * 8 + 5 * 4 =
 // 113.4 m of bumper gap, one at 15.66 m/s up to 1.01 * 8 + 15.66 * 4 = 70.7 m, one at 15.7 m/s or
@@ -1002,6 +1050,8 @@ int main() {
       cmocka_unit_test(test_fixed_game_agrees_with_double_game_with_lateral_speeds),
       cmocka_unit_test(test_game_changes_lane_behind_slow_leader_with_free_target_lane),
       cmocka_unit_test(test_safe_gap_matches_hand_numbers_and_reference),
+      cmocka_unit_test(test_safe_speed_matches_hand_numbers_and_reference),
+      cmocka_unit_test(test_lane_keeping_heads_for_the_leaders_speed),
       cmocka_unit_test(test_lane_change_reason_matches_hand_numbers_and_reference),
       cmocka_unit_test(test_change_rows_clear_of_the_leader_are_the_slow_ones),
       cmocka_unit_test(test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader),

@@ -213,6 +213,12 @@ struct Rules {
   bool meets_leader[2][rd::kAx] = {};   // [alpha 0 / change][a_x]
 };
 
+// The leader enters the host's cost (its bumper gap within the reason's range), so a lane-keeping row
+// that accelerates may head for its speed (rd::speed_cap).
+bool leader_counts(const rd::P& p, const Scene& s) {
+  return s.leader && s.lg <= (p.r.v_max - s.lv) * p.d.lc_reason_time + s.lv * p.d.lc_reason_headway;
+}
+
 Rules rules(const rd::P& p, const Scene& s, double sign) {
   Rules o;
   const double vmax = p.r.v_max;
@@ -224,6 +230,7 @@ Rules rules(const rd::P& p, const Scene& s, double sign) {
     const double range = deficit * p.d.lc_reason_time + lead.v * p.d.lc_reason_headway;
     o.reason = deficit - p.d.lc_reason_dv >= sign * kEpsV && range - s.lg >= sign * kEpsD;
   }
+  const bool counts = leader_counts(p, s);
   const auto fires = [&](double dx, double dy, double t) {
     return rd::field(p, nv, dx, dy, t) > p.m.apf_y_sf * (1.0 - sign * kEpsF);
   };
@@ -235,9 +242,9 @@ Rules rules(const rd::P& p, const Scene& s, double sign) {
   for (int alpha = 0; alpha < 2; ++alpha) {
     bool met_below = false;
     for (int k = 0; k < rd::kAx; ++k) {
-      const rd::Traj h =
-          rd::predict_host(p, host, rd::ax_of(k), g_side.host_y + (g_side.target_y - g_side.host_y) * alpha,
-                           alpha != 0 ? rd::lat_hold(p, 0) : 0);
+      const rd::Traj h = rd::predict_host(
+          p, host, rd::ax_of(k), g_side.host_y + (g_side.target_y - g_side.host_y) * alpha,
+          alpha != 0 ? rd::lat_hold(p, 0) : 0, rd::speed_cap(p, host, lead, counts, alpha, rd::ax_of(k)));
       bool road = true, meets = false, nv_ok = true;
       for (int i = 0; i < rd::kN; ++i) {
         const double reach = kWid / 2 + kLen / 2 * std::fabs(h.yaw[i]);
@@ -306,9 +313,11 @@ void check_cell(const rd::P& p, const Scene& s, const Outcome& o, const Rules& l
   }
   const double vmax = p.r.v_max;
   const rd::Car host = rcar(0, g_side.host_y, std::clamp(s.vh, 0.0, vmax), s.kh);
+  const rd::Car lead = rcar(leader_x(s), g_side.host_y, s.lv, 0.5);
   const rd::Traj h = rd::predict_host(p, host, o.ax, o.alpha != 0 ? g_side.target_y : g_side.host_y,
-                                      o.alpha != 0 ? rd::lat_hold(p, 0) : 0);
-  const rd::Traj lt = rd::constant_speed(p, rcar(leader_x(s), g_side.host_y, s.lv, 0.5));
+                                      o.alpha != 0 ? rd::lat_hold(p, 0) : 0,
+                                      rd::speed_cap(p, host, lead, leader_counts(p, s), o.alpha, o.ax));
+  const rd::Traj lt = rd::constant_speed(p, lead);
   const rd::Traj nt = rd::predict_straight(p, rcar(nv_x(s), g_side.target_y, s.vh + s.ndv, s.nk), o.nv_ax);
   bool hit = false;
   for (int i = 0; i < rd::kN; ++i) {

@@ -69,13 +69,19 @@ inline St deriv(const P& p, const St& s, double a, double delta, double* dv) {
   return St{0.0, s.v * std::tan(beta) / p.veh.b_r, s.v * std::cos(s.yaw + beta) / std::cos(beta),
             s.v * std::sin(s.yaw + beta) / std::cos(beta)};
 }
-inline St heun(const P& p, const St& s, double a, double delta, double dt) {
+// v_hi: the speed the step may reach (v_max; a capped row's cap, speed_cap).
+inline St heun(const P& p, const St& s, double a, double delta, double dt, double v_hi) {
   double dv = 0;
   const St k1 = deriv(p, s, a, delta, &dv);
-  St pr{std::clamp(s.v + dv * dt, 0.0, p.r.v_max), s.yaw + k1.yaw * dt, s.x + k1.x * dt, s.y + k1.y * dt};
+  St pr{std::clamp(s.v + dv * dt, 0.0, std::min(v_hi, p.r.v_max)), s.yaw + k1.yaw * dt, s.x + k1.x * dt,
+        s.y + k1.y * dt};
   const St k2 = deriv(p, pr, a, delta, &dv);
   return St{pr.v, s.yaw + 0.5 * dt * (k1.yaw + k2.yaw), s.x + 0.5 * dt * (k1.x + k2.x),
             s.y + 0.5 * dt * (k1.y + k2.y)};
+}
+
+inline St heun(const P& p, const St& s, double a, double delta, double dt) {
+  return heun(p, s, a, delta, dt, p.r.v_max);
 }
 
 struct Traj {
@@ -88,8 +94,10 @@ inline int lat_hold(const P& p, double elapsed) {
   return static_cast<int>(std::floor(std::max(p.m.pred_lat_delay - elapsed, 0.0) / 0.5 + 0.5));
 }
 // Host: one 0.5 s step per sample, steered to y_target by the documented cascade (steer held); for
-// the first `hold` samples towards its own starting Y (the lateral start delay).
-inline Traj predict_host(const P& p, const Car& h, double a, double y_target, int hold = 0) {
+// the first `hold` samples towards its own starting Y (the lateral start delay); the speed up to
+// v_cap (speed_cap).
+inline Traj predict_host(const P& p, const Car& h, double a, double y_target, int hold = 0,
+                         double v_cap = 1e9) {
   Traj t{};
   St s{std::clamp(h.v, 0.0, p.r.v_max), h.yaw, h.x, h.y};
   const double L = p.veh.b_f + p.veh.b_r;
@@ -103,7 +111,7 @@ inline Traj predict_host(const P& p, const Car& h, double a, double y_target, in
                                    -p.d.pred_yaw_max, p.d.pred_yaw_max);
       const double delta = std::clamp(L * (yd - s.yaw) / (ve * p.d.pred_t_yaw),
                                       -params::kSupervisor.delta_max, params::kSupervisor.delta_max);
-      s = heun(p, s, a, delta, 0.5);
+      s = heun(p, s, a, delta, 0.5, v_cap);
     }
     t.x[i] = s.x;
     t.y[i] = s.y;
@@ -222,6 +230,25 @@ inline double safe_gap(const P& p, double v_rear, double v_front) {
 inline bool gap_safe(const P& p, double xa, double va, double la, double xb, double vb, double lb) {
   const double bumper = std::fabs(xb - xa) - (la + lb) / 2;
   return xa <= xb ? bumper >= safe_gap(p, va, vb) : bumper >= safe_gap(p, vb, va);
+}
+
+// The fastest rear car at bumper gap `gap` behind one at v_front that still stops gap_min behind it
+// after its reaction time (both braking): the positive root of v t + v^2/(2 b_r) = gap - gap_min +
+// v_f^2/(2 b_f); 0 when there is none.
+inline double safe_speed(const P& p, double gap, double v_front) {
+  const double vf = std::max(v_front, 0.0), t = p.d.gap_t_react, a = 1.0 / (2 * p.d.gap_rear_decel);
+  const double c = gap - p.d.gap_min + vf * vf / (2 * p.d.gap_front_decel);
+  if (c <= 0) return 0.0;
+  return (-t + std::sqrt(t * t + 4 * a * c)) / (2 * a);
+}
+// The speed a host row heads for (docs/model.md, "Game"): a lane-keeping row that accelerates while
+// the leader is in its cost (leader_counts) stops at the leader's speed, at most the speed that keeps
+// the safe gap behind the leader now and at least the host's own; every other row at v_max.
+inline double speed_cap(const P& p, const Car& host, const Car& leader, bool leader_counts, int alpha,
+                        double a) {
+  if (alpha != 0 || !leader_counts || a <= 0) return p.r.v_max;
+  const double bumper = leader.x - host.x - (host.length + leader.length) / 2;
+  return std::min(std::max(host.v, std::min(leader.v, safe_speed(p, bumper, leader.v))), p.r.v_max);
 }
 
 // ---- the lane-change reason (docs/model.md, "Decision rules") ----
@@ -367,7 +394,8 @@ inline Game solve(const P& p, const Situation& s) {
     // The host's yawed rectangle reaches (L/2)|psi| beyond its half width sideways (upper bound).
     auto reach = [&](int i) { return hw + s.host.length / 2 * std::fabs(ht.yaw[i]); };
     if (ok) {
-      ht = predict_host(p, s.host, a, s.y_lane - 4.0 * alpha, alpha != 0 ? lat_hold(p, s.lc_elapsed) : 0);
+      ht = predict_host(p, s.host, a, s.y_lane - 4.0 * alpha, alpha != 0 ? lat_hold(p, s.lc_elapsed) : 0,
+                        speed_cap(p, hnow, s.leader, leader_counts, alpha, a));
       for (int i = 0; i < kN; ++i)
         if (ht.y[i] - reach(i) < p.r.right_road_edge || ht.y[i] + reach(i) > p.r.left_road_edge) ok = false;
     }
