@@ -161,6 +161,13 @@ TrafficMetrics traffic_metrics(const TrafficTrace& tr) {
   m.min_gap_m = std::numeric_limits<double>::infinity();
   std::set<std::string> touching;  // partners in contact at the previous step
   double vsum = 0.0;
+  find_lane_changes(tr, lat, &m);
+  // A lane change under way takes the room: from the start of its lateral motion to the crossing the
+  // driver is not stuck (docs/traffic.md, "Metrics").
+  const auto changing = [&m](double t) {
+    return std::any_of(m.lane_changes.begin(), m.lane_changes.end(),
+                       [t](const LaneChange& lc) { return t >= lc.t_start && t < lc.t_cross; });
+  };
   for (size_t k = 0; k < tr.steps.size(); ++k) {
     const TrafficStep& s = tr.steps[k];
     vsum += s.host.state.vx;
@@ -190,13 +197,12 @@ TrafficMetrics traffic_metrics(const TrafficTrace& tr) {
       }
       if (*ttc_step < kTtcLow && k > 0) m.ttc_below_s += tr.step_s;
     }
-    if (k > 0 && stuck(s, tr.lanes, tr.speed_limit)) m.stuck_s += tr.step_s;
+    if (k > 0 && !changing(s.t) && stuck(s, tr.lanes, tr.speed_limit)) m.stuck_s += tr.step_s;
     m.peak_ay_mps2 = std::max(m.peak_ay_mps2, std::fabs(lat.ay[k]));
     m.peak_jerk_mps3 = std::max(m.peak_jerk_mps3, std::fabs(lat.jerk[k]));
   }
   if (!std::isfinite(m.min_gap_m)) m.min_gap_m = road::kWatchRange;  // nobody within the watch range
   m.mean_speed_mps = vsum / static_cast<double>(tr.steps.size());
-  find_lane_changes(tr, lat, &m);
   m.lc_aborted = count_aborts(tr, lat);
   double dsum = 0.0;
   int dn = 0;

@@ -151,6 +151,25 @@ void test_stuck_behind_a_slow_leader(void** /*state*/) {
   HLAD_ASSERT_NEAR(traffic_metrics(blocked).stuck_s, 0.0, 0.0);
 }
 
+// The same host and leader, the left lane empty, the host moving over from t = 1.0 s at 2 m/s
+// (Y = -3 + 2 (t - 1)): its lateral motion starts at 1.0 s, its centre crosses Y = -1 at the step
+// of 2.1 s (Y = -0.8), and in the left lane nobody leads it. Stuck 0.1 .. 0.9 s (0.9 s); from the
+// start of the lateral motion to the crossing the change is taking the room (not stuck: 1.1 s
+// more before), after it the host is free.
+void test_stuck_ends_when_the_lane_change_starts(void** /*state*/) {
+  TrafficTrace tr;
+  for (int k = 0; k <= 30; ++k) {
+    const double t = 0.1 * k, x = 10.0 * t;
+    const double y = t < 1.0 ? -3.0 : -3.0 + 2.0 * (t - 1.0);
+    tr.steps.push_back(step_at(k, car("host", x, y, 10.0), {car("lead", x + 15.0, -3.0, 10.0)}));
+  }
+  const TrafficMetrics m = traffic_metrics(tr);
+  assert_int_equal(m.lane_changes.size(), 1);
+  HLAD_ASSERT_NEAR(m.lane_changes[0].t_start, 1.0, 1e-9);
+  HLAD_ASSERT_NEAR(m.lane_changes[0].t_cross, 2.1, 1e-9);
+  HLAD_ASSERT_NEAR(m.stuck_s, 0.9, 1e-9);
+}
+
 // Host in the right lane at x = 0, not moving laterally: the origin leader, then the left lane's
 // leader and follower, then the rest by distance; 200 m ahead is out of a 150 m range.
 void test_slot_order_by_role_then_distance(void** /*state*/) {
@@ -224,6 +243,7 @@ int main() {
       cmocka_unit_test(test_abort_is_counted_without_a_lane_change),
       cmocka_unit_test(test_collisions_counted_once_per_contact),
       cmocka_unit_test(test_stuck_behind_a_slow_leader),
+      cmocka_unit_test(test_stuck_ends_when_the_lane_change_starts),
       cmocka_unit_test(test_slot_order_by_role_then_distance),
       cmocka_unit_test(test_slot_order_on_three_lanes),
       cmocka_unit_test(test_percentile_by_hand),
