@@ -153,7 +153,8 @@ bool leader_may_change(const Params& p, int lane, const VehicleObs& leader,
 }
 
 MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader) {
-  return leader_holds_back(p, host, lane_leader) ? max(lane_leader.v_x, MetersPerSecond::zero()) : p.v_max;
+  return leader_in_range(p, host, lane_leader) ? clamp(lane_leader.v_x, MetersPerSecond::zero(), p.v_max)
+                                               : p.v_max;
 }
 
 }  // namespace hlad::decision

@@ -61,7 +61,8 @@ bool leader_in_range(const Params& p, const VehicleObs& host, const VehicleObs& 
 bool leader_may_change(const Params& p, int lane, const VehicleObs& leader,
                        const VehicleObs (&objects)[kMaxObjects]);
 // The speed a lane offers the host: that of the lane's first vehicle ahead (the NV's leader, or the
-// target-lane leader without an NV) when it holds the host back, else v_max.
+// target-lane leader without an NV) when it is within the reason's range (leader_in_range), whatever
+// its speed, at most v_max; else v_max (docs/model.md, "Decision rules").
 MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader);
 
 }  // namespace hlad::decision

@@ -423,6 +423,21 @@ static void test_lane_change_reason_matches_hand_numbers_and_reference(void**) {
   }
   std::printf("lane-change reason fixed vs double: %d/%d agree\n", agree, n);
   assert_true(agree >= n - n / 500);
+  // The lane's offer: its first vehicle's speed within that range, whatever the speed: 15.7 m/s 30 m
+  // ahead (range 0.97 * 8 + 15.7 * 4 = 70.6 m) offers 15.7, not v_max; 80 m ahead it offers v_max; a
+  // car above v_max offers v_max.
+  const auto offer = [](double gap, double v) {
+    return d::lane_offer(kA, car(0, -3, 12), car(gap + 4.5, -3, v)).to_double();
+  };
+  HLAD_ASSERT_NEAR(offer(30, 15.7), 15.7, 1e-4);
+  HLAD_ASSERT_NEAR(offer(30, 5), 5.0, 1e-4);
+  HLAD_ASSERT_NEAR(offer(80, 15.7), kA.v_max.to_double(), 1e-9);
+  HLAD_ASSERT_NEAR(offer(30, 20), kA.v_max.to_double(), 1e-9);
+  rd::Car h, l;
+  h.valid = l.valid = true;
+  l.x = 34.5;
+  l.v = 15.7;
+  HLAD_ASSERT_NEAR(rd::lane_offer(rp, h, l), 15.7, 1e-9);
 }
 
 // No swerve past the leader (docs/model.md, "Decision rules"): in a free choice the lane-change rows

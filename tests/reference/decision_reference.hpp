@@ -263,9 +263,10 @@ inline bool leader_in_range(const P& p, const Car& host, const Car& leader) {
 inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
   return leader_in_range(p, host, leader) && p.r.v_max - std::max(leader.v, 0.0) >= p.d.lc_reason_dv;
 }
-// The speed a lane offers: its first car's when that car would hold the host back, else v_max.
+// The speed a lane offers: its first car's (at most v_max) when that car is within the reason's
+// range, whatever its speed, else v_max.
 inline double lane_offer(const P& p, const Car& host, const Car& first) {
-  return leader_holds_back(p, host, first) ? std::max(first.v, 0.0) : p.r.v_max;
+  return leader_in_range(p, host, first) ? std::clamp(first.v, 0.0, p.r.v_max) : p.r.v_max;
 }
 
 // ---- roles in the target lane (paper Sec. II) ----
@@ -316,9 +317,9 @@ inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const 
                         const Car* left_first, const Car* right_first, int no_room_side) {
   const bool has_left = lane >= 0 && lane + 1 < lanes, has_right = lane >= 1 && lane < lanes;
   if (!has_left && !has_right) return Side{};
-  // the speed a lane offers: its first car's when that car would hold the host back, else v_max
+  // the speed a lane offers: its first car's within the reason's range, else v_max
   const auto offer = [&](const Car* first) {
-    return first && leader_holds_back(p, host, *first) ? std::max(first->v, 0.0) : p.r.v_max;
+    return first && leader_in_range(p, host, *first) ? std::clamp(first->v, 0.0, p.r.v_max) : p.r.v_max;
   };
   const int first_side = has_left ? -1 : 1;
   if (leader_holds_back(p, host, leader)) {
