@@ -14,7 +14,8 @@ Meters safe_gap(const Params& p, MetersPerSecond v_rear, MetersPerSecond v_front
 // The highest speed of a rear vehicle at bumper gap `gap` behind one at v_front whose stopping
 // distance difference leaves gap_min: v t_react + v^2/(2 b_r) - v_f^2/(2 b_f) + gap_min <= gap (the
 // safe gap with gap_min added rather than as a floor, so the speed is continuous in the gap); 0 if none.
-MetersPerSecond safe_speed(const Params& p, Meters gap, MetersPerSecond v_front);
+// Once a solve: built for size.
+[[gnu::cold]] MetersPerSecond safe_speed(const Params& p, Meters gap, MetersPerSecond v_front);
 
 // Two vehicles of one lane at centre positions x_a, x_b with their speeds and the sum of their
 // half lengths: true when the one behind has its safe gap to the one ahead.
