@@ -666,15 +666,12 @@ Radians Ecu::steer(Meters y_target) {
       near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort) ||
                                     (fresh && status_.lc_state != 0U));
   // The lane's curve from the lane camera while its model is valid (else the straight-road law):
-  // the curvature and the CG's distance to the inner edge of the lane being followed, the
-  // decision's, which a change switches before the camera's lane does (docs/model.md, "Road
-  // geometry"); in lane keeping that is the camera's own lane.
+  // the curvature and the CG's distance to the inner edge (docs/model.md, "Road geometry").
   if (monitor_.valid(sv::kLaneModel) && monitor_.valid(sv::kLaneInfo)) {
     si.kappa_per_km = in_.lane_curvature_per_km;
     si.kappa_rate_per_km2 = in_.lane_curv_rate_per_km2;
     const Meters half = in_.lane_width.div_int(2);
-    const Meters off = in_.lane_offset + (road::lane_centre(in_.lanes, in_.lane_index) - y_target);
-    si.inner_edge = in_.lane_curvature_per_km > Q16::zero() ? half - off : half + off;
+    si.inner_edge = in_.lane_curvature_per_km > Q16::zero() ? half - in_.lane_offset : half + in_.lane_offset;
   }
   return steering_.step(si).delta_f;
 }

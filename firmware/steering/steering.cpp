@@ -134,6 +134,7 @@ void LateralController::reset() {
   y_prev_ = Meters::zero();
   phi_prev_ = Radians::zero();
   far_len_prev_ = Meters::zero();
+  tangent_prev_ = Radians::zero();
   far_now_prev_ = Radians::zero();
   target_prev_ = Meters::zero();
   edge_prev_ = Meters::zero();
@@ -189,21 +190,14 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   const Radians far_now = fx::atan2(dy, far_len) + tangent;
   o->theta_f = far_now - phi;  // the far point: on the centre line ahead, or the tangent point
   if (have_prev_) {
-    // On measurement: the previous far angle from the previous position with today's Y_N and
-    // today's lane (its curve, and the inner edge of the lane followed now, moved back by the
-    // car's own lateral step), so neither a Y_N switch, nor a switch of the lane followed, nor the
-    // lane's own bending (which the curve's feed-forward steers) is seen as a motion of the far
-    // point; with all unchanged that is the previous step's far angle itself.
-    const Meters step_y = in.y - y_prev_;
-    const Meters edge_then =
-        clamp(in.kappa_per_km > Q16::zero() ? in.inner_edge + step_y : in.inner_edge - step_y, Meters::zero(),
-              kInnerEdgeMax);
-    const bool straight = in.kappa_per_km == Q16::zero() && in.kappa_rate_per_km2 == 0;  // no edge term
-    const bool same = in.y_target == target_prev_ && in.kappa_per_km == kappa_prev_ &&
-                      in.kappa_rate_per_km2 == kappa_rate_prev_ && (straight || edge_then == edge_prev_);
-    const Radians far_prev =
-        same ? far_now_prev_
-             : fx::atan2(in.y_target - y_prev_, far_len_prev_) + far_curve(in, edge_then, far_len_prev_);
+    // On measurement: the previous far angle with today's Y_N and today's lane curve, so neither a
+    // Y_N switch nor the lane's own bending (which the curve's feed-forward steers) is seen as a
+    // motion of the far point; with both unchanged that is the previous step's far angle itself.
+    const bool same_curve = in.kappa_per_km == kappa_prev_ && in.kappa_rate_per_km2 == kappa_rate_prev_;
+    const Radians tangent_prev = same_curve ? tangent_prev_ : far_curve(in, edge_prev_, far_len_prev_);
+    const Radians far_prev = in.y_target == target_prev_ && same_curve
+                                 ? far_now_prev_
+                                 : fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev;
     const Radians turn = fx::wrap_pi(phi - phi_prev_);  // the heading's change over the step
     const Radians change = (far_now - far_prev) - turn;
     const RadiansPerSecond raw =
@@ -239,6 +233,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   y_prev_ = in.y;
   phi_prev_ = phi;
   far_len_prev_ = far_len;
+  tangent_prev_ = tangent;
   far_now_prev_ = far_now;
   target_prev_ = in.y_target;
   edge_prev_ = in.inner_edge;
@@ -256,17 +251,10 @@ Radians LateralController::far_curve(const Inputs& in, Meters edge, Meters far_l
   const Q16 far_kappa = clothoid_kappa(in.kappa_per_km, in.kappa_rate_per_km2, far_len);
   const Radians centre_pt = far_kappa == Q16::zero() ? Radians::zero()  // atan(0), without L_F / 2
                                                      : atan_len_kappa(far_len.div_int(2), far_kappa);
-  if (in.kappa_per_km == Q16::zero() || edge <= Meters::zero()) {
-    // No tangent point: a lane straight at the car (a clothoid may start here), or a CG inside the
-    // followed lane's inner edge (a change towards the outside of the curve starts there).
-    return centre_pt;
+  if (in.kappa_per_km == Q16::zero()) {
+    return centre_pt;  // a straight lane at the car has no tangent point (a clothoid may start here)
   }
-  // The tangent point (on the circle of the curvature at the car) when it is nearer than that
-  // circle's point at far_len: on a clothoid that starts from a straight the circle's tangent
-  // point lies hundreds of metres ahead, though its angle is below the clothoid's point's.
-  const Radians circle_pt =
-      in.kappa_rate_per_km2 == 0 ? centre_pt : atan_len_kappa(far_len.div_int(2), in.kappa_per_km);
-  return abs(tangent_pt) < abs(circle_pt) ? tangent_pt : centre_pt;
+  return abs(tangent_pt) < abs(centre_pt) ? tangent_pt : centre_pt;
 }
 
 // The BELCM (Algorithm 1): ES (Eq. 17) against the old weights' amygdala and prefrontal outputs,

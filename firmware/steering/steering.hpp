@@ -405,9 +405,7 @@ struct Inputs {
   Meters y_target;      // Y_N: the near point on the centre of the lane being followed
   // The lane's curve (docs/model.md, "Road geometry"): y, yaw and Y_N are in the road frame; the
   // curvature of the lane at the car (1/km, left +, |.| <= 16) and the distance from the CG to the
-  // inner edge of the lane being followed on that curve (the tangent point's edge; negative: the
-  // CG inside that edge, no tangent point, e.g. at the start of a change towards the outside); the
-  // curvature's rate along the
+  // lane's inner edge on that curve (the tangent point's edge); the curvature's rate along the
   // lane (1/km^2, the clothoid's c3, |.| <= 1024), which places the far point on the clothoid.
   // Zero: the straight road's law.
   Q16 kappa_per_km = Q16::zero();
@@ -475,6 +473,7 @@ class LateralController {
   Meters y_prev_{};
   Radians phi_prev_{};
   Meters far_len_prev_{};
+  Radians tangent_prev_{};  // the tangent point's angle to the lane at the previous step
   Radians far_now_prev_{};  // the far angle of the previous step (with its Y_N)
   Meters target_prev_{};
   Meters edge_prev_{};  // the previous step's inner edge
