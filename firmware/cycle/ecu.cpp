@@ -241,14 +241,13 @@ void Ecu::verify_staged(uint64_t now_us) {
   staged_count_ = 0;
 }
 
-bool Ecu::lane_info_consistent(const can::VehLaneInfo& d) const {
+bool Ecu::lane_info_consistent(const can::VehLaneInfo& d, const road::Lanes& lanes) const {
   if (d.lane_index >= d.lane_count) {
     return false;  // a lane that does not exist
   }
   // The camera's lane is the one the decision's lanes put its centre in: the decision never
   // targets a lane by an index the camera does not share.
-  if (road::lane_of(road::from_camera(config_.road.lanes, d.lane_count, d.lane_width), d.lane_centre_y) !=
-      d.lane_index) {
+  if (road::lane_of(lanes, d.lane_centre_y) != d.lane_index) {
     return false;
   }
   if (!in_.lane_seen || !monitor_.valid(sv::kLaneInfo) || d.lane_index == in_.lane_index) {
@@ -331,12 +330,13 @@ bool Ecu::on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us) {
       facts.signal[2] = Q16::from_int(d.lane_index);
       facts.signal[3] = Q16::from_int(d.lane_count);
       facts.signal[4] = d.speed_limit;
-      facts.consistent = lane_info_consistent(d);
+      const road::Lanes bus_lanes = road::from_camera(config_.road.lanes, d.lane_count, d.lane_width);
+      facts.consistent = lane_info_consistent(d, bus_lanes);
       if (accept(sv::kLaneInfo, facts, ok, now_us)) {
         in_.lane_centre_y = d.lane_centre_y;
         in_.lane_width = d.lane_width;
         in_.lane_index = d.lane_index;
-        in_.lanes = road::from_camera(config_.road.lanes, d.lane_count, d.lane_width);  // the bus's lanes
+        in_.lanes = bus_lanes;
         in_.speed_limit = d.speed_limit;
         in_.lane_seen = true;
       }

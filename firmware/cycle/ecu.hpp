@@ -241,8 +241,9 @@ class Ecu {
   void on_frame(const hal::CanFrame& f, uint64_t now_us);
   void on_sync(const hal::CanFrame& f);
   bool on_vehicle_frame(const hal::CanFrame& f, uint64_t now_us);
-  // LANE_INDEX against LANE_COUNT and against the last accepted lane (docs/model.md, "Road geometry").
-  bool lane_info_consistent(const can::VehLaneInfo& d) const;
+  // LANE_INDEX against LANE_COUNT, the bus's lanes and the last accepted lane (docs/model.md, "Road
+  // geometry").
+  bool lane_info_consistent(const can::VehLaneInfo& d, const road::Lanes& lanes) const;
   // The speed limit the governor holds: the bus's once the lane info has come, else [road] v_max.
   // GCOVR_EXCL_BR_START: called only while driving, which needs the lane info valid (init -> active)
   MetersPerSecond speed_limit() const { return in_.lane_seen ? in_.speed_limit : config_.road.v_max; }
