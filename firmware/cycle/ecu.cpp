@@ -666,12 +666,15 @@ Radians Ecu::steer(Meters y_target) {
       near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort) ||
                                     (fresh && status_.lc_state != 0U));
   // The lane's curve from the lane camera while its model is valid (else the straight-road law):
-  // the curvature and the CG's distance to the inner edge (docs/model.md, "Road geometry").
+  // the curvature and the CG's distance to the inner edge of the lane the near point follows, its
+  // path's (docs/model.md, "Road geometry"): the camera's own lane steps a lane width at the line
+  // in a change, and so would the tangent point.
   if (monitor_.valid(sv::kLaneModel) && monitor_.valid(sv::kLaneInfo)) {
     si.kappa_per_km = in_.lane_curvature_per_km;
     si.kappa_rate_per_km2 = in_.lane_curv_rate_per_km2;
     const Meters half = in_.lane_width.div_int(2);
-    si.inner_edge = in_.lane_curvature_per_km > Q16::zero() ? half - in_.lane_offset : half + in_.lane_offset;
+    si.inner_edge =
+        in_.lane_curvature_per_km > Q16::zero() ? si.y_target + half - ego.y : ego.y - si.y_target + half;
   }
   return steering_.step(si).delta_f;
 }

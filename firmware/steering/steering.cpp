@@ -193,9 +193,16 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
     // On measurement: the previous far angle with today's Y_N and today's lane curve, so neither a
     // Y_N switch nor the lane's own bending (which the curve's feed-forward steers) is seen as a
     // motion of the far point; with both unchanged that is the previous step's far angle itself.
+    // The previous CG against today's inner edge (which moves with Y_N in a change, as Y_N does):
+    // the edge distance less the CG's lateral move towards it.
     const bool same_curve = in.kappa_per_km == kappa_prev_ && in.kappa_rate_per_km2 == kappa_rate_prev_;
-    const Radians tangent_prev = same_curve ? tangent_prev_ : far_curve(in, edge_prev_, far_len_prev_);
-    const Radians far_prev = in.y_target == target_prev_ && same_curve
+    const bool same_target = in.y_target == target_prev_;
+    const Meters moved = in.kappa_per_km > Q16::zero() ? in.y - y_prev_ : y_prev_ - in.y;
+    const Meters edge_then =
+        same_target ? edge_prev_ : clamp(in.inner_edge + moved, Meters::zero(), kInnerEdgeMax);
+    const Radians tangent_prev =
+        same_curve && same_target ? tangent_prev_ : far_curve(in, edge_then, far_len_prev_);
+    const Radians far_prev = same_target && same_curve
                                  ? far_now_prev_
                                  : fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev;
     const Radians turn = fx::wrap_pi(phi - phi_prev_);  // the heading's change over the step
