@@ -79,12 +79,15 @@ bench-arm: image $(INSNCOUNT)
 # results.md, which is what docs/results.md holds (the ctest test_report compares the two).
 run: build
 	$(BUILD)/bin/hlad-sim tables --out $(BUILD)/results
-	@for c in 1 2; do for m in HLM-A HLM-B; do \
+	@for c in 1 2 3 4; do for m in HLM-A HLM-B; do \
 	  $(BUILD)/bin/hlad-sim run --scenario curve --case $$c --model $$m \
 	    --out $(BUILD)/results/curve/curve_case$${c}_$$m || exit 1; done; done
 	@for s in three-lane highway; do for m in HLM-A HLM-B; do \
 	  $(BUILD)/bin/hlad-sim run --scenario $$s --case 1 --model $$m \
 	    --out $(BUILD)/results/lanes/$${s}_case1_$$m || exit 1; done; done
+	@for c in 1 2; do for m in HLM-A HLM-B; do \
+	  $(BUILD)/bin/hlad-sim run --scenario lanes --case $$c --model $$m \
+	    --out $(BUILD)/results/lanes/lanes_case$${c}_$$m || exit 1; done; done
 	$(BUILD)/bin/hlad-sim plot --out $(BUILD)/results
 	$(BUILD)/bin/hlad-sim report --out $(BUILD)/results
 

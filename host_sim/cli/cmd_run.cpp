@@ -1,5 +1,6 @@
-// hlad-sim run --scenario constant-speed|interaction|curve|three-lane|highway --case N --model HLM-A|HLM-B
-//              [--competitor 1|2|3] [--can IFACE [--realtime] [--ecu PATH]] [--duration S] --out DIR
+// hlad-sim run --scenario constant-speed|interaction|curve|three-lane|highway|lanes --case N
+//              --model HLM-A|HLM-B [--competitor 1|2|3] [--lanes N] [--lane-width W]
+//              [--can IFACE [--realtime] [--ecu PATH]] [--duration S] --out DIR
 #include <unistd.h>
 
 #include <chrono>
@@ -18,11 +19,14 @@ namespace {
 
 void usage(FILE* f) {
   std::fprintf(f,
-               "usage: hlad-sim run --scenario constant-speed|interaction|curve|three-lane|highway --case N\n"
-               "                    --model HLM-A|HLM-B [--competitor 1|2|3] --out DIR\n"
+               "usage: hlad-sim run --scenario constant-speed|interaction|curve|three-lane|highway|lanes\n"
+               "                    --case N --model HLM-A|HLM-B [--competitor 1|2|3] --out DIR\n"
+               "                    [--lanes N] [--lane-width W]\n"
                "                    [--can IFACE [--realtime] [--ecu PATH]] [--duration S]\n"
                "  one closed-loop run; writes DIR/trajectory.csv (100 Hz), DIR/metrics.json,\n"
                "  DIR/can.log (candump -l) and prints the metrics.\n"
+               "  --lanes N (1..8), --lane-width W (2.5..5 m): the real-road scenes' lanes (curve 2 of 4 m,\n"
+               "  three-lane and highway 3 of 4 m, lanes 5 of 3.5 m); the sensors put them on the bus.\n"
                "  default: the ECU cycle in this process on the loopback bus (lock-step).\n"
                "  --can IFACE: HIL, build/bin/hlad-ecu --can IFACE --sync as a separate process over\n"
                "  SocketCAN, lock-stepped by SIM_Sync; --realtime: both sides on the 10 ms clock.\n"

@@ -66,7 +66,7 @@ int parse_run_args(int argc, const char* const* argv, RunArgs* args, std::string
     if (taken == cli::Taken::kNo && !take_run_flag(argc, argv, &i, &a, err)) return cli::kUsage;
   }
   a.id = s.id;
-  a.duration_s = s.have_duration ? s.duration_s : run_duration(s.id.set);
+  a.duration_s = s.have_duration ? s.duration_s : run_duration(s.id);
   a.out_dir = s.out_dir;
   *err = check(s, a);
   if (!err->empty()) return cli::kUsage;

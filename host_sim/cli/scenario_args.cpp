@@ -13,13 +13,29 @@ bool parse_flag(const char* flag, const std::string& v, ScenarioArgs* a, std::st
   if (std::strcmp(flag, "--scenario") == 0) {
     a->have_set = parse_set(v, &a->id.set);
     if (!a->have_set)
-      *err = "--scenario must be constant-speed, interaction, curve, three-lane or highway (got '" + v + "')";
+      *err = "--scenario must be constant-speed, interaction, curve, three-lane, highway or lanes (got '" +
+             v + "')";
     return a->have_set;
   }
   if (std::strcmp(flag, "--case") == 0) {
     a->have_case = parse_int(v, &a->id.case_no);
     if (!a->have_case) *err = "--case needs a number (got '" + v + "')";
     return a->have_case;
+  }
+  if (std::strcmp(flag, "--lanes") == 0) {
+    if (!parse_int(v, &a->id.lanes) || a->id.lanes < 1 || a->id.lanes > 8) {
+      *err = "--lanes must be 1..8 (got '" + v + "')";
+      return false;
+    }
+    return true;
+  }
+  if (std::strcmp(flag, "--lane-width") == 0) {
+    if (!parse_double(v, &a->id.lane_width) || !(a->id.lane_width >= kSceneLaneWidthMin) ||
+        !(a->id.lane_width <= kSceneLaneWidthMax)) {
+      *err = "--lane-width must be in [2.5, 5] m (got '" + v + "')";
+      return false;
+    }
+    return true;
   }
   if (std::strcmp(flag, "--model") == 0) {
     a->id.model = v;
@@ -46,8 +62,8 @@ bool parse_flag(const char* flag, const std::string& v, ScenarioArgs* a, std::st
 }  // namespace
 
 Taken take_scenario_flag(int argc, const char* const* argv, int* i, ScenarioArgs* a, std::string* err) {
-  static const char* const kFlags[] = {"--scenario",   "--case",     "--model",
-                                       "--competitor", "--duration", "--out"};
+  static const char* const kFlags[] = {"--scenario", "--case",  "--model",      "--competitor",
+                                       "--duration", "--lanes", "--lane-width", "--out"};
   const char* flag = argv[*i];
   bool mine = false;
   for (const char* f : kFlags) mine = mine || std::strcmp(flag, f) == 0;

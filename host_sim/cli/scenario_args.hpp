@@ -1,6 +1,6 @@
 // The scenario flags of every command that runs a scene (run, drive), parsed in one place:
-//   --scenario constant-speed|interaction --case N --model HLM-A|HLM-B [--competitor 1|2|3]
-//   [--duration S] [--out DIR]
+//   --scenario constant-speed|interaction|curve|three-lane|highway|lanes --case N
+//   --model HLM-A|HLM-B [--competitor 1|2|3] [--lanes N] [--lane-width W] [--duration S] [--out DIR]
 #pragma once
 
 #include <string>

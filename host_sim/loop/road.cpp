@@ -174,8 +174,7 @@ RoadFrame Road::project(double x, double y) const {
   }
   // Lane k holds d in (b_k, b_k+1] with b_k = centre_k - w/2: a lane line counts in the lane on its right.
   const RoadSpec& r = spec_;
-  const double right_boundary = r.right_lane_centre - 0.5 * r.lane_width;
-  if (f.d > right_boundary && f.d <= right_boundary + r.lane_count * r.lane_width) {
+  if (f.d > right_edge() && f.d <= left_edge()) {
     int lane = 0;
     for (int k = 1; k < r.lane_count; ++k) {  // bounded by 8
       if (f.d > lane_centre(k) - 0.5 * r.lane_width) lane = k;

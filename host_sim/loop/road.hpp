@@ -73,6 +73,10 @@ class Road {
   // The ground point at (s, d) and the lane centre's lateral offset.
   void to_ground(double s, double d, double* x, double* y) const;
   double lane_centre(int lane) const { return spec_.right_lane_centre + lane * spec_.lane_width; }
+  // The road's edges (lateral offsets): half a lane beyond the outer lanes' centres, so they follow
+  // the lane count and width.
+  double right_edge() const { return spec_.right_lane_centre - 0.5 * spec_.lane_width; }
+  double left_edge() const { return right_edge() + spec_.lane_count * spec_.lane_width; }
 
   // The road frame of ground point (x, y): the nearest foot point on the reference line.
   RoadFrame project(double x, double y) const;

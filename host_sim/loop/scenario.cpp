@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "firmware/road/lanes.hpp"
 
 namespace hlad::sim {
 namespace {
@@ -17,6 +20,13 @@ constexpr double kCsV2V[3] = {8.0, 10.0, 12.0};
 constexpr double kIaV2X[3] = {-125.0, -118.0, -110.0};
 constexpr double kIaV2V[3] = {9.0, 10.5, 12.0};
 
+static_assert(kSceneLaneWidthMin == road::kLaneWidthMin && kSceneLaneWidthMax == road::kLaneWidthMax,
+              "a scene's lanes are the ones the lane info's check row accepts");
+
+bool real_road(ScenarioSet s) {
+  return s != ScenarioSet::kConstantSpeed && s != ScenarioSet::kInteraction;
+}
+
 }  // namespace
 
 const char* set_name(ScenarioSet s) {
@@ -30,9 +40,11 @@ const char* set_name(ScenarioSet s) {
     case ScenarioSet::kThreeLane:
       return "three-lane";
     case ScenarioSet::kHighway:
+      return "highway";
+    case ScenarioSet::kLanes:
       break;
   }
-  return "highway";
+  return "lanes";
 }
 
 double run_duration(ScenarioSet s) {
@@ -43,28 +55,47 @@ double run_duration(ScenarioSet s) {
       return kThreeLaneDuration;
     case ScenarioSet::kHighway:
       return kHighwayDuration;
+    case ScenarioSet::kLanes:
+      return kLanesDuration;
     default:
       return kRunDuration;
   }
 }
 
+double run_duration(const ScenarioId& id) {
+  if (id.set != ScenarioSet::kLanes) return run_duration(id.set);
+  return std::max(kLanesDuration, kLanesPerChange * (scenario_road(id).lane_count - 1));
+}
+
 bool keeps_right(ScenarioSet s) {
-  return s == ScenarioSet::kThreeLane || s == ScenarioSet::kHighway;
+  return s == ScenarioSet::kThreeLane || s == ScenarioSet::kHighway || s == ScenarioSet::kLanes;
+}
+
+int min_lanes(ScenarioSet s) {
+  return s == ScenarioSet::kThreeLane || s == ScenarioSet::kHighway ? kThreeLanes : 2;
+}
+
+double curve_speed(int case_no) {
+  return kCurveSpeeds[case_no % 2 == 0 ? 1 : 0];
 }
 
 RoadSpec scenario_road(const ScenarioId& id) {
-  if (keeps_right(id.set)) {  // straight, three lanes
-    RoadSpec r = paper_road();
+  RoadSpec r = paper_road();
+  if (!real_road(id.set)) return r;
+  if (id.set == ScenarioSet::kCurve) {
+    const double k = 1.0 / kCurveRadius;
+    r.segments = {RoadSegment{100.0, 0.0, 0.0}, RoadSegment{kCurveArcStart - 100.0, 0.0, k},
+                  RoadSegment{1200.0, k, k}};
+    r.speed_limit = curve_speed(id.case_no);
+  } else if (id.set == ScenarioSet::kLanes) {  // straight
+    r.lane_count = kSceneLanes;
+    r.lane_width = kSceneLaneWidth;
+  } else {  // straight, three lanes
     r.lane_count = kThreeLanes;
     r.speed_limit = id.set == ScenarioSet::kHighway ? kHighwaySpeed : params::kRoad.v_max;
-    return r;
   }
-  if (id.set != ScenarioSet::kCurve) return paper_road();
-  RoadSpec r = paper_road();
-  const double k = 1.0 / kCurveRadius;
-  r.segments = {RoadSegment{100.0, 0.0, 0.0}, RoadSegment{kCurveArcStart - 100.0, 0.0, k},
-                RoadSegment{1200.0, k, k}};
-  r.speed_limit = kCurveSpeeds[id.case_no == 2 ? 1 : 0];
+  if (id.lanes != 0) r.lane_count = id.lanes;
+  if (id.lane_width != 0.0) r.lane_width = id.lane_width;
   return r;
 }
 
@@ -89,13 +120,18 @@ bool parse_set(const std::string& text, ScenarioSet* out) {
     *out = ScenarioSet::kHighway;
     return true;
   }
+  if (text == "lanes") {
+    *out = ScenarioSet::kLanes;
+    return true;
+  }
   return false;
 }
 
 int case_count(ScenarioSet s) {
   return s == ScenarioSet::kConstantSpeed ? 9
          : s == ScenarioSet::kInteraction ? 3
-         : s == ScenarioSet::kCurve       ? 2
+         : s == ScenarioSet::kCurve       ? 4
+         : s == ScenarioSet::kLanes       ? 2
                                           : 1;
 }
 
@@ -109,6 +145,17 @@ std::string validate(const ScenarioId& id) {
   if (id.set != ScenarioSet::kInteraction && id.competitor != 0) {
     return "--competitor applies to the interaction set only";
   }
+  if (!real_road(id.set) && (id.lanes != 0 || id.lane_width != 0.0)) {
+    return "--lanes and --lane-width apply to the real-road scenes only (the paper's road has two lanes of "
+           "[road])";
+  }
+  if (id.lanes != 0 && (id.lanes < min_lanes(id.set) || id.lanes > road::kMaxLanes)) {
+    return "--lanes must be " + std::to_string(min_lanes(id.set)) + ".." + std::to_string(road::kMaxLanes) +
+           " for " + set_name(id.set);
+  }
+  if (id.lane_width != 0.0 && !(id.lane_width >= kSceneLaneWidthMin && id.lane_width <= kSceneLaneWidthMax)) {
+    return "--lane-width must be in [2.5, 5] m (the lane info's check row)";
+  }
   bool known = false;
   for (const auto* m : params::kModels) known = known || id.model == m->name;
   if (!known) return "--model must be HLM-A or HLM-B (got '" + id.model + "')";
@@ -121,22 +168,39 @@ std::string run_name(const ScenarioId& id) {
                                                         : set_name(id.set);
   n += "_case" + std::to_string(id.case_no);
   if (id.set == ScenarioSet::kInteraction) n += "_c" + std::to_string(id.competitor);
+  if (id.lanes != 0 || id.lane_width != 0.0) {
+    const RoadSpec r = scenario_road(id);
+    char lanes[32];
+    std::snprintf(lanes, sizeof lanes, "_%dx%.2g", r.lane_count, r.lane_width);
+    n += lanes;
+  }
   return n + "_" + id.model;
 }
 
 InitialConditions initial_conditions(const ScenarioId& id) {
   InitialConditions ic;
-  const double right = params::kRoad.right_lane_centre, left = params::kRoad.left_lane_centre;
+  const RoadSpec road = scenario_road(id);
+  const auto centre = [&road](int lane) { return road.right_lane_centre + lane * road.lane_width; };
+  const double right = centre(0), left = centre(1);
   ic.host = VehicleState{kHostV, 0.0, kHostX, right};
   ic.v3 = VehicleState{kV3V, 0.0, kV3X, right};
   const int i = id.case_no - 1;
-  const double lane1 = right + params::kRoad.lane_width, lane2 = right + 2.0 * params::kRoad.lane_width;
   if (id.set == ScenarioSet::kThreeLane) {
     // The host in the right lane at the speed limit, a slow leader 55.5 m ahead (bumper gap) holds
     // it back; the middle lane free; a car in the left lane behind, slower than the host.
     ic.host = VehicleState{params::kRoad.v_max, 0.0, 0.0, right};
     ic.v3 = VehicleState{10.0, 0.0, 60.0, right};
-    ic.v2 = VehicleState{14.0, 0.0, -20.0, lane2};
+    ic.v2 = VehicleState{14.0, 0.0, -20.0, centre(2)};
+    return ic;
+  }
+  if (id.set == ScenarioSet::kLanes) {
+    // Case 1 in the rightmost lane, case 2 in the leftmost, each at the speed limit behind a slow
+    // leader 55.5 m ahead (bumper gap); in the one lane next to it a slower car 20 m behind, which
+    // the change must leave its safe gap.
+    const int own = i == 0 ? 0 : road.lane_count - 1, next = i == 0 ? 1 : road.lane_count - 2;
+    ic.host = VehicleState{params::kRoad.v_max, 0.0, 0.0, centre(own)};
+    ic.v3 = VehicleState{10.0, 0.0, 60.0, centre(own)};
+    ic.v2 = VehicleState{14.0, 0.0, -20.0, centre(next)};
     return ic;
   }
   if (id.set == ScenarioSet::kHighway) {
@@ -144,7 +208,7 @@ InitialConditions initial_conditions(const ScenarioId& id) {
     // faster car 30 m behind at 34 m/s: the host waits for it to pass before it changes left.
     ic.host = VehicleState{kHighwaySpeed, 0.0, 0.0, right};
     ic.v3 = VehicleState{kHighwayTruckV, 0.0, 100.0, right};
-    ic.v2 = VehicleState{kHighwayFastV, 0.0, -30.0, lane1};
+    ic.v2 = VehicleState{kHighwayFastV, 0.0, -30.0, left};
     return ic;
   }
   if (id.set == ScenarioSet::kCurve) {
@@ -153,11 +217,14 @@ InitialConditions initial_conditions(const ScenarioId& id) {
     // Case 1 starts on the arc (the change at 16.67 m/s inside the curve), case 2 on the straight
     // (the entry at 25 m/s, lane keeping on the arc, then the change): its leader holds the host
     // back from (25 - 12) 8 + 12 * 4 = 152 m of bumper gap at the case's limit, reached about 4 s
-    // after the host is 3 s into the arc.
-    const double v = kCurveSpeeds[i == 1 ? 1 : 0];
-    ic.host = VehicleState{v, 0.0, i == 1 ? 0.0 : 200.0, right};
-    ic.v3 = i == 1 ? VehicleState{12.0, 0.0, 330.0, right} : VehicleState{8.0, 0.0, 320.0, right};
-    ic.v2 = VehicleState{v, 0.0, -400.0, left};
+    // after the host is 3 s into the arc. Cases 3 and 4 are 1 and 2 from the inner (left) lane:
+    // the change goes right, towards the outside of the curve, V2 far behind in the outer lane.
+    const bool fast = id.case_no % 2 == 0;
+    const double v = curve_speed(id.case_no);
+    const double own = id.case_no <= 2 ? right : left, other = id.case_no <= 2 ? left : right;
+    ic.host = VehicleState{v, 0.0, fast ? 0.0 : 200.0, own};
+    ic.v3 = fast ? VehicleState{12.0, 0.0, 330.0, own} : VehicleState{8.0, 0.0, 320.0, own};
+    ic.v2 = VehicleState{v, 0.0, -400.0, other};
     return ic;
   }
   if (id.set == ScenarioSet::kConstantSpeed) {

@@ -14,22 +14,33 @@ namespace hlad::sim {
 // 16.67 m/s from inside the curve, case 2 at 25 m/s from the straight before it, each behind a
 // slow leader in the right lane of a 250 m radius curve), three lanes (a change left past a slow
 // leader at 16.67 m/s, then back right) and the highway (three lanes at 30 m/s, a slow truck ahead
-// in the right lane, a faster car behind in the lane to its left).
-enum class ScenarioSet { kConstantSpeed, kInteraction, kCurve, kThreeLane, kHighway };
+// in the right lane, a faster car behind in the lane to its left), and N lanes (any count and
+// width: case 1 a change left from the rightmost lane and back, case 2 changes right from the
+// leftmost one, each behind a slow leader). The curve's cases 3 and 4 change from the inner
+// (left) lane to the outer one on the arc, at 16.67 and 25 m/s.
+enum class ScenarioSet { kConstantSpeed, kInteraction, kCurve, kThreeLane, kHighway, kLanes };
 
 struct ScenarioId {
   ScenarioSet set = ScenarioSet::kConstantSpeed;
   int case_no = 1;     // 1..9 (constant-speed) or 1..3 (interaction)
   int competitor = 0;  // 1..3 in the interaction set, 0 in the constant-speed set
   std::string model = "HLM-A";
+  // The real-road scenes' lanes (`--lanes`, `--lane-width`); 0: the scene's own. The paper's
+  // sets keep their two lanes of [road].
+  int lanes = 0;            // 1..8, at least the lanes the scene's vehicles use
+  double lane_width = 0.0;  // m, within the lane info's check row (kSceneLaneWidthMin/Max)
 };
 
-const char* set_name(ScenarioSet s);  // "constant-speed" | "interaction" | "curve" | "three-lane" | "highway"
+const char* set_name(
+    ScenarioSet s);  // "constant-speed" | "interaction" | "curve" | "three-lane" | "highway" | "lanes"
 bool parse_set(const std::string& text, ScenarioSet* out);
-int case_count(ScenarioSet s);  // 9 | 3 | 2 | 1 | 1
+int case_count(ScenarioSet s);  // 9 | 3 | 4 | 1 | 1 | 2
 // "" when valid, else what is wrong (names the field).
 std::string validate(const ScenarioId& id);
-// A short file-system-safe name: cs_case5_HLM-B, ia_case3_c1_HLM-A.
+// The fewest lanes a scene's vehicles use (the curve 2, three-lane and highway 3, lanes 2).
+int min_lanes(ScenarioSet s);
+// A short file-system-safe name: cs_case5_HLM-B, ia_case3_c1_HLM-A (lanes_case1_5x3.5_HLM-A with
+// lanes or a width of its own).
 std::string run_name(const ScenarioId& id);
 
 struct InitialConditions {
@@ -44,24 +55,37 @@ inline constexpr double kCurveDuration =
     30.0;  // s | choice: the curve entry, then a change on the arc and its settling
 inline constexpr double kThreeLaneDuration = 30.0;  // s | choice: the change left, the pass, the return
 inline constexpr double kHighwayDuration = 40.0;    // s | choice: the faster car passes, then the host
+inline constexpr double kLanesDuration = 40.0;      // s | choice: case 2's changes right, one lane each
 double run_duration(ScenarioSet s);                 // kRunDuration, or the scene's own above
+// The scene's duration for its lanes: `lanes` from its leftmost lane needs a change per lane
+// (kLanesPerChange each), at least kLanesDuration.
+double run_duration(const ScenarioId& id);
+inline constexpr double kLanesPerChange = 10.0;  // s | choice: a change (~6 s) and the pass after it
 
 // Three lanes of [road]'s width (the real-road scenes): lane k's centre at right_lane_centre + k w.
 inline constexpr int kThreeLanes = 3;
-inline constexpr double kHighwaySpeed = 30.0;   // m/s | issue: three lanes at 30 m/s
-inline constexpr double kHighwayTruckV = 22.0;  // m/s | choice: 80 km/h, a lorry's limit
-inline constexpr double kHighwayFastV = 34.0;   // m/s | choice: 122 km/h, faster than the host
-inline constexpr double kTruckLength = 12.0;    // m | choice: a rigid lorry
+// The N-lane scene's own road: five lanes of 3.5 m (a motorway's), and the widths a scene takes:
+// the lane info's check row (firmware/road/lanes.hpp), so the camera's lanes are the road's.
+inline constexpr int kSceneLanes = 5;
+inline constexpr double kSceneLaneWidth = 3.5;     // m | choice: the common motorway lane
+inline constexpr double kSceneLaneWidthMin = 2.5;  // m | road::kLaneWidthMin
+inline constexpr double kSceneLaneWidthMax = 5.0;  // m | road::kLaneWidthMax
+inline constexpr double kHighwaySpeed = 30.0;      // m/s | issue: three lanes at 30 m/s
+inline constexpr double kHighwayTruckV = 22.0;     // m/s | choice: 80 km/h, a lorry's limit
+inline constexpr double kHighwayFastV = 34.0;      // m/s | choice: 122 km/h, faster than the host
+inline constexpr double kTruckLength = 12.0;       // m | choice: a rigid lorry
 // The real-road scenes with three lanes drive the keep-right rule ([decision] keep_right = 1):
 // their ECU is the model's set with it on (the loopback ECU; a HIL ECU runs the file's set).
-bool keeps_right(ScenarioSet s);
+bool keeps_right(ScenarioSet s);  // three-lane, highway, lanes
 
 // The curve scene's road: 100 m straight, a 60 m clothoid into a 250 m radius left arc of 1200 m,
-// two lanes as [road]; the speed limit the case's speed.
+// two lanes as [road]; the speed limit the case's speed (cases 1 and 3 16.67 m/s, 2 and 4 25 m/s).
 inline constexpr double kCurveRadius = 250.0;             // m | issue: a 250 m radius curve
 inline constexpr double kCurveArcStart = 160.0;           // m along the road
 inline constexpr double kCurveSpeeds[2] = {16.67, 25.0};  // m/s | the paper's speed and 90 km/h
-// The scene's road: the paper's straight road for its sets (host_sim/loop/road.hpp).
+double curve_speed(int case_no);
+// The scene's road: the paper's straight road for its sets (host_sim/loop/road.hpp); the lanes
+// and width of the id when it has its own.
 RoadSpec scenario_road(const ScenarioId& id);
 
 // IDM driver (Treiber) of a competitor (docs/model.md, "Scenarios" [choice]).

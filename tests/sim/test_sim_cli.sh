@@ -21,6 +21,12 @@ expect 2 "--scenario must be" -- "$SIM" run --scenario nope --case 1 --model HLM
 expect 2 "--case must be 1..9" -- "$SIM" run --scenario constant-speed --case 10 --model HLM-A --out "$TMP/x"
 expect 2 "--competitor 1|2|3 is required" -- "$SIM" run --scenario interaction --case 1 --model HLM-A --out "$TMP/x"
 expect 2 "--model must be" -- "$SIM" run --scenario constant-speed --case 1 --model HLM-C --out "$TMP/x"
+expect 2 "--lanes must be 1..8" -- "$SIM" run --scenario lanes --case 1 --model HLM-A --lanes 9 --out "$TMP/x"
+expect 2 "--lanes must be 3..8 for three-lane" -- "$SIM" run --scenario three-lane --case 1 --model HLM-A --lanes 2 --out "$TMP/x"
+expect 2 "--lane-width must be in \[2.5, 5\] m" -- "$SIM" run --scenario lanes --case 1 --model HLM-A --lane-width 5.5 --out "$TMP/x"
+expect 2 "--lane-width must be in" -- "$SIM" run --scenario lanes --case 1 --model HLM-A --lane-width nan --out "$TMP/x"
+expect 2 "apply to the real-road scenes only" -- "$SIM" run --scenario constant-speed --case 1 --model HLM-A --lanes 3 --out "$TMP/x"
+expect 2 "--case must be 1..4 for curve" -- "$SIM" run --scenario curve --case 5 --model HLM-A --out "$TMP/x"
 expect 2 "--out is required" -- "$SIM" run --scenario constant-speed --case 1 --model HLM-A
 expect 2 "unknown argument '--frobnicate'" -- "$SIM" run --frobnicate
 expect 2 "--case needs a value" -- "$SIM" run --scenario constant-speed --case

@@ -1,5 +1,8 @@
 // The curved road in closed loop (docs/model.md, "Road geometry"): lane keeping through the entry
-// of a 250 m radius curve at 25 m/s, and a lane change inside it at 16.67 and 25 m/s, both models.
+// of a 250 m radius curve at 25 m/s, and a lane change inside it at 16.67 and 25 m/s, both models:
+// towards the inside of the curve (cases 1, 2: from the right lane of a left curve) and towards
+// its outside (cases 3, 4: from the left lane to the right one), where a change must not carry the
+// car beyond the outer lane.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -16,6 +19,7 @@ namespace {
 constexpr double kKeepTol = 0.2;          // m | the acceptance bound after the entry transient
 constexpr double kEntryTransientS = 3.0;  // s after the arc's start: the transient's end
 constexpr double kSettleTol = 0.1;        // m from the target lane's centre at the end
+constexpr double kOvershootTol = 0.2;     // m past the target lane's centre: the lane-keeping bound
 
 RunResult run_curve(int case_no, const char* model) {
   RunOptions opt;
@@ -32,7 +36,15 @@ RunResult run_curve(int case_no, const char* model) {
 
 void check_curve_case(int case_no, const char* model) {
   const RunResult r = run_curve(case_no, model);
-  const double v_case = kCurveSpeeds[case_no - 1];
+  const double v_case = curve_speed(case_no);
+  const int start_lane = case_no <= 2 ? 0 : 1, target_lane = 1 - start_lane;
+  // The outer (right) road edge: the body's corners with the yaw never beyond it.
+  Road road;
+  ScenarioId id;
+  id.set = ScenarioSet::kCurve;
+  id.case_no = case_no;
+  assert_string_equal(road.configure(scenario_road(id)).c_str(), "");
+  double outer_margin = 1e9, overshoot = 0.0;
   double keep_max = 0.0, entry_max = 0.0, a_lat_max = 0.0, t_arc = -1.0, t_change = -1.0;
   int keep_samples = 0;  // lane keeping on the arc after the entry transient
   for (size_t i = 0; i < r.samples.size(); ++i) {
@@ -42,7 +54,13 @@ void check_curve_case(int case_no, const char* model) {
                          std::fabs(s.host.vx * s.host_yaw_rate));  // the body's: the curve's share included
     if (t_arc < 0.0 && s.host.x >= kCurveArcStart) t_arc = s.t;
     if (t_change < 0.0 && s.host_decision != 0) t_change = s.t;
-    if (t_change >= 0.0 || l.lane != 0) continue;
+    const double reach = params::kVehicle.width / 2.0 + params::kVehicle.length / 2.0 * std::fabs(s.host.yaw);
+    outer_margin = std::min(outer_margin, s.host.y - reach - road.right_edge());
+    if (t_change >= 0.0 && l.lane == target_lane) {  // past the target lane's centre, away from the start
+      overshoot =
+          std::max(overshoot, (target_lane - start_lane) * (s.host.y - road.lane_centre(target_lane)));
+    }
+    if (t_change >= 0.0 || l.lane != start_lane) continue;
     if (t_arc >= 0.0 && s.t >= t_arc + kEntryTransientS) {
       keep_max = std::max(keep_max, std::fabs(l.offset));
       ++keep_samples;
@@ -53,18 +71,21 @@ void check_curve_case(int case_no, const char* model) {
   const LaneView& end = r.lane.back();
   std::printf(
       "curve case %d %s (%.2f m/s): entry peak %.3f m, keeping after it %.3f m (%.2f s), change at %.2f s "
-      "(s = %.1f m), end lane %d offset %.3f m, peak |a_lat| %.2f m/s^2, vx avg %.2f m/s\n",
+      "(s = %.1f m), end lane %d offset %.3f m, overshoot %.3f m, right edge margin %.2f m, peak |a_lat| "
+      "%.2f m/s^2, vx avg %.2f m/s\n",
       case_no, model, v_case, entry_max, keep_max, keep_samples / 100.0, t_change,
       t_change >= 0 ? r.samples[static_cast<size_t>(t_change * 100 + 0.5)].host.x : -1.0, end.lane,
-      end.offset, a_lat_max, r.metrics.vx_avg_mps);
+      end.offset, overshoot, outer_margin, a_lat_max, r.metrics.vx_avg_mps);
   assert_true(keep_max <= kKeepTol);
-  // Case 2 enters the arc in lane keeping: the bound is measured over at least 2 s of it.
-  if (case_no == 2) assert_true(keep_samples >= 200);
+  // Cases 2 and 4 enter the arc in lane keeping: the bound is measured over at least 2 s of it.
+  if (case_no % 2 == 0) assert_true(keep_samples >= 200);
   assert_true(t_change >= 0.0);
   assert_true(r.samples[static_cast<size_t>(t_change * 100 + 0.5)].host.x >
               kCurveArcStart);  // inside the curve
-  assert_int_equal(end.lane, 1);
+  assert_int_equal(end.lane, target_lane);
   assert_true(std::fabs(end.offset) <= kSettleTol);
+  assert_true(outer_margin > 0.0);  // the car stays on the road
+  assert_true(overshoot <= kOvershootTol);
   assert_true(a_lat_max <= params::kSupervisor.a_lat_max);
   assert_true(r.metrics.min_gap_m > 0.0);
 }
@@ -79,12 +100,24 @@ void test_curve_at_25_m_s_keeps_the_lane_and_changes_inside_the_curve(void**) {
   check_curve_case(2, "HLM-B");
 }
 
+void test_curve_at_16_67_m_s_changes_towards_the_outside(void**) {
+  check_curve_case(3, "HLM-A");
+  check_curve_case(3, "HLM-B");
+}
+
+void test_curve_at_25_m_s_changes_towards_the_outside(void**) {
+  check_curve_case(4, "HLM-A");
+  check_curve_case(4, "HLM-B");
+}
+
 }  // namespace
 
 int main() {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_curve_at_16_67_m_s_changes_inside_the_curve),
       cmocka_unit_test(test_curve_at_25_m_s_keeps_the_lane_and_changes_inside_the_curve),
+      cmocka_unit_test(test_curve_at_16_67_m_s_changes_towards_the_outside),
+      cmocka_unit_test(test_curve_at_25_m_s_changes_towards_the_outside),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -4,6 +4,10 @@
 // the left, returns right), both models. The changes complete in their target lanes, the returns
 // start only with room by the safe-gap rule (checked here in double against the vehicle left
 // behind), no lane off the road is ever targeted, and without keep_right the host stays left.
+// `lanes` on five lanes of 3.5 m and on eight of 3.0 m (the road's count and width on the bus):
+// from the rightmost lane a change left and back, from the leftmost changes right, one lane each,
+// every TARGET_Y a lane of the road and the car's body between its edges.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -22,12 +26,16 @@ namespace {
 constexpr double kSettleTol = 0.1;  // m from the last lane's centre at the end
 constexpr double kCarLength = params::kVehicle.length;
 
-RunResult run_lanes(ScenarioSet set, const char* model, bool keep_right) {
+RunResult run_lanes(ScenarioSet set, const char* model, bool keep_right, int case_no = 1, int lanes = 0,
+                    double lane_width = 0.0) {
   RunOptions opt;
   opt.id.set = set;
-  opt.id.case_no = 1;
+  opt.id.case_no = case_no;
   opt.id.model = model;
-  opt.duration_s = run_duration(set);
+  opt.id.lanes = lanes;
+  opt.id.lane_width = lane_width;
+  assert_string_equal(validate(opt.id).c_str(), "");
+  opt.duration_s = run_duration(opt.id);
   std::unique_ptr<EcuLink> link = keep_right ? make_scene_link(set, model) : make_embedded_link();
   assert_non_null(link.get());
   RunResult r = run_scenario(opt, *link);
@@ -65,9 +73,9 @@ LaneStory story_of(const RunResult& r) {
 }
 
 // The first sample from `from` on where the host's rectangle (with its yaw) reaches past the line
-// between lane 0 and lane 1 towards `side`: where the safe-gap rule applies.
-size_t entry_of(const RunResult& r, size_t from, int side) {
-  const double line = params::kRoad.right_lane_centre + params::kRoad.lane_width / 2.0;
+// between lane 0 and lane 1 (of `lane_width`) towards `side`: where the safe-gap rule applies.
+size_t entry_of(const RunResult& r, size_t from, int side, double lane_width) {
+  const double line = params::kRoad.right_lane_centre + lane_width / 2.0;
   for (size_t i = from; i < r.samples.size(); ++i) {
     const VehicleState& h = r.samples[i].host;
     const double reach = params::kVehicle.width / 2.0 + kCarLength / 2.0 * std::fabs(h.yaw);
@@ -88,8 +96,9 @@ double gap_margin(const VehicleState& host, const VehicleState& other, double ot
                                   : ref::decision::safe_gap(p, other.vx, host.vx);
   return bumper - need;
 }
-void check_room(const RunResult& r, size_t start, int side, bool other_is_v2, double other_length) {
-  const Sample& x = r.samples[entry_of(r, start, side)];
+void check_room(const RunResult& r, size_t start, int side, bool other_is_v2, double other_length,
+                double lane_width = params::kRoad.lane_width) {
+  const Sample& x = r.samples[entry_of(r, start, side, lane_width)];
   const VehicleState& other = other_is_v2 ? x.v2 : x.v3;
   const double m = gap_margin(x.host, other, other_length);
   std::printf("  into the %s lane at %.2f s: V%d dx %.2f m, safe-gap margin %.2f m\n",
@@ -165,6 +174,81 @@ void test_highway_waits_for_the_faster_car_passes_the_truck_and_returns(void**) 
   }
 }
 
+// On N lanes: every change moves one lane in its direction and ends there; TARGET_Y is always the
+// centre of a lane of the road, the body (its corners with the yaw) stays between the road's
+// edges; no contact, active throughout, within the supervisor's lateral acceleration.
+void check_on_the_road(const RunResult& r, const LaneStory& s, const RoadSpec& road) {
+  Road geometry;
+  assert_string_equal(geometry.configure(road).c_str(), "");
+  double outside = -1e9, target_off = 0.0;
+  for (size_t i = 0; i < r.samples.size(); ++i) {
+    const Sample& x = r.samples[i];
+    const double reach = params::kVehicle.width / 2.0 + kCarLength / 2.0 * std::fabs(x.host.yaw);
+    outside = std::max(
+        {outside, x.host.y + reach - geometry.left_edge(), geometry.right_edge() - (x.host.y - reach)});
+    if (!x.kappa_valid || x.host_mode != 1) continue;
+    double nearest = 1e9;
+    for (int k = 0; k < road.lane_count; ++k) {
+      nearest = std::min(nearest, std::fabs(x.host_target_y - geometry.lane_centre(k)));
+    }
+    target_off = std::max(target_off, nearest);
+  }
+  std::printf(
+      "  body beyond the road's edges by at most %.2f m (< 0: inside), TARGET_Y off a lane centre by %.3f "
+      "m\n",
+      outside, target_off);
+  assert_true(outside < 0.0);
+  assert_true(target_off <= 0.02);  // TARGET_Y's resolution
+  assert_true(s.lane_min >= 0 && s.lane_max <= road.lane_count - 1);
+  for (size_t k = 1; k < s.lanes.size(); ++k) assert_int_equal(std::abs(s.lanes[k] - s.lanes[k - 1]), 1);
+  assert_int_equal(s.lanes.size(), s.starts.size() + 1);  // every change started ends in its lane
+  for (size_t k = 0; k < s.starts.size(); ++k) assert_int_equal(s.lanes[k + 1] - s.lanes[k], -s.sides[k]);
+  assert_true(std::fabs(r.lane.back().offset) <= kSettleTol);
+  assert_true(r.metrics.min_gap_m > 0.0);
+  assert_true(s.a_lat_max <= params::kSupervisor.a_lat_max);
+  assert_int_equal(s.mode_max, 1);
+}
+
+void check_n_lanes(int lanes, double width) {
+  for (const char* model : {"HLM-A", "HLM-B"}) {
+    for (int case_no = 1; case_no <= 2; ++case_no) {
+      ScenarioId id;
+      id.set = ScenarioSet::kLanes;
+      id.case_no = case_no;
+      id.lanes = lanes;
+      id.lane_width = width;
+      const RoadSpec road = scenario_road(id);
+      assert_int_equal(road.lane_count, lanes);
+      assert_true(road.lane_width == width);
+      const RunResult r = run_lanes(ScenarioSet::kLanes, model, true, case_no, lanes, width);
+      const LaneStory s = story_of(r);
+      char what[64];
+      std::snprintf(what, sizeof what, "lanes case %d, %d x %.2f m", case_no, lanes, width);
+      print_story(what, model, r, s);
+      check_on_the_road(r, s, road);
+      // The camera's count and width are the road's.
+      assert_int_equal(r.lane.front().lane_count, lanes);
+      assert_true(r.lane.front().lane_width == width);
+      if (case_no == 1) {  // from the rightmost lane: left past the leader, then the keep-right return
+        assert_true(s.lanes == std::vector<int>({0, 1, 0}));
+        check_room(r, s.starts[1], 1, false, kCarLength, width);
+      } else {  // from the leftmost lane: right (there is no left), one lane at a time
+        assert_int_equal(s.lanes.front(), lanes - 1);
+        assert_true(s.starts.size() >= 1);
+        for (int side : s.sides) assert_int_equal(side, 1);
+      }
+    }
+  }
+}
+
+void test_five_lanes_of_3_5_m_change_left_and_right(void**) {
+  check_n_lanes(5, 3.5);
+}
+
+void test_eight_lanes_of_3_0_m_change_left_and_right(void**) {
+  check_n_lanes(8, 3.0);
+}
+
 }  // namespace
 
 int main() {
@@ -172,6 +256,8 @@ int main() {
       cmocka_unit_test(test_three_lanes_change_left_then_keep_right),
       cmocka_unit_test(test_three_lanes_without_keep_right_stay_left),
       cmocka_unit_test(test_highway_waits_for_the_faster_car_passes_the_truck_and_returns),
+      cmocka_unit_test(test_five_lanes_of_3_5_m_change_left_and_right),
+      cmocka_unit_test(test_eight_lanes_of_3_0_m_change_left_and_right),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
