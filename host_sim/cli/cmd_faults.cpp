@@ -1,4 +1,4 @@
-// hlad-sim faults [--matrix full|ctest|classic] [--out DIR] [--threads N]: the fault matrix
+// hlad-sim faults [--matrix full|ctest|classic|lanes] [--out DIR] [--threads N]: the fault matrix
 // (host_sim/experiments/fault_matrix.hpp) in the embedded default, printed as a table with its
 // counts; exit 1 when a check fails (make faults).
 #include <chrono>
@@ -19,13 +19,16 @@ int cmd_faults(int argc, char** argv) {
     std::string v, err;
     if (cli::is_help(argv[i])) {
       std::printf(
-          "usage: hlad-sim faults [--matrix full|ctest|classic] [--out DIR] [--threads N]\n"
+          "usage: hlad-sim faults [--matrix full|ctest|classic|lanes] [--out DIR] [--threads N]\n"
           "  every fault kind x when it starts (lane keeping, before the lane line, at it, after it)\n"
           "  x how long it lasts x HLM-A/HLM-B x the scenes:\n"
           "  full (default): every constant-speed case, every interaction case x competitor,\n"
-          "    0.2, 1, 5 and 30 s;\n"
+          "    0.2, 1, 5 and 30 s, with the bad lane info rows;\n"
           "  ctest: constant-speed cases 5 and 9, interaction case 3 with Competitor-1, 0.2 and 5 s;\n"
-          "  classic: constant-speed case 5, at the line and lane keeping, %.1f s (36 rows).\n"
+          "  classic: constant-speed case 5, at the line and lane keeping, %.1f s (36 rows);\n"
+          "  lanes: bad lane info (LANE_COUNT 0, LANE_INDEX beyond the count or of the other lane,\n"
+          "    LANE_WIDTH 6 and 2 m, LANE_CURVATURE 12 1/km), constant-speed case 5 and interaction\n"
+          "    case 3 with Competitor-1, 0.2 and 1 s.\n"
           "  --out DIR: each run's trajectory.csv (mode column), metrics.json, can.log.\n"
           "  Fault SPECs: hlad-sim run --help, host_sim/loop/faults.hpp.\n",
           kFaultDuration);
@@ -33,8 +36,9 @@ int cmd_faults(int argc, char** argv) {
     }
     if (std::strcmp(argv[i], "--matrix") == 0) {
       if (!cli::take_value(argc, argv, &i, &which, &err)) return cli::usage_error("faults", err);
-      if (which != "full" && which != "ctest" && which != "classic") {
-        return cli::usage_error("faults", "--matrix must be full, ctest or classic, not '" + which + "'");
+      if (which != "full" && which != "ctest" && which != "classic" && which != "lanes") {
+        return cli::usage_error("faults",
+                                "--matrix must be full, ctest, classic or lanes, not '" + which + "'");
       }
     } else if (std::strcmp(argv[i], "--out") == 0) {
       if (!cli::take_value(argc, argv, &i, &out, &err)) return cli::usage_error("faults", err);
@@ -54,6 +58,7 @@ int cmd_faults(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   const FaultMatrixSpec m = which == "ctest"     ? ctest_fault_matrix()
                             : which == "classic" ? classic_fault_matrix()
+                            : which == "lanes"   ? lane_fault_matrix()
                                                  : full_fault_matrix();
   const std::vector<FaultRow> rows = run_fault_matrix(m, threads, out);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

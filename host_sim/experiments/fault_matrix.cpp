@@ -42,9 +42,24 @@ std::vector<std::string> matrix_specs(double t, double d) {
   };
 }
 
+std::vector<std::string> lane_info_specs(double t, double d, int lane) {
+  char w[64];
+  std::snprintf(w, sizeof w, "@%.2f+%.2f", t, d);
+  const std::string at(w);
+  return {
+      "range:VEH_LaneInfo" + at + ",signal=LANE_COUNT,value=0",
+      "range:VEH_LaneInfo" + at + ",signal=LANE_INDEX,value=2",  // index >= count on two lanes
+      "range:VEH_LaneInfo" + at + ",signal=LANE_WIDTH,value=6",
+      "range:VEH_LaneInfo" + at + ",signal=LANE_WIDTH,value=2",
+      "range:VEH_LaneModel" + at + ",signal=LANE_CURVATURE,value=12",
+      "range:VEH_LaneInfo" + at + ",signal=LANE_INDEX,value=" + (lane == 0 ? "1" : "0"),
+  };
+}
+
 namespace {
 
-constexpr double kCycle = 0.01;  // s, one control cycle
+constexpr double kCycle = 0.01;      // s, one control cycle
+constexpr double kTargetTol = 0.02;  // m, ECU_Status TARGET_Y's resolution
 
 // The ECU's side, from the mode column: the mode reached during the fault (and until the reaction
 // had time to show after its end), how soon the expected one, the lane-change state before it.
@@ -122,6 +137,10 @@ void judge(const FaultSpec& f, uint32_t lost_to_hog, FaultRow* row) {
   if (rear)
     why += row->set == ScenarioSet::kInteraction ? "REAR-END COLLISION; " : "rear-end (V2 never brakes); ";
   if (!row->resumed) why += "not active again at the end; ";
+  if (row->target_off_lane_m > kTargetTol) {
+    ok = false;
+    why += "A TARGET OFF THE LANES; ";
+  }
   char b[200];
   if (attack_kind(f.kind)) {
     // Every attack frame rejected by SecOC (never applied), the first within one cycle; beside the
@@ -203,6 +222,15 @@ void read_outcome(const FaultSpec& f, const RunResult& r, FaultRow* row) {
     row->hazard_seen = row->hazard_seen || s.host_hazard;
   }
   row->collisions = r.metrics.collisions;
+  if (f.msg_id == can::VehLaneInfo::kId || f.msg_id == can::VehLaneModel::kId) {
+    row->target_off_lane_m = 0.0;
+    for (const Sample& s : r.samples) {
+      if (!s.kappa_valid) continue;
+      const double off = std::min(std::fabs(s.host_target_y - params::kRoad.right_lane_centre),
+                                  std::fabs(s.host_target_y - params::kRoad.left_lane_centre));
+      row->target_off_lane_m = std::max(row->target_off_lane_m, off);
+    }
+  }
 }
 
 }  // namespace
@@ -304,6 +332,11 @@ FaultTimes fault_times(const ScenarioId& id) {
       break;
     }
   }
+  for (int p = 0; p < kFaultPhaseCount; ++p) {  // the lane of the CG's side of the lane line then
+    const double t = ft.at_phase(static_cast<FaultPhase>(p));
+    const size_t i = std::min(s.size() - 1, static_cast<size_t>(std::lround(t / kCycle)));
+    ft.lane[p] = s[i].host.y > params::kRoad.lane_line ? 1 : 0;
+  }
   return ft;
 }
 
@@ -326,7 +359,9 @@ const std::vector<FaultPhase> kAllPhases = {FaultPhase::kKeeping, FaultPhase::kB
 }  // namespace
 
 FaultMatrixSpec full_fault_matrix() {
-  return FaultMatrixSpec{all_scenes(), {"HLM-A", "HLM-B"}, {0.2, 1.0, 5.0, 30.0}, kAllPhases};
+  FaultMatrixSpec m{all_scenes(), {"HLM-A", "HLM-B"}, {0.2, 1.0, 5.0, 30.0}, kAllPhases};
+  m.lane_info = true;
+  return m;
 }
 
 FaultMatrixSpec ctest_fault_matrix() {
@@ -336,6 +371,17 @@ FaultMatrixSpec ctest_fault_matrix() {
       {"HLM-A", "HLM-B"},
       {0.2, 5.0},
       kAllPhases};
+}
+
+FaultMatrixSpec lane_fault_matrix() {
+  FaultMatrixSpec m{
+      {ScenarioId{ScenarioSet::kConstantSpeed, 5, 0, ""}, ScenarioId{ScenarioSet::kInteraction, 3, 1, ""}},
+      {"HLM-A", "HLM-B"},
+      {0.2, kFaultDuration},
+      kAllPhases};
+  m.kinds = false;
+  m.lane_info = true;
+  return m;
 }
 
 FaultMatrixSpec classic_fault_matrix() {
@@ -360,7 +406,14 @@ std::vector<FaultRow> run_fault_matrix(const FaultMatrixSpec& m, int threads, co
         if (p != FaultPhase::kKeeping && !ft.lane_change_seen) continue;  // no change: no phase of one
         const double t = ft.at_phase(p);
         for (size_t d = 0; d < m.durations.size(); ++d) {
-          for (const std::string& s : matrix_specs(t, m.durations[d])) {
+          std::vector<std::string> specs;
+          if (m.kinds) specs = matrix_specs(t, m.durations[d]);
+          if (m.lane_info) {
+            for (std::string& s : lane_info_specs(t, m.durations[d], ft.lane[static_cast<int>(p)])) {
+              specs.push_back(std::move(s));
+            }
+          }
+          for (const std::string& s : specs) {
             if (d > 0 && s.rfind("reset", 0) == 0) continue;  // a reset has no duration: once per phase
             jobs.push_back({s, phase_name(p), id});
           }
@@ -380,6 +433,13 @@ std::vector<FaultRow> run_fault_matrix(const FaultMatrixSpec& m, int threads, co
                           ? 0.0
                           : std::atof(jobs[i].spec.c_str() + jobs[i].spec.find('+') + 1));
         std::string name = jobs[i].spec.substr(0, jobs[i].spec.find_first_of(":@"));
+        const size_t sig = jobs[i].spec.find(",signal=");  // the lane rows: one range fault each
+        if (sig != std::string::npos) {
+          std::string what = jobs[i].spec.substr(sig + 8);
+          std::replace(what.begin(), what.end(), ',', '_');
+          std::replace(what.begin(), what.end(), '=', '_');
+          name += "_" + what;
+        }
         dir = out_dir + "/" + scene_name(jobs[i].id) + "_" + name + "_" + jobs[i].phase + "_" + d + "s_" +
               jobs[i].id.model;
       }

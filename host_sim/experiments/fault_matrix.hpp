@@ -44,19 +44,29 @@ struct FaultRow {
   double vx_min = 0.0;                // m/s, the lowest speed after the fault started
   bool hazard_seen = false;           // ECU_Status HAZARD_REQ during the run
   bool resumed = false;               // active (mode 1, requests applied) at the end of the run
-  uint32_t e2e_counter_errors = 0;    // at the actuator side, during the run
-  bool spoof_applied = false;         // a spoofed request reached the actuators
-  uint32_t injected = 0;              // attack frames put on the bus
-  uint32_t auth_failures = 0;         // of them rejected by the actuators' SecOC check, during the run
-  double t_detect_s = -1.0;           // from the fault's start to the first rejected attack frame
-  bool kept_ecu_commands = false;     // attack beside the ECU's frames: never withdrawn meanwhile
-  double t_fallback_s = -1.0;         // attack in place of the ECU's frames: to the withdrawal
+  // A fault of the lane camera's frames: TARGET_Y's largest distance from a lane centre of the
+  // road over the run (a command toward a lane that does not exist fails the row); -1 other faults.
+  double target_off_lane_m = -1.0;
+  uint32_t e2e_counter_errors = 0;  // at the actuator side, during the run
+  bool spoof_applied = false;       // a spoofed request reached the actuators
+  uint32_t injected = 0;            // attack frames put on the bus
+  uint32_t auth_failures = 0;       // of them rejected by the actuators' SecOC check, during the run
+  double t_detect_s = -1.0;         // from the fault's start to the first rejected attack frame
+  bool kept_ecu_commands = false;   // attack beside the ECU's frames: never withdrawn meanwhile
+  double t_fallback_s = -1.0;       // attack in place of the ECU's frames: to the withdrawal
   bool pass = false;
   std::string outcome;
 };
 
 // The matrix's SPECs for a fault starting at start_s lasting duration_s (one per kind).
 std::vector<std::string> matrix_specs(double start_s, double duration_s);
+// Bad lane info (docs/model.md, "Road geometry"), range faults on the lane camera's frames: no
+// lanes (LANE_COUNT 0), a lane that does not exist (LANE_INDEX 2 of the two), a lane too wide and
+// one too narrow (LANE_WIDTH 6 and 2 m), a curvature beyond the function's roads (LANE_CURVATURE
+// 12 1/km, an 83 m radius), and the index of the other lane while the car stays where it is
+// (`lane`: the host's lane at start_s; a jump without a lateral move). Each is rejected by the
+// check rows: degraded, like any range fault of the lane info.
+std::vector<std::string> lane_info_specs(double start_s, double duration_s, int lane);
 // A short name of a scene (set, case, competitor): cs5, ia3c1.
 std::string scene_name(const ScenarioId& id);
 // One run of scene `id` (its model included) with the fault, long enough for the fault and the
@@ -70,6 +80,8 @@ struct FaultMatrixSpec {
   std::vector<std::string> models;
   std::vector<double> durations;  // s; a reset has none (one row per phase)
   std::vector<FaultPhase> phases;
+  bool kinds = true;       // the rows of matrix_specs (one per fault kind)
+  bool lane_info = false;  // the rows of lane_info_specs
 };
 // The whole matrix (make faults): every constant-speed case, every interaction case with every
 // competitor, both models, every duration and phase.
@@ -80,6 +92,9 @@ FaultMatrixSpec ctest_fault_matrix();
 // The matrix before the minimal-risk work: constant-speed case 5, at the line and lane keeping,
 // 1 s (36 rows).
 FaultMatrixSpec classic_fault_matrix();
+// Bad lane info alone (ctest too): constant-speed case 5 and interaction case 3 with Competitor-1,
+// both models, every phase, 0.2 and 1 s (the full matrix has these rows at every duration).
+FaultMatrixSpec lane_fault_matrix();
 
 // The matrix on `threads` threads (deterministic: each run is independent).
 std::vector<FaultRow> run_fault_matrix(const FaultMatrixSpec& m, int threads, const std::string& out_dir);
@@ -99,6 +114,7 @@ struct FaultTimes {
   double before = 1.0, at = 2.0, after = 3.0;
   double keeping = 10.0;
   bool lane_change_seen = false;
+  int lane[kFaultPhaseCount] = {0, 0, 0, 0};  // the host's lane (CG) at each phase's start
   double at_phase(FaultPhase p) const;
 };
 FaultTimes fault_times(const ScenarioId& id);

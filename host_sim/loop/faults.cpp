@@ -253,6 +253,23 @@ double fault_timeout_s(const FaultSpec& f) {
   }
 }
 
+namespace {
+
+// The frames of the fault's message sent in its window: at the multiples of the period (the
+// sensors' schedule, host_sim/loop/vehicle_frames.hpp).
+int range_frames(const FaultSpec& f) {
+  for (const auto& m : can::kMessages) {
+    if (m.id != f.msg_id || m.period_ms == 0) continue;
+    const double p = m.period_ms * 1e-3;
+    const double first = std::ceil(f.start_s / p - 1e-6),
+                 end = std::ceil((f.start_s + f.duration_s) / p - 1e-6);
+    return static_cast<int>(end - first);
+  }
+  return 0;
+}
+
+}  // namespace
+
 int expected_mode(const FaultSpec& f) {
   namespace sv = hlad::supervisor;
   const auto loss_of = [](uint32_t id) {
@@ -266,8 +283,11 @@ int expected_mode(const FaultSpec& f) {
       // A gap no longer than the timeout is no loss.
       return f.duration_s > fault_timeout_s(f) ? loss_of(f.msg_id) : -1;
     case FaultKind::kFreeze:
-    case FaultKind::kRange:
       return loss_of(f.msg_id);
+    case FaultKind::kRange:
+      // Each frame in the window is rejected: max_rejections of them in a row are a loss (a short
+      // window on a slow message, 0.2 s of the 100 ms lane info, is only rejected frames).
+      return range_frames(f) >= params::kSupervisor.max_rejections ? loss_of(f.msg_id) : -1;
     case FaultKind::kCorrupt:
       // max_rejections in a row are needed: a share below 1 may never make 5 in a row.
       return f.share >= 1.0 ? loss_of(f.msg_id) : -1;

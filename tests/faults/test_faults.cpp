@@ -320,6 +320,7 @@ void test_bad_lane_info_is_rejected_and_degrades(void**) {
       "range:VEH_LaneInfo@1+2,signal=LANE_COUNT,value=0",
       "range:VEH_LaneInfo@1+2,signal=LANE_INDEX,value=2",  // index >= count on the two-lane road
       "range:VEH_LaneInfo@1+2,signal=LANE_WIDTH,value=6",
+      "range:VEH_LaneInfo@1+2,signal=LANE_WIDTH,value=2",
       "range:VEH_LaneModel@1+2,signal=LANE_CURVATURE,value=12",  // 1/km: an 83 m radius
       "range:VEH_LaneInfo@1+2,signal=LANE_INDEX,value=1",  // the left lane claimed from the right lane's
                                                            // centre
@@ -351,6 +352,26 @@ void test_bad_lane_info_is_rejected_and_degrades(void**) {
     assert_int_equal(end_mode, 1);  // active again
     assert_true(r.metrics.min_gap_m > 0.0);
   }
+}
+
+// The bad lane info rows of the fault matrix (hlad-sim faults --matrix lanes; the full matrix has
+// them too): every item at every phase of the lane change, both sets and models, 0.2 and 1 s.
+// Each row passes the matrix's checks (degraded within the lane info's timeout plus a cycle when
+// enough frames are rejected in a row, active again after it, no collision), and no TARGET_Y
+// names a lane the road does not have.
+void test_fault_matrix_bad_lane_info_rows(void**) {
+  const std::vector<FaultRow> rows = run_fault_matrix(lane_fault_matrix(), 2, "");
+  printf("%s%s", fault_table(rows).c_str(), fault_summary(rows).c_str());
+  for (const FaultRow& r : rows) {
+    assert_true(r.target_off_lane_m >= 0.0 && r.target_off_lane_m <= 0.02);
+    if (r.duration_s > 0.5) {  // 1 s: 10 lane info frames, 50 lane model frames, all rejected
+      assert_int_equal(r.expected_mode, 2);
+      assert_int_equal(r.mode_reached, 2);
+    }
+  }
+  // 6 items x 4 phases x 2 scenes x 2 models x 2 durations (every scene changes lanes).
+  assert_int_equal(rows.size(), 6 * 4 * 2 * 2 * 2);
+  check_rows(rows);
 }
 
 // The speed limit comes from the bus (docs/model.md, "Road geometry"): a lower limit in VEH_LaneInfo
@@ -447,6 +468,7 @@ int main() {
       cmocka_unit_test(test_fault_matrix_subset_every_kind_phase_and_set),
       cmocka_unit_test(test_five_second_examples_end_without_collision),
       cmocka_unit_test(test_bad_lane_info_is_rejected_and_degrades),
+      cmocka_unit_test(test_fault_matrix_bad_lane_info_rows),
       cmocka_unit_test(test_a_lower_speed_limit_on_the_bus_slows_the_host),
       cmocka_unit_test(test_case9_lane_change_completes_under_spoof_forge_and_replay),
   };
