@@ -91,6 +91,9 @@ std::string check(DriveArgs* d) {
     return "--competitor applies to --as V1 in the interaction set only";
   }
   if (interaction && opt.driven == kDrivenHost && !d->scene.have_competitor) opt.id.competitor = 2;
+  if (opt.id.lanes != 0 || opt.id.lane_width != 0.0) {
+    return "--lanes and --lane-width apply to run only (the viewer draws [road]'s lanes)";
+  }
   ScenarioId check = opt.id;
   if (interaction && opt.driven == kDrivenNeighbour) check.competitor = 2;
   const std::string bad = validate(check);

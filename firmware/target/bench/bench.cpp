@@ -137,11 +137,33 @@ void bench_belcm_step(const steering::Params& p, const bench_float::BelcmParams&
   g_sinkf = *out_f;
 }
 
+// The lane model's curve terms (docs/model.md, "Road geometry"): the same step at 16.67 m/s in
+// the right lane of a 250 m radius left curve (c2 4 1/km, the inner edge 1.9 m to the left: the
+// tangent point, the curve's feed-forward), and on the 60 m clothoid into it (c3 67 1/km^2: the far
+// point on the clothoid); beside the straight road's step above, their cost in a cycle.
+void bench_belcm_curve(const char* what, Q16 kappa_per_km, int16_t rate_per_km2) {
+  steering::Inputs in{Meters::from_double(-3.1), Radians::from_double(0.01),
+                      MetersPerSecond::from_double(16.67), Meters::from_double(-3.0)};
+  in.kappa_per_km = kappa_per_km;
+  in.inner_edge = Meters::from_double(1.9);
+  in.kappa_rate_per_km2 = rate_per_km2;
+  g_steer.configure(steering::kHlmA);
+  for (int i = 0; i < 5; ++i) g_sink = g_steer.step(in).delta_f.raw();
+  name(what);
+  hlad_bench_begin();
+  const Radians d = g_steer.step(in).delta_f;
+  hlad_bench_end();
+  g_sink = d.raw();
+}
+
 void bench_belcm(Results& r) {
   bench_belcm_step(steering::kHlmA, kBelcmA, "BELCM step, fixed (W48 gains)", "BELCM step, float", &r.delta_f,
                    &r.delta_f_f);
   bench_belcm_step(kHlmALearning, kBelcmALearning, "BELCM step, fixed, learning (W48 gains)",
                    "BELCM step, float, learning", &r.delta_f_learning, &r.delta_f_learning_f);
+  bench_belcm_curve("BELCM step, fixed, on a 250 m arc (c2 4 1/km)", Q16::from_double(4.0), 0);
+  bench_belcm_curve("BELCM step, fixed, on the clothoid into it (c2 2 1/km, c3 67 1/km^2)",
+                    Q16::from_double(2.0), 67);
 }
 
 void bench_game(Results& r) {
