@@ -163,6 +163,35 @@ void test_a_mixed_road_is_continuous_and_projects_back(void** /*state*/) {
   }
 }
 
+// The road's edges follow its lanes: half a lane beyond the outer centres (hand-derived: eight
+// lanes of 3.0 m from lane 0 at -3 reach from -4.5 to 19.5; one lane of 5 m from -5.5 to -0.5),
+// and a point just beyond an edge is off the lanes, one just inside it in the outer lane.
+void test_the_edges_follow_the_count_and_width(void** /*state*/) {
+  struct Case {
+    int count;
+    double width, right, left;
+  };
+  const Case cases[] = {
+      {8, 3.0, -4.5, 19.5}, {1, 5.0, -5.5, -0.5}, {5, 3.5, -4.75, 12.75}, {2, 4.0, -5.0, 3.0}};
+  for (const Case& c : cases) {
+    RoadSpec spec = paper_road();
+    spec.lane_count = c.count;
+    spec.lane_width = c.width;
+    Road road;
+    assert_string_equal(road.configure(spec).c_str(), "");
+    assert_near(road.right_edge(), c.right, 1e-12);
+    assert_near(road.left_edge(), c.left, 1e-12);
+    assert_int_equal(road.project(20.0, c.right - 0.01).lane, -1);
+    assert_int_equal(road.project(20.0, c.right + 0.01).lane, 0);
+    assert_int_equal(road.project(20.0, c.left - 0.01).lane, c.count - 1);
+    assert_int_equal(road.project(20.0, c.left + 0.01).lane, -1);
+    const LaneView v = road.view(20.0, c.left - 0.01, 0.0);
+    assert_int_equal(v.lane_count, c.count);
+    assert_true(v.lane_width == c.width);
+    assert_near(v.lane_centre, -3.0 + (c.count - 1) * c.width, 1e-12);
+  }
+}
+
 void test_an_unsound_road_is_refused(void** /*state*/) {
   Road road;
   RoadSpec bad = mixed_road();
@@ -197,6 +226,7 @@ int main() {
       cmocka_unit_test(test_an_arc_is_its_circle),
       cmocka_unit_test(test_a_clothoid_is_its_fresnel_series),
       cmocka_unit_test(test_a_mixed_road_is_continuous_and_projects_back),
+      cmocka_unit_test(test_the_edges_follow_the_count_and_width),
       cmocka_unit_test(test_an_unsound_road_is_refused),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
