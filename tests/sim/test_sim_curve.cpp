@@ -3,6 +3,7 @@
 // towards the inside of the curve (cases 1, 2: from the right lane of a left curve) and towards
 // its outside (cases 3, 4: from the left lane to the right one), where a change must not carry the
 // car beyond the outer lane.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -21,12 +22,25 @@ constexpr double kEntryTransientS = 3.0;  // s after the arc's start: the transi
 constexpr double kSettleTol = 0.1;        // m from the target lane's centre at the end
 constexpr double kOvershootTol = 0.2;     // m past the target lane's centre: the lane-keeping bound
 
-RunResult run_curve(int case_no, const char* model) {
+// The scene's road; mirrored: the same road curving right (every curvature negated).
+RoadSpec curve_road(int case_no, bool mirrored) {
+  ScenarioId id;
+  id.set = ScenarioSet::kCurve;
+  id.case_no = case_no;
+  RoadSpec spec = scenario_road(id);
+  for (RoadSegment& seg : spec.segments) {
+    if (mirrored) seg = RoadSegment{seg.length, -seg.kappa_start, -seg.kappa_end};
+  }
+  return spec;
+}
+
+RunResult run_curve(int case_no, const char* model, const RoadSpec& road) {
   RunOptions opt;
   opt.id.set = ScenarioSet::kCurve;
   opt.id.case_no = case_no;
   opt.id.model = model;
   opt.duration_s = run_duration(ScenarioSet::kCurve);
+  opt.road = &road;
   std::unique_ptr<EcuLink> link = make_embedded_link();
   RunResult r = run_scenario(opt, *link);
   assert_true(r.error.empty());
@@ -34,16 +48,15 @@ RunResult run_curve(int case_no, const char* model) {
   return r;
 }
 
-void check_curve_case(int case_no, const char* model) {
-  const RunResult r = run_curve(case_no, model);
+// mirrored: on the right curve cases 1 and 2 change towards its outside, 3 and 4 towards its inside.
+void check_curve_case(int case_no, const char* model, bool mirrored = false) {
+  const RoadSpec spec = curve_road(case_no, mirrored);
+  const RunResult r = run_curve(case_no, model, spec);
   const double v_case = curve_speed(case_no);
   const int start_lane = case_no <= 2 ? 0 : 1, target_lane = 1 - start_lane;
-  // The outer (right) road edge: the body's corners with the yaw never beyond it.
+  // The road's edges: the body's corners with the yaw never beyond them.
   Road road;
-  ScenarioId id;
-  id.set = ScenarioSet::kCurve;
-  id.case_no = case_no;
-  assert_string_equal(road.configure(scenario_road(id)).c_str(), "");
+  assert_string_equal(road.configure(spec).c_str(), "");
   double outer_margin = 1e9, overshoot = 0.0;
   double keep_max = 0.0, entry_max = 0.0, a_lat_max = 0.0, t_arc = -1.0, t_change = -1.0;
   int keep_samples = 0;  // lane keeping on the arc after the entry transient
@@ -55,7 +68,8 @@ void check_curve_case(int case_no, const char* model) {
     if (t_arc < 0.0 && s.host.x >= kCurveArcStart) t_arc = s.t;
     if (t_change < 0.0 && s.host_decision != 0) t_change = s.t;
     const double reach = params::kVehicle.width / 2.0 + params::kVehicle.length / 2.0 * std::fabs(s.host.yaw);
-    outer_margin = std::min(outer_margin, s.host.y - reach - road.right_edge());
+    outer_margin =
+        std::min({outer_margin, s.host.y - reach - road.right_edge(), road.left_edge() - s.host.y - reach});
     if (t_change >= 0.0 && l.lane == target_lane) {  // past the target lane's centre, away from the start
       overshoot =
           std::max(overshoot, (target_lane - start_lane) * (s.host.y - road.lane_centre(target_lane)));
@@ -70,11 +84,11 @@ void check_curve_case(int case_no, const char* model) {
   }
   const LaneView& end = r.lane.back();
   std::printf(
-      "curve case %d %s (%.2f m/s): entry peak %.3f m, keeping after it %.3f m (%.2f s), change at %.2f s "
-      "(s = %.1f m), end lane %d offset %.3f m, overshoot %.3f m, right edge margin %.2f m, peak |a_lat| "
+      "curve case %d%s %s (%.2f m/s): entry peak %.3f m, keeping after it %.3f m (%.2f s), change at %.2f s "
+      "(s = %.1f m), end lane %d offset %.3f m, overshoot %.3f m, edge margin %.2f m, peak |a_lat| "
       "%.2f m/s^2, vx avg %.2f m/s\n",
-      case_no, model, v_case, entry_max, keep_max, keep_samples / 100.0, t_change,
-      t_change >= 0 ? r.samples[static_cast<size_t>(t_change * 100 + 0.5)].host.x : -1.0, end.lane,
+      case_no, mirrored ? " (right curve)" : "", model, v_case, entry_max, keep_max, keep_samples / 100.0,
+      t_change, t_change >= 0 ? r.samples[static_cast<size_t>(t_change * 100 + 0.5)].host.x : -1.0, end.lane,
       end.offset, overshoot, outer_margin, a_lat_max, r.metrics.vx_avg_mps);
   assert_true(keep_max <= kKeepTol);
   // Cases 2 and 4 enter the arc in lane keeping: the bound is measured over at least 2 s of it.
@@ -110,6 +124,13 @@ void test_curve_at_25_m_s_changes_towards_the_outside(void**) {
   check_curve_case(4, "HLM-B");
 }
 
+void test_a_right_curve_changes_towards_its_outside_and_inside(void**) {
+  for (int case_no = 1; case_no <= 4; ++case_no) {
+    check_curve_case(case_no, "HLM-A", true);
+    check_curve_case(case_no, "HLM-B", true);
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -118,6 +139,7 @@ int main() {
       cmocka_unit_test(test_curve_at_25_m_s_keeps_the_lane_and_changes_inside_the_curve),
       cmocka_unit_test(test_curve_at_16_67_m_s_changes_towards_the_outside),
       cmocka_unit_test(test_curve_at_25_m_s_changes_towards_the_outside),
+      cmocka_unit_test(test_a_right_curve_changes_towards_its_outside_and_inside),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
