@@ -9,6 +9,9 @@
 //                                                (DIR/curve/curve_case<c>_<model>/, when run)
 //   lanes_xy.png, lanes_vx.png, lanes_kappa.png  the three-lane and highway scenes
 //                                                (DIR/lanes/<scene>_case1_<model>/, when run)
+//   curve_out_{xy,vx,kappa}.png                  the curve's cases 3, 4 (changes outwards)
+//   nlanes_{xy,vx,kappa}.png                     the N-lane scene's cases 1, 2
+//                                                (DIR/lanes/lanes_case<c>_<model>/, when run)
 #include "host_sim/experiments/plot.hpp"
 
 #include <sys/stat.h>
@@ -36,6 +39,8 @@ struct Quantity {
   const char* v2_using;  // nullptr: host only
 };
 constexpr Quantity kXY{"xy", "X / m", "Y / m", "2:3", "11:12"};
+// X-Y on any number of lanes: Y autoscaled (kXY's range is the paper's two lanes).
+constexpr Quantity kXYAnyLanes{"xy-any-lanes", "X / m", "Y / m", "2:3", "11:12"};
 constexpr Quantity kVx{"vx", "t / s", "v_x / (m/s)", "1:4", "1:13"};
 constexpr Quantity kKappa{"kappa", "t / s", "kappa", "1:8", nullptr};
 // The curve scene's trajectories are in the road frame: distance along the road, offset from it.
@@ -203,6 +208,13 @@ void road_scene_pages(const std::string& dir, std::vector<Page>* pages) {
                               {"(b) highway: 30 m/s, a truck ahead, a faster car behind on the left",
                                "lanes/" + std::string(set_name(ScenarioSet::kHighway)) + "_case1_"}};
   scene_pages(dir, "lanes", "Three lanes: ", kXY, lanes, pages);
+  const SceneCase outward[2] = {{"(a) Case 3: 16.67 m/s, from the inner lane outwards", "curve/curve_case3_"},
+                                {"(b) Case 4: 25 m/s, from the inner lane outwards", "curve/curve_case4_"}};
+  scene_pages(dir, "curve_out", "Curve scene, changes outwards, road frame: ", kRoadXY, outward, pages);
+  const SceneCase n_lanes[2] = {
+      {"(a) lanes case 1: from the rightmost lane", "lanes/lanes_case1_"},
+      {"(b) lanes case 2: from the leftmost lane, changes right", "lanes/lanes_case2_"}};
+  scene_pages(dir, "nlanes", "Five lanes of 3.5 m: ", kXYAnyLanes, n_lanes, pages);
 }
 
 }  // namespace
