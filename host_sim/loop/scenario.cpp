@@ -171,7 +171,7 @@ std::string run_name(const ScenarioId& id) {
   if (id.lanes != 0 || id.lane_width != 0.0) {
     const RoadSpec r = scenario_road(id);
     char lanes[32];
-    std::snprintf(lanes, sizeof lanes, "_%dx%.2g", r.lane_count, r.lane_width);
+    std::snprintf(lanes, sizeof lanes, "_%dx%g", r.lane_count, r.lane_width);
     n += lanes;
   }
   return n + "_" + id.model;

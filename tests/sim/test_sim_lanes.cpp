@@ -241,6 +241,31 @@ void check_n_lanes(int lanes, double width) {
   }
 }
 
+// A scene with lanes of its own is named by them, and refuses lanes its vehicles cannot use.
+void test_a_scene_of_its_own_lanes_is_named_and_checked(void**) {
+  ScenarioId id;
+  id.set = ScenarioSet::kLanes;
+  id.case_no = 2;
+  id.model = "HLM-B";
+  assert_string_equal(run_name(id).c_str(), "lanes_case2_HLM-B");
+  id.lanes = 6;
+  id.lane_width = 3.75;
+  assert_string_equal(run_name(id).c_str(), "lanes_case2_6x3.75_HLM-B");
+  assert_string_equal(validate(id).c_str(), "");
+  id.lanes = 1;
+  assert_string_equal(validate(id).c_str(), "--lanes must be 2..8 for lanes");
+  id.lanes = 9;
+  assert_string_equal(validate(id).c_str(), "--lanes must be 2..8 for lanes");
+  id.lanes = 0;
+  id.lane_width = 2.4;
+  assert_string_equal(validate(id).c_str(), "--lane-width must be in [2.5, 5] m (the lane info's check row)");
+  id.set = ScenarioSet::kHighway;
+  id.case_no = 1;
+  id.lane_width = 0.0;
+  id.lanes = 2;
+  assert_string_equal(validate(id).c_str(), "--lanes must be 3..8 for highway");
+}
+
 void test_five_lanes_of_3_5_m_change_left_and_right(void**) {
   check_n_lanes(5, 3.5);
 }
@@ -256,6 +281,7 @@ int main() {
       cmocka_unit_test(test_three_lanes_change_left_then_keep_right),
       cmocka_unit_test(test_three_lanes_without_keep_right_stay_left),
       cmocka_unit_test(test_highway_waits_for_the_faster_car_passes_the_truck_and_returns),
+      cmocka_unit_test(test_a_scene_of_its_own_lanes_is_named_and_checked),
       cmocka_unit_test(test_five_lanes_of_3_5_m_change_left_and_right),
       cmocka_unit_test(test_eight_lanes_of_3_0_m_change_left_and_right),
   };
