@@ -33,6 +33,10 @@
 // reaches into the target lane and at the horizon's end, and that cell is feasible (no overlap,
 // the trigger quiet). A row without room is excluded; the lane-change rule (job_search) changes
 // lanes only when some row has room.
+// The time-gap rule (docs/model.md, "Decision rules"; every lane-keeping row above -follow_decel): a
+// row is out when at the horizon's end, the origin-lane leader still ahead in the host's lane, it
+// leaves less than gap_min + follow_time_gap v and its closing speed does not bring the gap back to
+// that within follow_restore_time (gap_rule.hpp keeps_time_gap).
 // The pass bound (docs/model.md, "Decision rules"; a change in progress, its rows of a_x above
 // -pass_decel, a leader that is itself held back): a row is out when, at a sample where the host is behind
 // the origin-lane leader and its yawed rectangle within pass_clearance of the leader's sideways, the host
@@ -561,6 +565,8 @@ bool GameSolver::host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax) {
   // change lanes itself.
   const bool pass_bound =
       alpha != 0 && sit_.alpha_fixed && sit_.leader_may_change && check_lead && ax > -p_.pass_decel;
+  // The time-gap rule's scope: a lane-keeping row above -follow_decel behind a leader.
+  const bool time_gap = alpha == 0 && check_lead && ax > -p_.follow_decel;
   uint8_t gap_samples = 0;
   bool clear = true, meets_leader = false, on_road = true;
   PassCheck lead_pass(sit_.leader.x - h.x, lx), nv_lead_pass(sit_.nv_leader.x - h.x, nx);
@@ -588,6 +594,14 @@ bool GameSolver::host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax) {
         clear = false;  // the target-lane leader ahead: the host is the rear vehicle
       }
     }
+  }
+  // The time-gap rule at the horizon's end, while the leader is still ahead in the host's lane.
+  const int last = kHorizonSamples - 1;
+  if (time_gap && leader_.x[last] > hr.x[last] &&
+      abs(leader_.y[last] - hr.y[last]) < ly + host_ext_[r][last] &&
+      !keeps_time_gap(p_, leader_.x[last] - hr.x[last] - (lx - p_.overlap_margin_x), hr.v[last],
+                      leader_.v[last])) {
+    clear = false;  // it would follow inside the time gap and not open it
   }
   // No swerve past the leader (free choice): a change row faster than one that meets the origin-lane
   // leader passes it only by moving over sooner, which is the predictor's lateral speed growing with

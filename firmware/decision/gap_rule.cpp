@@ -27,6 +27,13 @@ MetersPerSecond safe_speed(const Params& p, Meters gap, MetersPerSecond v_front)
   return div<MetersPerSecond>(c.mul_int(2), p.gap_t_react + root);
 }
 
+bool keeps_time_gap(const Params& p, Meters gap, MetersPerSecond v_rear, MetersPerSecond v_front) {
+  const MetersPerSecond vr = max(v_rear, MetersPerSecond::zero());
+  const MetersPerSecond vf = max(v_front, MetersPerSecond::zero());
+  // Gaps within the game's +-8192 m and speeds <= 40 m/s: every term stays inside Q16.
+  return gap + (vf - vr) * p.follow_restore_time >= p.gap_min + vr * p.follow_time_gap;
+}
+
 bool gap_safe(const Params& p, Meters x_a, MetersPerSecond v_a, Meters x_b, MetersPerSecond v_b,
               Meters half_lengths) {
   if (x_a <= x_b) {

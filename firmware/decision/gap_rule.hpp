@@ -17,6 +17,12 @@ Meters safe_gap(const Params& p, MetersPerSecond v_rear, MetersPerSecond v_front
 // Once a solve: built for size.
 [[gnu::cold]] MetersPerSecond safe_speed(const Params& p, Meters gap, MetersPerSecond v_front);
 
+// The time-gap rule (docs/model.md, "Decision rules"): a follower at bumper gap `gap` and speed v_rear
+// behind a leader at v_front keeps its time gap when gap + (v_front - v_rear) follow_restore_time >=
+// gap_min + follow_time_gap v_rear (inside the time gap it is opening fast enough), speeds below 0
+// taken as 0.
+bool keeps_time_gap(const Params& p, Meters gap, MetersPerSecond v_rear, MetersPerSecond v_front);
+
 // Two vehicles of one lane at centre positions x_a, x_b with their speeds and the sum of their
 // half lengths: true when the one behind has its safe gap to the one ahead.
 bool gap_safe(const Params& p, Meters x_a, MetersPerSecond v_a, Meters x_b, MetersPerSecond v_b,

@@ -110,6 +110,12 @@ struct Params {
   Q16 gap_inv_2b_rear;   // 1 / (2 gap_rear_decel), s^2/m
   Q16 gap_inv_2b_front;  // 1 / (2 gap_front_decel), s^2/m
   Meters gap_min;
+  // The time-gap rule (docs/model.md, "Decision rules"): a lane-keeping row above -follow_decel leaves
+  // gap_min + follow_time_gap v behind the leader at the horizon's end, or closes the rest within
+  // follow_restore_time at its closing speed there.
+  Seconds follow_time_gap;
+  Seconds follow_restore_time;
+  MetersPerSecond2 follow_decel;
   // The lane-change reason (docs/model.md, "Decision rules"): a leader at or below v_max - lc_reason_dv
   // within (v_max - v_leader) * lc_reason_time + v_leader * lc_reason_headway of bumper gap.
   MetersPerSecond lc_reason_dv;
@@ -136,6 +142,8 @@ enum class ParamsCheck : uint8_t {
   kSafetyRules,  // a negative margin or pass_clearance, abort_decel outside [0.5, 10], abort_t_react
                  // outside [0, 5]
   kGapRule,      // gap_t_react outside [0, 5], a gap deceleration outside [0.5, 10], a negative gap_min,
+                 // follow_time_gap outside [0, 5], follow_restore_time outside [0, 10], follow_decel
+                 // outside [0, abort_decel],
                  // lc_reason_dv outside [0, v_max], lc_reason_time or lc_hold_time outside [0, 60],
                  // lc_reason_headway outside [0, lc_reason_time), keep_right not 0 or 1
 };
@@ -167,7 +175,9 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
     return ParamsCheck::kSafetyRules;
   }
   if (d.gap_t_react < 0.0 || d.gap_t_react > 5.0 || d.gap_rear_decel < 0.5 || d.gap_rear_decel > 10.0 ||
-      d.gap_front_decel < 0.5 || d.gap_front_decel > 10.0 || d.gap_min < 0.0 || d.lc_reason_dv < 0.0 ||
+      d.gap_front_decel < 0.5 || d.gap_front_decel > 10.0 || d.gap_min < 0.0 || d.follow_time_gap < 0.0 ||
+      d.follow_time_gap > 5.0 || d.follow_restore_time < 0.0 || d.follow_restore_time > 10.0 ||
+      d.follow_decel < 0.0 || d.follow_decel > d.abort_decel || d.lc_reason_dv < 0.0 ||
       d.lc_reason_dv > r.v_max || d.lc_reason_time < 0.0 || d.lc_reason_time > 60.0 ||
       d.lc_reason_headway < 0.0 || d.lc_reason_headway >= d.lc_reason_time || d.lc_hold_time < 0.0 ||
       d.lc_hold_time > 60.0 || (d.keep_right != 0.0 && d.keep_right != 1.0)) {
@@ -227,6 +237,9 @@ constexpr Params make_params(const params::Model& m) {
   p.gap_inv_2b_rear = Q16::from_double(0.5 / d.gap_rear_decel);
   p.gap_inv_2b_front = Q16::from_double(0.5 / d.gap_front_decel);
   p.gap_min = Meters::from_double(d.gap_min);
+  p.follow_time_gap = Seconds::from_double(d.follow_time_gap);
+  p.follow_restore_time = Seconds::from_double(d.follow_restore_time);
+  p.follow_decel = MetersPerSecond2::from_double(d.follow_decel);
   p.lc_reason_dv = MetersPerSecond::from_double(d.lc_reason_dv);
   p.lc_reason_time = Seconds::from_double(d.lc_reason_time);
   p.lc_reason_headway = Seconds::from_double(d.lc_reason_headway);

@@ -127,7 +127,16 @@ constexpr hlad::params::Model hand_model() {
   m.k_c = 0.0;
   return m;
 }
-constexpr d::Params kHand = d::make_params(hand_model());
+// Case 1's lane-keeping row (a_x = 0, 10.5 m behind a 5 m/s leader at the horizon's end) is inside
+// the time gap and closing, so the time-gap rule ("Decision rules") excludes it and its cost is not
+// evaluated: the rule is off here (no row above -0 m/s^2 is bound), as the paper's cost has no such
+// rule; test_time_gap_rule_* and test_motorway_following_* test it.
+constexpr d::Params hand_params() {
+  d::Params p = d::make_params(hand_model());
+  p.follow_decel = hlad::MetersPerSecond2::zero();
+  return p;
+}
+constexpr d::Params kHand = hand_params();
 
 static void test_cost_matches_hand_computed_values(void**) {
   // 1) Lane keeping behind a slower leader: host (0,-3) 10 m/s, a_x = 0, straight (at the lane
@@ -346,6 +355,69 @@ static void test_safe_gap_matches_hand_numbers_and_reference(void**) {
 }
 
 // The speed a lane-keeping row heads for behind its leader (docs/model.md, "Game", "Safe-gap rule"):
+// The time-gap rule (docs/model.md, "Decision rules"): gap + (v_f - v_r) 3 s >= 2 m + 1.0 s v_r.
+// Hand numbers: 31.1 m at 29 behind 29 m/s keeps it (31 needed), 30.9 does not; 3 m at 30 behind
+// 29: 3 - 3 = 0 < 32, out; 20 m at 20 behind 25 (inside the time gap, opening at 5 m/s): 20 + 15 = 35
+// >= 22, in; a stopped host keeps it at gap_min. Firmware and reference agree over a grid.
+static void test_time_gap_rule_matches_hand_numbers_and_reference(void**) {
+  const auto keeps = [](double gap, double vr, double vf) {
+    return d::keeps_time_gap(kA, Meters::from_double(gap), MetersPerSecond::from_double(vr),
+                             MetersPerSecond::from_double(vf));
+  };
+  assert_true(keeps(31.1, 29, 29));
+  assert_false(keeps(30.9, 29, 29));
+  assert_false(keeps(3, 30, 29));
+  assert_true(keeps(20, 20, 25));
+  assert_true(keeps(2.0, 0, 0));
+  assert_false(keeps(1.9, 0, 0));
+  const rd::P rp{hlad::params::kHlmA};
+  int agree = 0, total = 0;
+  for (double gap = 0.25; gap < 80; gap += 1.5) {
+    for (double vr = 0; vr <= 36; vr += 1.25) {
+      for (double vf = 0; vf <= 36; vf += 1.75) {
+        const double slack = gap + (vf - vr) * 3.0 - 2.0 - vr;  // the hand formula, 0 on the boundary
+        if (std::fabs(slack) < 1e-3) continue;
+        ++total;
+        agree +=
+            keeps(gap, vr, vf) == rd::keeps_time_gap(rp, gap, vr, vf) && keeps(gap, vr, vf) == (slack > 0);
+      }
+    }
+  }
+  std::printf("time-gap rule: firmware = reference = hand formula in %d of %d states\n", agree, total);
+  assert_int_equal(agree, total);
+}
+
+namespace {
+constexpr double kMotorwayLimit = 33.33;  // m/s, the motorway's speed limit
+}  // namespace
+
+// Lane keeping at motorway speed (docs/model.md, "Decision rules", the time-gap rule): the host at
+// 30 m/s 3-10 m behind a car at 29 m/s, lane keeping only (no side), brakes, at most at
+// follow_decel, in firmware and reference alike (60 m behind: printed, the rule does not bind).
+static void test_motorway_following_inside_the_time_gap_brakes(void**) {
+  const double decel = hlad::params::kDecision.follow_decel;
+  for (const d::Params* p : {&kA, &kB}) {
+    rd::P rp{p == &kA ? hlad::params::kHlmA : hlad::params::kHlmB};
+    rp.r.v_max = kMotorwayLimit;
+    g_solver.configure(*p);
+    g_solver.set_speed_limit(MetersPerSecond::from_double(kMotorwayLimit));
+    for (const double gap : {3.0, 6.0, 10.0, 60.0}) {
+      d::Situation s = situation(car(0, -3, 30), car(4.5 + gap, -3, 29), none(), none());
+      s.alpha_side = 0;
+      const d::GameResult fr = g_solver.solve(s);
+      const rd::Game rg = rd::solve(rp, rsit(s));
+      std::printf("%s host 30 m/s, leader 29 m/s %.0f m ahead: a_x %.1f (reference %.1f)\n",
+                  p == &kA ? "HLM-A" : "HLM-B", gap, fr.hv_ax.to_double(), rg.res.hv_ax);
+      assert_int_equal(fr.alpha, 0);
+      HLAD_ASSERT_NEAR(fr.hv_ax.to_double(), rg.res.hv_ax, 1e-9);
+      if (gap < 30) {  // 60 m: outside the time gap, the paper's cost alone chooses
+        assert_true(fr.hv_ax.to_double() < 0.0);
+        assert_true(fr.hv_ax.to_double() >= -decel);
+      }
+    }
+  }
+}
+
 // safe_speed solves v t + v^2/8 = gap - 2 + v_f^2/8 (t_react 1 s, both decelerations 4, gap_min 2).
 // Hand numbers: gap 12 behind 10 m/s: v + v^2/8 = 22.5, v = 10; gap 2 behind 16 m/s: v + v^2/8 = 32,
 // v = 4 (sqrt(17) - 1) = 12.49; gap 1.5 behind a stopped car: none (0).
@@ -610,6 +682,52 @@ static void test_state_machine_start_keep_abort_complete(void**) {
   set_inputs(-100, -3, 12);
   o = run_cycles(30);
   assert_int_equal(o.lc_state, 0);
+}
+
+// Car following at motorway speed in closed loop (docs/model.md, "Decision rules", the time-gap
+// rule): the decider at 100 Hz on a point mass whose acceleration follows the command with the
+// simulated powertrain's 0.25 s lag, lane changes inhibited, the speed limit 33.33 m/s; the host at
+// 30 m/s 3, 6 and 10 m behind a car holding 29 m/s. Within 25 s the time gap reaches follow_time_gap
+// (less 0.05 s) and stays there, the commanded braking is never harder than follow_decel, and the
+// gap never falls below gap_min / 2 (no contact).
+static void test_motorway_following_opens_the_time_gap_in_closed_loop(void**) {
+  const double t_gap = hlad::params::kDecision.follow_time_gap, decel = hlad::params::kDecision.follow_decel;
+  const double gap_min = hlad::params::kDecision.gap_min;
+  for (const d::Params* p : {&kA, &kB}) {
+    for (const double gap0 : {3.0, 6.0, 10.0}) {
+      g_dec.configure(*p);
+      g_in = d::Inputs{};
+      g_in.ego_kappa = Q16::from_double(0.5);
+      g_in.speed_limit = MetersPerSecond::from_double(kMotorwayLimit);
+      g_in.lane_change_inhibited = true;
+      for (auto& o : g_in.objects) o = none();
+      const double dt = 0.01, v_lead = 29.0;
+      double x = 0, v = 30, a = 0, x_lead = 4.5 + gap0;
+      double min_gap = gap0, min_ax = 0, reached = -1, after_min = 1e9;
+      for (int k = 0; k < 6000; ++k) {  // 60 s
+        g_in.objects[0] = car(x_lead, -3, v_lead);
+        set_inputs(x, -3, v);
+        const d::Outputs o = g_dec.step(g_in);
+        min_ax = std::min(min_ax, o.a_x.to_double());
+        a += (o.a_x.to_double() - a) * dt / 0.25;
+        v = std::max(0.0, v + a * dt);
+        x += v * dt;
+        x_lead += v_lead * dt;
+        const double gap = x_lead - x - 4.5, tg = gap / std::max(v, 0.1);
+        min_gap = std::min(min_gap, gap);
+        if (reached < 0 && tg >= t_gap - 0.05) reached = (k + 1) * dt;
+        if (reached >= 0) after_min = std::min(after_min, tg);
+      }
+      std::printf(
+          "%s host 30 m/s %.0f m behind 29 m/s: time gap %.2f s reached after %.1f s, then >= %.2f s; "
+          "min gap %.2f m, strongest command %.2f m/s^2\n",
+          p == &kA ? "HLM-A" : "HLM-B", gap0, t_gap - 0.05, reached, after_min, min_gap, min_ax);
+      assert_true(reached >= 0 && reached <= 25.0);
+      assert_true(after_min >= t_gap - 0.05);
+      assert_true(min_ax >= -decel);
+      assert_true(min_gap >= gap_min / 2);
+    }
+  }
 }
 
 // After a completed change no new one starts for lc_hold_time (3 s = 300 cycles), even with a
@@ -1097,6 +1215,8 @@ int main() {
       cmocka_unit_test(test_fixed_game_agrees_with_double_game_with_lateral_speeds),
       cmocka_unit_test(test_game_changes_lane_behind_slow_leader_with_free_target_lane),
       cmocka_unit_test(test_safe_gap_matches_hand_numbers_and_reference),
+      cmocka_unit_test(test_time_gap_rule_matches_hand_numbers_and_reference),
+      cmocka_unit_test(test_motorway_following_inside_the_time_gap_brakes),
       cmocka_unit_test(test_safe_speed_matches_hand_numbers_and_reference),
       cmocka_unit_test(test_lane_keeping_heads_for_the_leaders_speed),
       cmocka_unit_test(test_lane_change_reason_matches_hand_numbers_and_reference),
@@ -1107,6 +1227,7 @@ int main() {
       cmocka_unit_test(test_game_is_invariant_to_a_shift_along_x),
       cmocka_unit_test(test_solver_finishes_within_ten_slices),
       cmocka_unit_test(test_state_machine_start_keep_abort_complete),
+      cmocka_unit_test(test_motorway_following_opens_the_time_gap_in_closed_loop),
       cmocka_unit_test(test_no_new_change_within_the_hold_time_after_one_completes),
       cmocka_unit_test(test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead),
       cmocka_unit_test(test_scene_places_a_vehicle_by_where_its_footprint_is_going),

@@ -1,5 +1,5 @@
 // The lane-change decision over the situation space (docs/model.md, "Decision rules", "Safe-gap
-// rule"): four properties over dense grids of scenes, for each model, on the fixed-point firmware
+// rule"): five properties over dense grids of scenes, for each model, on the fixed-point firmware
 // (GameSolver on the situation interpret_scene makes) and on the double reference
 // (tests/reference/decision_reference.hpp, its own roles), for changes to the left (the host in
 // the right lane) and their mirror image, changes to the right (the host in the left lane):
@@ -13,7 +13,10 @@
 //      leader-avoidance boundary (no room only because every change row that the NV allows meets
 //      the leader) and leader-bound braking (the chosen a_x is the largest the leader leaves);
 //   4. safety: the chosen cell, predicted again in double, overlaps no vehicle (margins less
-//      5 cm); where nothing is feasible, nothing is (checked by the oracle).
+//      5 cm); where nothing is feasible, nothing is (checked by the oracle);
+//   5. the time gap: a lane-keeping choice is never a row the time-gap rule excludes, and inside
+//      the time gap while the gap is not opening the host brakes (the bound the rule puts on a_x
+//      moves with the scene, so property 3 holds across it with no exception).
 // The oracle of properties 1-3 is this file's own evaluation of the documented rules in double
 // (reference primitives: the vehicle model and predictor, the field, the safe gap), with a
 // tolerance band: a scene whose rule outcome flips within +-2 cm, 0.01 m/s or 1 % of the trigger
@@ -211,6 +214,7 @@ struct Rules {
   bool room_without_leader = false;     // the same with the origin-lane leader ignored
   bool change_m4_meets_leader = false;  // even the change braking at -4 meets the leader
   bool meets_leader[2][rd::kAx] = {};   // [alpha 0 / change][a_x]
+  bool time_gap_out[rd::kAx] = {};      // the lane-keeping row of a_x is out by the time-gap rule
 };
 
 // The leader enters the host's cost (its bumper gap within the reason's range), so a lane-keeping row
@@ -266,6 +270,15 @@ Rules rules(const rd::P& p, const Scene& s, double sign) {
         }
       }
       o.meets_leader[alpha][k] = meets;
+      // The time-gap rule (lane keeping above -follow_decel): at the horizon's end the gap, plus what
+      // the closing speed there opens within follow_restore_time, at least gap_min + follow_time_gap v.
+      if (alpha == 0 && s.leader && rd::ax_of(k) > -p.d.follow_decel) {
+        const int e = rd::kN - 1;
+        const double vr = std::max(h.v[e], 0.0);
+        const double slack = lt.x[e] - h.x[e] - kLen + (lt.v[e] - vr) * p.d.follow_restore_time -
+                             p.d.gap_min - p.d.follow_time_gap * vr;
+        o.time_gap_out[k] = lt.x[e] > h.x[e] && slack < -sign * kEpsD;
+      }
       if (alpha == 0) continue;
       if (k == 0) o.change_m4_meets_leader = meets;
       const bool row = road && nv_ok && !fires_now;
@@ -284,6 +297,7 @@ struct Counts {
   long p3_lines = 0, p3_alpha_bad = 0, p3_ax_bad = 0, p3_leader_boundary = 0, p3_leader_bound = 0;
   long p3_refined = 0;
   long p4_cells = 0, p4_unavoidable = 0, p4_bad = 0;
+  long p5_cells = 0, p5_inside = 0, p5_bad = 0;
   int printed = 0;
 };
 
@@ -391,6 +405,20 @@ Counts check_model(const rd::P& rp, const char* label, Decide& decide) {
           ++c.p1_band;
         }
         check_cell(rp, s, out[k], loose[k], &c);
+        // Property 5, the time gap: a lane-keeping choice is never a row the time-gap rule excludes,
+        // and inside the time gap now (gap_min + follow_time_gap v_host) while not opening (the host
+        // at least as fast as the leader), it brakes.
+        if (out[k].alpha == 0 && out[k].kind != 0 && s.leader) {
+          ++c.p5_cells;
+          const int row = static_cast<int>(std::lround((out[k].ax + 4.0) * 2.0));
+          const bool inside = s.lg < rp.d.gap_min + rp.d.follow_time_gap * s.vh - kEpsD && s.vh >= s.lv;
+          c.p5_inside += inside;
+          if (strict[k].time_gap_out[row] || (inside && out[k].ax >= 0.0)) {
+            ++c.p5_bad;
+            report(&c, "5 (lane keeping holds a time gap below the floor)",
+                   describe(s) + " -> a_x " + std::to_string(out[k].ax));
+          }
+        }
       }
     }
     // The sweep lines: rows (x varies) and columns (y varies).
@@ -470,10 +498,13 @@ Counts check_model(const rd::P& rp, const char* label, Decide& decide) {
       "boundaries: %ld alpha changes at the leader-avoidance boundary, %ld a_x jumps of leader-bound "
       "braking; %ld scenes between cells to refine steep a_x transitions\n"
       "  property 4: %ld chosen cells, %ld overlap; %ld with nothing feasible (every lane-keeping row "
-      "meets the leader)\n",
+      "meets the leader)\n"
+      "  property 5: %ld lane-keeping choices behind a leader, %ld of them inside the time gap and not "
+      "opening, %ld violations\n",
       label, c.scenes, grid().size(), c.p3_lines, c.p1_change, c.p1_brake, c.p1_band, c.p1_bad, c.p2_pairs,
       c.p2_bad, c.p2_no_room, c.p2_band, c.p3_lines, c.p3_alpha_bad, c.p3_ax_bad, c.p3_leader_boundary,
-      c.p3_leader_bound, c.p3_refined, c.p4_cells, c.p4_bad, c.p4_unavoidable);
+      c.p3_leader_bound, c.p3_refined, c.p4_cells, c.p4_bad, c.p4_unavoidable, c.p5_cells, c.p5_inside,
+      c.p5_bad);
   return c;
 }
 
@@ -504,6 +535,8 @@ void check_all(const hlad::params::Model& m, bool on_firmware, const Side& side 
   assert_int_equal(c.p3_alpha_bad, 0);
   assert_int_equal(c.p3_ax_bad, 0);
   assert_int_equal(c.p4_bad, 0);
+  assert_true(c.p5_inside > 100);
+  assert_int_equal(c.p5_bad, 0);
 }
 
 }  // namespace

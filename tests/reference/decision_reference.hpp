@@ -241,6 +241,13 @@ inline double safe_speed(const P& p, double gap, double v_front) {
   if (c <= 0) return 0.0;
   return (-t + std::sqrt(t * t + 4 * a * c)) / (2 * a);
 }
+// The time-gap rule (docs/model.md, "Decision rules"): a follower at bumper gap `gap` keeps its time
+// gap when the gap, plus what its closing speed opens within follow_restore_time, is at least
+// gap_min + follow_time_gap v_rear.
+inline bool keeps_time_gap(const P& p, double gap, double v_rear, double v_front) {
+  const double vr = std::max(v_rear, 0.0), vf = std::max(v_front, 0.0);
+  return gap + (vf - vr) * p.d.follow_restore_time >= p.d.gap_min + p.d.follow_time_gap * vr;
+}
 // The speed a host row heads for (docs/model.md, "Game"): a lane-keeping row that accelerates while
 // the leader is in its cost (leader_counts) stops at the leader's speed, at most the speed that keeps
 // the safe gap behind the leader now and at least the host's own; every other row at v_max.
@@ -444,6 +451,16 @@ inline Game solve(const P& p, const Situation& s) {
       }
     g.meets_leader[r] = meets_leader;
     if (meets_leader) ok = false;
+    // The time-gap rule: a lane-keeping row above -follow_decel, at the horizon's end with the leader
+    // still ahead in the host's lane, keeps its time gap or opens towards it fast enough.
+    if (ok && alpha == 0 && s.leader.valid && a > -p.d.follow_decel) {
+      const int e = kN - 1;
+      const double bumper = lead.x[e] - ht.x[e] - (s.host.length + s.leader.length) / 2;
+      if (lead.x[e] > ht.x[e] &&
+          std::fabs(lead.y[e] - ht.y[e]) < reach(e) + s.leader.width / 2 + p.d.overlap_margin_y &&
+          !keeps_time_gap(p, bumper, ht.v[e], lead.v[e]))
+        ok = false;
+    }
     // No swerve past the leader: in a free choice, a lane-change row faster than one that meets the
     // origin-lane leader is out as well.
     if (gap_rule) {
