@@ -565,8 +565,6 @@ bool GameSolver::host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax) {
   // change lanes itself.
   const bool pass_bound =
       alpha != 0 && sit_.alpha_fixed && sit_.leader_may_change && check_lead && ax > -p_.pass_decel;
-  // The time-gap rule's scope: a lane-keeping row above -follow_decel behind a leader.
-  const bool time_gap = alpha == 0 && check_lead && ax > -p_.follow_decel;
   uint8_t gap_samples = 0;
   bool clear = true, meets_leader = false, on_road = true;
   PassCheck lead_pass(sit_.leader.x - h.x, lx), nv_lead_pass(sit_.nv_leader.x - h.x, nx);
@@ -595,12 +593,7 @@ bool GameSolver::host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax) {
       }
     }
   }
-  // The time-gap rule at the horizon's end, while the leader is still ahead in the host's lane.
-  const int last = kHorizonSamples - 1;
-  if (time_gap && leader_.x[last] > hr.x[last] &&
-      abs(leader_.y[last] - hr.y[last]) < ly + host_ext_[r][last] &&
-      !keeps_time_gap(p_, leader_.x[last] - hr.x[last] - (lx - p_.overlap_margin_x), hr.v[last],
-                      leader_.v[last])) {
+  if (alpha == 0 && check_lead && ax > -p_.follow_decel && !time_gap_holds(r)) {
     clear = false;  // it would follow inside the time gap and not open it
   }
   // No swerve past the leader (free choice): a change row faster than one that meets the origin-lane
@@ -624,6 +617,19 @@ bool GameSolver::pass_bound_holds(int r, int i) const {
       (width_of(p_, h) + width_of(p_, sit_.leader)).div_int(2) + host_ext_[r][i] + p_.pass_clearance;
   return gap < Meters::zero() || abs(leader_.y[i] - hr.y[i]) >= reach ||
          stop_check(p_, gap, hr.v[i] - leader_.v[i]);
+}
+
+// The time-gap rule at row r's horizon end, while the leader is still ahead in the host's lane.
+bool GameSolver::time_gap_holds(int r) const {
+  const VehicleObs& h = sit_.host;
+  const Track& hr = host_[r];
+  const int i = kHorizonSamples - 1;
+  const Meters dx = leader_.x[i] - hr.x[i];
+  if (dx <= Meters::zero() || abs(leader_.y[i] - hr.y[i]) >= window_y(p_, h, sit_.leader) + host_ext_[r][i]) {
+    return true;
+  }
+  const Meters gap = dx - (length_of(p_, h) + length_of(p_, sit_.leader)).div_int(2);
+  return keeps_time_gap(p_, gap, hr.v[i], leader_.v[i]);
 }
 
 // Eq. 25 along the prediction at one sample (dx, dv raw Q16, the NV minus the host; dx2, dy2 the

@@ -270,6 +270,8 @@ class GameSolver {
   bool host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax);
   // Only a change in progress past a leader that may change lanes: built for size.
   [[gnu::cold]] bool pass_bound_holds(int r, int i) const;
+  // The time-gap rule on a lane-keeping row (13 calls a solve): built for size.
+  [[gnu::cold]] bool time_gap_holds(int r) const;
   int64_t host_sample_cost(int8_t alpha, int64_t comfort, const vehicle::State& st, int i) const;
   bool trigger_fires(uint32_t dx2, uint32_t dy2, int32_t dx, int32_t dv) const;
   // The solution (equilibrium.cpp): the Nash equilibrium, else the security strategy, else braking.

@@ -30,8 +30,9 @@ MetersPerSecond safe_speed(const Params& p, Meters gap, MetersPerSecond v_front)
 bool keeps_time_gap(const Params& p, Meters gap, MetersPerSecond v_rear, MetersPerSecond v_front) {
   const MetersPerSecond vr = max(v_rear, MetersPerSecond::zero());
   const MetersPerSecond vf = max(v_front, MetersPerSecond::zero());
-  // Gaps within the game's +-8192 m and speeds <= 40 m/s: every term stays inside Q16.
-  return gap + (vf - vr) * p.follow_restore_time >= p.gap_min + vr * p.follow_time_gap;
+  // gap + (v_f - v_r) T >= gap_min + t_gap v_r with one product less; gaps within the game's +-8192 m
+  // and speeds <= 40 m/s keep every term inside Q16.
+  return gap + vf * p.follow_restore_time >= p.gap_min + vr * (p.follow_restore_time + p.follow_time_gap);
 }
 
 bool gap_safe(const Params& p, Meters x_a, MetersPerSecond v_a, Meters x_b, MetersPerSecond v_b,

@@ -21,7 +21,9 @@ Meters safe_gap(const Params& p, MetersPerSecond v_rear, MetersPerSecond v_front
 // behind a leader at v_front keeps its time gap when gap + (v_front - v_rear) follow_restore_time >=
 // gap_min + follow_time_gap v_rear (inside the time gap it is opening fast enough), speeds below 0
 // taken as 0.
-bool keeps_time_gap(const Params& p, Meters gap, MetersPerSecond v_rear, MetersPerSecond v_front);
+// At most 13 calls a solve: built for size.
+[[gnu::cold]] bool keeps_time_gap(const Params& p, Meters gap, MetersPerSecond v_rear,
+                                  MetersPerSecond v_front);
 
 // Two vehicles of one lane at centre positions x_a, x_b with their speeds and the sum of their
 // half lengths: true when the one behind has its safe gap to the one ahead.
