@@ -33,6 +33,10 @@
 // reaches into the target lane and at the horizon's end, and that cell is feasible (no overlap,
 // the trigger quiet). A row without room is excluded; the lane-change rule (job_search) changes
 // lanes only when some row has room.
+// The time-gap rule (docs/model.md, "Decision rules"; every lane-keeping row above -follow_decel): a
+// row is out when at the horizon's end, the origin-lane leader still ahead in the host's lane, it
+// leaves less than gap_min + follow_time_gap v and its closing speed does not bring the gap back to
+// that within follow_restore_time (gap_rule.hpp keeps_time_gap).
 // The pass bound (docs/model.md, "Decision rules"; a change in progress, its rows of a_x above
 // -pass_decel, a leader that is itself held back): a row is out when, at a sample where the host is behind
 // the origin-lane leader and its yawed rectangle within pass_clearance of the leader's sideways, the host
@@ -589,6 +593,9 @@ bool GameSolver::host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax) {
       }
     }
   }
+  if (alpha == 0 && check_lead && ax > -p_.follow_decel && !time_gap_holds(r)) {
+    clear = false;  // it would follow inside the time gap and not open it
+  }
   // No swerve past the leader (free choice): a change row faster than one that meets the origin-lane
   // leader passes it only by moving over sooner, which is the predictor's lateral speed growing with
   // v, not a driver's way; it is out too (rows run in order of a_x).
@@ -610,6 +617,19 @@ bool GameSolver::pass_bound_holds(int r, int i) const {
       (width_of(p_, h) + width_of(p_, sit_.leader)).div_int(2) + host_ext_[r][i] + p_.pass_clearance;
   return gap < Meters::zero() || abs(leader_.y[i] - hr.y[i]) >= reach ||
          stop_check(p_, gap, hr.v[i] - leader_.v[i]);
+}
+
+// The time-gap rule at row r's horizon end, while the leader is still ahead in the host's lane.
+bool GameSolver::time_gap_holds(int r) const {
+  const VehicleObs& h = sit_.host;
+  const Track& hr = host_[r];
+  const int i = kHorizonSamples - 1;
+  const Meters dx = leader_.x[i] - hr.x[i];
+  if (dx <= Meters::zero() || abs(leader_.y[i] - hr.y[i]) >= window_y(p_, h, sit_.leader) + host_ext_[r][i]) {
+    return true;
+  }
+  const Meters gap = dx - (length_of(p_, h) + length_of(p_, sit_.leader)).div_int(2);
+  return keeps_time_gap(p_, gap, hr.v[i], leader_.v[i]);
 }
 
 // Eq. 25 along the prediction at one sample (dx, dv raw Q16, the NV minus the host; dx2, dy2 the
