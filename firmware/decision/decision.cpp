@@ -177,6 +177,7 @@ Situation Decider::build_situation(const Inputs& in, const Scene& sc, int ref_la
   const SideScene& ss = side.side < 0 ? sc.left : sc.right;
   s.neighbour = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_index);
   s.nv_leader = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_leader_index);
+  s.lane_pace = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.pace_index);
   s.y_lane = lane_centre(params_, ref_lane);
   s.alpha_side = side.side;
   s.return_right = side.return_right && state_ == LcState::kLaneKeeping;

@@ -116,13 +116,14 @@ void GameSolver::start(const Situation& s) {
   sit_.leader.x = rel(s.leader.x);
   sit_.neighbour.x = rel(s.neighbour.x);
   sit_.nv_leader.x = rel(s.nv_leader.x);
+  sit_.lane_pace.x = rel(s.lane_pace.x);
   sit_.host.x = Meters::zero();
   nv_present_ = s.neighbour.valid && s.alpha_side != 0;
   free_choice_ = !s.alpha_fixed;
-  // The reason: the leader holds the host back and the target lane gains lc_reason_dv on it (its first
-  // vehicle ahead, the NV's leader, is not as slow), or the keep-right return.
+  // The reason: the leader holds the host back and the target lane gains lc_reason_dv on it (its
+  // first vehicle ahead, the NV's leader, and its pace are not as slow), or the keep-right return.
   const MetersPerSecond v_lead = max(sit_.leader.v_x, MetersPerSecond::zero());
-  const bool gains = lane_offer(p_, sit_.host, sit_.nv_leader) - v_lead >= p_.lc_reason_dv;
+  const bool gains = lane_offer(p_, sit_.host, sit_.nv_leader, sit_.lane_pace) - v_lead >= p_.lc_reason_dv;
   reason_ = free_choice_ && s.alpha_side != 0 &&
             (s.return_right || (leader_holds_back(p_, sit_.host, sit_.leader) && gains));
   leader_counts_ = leader_in_range(p_, sit_.host, sit_.leader);

@@ -28,10 +28,40 @@ int8_t find_leader(const vehicle::State& ego, int ref_lane, const VehicleObs (&o
   return leader;
 }
 
+// The slowest vehicle in `lane` ahead of its first vehicle `first` within the reason's range of
+// the host: the lane's pace (a car slower than the first one further ahead holds the lane back).
+int8_t find_pace(const Params& p, const vehicle::State& ego, int8_t first,
+                 const VehicleObs (&objects)[kMaxObjects], const uint16_t (&lanes)[kMaxObjects], int lane) {
+  if (first < 0) {
+    return -1;
+  }
+  const VehicleObs host{true,
+                        ego.x,
+                        ego.y,
+                        ego.v_x,
+                        ego.yaw,
+                        Q16::zero(),
+                        p.default_length,
+                        p.default_width,
+                        0,
+                        MetersPerSecond::zero()};
+  int8_t pace = -1;
+  for (int i = 0; i < kMaxObjects; ++i) {  // bounded
+    if (i == first || !in_lane(lanes[i], lane) || objects[i].x <= objects[first].x ||
+        !leader_in_range(p, host, objects[i])) {
+      continue;
+    }
+    if (pace < 0 || objects[i].v_x < objects[pace].v_x) {
+      pace = static_cast<int8_t>(i);
+    }
+  }
+  return pace;
+}
+
 // The NV and its leader in `lane` (the target lane of one side).
 SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
                     const VehicleObs (&objects)[kMaxObjects], const uint16_t (&lanes)[kMaxObjects]) {
-  SideScene ss{-1, -1};
+  SideScene ss{-1, -1, -1};
   const Meters host_front = ego.x + p.default_length.div_int(2);
   int8_t lv_index = -1;                    // the target-lane leader: the nearest vehicle entirely ahead
   for (int i = 0; i < kMaxObjects; ++i) {  // bounded
@@ -50,6 +80,7 @@ SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
     // No NV: the game has one column and no Gamma_slat vehicle term; the target-lane leader
     // still enters the lane-change rows' overlap exclusion through the nv_leader slot.
     ss.nv_leader_index = lv_index;
+    ss.pace_index = find_pace(p, ego, ss.nv_leader_index, objects, lanes, lane);
     return ss;
   }
   const Meters x_nv = objects[ss.nv_index].x;
@@ -59,6 +90,7 @@ SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
       ss.nv_leader_index = static_cast<int8_t>(i);
     }
   }
+  ss.pace_index = find_pace(p, ego, ss.nv_leader_index, objects, lanes, lane);
   return ss;
 }
 
@@ -106,7 +138,7 @@ uint16_t lanes_of(const Params& p, const VehicleObs& o) {
 
 Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
                       const VehicleObs (&objects)[kMaxObjects]) {
-  Scene sc{static_cast<int8_t>(ref_lane), -1, {-1, -1}, {-1, -1}};
+  Scene sc{static_cast<int8_t>(ref_lane), -1, {-1, -1, -1}, {-1, -1, -1}};
   uint16_t lanes[kMaxObjects];
   for (int i = 0; i < kMaxObjects; ++i) {
     lanes[i] = lanes_of(p, objects[i]);
@@ -155,6 +187,11 @@ bool leader_may_change(const Params& p, int lane, const VehicleObs& leader,
 MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader) {
   return leader_in_range(p, host, lane_leader) ? clamp(lane_leader.v_x, MetersPerSecond::zero(), p.v_max)
                                                : p.v_max;
+}
+
+MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader,
+                           const VehicleObs& lane_pace) {
+  return min(lane_offer(p, host, lane_leader), lane_offer(p, host, lane_pace));
 }
 
 }  // namespace hlad::decision

@@ -19,6 +19,10 @@ struct SideScene {
   // The NV's leader (nearest ahead of the NV); with no NV, the target-lane leader (the nearest
   // vehicle entirely ahead of the host). -1: none.
   int8_t nv_leader_index;
+  // The lane's pace: the slowest target-lane vehicle ahead of that first one (nv_leader_index)
+  // within the reason's range of the host (leader_in_range); with the first one it sets the
+  // lane's offer (lane_offer). -1: none.
+  int8_t pace_index;
 };
 struct Scene {
   int8_t lane;          // reference lane index (0 = rightmost), -1 if off the lanes
@@ -64,5 +68,10 @@ bool leader_may_change(const Params& p, int lane, const VehicleObs& leader,
 // target-lane leader without an NV) when it is within the reason's range (leader_in_range), whatever
 // its speed, at most v_max; else v_max (docs/model.md, "Decision rules").
 MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader);
+// The lane's offer from its first vehicle ahead and its pace (SideScene::pace_index): the slowest
+// of the lane's vehicles within the reason's range, v_max when none is (docs/model.md, "Decision
+// rules", "The lane's offer"). An invalid pace leaves the first vehicle's offer.
+MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader,
+                           const VehicleObs& lane_pace);
 
 }  // namespace hlad::decision

@@ -25,10 +25,12 @@ SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, co
   if (leader_holds_back(p, host, leader)) {
     // A gain of lc_reason_dv, as the reason asks of the leader (a smaller one does not pay).
     const MetersPerSecond v_lead = max(leader.v_x, MetersPerSecond::zero());
-    const bool gain_left = left && lane_offer(p, host, left_lead) - v_lead >= p.lc_reason_dv;
+    const VehicleObs left_pace = pick_obs(objects, sc.left.pace_index);
+    const VehicleObs right_pace = pick_obs(objects, sc.right.pace_index);
+    const bool gain_left = left && lane_offer(p, host, left_lead, left_pace) - v_lead >= p.lc_reason_dv;
     // keep_right: no pass on the right (the rule of right-hand traffic that asks to keep right)
     const bool gain_right =
-        !p.keep_right && right && lane_offer(p, host, right_lead) - v_lead >= p.lc_reason_dv;
+        !p.keep_right && right && lane_offer(p, host, right_lead, right_pace) - v_lead >= p.lc_reason_dv;
     if (gain_left && !(gain_right && no_room_side < 0)) {
       return SideChoice{-1, false};
     }

@@ -188,6 +188,7 @@ bool free_choice_situation(const dec::Params& p, const dec::VehicleObs& host,
   out->leader = pick(scene.leader_index);
   out->neighbour = out->alpha_side != 0 ? pick(side.nv_index) : dec::VehicleObs{};
   out->nv_leader = out->alpha_side != 0 ? pick(side.nv_leader_index) : dec::VehicleObs{};
+  out->lane_pace = out->alpha_side != 0 ? pick(side.pace_index) : dec::VehicleObs{};
   out->alpha_fixed = false;
   out->fixed_alpha = 0;
   return true;

@@ -48,6 +48,7 @@ rd::Situation rsit(const d::Situation& s) {
   r.leader = rcar(s.leader);
   r.nv = rcar(s.neighbour);
   r.nv_leader = rcar(s.nv_leader);
+  r.lane_pace = rcar(s.lane_pace);
   r.y_lane = s.y_lane.to_double();
   r.alpha_side = s.alpha_side;
   r.alpha_fixed = s.alpha_fixed;
@@ -438,6 +439,53 @@ static void test_lane_change_reason_matches_hand_numbers_and_reference(void**) {
   l.x = 34.5;
   l.v = 15.7;
   HLAD_ASSERT_NEAR(rd::lane_offer(rp, h, l), 15.7, 1e-9);
+}
+
+// The lane's pace (docs/model.md, "Decision rules", "The lane's offer"): the offer is the slowest of
+// the target lane's vehicles within the reason's range, not its first one alone. Host (0, -3) at
+// 12 m/s, its leader 20 m ahead at 11.5 m/s (holds it back: range 5.17 * 8 + 11.5 * 4 = 87.4 m);
+// the left lane's first car 20 m ahead at 15 m/s (a gain of 3.5 m/s), a truck beyond it at 10 m/s:
+// within its range ((16.67 - 10) * 8 + 10 * 4 = 93.4 m) at 60 m the lane offers 10 m/s, no gain
+// (no reason); at 100 m it is out of range and the lane offers 15 m/s (a reason). A faster car
+// beyond the first never raises the offer. Firmware, side choice and double reference alike.
+static void test_lane_offer_is_the_lane_pace_within_range(void**) {
+  const rd::P rp{hlad::params::kHlmA};
+  const double v_max = kA.v_max.to_double();
+  struct Case {
+    double pace_gap, pace_v, offer;
+    bool reason;
+  };
+  const Case cases[] = {{60, 10, 10, false}, {100, 10, 15, true}, {60, 16, 15, true}, {-1, 0, 15, true}};
+  for (const Case& c : cases) {
+    d::VehicleObs objects[d::kMaxObjects] = {};
+    objects[0] = car(20 + 4.5, -3, 11.5);
+    objects[1] = car(20 + 4.5, 1, 15);
+    if (c.pace_gap > 0) objects[2] = car(c.pace_gap + 4.5, 1, c.pace_v);
+    const d::VehicleObs host = car(0, -3, 12);
+    const hlad::vehicle::State ego{host.v_x, host.yaw, host.x, host.y};
+    const d::Scene sc = d::interpret_scene(kA, ego, 0, objects);
+    assert_int_equal(sc.left.nv_leader_index, 1);
+    assert_int_equal(sc.left.pace_index, c.pace_gap > 0 && c.pace_gap < 93 ? 2 : -1);
+    const d::VehicleObs none_obs = none();
+    const d::VehicleObs pace = sc.left.pace_index >= 0 ? objects[sc.left.pace_index] : none_obs;
+    HLAD_ASSERT_NEAR(d::lane_offer(kA, host, objects[1], pace).to_double(), std::min(c.offer, v_max), 1e-3);
+    assert_int_equal(d::choose_side(kA, host, 0, sc, objects, 0).side, -1);  // two lanes: the one side
+    d::Situation s = situation(host, objects[0], none(), objects[1]);
+    s.lane_pace = pace;
+    const d::GameResult r = g_solver.solve(s);
+    assert_int_equal(r.reason, c.reason);
+    rd::Car cars[2];
+    int n = 0;
+    cars[n++] = rcar(objects[1]);
+    if (c.pace_gap > 0) cars[n++] = rcar(objects[2]);
+    const rd::Roles roles = rd::target_lane_roles(rp, rcar(host), cars, n, 1.0);
+    assert_int_equal(roles.nv_leader, 0);
+    assert_int_equal(roles.pace, c.pace_gap > 0 && c.pace_gap < 93 ? 1 : -1);
+    const rd::Game g = rd::solve(rp, rsit(s));
+    assert_int_equal(g.res.reason, c.reason);
+    HLAD_ASSERT_NEAR(rd::lane_offer(rp, rcar(host), cars[0], roles.pace >= 0 ? cars[roles.pace] : rd::Car{}),
+                     std::min(c.offer, v_max), 1e-9);
+  }
 }
 
 // No swerve past the leader (docs/model.md, "Decision rules"): in a free choice the lane-change rows
@@ -1100,6 +1148,7 @@ int main() {
       cmocka_unit_test(test_safe_speed_matches_hand_numbers_and_reference),
       cmocka_unit_test(test_lane_keeping_heads_for_the_leaders_speed),
       cmocka_unit_test(test_lane_change_reason_matches_hand_numbers_and_reference),
+      cmocka_unit_test(test_lane_offer_is_the_lane_pace_within_range),
       cmocka_unit_test(test_change_rows_clear_of_the_leader_are_the_slow_ones),
       cmocka_unit_test(test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader),
       cmocka_unit_test(test_free_road_keeps_lane_and_accelerates),

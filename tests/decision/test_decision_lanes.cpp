@@ -355,12 +355,15 @@ static void test_keep_right_waits_for_room_and_a_lane_that_does_not_hold_back(vo
 
 // ---- choose_side against the reference's own evaluation of the rule ----
 // Grid: the host's lane and the lane count, the leader and the first car ahead in each neighbour
-// lane (none, or one of the speeds and gaps), keep_right and the side that found no room. The
+// lane (none, or one of the speeds and gaps), a car beyond the left lane's first one (its pace when
+// within the reason's range), keep_right and the side that found no room. The
 // values keep off the reason's boundaries (the nearest range edge 0.5 m, the nearest dv 0.23 m/s).
 static void test_choose_side_agrees_with_the_reference(void**) {
   const double speeds[] = {-1, 3, 8.5, 13.2, 15.9};  // -1: no car
   const double gaps[] = {10.3, 37.7, 81.1, 160.9};   // bumper gaps ahead
-  long scenes = 0, left = 0, right = 0, returns = 0;
+  const double paces[] = {-1, 3, 13.2, 15.9};        // the car beyond the left lane's first one
+  constexpr double kPaceBehind = 35.3;               // its distance beyond that first car
+  long scenes = 0, left = 0, right = 0, returns = 0, paced = 0;
   for (int kr = 0; kr < 2; ++kr) {
     d::Params p = kA;
     p.keep_right = kr != 0;
@@ -375,50 +378,58 @@ static void test_choose_side_agrees_with_the_reference(void**) {
             for (double va : speeds) {
               for (double ga : gaps) {
                 for (double vb : speeds) {
-                  for (int nr = -1; nr <= 1; ++nr) {
-                    const double gb = ga < 50 ? 81.1 : 10.3;
-                    d::VehicleObs objects[d::kMaxObjects] = {};
-                    rd::Car cars[3];
-                    const double xs[3] = {gl + 4.5, ga + 4.5, gb + 4.5};
-                    const double ys[3] = {centre(lane), centre(lane + 1), centre(lane - 1)};
-                    const double vs[3] = {vl, va, vb};
-                    for (int i = 0; i < 3; ++i) {
-                      if (vs[i] < 0) continue;
-                      objects[i] = car(xs[i], ys[i], vs[i]);
-                      cars[i].valid = true;
-                      cars[i].x = xs[i];
-                      cars[i].y = ys[i];
-                      cars[i].v = vs[i];
-                    }
-                    const d::VehicleObs host = car(0, centre(lane), 12);
-                    const hlad::vehicle::State ego{host.v_x, host.yaw, host.x, host.y};
-                    const d::Scene sc = d::interpret_scene(p, ego, lane, objects);
-                    const d::SideChoice fw =
-                        d::choose_side(p, host, lane, sc, objects, static_cast<int8_t>(nr));
+                  for (double vp : paces) {
+                    for (int nr = -1; nr <= 1; ++nr) {
+                      const double gb = ga < 50 ? 81.1 : 10.3;
+                      d::VehicleObs objects[d::kMaxObjects] = {};
+                      rd::Car cars[4];
+                      // the fourth car: beyond the left lane's first car, its pace when within range
+                      const double xs[4] = {gl + 4.5, ga + 4.5, gb + 4.5, ga + 4.5 + kPaceBehind};
+                      const double ys[4] = {centre(lane), centre(lane + 1), centre(lane - 1),
+                                            centre(lane + 1)};
+                      const double vs[4] = {vl, va, vb, va < 0 ? -1 : vp};
+                      for (int i = 0; i < 4; ++i) {
+                        if (vs[i] < 0) continue;
+                        objects[i] = car(xs[i], ys[i], vs[i]);
+                        cars[i].valid = true;
+                        cars[i].x = xs[i];
+                        cars[i].y = ys[i];
+                        cars[i].v = vs[i];
+                      }
+                      const d::VehicleObs host = car(0, centre(lane), 12);
+                      const hlad::vehicle::State ego{host.v_x, host.yaw, host.x, host.y};
+                      const d::Scene sc = d::interpret_scene(p, ego, lane, objects);
+                      const d::SideChoice fw =
+                          d::choose_side(p, host, lane, sc, objects, static_cast<int8_t>(nr));
 
-                    rd::Car rhost;
-                    rhost.valid = true;
-                    rhost.y = centre(lane);
-                    rhost.v = 12;
-                    const rd::Roles rl = rd::target_lane_roles(rp, rhost, cars, 3, centre(lane + 1));
-                    const rd::Roles rr = rd::target_lane_roles(rp, rhost, cars, 3, centre(lane - 1));
-                    const rd::Car* lf = rl.nv_leader >= 0 ? &cars[rl.nv_leader] : nullptr;
-                    const rd::Car* rf = rr.nv_leader >= 0 ? &cars[rr.nv_leader] : nullptr;
-                    const rd::Side ref =
-                        rd::choose_side(rp, lanes, lane, rhost, cars[0], lane + 1 < lanes ? lf : nullptr,
-                                        lane >= 1 ? rf : nullptr, nr);
-                    ++scenes;
-                    if (fw.side != ref.side || fw.return_right != ref.return_right) {
-                      std::printf(
-                          "lanes %d lane %d leader %.1f@%.1f left %.1f@%.1f right %.1f@%.1f kr %d nr %d: "
-                          "firmware %d/%d reference %d/%d\n",
-                          lanes, lane, vl, gl, va, ga, vb, gb, kr, nr, fw.side, fw.return_right, ref.side,
-                          ref.return_right);
-                      fail();
+                      rd::Car rhost;
+                      rhost.valid = true;
+                      rhost.y = centre(lane);
+                      rhost.v = 12;
+                      const rd::Roles rl = rd::target_lane_roles(rp, rhost, cars, 4, centre(lane + 1));
+                      const rd::Roles rr = rd::target_lane_roles(rp, rhost, cars, 4, centre(lane - 1));
+                      const rd::Car* lf = rl.nv_leader >= 0 ? &cars[rl.nv_leader] : nullptr;
+                      const rd::Car* rf = rr.nv_leader >= 0 ? &cars[rr.nv_leader] : nullptr;
+                      const rd::Car* lp = rl.pace >= 0 ? &cars[rl.pace] : nullptr;
+                      const rd::Car* rpace = rr.pace >= 0 ? &cars[rr.pace] : nullptr;
+                      paced += lp != nullptr && lane + 1 < lanes;
+                      const rd::Side ref =
+                          rd::choose_side(rp, lanes, lane, rhost, cars[0], lane + 1 < lanes ? lf : nullptr,
+                                          lane >= 1 ? rf : nullptr, nr, lane + 1 < lanes ? lp : nullptr,
+                                          lane >= 1 ? rpace : nullptr);
+                      ++scenes;
+                      if (fw.side != ref.side || fw.return_right != ref.return_right) {
+                        std::printf(
+                            "lanes %d lane %d leader %.1f@%.1f left %.1f@%.1f right %.1f@%.1f kr %d nr %d: "
+                            "firmware %d/%d reference %d/%d\n",
+                            lanes, lane, vl, gl, va, ga, vb, gb, kr, nr, fw.side, fw.return_right, ref.side,
+                            ref.return_right);
+                        fail();
+                      }
+                      left += ref.side < 0;
+                      right += ref.side > 0;
+                      returns += ref.return_right;
                     }
-                    left += ref.side < 0;
-                    right += ref.side > 0;
-                    returns += ref.return_right;
                   }
                 }
               }
@@ -428,8 +439,10 @@ static void test_choose_side_agrees_with_the_reference(void**) {
       }
     }
   }
-  std::printf("choose_side: %ld scenes, %ld left, %ld right (%ld keep-right returns), all agree\n", scenes,
-              left, right, returns);
+  std::printf(
+      "choose_side: %ld scenes, %ld left, %ld right (%ld keep-right returns, %ld with a left-lane "
+      "pace), all agree\n",
+      scenes, left, right, returns, paced);
   assert_true(left > 0 && right > returns && returns > 0);
 }
 

@@ -180,6 +180,7 @@ Outcome firmware(const d::Params& p, const Scene& s) {
   sit.leader = pick(sc.leader_index);
   sit.neighbour = pick(side.nv_index);
   sit.nv_leader = pick(side.nv_leader_index);
+  sit.lane_pace = pick(side.pace_index);
   g_solver.configure(p);
   const d::GameResult& r = g_solver.solve(sit);
   return Outcome{r.alpha, r.hv_ax.to_double(), r.nv_ax.to_double(), static_cast<int>(r.kind)};
@@ -196,6 +197,7 @@ Outcome reference(const rd::P& p, const Scene& s) {
   const rd::Roles roles = rd::target_lane_roles(p, sit.host, cars, n, g_side.target_y);
   if (roles.nv >= 0) sit.nv = cars[roles.nv];
   if (roles.nv_leader >= 0) sit.nv_leader = cars[roles.nv_leader];
+  if (roles.pace >= 0) sit.lane_pace = cars[roles.pace];
   sit.y_lane = g_side.host_y;
   sit.alpha_side = g_side.alpha;
   const rd::Game g = rd::solve(p, sit);

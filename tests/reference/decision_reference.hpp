@@ -20,6 +20,8 @@ struct Car {
 
 struct Situation {
   Car host, leader, nv, nv_leader;
+  Car lane_pace;  // the target lane's slowest car ahead of nv_leader within the reason's range (the offer
+                  // only)
   double y_lane = -3.0;
   int alpha_side = 0;
   bool return_right = false;  // a keep-right return is the reason (alpha_side = +1)
@@ -268,6 +270,10 @@ inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
 inline double lane_offer(const P& p, const Car& host, const Car& first) {
   return leader_in_range(p, host, first) ? std::clamp(first.v, 0.0, p.r.v_max) : p.r.v_max;
 }
+// With the lane's pace: the slowest of its cars within the reason's range, v_max when none is.
+inline double lane_offer(const P& p, const Car& host, const Car& first, const Car& pace) {
+  return std::min(lane_offer(p, host, first), lane_offer(p, host, pace));
+}
 
 // ---- roles in the target lane (paper Sec. II) ----
 // Of the cars that count in the target lane (centre lane_y, counts_in_lane): a car whose rear
@@ -278,6 +284,7 @@ inline double lane_offer(const P& p, const Car& host, const Car& first) {
 // when there is no NV. Indices into cars, -1: none.
 struct Roles {
   int nv = -1, nv_leader = -1;
+  int pace = -1;  // the slowest car of the lane ahead of nv_leader within the reason's range
 };
 inline Roles target_lane_roles(const P& p, const Car& host, const Car* cars, int n, double lane_y) {
   Roles r;
@@ -293,11 +300,15 @@ inline Roles target_lane_roles(const P& p, const Car& host, const Car* cars, int
   }
   if (r.nv < 0) {
     r.nv_leader = lv;
-    return r;
+  } else {
+    for (int i = 0; i < n; ++i) {
+      if (i == r.nv || !counts_in_lane(p, cars[i], lane_y)) continue;
+      if (cars[i].x > cars[r.nv].x && (r.nv_leader < 0 || cars[i].x < cars[r.nv_leader].x)) r.nv_leader = i;
+    }
   }
-  for (int i = 0; i < n; ++i) {
-    if (i == r.nv || !counts_in_lane(p, cars[i], lane_y)) continue;
-    if (cars[i].x > cars[r.nv].x && (r.nv_leader < 0 || cars[i].x < cars[r.nv_leader].x)) r.nv_leader = i;
+  for (int i = 0; i < n && r.nv_leader >= 0; ++i) {  // the pace: beyond the first car, within range
+    if (i == r.nv_leader || !counts_in_lane(p, cars[i], lane_y) || cars[i].x <= cars[r.nv_leader].x) continue;
+    if (leader_in_range(p, host, cars[i]) && (r.pace < 0 || cars[i].v < cars[r.pace].v)) r.pace = i;
   }
   return r;
 }
@@ -314,18 +325,23 @@ struct Side {
   bool return_right = false;
 };
 inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const Car& leader,
-                        const Car* left_first, const Car* right_first, int no_room_side) {
+                        const Car* left_first, const Car* right_first, int no_room_side,
+                        const Car* left_pace = nullptr, const Car* right_pace = nullptr) {
   const bool has_left = lane >= 0 && lane + 1 < lanes, has_right = lane >= 1 && lane < lanes;
   if (!has_left && !has_right) return Side{};
   // the speed a lane offers: its first car's within the reason's range, else v_max
-  const auto offer = [&](const Car* first) {
-    return first && leader_in_range(p, host, *first) ? std::clamp(first->v, 0.0, p.r.v_max) : p.r.v_max;
+  const auto offer1 = [&](const Car* c) {
+    return c && leader_in_range(p, host, *c) ? std::clamp(c->v, 0.0, p.r.v_max) : p.r.v_max;
+  };
+  const auto offer = [&](const Car* first, const Car* pace) {  // with the lane's pace
+    return std::min(offer1(first), offer1(pace));
   };
   const int first_side = has_left ? -1 : 1;
   if (leader_holds_back(p, host, leader)) {
     const double v_lead = std::max(leader.v, 0.0);
-    const bool gain_l = has_left && offer(left_first) - v_lead >= p.d.lc_reason_dv;
-    const bool gain_r = p.d.keep_right == 0.0 && has_right && offer(right_first) - v_lead >= p.d.lc_reason_dv;
+    const bool gain_l = has_left && offer(left_first, left_pace) - v_lead >= p.d.lc_reason_dv;
+    const bool gain_r =
+        p.d.keep_right == 0.0 && has_right && offer(right_first, right_pace) - v_lead >= p.d.lc_reason_dv;
     if (gain_l && gain_r) return Side{no_room_side == -1 ? 1 : -1, false};
     if (gain_l) return Side{-1, false};
     if (gain_r) return Side{1, false};
@@ -376,7 +392,8 @@ inline Game solve(const P& p, const Situation& s) {
   const bool free = !s.alpha_fixed;
   // The reason: the leader holds the host back and the target lane (its first car ahead, the NV's
   // leader) gains lc_reason_dv on it; or the keep-right return.
-  const bool gains = lane_offer(p, hnow, s.nv_leader) - std::max(s.leader.v, 0.0) >= p.d.lc_reason_dv;
+  const bool gains =
+      lane_offer(p, hnow, s.nv_leader, s.lane_pace) - std::max(s.leader.v, 0.0) >= p.d.lc_reason_dv;
   const bool reason =
       free && s.alpha_side != 0 && (s.return_right || (leader_holds_back(p, hnow, s.leader) && gains));
   // The leader enters the host's cost within its range only.
