@@ -20,8 +20,8 @@ struct Situation {
   // game's 2nd player, interpret_scene). A vehicle entirely ahead is the target-lane leader (LV).
   VehicleObs neighbour;
   VehicleObs nv_leader;  // the NV's own leader; without an NV, the target-lane leader
-  // The target lane's pace (SideScene::pace_index): the slowest vehicle ahead of nv_leader within
-  // the reason's range; it enters the reason's offer only (invalid: none).
+  // The target lane's pace (SideScene::pace_index): the slowest vehicle bound for it ahead of
+  // nv_leader within the reason's range; it enters the reason's offer only (invalid: none).
   VehicleObs lane_pace;
   Meters y_lane;  // centre of the reference lane (alpha is relative to it)
   // The lane-change direction the game considers: -1 (left) or +1 (right); 0 = none (only lane

@@ -28,26 +28,31 @@ int8_t find_leader(const vehicle::State& ego, int ref_lane, const VehicleObs (&o
   return leader;
 }
 
-// The slowest vehicle in `lane` ahead of its first vehicle `first` within the reason's range of
-// the host: the lane's pace (a car slower than the first one further ahead holds the lane back).
+// Whether a vehicle drives in `lane` at the horizon's end: where its lateral motion takes it (a
+// vehicle leaving the lane does not hold it back; one moving in does).
+bool bound_for(const Params& p, const VehicleObs& o, int lane) {
+  const Seconds horizon = fixed_cast<Seconds>(kSampleDt.mul_int(kHorizonSamples));
+  return o.valid && lane_of(p, predicted_y(p, o, horizon)) == lane;
+}
+
+// The slowest vehicle bound for `lane` ahead of its first vehicle `first` within the reason's
+// range of the host: the lane's pace (a car slower than the first one further ahead holds the
+// lane back).
 int8_t find_pace(const Params& p, const vehicle::State& ego, int8_t first,
-                 const VehicleObs (&objects)[kMaxObjects], const uint16_t (&lanes)[kMaxObjects], int lane) {
+                 const VehicleObs (&objects)[kMaxObjects], int lane) {
   if (first < 0) {
     return -1;
   }
-  const VehicleObs host{true,
-                        ego.x,
-                        ego.y,
-                        ego.v_x,
-                        ego.yaw,
-                        Q16::zero(),
-                        p.default_length,
-                        p.default_width,
-                        0,
-                        MetersPerSecond::zero()};
+  VehicleObs host{};
+  host.valid = true;
+  host.x = ego.x;
+  host.y = ego.y;
+  host.v_x = ego.v_x;
+  host.length = p.default_length;
+  host.width = p.default_width;
   int8_t pace = -1;
   for (int i = 0; i < kMaxObjects; ++i) {  // bounded
-    if (i == first || !in_lane(lanes[i], lane) || objects[i].x <= objects[first].x ||
+    if (i == first || !bound_for(p, objects[i], lane) || objects[i].x <= objects[first].x ||
         !leader_in_range(p, host, objects[i])) {
       continue;
     }
@@ -80,7 +85,7 @@ SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
     // No NV: the game has one column and no Gamma_slat vehicle term; the target-lane leader
     // still enters the lane-change rows' overlap exclusion through the nv_leader slot.
     ss.nv_leader_index = lv_index;
-    ss.pace_index = find_pace(p, ego, ss.nv_leader_index, objects, lanes, lane);
+    ss.pace_index = find_pace(p, ego, ss.nv_leader_index, objects, lane);
     return ss;
   }
   const Meters x_nv = objects[ss.nv_index].x;
@@ -90,7 +95,7 @@ SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
       ss.nv_leader_index = static_cast<int8_t>(i);
     }
   }
-  ss.pace_index = find_pace(p, ego, ss.nv_leader_index, objects, lanes, lane);
+  ss.pace_index = find_pace(p, ego, ss.nv_leader_index, objects, lane);
   return ss;
 }
 

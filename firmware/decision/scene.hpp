@@ -19,9 +19,9 @@ struct SideScene {
   // The NV's leader (nearest ahead of the NV); with no NV, the target-lane leader (the nearest
   // vehicle entirely ahead of the host). -1: none.
   int8_t nv_leader_index;
-  // The lane's pace: the slowest target-lane vehicle ahead of that first one (nv_leader_index)
-  // within the reason's range of the host (leader_in_range); with the first one it sets the
-  // lane's offer (lane_offer). -1: none.
+  // The lane's pace: the slowest vehicle bound for the target lane (its centre there at the
+  // horizon's end) ahead of that first one within the reason's range of the host (leader_in_range);
+  // with the first one it sets the lane's offer (lane_offer). -1: none.
   int8_t pace_index;
 };
 struct Scene {

@@ -447,25 +447,32 @@ static void test_lane_change_reason_matches_hand_numbers_and_reference(void**) {
 // the left lane's first car 20 m ahead at 15 m/s (a gain of 3.5 m/s), a truck beyond it at 10 m/s:
 // within its range ((16.67 - 10) * 8 + 10 * 4 = 93.4 m) at 60 m the lane offers 10 m/s, no gain
 // (no reason); at 100 m it is out of range and the lane offers 15 m/s (a reason). A faster car
-// beyond the first never raises the offer. Firmware, side choice and double reference alike.
+// beyond the first never raises the offer; the truck counts where it is going: leaving the lane
+// (at 60 m in it, moving right at 1 m/s) it is not the pace, moving in (from the host's lane) it
+// is. Firmware, side choice and double reference alike.
 static void test_lane_offer_is_the_lane_pace_within_range(void**) {
   const rd::P rp{hlad::params::kHlmA};
   const double v_max = kA.v_max.to_double();
   struct Case {
-    double pace_gap, pace_v, offer;
-    bool reason;
+    double pace_gap, pace_v, pace_y, pace_vy, offer;
+    bool reason, is_pace;
   };
-  const Case cases[] = {{60, 10, 10, false}, {100, 10, 15, true}, {60, 16, 15, true}, {-1, 0, 15, true}};
+  const Case cases[] = {{60, 10, 1, 0, 10, false, true},    {100, 10, 1, 0, 15, true, false},
+                        {60, 16, 1, 0, 15, true, true},     {-1, 0, 1, 0, 15, true, false},
+                        {60, 10, 0.5, -1, 15, true, false}, {60, 10, -2, 1, 10, false, true}};
   for (const Case& c : cases) {
     d::VehicleObs objects[d::kMaxObjects] = {};
     objects[0] = car(20 + 4.5, -3, 11.5);
     objects[1] = car(20 + 4.5, 1, 15);
-    if (c.pace_gap > 0) objects[2] = car(c.pace_gap + 4.5, 1, c.pace_v);
+    if (c.pace_gap > 0) {
+      objects[2] = car(c.pace_gap + 4.5, c.pace_y, c.pace_v);
+      objects[2].v_y = MetersPerSecond::from_double(c.pace_vy);
+    }
     const d::VehicleObs host = car(0, -3, 12);
     const hlad::vehicle::State ego{host.v_x, host.yaw, host.x, host.y};
     const d::Scene sc = d::interpret_scene(kA, ego, 0, objects);
     assert_int_equal(sc.left.nv_leader_index, 1);
-    assert_int_equal(sc.left.pace_index, c.pace_gap > 0 && c.pace_gap < 93 ? 2 : -1);
+    assert_int_equal(sc.left.pace_index, c.is_pace ? 2 : -1);
     const d::VehicleObs none_obs = none();
     const d::VehicleObs pace = sc.left.pace_index >= 0 ? objects[sc.left.pace_index] : none_obs;
     HLAD_ASSERT_NEAR(d::lane_offer(kA, host, objects[1], pace).to_double(), std::min(c.offer, v_max), 1e-3);
@@ -480,7 +487,7 @@ static void test_lane_offer_is_the_lane_pace_within_range(void**) {
     if (c.pace_gap > 0) cars[n++] = rcar(objects[2]);
     const rd::Roles roles = rd::target_lane_roles(rp, rcar(host), cars, n, 1.0);
     assert_int_equal(roles.nv_leader, 0);
-    assert_int_equal(roles.pace, c.pace_gap > 0 && c.pace_gap < 93 ? 1 : -1);
+    assert_int_equal(roles.pace, c.is_pace ? 1 : -1);
     const rd::Game g = rd::solve(rp, rsit(s));
     assert_int_equal(g.res.reason, c.reason);
     HLAD_ASSERT_NEAR(rd::lane_offer(rp, rcar(host), cars[0], roles.pace >= 0 ? cars[roles.pace] : rd::Car{}),

@@ -306,8 +306,14 @@ inline Roles target_lane_roles(const P& p, const Car& host, const Car* cars, int
       if (cars[i].x > cars[r.nv].x && (r.nv_leader < 0 || cars[i].x < cars[r.nv_leader].x)) r.nv_leader = i;
     }
   }
-  for (int i = 0; i < n && r.nv_leader >= 0; ++i) {  // the pace: beyond the first car, within range
-    if (i == r.nv_leader || !counts_in_lane(p, cars[i], lane_y) || cars[i].x <= cars[r.nv_leader].x) continue;
+  // the pace: beyond the first car, within range, in the lane at the horizon's end (where it goes)
+  const auto bound_for = [&](const Car& c) {
+    const double y_end = pred_y(p, c, 3.0);
+    const double half = p.r.lane_width / 2;
+    return c.valid && on_lanes(p, y_end) && y_end >= lane_y - half && y_end < lane_y + half;
+  };
+  for (int i = 0; i < n && r.nv_leader >= 0; ++i) {
+    if (i == r.nv_leader || !bound_for(cars[i]) || cars[i].x <= cars[r.nv_leader].x) continue;
     if (leader_in_range(p, host, cars[i]) && (r.pace < 0 || cars[i].v < cars[r.pace].v)) r.pace = i;
   }
   return r;
