@@ -1,6 +1,7 @@
 #include "firmware/vehicle/vehicle_model.hpp"
 
 #include "firmware/fixed/fixmath.hpp"
+#include "firmware/fixed/mul_smlal.hpp"
 
 namespace hlad::vehicle {
 namespace {
@@ -18,18 +19,43 @@ Q24 tan_beta(Q30 rear_share, Radians delta_f) {
   return div<Q24>(mul<Q30>(rear_share, sc.sin), sc.cos);
 }
 
-// The rates at speed v_x and yaw sin/cos sc (Eq. 2; d v_x / dt = a_x). Not forced inline: twice
-// inlined it saves 1.9k instructions per solve for 1.9 KB of flash.
-inline Rates rates(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc, Q24 tb) {
-  if (tb == Q24::zero()) {  // a straight run: the terms in tan(beta) are exactly 0
+// The rates at speed v_x and yaw sin/cos sc (Eq. 2; d v_x / dt = a_x) in the Fixed arithmetic:
+// beyond the range of rates() below, built for size.
+[[gnu::cold]] [[gnu::noinline]] Rates rates_wide(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc,
+                                                 Q24 tb) {
+  if (tb == Q24::zero()) {
     return Rates{RadiansPerSecond::zero(), mul<MetersPerSecond>(v_x, fixed_cast<Q24>(sc.cos)),
                  mul<MetersPerSecond>(v_x, fixed_cast<Q24>(sc.sin))};
   }
   const Q24 along_x = fixed_cast<Q24>(sc.cos) - mul<Q24>(sc.sin, tb);
   const Q24 along_y = fixed_cast<Q24>(sc.sin) + mul<Q24>(sc.cos, tb);
-  return Rates{div<RadiansPerSecond>(mul<Q24>(v_x, tb), p.b_r),  // Eq. 2, row 2
-               mul<MetersPerSecond>(v_x, along_x),               // Eq. 2, row 3
-               mul<MetersPerSecond>(v_x, along_y)};              // Eq. 2, row 4
+  return Rates{div<RadiansPerSecond>(mul<Q24>(v_x, tb), p.b_r), mul<MetersPerSecond>(v_x, along_x),
+               mul<MetersPerSecond>(v_x, along_y)};
+}
+
+// The rates at speed v_x and yaw sin/cos sc (Eq. 2; d v_x / dt = a_x). Not forced inline: twice
+// inlined it saves 1.9k instructions per solve for 1.9 KB of flash.
+// Within 0 <= v_x < 64 m/s and |tan(beta)| < 1 (every steer the supervisor lets through) each
+// result below fits int32 (v tb < 2^30 in Q24; |cos -+ sin tb| < 2, and v times it < 2^23 in Q16),
+// so the 32-bit products give rates_wide's results bit for bit.
+inline Rates rates(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc, Q24 tb) {
+  const uint32_t tb_raw = static_cast<uint32_t>(tb.raw());
+  if (static_cast<uint32_t>(v_x.raw()) >= (1U << 22) || (tb.raw() < 0 ? 0U - tb_raw : tb_raw) >= (1U << 24)) {
+    return rates_wide(p, v_x, sc, tb);
+  }
+  const int32_t v = v_x.raw();
+  const int32_t c24 =
+      (sc.cos.raw() + 32 - (sc.cos.raw() < 0 ? 1 : 0)) >> 6;  // fixed_cast<Q24>, |cos| <= 2^30
+  const int32_t s24 = (sc.sin.raw() + 32 - (sc.sin.raw() < 0 ? 1 : 0)) >> 6;
+  if (tb == Q24::zero()) {  // a straight run: the terms in tan(beta) are exactly 0
+    return Rates{RadiansPerSecond::zero(), MetersPerSecond::from_raw(fx::mul_smlal<24>(v, c24)),
+                 MetersPerSecond::from_raw(fx::mul_smlal<24>(v, s24))};
+  }
+  const int32_t along_x = c24 - fx::mul_smlal<30>(sc.sin.raw(), tb.raw());
+  const int32_t along_y = s24 + fx::mul_smlal<30>(sc.cos.raw(), tb.raw());
+  return Rates{div<RadiansPerSecond>(Q24::from_raw(fx::mul_smlal<16>(v, tb.raw())), p.b_r),  // Eq. 2, row 2
+               MetersPerSecond::from_raw(fx::mul_smlal<24>(v, along_x)),                     // Eq. 2, row 3
+               MetersPerSecond::from_raw(fx::mul_smlal<24>(v, along_y))};                    // Eq. 2, row 4
 }
 
 MetersPerSecond clamp_speed(const Params& p, MetersPerSecond v) {

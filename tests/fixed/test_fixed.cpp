@@ -1,6 +1,9 @@
 // The Q-format type: construction, rounding, saturation, defined division by zero, conversions.
 // Expected values are worked out by hand from the raw representation.
+#include <random>
+
 #include "firmware/fixed/fixed.hpp"
+#include "firmware/fixed/mul_smlal.hpp"
 #include "firmware/fixed/units.hpp"
 #include "tests/cmocka_cxx.hpp"
 
@@ -108,6 +111,80 @@ static void test_comparisons_and_helpers(void** /*state*/) {
   assert_int_equal(Q16::from_double(-1.5).floor_int(), -2);
 }
 
+// mul_smlal against mul<> (rounding through the magnitude) for the format pairs of its callers, on
+// the word edges, the ties and 3,000,000 random operands, wherever mul<> does not saturate; and
+// hand-worked ties.
+template <typename Out, typename A, typename B>
+static int smlal_mismatches(std::mt19937_64* rng, int random_pairs, int* compared) {
+  constexpr int kShift = A::kFracBits + B::kFracBits - Out::kFracBits;
+  const int32_t half = int32_t{1} << (kShift - 1);
+  const int32_t edges[] = {0,
+                           1,
+                           -1,
+                           2,
+                           -2,
+                           3,
+                           -3,
+                           half,
+                           -half,
+                           half - 1,
+                           1 - half,
+                           half + 1,
+                           -half - 1,
+                           INT32_MAX,
+                           INT32_MIN,
+                           INT32_MAX - 1,
+                           INT32_MIN + 1,
+                           1 << 30,
+                           -(1 << 30),
+                           1 << 24,
+                           -(1 << 24),
+                           12345678,
+                           -12345678};
+  int bad = 0;
+  const auto check = [&bad, compared](int32_t x, int32_t y) {
+    const Out want = hlad::mul<Out>(A::from_raw(x), B::from_raw(y));
+    if (want == Out::max() || want == Out::min()) {
+      return;  // saturated (or at the very edge): outside mul_smlal's domain
+    }
+    ++*compared;
+    if (hlad::fx::mul_smlal<kShift>(x, y) != want.raw()) {
+      ++bad;
+    }
+  };
+  for (const int32_t x : edges) {
+    for (const int32_t y : edges) {
+      check(x, y);
+    }
+  }
+  for (int i = 0; i < random_pairs; ++i) {
+    const uint64_t r = (*rng)();
+    // Operands cut to random widths: small products, ties and full words alike.
+    const int wx = 1 + static_cast<int>((r >> 58) & 31U);
+    const int wy = 1 + static_cast<int>((r >> 53) & 31U);
+    const int32_t x = static_cast<int32_t>(static_cast<uint32_t>(r)) >> (32 - wx);
+    const int32_t y = static_cast<int32_t>(static_cast<uint32_t>(r >> 21)) >> (32 - wy);
+    check(x, y);
+  }
+  return bad;
+}
+
+static void test_mul_smlal_equals_mul(void** /*state*/) {
+  std::mt19937_64 rng(20261218);
+  int compared = 0;
+  assert_int_equal((smlal_mismatches<Q16, Q16, Q24>(&rng, 1000000, &compared)), 0);  // v x cos, v x along
+  assert_int_equal((smlal_mismatches<Q24, Q30, Q24>(&rng, 1000000, &compared)), 0);  // sin x tan(beta)
+  assert_int_equal((smlal_mismatches<Q24, Q16, Q24>(&rng, 1000000, &compared)), 0);  // v x tan(beta)
+  assert_true(compared > 2000000);  // most pairs are inside the domain
+  // 3 * 2^-16 times 0.5 = 1.5 steps: away from zero, either sign; 0 times a negative is 0.
+  assert_int_equal(hlad::fx::mul_smlal<24>(3, 1 << 23), 2);
+  assert_int_equal(hlad::fx::mul_smlal<24>(-3, 1 << 23), -2);
+  assert_int_equal(hlad::fx::mul_smlal<24>(0, -5), 0);
+  // 5 * (0.5 - 2^-24) = 2.5 - 5 * 2^-24 steps rounds to 2, either sign.
+  assert_int_equal(hlad::fx::mul_smlal<24>(5, (1 << 23) - 1), 2);
+  assert_int_equal(hlad::fx::mul_smlal<24>(-5, (1 << 23) - 1), -2);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_from_double_rounds_to_nearest_ties_away),
@@ -119,6 +196,7 @@ int main(void) {
       cmocka_unit_test(test_format_conversion_rounds_and_saturates),
       cmocka_unit_test(test_mixed_format_multiply_and_divide),
       cmocka_unit_test(test_comparisons_and_helpers),
+      cmocka_unit_test(test_mul_smlal_equals_mul),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
