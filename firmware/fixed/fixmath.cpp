@@ -90,6 +90,12 @@ int32_t horner_q30_32(const int64_t (&c)[N], int32_t x) {
   return acc;
 }
 
+// |v| <= 1 in Q30: the polynomials' values reach 1 + 2e-9.
+inline int32_t clamp_one_q30(int32_t v) {
+  constexpr int32_t kOne = int32_t{1} << 30;
+  return v > kOne ? kOne : (v < -kOne ? -kOne : v);
+}
+
 constexpr bool within_one(int64_t x_q30) {
   return x_q30 >= -kOneQ30 && x_q30 <= kOneQ30;
 }
@@ -242,19 +248,26 @@ int32_t atan2_raw_q24(int64_t y, int64_t x) {
 }
 
 void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
-  // a = n * pi/2 + r with |r| <= pi/4, in Q52 (|a| < 128 rad, so a * 2^52 < 2^59).
-  const int64_t a_q52 = static_cast<int64_t>(angle_q24) * (int64_t{1} << 28);
-  // |a| < pi/4 (the usual yaw and steer angles): n = 0 without the 64-bit division.
-  const bool small = 2 * magnitude(a_q52) < static_cast<uint64_t>(kHalfPiQ52);
-  const int64_t n = small ? 0 : divide_round(a_q52, kHalfPiQ52);
-  // |r| <= pi/4: the 32-bit polynomials (below pi/4 r is the angle itself, angle_q24 * 2^6 exactly).
-  const int32_t r_q30 =
-      small ? angle_q24 * 64 : static_cast<int32_t>(shift_right_round(a_q52 - n * kHalfPiQ52, 22));
-  const int64_t s = sin_q30_32(r_q30);
-  const int64_t c = cos_q30_32(r_q30);
-  const int64_t quadrant = ((n % 4) + 4) % 4;
-  int64_t sin_v = s;
-  int64_t cos_v = c;
+  // a = n * pi/2 + r with |r| <= pi/4. |a| < pi/4 (the usual yaw and steer angles), i.e.
+  // 2 |a| 2^28 < pi/2 in Q52: n = 0 and r is the angle itself (angle_q24 * 2^6 exactly), in 32-bit
+  // words; else the reduction in Q52 (|a| < 128 rad, so a * 2^52 < 2^59).
+  constexpr uint32_t kSmallMax = static_cast<uint32_t>((kHalfPiQ52 - 1) / (int64_t{1} << 29));
+  const uint32_t a_mag =
+      angle_q24 < 0 ? 0U - static_cast<uint32_t>(angle_q24) : static_cast<uint32_t>(angle_q24);
+  int32_t r_q30 = angle_q24 * 64;
+  int quadrant = 0;
+  if (a_mag > kSmallMax) {
+    const int64_t a_q52 = static_cast<int64_t>(angle_q24) * (int64_t{1} << 28);
+    const int64_t n = divide_round(a_q52, kHalfPiQ52);
+    r_q30 = static_cast<int32_t>(shift_right_round(a_q52 - n * kHalfPiQ52, 22));
+    quadrant = static_cast<int>(((n % 4) + 4) % 4);
+  }
+  // |r| <= pi/4: the 32-bit polynomials; |value| <= 1 + 2e-9, clamped into Q1.30's range (the
+  // clamp is symmetric, so before the quadrant's negations as after).
+  const int32_t s = clamp_one_q30(sin_q30_32(r_q30));
+  const int32_t c = clamp_one_q30(cos_q30_32(r_q30));
+  int32_t sin_v = s;
+  int32_t cos_v = c;
   if (quadrant == 1) {
     sin_v = c;
     cos_v = -s;
@@ -265,9 +278,8 @@ void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
     sin_v = -c;
     cos_v = s;
   }
-  // |value| <= 1 + 2e-9, inside Q1.30's range.
-  *sin_q30 = static_cast<int32_t>(sin_v > kOneQ30 ? kOneQ30 : (sin_v < -kOneQ30 ? -kOneQ30 : sin_v));
-  *cos_q30 = static_cast<int32_t>(cos_v > kOneQ30 ? kOneQ30 : (cos_v < -kOneQ30 ? -kOneQ30 : cos_v));
+  *sin_q30 = sin_v;
+  *cos_q30 = cos_v;
 }
 
 }  // namespace kernel
