@@ -8,5 +8,6 @@ target_sources(hlad_firmware PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/stop_check.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gap_rule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/game.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/game_setup.cpp
   ${CMAKE_CURRENT_LIST_DIR}/equilibrium.cpp
   ${CMAKE_CURRENT_LIST_DIR}/decision.cpp)
