@@ -84,6 +84,32 @@ struct Conversion {
   int64_t p = 0, q = 0, r = 1;  // pack
 };
 
+// True when a decoder's numerator raw * a + b, over the signal's raw range, and its rounding term
+// c / 2 stay below 2^31 in magnitude: the decode then runs in 32-bit words (round_div32).
+bool fits_int32(const Signal& s, const Conversion& k) {
+  const __int128 lim = (static_cast<__int128>(1) << 31) - 1;
+  const __int128 n0 = static_cast<__int128>(s.raw_min) * k.a + k.b;
+  const __int128 n1 = static_cast<__int128>(s.raw_max) * k.a + k.b;
+  const __int128 half = k.c / 2;
+  auto mag = [](__int128 v) { return v < 0 ? -v : v; };
+  return k.c > 0 && k.c <= lim && mag(n0) + half <= lim && mag(n1) + half <= lim;
+}
+
+// True when a decoder too wide for fits_int32 splits exactly into 32-bit words: with a = q c + r,
+// raw a + b = c (raw q) + (raw r + b), and an odd c leaves no tie, so the rounding of the sum's
+// quotient is raw q plus the rounding of (raw r + b) / c (split_div32); every term below 2^31.
+bool splits_int32(const Signal& s, const Conversion& k) {
+  const __int128 lim = (static_cast<__int128>(1) << 31) - 1;
+  if (k.c <= 0 || k.c > lim || k.c % 2 == 0) return false;
+  const __int128 q = k.a / k.c, r = k.a % k.c;
+  auto mag = [](__int128 v) { return v < 0 ? -v : v; };
+  for (const __int128 e : {static_cast<__int128>(s.raw_min), static_cast<__int128>(s.raw_max)}) {
+    const __int128 whole = mag(e * q), rest = mag(e * r + k.b) + k.c / 2;
+    if (mag(e) > lim || whole > lim || rest > lim || whole + rest / k.c + 1 > lim) return false;
+  }
+  return true;
+}
+
 bool conversion(const Signal& s, Conversion* k, std::string* why) {
   const __int128 fn = s.factor.num, fd = s.factor.den, on = s.offset.num, od = s.offset.den;
   __int128 a = fn * od * 65536, b = on * fd * 65536, c = fd * od;
@@ -272,6 +298,34 @@ uint64_t put(int64_t raw, unsigned shift, unsigned len) {
   return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
 }
 
+// The same in 32-bit words, for a decoder whose numerator over the raw range keeps |n| + d / 2 below
+// 2^31 (fits32, asserted beside each call): a division by a constant the compiler does by a multiply.
+[[maybe_unused]] int32_t round_div32(int32_t n, int32_t d) {
+  return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
+}
+
+// The numerator's two ends n0, n1 and the divisor d of a 32-bit decode: |n| + d / 2 <= 2^31 - 1.
+[[maybe_unused]] constexpr bool fits32(int64_t n0, int64_t n1, int64_t d) {
+  return d > 0 && d <= INT32_MAX && n0 - d / 2 >= -INT32_MAX && n0 + d / 2 <= INT32_MAX &&
+         n1 - d / 2 >= -INT32_MAX && n1 + d / 2 <= INT32_MAX;
+}
+
+// round_div(raw (q c + r) + b, c) for an odd c (no tie: the rounding commutes with adding raw q).
+[[maybe_unused]] int32_t split_div32(int32_t raw, int64_t q, int64_t r, int64_t b, int64_t c) {
+  return static_cast<int32_t>(raw * q) +
+         round_div32(static_cast<int32_t>(raw * r + b), static_cast<int32_t>(c));
+}
+
+// The raw range [lo, hi] and the split q, r, b, c of a split_div32 decode: every term below 2^31.
+[[maybe_unused]] constexpr bool splits32(int64_t lo, int64_t hi, int64_t q, int64_t r, int64_t b, int64_t c) {
+  return c % 2 == 1 && lo >= -INT32_MAX && hi <= INT32_MAX && lo * q >= -INT32_MAX && lo * q <= INT32_MAX &&
+         hi * q >= -INT32_MAX && hi * q <= INT32_MAX && fits32(lo * r + b, hi * r + b, c) &&
+         (lo * q < 0 ? -lo * q : lo * q) + ((lo * r + b < 0 ? -(lo * r + b) : lo * r + b) + c / 2) / c + 1 <=
+             INT32_MAX &&
+         (hi * q < 0 ? -hi * q : hi * q) + ((hi * r + b < 0 ? -(hi * r + b) : hi * r + b) + c / 2) / c + 1 <=
+             INT32_MAX;
+}
+
 [[maybe_unused]] int64_t clamp(int64_t v, int64_t lo, int64_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 // Clamps a decoded raw value to its range and records a violation.
@@ -371,8 +425,22 @@ bool e2e_checksum_ok(uint32_t id, const uint8_t* data, uint8_t dlc) {
         case FieldKind::kQ16: {
           Conversion k;
           if (!conversion(s, &k, why)) return false;
-          o << "  " << f << " = hlad::Q16::from_raw(sat32(round_div(" << raw << " * " << lit(k.a) << " + "
-            << lit(k.b) << ", " << lit(k.c) << ")));\n";
+          if (fits_int32(s, k)) {
+            o << "  static_assert(fits32(" << lit(s.raw_min) << " * " << lit(k.a) << " + " << lit(k.b) << ", "
+              << lit(s.raw_max) << " * " << lit(k.a) << " + " << lit(k.b) << ", " << lit(k.c) << "), \""
+              << s.name << ": 32-bit decode\");\n";
+            o << "  " << f << " = hlad::Q16::from_raw(round_div32(static_cast<int32_t>(" << raw << " * "
+              << lit(k.a) << " + " << lit(k.b) << "), static_cast<int32_t>(" << lit(k.c) << ")));\n";
+          } else if (splits_int32(s, k)) {
+            const std::string q = lit(k.a / k.c), r = lit(k.a % k.c);
+            o << "  static_assert(splits32(" << lit(s.raw_min) << ", " << lit(s.raw_max) << ", " << q << ", "
+              << r << ", " << lit(k.b) << ", " << lit(k.c) << "), \"" << s.name << ": 32-bit decode\");\n";
+            o << "  " << f << " = hlad::Q16::from_raw(split_div32(static_cast<int32_t>(" << raw << "), " << q
+              << ", " << r << ", " << lit(k.b) << ", " << lit(k.c) << "));\n";
+          } else {
+            o << "  " << f << " = hlad::Q16::from_raw(sat32(round_div(" << raw << " * " << lit(k.a) << " + "
+              << lit(k.b) << ", " << lit(k.c) << ")));\n";
+          }
           break;
         }
       }

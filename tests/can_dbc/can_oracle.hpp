@@ -58,6 +58,17 @@ inline uint64_t get_raw(const uint8_t* d, unsigned start, unsigned len, bool mot
   return v;
 }
 
+// Writes a signal's raw bits, walked one bit at a time from the DBC start bit (get_raw's inverse).
+inline void set_raw(uint8_t* d, unsigned start, unsigned len, bool motorola, uint64_t v) {
+  unsigned n = start;
+  for (unsigned k = 0; k < len; ++k) {
+    const unsigned pos = motorola ? n : start + k;
+    const unsigned bit = static_cast<unsigned>(motorola ? (v >> (len - 1 - k)) & 1u : (v >> k) & 1u);
+    d[pos / 8] = static_cast<uint8_t>((d[pos / 8] & ~(1u << (pos % 8))) | (bit << (pos % 8)));
+    if (motorola) n = motorola_next(n);
+  }
+}
+
 // The frame bits a signal occupies (bit n of the frame = bit n%8 of byte n/8).
 inline uint64_t occupied(unsigned start, unsigned len, bool motorola) {
   uint64_t m = 0;

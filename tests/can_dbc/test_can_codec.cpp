@@ -364,6 +364,49 @@ void test_every_signal_round_trips_at_min_max_and_random_values(void**) {
   assert_int_equal(r.signal_checks, kSignalCount * 502);
 }
 
+// --- every raw value of every scaled signal -----------------------------------------------
+
+// The Q16 of a raw value from the DBC's rationals in 128-bit words, half away from zero, saturated
+// to 32 bits: the decoders run in 32-bit words where a bound allows (can_dbc/README.md).
+static int64_t q16_of_raw_exact(const SignalInfo& s, int64_t raw) {
+  const __int128 num = (static_cast<__int128>(raw) * s.factor_num * s.offset_den +
+                        static_cast<__int128>(s.offset_num) * s.factor_den) *
+                       65536;
+  const __int128 den = static_cast<__int128>(s.factor_den) * s.offset_den;
+  const __int128 mag = ((num < 0 ? -num : num) * 2 + den) / (2 * den);
+  const __int128 q = num < 0 ? -mag : mag;
+  return static_cast<int64_t>(q > INT32_MAX ? INT32_MAX : (q < INT32_MIN ? INT32_MIN : q));
+}
+
+void test_every_raw_value_of_every_scaled_signal_decodes_exactly(void**) {
+  int64_t checks = 0, expected = 0;
+  int failures = 0;
+  for (const auto& op : kMessageOps) {
+    for (int k = 0; k < op.signal_count; ++k) {
+      const SignalInfo& s = kSignals[op.first_signal + k];
+      if (s.kind != FieldKind::kQ16) continue;
+      assert_true(s.factor_den > 0 && s.offset_den > 0);
+      expected += s.raw_max - s.raw_min + 1;
+      for (int64_t raw = s.raw_min; raw <= s.raw_max; ++raw) {
+        uint8_t data[8] = {};
+        can_oracle::set_raw(data, s.start_bit, s.length, s.motorola, static_cast<uint64_t>(raw));
+        int64_t back[64];
+        (void)op.unpack(data, op.length, back);  // the other signals' zero bits may be out of range
+        ++checks;
+        if (back[k] != q16_of_raw_exact(s, raw) && ++failures <= 10) {
+          std::printf("%s.%s: raw %lld decoded %lld, exact %lld\n", op.name, s.name,
+                      static_cast<long long>(raw), static_cast<long long>(back[k]),
+                      static_cast<long long>(q16_of_raw_exact(s, raw)));
+        }
+      }
+    }
+  }
+  std::printf("every raw value: %lld decodes of the scaled signals, %d differ from the exact rational\n",
+              static_cast<long long>(checks), failures);
+  assert_true(checks == expected && checks > 0);
+  assert_int_equal(failures, 0);
+}
+
 // --- the contract's table ----------------------------------------------------------------
 
 void test_message_table_matches_the_can_contract(void**) {
@@ -478,6 +521,7 @@ int main() {
       cmocka_unit_test(test_e2e_seal_writes_the_crc_of_id_and_payload_and_check_detects_corruption),
       cmocka_unit_test(test_every_e2e_message_has_counter_and_checksum_in_byte_7),
       cmocka_unit_test(test_every_signal_round_trips_at_min_max_and_random_values),
+      cmocka_unit_test(test_every_raw_value_of_every_scaled_signal_decodes_exactly),
       cmocka_unit_test(test_message_table_matches_the_can_contract),
       cmocka_unit_test(test_bus_load_at_the_dbc_cycle_times),
       cmocka_unit_test(test_object_slots_decode_alike),
