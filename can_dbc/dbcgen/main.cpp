@@ -257,8 +257,11 @@ bool write_source(std::ostream& o, const Database& db, const std::string& ns, co
   o << "\n};\n\n";
   o << R"(constexpr uint64_t mask_of(unsigned len) { return len >= 64u ? ~uint64_t{0} : (uint64_t{1} << len) - 1u; }
 
+// The byte loops unrolled even where the codec is built for size (the cycle decodes 16 frames):
+// the two word loads and the stores they fold to.
 [[maybe_unused]] uint64_t load_le(const uint8_t* d, uint8_t n) {
   uint64_t v = 0;
+#pragma GCC unroll 8
   for (unsigned i = 0; i < 8u; ++i) {
     if (i < n) v |= static_cast<uint64_t>(d[i]) << (8u * i);
   }
@@ -267,6 +270,7 @@ bool write_source(std::ostream& o, const Database& db, const std::string& ns, co
 
 [[maybe_unused]] uint64_t load_be(const uint8_t* d, uint8_t n) {
   uint64_t v = 0;
+#pragma GCC unroll 8
   for (unsigned i = 0; i < 8u; ++i) {
     if (i < n) v |= static_cast<uint64_t>(d[i]) << (56u - 8u * i);
   }
@@ -274,6 +278,7 @@ bool write_source(std::ostream& o, const Database& db, const std::string& ns, co
 }
 
 void store(uint64_t le, uint64_t be, uint8_t (&data)[8]) {
+#pragma GCC unroll 8
   for (unsigned i = 0; i < 8u; ++i) {
     data[i] = static_cast<uint8_t>(((le >> (8u * i)) | (be >> (56u - 8u * i))) & 0xFFu);
   }

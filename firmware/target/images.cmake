@@ -11,13 +11,14 @@ set(HLAD_STACK_FLAGS -fstack-usage -fcallgraph-info=su)
 # Flash: the images are built for size (-Os after the Release flags), except the sources that
 # carry the cycle's instructions (tools/insn_profile.py), built for speed as a source option (it
 # comes last): -O3 where it pays in the worst cycle (the game's predictions, the vehicle model, the
-# fixed kernels, SecOC's AES and CMAC, the generated codec; the game with a lower inline limit:
+# fixed kernels, SecOC's AES and CMAC; the game with a lower inline limit:
 # GCC's -O3 inlining there costs 3.3 KB and buys 700 instructions a solve; and no complete unroll
 # of a loop of more than 8 turns: the 13-column loops of the job dispatch unrolled cost 2.7 KB and
 # buy nothing, the 6-sample loops stay unrolled), -O2 where -O3 only adds flash (the gap rule, the
 # kappa lookup). The BELCM (steering.cpp: -O2 costs 2.2 KB for about 470 instructions a step), the
-# APF (0.7 KB for about 200 in the worst cycle) and the equilibrium search (once per solve, inside
-# its job's weight) are built for size. Measured per source in firmware/target/README.md, "Build
+# APF (0.7 KB for about 200 in the worst cycle), the equilibrium search (once per solve, inside
+# its job's weight) and the generated codec (its decoders in 32-bit words, its byte loops unrolled
+# by pragma: -0.8 KB against -O3) are built for size. Measured per source in firmware/target/README.md, "Build
 # for size, hot sources for speed".
 set(HLAD_SIZE_FLAGS -Os)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/firmware/decision/game.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
@@ -26,8 +27,6 @@ set(HLAD_SPEED_SOURCES
     vehicle/vehicle_model.cpp fixed/fixmath.cpp fixed/wide.cpp secoc/aes128.cpp secoc/cmac.cpp)
 list(TRANSFORM HLAD_SPEED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
 set_source_files_properties(${HLAD_SPEED_SOURCES} DIRECTORY ${PROJECT_SOURCE_DIR}/firmware
-                            PROPERTIES COMPILE_OPTIONS -O3)
-set_source_files_properties(${HLAD_GENERATED_DIR}/hlad/can_codec.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/can_dbc
                             PROPERTIES COMPILE_OPTIONS -O3)
 set(HLAD_BALANCED_SOURCES decision/gap_rule.cpp aggressiveness/aggressiveness.cpp)
 list(TRANSFORM HLAD_BALANCED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/firmware/)
