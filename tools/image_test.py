@@ -19,7 +19,7 @@ import sys
 import tempfile
 import os
 
-MARKERS = ("cycle", "solve", "bench")
+MARKERS = ("cycle", "solve", "bench", "belcm")
 
 
 def marker_addresses(nm, elf):

@@ -241,6 +241,29 @@ int32_t atan2_raw_q24(int64_t y, int64_t x) {
   return static_cast<int32_t>(shift_right_round(angle, 6));
 }
 
+// atan2_raw_q24 for 32-bit operands in 32-bit words: the magnitudes fit a word, so the halving loop
+// does nothing, and the angle is non-negative until its sign (t's atan <= pi/4, then pi/2 - a, pi -
+// a: at most pi 2^30 < 2^32), so the rounding is (a + 2^5) >> 6 on the magnitude, as
+// shift_right_round's: the same result, bit for bit.
+int32_t atan2_raw_q24_32(int32_t y, int32_t x) {
+  if (x == 0 && y == 0) {
+    return 0;
+  }
+  const uint32_t ax = x < 0 ? 0U - static_cast<uint32_t>(x) : static_cast<uint32_t>(x);
+  const uint32_t ay = y < 0 ? 0U - static_cast<uint32_t>(y) : static_cast<uint32_t>(y);
+  const bool steep = ay > ax;  // reduce to the first octant: t = min/max in [0, 1]
+  const uint32_t t_q30 = div_unit_q30(steep ? ax : ay, steep ? ay : ax);
+  uint32_t angle = static_cast<uint32_t>(atan_unit_q30(t_q30));
+  if (steep) {
+    angle = static_cast<uint32_t>(kHalfPiQ30) - angle;
+  }
+  if (x < 0) {
+    angle = static_cast<uint32_t>(kPiQ30) - angle;
+  }
+  const int32_t r = static_cast<int32_t>((angle + 32U) >> 6);
+  return y < 0 ? -r : r;
+}
+
 void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
   // a = n * pi/2 + r with |r| <= pi/4, in Q52 (|a| < 128 rad, so a * 2^52 < 2^59).
   const int64_t a_q52 = static_cast<int64_t>(angle_q24) * (int64_t{1} << 28);

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "firmware/fixed/fixed.hpp"
 #include "firmware/fixed/units.hpp"
@@ -34,6 +35,8 @@ uint32_t isqrt64(uint64_t v);
 int32_t exp_q30_to(int64_t x_q30, int out_frac_bits);
 // atan2 of two raw values of the same format, result in Q24 radians.
 int32_t atan2_raw_q24(int64_t y, int64_t x);
+// The same for 32-bit raws, in 32-bit words (the same result).
+int32_t atan2_raw_q24_32(int32_t y, int32_t x);
 // sin and cos of a Q24 angle, Q30 results.
 void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30);
 }  // namespace kernel
@@ -74,13 +77,21 @@ Fixed<R, F> exp(Fixed<R, F> x) {
 // atan(x) in Q24 radians, any input format.
 template <typename R, int F>
 Radians atan(Fixed<R, F> x) {
-  return Radians::from_raw(kernel::atan2_raw_q24(x.raw(), int64_t{1} << F));
+  if constexpr (std::is_signed_v<R> && sizeof(R) <= 4 && F <= 30) {
+    return Radians::from_raw(kernel::atan2_raw_q24_32(x.raw(), int32_t{1} << F));
+  } else {
+    return Radians::from_raw(kernel::atan2_raw_q24(x.raw(), int64_t{1} << F));
+  }
 }
 
 // atan2(y, x) in Q24 radians, range [-pi, pi]; y and x share a format.
 template <typename R, int F>
 Radians atan2(Fixed<R, F> y, Fixed<R, F> x) {
-  return Radians::from_raw(kernel::atan2_raw_q24(y.raw(), x.raw()));
+  if constexpr (std::is_signed_v<R> && sizeof(R) <= 4) {
+    return Radians::from_raw(kernel::atan2_raw_q24_32(y.raw(), x.raw()));
+  } else {
+    return Radians::from_raw(kernel::atan2_raw_q24(y.raw(), x.raw()));
+  }
 }
 
 // sin and cos of any Q24 angle (reduced modulo 2*pi), Q30 results.

@@ -227,6 +227,52 @@ static void test_div_unit_q30_matches_the_64_bit_division(void** /*state*/) {
   assert_int_equal(bad, 0);
 }
 
+// The 32-bit atan2 against the 64-bit one on the same operands: the axes, the octant edges
+// (|y| = |x|), the int32 ends and random operands of every width and sign.
+static void test_atan2_32_matches_the_64_bit_atan2(void** /*state*/) {
+  long bad = 0;
+  const auto check = [&](int32_t y, int32_t x) {
+    const int32_t got = fx::kernel::atan2_raw_q24_32(y, x);
+    const int32_t want = fx::kernel::atan2_raw_q24(y, x);
+    if (got != want) {
+      if (bad++ < 5) print_error("atan2_raw_q24_32(%d, %d) = %d, 64-bit %d\n", y, x, got, want);
+    }
+  };
+  const int32_t edges[] = {0,
+                           1,
+                           -1,
+                           2,
+                           -2,
+                           3,
+                           65536,
+                           -65536,
+                           INT32_MAX,
+                           INT32_MIN,
+                           INT32_MAX - 1,
+                           INT32_MIN + 1,
+                           1 << 30,
+                           -(1 << 30),
+                           12345678,
+                           -12345678};
+  for (int32_t y : edges) {
+    for (int32_t x : edges) {
+      check(y, x);
+    }
+  }
+  std::mt19937_64 rng(32);
+  for (int i = 0; i < 2000000; ++i) {
+    const int by = 1 + static_cast<int>(rng() % 32), bx = 1 + static_cast<int>(rng() % 32);
+    const int32_t y = static_cast<int32_t>(static_cast<uint32_t>(rng() >> (64 - by)));
+    const int32_t x = static_cast<int32_t>(static_cast<uint32_t>(rng() >> (64 - bx)));
+    const int32_t sy = (rng() & 1U) != 0U ? y : static_cast<int32_t>(0U - static_cast<uint32_t>(y));
+    const int32_t sx = (rng() & 1U) != 0U ? x : static_cast<int32_t>(0U - static_cast<uint32_t>(x));
+    check(sy, sx);
+    check(sy, sy);  // |y| = |x|: the octant's edge
+    check(sy, static_cast<int32_t>(0U - static_cast<uint32_t>(sy)));
+  }
+  assert_int_equal(bad, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_exp_matches_std_over_its_range),
@@ -235,6 +281,7 @@ int main(void) {
       cmocka_unit_test(test_sqrt_matches_std_and_rounds),
       cmocka_unit_test(test_hypot_has_no_overflow_of_the_squares),
       cmocka_unit_test(test_atan_and_atan2_match_std),
+      cmocka_unit_test(test_atan2_32_matches_the_64_bit_atan2),
       cmocka_unit_test(test_div_unit_q30_matches_the_64_bit_division),
       cmocka_unit_test(test_sin_cos_match_std_over_many_turns),
       cmocka_unit_test(test_tan_matches_std_and_saturates_at_the_pole),

@@ -12,6 +12,15 @@
 #include "firmware/target/qemu/semihost.hpp"
 #include "tests/bench/arm/float_kernels.hpp"
 
+// Around the fixed-point BELCM steps only (both gates), for `tools/insn_profile.py --region belcm`:
+// the bench image's own markers, like markers.cpp's (the product images do not carry them).
+extern "C" __attribute__((noinline, noipa, used)) void hlad_belcm_begin(void) {
+  __asm volatile("@ hlad_belcm_begin" ::: "memory");
+}
+extern "C" __attribute__((noinline, noipa, used)) void hlad_belcm_end(void) {
+  __asm volatile("@ hlad_belcm_end" ::: "memory");
+}
+
 namespace hlad::target::bench {
 namespace {
 using semihost::Line;
@@ -126,9 +135,11 @@ void bench_belcm_step(const steering::Params& p, const bench_float::BelcmParams&
     g_sinkf = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
   }
   name(fixed_name);
+  hlad_belcm_begin();
   hlad_bench_begin();
   *out = g_steer.step(in).delta_f;
   hlad_bench_end();
+  hlad_belcm_end();
   g_sink = out->raw();
   name(float_name);
   hlad_bench_begin();
