@@ -103,11 +103,15 @@ constexpr int64_t divide_round(int64_t n, int64_t d) {
   return with_sign(rounded, (n < 0) != (d < 0));
 }
 
+// v saturated to Raw's range: v fits exactly when its truncation to Raw gives v back (one compare of
+// the high word with the low word's sign on a 32-bit core, instead of two 64-bit compares).
 template <typename Raw>
 constexpr Raw saturate(int64_t v) {
-  constexpr int64_t kMax = std::numeric_limits<Raw>::max();
-  constexpr int64_t kMin = std::numeric_limits<Raw>::min();
-  return static_cast<Raw>(v > kMax ? kMax : (v < kMin ? kMin : v));
+  const Raw low = static_cast<Raw>(v);  // modulo 2^bits (C++20's rule, GCC's and Clang's before it)
+  if (low == v) {
+    return low;
+  }
+  return v < 0 ? std::numeric_limits<Raw>::min() : std::numeric_limits<Raw>::max();
 }
 
 }  // namespace fixed_detail

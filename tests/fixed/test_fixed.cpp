@@ -1,6 +1,9 @@
 // The Q-format type: construction, rounding, saturation, defined division by zero, conversions.
 // Expected values are worked out by hand from the raw representation.
 #include "firmware/fixed/fixed.hpp"
+
+#include <random>
+
 #include "firmware/fixed/units.hpp"
 #include "tests/cmocka_cxx.hpp"
 
@@ -34,6 +37,48 @@ static void test_add_subtract_saturate(void** /*state*/) {
   assert_true(-big - big == Q16::min());
   assert_true(-Q16::min() == Q16::max());  // negating the most negative value saturates
   assert_int_equal((Q16::from_double(1.25) - Q16::from_double(2.5)).raw(), -81920);
+}
+
+// saturate's one compare (the truncation gives v back) against the two-compare clamp it replaces:
+// the range ends, their neighbours and random values of every width and sign.
+static_assert(hlad::fixed_detail::saturate<int32_t>(int64_t{INT32_MAX} + 1) == INT32_MAX &&
+                  hlad::fixed_detail::saturate<int32_t>(int64_t{INT32_MIN} - 1) == INT32_MIN &&
+                  hlad::fixed_detail::saturate<int32_t>(INT64_MIN) == INT32_MIN &&
+                  hlad::fixed_detail::saturate<int16_t>(int64_t{1} << 32) == INT16_MAX,
+              "saturation at the ends");
+template <typename Raw>
+static long saturate_mismatches(std::mt19937_64& rng) {
+  const auto clamp_form = [](int64_t v) {
+    constexpr int64_t kMax = std::numeric_limits<Raw>::max(), kMin = std::numeric_limits<Raw>::min();
+    return static_cast<Raw>(v > kMax ? kMax : (v < kMin ? kMin : v));
+  };
+  long bad = 0;
+  const auto check = [&](int64_t v) {
+    if (hlad::fixed_detail::saturate<Raw>(v) != clamp_form(v)) {
+      if (bad++ < 5) print_error("saturate(%lld) differs\n", static_cast<long long>(v));
+    }
+  };
+  constexpr int64_t kMax = std::numeric_limits<Raw>::max(), kMin = std::numeric_limits<Raw>::min();
+  for (int64_t d = -2; d <= 2; ++d) {
+    check(kMax + d);
+    check(kMin + d);
+    check(d);
+  }
+  check(INT64_MAX);
+  check(INT64_MIN);
+  check(INT64_MIN + 1);
+  for (int i = 0; i < 1000000; ++i) {
+    const int bits = 1 + static_cast<int>(rng() % 64);
+    const int64_t v = static_cast<int64_t>(rng() >> (64 - bits));
+    check(v);
+    check(static_cast<int64_t>(0U - static_cast<uint64_t>(v)));
+  }
+  return bad;
+}
+static void test_saturate_matches_the_clamp(void** /*state*/) {
+  std::mt19937_64 rng(64);
+  assert_int_equal(saturate_mismatches<int32_t>(rng), 0);
+  assert_int_equal(saturate_mismatches<int16_t>(rng), 0);
 }
 
 static void test_multiply_rounds_and_saturates(void** /*state*/) {
@@ -113,6 +158,7 @@ int main(void) {
       cmocka_unit_test(test_from_double_rounds_to_nearest_ties_away),
       cmocka_unit_test(test_from_double_saturates_and_maps_nan_to_zero),
       cmocka_unit_test(test_add_subtract_saturate),
+      cmocka_unit_test(test_saturate_matches_the_clamp),
       cmocka_unit_test(test_multiply_rounds_and_saturates),
       cmocka_unit_test(test_divide_rounds_and_defines_division_by_zero),
       cmocka_unit_test(test_divide_round_across_the_32_bit_boundary),
