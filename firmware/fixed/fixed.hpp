@@ -171,8 +171,21 @@ class Fixed {
   constexpr int32_t floor_int() const { return static_cast<int32_t>(raw_ >> FracBits); }
 
   constexpr Fixed operator-() const { return from_wide_raw(-static_cast<int64_t>(raw_)); }
-  constexpr Fixed operator+(Fixed o) const { return from_wide_raw(static_cast<int64_t>(raw_) + o.raw_); }
-  constexpr Fixed operator-(Fixed o) const { return from_wide_raw(static_cast<int64_t>(raw_) - o.raw_); }
+  // The wide sum saturated, in one word: a sum or difference overflows only towards raw_'s sign.
+  constexpr Fixed operator+(Fixed o) const {
+    Raw r{};
+    if (__builtin_add_overflow(raw_, o.raw_, &r)) {
+      return raw_ < 0 ? min() : max();
+    }
+    return from_raw(r);
+  }
+  constexpr Fixed operator-(Fixed o) const {
+    Raw r{};
+    if (__builtin_sub_overflow(raw_, o.raw_, &r)) {
+      return raw_ < 0 ? min() : max();
+    }
+    return from_raw(r);
+  }
   constexpr Fixed operator*(Fixed o) const {
     return from_wide_raw(fixed_detail::shift_right_round(static_cast<int64_t>(raw_) * o.raw_, FracBits));
   }

@@ -81,6 +81,43 @@ static void test_saturate_matches_the_clamp(void** /*state*/) {
   assert_int_equal(saturate_mismatches<int16_t>(rng), 0);
 }
 
+// + and - in one word (the overflow flag) against the wide sum saturated: the ends and random
+// operands of every width and sign.
+template <typename F>
+static long add_sub_mismatches(std::mt19937_64& rng) {
+  using Raw = typename F::Raw;
+  using WideRaw = typename hlad::fixed_detail::Wide<Raw>::type;
+  long bad = 0;
+  const auto check = [&](Raw a, Raw b) {
+    const F x = F::from_raw(a), y = F::from_raw(b);
+    const Raw sum = hlad::fixed_detail::saturate<Raw>(static_cast<int64_t>(WideRaw{a} + WideRaw{b}));
+    const Raw diff = hlad::fixed_detail::saturate<Raw>(static_cast<int64_t>(WideRaw{a} - WideRaw{b}));
+    if ((x + y).raw() != sum || (x - y).raw() != diff) {
+      if (bad++ < 5) print_error("%d +- %d differs\n", static_cast<int>(a), static_cast<int>(b));
+    }
+  };
+  constexpr Raw kMax = std::numeric_limits<Raw>::max(), kMin = std::numeric_limits<Raw>::min();
+  const Raw edges[] = {kMin, static_cast<Raw>(kMin + 1), -1, 0, 1, static_cast<Raw>(kMax - 1), kMax};
+  for (Raw a : edges) {
+    for (Raw b : edges) {
+      check(a, b);
+    }
+  }
+  constexpr int kBits = static_cast<int>(sizeof(Raw) * 8);
+  for (int i = 0; i < 1000000; ++i) {
+    const int ba = 1 + static_cast<int>(rng() % kBits), bb = 1 + static_cast<int>(rng() % kBits);
+    const Raw a = static_cast<Raw>(static_cast<int64_t>(rng() >> (64 - ba)) - (int64_t{1} << (ba - 1)));
+    const Raw b = static_cast<Raw>(static_cast<int64_t>(rng() >> (64 - bb)) - (int64_t{1} << (bb - 1)));
+    check(a, b);
+  }
+  return bad;
+}
+static void test_add_subtract_match_the_wide_sum(void** /*state*/) {
+  std::mt19937_64 rng(32);
+  assert_int_equal(add_sub_mismatches<Q16>(rng), 0);
+  assert_int_equal(add_sub_mismatches<Q8s>(rng), 0);
+}
+
 static void test_multiply_rounds_and_saturates(void** /*state*/) {
   // 3 * 2^-16 times 0.5 = 1.5 steps: rounds away from zero to 2 steps.
   assert_int_equal((Q16::from_raw(3) * Q16::from_double(0.5)).raw(), 2);
@@ -159,6 +196,7 @@ int main(void) {
       cmocka_unit_test(test_from_double_saturates_and_maps_nan_to_zero),
       cmocka_unit_test(test_add_subtract_saturate),
       cmocka_unit_test(test_saturate_matches_the_clamp),
+      cmocka_unit_test(test_add_subtract_match_the_wide_sum),
       cmocka_unit_test(test_multiply_rounds_and_saturates),
       cmocka_unit_test(test_divide_rounds_and_defines_division_by_zero),
       cmocka_unit_test(test_divide_round_across_the_32_bit_boundary),
