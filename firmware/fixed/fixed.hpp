@@ -239,7 +239,15 @@ constexpr To fixed_cast(Fixed<R, F> v) {
 template <typename Out, typename Ra, int Fa, typename Rb, int Fb>
 constexpr Out mul(Fixed<Ra, Fa> a, Fixed<Rb, Fb> b) {
   const int64_t product = static_cast<int64_t>(a.raw()) * static_cast<int64_t>(b.raw());
-  return Out::from_wide_raw(fixed_detail::shift_round(product, Out::kFracBits - Fa - Fb));
+  constexpr int kShift = Fa + Fb - Out::kFracBits;
+  if constexpr (kShift >= 1 && kShift <= 62) {
+    // |product| <= 2^62 (two raws of at most 32 bits): shift_right_round's value as
+    // floor((p + 2^(S-1) - [p < 0]) / 2^S), an add and a shift.
+    constexpr int64_t kHalf = int64_t{1} << (kShift - 1);
+    return Out::from_wide_raw((product + (kHalf - (product < 0 ? 1 : 0))) >> kShift);
+  } else {
+    return Out::from_wide_raw(fixed_detail::shift_round(product, Out::kFracBits - Fa - Fb));
+  }
 }
 
 // a / b in any formats, delivered in format Out (one rounding, saturating; b = 0 saturates).

@@ -118,6 +118,47 @@ static void test_add_subtract_match_the_wide_sum(void** /*state*/) {
   assert_int_equal(add_sub_mismatches<Q8s>(rng), 0);
 }
 
+// mul<>'s add-and-shift rounding against shift_round (the magnitude form) and the saturation, for
+// shifts of 8, 16, 24 and 32 bits: the ends, ties of both signs and random pairs of every width.
+template <typename Out, typename A, typename B>
+static long mul_mismatches(std::mt19937_64& rng) {
+  long bad = 0;
+  const auto check = [&](int32_t a, int32_t b) {
+    const A x = A::from_raw(static_cast<typename A::Raw>(a));
+    const B y = B::from_raw(static_cast<typename B::Raw>(b));
+    const int64_t p = static_cast<int64_t>(x.raw()) * y.raw();
+    const Out want =
+        Out::from_wide_raw(hlad::fixed_detail::shift_round(p, Out::kFracBits - A::kFracBits - B::kFracBits));
+    if (hlad::mul<Out>(x, y) != want) {
+      if (bad++ < 5) print_error("mul(%d, %d) differs\n", a, b);
+    }
+  };
+  const int32_t edges[] = {INT32_MIN, INT32_MIN + 1, -(1 << 23), -(1 << 15),    -1,       0, 1,
+                           1 << 7,    1 << 15,       1 << 23,    INT32_MAX - 1, INT32_MAX};
+  for (int32_t a : edges) {
+    for (int32_t b : edges) {
+      check(a, b);
+    }
+  }
+  for (int i = 0; i < 500000; ++i) {
+    const int ba = 1 + static_cast<int>(rng() % 32), bb = 1 + static_cast<int>(rng() % 32);
+    const int32_t a =
+        static_cast<int32_t>(static_cast<int64_t>(rng() >> (64 - ba)) - (int64_t{1} << (ba - 1)));
+    const int32_t b =
+        static_cast<int32_t>(static_cast<int64_t>(rng() >> (64 - bb)) - (int64_t{1} << (bb - 1)));
+    check(a, b);
+  }
+  return bad;
+}
+static void test_multiply_matches_the_magnitude_rounding(void** /*state*/) {
+  std::mt19937_64 rng(24);
+  assert_int_equal((mul_mismatches<Q16, Q24, Q16>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q16, Q16, Q16>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q24, Q24, Q24>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q16, Q24, Q24>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q8s, Q8s, Q8s>(rng)), 0);
+}
+
 static void test_multiply_rounds_and_saturates(void** /*state*/) {
   // 3 * 2^-16 times 0.5 = 1.5 steps: rounds away from zero to 2 steps.
   assert_int_equal((Q16::from_raw(3) * Q16::from_double(0.5)).raw(), 2);
@@ -198,6 +239,7 @@ int main(void) {
       cmocka_unit_test(test_saturate_matches_the_clamp),
       cmocka_unit_test(test_add_subtract_match_the_wide_sum),
       cmocka_unit_test(test_multiply_rounds_and_saturates),
+      cmocka_unit_test(test_multiply_matches_the_magnitude_rounding),
       cmocka_unit_test(test_divide_rounds_and_defines_division_by_zero),
       cmocka_unit_test(test_divide_round_across_the_32_bit_boundary),
       cmocka_unit_test(test_format_conversion_rounds_and_saturates),
