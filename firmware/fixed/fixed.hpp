@@ -170,7 +170,10 @@ class Fixed {
   // Truncation toward negative infinity of the integer part.
   constexpr int32_t floor_int() const { return static_cast<int32_t>(raw_ >> FracBits); }
 
-  constexpr Fixed operator-() const { return from_wide_raw(-static_cast<int64_t>(raw_)); }
+  // Only the most negative raw has no negation in its own width: it saturates to max().
+  constexpr Fixed operator-() const {
+    return raw_ == std::numeric_limits<Raw>::min() ? max() : from_raw(static_cast<Raw>(-raw_));
+  }
   // The wide sum saturated, in one word: a sum or difference overflows only towards raw_'s sign.
   constexpr Fixed operator+(Fixed o) const {
     Raw r{};

@@ -81,7 +81,7 @@ static void test_saturate_matches_the_clamp(void** /*state*/) {
   assert_int_equal(saturate_mismatches<int16_t>(rng), 0);
 }
 
-// + and - in one word (the overflow flag) against the wide sum saturated: the ends and random
+// +, - and the negation in one word against the wide result saturated: the ends and random
 // operands of every width and sign.
 template <typename F>
 static long add_sub_mismatches(std::mt19937_64& rng) {
@@ -92,7 +92,8 @@ static long add_sub_mismatches(std::mt19937_64& rng) {
     const F x = F::from_raw(a), y = F::from_raw(b);
     const Raw sum = hlad::fixed_detail::saturate<Raw>(static_cast<int64_t>(WideRaw{a} + WideRaw{b}));
     const Raw diff = hlad::fixed_detail::saturate<Raw>(static_cast<int64_t>(WideRaw{a} - WideRaw{b}));
-    if ((x + y).raw() != sum || (x - y).raw() != diff) {
+    const Raw neg = hlad::fixed_detail::saturate<Raw>(-static_cast<int64_t>(a));
+    if ((x + y).raw() != sum || (x - y).raw() != diff || (-x).raw() != neg) {
       if (bad++ < 5) print_error("%d +- %d differs\n", static_cast<int>(a), static_cast<int>(b));
     }
   };
