@@ -235,7 +235,14 @@ inline constexpr bool is_fixed_v = is_fixed<T>::value;
 template <typename To, typename R, int F>
 constexpr To fixed_cast(Fixed<R, F> v) {
   static_assert(is_fixed_v<To>, "fixed_cast converts between Fixed formats");
-  return To::from_wide_raw(fixed_detail::shift_round(v.raw(), To::kFracBits - F));
+  constexpr int kShift = F - To::kFracBits;
+  if constexpr (kShift >= 1) {
+    // |raw| <= 2^31: shift_right_round's value as floor((v + 2^(S-1) - [v < 0]) / 2^S), as mul<>.
+    const int64_t raw = v.raw();
+    return To::from_wide_raw((raw + ((int64_t{1} << (kShift - 1)) - (raw < 0 ? 1 : 0))) >> kShift);
+  } else {
+    return To::from_wide_raw(fixed_detail::shift_round(v.raw(), To::kFracBits - F));
+  }
 }
 
 // a * b in any formats, delivered in format Out (one rounding, saturating).

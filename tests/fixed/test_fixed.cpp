@@ -119,8 +119,8 @@ static void test_add_subtract_match_the_wide_sum(void** /*state*/) {
   assert_int_equal(add_sub_mismatches<Q8s>(rng), 0);
 }
 
-// mul<>'s add-and-shift rounding against shift_round (the magnitude form) and the saturation, for
-// shifts of 8, 16, 24 and 32 bits: the ends, ties of both signs and random pairs of every width.
+// mul<>'s and fixed_cast's add-and-shift rounding against shift_round (the magnitude form) and the
+// saturation, for shifts of 8 to 32 bits: the ends, ties of both signs and random operands.
 template <typename Out, typename A, typename B>
 static long mul_mismatches(std::mt19937_64& rng) {
   long bad = 0;
@@ -151,8 +151,32 @@ static long mul_mismatches(std::mt19937_64& rng) {
   }
   return bad;
 }
+template <typename To, typename From>
+static long cast_mismatches(std::mt19937_64& rng) {
+  long bad = 0;
+  const auto check = [&](int32_t a) {
+    const From x = From::from_raw(static_cast<typename From::Raw>(a));
+    const To want =
+        To::from_wide_raw(hlad::fixed_detail::shift_round(x.raw(), To::kFracBits - From::kFracBits));
+    if (hlad::fixed_cast<To>(x) != want) {
+      if (bad++ < 5) print_error("fixed_cast(%d) differs\n", a);
+    }
+  };
+  for (int32_t a : {INT32_MIN, INT32_MIN + 1, -(1 << 7), -(1 << 15), -1, 0, 1, 1 << 7, INT32_MAX}) {
+    check(a);
+  }
+  for (int i = 0; i < 500000; ++i) {
+    const int bits = 1 + static_cast<int>(rng() % 32);
+    check(static_cast<int32_t>(static_cast<int64_t>(rng() >> (64 - bits)) - (int64_t{1} << (bits - 1))));
+  }
+  return bad;
+}
+
 static void test_multiply_matches_the_magnitude_rounding(void** /*state*/) {
   std::mt19937_64 rng(24);
+  assert_int_equal((cast_mismatches<Q16, Q24>(rng)), 0);
+  assert_int_equal((cast_mismatches<Q8s, Q16>(rng)), 0);
+  assert_int_equal((cast_mismatches<Q16, Q30>(rng)), 0);
   assert_int_equal((mul_mismatches<Q16, Q24, Q16>(rng)), 0);
   assert_int_equal((mul_mismatches<Q16, Q16, Q16>(rng)), 0);
   assert_int_equal((mul_mismatches<Q24, Q24, Q24>(rng)), 0);
