@@ -103,11 +103,15 @@ constexpr int64_t divide_round(int64_t n, int64_t d) {
   return with_sign(rounded, (n < 0) != (d < 0));
 }
 
+// v saturated to Raw's range: v fits exactly when its truncation to Raw gives v back (one compare of
+// the high word with the low word's sign on a 32-bit core, instead of two 64-bit compares).
 template <typename Raw>
 constexpr Raw saturate(int64_t v) {
-  constexpr int64_t kMax = std::numeric_limits<Raw>::max();
-  constexpr int64_t kMin = std::numeric_limits<Raw>::min();
-  return static_cast<Raw>(v > kMax ? kMax : (v < kMin ? kMin : v));
+  const Raw low = static_cast<Raw>(v);  // modulo 2^bits (C++20's rule, GCC's and Clang's before it)
+  if (low == v) {
+    return low;
+  }
+  return v < 0 ? std::numeric_limits<Raw>::min() : std::numeric_limits<Raw>::max();
 }
 
 }  // namespace fixed_detail
@@ -166,9 +170,25 @@ class Fixed {
   // Truncation toward negative infinity of the integer part.
   constexpr int32_t floor_int() const { return static_cast<int32_t>(raw_ >> FracBits); }
 
-  constexpr Fixed operator-() const { return from_wide_raw(-static_cast<int64_t>(raw_)); }
-  constexpr Fixed operator+(Fixed o) const { return from_wide_raw(static_cast<int64_t>(raw_) + o.raw_); }
-  constexpr Fixed operator-(Fixed o) const { return from_wide_raw(static_cast<int64_t>(raw_) - o.raw_); }
+  // Only the most negative raw has no negation in its own width: it saturates to max().
+  constexpr Fixed operator-() const {
+    return raw_ == std::numeric_limits<Raw>::min() ? max() : from_raw(static_cast<Raw>(-raw_));
+  }
+  // The wide sum saturated, in one word: a sum or difference overflows only towards raw_'s sign.
+  constexpr Fixed operator+(Fixed o) const {
+    Raw r{};
+    if (__builtin_add_overflow(raw_, o.raw_, &r)) {
+      return raw_ < 0 ? min() : max();
+    }
+    return from_raw(r);
+  }
+  constexpr Fixed operator-(Fixed o) const {
+    Raw r{};
+    if (__builtin_sub_overflow(raw_, o.raw_, &r)) {
+      return raw_ < 0 ? min() : max();
+    }
+    return from_raw(r);
+  }
   constexpr Fixed operator*(Fixed o) const {
     return from_wide_raw(fixed_detail::shift_right_round(static_cast<int64_t>(raw_) * o.raw_, FracBits));
   }
@@ -215,14 +235,29 @@ inline constexpr bool is_fixed_v = is_fixed<T>::value;
 template <typename To, typename R, int F>
 constexpr To fixed_cast(Fixed<R, F> v) {
   static_assert(is_fixed_v<To>, "fixed_cast converts between Fixed formats");
-  return To::from_wide_raw(fixed_detail::shift_round(v.raw(), To::kFracBits - F));
+  constexpr int kShift = F - To::kFracBits;
+  if constexpr (kShift >= 1) {
+    // |raw| <= 2^31: shift_right_round's value as floor((v + 2^(S-1) - [v < 0]) / 2^S), as mul<>.
+    const int64_t raw = v.raw();
+    return To::from_wide_raw((raw + ((int64_t{1} << (kShift - 1)) - (raw < 0 ? 1 : 0))) >> kShift);
+  } else {
+    return To::from_wide_raw(fixed_detail::shift_round(v.raw(), To::kFracBits - F));
+  }
 }
 
 // a * b in any formats, delivered in format Out (one rounding, saturating).
 template <typename Out, typename Ra, int Fa, typename Rb, int Fb>
 constexpr Out mul(Fixed<Ra, Fa> a, Fixed<Rb, Fb> b) {
   const int64_t product = static_cast<int64_t>(a.raw()) * static_cast<int64_t>(b.raw());
-  return Out::from_wide_raw(fixed_detail::shift_round(product, Out::kFracBits - Fa - Fb));
+  constexpr int kShift = Fa + Fb - Out::kFracBits;
+  if constexpr (kShift >= 1 && kShift <= 62) {
+    // |product| <= 2^62 (two raws of at most 32 bits): shift_right_round's value as
+    // floor((p + 2^(S-1) - [p < 0]) / 2^S), an add and a shift.
+    constexpr int64_t kHalf = int64_t{1} << (kShift - 1);
+    return Out::from_wide_raw((product + (kHalf - (product < 0 ? 1 : 0))) >> kShift);
+  } else {
+    return Out::from_wide_raw(fixed_detail::shift_round(product, Out::kFracBits - Fa - Fb));
+  }
 }
 
 // a / b in any formats, delivered in format Out (one rounding, saturating; b = 0 saturates).

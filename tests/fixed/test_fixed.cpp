@@ -39,6 +39,151 @@ static void test_add_subtract_saturate(void** /*state*/) {
   assert_int_equal((Q16::from_double(1.25) - Q16::from_double(2.5)).raw(), -81920);
 }
 
+// saturate's one compare (the truncation gives v back) against the two-compare clamp it replaces:
+// the range ends, their neighbours and random values of every width and sign.
+static_assert(hlad::fixed_detail::saturate<int32_t>(int64_t{INT32_MAX} + 1) == INT32_MAX &&
+                  hlad::fixed_detail::saturate<int32_t>(int64_t{INT32_MIN} - 1) == INT32_MIN &&
+                  hlad::fixed_detail::saturate<int32_t>(INT64_MIN) == INT32_MIN &&
+                  hlad::fixed_detail::saturate<int16_t>(int64_t{1} << 32) == INT16_MAX,
+              "saturation at the ends");
+template <typename Raw>
+static long saturate_mismatches(std::mt19937_64& rng) {
+  const auto clamp_form = [](int64_t v) {
+    constexpr int64_t kMax = std::numeric_limits<Raw>::max(), kMin = std::numeric_limits<Raw>::min();
+    return static_cast<Raw>(v > kMax ? kMax : (v < kMin ? kMin : v));
+  };
+  long bad = 0;
+  const auto check = [&](int64_t v) {
+    if (hlad::fixed_detail::saturate<Raw>(v) != clamp_form(v)) {
+      if (bad++ < 5) print_error("saturate(%lld) differs\n", static_cast<long long>(v));
+    }
+  };
+  constexpr int64_t kMax = std::numeric_limits<Raw>::max(), kMin = std::numeric_limits<Raw>::min();
+  for (int64_t d = -2; d <= 2; ++d) {
+    check(kMax + d);
+    check(kMin + d);
+    check(d);
+  }
+  check(INT64_MAX);
+  check(INT64_MIN);
+  check(INT64_MIN + 1);
+  for (int i = 0; i < 1000000; ++i) {
+    const int bits = 1 + static_cast<int>(rng() % 64);
+    const int64_t v = static_cast<int64_t>(rng() >> (64 - bits));
+    check(v);
+    check(static_cast<int64_t>(0U - static_cast<uint64_t>(v)));
+  }
+  return bad;
+}
+static void test_saturate_matches_the_clamp(void** /*state*/) {
+  std::mt19937_64 rng(64);
+  assert_int_equal(saturate_mismatches<int32_t>(rng), 0);
+  assert_int_equal(saturate_mismatches<int16_t>(rng), 0);
+}
+
+// +, - and the negation in one word against the wide result saturated: the ends and random
+// operands of every width and sign.
+template <typename F>
+static long add_sub_mismatches(std::mt19937_64& rng) {
+  using Raw = typename F::Raw;
+  using WideRaw = typename hlad::fixed_detail::Wide<Raw>::type;
+  long bad = 0;
+  const auto check = [&](Raw a, Raw b) {
+    const F x = F::from_raw(a), y = F::from_raw(b);
+    const Raw sum = hlad::fixed_detail::saturate<Raw>(static_cast<int64_t>(WideRaw{a} + WideRaw{b}));
+    const Raw diff = hlad::fixed_detail::saturate<Raw>(static_cast<int64_t>(WideRaw{a} - WideRaw{b}));
+    const Raw neg = hlad::fixed_detail::saturate<Raw>(-static_cast<int64_t>(a));
+    if ((x + y).raw() != sum || (x - y).raw() != diff || (-x).raw() != neg) {
+      if (bad++ < 5) print_error("%d +- %d differs\n", static_cast<int>(a), static_cast<int>(b));
+    }
+  };
+  constexpr Raw kMax = std::numeric_limits<Raw>::max(), kMin = std::numeric_limits<Raw>::min();
+  const Raw edges[] = {kMin, static_cast<Raw>(kMin + 1), -1, 0, 1, static_cast<Raw>(kMax - 1), kMax};
+  for (Raw a : edges) {
+    for (Raw b : edges) {
+      check(a, b);
+    }
+  }
+  constexpr int kBits = static_cast<int>(sizeof(Raw) * 8);
+  for (int i = 0; i < 1000000; ++i) {
+    const int ba = 1 + static_cast<int>(rng() % kBits), bb = 1 + static_cast<int>(rng() % kBits);
+    const Raw a = static_cast<Raw>(static_cast<int64_t>(rng() >> (64 - ba)) - (int64_t{1} << (ba - 1)));
+    const Raw b = static_cast<Raw>(static_cast<int64_t>(rng() >> (64 - bb)) - (int64_t{1} << (bb - 1)));
+    check(a, b);
+  }
+  return bad;
+}
+static void test_add_subtract_match_the_wide_sum(void** /*state*/) {
+  std::mt19937_64 rng(32);
+  assert_int_equal(add_sub_mismatches<Q16>(rng), 0);
+  assert_int_equal(add_sub_mismatches<Q8s>(rng), 0);
+}
+
+// mul<>'s and fixed_cast's add-and-shift rounding against shift_round (the magnitude form) and the
+// saturation, for shifts of 8 to 32 bits: the ends, ties of both signs and random operands.
+template <typename Out, typename A, typename B>
+static long mul_mismatches(std::mt19937_64& rng) {
+  long bad = 0;
+  const auto check = [&](int32_t a, int32_t b) {
+    const A x = A::from_raw(static_cast<typename A::Raw>(a));
+    const B y = B::from_raw(static_cast<typename B::Raw>(b));
+    const int64_t p = static_cast<int64_t>(x.raw()) * y.raw();
+    const Out want =
+        Out::from_wide_raw(hlad::fixed_detail::shift_round(p, Out::kFracBits - A::kFracBits - B::kFracBits));
+    if (hlad::mul<Out>(x, y) != want) {
+      if (bad++ < 5) print_error("mul(%d, %d) differs\n", a, b);
+    }
+  };
+  const int32_t edges[] = {INT32_MIN, INT32_MIN + 1, -(1 << 23), -(1 << 15),    -1,       0, 1,
+                           1 << 7,    1 << 15,       1 << 23,    INT32_MAX - 1, INT32_MAX};
+  for (int32_t a : edges) {
+    for (int32_t b : edges) {
+      check(a, b);
+    }
+  }
+  for (int i = 0; i < 500000; ++i) {
+    const int ba = 1 + static_cast<int>(rng() % 32), bb = 1 + static_cast<int>(rng() % 32);
+    const int32_t a =
+        static_cast<int32_t>(static_cast<int64_t>(rng() >> (64 - ba)) - (int64_t{1} << (ba - 1)));
+    const int32_t b =
+        static_cast<int32_t>(static_cast<int64_t>(rng() >> (64 - bb)) - (int64_t{1} << (bb - 1)));
+    check(a, b);
+  }
+  return bad;
+}
+template <typename To, typename From>
+static long cast_mismatches(std::mt19937_64& rng) {
+  long bad = 0;
+  const auto check = [&](int32_t a) {
+    const From x = From::from_raw(static_cast<typename From::Raw>(a));
+    const To want =
+        To::from_wide_raw(hlad::fixed_detail::shift_round(x.raw(), To::kFracBits - From::kFracBits));
+    if (hlad::fixed_cast<To>(x) != want) {
+      if (bad++ < 5) print_error("fixed_cast(%d) differs\n", a);
+    }
+  };
+  for (int32_t a : {INT32_MIN, INT32_MIN + 1, -(1 << 7), -(1 << 15), -1, 0, 1, 1 << 7, INT32_MAX}) {
+    check(a);
+  }
+  for (int i = 0; i < 500000; ++i) {
+    const int bits = 1 + static_cast<int>(rng() % 32);
+    check(static_cast<int32_t>(static_cast<int64_t>(rng() >> (64 - bits)) - (int64_t{1} << (bits - 1))));
+  }
+  return bad;
+}
+
+static void test_multiply_matches_the_magnitude_rounding(void** /*state*/) {
+  std::mt19937_64 rng(24);
+  assert_int_equal((cast_mismatches<Q16, Q24>(rng)), 0);
+  assert_int_equal((cast_mismatches<Q8s, Q16>(rng)), 0);
+  assert_int_equal((cast_mismatches<Q16, Q30>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q16, Q24, Q16>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q16, Q16, Q16>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q24, Q24, Q24>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q16, Q24, Q24>(rng)), 0);
+  assert_int_equal((mul_mismatches<Q8s, Q8s, Q8s>(rng)), 0);
+}
+
 static void test_multiply_rounds_and_saturates(void** /*state*/) {
   // 3 * 2^-16 times 0.5 = 1.5 steps: rounds away from zero to 2 steps.
   assert_int_equal((Q16::from_raw(3) * Q16::from_double(0.5)).raw(), 2);
@@ -190,7 +335,10 @@ int main(void) {
       cmocka_unit_test(test_from_double_rounds_to_nearest_ties_away),
       cmocka_unit_test(test_from_double_saturates_and_maps_nan_to_zero),
       cmocka_unit_test(test_add_subtract_saturate),
+      cmocka_unit_test(test_saturate_matches_the_clamp),
+      cmocka_unit_test(test_add_subtract_match_the_wide_sum),
       cmocka_unit_test(test_multiply_rounds_and_saturates),
+      cmocka_unit_test(test_multiply_matches_the_magnitude_rounding),
       cmocka_unit_test(test_divide_rounds_and_defines_division_by_zero),
       cmocka_unit_test(test_divide_round_across_the_32_bit_boundary),
       cmocka_unit_test(test_format_conversion_rounds_and_saturates),
