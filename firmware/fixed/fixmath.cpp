@@ -277,9 +277,11 @@ void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
   constexpr uint32_t kSmallMax = static_cast<uint32_t>((kHalfPiQ52 - 1) / (int64_t{1} << 29));
   const uint32_t a_mag =
       angle_q24 < 0 ? 0U - static_cast<uint32_t>(angle_q24) : static_cast<uint32_t>(angle_q24);
-  int32_t r_q30 = angle_q24 * 64;
+  int32_t r_q30 = 0;
   int quadrant = 0;
-  if (a_mag > kSmallMax) {
+  if (a_mag <= kSmallMax) {
+    r_q30 = angle_q24 * 64;  // exact: |a| 2^6 < 2^31 below pi/4
+  } else {
     const int64_t a_q52 = static_cast<int64_t>(angle_q24) * (int64_t{1} << 28);
     const int64_t n = divide_round(a_q52, kHalfPiQ52);
     r_q30 = static_cast<int32_t>(shift_right_round(a_q52 - n * kHalfPiQ52, 22));
