@@ -77,6 +77,23 @@ constexpr int64_t shift_left_saturate(int64_t v, int s) {
   return static_cast<int64_t>(static_cast<uint64_t>(v) << s);
 }
 
+// round(v / 2^s), ties away from zero, for s in [1, 62] and |v| + 2^(s-1) < 2^63 (every product of
+// two 32-bit raws): shift_right_round's value as floor((v + 2^(s-1) - [v < 0]) / 2^s) (for v = -m
+// that is -floor((m + 2^(s-1)) / 2^s)), an add and a shift instead of the magnitude form.
+[[gnu::always_inline]] constexpr int64_t add_shift_round(int64_t v, int s) {
+  return (v + ((int64_t{1} << (s - 1)) - (v < 0 ? 1 : 0))) >> s;
+}
+static_assert(add_shift_round(1, 1) == 1 && add_shift_round(-1, 1) == -1 && add_shift_round(3, 1) == 2 &&
+                  add_shift_round(-3, 1) == -2 && add_shift_round(-5, 2) == -1 &&
+                  add_shift_round(-6, 2) == -2 && add_shift_round(6, 2) == 2 &&
+                  add_shift_round((int64_t{1} << 23) - 1, 24) == 0 &&
+                  add_shift_round(-(int64_t{1} << 23), 24) == -1 &&
+                  add_shift_round(1 - (int64_t{1} << 23), 24) == 0,
+              "ties away from zero, as shift_right_round");
+static_assert(add_shift_round(int64_t{1} << 62, 24) == shift_right_round(int64_t{1} << 62, 24) &&
+                  add_shift_round(-(int64_t{1} << 62), 24) == shift_right_round(-(int64_t{1} << 62), 24),
+              "the product range's ends");
+
 // v * 2^s for any signed s (right shifts round).
 constexpr int64_t shift_round(int64_t v, int s) {
   return s >= 0 ? shift_left_saturate(v, s) : shift_right_round(v, -s);
@@ -237,9 +254,7 @@ constexpr To fixed_cast(Fixed<R, F> v) {
   static_assert(is_fixed_v<To>, "fixed_cast converts between Fixed formats");
   constexpr int kShift = F - To::kFracBits;
   if constexpr (kShift >= 1) {
-    // |raw| <= 2^31: shift_right_round's value as floor((v + 2^(S-1) - [v < 0]) / 2^S), as mul<>.
-    const int64_t raw = v.raw();
-    return To::from_wide_raw((raw + ((int64_t{1} << (kShift - 1)) - (raw < 0 ? 1 : 0))) >> kShift);
+    return To::from_wide_raw(fixed_detail::add_shift_round(v.raw(), kShift));  // |raw| <= 2^31
   } else {
     return To::from_wide_raw(fixed_detail::shift_round(v.raw(), To::kFracBits - F));
   }
@@ -251,10 +266,7 @@ constexpr Out mul(Fixed<Ra, Fa> a, Fixed<Rb, Fb> b) {
   const int64_t product = static_cast<int64_t>(a.raw()) * static_cast<int64_t>(b.raw());
   constexpr int kShift = Fa + Fb - Out::kFracBits;
   if constexpr (kShift >= 1 && kShift <= 62) {
-    // |product| <= 2^62 (two raws of at most 32 bits): shift_right_round's value as
-    // floor((p + 2^(S-1) - [p < 0]) / 2^S), an add and a shift.
-    constexpr int64_t kHalf = int64_t{1} << (kShift - 1);
-    return Out::from_wide_raw((product + (kHalf - (product < 0 ? 1 : 0))) >> kShift);
+    return Out::from_wide_raw(fixed_detail::add_shift_round(product, kShift));  // |product| <= 2^62
   } else {
     return Out::from_wide_raw(fixed_detail::shift_round(product, Out::kFracBits - Fa - Fb));
   }

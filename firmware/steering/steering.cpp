@@ -23,9 +23,10 @@ Radians atan_len_kappa(Meters len, Q16 kappa_per_km) {
 // / 3 (1/km, Q16), within the DBC's curvature range: that point lies kappa len^2 / 2 + c3 len^3 / 6
 // off the lane's tangent, so it is seen at atan((kappa + c3 len / 3) len / 2) from it.
 Q16 clothoid_kappa(Q16 kappa_per_km, int16_t rate_per_km2, Meters len) {
-  // c3 len in Q16 1/km; a zero rate (a circle, a straight) skips the two 64-bit divisions.
-  const int64_t rate_q16 = rate_per_km2 == 0 ? 0 : (int64_t{rate_per_km2} * len.raw()) / 1000;
-  const int64_t k = int64_t{kappa_per_km.raw()} + (rate_per_km2 == 0 ? 0 : rate_q16 / 3);
+  int64_t k = kappa_per_km.raw();
+  if (rate_per_km2 != 0) {  // c3 len in Q16 1/km, a third of it; a circle or a straight skips the divisions
+    k += (int64_t{rate_per_km2} * len.raw()) / 1000 / 3;
+  }
   return Q16::from_raw(
       static_cast<int32_t>(wide::clamp(k, -int64_t{kKappaMaxPerKm.raw()}, int64_t{kKappaMaxPerKm.raw()})));
 }
@@ -48,38 +49,6 @@ Radians tangent_angle(Q16 kappa_per_km, Meters edge) {
   const Radians t = Radians::from_raw(
       fx::kernel::atan2_raw_q24_32(static_cast<int32_t>(sin_q30), static_cast<int32_t>(one - e_q30)));
   return kappa_per_km > Q16::zero() ? t : -t;
-}
-
-// round(v / 2^S), ties away from zero, for |v| + 2^(S-1) < 2^63: fixed_detail::shift_right_round's
-// value as floor((v + 2^(S-1) - [v < 0]) / 2^S) (for v = -m < 0 that is -floor((m + 2^(S-1)) / 2^S)),
-// an add and a shift inline instead of the magnitude form's call.
-template <int S>
-[[gnu::always_inline]] inline constexpr int64_t round_shift(int64_t v) {
-  static_assert(S >= 1 && S <= 62, "a right shift");
-  return (v + ((int64_t{1} << (S - 1)) - (v < 0 ? 1 : 0))) >> S;
-}
-static_assert(round_shift<1>(1) == 1 && round_shift<1>(-1) == -1 && round_shift<1>(3) == 2 &&
-                  round_shift<1>(-3) == -2 && round_shift<2>(-5) == -1 && round_shift<2>(-6) == -2 &&
-                  round_shift<2>(6) == 2 && round_shift<24>((int64_t{1} << 23) - 1) == 0 &&
-                  round_shift<24>(-(int64_t{1} << 23)) == -1 && round_shift<24>(1 - (int64_t{1} << 23)) == 0,
-              "ties away from zero, as shift_right_round");
-static_assert(round_shift<24>(int64_t{1} << 62) == fixed_detail::shift_right_round(int64_t{1} << 62, 24) &&
-                  round_shift<24>(-(int64_t{1} << 62)) ==
-                      fixed_detail::shift_right_round(-(int64_t{1} << 62), 24),
-              "the product range's ends");
-
-// round(a b / 2^S) for 32-bit raws (|a b| <= 2^62: the add cannot overflow), one copy per shift.
-template <int S>
-[[gnu::noinline]] int64_t product_round(int32_t a, int32_t b) {
-  return round_shift<S>(static_cast<int64_t>(a) * b);
-}
-
-// mul<Out>(a, b) where the product has more fraction bits than Out: the same value (one rounding,
-// ties away from zero, then saturated).
-template <typename Out, typename A, typename B>
-Out mul_round(A a, B b) {
-  static_assert(sizeof(a.raw()) == 4 && sizeof(b.raw()) == 4, "32-bit raws");
-  return Out::from_wide_raw(product_round<A::kFracBits + B::kFracBits - Out::kFracBits>(a.raw(), b.raw()));
 }
 
 using wide::mul_shift;
@@ -120,14 +89,14 @@ constexpr Radians kThetaNMax =
     Radians::from_raw(static_cast<int32_t>(int64_t{472} * (int64_t{1} << 24) / 100));  // 3pi/2 < 4.72
 
 // x * mantissa / 2^shift for a 32-bit raw x, into W48 (product < 2^60.3; a negative shift, at
-// least -8, multiplies: the result is |SI| <= 512 in W48, see params_in_range). The rounding is
-// round_shift's add and shift by a run-time shift (<= 62: v + 2^(shift-1) fits).
+// least -8, multiplies: the result is |SI| <= 512 in W48, see params_in_range). Rounded by the add
+// and shift (shift <= 62: v + 2^(shift-1) fits).
 int64_t scale32(int32_t x, const Scaled& c, int shift) {
   const int64_t v = static_cast<int64_t>(x) * c.mantissa;
   if (shift <= 0) {
     return v * (int64_t{1} << -shift);
   }
-  return (v + ((int64_t{1} << (shift - 1)) - (v < 0 ? 1 : 0))) >> shift;
+  return fixed_detail::add_shift_round(v, shift);
 }
 
 // W48 -> Q16 / Q24 / Q28, rounded and saturated.
@@ -221,11 +190,11 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   const Radians phi = fx::wrap_pi(in.yaw) + atan_len_kappa(p_.b_r, in.kappa_per_km);
   const MetersPerSecond v = max(in.v_x, p_.v_min);
   const Meters dy = in.y_target - in.y;
-  const Meters near_len = mul_round<Meters>(p_.tau_N, v);  // tau_N v_x
-  const Meters far_len = mul_round<Meters>(p_.tau_F, v);   // tau_F v_x
+  const Meters near_len = mul<Meters>(p_.tau_N, v);  // tau_N v_x
+  const Meters far_len = mul<Meters>(p_.tau_F, v);   // tau_F v_x
   const Radians tangent = far_curve(in, in.inner_edge, far_len);
-  o->e_n = clamp(dy - mul_round<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
-  o->theta_n = fx::atan2(dy, near_len) - phi;                                      // Eq. 14
+  o->e_n = clamp(dy - mul<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
+  o->theta_n = fx::atan2(dy, near_len) - phi;                                // Eq. 14
   const Radians far_now = fx::atan2(dy, far_len) + tangent;
   o->theta_f = far_now - phi;  // the far point: on the centre line ahead, or the tangent point
   if (have_prev_) {
@@ -247,7 +216,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
     const Radians turn = fx::wrap_pi(phi - phi_prev_);  // the heading's change over the step
     const Radians change = (far_now - far_prev) - turn;
     const RadiansPerSecond raw =
-        clamp(mul_round<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
+        clamp(mul<RadiansPerSecond>(change, p_.inv_dt), -p_.dtheta_f_max, p_.dtheta_f_max);
     const int64_t raw48 = static_cast<int64_t>(raw.raw()) * kQ24ToW48;
     dtheta_ += mul_shift_le32<30>(raw48 - dtheta_, p_.filter_gain.raw());  // ZOH low-pass
     if (p_.course) {
@@ -255,7 +224,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
       // in Q41 (v_x times twice the middle yaw, Q16 * Q24 / 2): no per-step rounding to filter.
       const int64_t twice_mid = int64_t{2} * phi_prev_.raw() + turn.raw();
       const int64_t rate41 =
-          int64_t{mul_round<MetersPerSecond>(in.y - y_prev_, p_.inv_dt).raw()} * (int64_t{1} << 25);
+          int64_t{mul<MetersPerSecond>(in.y - y_prev_, p_.inv_dt).raw()} * (int64_t{1} << 25);
       const int64_t lim41 = int64_t{p_.crab_speed_max.raw()} * (int64_t{1} << 25);
       const int64_t slip41 = wide::clamp(rate41 - int64_t{v.raw()} * twice_mid, -lim41, lim41);
       slip_ += mul_shift_le32<30>(slip41 * (int64_t{1} << (kW48Frac - 41)) - slip_, p_.crab_gain.raw());
@@ -264,7 +233,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   // The near point along the direction of travel: Y_N - Y - tau_N (v_x phi + slip), the slip
   // bounded to +-learn_crab_max v_x, in Q40 and rounded once (as e_N); the crab slip / v_x (small
   // angles, as Eq. 13's v_x phi).
-  const int64_t slip_lim24 = int64_t{mul_round<MetersPerSecond>(v, p_.crab_max).raw()} * 256;  // Q24
+  const int64_t slip_lim24 = int64_t{mul<MetersPerSecond>(v, p_.crab_max).raw()} * 256;  // Q24
   const int64_t slip24 =
       p_.course ? wide::clamp(shift_round<kW48Frac - 24>(slip_), -slip_lim24, slip_lim24) : 0;
   const int64_t ahead40 =
