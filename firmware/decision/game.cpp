@@ -504,7 +504,7 @@ bool GameSolver::host_row_clear(int r, int8_t alpha, MetersPerSecond2 ax) {
 bool GameSolver::pass_bound_holds(int r, int i) const {
   const VehicleObs& h = sit_.host;
   const Track& hr = host_[r];
-  const Meters gap = leader_.x[i] - hr.x[i] - (length_of(p_, h) + length_of(p_, sit_.leader)).div_int(2);
+  const Meters gap = leader_.x[i] - hr.x[i] - leader_half_lengths_;
   const Meters reach =
       (width_of(p_, h) + width_of(p_, sit_.leader)).div_int(2) + host_ext_[r][i] + p_.pass_clearance;
   return gap < Meters::zero() || abs(leader_.y[i] - hr.y[i]) >= reach ||
@@ -520,7 +520,7 @@ bool GameSolver::time_gap_holds(int r) const {
   if (dx <= Meters::zero() || abs(leader_.y[i] - hr.y[i]) >= window_y(p_, h, sit_.leader) + host_ext_[r][i]) {
     return true;
   }
-  const Meters gap = dx - (length_of(p_, h) + length_of(p_, sit_.leader)).div_int(2);
+  const Meters gap = dx - leader_half_lengths_;
   return keeps_time_gap(p_, gap, hr.v[i], leader_.v[i]);
 }
 

@@ -316,6 +316,7 @@ class GameSolver {
   int cols_ = 1;
   int col_steady_ = 0;  // the NV's constant-speed column (a_x = 0), the safe-gap rule's
   Track leader_{}, nv_leader_{};
+  Meters leader_half_lengths_{};    // the host's and the leader's half lengths: centre gap to bumper gap
   Meters nv_y_[kHorizonSamples]{};  // the NV's predicted Y from its lateral speed (start)
   fx::SinCos host_sc_{}, nv_sc_{};  // sin and cos of the host's and the NV's yaw (start)
   vehicle::StepStart first_[2]{};   // per alpha group (0, alpha_side): the rows' shared first step

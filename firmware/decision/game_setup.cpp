@@ -47,9 +47,10 @@ void GameSolver::start(const Situation& s) {
   leader_counts_ = leader_in_range(p_, sit_.host, sit_.leader);
   // The speed lane keeping heads for behind a leader in the cost: the leader's, no more than keeps the
   // host's safe gap behind it now, no less than the host's own (docs/model.md, "Game").
+  leader_half_lengths_ = (length_of(p_, sit_.host) + length_of(p_, sit_.leader)).div_int(2);
   v_follow_ = p_.v_max;
   if (leader_counts_) {
-    const Meters bumper = sit_.leader.x - (length_of(p_, sit_.host) + length_of(p_, sit_.leader)).div_int(2);
+    const Meters bumper = sit_.leader.x - leader_half_lengths_;
     const MetersPerSecond v_safe = min(sit_.leader.v_x, safe_speed(p_, bumper, sit_.leader.v_x));
     v_follow_ = min(max(sit_.host.v_x, v_safe), p_.v_max);
   }
