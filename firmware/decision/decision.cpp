@@ -20,20 +20,6 @@ namespace {
 constexpr Seconds kCycle = Seconds::from_double(0.01);  // the decision's call period
 constexpr uint16_t kElapsedMax = 300;                   // 3 s: past any pred_lat_delay
 
-VehicleObs to_obs(const Params& p, const vehicle::State& s, Q16 kappa) {
-  return VehicleObs{
-      true, s.x, s.y, s.v_x, s.yaw, kappa, p.default_length, p.default_width, 0, MetersPerSecond::zero()};
-}
-
-VehicleObs pick(const VehicleObs (&objects)[kMaxObjects], int index) {
-  if (index < 0 || index >= kMaxObjects) {
-    VehicleObs none{};
-    none.valid = false;
-    return none;
-  }
-  return objects[index];
-}
-
 }  // namespace
 
 void Decider::configure(const Params& p) {

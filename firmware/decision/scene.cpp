@@ -43,13 +43,7 @@ int8_t find_pace(const Params& p, const vehicle::State& ego, int8_t first,
   if (first < 0) {
     return -1;
   }
-  VehicleObs host{};
-  host.valid = true;
-  host.x = ego.x;
-  host.y = ego.y;
-  host.v_x = ego.v_x;
-  host.length = p.default_length;
-  host.width = p.default_width;
+  const VehicleObs host = to_obs(p, ego, Q16::zero());
   int8_t pace = -1;
   for (int i = 0; i < kMaxObjects; ++i) {  // bounded
     if (i == first || !bound_for(p, objects[i], lane) || objects[i].x <= objects[first].x ||

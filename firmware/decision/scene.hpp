@@ -12,6 +12,12 @@
 
 namespace hlad::decision {
 
+// The host as a vehicle of the scene: its state with the default footprint and aggressiveness kappa.
+inline VehicleObs to_obs(const Params& p, const vehicle::State& s, Q16 kappa) {
+  return VehicleObs{
+      true, s.x, s.y, s.v_x, s.yaw, kappa, p.default_length, p.default_width, 0, MetersPerSecond::zero()};
+}
+
 struct SideScene {
   // NV: nearest (|dx|) target-lane vehicle whose rear bumper is behind the host's front bumper
   // (behind or alongside); index into the object list, -1: none.

@@ -1,15 +1,6 @@
 #include "firmware/decision/side_choice.hpp"
 
 namespace hlad::decision {
-namespace {
-
-VehicleObs pick_obs(const VehicleObs (&objects)[kMaxObjects], int index) {
-  VehicleObs none{};
-  none.valid = false;
-  return index >= 0 && index < kMaxObjects ? objects[index] : none;
-}
-
-}  // namespace
 
 SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, const Scene& sc,
                        const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side) {
@@ -19,14 +10,14 @@ SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, co
     return SideChoice{0, false};
   }
   const int8_t first = left ? int8_t{-1} : int8_t{1};
-  const VehicleObs leader = pick_obs(objects, sc.leader_index);
-  const VehicleObs left_lead = pick_obs(objects, sc.left.nv_leader_index);
-  const VehicleObs right_lead = pick_obs(objects, sc.right.nv_leader_index);
+  const VehicleObs leader = pick(objects, sc.leader_index);
+  const VehicleObs left_lead = pick(objects, sc.left.nv_leader_index);
+  const VehicleObs right_lead = pick(objects, sc.right.nv_leader_index);
   if (leader_holds_back(p, host, leader)) {
     // A gain of lc_reason_dv, as the reason asks of the leader (a smaller one does not pay).
     const MetersPerSecond v_lead = max(leader.v_x, MetersPerSecond::zero());
-    const VehicleObs left_pace = pick_obs(objects, sc.left.pace_index);
-    const VehicleObs right_pace = pick_obs(objects, sc.right.pace_index);
+    const VehicleObs left_pace = pick(objects, sc.left.pace_index);
+    const VehicleObs right_pace = pick(objects, sc.right.pace_index);
     const bool gain_left = left && lane_offer(p, host, left_lead, left_pace) - v_lead >= p.lc_reason_dv;
     // keep_right: no pass on the right (the rule of right-hand traffic that asks to keep right)
     const bool gain_right =

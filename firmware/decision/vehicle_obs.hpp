@@ -29,6 +29,16 @@ inline Meters width_of(const Params& p, const VehicleObs& o) {
   return o.width > Meters::zero() ? o.width : p.default_width;
 }
 
+// The object list's entry `index`, or an invalid one when the index names none (-1 or beyond).
+inline VehicleObs pick(const VehicleObs (&objects)[kMaxObjects], int index) {
+  if (index < 0 || index >= kMaxObjects) {
+    VehicleObs none{};
+    none.valid = false;
+    return none;
+  }
+  return objects[index];
+}
+
 // The overlap windows of two vehicles' rectangles: the half sums of their sizes plus the margins.
 inline Meters window_x(const Params& p, const VehicleObs& a, const VehicleObs& b) {
   return (length_of(p, a) + length_of(p, b)).div_int(2) + p.overlap_margin_x;
