@@ -95,24 +95,72 @@ class PassCheck {
   uint32_t window_;
 };
 
+// The latest slice each job may start in: the greedy schedule at kSliceBudget run backwards from
+// the last slice, for a stage 3 that skips the lane-keeping rows (skip 2) or the change rows' other
+// cells (skip 4), every other job at its weight (a skipped one charges less, which only frees room).
+// If every job whose latest slice is before s is done when slice s starts, the jobs left fit the
+// slices left: so a slice may stop early (the spread), except before a job whose latest slice it is.
+struct LatestSlices {
+  int8_t slice[GameSolver::kJobCount];
+};
+constexpr LatestSlices latest_slices(int skip) {
+  LatestSlices d{};
+  int s = kCyclesPerSolve - 1;
+  int used = 0;
+  for (int j = GameSolver::kJobCount - 1; j >= 0; --j) {
+    const int w = GameSolver::job_weight(j, skip);
+    if (used > 0 && used + w > GameSolver::kSliceBudget) {
+      --s;
+      used = 0;
+    }
+    used += w;
+    d.slice[j] = static_cast<int8_t>(s);
+  }
+  return d;
+}
+// Before stage 3 it is not known which group it skips: the earlier of the two.
+constexpr LatestSlices latest_before_stage3(LatestSlices d, const LatestSlices& other) {
+  for (int j = 0; j < GameSolver::kJobsStage3; ++j) {
+    d.slice[j] = d.slice[j] < other.slice[j] ? d.slice[j] : other.slice[j];
+  }
+  return d;
+}
+constexpr LatestSlices kLatestKeepSkipped = latest_before_stage3(latest_slices(2), latest_slices(4));
+constexpr LatestSlices kLatestRestSkipped = latest_before_stage3(latest_slices(4), latest_slices(2));
+static_assert(kLatestKeepSkipped.slice[0] >= 0 && kLatestRestSkipped.slice[0] >= 0,
+              "the backward schedule must fit kCyclesPerSolve slices");
+
 }  // namespace
 
 bool GameSolver::run_slice() {
   if (next_job_ >= kJobCount) {
     return true;
   }
+  const int s = slices_ < kCyclesPerSolve ? slices_ : kCyclesPerSolve - 1;
   ++slices_;
+  // This slice's target: what the previous solve charged beyond this one so far, spread evenly
+  // over the slices left.
+  const int left = charge_prev_ > charged_ ? charge_prev_ - charged_ : 0;
+  const int target = charged_ + left / (kCyclesPerSolve - s);
   int used = 0;
   for (int n = 0; n < kJobCount && next_job_ < kJobCount; ++n) {  // bounded
     const int j = next_job_;
     const bool runs = job_runs(j);
     const int w = runs ? job_weight(j) : kWeightSkipped;
-    if (n > 0 && used + w > kSliceBudget) {
+    if (j == kJobsStage3) {
+      keep_skipped_ = !runs;  // the first lane-keeping host trajectory: the group's fate
+    }
+    const int latest = (keep_skipped_ ? kLatestKeepSkipped : kLatestRestSkipped).slice[j];
+    if (n > 0 && (used + w > kSliceBudget || (charged_ + used >= target && latest > s))) {
       break;
     }
     used += w;
     run_job_at(j, runs);
     ++next_job_;
+  }
+  charged_ += used;
+  if (next_job_ >= kJobCount) {
+    charge_prev_ = charged_;
   }
   return next_job_ >= kJobCount;
 }

@@ -133,6 +133,12 @@ class GameSolver {
   static constexpr int kWeightSearch = 200;
   static constexpr int kWeightSkipped = 3;
   static constexpr int kSliceBudget = 540;
+  // The spread of a solve over its slices: a slice stops once it has charged an even share of what
+  // the previous solve charged and this one has not yet, over the slices left, unless the next
+  // job's latest slice (game.cpp, latest_slices) is this one. Before the first solve: the charge of
+  // a lane-keeping solve (the NV's trajectories, the lane-keeping rows, the change rows skipped).
+  static constexpr int kChargeFirst =
+      kMaxCols * kWeightNv + kRowsPerAlpha * (kWeightHost + kWeightRowKeep + 3 * kWeightSkipped) + kWeightSearch;
   static constexpr int job_weight(Job k) {
     switch (k) {
       case Job::kNv:
@@ -336,6 +342,9 @@ class GameSolver {
   GameResult result_{};
   int next_job_ = kJobCount;
   int slices_ = 0;
+  int charged_ = 0;                 // units this solve's slices have charged so far
+  int charge_prev_ = kChargeFirst;  // the whole previous solve's charge
+  bool keep_skipped_ = false;  // stage 3 skips the lane-keeping rows (set at its first job)
   bool started_ = false;
 };
 

@@ -95,6 +95,7 @@ void GameSolver::start(const Situation& s) {
   reset_pruning(free_choice_ && s.alpha_side != 0);
   next_job_ = 0;
   slices_ = 0;
+  charged_ = 0;
   started_ = true;
   result_ = GameResult{0,
                        MetersPerSecond2::zero(),
