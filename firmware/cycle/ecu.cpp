@@ -56,6 +56,17 @@ constexpr uint32_t kObjInfoIds[] = {can::VehObjInfo0::kId, can::VehObjInfo1::kId
 static_assert(sizeof kObjMotionIds / sizeof kObjMotionIds[0] == sv::kObjectSlots &&
                   sizeof kObjInfoIds / sizeof kObjInfoIds[0] == sv::kObjectSlots,
               "one motion and one info frame per object slot");
+// Slot k's motion frame is 0x200 + 2k, its info frame the next id: the slot and the frame by
+// arithmetic on the id (on_object_frame).
+constexpr bool object_ids_interleaved() {
+  for (int k = 0; k < sv::kObjectSlots; ++k) {
+    if (kObjMotionIds[k] != kObjMotionIds[0] + 2U * static_cast<uint32_t>(k) || kObjInfoIds[k] != kObjMotionIds[k] + 1U) {
+      return false;
+    }
+  }
+  return true;
+}
+static_assert(object_ids_interleaved(), "the object slots' ids: motion 0x200 + 2k, info 0x201 + 2k");
 template <typename A, typename B>
 constexpr bool same_frame_shape() {
   return sizeof(A) == sizeof(B) && A::kLength == B::kLength && A::kHasE2E == B::kHasE2E &&
@@ -276,8 +287,9 @@ void Ecu::on_frame(const hal::CanFrame& f, uint64_t now_us) {
     on_sync(f);
     return;
   }
-  // The object list: VEH_ObjMotion_k and VEH_ObjInfo_k for each slot k.
-  const bool known = on_vehicle_frame(f, now_us) || on_object_frame(f, now_us);
+  // The object list (VEH_ObjMotion_k and VEH_ObjInfo_k for each slot k) by its id range.
+  const bool object = f.id - kObjMotionIds[0] < 2U * sv::kObjectSlots;
+  const bool known = object ? on_object_frame(f, now_us) : on_vehicle_frame(f, now_us);
   if (!known) {
     ++status_.rx_unknown;  // not ours (the filters normally keep these out)
   }
@@ -403,22 +415,21 @@ void Ecu::on_secured_frame(const hal::CanFrame& f, bool authentic, uint64_t now_
 
 // Object slot k's frames (VEH_ObjMotion_k, VEH_ObjInfo_k); false when f is none of them.
 bool Ecu::on_object_frame(const hal::CanFrame& f, uint64_t now_us) {
-  for (int k = 0; k < sv::kObjectSlots; ++k) {
-    const bool motion = f.id == kObjMotionIds[k];
-    if (!motion && f.id != kObjInfoIds[k]) {
-      continue;
-    }
-    sv::FrameFacts facts;
-    ObjectSlot slot = in_.obj[k];
-    const bool ok = motion ? decode_obj_motion(f, &slot, &facts) : decode_obj_info(f, &slot, &facts);
-    const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + k);
-    if (accept(m, facts, ok, now_us)) {
-      slot.motion_seq = static_cast<uint8_t>(slot.motion_seq + (motion ? 1U : 0U));
-      in_.obj[k] = slot;
-    }
-    return true;
+  const uint32_t i = f.id - kObjMotionIds[0];
+  if (i >= 2U * sv::kObjectSlots) {
+    return false;
   }
-  return false;
+  const int k = static_cast<int>(i >> 1U);
+  const bool motion = (i & 1U) == 0U;
+  sv::FrameFacts facts;
+  ObjectSlot slot = in_.obj[k];
+  const bool ok = motion ? decode_obj_motion(f, &slot, &facts) : decode_obj_info(f, &slot, &facts);
+  const sv::Msg m = static_cast<sv::Msg>((motion ? sv::kObjMotion0 : sv::kObjInfo0) + k);
+  if (accept(m, facts, ok, now_us)) {
+    slot.motion_seq = static_cast<uint8_t>(slot.motion_seq + (motion ? 1U : 0U));
+    in_.obj[k] = slot;
+  }
+  return true;
 }
 
 // ---- the cycle --------------------------------------------------------------------------------
