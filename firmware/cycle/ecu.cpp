@@ -60,7 +60,8 @@ static_assert(sizeof kObjMotionIds / sizeof kObjMotionIds[0] == sv::kObjectSlots
 // arithmetic on the id (on_object_frame).
 constexpr bool object_ids_interleaved() {
   for (int k = 0; k < sv::kObjectSlots; ++k) {
-    if (kObjMotionIds[k] != kObjMotionIds[0] + 2U * static_cast<uint32_t>(k) || kObjInfoIds[k] != kObjMotionIds[k] + 1U) {
+    if (kObjMotionIds[k] != kObjMotionIds[0] + 2U * static_cast<uint32_t>(k) ||
+        kObjInfoIds[k] != kObjMotionIds[k] + 1U) {
       return false;
     }
   }

@@ -137,8 +137,9 @@ class GameSolver {
   // the previous solve charged and this one has not yet, over the slices left, unless the next
   // job's latest slice (game.cpp, latest_slices) is this one. Before the first solve: the charge of
   // a lane-keeping solve (the NV's trajectories, the lane-keeping rows, the change rows skipped).
-  static constexpr int kChargeFirst =
-      kMaxCols * kWeightNv + kRowsPerAlpha * (kWeightHost + kWeightRowKeep + 3 * kWeightSkipped) + kWeightSearch;
+  static constexpr int kChargeFirst = kMaxCols * kWeightNv +
+                                      kRowsPerAlpha * (kWeightHost + kWeightRowKeep + 3 * kWeightSkipped) +
+                                      kWeightSearch;
   static constexpr int job_weight(Job k) {
     switch (k) {
       case Job::kNv:
@@ -344,7 +345,7 @@ class GameSolver {
   int slices_ = 0;
   int charged_ = 0;                 // units this solve's slices have charged so far
   int charge_prev_ = kChargeFirst;  // the whole previous solve's charge
-  bool keep_skipped_ = false;  // stage 3 skips the lane-keeping rows (set at its first job)
+  bool keep_skipped_ = false;       // stage 3 skips the lane-keeping rows (set at its first job)
   bool started_ = false;
 };
 
