@@ -82,15 +82,18 @@ void GameSolver::start(const Situation& s) {
     cut_lo_ = (p_.apf_log_sure + shape_.kappa - kApfLogMargin).raw();
   }
   // Leader and the NV's leader: constant speed along X, their Y at their lateral speed.
+  const LateralPath leader_path = lateral_path(p_, s.leader);  // to the next lane centre
+  const LateralPath nv_leader_path = lateral_path(p_, s.nv_leader);
+  const LateralPath nv_path = lateral_path(p_, s.neighbour);
   for (int i = 0; i < kHorizonSamples; ++i) {
     const Seconds t = fixed_cast<Seconds>(kSampleDt.mul_int(i + 1));
     leader_.x[i] = sit_.leader.x + s.leader.v_x * t;
-    leader_.y[i] = predicted_y(p_, s.leader, t);  // at its lateral speed to the next lane centre
+    leader_.y[i] = lateral_at(leader_path, t);
     leader_.v[i] = s.leader.v_x;
     nv_leader_.x[i] = sit_.nv_leader.x + s.nv_leader.v_x * t;
-    nv_leader_.y[i] = predicted_y(p_, s.nv_leader, t);
+    nv_leader_.y[i] = lateral_at(nv_leader_path, t);
     nv_leader_.v[i] = s.nv_leader.v_x;
-    nv_y_[i] = predicted_y(p_, s.neighbour, t);
+    nv_y_[i] = lateral_at(nv_path, t);
   }
   reset_pruning(free_choice_ && s.alpha_side != 0);
   next_job_ = 0;

@@ -95,6 +95,21 @@ SideScene find_side(const Params& p, const vehicle::State& ego, int lane,
 
 }  // namespace
 
+LateralPath lateral_path(const Params& p, const VehicleObs& o) {
+  const int lane = lane_of(p, o.y);
+  if (lane < 0 || o.v_y == MetersPerSecond::zero()) {
+    return LateralPath{o.y, MetersPerSecond::zero(), o.y};
+  }
+  const Meters centre = lane_centre(p, lane);
+  Meters end = o.y;  // as in predicted_y
+  if (o.v_y > MetersPerSecond::zero()) {
+    end = centre > o.y ? centre : (lane + 1 < p.lanes.count ? lane_centre(p, lane + 1) : o.y);
+  } else {
+    end = centre < o.y ? centre : (lane > 0 ? lane_centre(p, lane - 1) : o.y);
+  }
+  return LateralPath{o.y, o.v_y, end};
+}
+
 Meters predicted_y(const Params& p, const VehicleObs& o, Seconds t) {
   const int lane = lane_of(p, o.y);
   if (lane < 0 || o.v_y == MetersPerSecond::zero()) {

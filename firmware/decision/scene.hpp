@@ -48,6 +48,21 @@ inline Meters lane_centre(const Params& p, int lane) {
 // moves at its lateral speed until the next lane centre in that direction, where a lane change
 // ends; off the lanes, or beyond the outermost centre, it keeps its Y.
 Meters predicted_y(const Params& p, const VehicleObs& o, Seconds t);
+// The same path with its lane found once (GameSolver::start: six samples a vehicle):
+// predicted_y(p, o, t) = lateral_at(lateral_path(p, o), t).
+struct LateralPath {
+  Meters y;
+  MetersPerSecond v_y;  // zero: it keeps its Y
+  Meters end;           // the next lane centre in the direction of motion
+};
+LateralPath lateral_path(const Params& p, const VehicleObs& o);
+inline Meters lateral_at(const LateralPath& l, Seconds t) {
+  if (l.v_y == MetersPerSecond::zero()) {
+    return l.y;
+  }
+  const Meters moved = l.y + l.v_y * t;
+  return l.v_y > MetersPerSecond::zero() ? min(moved, l.end) : max(moved, l.end);
+}
 
 // The lanes a vehicle counts in (bit l: lane l): the lane of its centre, and every lane where its
 // footprint, now or on its way within the prediction horizon, would overlap a car of the default

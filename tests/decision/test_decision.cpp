@@ -902,6 +902,27 @@ static void test_scene_places_a_vehicle_by_where_its_footprint_is_going(void**) 
   assert_int_equal(sc.leader_index, 1);
 }
 
+// The lateral path found once (GameSolver::start) gives predicted_y at every sample, bit for bit:
+// random Y over the road and beyond it, lateral speeds of both signs and zero.
+static void test_lateral_path_is_predicted_y(void**) {
+  std::mt19937 rng(20261218);
+  std::uniform_real_distribution<double> uy(-7.0, 7.0), uvy(-2.5, 2.5);
+  int moving = 0;
+  for (int n = 0; n < 20000; ++n) {
+    d::VehicleObs o = car(10, uy(rng), 12);
+    o.v_y = n % 7 == 0 ? MetersPerSecond::zero() : MetersPerSecond::from_double(uvy(rng));
+    const d::LateralPath path = d::lateral_path(kA, o);
+    moving += path.v_y != MetersPerSecond::zero() ? 1 : 0;
+    for (int i = 1; i <= d::kHorizonSamples; ++i) {
+      const hlad::Seconds t = hlad::fixed_cast<hlad::Seconds>(d::kSampleDt.mul_int(i));
+      assert_int_equal(d::lateral_at(path, t).raw(), d::predicted_y(kA, o, t).raw());
+    }
+  }
+  std::printf("lateral path: 20000 vehicles x %d samples as predicted_y, %d moving\n", d::kHorizonSamples,
+              moving);
+  assert_true(moving > 8000);  // the rest: off the lanes, or no lateral speed
+}
+
 static void test_scene_roles_agree_with_double_reference(void**) {
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> ux(-60, 60), ul(3.5, 13.0), uoff(-1.2, 1.2);
@@ -1287,6 +1308,7 @@ int main() {
       cmocka_unit_test(test_no_new_change_within_the_hold_time_after_one_completes),
       cmocka_unit_test(test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead),
       cmocka_unit_test(test_scene_places_a_vehicle_by_where_its_footprint_is_going),
+      cmocka_unit_test(test_lateral_path_is_predicted_y),
       cmocka_unit_test(test_scene_roles_agree_with_double_reference),
       cmocka_unit_test(test_host_changes_lane_behind_a_faster_vehicle_that_passed),
       cmocka_unit_test(test_strategy_predicted_to_hit_the_leader_is_excluded),
