@@ -1,5 +1,7 @@
 #include "firmware/supervisor/supervisor.hpp"
 
+#include "firmware/fixed/isqrt_words.hpp"
+
 namespace hlad::supervisor {
 
 // ---- RxMonitor ------------------------------------------------------------------------------
@@ -197,9 +199,9 @@ Radians speed_angle_limit(const Params& p, MetersPerSecond v_x) {
   }
   const Q24 g = div<Q24>(p.a_lat_max * p.wheelbase, v2) - Q24::epsilon();  // round towards safe
   const Q24 kg = mul<Q24>(p.rear_ratio, g);                                // k g < 0.58
-  const Q24 w = fx::sqrt(Q24::one() + (kg * kg).mul_int(4));               // sqrt(1 + 4 k^2 g^2) < 1.6
+  const Q24 w = fx::sqrt_words(Q24::one() + (kg * kg).mul_int(4));         // sqrt(1 + 4 k^2 g^2) < 1.6
   const Q30 ratio = div<Q30>(Q24::from_int(2), Q24::one() + w);            // 2 / (1 + w), in (0.77, 1]
-  const Q24 t = mul<Q24>(g, fx::sqrt(ratio));                              // tan(delta) at a_y = a_max
+  const Q24 t = mul<Q24>(g, fx::sqrt_words(ratio));                        // tan(delta) at a_y = a_max
   return min(fx::atan(t), p.delta_max);
 }
 
