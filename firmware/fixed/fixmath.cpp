@@ -18,6 +18,7 @@ constexpr int64_t q30(double c) {
 constexpr int64_t kOneQ30 = int64_t{1} << 30;
 constexpr int64_t kHalfPiQ30 = q30(1.57079632679489661923);
 constexpr int64_t kPiQ30 = q30(3.14159265358979323846);
+constexpr int64_t kQuarterPiQ30 = q30(0.78539816339744830962);
 // ln 2 and pi/2 with more fraction bits for argument reduction (exact products of a power of 2).
 constexpr int64_t kLn2Q40 = 762123384786;         // round(ln 2 * 2^40)
 constexpr int64_t kHalfPiQ52 = 7074237752028440;  // round(pi/2 * 2^52)
@@ -265,6 +266,61 @@ int32_t atan2_raw_q24_32(int32_t y, int32_t x) {
   }
   if (x < 0) {
     angle = static_cast<uint32_t>(kPiQ30) - angle;
+  }
+  const int32_t r = static_cast<int32_t>((angle + 32U) >> 6);
+  return y < 0 ? -r : r;
+}
+
+// The high word of a 32 x 32 -> 64 product (one SMULL): floor(a b / 2^32).
+inline int32_t mul_hi32(int32_t a, int32_t b) {
+  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 32);
+}
+
+// atan(u) / u = P(u^2) on [0, tan(pi/8) (1 + 2e-4)], Q31: the Chebyshev fit of degree 4 in u^2
+// (near minimax), |u P(u^2) - atan(u)| <= 6.8e-9 in exact arithmetic.
+constexpr int32_t kAtanOct[] = {2147483608, -715816107, 428939554, -297387580, 171268077};
+constexpr uint32_t kTanEighthPiQ32 = 1779033704U;  // round(tan(pi/8) 2^32)
+
+// atan2 reduced to [0, tan(pi/8)]: with a = min(|x|, |y|) <= b = max, atan(a / b) directly when a
+// <= tan(pi/8) b, else pi/4 - atan(u) with u = (b - a) / (b + a) <= tan(pi/8) (tan(pi/4 - t) =
+// (1 - tan t) / (1 + tan t)); one division (div_unit_q30, u in Q30), then five SMULLs: z = u^2 in
+// Q32 (u 2^2 < 2^31), the Horner steps in Q31 (|acc| <= 1, each step floors: <= 2^-31), atan(u)
+// in Q30. Error before the Q24 rounding <= 7.6e-9 rad (the fit, the floors, u's rounding),
+// measured in test_fixmath against std::atan2.
+int32_t atan2_oct_q24(int32_t y, int32_t x) {
+  if (x == 0 && y == 0) {
+    return 0;
+  }
+  const uint32_t ax = x < 0 ? 0U - static_cast<uint32_t>(x) : static_cast<uint32_t>(x);
+  const uint32_t ay = y < 0 ? 0U - static_cast<uint32_t>(y) : static_cast<uint32_t>(y);
+  const bool steep = ay > ax;
+  uint32_t a = steep ? ax : ay;
+  uint32_t b = steep ? ay : ax;  // > 0
+  const bool upper = a > static_cast<uint32_t>((uint64_t{b} * kTanEighthPiQ32) >> 32);
+  uint32_t num = a;
+  uint32_t den = b;
+  if (upper) {
+    if (b >= (1U << 31)) {  // only |INT32_MIN|: b + a must fit a word
+      a >>= 1;
+      b >>= 1;
+    }
+    num = b - a;
+    den = b + a;
+  }
+  const int32_t u30 = static_cast<int32_t>(div_unit_q30(num, den));  // <= 0.4143 2^30
+  const int32_t z32 = mul_hi32(u30 * 4, u30 * 4);                    // u^2 in Q32
+  int32_t acc = kAtanOct[4];
+  for (int i = 3; i >= 0; --i) {  // bounded: four steps
+    acc = kAtanOct[i] + mul_hi32(acc, z32);
+  }
+  const int32_t t30 = mul_hi32(acc, u30 * 2);  // atan(u) in Q30, in [0, 0.393 2^30]
+  uint32_t angle =
+      upper ? static_cast<uint32_t>(kQuarterPiQ30) - static_cast<uint32_t>(t30) : static_cast<uint32_t>(t30);
+  if (steep) {
+    angle = static_cast<uint32_t>(kHalfPiQ30) - angle;
+  }
+  if (x < 0) {
+    angle = static_cast<uint32_t>(kPiQ30) - angle;  // <= pi 2^30 < 2^32
   }
   const int32_t r = static_cast<int32_t>((angle + 32U) >> 6);
   return y < 0 ? -r : r;

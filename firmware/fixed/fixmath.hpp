@@ -37,6 +37,10 @@ int32_t exp_q30_to(int64_t x_q30, int out_frac_bits);
 int32_t atan2_raw_q24(int64_t y, int64_t x);
 // The same for 32-bit raws, in 32-bit words (the same result).
 int32_t atan2_raw_q24_32(int32_t y, int32_t x);
+// atan2 of two 32-bit raws of the same format in Q24 radians, reduced to [0, tan(pi/8)] and a
+// degree-9 odd polynomial in 32 x 32 -> 64 products: |error| <= 4e-8 rad (the Q24 rounding
+// included; the steering's preview angles).
+int32_t atan2_oct_q24(int32_t y, int32_t x);
 // sin and cos of a Q24 angle, Q30 results.
 void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30);
 }  // namespace kernel

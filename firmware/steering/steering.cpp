@@ -10,13 +10,19 @@ constexpr Q16 kKappaMaxPerKm = Q16::from_double(16.384);     // 1/km, the DBC's 
 constexpr Meters kInnerEdgeMax = Meters::from_double(10.0);  // m, two of the widest lanes
 constexpr int16_t kKappaRateMax = 1024;                      // 1/km^2, the DBC's LANE_CURV_RATE range
 
+// The preview's angles: atan2 of two raws of one 32-bit format, by the octant-reduced polynomial
+// (|error| <= 4e-8 rad with the Q24 rounding, fixmath.hpp).
+Radians atan2_of(int32_t y, int32_t x) {
+  return Radians::from_raw(fx::kernel::atan2_oct_q24(y, x));
+}
+
 // atan(len kappa) for a length (Q16 m, <= 46 m) and a curvature (Q16 1/km, <= 16.4): |.| <= 0.76.
 Radians atan_len_kappa(Meters len, Q16 kappa_per_km) {
   if (kappa_per_km == Q16::zero()) {
     return Radians::zero();  // atan(0), exactly what the division and atan below give
   }
-  const int64_t lk_q32 = int64_t{len.raw()} * kappa_per_km.raw();  // Q32 m/km
-  return fx::atan(Q24::from_raw(static_cast<int32_t>((lk_q32 / 1000) >> 8)));
+  const int64_t lk_q32 = int64_t{len.raw()} * kappa_per_km.raw();                 // Q32 m/km
+  return atan2_of(static_cast<int32_t>((lk_q32 / 1000) >> 8), int32_t{1} << 24);  // Q24 / 1
 }
 
 // The curvature that places the centre line's point len ahead on the lane's clothoid, kappa + c3 len
@@ -46,8 +52,7 @@ Radians tangent_angle(Q16 kappa_per_km, Meters edge) {
   }
   const uint32_t sin_q30 = fx::kernel::isqrt64(static_cast<uint64_t>(e_q30 * (2 * one - e_q30)));
   // Both operands in (0, 2^30]: the 32-bit atan2.
-  const Radians t = Radians::from_raw(
-      fx::kernel::atan2_raw_q24_32(static_cast<int32_t>(sin_q30), static_cast<int32_t>(one - e_q30)));
+  const Radians t = atan2_of(static_cast<int32_t>(sin_q30), static_cast<int32_t>(one - e_q30));
   return kappa_per_km > Q16::zero() ? t : -t;
 }
 
@@ -194,8 +199,8 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   const Meters far_len = mul<Meters>(p_.tau_F, v);   // tau_F v_x
   const Radians tangent = far_curve(in, in.inner_edge, far_len);
   o->e_n = clamp(dy - mul<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
-  o->theta_n = fx::atan2(dy, near_len) - phi;                                // Eq. 14
-  const Radians far_now = fx::atan2(dy, far_len) + tangent;
+  o->theta_n = atan2_of(dy.raw(), near_len.raw()) - phi;                     // Eq. 14
+  const Radians far_now = atan2_of(dy.raw(), far_len.raw()) + tangent;
   o->theta_f = far_now - phi;  // the far point: on the centre line ahead, or the tangent point
   if (have_prev_) {
     // On measurement: the previous far angle with today's Y_N and today's lane curve, so neither a
@@ -210,9 +215,10 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
         same_target ? edge_prev_ : clamp(in.inner_edge + moved, Meters::zero(), kInnerEdgeMax);
     const Radians tangent_prev =
         same_curve && same_target ? tangent_prev_ : far_curve(in, edge_then, far_len_prev_);
-    const Radians far_prev = same_target && same_curve
-                                 ? far_now_prev_
-                                 : fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev;
+    const Radians far_prev =
+        same_target && same_curve
+            ? far_now_prev_
+            : atan2_of((in.y_target - y_prev_).raw(), far_len_prev_.raw()) + tangent_prev;
     const Radians turn = fx::wrap_pi(phi - phi_prev_);  // the heading's change over the step
     const Radians change = (far_now - far_prev) - turn;
     const RadiansPerSecond raw =

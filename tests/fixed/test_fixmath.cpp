@@ -273,6 +273,63 @@ static void test_atan2_32_matches_the_64_bit_atan2(void** /*state*/) {
   assert_int_equal(bad, 0);
 }
 
+// The octant-reduced atan2 against std::atan2 in double: the axes, the octant edges (|y| = |x|),
+// the reduction's edge (|y| = tan(pi/8) |x|), the int32 ends and random operands of every width
+// and sign. Its bound: the polynomial's 7.6e-9 plus half a Q24 step.
+static void test_atan2_oct_matches_std(void** /*state*/) {
+  double worst = 0.0;
+  int32_t wy = 0, wx = 0;
+  const auto check = [&](int32_t y, int32_t x) {
+    const double got = fx::kernel::atan2_oct_q24(y, x) / 16777216.0;
+    const double e = std::fabs(got - std::atan2(static_cast<double>(y), static_cast<double>(x)));
+    if (e > worst) {
+      worst = e;
+      wy = y;
+      wx = x;
+    }
+  };
+  const int32_t edges[] = {0,
+                           1,
+                           -1,
+                           2,
+                           -2,
+                           3,
+                           65536,
+                           -65536,
+                           INT32_MAX,
+                           INT32_MIN,
+                           INT32_MAX - 1,
+                           INT32_MIN + 1,
+                           1 << 30,
+                           -(1 << 30),
+                           12345678,
+                           -12345678};
+  for (int32_t y : edges) {
+    for (int32_t x : edges) {
+      check(y, x);
+    }
+  }
+  std::mt19937_64 rng(33);
+  for (int i = 0; i < 2000000; ++i) {
+    const int by = 1 + static_cast<int>(rng() % 32), bx = 1 + static_cast<int>(rng() % 32);
+    const int32_t y = static_cast<int32_t>(static_cast<uint32_t>(rng() >> (64 - by)));
+    const int32_t x = static_cast<int32_t>(static_cast<uint32_t>(rng() >> (64 - bx)));
+    const int32_t sy = (rng() & 1U) != 0U ? y : static_cast<int32_t>(0U - static_cast<uint32_t>(y));
+    const int32_t sx = (rng() & 1U) != 0U ? x : static_cast<int32_t>(0U - static_cast<uint32_t>(x));
+    check(sy, sx);
+    check(sy, sy);
+    check(sy, static_cast<int32_t>(0U - static_cast<uint32_t>(sy)));
+    const double t = std::tan(M_PI / 8) * static_cast<double>(sx);  // the reduction's edge
+    check(static_cast<int32_t>(t), sx);
+    check(static_cast<int32_t>(t) + 1, sx);
+  }
+  std::printf("atan2_oct_q24: max abs error %.3g rad at (%d, %d)\n", worst, wy, wx);
+  assert_true(worst <= 4e-8);
+  assert_true(fx::kernel::atan2_oct_q24(0, 0) == 0);
+  assert_true(fx::kernel::atan2_oct_q24(0, -1) == fx::kPi.raw());
+  assert_true(fx::kernel::atan2_oct_q24(-1, 0) == -fx::kHalfPi.raw());
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_exp_matches_std_over_its_range),
@@ -282,6 +339,7 @@ int main(void) {
       cmocka_unit_test(test_hypot_has_no_overflow_of_the_squares),
       cmocka_unit_test(test_atan_and_atan2_match_std),
       cmocka_unit_test(test_atan2_32_matches_the_64_bit_atan2),
+      cmocka_unit_test(test_atan2_oct_matches_std),
       cmocka_unit_test(test_div_unit_q30_matches_the_64_bit_division),
       cmocka_unit_test(test_sin_cos_match_std_over_many_turns),
       cmocka_unit_test(test_tan_matches_std_and_saturates_at_the_pole),
