@@ -115,6 +115,20 @@ int32_t w48_to_q28(int64_t v) {
   return fixed_detail::saturate<int32_t>(shift_round<kW48Frac - 28>(v));
 }
 
+// The crab slip / v_x in Q24 (slip Q24 m/s, |slip| <= crab_max v_x <= v_x / 2): num <= den, so one
+// 32-bit long division (div_unit_q30) for v_x below 256 m/s (den = v 2^8 fits a word), then to Q24
+// by an add and shift (|error| <= 0.51 LSB); beyond, the 64-bit division.
+Radians crab_angle(int64_t slip24, MetersPerSecond v) {
+  const uint64_t mag = static_cast<uint64_t>(slip24 < 0 ? -slip24 : slip24);
+  const uint32_t v_raw = static_cast<uint32_t>(v.raw());  // > 0: v >= v_min
+  if (v_raw >= (1U << 24) || mag > (uint64_t{v_raw} << 8)) {
+    return Radians::from_wide_raw(fixed_detail::divide_round(slip24 * 65536, v.raw()));
+  }
+  const uint32_t t30 = fx::kernel::div_unit_q30(static_cast<uint32_t>(mag), v_raw << 8);  // <= 2^30
+  const int32_t c = static_cast<int32_t>((t30 + 32U) >> 6);
+  return Radians::from_raw(slip24 < 0 ? -c : c);
+}
+
 // v projected onto [lo, hi]; *moved is set when that changed it.
 int64_t project(int64_t v, int64_t lo, int64_t hi, bool* moved) {
   const int64_t r = wide::clamp(v, lo, hi);
@@ -244,7 +258,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
       p_.course ? wide::clamp(shift_round<kW48Frac - 24>(slip_), -slip_lim24, slip_lim24) : 0;
   const int64_t ahead40 =
       int64_t{near_len.raw()} * phi.raw() + shift_round<8>(int64_t{p_.tau_N.raw()} * slip24);
-  o->crab = Radians::from_wide_raw(fixed_detail::divide_round(slip24 * 65536, v.raw()));
+  o->crab = crab_angle(slip24, v);
   o->e_n_course = clamp(dy - Meters::from_wide_raw(shift_round<24>(ahead40)), -p_.e_n_max, p_.e_n_max);
   o->theta_n_course = clamp(o->theta_n - o->crab, -kThetaNMax, kThetaNMax);
   // The gate counts the steps since Y_N last moved (a lane change, an abort, the first step).
@@ -345,7 +359,11 @@ int32_t LateralController::normaliser_q30(const int64_t (&si)[kChannels]) const 
     const int64_t q = wide::clamp(w48_to_q24(si[i]).raw(), -kSiNormMax, kSiNormMax);
     n2 += q * q;
   }
-  return static_cast<int32_t>(fixed_detail::divide_round(int64_t{1} << 60, n2 >> 18));  // <= 2^30
+  // 2^60 / d with d = n2 / 2^18 in [2^30, 193 2^30): one 32-bit long division of 2^(30-k) by d / 2^k,
+  // k the bits d has above a word (0 while |SI|^2 < 3: exactly divide_round's quotient).
+  const uint64_t d = static_cast<uint64_t>(n2 >> 18);
+  const int k = (d >> 32) == 0U ? 0 : 32 - __builtin_clz(static_cast<uint32_t>(d >> 32));  // <= 8
+  return static_cast<int32_t>(fx::kernel::div_unit_q30(1U << (30 - k), static_cast<uint32_t>(d >> k)));
 }
 
 // Learning (Eq. 9 and 12) in gain form, then the bounds: reward = max(0, ES - A) drives the
