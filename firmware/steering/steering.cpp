@@ -88,6 +88,17 @@ int32_t stim24(int32_t s, int i) {
 // The brain's sums of W48 gains times Q24 stimuli (|g| < 2^62 in W48, |s| < 2^30, at most four
 // terms, every sum below 2^62: the file comment's bounds), each rounded once.
 using Dot24 = wide::Dot<24>;
+// sum_i w_i s_i over the three channels plus w3 s3 (0 x 0 where there is none), one exact Dot24
+// rounded once: one copy, its products inline (the five sums of a step call it).
+[[gnu::flatten, gnu::noinline]] int64_t dot24(const int64_t (&w)[kChannels], const int32_t (&s)[kChannels],
+                                              int64_t w3 = 0, int32_t s3 = 0) {
+  Dot24 d;
+  d.add(w3, s3);
+  for (int i = 0; i < kChannels; ++i) {
+    d.add(w[i], s[i]);
+  }
+  return d.result();
+}
 
 constexpr int64_t kSiNormMax = int64_t{8} << 24;  // |SI| in the normaliser, Q24 (file comment)
 constexpr Radians kThetaNMax =
@@ -314,22 +325,12 @@ Radians LateralController::brain(Outputs* o) {
 
   // ES (Eq. 17) with the previous, unlimited lag output; while learning, the amygdala and
   // prefrontal outputs of the old weights (Eq. 7-8, 10-11): all in W48, each sum rounded once.
-  Dot24 es_dot;
-  es_dot.add(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
-  for (int i = 0; i < kChannels; ++i) {
-    es_dot.add(p_.es_w[i], sl24[i]);
-  }
-  const int64_t es = es_dot.result();
+  const int64_t es = dot24(p_.es_w, sl24, p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
   o->es = w48_to_q16(es);
   o->learning = still_ >= p_.hold_cycles;
   if (o->learning) {
-    Dot24 a_dot, p_dot;
-    for (int i = 0; i < kChannels; ++i) {
-      a_dot.add(w_.g_A[i], sl24[i]);
-      p_dot.add(w_.g_P[i], sl24[i]);
-    }
-    const int64_t a_sum = a_dot.result();
-    const int64_t pfc = p_dot.result();
+    const int64_t a_sum = dot24(w_.g_A, sl24);
+    const int64_t pfc = dot24(w_.g_P, sl24);
     const int64_t amyg = a_sum + mul_shift_le32<28>(w_.w_th, a_th28);  // A with W_Ath
     const int64_t reward = es > amyg ? es - amyg : 0;                  // Eq. 9
     o->projected = learn(sl, si, a_th28, reward, a_sum - pfc - es);
@@ -338,13 +339,12 @@ Radians LateralController::brain(Outputs* o) {
   // delta_f* = the initial law on s plus the learned law on sl less the initial law on sl (Eq. 18,
   // with the new weights): base + W_Ath A_th + sum (g_A - g_P - g_base) sl. With the initial weights
   // of the normalised rule (g_A = g_base, g_P = 0, W_Ath = 0) the learned part is exactly 0.
-  Dot24 base_dot, learned_dot;
+  int64_t xi_learned[kChannels];
   for (int i = 0; i < kChannels; ++i) {
-    base_dot.add(p_.g_base[i], s24[i]);
-    learned_dot.add(w_.g_A[i] - w_.g_P[i] - p_.g_base[i], sl24[i]);
+    xi_learned[i] = w_.g_A[i] - w_.g_P[i] - p_.g_base[i];
   }
-  const int64_t base = base_dot.result();
-  const int64_t learned = mul_shift_le32<28>(w_.w_th, a_th28) + learned_dot.result();
+  const int64_t base = dot24(p_.g_base, s24);
+  const int64_t learned = mul_shift_le32<28>(w_.w_th, a_th28) + dot24(xi_learned, sl24);
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
   const int64_t trim = wide::clamp(learned, -p_.trim_max, p_.trim_max);
   o->trim = w48_to_q24(trim);
