@@ -365,7 +365,18 @@ void sincos_q24(int32_t angle_q24, int32_t* sin_q30, int32_t* cos_q30) {
 
 }  // namespace kernel
 
+// |a| < pi in Q24, the usual case (a yaw, a yaw's change): wrap_pi's n = 0 and no half-open end,
+// so a itself; decided in one word (the largest such raw is kPi's less one, asserted in Q52).
+constexpr uint32_t kBelowPiQ24 = static_cast<uint32_t>(kPi.raw() - 1);
+static_assert(2 * (uint64_t{kBelowPiQ24} << 28) < static_cast<uint64_t>(kTwoPiQ52) &&
+                  2 * (uint64_t{kBelowPiQ24 + 1} << 28) >= static_cast<uint64_t>(kTwoPiQ52),
+              "the word test is wrap_pi's |a| < pi");
+
 Radians wrap_pi(Radians a) {
+  const uint32_t mag = a.raw() < 0 ? 0U - static_cast<uint32_t>(a.raw()) : static_cast<uint32_t>(a.raw());
+  if (mag <= kBelowPiQ24) {
+    return a;
+  }
   const int64_t a_q52 = static_cast<int64_t>(a.raw()) * (int64_t{1} << 28);
   const bool small = 2 * magnitude(a_q52) < static_cast<uint64_t>(kTwoPiQ52);  // |a| < pi: n = 0
   const int64_t n = small ? 0 : divide_round(a_q52, kTwoPiQ52);

@@ -185,6 +185,17 @@ static void test_wrap_pi(void** /*state*/) {
     e.take(std::fabs(std::remainder(got - exact, 2.0 * M_PI)), a);
   }
   assert_true(e.error <= 1e-7);
+  // The ends of the word test (|a| < pi returns a itself); kPi's raw is 0.35 of a step above pi,
+  // so it wraps to 0.65 of a step above -pi, rounded: -(kPi - 1), and -kPi to kPi - 1.
+  const int32_t pi = fx::kPi.raw();
+  for (int32_t k = -3; k <= 3; ++k) {
+    const int32_t inside = pi - 1 - (k < 0 ? -k : k);
+    assert_true(fx::wrap_pi(Radians::from_raw(inside)).raw() == inside);
+    assert_true(fx::wrap_pi(Radians::from_raw(-inside)).raw() == -inside);
+  }
+  assert_true(fx::wrap_pi(fx::kPi).raw() == -(pi - 1));
+  assert_true(fx::wrap_pi(-fx::kPi).raw() == pi - 1);
+  assert_true(fx::wrap_pi(Radians::from_raw(pi + 1)).raw() == -(pi - 2));
 }
 
 // atan2's t = num / den in 32-bit words against the 64-bit division it replaces (ties up): the
