@@ -115,15 +115,20 @@ int64_t scale32(int32_t x, const Scaled& c, int shift) {
   return fixed_detail::add_shift_round(v, shift);
 }
 
-// W48 -> Q16 / Q24 / Q28, rounded and saturated.
+// W48 -> Q16 / Q24 / Q28, rounded (ties away, by the add and shift: v + 2^31 fits, every value
+// passed is below 2^62, the file comment's bounds: ES, the trim, the lag, the filters, SI, A_th)
+// and saturated.
 Q16 w48_to_q16(int64_t v) {
-  return Q16::from_wide_raw(shift_round<kW48Frac - 16>(v));
+  return Q16::from_wide_raw(fixed_detail::add_shift_round(v, kW48Frac - 16));
 }
 Q24 w48_to_q24(int64_t v) {
-  return Q24::from_wide_raw(shift_round<kW48Frac - 24>(v));
+  return Q24::from_wide_raw(fixed_detail::add_shift_round(v, kW48Frac - 24));
+}
+int64_t w48_to_q24_wide(int64_t v) {  // unsaturated: the slip's state (<= 1000 m/s, 2^58)
+  return fixed_detail::add_shift_round(v, kW48Frac - 24);
 }
 int32_t w48_to_q28(int64_t v) {
-  return fixed_detail::saturate<int32_t>(shift_round<kW48Frac - 28>(v));
+  return fixed_detail::saturate<int32_t>(fixed_detail::add_shift_round(v, kW48Frac - 28));
 }
 
 // The crab slip / v_x in Q24 (slip Q24 m/s, |slip| <= crab_max v_x <= v_x / 2): num <= den, so one
@@ -265,8 +270,7 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   // bounded to +-learn_crab_max v_x, in Q40 and rounded once (as e_N); the crab slip / v_x (small
   // angles, as Eq. 13's v_x phi).
   const int64_t slip_lim24 = int64_t{mul<MetersPerSecond>(v, p_.crab_max).raw()} * 256;  // Q24
-  const int64_t slip24 =
-      p_.course ? wide::clamp(shift_round<kW48Frac - 24>(slip_), -slip_lim24, slip_lim24) : 0;
+  const int64_t slip24 = p_.course ? wide::clamp(w48_to_q24_wide(slip_), -slip_lim24, slip_lim24) : 0;
   const int64_t ahead40 =
       int64_t{near_len.raw()} * phi.raw() + shift_round<8>(int64_t{p_.tau_N.raw()} * slip24);
   o->crab = crab_angle(slip24, v);
@@ -348,7 +352,10 @@ Radians LateralController::brain(Outputs* o) {
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
   const int64_t trim = wide::clamp(learned, -p_.trim_max, p_.trim_max);
   o->trim = w48_to_q24(trim);
-  return clamp(w48_to_q24(base + trim), -p_.delta_star_max, p_.delta_star_max);
+  // |base + trim| < 2^15 rad may pass 2^62: clamped in W48 first to +-delta_star_max (exact in W48,
+  // so the same as rounding first and clamping after), then rounded.
+  const int64_t star_max48 = int64_t{p_.delta_star_max.raw()} * kQ24ToW48;
+  return w48_to_q24(wide::clamp(base + trim, -star_max48, star_max48));
 }
 
 // 1 / (1 + |SI|^2) in Q30 for the normalised rule (|SI_i| clamped to 8; the file comment's
