@@ -381,9 +381,11 @@ bool LateralController::learn(const int32_t (&s)[kChannels], const int64_t (&si)
   const int shift = kW48Frac - p_.e_frac;
   // The errors divided by 1 + |SI|^2 (the normalised rule), then in e_frac bits: |.| < 2^31.
   const int32_t n = p_.normalised ? normaliser_q30(si) : 0;
-  const int64_t r = fixed_detail::shift_right_round(p_.normalised ? mul_shift(reward, n, 30) : reward, shift);
+  // |reward|, |correction| < 2^14 rad (params_in_range) and n <= 1: the products below 2^62 in W48.
+  const int64_t r =
+      fixed_detail::shift_right_round(p_.normalised ? mul_shift_le32<30>(reward, n) : reward, shift);
   const int64_t c =
-      fixed_detail::shift_right_round(p_.normalised ? mul_shift(correction, n, 30) : correction, shift);
+      fixed_detail::shift_right_round(p_.normalised ? mul_shift_le32<30>(correction, n) : correction, shift);
   bool moved = false;
   for (int i = 0; i < kChannels; ++i) {
     const int64_t sr = static_cast<int64_t>(s[i]) * r;  // < 2^60.3, exact

@@ -386,11 +386,11 @@ constexpr int64_t abs_max(int64_t a, int64_t b) {
     pf += detail::product_bound_q32(detail::abs_max(p.g_P_min[i], p.g_P_max[i]), s_max[i], frac[i]);
     base += detail::product_bound_q32(p.g_base[i], s_max[i], frac[i]);
   }
-  // |A| + |P| + |base| < 2^14, |ES| < 2^14; |E| <= |ES| + |A| + |P| with E 2^e_frac < 2^31.
+  // |A| + |P| + |base| < 2^14, |ES| < 2^14; |E| <= |ES| + |A| + |P| < 2^14 with E 2^e_frac < 2^31.
   const int64_t e_bound = es + a + pf;  // Q32, < 3 * 2^46
   const bool e_fits = p.e_frac <= 32 ? e_bound < (int64_t{1} << (63 - p.e_frac))
                                      : (e_bound << (p.e_frac - 32)) < (int64_t{1} << 31);
-  return ok && p.table_iv_ok && es < kSum && a + pf + base < kSum && e_fits;
+  return ok && p.table_iv_ok && es < kSum && a + pf + base < kSum && e_bound < kSum && e_fits;
 }
 
 inline constexpr Params kHlmA = make_params(params::kHlmA);
