@@ -38,7 +38,9 @@
 // Fixed-point scaling (ranges proved here, checked by params_in_range() and static_asserts, tested
 // at the range ends in tests/steering/test_steering.cpp):
 // - signals s = [e_N (Q16 m, clamped +-e_n_max <= 32), theta_N (Q24 rad, |.| < 3pi/2 since phi is
-//   wrapped to +-pi), dtheta_F (Q24 rad/s, clamped +-dtheta_f_max <= 16)].
+//   wrapped to +-pi), dtheta_F (Q24 rad/s, clamped +-dtheta_f_max <= 16)]. The preview's angles
+//   (theta_N, theta_F, the tangent point, atan(L kappa)) come from fx::kernel::atan2_oct_q24 of two
+//   32-bit raws: one 32-bit long division, a degree-9 polynomial in SMULLs, |error| <= 4e-8 rad.
 // - The weights are stored as the gains they make: g_Ai = eta_i W_Ai, g_Pi = eta_i W_Pi (then
 //   xi_i = g_Ai - g_Pi, Eq. 21); W_Ath as itself. With Table IV's eta_1 = 2e-6 the paper's W_A1 is
 //   ~2000 while g_A1 = 0.004 rad/m; every gain is O(1). Format: int64 with 48 fraction bits
@@ -47,16 +49,21 @@
 //   shift multiplies). |SI_i| <= eta_i |s_i|max <= 512
 //   (params_in_range). A_th = max SI_i is reduced to Q28 (saturating at +-8) for W_Ath * A_th; a
 //   set whose |SI| can pass 7.9 must have W_Ath and its rate at 0 (its thalamus path is off).
-// - A, P, the initial law and ES in W48: |A| + |P| + |base| < 2^14 and |ES| < 2^14 from sum
-//   |g_i| |s_i|max (|varpi_i| |s_i|max, varpi_4 delta_star_max), params_in_range's upper bounds in
-//   Q32 integers. Each of A, P, ES, the initial law and the learned part sum_i (g_Ai - g_Pi -
+// - A, P, the initial law and ES in W48: |A| + |P| + |base| < 2^14, |ES| < 2^14 and
+//   |ES| + |A| + |P| < 2^14 from sum |g_i| |s_i|max (|varpi_i| |s_i|max, varpi_4 delta_star_max),
+//   params_in_range's upper bounds in Q32 integers: every W48 value of the step but base + trim is
+//   below 2^62, so its roundings to Q16/Q24/Q28 are an add and a shift (v + 2^31 fits), and base +
+//   trim (< 2^15) is clamped to +-delta_star_max in W48 before its rounding (exact there). Each of A, P, ES, the initial law and the learned part sum_i (g_Ai - g_Pi -
 //   g_base,i) s'_i is one exact sum of W48 x Q24 products (wide::Dot<24>: every weight below 2^62,
 //   |g_A - g_P - g_base| <= 48, every stimulus below 2^30 in Q24, e_N widened by 2^8), rounded
 //   once to W48: two SMLALs a product, no 96-bit product in the step.
 // - Learning in gain form: dg_Ai = eta_i dW_Ai = (alpha_A eta_i^2) s_i max(0, ES - A) n with
 //   n = 1/(1 + |SI|^2) (rule 1; 1 for rule 0). n: |SI_i| clamped to 8 and squared in Q24^2 = W48
-//   (sum < 3 * 2^54), 1 + sum >> 18 in Q30 (>= 2^30), n = 2^60 / that in Q30 (<= 2^30). The error
-//   E (reward or correction, W48, |E| <= |ES| + |A| + |P| < 2^15) times n is reduced to e_frac
+//   (sum < 3 * 2^54), d = 1 + sum >> 18 in Q30 (in [2^30, 193 2^30)), n = 2^60 / d in Q30 (<= 2^30)
+//   as one 32-bit long division (div_unit_q30) of 2^(30-k) by d >> k, k <= 6 the bits d has above
+//   a word (d's truncation: relative 2^-32; k = 0, exact, while |SI|^2 < 3). The error E (reward
+//   or correction, W48, |E| <= |ES| + |A| + |P| < 2^14, below 2^62) times n <= 1 is one
+//   mul_shift_le32 (two 32 x 32 -> 64 products), then reduced to e_frac
 //   fraction bits, chosen by make_params so that |E| 2^e_frac < 2^31 (params_in_range checks the
 //   bound). s_raw * E_raw < 2^29.3 * 2^31 is exact in int64, then times the rate's 31-bit mantissa
 //   in 96 bits (mul_shift) and rounded once to W48: Table IV's rates in gain form (alpha eta_1^2 =
@@ -71,9 +78,17 @@
 //   base(s') stays below |A| + |P| + 2 |base| < 2^15 (W48's range). The raw slip is formed in Q41
 //   (Q16 dY/dt, v_x times twice the step's middle yaw, Q16 * Q24), clamped to
 //   +-learn_crab_speed_max <= 1000 m/s (2^51 in Q41), then widened to W48; e_N' is formed in Q40
-//   and rounded once, as e_N; slip / v_x is one 64-bit division (Q24).
+//   and rounded once, as e_N; the crab slip / v_x (|.| <= crab_max <= 1/2, so num <= den) is one
+//   32-bit long division (div_unit_q30, den = v_x 2^8 fits a word below 256 m/s) rounded from Q30
+//   to Q24 (|error| <= 0.51 LSB), the 64-bit division only beyond 256 m/s.
 // - The lag, the slip and the dtheta_F filters keep their state in W48 too, so their rounding
 //   (3.6e-15 per step) never accumulates to an output LSB.
+// - Why the gains and states are not 32-bit words: Table IV's slow channels learn by 1e-11 rad/m a
+//   step (alpha eta_1^2 = 8e-13) and the fixed learner follows the double one to 1e-11 rad/m in
+//   xi_1 (test_steering; the normalised rule to 1e-6 of the box, 1.5e-8 rad/m measured against a
+//   2.8e-8 bound): a weight needs about 45 significant bits (0.004 rad/m to 1e-13), which no Q
+//   format of 32 bits holds over the box. The products take the stimuli as 32-bit words and the
+//   weight as two words (Dot<24>: two SMLALs a term), rounded once.
 #pragma once
 
 #include <cstdint>
