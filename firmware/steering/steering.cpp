@@ -315,28 +315,35 @@ Radians LateralController::brain(Outputs* o) {
   const int32_t s[kChannels] = {o->e_n.raw(), o->theta_n.raw(), o->dtheta_f.raw()};
   const int32_t sl[kChannels] = {p_.course ? o->e_n_course.raw() : s[0],
                                  p_.course ? o->theta_n_course.raw() : s[1], s[2]};
-  int64_t si[kChannels];
+  // SI and A_th (Eq. 5, 16) feed W_Ath A_th and the learning (the normaliser, W_Ath's rate): with
+  // W_Ath's bounds [0, 0] (the normalised rule) W_Ath stays 0, so only a step that learns needs them.
+  o->learning = still_ >= p_.hold_cycles;
+  const bool thalamus = p_.w_th_min != 0 || p_.w_th_max != 0;
+  const bool need_si = thalamus || o->learning;
+  int64_t si[kChannels] = {0, 0, 0};
   int32_t s24[kChannels];
   int32_t sl24[kChannels];
   for (int i = 0; i < kChannels; ++i) {
-    si[i] = scale32(sl[i], p_.eta[i], p_.eta_shift[i]);
+    if (need_si) {
+      si[i] = scale32(sl[i], p_.eta[i], p_.eta_shift[i]);
+    }
     s24[i] = stim24(s[i], i);
     sl24[i] = stim24(sl[i], i);
   }
   const int64_t a_th =
       si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
-  const int32_t a_th28 = w48_to_q28(a_th);
+  const int32_t a_th28 = need_si ? w48_to_q28(a_th) : 0;
+  const int64_t w_th_a_th = thalamus ? mul_shift_le32<28>(w_.w_th, a_th28) : 0;  // W_Ath A_th, old W_Ath
 
   // ES (Eq. 17) with the previous, unlimited lag output; while learning, the amygdala and
   // prefrontal outputs of the old weights (Eq. 7-8, 10-11): all in W48, each sum rounded once.
   const int64_t es = dot24(p_.es_w, sl24, p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
   o->es = w48_to_q16(es);
-  o->learning = still_ >= p_.hold_cycles;
   if (o->learning) {
     const int64_t a_sum = dot24(w_.g_A, sl24);
     const int64_t pfc = dot24(w_.g_P, sl24);
-    const int64_t amyg = a_sum + mul_shift_le32<28>(w_.w_th, a_th28);  // A with W_Ath
-    const int64_t reward = es > amyg ? es - amyg : 0;                  // Eq. 9
+    const int64_t amyg = a_sum + w_th_a_th;            // A with W_Ath
+    const int64_t reward = es > amyg ? es - amyg : 0;  // Eq. 9
     o->projected = learn(sl, si, a_th28, reward, a_sum - pfc - es);
   }
 
@@ -348,7 +355,7 @@ Radians LateralController::brain(Outputs* o) {
     xi_learned[i] = w_.g_A[i] - w_.g_P[i] - p_.g_base[i];
   }
   const int64_t base = dot24(p_.g_base, s24);
-  const int64_t learned = mul_shift_le32<28>(w_.w_th, a_th28) + dot24(xi_learned, sl24);
+  const int64_t learned = (thalamus ? mul_shift_le32<28>(w_.w_th, a_th28) : 0) + dot24(xi_learned, sl24);
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
   const int64_t trim = wide::clamp(learned, -p_.trim_max, p_.trim_max);
   o->trim = w48_to_q24(trim);
