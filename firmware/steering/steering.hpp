@@ -85,8 +85,8 @@
 //   (3.6e-15 per step) never accumulates to an output LSB.
 // - Why the gains and states are not 32-bit words: Table IV's slow channels learn by 1e-11 rad/m a
 //   step (alpha eta_1^2 = 8e-13) and the fixed learner follows the double one to 1e-11 rad/m in
-//   xi_1 (test_steering; the normalised rule to 1e-6 of the box, 1.5e-8 rad/m measured against a
-//   2.8e-8 bound): a weight needs about 45 significant bits (0.004 rad/m to 1e-13), which no Q
+//   xi_1 (test_steering; the normalised rule to 1e-6 of the box: HLM-B 1.25e-8 rad/m measured
+//   against 2.8e-8): a weight needs about 45 significant bits (0.004 rad/m to 1e-13), which no Q
 //   format of 32 bits holds over the box. The products take the stimuli as 32-bit words and the
 //   weight as two words (Dot<24>: two SMLALs a term), rounded once.
 #pragma once
