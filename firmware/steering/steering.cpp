@@ -10,13 +10,19 @@ constexpr Q16 kKappaMaxPerKm = Q16::from_double(16.384);     // 1/km, the DBC's 
 constexpr Meters kInnerEdgeMax = Meters::from_double(10.0);  // m, two of the widest lanes
 constexpr int16_t kKappaRateMax = 1024;                      // 1/km^2, the DBC's LANE_CURV_RATE range
 
+// The preview's angles: atan2 of two raws of one 32-bit format, by the octant-reduced polynomial
+// (|error| <= 4e-8 rad with the Q24 rounding, fixmath.hpp).
+Radians atan2_of(int32_t y, int32_t x) {
+  return Radians::from_raw(fx::kernel::atan2_oct_q24(y, x));
+}
+
 // atan(len kappa) for a length (Q16 m, <= 46 m) and a curvature (Q16 1/km, <= 16.4): |.| <= 0.76.
 Radians atan_len_kappa(Meters len, Q16 kappa_per_km) {
   if (kappa_per_km == Q16::zero()) {
     return Radians::zero();  // atan(0), exactly what the division and atan below give
   }
-  const int64_t lk_q32 = int64_t{len.raw()} * kappa_per_km.raw();  // Q32 m/km
-  return fx::atan(Q24::from_raw(static_cast<int32_t>((lk_q32 / 1000) >> 8)));
+  const int64_t lk_q32 = int64_t{len.raw()} * kappa_per_km.raw();                 // Q32 m/km
+  return atan2_of(static_cast<int32_t>((lk_q32 / 1000) >> 8), int32_t{1} << 24);  // Q24 / 1
 }
 
 // The curvature that places the centre line's point len ahead on the lane's clothoid, kappa + c3 len
@@ -46,8 +52,7 @@ Radians tangent_angle(Q16 kappa_per_km, Meters edge) {
   }
   const uint32_t sin_q30 = fx::kernel::isqrt64(static_cast<uint64_t>(e_q30 * (2 * one - e_q30)));
   // Both operands in (0, 2^30]: the 32-bit atan2.
-  const Radians t = Radians::from_raw(
-      fx::kernel::atan2_raw_q24_32(static_cast<int32_t>(sin_q30), static_cast<int32_t>(one - e_q30)));
+  const Radians t = atan2_of(static_cast<int32_t>(sin_q30), static_cast<int32_t>(one - e_q30));
   return kappa_per_km > Q16::zero() ? t : -t;
 }
 
@@ -83,6 +88,17 @@ int32_t stim24(int32_t s, int i) {
 // The brain's sums of W48 gains times Q24 stimuli (|g| < 2^62 in W48, |s| < 2^30, at most four
 // terms, every sum below 2^62: the file comment's bounds), each rounded once.
 using Dot24 = wide::Dot<24>;
+// sum_i w_i s_i over the three channels plus w3 s3 (0 x 0 where there is none), one exact Dot24
+// rounded once: one copy, its products inline (the five sums of a step call it).
+[[gnu::flatten, gnu::noinline]] int64_t dot24(const int64_t (&w)[kChannels], const int32_t (&s)[kChannels],
+                                              int64_t w3 = 0, int32_t s3 = 0) {
+  Dot24 d;
+  d.add(w3, s3);
+  for (int i = 0; i < kChannels; ++i) {
+    d.add(w[i], s[i]);
+  }
+  return d.result();
+}
 
 constexpr int64_t kSiNormMax = int64_t{8} << 24;  // |SI| in the normaliser, Q24 (file comment)
 constexpr Radians kThetaNMax =
@@ -99,15 +115,34 @@ int64_t scale32(int32_t x, const Scaled& c, int shift) {
   return fixed_detail::add_shift_round(v, shift);
 }
 
-// W48 -> Q16 / Q24 / Q28, rounded and saturated.
+// W48 -> Q16 / Q24 / Q28, rounded (ties away, by the add and shift: v + 2^31 fits, every value
+// passed is below 2^62, the file comment's bounds: ES, the trim, the lag, the filters, SI, A_th)
+// and saturated.
 Q16 w48_to_q16(int64_t v) {
-  return Q16::from_wide_raw(shift_round<kW48Frac - 16>(v));
+  return Q16::from_wide_raw(fixed_detail::add_shift_round(v, kW48Frac - 16));
 }
 Q24 w48_to_q24(int64_t v) {
-  return Q24::from_wide_raw(shift_round<kW48Frac - 24>(v));
+  return Q24::from_wide_raw(fixed_detail::add_shift_round(v, kW48Frac - 24));
+}
+int64_t w48_to_q24_wide(int64_t v) {  // unsaturated: the slip's state (<= 1000 m/s, 2^58)
+  return fixed_detail::add_shift_round(v, kW48Frac - 24);
 }
 int32_t w48_to_q28(int64_t v) {
-  return fixed_detail::saturate<int32_t>(shift_round<kW48Frac - 28>(v));
+  return fixed_detail::saturate<int32_t>(fixed_detail::add_shift_round(v, kW48Frac - 28));
+}
+
+// The crab slip / v_x in Q24 (slip Q24 m/s, |slip| <= crab_max v_x <= v_x / 2): num <= den, so one
+// 32-bit long division (div_unit_q30) for v_x below 256 m/s (den = v 2^8 fits a word), then to Q24
+// by an add and shift (|error| <= 0.51 LSB); beyond, the 64-bit division.
+Radians crab_angle(int64_t slip24, MetersPerSecond v) {
+  const uint64_t mag = static_cast<uint64_t>(slip24 < 0 ? -slip24 : slip24);
+  const uint32_t v_raw = static_cast<uint32_t>(v.raw());  // > 0: v >= v_min
+  if (v_raw >= (1U << 24) || mag > (uint64_t{v_raw} << 8)) {
+    return Radians::from_wide_raw(fixed_detail::divide_round(slip24 * 65536, v.raw()));
+  }
+  const uint32_t t30 = fx::kernel::div_unit_q30(static_cast<uint32_t>(mag), v_raw << 8);  // <= 2^30
+  const int32_t c = static_cast<int32_t>((t30 + 32U) >> 6);
+  return Radians::from_raw(slip24 < 0 ? -c : c);
 }
 
 // v projected onto [lo, hi]; *moved is set when that changed it.
@@ -194,8 +229,8 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   const Meters far_len = mul<Meters>(p_.tau_F, v);   // tau_F v_x
   const Radians tangent = far_curve(in, in.inner_edge, far_len);
   o->e_n = clamp(dy - mul<Meters>(near_len, phi), -p_.e_n_max, p_.e_n_max);  // Eq. 13
-  o->theta_n = fx::atan2(dy, near_len) - phi;                                // Eq. 14
-  const Radians far_now = fx::atan2(dy, far_len) + tangent;
+  o->theta_n = atan2_of(dy.raw(), near_len.raw()) - phi;                     // Eq. 14
+  const Radians far_now = atan2_of(dy.raw(), far_len.raw()) + tangent;
   o->theta_f = far_now - phi;  // the far point: on the centre line ahead, or the tangent point
   if (have_prev_) {
     // On measurement: the previous far angle with today's Y_N and today's lane curve, so neither a
@@ -210,9 +245,10 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
         same_target ? edge_prev_ : clamp(in.inner_edge + moved, Meters::zero(), kInnerEdgeMax);
     const Radians tangent_prev =
         same_curve && same_target ? tangent_prev_ : far_curve(in, edge_then, far_len_prev_);
-    const Radians far_prev = same_target && same_curve
-                                 ? far_now_prev_
-                                 : fx::atan2(in.y_target - y_prev_, far_len_prev_) + tangent_prev;
+    const Radians far_prev =
+        same_target && same_curve
+            ? far_now_prev_
+            : atan2_of((in.y_target - y_prev_).raw(), far_len_prev_.raw()) + tangent_prev;
     const Radians turn = fx::wrap_pi(phi - phi_prev_);  // the heading's change over the step
     const Radians change = (far_now - far_prev) - turn;
     const RadiansPerSecond raw =
@@ -234,11 +270,10 @@ void LateralController::preview(const Inputs& in, Outputs* o) {
   // bounded to +-learn_crab_max v_x, in Q40 and rounded once (as e_N); the crab slip / v_x (small
   // angles, as Eq. 13's v_x phi).
   const int64_t slip_lim24 = int64_t{mul<MetersPerSecond>(v, p_.crab_max).raw()} * 256;  // Q24
-  const int64_t slip24 =
-      p_.course ? wide::clamp(shift_round<kW48Frac - 24>(slip_), -slip_lim24, slip_lim24) : 0;
+  const int64_t slip24 = p_.course ? wide::clamp(w48_to_q24_wide(slip_), -slip_lim24, slip_lim24) : 0;
   const int64_t ahead40 =
       int64_t{near_len.raw()} * phi.raw() + shift_round<8>(int64_t{p_.tau_N.raw()} * slip24);
-  o->crab = Radians::from_wide_raw(fixed_detail::divide_round(slip24 * 65536, v.raw()));
+  o->crab = crab_angle(slip24, v);
   o->e_n_course = clamp(dy - Meters::from_wide_raw(shift_round<24>(ahead40)), -p_.e_n_max, p_.e_n_max);
   o->theta_n_course = clamp(o->theta_n - o->crab, -kThetaNMax, kThetaNMax);
   // The gate counts the steps since Y_N last moved (a lane change, an abort, the first step).
@@ -280,55 +315,54 @@ Radians LateralController::brain(Outputs* o) {
   const int32_t s[kChannels] = {o->e_n.raw(), o->theta_n.raw(), o->dtheta_f.raw()};
   const int32_t sl[kChannels] = {p_.course ? o->e_n_course.raw() : s[0],
                                  p_.course ? o->theta_n_course.raw() : s[1], s[2]};
-  int64_t si[kChannels];
+  // SI and A_th (Eq. 5, 16) feed W_Ath A_th and the learning (the normaliser, W_Ath's rate): with
+  // W_Ath's bounds [0, 0] (the normalised rule) W_Ath stays 0, so only a step that learns needs them.
+  o->learning = still_ >= p_.hold_cycles;
+  const bool thalamus = p_.w_th_min != 0 || p_.w_th_max != 0;
+  const bool need_si = thalamus || o->learning;
+  int64_t si[kChannels] = {0, 0, 0};
   int32_t s24[kChannels];
   int32_t sl24[kChannels];
   for (int i = 0; i < kChannels; ++i) {
-    si[i] = scale32(sl[i], p_.eta[i], p_.eta_shift[i]);
+    if (need_si) {
+      si[i] = scale32(sl[i], p_.eta[i], p_.eta_shift[i]);
+    }
     s24[i] = stim24(s[i], i);
     sl24[i] = stim24(sl[i], i);
   }
   const int64_t a_th =
       si[0] > si[1] ? (si[0] > si[2] ? si[0] : si[2]) : (si[1] > si[2] ? si[1] : si[2]);  // Eq. 5
-  const int32_t a_th28 = w48_to_q28(a_th);
+  const int32_t a_th28 = need_si ? w48_to_q28(a_th) : 0;
+  const int64_t w_th_a_th = thalamus ? mul_shift_le32<28>(w_.w_th, a_th28) : 0;  // W_Ath A_th, old W_Ath
 
   // ES (Eq. 17) with the previous, unlimited lag output; while learning, the amygdala and
   // prefrontal outputs of the old weights (Eq. 7-8, 10-11): all in W48, each sum rounded once.
-  Dot24 es_dot;
-  es_dot.add(p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
-  for (int i = 0; i < kChannels; ++i) {
-    es_dot.add(p_.es_w[i], sl24[i]);
-  }
-  const int64_t es = es_dot.result();
+  const int64_t es = dot24(p_.es_w, sl24, p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
   o->es = w48_to_q16(es);
-  o->learning = still_ >= p_.hold_cycles;
   if (o->learning) {
-    Dot24 a_dot, p_dot;
-    for (int i = 0; i < kChannels; ++i) {
-      a_dot.add(w_.g_A[i], sl24[i]);
-      p_dot.add(w_.g_P[i], sl24[i]);
-    }
-    const int64_t a_sum = a_dot.result();
-    const int64_t pfc = p_dot.result();
-    const int64_t amyg = a_sum + mul_shift_le32<28>(w_.w_th, a_th28);  // A with W_Ath
-    const int64_t reward = es > amyg ? es - amyg : 0;                  // Eq. 9
+    const int64_t a_sum = dot24(w_.g_A, sl24);
+    const int64_t pfc = dot24(w_.g_P, sl24);
+    const int64_t amyg = a_sum + w_th_a_th;            // A with W_Ath
+    const int64_t reward = es > amyg ? es - amyg : 0;  // Eq. 9
     o->projected = learn(sl, si, a_th28, reward, a_sum - pfc - es);
   }
 
   // delta_f* = the initial law on s plus the learned law on sl less the initial law on sl (Eq. 18,
   // with the new weights): base + W_Ath A_th + sum (g_A - g_P - g_base) sl. With the initial weights
   // of the normalised rule (g_A = g_base, g_P = 0, W_Ath = 0) the learned part is exactly 0.
-  Dot24 base_dot, learned_dot;
+  int64_t xi_learned[kChannels];
   for (int i = 0; i < kChannels; ++i) {
-    base_dot.add(p_.g_base[i], s24[i]);
-    learned_dot.add(w_.g_A[i] - w_.g_P[i] - p_.g_base[i], sl24[i]);
+    xi_learned[i] = w_.g_A[i] - w_.g_P[i] - p_.g_base[i];
   }
-  const int64_t base = base_dot.result();
-  const int64_t learned = mul_shift_le32<28>(w_.w_th, a_th28) + learned_dot.result();
+  const int64_t base = dot24(p_.g_base, s24);
+  const int64_t learned = (thalamus ? mul_shift_le32<28>(w_.w_th, a_th28) : 0) + dot24(xi_learned, sl24);
   // The learned part of delta_f* against the initial law, limited (docs/model.md, "Steering").
   const int64_t trim = wide::clamp(learned, -p_.trim_max, p_.trim_max);
   o->trim = w48_to_q24(trim);
-  return clamp(w48_to_q24(base + trim), -p_.delta_star_max, p_.delta_star_max);
+  // |base + trim| < 2^15 rad may pass 2^62: clamped in W48 first to +-delta_star_max (exact in W48,
+  // so the same as rounding first and clamping after), then rounded.
+  const int64_t star_max48 = int64_t{p_.delta_star_max.raw()} * kQ24ToW48;
+  return w48_to_q24(wide::clamp(base + trim, -star_max48, star_max48));
 }
 
 // 1 / (1 + |SI|^2) in Q30 for the normalised rule (|SI_i| clamped to 8; the file comment's
@@ -339,7 +373,11 @@ int32_t LateralController::normaliser_q30(const int64_t (&si)[kChannels]) const 
     const int64_t q = wide::clamp(w48_to_q24(si[i]).raw(), -kSiNormMax, kSiNormMax);
     n2 += q * q;
   }
-  return static_cast<int32_t>(fixed_detail::divide_round(int64_t{1} << 60, n2 >> 18));  // <= 2^30
+  // 2^60 / d with d = n2 / 2^18 in [2^30, 193 2^30): one 32-bit long division of 2^(30-k) by d / 2^k,
+  // k the bits d has above a word (0 while |SI|^2 < 3: exactly divide_round's quotient).
+  const uint64_t d = static_cast<uint64_t>(n2 >> 18);
+  const int k = (d >> 32) == 0U ? 0 : 32 - __builtin_clz(static_cast<uint32_t>(d >> 32));  // <= 8
+  return static_cast<int32_t>(fx::kernel::div_unit_q30(1U << (30 - k), static_cast<uint32_t>(d >> k)));
 }
 
 // Learning (Eq. 9 and 12) in gain form, then the bounds: reward = max(0, ES - A) drives the
@@ -350,9 +388,11 @@ bool LateralController::learn(const int32_t (&s)[kChannels], const int64_t (&si)
   const int shift = kW48Frac - p_.e_frac;
   // The errors divided by 1 + |SI|^2 (the normalised rule), then in e_frac bits: |.| < 2^31.
   const int32_t n = p_.normalised ? normaliser_q30(si) : 0;
-  const int64_t r = fixed_detail::shift_right_round(p_.normalised ? mul_shift(reward, n, 30) : reward, shift);
+  // |reward|, |correction| < 2^14 rad (params_in_range) and n <= 1: the products below 2^62 in W48.
+  const int64_t r =
+      fixed_detail::shift_right_round(p_.normalised ? mul_shift_le32<30>(reward, n) : reward, shift);
   const int64_t c =
-      fixed_detail::shift_right_round(p_.normalised ? mul_shift(correction, n, 30) : correction, shift);
+      fixed_detail::shift_right_round(p_.normalised ? mul_shift_le32<30>(correction, n) : correction, shift);
   bool moved = false;
   for (int i = 0; i < kChannels; ++i) {
     const int64_t sr = static_cast<int64_t>(s[i]) * r;  // < 2^60.3, exact
