@@ -597,7 +597,7 @@ sv::Requests Ecu::drive(sv::Mode mode) {
     status_.lc_state = dout.lc_state;
     status_.apf_risk = dout.apf_risk;
     status_.trigger = dout.trigger;
-    nominal.delta_f = steer(y_target);
+    nominal.delta_f = steer(y_target, mode == sv::Mode::kFault || status_.controlled_stop);
   } else {
     y_target = road::nearest_lane_centre(in_.lanes, in_.y);
     near_path_.settle_at(in_.y);  // re-engaging starts from where the car is (no stale transition)
@@ -648,11 +648,12 @@ const decision::Inputs& Ecu::decision_inputs(sv::Mode mode) {
   return di;
 }
 
-// The lateral control towards the decision's lane centre, reached along the near point's path;
-// an abort goes straight back, and so does a change decided right after an engagement: the car
+// The lateral control towards the decision's lane centre, reached along the near point's path
+// with its feedforward; an abort goes straight back, a change continued while the car brakes to
+// a stop goes straight on, and so does a change decided right after an engagement: the car
 // may already be on its way across (a reset during a lane change), and a slow path from where it
 // is would first take its lateral speed away (docs/model.md, "Minimal-risk manoeuvres").
-Radians Ecu::steer(Meters y_target) {
+Radians Ecu::steer(Meters y_target, bool stopping) {
   const vehicle::State& ego = ego_est_.state();
   steering::Inputs si{};
   si.y = ego.y;
@@ -662,9 +663,12 @@ Radians Ecu::steer(Meters y_target) {
   if (engaged_cycles_ < UINT16_MAX) {
     ++engaged_cycles_;
   }
+  // A change continued while braking to a stop (fault, controlled stop) goes straight to its centre
+  // too: the path is timed for a car at speed, and the stop can end the motion before the path
+  // ends, across the line, while its feedforward grows as 1/v_x^2.
   si.y_target =
       near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort) ||
-                                    (fresh && status_.lc_state != 0U));
+                                    (fresh && status_.lc_state != 0U) || (stopping && status_.lc_state != 0U));
   // The lane's curve from the lane camera while its model is valid (else the straight-road law):
   // the curvature and the CG's distance to the inner edge of the lane the near point follows, its
   // path's (docs/model.md, "Road geometry"): the camera's own lane steps a lane width at the line
@@ -676,7 +680,8 @@ Radians Ecu::steer(Meters y_target) {
     si.inner_edge =
         in_.lane_curvature_per_km > Q16::zero() ? si.y_target + half - ego.y : ego.y - si.y_target + half;
   }
-  return steering_.step(si).delta_f;
+  // The lane path's feedforward on top of the preview law (docs/model.md, "Lane-change path").
+  return steering_.step(si).delta_f + near_path_.feedforward(ego.v_x);
 }
 
 // Mode arbitration, then the output limits (last).

@@ -79,7 +79,7 @@ enum class ConfigCheck : uint8_t {
   kDecision,        // decision::check_params refuses it (the reason is its ParamsCheck)
   kSteering,        // tau_N, tau_F or tau_d not positive, or outside steering::params_in_range
   kAggressiveness,  // tau_kappa not positive
-  kLanePath,        // lc_path_time negative
+  kLanePath,        // lc_path_time negative, lc_path_lead or lc_feedforward outside their ranges
 };
 
 // The shipped sets are checked at compile time (below); a set built at run time on the host (the
@@ -91,7 +91,8 @@ constexpr ConfigCheck check_config(const params::Model& m) {
   if (!(m.tau_kappa > 0.0)) {
     return ConfigCheck::kAggressiveness;
   }
-  if (!(m.lc_path_time >= 0.0)) {
+  if (!(m.lc_path_time >= 0.0 && m.lc_path_lead >= 0.0 && m.lc_path_lead <= steering::kPathLeadMax &&
+        m.lc_feedforward >= 0.0 && m.lc_feedforward <= steering::kFeedforwardMax)) {
     return ConfigCheck::kLanePath;
   }
   if (!(m.tau_N > 0.0 && m.tau_F > 0.0 && m.tau_d > 0.0) ||
@@ -263,7 +264,7 @@ class Ecu {
   void resume_manoeuvre(const vehicle::State& ego);
   supervisor::Requests drive(supervisor::Mode mode);
   const decision::Inputs& decision_inputs(supervisor::Mode mode);
-  Radians steer(Meters y_target);
+  Radians steer(Meters y_target, bool stopping);
   void limit_outputs(supervisor::Mode mode, const supervisor::Requests& nominal);
   void report(const hal::CanPort& port, supervisor::Mode mode, uint64_t now_us);
   void send_all(hal::CanPort& port);

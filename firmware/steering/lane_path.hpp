@@ -7,6 +7,17 @@
 //   Y_N(t) = from + (goal - from) * s(t / T),  s(u) = 10u^3 - 15u^4 + 6u^5,
 // with T = lc_path_time * |goal - from| / lane_width (a half-way return takes half the time).
 // lc_path_time = 0 is the step. Integer cycle counts and Q30 arithmetic: bounded, no float.
+//
+// A preview law steering on Y_N alone starts late: its low near-point gain and the neuromuscular
+// lag make the car follow Y_N about 2 s behind. So the path also gives the steering the planned
+// motion needs (the two-degree-of-freedom form of path tracking): the near point sees the path
+// lc_path_lead ahead (where the path is when the car reaches its preview distance), and
+//   delta_ff = lc_feedforward * (L y''(t) / v_x^2 + (g_3 / tau_F) y'(t) / v_x)
+// at the car's own point of the path is added to the preview law's output. The first term is the
+// kinematic single-track model's angle for the path's curvature y''/v_x^2 (Eq. 1-3); the second
+// cancels, on the planned motion, the far point's damping: its rate is taken on measurement, so
+// the law steers g_3 d(theta_F)/dt = -g_3 (y'/(tau_F v_x) + yaw rate) against every lateral
+// motion, the planned one too (Eq. 15, 18). Both knobs 0: the preview law alone.
 #pragma once
 
 #include <cstdint>
@@ -18,14 +29,32 @@
 namespace hlad::steering {
 
 struct LanePathParams {
-  uint32_t full_cycles;  // lc_path_time / cycle_time: one lane width's transition, 0 = step
-  Meters lane_width;     // the distance full_cycles belongs to
+  uint32_t full_cycles;       // lc_path_time / cycle_time: one lane width's transition, 0 = step
+  Meters lane_width;          // the distance full_cycles belongs to
+  uint32_t lead_cycles = 0U;  // lc_path_lead / cycle_time: Y_N is the path this far ahead
+  int64_t ff_gain = 0;        // lc_feedforward * L / cycle_time^2, Q16, 0 = none
+  int64_t ff_damp = 0;        // lc_feedforward * g_3 / (tau_F cycle_time), Q16
+  Radians ff_max = Radians::zero();                 // |delta_ff| bound (the steering's delta_f_max)
+  MetersPerSecond v_min = MetersPerSecond::one();  // lowest speed in y''/v_x^2 (v_x_min_preview)
 };
 
-// Compile-time conversion of the model's lc_path_time (>= 0; nearest whole cycle).
+// Bounds the scaling of feedforward() assumes (checked at compile time for the models and by the
+// ECU's configuration check): the gain's product with y'' stays in int64 after an 8-bit shift.
+inline constexpr double kFeedforwardMax = 4.0;
+inline constexpr double kPathLeadMax = 3.0;  // s
+
+// Compile-time conversion of the model's lc_path_time, lc_path_lead (>= 0; nearest whole cycle)
+// and lc_feedforward.
 constexpr LanePathParams make_lane_path_params(const params::Model& m) {
-  return LanePathParams{static_cast<uint32_t>(ct::round_nonneg(m.lc_path_time / params::kControl.cycle_time)),
-                        Meters::from_double(params::kRoad.lane_width)};
+  const double dt = params::kControl.cycle_time;
+  const double wheelbase = params::kVehicle.b_f + params::kVehicle.b_r;
+  return LanePathParams{static_cast<uint32_t>(ct::round_nonneg(m.lc_path_time / dt)),
+                        Meters::from_double(params::kRoad.lane_width),
+                        static_cast<uint32_t>(ct::round_nonneg(m.lc_path_lead / dt)),
+                        static_cast<int64_t>(m.lc_feedforward * wheelbase / (dt * dt) * 65536.0 + 0.5),
+                        static_cast<int64_t>(m.lc_feedforward * m.eta_3 * m.W_A3_0 / (m.tau_F * dt) * 65536.0 + 0.5),
+                        Radians::from_double(params::kSteering.delta_f_max),
+                        MetersPerSecond::from_double(params::kSteering.v_x_min_preview)};
 }
 
 class LanePath {
@@ -53,6 +82,9 @@ class LanePath {
   // car drift on into the neighbour's lane (constant-speed case 9, HLM-A).
   Meters step(Meters goal, bool immediate = false);
   Meters value() const { return y_; }
+  // The path's steering at speed v_x for the cycle step() last gave, at the car's point of the path
+  // (zero when settled, after a jump, or with lc_feedforward = 0).
+  Radians feedforward(MetersPerSecond v_x) const;
   bool moving() const { return started_ && k_ < n_; }
 
  private:
@@ -67,5 +99,9 @@ class LanePath {
 
 // s(u) = 10u^3 - 15u^4 + 6u^5 on u in [0, 1] (Q30 in, Q30 out; clamped outside).
 Q30 min_jerk(Q30 u);
+// s'(u) = 30u^2 (1 - u)^2 and s''(u) = 60u (1 - u)(1 - 2u) on u in [0, 1], zero outside (Q30 in;
+// Q30 out in int64: s' <= 1.875, |s''| <= 5.78).
+int64_t min_jerk_rate(Q30 u);
+int64_t min_jerk_acc(Q30 u);
 
 }  // namespace hlad::steering

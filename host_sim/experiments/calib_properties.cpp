@@ -56,7 +56,7 @@ LaneChangeFigures lane_change(const steering::Params& p, double v, double y0, do
     const bool after = t >= 2.0;
     const steering::Inputs in{s.y, s.yaw, s.v_x, near.step(Meters::from_double(after ? y1 : y0))};
     const steering::Outputs o = c.step(in);
-    const vehicle::Control u{MetersPerSecond2::zero(), o.delta_f};
+    const vehicle::Control u{MetersPerSecond2::zero(), o.delta_f + near.feedforward(s.v_x)};  // as the ECU
     const double y = s.y.to_double();
     if (after) {
       r.a_lat = std::fmax(r.a_lat, std::fabs(s.v_x.to_double() * car.yaw_rate(s, u).to_double()));

@@ -57,7 +57,7 @@ std::string config_of(const ModelSet& s, ecu::Config* out) {
     case ecu::ConfigCheck::kAggressiveness:
       return "tau_kappa must be positive";
     case ecu::ConfigCheck::kLanePath:
-      return "lc_path_time must be >= 0";
+      return "lc_path_time must be >= 0, lc_path_lead in [0, 3] s, lc_feedforward in [0, 4]";
   }
   *out = ecu::make_config(s.m);
   out->model_name = s.m.name;
@@ -275,6 +275,7 @@ const Field kFields[] = {
     HLAD_FIELD(W_A3_min),    HLAD_FIELD(W_A3_max), HLAD_FIELD(W_Ath_min),    HLAD_FIELD(W_Ath_max),
     HLAD_FIELD(W_P1_min),    HLAD_FIELD(W_P1_max), HLAD_FIELD(W_P2_min),     HLAD_FIELD(W_P2_max),
     HLAD_FIELD(W_P3_min),    HLAD_FIELD(W_P3_max), HLAD_FIELD(lc_path_time), HLAD_FIELD(tau_kappa),
+    HLAD_FIELD(lc_path_lead), HLAD_FIELD(lc_feedforward),
 };
 #undef HLAD_FIELD
 
@@ -315,6 +316,10 @@ const std::vector<Knob>& knobs() {
       {"lc_path_time", 0.0, 8.0, false,
        "s; near point's minimum-jerk path per lane width, 0 (the paper's step) .. 8 s"},
       {"tau_kappa", 0.05, 2.0, true, "s; the kappa filter (0.5 s to start from), 0.05 s (5 cycles) .. 2 s"},
+      {"lc_path_lead", 0.0, 2.0, false,
+       "s; how far ahead on the lane path the near point sees it, 0 .. 2 s (the near point's tau_N)"},
+      {"lc_feedforward", 0.0, 1.5, false,
+       "-; the lane path's steering feedforward L y''/v^2, 0 (the preview law alone) .. 1.5"},
   };
   return k;
 }

@@ -775,6 +775,10 @@ void test_check_config_names_the_refusing_module(void**) {
   assert_true(check([](params::Model& m) { m.apf_a = 0.0; }) == ecu::ConfigCheck::kDecision);
   assert_true(check([](params::Model& m) { m.tau_kappa = 0.0; }) == ecu::ConfigCheck::kAggressiveness);
   assert_true(check([](params::Model& m) { m.lc_path_time = -1.0; }) == ecu::ConfigCheck::kLanePath);
+  assert_true(check([](params::Model& m) { m.lc_path_lead = -0.1; }) == ecu::ConfigCheck::kLanePath);
+  assert_true(check([](params::Model& m) { m.lc_path_lead = 3.5; }) == ecu::ConfigCheck::kLanePath);
+  assert_true(check([](params::Model& m) { m.lc_feedforward = -0.1; }) == ecu::ConfigCheck::kLanePath);
+  assert_true(check([](params::Model& m) { m.lc_feedforward = 4.5; }) == ecu::ConfigCheck::kLanePath);
   assert_true(check([](params::Model& m) { m.tau_d = 0.0; }) == ecu::ConfigCheck::kSteering);
   assert_true(check([](params::Model& m) { m.tau_N = -1.0; }) == ecu::ConfigCheck::kSteering);
   assert_true(check([](params::Model& m) { m.tau_F = 0.0; }) == ecu::ConfigCheck::kSteering);

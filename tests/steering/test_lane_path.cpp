@@ -6,6 +6,7 @@
 
 #include "firmware/steering/lane_path.hpp"
 #include "tests/cmocka_cxx.hpp"
+#include "tests/reference/lane_path_reference.hpp"
 
 using namespace hlad;
 using steering::LanePath;
@@ -111,6 +112,69 @@ void test_reset_starts_settled_and_long_moves_are_capped(void**) {
   assert_true(p.value() == m(-35.0));
 }
 
+// The feedforward and the led near point against the double reference, for both models with
+// their lead and gain set (the shipped ones and 1.5 s, 1.0 where a model ships none), both
+// directions, from a crawl to the highway; then the rules: zero when settled, after the path
+// and after a jump, and the preview law's path unchanged with both knobs at 0.
+void test_the_feedforward_and_the_led_near_point_match_the_double_reference(void**) {
+  double worst_y = 0.0, worst_ff = 0.0, peak_ff = 0.0;
+  int cases = 0;
+  for (const params::Model* shipped : {&params::kHlmA, &params::kHlmB}) {
+    params::Model md = *shipped;
+    if (md.lc_feedforward == 0.0) {
+      md.lc_feedforward = 1.0;
+      md.lc_path_lead = 1.5;
+      md.lc_path_time = 6.0;
+    }
+    const LanePathParams pp = steering::make_lane_path_params(md);
+    for (double v : {0.5, 6.0, 8.4, 16.67, 25.0, 40.0}) {
+      for (int dir = 0; dir < 2; ++dir) {
+        const double y0 = dir == 0 ? -3.0 : 1.0, y1 = dir == 0 ? 1.0 : -3.0;
+        LanePath p;
+        p.configure(pp);
+        p.step(m(y0));
+        const reference::LanePathRef ref = reference::LanePathRef::of(md, y0, y1);
+        const int n = static_cast<int>(pp.full_cycles);
+        for (int k = 1; k <= n + 50; ++k) {
+          const double t = k * params::kControl.cycle_time;
+          const double y = p.step(m(y1)).to_double();
+          const double ff = p.feedforward(MetersPerSecond::from_double(v)).to_double();
+          worst_y = std::fmax(worst_y, std::fabs(y - ref.near_point(t)));
+          worst_ff = std::fmax(worst_ff, std::fabs(ff - ref.feedforward(t, v)));
+          peak_ff = std::fmax(peak_ff, std::fabs(ff));
+          if (k >= n) assert_true(ff == 0.0);
+        }
+        ++cases;
+      }
+    }
+  }
+  std::printf("lane path against the double reference, %d changes: near point %.3g m, feedforward %.3g rad "
+              "(peak %.3g rad)\n",
+              cases, worst_y, worst_ff, peak_ff);
+  assert_true(worst_y < 3e-5);    // Q16 metres, the path's Q30 rounding
+  assert_true(worst_ff < 3e-7);   // a few Q24 steps: the integer divisions
+  assert_true(peak_ff > 0.005);   // the comparison saw a real feedforward
+  // Settled, after a jump, and with both knobs at 0 the feedforward is zero.
+  LanePath p;
+  p.configure(LanePathParams{600U, m(4.0)});
+  p.step(m(-3.0));
+  for (int k = 0; k < 100; ++k) {
+    p.step(m(1.0));
+    assert_true(p.feedforward(MetersPerSecond::from_int(10)) == Radians::zero());
+  }
+  params::Model md = params::kHlmA;
+  md.lc_feedforward = 1.0;
+  md.lc_path_lead = 1.5;
+  p.configure(steering::make_lane_path_params(md));
+  p.step(m(-3.0));
+  assert_true(p.feedforward(MetersPerSecond::from_int(10)) == Radians::zero());  // settled
+  p.step(m(1.0));
+  p.step(m(1.0));
+  assert_true(p.feedforward(MetersPerSecond::from_int(10)) != Radians::zero());
+  p.step(m(-3.0), true);  // an abort's jump
+  assert_true(p.feedforward(MetersPerSecond::from_int(10)) == Radians::zero());
+}
+
 }  // namespace
 
 int main() {
@@ -121,6 +185,7 @@ int main() {
       cmocka_unit_test(test_an_abort_turns_back_from_where_the_near_point_is),
       cmocka_unit_test(test_immediate_jumps_to_the_goal),
       cmocka_unit_test(test_reset_starts_settled_and_long_moves_are_capped),
+      cmocka_unit_test(test_the_feedforward_and_the_led_near_point_match_the_double_reference),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -512,6 +512,7 @@ struct LaneChange {
   double settle;  // from the switch until |Y - Y_N| <= 0.1 m for good
   double overshoot;
   double a_lat;  // peak |v * yaw rate|
+  double onset;  // from the switch until the lateral speed first reaches 0.1 m/s
 };
 
 // Host at Y = y0 on the fixed-point vehicle model, the lane centre switched to y1 after 2 s, 15 s
@@ -524,15 +525,17 @@ LaneChange lane_change(const Params& p, double v, double y0, double y1,
   const vehicle::Model car;
   vehicle::State s{MetersPerSecond::from_double(v), Radians::zero(), Meters::zero(), Meters::from_double(y0)};
   const Period dt = Period::from_double(kDt);
-  LaneChange r{-1.0, -1.0, 0.0, 0.0};
+  LaneChange r{-1.0, -1.0, 0.0, 0.0, -1.0};
   const double sign = y1 > y0 ? 1.0 : -1.0;
-  double entered = -1.0;
+  double entered = -1.0, y_prev = y0;
   for (int k = 0; k < 1700; ++k) {
     const double t = k * kDt;
     const bool after = t >= 2.0;
+    if (after && r.onset < 0.0 && sign * (s.y.to_double() - y_prev) / kDt >= 0.1) r.onset = t - 2.0;
+    y_prev = s.y.to_double();
     const steering::Inputs in{s.y, s.yaw, s.v_x, near.step(Meters::from_double(after ? y1 : y0))};
     const steering::Outputs o = c.step(in);
-    const vehicle::Control u{MetersPerSecond2::zero(), o.delta_f};
+    const vehicle::Control u{MetersPerSecond2::zero(), o.delta_f + near.feedforward(s.v_x)};  // as the ECU
     const double y = s.y.to_double();
     if (after) {
       const double a_lat = std::fabs(s.v_x.to_double() * car.yaw_rate(s, u).to_double());
@@ -573,6 +576,22 @@ static void test_lane_change_settles_within_iso_11270_for_both_models(void** /*s
       // The paper's finding: HLM-B completes the lane change faster than HLM-A.
       assert_true(r[1][dir].settle < r[0][dir].settle);
       assert_true(r[1][dir].ttl < r[0][dir].ttl);
+    }
+  }
+}
+
+// How soon the lane change's lateral motion starts (the lateral speed at 0.1 m/s, the traffic
+// study's end of "stuck"), through the model's lane path as in the ECU: printed, not bounded.
+static void test_lane_change_onset_is_printed(void** /*state*/) {
+  for (int m = 0; m < 2; ++m) {
+    const Params& p = m == 0 ? steering::kHlmA : steering::kHlmB;
+    const steering::LanePathParams path = steering::make_lane_path_params(model_of(m));
+    for (double v : {6.0, 8.4, 12.0, 16.67, 25.0}) {
+      const LaneChange x = lane_change(p, v, -3.0, 1.0, path);
+      std::printf("lane change onset %s v=%5.2f m/s: 0.1 m/s lateral after %.2f s, middle at %.2f s, "
+                  "settled at %.2f s\n",
+                  model_of(m).name, v, x.onset, x.ttl, x.settle);
+      assert_true(x.onset > 0.0);
     }
   }
 }
@@ -747,6 +766,7 @@ int main(void) {
       cmocka_unit_test(test_lag_is_the_exact_zero_order_hold_discretisation),
       cmocka_unit_test(test_limits_bound_the_output_without_wind_up),
       cmocka_unit_test(test_lane_change_settles_within_iso_11270_for_both_models),
+      cmocka_unit_test(test_lane_change_onset_is_printed),
       cmocka_unit_test(test_every_corner_of_the_weight_bounds_is_a_safe_preview_law),
       cmocka_unit_test(test_table_iv_weights_stay_bounded_over_60_s_with_noisy_inputs),
       cmocka_unit_test(test_the_curve_terms_match_their_geometry),
