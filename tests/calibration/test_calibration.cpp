@@ -223,7 +223,7 @@ static void test_writing_the_shipped_values_gives_the_shipped_file(void**) {
     assert_true(calib::write_fitted(path, r, o, date, &err));
   }
   std::printf("%d calibrated entries written back\n", written);
-  assert_int_equal(written, 2 * 26);
+  assert_int_equal(written, 26 + 28);  // HLM-B 26, HLM-A 28 (its lane path's lead and feedforward)
   if (slurp(path) != slurp(HLAD_PARAMS_FILE)) {
     print_error("%s differs from %s: the writer's format is not the shipped file's\n", path.c_str(),
                 HLAD_PARAMS_FILE);
