@@ -51,7 +51,7 @@ Radians LanePath::feedforward(MetersPerSecond v_x) const {
   const int64_t v2 = (v * v) >> 16;
   const int64_t n1 = static_cast<int64_t>(n_);
   const int64_t curv = params_.ff_gain * ddy / (v2 > 0 ? v2 : 1) / (n1 * n1);
-  const int64_t damp = params_.ff_damp * dy / v / n1;
+  const int64_t damp = params_.ff_damp * dy / (v > 0 ? v : 1) / n1;
   const int64_t d = curv + damp;
   const int64_t lim = params_.ff_max.raw();
   return Radians::from_raw(static_cast<int32_t>(d > lim ? lim : (d < -lim ? -lim : d)));

@@ -38,8 +38,8 @@ struct LanePathParams {
   MetersPerSecond v_min = MetersPerSecond::one();  // lowest speed in y''/v_x^2 (v_x_min_preview)
 };
 
-// Bounds the scaling of feedforward() assumes (checked at compile time for the models and by the
-// ECU's configuration check): the gain's product with y'' stays in int64 after an 8-bit shift.
+// Bounds the scaling of feedforward() assumes (the ECU's configuration check, at compile time for
+// the shipped models): the gain's product with y'' (Q40) stays below 2^63.
 inline constexpr double kFeedforwardMax = 4.0;
 inline constexpr double kPathLeadMax = 3.0;  // s
 
