@@ -41,6 +41,9 @@ void Decider::reset() {
   cycle_ = 0;
   hold_left_ = 0;
   lc_cycles_ = 0;
+  leader_side_ = 0;
+  leader_track_ = 0;
+  leader_side_left_ = 0;
   a_x_ = MetersPerSecond2::zero();  // until the first solve completes (100 ms): no demand
   last_kind_ = SolutionKind::kNone;
 }
@@ -66,7 +69,26 @@ SideChoice Decider::change_side(const Inputs& in, int ref_lane, const Scene& sc)
   if (state_ != LcState::kLaneKeeping) {
     return SideChoice{lc_alpha_, false};
   }
-  return choose_side(params_, to_obs(params_, in.ego, in.ego_kappa), ref_lane, sc, in.objects, no_room_side_);
+  return choose_side(params_, to_obs(params_, in.ego, in.ego_kappa), ref_lane, sc, in.objects, no_room_side_,
+                     leader_side_);
+}
+
+// The side lane the leader is changing from or to (leader_leaves), held for lc_leave_hold after while
+// the same track is the leader: a car that pulled out accelerates in its new lane meanwhile.
+void Decider::track_leader_side(const Inputs& in, int ref_lane, const Scene& sc) {
+  const VehicleObs leader = pick(in.objects, sc.leader_index);
+  const int8_t now = leader_leaves(params_, leader, lane_centre(params_, ref_lane));
+  if (now != 0) {
+    leader_side_ = now;
+    leader_track_ = leader.track_id;
+    leader_side_left_ = params_.lc_leave_hold_cycles;
+  } else if (leader_side_left_ > 0 && leader.valid && leader.track_id != 0 &&
+             leader.track_id == leader_track_) {
+    --leader_side_left_;
+  } else {
+    leader_side_ = 0;
+    leader_side_left_ = 0;
+  }
 }
 
 // The bus's speed limit, between solves: up to kSpeedLimitMax (the cost format's proven range);
@@ -167,6 +189,7 @@ Situation Decider::build_situation(const Inputs& in, const Scene& sc, int ref_la
   s.y_lane = lane_centre(params_, ref_lane);
   s.alpha_side = side.side;
   s.return_right = side.return_right && state_ == LcState::kLaneKeeping;
+  s.leader_side = leader_side_;
   if (state_ == LcState::kLaneChange) {
     s.alpha_fixed = true;
     s.fixed_alpha = lc_alpha_;
@@ -211,6 +234,7 @@ Outputs Decider::step(const Inputs& in) {
   }
   const int ref_lane = reference_lane(in.ego);
   const Scene sc = interpret_scene(params_, in.ego, ref_lane, in.objects);
+  track_leader_side(in, ref_lane, sc);
   const SideChoice side = change_side(in, ref_lane, sc);
   const SideScene& ss = side.side < 0 ? sc.left : sc.right;
   const VehicleObs nv = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_index);

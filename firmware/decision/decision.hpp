@@ -62,6 +62,7 @@ class Decider {
   int reference_lane(const vehicle::State& ego) const;
   int current_lane(const vehicle::State& ego, int ref_lane) const;
   SideChoice change_side(const Inputs& in, int ref_lane, const Scene& sc) const;
+  void track_leader_side(const Inputs& in, int ref_lane, const Scene& sc);
   void take_lanes(const road::Lanes& lanes);
   void take_speed_limit(MetersPerSecond limit);
   void follow_change(const Inputs& in, const Scene& sc, bool trigger);
@@ -83,6 +84,11 @@ class Decider {
   int cycle_ = 0;
   uint32_t hold_left_ = 0;  // cycles until a new lane change may start (lc_hold_cycles after one)
   uint16_t lc_cycles_ = 0;  // cycles since the change in progress started (saturating)
+  // The lane a leader leaves: the side lane the leader is changing from or to (0: none), its track
+  // and the cycles that side is held after its change (lc_leave_hold).
+  int8_t leader_side_ = 0;
+  uint8_t leader_track_ = 0;
+  uint32_t leader_side_left_ = 0;
   MetersPerSecond2 a_x_ = MetersPerSecond2::zero();
   SolutionKind last_kind_ = SolutionKind::kNone;
 };

@@ -40,6 +40,9 @@ struct Situation {
   // The leader is itself held back by the next vehicle ahead in its lane (leader_may_change,
   // scene.hpp): it may change lanes too, so the pass bound applies to a change in progress.
   bool leader_may_change;
+  // The side lane the leader is changing from or to, or came from within lc_leave_hold (leader_leaves,
+  // kept by the decider; 0: none): that lane offers at most the leader's speed (side_offer).
+  int8_t leader_side;
 };
 
 enum class SolutionKind : uint8_t { kNone = 0, kNash = 1, kSecurity = 2 };

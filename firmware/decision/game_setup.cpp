@@ -39,9 +39,12 @@ void GameSolver::start(const Situation& s) {
   nv_present_ = s.neighbour.valid && s.alpha_side != 0;
   free_choice_ = !s.alpha_fixed;
   // The reason: the leader holds the host back and the target lane gains lc_reason_dv on it (its
-  // first vehicle ahead, the NV's leader, and its pace are not as slow), or the keep-right return.
+  // first vehicle ahead, the NV's leader, and its pace are not as slow, nor is the leader leaving
+  // that lane), or the keep-right return.
   const MetersPerSecond v_lead = max(sit_.leader.v_x, MetersPerSecond::zero());
-  const bool gains = lane_offer(p_, sit_.host, sit_.nv_leader, sit_.lane_pace) - v_lead >= p_.lc_reason_dv;
+  const MetersPerSecond offer =
+      side_offer(p_, sit_.host, sit_.leader, s.leader_side, s.alpha_side, sit_.nv_leader, sit_.lane_pace);
+  const bool gains = offer - v_lead >= p_.lc_reason_dv;
   reason_ = free_choice_ && s.alpha_side != 0 &&
             (s.return_right || (leader_holds_back(p_, sit_.host, sit_.leader) && gains));
   leader_counts_ = leader_in_range(p_, sit_.host, sit_.leader);

@@ -121,6 +121,12 @@ struct Params {
   MetersPerSecond lc_reason_dv;
   Seconds lc_reason_time;
   Seconds lc_reason_headway;
+  // The lane a leader leaves (docs/model.md, "Decision rules"): a leader lc_leave_offset or more off
+  // the host's lane centre towards a side, or on that side moving towards it at lc_leave_v_y or
+  // faster, caps that side's offer at its speed.
+  Meters lc_leave_offset;
+  MetersPerSecond lc_leave_v_y;
+  uint32_t lc_leave_hold_cycles;  // and for lc_leave_hold after, while it is still the leader
   // Cycles after a completed lane change before a new one may start (lc_hold_time).
   uint32_t lc_hold_cycles;
   // The keep-right return (docs/model.md, "Decision rules"): with a lane to the right and no leader
@@ -145,7 +151,8 @@ enum class ParamsCheck : uint8_t {
                  // follow_time_gap outside [0, 5], follow_restore_time outside [0, 10], follow_decel
                  // outside [0, abort_decel],
                  // lc_reason_dv outside [0, v_max], lc_reason_time or lc_hold_time outside [0, 60],
-                 // lc_reason_headway outside [0, lc_reason_time), keep_right not 0 or 1
+                 // lc_reason_headway outside [0, lc_reason_time), lc_leave_offset outside (0, 4],
+                 // lc_leave_v_y outside (0, 3], lc_leave_hold outside [0, 60], keep_right not 0 or 1
 };
 
 // The supported ranges, for the shipped sets at compile time (static_assert below) and for sets
@@ -180,7 +187,9 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
       d.follow_decel < 0.0 || d.follow_decel > d.abort_decel || d.lc_reason_dv < 0.0 ||
       d.lc_reason_dv > r.v_max || d.lc_reason_time < 0.0 || d.lc_reason_time > 60.0 ||
       d.lc_reason_headway < 0.0 || d.lc_reason_headway >= d.lc_reason_time || d.lc_hold_time < 0.0 ||
-      d.lc_hold_time > 60.0 || (d.keep_right != 0.0 && d.keep_right != 1.0)) {
+      d.lc_hold_time > 60.0 || d.lc_leave_offset <= 0.0 || d.lc_leave_offset > 4.0 || d.lc_leave_v_y <= 0.0 ||
+      d.lc_leave_v_y > 3.0 || d.lc_leave_hold < 0.0 || d.lc_leave_hold > 60.0 ||
+      (d.keep_right != 0.0 && d.keep_right != 1.0)) {
     return ParamsCheck::kGapRule;
   }
   return ParamsCheck::kOk;
@@ -243,6 +252,10 @@ constexpr Params make_params(const params::Model& m) {
   p.lc_reason_dv = MetersPerSecond::from_double(d.lc_reason_dv);
   p.lc_reason_time = Seconds::from_double(d.lc_reason_time);
   p.lc_reason_headway = Seconds::from_double(d.lc_reason_headway);
+  p.lc_leave_offset = Meters::from_double(d.lc_leave_offset);
+  p.lc_leave_v_y = MetersPerSecond::from_double(d.lc_leave_v_y);
+  p.lc_leave_hold_cycles =
+      static_cast<uint32_t>(ct::round_nonneg(d.lc_leave_hold / params::kControl.cycle_time));
   p.lc_hold_cycles = static_cast<uint32_t>(ct::round_nonneg(d.lc_hold_time / params::kControl.cycle_time));
   p.keep_right = d.keep_right != 0.0;
   p.vehicle = vehicle::Params{Meters::from_double(v.b_f), Meters::from_double(v.b_r),

@@ -193,4 +193,26 @@ MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const Vehicl
   return min(lane_offer(p, host, lane_leader), lane_offer(p, host, lane_pace));
 }
 
+int8_t leader_leaves(const Params& p, const VehicleObs& leader, Meters y_ref) {
+  if (!leader.valid) {
+    return 0;
+  }
+  // Off y_ref towards the left (+Y) and the lateral speed towards y_ref from there; mirrored right.
+  const Meters off = leader.y - y_ref;
+  const Meters dist = abs(off);
+  const MetersPerSecond towards = off > Meters::zero() ? -leader.v_y : leader.v_y;
+  if (dist > Meters::zero() && (dist >= p.lc_leave_offset || towards >= p.lc_leave_v_y)) {
+    return off > Meters::zero() ? int8_t{-1} : int8_t{1};
+  }
+  return 0;
+}
+
+MetersPerSecond side_offer(const Params& p, const VehicleObs& host, const VehicleObs& leader, int leader_side,
+                           int side, const VehicleObs& lane_leader, const VehicleObs& lane_pace) {
+  const MetersPerSecond offer = lane_offer(p, host, lane_leader, lane_pace);
+  return leader.valid && side != 0 && leader_side == side
+             ? min(offer, clamp(leader.v_x, MetersPerSecond::zero(), p.v_max))
+             : offer;
+}
+
 }  // namespace hlad::decision

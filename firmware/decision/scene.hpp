@@ -80,4 +80,16 @@ MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const Vehicl
 MetersPerSecond lane_offer(const Params& p, const VehicleObs& host, const VehicleObs& lane_leader,
                            const VehicleObs& lane_pace);
 
+// The side lane (-1 left, +Y; +1 right; 0 none) the host's leader is changing lanes from or to: its
+// centre lc_leave_offset or more towards that side from the reference lane's centre y_ref, or on that
+// side moving towards y_ref at lc_leave_v_y or faster (docs/model.md, "Decision rules", "The lane a
+// leader leaves").
+int8_t leader_leaves(const Params& p, const VehicleObs& leader, Meters y_ref);
+// The offer of the lane on `side` behind the host's leader: lane_offer, at most the leader's speed
+// when leader_side (the side the decider found the leader changing from, leader_leaves, or held for
+// lc_leave_hold after) is that side: a car pulling out is held back in the lane it leaves and
+// accelerates in its new one; one moving over will drive in the other.
+MetersPerSecond side_offer(const Params& p, const VehicleObs& host, const VehicleObs& leader, int leader_side,
+                           int side, const VehicleObs& lane_leader, const VehicleObs& lane_pace);
+
 }  // namespace hlad::decision

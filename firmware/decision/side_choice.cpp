@@ -3,7 +3,7 @@
 namespace hlad::decision {
 
 SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, const Scene& sc,
-                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side) {
+                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side, int8_t leader_side) {
   const bool left = ref_lane >= 0 && ref_lane + 1 < p.lanes.count;
   const bool right = ref_lane >= 1 && ref_lane < p.lanes.count;
   if (!left && !right) {
@@ -18,10 +18,12 @@ SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, co
     const MetersPerSecond v_lead = max(leader.v_x, MetersPerSecond::zero());
     const VehicleObs left_pace = pick(objects, sc.left.pace_index);
     const VehicleObs right_pace = pick(objects, sc.right.pace_index);
-    const bool gain_left = left && lane_offer(p, host, left_lead, left_pace) - v_lead >= p.lc_reason_dv;
+    const bool gain_left =
+        left && side_offer(p, host, leader, leader_side, -1, left_lead, left_pace) - v_lead >= p.lc_reason_dv;
     // keep_right: no pass on the right (the rule of right-hand traffic that asks to keep right)
     const bool gain_right =
-        !p.keep_right && right && lane_offer(p, host, right_lead, right_pace) - v_lead >= p.lc_reason_dv;
+        !p.keep_right && right &&
+        side_offer(p, host, leader, leader_side, 1, right_lead, right_pace) - v_lead >= p.lc_reason_dv;
     if (gain_left && !(gain_right && no_room_side < 0)) {
       return SideChoice{-1, false};
     }

@@ -21,8 +21,9 @@ struct SideChoice {
 // the right lane gains (no_room_side, the side whose last solve found a reason but no room, 0:
 // none, gives way to the other when both gain); else on the side that exists, left first. Not held
 // back: with keep_right, the right lane when its first vehicle ahead would not hold the host back
-// (the return), else the side that exists, left first.
+// (the return), else the side that exists, left first. leader_side: the side lane the leader is
+// changing from or to (side_offer; 0: none), whose offer is at most the leader's speed.
 SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, const Scene& sc,
-                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side);
+                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side, int8_t leader_side = 0);
 
 }  // namespace hlad::decision

@@ -55,6 +55,7 @@ rd::Situation rsit(const d::Situation& s) {
   r.fixed_alpha = s.fixed_alpha;
   r.lc_elapsed = s.lc_elapsed.to_double();
   r.leader_may_change = s.leader_may_change;
+  r.leader_side = s.leader_side;
   return r;
 }
 
@@ -564,6 +565,64 @@ static void test_lane_offer_is_the_lane_pace_within_range(void**) {
     assert_int_equal(g.res.reason, c.reason);
     HLAD_ASSERT_NEAR(rd::lane_offer(rp, rcar(host), cars[0], roles.pace >= 0 ? cars[roles.pace] : rd::Car{}),
                      std::min(c.offer, v_max), 1e-9);
+  }
+}
+
+// The lane a leader leaves (docs/model.md, "Decision rules"; lc_leave_offset 1 m, lc_leave_v_y
+// 0.3 m/s): host (0, -3) at 12 m/s in the right lane, the left lane's first car 20 m ahead at
+// 15 m/s. Its leader 30 m ahead at 11.5 m/s in the host's lane holds it back and the left lane
+// gains 3.5 m/s: a reason. The same leader pulling out of the left lane into the host's (centre at
+// -1.5 or -2.5, moving right at 1 m/s) leaves that lane for being held back there: the lane offers
+// at most its 11.5 m/s, no reason; 1.2 m off the centre towards the left with no lateral speed (a
+// track new in its slot) the same; 0.5 m off moving right at 0.2 m/s (below lc_leave_v_y), or
+// 0.5 m off to the right (the other side) moving left, the reason stays. Three lanes, the host in
+// the middle with the same leader pulling out of the right lane and both neighbour lanes gaining:
+// the side is the left even when the left found no room in its last solve (the right lane is the
+// one the leader leaves). Firmware and double reference alike.
+static void test_a_leader_leaving_a_lane_gives_no_reason_to_change_into_it(void**) {
+  const rd::P rp{hlad::params::kHlmA};
+  struct Case {
+    double y, vy;
+    bool reason;
+  };
+  const Case cases[] = {{-3, 0, true},    {-1.5, -1, false},  {-2.5, -1, false},
+                        {-1.8, 0, false}, {-2.5, -0.2, true}, {-3.5, 1, true}};
+  for (const Case& c : cases) {
+    d::VehicleObs leader = car(30 + 4.5, c.y, 11.5);
+    leader.v_y = MetersPerSecond::from_double(c.vy);
+    const d::VehicleObs lane_first = car(20 + 4.5, 1, 15);
+    d::Situation s = situation(car(0, -3, 12), leader, none(), lane_first);
+    s.leader_side = d::leader_leaves(kA, leader, s.y_lane);
+    assert_int_equal(s.leader_side, rd::leader_leaves(rp, rcar(leader), -3.0));
+    assert_int_equal(s.leader_side, c.reason ? (c.vy > 0 ? 1 : 0) : -1);
+    g_solver.configure(kA);
+    assert_int_equal(g_solver.solve(s).reason, c.reason);
+    assert_int_equal(rd::solve(rp, rsit(s)).res.reason, c.reason);
+    const double offer = d::side_offer(kA, s.host, leader, s.leader_side, -1, lane_first, none()).to_double();
+    HLAD_ASSERT_NEAR(offer, c.reason ? 15.0 : 11.5, 1e-3);
+  }
+  // three lanes, the host in the middle (y 1), the leader pulling out of the right lane
+  d::Params p3 = kA;
+  p3.lanes = hlad::road::with_count(kA.lanes, 3);
+  rd::P rp3{hlad::params::kHlmA};
+  rp3.r.left_road_edge = rp3.r.right_road_edge + 3 * rp3.r.lane_width;
+  for (const double vy : {0.0, 1.0}) {
+    d::VehicleObs objects[d::kMaxObjects] = {};
+    objects[0] = car(30 + 4.5, vy > 0 ? -0.5 : 1, 11.5);
+    objects[0].v_y = MetersPerSecond::from_double(vy);
+    objects[1] = car(20 + 4.5, 5, 15);   // the left lane's first car
+    objects[2] = car(20 + 4.5, -3, 15);  // the right lane's
+    const d::VehicleObs host = car(0, 1, 12);
+    const hlad::vehicle::State ego{host.v_x, host.yaw, host.x, host.y};
+    const d::Scene sc = d::interpret_scene(p3, ego, 1, objects);
+    assert_int_equal(sc.leader_index, 0);
+    const int8_t ls = d::leader_leaves(p3, objects[0], host.y);
+    const int8_t fw = d::choose_side(p3, host, 1, sc, objects, -1, ls).side;
+    rd::Car cars[3] = {rcar(objects[0]), rcar(objects[1]), rcar(objects[2])};
+    const rd::Side ref =
+        rd::choose_side(rp3, 3, 1, rcar(host), cars[0], &cars[1], &cars[2], -1, nullptr, nullptr, ls);
+    assert_int_equal(fw, vy > 0 ? -1 : 1);  // no room on the left last time: the right, unless it is left
+    assert_int_equal(ref.side, fw);
   }
 }
 
@@ -1276,6 +1335,7 @@ int main() {
       cmocka_unit_test(test_lane_keeping_heads_for_the_leaders_speed),
       cmocka_unit_test(test_lane_change_reason_matches_hand_numbers_and_reference),
       cmocka_unit_test(test_lane_offer_is_the_lane_pace_within_range),
+      cmocka_unit_test(test_a_leader_leaving_a_lane_gives_no_reason_to_change_into_it),
       cmocka_unit_test(test_change_rows_clear_of_the_leader_are_the_slow_ones),
       cmocka_unit_test(test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader),
       cmocka_unit_test(test_free_road_keeps_lane_and_accelerates),

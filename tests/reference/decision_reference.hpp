@@ -29,6 +29,7 @@ struct Situation {
   int fixed_alpha = 0;
   double lc_elapsed = 0;           // how long the change in progress has run (s)
   bool leader_may_change = false;  // the leader is held back by its own leader (the pass bound)
+  int leader_side = 0;             // the side lane the leader changes from or to (leader_leaves, held)
 };
 
 struct P {
@@ -282,6 +283,20 @@ inline double lane_offer(const P& p, const Car& host, const Car& first, const Ca
   return std::min(lane_offer(p, host, first), lane_offer(p, host, pace));
 }
 
+// The lane a leader leaves: a leader whose centre lies lc_leave_offset or more towards a side
+// (-1: left, +Y; +1: right) from the host's lane centre y_ref, or on that side and moving towards
+// y_ref at lc_leave_v_y or faster, is changing lanes between that lane and the host's (the side it
+// returns; 0: none), which then offers at most the leader's speed (the decider holds the side for
+// lc_leave_hold after, a state the situation carries).
+inline int leader_leaves(const P& p, const Car& leader, double y_ref) {
+  if (!leader.valid) return 0;
+  const double off = leader.y - y_ref;
+  const double towards = off > 0 ? -leader.vy : leader.vy;
+  if (off != 0 && (std::fabs(off) >= p.d.lc_leave_offset || towards >= p.d.lc_leave_v_y))
+    return off > 0 ? -1 : 1;
+  return 0;
+}
+
 // ---- roles in the target lane (paper Sec. II) ----
 // Of the cars that count in the target lane (centre lane_y, counts_in_lane): a car whose rear
 // bumper (x - L/2) is at or ahead of the host's front bumper (x_h + L_h/2) is entirely ahead: it is
@@ -339,7 +354,8 @@ struct Side {
 };
 inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const Car& leader,
                         const Car* left_first, const Car* right_first, int no_room_side,
-                        const Car* left_pace = nullptr, const Car* right_pace = nullptr) {
+                        const Car* left_pace = nullptr, const Car* right_pace = nullptr,
+                        int leader_side = 0) {
   const bool has_left = lane >= 0 && lane + 1 < lanes, has_right = lane >= 1 && lane < lanes;
   if (!has_left && !has_right) return Side{};
   // the speed a lane offers: its first car's within the reason's range, else v_max
@@ -352,9 +368,14 @@ inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const 
   const int first_side = has_left ? -1 : 1;
   if (leader_holds_back(p, host, leader)) {
     const double v_lead = std::max(leader.v, 0.0);
-    const bool gain_l = has_left && offer(left_first, left_pace) - v_lead >= p.d.lc_reason_dv;
-    const bool gain_r =
-        p.d.keep_right == 0.0 && has_right && offer(right_first, right_pace) - v_lead >= p.d.lc_reason_dv;
+    // a lane the leader changes from or to offers no more than the leader's speed
+    const auto side_offer = [&](const Car* first, const Car* pace, int side) {
+      const double o = offer(first, pace);
+      return leader_side == side ? std::min(o, std::min(v_lead, p.r.v_max)) : o;
+    };
+    const bool gain_l = has_left && side_offer(left_first, left_pace, -1) - v_lead >= p.d.lc_reason_dv;
+    const bool gain_r = p.d.keep_right == 0.0 && has_right &&
+                        side_offer(right_first, right_pace, 1) - v_lead >= p.d.lc_reason_dv;
     if (gain_l && gain_r) return Side{no_room_side == -1 ? 1 : -1, false};
     if (gain_l) return Side{-1, false};
     if (gain_r) return Side{1, false};
@@ -404,9 +425,13 @@ inline Game solve(const P& p, const Situation& s) {
   hnow.v = std::clamp(hnow.v, 0.0, p.r.v_max);
   const bool free = !s.alpha_fixed;
   // The reason: the leader holds the host back and the target lane (its first car ahead, the NV's
-  // leader) gains lc_reason_dv on it; or the keep-right return.
-  const bool gains =
-      lane_offer(p, hnow, s.nv_leader, s.lane_pace) - std::max(s.leader.v, 0.0) >= p.d.lc_reason_dv;
+  // leader, its pace; not a lane the leader is leaving) gains lc_reason_dv on it; or the keep-right
+  // return.
+  const double offer =
+      s.leader.valid && s.alpha_side != 0 && s.leader_side == s.alpha_side
+          ? std::min(lane_offer(p, hnow, s.nv_leader, s.lane_pace), std::clamp(s.leader.v, 0.0, p.r.v_max))
+          : lane_offer(p, hnow, s.nv_leader, s.lane_pace);
+  const bool gains = offer - std::max(s.leader.v, 0.0) >= p.d.lc_reason_dv;
   const bool reason =
       free && s.alpha_side != 0 && (s.return_right || (leader_holds_back(p, hnow, s.leader) && gains));
   // The leader enters the host's cost within its range only.
