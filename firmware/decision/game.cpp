@@ -101,7 +101,8 @@ class PassCheck {
 // If every job whose latest slice is before s is done when slice s starts, the jobs left fit the
 // slices left: so a slice may stop early (the spread), except before a job whose latest slice it is.
 struct LatestSlices {
-  int8_t slice[GameSolver::kJobCount];
+  uint8_t slice[GameSolver::kJobCount];
+  bool fits;  // the backward schedule starts at slice 0 or later
 };
 constexpr LatestSlices latest_slices(int skip) {
   LatestSlices d{};
@@ -114,8 +115,9 @@ constexpr LatestSlices latest_slices(int skip) {
       used = 0;
     }
     used += w;
-    d.slice[j] = static_cast<int8_t>(s);
+    d.slice[j] = static_cast<uint8_t>(s < 0 ? 0 : s);
   }
+  d.fits = s >= 0;
   return d;
 }
 // Before stage 3 it is not known which group it skips: the earlier of the two.
@@ -127,7 +129,7 @@ constexpr LatestSlices latest_before_stage3(LatestSlices d, const LatestSlices& 
 }
 constexpr LatestSlices kLatestKeepSkipped = latest_before_stage3(latest_slices(2), latest_slices(4));
 constexpr LatestSlices kLatestRestSkipped = latest_before_stage3(latest_slices(4), latest_slices(2));
-static_assert(kLatestKeepSkipped.slice[0] >= 0 && kLatestRestSkipped.slice[0] >= 0,
+static_assert(kLatestKeepSkipped.fits && kLatestRestSkipped.fits,
               "the backward schedule must fit kCyclesPerSolve slices");
 
 }  // namespace

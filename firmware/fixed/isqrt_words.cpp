@@ -45,8 +45,7 @@ uint32_t isqrt64_words(uint64_t v) {
   const uint32_t u = 2U * (half - q * s1) + (a1 & 1U);  // < 2 s1
   int64_t s = (int64_t{s1} << 16) + q;
   int64_t r = (int64_t{u} << 16) + a0 - int64_t{q} * q;
-  if (r < 0) {
-    r += 2 * s - 1;
+  if (r < 0) {  // one correction (the remainder is taken again below, for the rounding)
     s -= 1;
   }
   const uint32_t root = static_cast<uint32_t>(static_cast<uint64_t>(s) >> k);  // floor(sqrt(v)) < 2^32
