@@ -666,9 +666,9 @@ Radians Ecu::steer(Meters y_target, bool stopping) {
   // A change continued while braking to a stop (fault, controlled stop) goes straight to its centre
   // too: the path is timed for a car at speed, and the stop can end the motion before the path
   // ends, across the line, while its feedforward grows as 1/v_x^2.
-  si.y_target =
-      near_path_.step(y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort) ||
-                                    (fresh && status_.lc_state != 0U) || (stopping && status_.lc_state != 0U));
+  si.y_target = near_path_.step(
+      y_target, status_.lc_state == static_cast<uint8_t>(decision::LcState::kAbort) ||
+                    (fresh && status_.lc_state != 0U) || (stopping && status_.lc_state != 0U));
   // The lane's curve from the lane camera while its model is valid (else the straight-road law):
   // the curvature and the CG's distance to the inner edge of the lane the near point follows, its
   // path's (docs/model.md, "Road geometry"): the camera's own lane steps a lane width at the line

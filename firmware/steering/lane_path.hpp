@@ -29,12 +29,12 @@
 namespace hlad::steering {
 
 struct LanePathParams {
-  uint32_t full_cycles;       // lc_path_time / cycle_time: one lane width's transition, 0 = step
-  Meters lane_width;          // the distance full_cycles belongs to
-  uint32_t lead_cycles = 0U;  // lc_path_lead / cycle_time: Y_N is the path this far ahead
-  int64_t ff_gain = 0;        // lc_feedforward * L / cycle_time^2, Q16, 0 = none
-  int64_t ff_damp = 0;        // lc_feedforward * g_3 / (tau_F cycle_time), Q16
-  Radians ff_max = Radians::zero();                 // |delta_ff| bound (the steering's delta_f_max)
+  uint32_t full_cycles;              // lc_path_time / cycle_time: one lane width's transition, 0 = step
+  Meters lane_width;                 // the distance full_cycles belongs to
+  uint32_t lead_cycles = 0U;         // lc_path_lead / cycle_time: Y_N is the path this far ahead
+  int64_t ff_gain = 0;               // lc_feedforward * L / cycle_time^2, Q16, 0 = none
+  int64_t ff_damp = 0;               // lc_feedforward * g_3 / (tau_F cycle_time), Q16
+  Radians ff_max = Radians::zero();  // |delta_ff| bound (the steering's delta_f_max)
   MetersPerSecond v_min = MetersPerSecond::one();  // lowest speed in y''/v_x^2 (v_x_min_preview)
 };
 
@@ -48,13 +48,14 @@ inline constexpr double kPathLeadMax = 3.0;  // s
 constexpr LanePathParams make_lane_path_params(const params::Model& m) {
   const double dt = params::kControl.cycle_time;
   const double wheelbase = params::kVehicle.b_f + params::kVehicle.b_r;
-  return LanePathParams{static_cast<uint32_t>(ct::round_nonneg(m.lc_path_time / dt)),
-                        Meters::from_double(params::kRoad.lane_width),
-                        static_cast<uint32_t>(ct::round_nonneg(m.lc_path_lead / dt)),
-                        static_cast<int64_t>(m.lc_feedforward * wheelbase / (dt * dt) * 65536.0 + 0.5),
-                        static_cast<int64_t>(m.lc_feedforward * m.eta_3 * m.W_A3_0 / (m.tau_F * dt) * 65536.0 + 0.5),
-                        Radians::from_double(params::kSteering.delta_f_max),
-                        MetersPerSecond::from_double(params::kSteering.v_x_min_preview)};
+  return LanePathParams{
+      static_cast<uint32_t>(ct::round_nonneg(m.lc_path_time / dt)),
+      Meters::from_double(params::kRoad.lane_width),
+      static_cast<uint32_t>(ct::round_nonneg(m.lc_path_lead / dt)),
+      static_cast<int64_t>(m.lc_feedforward * wheelbase / (dt * dt) * 65536.0 + 0.5),
+      static_cast<int64_t>(m.lc_feedforward * m.eta_3 * m.W_A3_0 / (m.tau_F * dt) * 65536.0 + 0.5),
+      Radians::from_double(params::kSteering.delta_f_max),
+      MetersPerSecond::from_double(params::kSteering.v_x_min_preview)};
 }
 
 class LanePath {

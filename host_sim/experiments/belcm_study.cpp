@@ -179,8 +179,9 @@ StudyRow run_one(const Job& j, std::string* trace) {
       tr << b;
     }
     for (int s = 0; s < kPlantSteps; ++s) {
-      car.step_with_actuators((o.delta_f + near.feedforward(MetersPerSecond::from_double(car.state.vx))).to_double(),
-                              0.0, kPlant.dt);  // the lane path's feedforward as the ECU adds it
+      car.step_with_actuators(
+          (o.delta_f + near.feedforward(MetersPerSecond::from_double(car.state.vx))).to_double(), 0.0,
+          kPlant.dt);  // the lane path's feedforward as the ECU adds it
       if (keep || t >= kChangeAt) r.a_lat = std::max(r.a_lat, std::fabs(car.state.vx * car.yaw_rate()));
     }
   }

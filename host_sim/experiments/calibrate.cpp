@@ -267,14 +267,14 @@ struct Field {
 #define HLAD_FIELD(f) \
   { #f, &params::Model::f }
 const Field kFields[] = {
-    HLAD_FIELD(tau_N),       HLAD_FIELD(tau_F),    HLAD_FIELD(tau_d),        HLAD_FIELD(vartheta),
-    HLAD_FIELD(k_c),         HLAD_FIELD(apf_b_x),  HLAD_FIELD(apf_b_y),      HLAD_FIELD(apf_y_sf),
-    HLAD_FIELD(apf_lambda0), HLAD_FIELD(eta_1),    HLAD_FIELD(eta_2),        HLAD_FIELD(eta_3),
-    HLAD_FIELD(W_A1_0),      HLAD_FIELD(W_A2_0),   HLAD_FIELD(W_A3_0),       HLAD_FIELD(W_Ath_0),
-    HLAD_FIELD(W_A1_min),    HLAD_FIELD(W_A1_max), HLAD_FIELD(W_A2_min),     HLAD_FIELD(W_A2_max),
-    HLAD_FIELD(W_A3_min),    HLAD_FIELD(W_A3_max), HLAD_FIELD(W_Ath_min),    HLAD_FIELD(W_Ath_max),
-    HLAD_FIELD(W_P1_min),    HLAD_FIELD(W_P1_max), HLAD_FIELD(W_P2_min),     HLAD_FIELD(W_P2_max),
-    HLAD_FIELD(W_P3_min),    HLAD_FIELD(W_P3_max), HLAD_FIELD(lc_path_time), HLAD_FIELD(tau_kappa),
+    HLAD_FIELD(tau_N),        HLAD_FIELD(tau_F),          HLAD_FIELD(tau_d),        HLAD_FIELD(vartheta),
+    HLAD_FIELD(k_c),          HLAD_FIELD(apf_b_x),        HLAD_FIELD(apf_b_y),      HLAD_FIELD(apf_y_sf),
+    HLAD_FIELD(apf_lambda0),  HLAD_FIELD(eta_1),          HLAD_FIELD(eta_2),        HLAD_FIELD(eta_3),
+    HLAD_FIELD(W_A1_0),       HLAD_FIELD(W_A2_0),         HLAD_FIELD(W_A3_0),       HLAD_FIELD(W_Ath_0),
+    HLAD_FIELD(W_A1_min),     HLAD_FIELD(W_A1_max),       HLAD_FIELD(W_A2_min),     HLAD_FIELD(W_A2_max),
+    HLAD_FIELD(W_A3_min),     HLAD_FIELD(W_A3_max),       HLAD_FIELD(W_Ath_min),    HLAD_FIELD(W_Ath_max),
+    HLAD_FIELD(W_P1_min),     HLAD_FIELD(W_P1_max),       HLAD_FIELD(W_P2_min),     HLAD_FIELD(W_P2_max),
+    HLAD_FIELD(W_P3_min),     HLAD_FIELD(W_P3_max),       HLAD_FIELD(lc_path_time), HLAD_FIELD(tau_kappa),
     HLAD_FIELD(lc_path_lead), HLAD_FIELD(lc_feedforward),
 };
 #undef HLAD_FIELD

@@ -29,7 +29,8 @@ struct LanePathRef {
     r.from = from;
     r.goal = goal;
     const double dt = params::kControl.cycle_time;
-    r.path_time = std::round(std::round(m.lc_path_time / dt) * std::fabs(goal - from) / params::kRoad.lane_width) * dt;
+    r.path_time =
+        std::round(std::round(m.lc_path_time / dt) * std::fabs(goal - from) / params::kRoad.lane_width) * dt;
     r.lead = std::round(m.lc_path_lead / dt) * dt;
     r.ff = m.lc_feedforward;
     r.wheelbase = params::kVehicle.b_f + params::kVehicle.b_r;

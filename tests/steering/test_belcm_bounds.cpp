@@ -92,7 +92,8 @@ static void test_normalised_rule_stays_bounded_over_a_randomised_disturbance_swe
       trim_limited_steps +=
           std::fabs(std::fabs(o.trim.to_double()) - params::kSteering.learn_trim_max) < 1e-7 ? 1 : 0;
       ++steps;
-      const double cmd = (o.delta_f + near.feedforward(MetersPerSecond::from_double(car.state.vx))).to_double();
+      const double cmd =
+          (o.delta_f + near.feedforward(MetersPerSecond::from_double(car.state.vx))).to_double();
       for (int j = 0; j < 10; ++j) car.step_with_actuators(cmd, 0.0, sim::kPlant.dt);  // as the ECU
     }
     assert_true(std::isfinite(car.state.y));

@@ -148,12 +148,13 @@ void test_the_feedforward_and_the_led_near_point_match_the_double_reference(void
       }
     }
   }
-  std::printf("lane path against the double reference, %d changes: near point %.3g m, feedforward %.3g rad "
-              "(peak %.3g rad)\n",
-              cases, worst_y, worst_ff, peak_ff);
-  assert_true(worst_y < 3e-5);    // Q16 metres, the path's Q30 rounding
-  assert_true(worst_ff < 3e-7);   // a few Q24 steps: the integer divisions
-  assert_true(peak_ff > 0.005);   // the comparison saw a real feedforward
+  std::printf(
+      "lane path against the double reference, %d changes: near point %.3g m, feedforward %.3g rad "
+      "(peak %.3g rad)\n",
+      cases, worst_y, worst_ff, peak_ff);
+  assert_true(worst_y < 3e-5);   // Q16 metres, the path's Q30 rounding
+  assert_true(worst_ff < 3e-7);  // a few Q24 steps: the integer divisions
+  assert_true(peak_ff > 0.005);  // the comparison saw a real feedforward
   // Settled, after a jump, and with both knobs at 0 the feedforward is zero.
   LanePath p;
   p.configure(LanePathParams{600U, m(4.0)});

@@ -588,9 +588,10 @@ static void test_lane_change_onset_is_printed(void** /*state*/) {
     const steering::LanePathParams path = steering::make_lane_path_params(model_of(m));
     for (double v : {2.0, 3.0, 4.0, 6.0, 8.4, 12.0, 16.67, 25.0}) {
       const LaneChange x = lane_change(p, v, -3.0, 1.0, path);
-      std::printf("lane change onset %s v=%5.2f m/s: 0.1 m/s lateral after %.2f s, middle at %.2f s, "
-                  "settled at %.2f s, overshoot %.3f m\n",
-                  model_of(m).name, v, x.onset, x.ttl, x.settle, x.overshoot);
+      std::printf(
+          "lane change onset %s v=%5.2f m/s: 0.1 m/s lateral after %.2f s, middle at %.2f s, "
+          "settled at %.2f s, overshoot %.3f m\n",
+          model_of(m).name, v, x.onset, x.ttl, x.settle, x.overshoot);
       assert_true(x.onset > 0.0);
     }
   }
