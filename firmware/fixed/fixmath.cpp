@@ -296,7 +296,7 @@ int32_t atan2_oct_q24(int32_t y, int32_t x) {
   const bool steep = ay > ax;
   uint32_t a = steep ? ax : ay;
   uint32_t b = steep ? ay : ax;  // > 0
-  const bool upper = a > static_cast<uint32_t>((uint64_t{b} * kTanEighthPiQ32) >> 32);
+  const bool upper = a > static_cast<uint32_t>((static_cast<uint64_t>(b) * kTanEighthPiQ32) >> 32);
   uint32_t num = a;
   uint32_t den = b;
   if (upper) {

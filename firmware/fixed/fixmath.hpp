@@ -1,6 +1,7 @@
 // Deterministic fixed-point transcendental functions: no tables built at run time, no caches,
 // every loop with a compile-time bound, so each call costs the same whatever the argument.
-// Polynomials are Abramowitz & Stegun's (A&S) minimax fits, evaluated in Q30 with int64 Horner.
+// Polynomials are Abramowitz & Stegun's (A&S) minimax fits, evaluated in Q30 with int64 Horner
+// (kernel::atan2_oct_q24: a Chebyshev fit on the octant's reduced range, in 32 x 32 products).
 // Out-of-domain arguments return a defined, saturated value and never trap:
 //   sqrt(x <= 0) = 0; exp saturates to Out::max() and underflows to 0; tan near +-pi/2 saturates;
 //   acos clamps its argument to [-1, 1]; atan2(0, 0) = 0.
