@@ -170,6 +170,7 @@ void LateralController::reset() {
   }
   w_.w_th = p_.w_th0;
   lag_ = 0;
+  lag24_ = Radians::zero();
   dtheta_ = 0;
   slip_ = 0;
   out_ = Radians::zero();
@@ -203,6 +204,7 @@ Outputs LateralController::step(const Inputs& raw_in) {
   const int64_t star48 = static_cast<int64_t>(o.delta_f_star.raw()) * kQ24ToW48;
   lag_ += mul_shift_le32<30>(star48 - lag_, p_.lag_gain.raw());
   o.delta_lag = w48_to_q24(lag_);
+  lag24_ = o.delta_lag;  // ES's lag term at the next step
   // The curve's own steering, outside the brain: the kinematic angle of the lane's curvature,
   // tan delta = L kappa (docs/model.md, "Road geometry"); zero on a straight road.
   o.delta_curve = atan_len_kappa(p_.wheelbase, in.kappa_per_km);
@@ -337,7 +339,7 @@ Radians LateralController::brain(Outputs* o) {
 
   // ES (Eq. 17) with the previous, unlimited lag output; while learning, the amygdala and
   // prefrontal outputs of the old weights (Eq. 7-8, 10-11): all in W48, each sum rounded once.
-  const int64_t es = dot24(p_.es_w, sl24, p_.es_w_lag, static_cast<int32_t>(w48_to_q24(lag_).raw()));
+  const int64_t es = dot24(p_.es_w, sl24, p_.es_w_lag, lag24_.raw());
   o->es = w48_to_q16(es);
   if (o->learning) {
     const int64_t a_sum = dot24(w_.g_A, sl24);

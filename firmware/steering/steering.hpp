@@ -53,10 +53,10 @@
 //   |ES| + |A| + |P| < 2^14 from sum |g_i| |s_i|max (|varpi_i| |s_i|max, varpi_4 delta_star_max),
 //   params_in_range's upper bounds in Q32 integers: every W48 value of the step but base + trim is
 //   below 2^62, so its roundings to Q16/Q24/Q28 are an add and a shift (v + 2^31 fits), and base +
-//   trim (< 2^15) is clamped to +-delta_star_max in W48 before its rounding (exact there). Each of A, P, ES, the initial law and the learned part sum_i (g_Ai - g_Pi -
-//   g_base,i) s'_i is one exact sum of W48 x Q24 products (wide::Dot<24>: every weight below 2^62,
-//   |g_A - g_P - g_base| <= 48, every stimulus below 2^30 in Q24, e_N widened by 2^8), rounded
-//   once to W48: two SMLALs a product, no 96-bit product in the step.
+//   trim (< 2^15) is clamped to +-delta_star_max in W48 before its rounding (exact there). Each of A, P, ES,
+//   the initial law and the learned part sum_i (g_Ai - g_Pi - g_base,i) s'_i is one exact sum of W48 x Q24
+//   products (wide::Dot<24>: every weight below 2^62, |g_A - g_P - g_base| <= 48, every stimulus below 2^30
+//   in Q24, e_N widened by 2^8), rounded once to W48: two SMLALs a product, no 96-bit product in the step.
 // - Learning in gain form: dg_Ai = eta_i dW_Ai = (alpha_A eta_i^2) s_i max(0, ES - A) n with
 //   n = 1/(1 + |SI|^2) (rule 1; 1 for rule 0). n: |SI_i| clamped to 8 and squared in Q24^2 = W48
 //   (sum < 3 * 2^54), d = 1 + sum >> 18 in Q30 (in [2^30, 193 2^30)), n = 2^60 / d in Q30 (<= 2^30)
@@ -481,6 +481,7 @@ class LateralController {
   Params p_{};
   Weights w_{};
   int64_t lag_ = 0;     // W48 rad, unlimited lag output
+  Radians lag24_{};     // lag_ rounded to Q24 (the previous step's delta_lag)
   int64_t dtheta_ = 0;  // W48 rad/s, filter state
   int64_t slip_ = 0;    // W48 m/s, filter state of dY/dt - v_x phi
   Radians out_{};       // last limited output (rate limiter state)
