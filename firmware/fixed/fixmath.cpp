@@ -285,8 +285,9 @@ constexpr uint32_t kTanEighthPiQ32 = 1779033704U;  // round(tan(pi/8) 2^32)
 // <= tan(pi/8) b, else pi/4 - atan(u) with u = (b - a) / (b + a) <= tan(pi/8) (tan(pi/4 - t) =
 // (1 - tan t) / (1 + tan t)); one division (div_unit_q30, u in Q30), then five SMULLs: z = u^2 in
 // Q32 (u 2^2 < 2^31), the Horner steps in Q31 (|acc| <= 1, each step floors: <= 2^-31), atan(u)
-// in Q30. Error before the Q24 rounding <= 7.6e-9 rad (the fit, the floors, u's rounding),
-// measured in test_fixmath against std::atan2.
+// in Q30. Error before the Q24 rounding <= 7.6e-9 rad (the fit, the floors, u's rounding: an
+// integer model of these steps at 200,001 u in [0, tan(pi/8)] against a 30-digit atan); the
+// kernel with its rounding against std::atan2 in test_fixmath: 3.79e-8 (bound 4e-8).
 int32_t atan2_oct_q24(int32_t y, int32_t x) {
   if (x == 0 && y == 0) {
     return 0;
