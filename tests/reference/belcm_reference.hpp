@@ -1,6 +1,9 @@
 // Independent double-precision reference of the human-like lateral controller (paper
-// Eq. 5-22, Algorithm 1): two-point preview on a straight road, the BELCM learner, the
-// neuromuscular lag and the output limits. It follows the paper and docs/model.md, not the
+// Eq. 5-22, Algorithm 1): two-point preview on a straight road or on the lane's curve
+// (docs/model.md, "Road geometry": the curve's slip in phi, the tangent point or the clothoid's
+// far point, the far point's rate on measurement with today's curve, the kinematic angle
+// atan(L kappa) after the lag), the BELCM learner, the neuromuscular lag and the output limits.
+// It follows the paper and docs/model.md, not the
 // fixed-point code: it keeps the paper's weights W (not the firmware's eta-scaled gains), uses
 // Eigen vectors for the three stimulus channels and std:: maths in double.
 // Both learning rules of docs/model.md ("Steering: two-point preview and BELCM", [steering]
@@ -63,6 +66,16 @@ struct BelcmRefParams {
   double dtheta_max = 10.0;
   double delta_star_max = 1.5;
   double v_min = 1.0;
+  double b_r = params::kVehicle.b_r;                               // m, the curve's slip tan beta = b_r kappa
+  double wheelbase = params::kVehicle.b_f + params::kVehicle.b_r;  // m, the curve's steering angle
+};
+
+// The lane's curve at the car (SI units): curvature (1/m, left +), its rate along the lane (1/m^2,
+// the clothoid's c3) and the CG's distance to the lane's inner edge (m). Zero: the straight road.
+struct RoadCurveRef {
+  double kappa = 0.0;
+  double kappa_rate = 0.0;
+  double inner_edge = 0.0;
 };
 
 inline BelcmRefParams belcm_ref_params(const params::Model& m,
@@ -167,17 +180,47 @@ class BelcmReference {
     return a - M_PI;
   }
 
-  BelcmRefOutputs step(double y, double yaw, double v_x, double y_target) {
+  // The far point's angle to the lane's tangent from a CG `edge` inside the inner edge, preview
+  // length L: the tangent point (Eq. 15, arccos((R - edge) / R) towards the inside) when it is nearer
+  // than the centre line's point at L on the clothoid, which lies kappa L^2 / 2 + c3 L^3 / 6 off the
+  // tangent; on a lane straight at the car only the clothoid's point.
+  static double far_curve(const RoadCurveRef& c, double edge, double L) {
+    const double centre = std::atan((c.kappa * L * L / 2.0 + c.kappa_rate * L * L * L / 6.0) / L);
+    if (c.kappa == 0.0) return centre;
+    const double R = 1.0 / std::fabs(c.kappa);
+    const double tangent = edge <= 0.0 ? 0.0 : (edge >= R ? M_PI / 2.0 : std::acos((R - edge) / R));
+    const double signed_tangent = c.kappa > 0.0 ? tangent : -tangent;
+    return std::fabs(signed_tangent) < std::fabs(centre) ? signed_tangent : centre;
+  }
+
+  BelcmRefOutputs step(double y, double yaw, double v_x, double y_target, const RoadCurveRef& curve_in = {}) {
     BelcmRefOutputs o;
-    const double phi = wrap(yaw);
+    // The curve inputs within the controller's documented ranges (firmware/steering: the bus's
+    // curvature +-16.384 1/km and rate +-1024 1/km^2, the CG 0..10 m from the inner edge); beyond
+    // them a value acts as the bound (a CG past its lane's inner edge as at the edge).
+    RoadCurveRef road = curve_in;
+    road.kappa = std::clamp(road.kappa, -16.384e-3, 16.384e-3);
+    road.kappa_rate = std::clamp(road.kappa_rate, -1024e-6, 1024e-6);
+    road.inner_edge = std::clamp(road.inner_edge, 0.0, 10.0);
+    const bool curve = road.kappa != 0.0 || road.kappa_rate != 0.0;
+    // On a curve phi is the velocity's heading in the road frame: the body's yaw plus the slip.
+    const double phi = wrap(yaw) + (road.kappa != 0.0 ? std::atan(p_.b_r * road.kappa) : 0.0);
     const double v = std::max(v_x, p_.v_min);
     const double dy = y_target - y;
     o.e_n = std::clamp(dy - p_.tau_N * v * phi, -p_.e_n_max, p_.e_n_max);  // Eq. 13
     o.theta_n = std::atan(dy / (p_.tau_N * v)) - phi;                      // Eq. 14
-    const double far_now = std::atan(dy / (p_.tau_F * v));
-    o.theta_f = far_now - phi;  // far point on the centre line
+    const double far_now =
+        std::atan(dy / (p_.tau_F * v)) + (curve ? far_curve(road, road.inner_edge, p_.tau_F * v) : 0.0);
+    o.theta_f = far_now - phi;  // far point on the centre line, or the tangent point
     if (have_prev_) {
-      const double far_prev = std::atan((y_target - y_prev_) / (p_.tau_F * v_prev_));
+      // On measurement: the previous CG and preview length with today's Y_N and lane curve; the
+      // previous CG's edge distance is the one measured then, or (Y_N moved, and the edge with it)
+      // today's edge plus the CG's move away from it.
+      const double toward_inside = road.kappa > 0.0 ? y - y_prev_ : y_prev_ - y;
+      const double edge_then =
+          y_target == target_prev_ ? edge_prev_ : std::clamp(road.inner_edge + toward_inside, 0.0, 10.0);
+      const double far_prev = std::atan((y_target - y_prev_) / (p_.tau_F * v_prev_)) +
+                              (curve ? far_curve(road, edge_then, p_.tau_F * v_prev_) : 0.0);
       const double raw = ((far_now - far_prev) - wrap(phi - phi_prev_)) / p_.dt;
       const double b = std::exp(-p_.dt / p_.tau_dtheta);
       dtheta_ = b * dtheta_ + (1.0 - b) * std::clamp(raw, -p_.dtheta_max, p_.dtheta_max);
@@ -194,6 +237,7 @@ class BelcmReference {
     phi_prev_ = phi;
     v_prev_ = v;
     target_prev_ = y_target;
+    edge_prev_ = road.inner_edge;
     o.dtheta_f = dtheta_;
     const double slip = p_.course ? std::clamp(slip_, -p_.crab_max * v, p_.crab_max * v) : 0.0;
     const double crab = slip / v;  // small angles, as Eq. 13's v_x phi
@@ -232,7 +276,9 @@ class BelcmReference {
     const double lag_a = std::exp(-p_.dt / p_.tau_d);  // Eq. 22, exact for a held input
     lag_ = lag_a * lag_ + (1.0 - lag_a) * o.delta_f_star;
     o.delta_lag = lag_;
-    const double limited = std::clamp(lag_, -p_.delta_max, p_.delta_max);
+    // The curve's kinematic steering angle, tan delta = L kappa, outside the brain.
+    const double feed_forward = road.kappa != 0.0 ? std::atan(p_.wheelbase * road.kappa) : 0.0;
+    const double limited = std::clamp(lag_ + feed_forward, -p_.delta_max, p_.delta_max);
     const double step_max = p_.rate_max * p_.dt;
     out_ = std::clamp(limited, out_ - step_max, out_ + step_max);
     o.delta_f = out_;
@@ -257,6 +303,7 @@ class BelcmReference {
   double phi_prev_ = 0.0;
   double v_prev_ = 1.0;
   double target_prev_ = 0.0;
+  double edge_prev_ = 0.0;
   int still_ = 0;
 };
 
