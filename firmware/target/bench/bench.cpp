@@ -90,6 +90,8 @@ struct Results {
   float delta_f_f = 0.0f;
   Radians delta_f_learning;
   float delta_f_learning_f = 0.0f;
+  Radians delta_f_arc, delta_f_clothoid;
+  float delta_f_arc_f = 0.0f, delta_f_clothoid_f = 0.0f;
   decision::GameResult game{};
   bench_float::Result game_f{};
 };
@@ -130,9 +132,10 @@ void bench_belcm_step(const steering::Params& p, const bench_float::BelcmParams&
   g_steer.configure(p);
   g_steer_f.configure(pf);
   const steering::Inputs in = kSteerIn;
+  const bench_float::BelcmIn in_f{-2.9f, 0.02f, 12.0f, 1.0f};
   for (int i = 0; i < 5; ++i) {
     g_sink = g_steer.step(in).delta_f.raw();
-    g_sinkf = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
+    g_sinkf = g_steer_f.step(in_f);
   }
   name(fixed_name);
   hlad_belcm_begin();
@@ -143,7 +146,7 @@ void bench_belcm_step(const steering::Params& p, const bench_float::BelcmParams&
   g_sink = out->raw();
   name(float_name);
   hlad_bench_begin();
-  *out_f = g_steer_f.step(-2.9f, 0.02f, 12.0f, 1.0f);
+  *out_f = g_steer_f.step(in_f);
   hlad_bench_end();
   g_sinkf = *out_f;
 }
@@ -151,20 +154,38 @@ void bench_belcm_step(const steering::Params& p, const bench_float::BelcmParams&
 // The lane model's curve terms (docs/model.md, "Road geometry"): the same step at 16.67 m/s in
 // the right lane of a 250 m radius left curve (c2 4 1/km, the inner edge 1.9 m to the left: the
 // tangent point, the curve's feed-forward), and on the 60 m clothoid into it (c3 67 1/km^2: the far
-// point on the clothoid); beside the straight road's step above, their cost in a cycle.
-void bench_belcm_curve(const char* what, Q16 kappa_per_km, int16_t rate_per_km2) {
+// point on the clothoid); beside the straight road's step above, their cost in a cycle; the float
+// twin on the same inputs.
+void bench_belcm_curve(const char* what, const char* what_f, Q16 kappa_per_km, int16_t rate_per_km2,
+                       Radians* out, float* out_f) {
   steering::Inputs in{Meters::from_double(-3.1), Radians::from_double(0.01),
                       MetersPerSecond::from_double(16.67), Meters::from_double(-3.0)};
   in.kappa_per_km = kappa_per_km;
   in.inner_edge = Meters::from_double(1.9);
   in.kappa_rate_per_km2 = rate_per_km2;
+  const bench_float::BelcmIn in_f{-3.1f,
+                                  0.01f,
+                                  16.67f,
+                                  -3.0f,
+                                  static_cast<float>(kappa_per_km.raw()) * (1.0f / 65536.0f),
+                                  1.9f,
+                                  static_cast<float>(rate_per_km2)};
   g_steer.configure(steering::kHlmA);
-  for (int i = 0; i < 5; ++i) g_sink = g_steer.step(in).delta_f.raw();
+  g_steer_f.configure(kBelcmA);
+  for (int i = 0; i < 5; ++i) {
+    g_sink = g_steer.step(in).delta_f.raw();
+    g_sinkf = g_steer_f.step(in_f);
+  }
   name(what);
   hlad_bench_begin();
-  const Radians d = g_steer.step(in).delta_f;
+  *out = g_steer.step(in).delta_f;
   hlad_bench_end();
-  g_sink = d.raw();
+  g_sink = out->raw();
+  name(what_f);
+  hlad_bench_begin();
+  *out_f = g_steer_f.step(in_f);
+  hlad_bench_end();
+  g_sinkf = *out_f;
 }
 
 void bench_belcm(Results& r) {
@@ -172,9 +193,11 @@ void bench_belcm(Results& r) {
                    &r.delta_f_f);
   bench_belcm_step(kHlmALearning, kBelcmALearning, "BELCM step, fixed, learning (W48 gains)",
                    "BELCM step, float, learning", &r.delta_f_learning, &r.delta_f_learning_f);
-  bench_belcm_curve("BELCM step, fixed, on a 250 m arc (c2 4 1/km)", Q16::from_double(4.0), 0);
+  bench_belcm_curve("BELCM step, fixed, on a 250 m arc (c2 4 1/km)", "BELCM step, float, on the 250 m arc",
+                    Q16::from_double(4.0), 0, &r.delta_f_arc, &r.delta_f_arc_f);
   bench_belcm_curve("BELCM step, fixed, on the clothoid into it (c2 2 1/km, c3 67 1/km^2)",
-                    Q16::from_double(2.0), 67);
+                    "BELCM step, float, on the clothoid", Q16::from_double(2.0), 67, &r.delta_f_clothoid,
+                    &r.delta_f_clothoid_f);
 }
 
 void bench_game(Results& r) {
@@ -354,6 +377,16 @@ void print_results(const Results& r) {
       .fixed(r.delta_f_learning.raw(), 24, 6)
       .str(" float ")
       .fixed(static_cast<int32_t>(r.delta_f_learning_f * 16777216.0f), 24, 6)
+      .str(" rad")
+      .flush();
+  line.str("bench: BELCM delta_f on the arc fixed ")
+      .fixed(r.delta_f_arc.raw(), 24, 6)
+      .str(" float ")
+      .fixed(static_cast<int32_t>(r.delta_f_arc_f * 16777216.0f), 24, 6)
+      .str(" rad; on the clothoid fixed ")
+      .fixed(r.delta_f_clothoid.raw(), 24, 6)
+      .str(" float ")
+      .fixed(static_cast<int32_t>(r.delta_f_clothoid_f * 16777216.0f), 24, 6)
       .str(" rad")
       .flush();
   line.str("bench: game fixed alpha ")

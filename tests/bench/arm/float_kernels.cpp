@@ -49,76 +49,155 @@ float kappa_lookup(float v, float r) {
   return clampf((a0 + (a1 - a0) * wr) * (1.0f / 16384.0f), 0.0f, 1.0f);
 }
 
-// ---- BELCM (docs/model.md, "Steering: two-point preview and BELCM"), gain form g = eta W as in the
-// fixed-point module.
+// ---- BELCM (docs/model.md, "Steering: two-point preview and BELCM" and "Road geometry"), gain form
+// g = eta W as in the fixed-point module.
+namespace {
+constexpr float kKappaMaxPerKm = 16.384f;  // 1/km, the DBC's curvature range (the fixed step's clamp)
+constexpr float kInnerEdgeMax = 10.0f;     // m, two of the widest lanes
+constexpr float kKappaRateMax = 1024.0f;   // 1/km^2
+constexpr float kThetaNMax = 4.72f;        // rad, > 3pi/2: the course theta_N's range guard
+float fast_wrap_pi(float a) {
+  return (a >= -kPi && a < kPi) ? a : wrap_pi(a);
+}
+// The tangent point on the inner edge (Eq. 15): arccos((R - edge) / R) = atan2(sqrt(e (2 - e)), 1 - e),
+// e = edge |kappa|, towards the inside of the curve; abeam beyond the centre.
+float tangent_angle(float kappa_per_km, float edge) {
+  if (kappa_per_km == 0.0f || edge <= 0.0f) return 0.0f;
+  const float e = edge * fabsf(kappa_per_km) * 1e-3f;
+  const float t = e >= 1.0f ? 0.5f * kPi : atan2f(sqrtf(e * (2.0f - e)), 1.0f - e);
+  return kappa_per_km > 0.0f ? t : -t;
+}
+}  // namespace
+
 void Belcm::reset() {
   for (int i = 0; i < 3; ++i) {
     ga_[i] = p_.ga0[i];
     gp_[i] = p_.gp0[i];
   }
   wth_ = p_.wth0;
-  lag_ = dtheta_ = out_ = 0.0f;
+  lag_ = dtheta_ = slip_ = out_ = 0.0f;
   have_prev_ = false;
+  y_prev_ = phi_prev_ = far_len_prev_ = target_prev_ = 0.0f;
+  tangent_prev_ = far_now_prev_ = edge_prev_ = kappa_prev_ = rate_prev_ = 0.0f;
   still_ = 0;
 }
 
-float Belcm::step(float y, float yaw, float v_x, float y_target) {
-  const float phi = wrap_pi(yaw);
-  const float v = maxf(v_x, p_.v_min);
-  const float dy = y_target - y;
+// The far point's angle to the lane's tangent: the tangent point when nearer than the centre line's
+// point at far_len on the clothoid, seen at atan((kappa + c3 L_F / 3) L_F / 2).
+float Belcm::far_curve(float kappa_per_km, float rate_per_km2, float edge, float far_len) const {
+  const float tangent_pt = tangent_angle(kappa_per_km, edge);
+  const float far_kappa =
+      clampf(kappa_per_km + rate_per_km2 * far_len * (1e-3f / 3.0f), -kKappaMaxPerKm, kKappaMaxPerKm);
+  const float centre_pt = far_kappa == 0.0f ? 0.0f : atanf(0.5f * far_len * far_kappa * 1e-3f);
+  if (kappa_per_km == 0.0f) return centre_pt;
+  return fabsf(tangent_pt) < fabsf(centre_pt) ? tangent_pt : centre_pt;
+}
+
+float Belcm::step(const BelcmIn& raw) {
+  const float kappa = clampf(raw.kappa_per_km, -kKappaMaxPerKm, kKappaMaxPerKm);
+  const float edge = clampf(raw.inner_edge, 0.0f, kInnerEdgeMax);
+  const float rate = clampf(raw.kappa_rate_per_km2, -kKappaRateMax, kKappaRateMax);
+  // The preview in the road frame: phi the velocity's heading (tan beta = b_r kappa on a curve).
+  const float phi = fast_wrap_pi(raw.yaw) + (kappa == 0.0f ? 0.0f : atanf(p_.b_r * kappa * 1e-3f));
+  const float v = maxf(raw.v_x, p_.v_min);
+  const float dy = raw.y_target - raw.y;
   const float near_len = p_.tau_n * v, far_len = p_.tau_f * v;
+  const float tangent = far_curve(kappa, rate, edge, far_len);
   const float e_n = clampf(dy - near_len * phi, -p_.e_n_max, p_.e_n_max);  // Eq. 13
   const float theta_n = atan2f(dy, near_len) - phi;                        // Eq. 14
-  const float far_now = atan2f(dy, far_len);
+  const float far_now = atan2f(dy, far_len) + tangent;
   if (have_prev_) {
-    const float far_prev = atan2f(y_target - y_prev_, far_len_prev_);
-    const float change = (far_now - far_prev) - wrap_pi(phi - phi_prev_);
-    const float raw = clampf(change * p_.inv_dt, -p_.dtheta_f_max, p_.dtheta_f_max);
-    dtheta_ += p_.filter_gain * (raw - dtheta_);
+    // On measurement: the previous far angle with today's Y_N and curve, the previous CG against
+    // today's inner edge.
+    const bool same_curve = kappa == kappa_prev_ && rate == rate_prev_;
+    const bool same_target = raw.y_target == target_prev_;
+    const float moved = kappa > 0.0f ? raw.y - y_prev_ : y_prev_ - raw.y;
+    const float edge_then = same_target ? edge_prev_ : clampf(edge + moved, 0.0f, kInnerEdgeMax);
+    const float tangent_then =
+        same_curve && same_target ? tangent_prev_ : far_curve(kappa, rate, edge_then, far_len_prev_);
+    const float far_prev = same_curve && same_target
+                               ? far_now_prev_
+                               : atan2f(raw.y_target - y_prev_, far_len_prev_) + tangent_then;
+    const float turn = fast_wrap_pi(phi - phi_prev_);
+    const float change = (far_now - far_prev) - turn;
+    const float raw_rate = clampf(change * p_.inv_dt, -p_.dtheta_f_max, p_.dtheta_f_max);
+    dtheta_ += p_.filter_gain * (raw_rate - dtheta_);  // ZOH low-pass
+    if (p_.course) {
+      // dY/dt - v_x phi at the step's middle, bounded, low-passed.
+      const float slip_raw = clampf((raw.y - y_prev_) * p_.inv_dt - v * (phi_prev_ + 0.5f * turn),
+                                    -p_.crab_speed_max, p_.crab_speed_max);
+      slip_ += p_.crab_gain * (slip_raw - slip_);
+    }
   }
-  const bool moved = !have_prev_ || y_target != target_prev_;
-  still_ = moved ? 0U : (still_ < p_.hold_cycles ? still_ + 1U : still_);
+  // The near point along the direction of travel (the learned part's stimuli).
+  const float slip = p_.course ? clampf(slip_, -p_.crab_max * v, p_.crab_max * v) : 0.0f;
+  const float crab = slip / v;
+  const float e_n_course = clampf(dy - (near_len * phi + p_.tau_n * slip), -p_.e_n_max, p_.e_n_max);
+  const float theta_n_course = clampf(theta_n - crab, -kThetaNMax, kThetaNMax);
+  const bool target_moved = !have_prev_ || raw.y_target != target_prev_;
+  still_ = target_moved ? 0U : (still_ < p_.hold_cycles ? still_ + 1U : still_);
   have_prev_ = true;
-  y_prev_ = y;
+  y_prev_ = raw.y;
   phi_prev_ = phi;
   far_len_prev_ = far_len;
-  target_prev_ = y_target;
+  tangent_prev_ = tangent;
+  far_now_prev_ = far_now;
+  target_prev_ = raw.y_target;
+  edge_prev_ = edge;
+  kappa_prev_ = kappa;
+  rate_prev_ = rate;
+
+  // The brain (Algorithm 1): s for the initial law, sl for the learned part.
   const float s[3] = {e_n, theta_n, dtheta_};
-  float si[3];
-  for (int i = 0; i < 3; ++i) si[i] = p_.eta[i] * s[i];  // Eq. 16
-  const float a_th = maxf(si[0], maxf(si[1], si[2]));    // Eq. 5
-  float a_sum = 0.0f, pfc = 0.0f;
-  for (int i = 0; i < 3; ++i) {
-    a_sum += ga_[i] * s[i];
-    pfc += gp_[i] * s[i];
+  const float sl[3] = {p_.course ? e_n_course : e_n, p_.course ? theta_n_course : theta_n, dtheta_};
+  const bool learning = still_ >= p_.hold_cycles;
+  const bool thalamus = p_.wth_lo != 0.0f || p_.wth_hi != 0.0f;
+  float si[3] = {0.0f, 0.0f, 0.0f};
+  float a_th = 0.0f;
+  if (thalamus || learning) {
+    for (int i = 0; i < 3; ++i) si[i] = p_.eta[i] * sl[i];  // Eq. 16
+    a_th = maxf(si[0], maxf(si[1], si[2]));                 // Eq. 5
   }
-  const float amyg = a_sum + wth_ * a_th;
+  const float wth_a_th = thalamus ? wth_ * a_th : 0.0f;
   const float es =
-      p_.varpi[0] * e_n + p_.varpi[1] * theta_n + p_.varpi[2] * dtheta_ + p_.varpi[3] * lag_;  // Eq. 17
-  if (still_ >= p_.hold_cycles) {
+      p_.varpi[0] * sl[0] + p_.varpi[1] * sl[1] + p_.varpi[2] * sl[2] + p_.varpi[3] * lag_;  // Eq. 17
+  if (learning) {
+    float a_sum = 0.0f, pfc = 0.0f;
+    for (int i = 0; i < 3; ++i) {
+      a_sum += ga_[i] * sl[i];  // Eq. 7-8
+      pfc += gp_[i] * sl[i];    // Eq. 10-11
+    }
+    const float amyg = a_sum + wth_a_th;
     float n = 1.0f;
     if (p_.normalised) {
       float n2 = 1.0f;
-      for (int i = 0; i < 3; ++i) n2 += clampf(si[i], -8.0f, 8.0f) * clampf(si[i], -8.0f, 8.0f);
+      for (int i = 0; i < 3; ++i) {
+        const float q = clampf(si[i], -8.0f, 8.0f);
+        n2 += q * q;
+      }
       n = 1.0f / n2;
     }
     const float reward = maxf(es - amyg, 0.0f) * n;     // Eq. 9
     const float correction = ((a_sum - pfc) - es) * n;  // Eq. 12
     for (int i = 0; i < 3; ++i) {
-      ga_[i] = clampf(ga_[i] + p_.rate_a[i] * s[i] * reward, p_.ga_lo[i], p_.ga_hi[i]);
-      gp_[i] = clampf(gp_[i] + p_.rate_p[i] * s[i] * correction, p_.gp_lo[i], p_.gp_hi[i]);
-      gp_[i] = clampf(gp_[i], ga_[i] - p_.xi_hi[i], ga_[i] - p_.xi_lo[i]);
+      ga_[i] = clampf(ga_[i] + p_.rate_a[i] * sl[i] * reward, p_.ga_lo[i], p_.ga_hi[i]);
+      gp_[i] = clampf(gp_[i] + p_.rate_p[i] * sl[i] * correction, p_.gp_lo[i], p_.gp_hi[i]);
+      gp_[i] = clampf(gp_[i], ga_[i] - p_.xi_hi[i], ga_[i] - p_.xi_lo[i]);  // the law's projection
     }
     wth_ = clampf(wth_ + p_.alpha_a * a_th * reward, p_.wth_lo, p_.wth_hi);
   }
-  float star = wth_ * a_th, base = 0.0f;
+  // delta_f* = the initial law on s plus the learned part on sl, trimmed (Eq. 18).
+  float base = 0.0f, learned = thalamus ? wth_ * a_th : 0.0f;
   for (int i = 0; i < 3; ++i) {
-    star += (ga_[i] - gp_[i]) * s[i];  // Eq. 18
     base += p_.g_base[i] * s[i];
+    learned += (ga_[i] - gp_[i] - p_.g_base[i]) * sl[i];
   }
-  star = clampf(base + clampf(star - base, -p_.trim_max, p_.trim_max), -p_.delta_star_max, p_.delta_star_max);
+  const float star =
+      clampf(base + clampf(learned, -p_.trim_max, p_.trim_max), -p_.delta_star_max, p_.delta_star_max);
   lag_ += p_.lag_gain * (star - lag_);  // Eq. 22
-  out_ = clampf(clampf(lag_, -p_.delta_f_max, p_.delta_f_max), out_ - p_.delta_step_max,
+  // The curve's kinematic angle atan(L kappa) after the lag, then magnitude and rate limits.
+  const float curve = kappa == 0.0f ? 0.0f : atanf(p_.wheelbase * kappa * 1e-3f);
+  out_ = clampf(clampf(lag_ + curve, -p_.delta_f_max, p_.delta_f_max), out_ - p_.delta_step_max,
                 out_ + p_.delta_step_max);
   return out_;
 }

@@ -2,12 +2,17 @@
 // kernels written the way a user might pick instead of fixed point, in single-precision float on
 // the M4F's FPU, with the same equations and the same choices as the fixed-point modules:
 //   kappa_lookup  aggressiveness/aggressiveness.cpp (bilinear on the same Q14 table in flash)
-//   Belcm::step   steering/steering.cpp (preview, SI/A/P, gain-form learning, projection, trim, lag,
-//                 limits)
+//   Belcm::step   steering/steering.cpp: the same inputs (the lane's curvature, its rate and the inner
+//                 edge included) and the same work: the preview with the curve's slip, the tangent
+//                 point or the clothoid's far point and its rate on measurement, the crab filter and
+//                 the course stimuli, SI/A/P/ES, the gain-form normalised learning, the projections,
+//                 the trim, the lag, the curve's feed-forward and the limits
+//                 (tests/steering/test_float_belcm.cpp checks it against the double reference)
 //   Game::solve   decision/game.cpp (NV and host predictions, costs, APF trigger, Nash search;
 //                 the security-strategy fallback is left out: the bench situation has a Nash)
-// No attempt is made here to make float numerically adequate (e.g. the BELCM's 1e-11 learning
-// increments vanish against gains of 1e-3 in float); only the instruction counts are compared.
+// Float is not made numerically adequate everywhere: Table IV's 1e-11 learning increments vanish
+// against gains of 1e-3 in float. The shipped normalised rule's do not: the BELCM twin's delta_f
+// follows the double reference to 7e-8 rad (tests/steering/test_float_belcm.cpp, bound 1e-4).
 #pragma once
 
 #include <cstdint>
@@ -25,9 +30,10 @@ struct BelcmParams {
   float eta[3], rate_a[3], rate_p[3], alpha_a;
   float ga0[3], ga_lo[3], ga_hi[3], gp0[3], gp_lo[3], gp_hi[3], xi_lo[3], xi_hi[3], g_base[3];
   float wth0, wth_lo, wth_hi, trim_max;
-  float varpi[4], tau_n, tau_f, lag_gain, filter_gain;
+  float varpi[4], tau_n, tau_f, lag_gain, filter_gain, crab_gain, crab_speed_max, crab_max;
   float e_n_max, dtheta_f_max, delta_star_max, delta_f_max, delta_step_max, v_min, inv_dt;
-  bool normalised;
+  float wheelbase, b_r;
+  bool normalised, course;
   uint32_t hold_cycles;
 };
 
@@ -68,6 +74,12 @@ constexpr BelcmParams make_belcm_params(const steering::Params& q) {
   p.varpi[3] = detail::w48(q.es_w_lag);
   p.trim_max = detail::w48(q.trim_max);
   p.normalised = q.normalised;
+  p.course = q.course;
+  p.crab_gain = static_cast<float>(q.crab_gain.to_double());
+  p.crab_speed_max = static_cast<float>(q.crab_speed_max.to_double());
+  p.crab_max = static_cast<float>(q.crab_max.to_double());
+  p.wheelbase = static_cast<float>(q.wheelbase.to_double());
+  p.b_r = static_cast<float>(q.b_r.to_double());
   p.hold_cycles = q.hold_cycles;
   p.alpha_a = detail::scaled(q.alpha_A);
   p.wth0 = detail::w48(q.w_th0);
@@ -87,6 +99,14 @@ constexpr BelcmParams make_belcm_params(const steering::Params& q) {
   return p;
 }
 
+// steering::Inputs in float: the road frame's Y, yaw, v_x, Y_N and the lane's curve at the car.
+struct BelcmIn {
+  float y, yaw, v_x, y_target;
+  float kappa_per_km = 0.0f;        // 1/km, left +
+  float inner_edge = 0.0f;          // m, CG to the inner lane edge
+  float kappa_rate_per_km2 = 0.0f;  // 1/km^2, the clothoid's c3
+};
+
 class Belcm {
  public:
   void configure(const BelcmParams& p) {
@@ -94,14 +114,16 @@ class Belcm {
     reset();
   }
   void reset();
-  float step(float y, float yaw, float v_x, float y_target);  // returns delta_f (limited)
+  float step(const BelcmIn& in);  // returns delta_f (limited)
 
  private:
+  float far_curve(float kappa_per_km, float rate_per_km2, float edge, float far_len) const;
   BelcmParams p_{};
   float ga_[3] = {}, gp_[3] = {}, wth_ = 0.0f;
-  float lag_ = 0.0f, dtheta_ = 0.0f, out_ = 0.0f;
+  float lag_ = 0.0f, dtheta_ = 0.0f, slip_ = 0.0f, out_ = 0.0f;
   bool have_prev_ = false;
   float y_prev_ = 0.0f, phi_prev_ = 0.0f, far_len_prev_ = 0.0f, target_prev_ = 0.0f;
+  float tangent_prev_ = 0.0f, far_now_prev_ = 0.0f, edge_prev_ = 0.0f, kappa_prev_ = 0.0f, rate_prev_ = 0.0f;
   uint32_t still_ = 0;
 };
 
