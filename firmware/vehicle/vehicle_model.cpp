@@ -1,5 +1,6 @@
 #include "firmware/vehicle/vehicle_model.hpp"
 
+#include "firmware/fixed/div_words.hpp"
 #include "firmware/fixed/fixmath.hpp"
 #include "firmware/fixed/mul_smlal.hpp"
 
@@ -16,7 +17,14 @@ Q24 tan_beta(Q30 rear_share, Radians delta_f) {
     return Q24::zero();
   }
   const fx::SinCos sc = fx::sincos(delta_f);
-  return div<Q24>(mul<Q30>(rear_share, sc.sin), sc.cos);
+  const Q30 num = mul<Q30>(rear_share, sc.sin);
+  const uint32_t num_mag = num.raw() < 0 ? 0U - static_cast<uint32_t>(num.raw()) : static_cast<uint32_t>(num.raw());
+  if (sc.cos.raw() <= 0 || num_mag > static_cast<uint32_t>(sc.cos.raw())) {
+    return div<Q24>(num, sc.cos);  // |tan(beta)| > 1: beyond every steer the supervisor lets through
+  }
+  // |num| <= cos: div<>'s quotient in 32-bit words (the same rounding, ties away from zero).
+  const uint32_t q = fx::kernel::div_unit_words<24>(num_mag, static_cast<uint32_t>(sc.cos.raw()));
+  return Q24::from_raw(num.raw() < 0 ? -static_cast<int32_t>(q) : static_cast<int32_t>(q));
 }
 
 // The rates at speed v_x and yaw sin/cos sc (Eq. 2; d v_x / dt = a_x) in the Fixed arithmetic:
@@ -37,10 +45,13 @@ Q24 tan_beta(Q30 rear_share, Radians delta_f) {
 // inlined it saves 1.9k instructions per solve for 1.9 KB of flash.
 // Within 0 <= v_x < 64 m/s and |tan(beta)| < 1 (every steer the supervisor lets through) each
 // result below fits int32 (v tb < 2^30 in Q24; |cos -+ sin tb| < 2, and v times it < 2^23 in Q16),
-// so the 32-bit products give rates_wide's results bit for bit.
+// so the 32-bit products give rates_wide's results bit for bit; with 0.5 m <= b_r < 256 m the yaw
+// rate's quotient (below 2^31) is div<>'s from 32-bit divisions.
 inline Rates rates(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc, Q24 tb) {
   const uint32_t tb_raw = static_cast<uint32_t>(tb.raw());
-  if (static_cast<uint32_t>(v_x.raw()) >= (1U << 22) || (tb.raw() < 0 ? 0U - tb_raw : tb_raw) >= (1U << 24)) {
+  const uint32_t b_r = static_cast<uint32_t>(p.b_r.raw());
+  if (static_cast<uint32_t>(v_x.raw()) >= (1U << 22) || (tb.raw() < 0 ? 0U - tb_raw : tb_raw) >= (1U << 24) ||
+      b_r - (1U << 15) >= (1U << 24) - (1U << 15)) {
     return rates_wide(p, v_x, sc, tb);
   }
   const int32_t v = v_x.raw();
@@ -53,9 +64,13 @@ inline Rates rates(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc, Q
   }
   const int32_t along_x = c24 - fx::mul_smlal<30>(sc.sin.raw(), tb.raw());
   const int32_t along_y = s24 + fx::mul_smlal<30>(sc.cos.raw(), tb.raw());
-  return Rates{div<RadiansPerSecond>(Q24::from_raw(fx::mul_smlal<16>(v, tb.raw())), p.b_r),  // Eq. 2, row 2
-               MetersPerSecond::from_raw(fx::mul_smlal<24>(v, along_x)),                     // Eq. 2, row 3
-               MetersPerSecond::from_raw(fx::mul_smlal<24>(v, along_y))};                    // Eq. 2, row 4
+  const int32_t vtb = fx::mul_smlal<16>(v, tb.raw());  // Q24, |v tb| < 2^30
+  const uint32_t r_mag = fx::kernel::div_shift16_words(vtb < 0 ? 0U - static_cast<uint32_t>(vtb)
+                                                               : static_cast<uint32_t>(vtb), b_r);
+  return Rates{RadiansPerSecond::from_raw(vtb < 0 ? -static_cast<int32_t>(r_mag)
+                                                  : static_cast<int32_t>(r_mag)),  // Eq. 2, row 2
+               MetersPerSecond::from_raw(fx::mul_smlal<24>(v, along_x)),           // Eq. 2, row 3
+               MetersPerSecond::from_raw(fx::mul_smlal<24>(v, along_y))};          // Eq. 2, row 4
 }
 
 MetersPerSecond clamp_speed(const Params& p, MetersPerSecond v) {
