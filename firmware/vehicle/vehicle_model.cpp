@@ -18,7 +18,8 @@ Q24 tan_beta(Q30 rear_share, Radians delta_f) {
   }
   const fx::SinCos sc = fx::sincos(delta_f);
   const Q30 num = mul<Q30>(rear_share, sc.sin);
-  const uint32_t num_mag = num.raw() < 0 ? 0U - static_cast<uint32_t>(num.raw()) : static_cast<uint32_t>(num.raw());
+  const uint32_t num_mag =
+      num.raw() < 0 ? 0U - static_cast<uint32_t>(num.raw()) : static_cast<uint32_t>(num.raw());
   if (sc.cos.raw() <= 0 || num_mag > static_cast<uint32_t>(sc.cos.raw())) {
     return div<Q24>(num, sc.cos);  // |tan(beta)| > 1: beyond every steer the supervisor lets through
   }
@@ -65,8 +66,8 @@ inline Rates rates(const Params& p, MetersPerSecond v_x, const fx::SinCos& sc, Q
   const int32_t along_x = c24 - fx::mul_smlal<30>(sc.sin.raw(), tb.raw());
   const int32_t along_y = s24 + fx::mul_smlal<30>(sc.cos.raw(), tb.raw());
   const int32_t vtb = fx::mul_smlal<16>(v, tb.raw());  // Q24, |v tb| < 2^30
-  const uint32_t r_mag = fx::kernel::div_shift16_words(vtb < 0 ? 0U - static_cast<uint32_t>(vtb)
-                                                               : static_cast<uint32_t>(vtb), b_r);
+  const uint32_t r_mag = fx::kernel::div_shift16_words(
+      vtb < 0 ? 0U - static_cast<uint32_t>(vtb) : static_cast<uint32_t>(vtb), b_r);
   return Rates{RadiansPerSecond::from_raw(vtb < 0 ? -static_cast<int32_t>(r_mag)
                                                   : static_cast<int32_t>(r_mag)),  // Eq. 2, row 2
                MetersPerSecond::from_raw(fx::mul_smlal<24>(v, along_x)),           // Eq. 2, row 3

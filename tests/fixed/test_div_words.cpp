@@ -51,8 +51,8 @@ void test_div_unit_words_is_divide_round(void**) {
   const long d24 = unit_differs<24>(&checked);
   const long d30 = unit_differs<30>(&checked);
   const long d16 = unit_differs<16>(&checked);
-  std::printf("div_unit_words: %ld quotients, %ld / %ld / %ld unlike divide_round (S = 24, 30, 16)\n", checked,
-              d24, d30, d16);
+  std::printf("div_unit_words: %ld quotients, %ld / %ld / %ld unlike divide_round (S = 24, 30, 16)\n",
+              checked, d24, d30, d16);
   assert_int_equal(d24, 0);
   assert_int_equal(d30, 0);
   assert_int_equal(d16, 0);
