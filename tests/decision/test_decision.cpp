@@ -746,6 +746,38 @@ d::Outputs run_cycles(int n) {
 }
 }  // namespace
 
+// The lane a leader leaves in the decider (lc_leave_hold 3 s): host (-100, -3) at 12 m/s, its leader
+// 25 m ahead at 5 m/s (a reason, the left lane free: the scene of the state machine's test, which
+// starts a change at the first solve). The leader pulling in from the left lane (1.5 m off the
+// host's lane centre, moving right at 1 m/s) for 1 s: no change; centred, the same track, for 2.5 s
+// more: still none (the hold); once the hold is over the change starts. A different track centred
+// after the same pull-in is not held: the change starts at once.
+static void test_decider_holds_the_lane_a_leader_left(void**) {
+  for (const bool same_track : {true, false}) {
+    g_dec.configure(kA);
+    g_in = d::Inputs{};
+    g_in.ego_kappa = Q16::from_double(0.5);
+    for (auto& o : g_in.objects) o = none();
+    g_in.objects[0] = car(-75, -1.5, 5);
+    g_in.objects[0].v_y = MetersPerSecond::from_double(-1.0);
+    g_in.objects[0].track_id = 7;
+    g_in.objects[1] = car(-150, 1, 10, 0.5);  // NV far behind
+    g_in.objects[1].track_id = 8;
+    set_inputs(-100, -3, 12);
+    d::Outputs o = run_cycles(100);
+    assert_int_equal(o.lc_state, 0);  // pulling in: the left lane offers at most 5 m/s
+    g_in.objects[0] = car(-75, -3, 5);
+    g_in.objects[0].track_id = same_track ? 7 : 9;
+    o = run_cycles(same_track ? 250 : 30);
+    assert_int_equal(o.lc_state, same_track ? 0 : 1);
+    if (same_track) {
+      o = run_cycles(100);  // the hold (300 cycles from the last pulling-in cycle) is over
+      assert_int_equal(o.lc_state, 1);
+      assert_int_equal(o.alpha, -1);
+    }
+  }
+}
+
 // State machine: start, keep, abort before the line, complete after the line.
 static void test_state_machine_start_keep_abort_complete(void**) {
   g_dec.configure(kA);
@@ -1343,6 +1375,7 @@ int main() {
       cmocka_unit_test(test_game_is_invariant_to_a_shift_along_x),
       cmocka_unit_test(test_solver_finishes_within_ten_slices),
       cmocka_unit_test(test_state_machine_start_keep_abort_complete),
+      cmocka_unit_test(test_decider_holds_the_lane_a_leader_left),
       cmocka_unit_test(test_motorway_following_opens_the_time_gap_in_closed_loop),
       cmocka_unit_test(test_no_new_change_within_the_hold_time_after_one_completes),
       cmocka_unit_test(test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead),
