@@ -467,9 +467,9 @@ static void test_lane_keeping_heads_for_the_leaders_speed(void**) {
   }
 }
 
-// The lane-change reason (docs/model.md, "Decision rules"; lc_reason_dv 0.75 m/s, lc_reason_time
-// 8 s, lc_reason_headway 4 s, v_max 16.67): a leader at 5 m/s matters up to (16.67 - 5) * 8 + 5 * 4 =
-// 113.4 m of bumper gap, one at 15.9 m/s up to 0.77 * 8 + 15.9 * 4 = 69.76 m, one at 15.95 m/s or
+// The lane-change reason (docs/model.md, "Decision rules"; lc_reason_dv 1 m/s, lc_reason_time 8 s,
+// lc_reason_headway 4 s, v_max 16.67): a leader at 5 m/s matters up to (16.67 - 5) * 8 + 5 * 4 =
+// 113.4 m of bumper gap, one at 15.66 m/s up to 1.01 * 8 + 15.66 * 4 = 70.7 m, one at 15.7 m/s or
 // faster never; no leader, no reason. Against the reference over a grid.
 static void test_lane_change_reason_matches_hand_numbers_and_reference(void**) {
   const auto holds = [](double gap, double v) {
@@ -477,9 +477,9 @@ static void test_lane_change_reason_matches_hand_numbers_and_reference(void**) {
   };
   assert_true(holds(113.0, 5));
   assert_false(holds(114.0, 5));
-  assert_true(holds(69.5, 15.9));
-  assert_false(holds(70.0, 15.9));
-  assert_false(holds(1.0, 15.95));
+  assert_true(holds(70.5, 15.66));
+  assert_false(holds(71.0, 15.66));
+  assert_false(holds(1.0, 15.7));
   assert_false(d::leader_holds_back(kA, car(0, -3, 12), none()));
   const rd::P rp{hlad::params::kHlmA};
   int agree = 0, n = 0;
