@@ -63,157 +63,131 @@ void unpack(Planes s, uint8_t* b0, uint8_t* b1) {
 
 // ---- SubBytes ----------------------------------------------------------------------------------
 // S(x) + 0x63 for every byte at once (the constant 0x63 is folded into the round keys: it passes
-// ShiftRows and MixColumns unchanged). Inversion in the tower GF(((2^2)^2)^2) with polynomial
-// bases, GF(4) = GF(2)[W]/(W^2+W+1), GF(16) = GF(4)[Z]/(Z^2+Z+W), GF(256) = GF(16)[Y]/(Y^2+Y+nu):
-// a = hi Y + lo has a^-1 = (hi Y + hi + lo) / d with d = nu hi^2 + lo^2 + hi lo, and
-// d^-1 is found the same way one level down. Between the basis changes, three layers: the linear
-// forms every product needs (t), the products and the GF(16) inversion (a..e), the two last
-// products and the way back to the polynomial basis with the affine matrix (p, q). Written by
-// tools/gen/aes_sbox.py, which derives the basis and checks the circuit on all 256 inputs,
-// and prints it as these four functions.
-
-// The linear forms t every product needs, from the input planes s.
-void sbox_forms(const uint32_t* s, uint32_t* t) {
-  t[0] = s[1] ^ s[6];
-  t[1] = s[4] ^ s[7];
-  t[2] = s[3] ^ t[0];
-  t[3] = s[0] ^ s[2];
-  t[4] = s[4] ^ s[5];
-  t[5] = s[5] ^ s[7];
-  t[6] = s[6] ^ t[1];
-  t[7] = s[1] ^ t[3];
-  t[8] = s[2] ^ t[2];
-  t[9] = s[0] ^ s[5];
-  t[10] = s[2] ^ s[3];
-  t[11] = s[5] ^ t[6];
-  t[12] = s[7] ^ t[0];
-  t[13] = s[0] ^ t[4];
-  t[14] = s[1] ^ t[5];
-  t[15] = s[1] ^ t[10];
-  t[16] = s[2] ^ s[5];
-  t[17] = s[3] ^ s[6];
-  t[18] = s[3] ^ t[3];
-  t[19] = s[3] ^ t[9];
-  t[20] = s[4] ^ t[2];
-  t[21] = s[4] ^ t[7];
-  t[22] = s[5] ^ t[1];
-  t[23] = s[5] ^ t[2];
-  t[24] = s[5] ^ t[7];
-  t[25] = s[7] ^ t[2];
-  t[26] = s[7] ^ t[17];
-  t[27] = t[0] ^ t[1];
-  t[28] = t[0] ^ t[4];
-  t[29] = t[1] ^ t[2];
-  t[30] = t[1] ^ t[8];
-  t[31] = t[3] ^ t[12];
-  t[32] = t[4] ^ t[8];
-  t[33] = t[5] ^ t[7];
-  t[34] = t[5] ^ t[8];
-  t[35] = t[6] ^ t[10];
-  t[36] = t[11] ^ t[18];
-}
-
-// e = d^-1 in GF(16), d = nu hi^2 + lo^2 + hi lo from the forms t and s.
-void sbox_inverse(const uint32_t* s, const uint32_t* t, uint32_t* e) {
-  const uint32_t a0 = t[32] & t[16];
-  const uint32_t a1 = t[5] & t[25];
-  const uint32_t a2 = t[30] & t[34];
-  const uint32_t a3 = t[35] & t[9];
-  const uint32_t a4 = t[27] & s[3];
-  const uint32_t a5 = t[15] & t[19];
-  const uint32_t a6 = t[14] & t[3];
-  const uint32_t a7 = t[28] & t[12];
-  const uint32_t a8 = t[6] & t[31];
-  const uint32_t d0 = t[13] ^ a0 ^ a2 ^ a3 ^ a4;
-  const uint32_t d1 = t[11] ^ a1 ^ a2 ^ a3 ^ a5;
-  const uint32_t d2 = t[0] ^ a3 ^ a4 ^ a6 ^ a7;
-  const uint32_t d3 = t[26] ^ a3 ^ a5 ^ a6 ^ a8;
-  // e = d^-1 in GF(16)
-  const uint32_t b0 = d2 & d0, b1 = d3 & d1, b2 = (d2 ^ d3) & (d0 ^ d1);
-  const uint32_t f0 = d0 ^ d1 ^ d3 ^ b0 ^ b1;
-  const uint32_t f1 = d1 ^ d2 ^ b0 ^ b2;
-  const uint32_t g0 = f0 ^ f1;
-  const uint32_t u0 = d0 ^ d2, u1 = d1 ^ d3;
-  const uint32_t c0 = u0 & g0, c1 = u1 & f1, c2 = (u0 ^ u1) & f0;
-  const uint32_t c3 = d2 & g0, c4 = d3 & f1, c5 = (d2 ^ d3) & f0;
-  e[0] = c0 ^ c1;
-  e[1] = c0 ^ c2;
-  e[2] = c3 ^ c4;
-  e[3] = c3 ^ c5;
-}
-
-// The products (hi + lo) e and hi e, and the way back to the polynomial basis with the
-// affine matrix, into s.
-void sbox_products(const uint32_t* t, const uint32_t* e, uint32_t* s) {
-  const uint32_t e02 = e[0] ^ e[2], e13 = e[1] ^ e[3];
-  const uint32_t p0 = t[20] & e[2];
-  const uint32_t p1 = t[23] & e[3];
-  const uint32_t p2 = t[4] & (e[2] ^ e[3]);
-  const uint32_t p3 = t[36] & e[0];
-  const uint32_t p4 = t[29] & e[1];
-  const uint32_t p5 = t[24] & (e[0] ^ e[1]);
-  const uint32_t p6 = t[33] & e02;
-  const uint32_t p7 = t[22] & e13;
-  const uint32_t p8 = t[21] & (e02 ^ e13);
-  const uint32_t p9 = t[32] & e[2];
-  const uint32_t p10 = t[5] & e[3];
-  const uint32_t p11 = t[30] & (e[2] ^ e[3]);
-  const uint32_t p12 = t[35] & e[0];
-  const uint32_t p13 = t[27] & e[1];
-  const uint32_t p14 = t[15] & (e[0] ^ e[1]);
-  const uint32_t p15 = t[14] & e02;
-  const uint32_t p16 = t[28] & e13;
-  const uint32_t p17 = t[6] & (e02 ^ e13);
-  // back to the polynomial basis, with the affine matrix
-  const uint32_t q0 = p9 ^ p17;
-  const uint32_t q1 = p0 ^ p3;
-  const uint32_t q2 = p10 ^ q0;
-  const uint32_t q3 = p2 ^ q1;
-  const uint32_t q4 = p4 ^ q2;
-  const uint32_t q5 = p7 ^ p8;
-  const uint32_t q6 = p4 ^ p6;
-  const uint32_t q7 = p5 ^ p16;
-  const uint32_t q8 = p11 ^ p13;
-  const uint32_t q9 = q3 ^ q4;
-  const uint32_t q10 = q5 ^ q7;
-  const uint32_t q11 = p0 ^ p1;
-  const uint32_t q12 = p1 ^ p8;
-  const uint32_t q13 = p3 ^ p7;
-  const uint32_t q14 = p9 ^ p12;
-  const uint32_t q15 = p12 ^ p13;
-  const uint32_t q16 = p14 ^ p15;
-  const uint32_t q17 = p15 ^ q9;
-  const uint32_t q18 = p16 ^ q9;
-  const uint32_t q19 = q0 ^ q8;
-  const uint32_t q20 = q1 ^ q6;
-  const uint32_t q21 = q2 ^ q3;
-  const uint32_t q22 = q4 ^ q10;
-  const uint32_t q23 = q5 ^ q11;
-  const uint32_t q24 = q6 ^ q8;
-  const uint32_t q25 = q10 ^ q21;
-  const uint32_t q26 = q12 ^ q20;
-  const uint32_t q27 = q13 ^ q14;
-  const uint32_t q28 = q15 ^ q17;
-  const uint32_t q29 = q16 ^ q19;
-  const uint32_t q30 = q24 ^ q27;
-  s[0] = q18;
-  s[1] = q26;
-  s[2] = q23;
-  s[3] = q28;
-  s[4] = q25;
-  s[5] = q22;
-  s[6] = q29;
-  s[7] = q30;
-}
-
-// SubBytes on the eight planes: the three layers in turn.
-void sub_bytes(Planes s) {
-  // N = 2, nu = 10: 106 XOR + 36 AND
-  uint32_t t[37];
-  uint32_t e[4];
-  sbox_forms(s, t);
-  sbox_inverse(s, t, e);
-  sbox_products(t, e, s);
+// ShiftRows and MixColumns unchanged). The circuit of Boyar and Peralta (New logic minimization
+// techniques with applications to cryptology, 2009: the inversion in a tower field between two
+// linear layers) without its four NOTs: 32 AND + 83 XOR. x0 is the most significant bit (plane 7). Checked on all 256
+// inputs by `tools/gen/aes_sbox.py --check firmware/secoc/aes128.cpp`.
+[[gnu::noinline]] void sub_bytes(Planes s) {
+  const uint32_t x0 = s[7], x1 = s[6], x2 = s[5], x3 = s[4], x4 = s[3], x5 = s[2], x6 = s[1], x7 = s[0];
+  // top linear layer: 23 XOR
+  const uint32_t y14 = x3 ^ x5;
+  const uint32_t y13 = x0 ^ x6;
+  const uint32_t y9 = x0 ^ x3;
+  const uint32_t y8 = x0 ^ x5;
+  const uint32_t t0 = x1 ^ x2;
+  const uint32_t y1 = t0 ^ x7;
+  const uint32_t y4 = y1 ^ x3;
+  const uint32_t y12 = y13 ^ y14;
+  const uint32_t y2 = y1 ^ x0;
+  const uint32_t y5 = y1 ^ x6;
+  const uint32_t y3 = y5 ^ y8;
+  const uint32_t t1 = x4 ^ y12;
+  const uint32_t y15 = t1 ^ x5;
+  const uint32_t y20 = t1 ^ x1;
+  const uint32_t y6 = y15 ^ x7;
+  const uint32_t y10 = y15 ^ t0;
+  const uint32_t y11 = y20 ^ y9;
+  const uint32_t y7 = x7 ^ y11;
+  const uint32_t y17 = y10 ^ y11;
+  const uint32_t y19 = y10 ^ y8;
+  const uint32_t y16 = t0 ^ y11;
+  const uint32_t y21 = y13 ^ y16;
+  const uint32_t y18 = x0 ^ y16;
+  // the nonlinear middle: the inversion and the eighteen output products, 32 AND + 30 XOR
+  const uint32_t t2 = y12 & y15;
+  const uint32_t t3 = y3 & y6;
+  const uint32_t t4 = t3 ^ t2;
+  const uint32_t t5 = y4 & x7;
+  const uint32_t t6 = t5 ^ t2;
+  const uint32_t t7 = y13 & y16;
+  const uint32_t t8 = y5 & y1;
+  const uint32_t t9 = t8 ^ t7;
+  const uint32_t t10 = y2 & y7;
+  const uint32_t t11 = t10 ^ t7;
+  const uint32_t t12 = y9 & y11;
+  const uint32_t t13 = y14 & y17;
+  const uint32_t t14 = t13 ^ t12;
+  const uint32_t t15 = y8 & y10;
+  const uint32_t t16 = t15 ^ t12;
+  const uint32_t t17 = t4 ^ t14;
+  const uint32_t t18 = t6 ^ t16;
+  const uint32_t t19 = t9 ^ t14;
+  const uint32_t t20 = t11 ^ t16;
+  const uint32_t t21 = t17 ^ y20;
+  const uint32_t t22 = t18 ^ y19;
+  const uint32_t t23 = t19 ^ y21;
+  const uint32_t t24 = t20 ^ y18;
+  const uint32_t t25 = t21 ^ t22;
+  const uint32_t t26 = t21 & t23;
+  const uint32_t t27 = t24 ^ t26;
+  const uint32_t t28 = t25 & t27;
+  const uint32_t t29 = t28 ^ t22;
+  const uint32_t t30 = t23 ^ t24;
+  const uint32_t t31 = t22 ^ t26;
+  const uint32_t t32 = t31 & t30;
+  const uint32_t t33 = t32 ^ t24;
+  const uint32_t t34 = t23 ^ t33;
+  const uint32_t t35 = t27 ^ t33;
+  const uint32_t t36 = t24 & t35;
+  const uint32_t t37 = t36 ^ t34;
+  const uint32_t t38 = t27 ^ t36;
+  const uint32_t t39 = t29 & t38;
+  const uint32_t t40 = t25 ^ t39;
+  const uint32_t t41 = t40 ^ t37;
+  const uint32_t t42 = t29 ^ t33;
+  const uint32_t t43 = t29 ^ t40;
+  const uint32_t t44 = t33 ^ t37;
+  const uint32_t t45 = t42 ^ t41;
+  const uint32_t z0 = t44 & y15;
+  const uint32_t z1 = t37 & y6;
+  const uint32_t z2 = t33 & x7;
+  const uint32_t z3 = t43 & y16;
+  const uint32_t z4 = t40 & y1;
+  const uint32_t z5 = t29 & y7;
+  const uint32_t z6 = t42 & y11;
+  const uint32_t z7 = t45 & y17;
+  const uint32_t z8 = t41 & y10;
+  const uint32_t z9 = t44 & y12;
+  const uint32_t z10 = t37 & y3;
+  const uint32_t z11 = t33 & y4;
+  const uint32_t z12 = t43 & y13;
+  const uint32_t z13 = t40 & y5;
+  const uint32_t z14 = t29 & y2;
+  const uint32_t z15 = t42 & y9;
+  const uint32_t z16 = t45 & y14;
+  const uint32_t z17 = t41 & y8;
+  // bottom linear layer with the affine matrix (its NOTs in the round keys): 30 XOR
+  const uint32_t t46 = z15 ^ z16;
+  const uint32_t t47 = z10 ^ z11;
+  const uint32_t t48 = z5 ^ z13;
+  const uint32_t t49 = z9 ^ z10;
+  const uint32_t t50 = z2 ^ z12;
+  const uint32_t t51 = z2 ^ z5;
+  const uint32_t t52 = z7 ^ z8;
+  const uint32_t t53 = z0 ^ z3;
+  const uint32_t t54 = z6 ^ z7;
+  const uint32_t t55 = z16 ^ z17;
+  const uint32_t t56 = z12 ^ t48;
+  const uint32_t t57 = t50 ^ t53;
+  const uint32_t t58 = z4 ^ t46;
+  const uint32_t t59 = z3 ^ t54;
+  const uint32_t t60 = t46 ^ t57;
+  const uint32_t t61 = z14 ^ t57;
+  const uint32_t t62 = t52 ^ t58;
+  const uint32_t t63 = t49 ^ t58;
+  const uint32_t t64 = z4 ^ t59;
+  const uint32_t t65 = t61 ^ t62;
+  const uint32_t t66 = z1 ^ t63;
+  const uint32_t t67 = t64 ^ t65;
+  const uint32_t r3 = t53 ^ t66;
+  s[7] = t59 ^ t63;
+  s[6] = t64 ^ r3;
+  s[5] = t55 ^ t67;
+  s[4] = r3;
+  s[3] = t51 ^ t66;
+  s[2] = t47 ^ t65;
+  s[1] = t56 ^ t62;
+  s[0] = t48 ^ t60;
 }
 
 // ---- MixColumns on the state permuted by ShiftRows^-n ------------------------------------------

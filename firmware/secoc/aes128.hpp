@@ -3,8 +3,8 @@
 //
 // The state of two blocks is held as eight 32-bit bit planes: plane i holds bit i of each of the
 // 32 bytes, the byte in row r, column c of block b at bit 8r + 2c + b. SubBytes is a Boolean
-// circuit over the planes (inversion in GF(((2^2)^2)^2), tools/gen/aes_sbox.py derives the basis
-// changes); ShiftRows is never applied to the state: round j works on the state permuted by
+// circuit over the planes (Boyar and Peralta's, 32 AND + 83 XOR; tools/gen/aes_sbox.py --check
+// runs it on all 256 inputs); ShiftRows is never applied to the state: round j works on the state permuted by
 // ShiftRows^-j (a "fixsliced" representation), so its MixColumns mixes rotated diagonals instead
 // of columns and its round key is stored permuted the same way.
 #pragma once

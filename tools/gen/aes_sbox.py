@@ -10,6 +10,9 @@ multiplication needs), the GF(16) inversion in the middle, a bottom linear layer
 back to the polynomial basis, with the affine matrix). The linear layers are reduced with Paar's
 greedy common-pair heuristic; the choice with the fewest XORs is printed. The circuit is checked
 on all 256 inputs against the S-box computed from its definition. Python 3 standard library.
+
+`aes_sbox.py --check FILE` instead runs the straight-line `sub_bytes` of FILE (the circuit the
+firmware uses, firmware/secoc/aes128.cpp) on all 256 inputs and fails unless it gives S(x) + 0x63.
 """
 import re
 import sys
@@ -297,7 +300,32 @@ def as_layers(lines, header):
     return out
 
 
+def check_file(path):
+    """Runs FILE's sub_bytes (one assignment a statement, planes s[0..7], bit i in plane i) on all
+    256 inputs at once, Python ints as 256-bit planes; True when every byte gives S(x) + 0x63."""
+    src = open(path, encoding="utf-8").read()
+    m = re.search(r"void sub_bytes\(Planes s\) \{\n(.*?)\n\}\n", src, re.S)
+    if m is None:
+        sys.exit(f"aes_sbox.py: no sub_bytes(Planes s) in {path}")
+    stmts = []
+    for line in m.group(1).split("\n"):
+        line = line.split("//")[0].strip()
+        if not line:
+            continue
+        line = line.replace("const uint32_t ", "").rstrip(";")
+        stmts += [part.strip() for part in line.split(", ")]
+    g = {"s": [sum(((a >> i) & 1) << a for a in range(256)) for i in range(8)]}
+    exec("\n".join(stmts), g)
+    out = g["s"]
+    return all(sum(((out[i] >> a) & 1) << i for i in range(8)) == SBOX[a] ^ 0x63 for a in range(256))
+
+
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--check":
+        if not check_file(sys.argv[2]):
+            sys.exit(f"aes_sbox.py: the sub_bytes of {sys.argv[2]} does not match the S-box")
+        print(f"aes_sbox.py: the sub_bytes of {sys.argv[2]} gives S(x) + 0x63 on all 256 inputs")
+        return
     best = None
     for c in candidates():
         cost = len(c["top_ops"]) + len(c["bot_ops"])
