@@ -197,10 +197,15 @@ void unpack(Planes s, uint8_t* b0, uint8_t* b1) {
 // Per n (compile-time index): the bit rotation of n columns, and the bits that stay in their byte.
 constexpr unsigned kColumnShift[4] = {0U, 2U, 4U, 6U};
 constexpr uint32_t kStayMask[4] = {0xFFFFFFFFU, 0x3F3F3F3FU, 0x0F0F0F0FU, 0x03030303U};
+constexpr uint32_t rotl(uint32_t x, unsigned n) {
+  return (x << n) | (x >> ((32U - n) & 31U));
+}
+// With v = rotr(x, k): v ^ ((v ^ rotr(v, 8)) & m) = rotr(x ^ ((x ^ rotr(x, 8)) & rotl(m, k)), k),
+// the rotation by k last, so that it folds into the operand of the next XOR.
 template <unsigned N>
 inline uint32_t next_diagonal(uint32_t x) {
-  const uint32_t v = rotr(x, kColumnShift[N]);
-  return v ^ ((v ^ rotr(v, 8U)) & kStayMask[N]);
+  constexpr uint32_t kSelect = rotl(kStayMask[N], kColumnShift[N]);
+  return rotr(x ^ ((x ^ rotr(x, 8U)) & kSelect), kColumnShift[N]);
 }
 template <>
 inline uint32_t next_diagonal<0U>(uint32_t x) {
@@ -209,8 +214,8 @@ inline uint32_t next_diagonal<0U>(uint32_t x) {
 // Two steps of next_diagonal (two rows, 2n columns): for odd n two columns, for even n none.
 template <unsigned N>
 inline uint32_t second_diagonal(uint32_t x) {
-  const uint32_t v = rotr(x, 12U);
-  return v ^ ((v ^ rotr(v, 8U)) & 0x0F0F0F0FU);
+  constexpr uint32_t kSelect = rotl(0x0F0F0F0FU, 12U);
+  return rotr(x ^ ((x ^ rotr(x, 8U)) & kSelect), 12U);
 }
 template <>
 inline uint32_t second_diagonal<0U>(uint32_t x) {
@@ -221,9 +226,10 @@ inline uint32_t second_diagonal<2U>(uint32_t x) {
   return rotr(x, 16U);
 }
 
-// With t = y + next(y): out = 2 t + next(y) + next(next(t)); 2 t is xtime on the planes.
+// With t = y + next(y): out = 2 t + next(y) + next(next(t)); 2 t is xtime on the planes. The
+// round key k is added in the same pass (each plane stored once).
 template <unsigned N>
-void mix_columns(Planes s) {
+inline void mix_columns_add_key(Planes s, const uint32_t* k) {
   uint32_t y1[Aes128::kPlanes] = {}, t[Aes128::kPlanes] = {};
   for (int i = 0; i < Aes128::kPlanes; ++i) {
     y1[i] = next_diagonal<N>(s[i]);
@@ -232,7 +238,7 @@ void mix_columns(Planes s) {
   const uint32_t x7 = t[7];  // x^8 = x^4 + x^3 + x + 1
   const uint32_t twice[Aes128::kPlanes] = {x7, t[0] ^ x7, t[1], t[2] ^ x7, t[3] ^ x7, t[4], t[5], t[6]};
   for (int i = 0; i < Aes128::kPlanes; ++i) {
-    s[i] = twice[i] ^ y1[i] ^ second_diagonal<N>(t[i]);
+    s[i] = twice[i] ^ y1[i] ^ second_diagonal<N>(t[i]) ^ k[i];
   }
 }
 
@@ -244,8 +250,7 @@ inline void add_round_key(Planes s, const uint32_t* k) {
 template <unsigned N>
 inline void round(Planes s, const uint32_t* k) {
   sub_bytes(s);
-  mix_columns<N>(s);
-  add_round_key(s, k);
+  mix_columns_add_key<N>(s, k);
 }
 
 constexpr uint8_t kRcon[Aes128::kRounds] = {0x01, 0x02, 0x04, 0x08, 0x10, 0x20, 0x40, 0x80, 0x1B, 0x36};
