@@ -45,12 +45,15 @@ void untranspose(Planes s) {
   for (int w = 0; w < 8; w += 2) swapmove(s[w], s[w + 1], 0x55555555U, 1U);
 }
 
-void pack(const uint8_t* b0, const uint8_t* b1, Planes s) {
+// The planes of the two blocks plus the planes k (a round key, or zero for the blocks alone).
+void pack(const uint8_t* b0, const uint8_t* b1, const uint32_t* k, Planes s) {
+  uint32_t w[Aes128::kPlanes];
   for (int c = 0; c < 4; ++c) {
-    s[2 * c] = load_le32(b0 + 4 * c);
-    s[2 * c + 1] = load_le32(b1 + 4 * c);
+    w[2 * c] = load_le32(b0 + 4 * c);
+    w[2 * c + 1] = load_le32(b1 + 4 * c);
   }
-  transpose(s);
+  transpose(w);
+  for (int i = 0; i < Aes128::kPlanes; ++i) s[i] = w[i] ^ k[i];
 }
 
 void unpack(Planes s, uint8_t* b0, uint8_t* b1) {
@@ -258,8 +261,9 @@ constexpr uint8_t kRcon[Aes128::kRounds] = {0x01, 0x02, 0x04, 0x08, 0x10, 0x20, 
 // S-box of the four bytes of w (the key schedule's SubWord), with the same circuit.
 void sub_word(uint8_t w[4]) {
   uint8_t b[kBlockBytes] = {w[0], w[1], w[2], w[3]};
+  const uint32_t none[Aes128::kPlanes] = {};
   Planes s;
-  pack(b, b, s);
+  pack(b, b, none, s);
   sub_bytes(s);
   uint8_t other[kBlockBytes];
   unpack(s, b, other);
@@ -291,7 +295,8 @@ void Aes128::configure(const Key& key) {
       for (unsigned r = 0; r < 4U; ++r)
         k[4U * c + r] = w[4U * static_cast<unsigned>(j) + ((c - n * r) & 3U)][r];
     }
-    pack(k, k, rk_[j]);
+    const uint32_t none[kPlanes] = {};
+    pack(k, k, none, rk_[j]);
     if (j > 0) {  // the S-box's constant 0x63 (bits 0, 1, 5, 6 of every byte)
       rk_[j][0] = ~rk_[j][0];
       rk_[j][1] = ~rk_[j][1];
@@ -311,8 +316,7 @@ void Aes128::reset() {
 }
 
 void Aes128::rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) const {
-  pack(in0.b, in1.b, s);
-  add_round_key(s, rk_[0]);
+  pack(in0.b, in1.b, rk_[0], s);
   for (int j = 1; j < 9; j += 4) {  // rounds 1..8: the four variants twice, one copy in flash
     round<1>(s, rk_[j]);
     round<2>(s, rk_[j + 1]);
@@ -322,7 +326,6 @@ void Aes128::rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) 
   round<1>(s, rk_[9]);
   sub_bytes(s);
   add_round_key(s, rk_[10]);
-  untranspose(s);
 }
 
 // The state after the last round is permuted by ShiftRows^-10 = ShiftRows^-2: output byte (r, c)
@@ -330,6 +333,7 @@ void Aes128::rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) 
 void Aes128::encrypt2(const Block& in0, const Block& in1, Block* out0, Block* out1) const {
   uint32_t s[kPlanes];
   rounds(in0, in1, s);
+  untranspose(s);
   for (unsigned c = 0; c < 4U; ++c) {
     for (unsigned r = 0; r < 4U; ++r) {
       const unsigned w = 2U * ((c + 2U * r) & 3U);
@@ -342,6 +346,12 @@ void Aes128::encrypt2(const Block& in0, const Block& in1, Block* out0, Block* ou
 void Aes128::encrypt2_first3(const Block& in0, const Block& in1, uint32_t* head0, uint32_t* head1) const {
   uint32_t s[kPlanes];
   rounds(in0, in1, s);
+  // untranspose() reduced to the words 0, 1, 4, 5 the first 3 bytes are in: its first stage whole,
+  // of the second the halves that land in them, of the third the two pairs that are them.
+  for (int w = 0; w < 4; ++w) swapmove(s[w], s[w + 4], 0x0F0F0F0FU, 4U);
+  for (int w = 0; w < 6; w += (w == 1) ? 3 : 1) s[w] ^= (((s[w] >> 2U) ^ s[w + 2]) & 0x33333333U) << 2U;
+  swapmove(s[0], s[1], 0x55555555U, 1U);
+  swapmove(s[4], s[5], 0x55555555U, 1U);
   // Bytes 0, 1, 2 of the output: (r, c) = (0, 0), (1, 0), (2, 0), i.e. byte 0 of word 0, byte 1 of
   // word 4 (column 2), byte 2 of word 0; the odd words are the second block.
   *head0 = ((s[0] & 0xFFU) << 16) | (((s[4] >> 8) & 0xFFU) << 8) | ((s[0] >> 16) & 0xFFU);
