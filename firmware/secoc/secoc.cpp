@@ -47,7 +47,17 @@ void mac_input(uint16_t data_id, const uint8_t (&data)[kFrameBytes], uint64_t fr
   out[2] = data[0];
   out[3] = data[1];
   out[4] = static_cast<uint8_t>((data[2] & 0x0FU) | (data[6] & 0xF0U));
-  for (int i = 0; i < 8; ++i) out[5 + i] = static_cast<uint8_t>(freshness >> (56 - 8 * i));
+  // The freshness value big-endian, from its two 32-bit halves (no 64-bit shift in a loop).
+  const uint32_t hi = static_cast<uint32_t>(freshness >> 32U);
+  const uint32_t lo = static_cast<uint32_t>(freshness);
+  out[5] = static_cast<uint8_t>(hi >> 24U);
+  out[6] = static_cast<uint8_t>(hi >> 16U);
+  out[7] = static_cast<uint8_t>(hi >> 8U);
+  out[8] = static_cast<uint8_t>(hi);
+  out[9] = static_cast<uint8_t>(lo >> 24U);
+  out[10] = static_cast<uint8_t>(lo >> 16U);
+  out[11] = static_cast<uint8_t>(lo >> 8U);
+  out[12] = static_cast<uint8_t>(lo);
 }
 
 void mac2(const Cmac& cmac, const uint8_t (&in0)[kMacInputBytes], const uint8_t (&in1)[kMacInputBytes],
