@@ -348,14 +348,21 @@ void Aes128::encrypt2_first3(const Block& in0, const Block& in1, uint32_t* head0
   rounds(in0, in1, s);
   // untranspose() reduced to the words 0, 1, 4, 5 the first 3 bytes are in: its first stage whole,
   // of the second the halves that land in them, of the third the two pairs that are them.
-  for (int w = 0; w < 4; ++w) swapmove(s[w], s[w + 4], 0x0F0F0F0FU, 4U);
-  for (int w = 0; w < 6; w += (w == 1) ? 3 : 1) s[w] ^= (((s[w] >> 2U) ^ s[w + 2]) & 0x33333333U) << 2U;
-  swapmove(s[0], s[1], 0x55555555U, 1U);
-  swapmove(s[4], s[5], 0x55555555U, 1U);
+  uint32_t w0 = s[0], w1 = s[1], w2 = s[2], w3 = s[3], w4 = s[4], w5 = s[5], w6 = s[6], w7 = s[7];
+  swapmove(w0, w4, 0x0F0F0F0FU, 4U);
+  swapmove(w1, w5, 0x0F0F0F0FU, 4U);
+  swapmove(w2, w6, 0x0F0F0F0FU, 4U);
+  swapmove(w3, w7, 0x0F0F0F0FU, 4U);
+  w0 ^= (((w0 >> 2U) ^ w2) & 0x33333333U) << 2U;
+  w1 ^= (((w1 >> 2U) ^ w3) & 0x33333333U) << 2U;
+  w4 ^= (((w4 >> 2U) ^ w6) & 0x33333333U) << 2U;
+  w5 ^= (((w5 >> 2U) ^ w7) & 0x33333333U) << 2U;
+  swapmove(w0, w1, 0x55555555U, 1U);
+  swapmove(w4, w5, 0x55555555U, 1U);
   // Bytes 0, 1, 2 of the output: (r, c) = (0, 0), (1, 0), (2, 0), i.e. byte 0 of word 0, byte 1 of
   // word 4 (column 2), byte 2 of word 0; the odd words are the second block.
-  *head0 = ((s[0] & 0xFFU) << 16) | (((s[4] >> 8) & 0xFFU) << 8) | ((s[0] >> 16) & 0xFFU);
-  *head1 = ((s[1] & 0xFFU) << 16) | (((s[5] >> 8) & 0xFFU) << 8) | ((s[1] >> 16) & 0xFFU);
+  *head0 = ((w0 & 0xFFU) << 16) | (((w4 >> 8) & 0xFFU) << 8) | ((w0 >> 16) & 0xFFU);
+  *head1 = ((w1 & 0xFFU) << 16) | (((w5 >> 8) & 0xFFU) << 8) | ((w1 >> 16) & 0xFFU);
 }
 
 void Aes128::encrypt(const Block& in, Block* out) const {
