@@ -34,19 +34,24 @@ inline void swapmove(uint32_t& a, uint32_t& b, uint32_t mask, unsigned n) {
 // i holds bit i of every byte, the byte of word w, row r at bit 8r + w = 8r + 2c + b.
 void transpose(Planes s) {
   for (int w = 0; w < 8; w += 2) swapmove(s[w], s[w + 1], 0x55555555U, 1U);
-  for (int w = 0; w < 8; w += (w % 2 == 0) ? 1 : 3) swapmove(s[w], s[w + 2], 0x33333333U, 2U);
+  for (int h = 0; h < 8; h += 4) {  // the pairs (0, 2), (1, 3), (4, 6), (5, 7)
+    for (int w = h; w < h + 2; ++w) swapmove(s[w], s[w + 2], 0x33333333U, 2U);
+  }
   for (int w = 0; w < 4; ++w) swapmove(s[w], s[w + 4], 0x0F0F0F0FU, 4U);
 }
 
 // The inverse of transpose(): the same stages in the opposite order.
 void untranspose(Planes s) {
   for (int w = 0; w < 4; ++w) swapmove(s[w], s[w + 4], 0x0F0F0F0FU, 4U);
-  for (int w = 0; w < 8; w += (w % 2 == 0) ? 1 : 3) swapmove(s[w], s[w + 2], 0x33333333U, 2U);
+  for (int h = 0; h < 8; h += 4) {  // the pairs (0, 2), (1, 3), (4, 6), (5, 7)
+    for (int w = h; w < h + 2; ++w) swapmove(s[w], s[w + 2], 0x33333333U, 2U);
+  }
   for (int w = 0; w < 8; w += 2) swapmove(s[w], s[w + 1], 0x55555555U, 1U);
 }
 
-// The planes of the two blocks plus the planes k (a round key, or zero for the blocks alone).
-void pack(const uint8_t* b0, const uint8_t* b1, const uint32_t* k, Planes s) {
+// The planes of the two blocks plus the planes k (a round key, or zero for the blocks alone); k
+// and s are distinct arrays (restrict: no aliasing check and no second copy of the code).
+void pack(const uint8_t* b0, const uint8_t* b1, const uint32_t* __restrict k, uint32_t* __restrict s) {
   uint32_t w[Aes128::kPlanes];
   for (int c = 0; c < 4; ++c) {
     w[2 * c] = load_le32(b0 + 4 * c);
