@@ -329,8 +329,7 @@ void Aes128::rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) 
     round<0>(s, rk_[j + 3]);
   }
   round<1>(s, rk_[9]);
-  sub_bytes(s);
-  add_round_key(s, rk_[10]);
+  sub_bytes(s);  // the last round's key is added by the caller, on its way out of the planes
 }
 
 // The state after the last round is permuted by ShiftRows^-10 = ShiftRows^-2: output byte (r, c)
@@ -338,6 +337,7 @@ void Aes128::rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) 
 void Aes128::encrypt2(const Block& in0, const Block& in1, Block* out0, Block* out1) const {
   uint32_t s[kPlanes];
   rounds(in0, in1, s);
+  add_round_key(s, rk_[kRounds]);
   untranspose(s);
   for (unsigned c = 0; c < 4U; ++c) {
     for (unsigned r = 0; r < 4U; ++r) {
@@ -353,7 +353,9 @@ void Aes128::encrypt2_first3(const Block& in0, const Block& in1, uint32_t* head0
   rounds(in0, in1, s);
   // untranspose() reduced to the words 0, 1, 4, 5 the first 3 bytes are in: its first stage whole,
   // of the second the halves that land in them, of the third the two pairs that are them.
-  uint32_t w0 = s[0], w1 = s[1], w2 = s[2], w3 = s[3], w4 = s[4], w5 = s[5], w6 = s[6], w7 = s[7];
+  const uint32_t* k = rk_[kRounds];  // the last round key, added here
+  uint32_t w0 = s[0] ^ k[0], w1 = s[1] ^ k[1], w2 = s[2] ^ k[2], w3 = s[3] ^ k[3];
+  uint32_t w4 = s[4] ^ k[4], w5 = s[5] ^ k[5], w6 = s[6] ^ k[6], w7 = s[7] ^ k[7];
   swapmove(w0, w4, 0x0F0F0F0FU, 4U);
   swapmove(w1, w5, 0x0F0F0F0FU, 4U);
   swapmove(w2, w6, 0x0F0F0F0FU, 4U);

@@ -39,8 +39,9 @@ class Aes128 {
   static constexpr int kPlanes = 8;
 
  private:
-  // The ten rounds on two blocks; the state left in planes (after untranspose(), word 2c + b:
-  // column c of block b, permuted by ShiftRows^-2).
+  // The ten rounds on two blocks but the last AddRoundKey (rk_[kRounds], the caller's); the state
+  // left in planes (after untranspose(), word 2c + b: column c of block b, permuted by
+  // ShiftRows^-2).
   void rounds(const Block& in0, const Block& in1, uint32_t (&s)[kPlanes]) const;
   uint32_t rk_[kRounds + 1][kPlanes] = {};  // bitsliced round keys, permuted for the fixslicing
 };
