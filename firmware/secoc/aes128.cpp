@@ -73,8 +73,8 @@ void unpack(Planes s, uint8_t* b0, uint8_t* b1) {
 // S(x) + 0x63 for every byte at once (the constant 0x63 is folded into the round keys: it passes
 // ShiftRows and MixColumns unchanged). The circuit of Boyar and Peralta (New logic minimization
 // techniques with applications to cryptology, 2009: the inversion in a tower field between two
-// linear layers) without its four NOTs: 32 AND + 83 XOR. x0 is the most significant bit (plane 7). Checked on all 256
-// inputs by `tools/gen/aes_sbox.py --check firmware/secoc/aes128.cpp`.
+// linear layers) without its four NOTs: 32 AND + 83 XOR. x0 is the most significant bit (plane
+// 7). Checked on all 256 inputs by `tools/gen/aes_sbox.py --check firmware/secoc/aes128.cpp`.
 [[gnu::noinline]] void sub_bytes(Planes s) {
   const uint32_t x0 = s[7], x1 = s[6], x2 = s[5], x3 = s[4], x4 = s[3], x5 = s[2], x6 = s[1], x7 = s[0];
   // top linear layer: 23 XOR
