@@ -2,6 +2,8 @@
 
 #include <cstddef>
 
+#include "firmware/fixed/div_words.hpp"
+
 namespace hlad::fx {
 namespace {
 
@@ -115,43 +117,13 @@ namespace kernel {
 
 // round(num * 2^30 / den), ties up, for 0 <= num <= den and 0 < den < 2^32 (the quotient is at
 // most 2^30): divide_round's result for these operands, in 32-bit words on the M4's UDIV instead of
-// libgcc's 64-bit division. Long division in base 2^16 (Knuth's algorithm D) with the divisor
-// shifted until its top bit is set: each quotient digit's estimate from the divisor's upper half
-// is then at most 2 too big, and testing it against both halves makes it exact.
+// libgcc's 64-bit division (div_words.hpp's long division at S = 30), out of line for the sources
+// built for size.
 uint32_t div_unit_q30(uint32_t num, uint32_t den) {
   if (den == 0U) {
     return num == 0U ? 0U : (1U << 30);  // outside the domain: the ratio's bound, 1
   }
-  const int s = __builtin_clz(den);
-  const uint32_t d = den << s;
-  const uint32_t n = num << s;  // <= d: fits
-  const uint32_t dh = d >> 16;  // >= 2^15 (d's top bit is set)
-  const uint32_t dl = d & 0xFFFFU;
-  // The dividend n * 2^30 = u1 * 2^32 + u0 with u1 < d: a quotient below 2^32, two digits.
-  const uint32_t u1 = n >> 2;
-  const uint32_t u0h = (n << 30) >> 16;  // u0's digits: u0h, then 0
-  uint32_t q1 = u1 / dh;
-  uint32_t rhat = u1 - q1 * dh;
-  for (int i = 0; i < 2 && (q1 > 0xFFFFU || q1 * dl > ((rhat << 16) | u0h)); ++i) {  // at most 2
-    --q1;
-    rhat += dh;
-    if (rhat > 0xFFFFU) {
-      break;
-    }
-  }
-  const uint32_t r1 = ((u1 << 16) | u0h) - q1 * d;  // the true remainder is < d: exact mod 2^32
-  uint32_t q0 = r1 / dh;
-  rhat = r1 - q0 * dh;
-  for (int i = 0; i < 2 && (q0 > 0xFFFFU || q0 * dl > (rhat << 16)); ++i) {  // at most 2
-    --q0;
-    rhat += dh;
-    if (rhat > 0xFFFFU) {
-      break;
-    }
-  }
-  const uint32_t r = (r1 << 16) - q0 * d;  // remainder of n * 2^30, 2^s times the true one
-  const uint32_t q = (q1 << 16) + q0;
-  return q + (r >= d - r ? 1U : 0U);  // r >= d/2 without overflow: ties up, as divide_round
+  return div_unit_words<30>(num, den);
 }
 
 int64_t exp_neg_q30(int64_t r_q30) {
