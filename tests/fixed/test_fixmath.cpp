@@ -238,17 +238,11 @@ static void test_div_unit_q30_matches_the_64_bit_division(void** /*state*/) {
   assert_int_equal(bad, 0);
 }
 
-// The 32-bit atan2 against the 64-bit one on the same operands: the axes, the octant edges
-// (|y| = |x|), the int32 ends and random operands of every width and sign.
-static void test_atan2_32_matches_the_64_bit_atan2(void** /*state*/) {
-  long bad = 0;
-  const auto check = [&](int32_t y, int32_t x) {
-    const int32_t got = fx::kernel::atan2_raw_q24_32(y, x);
-    const int32_t want = fx::kernel::atan2_raw_q24(y, x);
-    if (got != want) {
-      if (bad++ < 5) print_error("atan2_raw_q24_32(%d, %d) = %d, 64-bit %d\n", y, x, got, want);
-    }
-  };
+// The atan2 kernels' operand pairs: every pair of the int32 edges, then 2,000,000 random pairs of
+// every width and sign, each also on the octants' edge (|y| = |x|, both signs) and on the octant
+// reduction's edge (|y| = tan(pi/8) |x|).
+template <typename Check>
+static void for_atan2_operands(uint64_t seed, const Check& check) {
   const int32_t edges[] = {0,
                            1,
                            -1,
@@ -270,7 +264,7 @@ static void test_atan2_32_matches_the_64_bit_atan2(void** /*state*/) {
       check(y, x);
     }
   }
-  std::mt19937_64 rng(32);
+  std::mt19937_64 rng(seed);
   for (int i = 0; i < 2000000; ++i) {
     const int by = 1 + static_cast<int>(rng() % 32), bx = 1 + static_cast<int>(rng() % 32);
     const int32_t y = static_cast<int32_t>(static_cast<uint32_t>(rng() >> (64 - by)));
@@ -278,9 +272,26 @@ static void test_atan2_32_matches_the_64_bit_atan2(void** /*state*/) {
     const int32_t sy = (rng() & 1U) != 0U ? y : static_cast<int32_t>(0U - static_cast<uint32_t>(y));
     const int32_t sx = (rng() & 1U) != 0U ? x : static_cast<int32_t>(0U - static_cast<uint32_t>(x));
     check(sy, sx);
-    check(sy, sy);  // |y| = |x|: the octant's edge
+    check(sy, sy);
     check(sy, static_cast<int32_t>(0U - static_cast<uint32_t>(sy)));
+    const double t = std::tan(M_PI / 8) * static_cast<double>(sx);
+    check(static_cast<int32_t>(t), sx);
+    check(static_cast<int32_t>(t) + 1, sx);
   }
+}
+
+// The 32-bit atan2 against the 64-bit one on the same operands: the axes, the octant edges
+// (|y| = |x|), the int32 ends and random operands of every width and sign.
+static void test_atan2_32_matches_the_64_bit_atan2(void** /*state*/) {
+  long bad = 0;
+  const auto check = [&](int32_t y, int32_t x) {
+    const int32_t got = fx::kernel::atan2_raw_q24_32(y, x);
+    const int32_t want = fx::kernel::atan2_raw_q24(y, x);
+    if (got != want) {
+      if (bad++ < 5) print_error("atan2_raw_q24_32(%d, %d) = %d, 64-bit %d\n", y, x, got, want);
+    }
+  };
+  for_atan2_operands(32, check);
   assert_int_equal(bad, 0);
 }
 
@@ -299,41 +310,7 @@ static void test_atan2_oct_matches_std(void** /*state*/) {
       wx = x;
     }
   };
-  const int32_t edges[] = {0,
-                           1,
-                           -1,
-                           2,
-                           -2,
-                           3,
-                           65536,
-                           -65536,
-                           INT32_MAX,
-                           INT32_MIN,
-                           INT32_MAX - 1,
-                           INT32_MIN + 1,
-                           1 << 30,
-                           -(1 << 30),
-                           12345678,
-                           -12345678};
-  for (int32_t y : edges) {
-    for (int32_t x : edges) {
-      check(y, x);
-    }
-  }
-  std::mt19937_64 rng(33);
-  for (int i = 0; i < 2000000; ++i) {
-    const int by = 1 + static_cast<int>(rng() % 32), bx = 1 + static_cast<int>(rng() % 32);
-    const int32_t y = static_cast<int32_t>(static_cast<uint32_t>(rng() >> (64 - by)));
-    const int32_t x = static_cast<int32_t>(static_cast<uint32_t>(rng() >> (64 - bx)));
-    const int32_t sy = (rng() & 1U) != 0U ? y : static_cast<int32_t>(0U - static_cast<uint32_t>(y));
-    const int32_t sx = (rng() & 1U) != 0U ? x : static_cast<int32_t>(0U - static_cast<uint32_t>(x));
-    check(sy, sx);
-    check(sy, sy);
-    check(sy, static_cast<int32_t>(0U - static_cast<uint32_t>(sy)));
-    const double t = std::tan(M_PI / 8) * static_cast<double>(sx);  // the reduction's edge
-    check(static_cast<int32_t>(t), sx);
-    check(static_cast<int32_t>(t) + 1, sx);
-  }
+  for_atan2_operands(33, check);
   std::printf("atan2_oct_q24: max abs error %.3g rad at (%d, %d)\n", worst, wy, wx);
   assert_true(worst <= 4e-8);
   assert_true(fx::kernel::atan2_oct_q24(0, 0) == 0);

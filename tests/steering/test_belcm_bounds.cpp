@@ -13,6 +13,7 @@
 #include "firmware/steering/steering.hpp"
 #include "host_sim/loop/plant.hpp"
 #include "tests/cmocka_cxx.hpp"
+#include "tests/noise.hpp"
 
 using namespace hlad;
 
@@ -20,21 +21,7 @@ namespace {
 
 constexpr double kDt = params::kControl.cycle_time;
 
-struct Rng {
-  uint64_t s;
-  double uniform() {
-    s ^= s << 13;
-    s ^= s >> 7;
-    s ^= s << 17;
-    return static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-  double in(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  double gauss() {
-    const double u1 = uniform() + 1e-12;
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-};
+using Rng = hlad::test::Noise;
 
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include "firmware/steering/steering.hpp"
 #include "tests/bench/arm/float_kernels.hpp"
 #include "tests/cmocka_cxx.hpp"
+#include "tests/noise.hpp"
 #include "tests/reference/belcm_reference.hpp"
 
 using namespace hlad;
@@ -32,20 +33,7 @@ const params::Model& model_of(int m) {
   return m == 0 ? params::kHlmA : params::kHlmB;
 }
 
-struct Rng {
-  uint64_t s = 0x9E3779B97F4A7C15ULL;
-  double uniform() {
-    s ^= s << 13;
-    s ^= s >> 7;
-    s ^= s << 17;
-    return static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-  double gauss() {
-    const double u1 = uniform() + 1e-12;
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-};
+using Rng = hlad::test::Noise;
 
 // A scene: the lane's curvature along the road (1/km, left +) and its rate (integral 1/km^2, as
 // the bus carries it), the near point's lane centre over time.

@@ -10,6 +10,7 @@
 #include "firmware/steering/steering.hpp"
 #include "firmware/vehicle/vehicle_model.hpp"
 #include "tests/cmocka_cxx.hpp"
+#include "tests/noise.hpp"
 #include "tests/reference/belcm_reference.hpp"
 
 using namespace hlad;
@@ -53,20 +54,7 @@ double xi_ref(const BelcmReference& r, int i) {
 }
 
 // Small deterministic generator (xorshift) and Gaussian noise for recorded input sequences.
-struct Rng {
-  uint64_t s = 0x9E3779B97F4A7C15ULL;
-  double uniform() {
-    s ^= s << 13;
-    s ^= s >> 7;
-    s ^= s << 17;
-    return static_cast<double>(s >> 11) / 9007199254740992.0;
-  }
-  double gauss() {
-    const double u1 = uniform() + 1e-12;
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-};
+using Rng = hlad::test::Noise;
 
 struct Sample {
   double y, yaw, v, y_target;
