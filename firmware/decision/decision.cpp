@@ -44,6 +44,8 @@ void Decider::reset() {
   leader_side_ = 0;
   leader_track_ = 0;
   leader_side_left_ = 0;
+  patience_track_ = 0;
+  patience_cycles_ = 0;
   a_x_ = MetersPerSecond2::zero();  // until the first solve completes (100 ms): no demand
   last_kind_ = SolutionKind::kNone;
 }
@@ -70,7 +72,7 @@ SideChoice Decider::change_side(const Inputs& in, int ref_lane, const Scene& sc)
     return SideChoice{lc_alpha_, false};
   }
   return choose_side(params_, to_obs(params_, in.ego, in.ego_kappa), ref_lane, sc, in.objects, no_room_side_,
-                     leader_side_);
+                     leader_side_, patient());
 }
 
 // The side lane the leader is changing from or to (leader_leaves), held for lc_leave_hold after while
@@ -88,6 +90,21 @@ void Decider::track_leader_side(const Inputs& in, int ref_lane, const Scene& sc)
   } else {
     leader_side_ = 0;
     leader_side_left_ = 0;
+  }
+}
+
+// Patience: how long the same leader track has kept to leader_tries_patience, up to
+// lc_patience_cycles; a new leader, an unknown track or the condition stopping restarts it.
+void Decider::track_patience(const Inputs& in, const Scene& sc) {
+  const VehicleObs leader = pick(in.objects, sc.leader_index);
+  const bool holds =
+      leader.track_id != 0 && leader_tries_patience(params_, to_obs(params_, in.ego, in.ego_kappa), leader);
+  if (!holds || leader.track_id != patience_track_) {
+    patience_track_ = holds ? leader.track_id : uint8_t{0};
+    patience_cycles_ = 0;
+  }
+  if (holds && patience_cycles_ < params_.lc_patience_cycles) {
+    ++patience_cycles_;
   }
 }
 
@@ -190,6 +207,7 @@ Situation Decider::build_situation(const Inputs& in, const Scene& sc, int ref_la
   s.alpha_side = side.side;
   s.return_right = side.return_right && state_ == LcState::kLaneKeeping;
   s.leader_side = leader_side_;
+  s.patient = patient();
   if (state_ == LcState::kLaneChange) {
     s.alpha_fixed = true;
     s.fixed_alpha = lc_alpha_;
@@ -235,6 +253,7 @@ Outputs Decider::step(const Inputs& in) {
   const int ref_lane = reference_lane(in.ego);
   const Scene sc = interpret_scene(params_, in.ego, ref_lane, in.objects);
   track_leader_side(in, ref_lane, sc);
+  track_patience(in, sc);
   const SideChoice side = change_side(in, ref_lane, sc);
   const SideScene& ss = side.side < 0 ? sc.left : sc.right;
   const VehicleObs nv = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_index);

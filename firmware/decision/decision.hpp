@@ -63,6 +63,7 @@ class Decider {
   int current_lane(const vehicle::State& ego, int ref_lane) const;
   SideChoice change_side(const Inputs& in, int ref_lane, const Scene& sc) const;
   void track_leader_side(const Inputs& in, int ref_lane, const Scene& sc);
+  void track_patience(const Inputs& in, const Scene& sc);
   void take_lanes(const road::Lanes& lanes);
   void take_speed_limit(MetersPerSecond limit);
   void follow_change(const Inputs& in, const Scene& sc, bool trigger);
@@ -89,6 +90,11 @@ class Decider {
   int8_t leader_side_ = 0;
   uint8_t leader_track_ = 0;
   uint32_t leader_side_left_ = 0;
+  // Patience: the track the timer runs for and the cycles it has kept to leader_tries_patience
+  // (saturating at lc_patience_cycles, when it becomes a reason).
+  uint8_t patience_track_ = 0;
+  uint32_t patience_cycles_ = 0;
+  bool patient() const { return patience_cycles_ >= params_.lc_patience_cycles; }
   MetersPerSecond2 a_x_ = MetersPerSecond2::zero();
   SolutionKind last_kind_ = SolutionKind::kNone;
 };

@@ -43,6 +43,9 @@ struct Situation {
   // The side lane the leader is changing from or to, or came from within lc_leave_hold (leader_leaves,
   // kept by the decider; 0: none): that lane offers at most the leader's speed (side_offer).
   int8_t leader_side;
+  // Patience: the same leader has been within the reason's range at v_max - lc_patience_dv or slower
+  // for lc_patience_time (kept by the decider): it is a reason, and the lane must gain lc_patience_dv.
+  bool patient;
 };
 
 enum class SolutionKind : uint8_t { kNone = 0, kNash = 1, kSecurity = 2 };

@@ -40,13 +40,14 @@ void GameSolver::start(const Situation& s) {
   free_choice_ = !s.alpha_fixed;
   // The reason: the leader holds the host back and the target lane gains lc_reason_dv on it (its
   // first vehicle ahead, the NV's leader, and its pace are not as slow, nor is the leader leaving
-  // that lane), or the keep-right return.
+  // that lane), or with patience lc_patience_dv on a leader that has held it back that long, or the
+  // keep-right return.
   const MetersPerSecond v_lead = max(sit_.leader.v_x, MetersPerSecond::zero());
   const MetersPerSecond offer =
       side_offer(p_, sit_.host, sit_.leader, s.leader_side, s.alpha_side, sit_.nv_leader, sit_.lane_pace);
-  const bool gains = offer - v_lead >= p_.lc_reason_dv;
+  const bool gains = offer - v_lead >= reason_gain(p_, s.patient);
   reason_ = free_choice_ && s.alpha_side != 0 &&
-            (s.return_right || (leader_holds_back(p_, sit_.host, sit_.leader) && gains));
+            (s.return_right || (leader_reason(p_, sit_.host, sit_.leader, s.patient) && gains));
   leader_counts_ = leader_in_range(p_, sit_.host, sit_.leader);
   // The speed lane keeping heads for behind a leader in the cost: the leader's, no more than keeps the
   // host's safe gap behind it now, no less than the host's own (docs/model.md, "Game").

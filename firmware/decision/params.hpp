@@ -127,6 +127,11 @@ struct Params {
   Meters lc_leave_offset;
   MetersPerSecond lc_leave_v_y;
   uint32_t lc_leave_hold_cycles;  // and for lc_leave_hold after, while it is still the leader
+  // Patience (docs/model.md, "Decision rules"): a leader at or below v_max - lc_patience_dv within the
+  // reason's range that has held the host back for lc_patience_cycles is a reason too, and the lane
+  // must gain lc_patience_dv on it.
+  MetersPerSecond lc_patience_dv;
+  uint32_t lc_patience_cycles;
   // Cycles after a completed lane change before a new one may start (lc_hold_time).
   uint32_t lc_hold_cycles;
   // The keep-right return (docs/model.md, "Decision rules"): with a lane to the right and no leader
@@ -152,7 +157,8 @@ enum class ParamsCheck : uint8_t {
                  // outside [0, abort_decel],
                  // lc_reason_dv outside [0, v_max], lc_reason_time or lc_hold_time outside [0, 60],
                  // lc_reason_headway outside [0, lc_reason_time), lc_leave_offset outside (0, 4],
-                 // lc_leave_v_y outside (0, 3], lc_leave_hold outside [0, 60], keep_right not 0 or 1
+                 // lc_leave_v_y outside (0, 3], lc_leave_hold outside [0, 60], lc_patience_dv outside
+                 // [0, lc_reason_dv], lc_patience_time outside [0, 600], keep_right not 0 or 1
 };
 
 // The supported ranges, for the shipped sets at compile time (static_assert below) and for sets
@@ -189,6 +195,8 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
       d.lc_reason_headway < 0.0 || d.lc_reason_headway >= d.lc_reason_time || d.lc_hold_time < 0.0 ||
       d.lc_hold_time > 60.0 || d.lc_leave_offset <= 0.0 || d.lc_leave_offset > 4.0 || d.lc_leave_v_y <= 0.0 ||
       d.lc_leave_v_y > 3.0 || d.lc_leave_hold < 0.0 || d.lc_leave_hold > 60.0 ||
+      d.lc_patience_dv < 0.0 || d.lc_patience_dv > d.lc_reason_dv || d.lc_patience_time < 0.0 ||
+      d.lc_patience_time > 600.0 ||
       (d.keep_right != 0.0 && d.keep_right != 1.0)) {
     return ParamsCheck::kGapRule;
   }
@@ -256,6 +264,9 @@ constexpr Params make_params(const params::Model& m) {
   p.lc_leave_v_y = MetersPerSecond::from_double(d.lc_leave_v_y);
   p.lc_leave_hold_cycles =
       static_cast<uint32_t>(ct::round_nonneg(d.lc_leave_hold / params::kControl.cycle_time));
+  p.lc_patience_dv = MetersPerSecond::from_double(d.lc_patience_dv);
+  p.lc_patience_cycles =
+      static_cast<uint32_t>(ct::round_nonneg(d.lc_patience_time / params::kControl.cycle_time));
   p.lc_hold_cycles = static_cast<uint32_t>(ct::round_nonneg(d.lc_hold_time / params::kControl.cycle_time));
   p.keep_right = d.keep_right != 0.0;
   p.vehicle = vehicle::Params{Meters::from_double(v.b_f), Meters::from_double(v.b_r),

@@ -183,6 +183,19 @@ bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs
          p.v_max - max(leader.v_x, MetersPerSecond::zero()) >= p.lc_reason_dv;
 }
 
+bool leader_tries_patience(const Params& p, const VehicleObs& host, const VehicleObs& leader) {
+  return leader_in_range(p, host, leader) &&
+         p.v_max - max(leader.v_x, MetersPerSecond::zero()) >= p.lc_patience_dv;
+}
+
+bool leader_reason(const Params& p, const VehicleObs& host, const VehicleObs& leader, bool patient) {
+  return leader_holds_back(p, host, leader) || (patient && leader_tries_patience(p, host, leader));
+}
+
+MetersPerSecond reason_gain(const Params& p, bool patient) {
+  return patient ? p.lc_patience_dv : p.lc_reason_dv;
+}
+
 bool leader_may_change(const Params& p, int lane, const VehicleObs& leader,
                        const VehicleObs (&objects)[kMaxObjects]) {
   if (!leader.valid) {

@@ -78,6 +78,14 @@ Scene interpret_scene(const Params& p, const vehicle::State& ego, int ref_lane,
 // v_max would close in lc_reason_time plus a following time gap at the leader's speed,
 // (v_max - v_leader) * lc_reason_time + v_leader * lc_reason_headway. No leader: no reason.
 bool leader_holds_back(const Params& p, const VehicleObs& host, const VehicleObs& leader);
+// Patience (docs/model.md, "Decision rules"): the leader is within the reason's range and drives at
+// v_max - lc_patience_dv or slower; the decider times how long the same track keeps to it.
+bool leader_tries_patience(const Params& p, const VehicleObs& host, const VehicleObs& leader);
+// The reason with patience: leader_holds_back, or `patient` (the same leader has kept to
+// leader_tries_patience for lc_patience_time) and leader_tries_patience now.
+bool leader_reason(const Params& p, const VehicleObs& host, const VehicleObs& leader, bool patient);
+// The gain on the leader a lane must offer for the reason: lc_patience_dv when patient, else lc_reason_dv.
+MetersPerSecond reason_gain(const Params& p, bool patient);
 // The leader's range alone (that bumper gap, whatever the leader's speed): beyond it the leader does
 // not yet enter the host's cost (docs/model.md, "Decision rules", "The leader's range").
 bool leader_in_range(const Params& p, const VehicleObs& host, const VehicleObs& leader);

@@ -24,6 +24,7 @@ struct SideChoice {
 // (the return), else the side that exists, left first. leader_side: the side lane the leader is
 // changing from or to (side_offer; 0: none), whose offer is at most the leader's speed.
 SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, const Scene& sc,
-                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side, int8_t leader_side = 0);
+                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side, int8_t leader_side = 0,
+                       bool patient = false);
 
 }  // namespace hlad::decision

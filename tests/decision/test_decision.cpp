@@ -56,6 +56,7 @@ rd::Situation rsit(const d::Situation& s) {
   r.lc_elapsed = s.lc_elapsed.to_double();
   r.leader_may_change = s.leader_may_change;
   r.leader_side = s.leader_side;
+  r.patient = s.patient;
   return r;
 }
 
@@ -626,6 +627,57 @@ static void test_a_leader_leaving_a_lane_gives_no_reason_to_change_into_it(void*
   }
 }
 
+// Patience (docs/model.md, "Decision rules"; lc_patience_dv 0.5 m/s, v_max 16.67): host (0, -3) at
+// 16 m/s following a leader 20 m ahead at 16.07 m/s (0.6 m/s below v_max, below lc_reason_dv: no
+// instantaneous reason), the left lane free. The flag off: no reason, lane keeping, as without
+// patience. On: a reason and a change to the left. On with the leader at 16.3 m/s (0.37 below v_max)
+// or with the left lane's first car 20 m ahead at 16.47 m/s (a gain of 0.4 m/s): no reason. The
+// 5 m/s leader's reason holds either way. Firmware and double reference alike; then a grid of
+// leader gaps and speeds with the flag on and off, the reason fixed vs double.
+static void test_patience_makes_a_slightly_slower_leader_a_reason(void**) {
+  const rd::P rp{hlad::params::kHlmA};
+  struct Case {
+    double v_lead, lane_v;  // lane_v < 0: the left lane empty
+    bool patient, reason;
+  };
+  const Case cases[] = {{16.07, -1, false, false}, {16.07, -1, true, true},   {16.3, -1, true, false},
+                        {16.07, 16.47, true, false}, {16.07, 16.67, true, true}, {5, -1, false, true},
+                        {5, -1, true, true}};
+  for (const Case& c : cases) {
+    d::Situation s = situation(car(0, -3, 16), car(20 + 4.5, -3, c.v_lead), none(),
+                               c.lane_v < 0 ? none() : car(20 + 4.5, 1, c.lane_v));
+    s.patient = c.patient;
+    assert_int_equal(d::leader_reason(kA, s.host, s.leader, c.patient),
+                     c.v_lead <= 15.67 || (c.patient && c.v_lead <= 16.17));
+    g_solver.configure(kA);
+    const d::GameResult r = g_solver.solve(s);
+    const rd::Game g = rd::solve(rp, rsit(s));
+    std::printf("patience: leader %.2f lane %.2f patient %d: reason %d/%d room %d alpha %d/%d a_x %.1f/%.1f\n",
+                c.v_lead, c.lane_v, c.patient, r.reason, g.res.reason, r.room, r.alpha, g.res.alpha,
+                r.hv_ax.to_double(), g.res.hv_ax);
+    assert_int_equal(r.reason, c.reason);
+    assert_int_equal(g.res.reason, c.reason);
+    if (c.v_lead > 16.0 && c.lane_v < 0) {  // the left lane free: a change exactly with the reason
+      assert_int_equal(r.alpha, c.reason ? -1 : 0);
+      assert_int_equal(g.res.alpha, r.alpha);
+    }
+  }
+  int agree = 0, n = 0;
+  for (const bool patient : {false, true}) {
+    for (double gap = 0; gap <= 90; gap += 3.7) {
+      for (double v = 14.5; v <= 17; v += 0.07) {
+        d::Situation s = situation(car(0, -3, 15), car(gap + 4.5, -3, v), none(), none());
+        s.patient = patient;
+        g_solver.configure(kA);
+        agree += g_solver.solve(s).reason == rd::solve(rp, rsit(s)).res.reason ? 1 : 0;
+        ++n;
+      }
+    }
+  }
+  std::printf("patience reason fixed vs double: %d/%d agree\n", agree, n);
+  assert_true(agree >= n - n / 100);
+}
+
 // No swerve past the leader (docs/model.md, "Decision rules"): in a free choice the lane-change rows
 // clear of the origin-lane leader are those below the first that meets it, in the firmware as in
 // the reference; scenes where some change row meets the leader, over a grid of gaps and speeds.
@@ -775,6 +827,42 @@ static void test_decider_holds_the_lane_a_leader_left(void**) {
       assert_int_equal(o.lc_state, 1);
       assert_int_equal(o.alpha, -1);
     }
+  }
+}
+
+// Patience in the decider (lc_patience_time 15 s, 1500 cycles): host (-100, -3) at 16 m/s, its leader
+// (track 7) 25 m ahead at 16.07 m/s, the left lane free (a car 100 m behind at 10 m/s). No change
+// for 14 s; after 15.2 s a change to the left. A new leader (track 9) in the same place after 14 s
+// restarts the timer: no change 14 s later, one after 15.2 s; the same leader at 16.4 m/s (0.27 below
+// v_max) for 0.1 s after 14 s restarts it as well.
+static void test_decider_times_the_patience_with_the_same_leader(void**) {
+  for (int variant = 0; variant < 3; ++variant) {
+    g_dec.configure(kA);
+    g_in = d::Inputs{};
+    g_in.ego_kappa = Q16::from_double(0.5);
+    for (auto& o : g_in.objects) o = none();
+    g_in.objects[0] = car(-75, -3, 16.07);
+    g_in.objects[0].track_id = 7;
+    g_in.objects[1] = car(-200, 1, 10, 0.5);
+    g_in.objects[1].track_id = 8;
+    set_inputs(-100, -3, 16);
+    d::Outputs o = run_cycles(1400);
+    assert_int_equal(o.lc_state, 0);
+    if (variant > 0) {
+      if (variant == 1) {
+        g_in.objects[0].track_id = 9;
+      } else {
+        g_in.objects[0].v_x = MetersPerSecond::from_double(16.4);
+        o = run_cycles(10);
+        assert_int_equal(o.lc_state, 0);
+        g_in.objects[0].v_x = MetersPerSecond::from_double(16.07);
+      }
+      o = run_cycles(1400);
+      assert_int_equal(o.lc_state, 0);
+    }
+    o = run_cycles(120);
+    assert_int_equal(o.lc_state, 1);
+    assert_int_equal(o.alpha, -1);
   }
 }
 
@@ -1389,6 +1477,7 @@ int main() {
       cmocka_unit_test(test_lane_change_reason_matches_hand_numbers_and_reference),
       cmocka_unit_test(test_lane_offer_is_the_lane_pace_within_range),
       cmocka_unit_test(test_a_leader_leaving_a_lane_gives_no_reason_to_change_into_it),
+      cmocka_unit_test(test_patience_makes_a_slightly_slower_leader_a_reason),
       cmocka_unit_test(test_change_rows_clear_of_the_leader_are_the_slow_ones),
       cmocka_unit_test(test_neighbour_alongside_fires_trigger_and_host_slows_behind_leader),
       cmocka_unit_test(test_free_road_keeps_lane_and_accelerates),
@@ -1397,6 +1486,7 @@ int main() {
       cmocka_unit_test(test_solver_finishes_within_ten_slices),
       cmocka_unit_test(test_state_machine_start_keep_abort_complete),
       cmocka_unit_test(test_decider_holds_the_lane_a_leader_left),
+      cmocka_unit_test(test_decider_times_the_patience_with_the_same_leader),
       cmocka_unit_test(test_motorway_following_opens_the_time_gap_in_closed_loop),
       cmocka_unit_test(test_no_new_change_within_the_hold_time_after_one_completes),
       cmocka_unit_test(test_scene_roles_nv_behind_or_alongside_leader_entirely_ahead),

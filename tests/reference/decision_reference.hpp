@@ -30,6 +30,7 @@ struct Situation {
   double lc_elapsed = 0;           // how long the change in progress has run (s)
   bool leader_may_change = false;  // the leader is held back by its own leader (the pass bound)
   int leader_side = 0;             // the side lane the leader changes from or to (leader_leaves, held)
+  bool patient = false;            // the same leader has held the host back by lc_patience_dv that long
 };
 
 struct P {
@@ -273,6 +274,13 @@ inline bool leader_in_range(const P& p, const Car& host, const Car& leader) {
 inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
   return leader_in_range(p, host, leader) && p.r.v_max - std::max(leader.v, 0.0) >= p.d.lc_reason_dv;
 }
+// Patience: a leader within the range at v_max - lc_patience_dv or slower is a reason once it has
+// done so for lc_patience_time (the flag, an input); the lane must then gain lc_patience_dv on it.
+inline bool reason_of(const P& p, const Car& host, const Car& leader, bool patient) {
+  if (leader_holds_back(p, host, leader)) return true;
+  return patient && leader_in_range(p, host, leader) && p.r.v_max - std::max(leader.v, 0.0) >= p.d.lc_patience_dv;
+}
+inline double gain_asked(const P& p, bool patient) { return patient ? p.d.lc_patience_dv : p.d.lc_reason_dv; }
 // The speed a lane offers: its first car's (at most v_max) when that car is within the reason's
 // range, whatever its speed, else v_max.
 inline double lane_offer(const P& p, const Car& host, const Car& first) {
@@ -355,7 +363,7 @@ struct Side {
 inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const Car& leader,
                         const Car* left_first, const Car* right_first, int no_room_side,
                         const Car* left_pace = nullptr, const Car* right_pace = nullptr,
-                        int leader_side = 0) {
+                        int leader_side = 0, bool patient = false) {
   const bool has_left = lane >= 0 && lane + 1 < lanes, has_right = lane >= 1 && lane < lanes;
   if (!has_left && !has_right) return Side{};
   // the speed a lane offers: its first car's within the reason's range, else v_max
@@ -366,16 +374,17 @@ inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const 
     return std::min(offer1(first), offer1(pace));
   };
   const int first_side = has_left ? -1 : 1;
-  if (leader_holds_back(p, host, leader)) {
+  if (reason_of(p, host, leader, patient)) {
     const double v_lead = std::max(leader.v, 0.0);
+    const double dv = gain_asked(p, patient);
     // a lane the leader changes from or to offers no more than the leader's speed
     const auto side_offer = [&](const Car* first, const Car* pace, int side) {
       const double o = offer(first, pace);
       return leader_side == side ? std::min(o, std::min(v_lead, p.r.v_max)) : o;
     };
-    const bool gain_l = has_left && side_offer(left_first, left_pace, -1) - v_lead >= p.d.lc_reason_dv;
+    const bool gain_l = has_left && side_offer(left_first, left_pace, -1) - v_lead >= dv;
     const bool gain_r = p.d.keep_right == 0.0 && has_right &&
-                        side_offer(right_first, right_pace, 1) - v_lead >= p.d.lc_reason_dv;
+                        side_offer(right_first, right_pace, 1) - v_lead >= dv;
     if (gain_l && gain_r) return Side{no_room_side == -1 ? 1 : -1, false};
     if (gain_l) return Side{-1, false};
     if (gain_r) return Side{1, false};
@@ -431,9 +440,10 @@ inline Game solve(const P& p, const Situation& s) {
       s.leader.valid && s.alpha_side != 0 && s.leader_side == s.alpha_side
           ? std::min(lane_offer(p, hnow, s.nv_leader, s.lane_pace), std::clamp(s.leader.v, 0.0, p.r.v_max))
           : lane_offer(p, hnow, s.nv_leader, s.lane_pace);
-  const bool gains = offer - std::max(s.leader.v, 0.0) >= p.d.lc_reason_dv;
+  // With patience the leader's smaller deficit is a reason and the lane must gain that much.
+  const bool gains = offer - std::max(s.leader.v, 0.0) >= gain_asked(p, s.patient);
   const bool reason =
-      free && s.alpha_side != 0 && (s.return_right || (leader_holds_back(p, hnow, s.leader) && gains));
+      free && s.alpha_side != 0 && (s.return_right || (reason_of(p, hnow, s.leader, s.patient) && gains));
   // The leader enters the host's cost within its range only.
   const bool leader_counts = leader_in_range(p, hnow, s.leader);
   g.fires_now =
