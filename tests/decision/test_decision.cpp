@@ -1458,6 +1458,9 @@ static void test_params_check_refuses_unsupported_sets(void**) {
   assert_true(decision([](Decision& dp) { dp.lc_reason_time = 61.0; }) == d::ParamsCheck::kGapRule);
   assert_true(decision([](Decision& dp) { dp.lc_hold_time = -1.0; }) == d::ParamsCheck::kGapRule);
   assert_true(decision([](Decision& dp) { dp.lc_reason_headway = 8.0; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.lc_patience_dv = 1.5; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.lc_patience_dv = -0.1; }) == d::ParamsCheck::kGapRule);
+  assert_true(decision([](Decision& dp) { dp.lc_patience_time = 601.0; }) == d::ParamsCheck::kGapRule);
 }
 
 int main() {
