@@ -356,7 +356,7 @@ static void test_keep_right_waits_for_room_and_a_lane_that_does_not_hold_back(vo
 // ---- choose_side against the reference's own evaluation of the rule ----
 // Grid: the host's lane and the lane count, the leader and the first car ahead in each neighbour
 // lane (none, or one of the speeds and gaps), a car beyond the left lane's first one (its pace when
-// within the reason's range), keep_right and the side that found no room. The
+// within the reason's range), keep_right, the side that found no room and the patience flag. The
 // values keep off the reason's boundaries (the nearest range edge 0.5 m, the nearest dv 0.23 m/s).
 static void test_choose_side_agrees_with_the_reference(void**) {
   const double speeds[] = {-1, 3, 8.5, 13.2, 15.9};  // -1: no car
@@ -364,11 +364,12 @@ static void test_choose_side_agrees_with_the_reference(void**) {
   const double paces[] = {-1, 3, 13.2, 15.9};        // the car beyond the left lane's first one
   constexpr double kPaceBehind = 35.3;               // its distance beyond that first car
   long scenes = 0, left = 0, right = 0, returns = 0, paced = 0;
-  for (int kr = 0; kr < 2; ++kr) {
+  for (int kr = 0; kr < 4; ++kr) {
+    const bool patient = kr >= 2;
     d::Params p = kA;
-    p.keep_right = kr != 0;
+    p.keep_right = kr % 2 != 0;
     rd::P rp{hlad::params::kHlmA};
-    rp.d.keep_right = kr;
+    rp.d.keep_right = kr % 2;
     for (int lanes = 1; lanes <= 4; ++lanes) {
       p.lanes = hlad::road::with_count(kA.lanes, lanes);
       rp.r.left_road_edge = rp.r.right_road_edge + lanes * rp.r.lane_width;  // the same road for both
@@ -400,7 +401,7 @@ static void test_choose_side_agrees_with_the_reference(void**) {
                       const hlad::vehicle::State ego{host.v_x, host.yaw, host.x, host.y};
                       const d::Scene sc = d::interpret_scene(p, ego, lane, objects);
                       const d::SideChoice fw =
-                          d::choose_side(p, host, lane, sc, objects, static_cast<int8_t>(nr));
+                          d::choose_side(p, host, lane, sc, objects, static_cast<int8_t>(nr), 0, patient);
 
                       rd::Car rhost;
                       rhost.valid = true;
@@ -416,13 +417,13 @@ static void test_choose_side_agrees_with_the_reference(void**) {
                       const rd::Side ref =
                           rd::choose_side(rp, lanes, lane, rhost, cars[0], lane + 1 < lanes ? lf : nullptr,
                                           lane >= 1 ? rf : nullptr, nr, lane + 1 < lanes ? lp : nullptr,
-                                          lane >= 1 ? rpace : nullptr);
+                                          lane >= 1 ? rpace : nullptr, 0, patient);
                       ++scenes;
                       if (fw.side != ref.side || fw.return_right != ref.return_right) {
                         std::printf(
                             "lanes %d lane %d leader %.1f@%.1f left %.1f@%.1f right %.1f@%.1f kr %d nr %d: "
                             "firmware %d/%d reference %d/%d\n",
-                            lanes, lane, vl, gl, va, ga, vb, gb, kr, nr, fw.side, fw.return_right, ref.side,
+                            lanes, lane, vl, gl, va, ga, vb, gb, kr % 2, nr, fw.side, fw.return_right, ref.side,
                             ref.return_right);
                         fail();
                       }
