@@ -194,9 +194,8 @@ constexpr ParamsCheck check_params(const params::Model& m, const params::Decisio
       d.lc_reason_dv > r.v_max || d.lc_reason_time < 0.0 || d.lc_reason_time > 60.0 ||
       d.lc_reason_headway < 0.0 || d.lc_reason_headway >= d.lc_reason_time || d.lc_hold_time < 0.0 ||
       d.lc_hold_time > 60.0 || d.lc_leave_offset <= 0.0 || d.lc_leave_offset > 4.0 || d.lc_leave_v_y <= 0.0 ||
-      d.lc_leave_v_y > 3.0 || d.lc_leave_hold < 0.0 || d.lc_leave_hold > 60.0 ||
-      d.lc_patience_dv < 0.0 || d.lc_patience_dv > d.lc_reason_dv || d.lc_patience_time < 0.0 ||
-      d.lc_patience_time > 600.0 ||
+      d.lc_leave_v_y > 3.0 || d.lc_leave_hold < 0.0 || d.lc_leave_hold > 60.0 || d.lc_patience_dv < 0.0 ||
+      d.lc_patience_dv > d.lc_reason_dv || d.lc_patience_time < 0.0 || d.lc_patience_time > 600.0 ||
       (d.keep_right != 0.0 && d.keep_right != 1.0)) {
     return ParamsCheck::kGapRule;
   }

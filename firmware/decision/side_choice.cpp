@@ -3,7 +3,8 @@
 namespace hlad::decision {
 
 SideChoice choose_side(const Params& p, const VehicleObs& host, int ref_lane, const Scene& sc,
-                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side, int8_t leader_side, bool patient) {
+                       const VehicleObs (&objects)[kMaxObjects], int8_t no_room_side, int8_t leader_side,
+                       bool patient) {
   const bool left = ref_lane >= 0 && ref_lane + 1 < p.lanes.count;
   const bool right = ref_lane >= 1 && ref_lane < p.lanes.count;
   if (!left && !right) {

@@ -4,6 +4,8 @@
 // calibration's run-time parameter sets, tests) may call them at run time. Every loop is bounded.
 #pragma once
 
+#include <cstdint>
+
 namespace hlad::ct {
 
 // 2^e, exact for |e| <= 400.
@@ -62,6 +64,12 @@ constexpr double ln(double x) {
 // Nearest integer of a non-negative x (a half rounds up).
 constexpr int round_nonneg(double x) {
   const int whole = static_cast<int>(x);
+  return x - static_cast<double>(whole) >= 0.5 ? whole + 1 : whole;
+}
+
+// The same in 64 bits, for scale factors beyond int (x below 2^63).
+constexpr int64_t round_nonneg_wide(double x) {
+  const int64_t whole = static_cast<int64_t>(x);
   return x - static_cast<double>(whole) >= 0.5 ? whole + 1 : whole;
 }
 

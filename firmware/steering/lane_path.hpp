@@ -52,8 +52,8 @@ constexpr LanePathParams make_lane_path_params(const params::Model& m) {
       static_cast<uint32_t>(ct::round_nonneg(m.lc_path_time / dt)),
       Meters::from_double(params::kRoad.lane_width),
       static_cast<uint32_t>(ct::round_nonneg(m.lc_path_lead / dt)),
-      static_cast<int64_t>(m.lc_feedforward * wheelbase / (dt * dt) * 65536.0 + 0.5),
-      static_cast<int64_t>(m.lc_feedforward * m.eta_3 * m.W_A3_0 / (m.tau_F * dt) * 65536.0 + 0.5),
+      ct::round_nonneg_wide(m.lc_feedforward * wheelbase / (dt * dt) * 65536.0),
+      ct::round_nonneg_wide(m.lc_feedforward * m.eta_3 * m.W_A3_0 / (m.tau_F * dt) * 65536.0),
       Radians::from_double(params::kSteering.delta_f_max),
       MetersPerSecond::from_double(params::kSteering.v_x_min_preview)};
 }

@@ -640,7 +640,7 @@ static void test_patience_makes_a_slightly_slower_leader_a_reason(void**) {
     double v_lead, lane_v;  // lane_v < 0: the left lane empty
     bool patient, reason;
   };
-  const Case cases[] = {{16.07, -1, false, false}, {16.07, -1, true, true},   {16.3, -1, true, false},
+  const Case cases[] = {{16.07, -1, false, false},   {16.07, -1, true, true},    {16.3, -1, true, false},
                         {16.07, 16.47, true, false}, {16.07, 16.67, true, true}, {5, -1, false, true},
                         {5, -1, true, true}};
   for (const Case& c : cases) {
@@ -652,9 +652,10 @@ static void test_patience_makes_a_slightly_slower_leader_a_reason(void**) {
     g_solver.configure(kA);
     const d::GameResult r = g_solver.solve(s);
     const rd::Game g = rd::solve(rp, rsit(s));
-    std::printf("patience: leader %.2f lane %.2f patient %d: reason %d/%d room %d alpha %d/%d a_x %.1f/%.1f\n",
-                c.v_lead, c.lane_v, c.patient, r.reason, g.res.reason, r.room, r.alpha, g.res.alpha,
-                r.hv_ax.to_double(), g.res.hv_ax);
+    std::printf(
+        "patience: leader %.2f lane %.2f patient %d: reason %d/%d room %d alpha %d/%d a_x %.1f/%.1f\n",
+        c.v_lead, c.lane_v, c.patient, r.reason, g.res.reason, r.room, r.alpha, g.res.alpha,
+        r.hv_ax.to_double(), g.res.hv_ax);
     assert_int_equal(r.reason, c.reason);
     assert_int_equal(g.res.reason, c.reason);
     if (c.v_lead > 16.0 && c.lane_v < 0) {  // the left lane free: a change exactly with the reason

@@ -423,8 +423,8 @@ static void test_choose_side_agrees_with_the_reference(void**) {
                         std::printf(
                             "lanes %d lane %d leader %.1f@%.1f left %.1f@%.1f right %.1f@%.1f kr %d nr %d: "
                             "firmware %d/%d reference %d/%d\n",
-                            lanes, lane, vl, gl, va, ga, vb, gb, kr % 2, nr, fw.side, fw.return_right, ref.side,
-                            ref.return_right);
+                            lanes, lane, vl, gl, va, ga, vb, gb, kr % 2, nr, fw.side, fw.return_right,
+                            ref.side, ref.return_right);
                         fail();
                       }
                       left += ref.side < 0;

@@ -278,9 +278,12 @@ inline bool leader_holds_back(const P& p, const Car& host, const Car& leader) {
 // done so for lc_patience_time (the flag, an input); the lane must then gain lc_patience_dv on it.
 inline bool reason_of(const P& p, const Car& host, const Car& leader, bool patient) {
   if (leader_holds_back(p, host, leader)) return true;
-  return patient && leader_in_range(p, host, leader) && p.r.v_max - std::max(leader.v, 0.0) >= p.d.lc_patience_dv;
+  return patient && leader_in_range(p, host, leader) &&
+         p.r.v_max - std::max(leader.v, 0.0) >= p.d.lc_patience_dv;
 }
-inline double gain_asked(const P& p, bool patient) { return patient ? p.d.lc_patience_dv : p.d.lc_reason_dv; }
+inline double gain_asked(const P& p, bool patient) {
+  return patient ? p.d.lc_patience_dv : p.d.lc_reason_dv;
+}
 // The speed a lane offers: its first car's (at most v_max) when that car is within the reason's
 // range, whatever its speed, else v_max.
 inline double lane_offer(const P& p, const Car& host, const Car& first) {
@@ -362,8 +365,8 @@ struct Side {
 };
 inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const Car& leader,
                         const Car* left_first, const Car* right_first, int no_room_side,
-                        const Car* left_pace = nullptr, const Car* right_pace = nullptr,
-                        int leader_side = 0, bool patient = false) {
+                        const Car* left_pace = nullptr, const Car* right_pace = nullptr, int leader_side = 0,
+                        bool patient = false) {
   const bool has_left = lane >= 0 && lane + 1 < lanes, has_right = lane >= 1 && lane < lanes;
   if (!has_left && !has_right) return Side{};
   // the speed a lane offers: its first car's within the reason's range, else v_max
@@ -383,8 +386,8 @@ inline Side choose_side(const P& p, int lanes, int lane, const Car& host, const 
       return leader_side == side ? std::min(o, std::min(v_lead, p.r.v_max)) : o;
     };
     const bool gain_l = has_left && side_offer(left_first, left_pace, -1) - v_lead >= dv;
-    const bool gain_r = p.d.keep_right == 0.0 && has_right &&
-                        side_offer(right_first, right_pace, 1) - v_lead >= dv;
+    const bool gain_r =
+        p.d.keep_right == 0.0 && has_right && side_offer(right_first, right_pace, 1) - v_lead >= dv;
     if (gain_l && gain_r) return Side{no_room_side == -1 ? 1 : -1, false};
     if (gain_l) return Side{-1, false};
     if (gain_r) return Side{1, false};
