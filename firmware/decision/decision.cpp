@@ -67,12 +67,12 @@ int Decider::current_lane(const vehicle::State& ego, int ref_lane) const {
 }
 
 // The lane-change side: the one in progress, else choose_side's.
-SideChoice Decider::change_side(const Inputs& in, int ref_lane, const Scene& sc) const {
+SideChoice Decider::change_side(const Inputs& in, const VehicleObs& host, int ref_lane,
+                                const Scene& sc) const {
   if (state_ != LcState::kLaneKeeping) {
     return SideChoice{lc_alpha_, false};
   }
-  return choose_side(params_, to_obs(params_, in.ego, in.ego_kappa), ref_lane, sc, in.objects, no_room_side_,
-                     leader_side_, patient());
+  return choose_side(params_, host, ref_lane, sc, in.objects, no_room_side_, leader_side_, patient());
 }
 
 // The side lane the leader is changing from or to (leader_leaves), held for lc_leave_hold after while
@@ -95,10 +95,9 @@ void Decider::track_leader_side(const Inputs& in, int ref_lane, const Scene& sc)
 
 // Patience: how long the same leader track has kept to leader_tries_patience, up to
 // lc_patience_cycles; a new leader, an unknown track or the condition stopping restarts it.
-void Decider::track_patience(const Inputs& in, const Scene& sc) {
+void Decider::track_patience(const Inputs& in, const VehicleObs& host, const Scene& sc) {
   const VehicleObs leader = pick(in.objects, sc.leader_index);
-  const bool holds =
-      leader.track_id != 0 && leader_tries_patience(params_, to_obs(params_, in.ego, in.ego_kappa), leader);
+  const bool holds = leader.track_id != 0 && leader_tries_patience(params_, host, leader);
   if (!holds || leader.track_id != patience_track_) {
     patience_track_ = holds ? leader.track_id : uint8_t{0};
     patience_cycles_ = 0;
@@ -253,11 +252,12 @@ Outputs Decider::step(const Inputs& in) {
   const int ref_lane = reference_lane(in.ego);
   const Scene sc = interpret_scene(params_, in.ego, ref_lane, in.objects);
   track_leader_side(in, ref_lane, sc);
-  track_patience(in, sc);
-  const SideChoice side = change_side(in, ref_lane, sc);
+  const VehicleObs host = to_obs(params_, in.ego, in.ego_kappa);  // once a cycle
+  track_patience(in, host, sc);
+  const SideChoice side = change_side(in, host, ref_lane, sc);
   const SideScene& ss = side.side < 0 ? sc.left : sc.right;
   const VehicleObs nv = side.side == 0 ? pick(in.objects, -1) : pick(in.objects, ss.nv_index);
-  const Q16 risk = apf_risk(params_, to_obs(params_, in.ego, in.ego_kappa), nv);
+  const Q16 risk = apf_risk(params_, host, nv);
   const bool trigger = nv.valid && risk > params_.apf_y_sf;  // Eq. 25
 
   if (hold_left_ > 0) {

@@ -61,9 +61,9 @@ class Decider {
  private:
   int reference_lane(const vehicle::State& ego) const;
   int current_lane(const vehicle::State& ego, int ref_lane) const;
-  SideChoice change_side(const Inputs& in, int ref_lane, const Scene& sc) const;
+  SideChoice change_side(const Inputs& in, const VehicleObs& host, int ref_lane, const Scene& sc) const;
   void track_leader_side(const Inputs& in, int ref_lane, const Scene& sc);
-  void track_patience(const Inputs& in, const Scene& sc);
+  void track_patience(const Inputs& in, const VehicleObs& host, const Scene& sc);
   void take_lanes(const road::Lanes& lanes);
   void take_speed_limit(MetersPerSecond limit);
   void follow_change(const Inputs& in, const Scene& sc, bool trigger);
